@@ -1,0 +1,134 @@
+//! The sheet's material, validated: an isotropic linear-elastic membrane in plane stress.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Error, Result};
+
+/// Rayleigh damping `D = mass M + stiffness K`.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Damping {
+    /// Coefficient of the mass matrix, 1/s.
+    pub mass: f64,
+    /// Coefficient of the stiffness matrix, s.
+    pub stiffness: f64,
+}
+
+impl Default for Damping {
+    fn default() -> Self {
+        Damping { mass: 0.0, stiffness: 0.0 }
+    }
+}
+
+/// An isotropic membrane material in SI units.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// Young's modulus E, Pa (> 0).
+    pub young: f64,
+    /// Poisson ratio nu; an isotropic material needs -1 < nu < 0.5.
+    pub poisson: f64,
+    /// Density, kg/m³ (> 0).
+    pub density: f64,
+    /// Sheet thickness, m (> 0).
+    pub thickness: f64,
+    /// Bending stiffness, N·m (≥ 0; 0 models a pure membrane and costs nothing).
+    pub bending: f64,
+    /// Rayleigh damping.
+    pub damping: Damping,
+}
+
+impl Default for Material {
+    /// Paper-like defaults (E = 100 kPa here keeps the default scene's steps stable at
+    /// 60 Hz; see the presets for measured materials).
+    fn default() -> Self {
+        Material {
+            young: 1.0e5,
+            poisson: 0.3,
+            density: 200.0,
+            thickness: 0.001,
+            bending: 0.0,
+            damping: Damping::default(),
+        }
+    }
+}
+
+fn positive(field: &str, value: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::field(field, format!("must be positive and finite, got {value} {unit}")))
+    }
+}
+
+fn non_negative(field: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::field(field, format!("must be non-negative and finite, got {value}")))
+    }
+}
+
+impl Material {
+    /// Check every field; the error names the first that is out of range.
+    pub fn validate(&self) -> Result<()> {
+        positive("young", self.young, "Pa")?;
+        if !(self.poisson > -1.0 && self.poisson < 0.5) {
+            return Err(Error::field(
+                "poisson",
+                format!(
+                    "an isotropic material needs -1 < nu < 0.5, got {} (the thesis's wool, Table 4.1, gives 0.63, which no isotropic solid has)",
+                    self.poisson
+                ),
+            ));
+        }
+        positive("density", self.density, "kg/m^3")?;
+        positive("thickness", self.thickness, "m")?;
+        non_negative("bending", self.bending)?;
+        non_negative("damping.mass", self.damping.mass)?;
+        non_negative("damping.stiffness", self.damping.stiffness)?;
+        Ok(())
+    }
+
+    /// The material after validation.
+    pub fn validated(self) -> Result<Material> {
+        self.validate().map(|()| self)
+    }
+
+    /// Shear modulus G = E / (2 (1 + nu)).
+    pub fn shear_modulus(&self) -> f64 {
+        self.young / (2.0 * (1.0 + self.poisson))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_wool_is_refused_naming_poisson() {
+        let wool = Material { young: 3.1e9, poisson: 0.63, density: 1300.0, ..Material::default() };
+        let err = wool.validate().unwrap_err();
+        assert!(matches!(&err, Error::InvalidField { field, .. } if field == "poisson"), "{err}");
+    }
+
+    #[test]
+    fn each_bad_field_is_named() {
+        let cases: [(&str, fn(&mut Material)); 5] = [
+            ("young", |m| m.young = 0.0),
+            ("poisson", |m| m.poisson = -1.0),
+            ("density", |m| m.density = f64::NAN),
+            ("thickness", |m| m.thickness = -1.0),
+            ("damping.mass", |m| m.damping.mass = -0.1),
+        ];
+        for (name, spoil) in cases {
+            let mut m = Material::default();
+            spoil(&mut m);
+            match m.validate() {
+                Err(Error::InvalidField { field, .. }) => assert_eq!(field, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+        assert!(Material::default().validate().is_ok());
+    }
+}

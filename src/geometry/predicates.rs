@@ -1,0 +1,67 @@
+//! Robust orientation and in-circle tests. The signs are exact for any finite input, so
+//! the triangulation never sees a contradictory pair of answers.
+
+use nalgebra::Point2;
+
+fn coord(p: &Point2<f64>) -> robust::Coord<f64> {
+    robust::Coord { x: p.x, y: p.y }
+}
+
+/// Twice the signed area of triangle `a b c`, with the exact sign: positive when
+/// counter-clockwise, negative when clockwise, zero only when exactly collinear.
+pub fn orient2d(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>) -> f64 {
+    robust::orient2d(coord(a), coord(b), coord(c))
+}
+
+/// Positive when `d` lies strictly inside the circle through counter-clockwise `a b c`,
+/// negative outside, zero exactly on it (exact sign).
+pub fn incircle(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>, d: &Point2<f64>) -> f64 {
+    robust::incircle(coord(a), coord(b), coord(c), coord(d))
+}
+
+/// The turn from `a` to `b` to `c`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    /// Counter-clockwise (left turn).
+    CounterClockwise,
+    /// Clockwise (right turn).
+    Clockwise,
+    /// Exactly collinear.
+    Collinear,
+}
+
+/// The exact orientation of `a b c`.
+pub fn orientation(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>) -> Orientation {
+    let d = orient2d(a, b, c);
+    if d > 0.0 {
+        Orientation::CounterClockwise
+    } else if d < 0.0 {
+        Orientation::Clockwise
+    } else {
+        Orientation::Collinear
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orientation_is_exact_for_nearly_collinear_points() {
+        // The classic failure of naive arithmetic: points on a line through tiny offsets.
+        let a = Point2::new(0.5, 0.5);
+        let b = Point2::new(12.0, 12.0);
+        let c = Point2::new(24.0, 24.0);
+        assert_eq!(orientation(&a, &b, &c), Orientation::Collinear);
+        let c2 = Point2::new(24.0, 24.0 + f64::EPSILON * 16.0);
+        assert_eq!(orientation(&a, &b, &c2), Orientation::CounterClockwise);
+    }
+
+    #[test]
+    fn incircle_signs() {
+        let (a, b, c) = (Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), Point2::new(0.0, 1.0));
+        assert!(incircle(&a, &b, &c, &Point2::new(0.5, 0.5)) > 0.0);
+        assert!(incircle(&a, &b, &c, &Point2::new(2.0, 2.0)) < 0.0);
+        assert_eq!(incircle(&a, &b, &c, &Point2::new(1.0, 1.0)), 0.0);
+    }
+}

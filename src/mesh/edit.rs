@@ -1,0 +1,405 @@
+//! The mesh edits the cut and the refinement are built from. Each validates everything
+//! first and only then touches the tables, so a refused edit leaves the mesh as it was.
+
+use std::collections::HashMap;
+
+use nalgebra::{Point2, Point3, Vector3};
+
+use super::{Mesh, TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// Relative tolerance for "this point lies on that segment" when a split edge passes its
+/// crack flag to its pieces. Pieces are made by interpolation, so they sit on the segment
+/// to rounding; 1e-9 leaves room for that and nothing else.
+const ON_SEGMENT_TOLERANCE: f64 = 1e-9;
+
+/// Relative tolerance for children tiling their parent's area.
+const TILING_TOLERANCE: f64 = 1e-9;
+
+impl Mesh {
+    /// Append an isolated vertex, to be used by a following [`Mesh::replace_triangles`].
+    ///
+    /// `uv` must be given exactly when the mesh has texture coordinates. An isolated vertex
+    /// fails the conformity check until a triangle uses it.
+    pub fn add_vertex(&mut self, position: Point3<f64>, uv: Option<Point2<f64>>) -> Result<VertexId> {
+        let index = self.positions.len();
+        for (axis, value) in ["x", "y", "z"].into_iter().zip(position.iter()) {
+            if !value.is_finite() {
+                return Err(Error::NonFiniteCoordinate {
+                    vertex: index,
+                    axis,
+                    value: *value,
+                });
+            }
+        }
+        match (&self.uvs, uv) {
+            (Some(_), Some(uv)) => {
+                for (axis, value) in ["u", "v"].into_iter().zip(uv.iter()) {
+                    if !value.is_finite() {
+                        return Err(Error::NonFiniteCoordinate {
+                            vertex: index,
+                            axis,
+                            value: *value,
+                        });
+                    }
+                }
+            }
+            (None, None) => {}
+            (Some(_), None) => {
+                return Err(Error::edit(
+                    format!("vertex {index}"),
+                    "the mesh has texture coordinates: a new vertex needs one",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(Error::edit(
+                    format!("vertex {index}"),
+                    "the mesh has no texture coordinates",
+                ));
+            }
+        }
+        if index >= (u32::MAX - 1) as usize {
+            return Err(Error::edit(format!("vertex {index}"), "vertex table is full"));
+        }
+        self.positions.push(position);
+        if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
+            uvs.push(uv);
+        }
+        self.stars.push(Vec::new());
+        self.seams.push(VertexId::from_index(index));
+        Ok(VertexId::from_index(index))
+    }
+
+    /// Replace each listed triangle by the children given for it (index replacement,
+    /// thesis 3.4.2): the first child takes the parent's slot, the others are appended in
+    /// order. Returns the ids of each parent's children.
+    ///
+    /// The children of a parent must tile it: each counter-clockwise about the parent's
+    /// normal with positive area, their areas summing to the parent's. No edge may end up
+    /// shared by more than two triangles, nor traversed twice in one direction. Vertices
+    /// placed inside an edge of a neighbour leave a hanging node until that neighbour is
+    /// replaced too; the conformity check reports it.
+    pub fn replace_triangles(
+        &mut self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+    ) -> Result<Vec<Vec<TriangleId>>> {
+        self.validate_replacements(replacements)?;
+        let parent_cracks: Vec<Vec<(Point3<f64>, Point3<f64>)>> = replacements
+            .iter()
+            .map(|(t, _)| self.crack_segments(*t))
+            .collect();
+        for (t, _) in replacements {
+            self.detach(*t);
+        }
+        let mut ids = Vec::with_capacity(replacements.len());
+        for ((t, children), cracks) in replacements.iter().zip(&parent_cracks) {
+            let origin = self.triangles[t.index()].origin;
+            let positions = &self.positions;
+            let hint = |a: VertexId, b: VertexId| {
+                let (pa, pb) = (positions[a.index()], positions[b.index()]);
+                cracks
+                    .iter()
+                    .any(|(p, q)| on_segment(&pa, p, q) && on_segment(&pb, p, q))
+            };
+            // `hint` borrows positions only; attach needs the whole mesh mutably, so
+            // evaluate hints up front for the children's edges.
+            let hints: Vec<[bool; 3]> = children
+                .iter()
+                .map(|c| [0, 1, 2].map(|i| hint(c[i], c[(i + 1) % 3])))
+                .collect();
+            let mut child_ids = Vec::with_capacity(children.len());
+            for (k, (child, child_hints)) in children.iter().zip(hints).enumerate() {
+                let slot = if k == 0 {
+                    *t
+                } else {
+                    TriangleId::from_index(self.triangles.len())
+                };
+                let lookup = |a: VertexId, b: VertexId| {
+                    (0..3).any(|i| {
+                        child_hints[i]
+                            && ((child[i] == a && child[(i + 1) % 3] == b)
+                                || (child[i] == b && child[(i + 1) % 3] == a))
+                    })
+                };
+                self.attach(slot, *child, origin, &lookup);
+                child_ids.push(slot);
+            }
+            ids.push(child_ids);
+        }
+        Ok(ids)
+    }
+
+    /// Insert a vertex on edge `e` at parameter `s` in (0, 1) from its first to its second
+    /// vertex, bisecting each triangle that shares the edge (so the mesh stays conformal).
+    /// Position and texture coordinate are interpolated. On a crack edge the other side's
+    /// coincident edge is split too, at a seam copy of the new vertex (an edge on the crack
+    /// is split on both sides), and all the pieces stay crack edges. Returns the new vertex
+    /// on `e`.
+    pub fn insert_vertex_on_edge(&mut self, e: super::EdgeId, s: f64) -> Result<VertexId> {
+        self.check_edge(e)?;
+        if !(s > 0.0 && s < 1.0) {
+            return Err(Error::field("s", format!("must lie strictly inside (0, 1), got {s}")));
+        }
+        let edge = self.edges[e.index()];
+        let [p, q] = edge.vertices;
+        let position =
+            self.positions[p.index()] + (self.positions[q.index()] - self.positions[p.index()]) * s;
+        let uv = self
+            .uvs
+            .as_ref()
+            .map(|uvs| uvs[p.index()] + (uvs[q.index()] - uvs[p.index()]) * s);
+        let mut split = vec![e];
+        if edge.crack {
+            split.extend(self.crack_twins(e));
+        }
+        let before = self.positions.len();
+        let mut mids = Vec::with_capacity(split.len());
+        for _ in &split {
+            match self.add_vertex(position, uv) {
+                Ok(m) => mids.push(m),
+                Err(err) => {
+                    self.truncate_isolated_vertices(before);
+                    return Err(err);
+                }
+            }
+        }
+        let mut replacements = Vec::new();
+        for (&f, &m) in split.iter().zip(&mids) {
+            let [a0, b0] = self.edges[f.index()].vertices;
+            let (first, second) = self.edges[f.index()].triangles();
+            for t in std::iter::once(first).chain(second) {
+                let v = self.triangles[t.index()].vertices;
+                let i = (0..3)
+                    .find(|&i| {
+                        let (a, b) = (v[i], v[(i + 1) % 3]);
+                        (a == a0 && b == b0) || (a == b0 && b == a0)
+                    })
+                    .expect("edge table names a triangle that has the edge");
+                let (a, b, c) = (v[i], v[(i + 1) % 3], v[(i + 2) % 3]);
+                replacements.push((t, vec![[a, m, c], [m, b, c]]));
+            }
+        }
+        match self.replace_triangles(&replacements) {
+            Ok(_) => {
+                // The copies made on the twins are one material point with `mids[0]`.
+                for &m in &mids[1..] {
+                    self.link_seam(mids[0], m);
+                }
+                Ok(mids[0])
+            }
+            Err(err) => {
+                self.truncate_isolated_vertices(before);
+                Err(err)
+            }
+        }
+    }
+
+    /// The crack edges lying on the same material segment as crack edge `e`: the other
+    /// side of the incision.
+    fn crack_twins(&self, e: super::EdgeId) -> Vec<super::EdgeId> {
+        let [p, q] = self.edges[e.index()].vertices;
+        let mut twins = Vec::new();
+        for pc in self.seam_copies(p) {
+            for qc in self.seam_copies(q) {
+                if let Some(f) = self.edge_between(pc, qc)
+                    && f != e
+                    && self.edges[f.index()].crack
+                    && !twins.contains(&f)
+                {
+                    twins.push(f);
+                }
+            }
+        }
+        twins
+    }
+
+    /// Put `copy` (a ring of its own) into the seam ring of `v`.
+    fn link_seam(&mut self, v: VertexId, copy: VertexId) {
+        let next = self.seams[v.index()];
+        self.seams[v.index()] = copy;
+        self.seams[copy.index()] = next;
+    }
+
+    /// Split vertex `v` in two: the triangles in `moved` take a new copy of it (same rest
+    /// position and texture coordinate: a seam), the rest keep `v`. Edges that were shared
+    /// by a moved and a kept triangle become two crack edges. Returns the copy.
+    pub fn split_vertex(&mut self, v: VertexId, moved: &[TriangleId]) -> Result<VertexId> {
+        self.check_vertex(v)?;
+        if moved.is_empty() {
+            return Err(Error::edit(format!("vertex {v}"), "no triangle to move to the copy"));
+        }
+        for (k, &t) in moved.iter().enumerate() {
+            self.check_triangle(t)?;
+            if !self.triangles[t.index()].vertices.contains(&v) {
+                return Err(Error::edit(format!("triangle {t}"), format!("does not use vertex {v}")));
+            }
+            if moved[..k].contains(&t) {
+                return Err(Error::edit(format!("triangle {t}"), "listed twice"));
+            }
+        }
+        if moved.len() == self.stars[v.index()].len() {
+            return Err(Error::edit(
+                format!("vertex {v}"),
+                "every triangle would move: nothing is split",
+            ));
+        }
+        // Crack flags of every edge of the moved triangles, keyed by their vertex pairs
+        // after the rename, so edges recreated by the re-attach keep them.
+        let copy = VertexId::from_index(self.positions.len());
+        let rename = |x: VertexId| if x == v { copy } else { x };
+        let mut flags: HashMap<(VertexId, VertexId), bool> = HashMap::new();
+        let mut interior_neighbours = Vec::new();
+        for &t in moved {
+            let tri = self.triangles[t.index()];
+            for e in tri.edges {
+                let edge = self.edges[e.index()];
+                let [a, b] = edge.vertices.map(rename);
+                flags.insert((a.min(b), a.max(b)), edge.crack);
+                if edge.vertices.contains(&v) && edge.triangles().1.is_some() {
+                    let other = if edge.vertices[0] == v { edge.vertices[1] } else { edge.vertices[0] };
+                    interior_neighbours.push(other);
+                }
+            }
+        }
+        let position = self.positions[v.index()];
+        let uv = self.uvs.as_ref().map(|uvs| uvs[v.index()]);
+        let copy_id = self.add_vertex(position, uv)?;
+        debug_assert_eq!(copy_id, copy);
+        self.link_seam(v, copy);
+        for &t in moved {
+            self.detach(t);
+        }
+        for &t in moved {
+            let tri = self.triangles[t.index()];
+            let vertices = tri.vertices.map(rename);
+            let hint = |a: VertexId, b: VertexId| flags.get(&(a.min(b), a.max(b))).copied().unwrap_or(false);
+            self.attach(t, vertices, tri.origin, &hint);
+        }
+        for x in interior_neighbours {
+            if let (Some(kept), Some(split)) = (self.edge_between(v, x), self.edge_between(copy, x)) {
+                self.set_crack(kept, true);
+                self.set_crack(split, true);
+            }
+        }
+        Ok(copy)
+    }
+
+    /// Undo [`Mesh::add_vertex`] calls back to `len` vertices (a failed edit's cleanup);
+    /// the vertices removed are isolated and in no seam ring.
+    fn truncate_isolated_vertices(&mut self, len: usize) {
+        debug_assert!(self.stars[len..].iter().all(|s| s.is_empty()));
+        self.positions.truncate(len);
+        self.stars.truncate(len);
+        self.seams.truncate(len);
+        if let Some(uvs) = &mut self.uvs {
+            uvs.truncate(len);
+        }
+    }
+
+    /// The rest-space segments of a triangle's crack edges.
+    fn crack_segments(&self, t: TriangleId) -> Vec<(Point3<f64>, Point3<f64>)> {
+        self.triangles[t.index()]
+            .edges
+            .iter()
+            .map(|e| self.edges[e.index()])
+            .filter(|e| e.crack)
+            .map(|e| (self.positions[e.vertices[0].index()], self.positions[e.vertices[1].index()]))
+            .collect()
+    }
+
+    fn validate_replacements(&self, replacements: &[(TriangleId, Vec<[VertexId; 3]>)]) -> Result<()> {
+        let mut replaced = std::collections::HashSet::new();
+        let mut new_count = self.triangles.len();
+        for (t, children) in replacements {
+            self.check_triangle(*t)?;
+            if !replaced.insert(*t) {
+                return Err(Error::edit(format!("triangle {t}"), "replaced twice in one edit"));
+            }
+            if children.is_empty() {
+                return Err(Error::edit(format!("triangle {t}"), "no children given"));
+            }
+            new_count += children.len() - 1;
+            let parent_normal = self.normal_vector(self.corners(*t));
+            let parent_area = parent_normal.norm();
+            let mut area_sum = 0.0;
+            for (k, child) in children.iter().enumerate() {
+                let item = || format!("triangle {t} child {k}");
+                for &v in child {
+                    self.check_vertex(v)?;
+                }
+                if child[0] == child[1] || child[1] == child[2] || child[0] == child[2] {
+                    return Err(Error::edit(item(), "repeats a vertex"));
+                }
+                let n = self.normal_vector(child.map(|v| self.positions[v.index()]));
+                if !(n.dot(&parent_normal) > 0.0) {
+                    return Err(Error::edit(item(), "zero area or clockwise about its parent's normal"));
+                }
+                area_sum += n.norm();
+            }
+            if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area) {
+                return Err(Error::edit(
+                    format!("triangle {t}"),
+                    format!("children's area {} differs from the parent's {}", area_sum / 2.0, parent_area / 2.0),
+                ));
+            }
+        }
+        if new_count >= (u32::MAX - 1) as usize {
+            return Err(Error::edit("triangle table", "would overflow u32 ids"));
+        }
+        // Directed edges after the edit: those of untouched triangles around the children's
+        // vertices, plus the children's own. Each must appear once, each undirected edge at
+        // most twice.
+        let mut directed: HashMap<(VertexId, VertexId), usize> = HashMap::new();
+        let mut undirected: HashMap<(VertexId, VertexId), usize> = HashMap::new();
+        let mut seen_untouched = std::collections::HashSet::new();
+        let mut count = |a: VertexId, b: VertexId, item: &dyn Fn() -> String| -> Result<()> {
+            let d = directed.entry((a, b)).or_insert(0);
+            *d += 1;
+            if *d > 1 {
+                return Err(Error::edit(item(), format!("edge ({a}, {b}) would be traversed twice in one direction")));
+            }
+            let u = undirected.entry((a.min(b), a.max(b))).or_insert(0);
+            *u += 1;
+            if *u > 2 {
+                return Err(Error::edit(item(), format!("edge ({a}, {b}) would be shared by three triangles")));
+            }
+            Ok(())
+        };
+        for (t, children) in replacements {
+            for (k, child) in children.iter().enumerate() {
+                for i in 0..3 {
+                    count(child[i], child[(i + 1) % 3], &|| format!("triangle {t} child {k}"))?;
+                }
+                for &v in child {
+                    for &s in &self.stars[v.index()] {
+                        if replaced.contains(&s) || !seen_untouched.insert(s) {
+                            continue;
+                        }
+                        let sv = self.triangles[s.index()].vertices;
+                        for i in 0..3 {
+                            count(sv[i], sv[(i + 1) % 3], &|| format!("triangle {s}"))?;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Twice the area times the unit normal of a triangle with these corners.
+    pub(crate) fn normal_vector(&self, p: [Point3<f64>; 3]) -> Vector3<f64> {
+        (p[1] - p[0]).cross(&(p[2] - p[0]))
+    }
+}
+
+/// Whether `x` lies on the closed segment `p`–`q` to [`ON_SEGMENT_TOLERANCE`].
+fn on_segment(x: &Point3<f64>, p: &Point3<f64>, q: &Point3<f64>) -> bool {
+    let d = q - p;
+    let len2 = d.norm_squared();
+    let r = x - p;
+    let t = r.dot(&d);
+    if t < -ON_SEGMENT_TOLERANCE * len2 || t > (1.0 + ON_SEGMENT_TOLERANCE) * len2 {
+        return false;
+    }
+    d.cross(&r).norm() <= ON_SEGMENT_TOLERANCE * len2
+}

@@ -1,0 +1,253 @@
+//! The triangle mesh: vertex, edge and triangle tables with typed ids (thesis Fig. 3.14).
+//!
+//! This module owns the topology and the rest geometry of the sheet: construction with
+//! validation, generators, adjacency, connected components, the edits later stages need
+//! (replace a triangle, insert a vertex on an edge, split a vertex along a crack), quality
+//! metrics, the conformity check and OBJ I/O. It knows nothing of cutting, FEM or the
+//! simulation: those learn of a change through what the edits return.
+//!
+//! Invariants every public operation keeps (the conformity check tests them):
+//! - the three vertices of a triangle are distinct and counter-clockwise about its normal;
+//! - `triangle.edges[i]` joins `triangle.vertices[i]` and `triangle.vertices[(i + 1) % 3]`;
+//! - the edge table holds exactly the edges of the triangles, each with the one or two
+//!   triangles that share it; the vertex stars hold exactly the triangles around each vertex.
+
+mod adjacency;
+mod build;
+mod check;
+mod edit;
+mod generate;
+mod ids;
+mod obj;
+mod quality;
+mod topology;
+
+pub use adjacency::Components;
+pub use check::Defect;
+pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
+pub use quality::{QualityReport, Stats};
+
+use nalgebra::{Point2, Point3};
+
+/// Sentinel for "no triangle" in an edge's second slot.
+const NO_TRIANGLE: u32 = u32::MAX;
+
+/// What kind of edge an edge is, derived from how many triangles share it and whether a
+/// cut made it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum EdgeKind {
+    /// Shared by two triangles.
+    Interior,
+    /// On the sheet's outer boundary (one triangle, not made by a cut).
+    Boundary,
+    /// On a crack: one triangle, the other side of the incision has its own copy.
+    Crack,
+}
+
+/// A row of the edge table.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Edge {
+    /// The two end vertices, smaller id first.
+    pub vertices: [VertexId; 2],
+    triangles: [u32; 2],
+    crack: bool,
+}
+
+impl Edge {
+    /// The one or two triangles sharing this edge.
+    pub fn triangles(&self) -> (TriangleId, Option<TriangleId>) {
+        let second = (self.triangles[1] != NO_TRIANGLE).then_some(TriangleId(self.triangles[1]));
+        (TriangleId(self.triangles[0]), second)
+    }
+
+    /// Interior, boundary or crack.
+    pub fn kind(&self) -> EdgeKind {
+        if self.triangles[1] != NO_TRIANGLE {
+            EdgeKind::Interior
+        } else if self.crack {
+            EdgeKind::Crack
+        } else {
+            EdgeKind::Boundary
+        }
+    }
+
+    /// Whether a cut made this edge (it lies on an incision).
+    pub fn is_crack(&self) -> bool {
+        self.crack
+    }
+
+    /// The triangle across this edge from `t`, if any.
+    pub fn other_triangle(&self, t: TriangleId) -> Option<TriangleId> {
+        match self.triangles() {
+            (a, Some(b)) if a == t => Some(b),
+            (a, Some(b)) if b == t => Some(a),
+            _ => None,
+        }
+    }
+}
+
+/// A row of the triangle table.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Triangle {
+    /// The three vertices, counter-clockwise about the triangle's normal.
+    pub vertices: [VertexId; 3],
+    /// `edges[i]` joins `vertices[i]` and `vertices[(i + 1) % 3]`.
+    pub edges: [EdgeId; 3],
+    /// The original element this triangle descends from.
+    pub origin: OriginId,
+}
+
+/// A triangle-surface mesh in rest (material) coordinates.
+///
+/// See the [module docs](self) for the invariants it keeps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    positions: Vec<Point3<f64>>,
+    uvs: Option<Vec<Point2<f64>>>,
+    triangles: Vec<Triangle>,
+    edges: Vec<Edge>,
+    stars: Vec<Vec<TriangleId>>,
+    /// Seam rings: each vertex points to the next copy of the same material point (itself
+    /// when it was never split), so both sides of a crack can find each other.
+    seams: Vec<VertexId>,
+    origin_areas: Vec<f64>,
+}
+
+impl Mesh {
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Number of edges.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Rest positions of all vertices, indexed by [`VertexId`].
+    pub fn positions(&self) -> &[Point3<f64>] {
+        &self.positions
+    }
+
+    /// Rest position of one vertex.
+    pub fn position(&self, v: VertexId) -> Point3<f64> {
+        self.positions[v.index()]
+    }
+
+    /// Texture coordinates, one per vertex, if the mesh has them.
+    pub fn uvs(&self) -> Option<&[Point2<f64>]> {
+        self.uvs.as_deref()
+    }
+
+    /// The triangle table.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
+    /// One triangle.
+    pub fn triangle(&self, t: TriangleId) -> &Triangle {
+        &self.triangles[t.index()]
+    }
+
+    /// The edge table.
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
+    /// One edge.
+    pub fn edge(&self, e: EdgeId) -> &Edge {
+        &self.edges[e.index()]
+    }
+
+    /// Triangle vertex indices as a flat `u32` list, three per triangle (what a renderer
+    /// uploads as an index buffer).
+    pub fn indices(&self) -> Vec<u32> {
+        self.triangles
+            .iter()
+            .flat_map(|t| t.vertices.map(|v| v.0))
+            .collect()
+    }
+
+    /// Every copy of the material point at vertex `v` (the vertex itself included): the
+    /// vertices split from one another along cracks. Empty for an id out of range.
+    pub fn seam_copies(&self, v: VertexId) -> Vec<VertexId> {
+        let mut out = Vec::new();
+        if v.index() >= self.seams.len() {
+            return out;
+        }
+        let mut w = v;
+        loop {
+            out.push(w);
+            w = self.seams[w.index()];
+            if w == v || out.len() > self.seams.len() {
+                return out;
+            }
+        }
+    }
+
+    /// Rest area of the original element `origin` (the denominator of the area ratio).
+    pub fn origin_area(&self, origin: OriginId) -> f64 {
+        self.origin_areas[origin.index()]
+    }
+
+    /// Rest positions of a triangle's three corners.
+    pub fn corners(&self, t: TriangleId) -> [Point3<f64>; 3] {
+        self.triangles[t.index()]
+            .vertices
+            .map(|v| self.positions[v.index()])
+    }
+
+    /// Total rest area of the mesh.
+    pub fn rest_area(&self) -> f64 {
+        // Summed in index order: deterministic, and the same order a fresh mesh uses.
+        (0..self.triangles.len())
+            .map(|t| self.area(TriangleId::from_index(t)))
+            .sum()
+    }
+
+    pub(crate) fn check_vertex(&self, v: VertexId) -> crate::Result<()> {
+        if v.index() < self.positions.len() {
+            Ok(())
+        } else {
+            Err(crate::Error::NoSuchItem {
+                kind: "vertex",
+                id: v.0,
+                count: self.positions.len(),
+            })
+        }
+    }
+
+    pub(crate) fn check_triangle(&self, t: TriangleId) -> crate::Result<()> {
+        if t.index() < self.triangles.len() {
+            Ok(())
+        } else {
+            Err(crate::Error::NoSuchItem {
+                kind: "triangle",
+                id: t.0,
+                count: self.triangles.len(),
+            })
+        }
+    }
+
+    pub(crate) fn check_edge(&self, e: EdgeId) -> crate::Result<()> {
+        if e.index() < self.edges.len() {
+            Ok(())
+        } else {
+            Err(crate::Error::NoSuchItem {
+                kind: "edge",
+                id: e.0,
+                count: self.edges.len(),
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod check_tests;
+#[cfg(test)]
+mod edit_tests;

@@ -1,0 +1,119 @@
+//! Element quality: aspect ratio (3.10), area ratio against the original element, minimum
+//! angle, and their statistics over a mesh.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Mesh, TriangleId};
+
+/// Summary statistics of one quality measure over all triangles.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Arithmetic mean.
+    pub mean: f64,
+    /// 95th percentile (nearest rank).
+    pub p95: f64,
+    /// Largest value.
+    pub max: f64,
+    /// Smallest value.
+    pub min: f64,
+}
+
+impl Stats {
+    /// Statistics of `values`; all zero for an empty list. NaNs sort last.
+    pub fn of(values: &[f64]) -> Stats {
+        if values.is_empty() {
+            return Stats { mean: 0.0, p95: 0.0, max: 0.0, min: 0.0 };
+        }
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let rank = ((0.95 * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+        Stats {
+            mean: sorted.iter().sum::<f64>() / sorted.len() as f64,
+            p95: sorted[rank - 1],
+            max: sorted[sorted.len() - 1],
+            min: sorted[0],
+        }
+    }
+}
+
+/// Quality statistics of a whole mesh.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QualityReport {
+    /// Aspect ratio l_max / l_min (3.10); 1.41 for the grid's isosceles right triangles.
+    pub aspect_ratio: Stats,
+    /// Area over the area of the original element each triangle descends from.
+    pub area_ratio: Stats,
+    /// Smallest interior angle of each triangle, in degrees.
+    pub min_angle_deg: Stats,
+}
+
+impl Mesh {
+    /// Rest area of triangle `t`.
+    pub fn area(&self, t: TriangleId) -> f64 {
+        self.normal_vector(self.corners(t)).norm() / 2.0
+    }
+
+    /// Aspect ratio l_max / l_min of triangle `t` (thesis 3.10).
+    pub fn aspect_ratio(&self, t: TriangleId) -> f64 {
+        let l = self.edge_lengths(t);
+        l.iter().copied().fold(0.0, f64::max) / l.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// Area of `t` over the area of the original element it descends from.
+    pub fn area_ratio(&self, t: TriangleId) -> f64 {
+        self.area(t) / self.origin_area(self.triangle(t).origin)
+    }
+
+    /// Smallest interior angle of `t`, in degrees.
+    pub fn min_angle_deg(&self, t: TriangleId) -> f64 {
+        let p = self.corners(t);
+        (0..3)
+            .map(|i| {
+                let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+                // atan2 of |u x w| and u.w is accurate for tiny and near-straight angles.
+                u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
+            })
+            .fold(180.0, f64::min)
+    }
+
+    /// Lengths of the three edges of `t`, `[|v0 v1|, |v1 v2|, |v2 v0|]`.
+    pub fn edge_lengths(&self, t: TriangleId) -> [f64; 3] {
+        let p = self.corners(t);
+        [0, 1, 2].map(|i| (p[(i + 1) % 3] - p[i]).norm())
+    }
+
+    /// Quality statistics over all triangles.
+    pub fn quality(&self) -> QualityReport {
+        let ids = || (0..self.triangle_count()).map(TriangleId::from_index);
+        let aspect: Vec<f64> = ids().map(|t| self.aspect_ratio(t)).collect();
+        let area: Vec<f64> = ids().map(|t| self.area_ratio(t)).collect();
+        let angle: Vec<f64> = ids().map(|t| self.min_angle_deg(t)).collect();
+        QualityReport {
+            aspect_ratio: Stats::of(&aspect),
+            area_ratio: Stats::of(&area),
+            min_angle_deg: Stats::of(&angle),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_triangles_are_isosceles_right() {
+        let mesh = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+        let q = mesh.quality();
+        assert!((q.aspect_ratio.max - 2f64.sqrt()).abs() < 1e-12);
+        assert!((q.aspect_ratio.min - 2f64.sqrt()).abs() < 1e-12);
+        assert!((q.min_angle_deg.min - 45.0).abs() < 1e-12);
+        assert!((q.area_ratio.mean - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn stats_percentile_is_nearest_rank() {
+        let values: Vec<f64> = (1..=100).map(f64::from).collect();
+        let s = Stats::of(&values);
+        assert_eq!((s.min, s.p95, s.max, s.mean), (1.0, 95.0, 100.0, 50.5));
+    }
+}

@@ -1,0 +1,125 @@
+//! Low-level upkeep of the edge table and the vertex stars: attaching a triangle to them
+//! and detaching it. Every public edit is built from these two, after validating that the
+//! result will be consistent, so the tables can never be left half-updated.
+
+use super::{Edge, EdgeId, Mesh, NO_TRIANGLE, OriginId, Triangle, TriangleId, VertexId};
+
+impl Mesh {
+    /// The edge joining `a` and `b`, if one exists. Searches the star of `a`, so its cost is
+    /// the valence of `a`, not the size of the mesh.
+    pub fn edge_between(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
+        let star = self.stars.get(a.index())?;
+        for &t in star {
+            for &e in &self.triangles[t.index()].edges {
+                let [p, q] = self.edges[e.index()].vertices;
+                if (p == a && q == b) || (p == b && q == a) {
+                    return Some(e);
+                }
+            }
+        }
+        None
+    }
+
+    /// Remove `t` from its edges and vertex stars. Edges left without a triangle are
+    /// deleted (swap-remove, with the moved edge's references fixed). `t`'s own row is
+    /// left stale: the caller overwrites it with [`Mesh::attach`].
+    pub(super) fn detach(&mut self, t: TriangleId) {
+        let tri = self.triangles[t.index()];
+        let mut emptied = Vec::new();
+        for e in tri.edges {
+            let slots = &mut self.edges[e.index()].triangles;
+            if slots[0] == t.0 {
+                slots[0] = slots[1];
+                slots[1] = NO_TRIANGLE;
+            } else if slots[1] == t.0 {
+                slots[1] = NO_TRIANGLE;
+            }
+            if slots[0] == NO_TRIANGLE {
+                emptied.push(e);
+            }
+        }
+        // Descending order: the edge moved into a freed slot is never one still to delete.
+        emptied.sort_unstable_by(|a, b| b.cmp(a));
+        emptied.dedup();
+        for e in emptied {
+            self.delete_edge(e);
+        }
+        for v in tri.vertices {
+            let star = &mut self.stars[v.index()];
+            if let Some(pos) = star.iter().position(|&s| s == t) {
+                star.swap_remove(pos);
+            }
+        }
+    }
+
+    fn delete_edge(&mut self, e: EdgeId) {
+        let last = EdgeId::from_index(self.edges.len() - 1);
+        self.edges.swap_remove(e.index());
+        if last == e {
+            return;
+        }
+        // The former last edge now lives at `e`: point its triangles at the new id.
+        for slot in self.edges[e.index()].triangles {
+            if slot == NO_TRIANGLE {
+                continue;
+            }
+            for edge in &mut self.triangles[slot as usize].edges {
+                if *edge == last {
+                    *edge = e;
+                }
+            }
+        }
+    }
+
+    /// Write triangle `t` (an existing slot, or `triangle_count()` to append) with the
+    /// given vertices and hook it into edges and stars. A newly created edge gets its
+    /// crack flag from `crack_hint`. The caller has checked that no edge gets a third
+    /// triangle.
+    pub(super) fn attach(
+        &mut self,
+        t: TriangleId,
+        vertices: [VertexId; 3],
+        origin: OriginId,
+        crack_hint: &dyn Fn(VertexId, VertexId) -> bool,
+    ) {
+        let mut edges = [EdgeId(0); 3];
+        for (i, edge) in edges.iter_mut().enumerate() {
+            let (a, b) = (vertices[i], vertices[(i + 1) % 3]);
+            *edge = match self.edge_between(a, b) {
+                Some(e) => {
+                    let slots = &mut self.edges[e.index()].triangles;
+                    debug_assert_eq!(slots[1], NO_TRIANGLE, "edge gets a third triangle");
+                    slots[1] = t.0;
+                    e
+                }
+                None => {
+                    let e = EdgeId::from_index(self.edges.len());
+                    self.edges.push(Edge {
+                        vertices: [a.min(b), a.max(b)],
+                        triangles: [t.0, NO_TRIANGLE],
+                        crack: crack_hint(a, b),
+                    });
+                    e
+                }
+            };
+        }
+        let row = Triangle {
+            vertices,
+            edges,
+            origin,
+        };
+        if t.index() == self.triangles.len() {
+            self.triangles.push(row);
+        } else {
+            self.triangles[t.index()] = row;
+        }
+        for v in vertices {
+            self.stars[v.index()].push(t);
+        }
+    }
+
+    /// Set or clear the crack flag of an edge (the cutter marks incision edges).
+    pub(crate) fn set_crack(&mut self, e: EdgeId, crack: bool) {
+        self.edges[e.index()].crack = crack;
+    }
+}

@@ -1,0 +1,18 @@
+//! Scene files and run reports: the library side of the scene runner
+//! (`examples/scene.rs`), so the same contract is testable and fuzzable.
+//!
+//! [`Scene`] is the parsed, typed scene file (`../shared/SCENE-FORMAT.md`, documented in
+//! `docs/scene-format.md`); [`Scene::run`] builds and runs it and returns every output
+//! file in memory, so a failed run writes nothing; [`RunOutput::write_to`] puts them on
+//! disk. This module sits on top of the others and nothing below it imports it.
+
+mod report;
+mod run;
+mod schema;
+
+pub use report::{AreaRatioReport, AspectRatioReport, ConditionReport, Report, StepTimes, StepsReport};
+pub use run::RunOutput;
+pub use schema::{
+    CutSpec, DumpSpec, MeshSpec, NormalisationKind, NormalisationSpec, PinSpec, RefineSpec, Scene,
+    SegmentSpec, Side, SolverKind, SolverSpec, Space,
+};

@@ -1,0 +1,128 @@
+//! `report.json`: every number in it is measured in the run that writes it; what this
+//! version does not compute yet is `null`, never a placeholder figure.
+
+use serde::{Deserialize, Serialize};
+
+use crate::mesh::Mesh;
+
+/// Aspect ratio statistics of the final mesh.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AspectRatioReport {
+    /// Mean.
+    pub mean: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// Area ratio statistics of the final mesh.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AreaRatioReport {
+    /// Mean.
+    pub mean: f64,
+    /// Minimum.
+    pub min: f64,
+}
+
+/// Step timings, in milliseconds.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct StepTimes {
+    /// Median over all steps.
+    pub median: Option<f64>,
+    /// Maximum over all steps.
+    pub max: Option<f64>,
+    /// Median of the steps before the first cut.
+    pub median_before_first_cut: Option<f64>,
+    /// Median of the steps after the last cut.
+    pub median_after_last_cut: Option<f64>,
+}
+
+/// What the time steps did.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct StepsReport {
+    /// Steps run.
+    pub count: usize,
+    /// Wall times.
+    pub time_ms: StepTimes,
+    /// Solver iterations (median, max).
+    pub iterations: Option<IterationStats>,
+    /// Relative error of the last solve against the direct solution.
+    pub relative_error: Option<f64>,
+}
+
+/// Solver iteration counts.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct IterationStats {
+    /// Median.
+    pub median: usize,
+    /// Maximum.
+    pub max: usize,
+}
+
+/// Condition numbers of the system matrix.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct ConditionReport {
+    /// Before the first cut.
+    pub before_first_cut: Option<f64>,
+    /// At the end of the run.
+    #[serde(rename = "final")]
+    pub final_: Option<f64>,
+}
+
+/// The run report (`report.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// Vertices of the final mesh.
+    pub vertices: usize,
+    /// Triangles of the final mesh.
+    pub triangles: usize,
+    /// Connected components (pieces).
+    pub components: usize,
+    /// Whether the final mesh passes the conformity check.
+    pub conformal: bool,
+    /// Total rest area, m².
+    pub rest_area: f64,
+    /// Aspect ratio statistics.
+    pub aspect_ratio: AspectRatioReport,
+    /// Area ratio statistics.
+    pub area_ratio: AreaRatioReport,
+    /// Smallest angle of any triangle, degrees.
+    pub min_angle_deg: f64,
+    /// Number of pinned vertices (an extension of the contract).
+    pub pinned: usize,
+    /// One entry per cut (empty until cutting lands).
+    pub cuts: Vec<serde_json::Value>,
+    /// Time steps.
+    pub steps: StepsReport,
+    /// Condition numbers (`null` until the solvers land).
+    pub condition_number: ConditionReport,
+    /// Kinetic and elastic energy at the end (`null` until the FEM lands).
+    pub energy: Option<serde_json::Value>,
+}
+
+impl Report {
+    /// The mesh part of a report, measured on `mesh`.
+    pub fn of_mesh(mesh: &Mesh, pinned: usize) -> Report {
+        let q = mesh.quality();
+        Report {
+            vertices: mesh.vertex_count(),
+            triangles: mesh.triangle_count(),
+            components: mesh.components().count,
+            conformal: mesh.is_conformal(),
+            rest_area: mesh.rest_area(),
+            aspect_ratio: AspectRatioReport {
+                mean: q.aspect_ratio.mean,
+                p95: q.aspect_ratio.p95,
+                max: q.aspect_ratio.max,
+            },
+            area_ratio: AreaRatioReport { mean: q.area_ratio.mean, min: q.area_ratio.min },
+            min_angle_deg: q.min_angle_deg.min,
+            pinned,
+            cuts: Vec::new(),
+            steps: StepsReport::default(),
+            condition_number: ConditionReport::default(),
+            energy: None,
+        }
+    }
+}

@@ -1,0 +1,146 @@
+//! Running a scene: build, run, and collect every output file in memory.
+
+use std::path::Path;
+
+use super::schema::{MeshSpec, PinSpec, Scene, Side};
+use super::report::Report;
+use crate::mesh::{Mesh, VertexId};
+use crate::{Error, Result};
+
+/// Everything a run produces, held in memory until [`RunOutput::write_to`].
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    /// The report.
+    pub report: Report,
+    /// The final mesh.
+    pub mesh: Mesh,
+    /// Pinned vertices, sorted.
+    pub pinned: Vec<VertexId>,
+    /// Output files: name and contents.
+    pub files: Vec<(String, String)>,
+}
+
+impl Scene {
+    /// Parse, validate and run a scene file; relative paths in it resolve against the
+    /// file's folder.
+    pub fn run_file(path: impl AsRef<Path>) -> Result<RunOutput> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let scene = Scene::from_json_str(&text)?;
+        scene.run(path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Validate and run the scene; `base` is the folder relative mesh paths start from.
+    pub fn run(&self, base: &Path) -> Result<RunOutput> {
+        self.validate()?;
+        let mesh = self.build_mesh(base)?;
+        let pinned = self.pinned_vertices(&mesh)?;
+        let report = Report::of_mesh(&mesh, pinned.len());
+        let json = serde_json::to_string_pretty(&report)
+            .map_err(|e| Error::field("report", e.to_string()))?;
+        let rest = mesh.to_obj();
+        // No steps run yet: the deformed sheet is the rest sheet.
+        let deformed = mesh.to_obj_with_positions(mesh.positions())?;
+        Ok(RunOutput {
+            report,
+            mesh,
+            pinned,
+            files: vec![
+                ("report.json".into(), json + "\n"),
+                ("rest.obj".into(), rest),
+                ("deformed.obj".into(), deformed),
+            ],
+        })
+    }
+
+    fn build_mesh(&self, base: &Path) -> Result<Mesh> {
+        match &self.mesh {
+            MeshSpec::Grid { nx, ny, width, height } => {
+                Mesh::grid(*nx, *ny, *width, *height).map_err(|e| e.within("mesh"))
+            }
+            MeshSpec::Disc { radius, rings } => Mesh::disc(*radius, *rings).map_err(|e| e.within("mesh")),
+            MeshSpec::Obj(file) => Mesh::from_obj_file(base.join(file)).map_err(|e| match e {
+                Error::Obj { line, reason } => Error::field("mesh.obj", format!("{file} line {line}: {reason}")),
+                Error::Io { message, .. } => Error::field("mesh.obj", format!("{file}: {message}")),
+                other => Error::field("mesh.obj", format!("{file}: {other}")),
+            }),
+        }
+    }
+
+    fn pinned_vertices(&self, mesh: &Mesh) -> Result<Vec<VertexId>> {
+        let p = mesh.positions();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for q in p {
+            for k in 0..2 {
+                lo[k] = lo[k].min(q[k]);
+                hi[k] = hi[k].max(q[k]);
+            }
+        }
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let tol = 1e-9 * extent;
+        let mut out = Vec::new();
+        for (i, pin) in self.pins.iter().enumerate() {
+            match pin {
+                PinSpec::Edge(side) => {
+                    let (axis, target) = match side {
+                        Side::Top => (1, hi[1]),
+                        Side::Bottom => (1, lo[1]),
+                        Side::Left => (0, lo[0]),
+                        Side::Right => (0, hi[0]),
+                    };
+                    out.extend(
+                        (0..p.len())
+                            .filter(|&v| (p[v][axis] - target).abs() <= tol)
+                            .map(VertexId::from_index),
+                    );
+                }
+                PinSpec::Vertices(ids) => {
+                    for (k, &id) in ids.iter().enumerate() {
+                        if id >= mesh.vertex_count() as u64 {
+                            return Err(Error::field(
+                                format!("pins[{i}].vertices[{k}]"),
+                                format!("vertex {id} does not exist (the mesh has {})", mesh.vertex_count()),
+                            ));
+                        }
+                        out.push(VertexId(id as u32));
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
+    }
+}
+
+impl RunOutput {
+    /// Write every output file into `dir` (created if missing). Each file is written to a
+    /// temporary name first and renamed into place only when all were written, so an
+    /// interrupted write leaves no half-written output.
+    pub fn write_to(&self, dir: &Path) -> Result<()> {
+        let io = |path: &Path, e: std::io::Error| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+        let mut staged = Vec::new();
+        for (name, contents) in &self.files {
+            let tmp = dir.join(format!(".{name}.partial"));
+            if let Err(e) = std::fs::write(&tmp, contents) {
+                for (t, _) in &staged {
+                    let _ = std::fs::remove_file(t);
+                }
+                let _ = std::fs::remove_file(&tmp);
+                return Err(io(&tmp, e));
+            }
+            staged.push((tmp, dir.join(name)));
+        }
+        for (tmp, target) in &staged {
+            std::fs::rename(tmp, target).map_err(|e| io(target, e))?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,374 @@
+//! The scene file's schema: serde types with the contract's defaults, every struct
+//! refusing unknown fields, and validation that names the offending field.
+
+use serde::{Deserialize, Serialize};
+
+use crate::fem::Material;
+use crate::{Error, Result};
+
+/// A whole scene file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The sheet to build (the only required field).
+    pub mesh: MeshSpec,
+    /// The material (defaults: [`Material::default`]).
+    #[serde(default)]
+    pub material: Material,
+    /// Pinned vertices (default: none).
+    #[serde(default)]
+    pub pins: Vec<PinSpec>,
+    /// Gravity, m/s² (default `[0, 0, -9.81]`).
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 3],
+    /// Time step, s (default 1/60).
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Number of steps to run (default 0).
+    #[serde(default)]
+    pub steps: usize,
+    /// Linear solver settings.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Bisection refinement after cuts.
+    #[serde(default)]
+    pub refine: RefineSpec,
+    /// Cuts, applied at given steps.
+    #[serde(default)]
+    pub cuts: Vec<CutSpec>,
+    /// Which matrices to write in Matrix Market format.
+    #[serde(default)]
+    pub dump: DumpSpec,
+}
+
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+
+fn default_dt() -> f64 {
+    1.0 / 60.0
+}
+
+/// How the sheet is made.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeshSpec {
+    /// `nx` x `ny` vertices over `width` x `height`.
+    Grid {
+        /// Vertices along x (≥ 2).
+        nx: usize,
+        /// Vertices along y (≥ 2).
+        ny: usize,
+        /// Extent along x, m.
+        width: f64,
+        /// Extent along y, m.
+        height: f64,
+    },
+    /// An OBJ file, relative to the scene file.
+    Obj(String),
+    /// A disc (an extension of the contract): `radius`, `rings` concentric rings.
+    Disc {
+        /// Radius, m.
+        radius: f64,
+        /// Number of rings (≥ 1).
+        rings: usize,
+    },
+}
+
+/// Which side of the sheet an edge pin takes.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// Largest y.
+    Top,
+    /// Smallest y.
+    Bottom,
+    /// Smallest x.
+    Left,
+    /// Largest x.
+    Right,
+}
+
+/// A set of pinned vertices.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum PinSpec {
+    /// The vertices on one side of the sheet's bounding box.
+    Edge(Side),
+    /// Vertices by id.
+    Vertices(Vec<u64>),
+}
+
+/// The space a cut is drawn in.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Space {
+    /// The sheet's own (x, y) rest coordinates.
+    #[default]
+    Material,
+    /// Pixels through a camera.
+    Screen,
+}
+
+/// One segment of a cut path.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum SegmentSpec {
+    /// A cubic Bézier from four control points.
+    Cubic([[f64; 2]; 4]),
+    /// A rational Bézier of degree 2 or 3.
+    Rational {
+        /// Control points (3 or 4).
+        points: Vec<[f64; 2]>,
+        /// One positive weight per point.
+        weights: Vec<f64>,
+    },
+    /// A full circle.
+    Circle {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius (> 0).
+        radius: f64,
+    },
+    /// A full ellipse.
+    Ellipse {
+        /// Centre.
+        center: [f64; 2],
+        /// Semi-axes (> 0).
+        radii: [f64; 2],
+        /// Rotation of the first axis from x, radians.
+        #[serde(default)]
+        angle: f64,
+    },
+    /// A polyline through the given points.
+    Polyline(Vec<[f64; 2]>),
+}
+
+/// One cut of a scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutSpec {
+    /// Applied after this many steps.
+    #[serde(default)]
+    pub at_step: usize,
+    /// Material or screen space.
+    #[serde(default)]
+    pub space: Space,
+    /// The path (material space).
+    #[serde(default)]
+    pub path: Vec<SegmentSpec>,
+    /// World-to-clip matrix, column-major (screen space).
+    #[serde(default)]
+    pub view_projection: Option<[f64; 16]>,
+    /// Viewport size in pixels (screen space).
+    #[serde(default)]
+    pub viewport: Option<[f64; 2]>,
+    /// Four clicks in pixels, origin top-left, y down (screen space).
+    #[serde(default)]
+    pub clicks: Option<Vec<[f64; 2]>>,
+}
+
+/// Linear solver kinds.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverKind {
+    /// Conjugate gradient.
+    Cg,
+    /// Jacobi-preconditioned conjugate gradient.
+    Pcg,
+    /// Symmetric Gauss–Seidel.
+    GaussSeidel,
+    /// Sparse direct (Cholesky / LDLᵀ).
+    #[default]
+    Direct,
+}
+
+/// Matrix normalisation kinds (METHOD.md §5).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalisationKind {
+    /// No normalisation.
+    #[default]
+    None,
+    /// Exact p-th power by eigendecomposition.
+    ExactPower,
+    /// The thesis's literal LDLᵀ-diagonal rebuild.
+    LdltDiagonal,
+    /// Coupled Newton–Schulz square root.
+    NewtonSchulz,
+    /// Matrix logarithm of the diagonal.
+    Log,
+}
+
+/// Matrix normalisation settings.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NormalisationSpec {
+    /// Which normalisation.
+    pub kind: NormalisationKind,
+    /// The power p (default 1/2).
+    pub p: f64,
+    /// Regularisation added to the diagonal (default 1e-6).
+    pub epsilon: f64,
+    /// Newton–Schulz iterations (default 30).
+    pub iterations: usize,
+}
+
+impl Default for NormalisationSpec {
+    fn default() -> Self {
+        NormalisationSpec { kind: NormalisationKind::None, p: 0.5, epsilon: 1e-6, iterations: 30 }
+    }
+}
+
+/// Linear solver settings.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSpec {
+    /// Which solver (default direct).
+    pub kind: SolverKind,
+    /// Relative residual tolerance of iterative solvers (default 1e-8).
+    pub tolerance: f64,
+    /// Iteration cap of iterative solvers (default 2000).
+    pub max_iterations: usize,
+    /// Optional matrix normalisation.
+    pub normalisation: NormalisationSpec,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            kind: SolverKind::Direct,
+            tolerance: 1e-8,
+            max_iterations: 2000,
+            normalisation: NormalisationSpec::default(),
+        }
+    }
+}
+
+/// Bisection refinement settings.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RefineSpec {
+    /// Whether to refine after cuts (default true).
+    pub enabled: bool,
+    /// Aspect ratio above which a triangle is refined (default 3).
+    pub max_aspect_ratio: f64,
+    /// Area-ratio floor below which a triangle is left alone (default 0.03).
+    pub min_area_ratio: f64,
+}
+
+impl Default for RefineSpec {
+    fn default() -> Self {
+        RefineSpec { enabled: true, max_aspect_ratio: 3.0, min_area_ratio: 0.03 }
+    }
+}
+
+/// Which matrices to dump.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct DumpSpec {
+    /// `stiffness.mtx`.
+    pub stiffness: bool,
+    /// `mass.mtx`.
+    pub mass: bool,
+    /// `system.mtx`.
+    pub system: bool,
+}
+
+impl Scene {
+    /// Parse a scene from JSON. A malformed or mistyped field, or an unknown one, is an
+    /// [`Error::InvalidField`] whose field is the path to it (`material.young`,
+    /// `cuts[0].path[1]`; `scene` for the top level).
+    pub fn from_json_str(text: &str) -> Result<Scene> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." { "scene".to_string() } else { path };
+            Error::field(field, e.inner().to_string())
+        })?;
+        de.end().map_err(|e| Error::field("scene", e.to_string()))?;
+        Ok(scene)
+    }
+
+    /// Check every field that does not need the mesh; the error names the first bad one.
+    /// Fields whose feature has not landed are [`Error::NotSupported`].
+    pub fn validate(&self) -> Result<()> {
+        self.material.validate().map_err(|e| e.within("material"))?;
+        if self.gravity.iter().any(|g| !g.is_finite()) {
+            return Err(Error::field("gravity", format!("must be finite, got {:?}", self.gravity)));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(Error::field("dt", format!("must be positive and finite, got {}", self.dt)));
+        }
+        self.validate_solver().map_err(|e| e.within("solver"))?;
+        self.validate_refine().map_err(|e| e.within("refine"))?;
+        for (i, cut) in self.cuts.iter().enumerate() {
+            if cut.at_step > self.steps {
+                return Err(Error::field(
+                    format!("cuts[{i}].at_step"),
+                    format!("is {} but the scene runs only {} steps", cut.at_step, self.steps),
+                ));
+            }
+        }
+        if self.steps > 0 {
+            return Err(Error::NotSupported {
+                field: "steps".into(),
+                reason: "time stepping lands with the FEM issue; use 0".into(),
+            });
+        }
+        if !self.cuts.is_empty() {
+            return Err(Error::NotSupported {
+                field: "cuts".into(),
+                reason: "cutting lands with the cut issue".into(),
+            });
+        }
+        if self.dump.stiffness || self.dump.mass || self.dump.system {
+            return Err(Error::NotSupported {
+                field: "dump".into(),
+                reason: "matrices exist once the FEM issue lands".into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn validate_solver(&self) -> Result<()> {
+        let s = &self.solver;
+        if !(s.tolerance.is_finite() && s.tolerance > 0.0) {
+            return Err(Error::field("tolerance", format!("must be positive and finite, got {}", s.tolerance)));
+        }
+        if s.max_iterations == 0 {
+            return Err(Error::field("max_iterations", "must be at least 1"));
+        }
+        let n = &s.normalisation;
+        if !(n.p.is_finite() && n.p > 0.0) {
+            return Err(Error::field("normalisation.p", format!("must be positive and finite, got {}", n.p)));
+        }
+        if !(n.epsilon.is_finite() && n.epsilon >= 0.0) {
+            return Err(Error::field(
+                "normalisation.epsilon",
+                format!("must be non-negative and finite, got {}", n.epsilon),
+            ));
+        }
+        if n.iterations == 0 {
+            return Err(Error::field("normalisation.iterations", "must be at least 1"));
+        }
+        Ok(())
+    }
+
+    fn validate_refine(&self) -> Result<()> {
+        let r = &self.refine;
+        if !(r.max_aspect_ratio.is_finite() && r.max_aspect_ratio > 1.0) {
+            return Err(Error::field(
+                "max_aspect_ratio",
+                format!("must be finite and above 1, got {}", r.max_aspect_ratio),
+            ));
+        }
+        if !(r.min_area_ratio >= 0.0 && r.min_area_ratio < 1.0) {
+            return Err(Error::field(
+                "min_area_ratio",
+                format!("must lie in [0, 1), got {}", r.min_area_ratio),
+            ));
+        }
+        Ok(())
+    }
+}
