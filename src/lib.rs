@@ -21,6 +21,9 @@
 //! ```
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
+// `!(x > 0.0)` is deliberate throughout: it refuses NaN together with the out-of-range
+// values, where `x <= 0.0` would let NaN through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod error;
 pub mod fem;

@@ -16,7 +16,10 @@ pub struct Damping {
 
 impl Default for Damping {
     fn default() -> Self {
-        Damping { mass: 0.0, stiffness: 0.0 }
+        Damping {
+            mass: 0.0,
+            stiffness: 0.0,
+        }
     }
 }
 
@@ -57,7 +60,10 @@ fn positive(field: &str, value: f64, unit: &str) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::field(field, format!("must be positive and finite, got {value} {unit}")))
+        Err(Error::field(
+            field,
+            format!("must be positive and finite, got {value} {unit}"),
+        ))
     }
 }
 
@@ -65,7 +71,10 @@ fn non_negative(field: &str, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(Error::field(field, format!("must be non-negative and finite, got {value}")))
+        Err(Error::field(
+            field,
+            format!("must be non-negative and finite, got {value}"),
+        ))
     }
 }
 
@@ -107,14 +116,23 @@ mod tests {
 
     #[test]
     fn thesis_wool_is_refused_naming_poisson() {
-        let wool = Material { young: 3.1e9, poisson: 0.63, density: 1300.0, ..Material::default() };
+        let wool = Material {
+            young: 3.1e9,
+            poisson: 0.63,
+            density: 1300.0,
+            ..Material::default()
+        };
         let err = wool.validate().unwrap_err();
-        assert!(matches!(&err, Error::InvalidField { field, .. } if field == "poisson"), "{err}");
+        assert!(
+            matches!(&err, Error::InvalidField { field, .. } if field == "poisson"),
+            "{err}"
+        );
     }
 
     #[test]
     fn each_bad_field_is_named() {
-        let cases: [(&str, fn(&mut Material)); 5] = [
+        type Spoil = fn(&mut Material);
+        let cases: [(&str, Spoil); 5] = [
             ("young", |m| m.young = 0.0),
             ("poisson", |m| m.poisson = -1.0),
             ("density", |m| m.density = f64::NAN),

@@ -59,7 +59,11 @@ mod tests {
 
     #[test]
     fn incircle_signs() {
-        let (a, b, c) = (Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), Point2::new(0.0, 1.0));
+        let (a, b, c) = (
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(0.0, 1.0),
+        );
         assert!(incircle(&a, &b, &c, &Point2::new(0.5, 0.5)) > 0.0);
         assert!(incircle(&a, &b, &c, &Point2::new(2.0, 2.0)) < 0.0);
         assert_eq!(incircle(&a, &b, &c, &Point2::new(1.0, 1.0)), 0.0);

@@ -31,20 +31,36 @@ impl Mesh {
         if uvs.len() != positions.len() {
             return Err(Error::field(
                 "uvs",
-                format!("{} texture coordinates for {} vertices", uvs.len(), positions.len()),
+                format!(
+                    "{} texture coordinates for {} vertices",
+                    uvs.len(),
+                    positions.len()
+                ),
             ));
         }
         Self::build(positions, Some(uvs), triangles)
     }
 
-    fn build(positions: &[[f64; 3]], uvs: Option<&[[f64; 2]]>, triangles: &[[u32; 3]]) -> Result<Mesh> {
-        if positions.len() >= (u32::MAX - 1) as usize || triangles.len() >= (u32::MAX - 1) as usize {
-            return Err(Error::field("mesh", "more than u32::MAX - 2 vertices or triangles"));
+    fn build(
+        positions: &[[f64; 3]],
+        uvs: Option<&[[f64; 2]]>,
+        triangles: &[[u32; 3]],
+    ) -> Result<Mesh> {
+        if positions.len() >= (u32::MAX - 1) as usize || triangles.len() >= (u32::MAX - 1) as usize
+        {
+            return Err(Error::field(
+                "mesh",
+                "more than u32::MAX - 2 vertices or triangles",
+            ));
         }
         for (vertex, p) in positions.iter().enumerate() {
             for (axis, value) in ["x", "y", "z"].into_iter().zip(p) {
                 if !value.is_finite() {
-                    return Err(Error::NonFiniteCoordinate { vertex, axis, value: *value });
+                    return Err(Error::NonFiniteCoordinate {
+                        vertex,
+                        axis,
+                        value: *value,
+                    });
                 }
             }
         }
@@ -52,7 +68,11 @@ impl Mesh {
             for (vertex, uv) in uvs.iter().enumerate() {
                 for (axis, value) in ["u", "v"].into_iter().zip(uv) {
                     if !value.is_finite() {
-                        return Err(Error::NonFiniteCoordinate { vertex, axis, value: *value });
+                        return Err(Error::NonFiniteCoordinate {
+                            vertex,
+                            axis,
+                            value: *value,
+                        });
                     }
                 }
             }
@@ -72,7 +92,10 @@ impl Mesh {
             }
             for i in 0..3 {
                 if tri[i] == tri[(i + 1) % 3] {
-                    return Err(Error::RepeatedVertex { triangle, vertex: tri[i] });
+                    return Err(Error::RepeatedVertex {
+                        triangle,
+                        vertex: tri[i],
+                    });
                 }
             }
             let p = tri.map(|v| points[v as usize]);
@@ -81,7 +104,10 @@ impl Mesh {
                 .map(|i| (p[(i + 1) % 3] - p[i]).norm_squared())
                 .fold(0.0, f64::max);
             if !(doubled > ZERO_AREA_TOLERANCE * longest) || !doubled.is_finite() {
-                return Err(Error::ZeroAreaTriangle { triangle, vertices: *tri });
+                return Err(Error::ZeroAreaTriangle {
+                    triangle,
+                    vertices: *tri,
+                });
             }
             areas.push(doubled / 2.0);
             for i in 0..3 {
@@ -105,7 +131,12 @@ impl Mesh {
                 if first_bad.as_ref().is_none_or(|(k, _)| at < *k) {
                     first_bad = Some((
                         at,
-                        Error::InconsistentOrientation { a, b, first: uses[0].0, second: uses[1].0 },
+                        Error::InconsistentOrientation {
+                            a,
+                            b,
+                            first: uses[0].0,
+                            second: uses[1].0,
+                        },
                     ));
                 }
             }

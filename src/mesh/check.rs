@@ -89,7 +89,8 @@ impl Mesh {
     /// Check that the mesh is conformal and its tables consistent; the error names the
     /// first element that fails.
     pub fn check_conformity(&self) -> Result<()> {
-        self.find_defect().map_or(Ok(()), |d| Err(Error::NotConformal(d)))
+        self.find_defect()
+            .map_or(Ok(()), |d| Err(Error::NotConformal(d)))
     }
 
     /// Whether [`Mesh::check_conformity`] passes.
@@ -120,7 +121,10 @@ impl Mesh {
             let mut key = v;
             key.sort_unstable();
             if let Some(&first) = seen.get(&key) {
-                return Some(Defect::DuplicateTriangle { first, second: t as u32 });
+                return Some(Defect::DuplicateTriangle {
+                    first,
+                    second: t as u32,
+                });
             }
             seen.insert(key, t as u32);
         }
@@ -137,7 +141,10 @@ impl Mesh {
                 let list = uses.entry((a.min(b), a.max(b))).or_default();
                 list.push((t as u32, a < b));
                 if list.len() > 2 {
-                    return Some(Defect::NonManifoldEdge { a: a.min(b), b: a.max(b) });
+                    return Some(Defect::NonManifoldEdge {
+                        a: a.min(b),
+                        b: a.max(b),
+                    });
                 }
                 if list.len() == 2 && list[0].1 == list[1].1 {
                     return Some(Defect::OrientationMismatch {
@@ -150,7 +157,11 @@ impl Mesh {
             }
         }
         if uses.len() != self.edges.len() {
-            return table(format!("{} edges stored, the triangles have {}", self.edges.len(), uses.len()));
+            return table(format!(
+                "{} edges stored, the triangles have {}",
+                self.edges.len(),
+                uses.len()
+            ));
         }
         let mut stored = HashSet::new();
         for (e, edge) in self.edges.iter().enumerate() {
@@ -162,11 +173,18 @@ impl Mesh {
                 return table(format!("edge {e} ({a}, {b}) belongs to no triangle"));
             };
             let mut expected: Vec<u32> = list.iter().map(|u| u.0).collect();
-            let mut actual: Vec<u32> = edge.triangles.iter().copied().filter(|&s| s != NO_TRIANGLE).collect();
+            let mut actual: Vec<u32> = edge
+                .triangles
+                .iter()
+                .copied()
+                .filter(|&s| s != NO_TRIANGLE)
+                .collect();
             expected.sort_unstable();
             actual.sort_unstable();
             if expected != actual || edge.triangles[0] == NO_TRIANGLE {
-                return table(format!("edge {e} ({a}, {b}) lists triangles {actual:?}, not {expected:?}"));
+                return table(format!(
+                    "edge {e} ({a}, {b}) lists triangles {actual:?}, not {expected:?}"
+                ));
             }
         }
         for (t, tri) in self.triangles.iter().enumerate() {
@@ -176,7 +194,10 @@ impl Mesh {
                 };
                 let (a, b) = (tri.vertices[i], tri.vertices[(i + 1) % 3]);
                 if edge.vertices != [a.min(b), a.max(b)] {
-                    return table(format!("triangle {t} edge slot {i} names edge {} of other vertices", tri.edges[i]));
+                    return table(format!(
+                        "triangle {t} edge slot {i} names edge {} of other vertices",
+                        tri.edges[i]
+                    ));
                 }
             }
         }
@@ -191,7 +212,9 @@ impl Mesh {
             }
         }
         if self.stars.len() != self.positions.len() {
-            return Some(Defect::Star { vertex: self.stars.len().min(self.positions.len()) as u32 });
+            return Some(Defect::Star {
+                vertex: self.stars.len().min(self.positions.len()) as u32,
+            });
         }
         for (v, want) in expected.iter().enumerate() {
             if want.is_empty() {
@@ -215,10 +238,17 @@ impl Mesh {
         let mean = self
             .edges
             .iter()
-            .map(|e| (self.positions[e.vertices[1].index()] - self.positions[e.vertices[0].index()]).norm())
+            .map(|e| {
+                (self.positions[e.vertices[1].index()] - self.positions[e.vertices[0].index()])
+                    .norm()
+            })
             .sum::<f64>()
             / self.edges.len() as f64;
-        let cell = if mean.is_finite() && mean > 0.0 { mean } else { 1.0 };
+        let cell = if mean.is_finite() && mean > 0.0 {
+            mean
+        } else {
+            1.0
+        };
         let key = |p: &Point3<f64>| p.coords.map(|c| (c / cell).floor() as i64);
         let mut buckets: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
         for (v, p) in self.positions.iter().enumerate() {
@@ -232,9 +262,8 @@ impl Mesh {
             let cells = (0..3)
                 .map(|i| hi[i].saturating_sub(lo[i]).saturating_add(1).max(1) as u128)
                 .fold(1u128, u128::saturating_mul);
-            let test = |v: u32| {
-                v != a.0 && v != b.0 && lies_inside(&self.positions[v as usize], &pa, &pb)
-            };
+            let test =
+                |v: u32| v != a.0 && v != b.0 && lies_inside(&self.positions[v as usize], &pa, &pb);
             let hit = if cells <= 64 {
                 let mut found = None;
                 'cells: for x in lo.x..=hi.x {
@@ -254,7 +283,11 @@ impl Mesh {
                 (0..self.positions.len() as u32).find(|&v| test(v))
             };
             if let Some(vertex) = hit {
-                return Some(Defect::HangingNode { vertex, a: a.0, b: b.0 });
+                return Some(Defect::HangingNode {
+                    vertex,
+                    a: a.0,
+                    b: b.0,
+                });
             }
         }
         None

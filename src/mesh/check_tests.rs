@@ -11,7 +11,16 @@ use crate::Error;
 /// A grid of random size and extent, with random edge insertions and vertex splits applied
 /// through the public edits.
 fn edited_mesh() -> impl Strategy<Value = Mesh> {
-    (2usize..9, 2usize..9, 0.1f64..10.0, 0.1f64..10.0, prop::collection::vec((any::<u32>(), 0.05f64..0.95, any::<bool>(), any::<u32>()), 0..12))
+    (
+        2usize..9,
+        2usize..9,
+        0.1f64..10.0,
+        0.1f64..10.0,
+        prop::collection::vec(
+            (any::<u32>(), 0.05f64..0.95, any::<bool>(), any::<u32>()),
+            0..12,
+        ),
+    )
         .prop_map(|(nx, ny, w, h, edits)| {
             let mut mesh = Mesh::grid(nx, ny, w, h).unwrap();
             for (pick, s, split, subset) in edits {
@@ -48,7 +57,9 @@ fn defect(mesh: &Mesh) -> Defect {
 }
 
 fn interior_edge(mesh: &Mesh, pick: u32) -> Option<usize> {
-    let interior: Vec<usize> = (0..mesh.edges.len()).filter(|&e| mesh.edges[e].triangles[1] != NO_TRIANGLE).collect();
+    let interior: Vec<usize> = (0..mesh.edges.len())
+        .filter(|&e| mesh.edges[e].triangles[1] != NO_TRIANGLE)
+        .collect();
     (!interior.is_empty()).then(|| interior[pick as usize % interior.len()])
 }
 

@@ -21,7 +21,11 @@ impl Mesh {
     ///
     /// `uv` must be given exactly when the mesh has texture coordinates. An isolated vertex
     /// fails the conformity check until a triangle uses it.
-    pub fn add_vertex(&mut self, position: Point3<f64>, uv: Option<Point2<f64>>) -> Result<VertexId> {
+    pub fn add_vertex(
+        &mut self,
+        position: Point3<f64>,
+        uv: Option<Point2<f64>>,
+    ) -> Result<VertexId> {
         let index = self.positions.len();
         for (axis, value) in ["x", "y", "z"].into_iter().zip(position.iter()) {
             if !value.is_finite() {
@@ -59,7 +63,10 @@ impl Mesh {
             }
         }
         if index >= (u32::MAX - 1) as usize {
-            return Err(Error::edit(format!("vertex {index}"), "vertex table is full"));
+            return Err(Error::edit(
+                format!("vertex {index}"),
+                "vertex table is full",
+            ));
         }
         self.positions.push(position);
         if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
@@ -138,7 +145,10 @@ impl Mesh {
     pub fn insert_vertex_on_edge(&mut self, e: super::EdgeId, s: f64) -> Result<VertexId> {
         self.check_edge(e)?;
         if !(s > 0.0 && s < 1.0) {
-            return Err(Error::field("s", format!("must lie strictly inside (0, 1), got {s}")));
+            return Err(Error::field(
+                "s",
+                format!("must lie strictly inside (0, 1), got {s}"),
+            ));
         }
         let edge = self.edges[e.index()];
         let [p, q] = edge.vertices;
@@ -226,12 +236,18 @@ impl Mesh {
     pub fn split_vertex(&mut self, v: VertexId, moved: &[TriangleId]) -> Result<VertexId> {
         self.check_vertex(v)?;
         if moved.is_empty() {
-            return Err(Error::edit(format!("vertex {v}"), "no triangle to move to the copy"));
+            return Err(Error::edit(
+                format!("vertex {v}"),
+                "no triangle to move to the copy",
+            ));
         }
         for (k, &t) in moved.iter().enumerate() {
             self.check_triangle(t)?;
             if !self.triangles[t.index()].vertices.contains(&v) {
-                return Err(Error::edit(format!("triangle {t}"), format!("does not use vertex {v}")));
+                return Err(Error::edit(
+                    format!("triangle {t}"),
+                    format!("does not use vertex {v}"),
+                ));
             }
             if moved[..k].contains(&t) {
                 return Err(Error::edit(format!("triangle {t}"), "listed twice"));
@@ -256,7 +272,11 @@ impl Mesh {
                 let [a, b] = edge.vertices.map(rename);
                 flags.insert((a.min(b), a.max(b)), edge.crack);
                 if edge.vertices.contains(&v) && edge.triangles().1.is_some() {
-                    let other = if edge.vertices[0] == v { edge.vertices[1] } else { edge.vertices[0] };
+                    let other = if edge.vertices[0] == v {
+                        edge.vertices[1]
+                    } else {
+                        edge.vertices[0]
+                    };
                     interior_neighbours.push(other);
                 }
             }
@@ -272,11 +292,14 @@ impl Mesh {
         for &t in moved {
             let tri = self.triangles[t.index()];
             let vertices = tri.vertices.map(rename);
-            let hint = |a: VertexId, b: VertexId| flags.get(&(a.min(b), a.max(b))).copied().unwrap_or(false);
+            let hint = |a: VertexId, b: VertexId| {
+                flags.get(&(a.min(b), a.max(b))).copied().unwrap_or(false)
+            };
             self.attach(t, vertices, tri.origin, &hint);
         }
         for x in interior_neighbours {
-            if let (Some(kept), Some(split)) = (self.edge_between(v, x), self.edge_between(copy, x)) {
+            if let (Some(kept), Some(split)) = (self.edge_between(v, x), self.edge_between(copy, x))
+            {
                 self.set_crack(kept, true);
                 self.set_crack(split, true);
             }
@@ -303,17 +326,28 @@ impl Mesh {
             .iter()
             .map(|e| self.edges[e.index()])
             .filter(|e| e.crack)
-            .map(|e| (self.positions[e.vertices[0].index()], self.positions[e.vertices[1].index()]))
+            .map(|e| {
+                (
+                    self.positions[e.vertices[0].index()],
+                    self.positions[e.vertices[1].index()],
+                )
+            })
             .collect()
     }
 
-    fn validate_replacements(&self, replacements: &[(TriangleId, Vec<[VertexId; 3]>)]) -> Result<()> {
+    fn validate_replacements(
+        &self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+    ) -> Result<()> {
         let mut replaced = std::collections::HashSet::new();
         let mut new_count = self.triangles.len();
         for (t, children) in replacements {
             self.check_triangle(*t)?;
             if !replaced.insert(*t) {
-                return Err(Error::edit(format!("triangle {t}"), "replaced twice in one edit"));
+                return Err(Error::edit(
+                    format!("triangle {t}"),
+                    "replaced twice in one edit",
+                ));
             }
             if children.is_empty() {
                 return Err(Error::edit(format!("triangle {t}"), "no children given"));
@@ -332,14 +366,21 @@ impl Mesh {
                 }
                 let n = self.normal_vector(child.map(|v| self.positions[v.index()]));
                 if !(n.dot(&parent_normal) > 0.0) {
-                    return Err(Error::edit(item(), "zero area or clockwise about its parent's normal"));
+                    return Err(Error::edit(
+                        item(),
+                        "zero area or clockwise about its parent's normal",
+                    ));
                 }
                 area_sum += n.norm();
             }
             if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area) {
                 return Err(Error::edit(
                     format!("triangle {t}"),
-                    format!("children's area {} differs from the parent's {}", area_sum / 2.0, parent_area / 2.0),
+                    format!(
+                        "children's area {} differs from the parent's {}",
+                        area_sum / 2.0,
+                        parent_area / 2.0
+                    ),
                 ));
             }
         }
@@ -356,19 +397,27 @@ impl Mesh {
             let d = directed.entry((a, b)).or_insert(0);
             *d += 1;
             if *d > 1 {
-                return Err(Error::edit(item(), format!("edge ({a}, {b}) would be traversed twice in one direction")));
+                return Err(Error::edit(
+                    item(),
+                    format!("edge ({a}, {b}) would be traversed twice in one direction"),
+                ));
             }
             let u = undirected.entry((a.min(b), a.max(b))).or_insert(0);
             *u += 1;
             if *u > 2 {
-                return Err(Error::edit(item(), format!("edge ({a}, {b}) would be shared by three triangles")));
+                return Err(Error::edit(
+                    item(),
+                    format!("edge ({a}, {b}) would be shared by three triangles"),
+                ));
             }
             Ok(())
         };
         for (t, children) in replacements {
             for (k, child) in children.iter().enumerate() {
                 for i in 0..3 {
-                    count(child[i], child[(i + 1) % 3], &|| format!("triangle {t} child {k}"))?;
+                    count(child[i], child[(i + 1) % 3], &|| {
+                        format!("triangle {t} child {k}")
+                    })?;
                 }
                 for &v in child {
                     for &s in &self.stars[v.index()] {

@@ -5,7 +5,10 @@ use nalgebra::Point3;
 use super::{EdgeKind, Mesh, TriangleId, VertexId};
 
 fn crack_count(mesh: &Mesh) -> usize {
-    mesh.edges().iter().filter(|e| e.kind() == EdgeKind::Crack).count()
+    mesh.edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+        .count()
 }
 
 #[test]
@@ -16,7 +19,10 @@ fn inserting_on_an_interior_edge_bisects_both_triangles() {
     let m = mesh.insert_vertex_on_edge(e, 0.25).unwrap();
     assert_eq!((mesh.vertex_count(), mesh.triangle_count()), (v + 1, t + 2));
     assert_eq!(mesh.position(m), Point3::new(0.125, 0.125, 0.0));
-    assert_eq!(mesh.uvs().unwrap()[m.index()], nalgebra::Point2::new(0.125, 0.125));
+    assert_eq!(
+        mesh.uvs().unwrap()[m.index()],
+        nalgebra::Point2::new(0.125, 0.125)
+    );
     assert_eq!(mesh.triangles_around(m).len(), 4);
     assert!((mesh.rest_area() - 1.0).abs() < 1e-15);
     mesh.check_conformity().unwrap();
@@ -35,7 +41,9 @@ fn splitting_a_row_of_vertices_opens_a_crack() {
             .triangles_around(v)
             .iter()
             .copied()
-            .filter(|&t| mesh.corners(t).iter().map(|p| p.y).sum::<f64>() > 3.0 * mesh.position(v).y)
+            .filter(|&t| {
+                mesh.corners(t).iter().map(|p| p.y).sum::<f64>() > 3.0 * mesh.position(v).y
+            })
             .collect();
         mesh.split_vertex(v, &above).unwrap();
     }
@@ -45,9 +53,19 @@ fn splitting_a_row_of_vertices_opens_a_crack() {
     assert_eq!(mesh.vertex_count(), n * n + n);
     assert!((mesh.rest_area() - 1.0).abs() < 1e-15);
     // A crack edge split again stays a crack edge on both pieces.
-    let crack = mesh.edges().iter().position(|e| e.kind() == EdgeKind::Crack).unwrap();
-    let m = mesh.insert_vertex_on_edge(super::EdgeId(crack as u32), 0.5).unwrap();
-    assert_eq!(crack_count(&mesh), 2 * (n - 1) + 2, "split on both sides of the crack");
+    let crack = mesh
+        .edges()
+        .iter()
+        .position(|e| e.kind() == EdgeKind::Crack)
+        .unwrap();
+    let m = mesh
+        .insert_vertex_on_edge(super::EdgeId(crack as u32), 0.5)
+        .unwrap();
+    assert_eq!(
+        crack_count(&mesh),
+        2 * (n - 1) + 2,
+        "split on both sides of the crack"
+    );
     assert_eq!(mesh.seam_copies(m).len(), 2);
     mesh.check_conformity().unwrap();
 }
@@ -75,19 +93,37 @@ fn refused_edits_leave_the_mesh_unchanged() {
     let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
     let before = mesh.clone();
     assert!(mesh.insert_vertex_on_edge(super::EdgeId(0), 0.0).is_err());
-    assert!(mesh.insert_vertex_on_edge(super::EdgeId(0), f64::NAN).is_err());
-    assert!(mesh.insert_vertex_on_edge(super::EdgeId(9999), 0.5).is_err());
+    assert!(
+        mesh.insert_vertex_on_edge(super::EdgeId(0), f64::NAN)
+            .is_err()
+    );
+    assert!(
+        mesh.insert_vertex_on_edge(super::EdgeId(9999), 0.5)
+            .is_err()
+    );
     assert!(mesh.split_vertex(VertexId(5), &[]).is_err());
     assert!(mesh.split_vertex(VertexId(5), &[TriangleId(17)]).is_err());
     let all = mesh.triangles_around(VertexId(5)).to_vec();
     assert!(mesh.split_vertex(VertexId(5), &all).is_err());
     // Children that do not tile the parent.
     let t = mesh.triangle(TriangleId(0)).vertices;
-    assert!(mesh.replace_triangles(&[(TriangleId(0), vec![[t[0], t[2], t[1]]])]).is_err());
-    assert!(mesh.replace_triangles(&[(TriangleId(0), vec![[t[0], t[1], VertexId(15)]])]).is_err());
+    assert!(
+        mesh.replace_triangles(&[(TriangleId(0), vec![[t[0], t[2], t[1]]])])
+            .is_err()
+    );
+    assert!(
+        mesh.replace_triangles(&[(TriangleId(0), vec![[t[0], t[1], VertexId(15)]])])
+            .is_err()
+    );
     assert!(mesh.replace_triangles(&[(TriangleId(0), vec![])]).is_err());
-    assert!(mesh.add_vertex(Point3::new(f64::INFINITY, 0.0, 0.0), None).is_err());
-    assert!(mesh.add_vertex(Point3::new(0.0, 0.0, 0.0), None).is_err(), "grid has uvs");
+    assert!(
+        mesh.add_vertex(Point3::new(f64::INFINITY, 0.0, 0.0), None)
+            .is_err()
+    );
+    assert!(
+        mesh.add_vertex(Point3::new(0.0, 0.0, 0.0), None).is_err(),
+        "grid has uvs"
+    );
     assert_eq!(mesh, before);
 }
 
@@ -95,14 +131,23 @@ fn refused_edits_leave_the_mesh_unchanged() {
 fn index_replacement_reuses_the_parent_slot() {
     let mut mesh = Mesh::grid(3, 3, 1.0, 1.0).unwrap();
     let [a, b, c] = mesh.triangle(TriangleId(3)).vertices;
-    let centroid = (mesh.position(a).coords + mesh.position(b).coords + mesh.position(c).coords) / 3.0;
-    let uv = mesh.uvs().map(|u| nalgebra::Point2::from((u[a.index()].coords + u[b.index()].coords + u[c.index()].coords) / 3.0));
+    let centroid =
+        (mesh.position(a).coords + mesh.position(b).coords + mesh.position(c).coords) / 3.0;
+    let uv = mesh.uvs().map(|u| {
+        nalgebra::Point2::from(
+            (u[a.index()].coords + u[b.index()].coords + u[c.index()].coords) / 3.0,
+        )
+    });
     let m = mesh.add_vertex(Point3::from(centroid), uv).unwrap();
     let ids = mesh
         .replace_triangles(&[(TriangleId(3), vec![[a, b, m], [b, c, m], [c, a, m]])])
         .unwrap();
     assert_eq!(ids, vec![vec![TriangleId(3), TriangleId(8), TriangleId(9)]]);
-    assert!(ids[0].iter().all(|&t| mesh.triangle(t).origin == super::OriginId(3)));
+    assert!(
+        ids[0]
+            .iter()
+            .all(|&t| mesh.triangle(t).origin == super::OriginId(3))
+    );
     let ratio: f64 = ids[0].iter().map(|&t| mesh.area_ratio(t)).sum();
     assert!((ratio - 1.0).abs() < 1e-12);
     mesh.check_conformity().unwrap();

@@ -12,7 +12,10 @@ fn check_size(field: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::field(field, format!("must be positive and finite, got {value}")))
+        Err(Error::field(
+            field,
+            format!("must be positive and finite, got {value}"),
+        ))
     }
 }
 
@@ -24,14 +27,23 @@ impl Mesh {
     /// 2,500 vertices, 4,802 triangles.
     pub fn grid(nx: usize, ny: usize, width: f64, height: f64) -> Result<Mesh> {
         if nx < 2 {
-            return Err(Error::field("grid.nx", format!("must be at least 2, got {nx}")));
+            return Err(Error::field(
+                "grid.nx",
+                format!("must be at least 2, got {nx}"),
+            ));
         }
         if ny < 2 {
-            return Err(Error::field("grid.ny", format!("must be at least 2, got {ny}")));
+            return Err(Error::field(
+                "grid.ny",
+                format!("must be at least 2, got {ny}"),
+            ));
         }
         check_size("grid.width", width)?;
         check_size("grid.height", height)?;
-        if nx.checked_mul(ny).is_none_or(|n| n > MAX_GENERATED_VERTICES) {
+        if nx
+            .checked_mul(ny)
+            .is_none_or(|n| n > MAX_GENERATED_VERTICES)
+        {
             return Err(Error::field(
                 "grid",
                 format!("{nx} x {ny} exceeds {MAX_GENERATED_VERTICES} vertices"),
@@ -68,7 +80,10 @@ impl Mesh {
             return Err(Error::field("disc.rings", "must be at least 1, got 0"));
         }
         if rings > 2_000 {
-            return Err(Error::field("disc.rings", format!("must be at most 2000, got {rings}")));
+            return Err(Error::field(
+                "disc.rings",
+                format!("must be at most 2000, got {rings}"),
+            ));
         }
         let mut positions = vec![[0.0, 0.0, 0.0]];
         let mut ring_start = vec![0usize];

@@ -35,7 +35,10 @@ impl Mesh {
                 "v" => {
                     let nums = parse_numbers(words, line)?;
                     if nums.len() < 3 {
-                        return Err(err(format!("a vertex needs 3 coordinates, found {}", nums.len())));
+                        return Err(err(format!(
+                            "a vertex needs 3 coordinates, found {}",
+                            nums.len()
+                        )));
                     }
                     positions.push([nums[0], nums[1], nums[2]]);
                     vertex_uv.push(None);
@@ -43,7 +46,10 @@ impl Mesh {
                 "vt" => {
                     let nums = parse_numbers(words, line)?;
                     if nums.len() < 2 {
-                        return Err(err(format!("a texture coordinate needs 2 numbers, found {}", nums.len())));
+                        return Err(err(format!(
+                            "a texture coordinate needs 2 numbers, found {}",
+                            nums.len()
+                        )));
                     }
                     texcoords.push([nums[0], nums[1]]);
                 }
@@ -51,15 +57,20 @@ impl Mesh {
                     let mut corners = Vec::new();
                     for word in words {
                         let mut parts = word.split('/');
-                        let v = resolve(parts.next().unwrap_or(""), positions.len(), "vertex", line)?;
+                        let v =
+                            resolve(parts.next().unwrap_or(""), positions.len(), "vertex", line)?;
                         let vt = match parts.next() {
-                            Some(s) if !s.is_empty() => Some(resolve(s, texcoords.len(), "texture coordinate", line)?),
+                            Some(s) if !s.is_empty() => {
+                                Some(resolve(s, texcoords.len(), "texture coordinate", line)?)
+                            }
                             _ => None,
                         };
                         match any_uv {
                             None => any_uv = Some(vt.is_some()),
                             Some(has) if has != vt.is_some() => {
-                                return Err(err("some faces have texture coordinates and others not".into()));
+                                return Err(err(
+                                    "some faces have texture coordinates and others not".into(),
+                                ));
                             }
                             _ => {}
                         }
@@ -78,7 +89,10 @@ impl Mesh {
                         corners.push(v as u32);
                     }
                     if corners.len() < 3 {
-                        return Err(err(format!("a face needs at least 3 vertices, found {}", corners.len())));
+                        return Err(err(format!(
+                            "a face needs at least 3 vertices, found {}",
+                            corners.len()
+                        )));
                     }
                     for i in 1..corners.len() - 1 {
                         triangles.push([corners[0], corners[i], corners[i + 1]]);
@@ -114,7 +128,10 @@ impl Mesh {
                     None => {
                         return Err(Error::Obj {
                             line: 0,
-                            reason: format!("vertex {} is used by no face, so it has no texture coordinate", v + 1),
+                            reason: format!(
+                                "vertex {} is used by no face, so it has no texture coordinate",
+                                v + 1
+                            ),
                         });
                     }
                 }
@@ -146,7 +163,11 @@ impl Mesh {
         if positions.len() != self.positions.len() {
             return Err(Error::field(
                 "positions",
-                format!("{} positions for {} vertices", positions.len(), self.positions.len()),
+                format!(
+                    "{} positions for {} vertices",
+                    positions.len(),
+                    self.positions.len()
+                ),
             ));
         }
         Ok(self.write_obj(positions))
@@ -185,7 +206,10 @@ fn parse_numbers<'a>(words: impl Iterator<Item = &'a str>, line: usize) -> Resul
             if value.is_finite() {
                 Ok(value)
             } else {
-                Err(Error::Obj { line, reason: format!("'{w}' is not finite") })
+                Err(Error::Obj {
+                    line,
+                    reason: format!("'{w}' is not finite"),
+                })
             }
         })
         .collect()
@@ -205,7 +229,9 @@ fn resolve(word: &str, count: usize, what: &str, line: usize) -> Result<usize> {
         -1
     };
     if resolved < 0 || resolved as usize >= count {
-        return Err(err(format!("{what} index {index} is out of range ({count} defined so far)")));
+        return Err(err(format!(
+            "{what} index {index} is out of range ({count} defined so far)"
+        )));
     }
     Ok(resolved as usize)
 }

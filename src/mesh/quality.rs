@@ -22,7 +22,12 @@ impl Stats {
     /// Statistics of `values`; all zero for an empty list. NaNs sort last.
     pub fn of(values: &[f64]) -> Stats {
         if values.is_empty() {
-            return Stats { mean: 0.0, p95: 0.0, max: 0.0, min: 0.0 };
+            return Stats {
+                mean: 0.0,
+                p95: 0.0,
+                max: 0.0,
+                min: 0.0,
+            };
         }
         let mut sorted = values.to_vec();
         sorted.sort_by(f64::total_cmp);

@@ -10,7 +10,9 @@ mod report;
 mod run;
 mod schema;
 
-pub use report::{AreaRatioReport, AspectRatioReport, ConditionReport, Report, StepTimes, StepsReport};
+pub use report::{
+    AreaRatioReport, AspectRatioReport, ConditionReport, Report, StepTimes, StepsReport,
+};
 pub use run::RunOutput;
 pub use schema::{
     CutSpec, DumpSpec, MeshSpec, NormalisationKind, NormalisationSpec, PinSpec, RefineSpec, Scene,

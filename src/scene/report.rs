@@ -116,7 +116,10 @@ impl Report {
                 p95: q.aspect_ratio.p95,
                 max: q.aspect_ratio.max,
             },
-            area_ratio: AreaRatioReport { mean: q.area_ratio.mean, min: q.area_ratio.min },
+            area_ratio: AreaRatioReport {
+                mean: q.area_ratio.mean,
+                min: q.area_ratio.min,
+            },
             min_angle_deg: q.min_angle_deg.min,
             pinned,
             cuts: Vec::new(),

@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use super::schema::{MeshSpec, PinSpec, Scene, Side};
 use super::report::Report;
+use super::schema::{MeshSpec, PinSpec, Scene, Side};
 use crate::mesh::{Mesh, VertexId};
 use crate::{Error, Result};
 
@@ -58,12 +58,19 @@ impl Scene {
 
     fn build_mesh(&self, base: &Path) -> Result<Mesh> {
         match &self.mesh {
-            MeshSpec::Grid { nx, ny, width, height } => {
-                Mesh::grid(*nx, *ny, *width, *height).map_err(|e| e.within("mesh"))
+            MeshSpec::Grid {
+                nx,
+                ny,
+                width,
+                height,
+            } => Mesh::grid(*nx, *ny, *width, *height).map_err(|e| e.within("mesh")),
+            MeshSpec::Disc { radius, rings } => {
+                Mesh::disc(*radius, *rings).map_err(|e| e.within("mesh"))
             }
-            MeshSpec::Disc { radius, rings } => Mesh::disc(*radius, *rings).map_err(|e| e.within("mesh")),
             MeshSpec::Obj(file) => Mesh::from_obj_file(base.join(file)).map_err(|e| match e {
-                Error::Obj { line, reason } => Error::field("mesh.obj", format!("{file} line {line}: {reason}")),
+                Error::Obj { line, reason } => {
+                    Error::field("mesh.obj", format!("{file} line {line}: {reason}"))
+                }
                 Error::Io { message, .. } => Error::field("mesh.obj", format!("{file}: {message}")),
                 other => Error::field("mesh.obj", format!("{file}: {other}")),
             }),
@@ -102,7 +109,10 @@ impl Scene {
                         if id >= mesh.vertex_count() as u64 {
                             return Err(Error::field(
                                 format!("pins[{i}].vertices[{k}]"),
-                                format!("vertex {id} does not exist (the mesh has {})", mesh.vertex_count()),
+                                format!(
+                                    "vertex {id} does not exist (the mesh has {})",
+                                    mesh.vertex_count()
+                                ),
                             ));
                         }
                         out.push(VertexId(id as u32));

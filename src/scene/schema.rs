@@ -216,7 +216,12 @@ pub struct NormalisationSpec {
 
 impl Default for NormalisationSpec {
     fn default() -> Self {
-        NormalisationSpec { kind: NormalisationKind::None, p: 0.5, epsilon: 1e-6, iterations: 30 }
+        NormalisationSpec {
+            kind: NormalisationKind::None,
+            p: 0.5,
+            epsilon: 1e-6,
+            iterations: 30,
+        }
     }
 }
 
@@ -259,7 +264,11 @@ pub struct RefineSpec {
 
 impl Default for RefineSpec {
     fn default() -> Self {
-        RefineSpec { enabled: true, max_aspect_ratio: 3.0, min_area_ratio: 0.03 }
+        RefineSpec {
+            enabled: true,
+            max_aspect_ratio: 3.0,
+            min_area_ratio: 0.03,
+        }
     }
 }
 
@@ -283,7 +292,11 @@ impl Scene {
         let mut de = serde_json::Deserializer::from_str(text);
         let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
-            let field = if path == "." { "scene".to_string() } else { path };
+            let field = if path == "." {
+                "scene".to_string()
+            } else {
+                path
+            };
             Error::field(field, e.inner().to_string())
         })?;
         de.end().map_err(|e| Error::field("scene", e.to_string()))?;
@@ -295,10 +308,16 @@ impl Scene {
     pub fn validate(&self) -> Result<()> {
         self.material.validate().map_err(|e| e.within("material"))?;
         if self.gravity.iter().any(|g| !g.is_finite()) {
-            return Err(Error::field("gravity", format!("must be finite, got {:?}", self.gravity)));
+            return Err(Error::field(
+                "gravity",
+                format!("must be finite, got {:?}", self.gravity),
+            ));
         }
         if !(self.dt.is_finite() && self.dt > 0.0) {
-            return Err(Error::field("dt", format!("must be positive and finite, got {}", self.dt)));
+            return Err(Error::field(
+                "dt",
+                format!("must be positive and finite, got {}", self.dt),
+            ));
         }
         self.validate_solver().map_err(|e| e.within("solver"))?;
         self.validate_refine().map_err(|e| e.within("refine"))?;
@@ -306,7 +325,10 @@ impl Scene {
             if cut.at_step > self.steps {
                 return Err(Error::field(
                     format!("cuts[{i}].at_step"),
-                    format!("is {} but the scene runs only {} steps", cut.at_step, self.steps),
+                    format!(
+                        "is {} but the scene runs only {} steps",
+                        cut.at_step, self.steps
+                    ),
                 ));
             }
         }
@@ -334,14 +356,20 @@ impl Scene {
     fn validate_solver(&self) -> Result<()> {
         let s = &self.solver;
         if !(s.tolerance.is_finite() && s.tolerance > 0.0) {
-            return Err(Error::field("tolerance", format!("must be positive and finite, got {}", s.tolerance)));
+            return Err(Error::field(
+                "tolerance",
+                format!("must be positive and finite, got {}", s.tolerance),
+            ));
         }
         if s.max_iterations == 0 {
             return Err(Error::field("max_iterations", "must be at least 1"));
         }
         let n = &s.normalisation;
         if !(n.p.is_finite() && n.p > 0.0) {
-            return Err(Error::field("normalisation.p", format!("must be positive and finite, got {}", n.p)));
+            return Err(Error::field(
+                "normalisation.p",
+                format!("must be positive and finite, got {}", n.p),
+            ));
         }
         if !(n.epsilon.is_finite() && n.epsilon >= 0.0) {
             return Err(Error::field(
@@ -350,7 +378,10 @@ impl Scene {
             ));
         }
         if n.iterations == 0 {
-            return Err(Error::field("normalisation.iterations", "must be at least 1"));
+            return Err(Error::field(
+                "normalisation.iterations",
+                "must be at least 1",
+            ));
         }
         Ok(())
     }

@@ -1,0 +1,4 @@
+//! Shared test support: the proptest strategies every invariant test reuses.
+#![allow(dead_code)]
+
+pub mod strategies;

@@ -1,0 +1,199 @@
+//! The scene runner's contract (docs/scene-format.md), through the library and through
+//! the example binary itself.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use incise::Error;
+use incise::scene::Scene;
+
+fn field_of(json: &str) -> String {
+    match Scene::from_json_str(json).and_then(|s| s.run(Path::new("."))) {
+        Err(Error::InvalidField { field, .. }) | Err(Error::NotSupported { field, .. }) => field,
+        other => panic!("expected a field error, got {other:?}"),
+    }
+}
+
+const GRID: &str = r#""mesh": {"grid": {"nx": 5, "ny": 5, "width": 1.0, "height": 1.0}}"#;
+
+#[test]
+fn the_thesis_sheet_runs_and_reports() {
+    let scene = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 50, "ny": 50, "width": 1.0, "height": 1.0}}, "pins": [{"edge": "top"}, {"vertices": [0, 49]}]}"#,
+    )
+    .unwrap();
+    let out = scene.run(Path::new(".")).unwrap();
+    let r = &out.report;
+    assert_eq!((r.vertices, r.triangles, r.components), (2500, 4802, 1));
+    assert!(r.conformal);
+    assert!((r.rest_area - 1.0).abs() < 1e-12);
+    assert!((r.aspect_ratio.max - 2f64.sqrt()).abs() < 1e-12);
+    assert!((r.min_angle_deg - 45.0).abs() < 1e-9);
+    // The 50 top-row vertices, plus vertices 0 and 49 of the bottom row.
+    assert_eq!(r.pinned, 52);
+    let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
+    for key in [
+        "vertices",
+        "triangles",
+        "components",
+        "conformal",
+        "rest_area",
+        "aspect_ratio",
+        "area_ratio",
+        "min_angle_deg",
+    ] {
+        assert!(json.get(key).is_some(), "report.json lacks {key}");
+    }
+}
+
+#[test]
+fn bad_fields_are_named() {
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "material": {{"poisson": 0.63}}}}"#)),
+        "material.poisson"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "material": {{"young": -1}}}}"#)),
+        "material.young"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "colour": "red"}}"#)),
+        "colour"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "material": {{"yung": 1}}}}"#)),
+        "material.yung"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "material": {{"young": "soft"}}}}"#)),
+        "material.young"
+    );
+    assert_eq!(
+        field_of(r#"{"mesh": {"grid": {"nx": 1, "ny": 5, "width": 1.0, "height": 1.0}}}"#),
+        "mesh.grid.nx"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "pins": [{{"vertices": [3, 25]}}]}}"#)),
+        "pins[0].vertices[1]"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "pins": [{{"edge": "middle"}}]}}"#)),
+        "pins[0].edge"
+    );
+    assert_eq!(field_of(&format!(r#"{{{GRID}, "dt": 0}}"#)), "dt");
+    assert_eq!(field_of(&format!(r#"{{{GRID}, "steps": 10}}"#)), "steps");
+    assert_eq!(
+        field_of(&format!(
+            r#"{{{GRID}, "steps": 1, "cuts": [{{"at_step": 2}}]}}"#
+        )),
+        "cuts[0].at_step"
+    );
+    assert_eq!(
+        field_of(&format!(
+            r#"{{{GRID}, "cuts": [{{"at_step": 0, "path": [{{"circle": {{"center": [0.5, 0.5], "radius": 0.2}}}}]}}]}}"#
+        )),
+        "cuts"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "solver": {{"tolerance": 0}}}}"#)),
+        "solver.tolerance"
+    );
+    assert_eq!(
+        field_of(&format!(
+            r#"{{{GRID}, "refine": {{"min_area_ratio": 1.5}}}}"#
+        )),
+        "refine.min_area_ratio"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "dump": {{"stiffness": true}}}}"#)),
+        "dump"
+    );
+    assert_eq!(field_of(r#"{"material": {}}"#), "scene");
+    assert_eq!(
+        field_of(r#"{"mesh": {"obj": "no-such-file.obj"}}"#),
+        "mesh.obj"
+    );
+}
+
+#[test]
+fn every_contract_field_parses() {
+    let json = r#"{
+      "mesh": {"grid": {"nx": 50, "ny": 50, "width": 1.0, "height": 1.0}},
+      "material": {"young": 1.0e5, "poisson": 0.3, "density": 200.0, "thickness": 0.001,
+                   "bending": 0.0, "damping": {"mass": 0.0, "stiffness": 0.0}},
+      "pins": [{"edge": "top"}, {"vertices": [0, 49]}],
+      "gravity": [0.0, 0.0, -9.81],
+      "dt": 0.016666,
+      "steps": 60,
+      "solver": {"kind": "direct", "tolerance": 1e-8, "max_iterations": 2000,
+                 "normalisation": {"kind": "none", "p": 0.5, "epsilon": 1e-6, "iterations": 30}},
+      "refine": {"enabled": true, "max_aspect_ratio": 3.0, "min_area_ratio": 0.03},
+      "cuts": [
+        {"at_step": 0, "space": "material",
+         "path": [{"cubic": [[0.1, 0.5], [0.4, 0.8], [0.6, 0.2], [0.9, 0.5]]}]},
+        {"at_step": 10, "space": "material",
+         "path": [{"circle": {"center": [0.5, 0.5], "radius": 0.2}},
+                  {"ellipse": {"center": [0.5, 0.5], "radii": [0.2, 0.1], "angle": 0.3}},
+                  {"polyline": [[0.1, 0.1], [0.2, 0.3]]},
+                  {"rational": {"points": [[0, 0], [1, 0], [1, 1]], "weights": [1, 0.7, 1]}}]},
+        {"at_step": 20, "space": "screen", "view_projection": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+         "viewport": [800, 600], "clicks": [[100, 300], [300, 100], [500, 500], [700, 300]]}
+      ],
+      "dump": {"stiffness": true, "mass": true, "system": true}
+    }"#;
+    let scene = Scene::from_json_str(json).unwrap();
+    assert_eq!(scene.cuts.len(), 3);
+    assert_eq!(scene.steps, 60);
+}
+
+fn scene_binary() -> Command {
+    let mut cmd = Command::new(env!("CARGO"));
+    cmd.args(["run", "--quiet", "--release", "--example", "scene", "--"]);
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
+    cmd
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn the_runner_writes_a_conformal_thesis_sheet() {
+    let out = fresh_dir("scene-sheet");
+    let status = scene_binary()
+        .args(["examples/scenes/sheet.json", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["vertices"], 2500);
+    assert_eq!(report["triangles"], 4802);
+    assert_eq!(report["conformal"], true);
+    let rest = incise::Mesh::from_obj_file(out.join("rest.obj")).unwrap();
+    assert_eq!(rest.triangle_count(), 4802);
+    assert!(rest.is_conformal());
+    assert!(out.join("deformed.obj").exists());
+}
+
+#[test]
+fn the_runner_refuses_wool_with_one_line_and_writes_nothing() {
+    let out = fresh_dir("scene-wool");
+    let result = scene_binary()
+        .args(["examples/scenes/wool.json", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!result.status.success());
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("material.poisson"), "{stderr}");
+    assert!(!out.exists(), "a failed run must not create its output");
+}
