@@ -24,7 +24,10 @@
 // `!(x > 0.0)` is deliberate throughout: it refuses NaN together with the out-of-range
 // values, where `x <= 0.0` would let NaN through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops in the numerics mirror the subscripts of the equations they implement.
+#![allow(clippy::needless_range_loop)]
 
+pub mod curve;
 mod error;
 pub mod fem;
 pub mod geometry;

@@ -84,7 +84,7 @@ fn bad_fields_are_named() {
     assert_eq!(field_of(&format!(r#"{{{GRID}, "steps": 10}}"#)), "steps");
     assert_eq!(
         field_of(&format!(
-            r#"{{{GRID}, "steps": 1, "cuts": [{{"at_step": 2}}]}}"#
+            r#"{{{GRID}, "steps": 1, "cuts": [{{"at_step": 2, "path": [{{"polyline": [[0, 0], [1, 1]]}}]}}]}}"#
         )),
         "cuts[0].at_step"
     );
@@ -196,4 +196,38 @@ fn the_runner_refuses_wool_with_one_line_and_writes_nothing() {
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert!(stderr.contains("material.poisson"), "{stderr}");
     assert!(!out.exists(), "a failed run must not create its output");
+}
+
+#[test]
+fn cut_paths_are_validated_by_field() {
+    let cut = |c: &str| field_of(&format!(r#"{{{GRID}, "cuts": [{{"at_step": 0, {c}}}]}}"#));
+    assert_eq!(
+        cut(r#""path": [{"circle": {"center": [0.5, 0.5], "radius": -1}}]"#),
+        "cuts[0].path[0].radius"
+    );
+    assert_eq!(
+        cut(r#""path": [{"rational": {"points": [[0,0],[1,0],[1,1]], "weights": [1, 0, 1]}}]"#),
+        "cuts[0].path[0].weights[1]"
+    );
+    assert_eq!(
+        cut(r#""path": [{"polyline": [[0,0],[1,0]]}, {"polyline": [[2,0],[3,0]]}]"#),
+        "cuts[0].path[1]"
+    );
+    assert_eq!(cut(r#""path": []"#), "cuts[0].path");
+    assert_eq!(
+        cut(r#""space": "screen", "viewport": [800, 600], "clicks": [[0,0],[1,1],[2,2],[3,0]]"#),
+        "cuts[0].view_projection"
+    );
+    assert_eq!(
+        cut(
+            r#""space": "screen", "view_projection": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "viewport": [800, 0], "clicks": [[0,0],[1,1],[2,2],[3,0]]"#
+        ),
+        "cuts[0].viewport[1]"
+    );
+    assert_eq!(
+        cut(
+            r#""space": "screen", "view_projection": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "viewport": [800, 600], "clicks": [[0,0],[1,1]]"#
+        ),
+        "cuts[0].clicks"
+    );
 }

@@ -6,10 +6,12 @@
 //! file in memory, so a failed run writes nothing; [`RunOutput::write_to`] puts them on
 //! disk. This module sits on top of the others and nothing below it imports it.
 
+mod paths;
 mod report;
 mod run;
 mod schema;
 
+pub use paths::ResolvedCut;
 pub use report::{
     AreaRatioReport, AspectRatioReport, ConditionReport, Report, StepTimes, StepsReport,
 };

@@ -322,6 +322,7 @@ impl Scene {
         self.validate_solver().map_err(|e| e.within("solver"))?;
         self.validate_refine().map_err(|e| e.within("refine"))?;
         for (i, cut) in self.cuts.iter().enumerate() {
+            cut.resolve().map_err(|e| e.within(&format!("cuts[{i}]")))?;
             if cut.at_step > self.steps {
                 return Err(Error::field(
                     format!("cuts[{i}].at_step"),

@@ -1,0 +1,146 @@
+//! Where a curve segment meets a straight mesh edge (3.3).
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use super::roots::{RootKind, bernstein_roots};
+use super::segment::{Aabb, Segment};
+
+/// An edge parameter within this fraction of the edge's ends is taken as the end itself:
+/// the path passes through the mesh vertex, and the cutter treats it once, as a vertex.
+pub const ENDPOINT_TOLERANCE: f64 = 1e-12;
+
+/// How the path meets the edge.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum CrossingKind {
+    /// From one side of the edge's line to the other.
+    Transversal,
+    /// Touching the edge and staying on one side (a tangency; no cut across the edge).
+    Touch,
+    /// Start of a stretch where the path runs along the edge.
+    OverlapStart,
+    /// End of a stretch where the path runs along the edge.
+    OverlapEnd,
+}
+
+/// One meeting of a curve segment with a mesh edge.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Crossing {
+    /// Parameter on the curve segment, in [0, 1].
+    pub t: f64,
+    /// Parameter on the edge from its first to its second end, in [0, 1].
+    pub s: f64,
+    /// The point, evaluated on the curve at `t`.
+    pub point: Point2<f64>,
+    /// How the path meets the edge.
+    pub kind: CrossingKind,
+    /// `Some(0)` or `Some(1)` when the meeting is at the edge's first or second end (the
+    /// path passes through a mesh vertex); `s` is then exactly 0 or 1.
+    pub at_end: Option<u8>,
+}
+
+impl Segment {
+    /// Every meeting of this segment with the edge from `a` to `b`, ordered by `t`.
+    pub fn crossings(&self, a: &Point2<f64>, b: &Point2<f64>) -> Vec<Crossing> {
+        let mut out = Vec::new();
+        self.crossings_into(a, b, &mut out);
+        out
+    }
+
+    /// As [`Segment::crossings`], appending to `out` (no allocation when nothing meets).
+    pub fn crossings_into(&self, a: &Point2<f64>, b: &Point2<f64>, out: &mut Vec<Crossing>) {
+        if a == b || !self.bounding_box().overlaps(&Aabb::of(&[*a, *b])) {
+            return;
+        }
+        let (c, n) = self.line_function(a, b);
+        let c = &c[..=n];
+        if c.iter().all(|&x| x > 0.0) || c.iter().all(|&x| x < 0.0) {
+            return;
+        }
+        let d = b - a;
+        let len2 = d.norm_squared();
+        let edge_param = |p: &Point2<f64>| (p - a).dot(&d) / len2;
+        if c.iter().all(|&x| x == 0.0) {
+            // The segment lies on the edge's line (exactly: the orientations are exact).
+            self.overlap_into(a, b, &edge_param, out);
+            return;
+        }
+        for (t, root) in bernstein_roots(c) {
+            let kind = match root {
+                RootKind::Crossing => CrossingKind::Transversal,
+                RootKind::Touch => CrossingKind::Touch,
+            };
+            let point = self.point(t);
+            let s = edge_param(&point);
+            if let Some(crossing) = classify(t, s, point, kind, a, b) {
+                out.push(crossing);
+            }
+        }
+    }
+
+    /// A segment lying on the edge's line: report where the overlap starts and ends.
+    fn overlap_into(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        edge_param: &dyn Fn(&Point2<f64>) -> f64,
+        out: &mut Vec<Crossing>,
+    ) {
+        // Along a line the edge parameter is monotone in t for a straight segment; for a
+        // curve whose control points are collinear we take its two ends.
+        let (s0, s1) = (edge_param(&self.start()), edge_param(&self.end()));
+        if s0 == s1 {
+            return;
+        }
+        let t_of = |s: f64| ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+        let (lo, hi) = (s0.min(s1).max(0.0), s0.max(s1).min(1.0));
+        if lo > hi {
+            return;
+        }
+        let mut pair = [(t_of(lo), lo), (t_of(hi), hi)];
+        pair.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (k, (t, s)) in pair.into_iter().enumerate() {
+            let kind = if k == 0 {
+                CrossingKind::OverlapStart
+            } else {
+                CrossingKind::OverlapEnd
+            };
+            let point = if t == 0.0 || t == 1.0 {
+                self.point(t)
+            } else {
+                a + (b - a) * s
+            };
+            if let Some(c) = classify(t, s, point, kind, a, b) {
+                out.push(c);
+            }
+        }
+    }
+}
+
+fn classify(
+    t: f64,
+    s: f64,
+    point: Point2<f64>,
+    kind: CrossingKind,
+    a: &Point2<f64>,
+    b: &Point2<f64>,
+) -> Option<Crossing> {
+    let tol = ENDPOINT_TOLERANCE;
+    if !(s >= -tol && s <= 1.0 + tol) {
+        return None;
+    }
+    let (s, at_end, point) = if s <= tol {
+        (0.0, Some(0), *a)
+    } else if s >= 1.0 - tol {
+        (1.0, Some(1), *b)
+    } else {
+        (s, None, point)
+    };
+    Some(Crossing {
+        t,
+        s,
+        point,
+        kind,
+        at_end,
+    })
+}

@@ -1,0 +1,18 @@
+//! Cut paths (METHOD.md §1): cubic and rational Bézier segments, circles and ellipses made
+//! of exact quadratic rational arcs, polylines, the [`CutPath`] joining them; evaluation,
+//! curvature, flattening; exact crossings with straight edges; screen-space clicks.
+//!
+//! Imports only `geometry` (robust orientation) and the error type: no mesh.
+
+mod crossing;
+mod path;
+mod roots;
+mod screen;
+mod segment;
+mod shapes;
+
+pub use crossing::{Crossing, CrossingKind, ENDPOINT_TOLERANCE};
+pub use path::{CutPath, PathCrossing, PathParam, Piece};
+pub use screen::Camera;
+pub use segment::{Aabb, Segment};
+pub use shapes::{Circle, CubicBezier, Ellipse, Polyline, RationalBezier};

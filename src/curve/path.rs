@@ -1,0 +1,273 @@
+//! A cut path: segments joined end to start, open or closed.
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use super::crossing::{Crossing, CrossingKind};
+use super::segment::{Aabb, Segment};
+use super::shapes::{Circle, CubicBezier, Ellipse, Polyline, RationalBezier};
+use crate::{Error, Result};
+
+/// A join is accepted when the gap is within this fraction of the path's size; the next
+/// segment's start is then snapped onto the previous end so the join is exact.
+const JOIN_TOLERANCE: f64 = 1e-9;
+
+/// A position on a path: segment index and parameter on it. Orders along the path.
+#[derive(Copy, Clone, Debug, PartialEq, PartialOrd, Serialize, Deserialize)]
+pub struct PathParam {
+    /// Index of the segment.
+    pub segment: usize,
+    /// Parameter on it, in [0, 1].
+    pub t: f64,
+}
+
+/// A crossing of a path with a mesh edge, at a place along the path.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PathCrossing {
+    /// Where along the path.
+    pub at: PathParam,
+    /// The crossing on that segment.
+    pub crossing: Crossing,
+}
+
+/// One drawn piece of a path, as a scene or a user gives it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Piece {
+    /// A cubic Bézier.
+    Cubic(CubicBezier),
+    /// A rational Bézier of degree 2 or 3.
+    Rational(RationalBezier),
+    /// A full circle (four arcs).
+    Circle(Circle),
+    /// A full ellipse (four arcs).
+    Ellipse(Ellipse),
+    /// A polyline.
+    Polyline(Polyline),
+    /// Any segment.
+    Segment(Segment),
+}
+
+impl Piece {
+    fn segments(&self) -> Vec<Segment> {
+        match self {
+            Piece::Cubic(c) => vec![c.segment()],
+            Piece::Rational(r) => vec![r.segment()],
+            Piece::Circle(c) => c.segments(),
+            Piece::Ellipse(e) => e.segments(),
+            Piece::Polyline(p) => p.segments(),
+            Piece::Segment(s) => vec![*s],
+        }
+    }
+}
+
+/// A cut path: segments joined end to start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CutPath {
+    segments: Vec<Segment>,
+    closed: bool,
+}
+
+impl CutPath {
+    /// A path from segments joined end to start. Refused: no segment, or a segment that
+    /// does not start where the previous ended (the error names its index). The path is
+    /// closed when the last segment ends where the first starts.
+    pub fn new(mut segments: Vec<Segment>) -> Result<CutPath> {
+        if segments.is_empty() {
+            return Err(Error::field("path", "a path needs at least one segment"));
+        }
+        let bbox = segments.iter().fold(segments[0].bounding_box(), |b, s| {
+            let o = s.bounding_box();
+            Aabb {
+                min: b.min.inf(&o.min),
+                max: b.max.sup(&o.max),
+            }
+        });
+        let size = (bbox.max - bbox.min).norm();
+        let tol = JOIN_TOLERANCE * size;
+        for i in 1..segments.len() {
+            let (end, start) = (segments[i - 1].end(), segments[i].start());
+            if (end - start).norm() > tol {
+                return Err(Error::field(
+                    format!("path[{i}]"),
+                    format!(
+                        "starts at ({}, {}) but segment {} ended at ({}, {})",
+                        start.x,
+                        start.y,
+                        i - 1,
+                        end.x,
+                        end.y
+                    ),
+                ));
+            }
+            let prev_end = end;
+            segments[i] = segments[i].with_start(prev_end);
+        }
+        let first = segments[0].start();
+        let last = segments[segments.len() - 1].end();
+        let closed = (last - first).norm() <= tol;
+        if closed && segments.len() > 1 {
+            let n = segments.len() - 1;
+            segments[n] = segments[n].with_end(first);
+        }
+        Ok(CutPath { segments, closed })
+    }
+
+    /// A path from drawn pieces joined end to start; an error names the piece
+    /// (`path[i]`) and the field.
+    pub fn from_pieces(pieces: &[Piece]) -> Result<CutPath> {
+        let mut segments = Vec::new();
+        let mut first_of_piece = Vec::new();
+        for piece in pieces {
+            first_of_piece.push(segments.len());
+            segments.extend(piece.segments());
+        }
+        CutPath::new(segments).map_err(|e| match e {
+            Error::InvalidField { field, reason } if field.starts_with("path[") => {
+                let seg: usize = field[5..field.len() - 1].parse().unwrap_or(0);
+                let piece = first_of_piece.iter().rposition(|&f| f <= seg).unwrap_or(0);
+                Error::field(format!("path[{piece}]"), reason)
+            }
+            other => other,
+        })
+    }
+
+    /// A single cubic Bézier.
+    pub fn cubic(
+        p0: Point2<f64>,
+        p1: Point2<f64>,
+        p2: Point2<f64>,
+        p3: Point2<f64>,
+    ) -> Result<CutPath> {
+        CutPath::new(vec![CubicBezier::new(p0, p1, p2, p3)?.segment()])
+    }
+
+    /// A circle (closed: it punches a piece out).
+    pub fn circle(center: Point2<f64>, radius: f64) -> Result<CutPath> {
+        CutPath::new(Circle::new(center, radius)?.segments())
+    }
+
+    /// An ellipse (closed).
+    pub fn ellipse(center: Point2<f64>, radii: [f64; 2], angle: f64) -> Result<CutPath> {
+        CutPath::new(Ellipse::new(center, radii, angle)?.segments())
+    }
+
+    /// A polyline (closed if its last point is its first).
+    pub fn polyline(points: &[Point2<f64>]) -> Result<CutPath> {
+        CutPath::new(Polyline::new(points)?.segments())
+    }
+
+    /// The segments.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// Whether the path ends where it starts.
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// The point at a path parameter (`None` for a segment index out of range).
+    pub fn point(&self, at: PathParam) -> Option<Point2<f64>> {
+        self.segments
+            .get(at.segment)
+            .map(|s| s.point(at.t.clamp(0.0, 1.0)))
+    }
+
+    /// Start of the path.
+    pub fn start(&self) -> Point2<f64> {
+        self.segments[0].start()
+    }
+
+    /// End of the path.
+    pub fn end(&self) -> Point2<f64> {
+        self.segments[self.segments.len() - 1].end()
+    }
+
+    /// Bounding box of all control polygons.
+    pub fn bounding_box(&self) -> Aabb {
+        let pts: Vec<Point2<f64>> = self
+            .segments
+            .iter()
+            .flat_map(|s| s.points().to_vec())
+            .collect();
+        Aabb::of(&pts)
+    }
+
+    /// Total arc length.
+    pub fn arc_length(&self) -> f64 {
+        self.segments.iter().map(|s| s.arc_length()).sum()
+    }
+
+    /// The path flattened to a polyline within `tolerance` of it.
+    pub fn flatten(&self, tolerance: f64) -> Vec<(PathParam, Point2<f64>)> {
+        let mut out = Vec::new();
+        for (i, s) in self.segments.iter().enumerate() {
+            let pts = s.flatten(tolerance);
+            let skip = if i == 0 { 0 } else { 1 };
+            out.extend(
+                pts.into_iter()
+                    .skip(skip)
+                    .map(|(t, p)| (PathParam { segment: i, t }, p)),
+            );
+        }
+        out
+    }
+
+    /// Every meeting of the path with the edge from `a` to `b`, ordered along the path.
+    /// A meeting exactly at a join of two segments is reported once, as a touch when the
+    /// path comes back to the side it came from.
+    pub fn crossings(&self, a: &Point2<f64>, b: &Point2<f64>) -> Vec<PathCrossing> {
+        let mut out = Vec::new();
+        let mut buf = Vec::new();
+        let n = self.segments.len();
+        for (i, seg) in self.segments.iter().enumerate() {
+            buf.clear();
+            seg.crossings_into(a, b, &mut buf);
+            let has_predecessor = i > 0 || self.closed;
+            for c in buf.drain(..) {
+                if c.t == 0.0
+                    && has_predecessor
+                    && matches!(c.kind, CrossingKind::Transversal | CrossingKind::Touch)
+                {
+                    continue; // the predecessor reports it at its t = 1
+                }
+                let mut c = c;
+                if c.t == 1.0 && (i + 1 < n || self.closed) && c.kind == CrossingKind::Transversal {
+                    let next = &self.segments[(i + 1) % n];
+                    let before = seg.side_near_end(a, b);
+                    let after = next.side_near_start(a, b);
+                    if before != 0 && before == after {
+                        c.kind = CrossingKind::Touch;
+                    }
+                }
+                out.push(PathCrossing {
+                    at: PathParam { segment: i, t: c.t },
+                    crossing: c,
+                });
+            }
+        }
+        out
+    }
+}
+
+impl Segment {
+    /// Side of the line a→b the curve lies on just before its end: the sign of the first
+    /// non-zero line-function coefficient from the end.
+    fn side_near_end(&self, a: &Point2<f64>, b: &Point2<f64>) -> i8 {
+        let (c, n) = self.line_function(a, b);
+        c[..=n]
+            .iter()
+            .rev()
+            .find(|&&x| x != 0.0)
+            .map_or(0, |&x| if x > 0.0 { 1 } else { -1 })
+    }
+
+    /// Side just after its start.
+    fn side_near_start(&self, a: &Point2<f64>, b: &Point2<f64>) -> i8 {
+        let (c, n) = self.line_function(a, b);
+        c[..=n]
+            .iter()
+            .find(|&&x| x != 0.0)
+            .map_or(0, |&x| if x > 0.0 { 1 } else { -1 })
+    }
+}

@@ -1,0 +1,259 @@
+//! Real roots in [0, 1] of a polynomial of degree ≤ 3 given by its Bernstein coefficients:
+//! the crossings of a curve with a line (3.3).
+//!
+//! Isolate, then polish: the roots of the derivative split [0, 1] into intervals on which
+//! the polynomial is monotone; an interval whose ends have strictly opposite signs holds
+//! exactly one root, found by a safeguarded Illinois iteration to full precision. A
+//! critical point whose value is within rounding of zero is a double root — a tangency —
+//! reported once, as a touch. Bernstein form has no leading coefficient to vanish, so a
+//! cubic that is really a quadratic or a line needs no special case.
+
+/// How the curve meets the line at a root.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) enum RootKind {
+    /// The curve passes from one side to the other.
+    Crossing,
+    /// The curve touches the line and stays on its side (a double root).
+    Touch,
+}
+
+/// Value of the Bernstein polynomial `c` at `t` (de Casteljau: stable on [0, 1]).
+pub(crate) fn bernstein_eval(c: &[f64], t: f64) -> f64 {
+    let n = c.len() - 1;
+    let mut b = [0.0; 4];
+    b[..=n].copy_from_slice(c);
+    for r in 1..=n {
+        for i in 0..=n - r {
+            b[i] = b[i] * (1.0 - t) + b[i + 1] * t;
+        }
+    }
+    b[0]
+}
+
+/// Roots in [0, 1] of the Bernstein polynomial `c` (1 to 4 coefficients, not all zero),
+/// in increasing order.
+pub(crate) fn bernstein_roots(c: &[f64]) -> Vec<(f64, RootKind)> {
+    let n = c.len() - 1;
+    let mut out = Vec::new();
+    if n == 0 {
+        return out;
+    }
+    // Rounding bound of a de Casteljau evaluation, relative to the coefficients' size.
+    let scale: f64 = c.iter().map(|x| x.abs()).sum();
+    let zero_tol = 32.0 * f64::EPSILON * scale;
+
+    let mut breaks = vec![0.0];
+    let mut critical = vec![false];
+    for t in derivative_roots(c) {
+        if t > 0.0 && t < 1.0 && breaks.last().is_some_and(|&last| t > last) {
+            breaks.push(t);
+            critical.push(true);
+        }
+    }
+    breaks.push(1.0);
+    critical.push(false);
+    let values: Vec<f64> = breaks
+        .iter()
+        .zip(&critical)
+        .map(|(&t, &crit)| {
+            let v = bernstein_eval(c, t);
+            // A critical value within rounding of zero is a (numerically) double root.
+            if crit && v.abs() <= zero_tol { 0.0 } else { v }
+        })
+        .collect();
+
+    let sign = |v: f64| {
+        if v > 0.0 {
+            1
+        } else if v < 0.0 {
+            -1
+        } else {
+            0
+        }
+    };
+    for i in 0..breaks.len() {
+        if i > 0 && values[i - 1] * values[i] < 0.0 {
+            let root = polish(c, breaks[i - 1], breaks[i], values[i - 1], values[i]);
+            out.push((root, RootKind::Crossing));
+        }
+        if values[i] == 0.0 {
+            // The sign just before and just after, from the neighbouring break values
+            // (the polynomial is monotone in between).
+            let before = if i > 0 { sign(values[i - 1]) } else { 0 };
+            let after = if i + 1 < values.len() {
+                sign(values[i + 1])
+            } else {
+                0
+            };
+            let kind = if critical[i] && before == after && before != 0 {
+                RootKind::Touch
+            } else {
+                RootKind::Crossing
+            };
+            out.push((breaks[i], kind));
+        }
+    }
+    out
+}
+
+/// Roots of the derivative in (0, 1), unordered and possibly outside; the caller filters.
+fn derivative_roots(c: &[f64]) -> Vec<f64> {
+    let d: Vec<f64> = c.windows(2).map(|w| w[1] - w[0]).collect();
+    match d.len() {
+        1 => Vec::new(),
+        2 => {
+            if (d[0] > 0.0) != (d[1] > 0.0) && d[0] != d[1] {
+                vec![d[0] / (d[0] - d[1])]
+            } else {
+                Vec::new()
+            }
+        }
+        _ => {
+            // d0 (1-t)^2 + 2 d1 t (1-t) + d2 t^2 = a t^2 + b t + k.
+            let (a, b, k) = (d[0] - 2.0 * d[1] + d[2], 2.0 * (d[1] - d[0]), d[0]);
+            let mut r = solve_quadratic(a, b, k);
+            r.sort_by(f64::total_cmp);
+            r
+        }
+    }
+}
+
+/// Real roots of a t² + b t + k, without cancellation; a vanishing a degrades to linear.
+fn solve_quadratic(a: f64, b: f64, k: f64) -> Vec<f64> {
+    let scale = a.abs().max(b.abs()).max(k.abs());
+    if scale == 0.0 {
+        return Vec::new();
+    }
+    let (a, b, k) = (a / scale, b / scale, k / scale);
+    if a.abs() <= 1e-15 {
+        return if b != 0.0 { vec![-k / b] } else { Vec::new() };
+    }
+    let disc = b * b - 4.0 * a * k;
+    if disc < 0.0 {
+        // A tiny negative discriminant is a double root in rounding: keep the vertex.
+        return if disc > -1e-14 {
+            vec![-b / (2.0 * a)]
+        } else {
+            Vec::new()
+        };
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q == 0.0 {
+        return vec![0.0];
+    }
+    vec![q / a, k / q]
+}
+
+/// The one root in [a, b] of a polynomial monotone there with strictly opposite signs at
+/// the ends: Illinois iteration, with a bisection whenever it stops halving the bracket.
+fn polish(c: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
+    let mut side = 0i8;
+    for _ in 0..200 {
+        let width = b - a;
+        if width <= 2.0 * f64::EPSILON * a.abs().max(b.abs()) || width <= f64::MIN_POSITIVE {
+            break;
+        }
+        let mut m = (a * fb - b * fa) / (fb - fa);
+        if !(m > a && m < b) {
+            m = 0.5 * (a + b);
+        }
+        let fm = bernstein_eval(c, m);
+        if fm == 0.0 {
+            return m;
+        }
+        if (fm > 0.0) == (fa > 0.0) {
+            a = m;
+            fa = fm;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = m;
+            fb = fm;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+        // Safeguard: if the secant step kept one end fixed for long, bisect.
+        if (b - a) > 0.5 * width {
+            let mid = 0.5 * (a + b);
+            let fmid = bernstein_eval(c, mid);
+            if fmid == 0.0 {
+                return mid;
+            }
+            if (fmid > 0.0) == (fa > 0.0) {
+                a = mid;
+                fa = fmid;
+            } else {
+                b = mid;
+                fb = fmid;
+            }
+        }
+    }
+    if fa.abs() <= fb.abs() { a } else { b }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bernstein coefficients of (t - r1)(t - r2)(t - r3).
+    fn cubic_with_roots(r: [f64; 3]) -> [f64; 4] {
+        // Power form: t^3 - s1 t^2 + s2 t - s3.
+        let s1 = r[0] + r[1] + r[2];
+        let s2 = r[0] * r[1] + r[1] * r[2] + r[0] * r[2];
+        let s3 = r[0] * r[1] * r[2];
+        let p = [-s3, s2, -s1, 1.0];
+        // Power to Bernstein (degree 3): b_i = sum_{k<=i} C(i,k)/C(3,k) p_k.
+        let c3 = [1.0, 3.0, 3.0, 1.0];
+        let binom = |n: usize, k: usize| {
+            [
+                [1.0, 0.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0, 0.0],
+                [1.0, 2.0, 1.0, 0.0],
+                [1.0, 3.0, 3.0, 1.0],
+            ][n][k]
+        };
+        let mut b = [0.0; 4];
+        for (i, bi) in b.iter_mut().enumerate() {
+            for (k, pk) in p.iter().enumerate().take(i + 1) {
+                *bi += binom(i, k) / c3[k] * pk;
+            }
+        }
+        b
+    }
+
+    #[test]
+    fn a_cubic_with_three_known_roots() {
+        let roots = bernstein_roots(&cubic_with_roots([0.1, 0.45, 0.8]));
+        assert_eq!(roots.len(), 3);
+        for ((t, kind), want) in roots.iter().zip([0.1, 0.45, 0.8]) {
+            assert!((t - want).abs() < 1e-14, "{t} vs {want}");
+            assert_eq!(*kind, RootKind::Crossing);
+        }
+    }
+
+    #[test]
+    fn a_double_root_is_one_touch() {
+        let roots = bernstein_roots(&cubic_with_roots([0.3, 0.3, 2.0]));
+        assert_eq!(roots.len(), 1, "{roots:?}");
+        assert!((roots[0].0 - 0.3).abs() < 1e-7);
+        assert_eq!(roots[0].1, RootKind::Touch);
+    }
+
+    #[test]
+    fn degenerate_leading_coefficients() {
+        // A "cubic" that is a line 1 - 2t: one root at 1/2.
+        let line = [1.0, 1.0 / 3.0, -1.0 / 3.0, -1.0];
+        let roots = bernstein_roots(&line);
+        assert_eq!(roots.len(), 1);
+        assert!((roots[0].0 - 0.5).abs() < 1e-15);
+        // Roots at both ends.
+        let ends = bernstein_roots(&[0.0, 1.0, 1.0, 0.0]);
+        assert_eq!(ends.iter().map(|r| r.0).collect::<Vec<_>>(), vec![0.0, 1.0]);
+        // No root.
+        assert!(bernstein_roots(&[1.0, 2.0, 0.5, 3.0]).is_empty());
+    }
+}
