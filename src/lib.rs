@@ -28,6 +28,8 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod curve;
+pub mod cut;
+pub mod delaunay;
 mod error;
 pub mod fem;
 pub mod geometry;

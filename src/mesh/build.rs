@@ -152,6 +152,7 @@ impl Mesh {
             stars: vec![Vec::new(); positions.len()],
             seams: (0..positions.len() as u32).map(VertexId).collect(),
             origin_areas: areas,
+            grid: None,
         };
         for (i, tri) in triangles.iter().enumerate() {
             let t = TriangleId::from_index(i);

@@ -309,7 +309,7 @@ impl Mesh {
 
     /// Undo [`Mesh::add_vertex`] calls back to `len` vertices (a failed edit's cleanup);
     /// the vertices removed are isolated and in no seam ring.
-    fn truncate_isolated_vertices(&mut self, len: usize) {
+    pub(crate) fn truncate_isolated_vertices(&mut self, len: usize) {
         debug_assert!(self.stars[len..].iter().all(|s| s.is_empty()));
         self.positions.truncate(len);
         self.stars.truncate(len);

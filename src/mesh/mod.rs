@@ -17,6 +17,7 @@ mod build;
 mod check;
 mod edit;
 mod generate;
+mod grid;
 mod ids;
 mod obj;
 mod quality;
@@ -100,7 +101,7 @@ pub struct Triangle {
 /// A triangle-surface mesh in rest (material) coordinates.
 ///
 /// See the [module docs](self) for the invariants it keeps.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Mesh {
     positions: Vec<Point3<f64>>,
     uvs: Option<Vec<Point2<f64>>>,
@@ -111,6 +112,21 @@ pub struct Mesh {
     /// when it was never split), so both sides of a crack can find each other.
     seams: Vec<VertexId>,
     origin_areas: Vec<f64>,
+    /// Broad-phase index for cutting, built on first use and kept up to date by edits.
+    /// Not part of the mesh's value: equality ignores it.
+    grid: Option<Box<grid::TriangleGrid>>,
+}
+
+impl PartialEq for Mesh {
+    fn eq(&self, other: &Mesh) -> bool {
+        self.positions == other.positions
+            && self.uvs == other.uvs
+            && self.triangles == other.triangles
+            && self.edges == other.edges
+            && self.stars == other.stars
+            && self.seams == other.seams
+            && self.origin_areas == other.origin_areas
+    }
 }
 
 impl Mesh {

@@ -24,6 +24,7 @@ impl Mesh {
     /// deleted (swap-remove, with the moved edge's references fixed). `t`'s own row is
     /// left stale: the caller overwrites it with [`Mesh::attach`].
     pub(super) fn detach(&mut self, t: TriangleId) {
+        self.grid_remove(t);
         let tri = self.triangles[t.index()];
         let mut emptied = Vec::new();
         for e in tri.edges {
@@ -116,6 +117,7 @@ impl Mesh {
         for v in vertices {
             self.stars[v.index()].push(t);
         }
+        self.grid_insert(t);
     }
 
     /// Set or clear the crack flag of an edge (the cutter marks incision edges).

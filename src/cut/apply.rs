@@ -1,0 +1,437 @@
+//! Triangulate every crossed triangle in its own rest-space frame, create the new
+//! vertices, replace the triangles (index replacement) and mark the incision's edges.
+
+use std::collections::{BTreeSet, HashMap};
+
+use nalgebra::{Point2, Point3};
+
+use super::locate::Place;
+use super::plan::{Plan, path_intersection};
+use super::report::{NewVertex, VertexSource};
+use crate::curve::CutPath;
+use crate::delaunay::{TriangleInput, triangulate};
+use crate::geometry::orient2d;
+use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// What applying the plan did.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Applied {
+    /// The replaced triangles (their slots now hold their first child).
+    pub replaced: Vec<TriangleId>,
+    /// Endpoints of the incision's edges.
+    pub crack_vertices: Vec<VertexId>,
+    /// Number of edges marked as incision.
+    pub crack_edges: usize,
+    /// Where each created vertex came from.
+    pub sources: Vec<NewVertex>,
+    /// Vertex count before the cut.
+    pub vertices_before: usize,
+    /// Triangle count before the cut.
+    pub triangles_before: usize,
+}
+
+/// One triangle's triangulation, in plan point indices.
+struct Retriangulated {
+    triangle: TriangleId,
+    children: Vec<[usize; 3]>,
+    incision: Vec<(usize, usize)>,
+}
+
+/// A triangle's rest-space frame: an isometry of its plane onto 2D, counter-clockwise.
+fn frame(corners: &[Point3<f64>; 3]) -> [Point2<f64>; 3] {
+    let e1 = corners[1] - corners[0];
+    let e2 = corners[2] - corners[0];
+    let u = e1.normalize();
+    let n = e1.cross(&e2);
+    let w = n.cross(&e1).normalize();
+    [
+        Point2::origin(),
+        Point2::new(e1.norm(), 0.0),
+        Point2::new(e2.dot(&u), e2.dot(&w)),
+    ]
+}
+
+fn combine(c: &[Point2<f64>; 3], b: &[f64; 3]) -> Point2<f64> {
+    Point2::from(c[0].coords * b[0] + c[1].coords * b[1] + c[2].coords * b[2])
+}
+
+/// The places of all points a cut creates or uses, with an index of the existing
+/// vertices among them.
+struct Places {
+    list: Vec<Place>,
+    of_vertex: HashMap<VertexId, usize>,
+}
+
+impl Places {
+    fn vertex(&mut self, v: VertexId) -> usize {
+        *self.of_vertex.entry(v).or_insert_with(|| {
+            self.list.push(Place::Vertex(v));
+            self.list.len() - 1
+        })
+    }
+
+    fn push(&mut self, place: Place) -> usize {
+        self.list.push(place);
+        self.list.len() - 1
+    }
+}
+
+pub(super) fn apply(mesh: &mut Mesh, plan: &Plan, paths: &[CutPath]) -> Result<Applied> {
+    let mut places = Places {
+        list: plan.points.iter().map(|p| p.place).collect(),
+        of_vertex: HashMap::new(),
+    };
+    for (i, p) in places.list.iter().enumerate() {
+        if let Place::Vertex(v) = *p {
+            places.of_vertex.insert(v, i);
+        }
+    }
+    let mut touched: BTreeSet<TriangleId> = plan.work.keys().copied().collect();
+    for e in plan.edge_points.keys() {
+        let (a, b) = mesh.edge(*e).triangles();
+        touched.insert(a);
+        touched.extend(b);
+    }
+    let mut jobs = Vec::with_capacity(touched.len());
+    for &t in &touched {
+        jobs.push(retriangulate(mesh, plan, paths, t, &mut places)?);
+    }
+    // Create the new vertices: rest position and texture coordinate interpolated from
+    // the element they lie in.
+    let vertices_before = mesh.vertex_count();
+    let triangles_before = mesh.triangle_count();
+    let mut vertex_of = Vec::with_capacity(places.list.len());
+    let mut sources = Vec::new();
+    for place in &places.list {
+        let made = match *place {
+            Place::Vertex(v) => Ok(v),
+            Place::Edge { edge, s } => {
+                let [a, b] = mesh.edge(edge).vertices;
+                sources.push(VertexSource::OnEdge { a, b, s });
+                let pos = mesh.position(a) + (mesh.position(b) - mesh.position(a)) * s;
+                let uv = mesh
+                    .uvs()
+                    .map(|u| u[a.index()] + (u[b.index()] - u[a.index()]) * s);
+                mesh.add_vertex(pos, uv)
+            }
+            Place::Inside { triangle, bary } => {
+                let v = mesh.triangle(triangle).vertices;
+                sources.push(VertexSource::Inside { corners: v, bary });
+                let p = v.map(|x| mesh.position(x).coords);
+                let pos = Point3::from(p[0] * bary[0] + p[1] * bary[1] + p[2] * bary[2]);
+                let uv = mesh.uvs().map(|u| {
+                    let q = v.map(|x| u[x.index()].coords);
+                    Point2::from(q[0] * bary[0] + q[1] * bary[1] + q[2] * bary[2])
+                });
+                mesh.add_vertex(pos, uv)
+            }
+        };
+        match made {
+            Ok(v) => vertex_of.push(v),
+            Err(e) => {
+                mesh.truncate_isolated_vertices(vertices_before);
+                return Err(e);
+            }
+        }
+    }
+    let replacements: Vec<(TriangleId, Vec<[VertexId; 3]>)> = jobs
+        .iter()
+        .map(|j| {
+            (
+                j.triangle,
+                j.children.iter().map(|c| c.map(|i| vertex_of[i])).collect(),
+            )
+        })
+        .collect();
+    // The incision as vertex pairs; edges along an existing edge are read before the
+    // replacement renumbers edges.
+    let mut crack_pairs: Vec<(VertexId, VertexId)> = jobs
+        .iter()
+        .flat_map(|j| {
+            j.incision
+                .iter()
+                .map(|&(a, b)| (vertex_of[a], vertex_of[b]))
+        })
+        .collect();
+    for &(e, a, b) in &plan.along {
+        crack_pairs.extend(along_chain(mesh, plan, e, a, b, &vertex_of));
+    }
+    if let Err(e) = mesh.replace_triangles(&replacements) {
+        mesh.truncate_isolated_vertices(vertices_before);
+        return Err(e);
+    }
+    let mut crack_vertices = Vec::new();
+    let mut crack_edges = 0;
+    for (a, b) in crack_pairs {
+        if let Some(e) = mesh.edge_between(a, b) {
+            crack_edges += 1;
+            mesh.set_crack(e, true);
+            crack_vertices.push(a);
+            crack_vertices.push(b);
+        }
+    }
+    crack_vertices.sort_unstable();
+    crack_vertices.dedup();
+    let sources = vertex_of
+        .iter()
+        .filter(|v| v.index() >= vertices_before)
+        .zip(sources)
+        .map(|(&id, source)| NewVertex { id, source })
+        .collect();
+    Ok(Applied {
+        replaced: jobs.iter().map(|j| j.triangle).collect(),
+        crack_vertices,
+        crack_edges,
+        sources,
+        vertices_before,
+        triangles_before,
+    })
+}
+
+/// The sub-edges of edge `e` between plan points `a` and `b` (both on it), as vertex pairs.
+fn along_chain(
+    mesh: &Mesh,
+    plan: &Plan,
+    e: EdgeId,
+    a: usize,
+    b: usize,
+    vertex_of: &[VertexId],
+) -> Vec<(VertexId, VertexId)> {
+    let [v0, v1] = mesh.edge(e).vertices;
+    let s_of = |i: usize| match plan.points[i].place {
+        Place::Vertex(v) if v == v0 => 0.0,
+        Place::Vertex(_) => 1.0,
+        Place::Edge { s, .. } => s,
+        Place::Inside { .. } => 0.0,
+    };
+    let mut chain: Vec<(f64, VertexId)> = vec![(0.0, v0), (1.0, v1)];
+    if let Some(list) = plan.edge_points.get(&e) {
+        chain.extend(list.iter().map(|&i| (s_of(i), vertex_of[i])));
+    }
+    chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (lo, hi) = (s_of(a).min(s_of(b)), s_of(a).max(s_of(b)));
+    let inside: Vec<VertexId> = chain
+        .iter()
+        .filter(|(s, _)| *s >= lo && *s <= hi)
+        .map(|c| c.1)
+        .collect();
+    inside.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
+/// Build and triangulate one crossed triangle's point set in its rest-space frame.
+fn retriangulate(
+    mesh: &Mesh,
+    plan: &Plan,
+    paths: &[CutPath],
+    t: TriangleId,
+    places: &mut Places,
+) -> Result<Retriangulated> {
+    let tri = *mesh.triangle(t);
+    let corners3 = mesh.corners(t);
+    let frame = frame(&corners3);
+    let mut input = TriangleInput {
+        points: frame.to_vec(),
+        ..Default::default()
+    };
+    // Plan point index of each local point.
+    let mut global: Vec<usize> = Vec::new();
+    let corner_of = |v: VertexId| tri.vertices.iter().position(|&c| c == v);
+    for k in 0..3 {
+        let e = tri.edges[k];
+        let forward = mesh.edge(e).vertices[0] == tri.vertices[k];
+        if let Some(list) = plan.edge_points.get(&e) {
+            let mut side: Vec<(f64, usize)> = list
+                .iter()
+                .map(|&i| match plan.points[i].place {
+                    Place::Edge { s, .. } => (if forward { s } else { 1.0 - s }, i),
+                    _ => (0.5, i),
+                })
+                .collect();
+            side.sort_by(|x, y| x.0.total_cmp(&y.0));
+            for (u, i) in side {
+                let local = input.points.len();
+                input
+                    .points
+                    .push(frame[k] + (frame[(k + 1) % 3] - frame[k]) * u);
+                input.sides[k].push(local);
+                global.push(i);
+            }
+        }
+    }
+    let work = plan.work.get(&t);
+    if let Some(w) = work {
+        for &i in &w.interior {
+            let Place::Inside { bary, .. } = plan.points[i].place else {
+                continue;
+            };
+            input.points.push(combine(&frame, &bary));
+            global.push(i);
+        }
+    }
+    let local_of = |i: usize, global: &[usize]| -> Option<usize> {
+        match plan.points.get(i).map(|p| p.place) {
+            Some(Place::Vertex(v)) => corner_of(v),
+            _ => global.iter().position(|&g| g == i).map(|k| k + 3),
+        }
+    };
+    let mut constraints = Vec::new();
+    if let Some(w) = work {
+        for &(a, b) in &w.constraints {
+            let (Some(la), Some(lb)) = (local_of(a, &global), local_of(b, &global)) else {
+                return Err(Error::edit(
+                    format!("triangle {t}"),
+                    "an incision segment ends outside it",
+                ));
+            };
+            let chord = plan
+                .chords
+                .iter()
+                .find(|c| c.from == a && c.to == b)
+                .map(|c| Stretch {
+                    path: c.path,
+                    g: (c.g0, c.g1),
+                });
+            constraints.push(Constraint {
+                ends: (la, lb),
+                stretch: chord,
+            });
+        }
+    }
+    let material = tri.vertices.map(|v| mesh.position(v).xy());
+    split_crossing_constraints(
+        &mut input,
+        &mut constraints,
+        &mut global,
+        places,
+        t,
+        paths,
+        &material,
+    )?;
+    let constraints: Vec<(usize, usize)> = constraints.iter().map(|c| c.ends).collect();
+    input.constraints = constraints;
+    let result = triangulate(&input).map_err(|e| match e {
+        Error::InvalidEdit { reason, .. } => Error::edit(format!("triangle {t}"), reason),
+        other => other,
+    })?;
+    // Corners map to their vertex through a point of their own, made on demand.
+    let corner_points = tri.vertices.map(|v| places.vertex(v));
+    let map = |l: usize| {
+        if l < 3 {
+            corner_points[l]
+        } else {
+            global[l - 3]
+        }
+    };
+    Ok(Retriangulated {
+        triangle: t,
+        children: result.triangles.iter().map(|c| c.map(map)).collect(),
+        incision: result
+            .constraint_edges
+            .iter()
+            .map(|&(a, b)| (map(a), map(b)))
+            .collect(),
+    })
+}
+
+/// The stretch of a path a straight incision segment stands for.
+#[derive(Copy, Clone, Debug)]
+struct Stretch {
+    path: usize,
+    g: (f64, f64),
+}
+
+/// An incision segment in local indices.
+#[derive(Copy, Clone, Debug)]
+struct Constraint {
+    ends: (usize, usize),
+    stretch: Option<Stretch>,
+}
+
+/// Where two incision segments cross inside the triangle (a path crossing itself, or two
+/// cuts crossing), add the crossing point and split both segments there. The point is
+/// where the paths themselves cross (Newton from the chords' crossing), so it lies on both.
+#[allow(clippy::too_many_arguments)]
+fn split_crossing_constraints(
+    input: &mut TriangleInput,
+    constraints: &mut Vec<Constraint>,
+    global: &mut Vec<usize>,
+    places: &mut Places,
+    t: TriangleId,
+    paths: &[CutPath],
+    material: &[Point2<f64>; 3],
+) -> Result<()> {
+    let p = |input: &TriangleInput, i: usize| input.points[i];
+    for _round in 0..10_000 {
+        let mut found = None;
+        'search: for i in 0..constraints.len() {
+            for j in i + 1..constraints.len() {
+                let ((a, b), (c, d)) = (constraints[i].ends, constraints[j].ends);
+                if a == c || a == d || b == c || b == d {
+                    continue;
+                }
+                let (pa, pb, pc, pd) = (p(input, a), p(input, b), p(input, c), p(input, d));
+                let o1 = orient2d(&pa, &pb, &pc);
+                let o2 = orient2d(&pa, &pb, &pd);
+                let o3 = orient2d(&pc, &pd, &pa);
+                let o4 = orient2d(&pc, &pd, &pb);
+                if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+                    let s1 = o3 / (o3 - o4);
+                    let s2 = o1 / (o1 - o2);
+                    found = Some((i, j, s1, s2, pa + (pb - pa) * s1));
+                    break 'search;
+                }
+            }
+        }
+        let Some((i, j, s1, s2, x)) = found else {
+            return Ok(());
+        };
+        let local_frame = [input.points[0], input.points[1], input.points[2]];
+        let mut bary = super::locate::barycentric(&local_frame, &x);
+        let (ci, cj) = (constraints[i], constraints[j]);
+        let split = |s: f64, st: Option<Stretch>| st.map(|st| (st, st.g.0 + (st.g.1 - st.g.0) * s));
+        if let (Some((st1, g1)), Some((st2, g2))) = (split(s1, ci.stretch), split(s2, cj.stretch))
+            && let Some(q) =
+                path_intersection(&paths[st1.path], st1.g, &paths[st2.path], st2.g, (g1, g2))
+        {
+            let b = super::locate::barycentric(material, &q);
+            if b.iter().all(|&x| x > 1e-9) {
+                bary = b;
+            }
+        }
+        let x = combine(&local_frame, &bary);
+        let local = input.points.len();
+        input.points.push(x);
+        global.push(places.push(Place::Inside { triangle: t, bary }));
+        let ((a, b), (c, d)) = (ci.ends, cj.ends);
+        let part = |st: Option<Stretch>, s: f64, first: bool| {
+            st.map(|st| {
+                let m = st.g.0 + (st.g.1 - st.g.0) * s;
+                Stretch {
+                    path: st.path,
+                    g: if first { (st.g.0, m) } else { (m, st.g.1) },
+                }
+            })
+        };
+        constraints[i] = Constraint {
+            ends: (a, local),
+            stretch: part(ci.stretch, s1, true),
+        };
+        constraints[j] = Constraint {
+            ends: (c, local),
+            stretch: part(cj.stretch, s2, true),
+        };
+        constraints.push(Constraint {
+            ends: (local, b),
+            stretch: part(ci.stretch, s1, false),
+        });
+        constraints.push(Constraint {
+            ends: (local, d),
+            stretch: part(cj.stretch, s2, false),
+        });
+    }
+    Err(Error::edit(
+        format!("triangle {t}"),
+        "too many crossing incision segments",
+    ))
+}

@@ -1,0 +1,182 @@
+//! Locate: the broad phase over triangles near the path, then every exact crossing of
+//! the path with their edges, and the path's tips inside triangles.
+
+use nalgebra::Point2;
+
+use crate::curve::{CrossingKind, CutPath};
+use crate::geometry::orient2d;
+use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// Where on the mesh a point of the incision lies.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(super) enum Place {
+    /// At an existing vertex.
+    Vertex(VertexId),
+    /// On an edge, at parameter `s` from its first vertex (strictly inside).
+    Edge { edge: EdgeId, s: f64 },
+    /// Strictly inside a triangle, with barycentric coordinates in its vertex order.
+    Inside {
+        triangle: TriangleId,
+        bary: [f64; 3],
+    },
+}
+
+/// One event along a path: the path meets the mesh at `place`.
+#[derive(Copy, Clone, Debug)]
+pub(super) struct Event {
+    /// Global path parameter: segment index plus the parameter on it.
+    pub g: f64,
+    /// Where.
+    pub place: Place,
+    /// Its position in material space.
+    pub point: Point2<f64>,
+}
+
+/// Events of each path, ordered along it.
+pub(super) type Events = Vec<Vec<Event>>;
+
+/// Material-space (rest x, y) position of a vertex.
+pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
+    mesh.position(v).xy()
+}
+
+pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath]) -> Result<Events> {
+    let edges = candidate_edges(mesh, paths);
+    let mut events: Events = vec![Vec::new(); paths.len()];
+    for &e in &edges {
+        let edge = *mesh.edge(e);
+        let [a, b] = edge.vertices;
+        let (pa, pb) = (xy(mesh, a), xy(mesh, b));
+        for (j, path) in paths.iter().enumerate() {
+            for c in path.crossings(&pa, &pb) {
+                let kind = c.crossing.kind;
+                if kind == CrossingKind::Touch {
+                    continue;
+                }
+                let place = match c.crossing.at_end {
+                    Some(0) => Place::Vertex(a),
+                    Some(_) => Place::Vertex(b),
+                    None => Place::Edge {
+                        edge: e,
+                        s: c.crossing.s,
+                    },
+                };
+                // Overlap ends are events like crossings: the plan sees that the piece
+                // between two of them runs along their common edge.
+                events[j].push(Event {
+                    g: c.at.segment as f64 + c.at.t,
+                    place,
+                    point: c.crossing.point,
+                });
+            }
+        }
+    }
+    for (j, path) in paths.iter().enumerate() {
+        let list = &mut events[j];
+        list.sort_by(|x, y| x.g.total_cmp(&y.g));
+        list.dedup_by(|later, earlier| later.place == earlier.place);
+        let last_g = path.segments().len() as f64;
+        let tips: Vec<(f64, Point2<f64>)> = if path.is_closed() {
+            if list.is_empty() {
+                vec![(0.0, path.start())]
+            } else {
+                Vec::new()
+            }
+        } else {
+            vec![(0.0, path.start()), (last_g, path.end())]
+        };
+        for (g, point) in tips {
+            if list.iter().any(|ev| ev.g == g) {
+                continue;
+            }
+            if let Some((triangle, bary)) = locate_point(mesh, point) {
+                let event = Event {
+                    g,
+                    place: Place::Inside { triangle, bary },
+                    point,
+                };
+                if g == 0.0 {
+                    list.insert(0, event);
+                } else {
+                    list.push(event);
+                }
+            }
+        }
+        for ev in list.iter() {
+            if !ev.point.x.is_finite() || !ev.point.y.is_finite() {
+                return Err(Error::field("path", "a crossing is not finite"));
+            }
+        }
+    }
+    Ok(events)
+}
+
+/// The edges of the triangles in every grid cell the path's flattening passes through.
+fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
+    let grid = mesh.broad_phase();
+    let tol = 0.25 * grid.cell_size();
+    let mut cells = Vec::new();
+    for path in paths {
+        let flat = path.flatten(tol);
+        for w in flat.windows(2) {
+            let (p, q) = (w[0].1, w[1].1);
+            let pad = nalgebra::Vector2::new(tol, tol) * 1.01;
+            cells.extend(grid.cells_in(p.inf(&q) - pad, p.sup(&q) + pad));
+        }
+    }
+    cells.sort_unstable();
+    cells.dedup();
+    let mut triangles: Vec<TriangleId> = cells
+        .iter()
+        .flat_map(|&c| grid.cell(c).iter().copied())
+        .collect();
+    triangles.sort_unstable();
+    triangles.dedup();
+    let mut edges: Vec<EdgeId> = triangles
+        .iter()
+        .flat_map(|&t| mesh.triangle(t).edges)
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
+}
+
+/// The triangle holding `p` in material space and its barycentric coordinates, if any.
+/// Exact orientation tests decide containment.
+pub(super) fn locate_point(mesh: &mut Mesh, p: Point2<f64>) -> Option<(TriangleId, [f64; 3])> {
+    let grid = mesh.broad_phase();
+    let cell: Vec<usize> = grid.cells_in(p, p).collect();
+    let candidates: Vec<TriangleId> = cell
+        .iter()
+        .flat_map(|&c| grid.cell(c).iter().copied())
+        .collect();
+    let mut best: Option<(TriangleId, [f64; 3])> = None;
+    for t in candidates {
+        let c = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
+        let o = [
+            orient2d(&c[1], &c[2], &p),
+            orient2d(&c[2], &c[0], &p),
+            orient2d(&c[0], &c[1], &p),
+        ];
+        if o.iter().all(|&x| x >= 0.0) {
+            let bary = barycentric(&c, &p);
+            if best.is_none_or(|(_, b)| min3(&bary) > min3(&b)) {
+                best = Some((t, bary));
+            }
+        }
+    }
+    best
+}
+
+fn min3(b: &[f64; 3]) -> f64 {
+    b[0].min(b[1]).min(b[2])
+}
+
+/// Barycentric coordinates of `p` in triangle `c` (counter-clockwise), summing to one.
+pub(super) fn barycentric(c: &[Point2<f64>; 3], p: &Point2<f64>) -> [f64; 3] {
+    let total = orient2d(&c[0], &c[1], &c[2]);
+    let b0 = orient2d(&c[1], &c[2], p) / total;
+    let b1 = orient2d(&c[2], &c[0], p) / total;
+    [b0, b1, 1.0 - b0 - b1]
+}

@@ -1,0 +1,111 @@
+//! The cut (METHOD.md §1-2, DESIGN.md's data flow): locate the path's crossings with the
+//! mesh, plan each crossed triangle's points and incision segments, re-triangulate each by
+//! the conditional Delaunay triangulation, and separate the two sides of the crack.
+//!
+//! Uses the mesh's public edits and crate-internal broad phase; the curve module for the
+//! path; the delaunay module per triangle. Knows nothing of FEM or the simulation: what
+//! changed is reported in a [`MeshDelta`].
+
+mod apply;
+mod locate;
+mod plan;
+mod report;
+mod separate;
+
+pub use report::{CutPhaseTimes, CutReport, MeshDelta, NewVertex, VertexSource};
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::Result;
+use crate::curve::CutPath;
+use crate::mesh::Mesh;
+
+/// How a cut is made.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CutOptions {
+    /// Largest distance, in material units, allowed between the path and the crack's
+    /// straight edges inside a triangle; `None` takes 5% of the mesh's mean edge length
+    /// (measured when the mesh was first cut).
+    pub chordal_tolerance: Option<f64>,
+    /// The thesis's curvature-point rule (3.1.2): where the chord between a triangle's two
+    /// crossings is longer than the segment between the crossed edges' midpoints, add the
+    /// path's point of largest curvature inside the triangle.
+    pub curvature_points: bool,
+}
+
+impl Default for CutOptions {
+    fn default() -> Self {
+        CutOptions {
+            chordal_tolerance: None,
+            curvature_points: true,
+        }
+    }
+}
+
+impl CutOptions {
+    fn validate(&self) -> Result<()> {
+        if let Some(t) = self.chordal_tolerance
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(crate::Error::field(
+                "chordal_tolerance",
+                format!("must be positive and finite, got {t}"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Mesh {
+    /// Cut the mesh along `path`, given in material coordinates (the rest (x, y)).
+    ///
+    /// Every triangle the path crosses is re-triangulated with the incision as constraint
+    /// segments and the crack is opened: its vertices are duplicated, each side keeping its
+    /// own copy. A path that misses the sheet changes nothing (`changed` is false). On
+    /// error the mesh is left exactly as it was.
+    pub fn cut(&mut self, path: &CutPath, options: &CutOptions) -> Result<CutReport> {
+        self.cut_all(std::slice::from_ref(path), options)
+    }
+
+    /// Cut along several paths at once; where they cross, inside a triangle or on an edge,
+    /// the crack branches there.
+    pub fn cut_all(&mut self, paths: &[CutPath], options: &CutOptions) -> Result<CutReport> {
+        options.validate()?;
+        let start = Instant::now();
+        // The broad phase's cells are twice the mean edge length at build time: a cheap,
+        // stable measure of the local edge length.
+        let cell = self.broad_phase().cell_size();
+        let tolerance = options.chordal_tolerance.unwrap_or(0.025 * cell);
+        let events = locate::locate(self, paths)?;
+        let located = start.elapsed();
+        let plan = plan::plan(self, paths, &events, tolerance, options.curvature_points)?;
+        let applied = apply::apply(self, &plan, paths)?;
+        let triangulated = start.elapsed();
+        let splits = separate::separate(self, &applied.crack_vertices);
+        let total = start.elapsed();
+        Ok(report::build(
+            self,
+            paths,
+            &plan,
+            applied,
+            splits,
+            [located, triangulated, total],
+        ))
+    }
+
+    /// Mean edge length in rest space (0 for a mesh without edges).
+    pub fn mean_edge_length(&self) -> f64 {
+        if self.edge_count() == 0 {
+            return 0.0;
+        }
+        let p = self.positions();
+        self.edges()
+            .iter()
+            .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
+            .sum::<f64>()
+            / self.edge_count() as f64
+    }
+}

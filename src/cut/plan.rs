@@ -1,0 +1,370 @@
+//! Plan: from the events along each path to, for every crossed triangle, its new points
+//! and incision segments (the Dynamic Edge Map's chains, 3.6.4, fall out of the events'
+//! order along the path).
+
+use std::collections::{BTreeMap, HashMap};
+
+use nalgebra::Point2;
+
+use super::locate::{Events, Place, barycentric, xy};
+use crate::curve::CutPath;
+use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// A point of the incision.
+#[derive(Copy, Clone, Debug)]
+pub(super) struct PlanPoint {
+    pub place: Place,
+    pub point: Point2<f64>,
+}
+
+/// What one crossed triangle receives.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Work {
+    /// Plan points strictly inside it.
+    pub interior: Vec<usize>,
+    /// Incision segments between plan points.
+    pub constraints: Vec<(usize, usize)>,
+}
+
+/// A straight piece of the crack and the stretch of path it stands for.
+#[derive(Copy, Clone, Debug)]
+pub(super) struct Chord {
+    pub from: usize,
+    pub to: usize,
+    pub path: usize,
+    pub g0: f64,
+    pub g1: f64,
+}
+
+/// The whole plan of a cut.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Plan {
+    pub points: Vec<PlanPoint>,
+    pub edge_points: HashMap<EdgeId, Vec<usize>>,
+    pub work: BTreeMap<TriangleId, Work>,
+    /// Incisions running along an existing edge between two plan points on it.
+    pub along: Vec<(EdgeId, usize, usize)>,
+    pub chords: Vec<Chord>,
+}
+
+/// The point at global parameter `g` (segment index plus parameter), wrapping for closed
+/// paths.
+pub(super) fn point_at(path: &CutPath, g: f64) -> Point2<f64> {
+    let n = path.segments().len();
+    let g = if g > n as f64 { g - n as f64 } else { g };
+    let seg = (g.floor() as usize).min(n - 1);
+    path.segments()[seg].point((g - seg as f64).clamp(0.0, 1.0))
+}
+
+/// The derivative of the path's point with respect to the global parameter.
+pub(super) fn derivative_at(path: &CutPath, g: f64) -> nalgebra::Vector2<f64> {
+    let n = path.segments().len();
+    let g = if g > n as f64 { g - n as f64 } else { g };
+    let seg = (g.floor() as usize).min(n - 1);
+    path.segments()[seg].derivative((g - seg as f64).clamp(0.0, 1.0))
+}
+
+/// Where two stretches of path cross, refined by Newton's method from a first guess
+/// `(g1, g2)`; `None` when it does not converge inside both stretches.
+pub(super) fn path_intersection(
+    p1: &CutPath,
+    r1: (f64, f64),
+    p2: &CutPath,
+    r2: (f64, f64),
+    guess: (f64, f64),
+) -> Option<Point2<f64>> {
+    let (mut g1, mut g2) = guess;
+    for _ in 0..30 {
+        let f = point_at(p1, g1) - point_at(p2, g2);
+        let (d1, d2) = (derivative_at(p1, g1), derivative_at(p2, g2));
+        // Solve [d1, -d2] (dg1, dg2) = -f.
+        let det = -d1.x * d2.y + d2.x * d1.y;
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let dg1 = (-f.x * -d2.y - -d2.x * -f.y) / det;
+        let dg2 = (d1.x * -f.y - -f.x * d1.y) / det;
+        g1 += dg1;
+        g2 += dg2;
+        if !(g1 >= r1.0.min(r1.1)
+            && g1 <= r1.0.max(r1.1)
+            && g2 >= r2.0.min(r2.1)
+            && g2 <= r2.0.max(r2.1))
+        {
+            return None;
+        }
+        if dg1.abs() < 1e-15 && dg2.abs() < 1e-15 {
+            break;
+        }
+    }
+    let (a, b) = (point_at(p1, g1), point_at(p2, g2));
+    ((a - b).norm() <= 1e-13 * (1.0 + a.coords.norm())).then_some(a)
+}
+
+struct Planner<'a> {
+    mesh: &'a Mesh,
+    plan: Plan,
+    vertex_points: HashMap<VertexId, usize>,
+    edge_keys: HashMap<(EdgeId, u64), usize>,
+}
+
+impl Planner<'_> {
+    fn point(&mut self, place: Place, point: Point2<f64>) -> usize {
+        let existing = match place {
+            Place::Vertex(v) => self.vertex_points.get(&v).copied(),
+            Place::Edge { edge, s } => self.edge_keys.get(&(edge, s.to_bits())).copied(),
+            Place::Inside { .. } => None,
+        };
+        if let Some(i) = existing {
+            return i;
+        }
+        let i = self.plan.points.len();
+        self.plan.points.push(PlanPoint { place, point });
+        match place {
+            Place::Vertex(v) => {
+                self.vertex_points.insert(v, i);
+            }
+            Place::Edge { edge, s } => {
+                self.edge_keys.insert((edge, s.to_bits()), i);
+                self.plan.edge_points.entry(edge).or_default().push(i);
+            }
+            Place::Inside { triangle, .. } => {
+                self.plan.work.entry(triangle).or_default().interior.push(i)
+            }
+        }
+        i
+    }
+
+    fn candidates(&self, place: Place) -> Vec<TriangleId> {
+        match place {
+            Place::Vertex(v) => self.mesh.triangles_around(v).to_vec(),
+            Place::Edge { edge, .. } => {
+                let (a, b) = self.mesh.edge(edge).triangles();
+                std::iter::once(a).chain(b).collect()
+            }
+            Place::Inside { triangle, .. } => vec![triangle],
+        }
+    }
+
+    /// The mesh edge both places lie on, if any.
+    fn shared_edge(&self, a: Place, b: Place) -> Option<EdgeId> {
+        let on = |p: Place, e: EdgeId| match p {
+            Place::Vertex(v) => self.mesh.edge(e).vertices.contains(&v),
+            Place::Edge { edge, .. } => edge == e,
+            Place::Inside { .. } => false,
+        };
+        let options: Vec<EdgeId> = match (a, b) {
+            (Place::Edge { edge, .. }, _) | (_, Place::Edge { edge, .. }) => vec![edge],
+            (Place::Vertex(u), Place::Vertex(v)) => {
+                self.mesh.edge_between(u, v).into_iter().collect()
+            }
+            _ => Vec::new(),
+        };
+        options.into_iter().find(|&e| on(a, e) && on(b, e))
+    }
+}
+
+pub(super) fn plan(
+    mesh: &Mesh,
+    paths: &[CutPath],
+    events: &Events,
+    tol: f64,
+    curvature_rule: bool,
+) -> Result<Plan> {
+    let mut p = Planner {
+        mesh,
+        plan: Plan::default(),
+        vertex_points: HashMap::new(),
+        edge_keys: HashMap::new(),
+    };
+    for (j, path) in paths.iter().enumerate() {
+        let evs = &events[j];
+        if evs.is_empty() {
+            continue;
+        }
+        let n = path.segments().len() as f64;
+        let ids: Vec<usize> = evs.iter().map(|e| p.point(e.place, e.point)).collect();
+        let count = if path.is_closed() {
+            evs.len()
+        } else {
+            evs.len() - 1
+        };
+        for k in 0..count {
+            let (a, b) = (&evs[k], &evs[(k + 1) % evs.len()]);
+            let (ga, mut gb) = (a.g, b.g);
+            if gb <= ga {
+                gb += n; // the closing piece of a closed path wraps past its start
+            }
+            let mid = point_at(path, 0.5 * (ga + gb));
+            if let Some(e) = p.shared_edge(a.place, b.place) {
+                let [u, v] = mesh.edge(e).vertices.map(|v| xy(mesh, v));
+                let d = v - u;
+                let off = (d.x * (mid.y - u.y) - d.y * (mid.x - u.x)).abs() / d.norm();
+                if off <= 1e-9 * d.norm() {
+                    p.plan.along.push((e, ids[k], ids[(k + 1) % evs.len()]));
+                    p.plan.chords.push(Chord {
+                        from: ids[k],
+                        to: ids[(k + 1) % evs.len()],
+                        path: j,
+                        g0: ga,
+                        g1: gb,
+                    });
+                    continue;
+                }
+            }
+            let cb = p.candidates(b.place);
+            let common: Vec<TriangleId> = p
+                .candidates(a.place)
+                .into_iter()
+                .filter(|t| cb.contains(t))
+                .collect();
+            let mut best: Option<(TriangleId, f64)> = None;
+            for t in common {
+                let c = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
+                let m = barycentric(&c, &mid);
+                let score = m[0].min(m[1]).min(m[2]);
+                if best.is_none_or(|(_, s)| score > s) {
+                    best = Some((t, score));
+                }
+            }
+            let Some((t, score)) = best else { continue };
+            if score < -1e-9 {
+                continue; // this stretch of the path runs outside the sheet
+            }
+            let corners = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
+            let inner = interior_params(
+                path,
+                ga,
+                gb,
+                tol,
+                curvature_rule && is_crossing_pair(a.place, b.place),
+                &corners,
+            );
+            let mut chain = vec![(ids[k], ga)];
+            for g in inner {
+                let q = point_at(path, g);
+                let bary = barycentric(&corners, &q);
+                if bary.iter().any(|&x| x < 1e-9) {
+                    continue; // too near the triangle's boundary to be a separate point
+                }
+                let i = p.point(Place::Inside { triangle: t, bary }, q);
+                chain.push((i, g));
+            }
+            chain.push((ids[(k + 1) % evs.len()], gb));
+            let work = p.plan.work.entry(t).or_default();
+            for w in chain.windows(2) {
+                if w[0].0 != w[1].0 {
+                    work.constraints.push((w[0].0, w[1].0));
+                    p.plan.chords.push(Chord {
+                        from: w[0].0,
+                        to: w[1].0,
+                        path: j,
+                        g0: w[0].1,
+                        g1: w[1].1,
+                    });
+                }
+            }
+        }
+    }
+    for list in p.plan.edge_points.values_mut() {
+        list.sort_by(|&x, &y| {
+            let s = |i: usize| match p.plan.points[i].place {
+                Place::Edge { s, .. } => s,
+                _ => 0.0,
+            };
+            s(x).total_cmp(&s(y))
+        });
+    }
+    if p.plan.points.len() > 4_000_000 {
+        return Err(Error::field(
+            "path",
+            "the cut would create more than 4 million points",
+        ));
+    }
+    Ok(p.plan)
+}
+
+fn is_crossing_pair(a: Place, b: Place) -> bool {
+    matches!((a, b), (Place::Edge { .. }, Place::Edge { .. }))
+}
+
+/// Parameters of the path points to insert strictly between `ga` and `gb` inside one
+/// triangle: every join of two segments (a polyline corner), then as many points as keep
+/// the chords within `tol` of the path, and the thesis's curvature point where its rule
+/// asks for one.
+fn interior_params(
+    path: &CutPath,
+    ga: f64,
+    gb: f64,
+    tol: f64,
+    curvature_rule: bool,
+    corners: &[Point2<f64>; 3],
+) -> Vec<f64> {
+    let mut breaks = vec![ga];
+    let mut k = ga.floor() + 1.0;
+    while k < gb {
+        breaks.push(k);
+        k += 1.0;
+    }
+    breaks.push(gb);
+    let mut out = Vec::new();
+    for w in breaks.windows(2) {
+        subdivide(path, w[0], w[1], tol, 16, &mut out);
+        out.push(w[1]);
+    }
+    out.pop();
+    if curvature_rule && out.is_empty() {
+        let (pa, pb) = (point_at(path, ga), point_at(path, gb));
+        // The thesis compares the crossing chord with the segment between the crossed
+        // edges' midpoints; any two edge midpoints of a triangle are half an edge apart.
+        let half_edges =
+            [0, 1, 2].map(|i| 0.5 * (corners[(i + 1) % 3] - corners[(i + 2) % 3]).norm());
+        let mids_apart = half_edges.iter().copied().fold(f64::INFINITY, f64::min);
+        if (pb - pa).norm() > mids_apart
+            && let Some(g) = max_curvature_param(path, ga, gb)
+        {
+            out.push(g);
+        }
+    }
+    out
+}
+
+/// The parameter of largest curvature strictly inside (ga, gb) on one segment, if the
+/// path bends there at all.
+fn max_curvature_param(path: &CutPath, ga: f64, gb: f64) -> Option<f64> {
+    let n = path.segments().len();
+    let seg = ga.floor() as usize;
+    if (gb.floor() as usize != seg && gb != (seg + 1) as f64) || seg >= n {
+        return None;
+    }
+    let s = &path.segments()[seg];
+    let (t0, t1) = (ga - seg as f64, gb - seg as f64);
+    let (t, k) = s.max_curvature(t0, t1);
+    let chord = (s.point(t1) - s.point(t0)).norm();
+    let margin = 0.1 * (t1 - t0);
+    (k * chord > 1e-6 && t > t0 + margin && t < t1 - margin).then_some(seg as f64 + t)
+}
+
+fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Vec<f64>) {
+    let (pa, pb) = (point_at(path, a), point_at(path, b));
+    let d = pb - pa;
+    let len = d.norm();
+    let deviation = (1..8)
+        .map(|i| {
+            let q = point_at(path, a + (b - a) * i as f64 / 8.0);
+            if len == 0.0 {
+                (q - pa).norm()
+            } else {
+                (d.x * (q.y - pa.y) - d.y * (q.x - pa.x)).abs() / len
+            }
+        })
+        .fold(0.0, f64::max);
+    if deviation <= tol || depth == 0 {
+        return;
+    }
+    let m = max_curvature_param(path, a, b).unwrap_or(0.5 * (a + b));
+    subdivide(path, a, m, tol, depth - 1, out);
+    out.push(m);
+    subdivide(path, m, b, tol, depth - 1, out);
+}

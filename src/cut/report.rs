@@ -1,0 +1,183 @@
+//! What a cut did: counts, pieces, the crack's deviation from the path, phase times, and
+//! the [`MeshDelta`] that tells FEM what changed.
+
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+
+use super::apply::Applied;
+use super::plan::{Plan, point_at};
+use super::separate::Split;
+use crate::curve::CutPath;
+use crate::mesh::{Mesh, TriangleId, VertexId};
+
+/// Where a new vertex came from.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum VertexSource {
+    /// A crossing on the edge between `a` and `b`, at parameter `s` from `a`.
+    OnEdge {
+        /// First end.
+        a: VertexId,
+        /// Second end.
+        b: VertexId,
+        /// Parameter from `a`.
+        s: f64,
+    },
+    /// A point inside the triangle with these corners, at these barycentric coordinates.
+    Inside {
+        /// The triangle's corners.
+        corners: [VertexId; 3],
+        /// Barycentric coordinates.
+        bary: [f64; 3],
+    },
+    /// A copy of `from` made when the crack opened (same position and attributes).
+    SplitFrom {
+        /// The vertex it was split from.
+        from: VertexId,
+    },
+}
+
+/// A vertex the cut created.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NewVertex {
+    /// Its id.
+    pub id: VertexId,
+    /// Where it came from.
+    pub source: VertexSource,
+}
+
+/// What changed in the mesh: enough for FEM to update its matrices incrementally.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeshDelta {
+    /// Triangles whose rows changed (replaced slots and triangles that took a vertex copy)
+    /// or were appended, in id order. Their old contributions must be removed and new ones
+    /// added.
+    pub changed_triangles: Vec<TriangleId>,
+    /// The triangle count before the cut: ids at or above it are new.
+    pub triangles_before: usize,
+    /// The vertex count before the cut: ids at or above it are new.
+    pub vertices_before: usize,
+    /// The new vertices, in id order.
+    pub new_vertices: Vec<NewVertex>,
+}
+
+/// Wall time of each phase, milliseconds.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CutPhaseTimes {
+    /// Broad phase and exact crossings.
+    pub locate: f64,
+    /// Plan, conditional Delaunay and index replacement.
+    pub triangulate: f64,
+    /// Opening the crack.
+    pub separate: f64,
+    /// The whole cut.
+    pub total: f64,
+}
+
+/// The outcome of a cut.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CutReport {
+    /// Whether the mesh changed at all (false for a path that misses the sheet).
+    pub changed: bool,
+    /// Triangles re-triangulated.
+    pub crossed_triangles: usize,
+    /// Net new triangles.
+    pub new_triangles: usize,
+    /// New vertices (crossings, interior points and crack copies).
+    pub new_vertices: usize,
+    /// Connected components after the cut.
+    pub pieces: usize,
+    /// Largest distance in material space from the path to the crack edge that stands
+    /// for it.
+    pub max_deviation: f64,
+    /// Edges on the new incision.
+    pub crack_edges: usize,
+    /// Phase times.
+    pub time_ms: CutPhaseTimes,
+    /// What changed, for FEM.
+    pub delta: MeshDelta,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+pub(super) fn build(
+    mesh: &Mesh,
+    paths: &[CutPath],
+    plan: &Plan,
+    applied: Applied,
+    splits: Vec<Split>,
+    t: [Duration; 3],
+) -> CutReport {
+    let mut changed: Vec<TriangleId> = applied.replaced.clone();
+    changed.extend((applied.triangles_before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
+    for s in &splits {
+        changed.extend(&s.triangles);
+    }
+    changed.sort_unstable();
+    changed.dedup();
+    let mut new_vertices = applied.sources.clone();
+    for s in &splits {
+        new_vertices.push(NewVertex {
+            id: s.copy,
+            source: VertexSource::SplitFrom { from: s.from },
+        });
+    }
+    new_vertices.sort_by_key(|n| n.id);
+    let max_deviation = plan
+        .chords
+        .iter()
+        .map(|c| {
+            let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
+            (0..=16)
+                .map(|i| {
+                    let q = point_at(&paths[c.path], c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
+                    segment_distance(&a, &b, &q)
+                })
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    CutReport {
+        changed: !changed.is_empty(),
+        crossed_triangles: applied.replaced.len(),
+        new_triangles: mesh.triangle_count() - applied.triangles_before,
+        new_vertices: mesh.vertex_count() - applied.vertices_before,
+        pieces: mesh.components().count,
+        max_deviation,
+        crack_edges: applied.crack_edges,
+        time_ms: CutPhaseTimes {
+            locate: ms(t[0]),
+            triangulate: ms(t[1] - t[0]),
+            separate: ms(t[2] - t[1]),
+            total: ms(t[2]),
+        },
+        delta: MeshDelta {
+            changed_triangles: changed,
+            triangles_before: applied.triangles_before,
+            vertices_before: applied.vertices_before,
+            new_vertices,
+        },
+    }
+}
+
+fn plan_point(plan: &Plan, i: usize) -> nalgebra::Point2<f64> {
+    plan.points
+        .get(i)
+        .map_or_else(nalgebra::Point2::origin, |p| p.point)
+}
+
+fn segment_distance(
+    a: &nalgebra::Point2<f64>,
+    b: &nalgebra::Point2<f64>,
+    q: &nalgebra::Point2<f64>,
+) -> f64 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        ((q - a).dot(&d) / len2).clamp(0.0, 1.0)
+    };
+    (a + d * t - q).norm()
+}

@@ -1,0 +1,69 @@
+//! Separation (3.6.1): open the crack by giving each side of it its own copy of every
+//! incision vertex. Around a vertex, triangles joined by an edge that is neither on the
+//! boundary nor on a crack are one side; each side beyond the first gets a copy. A tip
+//! has one side and stays whole; where cracks cross, four sides get four vertices.
+
+use crate::mesh::{Mesh, TriangleId, VertexId};
+
+/// One vertex split: the copy, the vertex it was split from, and the triangles it took.
+#[derive(Clone, Debug)]
+pub(super) struct Split {
+    pub copy: VertexId,
+    pub from: VertexId,
+    pub triangles: Vec<TriangleId>,
+}
+
+pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Split> {
+    let mut splits = Vec::new();
+    for &v in crack_vertices {
+        let sides = sides_around(mesh, v);
+        for side in sides.into_iter().skip(1) {
+            // A proper, non-empty subset of the star by construction.
+            if let Ok(copy) = mesh.split_vertex(v, &side) {
+                splits.push(Split {
+                    copy,
+                    from: v,
+                    triangles: side,
+                });
+            }
+        }
+    }
+    splits
+}
+
+/// The star of `v` partitioned into sides: triangles connected through edges at `v` that
+/// are interior and not on a crack.
+fn sides_around(mesh: &Mesh, v: VertexId) -> Vec<Vec<TriangleId>> {
+    let star = mesh.triangles_around(v).to_vec();
+    let mut label: Vec<usize> = (0..star.len()).collect();
+    fn root(label: &mut [usize], mut i: usize) -> usize {
+        while label[i] != i {
+            label[i] = label[label[i]];
+            i = label[i];
+        }
+        i
+    }
+    for (i, &t) in star.iter().enumerate() {
+        for &e in &mesh.triangle(t).edges {
+            let edge = mesh.edge(e);
+            if !edge.vertices.contains(&v) || edge.is_crack() {
+                continue;
+            }
+            if let Some(n) = edge.other_triangle(t)
+                && let Some(j) = star.iter().position(|&s| s == n)
+            {
+                let (ri, rj) = (root(&mut label, i), root(&mut label, j));
+                label[ri.max(rj)] = ri.min(rj);
+            }
+        }
+    }
+    let mut sides: Vec<(usize, Vec<TriangleId>)> = Vec::new();
+    for (i, &t) in star.iter().enumerate() {
+        let r = root(&mut label, i);
+        match sides.iter_mut().find(|(k, _)| *k == r) {
+            Some((_, list)) => list.push(t),
+            None => sides.push((r, vec![t])),
+        }
+    }
+    sides.into_iter().map(|(_, list)| list).collect()
+}

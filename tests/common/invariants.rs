@@ -1,0 +1,67 @@
+//! Checks every cut must pass, shared by the scenario and property tests.
+
+use incise::curve::CutPath;
+use incise::{EdgeKind, Mesh, TriangleId};
+use nalgebra::Point2;
+
+/// Distance from `q` to the path: dense sampling, then a local golden-section search.
+pub fn distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
+    let mut best = f64::INFINITY;
+    for s in path.segments() {
+        const N: usize = 400;
+        let mut t_best = 0.0;
+        let mut d_best = f64::INFINITY;
+        for i in 0..=N {
+            let t = i as f64 / N as f64;
+            let d = (s.point(t) - q).norm();
+            if d < d_best {
+                d_best = d;
+                t_best = t;
+            }
+        }
+        let (mut a, mut b) = (
+            (t_best - 1.0 / N as f64).max(0.0),
+            (t_best + 1.0 / N as f64).min(1.0),
+        );
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..100 {
+            let (c, d) = (b - g * (b - a), a + g * (b - a));
+            if (s.point(c) - q).norm() < (s.point(d) - q).norm() {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        best = best.min(d_best).min((s.point(0.5 * (a + b)) - q).norm());
+    }
+    best
+}
+
+/// The invariants of a cut on a flat sheet: conformal, area kept, every triangle
+/// counter-clockwise with positive area, every crack vertex on one of the paths.
+pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) {
+    mesh.check_conformity().expect("conformal after the cut");
+    let area = mesh.rest_area();
+    assert!(
+        (area - area_before).abs() <= 1e-12 * area_before,
+        "area {area} vs {area_before}"
+    );
+    for t in 0..mesh.triangle_count() {
+        let c = mesh.corners(TriangleId(t as u32));
+        let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
+        assert!(n.z > 0.0, "triangle {t} is not counter-clockwise: {n:?}");
+    }
+    for e in mesh.edges() {
+        if e.kind() != EdgeKind::Crack {
+            continue;
+        }
+        for v in e.vertices {
+            let q = mesh.position(v).xy();
+            let d = paths
+                .iter()
+                .map(|p| distance_to_path(p, q))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= 1e-12, "crack vertex {v} at {q:?} is {d} off the path");
+        }
+    }
+}

@@ -1,0 +1,217 @@
+//! Every cut scenario of the thesis and more, each with its expected pieces.
+
+mod common;
+
+use common::invariants::assert_cut_invariants;
+use incise::Mesh;
+use incise::curve::CutPath;
+use incise::cut::CutOptions;
+use nalgebra::Point2;
+
+fn p(x: f64, y: f64) -> Point2<f64> {
+    Point2::new(x, y)
+}
+
+fn sheet() -> Mesh {
+    Mesh::grid(20, 20, 1.0, 1.0).unwrap()
+}
+
+/// Cut and check the invariants; returns the pieces.
+fn cut(mesh: &mut Mesh, path: &CutPath) -> usize {
+    recut(mesh, path, &[])
+}
+
+/// Cut a mesh already cut along `earlier`, checking the crack lies on one of the paths.
+fn recut(mesh: &mut Mesh, path: &CutPath, earlier: &[&CutPath]) -> usize {
+    let before = mesh.rest_area();
+    let report = mesh.cut(path, &CutOptions::default()).unwrap();
+    let mut all = earlier.to_vec();
+    all.push(path);
+    assert_cut_invariants(mesh, before, &all);
+    assert_eq!(report.pieces, mesh.components().count);
+    report.pieces
+}
+
+#[test]
+fn a_smooth_cut_right_through_makes_two_pieces() {
+    let mut mesh = sheet();
+    let path = CutPath::cubic(p(-0.1, 0.45), p(0.3, 0.8), p(0.6, 0.2), p(1.1, 0.55)).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+#[test]
+fn a_partial_cut_ending_inside_keeps_one_piece() {
+    let mut mesh = sheet();
+    let path = CutPath::cubic(p(-0.1, 0.45), p(0.2, 0.6), p(0.4, 0.3), p(0.55, 0.52)).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 1);
+    let cracks = mesh
+        .edges()
+        .iter()
+        .filter(|e| e.kind() == incise::EdgeKind::Crack)
+        .count();
+    assert!(cracks > 10, "{cracks}");
+}
+
+#[test]
+fn a_slit_with_both_ends_inside_keeps_one_piece() {
+    let mut mesh = sheet();
+    let path = CutPath::cubic(p(0.23, 0.41), p(0.4, 0.6), p(0.6, 0.3), p(0.77, 0.52)).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 1);
+}
+
+#[test]
+fn two_crossing_cuts_make_four_pieces_in_one_call_and_in_two() {
+    let a = CutPath::cubic(p(-0.1, 0.43), p(0.3, 0.6), p(0.6, 0.3), p(1.1, 0.57)).unwrap();
+    let b = CutPath::cubic(p(0.47, -0.1), p(0.3, 0.3), p(0.7, 0.6), p(0.52, 1.1)).unwrap();
+    let mut one = sheet();
+    let before = one.rest_area();
+    let report = one
+        .cut_all(&[a.clone(), b.clone()], &CutOptions::default())
+        .unwrap();
+    assert_cut_invariants(&one, before, &[&a, &b]);
+    assert_eq!(report.pieces, 4);
+    let mut two = sheet();
+    assert_eq!(cut(&mut two, &a), 2);
+    assert_eq!(recut(&mut two, &b, &[&a]), 4);
+}
+
+#[test]
+fn a_re_cut_across_an_earlier_crack() {
+    let mut mesh = sheet();
+    let first = CutPath::cubic(p(0.2, 0.5), p(0.4, 0.55), p(0.6, 0.45), p(0.8, 0.5)).unwrap();
+    assert_eq!(cut(&mut mesh, &first), 1);
+    let second = CutPath::cubic(p(0.5, 0.3), p(0.45, 0.45), p(0.55, 0.55), p(0.5, 0.7)).unwrap();
+    assert_eq!(
+        recut(&mut mesh, &second, &[&first]),
+        1,
+        "a cross-shaped slit still holds together"
+    );
+    let through = CutPath::polyline(&[p(0.33, -0.1), p(0.37, 1.1)]).unwrap();
+    assert_eq!(recut(&mut mesh, &through, &[&first, &second]), 2);
+}
+
+#[test]
+fn a_circle_punch_cuts_out_a_disc() {
+    let mut mesh = sheet();
+    let path = CutPath::circle(p(0.5, 0.5), 0.2).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+    let comps = mesh.components();
+    let areas: Vec<f64> = (0..2)
+        .map(|c| {
+            comps
+                .triangles_of(c as u32)
+                .iter()
+                .map(|&t| mesh.area(t))
+                .sum()
+        })
+        .collect();
+    let disc = areas.iter().copied().fold(f64::INFINITY, f64::min);
+    let exact = std::f64::consts::PI * 0.04;
+    assert!(
+        (disc - exact).abs() < 0.01 * exact,
+        "disc area {disc} vs {exact}"
+    );
+}
+
+#[test]
+fn a_corner_cut_out_and_cut_again() {
+    let mut mesh = sheet();
+    let corner = CutPath::polyline(&[p(0.62, -0.1), p(1.1, 0.38)]).unwrap();
+    assert_eq!(cut(&mut mesh, &corner), 2);
+    let again = CutPath::polyline(&[p(0.93, -0.1), p(0.71, 0.2), p(1.1, 0.16)]).unwrap();
+    assert_eq!(recut(&mut mesh, &again, &[&corner]), 3);
+}
+
+#[test]
+fn a_flower_shaped_polyline_punches_a_flower() {
+    let mut mesh = sheet();
+    let points: Vec<Point2<f64>> = (0..=60)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / 60.0;
+            let r = 0.25 + 0.08 * (5.0 * a).cos();
+            p(0.5 + r * a.cos(), 0.5 + r * a.sin())
+        })
+        .collect();
+    let mut closed = points.clone();
+    *closed.last_mut().unwrap() = closed[0];
+    let path = CutPath::polyline(&closed).unwrap();
+    assert!(path.is_closed());
+    assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+#[test]
+fn a_self_intersecting_cubic_cuts_out_its_loop() {
+    let mut mesh = sheet();
+    let path = CutPath::cubic(p(0.2, 0.3), p(1.1, 0.9), p(-0.1, 0.9), p(0.8, 0.3)).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+#[test]
+fn a_path_along_grid_lines_and_through_grid_vertices() {
+    // An 11 x 11 grid has its lines at multiples of 0.1, exactly.
+    let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+    let along = CutPath::polyline(&[p(-0.1, 0.5), p(1.1, 0.5)]).unwrap();
+    assert_eq!(cut(&mut mesh, &along), 2);
+    let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+    let diagonal = CutPath::polyline(&[p(-0.1, -0.1), p(1.1, 1.1)]).unwrap();
+    assert_eq!(cut(&mut mesh, &diagonal), 2);
+    let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+    let steep = CutPath::polyline(&[p(0.1, -0.2), p(0.6, 1.2)]).unwrap();
+    assert_eq!(
+        cut(&mut mesh, &steep),
+        2,
+        "through vertices (0.2, 0.1)... transversally"
+    );
+}
+
+#[test]
+fn a_path_tangent_to_edges() {
+    // The quadratic touches the grid line y = 0.5 at x = 0.5 from below.
+    let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+    let path = CutPath::new(vec![
+        incise::curve::Segment::bezier(&[p(-0.1, 0.2), p(0.5, 0.8), p(1.1, 0.2)]).unwrap(),
+    ])
+    .unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+#[test]
+fn a_path_outside_the_sheet_changes_nothing() {
+    let mut mesh = sheet();
+    let before = mesh.clone();
+    let report = mesh
+        .cut(
+            &CutPath::circle(p(3.0, 3.0), 0.5).unwrap(),
+            &CutOptions::default(),
+        )
+        .unwrap();
+    assert!(!report.changed);
+    assert_eq!(mesh, before);
+}
+
+#[test]
+fn a_circle_smaller_than_one_triangle_still_cuts_out_its_piece() {
+    let mut mesh = sheet();
+    // Cells are 1/19 wide; this circle sits inside the lower triangle of one cell.
+    let h = 1.0 / 19.0;
+    let path = CutPath::circle(p(5.0 * h + 0.7 * h, 7.0 * h + 0.25 * h), 0.08 * h).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+#[test]
+fn bad_options_are_refused_and_change_nothing() {
+    let mut mesh = sheet();
+    let before = mesh.clone();
+    let path = CutPath::circle(p(0.5, 0.5), 0.2).unwrap();
+    assert!(
+        mesh.cut(
+            &path,
+            &CutOptions {
+                chordal_tolerance: Some(-1.0),
+                ..Default::default()
+            }
+        )
+        .is_err()
+    );
+    assert_eq!(mesh, before);
+}
