@@ -78,7 +78,10 @@ impl Segment {
         }
     }
 
-    /// A segment lying on the edge's line: report where the overlap starts and ends.
+    /// A segment lying on the edge's line: report where each stretch of it that runs
+    /// inside the edge starts and ends. The edge parameter along the curve, s(t), is a
+    /// (rational) polynomial, so the stretches are bounded by the roots of s(t) = 0 and
+    /// s(t) = 1, found like any crossing; a curve that doubles back gives several.
     fn overlap_into(
         &self,
         a: &Point2<f64>,
@@ -86,32 +89,41 @@ impl Segment {
         edge_param: &dyn Fn(&Point2<f64>) -> f64,
         out: &mut Vec<Crossing>,
     ) {
-        // Along a line the edge parameter is monotone in t for a straight segment; for a
-        // curve whose control points are collinear we take its two ends.
-        let (s0, s1) = (edge_param(&self.start()), edge_param(&self.end()));
-        if s0 == s1 {
-            return;
+        let n = self.degree();
+        let s_ctrl: Vec<f64> = self.points().iter().map(edge_param).collect();
+        let w = self.weights();
+        let mut breaks = vec![0.0, 1.0];
+        for target in [0.0, 1.0] {
+            let c: Vec<f64> = (0..=n).map(|i| w[i] * (s_ctrl[i] - target)).collect();
+            if c.iter().any(|&x| x != 0.0) {
+                breaks.extend(bernstein_roots(&c).into_iter().map(|(t, _)| t));
+            }
         }
-        let t_of = |s: f64| ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
-        let (lo, hi) = (s0.min(s1).max(0.0), s0.max(s1).min(1.0));
-        if lo > hi {
-            return;
-        }
-        let mut pair = [(t_of(lo), lo), (t_of(hi), hi)];
-        pair.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for (k, (t, s)) in pair.into_iter().enumerate() {
-            let kind = if k == 0 {
-                CrossingKind::OverlapStart
-            } else {
-                CrossingKind::OverlapEnd
-            };
-            let point = if t == 0.0 || t == 1.0 {
-                self.point(t)
-            } else {
-                a + (b - a) * s
-            };
-            if let Some(c) = classify(t, s, point, kind, a, b) {
-                out.push(c);
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        let s_at = |t: f64| edge_param(&self.point(t));
+        for win in breaks.windows(2) {
+            let (u, v) = (win[0], win[1]);
+            if v <= u {
+                continue;
+            }
+            let mid = s_at(0.5 * (u + v));
+            if !(mid > 0.0 && mid < 1.0) {
+                continue;
+            }
+            for (t, kind) in [
+                (u, CrossingKind::OverlapStart),
+                (v, CrossingKind::OverlapEnd),
+            ] {
+                let s = s_at(t).clamp(0.0, 1.0);
+                let point = if t == 0.0 || t == 1.0 {
+                    self.point(t)
+                } else {
+                    a + (b - a) * s
+                };
+                if let Some(c) = classify(t, s, point, kind, a, b) {
+                    out.push(c);
+                }
             }
         }
     }

@@ -391,7 +391,7 @@ fn split_crossing_constraints(
         let (ci, cj) = (constraints[i], constraints[j]);
         let split = |s: f64, st: Option<Stretch>| st.map(|st| (st, st.g.0 + (st.g.1 - st.g.0) * s));
         if let (Some((st1, g1)), Some((st2, g2))) = (split(s1, ci.stretch), split(s2, cj.stretch))
-            && let Some(q) =
+            && let Some((_, _, q)) =
                 path_intersection(&paths[st1.path], st1.g, &paths[st2.path], st2.g, (g1, g2))
         {
             let b = super::locate::barycentric(material, &q);

@@ -7,6 +7,7 @@
 //! changed is reported in a [`MeshDelta`].
 
 mod apply;
+mod intersect;
 mod locate;
 mod plan;
 mod report;

@@ -66,14 +66,14 @@ pub(super) fn derivative_at(path: &CutPath, g: f64) -> nalgebra::Vector2<f64> {
 }
 
 /// Where two stretches of path cross, refined by Newton's method from a first guess
-/// `(g1, g2)`; `None` when it does not converge inside both stretches.
+/// `(g1, g2)`; `None` when it does not converge near both stretches.
 pub(super) fn path_intersection(
     p1: &CutPath,
     r1: (f64, f64),
     p2: &CutPath,
     r2: (f64, f64),
     guess: (f64, f64),
-) -> Option<Point2<f64>> {
+) -> Option<(f64, f64, Point2<f64>)> {
     let (mut g1, mut g2) = guess;
     for _ in 0..30 {
         let f = point_at(p1, g1) - point_at(p2, g2);
@@ -87,11 +87,13 @@ pub(super) fn path_intersection(
         let dg2 = (d1.x * -f.y - -f.x * d1.y) / det;
         g1 += dg1;
         g2 += dg2;
-        if !(g1 >= r1.0.min(r1.1)
-            && g1 <= r1.0.max(r1.1)
-            && g2 >= r2.0.min(r2.1)
-            && g2 <= r2.0.max(r2.1))
-        {
+        // The chords cross inside both stretches; the curves may cross just beyond one
+        // (in the neighbouring stretch), so allow one stretch's width either side.
+        let within = |g: f64, r: (f64, f64)| {
+            let (lo, hi) = (r.0.min(r.1), r.0.max(r.1));
+            g >= lo - (hi - lo) && g <= hi + (hi - lo)
+        };
+        if !(within(g1, r1) && within(g2, r2)) {
             return None;
         }
         if dg1.abs() < 1e-15 && dg2.abs() < 1e-15 {
@@ -99,7 +101,15 @@ pub(super) fn path_intersection(
         }
     }
     let (a, b) = (point_at(p1, g1), point_at(p2, g2));
-    ((a - b).norm() <= 1e-13 * (1.0 + a.coords.norm())).then_some(a)
+    ((a - b).norm() <= 1e-13 * (1.0 + a.coords.norm())).then_some((g1, g2, a))
+}
+
+/// How a piece of path between two event groups is cut.
+struct Choice {
+    a: usize,
+    b: usize,
+    triangle: TriangleId,
+    along: Option<EdgeId>,
 }
 
 struct Planner<'a> {
@@ -107,6 +117,8 @@ struct Planner<'a> {
     plan: Plan,
     vertex_points: HashMap<VertexId, usize>,
     edge_keys: HashMap<(EdgeId, u64), usize>,
+    /// Plan point of each path crossing, once placed.
+    cross_points: HashMap<usize, usize>,
 }
 
 impl Planner<'_> {
@@ -147,6 +159,58 @@ impl Planner<'_> {
         }
     }
 
+    /// The members of two consecutive event groups that a piece of path joins, and the
+    /// triangle it runs through (or the edge it runs along); `None` when the piece runs
+    /// outside the sheet.
+    fn choose(
+        &self,
+        group_a: &[usize],
+        group_b: &[usize],
+        evs: &[super::locate::Event],
+        mid: Point2<f64>,
+    ) -> Option<Choice> {
+        let mut best: Option<(Choice, f64)> = None;
+        for &a in group_a {
+            for &b in group_b {
+                let (pa, pb) = (evs[a].place, evs[b].place);
+                if let Some(e) = self.shared_edge(pa, pb) {
+                    let [u, v] = self.mesh.edge(e).vertices.map(|v| xy(self.mesh, v));
+                    let d = v - u;
+                    let off = (d.x * (mid.y - u.y) - d.y * (mid.x - u.x)).abs() / d.norm();
+                    let along = (mid - u).dot(&d) / d.norm_squared();
+                    if off <= 1e-9 * d.norm() && (0.0..=1.0).contains(&along) {
+                        return Some(Choice {
+                            a,
+                            b,
+                            triangle: TriangleId(0),
+                            along: Some(e),
+                        });
+                    }
+                }
+                let cb = self.candidates(pb);
+                for t in self.candidates(pa).into_iter().filter(|t| cb.contains(t)) {
+                    let c = self.mesh.triangle(t).vertices.map(|v| xy(self.mesh, v));
+                    let m = barycentric(&c, &mid);
+                    let score = m[0].min(m[1]).min(m[2]);
+                    if best.as_ref().is_none_or(|(_, s)| score > *s) {
+                        best = Some((
+                            Choice {
+                                a,
+                                b,
+                                triangle: t,
+                                along: None,
+                            },
+                            score,
+                        ));
+                    }
+                }
+            }
+        }
+        // Below zero the piece's middle lies outside every shared triangle: outside the
+        // sheet, or across a hole.
+        best.filter(|(_, score)| *score >= -1e-9).map(|(c, _)| c)
+    }
+
     /// The mesh edge both places lie on, if any.
     fn shared_edge(&self, a: Place, b: Place) -> Option<EdgeId> {
         let on = |p: Place, e: EdgeId| match p {
@@ -177,81 +241,108 @@ pub(super) fn plan(
         plan: Plan::default(),
         vertex_points: HashMap::new(),
         edge_keys: HashMap::new(),
+        cross_points: HashMap::new(),
     };
+    let crosses = super::intersect::path_crossings(paths, tol);
     for (j, path) in paths.iter().enumerate() {
+        // Where other paths (or this one) cross this path: points every piece must pass.
+        let n_seg = path.segments().len() as f64;
+        let mut marks: Vec<(f64, usize)> = Vec::new();
+        for (k, c) in crosses.iter().enumerate() {
+            for side in 0..2 {
+                if c.paths[side] == j {
+                    marks.push((c.g[side], k));
+                    if path.is_closed() {
+                        marks.push((c.g[side] + n_seg, k));
+                    }
+                }
+            }
+        }
         let evs = &events[j];
         if evs.is_empty() {
             continue;
         }
         let n = path.segments().len() as f64;
         let ids: Vec<usize> = evs.iter().map(|e| p.point(e.place, e.point)).collect();
+        // Events at one point of the path (the two sides of an earlier crack, or copies
+        // of a split vertex) form a group; a piece of path joins the members of two
+        // consecutive groups that share a triangle.
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        for (k, ev) in evs.iter().enumerate() {
+            let same = groups.last().is_some_and(|g| {
+                let first = &evs[g[0]];
+                (ev.g - first.g).abs() <= 1e-9
+                    && (ev.point - first.point).norm() <= 1e-12 * (1.0 + first.point.coords.norm())
+            });
+            if same {
+                groups.last_mut().expect("checked").push(k);
+            } else {
+                groups.push(vec![k]);
+            }
+        }
         let count = if path.is_closed() {
-            evs.len()
+            groups.len()
         } else {
-            evs.len() - 1
+            groups.len() - 1
         };
         for k in 0..count {
-            let (a, b) = (&evs[k], &evs[(k + 1) % evs.len()]);
-            let (ga, mut gb) = (a.g, b.g);
+            let (group_a, group_b) = (&groups[k], &groups[(k + 1) % groups.len()]);
+            let (ga, mut gb) = (evs[group_a[0]].g, evs[group_b[0]].g);
             if gb <= ga {
                 gb += n; // the closing piece of a closed path wraps past its start
             }
             let mid = point_at(path, 0.5 * (ga + gb));
-            if let Some(e) = p.shared_edge(a.place, b.place) {
-                let [u, v] = mesh.edge(e).vertices.map(|v| xy(mesh, v));
-                let d = v - u;
-                let off = (d.x * (mid.y - u.y) - d.y * (mid.x - u.x)).abs() / d.norm();
-                if off <= 1e-9 * d.norm() {
-                    p.plan.along.push((e, ids[k], ids[(k + 1) % evs.len()]));
+            let Some(choice) = p.choose(group_a, group_b, evs, mid) else {
+                continue;
+            };
+            let (ia, ib) = (ids[choice.a], ids[choice.b]);
+            let t = match choice.along {
+                Some(e) => {
+                    p.plan.along.push((e, ia, ib));
                     p.plan.chords.push(Chord {
-                        from: ids[k],
-                        to: ids[(k + 1) % evs.len()],
+                        from: ia,
+                        to: ib,
                         path: j,
                         g0: ga,
                         g1: gb,
                     });
                     continue;
                 }
-            }
-            let cb = p.candidates(b.place);
-            let common: Vec<TriangleId> = p
-                .candidates(a.place)
-                .into_iter()
-                .filter(|t| cb.contains(t))
-                .collect();
-            let mut best: Option<(TriangleId, f64)> = None;
-            for t in common {
-                let c = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
-                let m = barycentric(&c, &mid);
-                let score = m[0].min(m[1]).min(m[2]);
-                if best.is_none_or(|(_, s)| score > s) {
-                    best = Some((t, score));
-                }
-            }
-            let Some((t, score)) = best else { continue };
-            if score < -1e-9 {
-                continue; // this stretch of the path runs outside the sheet
-            }
+                None => choice.triangle,
+            };
             let corners = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
             let inner = interior_params(
+                &marks,
                 path,
                 ga,
                 gb,
                 tol,
-                curvature_rule && is_crossing_pair(a.place, b.place),
+                curvature_rule && is_crossing_pair(evs[choice.a].place, evs[choice.b].place),
                 &corners,
             );
-            let mut chain = vec![(ids[k], ga)];
-            for g in inner {
-                let q = point_at(path, g);
+            let mut chain = vec![(ia, ga)];
+            for (g, cross) in inner {
+                let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
                 let bary = barycentric(&corners, &q);
                 if bary.iter().any(|&x| x < 1e-9) {
                     continue; // too near the triangle's boundary to be a separate point
                 }
-                let i = p.point(Place::Inside { triangle: t, bary }, q);
+                let i = match cross.and_then(|k| p.cross_points.get(&k).copied()) {
+                    Some(i) if matches!(p.plan.points[i].place, Place::Inside { triangle, .. } if triangle == t) => {
+                        i
+                    }
+                    Some(_) => continue,
+                    None => {
+                        let i = p.point(Place::Inside { triangle: t, bary }, q);
+                        if let Some(k) = cross {
+                            p.cross_points.insert(k, i);
+                        }
+                        i
+                    }
+                };
                 chain.push((i, g));
             }
-            chain.push((ids[(k + 1) % evs.len()], gb));
+            chain.push((ib, gb));
             let work = p.plan.work.entry(t).or_default();
             for w in chain.windows(2) {
                 if w[0].0 != w[1].0 {
@@ -294,23 +385,33 @@ fn is_crossing_pair(a: Place, b: Place) -> bool {
 /// the chords within `tol` of the path, and the thesis's curvature point where its rule
 /// asks for one.
 fn interior_params(
+    marks: &[(f64, usize)],
     path: &CutPath,
     ga: f64,
     gb: f64,
     tol: f64,
     curvature_rule: bool,
     corners: &[Point2<f64>; 3],
-) -> Vec<f64> {
-    let mut breaks = vec![ga];
+) -> Vec<(f64, Option<usize>)> {
+    let mut breaks: Vec<(f64, Option<usize>)> = vec![(ga, None)];
     let mut k = ga.floor() + 1.0;
     while k < gb {
-        breaks.push(k);
+        breaks.push((k, None));
         k += 1.0;
     }
-    breaks.push(gb);
+    breaks.extend(
+        marks
+            .iter()
+            .filter(|(g, _)| *g > ga && *g < gb)
+            .map(|&(g, k)| (g, Some(k))),
+    );
+    breaks.push((gb, None));
+    breaks.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut out = Vec::new();
     for w in breaks.windows(2) {
-        subdivide(path, w[0], w[1], tol, 16, &mut out);
+        let mut plain = Vec::new();
+        subdivide(path, w[0].0, w[1].0, tol, 16, &mut plain);
+        out.extend(plain.into_iter().map(|g| (g, None)));
         out.push(w[1]);
     }
     out.pop();
@@ -324,7 +425,7 @@ fn interior_params(
         if (pb - pa).norm() > mids_apart
             && let Some(g) = max_curvature_param(path, ga, gb)
         {
-            out.push(g);
+            out.push((g, None));
         }
     }
     out
@@ -348,19 +449,18 @@ fn max_curvature_param(path: &CutPath, ga: f64, gb: f64) -> Option<f64> {
 
 fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Vec<f64>) {
     let (pa, pb) = (point_at(path, a), point_at(path, b));
-    let d = pb - pa;
-    let len = d.norm();
-    let deviation = (1..8)
+    // Distance to the chord as a segment, at the sixteen samples the report measures;
+    // the 10% margin covers the peaks between them.
+    let deviation = (1..16)
         .map(|i| {
-            let q = point_at(path, a + (b - a) * i as f64 / 8.0);
-            if len == 0.0 {
-                (q - pa).norm()
-            } else {
-                (d.x * (q.y - pa.y) - d.y * (q.x - pa.x)).abs() / len
-            }
+            super::report::segment_distance(
+                &pa,
+                &pb,
+                &point_at(path, a + (b - a) * i as f64 / 16.0),
+            )
         })
         .fold(0.0, f64::max);
-    if deviation <= tol || depth == 0 {
+    if deviation <= 0.9 * tol || depth == 0 {
         return;
     }
     let m = max_curvature_param(path, a, b).unwrap_or(0.5 * (a + b));

@@ -167,7 +167,7 @@ fn plan_point(plan: &Plan, i: usize) -> nalgebra::Point2<f64> {
         .map_or_else(nalgebra::Point2::origin, |p| p.point)
 }
 
-fn segment_distance(
+pub(super) fn segment_distance(
     a: &nalgebra::Point2<f64>,
     b: &nalgebra::Point2<f64>,
     q: &nalgebra::Point2<f64>,

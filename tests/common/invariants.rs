@@ -4,35 +4,35 @@ use incise::curve::CutPath;
 use incise::{EdgeKind, Mesh, TriangleId};
 use nalgebra::Point2;
 
-/// Distance from `q` to the path: dense sampling, then a local golden-section search.
+/// Distance from `q` to the path: dense sampling, then a golden-section search around
+/// every local minimum (a looping path can pass near `q` more than once).
 pub fn distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
     let mut best = f64::INFINITY;
     for s in path.segments() {
         const N: usize = 400;
-        let mut t_best = 0.0;
-        let mut d_best = f64::INFINITY;
+        let d: Vec<f64> = (0..=N)
+            .map(|i| (s.point(i as f64 / N as f64) - q).norm())
+            .collect();
         for i in 0..=N {
+            best = best.min(d[i]);
+            let left = if i == 0 { f64::INFINITY } else { d[i - 1] };
+            let right = if i == N { f64::INFINITY } else { d[i + 1] };
+            if d[i] > left || d[i] > right {
+                continue;
+            }
             let t = i as f64 / N as f64;
-            let d = (s.point(t) - q).norm();
-            if d < d_best {
-                d_best = d;
-                t_best = t;
+            let (mut a, mut b) = ((t - 1.0 / N as f64).max(0.0), (t + 1.0 / N as f64).min(1.0));
+            let g = (5f64.sqrt() - 1.0) / 2.0;
+            for _ in 0..100 {
+                let (c, e) = (b - g * (b - a), a + g * (b - a));
+                if (s.point(c) - q).norm() < (s.point(e) - q).norm() {
+                    b = e;
+                } else {
+                    a = c;
+                }
             }
+            best = best.min((s.point(0.5 * (a + b)) - q).norm());
         }
-        let (mut a, mut b) = (
-            (t_best - 1.0 / N as f64).max(0.0),
-            (t_best + 1.0 / N as f64).min(1.0),
-        );
-        let g = (5f64.sqrt() - 1.0) / 2.0;
-        for _ in 0..100 {
-            let (c, d) = (b - g * (b - a), a + g * (b - a));
-            if (s.point(c) - q).norm() < (s.point(d) - q).norm() {
-                b = d;
-            } else {
-                a = c;
-            }
-        }
-        best = best.min(d_best).min((s.point(0.5 * (a + b)) - q).norm());
     }
     best
 }

@@ -55,3 +55,56 @@ pub fn edited_sheet() -> impl Strategy<Value = Mesh> {
             mesh
         })
 }
+
+use incise::curve::CutPath;
+use nalgebra::Point2;
+
+/// A point in the box [-0.2, 1.2]² scaled by `size` (so some paths leave the sheet).
+fn point_in(size: (f64, f64)) -> impl Strategy<Value = Point2<f64>> {
+    (-0.2f64..1.2, -0.2f64..1.2).prop_map(move |(x, y)| Point2::new(x * size.0, y * size.1))
+}
+
+/// A random cut path over a sheet of the given size: a cubic, a circle, an ellipse or
+/// an open or closed polyline.
+pub fn path_over(size: (f64, f64)) -> impl Strategy<Value = CutPath> {
+    let scale = size.0.min(size.1);
+    prop_oneof![
+        (
+            point_in(size),
+            point_in(size),
+            point_in(size),
+            point_in(size)
+        )
+            .prop_filter_map("distinct", |(a, b, c, d)| CutPath::cubic(a, b, c, d).ok()),
+        (point_in(size), 0.02f64..0.6).prop_filter_map("circle", move |(c, r)| CutPath::circle(
+            c,
+            r * scale
+        )
+        .ok()),
+        (point_in(size), 0.02f64..0.5, 0.02f64..0.5, 0.0f64..3.2).prop_filter_map(
+            "ellipse",
+            move |(c, a, b, t)| CutPath::ellipse(c, [a * scale, b * scale], t).ok()
+        ),
+        (prop::collection::vec(point_in(size), 2..7), any::<bool>()).prop_filter_map(
+            "polyline",
+            |(mut pts, close)| {
+                if close && pts.len() > 2 {
+                    let first = pts[0];
+                    pts.push(first);
+                }
+                CutPath::polyline(&pts).ok()
+            }
+        ),
+    ]
+}
+
+/// A grid sheet and a sequence of 1 to `max_cuts` random paths over it.
+pub fn sheet_and_cuts(max_cuts: usize) -> impl Strategy<Value = (Mesh, Vec<CutPath>)> {
+    (3usize..22, 3usize..22, 0.2f64..5.0, 0.2f64..5.0).prop_flat_map(move |(nx, ny, w, h)| {
+        let mesh = Mesh::grid(nx, ny, w, h).expect("valid grid");
+        (
+            Just(mesh),
+            prop::collection::vec(path_over((w, h)), 1..=max_cuts),
+        )
+    })
+}

@@ -1,0 +1,86 @@
+//! Property tests of the cut over random paths on random sheets.
+
+mod common;
+
+use common::invariants::{assert_cut_invariants, distance_to_path};
+use common::strategies::sheet_and_cuts;
+use incise::curve::CutPath;
+use incise::cut::CutOptions;
+use incise::{EdgeKind, Mesh};
+use nalgebra::Point2;
+use proptest::prelude::*;
+
+/// Distance from `q` to the nearest crack edge.
+fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
+    mesh.edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+        .map(|e| {
+            let (a, b) = (
+                mesh.position(e.vertices[0]).xy(),
+                mesh.position(e.vertices[1]).xy(),
+            );
+            let d = b - a;
+            let t = ((q - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            (a + d * t - q).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// After every cut of a random sequence: conformal, area kept, counter-clockwise,
+    /// crack on the paths, the path inside the sheet covered by crack edges within the
+    /// chordal tolerance; a refused cut changes nothing.
+    #[test]
+    fn random_cut_sequences_keep_every_invariant((mut mesh, paths) in sheet_and_cuts(3)) {
+        let size = mesh.positions().iter().fold(Point2::new(0.0f64, 0.0), |m, p| Point2::new(m.x.max(p.x), m.y.max(p.y)));
+        let tol = 0.01 * size.x.min(size.y);
+        let options = CutOptions { chordal_tolerance: Some(tol), ..CutOptions::default() };
+        let mut done: Vec<&CutPath> = Vec::new();
+        for path in &paths {
+            let before = mesh.clone();
+            let area = mesh.rest_area();
+            match mesh.cut(path, &options) {
+                Ok(report) => {
+                    done.push(path);
+                    assert_cut_invariants(&mesh, area, &done);
+                    prop_assert_eq!(report.pieces, mesh.components().count);
+                    prop_assert!(report.max_deviation <= tol * 1.0001, "deviation {}", report.max_deviation);
+                    // Coverage: path points well inside the sheet lie near a crack edge.
+                    for s in path.segments() {
+                        for k in 0..=64 {
+                            let q = s.point(k as f64 / 64.0);
+                            let margin = 1e-6 * size.x.max(size.y);
+                            if q.x > margin && q.y > margin && q.x < size.x - margin && q.y < size.y - margin {
+                                let d = distance_to_crack(&mesh, q);
+                                prop_assert!(d <= tol * 1.0001 + 1e-12, "path point {:?} is {} from the crack", q, d);
+                            }
+                        }
+                    }
+                }
+                Err(e) => {
+                    prop_assert_eq!(&mesh, &before, "a refused cut changed the mesh: {}", e);
+                    // Every path here is valid: a refusal is a defect of the cutter.
+                    prop_assert!(false, "a valid cut was refused: {}", e);
+                }
+            }
+        }
+    }
+
+    /// A circle well inside the sheet punches out exactly one more piece.
+    #[test]
+    fn a_circle_inside_the_sheet_adds_one_piece(n in 4usize..30, cx in 0.3f64..0.7, cy in 0.3f64..0.7, r in 0.001f64..0.25) {
+        let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let path = CutPath::circle(Point2::new(cx, cy), r).unwrap();
+        let area = mesh.rest_area();
+        let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+        assert_cut_invariants(&mesh, area, &[&path]);
+        prop_assert_eq!(report.pieces, 2);
+        for e in mesh.edges().iter().filter(|e| e.kind() == EdgeKind::Crack) {
+            let d = distance_to_path(&path, mesh.position(e.vertices[0]).xy());
+            prop_assert!(d <= 1e-12);
+        }
+    }
+}
