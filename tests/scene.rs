@@ -90,9 +90,9 @@ fn bad_fields_are_named() {
     );
     assert_eq!(
         field_of(&format!(
-            r#"{{{GRID}, "cuts": [{{"at_step": 0, "path": [{{"circle": {{"center": [0.5, 0.5], "radius": 0.2}}}}]}}]}}"#
+            r#"{{{GRID}, "cuts": [{{"space": "screen", "view_projection": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "viewport": [800, 600], "clicks": [[0,0],[1,1],[2,2],[3,0]]}}]}}"#
         )),
-        "cuts"
+        "cuts[0].space"
     );
     assert_eq!(
         field_of(&format!(r#"{{{GRID}, "solver": {{"tolerance": 0}}}}"#)),
@@ -230,4 +230,28 @@ fn cut_paths_are_validated_by_field() {
         ),
         "cuts[0].clicks"
     );
+}
+
+#[test]
+fn material_cuts_run_and_are_reported() {
+    let scene = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 50, "ny": 50, "width": 1.0, "height": 1.0}},
+            "cuts": [{"at_step": 0, "path": [{"cubic": [[-0.1, 0.45], [0.4, 0.8], [0.6, 0.2], [1.1, 0.55]]}]},
+                     {"at_step": 0, "path": [{"circle": {"center": [0.5, 0.75], "radius": 0.1}}]}]}"#,
+    )
+    .unwrap();
+    let out = scene.run(Path::new(".")).unwrap();
+    let r = &out.report;
+    assert_eq!(r.cuts.len(), 2);
+    assert_eq!(r.components, 3, "two halves and a disc");
+    assert!(r.conformal);
+    assert!((r.rest_area - 1.0).abs() < 1e-12);
+    assert!(r.cuts[0].crossed_triangles > 50);
+    assert!(
+        r.cuts
+            .iter()
+            .all(|c| c.time_ms.total > 0.0 && c.max_deviation >= 0.0)
+    );
+    let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
+    assert!(json["cuts"][0]["time_ms"]["locate"].is_number());
 }

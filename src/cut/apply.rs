@@ -387,18 +387,53 @@ fn split_crossing_constraints(
             return Ok(());
         };
         let local_frame = [input.points[0], input.points[1], input.points[2]];
-        let mut bary = super::locate::barycentric(&local_frame, &x);
         let (ci, cj) = (constraints[i], constraints[j]);
-        let split = |s: f64, st: Option<Stretch>| st.map(|st| (st, st.g.0 + (st.g.1 - st.g.0) * s));
-        if let (Some((st1, g1)), Some((st2, g2))) = (split(s1, ci.stretch), split(s2, cj.stretch))
-            && let Some((_, _, q)) =
+        let at = |s: f64, st: Option<Stretch>| st.map(|st| (st, st.g.0 + (st.g.1 - st.g.0) * s));
+        let (a1, a2) = (at(s1, ci.stretch), at(s2, cj.stretch));
+        let exact = match (a1, a2) {
+            (Some((st1, g1)), Some((st2, g2))) => {
                 path_intersection(&paths[st1.path], st1.g, &paths[st2.path], st2.g, (g1, g2))
-        {
-            let b = super::locate::barycentric(material, &q);
-            if b.iter().all(|&x| x > 1e-9) {
-                bary = b;
+                    .map(|(_, _, q)| super::locate::barycentric(material, &q))
+                    .filter(|b| b.iter().all(|&x| x > 1e-9))
             }
+            _ => None,
+        };
+        if exact.is_none()
+            && let (Some(st1), Some(st2)) = (ci.stretch, cj.stretch)
+        {
+            // The chords cross but the paths do not (they only pass close): refine both
+            // at their path midpoints and look again.
+            for (idx, c, st) in [(i, ci, st1), (j, cj, st2)] {
+                let gm = 0.5 * (st.g.0 + st.g.1);
+                let q = super::plan::point_at(&paths[st.path], gm);
+                let bary = super::locate::barycentric(material, &q);
+                if bary.iter().any(|&x| x <= 1e-9) {
+                    return Err(Error::edit(
+                        format!("triangle {t}"),
+                        "two stretches of path pass too close to resolve",
+                    ));
+                }
+                let local = input.points.len();
+                input.points.push(combine(&local_frame, &bary));
+                global.push(places.push(Place::Inside { triangle: t, bary }));
+                constraints[idx] = Constraint {
+                    ends: (c.ends.0, local),
+                    stretch: Some(Stretch {
+                        path: st.path,
+                        g: (st.g.0, gm),
+                    }),
+                };
+                constraints.push(Constraint {
+                    ends: (local, c.ends.1),
+                    stretch: Some(Stretch {
+                        path: st.path,
+                        g: (gm, st.g.1),
+                    }),
+                });
+            }
+            continue;
         }
+        let bary = exact.unwrap_or_else(|| super::locate::barycentric(&local_frame, &x));
         let x = combine(&local_frame, &bary);
         let local = input.points.len();
         input.points.push(x);

@@ -97,6 +97,12 @@ impl Mesh {
         ))
     }
 
+    /// Build the cutter's broad-phase index now instead of on the first cut, so the
+    /// first cut in a frame costs no more than the others. Edits keep it up to date.
+    pub fn prepare_for_cutting(&mut self) {
+        self.broad_phase();
+    }
+
     /// Mean edge length in rest space (0 for a mesh without edges).
     pub fn mean_edge_length(&self) -> f64 {
         if self.edge_count() == 0 {

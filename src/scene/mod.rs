@@ -13,7 +13,8 @@ mod schema;
 
 pub use paths::ResolvedCut;
 pub use report::{
-    AreaRatioReport, AspectRatioReport, ConditionReport, Report, StepTimes, StepsReport,
+    AreaRatioReport, AspectRatioReport, ConditionReport, CutEntry, CutTimes, IterationStats,
+    Report, StepTimes, StepsReport,
 };
 pub use run::RunOutput;
 pub use schema::{

@@ -70,6 +70,67 @@ pub struct ConditionReport {
     pub final_: Option<f64>,
 }
 
+/// Phase times of one cut, milliseconds; `null` for phases this version does not run.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CutTimes {
+    /// Broad phase and crossings.
+    pub locate: f64,
+    /// Plan and conditional Delaunay, with the index replacement.
+    pub triangulate: f64,
+    /// Opening the crack.
+    pub separate: f64,
+    /// Bisection refinement (`null` until it lands).
+    pub refine: Option<f64>,
+    /// Incremental assembly (`null` until FEM lands).
+    pub assemble: Option<f64>,
+    /// From path to a mesh ready to step.
+    pub total: f64,
+}
+
+/// One cut of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CutEntry {
+    /// Applied after this many steps.
+    pub at_step: usize,
+    /// Triangles re-triangulated.
+    pub crossed_triangles: usize,
+    /// Net new triangles.
+    pub new_triangles: usize,
+    /// New vertices.
+    pub new_vertices: usize,
+    /// Pieces after the cut (an extension of the contract).
+    pub pieces: usize,
+    /// Largest distance from the path to the crack standing for it.
+    pub max_deviation: f64,
+    /// Phase times.
+    pub time_ms: CutTimes,
+    /// The step right after the cut (`null` until FEM lands).
+    pub next_step_ms: Option<f64>,
+}
+
+impl CutEntry {
+    /// The entry of a cut report.
+    pub fn from_report(at_step: usize, r: &crate::cut::CutReport) -> CutEntry {
+        CutEntry {
+            at_step,
+            crossed_triangles: r.crossed_triangles,
+            new_triangles: r.new_triangles,
+            new_vertices: r.new_vertices,
+            pieces: r.pieces,
+            max_deviation: r.max_deviation,
+            time_ms: CutTimes {
+                locate: r.time_ms.locate,
+                triangulate: r.time_ms.triangulate,
+                separate: r.time_ms.separate,
+                refine: None,
+                assemble: None,
+                total: r.time_ms.total,
+            },
+            next_step_ms: None,
+        }
+    }
+}
+
 /// The run report (`report.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Report {
@@ -91,8 +152,8 @@ pub struct Report {
     pub min_angle_deg: f64,
     /// Number of pinned vertices (an extension of the contract).
     pub pinned: usize,
-    /// One entry per cut (empty until cutting lands).
-    pub cuts: Vec<serde_json::Value>,
+    /// One entry per cut, in the order applied.
+    pub cuts: Vec<CutEntry>,
     /// Time steps.
     pub steps: StepsReport,
     /// Condition numbers (`null` until the solvers land).

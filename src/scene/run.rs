@@ -2,8 +2,10 @@
 
 use std::path::Path;
 
-use super::report::Report;
+use super::paths::ResolvedCut;
+use super::report::{CutEntry, Report};
 use super::schema::{MeshSpec, PinSpec, Scene, Side};
+use crate::cut::CutOptions;
 use crate::mesh::{Mesh, VertexId};
 use crate::{Error, Result};
 
@@ -36,9 +38,24 @@ impl Scene {
     /// Validate and run the scene; `base` is the folder relative mesh paths start from.
     pub fn run(&self, base: &Path) -> Result<RunOutput> {
         self.validate()?;
-        let mesh = self.build_mesh(base)?;
+        let mut mesh = self.build_mesh(base)?;
         let pinned = self.pinned_vertices(&mesh)?;
-        let report = Report::of_mesh(&mesh, pinned.len());
+        let mut cut_entries = Vec::with_capacity(self.cuts.len());
+        for (i, spec) in self.cuts.iter().enumerate() {
+            let field = format!("cuts[{i}]");
+            let ResolvedCut::Material(path) = spec.resolve().map_err(|e| e.within(&field))? else {
+                return Err(Error::NotSupported {
+                    field: format!("{field}.space"),
+                    reason: "screen-space cuts land with the Simulation".into(),
+                });
+            };
+            let r = mesh
+                .cut(&path, &CutOptions::default())
+                .map_err(|e| Error::field(&field, e.to_string()))?;
+            cut_entries.push(CutEntry::from_report(spec.at_step, &r));
+        }
+        let mut report = Report::of_mesh(&mesh, pinned.len());
+        report.cuts = cut_entries;
         let json = serde_json::to_string_pretty(&report)
             .map_err(|e| Error::field("report", e.to_string()))?;
         let rest = mesh.to_obj();

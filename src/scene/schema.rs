@@ -339,11 +339,15 @@ impl Scene {
                 reason: "time stepping lands with the FEM issue; use 0".into(),
             });
         }
-        if !self.cuts.is_empty() {
-            return Err(Error::NotSupported {
-                field: "cuts".into(),
-                reason: "cutting lands with the cut issue".into(),
-            });
+        for (i, cut) in self.cuts.iter().enumerate() {
+            if cut.space == Space::Screen {
+                return Err(Error::NotSupported {
+                    field: format!("cuts[{i}].space"),
+                    reason:
+                        "screen-space cuts need the deformed sheet; they land with the Simulation"
+                            .into(),
+                });
+            }
         }
         if self.dump.stiffness || self.dump.mass || self.dump.system {
             return Err(Error::NotSupported {

@@ -1,0 +1,39 @@
+//! Cut latency: a cut crossing about 150 triangles, on the thesis's 50 x 50 sheet and on a
+//! 300 x 300 sheet (the same number of crossed triangles: the path is six times shorter).
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use incise::Mesh;
+use incise::curve::CutPath;
+use incise::cut::CutOptions;
+use nalgebra::Point2;
+
+/// A gently curved cubic across the middle of the sheet, `span` long, centred on (0.5, 0.5).
+fn path(span: f64) -> CutPath {
+    let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span);
+    CutPath::cubic(p(0.0, 0.47), p(0.35, 0.62), p(0.65, 0.36), p(1.0, 0.53)).unwrap()
+}
+
+fn cuts(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cut");
+    for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
+        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        sheet.prepare_for_cutting();
+        let path = path(span);
+        let crossed = sheet
+            .clone()
+            .cut(&path, &CutOptions::default())
+            .unwrap()
+            .crossed_triangles;
+        group.bench_function(format!("{n}x{n} sheet, {crossed} crossed triangles"), |b| {
+            b.iter_batched(
+                || sheet.clone(),
+                |mut mesh| mesh.cut(&path, &CutOptions::default()).unwrap(),
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, cuts);
+criterion_main!(benches);
