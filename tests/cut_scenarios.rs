@@ -118,8 +118,15 @@ fn a_corner_cut_out_and_cut_again() {
     let mut mesh = sheet();
     let corner = CutPath::polyline(&[p(0.62, -0.1), p(1.1, 0.38)]).unwrap();
     assert_eq!(cut(&mut mesh, &corner), 2);
-    let again = CutPath::polyline(&[p(0.93, -0.1), p(0.71, 0.2), p(1.1, 0.16)]).unwrap();
+    // Cut the corner piece again: its own tip near (1, 0) comes off.
+    let again = CutPath::polyline(&[p(0.85, -0.1), p(1.1, 0.1)]).unwrap();
     assert_eq!(recut(&mut mesh, &again, &[&corner]), 3);
+    // A path that crosses the first crack twice: it splits the corner piece in three
+    // and cuts a wedge out of the sheet, between itself and the crack.
+    let mut mesh = sheet();
+    assert_eq!(cut(&mut mesh, &corner), 2);
+    let twice = CutPath::polyline(&[p(0.93, -0.1), p(0.71, 0.2), p(1.1, 0.16)]).unwrap();
+    assert_eq!(recut(&mut mesh, &twice, &[&corner]), 5);
 }
 
 #[test]
