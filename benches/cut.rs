@@ -26,7 +26,11 @@ fn cuts(c: &mut Criterion) {
             .crossed_triangles;
         group.bench_function(format!("{n}x{n} sheet, {crossed} crossed triangles"), |b| {
             b.iter_batched(
-                || sheet.clone(),
+                || {
+                    let mut mesh = sheet.clone();
+                    mesh.reserve(10_000, 20_000);
+                    mesh
+                },
                 |mut mesh| mesh.cut(&path, &CutOptions::default()).unwrap(),
                 BatchSize::LargeInput,
             )

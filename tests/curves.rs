@@ -355,6 +355,16 @@ proptest! {
         }
     }
 
+    /// The path's cull by piece boxes drops no crossing.
+    #[test]
+    fn the_path_cull_drops_nothing(seg in any_segment(), a in point(), b in point()) {
+        prop_assume!((b - a).norm() > 1e-3);
+        let path = CutPath::new(vec![seg]).unwrap();
+        let via_path: Vec<f64> = path.crossings(&a, &b).iter().map(|c| c.crossing.t).collect();
+        let direct: Vec<f64> = seg.crossings(&a, &b).iter().map(|c| c.t).collect();
+        prop_assert_eq!(via_path, direct);
+    }
+
     /// Circles of any size: points on the circle, exactly closed.
     #[test]
     fn circles_are_circular(cx in -1e3f64..1e3, cy in -1e3f64..1e3, r in 1e-6f64..1e3) {

@@ -65,6 +65,33 @@ impl Piece {
 pub struct CutPath {
     segments: Vec<Segment>,
     closed: bool,
+    /// Per segment, the boxes of its pieces over [k/8, (k+1)/8]: a cheap, conservative
+    /// cull before the exact crossing test. Rebuilt after deserialising.
+    #[serde(skip)]
+    boxes: Vec<Vec<Aabb>>,
+}
+
+/// Pieces per segment in the crossing cull.
+const CULL_PIECES: usize = 8;
+
+fn cull_boxes(s: &Segment) -> Vec<Aabb> {
+    if s.degree() == 1 {
+        return vec![s.bounding_box()];
+    }
+    (0..CULL_PIECES)
+        .map(|k| {
+            let (t0, t1) = (
+                k as f64 / CULL_PIECES as f64,
+                (k + 1) as f64 / CULL_PIECES as f64,
+            );
+            let mut b = Aabb::of(&s.piece_points(t0, t1));
+            // Pad by the rounding of the subdivision, so the cull never drops a crossing.
+            let pad = 1e-12 * (b.max - b.min).norm().max(b.max.coords.norm());
+            b.min -= nalgebra::Vector2::new(pad, pad);
+            b.max += nalgebra::Vector2::new(pad, pad);
+            b
+        })
+        .collect()
 }
 
 impl CutPath {
@@ -109,7 +136,12 @@ impl CutPath {
             let n = segments.len() - 1;
             segments[n] = segments[n].with_end(first);
         }
-        Ok(CutPath { segments, closed })
+        let boxes = segments.iter().map(cull_boxes).collect();
+        Ok(CutPath {
+            segments,
+            closed,
+            boxes,
+        })
     }
 
     /// A path from drawn pieces joined end to start; an error names the piece
@@ -220,7 +252,13 @@ impl CutPath {
         let mut out = Vec::new();
         let mut buf = Vec::new();
         let n = self.segments.len();
+        let edge_box = Aabb::of(&[*a, *b]);
         for (i, seg) in self.segments.iter().enumerate() {
+            if let Some(boxes) = self.boxes.get(i)
+                && !boxes.iter().any(|bx| bx.overlaps(&edge_box))
+            {
+                continue;
+            }
             buf.clear();
             seg.crossings_into(a, b, &mut buf);
             let has_predecessor = i > 0 || self.closed;

@@ -232,12 +232,12 @@ impl Segment {
         }
     }
 
-    /// The parameter and value of the largest curvature on [t0, t1]: 64 samples, then a
+    /// The parameter and value of the largest curvature on [t0, t1]: 12 samples, then a
     /// golden-section search around the best.
     pub fn max_curvature(&self, t0: f64, t1: f64) -> (f64, f64) {
         let (t0, t1) = (t0.clamp(0.0, 1.0), t1.clamp(0.0, 1.0));
         let (lo, hi) = (t0.min(t1), t0.max(t1));
-        const SAMPLES: usize = 64;
+        const SAMPLES: usize = 12;
         let h = (hi - lo) / SAMPLES as f64;
         let mut best = (lo, self.curvature(lo));
         for i in 1..=SAMPLES {
@@ -252,7 +252,7 @@ impl Segment {
         }
         let (mut a, mut b) = ((best.0 - h).max(lo), (best.0 + h).min(hi));
         let g = (5f64.sqrt() - 1.0) / 2.0;
-        for _ in 0..60 {
+        for _ in 0..24 {
             let (c, d) = (b - g * (b - a), a + g * (b - a));
             if self.curvature(c) > self.curvature(d) {
                 b = d;
@@ -263,6 +263,42 @@ impl Segment {
         let t = 0.5 * (a + b);
         let k = self.curvature(t);
         if k > best.1 { (t, k) } else { best }
+    }
+
+    /// Control points (projected from homogeneous ones) of the piece of the curve over
+    /// [t0, t1]; their hull holds that piece (positive weights).
+    pub(crate) fn piece_points(&self, t0: f64, t1: f64) -> Vec<Point2<f64>> {
+        let n = self.degree;
+        let mut h: Vec<[f64; 3]> = (0..=n)
+            .map(|i| {
+                let w = self.weights[i];
+                [self.points[i].x * w, self.points[i].y * w, w]
+            })
+            .collect();
+        // Split at t1, keep the left part; then split that at t0 / t1, keep the right.
+        let split = |h: &mut Vec<[f64; 3]>, t: f64, keep_left: bool| {
+            let mut left = Vec::with_capacity(n + 1);
+            let mut right = Vec::with_capacity(n + 1);
+            let mut row = h.clone();
+            for r in 0..=n {
+                left.push(row[0]);
+                right.push(row[n - r]);
+                for i in 0..n - r {
+                    for k in 0..3 {
+                        row[i][k] = row[i][k] * (1.0 - t) + row[i + 1][k] * t;
+                    }
+                }
+            }
+            right.reverse();
+            *h = if keep_left { left } else { right };
+        };
+        split(&mut h, t1, true);
+        if t1 > 0.0 {
+            split(&mut h, t0 / t1, false);
+        }
+        h.iter()
+            .map(|q| Point2::new(q[0] / q[2], q[1] / q[2]))
+            .collect()
     }
 
     /// Bounding box of the control polygon, which holds the curve (positive weights).

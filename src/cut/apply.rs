@@ -1,7 +1,9 @@
 //! Triangulate every crossed triangle in its own rest-space frame, create the new
 //! vertices, replace the triangles (index replacement) and mark the incision's edges.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
+
+use rustc_hash::FxHashMap;
 
 use nalgebra::{Point2, Point3};
 
@@ -60,7 +62,7 @@ fn combine(c: &[Point2<f64>; 3], b: &[f64; 3]) -> Point2<f64> {
 /// vertices among them.
 struct Places {
     list: Vec<Place>,
-    of_vertex: HashMap<VertexId, usize>,
+    of_vertex: FxHashMap<VertexId, usize>,
 }
 
 impl Places {
@@ -80,7 +82,7 @@ impl Places {
 pub(super) fn apply(mesh: &mut Mesh, plan: &Plan, paths: &[CutPath]) -> Result<Applied> {
     let mut places = Places {
         list: plan.points.iter().map(|p| p.place).collect(),
-        of_vertex: HashMap::new(),
+        of_vertex: FxHashMap::default(),
     };
     for (i, p) in places.list.iter().enumerate() {
         if let Place::Vertex(v) = *p {
@@ -284,14 +286,13 @@ fn retriangulate(
                     "an incision segment ends outside it",
                 ));
             };
-            let chord = plan
-                .chords
-                .iter()
-                .find(|c| c.from == a && c.to == b)
-                .map(|c| Stretch {
+            let chord = plan.chord_of.get(&(a, b)).map(|&k| {
+                let c = &plan.chords[k];
+                Stretch {
                     path: c.path,
                     g: (c.g0, c.g1),
-                });
+                }
+            });
             constraints.push(Constraint {
                 ends: (la, lb),
                 stretch: chord,

@@ -112,17 +112,38 @@ pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath]) -> Result<Events> {
     Ok(events)
 }
 
-/// The edges of the triangles in every grid cell the path's flattening passes through.
+/// The edges of the triangles in every grid cell the path may pass through: for a
+/// straight segment the cells along it, for a curve the cells under the control hulls of
+/// its pieces (a hull holds its piece, so no crossing is missed).
 fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
+    const PIECES: usize = 32;
     let grid = mesh.broad_phase();
-    let tol = 0.25 * grid.cell_size();
+    let pad = nalgebra::Vector2::new(1.0, 1.0) * (1e-9 * grid.cell_size());
     let mut cells = Vec::new();
     for path in paths {
-        let flat = path.flatten(tol);
-        for w in flat.windows(2) {
-            let (p, q) = (w[0].1, w[1].1);
-            let pad = nalgebra::Vector2::new(tol, tol) * 1.01;
-            cells.extend(grid.cells_in(p.inf(&q) - pad, p.sup(&q) + pad));
+        for seg in path.segments() {
+            if seg.degree() == 1 {
+                // Cells along the segment: step a quarter cell at a time.
+                let (p, q) = (seg.start(), seg.end());
+                let steps = ((q - p).norm() / (0.25 * grid.cell_size()))
+                    .ceil()
+                    .clamp(1.0, 1e6) as usize;
+                for k in 0..steps {
+                    let (a, b) = (
+                        p + (q - p) * (k as f64 / steps as f64),
+                        p + (q - p) * ((k + 1) as f64 / steps as f64),
+                    );
+                    cells.extend(grid.cells_in(a.inf(&b) - pad, a.sup(&b) + pad));
+                }
+            } else {
+                for k in 0..PIECES {
+                    let hull =
+                        seg.piece_points(k as f64 / PIECES as f64, (k + 1) as f64 / PIECES as f64);
+                    let b = crate::curve::Aabb::of(&hull);
+                    let grow = pad + (b.max - b.min) * 1e-12;
+                    cells.extend(grid.cells_in(b.min - grow, b.max + grow));
+                }
+            }
         }
     }
     cells.sort_unstable();

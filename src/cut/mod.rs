@@ -85,6 +85,8 @@ impl Mesh {
         let plan = plan::plan(self, paths, &events, tolerance, options.curvature_points)?;
         let applied = apply::apply(self, &plan, paths)?;
         let triangulated = start.elapsed();
+        // The piece labels must exist before the crack opens, to be updated by it.
+        self.piece_labels();
         let splits = separate::separate(self, &applied.crack_vertices);
         let total = start.elapsed();
         Ok(report::build(
@@ -101,6 +103,7 @@ impl Mesh {
     /// first cut in a frame costs no more than the others. Edits keep it up to date.
     pub fn prepare_for_cutting(&mut self) {
         self.broad_phase();
+        self.piece_labels();
     }
 
     /// Mean edge length in rest space (0 for a mesh without edges).

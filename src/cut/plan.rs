@@ -2,7 +2,9 @@
 //! and incision segments (the Dynamic Edge Map's chains, 3.6.4, fall out of the events'
 //! order along the path).
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
+
+use rustc_hash::FxHashMap;
 
 use nalgebra::Point2;
 
@@ -41,11 +43,13 @@ pub(super) struct Chord {
 #[derive(Clone, Debug, Default)]
 pub(super) struct Plan {
     pub points: Vec<PlanPoint>,
-    pub edge_points: HashMap<EdgeId, Vec<usize>>,
+    pub edge_points: FxHashMap<EdgeId, Vec<usize>>,
     pub work: BTreeMap<TriangleId, Work>,
     /// Incisions running along an existing edge between two plan points on it.
     pub along: Vec<(EdgeId, usize, usize)>,
     pub chords: Vec<Chord>,
+    /// Index into `chords` by (from, to).
+    pub chord_of: FxHashMap<(usize, usize), usize>,
 }
 
 /// The point at global parameter `g` (segment index plus parameter), wrapping for closed
@@ -115,10 +119,10 @@ struct Choice {
 struct Planner<'a> {
     mesh: &'a Mesh,
     plan: Plan,
-    vertex_points: HashMap<VertexId, usize>,
-    edge_keys: HashMap<(EdgeId, u64), usize>,
+    vertex_points: FxHashMap<VertexId, usize>,
+    edge_keys: FxHashMap<(EdgeId, u64), usize>,
     /// Plan point of each path crossing, once placed.
-    cross_points: HashMap<usize, usize>,
+    cross_points: FxHashMap<usize, usize>,
 }
 
 impl Planner<'_> {
@@ -239,9 +243,9 @@ pub(super) fn plan(
     let mut p = Planner {
         mesh,
         plan: Plan::default(),
-        vertex_points: HashMap::new(),
-        edge_keys: HashMap::new(),
-        cross_points: HashMap::new(),
+        vertex_points: FxHashMap::default(),
+        edge_keys: FxHashMap::default(),
+        cross_points: FxHashMap::default(),
     };
     let crosses = super::intersect::path_crossings(paths, tol);
     for (j, path) in paths.iter().enumerate() {
@@ -342,6 +346,18 @@ pub(super) fn plan(
                 };
                 chain.push((i, g));
             }
+            // A slit from tip to tip needs a vertex between its tips to open: tips are
+            // never duplicated, so a single edge between two tips would stay shut.
+            let is_tip = |i: usize| matches!(p.plan.points[i].place, Place::Inside { .. });
+            if chain.len() == 1 && !path.is_closed() && is_tip(ia) && is_tip(ib) {
+                let gm = 0.5 * (ga + gb);
+                let q = point_at(path, gm);
+                let bary = barycentric(&corners, &q);
+                if bary.iter().all(|&x| x >= 1e-9) {
+                    let i = p.point(Place::Inside { triangle: t, bary }, q);
+                    chain.push((i, gm));
+                }
+            }
             chain.push((ib, gb));
             let work = p.plan.work.entry(t).or_default();
             for w in chain.windows(2) {
@@ -367,6 +383,13 @@ pub(super) fn plan(
             s(x).total_cmp(&s(y))
         });
     }
+    p.plan.chord_of = p
+        .plan
+        .chords
+        .iter()
+        .enumerate()
+        .map(|(k, c)| ((c.from, c.to), k))
+        .collect();
     if p.plan.points.len() > 4_000_000 {
         return Err(Error::field(
             "path",
@@ -463,7 +486,7 @@ fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Vec
     if deviation <= 0.9 * tol || depth == 0 {
         return;
     }
-    let m = max_curvature_param(path, a, b).unwrap_or(0.5 * (a + b));
+    let m = 0.5 * (a + b);
     subdivide(path, a, m, tol, depth - 1, out);
     out.push(m);
     subdivide(path, m, b, tol, depth - 1, out);

@@ -103,7 +103,7 @@ fn ms(d: Duration) -> f64 {
 }
 
 pub(super) fn build(
-    mesh: &Mesh,
+    mesh: &mut Mesh,
     paths: &[CutPath],
     plan: &Plan,
     applied: Applied,
@@ -143,7 +143,7 @@ pub(super) fn build(
         crossed_triangles: applied.replaced.len(),
         new_triangles: mesh.triangle_count() - applied.triangles_before,
         new_vertices: mesh.vertex_count() - applied.vertices_before,
-        pieces: mesh.components().count,
+        pieces: mesh.piece_count(),
         max_deviation,
         crack_edges: applied.crack_edges,
         time_ms: CutPhaseTimes {

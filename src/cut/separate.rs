@@ -19,7 +19,7 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
         let sides = sides_around(mesh, v);
         for side in sides.into_iter().skip(1) {
             // A proper, non-empty subset of the star by construction.
-            if let Ok(copy) = mesh.split_vertex(v, &side) {
+            if let Ok(copy) = mesh.split_vertex_keeping_piece_labels(v, &side) {
                 splits.push(Split {
                     copy,
                     from: v,
@@ -27,6 +27,14 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
                 });
             }
         }
+    }
+    let seeds: Vec<TriangleId> = splits
+        .iter()
+        .flat_map(|s| [s.copy, s.from])
+        .flat_map(|v| mesh.triangles_around(v).to_vec())
+        .collect();
+    if !seeds.is_empty() {
+        mesh.update_pieces(&seeds);
     }
     splits
 }

@@ -1,7 +1,7 @@
 //! Construction of a mesh from indexed triangles, with validation that names the
 //! offending item.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use nalgebra::{Point2, Point3};
 
@@ -78,7 +78,7 @@ impl Mesh {
             }
         }
         let points: Vec<Point3<f64>> = positions.iter().map(|p| Point3::from(*p)).collect();
-        let mut edge_uses: HashMap<(u32, u32), Vec<(usize, bool)>> = HashMap::new();
+        let mut edge_uses: FxHashMap<(u32, u32), Vec<(usize, bool)>> = FxHashMap::default();
         let mut areas = Vec::with_capacity(triangles.len());
         for (triangle, tri) in triangles.iter().enumerate() {
             for &index in tri {
@@ -153,6 +153,8 @@ impl Mesh {
             seams: (0..positions.len() as u32).map(VertexId).collect(),
             origin_areas: areas,
             grid: None,
+            pieces: None,
+            flood_claims: Vec::new(),
         };
         for (i, tri) in triangles.iter().enumerate() {
             let t = TriangleId::from_index(i);

@@ -1,7 +1,7 @@
 //! The mesh edits the cut and the refinement are built from. Each validates everything
 //! first and only then touches the tables, so a refused edit leaves the mesh as it was.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use nalgebra::{Point2, Point3, Vector3};
 
@@ -99,6 +99,7 @@ impl Mesh {
             self.detach(*t);
         }
         let mut ids = Vec::with_capacity(replacements.len());
+        let mut inherited = Vec::new();
         for ((t, children), cracks) in replacements.iter().zip(&parent_cracks) {
             let origin = self.triangles[t.index()].origin;
             let positions = &self.positions;
@@ -130,9 +131,11 @@ impl Mesh {
                 };
                 self.attach(slot, *child, origin, &lookup);
                 child_ids.push(slot);
+                inherited.push((slot, *t));
             }
             ids.push(child_ids);
         }
+        self.inherit_piece_labels(&inherited);
         Ok(ids)
     }
 
@@ -234,6 +237,18 @@ impl Mesh {
     /// position and texture coordinate: a seam), the rest keep `v`. Edges that were shared
     /// by a moved and a kept triangle become two crack edges. Returns the copy.
     pub fn split_vertex(&mut self, v: VertexId, moved: &[TriangleId]) -> Result<VertexId> {
+        let copy = self.split_vertex_keeping_piece_labels(v, moved)?;
+        self.forget_pieces();
+        Ok(copy)
+    }
+
+    /// [`Mesh::split_vertex`] without forgetting the piece labels: for the cutter, which
+    /// updates them itself.
+    pub(crate) fn split_vertex_keeping_piece_labels(
+        &mut self,
+        v: VertexId,
+        moved: &[TriangleId],
+    ) -> Result<VertexId> {
         self.check_vertex(v)?;
         if moved.is_empty() {
             return Err(Error::edit(
@@ -263,7 +278,7 @@ impl Mesh {
         // after the rename, so edges recreated by the re-attach keep them.
         let copy = VertexId::from_index(self.positions.len());
         let rename = |x: VertexId| if x == v { copy } else { x };
-        let mut flags: HashMap<(VertexId, VertexId), bool> = HashMap::new();
+        let mut flags: FxHashMap<(VertexId, VertexId), bool> = FxHashMap::default();
         let mut interior_neighbours = Vec::new();
         for &t in moved {
             let tri = self.triangles[t.index()];
@@ -339,7 +354,7 @@ impl Mesh {
         &self,
         replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
     ) -> Result<()> {
-        let mut replaced = std::collections::HashSet::new();
+        let mut replaced = rustc_hash::FxHashSet::default();
         let mut new_count = self.triangles.len();
         for (t, children) in replacements {
             self.check_triangle(*t)?;
@@ -390,9 +405,9 @@ impl Mesh {
         // Directed edges after the edit: those of untouched triangles around the children's
         // vertices, plus the children's own. Each must appear once, each undirected edge at
         // most twice.
-        let mut directed: HashMap<(VertexId, VertexId), usize> = HashMap::new();
-        let mut undirected: HashMap<(VertexId, VertexId), usize> = HashMap::new();
-        let mut seen_untouched = std::collections::HashSet::new();
+        let mut directed: FxHashMap<(VertexId, VertexId), usize> = FxHashMap::default();
+        let mut undirected: FxHashMap<(VertexId, VertexId), usize> = FxHashMap::default();
+        let mut seen_untouched = rustc_hash::FxHashSet::default();
         let mut count = |a: VertexId, b: VertexId, item: &dyn Fn() -> String| -> Result<()> {
             let d = directed.entry((a, b)).or_insert(0);
             *d += 1;

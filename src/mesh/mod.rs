@@ -20,6 +20,7 @@ mod generate;
 mod grid;
 mod ids;
 mod obj;
+mod pieces;
 mod quality;
 mod topology;
 
@@ -115,6 +116,10 @@ pub struct Mesh {
     /// Broad-phase index for cutting, built on first use and kept up to date by edits.
     /// Not part of the mesh's value: equality ignores it.
     grid: Option<Box<grid::TriangleGrid>>,
+    /// Cached piece labels, kept up to date by cuts; not part of the mesh's value.
+    pieces: Option<pieces::PieceLabels>,
+    /// Scratch space of the piece update (all `u32::MAX` between uses).
+    flood_claims: Vec<u32>,
 }
 
 impl PartialEq for Mesh {
@@ -187,6 +192,22 @@ impl Mesh {
             .iter()
             .flat_map(|t| t.vertices.map(|v| v.0))
             .collect()
+    }
+
+    /// Reserve room for this many more vertices and triangles, so the edits of a cut do
+    /// not reallocate the tables inside a frame.
+    pub fn reserve(&mut self, vertices: usize, triangles: usize) {
+        self.positions.reserve(vertices);
+        if let Some(uvs) = &mut self.uvs {
+            uvs.reserve(vertices);
+        }
+        self.stars.reserve(vertices);
+        self.seams.reserve(vertices);
+        self.triangles.reserve(triangles);
+        self.edges.reserve(triangles * 3 / 2);
+        if let Some(p) = &mut self.pieces {
+            p.of_triangle.reserve(triangles);
+        }
     }
 
     /// Every copy of the material point at vertex `v` (the vertex itself included): the
