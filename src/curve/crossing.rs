@@ -6,8 +6,9 @@ use serde::{Deserialize, Serialize};
 use super::roots::{RootKind, bernstein_roots};
 use super::segment::{Aabb, Segment};
 
-/// An edge parameter within this fraction of the edge's ends is taken as the end itself:
-/// the path passes through the mesh vertex, and the cutter treats it once, as a vertex.
+/// An edge parameter within this fraction of the edge's ends (or within 64 ulps of the
+/// coordinates, if that is more) is taken as the end itself: the path passes through the
+/// mesh vertex, and the cutter treats it once, as a vertex.
 pub const ENDPOINT_TOLERANCE: f64 = 1e-12;
 
 /// How the path meets the edge.
@@ -137,7 +138,11 @@ fn classify(
     a: &Point2<f64>,
     b: &Point2<f64>,
 ) -> Option<Crossing> {
-    let tol = ENDPOINT_TOLERANCE;
+    // Relative to the edge, but never below the rounding of the coordinates themselves
+    // (64 ulps), so a path through a vertex is seen at the vertex on short edges too.
+    let len = (b - a).norm();
+    let ulps = 64.0 * f64::EPSILON * a.coords.amax().max(b.coords.amax());
+    let tol = ENDPOINT_TOLERANCE.max(ulps / len);
     if !(s >= -tol && s <= 1.0 + tol) {
         return None;
     }

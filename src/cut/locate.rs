@@ -41,7 +41,10 @@ pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
     mesh.position(v).xy()
 }
 
-pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath]) -> Result<Events> {
+/// Vertices known to lie exactly on a path (moved there by snapping): a crossing computed
+/// within 1e-9 of an edge's length from one is that vertex (the computed root can stray by
+/// rounding amplified where the path meets the edge at a shallow angle).
+pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath], on_path: &[VertexId]) -> Result<Events> {
     let edges = candidate_edges(mesh, paths);
     let mut events: Events = vec![Vec::new(); paths.len()];
     for &e in &edges {
@@ -54,9 +57,14 @@ pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath]) -> Result<Events> {
                 if kind == CrossingKind::Touch {
                     continue;
                 }
+                let near_snapped = |v: VertexId, q: Point2<f64>| {
+                    on_path.contains(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
+                };
                 let place = match c.crossing.at_end {
                     Some(0) => Place::Vertex(a),
                     Some(_) => Place::Vertex(b),
+                    None if near_snapped(a, pa) => Place::Vertex(a),
+                    None if near_snapped(b, pb) => Place::Vertex(b),
                     None => Place::Edge {
                         edge: e,
                         s: c.crossing.s,
@@ -75,7 +83,11 @@ pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath]) -> Result<Events> {
     for (j, path) in paths.iter().enumerate() {
         let list = &mut events[j];
         list.sort_by(|x, y| x.g.total_cmp(&y.g));
-        list.dedup_by(|later, earlier| later.place == earlier.place);
+        // One passage through a vertex is reported by every edge around it: merge those,
+        // but not a later return to the same vertex.
+        list.dedup_by(|later, earlier| {
+            later.place == earlier.place && (later.g - earlier.g).abs() <= 1e-9
+        });
         let last_g = path.segments().len() as f64;
         let tips: Vec<(f64, Point2<f64>)> = if path.is_closed() {
             if list.is_empty() {

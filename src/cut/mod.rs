@@ -12,6 +12,7 @@ mod locate;
 mod plan;
 mod report;
 mod separate;
+mod snap;
 
 pub use report::{CutPhaseTimes, CutReport, MeshDelta, NewVertex, VertexSource};
 
@@ -31,6 +32,10 @@ pub struct CutOptions {
     /// straight edges inside a triangle; `None` takes 5% of the mesh's mean edge length
     /// (measured when the mesh was first cut).
     pub chordal_tolerance: Option<f64>,
+    /// Node snapping: a crossing closer than this fraction of its edge's length to one
+    /// end moves that (interior) vertex onto the path instead of making a sliver; 0 turns
+    /// it off. See docs/method.md for the measured effect.
+    pub snap_fraction: f64,
     /// The thesis's curvature-point rule (3.1.2): where the chord between a triangle's two
     /// crossings is longer than the segment between the crossed edges' midpoints, add the
     /// path's point of largest curvature inside the triangle.
@@ -41,6 +46,7 @@ impl Default for CutOptions {
     fn default() -> Self {
         CutOptions {
             chordal_tolerance: None,
+            snap_fraction: 0.3,
             curvature_points: true,
         }
     }
@@ -80,10 +86,32 @@ impl Mesh {
         // stable measure of the local edge length.
         let cell = self.broad_phase().cell_size();
         let tolerance = options.chordal_tolerance.unwrap_or(0.025 * cell);
-        let events = locate::locate(self, paths)?;
+        let mut events = locate::locate(self, paths, &[])?;
+        let snapped = if options.snap_fraction > 0.0 {
+            snap::snap(self, paths, &events, options.snap_fraction)
+        } else {
+            Vec::new()
+        };
+        if !snapped.is_empty() {
+            let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
+            events = match locate::locate(self, paths, &on_path) {
+                Ok(e) => e,
+                Err(e) => {
+                    snap::unsnap(self, &snapped);
+                    return Err(e);
+                }
+            };
+        }
         let located = start.elapsed();
-        let plan = plan::plan(self, paths, &events, tolerance, options.curvature_points)?;
-        let applied = apply::apply(self, &plan, paths)?;
+        let applied = plan::plan(self, paths, &events, tolerance, options.curvature_points)
+            .and_then(|plan| apply::apply(self, &plan, paths).map(|applied| (plan, applied)));
+        let (plan, applied) = match applied {
+            Ok(done) => done,
+            Err(e) => {
+                snap::unsnap(self, &snapped);
+                return Err(e);
+            }
+        };
         let triangulated = start.elapsed();
         // The piece labels must exist before the crack opens, to be updated by it.
         self.piece_labels();
@@ -95,6 +123,7 @@ impl Mesh {
             &plan,
             applied,
             splits,
+            &snapped,
             [located, triangulated, total],
         ))
     }

@@ -329,7 +329,13 @@ pub(super) fn plan(
                 let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
                 let bary = barycentric(&corners, &q);
                 if bary.iter().any(|&x| x < 1e-9) {
-                    continue; // too near the triangle's boundary to be a separate point
+                    // On the triangle's boundary (a polyline corner at a vertex or on an
+                    // edge) it is a vertex or edge point; merely near it, it is dropped.
+                    if let Some(place) = boundary_place(mesh, t, &bary) {
+                        let i = p.point(place, q);
+                        chain.push((i, g));
+                    }
+                    continue;
                 }
                 let i = match cross.and_then(|k| p.cross_points.get(&k).copied()) {
                     Some(i) if matches!(p.plan.points[i].place, Place::Inside { triangle, .. } if triangle == t) => {
@@ -397,6 +403,29 @@ pub(super) fn plan(
         ));
     }
     Ok(p.plan)
+}
+
+/// The vertex or edge of triangle `t` that a point with these barycentric coordinates
+/// lies on, if it lies on the boundary to rounding (1e-12).
+fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
+    let tri = mesh.triangle(t);
+    if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - 1e-12) {
+        return Some(Place::Vertex(tri.vertices[k]));
+    }
+    let zero: Vec<usize> = (0..3).filter(|&k| bary[k].abs() < 1e-12).collect();
+    if zero.len() != 1 {
+        return None;
+    }
+    // Side k joins vertices k and k + 1 and is opposite vertex k + 2.
+    let k = (zero[0] + 1) % 3;
+    let local = bary[(k + 1) % 3] / (bary[k] + bary[(k + 1) % 3]);
+    let edge = tri.edges[k];
+    let s = if mesh.edge(edge).vertices[0] == tri.vertices[k] {
+        local
+    } else {
+        1.0 - local
+    };
+    (s > 0.0 && s < 1.0).then_some(Place::Edge { edge, s })
 }
 
 fn is_crossing_pair(a: Place, b: Place) -> bool {

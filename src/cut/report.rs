@@ -59,6 +59,8 @@ pub struct MeshDelta {
     pub vertices_before: usize,
     /// The new vertices, in id order.
     pub new_vertices: Vec<NewVertex>,
+    /// Existing vertices whose rest position moved (node snapping), in id order.
+    pub moved_vertices: Vec<VertexId>,
 }
 
 /// Wall time of each phase, milliseconds.
@@ -92,6 +94,8 @@ pub struct CutReport {
     pub max_deviation: f64,
     /// Edges on the new incision.
     pub crack_edges: usize,
+    /// Vertices moved onto the path by node snapping.
+    pub snapped_vertices: usize,
     /// Phase times.
     pub time_ms: CutPhaseTimes,
     /// What changed, for FEM.
@@ -108,12 +112,16 @@ pub(super) fn build(
     plan: &Plan,
     applied: Applied,
     splits: Vec<Split>,
+    snapped: &[super::snap::Snapped],
     t: [Duration; 3],
 ) -> CutReport {
     let mut changed: Vec<TriangleId> = applied.replaced.clone();
     changed.extend((applied.triangles_before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
     for s in &splits {
         changed.extend(&s.triangles);
+    }
+    for m in snapped {
+        changed.extend(mesh.triangles_around(m.vertex));
     }
     changed.sort_unstable();
     changed.dedup();
@@ -146,6 +154,7 @@ pub(super) fn build(
         pieces: mesh.piece_count(),
         max_deviation,
         crack_edges: applied.crack_edges,
+        snapped_vertices: snapped.len(),
         time_ms: CutPhaseTimes {
             locate: ms(t[0]),
             triangulate: ms(t[1] - t[0]),
@@ -157,6 +166,11 @@ pub(super) fn build(
             triangles_before: applied.triangles_before,
             vertices_before: applied.vertices_before,
             new_vertices,
+            moved_vertices: {
+                let mut v: Vec<VertexId> = snapped.iter().map(|m| m.vertex).collect();
+                v.sort_unstable();
+                v
+            },
         },
     }
 }

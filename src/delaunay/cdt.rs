@@ -225,7 +225,9 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
         })?;
         t.insert(p, m, start, None)?;
     }
-    // Constraints: split at points lying exactly on them, then flip crossing edges away.
+    // Constraints: split at points lying on them, then flip crossing edges away. "On" is
+    // within 1e-10 of the segment's length: points are mapped into this frame with
+    // rounding, so a vertex the path passes through exactly may miss the line by an ulp.
     let mut pending: Vec<(usize, usize)> = input
         .constraints
         .iter()
@@ -235,10 +237,12 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
     let mut done: Vec<(usize, usize)> = Vec::new();
     while let Some((u, v)) = pending.pop() {
         if let Some(m) = (0..p.len()).find(|&m| {
-            m != u && m != v && orient2d(&p[u], &p[v], &p[m]) == 0.0 && {
+            m != u && m != v && {
                 let d = p[v] - p[u];
+                let len2 = d.norm_squared();
                 let r = (p[m] - p[u]).dot(&d);
-                r > 0.0 && r < d.norm_squared()
+                let off = orient2d(&p[u], &p[v], &p[m]).abs();
+                r > 0.0 && r < len2 && off <= 1e-10 * len2
             }
         }) {
             pending.push((u, m));

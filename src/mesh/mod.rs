@@ -19,6 +19,7 @@ mod edit;
 mod generate;
 mod grid;
 mod ids;
+mod moving;
 mod obj;
 mod pieces;
 mod quality;

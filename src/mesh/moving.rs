@@ -1,0 +1,121 @@
+//! Moving a vertex within its star: the node snapping of the cut (a vertex a crossing
+//! passes very close to is moved onto the path, so no sliver is made).
+
+use nalgebra::{Point2, Point3};
+
+use super::{Mesh, VertexId};
+use crate::geometry::orient2d;
+use crate::{Error, Result};
+
+impl Mesh {
+    /// Move interior vertex `v` to the material point `to` (rest x, y) inside its star.
+    /// Its rest x and y become exactly `to`; z and the texture coordinate are interpolated
+    /// from the star triangle holding `to`, so the surface and the texture do not change;
+    /// the star's total area is kept. Refused, changing nothing: a boundary or crack vertex, a vertex with seam
+    /// copies, a point outside the star, or a move that would fold a star triangle.
+    pub fn move_vertex_within_star(&mut self, v: VertexId, to: Point2<f64>) -> Result<()> {
+        self.check_vertex(v)?;
+        let item = || format!("vertex {v}");
+        if !(to.x.is_finite() && to.y.is_finite()) {
+            return Err(Error::edit(item(), "target is not finite"));
+        }
+        if self.seams[v.index()] != v {
+            return Err(Error::edit(
+                item(),
+                "has seam copies: both sides would have to move",
+            ));
+        }
+        let star = self.stars[v.index()].clone();
+        if star.is_empty() {
+            return Err(Error::edit(item(), "is used by no triangle"));
+        }
+        for &t in &star {
+            for &e in &self.triangles[t.index()].edges {
+                let edge = &self.edges[e.index()];
+                if edge.vertices.contains(&v) && edge.triangles().1.is_none() {
+                    return Err(Error::edit(item(), "lies on the boundary or a crack"));
+                }
+            }
+        }
+        // The star triangle holding the target, and the target's barycentric coordinates.
+        let mut holder = None;
+        for &t in &star {
+            let c = self.triangles[t.index()]
+                .vertices
+                .map(|w| self.positions[w.index()].xy());
+            let o = [
+                orient2d(&c[1], &c[2], &to),
+                orient2d(&c[2], &c[0], &to),
+                orient2d(&c[0], &c[1], &to),
+            ];
+            if o.iter().all(|&x| x >= 0.0) {
+                let total = orient2d(&c[0], &c[1], &c[2]);
+                holder = Some((t, [o[0] / total, o[1] / total, o[2] / total]));
+                break;
+            }
+        }
+        let Some((t, b)) = holder else {
+            return Err(Error::edit(item(), "target lies outside its star"));
+        };
+        let corners = self.triangles[t.index()].vertices;
+        let combine3 = |p: [Point3<f64>; 3]| {
+            Point3::from(p[0].coords * b[0] + p[1].coords * b[1] + p[2].coords * b[2])
+        };
+        // x and y exactly the target (the cut relies on the vertex lying on its path);
+        // z from the holder triangle, so a curved rest surface stays piecewise flat.
+        let mut position = combine3(corners.map(|w| self.positions[w.index()]));
+        position.x = to.x;
+        position.y = to.y;
+        let uv = self.uvs.as_ref().map(|u| {
+            let q = corners.map(|w| u[w.index()].coords);
+            Point2::from(q[0] * b[0] + q[1] * b[1] + q[2] * b[2])
+        });
+        // No star triangle may fold over.
+        for &s in &star {
+            let c = self.triangles[s.index()].vertices.map(|w| {
+                if w == v {
+                    to
+                } else {
+                    self.positions[w.index()].xy()
+                }
+            });
+            if !(orient2d(&c[0], &c[1], &c[2]) > 0.0) {
+                return Err(Error::edit(
+                    item(),
+                    format!("moving it would fold triangle {s}"),
+                ));
+            }
+        }
+        for &s in &star {
+            self.grid_remove(s);
+        }
+        self.positions[v.index()] = position;
+        if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
+            uvs[v.index()] = uv;
+        }
+        for &s in &star {
+            self.grid_insert(s);
+        }
+        Ok(())
+    }
+
+    /// Put a vertex back where it was (undoing a snap of a cut that then failed).
+    pub(crate) fn restore_vertex(
+        &mut self,
+        v: VertexId,
+        position: Point3<f64>,
+        uv: Option<Point2<f64>>,
+    ) {
+        let star = self.stars[v.index()].clone();
+        for &s in &star {
+            self.grid_remove(s);
+        }
+        self.positions[v.index()] = position;
+        if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
+            uvs[v.index()] = uv;
+        }
+        for &s in &star {
+            self.grid_insert(s);
+        }
+    }
+}
