@@ -41,44 +41,94 @@ pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
     mesh.position(v).xy()
 }
 
-/// Vertices known to lie exactly on a path (moved there by snapping): a crossing computed
-/// within 1e-9 of an edge's length from one is that vertex (the computed root can stray by
-/// rounding amplified where the path meets the edge at a shallow angle).
-pub(super) fn locate(mesh: &mut Mesh, paths: &[CutPath], on_path: &[VertexId]) -> Result<Events> {
-    let edges = candidate_edges(mesh, paths);
-    let mut events: Events = vec![Vec::new(); paths.len()];
-    for &e in &edges {
-        let edge = *mesh.edge(e);
-        let [a, b] = edge.vertices;
+/// The raw crossings of the paths with a set of edges, kept per edge so that a snap can
+/// recompute just the edges it moved.
+pub(super) struct Crossings {
+    /// (edge, path, crossing), Touch crossings dropped.
+    pub list: Vec<(EdgeId, usize, crate::curve::PathCrossing)>,
+}
+
+impl Crossings {
+    /// Every crossing of the paths with the edges near them.
+    pub fn find(mesh: &mut Mesh, paths: &[CutPath]) -> Crossings {
+        let edges = candidate_edges(mesh, paths);
+        let mut list = Vec::new();
+        collect(mesh, paths, &edges, &mut list);
+        Crossings { list }
+    }
+
+    /// Recompute the crossings of every edge around the moved vertices.
+    pub fn refresh_around(&mut self, mesh: &Mesh, paths: &[CutPath], moved: &[VertexId]) {
+        let mut edges: Vec<EdgeId> = moved
+            .iter()
+            .flat_map(|&v| {
+                mesh.triangles_around(v)
+                    .iter()
+                    .flat_map(|&t| mesh.triangle(t).edges)
+            })
+            .filter(|&e| mesh.edge(e).vertices.iter().any(|w| moved.contains(w)))
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        self.list
+            .retain(|(e, _, _)| edges.binary_search(e).is_err());
+        collect(mesh, paths, &edges, &mut self.list);
+    }
+}
+
+fn collect(
+    mesh: &Mesh,
+    paths: &[CutPath],
+    edges: &[EdgeId],
+    out: &mut Vec<(EdgeId, usize, crate::curve::PathCrossing)>,
+) {
+    for &e in edges {
+        let [a, b] = mesh.edge(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
         for (j, path) in paths.iter().enumerate() {
             for c in path.crossings(&pa, &pb) {
-                let kind = c.crossing.kind;
-                if kind == CrossingKind::Touch {
-                    continue;
+                if c.crossing.kind != CrossingKind::Touch {
+                    out.push((e, j, c));
                 }
-                let near_snapped = |v: VertexId, q: Point2<f64>| {
-                    on_path.contains(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
-                };
-                let place = match c.crossing.at_end {
-                    Some(0) => Place::Vertex(a),
-                    Some(_) => Place::Vertex(b),
-                    None if near_snapped(a, pa) => Place::Vertex(a),
-                    None if near_snapped(b, pb) => Place::Vertex(b),
-                    None => Place::Edge {
-                        edge: e,
-                        s: c.crossing.s,
-                    },
-                };
-                // Overlap ends are events like crossings: the plan sees that the piece
-                // between two of them runs along their common edge.
-                events[j].push(Event {
-                    g: c.at.segment as f64 + c.at.t,
-                    place,
-                    point: c.crossing.point,
-                });
             }
         }
+    }
+}
+
+/// Events along each path from the crossings, plus the tips. `on_path` lists vertices
+/// known to lie exactly on a path (moved there by snapping): a crossing computed within
+/// 1e-9 of an edge's length from one is that vertex (the computed root can stray by
+/// rounding amplified where the path meets the edge at a shallow angle).
+pub(super) fn events(
+    mesh: &mut Mesh,
+    paths: &[CutPath],
+    crossings: &Crossings,
+    on_path: &[VertexId],
+) -> Result<Events> {
+    let mut events: Events = vec![Vec::new(); paths.len()];
+    for &(e, j, c) in &crossings.list {
+        let [a, b] = mesh.edge(e).vertices;
+        let (pa, pb) = (xy(mesh, a), xy(mesh, b));
+        let near_snapped = |v: VertexId, q: Point2<f64>| {
+            on_path.contains(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
+        };
+        let place = match c.crossing.at_end {
+            Some(0) => Place::Vertex(a),
+            Some(_) => Place::Vertex(b),
+            None if near_snapped(a, pa) => Place::Vertex(a),
+            None if near_snapped(b, pb) => Place::Vertex(b),
+            None => Place::Edge {
+                edge: e,
+                s: c.crossing.s,
+            },
+        };
+        // Overlap ends are events like crossings: the plan sees that the piece between
+        // two of them runs along their common edge.
+        events[j].push(Event {
+            g: c.at.segment as f64 + c.at.t,
+            place,
+            point: c.crossing.point,
+        });
     }
     for (j, path) in paths.iter().enumerate() {
         let list = &mut events[j];

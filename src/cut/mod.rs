@@ -86,7 +86,8 @@ impl Mesh {
         // stable measure of the local edge length.
         let cell = self.broad_phase().cell_size();
         let tolerance = options.chordal_tolerance.unwrap_or(0.025 * cell);
-        let mut events = locate::locate(self, paths, &[])?;
+        let mut crossings = locate::Crossings::find(self, paths);
+        let mut events = locate::events(self, paths, &crossings, &[])?;
         let snapped = if options.snap_fraction > 0.0 {
             snap::snap(self, paths, &events, options.snap_fraction)
         } else {
@@ -94,7 +95,8 @@ impl Mesh {
         };
         if !snapped.is_empty() {
             let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
-            events = match locate::locate(self, paths, &on_path) {
+            crossings.refresh_around(self, paths, &on_path);
+            events = match locate::events(self, paths, &crossings, &on_path) {
                 Ok(e) => e,
                 Err(e) => {
                     snap::unsnap(self, &snapped);
@@ -109,7 +111,18 @@ impl Mesh {
             Ok(done) => done,
             Err(e) => {
                 snap::unsnap(self, &snapped);
-                return Err(e);
+                if snapped.is_empty() {
+                    return Err(e);
+                }
+                // Snapping is an improvement, never a condition: if the snapped geometry
+                // cannot be triangulated, cut the mesh as it was.
+                return self.cut_all(
+                    paths,
+                    &CutOptions {
+                        snap_fraction: 0.0,
+                        ..*options
+                    },
+                );
             }
         };
         let triangulated = start.elapsed();
