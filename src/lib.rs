@@ -3,10 +3,10 @@
 //! Real-time cutting of deformable triangle-surface models — cloth, skin, paper and
 //! kirigami sheets — simulated with the finite element method.
 //!
-//! This version provides the foundation: the [`Mesh`] with its vertex, edge and triangle
-//! tables, construction with validation, generators, adjacency, the edits the cutter
-//! builds on, element quality, the conformity check and OBJ I/O; the validated
-//! [`Material`]; and the [`scene`] runner's library side.
+//! This version provides the [`Mesh`] (vertex, edge and triangle tables, validation,
+//! generators, adjacency, edits, quality, conformity check, OBJ I/O), cut paths
+//! ([`curve`]), the conditional Delaunay triangulation ([`delaunay`]), the cut itself
+//! ([`Mesh::cut`]), the validated [`Material`] and the [`scene`] runner's library side.
 //!
 //! ```
 //! use incise::Mesh;
@@ -17,6 +17,21 @@
 //! sheet.check_conformity()?;
 //! let quality = sheet.quality();
 //! assert!((quality.aspect_ratio.max - 2f64.sqrt()).abs() < 1e-12);
+//! # Ok::<(), incise::Error>(())
+//! ```
+//!
+//! A punch: a circle cuts a disc out of the sheet.
+//!
+//! ```
+//! use incise::{CutOptions, CutPath, Mesh};
+//! use nalgebra::Point2;
+//!
+//! let mut sheet = Mesh::grid(50, 50, 1.0, 1.0)?;
+//! let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.2)?;
+//! let report = sheet.cut(&punch, &CutOptions::default())?;
+//! assert_eq!(report.pieces, 2);
+//! assert!(sheet.is_conformal());
+//! assert!((sheet.rest_area() - 1.0).abs() < 1e-12); // cutting keeps the area
 //! # Ok::<(), incise::Error>(())
 //! ```
 #![deny(missing_docs)]
@@ -36,6 +51,8 @@ pub mod geometry;
 pub mod mesh;
 pub mod scene;
 
+pub use curve::CutPath;
+pub use cut::{CutOptions, CutReport, MeshDelta};
 pub use error::{Error, Result};
 pub use fem::{Damping, Material};
 pub use mesh::{Defect, Edge, EdgeId, EdgeKind, Mesh, OriginId, Triangle, TriangleId, VertexId};

@@ -79,7 +79,14 @@ impl Places {
     }
 }
 
-pub(super) fn apply(mesh: &mut Mesh, plan: &Plan, paths: &[CutPath]) -> Result<Applied> {
+/// `strict`: refuse children with an angle under 1e-6 degrees (a snapped cut then falls
+/// back to cutting without snapping).
+pub(super) fn apply(
+    mesh: &mut Mesh,
+    plan: &Plan,
+    paths: &[CutPath],
+    strict: bool,
+) -> Result<Applied> {
     let mut places = Places {
         list: plan.points.iter().map(|p| p.place).collect(),
         of_vertex: FxHashMap::default(),
@@ -158,6 +165,26 @@ pub(super) fn apply(mesh: &mut Mesh, plan: &Plan, paths: &[CutPath]) -> Result<A
         .collect();
     for &(e, a, b) in &plan.along {
         crack_pairs.extend(along_chain(mesh, plan, e, a, b, &vertex_of));
+    }
+    if strict {
+        for (t, children) in &replacements {
+            for c in children {
+                let p = c.map(|v| mesh.position(v));
+                let angle = (0..3)
+                    .map(|i| {
+                        let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+                        u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
+                    })
+                    .fold(180.0f64, f64::min);
+                if !(angle > 1e-6) {
+                    mesh.truncate_isolated_vertices(vertices_before);
+                    return Err(Error::edit(
+                        format!("triangle {t}"),
+                        "a child would be degenerate",
+                    ));
+                }
+            }
+        }
     }
     if let Err(e) = mesh.replace_triangles(&replacements) {
         mesh.truncate_isolated_vertices(vertices_before);

@@ -106,7 +106,9 @@ impl Mesh {
         }
         let located = start.elapsed();
         let applied = plan::plan(self, paths, &events, tolerance, options.curvature_points)
-            .and_then(|plan| apply::apply(self, &plan, paths).map(|applied| (plan, applied)));
+            .and_then(|plan| {
+                apply::apply(self, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
+            });
         let (plan, applied) = match applied {
             Ok(done) => done,
             Err(e) => {

@@ -353,9 +353,11 @@ pub(super) fn plan(
                 chain.push((i, g));
             }
             // A slit from tip to tip needs a vertex between its tips to open: tips are
-            // never duplicated, so a single edge between two tips would stay shut.
-            let is_tip = |i: usize| matches!(p.plan.points[i].place, Place::Inside { .. });
-            if chain.len() == 1 && !path.is_closed() && is_tip(ia) && is_tip(ib) {
+            // never duplicated, so a single edge between the path's two ends would stay
+            // shut.
+            // (Both ends of the path: inside triangles or at vertices the path ends on.)
+            let is_end = |g: f64| g == 0.0 || g == n;
+            if chain.len() == 1 && !path.is_closed() && is_end(ga) && is_end(gb) {
                 let gm = 0.5 * (ga + gb);
                 let q = point_at(path, gm);
                 let bary = barycentric(&corners, &q);

@@ -28,11 +28,7 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
             }
         }
     }
-    let seeds: Vec<TriangleId> = splits
-        .iter()
-        .flat_map(|s| [s.copy, s.from])
-        .flat_map(|v| mesh.triangles_around(v).to_vec())
-        .collect();
+    let seeds: Vec<VertexId> = splits.iter().flat_map(|s| [s.copy, s.from]).collect();
     if !seeds.is_empty() {
         mesh.update_pieces(&seeds);
     }

@@ -61,10 +61,11 @@ pub(super) fn snap(
                 continue;
             }
             let target = closest_on_path(&paths[j], ev.g, mesh.position(near).xy());
-            // Snap only where it helps: the moved star may not get worse than twice its
-            // worst aspect ratio (nor worse than 3 on a good mesh).
-            let (before, after) = star_aspect(mesh, near, target);
-            if after > (2.0 * before).max(3.0) {
+            // Snap only where it does no harm: the star's smallest angle may fall to half
+            // of what it was (of 20 degrees at most), no further. An angle, not the
+            // aspect ratio: three collinear points have a finite aspect ratio.
+            let (before, after) = star_min_angle(mesh, near, target);
+            if after < 0.5 * before.min(20.0) {
                 continue;
             }
             let before = Snapped {
@@ -80,20 +81,24 @@ pub(super) fn snap(
     moved
 }
 
-/// The worst aspect ratio of `v`'s star now, and with `v` moved to `to` (material xy).
-fn star_aspect(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
-    let ar = |c: [Point2<f64>; 3]| {
-        let l = [0, 1, 2].map(|i| (c[(i + 1) % 3] - c[i]).norm());
-        l[0].max(l[1]).max(l[2]) / l[0].min(l[1]).min(l[2])
+/// The smallest angle (degrees) of `v`'s star now, and with `v` moved to `to`.
+fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
+    let min_angle = |c: [Point2<f64>; 3]| {
+        (0..3)
+            .map(|i| {
+                let (u, w) = (c[(i + 1) % 3] - c[i], c[(i + 2) % 3] - c[i]);
+                (u.x * w.y - u.y * w.x).abs().atan2(u.dot(&w)).to_degrees()
+            })
+            .fold(180.0f64, f64::min)
     };
-    let mut worst = (0.0f64, 0.0f64);
+    let mut worst = (180.0f64, 180.0f64);
     for &t in mesh.triangles_around(v) {
         let now = mesh.triangle(t).vertices.map(|w| mesh.position(w).xy());
         let moved = mesh
             .triangle(t)
             .vertices
             .map(|w| if w == v { to } else { mesh.position(w).xy() });
-        worst = (worst.0.max(ar(now)), worst.1.max(ar(moved)));
+        worst = (worst.0.min(min_angle(now)), worst.1.min(min_angle(moved)));
     }
     worst
 }

@@ -8,7 +8,7 @@ use std::collections::VecDeque;
 
 use rustc_hash::FxHashMap;
 
-use super::{Mesh, TriangleId};
+use super::{Mesh, TriangleId, VertexId};
 
 /// Piece label of every triangle, and how many pieces there are.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -19,8 +19,8 @@ pub(crate) struct PieceLabels {
 
 struct Flood {
     label: u32,
-    frontier: VecDeque<TriangleId>,
-    members: Vec<TriangleId>,
+    frontier: VecDeque<VertexId>,
+    members: Vec<VertexId>,
 }
 
 impl Mesh {
@@ -64,8 +64,10 @@ impl Mesh {
         self.pieces = None;
     }
 
-    /// Update the labels after vertex splits around `seeds` may have cut pieces apart.
-    pub(crate) fn update_pieces(&mut self, seeds: &[TriangleId]) {
+    /// Update the labels after vertex splits at `seeds` may have cut pieces apart. The
+    /// floods walk vertices (each vertex's star is read once), which is what connects
+    /// pieces: a shared vertex is a shared degree of freedom.
+    pub(crate) fn update_pieces(&mut self, seeds: &[VertexId]) {
         if self
             .pieces
             .as_ref()
@@ -75,28 +77,26 @@ impl Mesh {
             return;
         }
         let old = &self.pieces.as_ref().expect("checked").of_triangle;
-        let labels: Vec<u32> = seeds
-            .iter()
-            .map(|t| old.get(t.index()).copied().unwrap_or(0))
-            .collect();
+        let label_of = |v: VertexId| self.stars[v.index()].first().map(|t| old[t.index()]);
         let mut floods: Vec<Flood> = Vec::new();
         let mut parent: Vec<usize> = Vec::new();
-        // Which flood claimed each triangle: a dense array, reused across cuts and
-        // cleared only where this update wrote.
+        // Which flood claimed each vertex: a dense array, reused across cuts and cleared
+        // only where this update wrote.
         let mut claim = std::mem::take(&mut self.flood_claims);
-        claim.resize(self.triangles.len(), u32::MAX);
-        let mut claimed: Vec<TriangleId> = Vec::new();
-        for (&t, &label) in seeds.iter().zip(&labels) {
-            if claim[t.index()] != u32::MAX {
+        claim.resize(self.positions.len(), u32::MAX);
+        let mut claimed: Vec<VertexId> = Vec::new();
+        for &v in seeds {
+            let Some(label) = label_of(v) else { continue };
+            if claim[v.index()] != u32::MAX {
                 continue;
             }
-            claim[t.index()] = floods.len() as u32;
-            claimed.push(t);
+            claim[v.index()] = floods.len() as u32;
+            claimed.push(v);
             parent.push(floods.len());
             floods.push(Flood {
                 label,
-                frontier: VecDeque::from([t]),
-                members: vec![t],
+                frontier: VecDeque::from([v]),
+                members: vec![v],
             });
         }
         fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -126,32 +126,34 @@ impl Mesh {
                 if per_label[&floods[g].label] < 2 || root(&mut parent, g) != g {
                     continue;
                 }
-                let Some(t) = floods[g].frontier.pop_front() else {
+                let Some(v) = floods[g].frontier.pop_front() else {
                     continue;
                 };
                 progressed = true;
-                let vertices = self.triangles[t.index()].vertices;
-                for v in vertices {
-                    for &n in &self.stars[v.index()] {
-                        // `g` may have been merged into another flood meanwhile: grow
-                        // the group it now belongs to.
+                for &t in &self.stars[v.index()] {
+                    for w in self.triangles[t.index()].vertices {
+                        if w == v {
+                            continue;
+                        }
+                        // `g` may have been merged into another flood meanwhile: grow the
+                        // group it now belongs to.
                         let gr = root(&mut parent, g);
-                        match claim[n.index()] {
+                        match claim[w.index()] {
                             u32::MAX => {
-                                claim[n.index()] = gr as u32;
-                                claimed.push(n);
-                                floods[gr].frontier.push_back(n);
-                                floods[gr].members.push(n);
+                                claim[w.index()] = gr as u32;
+                                claimed.push(w);
+                                floods[gr].frontier.push_back(w);
+                                floods[gr].members.push(w);
                             }
                             other => {
-                                let (a, b) = (root(&mut parent, other as usize), gr);
-                                if a != b {
+                                let a = root(&mut parent, other as usize);
+                                if a != gr {
                                     // Merge the smaller flood into the larger.
                                     let (big, small) =
-                                        if floods[a].members.len() >= floods[b].members.len() {
-                                            (a, b)
+                                        if floods[a].members.len() >= floods[gr].members.len() {
+                                            (a, gr)
                                         } else {
-                                            (b, a)
+                                            (gr, a)
                                         };
                                     parent[small] = big;
                                     let moved = std::mem::take(&mut floods[small].frontier);
@@ -168,6 +170,10 @@ impl Mesh {
                 break;
             }
         }
+        for v in claimed {
+            claim[v.index()] = u32::MAX;
+        }
+        self.flood_claims = claim;
         // Each old label keeps one group (a still-running one if any); the others are new
         // pieces.
         let mut kept: FxHashMap<u32, usize> = FxHashMap::default();
@@ -176,10 +182,6 @@ impl Mesh {
                 kept.insert(floods[i].label, i);
             }
         }
-        for t in claimed {
-            claim[t.index()] = u32::MAX;
-        }
-        self.flood_claims = claim;
         let mut roots: Vec<usize> = (0..floods.len())
             .filter(|&i| root(&mut parent, i) == i)
             .collect();
@@ -195,8 +197,10 @@ impl Mesh {
                 Some(_) => {
                     let new = p.count as u32;
                     p.count += 1;
-                    for &t in &floods[r].members {
-                        p.of_triangle[t.index()] = new;
+                    for &v in &floods[r].members {
+                        for &t in &self.stars[v.index()] {
+                            p.of_triangle[t.index()] = new;
+                        }
                     }
                 }
             }
