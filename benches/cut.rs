@@ -1,5 +1,6 @@
-//! Cut latency: a cut crossing about 150 triangles, on the thesis's 50 x 50 sheet and on a
-//! 300 x 300 sheet (the same number of crossed triangles: the path is six times shorter).
+//! Cut latency: a gently curved cut across the thesis's 50 x 50 sheet, and the same cut
+//! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
+//! with node snapping (the default) and without.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use incise::Mesh;
@@ -15,26 +16,41 @@ fn path(span: f64) -> CutPath {
 
 fn cuts(c: &mut Criterion) {
     let mut group = c.benchmark_group("cut");
+    let variants = [
+        ("snapping", CutOptions::default()),
+        (
+            "no snapping",
+            CutOptions {
+                snap_fraction: 0.0,
+                ..CutOptions::default()
+            },
+        ),
+    ];
     for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
         let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         sheet.prepare_for_cutting();
         let path = path(span);
-        let crossed = sheet
-            .clone()
-            .cut(&path, &CutOptions::default())
-            .unwrap()
-            .crossed_triangles;
-        group.bench_function(format!("{n}x{n} sheet, {crossed} crossed triangles"), |b| {
-            b.iter_batched(
-                || {
-                    let mut mesh = sheet.clone();
-                    mesh.reserve(10_000, 20_000);
-                    mesh
+        for (name, options) in &variants {
+            let crossed = sheet.clone().cut(&path, options).unwrap().crossed_triangles;
+            group.bench_function(
+                format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
+                |b| {
+                    b.iter_batched(
+                        || {
+                            let mut mesh = sheet.clone();
+                            mesh.reserve(10_000, 20_000);
+                            mesh
+                        },
+                        // Hand the mesh back so that dropping it is not timed.
+                        |mut mesh| {
+                            let report = mesh.cut(&path, options).unwrap();
+                            (mesh, report)
+                        },
+                        BatchSize::LargeInput,
+                    )
                 },
-                |mut mesh| mesh.cut(&path, &CutOptions::default()).unwrap(),
-                BatchSize::LargeInput,
-            )
-        });
+            );
+        }
     }
     group.finish();
 }

@@ -17,8 +17,8 @@ fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
         .filter(|e| e.kind() == EdgeKind::Crack)
         .map(|e| {
             let (a, b) = (
-                mesh.position(e.vertices[0]).xy(),
-                mesh.position(e.vertices[1]).xy(),
+                mesh.position(e.vertices[0]).unwrap().xy(),
+                mesh.position(e.vertices[1]).unwrap().xy(),
             );
             let d = b - a;
             let t = ((q - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
@@ -79,7 +79,7 @@ proptest! {
         assert_cut_invariants(&mesh, area, &[&path]);
         prop_assert_eq!(report.pieces, 2);
         for e in mesh.edges().iter().filter(|e| e.kind() == EdgeKind::Crack) {
-            let d = distance_to_path(&path, mesh.position(e.vertices[0]).xy());
+            let d = distance_to_path(&path, mesh.position(e.vertices[0]).unwrap().xy());
             prop_assert!(d <= 1e-12);
         }
     }

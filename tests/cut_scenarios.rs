@@ -101,7 +101,7 @@ fn a_circle_punch_cuts_out_a_disc() {
             comps
                 .triangles_of(c as u32)
                 .iter()
-                .map(|&t| mesh.area(t))
+                .map(|&t| mesh.area(t).unwrap())
                 .sum()
         })
         .collect();

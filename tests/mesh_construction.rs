@@ -131,7 +131,7 @@ fn adjacency_queries_agree_with_the_tables() {
             let e = tri.edges[i];
             assert_eq!(mesh.neighbour(t, i), mesh.neighbour_across(t, e));
             if let Some(n) = mesh.neighbour(t, i) {
-                assert!(mesh.triangle(n).edges.contains(&e));
+                assert!(mesh.triangle(n).unwrap().edges.contains(&e));
             }
         }
     }
@@ -149,7 +149,7 @@ proptest! {
     fn generated_and_edited_sheets_are_conformal(mesh in common::strategies::edited_sheet()) {
         prop_assert_eq!(mesh.check_conformity(), Ok(()));
         for t in 0..mesh.triangle_count() {
-            prop_assert!(mesh.area(TriangleId(t as u32)) > 0.0);
+            prop_assert!(mesh.area(TriangleId(t as u32)).unwrap() > 0.0);
         }
         let components = mesh.components();
         prop_assert!(components.count >= 1);
@@ -165,4 +165,21 @@ proptest! {
         prop_assert_eq!(rebuilt.edge_count(), mesh.edge_count());
         prop_assert_eq!(rebuilt.indices(), mesh.indices());
     }
+}
+
+#[test]
+fn ids_out_of_range_are_none_not_a_panic() {
+    let mesh = Mesh::grid(3, 3, 1.0, 1.0).unwrap();
+    let (v, t, e) = (VertexId(9), TriangleId(8), incise::EdgeId(16));
+    assert!(mesh.position(v).is_none() && mesh.triangle(t).is_none() && mesh.edge(e).is_none());
+    assert!(mesh.corners(t).is_none() && mesh.area(t).is_none() && mesh.aspect_ratio(t).is_none());
+    assert!(
+        mesh.area_ratio(t).is_none()
+            && mesh.min_angle_deg(t).is_none()
+            && mesh.edge_lengths(t).is_none()
+    );
+    assert!(mesh.origin_area(incise::OriginId(8)).is_none());
+    assert!(mesh.triangles_around(v).is_empty() && mesh.seam_copies(v).is_empty());
+    assert!(mesh.edge_between(v, VertexId(0)).is_none() && mesh.neighbour(t, 0).is_none());
+    assert!(mesh.position(VertexId(8)).is_some() && mesh.triangle(TriangleId(7)).is_some());
 }

@@ -98,7 +98,7 @@ pub(super) fn apply(
     }
     let mut touched: BTreeSet<TriangleId> = plan.work.keys().copied().collect();
     for e in plan.edge_points.keys() {
-        let (a, b) = mesh.edge(*e).triangles();
+        let (a, b) = mesh.edge_row(*e).triangles();
         touched.insert(a);
         touched.extend(b);
     }
@@ -116,18 +116,18 @@ pub(super) fn apply(
         let made = match *place {
             Place::Vertex(v) => Ok(v),
             Place::Edge { edge, s } => {
-                let [a, b] = mesh.edge(edge).vertices;
+                let [a, b] = mesh.edge_row(edge).vertices;
                 sources.push(VertexSource::OnEdge { a, b, s });
-                let pos = mesh.position(a) + (mesh.position(b) - mesh.position(a)) * s;
+                let pos = mesh.pos(a) + (mesh.pos(b) - mesh.pos(a)) * s;
                 let uv = mesh
                     .uvs()
                     .map(|u| u[a.index()] + (u[b.index()] - u[a.index()]) * s);
                 mesh.add_vertex(pos, uv)
             }
             Place::Inside { triangle, bary } => {
-                let v = mesh.triangle(triangle).vertices;
+                let v = mesh.tri(triangle).vertices;
                 sources.push(VertexSource::Inside { corners: v, bary });
-                let p = v.map(|x| mesh.position(x).coords);
+                let p = v.map(|x| mesh.pos(x).coords);
                 let pos = Point3::from(p[0] * bary[0] + p[1] * bary[1] + p[2] * bary[2]);
                 let uv = mesh.uvs().map(|u| {
                     let q = v.map(|x| u[x.index()].coords);
@@ -169,7 +169,7 @@ pub(super) fn apply(
     if strict {
         for (t, children) in &replacements {
             for c in children {
-                let p = c.map(|v| mesh.position(v));
+                let p = c.map(|v| mesh.pos(v));
                 let angle = (0..3)
                     .map(|i| {
                         let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
@@ -227,7 +227,7 @@ fn along_chain(
     b: usize,
     vertex_of: &[VertexId],
 ) -> Vec<(VertexId, VertexId)> {
-    let [v0, v1] = mesh.edge(e).vertices;
+    let [v0, v1] = mesh.edge_row(e).vertices;
     let s_of = |i: usize| match plan.points[i].place {
         Place::Vertex(v) if v == v0 => 0.0,
         Place::Vertex(_) => 1.0,
@@ -256,8 +256,8 @@ fn retriangulate(
     t: TriangleId,
     places: &mut Places,
 ) -> Result<Retriangulated> {
-    let tri = *mesh.triangle(t);
-    let corners3 = mesh.corners(t);
+    let tri = *mesh.tri(t);
+    let corners3 = mesh.corners_of(t);
     let frame = frame(&corners3);
     let mut input = TriangleInput {
         points: frame.to_vec(),
@@ -268,7 +268,7 @@ fn retriangulate(
     let corner_of = |v: VertexId| tri.vertices.iter().position(|&c| c == v);
     for k in 0..3 {
         let e = tri.edges[k];
-        let forward = mesh.edge(e).vertices[0] == tri.vertices[k];
+        let forward = mesh.edge_row(e).vertices[0] == tri.vertices[k];
         if let Some(list) = plan.edge_points.get(&e) {
             let mut side: Vec<(f64, usize)> = list
                 .iter()
@@ -326,7 +326,7 @@ fn retriangulate(
             });
         }
     }
-    let material = tri.vertices.map(|v| mesh.position(v).xy());
+    let material = tri.vertices.map(|v| mesh.pos(v).xy());
     split_crossing_constraints(
         &mut input,
         &mut constraints,

@@ -38,7 +38,7 @@ pub(super) type Events = Vec<Vec<Event>>;
 
 /// Material-space (rest x, y) position of a vertex.
 pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
-    mesh.position(v).xy()
+    mesh.pos(v).xy()
 }
 
 /// The raw crossings of the paths with a set of edges, kept per edge so that a snap can
@@ -64,9 +64,9 @@ impl Crossings {
             .flat_map(|&v| {
                 mesh.triangles_around(v)
                     .iter()
-                    .flat_map(|&t| mesh.triangle(t).edges)
+                    .flat_map(|&t| mesh.tri(t).edges)
             })
-            .filter(|&e| mesh.edge(e).vertices.iter().any(|w| moved.contains(w)))
+            .filter(|&e| mesh.edge_row(e).vertices.iter().any(|w| moved.contains(w)))
             .collect();
         edges.sort_unstable();
         edges.dedup();
@@ -83,7 +83,7 @@ fn collect(
     out: &mut Vec<(EdgeId, usize, crate::curve::PathCrossing)>,
 ) {
     for &e in edges {
-        let [a, b] = mesh.edge(e).vertices;
+        let [a, b] = mesh.edge_row(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
         for (j, path) in paths.iter().enumerate() {
             for c in path.crossings(&pa, &pb) {
@@ -107,7 +107,7 @@ pub(super) fn events(
 ) -> Result<Events> {
     let mut events: Events = vec![Vec::new(); paths.len()];
     for &(e, j, c) in &crossings.list {
-        let [a, b] = mesh.edge(e).vertices;
+        let [a, b] = mesh.edge_row(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
         let near_snapped = |v: VertexId, q: Point2<f64>| {
             on_path.contains(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
@@ -216,10 +216,7 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
         .collect();
     triangles.sort_unstable();
     triangles.dedup();
-    let mut edges: Vec<EdgeId> = triangles
-        .iter()
-        .flat_map(|&t| mesh.triangle(t).edges)
-        .collect();
+    let mut edges: Vec<EdgeId> = triangles.iter().flat_map(|&t| mesh.tri(t).edges).collect();
     edges.sort_unstable();
     edges.dedup();
     edges
@@ -236,7 +233,7 @@ pub(super) fn locate_point(mesh: &mut Mesh, p: Point2<f64>) -> Option<(TriangleI
         .collect();
     let mut best: Option<(TriangleId, [f64; 3])> = None;
     for t in candidates {
-        let c = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
+        let c = mesh.tri(t).vertices.map(|v| xy(mesh, v));
         let o = [
             orient2d(&c[1], &c[2], &p),
             orient2d(&c[2], &c[0], &p),

@@ -156,7 +156,7 @@ impl Planner<'_> {
         match place {
             Place::Vertex(v) => self.mesh.triangles_around(v).to_vec(),
             Place::Edge { edge, .. } => {
-                let (a, b) = self.mesh.edge(edge).triangles();
+                let (a, b) = self.mesh.edge_row(edge).triangles();
                 std::iter::once(a).chain(b).collect()
             }
             Place::Inside { triangle, .. } => vec![triangle],
@@ -178,7 +178,7 @@ impl Planner<'_> {
             for &b in group_b {
                 let (pa, pb) = (evs[a].place, evs[b].place);
                 if let Some(e) = self.shared_edge(pa, pb) {
-                    let [u, v] = self.mesh.edge(e).vertices.map(|v| xy(self.mesh, v));
+                    let [u, v] = self.mesh.edge_row(e).vertices.map(|v| xy(self.mesh, v));
                     let d = v - u;
                     let off = (d.x * (mid.y - u.y) - d.y * (mid.x - u.x)).abs() / d.norm();
                     let along = (mid - u).dot(&d) / d.norm_squared();
@@ -193,7 +193,7 @@ impl Planner<'_> {
                 }
                 let cb = self.candidates(pb);
                 for t in self.candidates(pa).into_iter().filter(|t| cb.contains(t)) {
-                    let c = self.mesh.triangle(t).vertices.map(|v| xy(self.mesh, v));
+                    let c = self.mesh.tri(t).vertices.map(|v| xy(self.mesh, v));
                     let m = barycentric(&c, &mid);
                     let score = m[0].min(m[1]).min(m[2]);
                     if best.as_ref().is_none_or(|(_, s)| score > *s) {
@@ -218,7 +218,7 @@ impl Planner<'_> {
     /// The mesh edge both places lie on, if any.
     fn shared_edge(&self, a: Place, b: Place) -> Option<EdgeId> {
         let on = |p: Place, e: EdgeId| match p {
-            Place::Vertex(v) => self.mesh.edge(e).vertices.contains(&v),
+            Place::Vertex(v) => self.mesh.edge_row(e).vertices.contains(&v),
             Place::Edge { edge, .. } => edge == e,
             Place::Inside { .. } => false,
         };
@@ -314,7 +314,7 @@ pub(super) fn plan(
                 }
                 None => choice.triangle,
             };
-            let corners = mesh.triangle(t).vertices.map(|v| xy(mesh, v));
+            let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
             let inner = interior_params(
                 &marks,
                 path,
@@ -410,7 +410,7 @@ pub(super) fn plan(
 /// The vertex or edge of triangle `t` that a point with these barycentric coordinates
 /// lies on, if it lies on the boundary to rounding (1e-12).
 fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
-    let tri = mesh.triangle(t);
+    let tri = mesh.tri(t);
     if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - 1e-12) {
         return Some(Place::Vertex(tri.vertices[k]));
     }
@@ -422,7 +422,7 @@ fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> 
     let k = (zero[0] + 1) % 3;
     let local = bary[(k + 1) % 3] / (bary[k] + bary[(k + 1) % 3]);
     let edge = tri.edges[k];
-    let s = if mesh.edge(edge).vertices[0] == tri.vertices[k] {
+    let s = if mesh.edge_row(edge).vertices[0] == tri.vertices[k] {
         local
     } else {
         1.0 - local

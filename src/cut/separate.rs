@@ -48,8 +48,8 @@ fn sides_around(mesh: &Mesh, v: VertexId) -> Vec<Vec<TriangleId>> {
         i
     }
     for (i, &t) in star.iter().enumerate() {
-        for &e in &mesh.triangle(t).edges {
-            let edge = mesh.edge(e);
+        for &e in &mesh.tri(t).edges {
+            let edge = mesh.edge_row(e);
             if !edge.vertices.contains(&v) || edge.is_crack() {
                 continue;
             }

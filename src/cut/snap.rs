@@ -49,7 +49,7 @@ pub(super) fn snap(
             let Place::Edge { edge, s } = ev.place else {
                 continue;
             };
-            let [a, b] = mesh.edge(edge).vertices;
+            let [a, b] = mesh.edge_row(edge).vertices;
             let near = if s < fraction {
                 a
             } else if s > 1.0 - fraction {
@@ -60,7 +60,7 @@ pub(super) fn snap(
             if moved.iter().any(|m| m.vertex == near) {
                 continue;
             }
-            let target = closest_on_path(&paths[j], ev.g, mesh.position(near).xy());
+            let target = closest_on_path(&paths[j], ev.g, mesh.pos(near).xy());
             // Snap only where it does no harm: the star's smallest angle may fall to half
             // of what it was (of 20 degrees at most), no further. An angle, not the
             // aspect ratio: three collinear points have a finite aspect ratio.
@@ -70,7 +70,7 @@ pub(super) fn snap(
             }
             let before = Snapped {
                 vertex: near,
-                position: mesh.position(near),
+                position: mesh.pos(near),
                 uv: mesh.uvs().map(|u| u[near.index()]),
             };
             if mesh.move_vertex_within_star(near, target).is_ok() {
@@ -93,11 +93,11 @@ fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
     };
     let mut worst = (180.0f64, 180.0f64);
     for &t in mesh.triangles_around(v) {
-        let now = mesh.triangle(t).vertices.map(|w| mesh.position(w).xy());
+        let now = mesh.tri(t).vertices.map(|w| mesh.pos(w).xy());
         let moved = mesh
-            .triangle(t)
+            .tri(t)
             .vertices
-            .map(|w| if w == v { to } else { mesh.position(w).xy() });
+            .map(|w| if w == v { to } else { mesh.pos(w).xy() });
         worst = (worst.0.min(min_angle(now)), worst.1.min(min_angle(moved)));
     }
     worst

@@ -114,7 +114,7 @@ impl Mesh {
                 || v[0] == v[1]
                 || v[1] == v[2]
                 || v[0] == v[2]
-                || !(self.area(TriangleId::from_index(t)) > 0.0);
+                || !(self.area_of(TriangleId::from_index(t)) > 0.0);
             if degenerate {
                 return Some(Defect::DegenerateTriangle { triangle: t as u32 });
             }

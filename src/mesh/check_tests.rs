@@ -115,7 +115,7 @@ proptest! {
         let v = mesh.triangles[t.index()].vertices;
         let i = (0..3).find(|&i| mesh.edge_between(v[i], v[(i + 1) % 3]) == Some(super::EdgeId(e as u32))).unwrap();
         let (a, b, c) = (v[i], v[(i + 1) % 3], v[(i + 2) % 3]);
-        let p = mesh.position(a) + (mesh.position(b) - mesh.position(a)) * s;
+        let p = mesh.position(a).unwrap() + (mesh.position(b).unwrap() - mesh.position(a).unwrap()) * s;
         let m = mesh.add_vertex(p, Some(nalgebra::Point2::origin())).unwrap();
         // Split only one side of the edge: the neighbour keeps the whole edge.
         mesh.replace_triangles(&[(t, vec![[a, m, c], [m, b, c]])]).unwrap();

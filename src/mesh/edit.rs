@@ -368,7 +368,7 @@ impl Mesh {
                 return Err(Error::edit(format!("triangle {t}"), "no children given"));
             }
             new_count += children.len() - 1;
-            let parent_normal = self.normal_vector(self.corners(*t));
+            let parent_normal = self.normal_vector(self.corners_of(*t));
             let parent_area = parent_normal.norm();
             let mut area_sum = 0.0;
             for (k, child) in children.iter().enumerate() {

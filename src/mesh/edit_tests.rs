@@ -18,7 +18,7 @@ fn inserting_on_an_interior_edge_bisects_both_triangles() {
     let (v, t) = (mesh.vertex_count(), mesh.triangle_count());
     let m = mesh.insert_vertex_on_edge(e, 0.25).unwrap();
     assert_eq!((mesh.vertex_count(), mesh.triangle_count()), (v + 1, t + 2));
-    assert_eq!(mesh.position(m), Point3::new(0.125, 0.125, 0.0));
+    assert_eq!(mesh.position(m).unwrap(), Point3::new(0.125, 0.125, 0.0));
     assert_eq!(
         mesh.uvs().unwrap()[m.index()],
         nalgebra::Point2::new(0.125, 0.125)
@@ -42,7 +42,8 @@ fn splitting_a_row_of_vertices_opens_a_crack() {
             .iter()
             .copied()
             .filter(|&t| {
-                mesh.corners(t).iter().map(|p| p.y).sum::<f64>() > 3.0 * mesh.position(v).y
+                mesh.corners(t).unwrap().iter().map(|p| p.y).sum::<f64>()
+                    > 3.0 * mesh.position(v).unwrap().y
             })
             .collect();
         mesh.split_vertex(v, &above).unwrap();
@@ -80,7 +81,7 @@ fn a_partial_split_keeps_the_tip_shared() {
         .triangles_around(v)
         .iter()
         .copied()
-        .filter(|&t| mesh.corners(t).iter().map(|p| p.y).sum::<f64>() > 1.5)
+        .filter(|&t| mesh.corners(t).unwrap().iter().map(|p| p.y).sum::<f64>() > 1.5)
         .collect();
     mesh.split_vertex(v, &above).unwrap();
     mesh.check_conformity().unwrap();
@@ -106,7 +107,7 @@ fn refused_edits_leave_the_mesh_unchanged() {
     let all = mesh.triangles_around(VertexId(5)).to_vec();
     assert!(mesh.split_vertex(VertexId(5), &all).is_err());
     // Children that do not tile the parent.
-    let t = mesh.triangle(TriangleId(0)).vertices;
+    let t = mesh.triangle(TriangleId(0)).unwrap().vertices;
     assert!(
         mesh.replace_triangles(&[(TriangleId(0), vec![[t[0], t[2], t[1]]])])
             .is_err()
@@ -130,9 +131,11 @@ fn refused_edits_leave_the_mesh_unchanged() {
 #[test]
 fn index_replacement_reuses_the_parent_slot() {
     let mut mesh = Mesh::grid(3, 3, 1.0, 1.0).unwrap();
-    let [a, b, c] = mesh.triangle(TriangleId(3)).vertices;
-    let centroid =
-        (mesh.position(a).coords + mesh.position(b).coords + mesh.position(c).coords) / 3.0;
+    let [a, b, c] = mesh.triangle(TriangleId(3)).unwrap().vertices;
+    let centroid = (mesh.position(a).unwrap().coords
+        + mesh.position(b).unwrap().coords
+        + mesh.position(c).unwrap().coords)
+        / 3.0;
     let uv = mesh.uvs().map(|u| {
         nalgebra::Point2::from(
             (u[a.index()].coords + u[b.index()].coords + u[c.index()].coords) / 3.0,
@@ -146,9 +149,9 @@ fn index_replacement_reuses_the_parent_slot() {
     assert!(
         ids[0]
             .iter()
-            .all(|&t| mesh.triangle(t).origin == super::OriginId(3))
+            .all(|&t| mesh.triangle(t).unwrap().origin == super::OriginId(3))
     );
-    let ratio: f64 = ids[0].iter().map(|&t| mesh.area_ratio(t)).sum();
+    let ratio: f64 = ids[0].iter().map(|&t| mesh.area_ratio(t).unwrap()).sum();
     assert!((ratio - 1.0).abs() < 1e-12);
     mesh.check_conformity().unwrap();
 }

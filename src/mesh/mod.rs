@@ -12,6 +12,7 @@
 //! - the edge table holds exactly the edges of the triangles, each with the one or two
 //!   triangles that share it; the vertex stars hold exactly the triangles around each vertex.
 
+mod access;
 mod adjacency;
 mod build;
 mod check;
@@ -157,7 +158,7 @@ impl Mesh {
     }
 
     /// Rest position of one vertex.
-    pub fn position(&self, v: VertexId) -> Point3<f64> {
+    pub(crate) fn pos(&self, v: VertexId) -> Point3<f64> {
         self.positions[v.index()]
     }
 
@@ -172,7 +173,7 @@ impl Mesh {
     }
 
     /// One triangle.
-    pub fn triangle(&self, t: TriangleId) -> &Triangle {
+    pub(crate) fn tri(&self, t: TriangleId) -> &Triangle {
         &self.triangles[t.index()]
     }
 
@@ -182,7 +183,7 @@ impl Mesh {
     }
 
     /// One edge.
-    pub fn edge(&self, e: EdgeId) -> &Edge {
+    pub(crate) fn edge_row(&self, e: EdgeId) -> &Edge {
         &self.edges[e.index()]
     }
 
@@ -229,12 +230,12 @@ impl Mesh {
     }
 
     /// Rest area of the original element `origin` (the denominator of the area ratio).
-    pub fn origin_area(&self, origin: OriginId) -> f64 {
+    pub(crate) fn origin_area_of(&self, origin: OriginId) -> f64 {
         self.origin_areas[origin.index()]
     }
 
     /// Rest positions of a triangle's three corners.
-    pub fn corners(&self, t: TriangleId) -> [Point3<f64>; 3] {
+    pub(crate) fn corners_of(&self, t: TriangleId) -> [Point3<f64>; 3] {
         self.triangles[t.index()]
             .vertices
             .map(|v| self.positions[v.index()])
@@ -244,7 +245,7 @@ impl Mesh {
     pub fn rest_area(&self) -> f64 {
         // Summed in index order: deterministic, and the same order a fresh mesh uses.
         (0..self.triangles.len())
-            .map(|t| self.area(TriangleId::from_index(t)))
+            .map(|t| self.area_of(TriangleId::from_index(t)))
             .sum()
     }
 

@@ -54,24 +54,24 @@ pub struct QualityReport {
 
 impl Mesh {
     /// Rest area of triangle `t`.
-    pub fn area(&self, t: TriangleId) -> f64 {
-        self.normal_vector(self.corners(t)).norm() / 2.0
+    pub(crate) fn area_of(&self, t: TriangleId) -> f64 {
+        self.normal_vector(self.corners_of(t)).norm() / 2.0
     }
 
     /// Aspect ratio l_max / l_min of triangle `t` (thesis 3.10).
-    pub fn aspect_ratio(&self, t: TriangleId) -> f64 {
-        let l = self.edge_lengths(t);
+    pub(crate) fn aspect_ratio_of(&self, t: TriangleId) -> f64 {
+        let l = self.edge_lengths_of(t);
         l.iter().copied().fold(0.0, f64::max) / l.iter().copied().fold(f64::INFINITY, f64::min)
     }
 
     /// Area of `t` over the area of the original element it descends from.
-    pub fn area_ratio(&self, t: TriangleId) -> f64 {
-        self.area(t) / self.origin_area(self.triangle(t).origin)
+    pub(crate) fn area_ratio_of(&self, t: TriangleId) -> f64 {
+        self.area_of(t) / self.origin_area_of(self.tri(t).origin)
     }
 
     /// Smallest interior angle of `t`, in degrees.
-    pub fn min_angle_deg(&self, t: TriangleId) -> f64 {
-        let p = self.corners(t);
+    pub(crate) fn min_angle_of(&self, t: TriangleId) -> f64 {
+        let p = self.corners_of(t);
         (0..3)
             .map(|i| {
                 let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
@@ -82,17 +82,17 @@ impl Mesh {
     }
 
     /// Lengths of the three edges of `t`, `[|v0 v1|, |v1 v2|, |v2 v0|]`.
-    pub fn edge_lengths(&self, t: TriangleId) -> [f64; 3] {
-        let p = self.corners(t);
+    pub(crate) fn edge_lengths_of(&self, t: TriangleId) -> [f64; 3] {
+        let p = self.corners_of(t);
         [0, 1, 2].map(|i| (p[(i + 1) % 3] - p[i]).norm())
     }
 
     /// Quality statistics over all triangles.
     pub fn quality(&self) -> QualityReport {
         let ids = || (0..self.triangle_count()).map(TriangleId::from_index);
-        let aspect: Vec<f64> = ids().map(|t| self.aspect_ratio(t)).collect();
-        let area: Vec<f64> = ids().map(|t| self.area_ratio(t)).collect();
-        let angle: Vec<f64> = ids().map(|t| self.min_angle_deg(t)).collect();
+        let aspect: Vec<f64> = ids().map(|t| self.aspect_ratio_of(t)).collect();
+        let area: Vec<f64> = ids().map(|t| self.area_ratio_of(t)).collect();
+        let angle: Vec<f64> = ids().map(|t| self.min_angle_of(t)).collect();
         QualityReport {
             aspect_ratio: Stats::of(&aspect),
             area_ratio: Stats::of(&area),

@@ -47,7 +47,7 @@ pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) 
         "area {area} vs {area_before}"
     );
     for t in 0..mesh.triangle_count() {
-        let c = mesh.corners(TriangleId(t as u32));
+        let c = mesh.corners(TriangleId(t as u32)).unwrap();
         let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
         assert!(n.z > 0.0, "triangle {t} is not counter-clockwise: {n:?}");
     }
@@ -56,7 +56,7 @@ pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) 
             continue;
         }
         for v in e.vertices {
-            let q = mesh.position(v).xy();
+            let q = mesh.position(v).unwrap().xy();
             let d = paths
                 .iter()
                 .map(|p| distance_to_path(p, q))

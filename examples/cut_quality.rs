@@ -1,0 +1,59 @@
+//! Element quality and cut time against the node-snapping fraction: the measurement
+//! behind docs/method.md's snapping table.
+//!
+//! `cargo run --release --example cut_quality` prints a Markdown table. Each row cuts a
+//! fresh sheet 30 times with the same gently curved cubic (the bench's path) and reports
+//! the median phase times and the quality of the last result.
+
+use incise::Mesh;
+use incise::curve::CutPath;
+use incise::cut::{CutOptions, CutPhaseTimes};
+use nalgebra::Point2;
+
+fn median(times: &[CutPhaseTimes], f: impl Fn(&CutPhaseTimes) -> f64) -> f64 {
+    let mut v: Vec<f64> = times.iter().map(f).collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() -> Result<(), incise::Error> {
+    println!(
+        "| sheet | snap | crossed | new triangles | AR mean | AR p95 | AR max | min angle (deg) | max deviation | median cut (ms) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
+        let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span);
+        let path = CutPath::cubic(p(0.0, 0.47), p(0.35, 0.62), p(0.65, 0.36), p(1.0, 0.53))?;
+        let mut base = Mesh::grid(n, n, 1.0, 1.0)?;
+        base.prepare_for_cutting();
+        for snap in [0.0, 0.1, 0.2, 0.3, 0.4] {
+            let options = CutOptions {
+                snap_fraction: snap,
+                ..CutOptions::default()
+            };
+            let mut times = Vec::new();
+            let mut last = None;
+            for _ in 0..30 {
+                let mut mesh = base.clone();
+                mesh.reserve(10_000, 20_000);
+                let report = mesh.cut(&path, &options)?;
+                times.push(report.time_ms);
+                last = Some((report, mesh));
+            }
+            let (report, mesh) = last.expect("30 runs");
+            let q = mesh.quality();
+            println!(
+                "| {n}x{n} | {snap} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.1e} | {:.3} |",
+                report.crossed_triangles,
+                report.new_triangles,
+                q.aspect_ratio.mean,
+                q.aspect_ratio.p95,
+                q.aspect_ratio.max,
+                q.min_angle_deg.min,
+                report.max_deviation,
+                median(&times, |t| t.total),
+            );
+        }
+    }
+    Ok(())
+}
