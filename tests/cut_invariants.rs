@@ -28,7 +28,19 @@ fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    // A fixed seed unless PROPTEST_RNG_SEED is set: CI must not pass or fail by the luck
+    // of the draw. Longer random hunts (PROPTEST_CASES=2000 with a random seed) are how
+    // the regression seeds in cut_invariants.proptest-regressions were found; those
+    // cases are replayed on every run.
+    #![proptest_config(ProptestConfig {
+        cases: ProptestConfig::default().cases.max(256),
+        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
+            ProptestConfig::default().rng_seed
+        } else {
+            proptest::test_runner::RngSeed::Fixed(2026)
+        },
+        ..ProptestConfig::default()
+    })]
 
     /// After every cut of a random sequence: conformal, area kept, counter-clockwise,
     /// crack on the paths, the path inside the sheet covered by crack edges within the
