@@ -43,7 +43,7 @@ fn circle_points_lie_on_the_circle_to_1e_15() {
 fn ellipse_points_satisfy_its_equation() {
     let e = Ellipse::new(p(1.0, 2.0), [0.5, 0.2], 0.6).unwrap();
     let rot = nalgebra::Rotation2::new(-0.6);
-    for s in e.segments() {
+    for s in e.segments().unwrap() {
         for k in 0..=100 {
             let q = rot * (s.point(k as f64 / 100.0) - p(1.0, 2.0));
             let v = (q.x / 0.5).powi(2) + (q.y / 0.2).powi(2);
@@ -56,7 +56,7 @@ fn ellipse_points_satisfy_its_equation() {
 fn power_form_agrees_with_the_bernstein_form() {
     let c = CubicBezier::new(p(0.0, 0.0), p(1.0, 2.0), p(3.0, -1.0), p(4.0, 1.0)).unwrap();
     let [a0, a1, a2, a3] = c.power_form();
-    let seg = c.segment();
+    let seg = c.segment().unwrap();
     for k in 0..=20 {
         let t = k as f64 / 20.0;
         let power = a0 * t.powi(3) + a1 * t * t + a2 * t + a3;
@@ -157,7 +157,8 @@ fn a_self_intersecting_cubic_crosses_one_segment_three_times() {
     // vertical segment x = 0.55 through the loop is crossed three times.
     let seg = CubicBezier::new(p(0.0, 0.0), p(1.5, 1.0), p(-0.5, 1.0), p(1.0, 0.0))
         .unwrap()
-        .segment();
+        .segment()
+        .unwrap();
     let c = seg.crossings(&p(0.55, -1.0), &p(0.55, 2.0));
     assert_eq!(c.len(), 3, "{c:?}");
     for w in c.windows(2) {
@@ -200,7 +201,8 @@ fn max_curvature_is_found() {
 fn flattening_stays_within_its_tolerance() {
     let seg = CubicBezier::new(p(0.0, 0.0), p(0.3, 1.0), p(0.7, -1.0), p(1.0, 0.0))
         .unwrap()
-        .segment();
+        .segment()
+        .unwrap();
     for tol in [1e-2, 1e-4, 1e-6] {
         let poly = seg.flatten(tol);
         for w in poly.windows(2) {
@@ -378,4 +380,27 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn stored_and_hand_built_shapes_are_validated_too() {
+    // Public fields and serde cannot smuggle in what the constructors refuse.
+    let bad = Piece::Circle(Circle {
+        center: p(0.0, 0.0),
+        radius: -1.0,
+    });
+    assert!(CutPath::from_pieces(&[bad]).is_err());
+    let flat = Piece::Polyline(Polyline {
+        points: vec![p(1.0, 1.0), p(1.0, 1.0)],
+    });
+    assert!(CutPath::from_pieces(&[flat]).is_err());
+    assert!(serde_json::from_str::<Segment>(r#"{"points": [[0, 0]], "weights": [1]}"#).is_err());
+    assert!(
+        serde_json::from_str::<Segment>(r#"{"points": [[0, 0], [1, 1]], "weights": [1, -1]}"#)
+            .is_err()
+    );
+    assert!(serde_json::from_str::<CutPath>(r#"{"segments": []}"#).is_err());
+    let path = CutPath::circle(p(0.5, 0.5), 0.2).unwrap();
+    let back: CutPath = serde_json::from_str(&serde_json::to_string(&path).unwrap()).unwrap();
+    assert_eq!(back, path);
 }

@@ -12,7 +12,7 @@ mod segment;
 mod shapes;
 
 pub use crossing::{Crossing, CrossingKind, ENDPOINT_TOLERANCE};
-pub use path::{CutPath, PathCrossing, PathParam, Piece};
+pub use path::{CutPath, CutPathData, PathCrossing, PathParam, Piece};
 pub use screen::Camera;
-pub use segment::{Aabb, Segment};
+pub use segment::{Aabb, Segment, SegmentData};
 pub use shapes::{Circle, CubicBezier, Ellipse, Polyline, RationalBezier};

@@ -48,27 +48,52 @@ pub enum Piece {
 }
 
 impl Piece {
-    fn segments(&self) -> Vec<Segment> {
+    fn segments(&self) -> Result<Vec<Segment>> {
         match self {
-            Piece::Cubic(c) => vec![c.segment()],
-            Piece::Rational(r) => vec![r.segment()],
+            Piece::Cubic(c) => Ok(vec![c.segment()?]),
+            Piece::Rational(r) => Ok(vec![r.segment()?]),
             Piece::Circle(c) => c.segments(),
             Piece::Ellipse(e) => e.segments(),
             Piece::Polyline(p) => p.segments(),
-            Piece::Segment(s) => vec![*s],
+            Piece::Segment(s) => Ok(vec![*s]),
         }
     }
 }
 
 /// A cut path: segments joined end to start.
+///
+/// Deserialising validates like [`CutPath::new`] (joins, at least one segment).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "CutPathData", into = "CutPathData")]
 pub struct CutPath {
     segments: Vec<Segment>,
     closed: bool,
     /// Per segment, the boxes of its pieces over [k/8, (k+1)/8]: a cheap, conservative
-    /// cull before the exact crossing test. Rebuilt after deserialising.
-    #[serde(skip)]
+    /// cull before the exact crossing test.
     boxes: Vec<Vec<Aabb>>,
+}
+
+/// The serialised form of a [`CutPath`]: its segments.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutPathData {
+    /// The segments, joined end to start.
+    pub segments: Vec<Segment>,
+}
+
+impl TryFrom<CutPathData> for CutPath {
+    type Error = Error;
+    fn try_from(d: CutPathData) -> Result<CutPath> {
+        CutPath::new(d.segments)
+    }
+}
+
+impl From<CutPath> for CutPathData {
+    fn from(p: CutPath) -> CutPathData {
+        CutPathData {
+            segments: p.segments,
+        }
+    }
 }
 
 /// Pieces per segment in the crossing cull.
@@ -149,13 +174,21 @@ impl CutPath {
     pub fn from_pieces(pieces: &[Piece]) -> Result<CutPath> {
         let mut segments = Vec::new();
         let mut first_of_piece = Vec::new();
-        for piece in pieces {
+        for (i, piece) in pieces.iter().enumerate() {
             first_of_piece.push(segments.len());
-            segments.extend(piece.segments());
+            segments.extend(
+                piece
+                    .segments()
+                    .map_err(|e| e.within(&format!("path[{i}]")))?,
+            );
         }
         CutPath::new(segments).map_err(|e| match e {
             Error::InvalidField { field, reason } if field.starts_with("path[") => {
-                let seg: usize = field[5..field.len() - 1].parse().unwrap_or(0);
+                let seg: usize = field
+                    .strip_prefix("path[")
+                    .and_then(|f| f.strip_suffix(']'))
+                    .and_then(|f| f.parse().ok())
+                    .unwrap_or(0);
                 let piece = first_of_piece.iter().rposition(|&f| f <= seg).unwrap_or(0);
                 Error::field(format!("path[{piece}]"), reason)
             }
@@ -170,22 +203,22 @@ impl CutPath {
         p2: Point2<f64>,
         p3: Point2<f64>,
     ) -> Result<CutPath> {
-        CutPath::new(vec![CubicBezier::new(p0, p1, p2, p3)?.segment()])
+        CutPath::new(vec![CubicBezier::new(p0, p1, p2, p3)?.segment()?])
     }
 
     /// A circle (closed: it punches a piece out).
     pub fn circle(center: Point2<f64>, radius: f64) -> Result<CutPath> {
-        CutPath::new(Circle::new(center, radius)?.segments())
+        CutPath::new(Circle::new(center, radius)?.segments()?)
     }
 
     /// An ellipse (closed).
     pub fn ellipse(center: Point2<f64>, radii: [f64; 2], angle: f64) -> Result<CutPath> {
-        CutPath::new(Ellipse::new(center, radii, angle)?.segments())
+        CutPath::new(Ellipse::new(center, radii, angle)?.segments()?)
     }
 
     /// A polyline (closed if its last point is its first).
     pub fn polyline(points: &[Point2<f64>]) -> Result<CutPath> {
-        CutPath::new(Polyline::new(points)?.segments())
+        CutPath::new(Polyline::new(points)?.segments()?)
     }
 
     /// The segments.

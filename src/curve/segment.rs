@@ -9,11 +9,41 @@ use serde::{Deserialize, Serialize};
 use crate::{Error, Result};
 
 /// A rational Bézier segment of degree 1, 2 or 3 with positive weights.
+///
+/// Deserialising validates like [`Segment::rational`]: a stored segment cannot smuggle in
+/// a bad degree, a non-finite point or a non-positive weight.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SegmentData", into = "SegmentData")]
 pub struct Segment {
     degree: usize,
     points: [Point2<f64>; 4],
     weights: [f64; 4],
+}
+
+/// The serialised form of a [`Segment`]: its control points and weights.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentData {
+    /// Two to four control points.
+    pub points: Vec<Point2<f64>>,
+    /// One positive weight per point.
+    pub weights: Vec<f64>,
+}
+
+impl TryFrom<SegmentData> for Segment {
+    type Error = Error;
+    fn try_from(d: SegmentData) -> Result<Segment> {
+        Segment::rational(&d.points, &d.weights)
+    }
+}
+
+impl From<Segment> for SegmentData {
+    fn from(s: Segment) -> SegmentData {
+        SegmentData {
+            points: s.points().to_vec(),
+            weights: s.weights().to_vec(),
+        }
+    }
 }
 
 /// Axis-aligned bounding box.

@@ -50,9 +50,9 @@ impl CubicBezier {
         ]
     }
 
-    /// As a path segment.
-    pub fn segment(&self) -> Segment {
-        Segment::bezier(&self.points).expect("validated at construction")
+    /// As a path segment (validated again: the fields are public).
+    pub fn segment(&self) -> Result<Segment> {
+        Segment::bezier(&self.points)
     }
 }
 
@@ -82,9 +82,10 @@ impl RationalBezier {
         Ok(RationalBezier { points, weights })
     }
 
-    /// As a path segment.
-    pub fn segment(&self) -> Segment {
-        Segment::rational(&self.points, &self.weights).expect("validated at construction")
+    /// As a path segment (validated again: the fields are public).
+    pub fn segment(&self) -> Result<Segment> {
+        RationalBezier::new(self.points.clone(), self.weights.clone())?;
+        Segment::rational(&self.points, &self.weights)
     }
 }
 
@@ -130,9 +131,10 @@ impl Circle {
         Ok(Circle { center, radius })
     }
 
-    /// The four arcs.
-    pub fn segments(&self) -> Vec<Segment> {
-        quarter_arcs(|v| self.center + v * self.radius).expect("validated at construction")
+    /// The four arcs (validated again: the fields are public).
+    pub fn segments(&self) -> Result<Vec<Segment>> {
+        Circle::new(self.center, self.radius)?;
+        quarter_arcs(|v| self.center + v * self.radius)
     }
 }
 
@@ -173,11 +175,11 @@ impl Ellipse {
         })
     }
 
-    /// The four arcs.
-    pub fn segments(&self) -> Vec<Segment> {
+    /// The four arcs (validated again: the fields are public).
+    pub fn segments(&self) -> Result<Vec<Segment>> {
+        Ellipse::new(self.center, self.radii, self.angle)?;
         let rot = Rotation2::new(self.angle);
         quarter_arcs(|v| self.center + rot * Vector2::new(v.x * self.radii[0], v.y * self.radii[1]))
-            .expect("validated at construction")
     }
 }
 
@@ -207,11 +209,13 @@ impl Polyline {
         Ok(Polyline { points: kept })
     }
 
-    /// One straight segment per pair of consecutive points.
-    pub fn segments(&self) -> Vec<Segment> {
-        self.points
+    /// One straight segment per pair of consecutive points (repeated points skipped, as
+    /// the fields are public).
+    pub fn segments(&self) -> Result<Vec<Segment>> {
+        Polyline::new(&self.points)?
+            .points
             .windows(2)
-            .map(|w| Segment::line(w[0], w[1]).expect("distinct finite points"))
+            .map(|w| Segment::line(w[0], w[1]))
             .collect()
     }
 }
