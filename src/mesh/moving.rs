@@ -86,20 +86,12 @@ impl Mesh {
                 ));
             }
         }
-        for &s in &star {
-            self.grid_remove(s);
-        }
-        self.positions[v.index()] = position;
-        if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
-            uvs[v.index()] = uv;
-        }
-        for &s in &star {
-            self.grid_insert(s);
-        }
+        self.restore_vertex(v, position, uv);
         Ok(())
     }
 
-    /// Put a vertex back where it was (undoing a snap of a cut that then failed).
+    /// Set a vertex's rest position and texture coordinate, keeping the broad phase in
+    /// step (also how a snap of a cut that then failed is undone).
     pub(crate) fn restore_vertex(
         &mut self,
         v: VertexId,
