@@ -390,7 +390,8 @@ impl Segment {
         } else {
             1e-3
         };
-        self.flatten_into(0.0, 1.0, self.start(), self.end(), tol, 24, &mut out);
+        // Depth 16: at most 65,536 chords, however small the tolerance against the curve.
+        self.flatten_into(0.0, 1.0, self.start(), self.end(), tol, 16, &mut out);
         out
     }
 

@@ -20,8 +20,17 @@ pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
     let flat: Vec<Vec<(f64, Point2<f64>)>> = paths
         .iter()
         .map(|p| {
-            p.flatten(0.25 * tol)
-                .into_iter()
+            // A tolerance relative to the path's size too, so a huge path does not flatten
+            // into millions of chords (the crossings are refined by Newton anyway).
+            // At most about 2,000 chords a path: the pairwise search is quadratic.
+            let b = p.bounding_box();
+            let mut t = (0.25 * tol).max(1e-4 * (b.max - b.min).norm());
+            let mut flat = p.flatten(t);
+            while flat.len() > 2048 && t.is_finite() {
+                t *= 4.0;
+                flat = p.flatten(t);
+            }
+            flat.into_iter()
                 .map(|(at, q)| (at.segment as f64 + at.t, q))
                 .collect()
         })

@@ -185,8 +185,12 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     for path in paths {
         for seg in path.segments() {
             if seg.degree() == 1 {
-                // Cells along the segment: step a quarter cell at a time.
-                let (p, q) = (seg.start(), seg.end());
+                // Cells along the part of the segment over the sheet, a quarter cell at a time.
+                let (p0, q0) = (seg.start(), seg.end());
+                let Some((u0, u1)) = grid.clip(p0, q0) else {
+                    continue;
+                };
+                let (p, q) = (p0 + (q0 - p0) * u0, p0 + (q0 - p0) * u1);
                 let steps = ((q - p).norm() / (0.25 * grid.cell_size()))
                     .ceil()
                     .clamp(1.0, 1e6) as usize;

@@ -514,7 +514,7 @@ fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Vec
             )
         })
         .fold(0.0, f64::max);
-    if deviation <= 0.9 * tol || depth == 0 {
+    if deviation <= 0.9 * tol || depth == 0 || !deviation.is_finite() {
         return;
     }
     let m = 0.5 * (a + b);

@@ -80,6 +80,31 @@ impl TriangleGrid {
         ]
     }
 
+    /// The part of segment p-q inside the grid's box (grown by one cell), as parameters
+    /// `[u0, u1]` of p + u (q - p); `None` when it misses the box.
+    pub(crate) fn clip(&self, p: Point2<f64>, q: Point2<f64>) -> Option<(f64, f64)> {
+        let lo = self.origin - nalgebra::Vector2::new(self.cell, self.cell);
+        let hi = self.origin
+            + nalgebra::Vector2::new(
+                (self.dims[0] + 1) as f64 * self.cell,
+                (self.dims[1] + 1) as f64 * self.cell,
+            );
+        let (mut u0, mut u1) = (0.0f64, 1.0f64);
+        let d = q - p;
+        for k in 0..2 {
+            if d[k] == 0.0 {
+                if p[k] < lo[k] || p[k] > hi[k] {
+                    return None;
+                }
+                continue;
+            }
+            let (a, b) = ((lo[k] - p[k]) / d[k], (hi[k] - p[k]) / d[k]);
+            u0 = u0.max(a.min(b));
+            u1 = u1.min(a.max(b));
+        }
+        (u0 <= u1 && u0.is_finite() && u1.is_finite()).then_some((u0, u1))
+    }
+
     /// The cells overlapping the box from `lo` to `hi`.
     pub(crate) fn cells_in(
         &self,
