@@ -1,11 +1,12 @@
 //! Cut latency: a gently curved cut across the thesis's 50 x 50 sheet, and the same cut
 //! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
-//! with node snapping (the default) and without.
+//! with node snapping (the default) and without; and the bisection optimisation after it.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use incise::Mesh;
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
+use incise::refine::RefineOptions;
 use nalgebra::Point2;
 
 /// A gently curved cubic across the middle of the sheet, `span` long, centred on (0.5, 0.5).
@@ -55,5 +56,44 @@ fn cuts(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cuts);
+/// The bisection optimisation alone, on the triangles the cut (without refinement) changed.
+fn refinement(c: &mut Criterion) {
+    let mut group = c.benchmark_group("refine after cut");
+    for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
+        for snap in [0.3, 0.0] {
+            let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+            sheet.prepare_for_cutting();
+            let options = CutOptions {
+                snap_fraction: snap,
+                refine: None,
+                ..CutOptions::default()
+            };
+            let report = sheet.cut(&path(span), &options).unwrap();
+            let seeds = report.delta.changed_triangles;
+            let refine = RefineOptions::default();
+            group.bench_function(
+                format!("{n}x{n} sheet, snap {snap}, {} cut triangles", seeds.len()),
+                |b| {
+                    b.iter_batched(
+                        // A clone drops spare capacity: reserve again so that no table
+                        // grows (copying the whole sheet) inside the timed part.
+                        || {
+                            let mut mesh = sheet.clone();
+                            mesh.reserve(10_000, 20_000);
+                            mesh
+                        },
+                        |mut mesh| {
+                            let report = mesh.refine(&seeds, &refine).unwrap();
+                            (mesh, report)
+                        },
+                        BatchSize::LargeInput,
+                    )
+                },
+            );
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, cuts, refinement);
 criterion_main!(benches);

@@ -1,13 +1,15 @@
-//! Element quality and cut time against the node-snapping fraction: the measurement
-//! behind docs/method.md's snapping table.
+//! Element quality, crack accuracy and cut time against node snapping and the bisection
+//! optimisation: the measurement behind docs/method.md's tables.
 //!
 //! `cargo run --release --example cut_quality` prints a Markdown table. Each row cuts a
 //! fresh sheet 30 times with the same gently curved cubic (the bench's path) and reports
-//! the median phase times and the quality of the last result.
+//! the median times and the quality of the last result over the triangles the cut changed
+//! (the region; the rest of the sheet keeps its grid quality, aspect ratio 1.41).
 
 use incise::Mesh;
 use incise::curve::CutPath;
 use incise::cut::{CutOptions, CutPhaseTimes};
+use incise::refine::RefineOptions;
 use nalgebra::Point2;
 
 fn median(times: &[CutPhaseTimes], f: impl Fn(&CutPhaseTimes) -> f64) -> f64 {
@@ -18,17 +20,33 @@ fn median(times: &[CutPhaseTimes], f: impl Fn(&CutPhaseTimes) -> f64) -> f64 {
 
 fn main() -> Result<(), incise::Error> {
     println!(
-        "| sheet | snap | crossed | new triangles | AR mean | AR p95 | AR max | min angle (deg) | max deviation | median cut (ms) |"
+        "| sheet | snap | refine | crossed | new triangles per crossed | AR mean | AR p95 | AR max | min angle (deg) | area ratio min | max deviation | median cut (ms) | of which refine (ms) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let refined = RefineOptions::default();
+    let configurations = [
+        (0.0, None, "off"),
+        (0.0, Some(refined), "on"),
+        (0.3, None, "off"),
+        (0.3, Some(refined), "on"),
+        (
+            0.3,
+            Some(RefineOptions {
+                split_crack_edges: true,
+                ..refined
+            }),
+            "on, crack edges split",
+        ),
+    ];
     for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
         let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span);
         let path = CutPath::cubic(p(0.0, 0.47), p(0.35, 0.62), p(0.65, 0.36), p(1.0, 0.53))?;
         let mut base = Mesh::grid(n, n, 1.0, 1.0)?;
         base.prepare_for_cutting();
-        for snap in [0.0, 0.1, 0.2, 0.3, 0.4] {
+        for (snap, refine, label) in configurations {
             let options = CutOptions {
                 snap_fraction: snap,
+                refine,
                 ..CutOptions::default()
             };
             let mut times = Vec::new();
@@ -41,17 +59,19 @@ fn main() -> Result<(), incise::Error> {
                 last = Some((report, mesh));
             }
             let (report, mesh) = last.expect("30 runs");
-            let q = mesh.quality();
+            let q = mesh.quality_of(&report.delta.changed_triangles);
             println!(
-                "| {n}x{n} | {snap} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.1e} | {:.3} |",
+                "| {n}x{n} | {snap} | {label} | {} | {:.2} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.1e} | {:.3} | {:.3} |",
                 report.crossed_triangles,
-                report.new_triangles,
+                report.new_triangles as f64 / report.crossed_triangles as f64,
                 q.aspect_ratio.mean,
                 q.aspect_ratio.p95,
                 q.aspect_ratio.max,
                 q.min_angle_deg.min,
+                q.area_ratio.min,
                 report.max_deviation,
                 median(&times, |t| t.total),
+                median(&times, |t| t.refine),
             );
         }
     }

@@ -49,6 +49,7 @@ mod error;
 pub mod fem;
 pub mod geometry;
 pub mod mesh;
+pub mod refine;
 pub mod scene;
 
 pub use curve::CutPath;

@@ -29,7 +29,39 @@ fn recut(mesh: &mut Mesh, path: &CutPath, earlier: &[&CutPath]) -> usize {
     all.push(path);
     assert_cut_invariants(mesh, before, &all);
     assert_eq!(report.pieces, mesh.components().count);
+    assert_refinement_accounts_for_every_ill_shaped_triangle(mesh, &report);
     report.pieces
+}
+
+/// Refinement (on by default) leaves a triangle with aspect ratio above 3 only for a
+/// reason it reports: below the area-ratio floor, or its longest-edge path ends on a crack
+/// edge (which stays unsplit so the crack stays on the path). Issue #5's stricter aims
+/// (max 3 everywhere, p95 2.5) are not met yet; docs/method.md has the measured figures.
+fn assert_refinement_accounts_for_every_ill_shaped_triangle(
+    mesh: &Mesh,
+    report: &incise::CutReport,
+) {
+    let Some(refined) = &report.refine else {
+        assert!(!report.changed);
+        return;
+    };
+    let ill_shaped = report
+        .delta
+        .changed_triangles
+        .iter()
+        .filter(|&&t| mesh.aspect_ratio(t).unwrap() > 3.0)
+        .count();
+    let limits = refined.limits;
+    assert_eq!(
+        ill_shaped,
+        limits.below_area_floor + limits.blocked_by_crack,
+        "{limits:?}"
+    );
+    assert!(
+        !limits.budget_exhausted && !limits.edit_refused,
+        "{limits:?}"
+    );
+    assert!(refined.after.aspect_ratio.mean <= refined.before.aspect_ratio.mean + 1e-12);
 }
 
 #[test]

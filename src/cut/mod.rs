@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::Result;
 use crate::curve::CutPath;
 use crate::mesh::Mesh;
+use crate::refine::RefineOptions;
 
 /// How a cut is made.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,6 +41,9 @@ pub struct CutOptions {
     /// crossings is longer than the segment between the crossed edges' midpoints, add the
     /// path's point of largest curvature inside the triangle.
     pub curvature_points: bool,
+    /// The bisection optimisation run after the crack opens, on the triangles the cut
+    /// changed (METHOD.md §3); `None` leaves the cut's triangles as they are.
+    pub refine: Option<RefineOptions>,
 }
 
 impl Default for CutOptions {
@@ -48,6 +52,7 @@ impl Default for CutOptions {
             chordal_tolerance: None,
             snap_fraction: 0.3,
             curvature_points: true,
+            refine: Some(RefineOptions::default()),
         }
     }
 }
@@ -61,6 +66,9 @@ impl CutOptions {
                 "chordal_tolerance",
                 format!("must be positive and finite, got {t}"),
             ));
+        }
+        if let Some(r) = &self.refine {
+            r.validate().map_err(|e| e.within("refine"))?;
         }
         Ok(())
     }
@@ -131,16 +139,22 @@ impl Mesh {
         // The piece labels must exist before the crack opens, to be updated by it.
         self.piece_labels();
         let splits = separate::separate(self, &applied.crack_vertices);
-        let total = start.elapsed();
-        Ok(report::build(
+        let separated = start.elapsed();
+        let mut report = report::build(
             self,
             paths,
             &plan,
             applied,
             splits,
             &snapped,
-            [located, triangulated, total],
-        ))
+            [located, triangulated, separated],
+        );
+        if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
+            let refined = self.refine(&report.delta.changed_triangles, refine)?;
+            report.absorb_refinement(self, refined);
+        }
+        report.time_ms.total = start.elapsed().as_secs_f64() * 1e3;
+        Ok(report)
     }
 
     /// Build the cutter's broad-phase index now instead of on the first cut, so the

@@ -10,6 +10,7 @@ use super::plan::{Plan, point_at};
 use super::separate::Split;
 use crate::curve::CutPath;
 use crate::mesh::{Mesh, TriangleId, VertexId};
+use crate::refine::RefineReport;
 
 /// Where a new vertex came from.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -72,6 +73,8 @@ pub struct CutPhaseTimes {
     pub triangulate: f64,
     /// Opening the crack.
     pub separate: f64,
+    /// The bisection optimisation (0 when it is off).
+    pub refine: f64,
     /// The whole cut.
     pub total: f64,
 }
@@ -98,8 +101,42 @@ pub struct CutReport {
     pub snapped_vertices: usize,
     /// Phase times.
     pub time_ms: CutPhaseTimes,
-    /// What changed, for FEM.
+    /// What the bisection optimisation did (`None` when it is off or the cut changed
+    /// nothing). Its quality figures cover the triangles the cut made, before and after.
+    pub refine: Option<RefineReport>,
+    /// What changed, for FEM (the cut and its refinement together).
     pub delta: MeshDelta,
+}
+
+impl CutReport {
+    /// Fold refinement's changes into the counts and the delta.
+    pub(super) fn absorb_refinement(&mut self, mesh: &Mesh, refined: RefineReport) {
+        let delta = &mut self.delta;
+        delta.changed_triangles.extend(&refined.changed_triangles);
+        delta
+            .changed_triangles
+            .extend((delta.triangles_before..mesh.triangle_count()).map(TriangleId::from_index));
+        delta.changed_triangles.sort_unstable();
+        delta.changed_triangles.dedup();
+        delta
+            .new_vertices
+            .extend(refined.new_vertices.iter().map(|v| NewVertex {
+                id: v.id,
+                source: match v.copy_of {
+                    Some(from) => VertexSource::SplitFrom { from },
+                    None => VertexSource::OnEdge {
+                        a: v.ends[0],
+                        b: v.ends[1],
+                        s: 0.5,
+                    },
+                },
+            }));
+        delta.new_vertices.sort_by_key(|n| n.id);
+        self.new_triangles = mesh.triangle_count() - delta.triangles_before;
+        self.new_vertices = mesh.vertex_count() - delta.vertices_before;
+        self.time_ms.refine = refined.time_ms;
+        self.refine = Some(refined);
+    }
 }
 
 fn ms(d: Duration) -> f64 {
@@ -155,10 +192,12 @@ pub(super) fn build(
         max_deviation,
         crack_edges: applied.crack_edges,
         snapped_vertices: snapped.len(),
+        refine: None,
         time_ms: CutPhaseTimes {
             locate: ms(t[0]),
             triangulate: ms(t[1] - t[0]),
             separate: ms(t[2] - t[1]),
+            refine: 0.0,
             total: ms(t[2]),
         },
         delta: MeshDelta {

@@ -17,6 +17,7 @@ mod adjacency;
 mod build;
 mod check;
 mod edit;
+mod flip;
 mod generate;
 mod grid;
 mod ids;

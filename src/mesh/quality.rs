@@ -89,7 +89,16 @@ impl Mesh {
 
     /// Quality statistics over all triangles.
     pub fn quality(&self) -> QualityReport {
-        let ids = || (0..self.triangle_count()).map(TriangleId::from_index);
+        let all: Vec<TriangleId> = (0..self.triangle_count())
+            .map(TriangleId::from_index)
+            .collect();
+        self.quality_of(&all)
+    }
+
+    /// Quality statistics over the listed triangles (ids out of range are skipped).
+    pub fn quality_of(&self, triangles: &[TriangleId]) -> QualityReport {
+        let n = self.triangle_count();
+        let ids = || triangles.iter().copied().filter(|t| t.index() < n);
         let aspect: Vec<f64> = ids().map(|t| self.aspect_ratio_of(t)).collect();
         let area: Vec<f64> = ids().map(|t| self.area_ratio_of(t)).collect();
         let angle: Vec<f64> = ids().map(|t| self.min_angle_of(t)).collect();

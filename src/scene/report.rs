@@ -79,7 +79,7 @@ pub struct CutTimes {
     pub triangulate: f64,
     /// Opening the crack.
     pub separate: f64,
-    /// Bisection refinement (`null` until it lands).
+    /// Bisection refinement (`null` when it is off).
     pub refine: Option<f64>,
     /// Incremental assembly (`null` until FEM lands).
     pub assemble: Option<f64>,
@@ -122,7 +122,7 @@ impl CutEntry {
                 locate: r.time_ms.locate,
                 triangulate: r.time_ms.triangulate,
                 separate: r.time_ms.separate,
-                refine: None,
+                refine: r.refine.as_ref().map(|_| r.time_ms.refine),
                 assemble: None,
                 total: r.time_ms.total,
             },

@@ -40,6 +40,10 @@ impl Scene {
         self.validate()?;
         let mut mesh = self.build_mesh(base)?;
         let pinned = self.pinned_vertices(&mesh)?;
+        let options = CutOptions {
+            refine: self.refine.options(),
+            ..CutOptions::default()
+        };
         let mut cut_entries = Vec::with_capacity(self.cuts.len());
         for (i, spec) in self.cuts.iter().enumerate() {
             let field = format!("cuts[{i}]");
@@ -50,7 +54,7 @@ impl Scene {
                 });
             };
             let r = mesh
-                .cut(&path, &CutOptions::default())
+                .cut(&path, &options)
                 .map_err(|e| Error::field(&field, e.to_string()))?;
             cut_entries.push(CutEntry::from_report(spec.at_step, &r));
         }

@@ -262,6 +262,17 @@ pub struct RefineSpec {
     pub min_area_ratio: f64,
 }
 
+impl RefineSpec {
+    /// The cutter's refinement options, `None` when disabled.
+    pub fn options(&self) -> Option<crate::refine::RefineOptions> {
+        self.enabled.then(|| crate::refine::RefineOptions {
+            max_aspect_ratio: self.max_aspect_ratio,
+            min_area_ratio: self.min_area_ratio,
+            ..crate::refine::RefineOptions::default()
+        })
+    }
+}
+
 impl Default for RefineSpec {
     fn default() -> Self {
         RefineSpec {

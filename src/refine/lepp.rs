@@ -1,0 +1,232 @@
+//! Longest-edge bisection along the longest-edge propagation path (LEPP, Rivara 1997), the
+//! conformal form of the thesis's Algorithm 1: to refine a triangle, walk to the neighbour
+//! across its longest edge while that neighbour's longest edge is longer still; the walk
+//! ends at a terminal edge (the longest edge of both triangles sharing it, or a boundary),
+//! which is bisected in both triangles. Repeat until the triangle itself has been split.
+//! Splitting terminal edges only means a neighbour is never cut across a short edge, so no
+//! split makes a worse triangle than the ones it replaces (Rivara's angle bound).
+
+use super::{RefineLimits, RefineOptions, RefinedVertex};
+use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+
+/// Bound on one propagation path: longest edges strictly grow along it, so it cannot
+/// revisit a triangle; this only guards against pathological ties.
+const MAX_PATH: usize = 256;
+
+pub(super) struct Outcome {
+    pub splits: usize,
+    pub flips: usize,
+    pub limits: RefineLimits,
+    pub changed: Vec<TriangleId>,
+    pub new_vertices: Vec<RefinedVertex>,
+}
+
+struct Refiner<'a> {
+    mesh: &'a mut Mesh,
+    options: &'a RefineOptions,
+    outcome: Outcome,
+    work: Vec<TriangleId>,
+    budget: usize,
+}
+
+pub(super) fn refine(mesh: &mut Mesh, seeds: &[TriangleId], options: &RefineOptions) -> Outcome {
+    let budget = (options.max_splits_per_triangle.saturating_mul(seeds.len())).max(64);
+    let mut r = Refiner {
+        mesh,
+        options,
+        outcome: Outcome {
+            splits: 0,
+            flips: 0,
+            limits: RefineLimits::default(),
+            changed: Vec::new(),
+            new_vertices: Vec::new(),
+        },
+        work: seeds.iter().rev().copied().collect(),
+        budget,
+    };
+    r.run();
+    r.count_leftovers(seeds);
+    let mut out = r.outcome;
+    out.changed.sort_unstable();
+    out.changed.dedup();
+    out.new_vertices.sort_by_key(|v| v.id);
+    out
+}
+
+impl Refiner<'_> {
+    fn is_bad(&self, t: TriangleId) -> bool {
+        t.index() < self.mesh.triangle_count()
+            && self.mesh.aspect_ratio_of(t) > self.options.max_aspect_ratio
+            && self.mesh.area_ratio_of(t) > self.options.min_area_ratio
+    }
+
+    fn run(&mut self) {
+        while let Some(t) = self.work.pop() {
+            if !self.is_bad(t) {
+                continue;
+            }
+            if self.outcome.splits >= self.budget {
+                self.outcome.limits.budget_exhausted = true;
+                return;
+            }
+            match self.refine_one(t) {
+                Step::Split | Step::Blocked => {}
+                Step::Refused => {
+                    self.outcome.limits.edit_refused = true;
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Bisect terminal edges of `t`'s propagation path until `t`'s own longest edge is
+    /// split.
+    fn refine_one(&mut self, t: TriangleId) -> Step {
+        loop {
+            if self.outcome.splits >= self.budget {
+                return Step::Blocked;
+            }
+            let own = self.longest_edge(t);
+            let Some(terminal) = self.terminal_edge(t) else {
+                return Step::Blocked;
+            };
+            if !self.split(terminal) {
+                return Step::Refused;
+            }
+            if terminal == own {
+                return Step::Split;
+            }
+        }
+    }
+
+    /// The terminal edge of `t`'s propagation path, as its two end vertices; `None` when
+    /// the path ends on a crack edge that may not be split.
+    fn terminal_edge(&self, t: TriangleId) -> Option<[VertexId; 2]> {
+        let mut current = t;
+        for _ in 0..MAX_PATH {
+            let ends = self.longest_edge(current);
+            let e = self.mesh.edge_between(ends[0], ends[1])?;
+            let edge = self.mesh.edge(e)?;
+            if edge.is_crack() {
+                return self.options.split_crack_edges.then_some(ends);
+            }
+            match self.mesh.neighbour_across(current, e) {
+                None => return Some(ends),
+                Some(n) if self.longest_edge(n) == ends => return Some(ends),
+                Some(n) => current = n,
+            }
+        }
+        None
+    }
+
+    /// `t`'s longest rest edge as its sorted end vertices; ties go to the smaller vertex
+    /// pair, so two triangles agree on which of their equal edges is longest.
+    fn longest_edge(&self, t: TriangleId) -> [VertexId; 2] {
+        let v = self.mesh.tri(t).vertices;
+        let l = self.mesh.edge_lengths_of(t);
+        let key = |i: usize| {
+            let (a, b) = (v[i], v[(i + 1) % 3]);
+            (l[i], std::cmp::Reverse((a.min(b), a.max(b))))
+        };
+        let i = (0..3)
+            .max_by(|&i, &j| {
+                let (ki, kj) = (key(i), key(j));
+                ki.0.total_cmp(&kj.0).then(ki.1.cmp(&kj.1))
+            })
+            .unwrap_or(0);
+        let (a, b) = (v[i], v[(i + 1) % 3]);
+        [a.min(b), a.max(b)]
+    }
+
+    /// Bisect the edge between `ends` in every triangle holding it (and its twin across a
+    /// crack), queue the new triangles, flip around the new vertex. False if refused.
+    fn split(&mut self, ends: [VertexId; 2]) -> bool {
+        let Some(e) = self.mesh.edge_between(ends[0], ends[1]) else {
+            return false;
+        };
+        let vertices_before = self.mesh.vertex_count();
+        let Ok(mid) = self.mesh.insert_vertex_on_edge(e, 0.5) else {
+            return false;
+        };
+        self.outcome.splits += 1;
+        for id in vertices_before..self.mesh.vertex_count() {
+            let id = VertexId(id as u32);
+            self.outcome.new_vertices.push(RefinedVertex {
+                id,
+                ends,
+                copy_of: (id != mid).then_some(mid),
+            });
+        }
+        let copies: Vec<VertexId> = (vertices_before..self.mesh.vertex_count())
+            .map(|i| VertexId(i as u32))
+            .collect();
+        for &m in &copies {
+            if self.options.delaunay_flips {
+                self.flip_around(m);
+            }
+            let around = self.mesh.triangles_around(m).to_vec();
+            self.outcome.changed.extend(&around);
+            self.work.extend(around);
+        }
+        true
+    }
+
+    /// Lawson flips of the edges opposite `m` until all are locally Delaunay (or a
+    /// generous bound is hit: each flip strictly improves the triangulation, so the bound
+    /// is never the reason it stops in practice).
+    fn flip_around(&mut self, m: VertexId) {
+        let mut pending: Vec<EdgeId> = self.opposite_edges(m);
+        let mut flips = 0;
+        while let Some(e) = pending.pop() {
+            if flips > 64 {
+                break;
+            }
+            if let Some(pair) = self.mesh.flip_if_not_delaunay(e) {
+                flips += 1;
+                self.outcome.changed.extend(pair);
+                // The two new triangles both hold m; their edges opposite m are new
+                // candidates.
+                pending = self.opposite_edges(m);
+            }
+        }
+        self.outcome.flips += flips;
+    }
+
+    fn opposite_edges(&self, m: VertexId) -> Vec<EdgeId> {
+        self.mesh
+            .triangles_around(m)
+            .iter()
+            .filter_map(|&t| {
+                let row = self.mesh.tri(t);
+                (0..3)
+                    .find(|&i| row.vertices[i] != m && row.vertices[(i + 1) % 3] != m)
+                    .map(|i| row.edges[i])
+            })
+            .collect()
+    }
+
+    fn count_leftovers(&mut self, seeds: &[TriangleId]) {
+        let mut region: Vec<TriangleId> =
+            self.outcome.changed.iter().chain(seeds).copied().collect();
+        region.sort_unstable();
+        region.dedup();
+        for t in region {
+            if t.index() >= self.mesh.triangle_count()
+                || self.mesh.aspect_ratio_of(t) <= self.options.max_aspect_ratio
+            {
+                continue;
+            }
+            if self.mesh.area_ratio_of(t) <= self.options.min_area_ratio {
+                self.outcome.limits.below_area_floor += 1;
+            } else {
+                self.outcome.limits.blocked_by_crack += 1;
+            }
+        }
+    }
+}
+
+enum Step {
+    Split,
+    Blocked,
+    Refused,
+}

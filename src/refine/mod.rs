@@ -1,0 +1,165 @@
+//! Bisection optimisation (ACDM, METHOD.md §3, thesis Algorithm 1): after a cut, every
+//! triangle with aspect ratio above `d` whose area ratio is above a floor is refined by
+//! longest-edge bisection, conformally (the neighbour across the split edge is split too),
+//! with local Delaunay flips after each split, until no such triangle remains.
+//!
+//! Built on the mesh's edits only (`insert_vertex_on_edge`, an in-element edge flip); knows
+//! nothing of the cut except which triangles to start from, nor of FEM: what changed is
+//! returned so the caller can extend its [`crate::MeshDelta`].
+
+mod lepp;
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::mesh::{Mesh, QualityReport, TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// How refinement runs.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RefineOptions {
+    /// Triangles with aspect ratio l_max / l_min above this are refined (thesis: d = 3).
+    pub max_aspect_ratio: f64,
+    /// ... unless their area ratio (area over the original element's) is at or below this
+    /// floor (thesis: 3%). It bounds the depth of refinement: each bisection halves an
+    /// area. 0 removes the floor, leaving `max_splits_per_triangle` as the only bound.
+    pub min_area_ratio: f64,
+    /// Restore the Delaunay property around each new vertex by edge flips inside one
+    /// original element, never across a crack.
+    pub delaunay_flips: bool,
+    /// Bisect crack edges too (the thesis: "cut edges stay cut edges", split on both
+    /// sides). The new crack vertex then lies on the crack's chord, within the chordal
+    /// tolerance of the path but not on it; off by default, so every crack vertex stays
+    /// exactly on the path (docs/method.md measures both).
+    pub split_crack_edges: bool,
+    /// Hard bound on the work: at most this many bisections per triangle handed in
+    /// (at least 64 in all). Reaching it is reported, never silent.
+    pub max_splits_per_triangle: usize,
+}
+
+impl Default for RefineOptions {
+    fn default() -> Self {
+        RefineOptions {
+            max_aspect_ratio: 3.0,
+            min_area_ratio: 0.03,
+            delaunay_flips: true,
+            split_crack_edges: false,
+            max_splits_per_triangle: 16,
+        }
+    }
+}
+
+impl RefineOptions {
+    pub(crate) fn validate(&self) -> Result<()> {
+        if !(self.max_aspect_ratio.is_finite() && self.max_aspect_ratio >= 1.0) {
+            return Err(Error::field(
+                "max_aspect_ratio",
+                format!(
+                    "must be finite and at least 1, got {}",
+                    self.max_aspect_ratio
+                ),
+            ));
+        }
+        if !(self.min_area_ratio >= 0.0 && self.min_area_ratio < 1.0) {
+            return Err(Error::field(
+                "min_area_ratio",
+                format!("must lie in [0, 1), got {}", self.min_area_ratio),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Why refinement left an ill-shaped triangle in place.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RefineLimits {
+    /// Ill-shaped triangles at or below the area-ratio floor (left as the thesis does).
+    pub below_area_floor: usize,
+    /// Other ill-shaped triangles left: their longest-edge path ends on a crack edge that
+    /// may not be split (`split_crack_edges` off), or the budget ran out first.
+    pub blocked_by_crack: usize,
+    /// Whether the split budget (`max_splits_per_triangle`) ran out.
+    pub budget_exhausted: bool,
+    /// Whether an edit was refused (the mesh is valid: each edit is all or nothing).
+    pub edit_refused: bool,
+}
+
+/// What refinement did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RefineReport {
+    /// Edges bisected (a crack edge split on both sides counts once).
+    pub splits: usize,
+    /// Delaunay flips made.
+    pub flips: usize,
+    /// Quality of the handed-in triangles before refinement.
+    pub before: QualityReport,
+    /// Quality of the same region after: the handed-in triangles' slots and every
+    /// triangle refinement created.
+    pub after: QualityReport,
+    /// Why ill-shaped triangles remain, if any do.
+    pub limits: RefineLimits,
+    /// Wall time, milliseconds.
+    pub time_ms: f64,
+    /// Triangle slots refinement rewrote (split or flipped), in id order; slots at or
+    /// above the triangle count before refinement are new.
+    pub changed_triangles: Vec<TriangleId>,
+    /// Vertices refinement created, in id order: each the midpoint of an edge, or a copy
+    /// of such a midpoint on the other side of a crack.
+    pub new_vertices: Vec<RefinedVertex>,
+}
+
+/// A vertex made by bisection.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RefinedVertex {
+    /// Its id.
+    pub id: VertexId,
+    /// The ends of the edge it bisects (for a copy across a crack: the first copy's edge).
+    pub ends: [VertexId; 2],
+    /// The first copy when this vertex is the other side of a split crack edge.
+    pub copy_of: Option<VertexId>,
+}
+
+impl Mesh {
+    /// Refine the listed triangles (and whatever conformity pulls in) by the bisection
+    /// optimisation. The mesh stays conformal after every split; refinement never fails
+    /// half-way: an edit it cannot make stops it and is reported in
+    /// [`RefineLimits::edit_refused`].
+    pub fn refine(
+        &mut self,
+        triangles: &[TriangleId],
+        options: &RefineOptions,
+    ) -> Result<RefineReport> {
+        options.validate()?;
+        if let Some(t) = triangles
+            .iter()
+            .find(|t| t.index() >= self.triangle_count())
+        {
+            return Err(Error::NoSuchItem {
+                kind: "triangle",
+                id: t.0,
+                count: self.triangle_count(),
+            });
+        }
+        let start = Instant::now();
+        let before = self.quality_of(triangles);
+        let triangles_before = self.triangle_count();
+        let outcome = lepp::refine(self, triangles, options);
+        let mut region: Vec<TriangleId> = triangles.to_vec();
+        region.extend((triangles_before..self.triangle_count()).map(TriangleId::from_index));
+        region.sort_unstable();
+        region.dedup();
+        let after = self.quality_of(&region);
+        Ok(RefineReport {
+            splits: outcome.splits,
+            flips: outcome.flips,
+            before,
+            after,
+            limits: outcome.limits,
+            time_ms: start.elapsed().as_secs_f64() * 1e3,
+            changed_triangles: outcome.changed,
+            new_vertices: outcome.new_vertices,
+        })
+    }
+}
