@@ -51,9 +51,14 @@ pub mod geometry;
 pub mod mesh;
 pub mod refine;
 pub mod scene;
+pub mod sim;
+pub mod solve;
 
 pub use curve::CutPath;
 pub use cut::{CutOptions, CutReport, MeshDelta};
 pub use error::{Error, Result};
 pub use fem::{Damping, Material};
 pub use mesh::{Defect, Edge, EdgeId, EdgeKind, Mesh, OriginId, Triangle, TriangleId, VertexId};
+pub use refine::{RefineOptions, RefineReport};
+pub use sim::{SimConfig, SimEvent, Simulation, StepReport};
+pub use solve::{SolverKind, SolverSettings};

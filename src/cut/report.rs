@@ -75,6 +75,9 @@ pub struct CutPhaseTimes {
     pub separate: f64,
     /// The bisection optimisation (0 when it is off).
     pub refine: f64,
+    /// Updating the simulation's matrices ([`crate::sim::Simulation::cut`]; 0 for a cut
+    /// of a bare mesh).
+    pub assemble: f64,
     /// The whole cut.
     pub total: f64,
 }
@@ -198,6 +201,7 @@ pub(super) fn build(
             triangulate: ms(t[1] - t[0]),
             separate: ms(t[2] - t[1]),
             refine: 0.0,
+            assemble: 0.0,
             total: ms(t[2]),
         },
         delta: MeshDelta {

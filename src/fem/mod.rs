@@ -1,9 +1,18 @@
-//! Finite elements: the validated material now; the co-rotational membrane element,
-//! mass, damping and incremental assembly as they land.
+//! Finite elements (METHOD.md §4): the validated material, the co-rotational linear
+//! triangle membrane, lumped mass, and the global assembly in a fixed block pattern that
+//! a cut's [`MeshDelta`](crate::MeshDelta) updates incrementally.
 //!
-//! Imports the mesh's ids and geometry only through the public mesh API; knows nothing of
-//! cutting, solvers' internals or the simulation.
+//! Reads the mesh only through its public API; knows nothing of cutting's internals, of
+//! solvers or of the simulation loop.
 
+mod assembly;
+mod blocks;
+mod element;
 mod material;
+mod system;
 
+pub use assembly::Assembly;
+pub use blocks::SymmetricBlocks;
+pub use element::{Evaluated, RestElement, RestStiffness, plane_stress, rest_frame};
 pub use material::{Damping, Material};
+pub use system::ReducedSystem;

@@ -1,0 +1,291 @@
+//! Global assembly of the membrane: the element table (one per triangle slot), the lumped
+//! mass and the stiffness blocks in a fixed pattern, refreshed every step (co-rotation
+//! changes values, not the pattern) and updated incrementally by a cut's
+//! [`MeshDelta`](crate::MeshDelta) (thesis 3.20: `K' = K0 - Σ old + Σ G_i K_i G_iᵀ`).
+
+use nalgebra::{Matrix3, Matrix3x2, Point3, Vector3};
+
+use super::Material;
+use super::blocks::SymmetricBlocks;
+use super::element::{Evaluated, RestElement};
+use crate::cut::MeshDelta;
+use crate::mesh::{Mesh, TriangleId};
+use crate::solve::SymmetricCsc;
+use crate::{Error, Result};
+
+fn check_positions(mesh: &Mesh, x: &[Point3<f64>]) -> Result<()> {
+    if x.len() != mesh.vertex_count() {
+        return Err(Error::field(
+            "positions",
+            format!(
+                "{} given for a mesh of {} vertices",
+                x.len(),
+                mesh.vertex_count()
+            ),
+        ));
+    }
+    if let Some((v, axis, value)) = x.iter().enumerate().find_map(|(v, p)| {
+        ["x", "y", "z"]
+            .into_iter()
+            .zip(p.iter())
+            .find(|(_, c)| !c.is_finite())
+            .map(|(a, c)| (v, a, *c))
+    }) {
+        return Err(Error::NonFiniteCoordinate {
+            vertex: v,
+            axis,
+            value,
+        });
+    }
+    Ok(())
+}
+
+/// The corner pairs of an element's six distinct blocks.
+const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
+
+#[derive(Clone, Debug)]
+struct ElementSlot {
+    vertices: [u32; 3],
+    rest: RestElement,
+    slots: [u32; 6],
+    rotation: Matrix3x2<f64>,
+    /// The six blocks last added to the global matrix, to take them out again.
+    added: [Matrix3<f64>; 6],
+    mass: f64,
+}
+
+/// The assembled membrane: element table, lumped mass, stiffness blocks, elastic forces.
+#[derive(Clone, Debug)]
+pub struct Assembly {
+    material: Material,
+    elements: Vec<ElementSlot>,
+    stiffness: SymmetricBlocks,
+    mass: Vec<f64>,
+    forces: Vec<Vector3<f64>>,
+    energy: f64,
+    pattern_version: u64,
+}
+
+impl Assembly {
+    /// Assemble `mesh` (rest state from its positions) at current positions `x`, one per
+    /// vertex.
+    pub fn new(mesh: &Mesh, material: &Material, x: &[Point3<f64>]) -> Result<Assembly> {
+        material.validate().map_err(|e| e.within("material"))?;
+        check_positions(mesh, x)?;
+        let mut a = Assembly {
+            material: *material,
+            elements: Vec::with_capacity(mesh.triangle_count()),
+            stiffness: SymmetricBlocks::default(),
+            mass: vec![0.0; mesh.vertex_count()],
+            forces: vec![Vector3::zeros(); mesh.vertex_count()],
+            energy: 0.0,
+            pattern_version: 0,
+        };
+        for t in 0..mesh.triangle_count() {
+            let slot = a.make_element(mesh, TriangleId(t as u32), x);
+            a.elements.push(slot);
+        }
+        a.refresh(x);
+        Ok(a)
+    }
+
+    fn make_element(&mut self, mesh: &Mesh, t: TriangleId, x: &[Point3<f64>]) -> ElementSlot {
+        let tri = mesh.triangle(t).expect("triangle ids come from the mesh");
+        let vertices = tri.vertices.map(|v| v.0);
+        let rest_corners = mesh.corners(t).expect("triangle ids come from the mesh");
+        let rest = RestElement::new(&rest_corners, &self.material);
+        let previous = RestElement::rest_rotation(&rest_corners);
+        let current = vertices.map(|v| x[v as usize]);
+        let rotation = rest.rotation(&current, &previous);
+        let slots = PAIRS.map(|(i, j)| self.stiffness.acquire(vertices[i], vertices[j]));
+        let mass = self.material.density * self.material.thickness * rest.area / 3.0;
+        for v in vertices {
+            self.mass[v as usize] += mass;
+        }
+        let mut e = ElementSlot {
+            vertices,
+            rest,
+            slots,
+            rotation,
+            added: [Matrix3::zeros(); 6],
+            mass,
+        };
+        let evaluated = e.rest.evaluate(&current, rotation);
+        e.added = PAIRS.map(|(i, j)| evaluated.blocks[i][j]);
+        for (k, &(i, j)) in PAIRS.iter().enumerate() {
+            self.stiffness
+                .add(slots[k], vertices[i], vertices[j], &e.added[k]);
+        }
+        e
+    }
+
+    fn remove_element(&mut self, e: &ElementSlot) {
+        for (k, &(i, j)) in PAIRS.iter().enumerate() {
+            self.stiffness
+                .subtract(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+            self.stiffness.release(e.slots[k]);
+        }
+        for v in e.vertices {
+            self.mass[v as usize] -= e.mass;
+        }
+    }
+
+    /// Recompute every element's rotation, forces and stiffness at positions `x`, in the
+    /// fixed pattern.
+    pub fn refresh(&mut self, x: &[Point3<f64>]) {
+        self.stiffness.zero_values();
+        self.forces.fill(Vector3::zeros());
+        self.energy = 0.0;
+        for e in &mut self.elements {
+            let current = e.vertices.map(|v| x[v as usize]);
+            e.rotation = e.rest.rotation(&current, &e.rotation);
+            let Evaluated {
+                forces,
+                blocks,
+                energy,
+                ..
+            } = e.rest.evaluate(&current, e.rotation);
+            self.energy += energy;
+            for (i, f) in forces.iter().enumerate() {
+                self.forces[e.vertices[i] as usize] += f;
+            }
+            for (k, &(i, j)) in PAIRS.iter().enumerate() {
+                e.added[k] = blocks[i][j];
+                self.stiffness
+                    .add(e.slots[k], e.vertices[i], e.vertices[j], &blocks[i][j]);
+            }
+        }
+    }
+
+    /// Take a cut's changes in: remove the contributions of rewritten triangle slots, add
+    /// those of the slots' new triangles and of appended ones, extend the mass for new
+    /// vertices. `x` holds current positions for every vertex of the new mesh. Elastic
+    /// forces are not recomputed (the next [`Assembly::refresh`] does it).
+    pub fn apply_delta(&mut self, mesh: &Mesh, delta: &MeshDelta, x: &[Point3<f64>]) -> Result<()> {
+        check_positions(mesh, x)?;
+        if mesh.triangle_count() < self.elements.len() {
+            return Err(Error::field(
+                "delta",
+                "the mesh has fewer triangles than the assembly: not this mesh's delta",
+            ));
+        }
+        let appended = self.elements.len()..mesh.triangle_count();
+        let listed = delta
+            .changed_triangles
+            .iter()
+            .filter(|t| t.index() >= self.elements.len())
+            .count();
+        if listed != appended.len()
+            || delta
+                .changed_triangles
+                .iter()
+                .any(|t| t.index() >= mesh.triangle_count())
+        {
+            return Err(Error::field(
+                "delta.changed_triangles",
+                "must list every appended triangle and none beyond the mesh",
+            ));
+        }
+        let mut changed = delta.changed_triangles.clone();
+        changed.sort_unstable();
+        changed.dedup();
+        self.mass.resize(mesh.vertex_count(), 0.0);
+        self.forces.resize(mesh.vertex_count(), Vector3::zeros());
+        for &t in &changed {
+            if t.index() < self.elements.len() {
+                let old = self.elements[t.index()].clone();
+                self.remove_element(&old);
+            }
+        }
+        // Moved vertices (node snapping) change the rest shape of every element around
+        // them: those are in `changed_triangles` too.
+        for &t in &changed {
+            let fresh = self.make_element(mesh, t, x);
+            if t.index() < self.elements.len() {
+                self.elements[t.index()] = fresh;
+            } else {
+                debug_assert_eq!(t.index(), self.elements.len(), "appended in id order");
+                self.elements.push(fresh);
+            }
+        }
+        self.pattern_version += 1;
+        Ok(())
+    }
+
+    /// Elastic energy at positions `x` (one per vertex), without touching the assembly.
+    pub fn elastic_energy_at(&self, x: &[Point3<f64>]) -> f64 {
+        self.elements
+            .iter()
+            .map(|e| {
+                let current = e
+                    .vertices
+                    .map(|v| x.get(v as usize).copied().unwrap_or(Point3::origin()));
+                let q = e.rest.rotation(&current, &e.rotation);
+                e.rest.evaluate(&current, q).energy
+            })
+            .sum()
+    }
+
+    /// The whole stiffness matrix over every DOF, vertex-major (x, y, z of vertex 0, ...).
+    pub fn stiffness_matrix(&self) -> SymmetricCsc {
+        let mut entries = Vec::with_capacity(18 * self.stiffness.len());
+        for ((i, j), b, _) in self.stiffness.iter() {
+            let (i, j) = (3 * i as usize, 3 * j as usize);
+            for r in 0..3 {
+                for c in 0..3 {
+                    entries.push((i + r, j + c, b[(r, c)]));
+                    if i != j {
+                        entries.push((j + c, i + r, b[(r, c)]));
+                    }
+                }
+            }
+        }
+        SymmetricCsc::from_triplets(3 * self.mass.len(), &entries)
+    }
+
+    /// The lumped mass matrix over every DOF, vertex-major.
+    pub fn mass_matrix(&self) -> SymmetricCsc {
+        let entries: Vec<(usize, usize, f64)> = self
+            .mass
+            .iter()
+            .enumerate()
+            .flat_map(|(v, &m)| (0..3).map(move |k| (3 * v + k, 3 * v + k, m)))
+            .collect();
+        SymmetricCsc::from_triplets(3 * self.mass.len(), &entries)
+    }
+
+    /// The material.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// The stiffness blocks.
+    pub fn stiffness(&self) -> &SymmetricBlocks {
+        &self.stiffness
+    }
+
+    /// Lumped mass per vertex, kg.
+    pub fn mass(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// Elastic forces per vertex at the last refresh.
+    pub fn forces(&self) -> &[Vector3<f64>] {
+        &self.forces
+    }
+
+    /// Elastic energy at the last refresh, J.
+    pub fn energy(&self) -> f64 {
+        self.energy
+    }
+
+    /// Changes whenever the pattern may have changed (after a cut).
+    pub fn pattern_version(&self) -> u64 {
+        self.pattern_version
+    }
+
+    /// The element rotations, per triangle slot (for tests and diagnostics).
+    pub fn rotations(&self) -> impl Iterator<Item = &Matrix3x2<f64>> {
+        self.elements.iter().map(|e| &e.rotation)
+    }
+}

@@ -1,0 +1,126 @@
+//! A symmetric matrix of 3 x 3 blocks keyed by vertex pairs, with stable slots: the
+//! fixed sparse pattern of the global stiffness. Elements hold the slots of their blocks, so
+//! refreshing the values each step is a scatter, and a cut only acquires blocks for new
+//! vertex pairs and releases those no element uses any more (thesis 3.20).
+
+use nalgebra::{Matrix3, Vector3};
+use rustc_hash::FxHashMap;
+
+/// Upper-triangular block storage (block `(i, j)` with `i <= j`; the lower half is its
+/// transpose), each block counted by the elements that use it.
+#[derive(Clone, Debug, Default)]
+pub struct SymmetricBlocks {
+    index: FxHashMap<(u32, u32), u32>,
+    keys: Vec<(u32, u32)>,
+    values: Vec<Matrix3<f64>>,
+    users: Vec<u32>,
+    free: Vec<u32>,
+}
+
+impl SymmetricBlocks {
+    /// The slot of block `(i, j)` (either order), made if missing, with one more user.
+    pub fn acquire(&mut self, i: u32, j: u32) -> u32 {
+        let key = (i.min(j), i.max(j));
+        let slot = match self.index.get(&key) {
+            Some(&s) => s,
+            None => {
+                let s = match self.free.pop() {
+                    Some(s) => {
+                        self.keys[s as usize] = key;
+                        self.values[s as usize] = Matrix3::zeros();
+                        s
+                    }
+                    None => {
+                        self.keys.push(key);
+                        self.values.push(Matrix3::zeros());
+                        self.users.push(0);
+                        (self.keys.len() - 1) as u32
+                    }
+                };
+                self.index.insert(key, s);
+                s
+            }
+        };
+        self.users[slot as usize] += 1;
+        slot
+    }
+
+    /// One user fewer of `slot`; the block leaves the pattern when none is left.
+    pub fn release(&mut self, slot: u32) {
+        let s = slot as usize;
+        self.users[s] -= 1;
+        if self.users[s] == 0 {
+            self.index.remove(&self.keys[s]);
+            self.values[s] = Matrix3::zeros();
+            self.free.push(slot);
+        }
+    }
+
+    /// Add `block` (the `(i, j)` block as the element sees it) into `slot`, transposing
+    /// when the element's order is the lower half.
+    pub fn add(&mut self, slot: u32, i: u32, j: u32, block: &Matrix3<f64>) {
+        let v = &mut self.values[slot as usize];
+        if i <= j {
+            *v += block;
+        } else {
+            *v += block.transpose();
+        }
+    }
+
+    /// Subtract what [`SymmetricBlocks::add`] added.
+    pub fn subtract(&mut self, slot: u32, i: u32, j: u32, block: &Matrix3<f64>) {
+        let v = &mut self.values[slot as usize];
+        if i <= j {
+            *v -= block;
+        } else {
+            *v -= block.transpose();
+        }
+    }
+
+    /// Zero every value, keeping the pattern.
+    pub fn zero_values(&mut self) {
+        self.values.fill(Matrix3::zeros());
+    }
+
+    /// The live blocks: `((i, j), value, slot)` with `i <= j`.
+    pub fn iter(&self) -> impl Iterator<Item = ((u32, u32), &Matrix3<f64>, u32)> + '_ {
+        self.index
+            .values()
+            .map(|&s| (self.keys[s as usize], &self.values[s as usize], s))
+    }
+
+    /// The value in `slot`.
+    pub fn value(&self, slot: u32) -> &Matrix3<f64> {
+        &self.values[slot as usize]
+    }
+
+    /// The block `(i, j)` if it is in the pattern (as stored: `i <= j` orientation).
+    pub fn get(&self, i: u32, j: u32) -> Option<Matrix3<f64>> {
+        let s = *self.index.get(&(i.min(j), i.max(j)))?;
+        let v = self.values[s as usize];
+        Some(if i <= j { v } else { v.transpose() })
+    }
+
+    /// Live blocks in the pattern.
+    pub fn len(&self) -> usize {
+        self.index.len()
+    }
+
+    /// Whether the pattern is empty.
+    pub fn is_empty(&self) -> bool {
+        self.index.is_empty()
+    }
+
+    /// `y = A x` over 3-vectors per vertex.
+    pub fn multiply(&self, x: &[Vector3<f64>], y: &mut [Vector3<f64>]) {
+        y.fill(Vector3::zeros());
+        for (&(i, j), &s) in &self.index {
+            let b = &self.values[s as usize];
+            let (i, j) = (i as usize, j as usize);
+            y[i] += b * x[j];
+            if i != j {
+                y[j] += b.transpose() * x[i];
+            }
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! The linear triangle membrane in 3D (3 nodes x 3 DOF), plane stress, co-rotational
+//! (METHOD.md §4, thesis 2.16): each element's rotation is the rotation of the polar
+//! decomposition of its in-plane deformation gradient; forces and stiffness are the linear
+//! ones in that rotated frame.
+//!
+//! With `Q` (3 x 2) the rotation from the rest plane to the current one and `u_i = Qᵀ x_i -
+//! X_i` the rotated-back displacement, the elastic energy is `½ uᵀ K_e u`, the forces
+//! `f_i = -Q (K_e u)_i` (the exact gradient when Q is the polar rotation) and the stiffness
+//! blocks `K_ij = Q K_e,ij Qᵀ` (the usual co-rotational tangent without the derivative of Q).
+
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Point2, Point3, SMatrix, Vector2, Vector3};
+
+use super::Material;
+
+/// The 6 x 6 stiffness of the constant-strain triangle in its rest plane.
+pub type RestStiffness = SMatrix<f64, 6, 6>;
+
+/// What an element knows of its rest state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestElement {
+    /// Inverse of the rest edge matrix `[X1 - X0, X2 - X0]` in the rest plane.
+    pub dm_inverse: Matrix2<f64>,
+    /// Rest corners in the rest plane (corner 0 at the origin).
+    pub rest: [Point2<f64>; 3],
+    /// Rest area.
+    pub area: f64,
+    /// `t A Bᵀ D B`, DOF order (x0, y0, x1, y1, x2, y2).
+    pub stiffness: RestStiffness,
+    /// The strain-displacement matrix B (Voigt xx, yy, 2xy).
+    pub strain: SMatrix<f64, 3, 6>,
+    /// Shape-function gradients in the rest plane, one per corner.
+    pub gradients: [Vector2<f64>; 3],
+    /// `D`, the plane-stress elasticity matrix, times the thickness.
+    pub elasticity: Matrix3<f64>,
+}
+
+/// One element evaluated at the current positions.
+#[derive(Clone, Debug)]
+pub struct Evaluated {
+    /// The rotation used (rest plane to current plane).
+    pub rotation: Matrix3x2<f64>,
+    /// Elastic forces on the three corners.
+    pub forces: [Vector3<f64>; 3],
+    /// Stiffness blocks `K_ij`, i and j corners.
+    pub blocks: [[Matrix3<f64>; 3]; 3],
+    /// Elastic energy.
+    pub energy: f64,
+}
+
+/// The positive part of a symmetric 2 x 2 matrix (negative eigenvalues set to zero).
+fn tensile_part(s: &Matrix2<f64>) -> Matrix2<f64> {
+    let (a, b, d) = (s[(0, 0)], s[(0, 1)], s[(1, 1)]);
+    let mean = 0.5 * (a + d);
+    let radius = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    let (l1, l2) = (mean + radius, mean - radius);
+    if l2 >= 0.0 {
+        return *s;
+    }
+    if l1 <= 0.0 {
+        return Matrix2::zeros();
+    }
+    // Eigenvector of l1: (b, l1 - a) or (l1 - d, b), whichever is better conditioned.
+    let v = if (l1 - a).abs() + b.abs() >= (l1 - d).abs() + b.abs() {
+        Vector2::new(b, l1 - a)
+    } else {
+        Vector2::new(l1 - d, b)
+    };
+    let n = v.norm_squared();
+    if n == 0.0 {
+        // s is a multiple of the identity with l1 > 0 > l2: impossible; keep the diagonal.
+        return Matrix2::new(a.max(0.0), 0.0, 0.0, d.max(0.0));
+    }
+    v * v.transpose() * (l1 / n)
+}
+
+/// An isometry of a triangle's rest plane onto 2D, counter-clockwise about its normal.
+pub fn rest_frame(corners: &[Point3<f64>; 3]) -> [Point2<f64>; 3] {
+    let e1 = corners[1] - corners[0];
+    let e2 = corners[2] - corners[0];
+    let u = e1.normalize();
+    let w = e1.cross(&e2).cross(&e1).normalize();
+    [
+        Point2::origin(),
+        Point2::new(e1.norm(), 0.0),
+        Point2::new(e2.dot(&u), e2.dot(&w)),
+    ]
+}
+
+/// Plane-stress elasticity matrix (Voigt: xx, yy, 2xy).
+pub fn plane_stress(material: &Material) -> Matrix3<f64> {
+    let (e, nu) = (material.young, material.poisson);
+    let c = e / (1.0 - nu * nu);
+    Matrix3::new(
+        c,
+        c * nu,
+        0.0,
+        c * nu,
+        c,
+        0.0,
+        0.0,
+        0.0,
+        c * (1.0 - nu) / 2.0,
+    )
+}
+
+impl RestElement {
+    /// The element of a rest triangle (positive area: the mesh guarantees it).
+    pub fn new(corners: &[Point3<f64>; 3], material: &Material) -> RestElement {
+        let rest = rest_frame(corners);
+        let dm = Matrix2::from_columns(&[rest[1] - rest[0], rest[2] - rest[0]]);
+        let area = dm.determinant() / 2.0;
+        let dm_inverse = dm.try_inverse().unwrap_or_else(Matrix2::zeros);
+        // Shape-function gradients: b_i = y_j - y_k, c_i = x_k - x_j over 2A.
+        let mut b = SMatrix::<f64, 3, 6>::zeros();
+        let mut gradients = [Vector2::zeros(); 3];
+        for i in 0..3 {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let bi = (rest[j].y - rest[k].y) / (2.0 * area);
+            let ci = (rest[k].x - rest[j].x) / (2.0 * area);
+            b[(0, 2 * i)] = bi;
+            b[(1, 2 * i + 1)] = ci;
+            b[(2, 2 * i)] = ci;
+            b[(2, 2 * i + 1)] = bi;
+            gradients[i] = Vector2::new(bi, ci);
+        }
+        let elasticity = plane_stress(material) * material.thickness;
+        let stiffness = b.transpose() * elasticity * b * area;
+        RestElement {
+            dm_inverse,
+            rest,
+            area,
+            stiffness,
+            strain: b,
+            gradients,
+            elasticity,
+        }
+    }
+
+    /// The co-rotation at current corners `x`: the current plane's frame times the polar
+    /// rotation of the in-plane deformation gradient. A collapsed current triangle has no
+    /// plane: it keeps `previous`.
+    pub fn rotation(&self, x: &[Point3<f64>; 3], previous: &Matrix3x2<f64>) -> Matrix3x2<f64> {
+        let (d1, d2) = (x[1] - x[0], x[2] - x[0]);
+        let normal = d1.cross(&d2);
+        let scale = d1.norm_squared().max(d2.norm_squared());
+        if !(normal.norm_squared() > 1e-24 * scale * scale) {
+            return *previous;
+        }
+        let e1 = d1.normalize();
+        let e2 = normal.cross(&d1).normalize();
+        let frame = Matrix3x2::from_columns(&[e1, e2]);
+        let ds = Matrix2::new(d1.dot(&e1), d2.dot(&e1), d1.dot(&e2), d2.dot(&e2));
+        let f = ds * self.dm_inverse;
+        // Polar rotation of a 2 x 2 matrix with positive determinant (the current triangle
+        // is counter-clockwise in its own frame): the angle of (f00 + f11, f10 - f01).
+        let angle = (f[(1, 0)] - f[(0, 1)]).atan2(f[(0, 0)] + f[(1, 1)]);
+        let (s, c) = angle.sin_cos();
+        frame * Matrix2::new(c, -s, s, c)
+    }
+
+    /// Forces, stiffness blocks and energy at current corners `x` with rotation `q`.
+    pub fn evaluate(&self, x: &[Point3<f64>; 3], q: Matrix3x2<f64>) -> Evaluated {
+        // Relative to corner 0 (rest corner 0 is the origin): translation-free, so no
+        // large coordinates cancel in K_e u.
+        let mut u = SMatrix::<f64, 6, 1>::zeros();
+        for i in 1..3 {
+            let local: Vector2<f64> = q.transpose() * (x[i] - x[0]) - self.rest[i].coords;
+            u[2 * i] = local.x;
+            u[2 * i + 1] = local.y;
+        }
+        let f_local = -(self.stiffness * u);
+        let energy = 0.5 * u.dot(&(self.stiffness * u));
+        let forces = [0, 1, 2].map(|i| q * Vector2::new(f_local[2 * i], f_local[2 * i + 1]));
+        // The membrane's tension stiffens it across its plane (a string's T / L): the
+        // initial-stress matrix `A g_iᵀ σ₊ g_j I`, with σ₊ the tensile part of the
+        // element's stress, so the tangent stays positive semi-definite. Without it the
+        // out-of-plane tangent is zero and the once-linearised step gains energy when a
+        // taut sheet swings (measured in tests/fem.rs).
+        let stress = self.elasticity * (self.strain * u);
+        let tension = tensile_part(&Matrix2::new(stress[0], stress[2], stress[2], stress[1]));
+        let blocks = [0, 1, 2].map(|i| {
+            [0, 1, 2].map(|j| {
+                let k: Matrix2<f64> = self.stiffness.fixed_view::<2, 2>(2 * i, 2 * j).into_owned();
+                let geometric = self.area * self.gradients[i].dot(&(tension * self.gradients[j]));
+                q * k * q.transpose() + Matrix3::identity() * geometric
+            })
+        });
+        Evaluated {
+            rotation: q,
+            forces,
+            blocks,
+            energy,
+        }
+    }
+
+    /// The rotation of an element at rest in the z = 0 plane (or of its rest plane).
+    pub fn rest_rotation(corners: &[Point3<f64>; 3]) -> Matrix3x2<f64> {
+        let e1 = (corners[1] - corners[0]).normalize();
+        let n = (corners[1] - corners[0]).cross(&(corners[2] - corners[0]));
+        let e2 = n.cross(&e1).normalize();
+        Matrix3x2::from_columns(&[e1, e2])
+    }
+}

@@ -1,0 +1,135 @@
+//! The implicit step's linear system over the free degrees of freedom:
+//! `A = a_M M + a_K K` (for implicit Euler with Rayleigh damping, `a_M = 1 + h α` and
+//! `a_K = h β + h²`). Pinned vertices are Dirichlet conditions: their DOFs leave the system
+//! (no penalty springs). The pattern is built once per assembly pattern and pin set; every
+//! step refills the values from the blocks through a precomputed scatter list.
+
+use super::Assembly;
+use crate::solve::SymmetricCsc;
+
+/// Where one stored entry of the system gets its value from.
+#[derive(Copy, Clone, Debug)]
+struct Source {
+    slot: u32,
+    row: u8,
+    col: u8,
+    /// Transpose the stored block (the entry is in the block's lower mirror).
+    transposed: bool,
+    /// The vertex whose mass sits on this entry (diagonal entries only).
+    mass_vertex: Option<u32>,
+}
+
+/// The reduced system and the map between vertices and its unknowns.
+#[derive(Clone, Debug, Default)]
+pub struct ReducedSystem {
+    /// The matrix (values refreshed by [`ReducedSystem::fill`]).
+    pub matrix: SymmetricCsc,
+    /// Unknown index of each vertex's x DOF (`u32::MAX` for a pinned vertex).
+    free_index: Vec<u32>,
+    /// The vertex of each free block.
+    free_vertices: Vec<u32>,
+    sources: Vec<Source>,
+    built_for: Option<(u64, u64)>,
+}
+
+impl ReducedSystem {
+    /// Whether the pattern must be rebuilt for this assembly pattern and pin set.
+    pub fn is_current(&self, pattern_version: u64, pins_version: u64) -> bool {
+        self.built_for == Some((pattern_version, pins_version))
+    }
+
+    /// Build the pattern for the assembly and pin flags (`pinned[v]`).
+    pub fn build(
+        &mut self,
+        assembly: &Assembly,
+        pinned: &[bool],
+        versions: (u64, u64),
+        next_matrix_version: u64,
+    ) {
+        let n_vertices = assembly.mass().len();
+        self.free_index = vec![u32::MAX; n_vertices];
+        self.free_vertices.clear();
+        for v in 0..n_vertices {
+            if !pinned.get(v).copied().unwrap_or(false) {
+                self.free_index[v] = self.free_vertices.len() as u32;
+                self.free_vertices.push(v as u32);
+            }
+        }
+        // Per free vertex, the stored blocks it couples to: (other vertex, slot).
+        let mut columns: Vec<Vec<(u32, u32)>> = vec![Vec::new(); self.free_vertices.len()];
+        for ((i, j), _, slot) in assembly.stiffness().iter() {
+            let (fi, fj) = (self.free_index[i as usize], self.free_index[j as usize]);
+            if fi == u32::MAX || fj == u32::MAX {
+                continue;
+            }
+            columns[fj as usize].push((i, slot));
+            if i != j {
+                columns[fi as usize].push((j, slot));
+            }
+        }
+        let n = 3 * self.free_vertices.len();
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut rows = Vec::new();
+        self.sources.clear();
+        col_ptr.push(0);
+        for (fj, column) in columns.iter_mut().enumerate() {
+            let vj = self.free_vertices[fj];
+            column.sort_unstable();
+            for c in 0..3u8 {
+                for &(vi, slot) in column.iter() {
+                    let fi = self.free_index[vi as usize] as usize;
+                    for r in 0..3u8 {
+                        rows.push(3 * fi + r as usize);
+                        // Stored blocks are (min, max): entry (vi, vj) is the block itself
+                        // when vi <= vj, else the transpose of block (vj, vi).
+                        self.sources.push(Source {
+                            slot,
+                            row: r,
+                            col: c,
+                            transposed: vi > vj,
+                            mass_vertex: (vi == vj && r == c).then_some(vj),
+                        });
+                    }
+                }
+                col_ptr.push(rows.len());
+            }
+        }
+        let values = vec![0.0; rows.len()];
+        self.matrix = SymmetricCsc {
+            n,
+            col_ptr,
+            rows,
+            values,
+            pattern_version: next_matrix_version,
+        };
+        self.built_for = Some(versions);
+    }
+
+    /// Refill the values: `a_m M + a_k K`.
+    pub fn fill(&mut self, assembly: &Assembly, a_m: f64, a_k: f64) {
+        let blocks = assembly.stiffness();
+        let mass = assembly.mass();
+        for (value, s) in self.matrix.values.iter_mut().zip(&self.sources) {
+            let b = blocks.value(s.slot);
+            let k = if s.transposed {
+                b[(s.col as usize, s.row as usize)]
+            } else {
+                b[(s.row as usize, s.col as usize)]
+            };
+            *value = a_k * k + s.mass_vertex.map_or(0.0, |v| a_m * mass[v as usize]);
+        }
+    }
+
+    /// Unknown index of vertex `v`'s first DOF, `None` when pinned.
+    pub fn unknown_of(&self, v: usize) -> Option<usize> {
+        match self.free_index.get(v) {
+            Some(&i) if i != u32::MAX => Some(3 * i as usize),
+            _ => None,
+        }
+    }
+
+    /// The free vertices, in unknown order.
+    pub fn free_vertices(&self) -> &[u32] {
+        &self.free_vertices
+    }
+}

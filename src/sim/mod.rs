@@ -1,0 +1,236 @@
+//! The one type a game loop or a surgical simulator holds: [`Simulation`] owns the mesh,
+//! the state (positions, velocities, pins, forces), the assembled membrane and the
+//! solver, and keeps them consistent through steps and cuts.
+//!
+//! Builds on every other module; nothing else imports it.
+
+mod buffers;
+mod config;
+mod state;
+mod step;
+
+pub use buffers::RenderBuffers;
+pub use config::SimConfig;
+pub use step::{Energy, StepReport};
+
+use nalgebra::{Point3, Vector3};
+
+use crate::fem::{Assembly, Material, ReducedSystem};
+use crate::mesh::{Mesh, VertexId};
+use crate::solve::LinearSolver;
+use crate::{Error, Result};
+
+/// Something a game loop may want to react to, collected until
+/// [`Simulation::poll_events`] takes them.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum SimEvent {
+    /// A cut changed the mesh: index buffers and vertex counts changed.
+    TopologyChanged {
+        /// The new [`Simulation::topology_version`].
+        version: u64,
+    },
+    /// A cut changed the number of pieces (connected components, each its own body).
+    PiecesChanged {
+        /// Pieces before.
+        before: usize,
+        /// Pieces after.
+        after: usize,
+    },
+}
+
+/// A cuttable sheet simulated with the co-rotational membrane and implicit Euler.
+#[derive(Debug)]
+pub struct Simulation {
+    mesh: Mesh,
+    config: SimConfig,
+    positions: Vec<Point3<f64>>,
+    velocities: Vec<Vector3<f64>>,
+    pinned: Vec<bool>,
+    pins_version: u64,
+    external: Vec<Vector3<f64>>,
+    assembly: Assembly,
+    system: ReducedSystem,
+    matrix_versions: u64,
+    solver: Box<dyn LinearSolver>,
+    warm_start: Vec<f64>,
+    buffers: RenderBuffers,
+    topology_version: u64,
+    events: Vec<SimEvent>,
+    time: f64,
+    steps: u64,
+}
+
+impl Simulation {
+    /// A simulation of `mesh` at rest (current positions = rest positions, zero
+    /// velocity, nothing pinned).
+    pub fn new(mesh: Mesh, material: Material, config: SimConfig) -> Result<Simulation> {
+        material.validate().map_err(|e| e.within("material"))?;
+        config.validate().map_err(|e| e.within("config"))?;
+        mesh.check_conformity()?;
+        let positions = mesh.positions().to_vec();
+        let assembly = Assembly::new(&mesh, &material, &positions)?;
+        let n = mesh.vertex_count();
+        let mut buffers = RenderBuffers::default();
+        buffers.update(&mesh, &positions, true);
+        Ok(Simulation {
+            solver: config
+                .solver
+                .build()
+                .map_err(|e| e.within("config.solver"))?,
+            mesh,
+            config,
+            positions,
+            velocities: vec![Vector3::zeros(); n],
+            pinned: vec![false; n],
+            pins_version: 0,
+            external: vec![Vector3::zeros(); n],
+            assembly,
+            system: ReducedSystem::default(),
+            matrix_versions: 0,
+            warm_start: Vec::new(),
+            buffers,
+            topology_version: 0,
+            events: Vec::new(),
+            time: 0.0,
+            steps: 0,
+        })
+    }
+
+    /// The mesh (rest geometry and topology).
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The material.
+    pub fn material(&self) -> &Material {
+        self.assembly.material()
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Current positions, one per vertex.
+    pub fn positions(&self) -> &[Point3<f64>] {
+        &self.positions
+    }
+
+    /// Current velocities, one per vertex.
+    pub fn velocities(&self) -> &[Vector3<f64>] {
+        &self.velocities
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.steps
+    }
+
+    /// The assembled membrane (mass, stiffness blocks, forces at the last step).
+    pub fn assembly(&self) -> &Assembly {
+        &self.assembly
+    }
+
+    /// Render buffers of the current state, updated by every step and cut.
+    pub fn render_buffers(&self) -> &RenderBuffers {
+        &self.buffers
+    }
+
+    /// Changes whenever a cut changes the topology (and so the index buffer).
+    pub fn topology_version(&self) -> u64 {
+        self.topology_version
+    }
+
+    /// Take the events collected since the last call.
+    pub fn poll_events(&mut self) -> Vec<SimEvent> {
+        std::mem::take(&mut self.events)
+    }
+
+    /// Connected components, each its own body.
+    pub fn piece_count(&mut self) -> usize {
+        self.mesh.piece_count()
+    }
+
+    fn check_vertex(&self, v: VertexId) -> Result<()> {
+        if v.index() < self.positions.len() {
+            Ok(())
+        } else {
+            Err(Error::NoSuchItem {
+                kind: "vertex",
+                id: v.0,
+                count: self.positions.len(),
+            })
+        }
+    }
+
+    /// Pin vertex `v` where it is now (a Dirichlet condition: its DOFs leave the system).
+    pub fn pin(&mut self, v: VertexId) -> Result<()> {
+        self.set_pinned(&[v], true)
+    }
+
+    /// Release vertex `v`.
+    pub fn unpin(&mut self, v: VertexId) -> Result<()> {
+        self.set_pinned(&[v], false)
+    }
+
+    /// Pin or release all of `vertices`; nothing changes if one is out of range.
+    pub fn set_pinned(&mut self, vertices: &[VertexId], pinned: bool) -> Result<()> {
+        for (i, &v) in vertices.iter().enumerate() {
+            self.check_vertex(v)
+                .map_err(|e| Error::field(format!("vertices[{i}]"), e.to_string()))?;
+        }
+        for &v in vertices {
+            self.pinned[v.index()] = pinned;
+            if pinned {
+                self.velocities[v.index()] = Vector3::zeros();
+            }
+        }
+        self.pins_version += 1;
+        Ok(())
+    }
+
+    /// Whether `v` is pinned (false for ids out of range).
+    pub fn is_pinned(&self, v: VertexId) -> bool {
+        self.pinned.get(v.index()).copied().unwrap_or(false)
+    }
+
+    /// Move a pinned vertex (a grabbed handle) to `position`; the next step sees it there.
+    pub fn move_pinned(&mut self, v: VertexId, position: Point3<f64>) -> Result<()> {
+        self.check_vertex(v)?;
+        if !self.pinned[v.index()] {
+            return Err(Error::edit(format!("vertex {v}"), "is not pinned"));
+        }
+        if let Some(axis) = position.iter().position(|c| !c.is_finite()) {
+            return Err(Error::NonFiniteCoordinate {
+                vertex: v.index(),
+                axis: ["x", "y", "z"][axis],
+                value: position[axis],
+            });
+        }
+        self.positions[v.index()] = position;
+        Ok(())
+    }
+
+    /// Set the external force on vertex `v` (N), kept until changed.
+    pub fn set_force(&mut self, v: VertexId, force: Vector3<f64>) -> Result<()> {
+        self.check_vertex(v)?;
+        if let Some(axis) = force.iter().position(|c| !c.is_finite()) {
+            return Err(Error::field(
+                format!("force[{v}].{}", ["x", "y", "z"][axis]),
+                "must be finite",
+            ));
+        }
+        self.external[v.index()] = force;
+        Ok(())
+    }
+
+    /// Remove every external force.
+    pub fn clear_forces(&mut self) {
+        self.external.fill(Vector3::zeros());
+    }
+}

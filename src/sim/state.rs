@@ -1,0 +1,145 @@
+//! Cuts in a running simulation: the mesh is cut in material space, the new vertices get
+//! their current position and velocity from where they came from, and the assembly takes
+//! the cut's delta in incrementally.
+
+use std::time::Instant;
+
+use nalgebra::{Matrix3, Point3, Vector3};
+
+use super::{SimEvent, Simulation};
+use crate::Result;
+use crate::curve::CutPath;
+use crate::cut::{CutReport, MeshDelta, VertexSource};
+use crate::mesh::VertexId;
+
+impl Simulation {
+    /// Cut along `path` in material coordinates (the rest (x, y)); see [`crate::Mesh::cut`].
+    /// A refused cut leaves the simulation as it was.
+    pub fn cut(&mut self, path: &CutPath) -> Result<CutReport> {
+        self.cut_all(std::slice::from_ref(path))
+    }
+
+    /// Cut along several paths at once (see [`crate::Mesh::cut_all`]).
+    pub fn cut_all(&mut self, paths: &[CutPath]) -> Result<CutReport> {
+        let pieces_before = self.mesh.piece_count();
+        let rest_before: Vec<Point3<f64>> = self.mesh.positions().to_vec();
+        let mut report = self.mesh.cut_all(paths, &self.config.cut)?;
+        if !report.changed {
+            return Ok(report);
+        }
+        let start = Instant::now();
+        self.take_in_new_vertices(&report.delta, &rest_before);
+        self.assembly
+            .apply_delta(&self.mesh, &report.delta, &self.positions)?;
+        self.warm_start.clear();
+        self.topology_version += 1;
+        self.buffers.update(&self.mesh, &self.positions, true);
+        report.time_ms.assemble = start.elapsed().as_secs_f64() * 1e3;
+        report.time_ms.total += report.time_ms.assemble;
+        self.events.push(SimEvent::TopologyChanged {
+            version: self.topology_version,
+        });
+        if report.pieces != pieces_before {
+            self.events.push(SimEvent::PiecesChanged {
+                before: pieces_before,
+                after: report.pieces,
+            });
+        }
+        Ok(report)
+    }
+
+    /// Current state of the vertices a cut made and moved.
+    fn take_in_new_vertices(&mut self, delta: &MeshDelta, rest_before: &[Point3<f64>]) {
+        let n = self.mesh.vertex_count();
+        let old = self.positions.len();
+        // Snapped vertices moved in rest space: carry the move through the deformation
+        // of a triangle around them (its old rest and current shape).
+        let moved: Vec<(usize, Point3<f64>)> = delta
+            .moved_vertices
+            .iter()
+            .filter(|m| m.index() < old)
+            .map(|&m| (m.index(), self.carried(m, rest_before)))
+            .collect();
+        for (m, x) in moved {
+            self.positions[m] = x;
+        }
+        for k in old..n {
+            // The delta lists the new vertices in id order, one per id.
+            let source = delta
+                .new_vertices
+                .get(k - old)
+                .filter(|nv| nv.id.index() == k)
+                .or_else(|| delta.new_vertices.iter().find(|nv| nv.id.index() == k))
+                .map(|nv| nv.source);
+            let at = |v: VertexId, x: &[Point3<f64>]| x.get(v.index()).copied();
+            let (x, v, pinned) = match source {
+                Some(VertexSource::OnEdge { a, b, s }) if a.index() < k && b.index() < k => (
+                    self.positions[a.index()]
+                        + (self.positions[b.index()] - self.positions[a.index()]) * s,
+                    self.velocities[a.index()] * (1.0 - s) + self.velocities[b.index()] * s,
+                    self.pinned[a.index()] && self.pinned[b.index()],
+                ),
+                Some(VertexSource::Inside { corners, bary })
+                    if corners.iter().all(|c| c.index() < k) =>
+                {
+                    let mut x = Vector3::zeros();
+                    let mut v = Vector3::zeros();
+                    for (c, w) in corners.iter().zip(bary) {
+                        x += self.positions[c.index()].coords * w;
+                        v += self.velocities[c.index()] * w;
+                    }
+                    (Point3::from(x), v, false)
+                }
+                Some(VertexSource::SplitFrom { from }) if from.index() < k => (
+                    self.positions[from.index()],
+                    self.velocities[from.index()],
+                    self.pinned[from.index()],
+                ),
+                // Not reachable for a delta the mesh made; a vertex without a usable
+                // source starts at its rest position, at rest.
+                _ => (
+                    at(VertexId(k as u32), self.mesh.positions()).unwrap_or(Point3::origin()),
+                    Vector3::zeros(),
+                    false,
+                ),
+            };
+            self.positions.push(x);
+            self.velocities.push(v);
+            self.pinned.push(pinned);
+            self.external.push(Vector3::zeros());
+        }
+        self.pins_version += 1;
+    }
+
+    /// Where vertex `m`, moved in rest space by node snapping, is now: its old current
+    /// position plus the rest move mapped by the deformation of a triangle around it.
+    fn carried(&self, m: VertexId, rest_before: &[Point3<f64>]) -> Point3<f64> {
+        let x_old = self.positions[m.index()];
+        let rest_old = rest_before[m.index()];
+        let rest_new = self.mesh.positions()[m.index()];
+        let old_count = self.positions.len();
+        for &t in self.mesh.triangles_around(m) {
+            let tri = self.mesh.triangle(t).map(|t| t.vertices);
+            let Some(c) = tri else { continue };
+            if c.iter().any(|v| v.index() >= old_count) {
+                continue;
+            }
+            let rest = c.map(|v| rest_before[v.index()]);
+            let cur = c.map(|v| self.positions[v.index()]);
+            let map = |p: [Point3<f64>; 3]| {
+                let (d1, d2) = (p[1] - p[0], p[2] - p[0]);
+                let n = d1.cross(&d2);
+                let n = n / n.norm().sqrt();
+                Matrix3::from_columns(&[d1, d2, n])
+            };
+            if let Some(inverse) = map(rest).try_inverse() {
+                let g = map(cur) * inverse;
+                let moved = x_old + g * (rest_new - rest_old);
+                if moved.iter().all(|c| c.is_finite()) {
+                    return moved;
+                }
+            }
+        }
+        x_old + (rest_new - rest_old)
+    }
+}

@@ -1,0 +1,162 @@
+//! The implicit Euler step, linearised once (Baraff & Witkin 1998; METHOD.md §4 corrects
+//! the thesis's (3.19)): `(M + h D + h² K) Δv = h (f(x0, v0) - h K v0)`, then
+//! `v1 = v0 + Δv`, `x1 = x0 + h v1`, with `D = α M + β K` and
+//! `f = f_elastic + M g + f_external - D v0`.
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use super::Simulation;
+use crate::solve::SolveStats;
+use crate::{Error, Result};
+
+/// What a step did.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// The solve.
+    pub solve: SolveStats,
+    /// Wall time of the whole step, ms.
+    pub time_ms: f64,
+    /// Of which the element pass (rotations, forces, stiffness), ms.
+    pub assemble_ms: f64,
+    /// Of which the linear solve, ms.
+    pub solve_ms: f64,
+}
+
+/// Energies of the current state, J.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Energy {
+    /// ½ Σ m |v|².
+    pub kinetic: f64,
+    /// The co-rotational elastic energy.
+    pub elastic: f64,
+    /// -Σ m g·x (zero at the origin).
+    pub gravitational: f64,
+}
+
+impl Energy {
+    /// The sum.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.elastic + self.gravitational
+    }
+}
+
+impl Simulation {
+    /// Advance by `dt` seconds. On error (a bad `dt`, a system the solver cannot solve, a
+    /// non-finite result) the state is left as it was.
+    pub fn step(&mut self, dt: f64) -> Result<StepReport> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::field(
+                "dt",
+                format!("must be positive and finite, got {dt}"),
+            ));
+        }
+        let start = Instant::now();
+        self.assembly.refresh(&self.positions);
+        let assembled = start.elapsed();
+        if !self
+            .system
+            .is_current(self.assembly.pattern_version(), self.pins_version)
+        {
+            self.matrix_versions += 1;
+            self.system.build(
+                &self.assembly,
+                &self.pinned,
+                (self.assembly.pattern_version(), self.pins_version),
+                self.matrix_versions,
+            );
+        }
+        let h = dt;
+        let damping = self.assembly.material().damping;
+        let (alpha, beta) = (damping.mass, damping.stiffness);
+        let mut kv = vec![Vector3::zeros(); self.positions.len()];
+        self.assembly
+            .stiffness()
+            .multiply(&self.velocities, &mut kv);
+        let mass = self.assembly.mass();
+        let forces = self.assembly.forces();
+        let n = self.system.matrix.n;
+        let mut b = vec![0.0; n];
+        for (k, &v) in self.system.free_vertices().iter().enumerate() {
+            let v = v as usize;
+            let f = forces[v] + self.config.gravity * mass[v] + self.external[v]
+                - self.velocities[v] * (alpha * mass[v])
+                - kv[v] * beta;
+            let rhs = (f - kv[v] * h) * h;
+            b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
+        }
+        self.system
+            .fill(&self.assembly, 1.0 + h * alpha, h * beta + h * h);
+        let mut dv = std::mem::take(&mut self.warm_start);
+        if dv.len() != n {
+            dv = vec![0.0; n];
+        }
+        let solve_start = Instant::now();
+        let solved = self.solver.solve(&self.system.matrix, &b, &mut dv);
+        let solve_time = solve_start.elapsed();
+        let stats = match solved {
+            Ok(s) => s,
+            Err(e) => return Err(e.within("step")),
+        };
+        if let Some(i) = dv.iter().position(|d| !d.is_finite()) {
+            return Err(Error::field(
+                format!("step.dv[{i}]"),
+                "the solve gave a non-finite velocity change",
+            ));
+        }
+        for (k, &v) in self.system.free_vertices().iter().enumerate() {
+            let v = v as usize;
+            self.velocities[v] += Vector3::new(dv[3 * k], dv[3 * k + 1], dv[3 * k + 2]);
+            self.positions[v] += self.velocities[v] * h;
+        }
+        if let Some(ground) = self.config.ground {
+            for (x, v) in self.positions.iter_mut().zip(&mut self.velocities) {
+                if x.z < ground {
+                    x.z = ground;
+                    v.z = v.z.max(0.0);
+                }
+            }
+        }
+        self.warm_start = dv;
+        self.time += h;
+        self.steps += 1;
+        self.buffers.update(&self.mesh, &self.positions, false);
+        Ok(StepReport {
+            solve: stats,
+            time_ms: start.elapsed().as_secs_f64() * 1e3,
+            assemble_ms: assembled.as_secs_f64() * 1e3,
+            solve_ms: solve_time.as_secs_f64() * 1e3,
+        })
+    }
+
+    /// Energies of the current state.
+    pub fn energy(&self) -> Energy {
+        let mass = self.assembly.mass();
+        let kinetic = 0.5
+            * self
+                .velocities
+                .iter()
+                .zip(mass)
+                .map(|(v, m)| m * v.norm_squared())
+                .sum::<f64>();
+        let gravitational = -self
+            .positions
+            .iter()
+            .zip(mass)
+            .map(|(x, m)| m * self.config.gravity.dot(&x.coords))
+            .sum::<f64>();
+        Energy {
+            kinetic,
+            elastic: self.assembly.elastic_energy_at(&self.positions),
+            gravitational,
+        }
+    }
+
+    /// The linear system of the last step over the free DOFs (pinned vertices' DOFs
+    /// removed), free vertices in id order, vertex-major.
+    pub fn system_matrix(&self) -> &crate::solve::SymmetricCsc {
+        &self.system.matrix
+    }
+}

@@ -1,0 +1,144 @@
+//! The one matrix type the solvers know: a symmetric sparse matrix in compressed sparse
+//! column form with both triangles stored (so column i is also row i, which Gauss–Seidel
+//! needs), row indices sorted within each column, and a pattern version that changes when
+//! the pattern does (so a direct solver knows when to redo its symbolic analysis).
+
+use crate::{Error, Result};
+
+/// A symmetric sparse matrix, both triangles stored.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SymmetricCsc {
+    /// Order of the matrix.
+    pub n: usize,
+    /// Column starts into `rows` / `values`, `n + 1` of them.
+    pub col_ptr: Vec<usize>,
+    /// Row index of each stored entry, sorted within a column.
+    pub rows: Vec<usize>,
+    /// The entries.
+    pub values: Vec<f64>,
+    /// Changes whenever `col_ptr` or `rows` change.
+    pub pattern_version: u64,
+}
+
+impl SymmetricCsc {
+    /// The matrix of these entries `(row, column, value)` (duplicates summed; each
+    /// off-diagonal entry must be given in both orders).
+    pub fn from_triplets(n: usize, entries: &[(usize, usize, f64)]) -> SymmetricCsc {
+        let mut sorted: Vec<(usize, usize, f64)> = entries
+            .iter()
+            .copied()
+            .filter(|&(r, c, _)| r < n && c < n)
+            .collect();
+        sorted.sort_by_key(|&(r, c, _)| (c, r));
+        let mut m = SymmetricCsc {
+            n,
+            col_ptr: vec![0; n + 1],
+            ..SymmetricCsc::default()
+        };
+        let mut col = 0;
+        for (r, c, v) in sorted {
+            while col < c {
+                col += 1;
+                m.col_ptr[col] = m.rows.len();
+            }
+            if m.rows.len() > m.col_ptr[c] && m.rows.last() == Some(&r) {
+                if let Some(last) = m.values.last_mut() {
+                    *last += v;
+                }
+                continue;
+            }
+            m.rows.push(r);
+            m.values.push(v);
+        }
+        while col < n {
+            col += 1;
+            m.col_ptr[col] = m.rows.len();
+        }
+        m
+    }
+
+    /// Check the structure: `n + 1` column starts rising from 0 to the entry count, row
+    /// indices in range and strictly increasing within each column.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |reason: String| Err(Error::field("matrix", reason));
+        if self.col_ptr.len() != self.n + 1 || self.col_ptr[0] != 0 {
+            return bad(format!("needs {} column starts from 0", self.n + 1));
+        }
+        if self.rows.len() != self.values.len() || self.col_ptr[self.n] != self.rows.len() {
+            return bad("entry count disagrees with the column starts".into());
+        }
+        for c in 0..self.n {
+            let (start, end) = (self.col_ptr[c], self.col_ptr[c + 1]);
+            if end < start || end > self.rows.len() {
+                return bad(format!("column {c} has a bad range"));
+            }
+            let rows = &self.rows[start..end];
+            if rows.iter().any(|&r| r >= self.n) || rows.windows(2).any(|w| w[0] >= w[1]) {
+                return bad(format!(
+                    "column {c}: rows must be below {} and strictly increasing",
+                    self.n
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `y = A x`.
+    pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        for c in 0..self.n {
+            let xc = x[c];
+            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                y[self.rows[k]] += self.values[k] * xc;
+            }
+        }
+    }
+
+    /// The diagonal (0 where no entry is stored).
+    pub fn diagonal(&self) -> Vec<f64> {
+        (0..self.n)
+            .map(|c| {
+                let range = self.col_ptr[c]..self.col_ptr[c + 1];
+                match self.rows[range.clone()].binary_search(&c) {
+                    Ok(k) => self.values[range.start + k],
+                    Err(_) => 0.0,
+                }
+            })
+            .collect()
+    }
+
+    /// The matrix as a dense row-major array (for tests and small dense checks).
+    pub fn to_dense(&self) -> Vec<Vec<f64>> {
+        let mut d = vec![vec![0.0; self.n]; self.n];
+        for c in 0..self.n {
+            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                d[self.rows[k]][c] += self.values[k];
+            }
+        }
+        d
+    }
+
+    /// Matrix Market coordinate text (`symmetric`: the lower triangle, 1-based).
+    pub fn to_matrix_market(&self) -> String {
+        let mut lines = Vec::new();
+        for c in 0..self.n {
+            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                if self.rows[k] >= c {
+                    lines.push(format!(
+                        "{} {} {:e}",
+                        self.rows[k] + 1,
+                        c + 1,
+                        self.values[k]
+                    ));
+                }
+            }
+        }
+        format!(
+            "%%MatrixMarket matrix coordinate real symmetric\n{} {} {}\n{}\n",
+            self.n,
+            self.n,
+            lines.len(),
+            lines.join("\n")
+        )
+    }
+}

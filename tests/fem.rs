@@ -1,0 +1,387 @@
+//! Verification of the membrane element, the assembly and the implicit step (issue #6,
+//! item 7): the textbook stiffness, the patch test, co-rotation, equilibrium against a
+//! static solve, energy, long runs, falling pieces.
+
+use incise::fem::{Assembly, Material, ReducedSystem};
+use incise::solve::{DirectCholesky, LinearSolver};
+use incise::{CutPath, Mesh, SimConfig, Simulation, VertexId};
+use nalgebra::{Point2, Point3, Rotation3, Vector3};
+
+fn material() -> Material {
+    Material {
+        young: 1.0e5,
+        poisson: 0.3,
+        density: 200.0,
+        thickness: 0.001,
+        ..Material::default()
+    }
+}
+
+fn max_abs(v: &[Vector3<f64>]) -> f64 {
+    v.iter().map(|f| f.amax()).fold(0.0, f64::max)
+}
+
+/// The constant-strain triangle of any finite-element textbook (e.g. Zienkiewicz &
+/// Taylor, vol. 1, §4.2), written out independently of the crate.
+fn textbook_cst(x: [[f64; 2]; 3], e: f64, nu: f64, t: f64) -> [[f64; 6]; 6] {
+    let area2 =
+        (x[1][0] - x[0][0]) * (x[2][1] - x[0][1]) - (x[2][0] - x[0][0]) * (x[1][1] - x[0][1]);
+    let b = |i: usize| x[(i + 1) % 3][1] - x[(i + 2) % 3][1];
+    let c = |i: usize| x[(i + 2) % 3][0] - x[(i + 1) % 3][0];
+    let mut bm = [[0.0; 6]; 3];
+    for i in 0..3 {
+        bm[0][2 * i] = b(i) / area2;
+        bm[1][2 * i + 1] = c(i) / area2;
+        bm[2][2 * i] = c(i) / area2;
+        bm[2][2 * i + 1] = b(i) / area2;
+    }
+    let k = e / (1.0 - nu * nu);
+    let d = [
+        [k, k * nu, 0.0],
+        [k * nu, k, 0.0],
+        [0.0, 0.0, k * (1.0 - nu) / 2.0],
+    ];
+    let mut out = [[0.0; 6]; 6];
+    for r in 0..6 {
+        for s in 0..6 {
+            let mut sum = 0.0;
+            for p in 0..3 {
+                for q in 0..3 {
+                    sum += bm[p][r] * d[p][q] * bm[q][s];
+                }
+            }
+            out[r][s] = sum * t * area2 / 2.0;
+        }
+    }
+    out
+}
+
+#[test]
+fn rest_stiffness_is_the_textbook_constant_strain_triangle() {
+    let corners = [[0.1, 0.2], [1.3, 0.4], [0.5, 1.1]];
+    let mesh = Mesh::from_indexed(&corners.map(|c| [c[0], c[1], 0.0]), &[[0, 1, 2]]).unwrap();
+    let m = material();
+    let a = Assembly::new(&mesh, &m, mesh.positions()).unwrap();
+    let expected = textbook_cst(corners, m.young, m.poisson, m.thickness);
+    let k = a.stiffness_matrix().to_dense();
+    let scale = expected
+        .iter()
+        .flatten()
+        .map(|v| v.abs())
+        .fold(0.0, f64::max);
+    for i in 0..3 {
+        for j in 0..3 {
+            for (r, c) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                let got = k[3 * i + r][3 * j + c];
+                let want = expected[2 * i + r][2 * j + c];
+                assert!(
+                    (got - want).abs() <= 1e-12 * scale,
+                    "{i}{j} {r}{c}: {got} vs {want}"
+                );
+            }
+            // A flat membrane has no stiffness out of its plane.
+            for r in 0..3 {
+                assert!(k[3 * i + r][3 * j + 2].abs() <= 1e-12 * scale);
+                assert!(k[3 * i + 2][3 * j + r].abs() <= 1e-12 * scale);
+            }
+        }
+    }
+}
+
+#[test]
+fn patch_test_linear_field_gives_no_force_at_interior_nodes() {
+    let mesh = Mesh::grid(9, 7, 1.0, 0.8).unwrap();
+    // An affine map with stretch, shear and a tilt out of the plane.
+    let map = |p: &Point3<f64>| {
+        Point3::new(
+            0.02 + 1.03 * p.x + 0.02 * p.y,
+            -0.01 + 0.01 * p.x + 0.97 * p.y,
+            0.05 * p.x - 0.03 * p.y,
+        )
+    };
+    let x: Vec<Point3<f64>> = mesh.positions().iter().map(map).collect();
+    let a = Assembly::new(&mesh, &material(), &x).unwrap();
+    let forces = a.forces();
+    let scale = max_abs(forces);
+    assert!(scale > 1e-3, "the stretch loads the boundary: {scale}");
+    for (v, p) in mesh.positions().iter().enumerate() {
+        let interior = p.x > 1e-9 && p.x < 1.0 - 1e-9 && p.y > 1e-9 && p.y < 0.8 - 1e-9;
+        if interior {
+            assert!(
+                forces[v].amax() <= 1e-10 * scale,
+                "vertex {v}: {}",
+                forces[v]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_rigid_rotation_gives_no_elastic_force() {
+    let mesh = Mesh::grid(8, 8, 1.0, 1.0).unwrap();
+    let rotation = Rotation3::from_euler_angles(0.7, -1.2, 2.5);
+    let shift = Vector3::new(3.0, -2.0, 1.5);
+    let x: Vec<Point3<f64>> = mesh
+        .positions()
+        .iter()
+        .map(|p| rotation * p + shift)
+        .collect();
+    let a = Assembly::new(&mesh, &material(), &x).unwrap();
+    assert!(max_abs(a.forces()) < 1e-9, "{}", max_abs(a.forces()));
+    assert!(a.energy().abs() < 1e-15, "{}", a.energy());
+    // Against a stretched state the same rotation keeps energy and force magnitudes.
+    let stretched: Vec<Point3<f64>> = mesh
+        .positions()
+        .iter()
+        .map(|p| Point3::new(1.1 * p.x, p.y, 0.0))
+        .collect();
+    let turned: Vec<Point3<f64>> = stretched.iter().map(|p| rotation * p + shift).collect();
+    let (a1, a2) = (
+        Assembly::new(&mesh, &material(), &stretched).unwrap(),
+        Assembly::new(&mesh, &material(), &turned).unwrap(),
+    );
+    assert!((a1.energy() - a2.energy()).abs() <= 1e-10 * a1.energy());
+    for (f1, f2) in a1.forces().iter().zip(a2.forces()) {
+        assert!((rotation * f1 - f2).norm() <= 1e-9 * max_abs(a1.forces()));
+    }
+}
+
+fn top_edge(mesh: &Mesh) -> Vec<VertexId> {
+    let top = mesh
+        .positions()
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::MIN, f64::max);
+    (0..mesh.vertex_count())
+        .filter(|&v| mesh.positions()[v].y > top - 1e-9)
+        .map(|v| VertexId(v as u32))
+        .collect()
+}
+
+#[test]
+fn a_hanging_sheet_settles_where_a_static_solve_puts_it() {
+    let mesh = Mesh::grid(8, 8, 1.0, 1.0).unwrap();
+    let pins = top_edge(&mesh);
+    let mut damped = material();
+    damped.damping.mass = 20.0;
+    // Gravity in the sheet's plane: the membrane carries it by stretching.
+    let gravity = Vector3::new(0.0, -9.81, 0.0);
+    let config = SimConfig {
+        gravity,
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(mesh.clone(), damped, config).unwrap();
+    sim.set_pinned(&pins, true).unwrap();
+    for _ in 0..3000 {
+        sim.step(0.01).unwrap();
+    }
+    assert!(sim.velocities().iter().all(|v| v.norm() < 1e-9));
+
+    // Static equilibrium f_elastic(x) + M g = 0 by Newton's method on the co-rotational
+    // tangent, from the rest state.
+    let mut pinned = vec![false; mesh.vertex_count()];
+    for p in &pins {
+        pinned[p.index()] = true;
+    }
+    let mut x = mesh.positions().to_vec();
+    let mut system = ReducedSystem::default();
+    let mut solver = DirectCholesky::default();
+    for _ in 0..50 {
+        let a = Assembly::new(&mesh, &damped, &x).unwrap();
+        system.build(&a, &pinned, (0, 0), 1);
+        system.fill(&a, 0.0, 1.0);
+        let mut b = vec![0.0; system.matrix.n];
+        for (k, &v) in system.free_vertices().iter().enumerate() {
+            let f = a.forces()[v as usize] + gravity * a.mass()[v as usize];
+            b[3 * k..3 * k + 3].copy_from_slice(f.as_slice());
+        }
+        // Out of the plane the flat membrane has no stiffness: pin those DOFs by a tiny
+        // mass term (the load has no z component, so z stays 0).
+        system.fill(&a, 1e-9, 1.0);
+        let mut dx = vec![0.0; system.matrix.n];
+        solver.solve(&system.matrix, &b, &mut dx).unwrap();
+        for (k, &v) in system.free_vertices().iter().enumerate() {
+            x[v as usize] += Vector3::new(dx[3 * k], dx[3 * k + 1], dx[3 * k + 2]);
+        }
+        if dx.iter().map(|d| d.abs()).fold(0.0, f64::max) < 1e-14 {
+            break;
+        }
+    }
+    let sag = mesh.positions()[0].y - x[0].y;
+    assert!(sag > 1e-4, "the sheet stretches under its weight: {sag}");
+    for (p, q) in sim.positions().iter().zip(&x) {
+        assert!((p - q).norm() < 1e-7 * sag.max(1.0), "{p} vs {q}");
+    }
+}
+
+#[test]
+fn without_damping_a_free_oscillation_loses_energy_never_gains_it() {
+    // A sheet released from a stretched state, no gravity, no pins: it oscillates; the
+    // implicit step dissipates, so the energy falls step after step.
+    let mesh = Mesh::grid(10, 10, 1.0, 1.0).unwrap();
+    let config = SimConfig {
+        gravity: Vector3::zeros(),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(mesh.clone(), material(), config).unwrap();
+    for v in 0..mesh.vertex_count() {
+        let id = VertexId(v as u32);
+        let p = mesh.positions()[v];
+        sim.pin(id).unwrap();
+        sim.move_pinned(id, Point3::new(1.05 * p.x, 0.98 * p.y, 0.02 * p.x * p.y))
+            .unwrap();
+        sim.unpin(id).unwrap();
+    }
+    let start = sim.energy().total();
+    assert!(start > 0.0);
+    let mut previous = start;
+    for step in 0..300 {
+        sim.step(1.0 / 60.0).unwrap();
+        let e = sim.energy().total();
+        assert!(
+            e <= previous * (1.0 + 1e-12),
+            "step {step}: {previous} -> {e}"
+        );
+        previous = e;
+    }
+    assert!(previous < start);
+}
+
+#[test]
+fn without_damping_a_swinging_sheet_loses_energy_at_every_step() {
+    let mesh = Mesh::grid(10, 10, 1.0, 1.0).unwrap();
+    let pins = top_edge(&mesh);
+    let mut sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
+    sim.set_pinned(&pins, true).unwrap();
+    // From rest in the plane z = 0 the membrane swings down under gravity and back. With
+    // the tension's stiffness in the tangent (src/fem/element.rs) the once-linearised
+    // step loses energy at every step; without it, this very test measured a gain of
+    // 0.27 J in one step at the bottom of the swing.
+    let start = sim.energy().total();
+    let mut previous = start;
+    for step in 0..300 {
+        sim.step(1.0 / 60.0).unwrap();
+        let e = sim.energy().total();
+        assert!(
+            e <= previous + 1e-12 * previous.abs().max(1.0),
+            "step {step}: {previous} -> {e}"
+        );
+        previous = e;
+    }
+    assert!(sim.energy().total() < start);
+}
+
+#[test]
+fn a_cut_sheet_runs_ten_thousand_steps_and_stays_finite() {
+    let mesh = Mesh::grid(15, 15, 1.0, 1.0).unwrap();
+    let pins = top_edge(&mesh);
+    let mut sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
+    sim.set_pinned(&pins, true).unwrap();
+    let path = CutPath::cubic(
+        Point2::new(-0.1, 0.45),
+        Point2::new(0.3, 0.7),
+        Point2::new(0.6, 0.3),
+        Point2::new(0.7, 0.5),
+    )
+    .unwrap();
+    sim.cut(&path).unwrap();
+    for _ in 0..10_000 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    assert!(
+        sim.positions()
+            .iter()
+            .all(|p| p.iter().all(|c| c.is_finite()))
+    );
+    let e = sim.energy();
+    assert!(e.kinetic.is_finite() && e.elastic.is_finite());
+}
+
+#[test]
+fn a_piece_cut_off_falls_while_the_pinned_part_stays() {
+    let mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let pins = top_edge(&mesh);
+    let mut sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
+    sim.set_pinned(&pins, true).unwrap();
+    let through = CutPath::polyline(&[Point2::new(-0.1, 0.43), Point2::new(1.1, 0.47)]).unwrap();
+    let report = sim.cut(&through).unwrap();
+    assert_eq!(report.pieces, 2);
+    let events = sim.poll_events();
+    assert!(events.contains(&incise::SimEvent::PiecesChanged {
+        before: 1,
+        after: 2
+    }));
+    let steps = 30;
+    let dt = 1.0 / 60.0;
+    for _ in 0..steps {
+        sim.step(dt).unwrap();
+    }
+    let t = steps as f64 * dt;
+    let free_fall = 0.5 * 9.81 * t * t;
+    let rest = sim.mesh().positions().to_vec();
+    let mut lower = Vec::new();
+    let mut upper = Vec::new();
+    for (v, p) in sim.positions().iter().enumerate() {
+        let drop = rest[v].z - p.z;
+        if rest[v].y < 0.4 {
+            lower.push(drop);
+        } else if rest[v].y > 0.5 {
+            upper.push(drop);
+        }
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    // Implicit Euler lags free fall by O(h): within 10% after 30 steps.
+    assert!(
+        (mean(&lower) - free_fall).abs() < 0.1 * free_fall,
+        "{} vs {free_fall}",
+        mean(&lower)
+    );
+    assert!(
+        mean(&upper) < 0.7 * free_fall,
+        "the pinned piece hangs: {}",
+        mean(&upper)
+    );
+    for p in &pins {
+        assert_eq!(sim.positions()[p.index()], rest[p.index()]);
+    }
+}
+
+#[test]
+fn bad_input_is_refused_naming_the_field_and_changes_nothing() {
+    let mesh = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh.clone(), material(), SimConfig::default()).unwrap();
+    for dt in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let err = sim.step(dt).unwrap_err();
+        assert!(err.to_string().contains("dt"), "{err}");
+    }
+    assert!(sim.pin(VertexId(25)).is_err());
+    let err = sim
+        .set_pinned(&[VertexId(0), VertexId(99)], true)
+        .unwrap_err();
+    assert!(err.to_string().contains("vertices[1]"), "{err}");
+    assert!(
+        !sim.is_pinned(VertexId(0)),
+        "nothing pinned by a refused call"
+    );
+    let err = sim
+        .set_force(VertexId(3), Vector3::new(0.0, f64::NAN, 0.0))
+        .unwrap_err();
+    assert!(err.to_string().contains("force[3].y"), "{err}");
+    let mut bad = material();
+    bad.poisson = 0.5;
+    let err = Simulation::new(mesh.clone(), bad, SimConfig::default()).unwrap_err();
+    assert!(err.to_string().contains("material.poisson"), "{err}");
+    let config = SimConfig {
+        gravity: Vector3::new(0.0, f64::INFINITY, 0.0),
+        ..SimConfig::default()
+    };
+    let err = Simulation::new(mesh, material(), config).unwrap_err();
+    assert!(err.to_string().contains("gravity[1]"), "{err}");
+    assert_eq!(sim.step_count(), 0);
+    assert!(
+        sim.positions()
+            .iter()
+            .zip(sim.mesh().positions())
+            .all(|(a, b)| a == b)
+    );
+}

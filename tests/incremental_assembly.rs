@@ -1,0 +1,142 @@
+//! Incremental assembly (thesis 3.20) equals a from-scratch one: after any sequence of
+//! random cuts, the stiffness and mass kept up to date by each cut's delta match an
+//! assembly of the final mesh at the same positions.
+
+mod common;
+
+use common::strategies::sheet_and_cuts;
+use incise::cut::CutOptions;
+use incise::fem::{Assembly, Material};
+use incise::solve::SymmetricCsc;
+use incise::{CutPath, Mesh, SimConfig, Simulation};
+use nalgebra::{Point2, Point3};
+use proptest::prelude::*;
+use std::collections::BTreeMap;
+
+/// A smooth deformation: the incremental and fresh assemblies are compared away from rest,
+/// where co-rotation and the tension's stiffness matter.
+fn deformed(rest: &Point3<f64>) -> Point3<f64> {
+    Point3::new(
+        rest.x * 1.02 + 0.03 * (2.0 * rest.y).sin(),
+        rest.y * 0.99,
+        0.1 * (rest.x + 0.5 * rest.y).sin(),
+    )
+}
+
+fn entries(a: &SymmetricCsc) -> BTreeMap<(usize, usize), f64> {
+    let mut m = BTreeMap::new();
+    for c in 0..a.n {
+        for k in a.col_ptr[c]..a.col_ptr[c + 1] {
+            *m.entry((a.rows[k], c)).or_insert(0.0) += a.values[k];
+        }
+    }
+    m
+}
+
+/// Largest entry-wise difference (an entry missing on one side counts as 0) and the
+/// largest entry.
+fn max_difference(a: &SymmetricCsc, b: &SymmetricCsc) -> (f64, f64) {
+    assert_eq!(a.n, b.n, "orders differ");
+    let (ea, eb) = (entries(a), entries(b));
+    let scale = ea.values().map(|v| v.abs()).fold(0.0, f64::max);
+    let mut diff: f64 = 0.0;
+    for (k, v) in &ea {
+        diff = diff.max((v - eb.get(k).copied().unwrap_or(0.0)).abs());
+    }
+    for (k, v) in &eb {
+        diff = diff.max((v - ea.get(k).copied().unwrap_or(0.0)).abs());
+    }
+    (diff, scale)
+}
+
+fn check(mesh: &mut Mesh, paths: &[CutPath]) -> Result<(), TestCaseError> {
+    let material = Material::default();
+    let x: Vec<Point3<f64>> = mesh.positions().iter().map(deformed).collect();
+    let mut incremental = Assembly::new(mesh, &material, &x).unwrap();
+    for path in paths {
+        // A refused cut changes nothing (tests/cut_invariants.rs checks that).
+        let Ok(report) = mesh.cut(path, &CutOptions::default()) else {
+            continue;
+        };
+        // Old vertices keep their current positions; new and snapped ones get theirs
+        // from the same deformation of their rest position.
+        let x: Vec<Point3<f64>> = mesh.positions().iter().map(deformed).collect();
+        incremental.apply_delta(mesh, &report.delta, &x).unwrap();
+        let fresh = Assembly::new(mesh, &material, &x).unwrap();
+        let (dk, sk) = max_difference(&incremental.stiffness_matrix(), &fresh.stiffness_matrix());
+        prop_assert!(
+            dk <= 1e-12 * sk,
+            "stiffness differs by {dk:e} (scale {sk:e})"
+        );
+        let (dm, sm) = max_difference(&incremental.mass_matrix(), &fresh.mass_matrix());
+        prop_assert!(dm <= 1e-12 * sm, "mass differs by {dm:e} (scale {sm:e})");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: ProptestConfig::default().cases.max(256),
+        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
+            ProptestConfig::default().rng_seed
+        } else {
+            proptest::test_runner::RngSeed::Fixed(2026)
+        },
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn incremental_assembly_equals_a_fresh_one((mesh, paths) in sheet_and_cuts(3)) {
+        let mut mesh = mesh;
+        check(&mut mesh, &paths)?;
+    }
+}
+
+#[test]
+fn a_simulation_s_matrices_after_cuts_equal_a_fresh_assembly_at_its_positions() {
+    let mesh = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    let top: Vec<_> = (0..20).map(|i| incise::VertexId(380 + i)).collect();
+    sim.set_pinned(&top, true).unwrap();
+    for _ in 0..20 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let a = CutPath::cubic(
+        Point2::new(-0.1, 0.45),
+        Point2::new(0.3, 0.7),
+        Point2::new(0.6, 0.3),
+        Point2::new(1.1, 0.5),
+    )
+    .unwrap();
+    let b = CutPath::circle(Point2::new(0.5, 0.75), 0.12).unwrap();
+    sim.cut(&a).unwrap();
+    sim.cut(&b).unwrap();
+    let fresh = Assembly::new(sim.mesh(), sim.material(), sim.positions()).unwrap();
+    let (dk, sk) = max_difference(
+        &sim.assembly().stiffness_matrix(),
+        &fresh.stiffness_matrix(),
+    );
+    // The simulation's blocks for untouched elements were computed at the last step's
+    // start positions; refresh both at the current positions to compare like with like.
+    let mut kept = sim.assembly().clone();
+    kept.refresh(sim.positions());
+    let (dr, sr) = max_difference(&kept.stiffness_matrix(), &fresh.stiffness_matrix());
+    assert!(
+        dr <= 1e-12 * sr,
+        "{dr:e} of {sr:e} (before the refresh: {dk:e} of {sk:e})"
+    );
+    let (dm, sm) = max_difference(&sim.assembly().mass_matrix(), &fresh.mass_matrix());
+    assert!(dm <= 1e-12 * sm, "{dm:e} of {sm:e}");
+    // New vertices start where their material point was, moving with it.
+    assert!(
+        sim.positions()
+            .iter()
+            .all(|p| p.iter().all(|c| c.is_finite()))
+    );
+    assert!(
+        sim.velocities()
+            .iter()
+            .all(|v| v.iter().all(|c| c.is_finite()))
+    );
+}
