@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Matrix3x2, Point3, Vector3};
 
 use super::Material;
 use super::blocks::SymmetricBlocks;
-use super::element::{Evaluated, RestElement};
+use super::element::{CORNER_PAIRS as PAIRS, Evaluated, RestElement};
 use crate::cut::MeshDelta;
 use crate::mesh::{Mesh, TriangleId};
 use crate::solve::SymmetricCsc;
@@ -39,9 +39,6 @@ fn check_positions(mesh: &Mesh, x: &[Point3<f64>]) -> Result<()> {
     }
     Ok(())
 }
-
-/// The corner pairs of an element's six distinct blocks.
-const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
 
 #[derive(Clone, Debug)]
 struct ElementSlot {
@@ -111,7 +108,7 @@ impl Assembly {
             mass,
         };
         let evaluated = e.rest.evaluate(&current, rotation);
-        e.added = PAIRS.map(|(i, j)| evaluated.blocks[i][j]);
+        e.added = evaluated.blocks;
         for (k, &(i, j)) in PAIRS.iter().enumerate() {
             self.stiffness
                 .add(slots[k], vertices[i], vertices[j], &e.added[k]);
@@ -150,10 +147,10 @@ impl Assembly {
                 self.forces[e.vertices[i] as usize] += f;
             }
             for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                e.added[k] = blocks[i][j];
                 self.stiffness
-                    .add(e.slots[k], e.vertices[i], e.vertices[j], &blocks[i][j]);
+                    .add(e.slots[k], e.vertices[i], e.vertices[j], &blocks[k]);
             }
+            e.added = blocks;
         }
     }
 

@@ -12,6 +12,9 @@ use nalgebra::{Matrix2, Matrix3, Matrix3x2, Point2, Point3, SMatrix, Vector2, Ve
 
 use super::Material;
 
+/// The corner pairs `(i, j)` of an element's six distinct stiffness blocks.
+pub const CORNER_PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
+
 /// The 6 x 6 stiffness of the constant-strain triangle in its rest plane.
 pub type RestStiffness = SMatrix<f64, 6, 6>;
 
@@ -41,8 +44,9 @@ pub struct Evaluated {
     pub rotation: Matrix3x2<f64>,
     /// Elastic forces on the three corners.
     pub forces: [Vector3<f64>; 3],
-    /// Stiffness blocks `K_ij`, i and j corners.
-    pub blocks: [[Matrix3<f64>; 3]; 3],
+    /// Stiffness blocks `K_ij` for the corner pairs of [`CORNER_PAIRS`] (the other three
+    /// are their transposes).
+    pub blocks: [Matrix3<f64>; 6],
     /// Elastic energy.
     pub energy: f64,
 }
@@ -178,12 +182,14 @@ impl RestElement {
         // taut sheet swings (measured in tests/fem.rs).
         let stress = self.elasticity * (self.strain * u);
         let tension = tensile_part(&Matrix2::new(stress[0], stress[2], stress[2], stress[1]));
-        let blocks = [0, 1, 2].map(|i| {
-            [0, 1, 2].map(|j| {
-                let k: Matrix2<f64> = self.stiffness.fixed_view::<2, 2>(2 * i, 2 * j).into_owned();
-                let geometric = self.area * self.gradients[i].dot(&(tension * self.gradients[j]));
-                q * k * q.transpose() + Matrix3::identity() * geometric
-            })
+        let blocks = CORNER_PAIRS.map(|(i, j)| {
+            let k: Matrix2<f64> = self.stiffness.fixed_view::<2, 2>(2 * i, 2 * j).into_owned();
+            let geometric = self.area * self.gradients[i].dot(&(tension * self.gradients[j]));
+            let mut block = q * (k * q.transpose());
+            for d in 0..3 {
+                block[(d, d)] += geometric;
+            }
+            block
         });
         Evaluated {
             rotation: q,

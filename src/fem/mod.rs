@@ -13,6 +13,6 @@ mod system;
 
 pub use assembly::Assembly;
 pub use blocks::SymmetricBlocks;
-pub use element::{Evaluated, RestElement, RestStiffness, plane_stress, rest_frame};
+pub use element::{CORNER_PAIRS, Evaluated, RestElement, RestStiffness, plane_stress, rest_frame};
 pub use material::{Damping, Material};
 pub use system::ReducedSystem;

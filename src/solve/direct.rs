@@ -1,19 +1,43 @@
-//! Direct sparse Cholesky through faer. The symbolic analysis (ordering and elimination
-//! tree) depends on the pattern only: it is kept while the pattern version is unchanged
-//! and redone after a cut.
+//! Direct sparse Cholesky through faer. The symbolic analysis (AMD ordering, elimination
+//! tree, supernodes) depends on the pattern only: it is kept while the pattern version is
+//! unchanged and redone after a cut. The supernodal factorisation is forced: faer's
+//! automatic choice picks the simplicial one for some cut sheets, whose numeric
+//! factorisation measured twice as slow here (docs/performance.md).
 
-use faer::Side;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, Par, Side};
 
 use super::{LinearSolver, SolveStats, SymmetricCsc, check_sizes, relative_residual};
 use crate::{Error, Result};
 
+struct Analysis {
+    version: u64,
+    pattern: SymbolicSparseColMat<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    factor: Vec<f64>,
+    scratch: MemBuffer,
+}
+
+impl std::fmt::Debug for Analysis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Analysis")
+            .field("version", &self.version)
+            .field("order", &self.symbolic.nrows())
+            .field("factor_entries", &self.factor.len())
+            .finish()
+    }
+}
+
 /// Sparse LLᵀ with a cached symbolic factorisation.
 #[derive(Debug, Default)]
 pub struct DirectCholesky {
-    symbolic: Option<(u64, usize, SymbolicSparseColMat<usize>, SymbolicLlt<usize>)>,
+    analysis: Option<Analysis>,
     analyses: usize,
 }
 
@@ -21,6 +45,38 @@ impl DirectCholesky {
     /// How many symbolic analyses have run (one per pattern).
     pub fn analyses(&self) -> usize {
         self.analyses
+    }
+
+    fn analyse(&mut self, a: &SymmetricCsc) -> Result<()> {
+        let pattern =
+            SymbolicSparseColMat::new_checked(a.n, a.n, a.col_ptr.clone(), None, a.rows.clone());
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(
+            pattern.as_ref(),
+            Side::Upper,
+            SymmetricOrdering::Amd,
+            params,
+        )
+        .map_err(|e| Error::field("system", format!("symbolic analysis failed: {e:?}")))?;
+        let par = Par::Seq;
+        let scratch = MemBuffer::try_new(
+            symbolic
+                .factorize_numeric_llt_scratch::<f64>(par, Default::default())
+                .or(symbolic.solve_in_place_scratch::<f64>(1, par)),
+        )
+        .map_err(|_| Error::field("system", "out of memory for the factorisation"))?;
+        self.analysis = Some(Analysis {
+            version: a.pattern_version,
+            factor: vec![0.0; symbolic.len_val()],
+            pattern,
+            symbolic,
+            scratch,
+        });
+        self.analyses += 1;
+        Ok(())
     }
 }
 
@@ -35,33 +91,40 @@ impl LinearSolver for DirectCholesky {
             });
         }
         let stale = self
-            .symbolic
+            .analysis
             .as_ref()
-            .is_none_or(|(v, n, _, _)| *v != a.pattern_version || *n != a.n);
+            .is_none_or(|s| s.version != a.pattern_version || s.symbolic.nrows() != a.n);
         if stale {
-            let pattern = SymbolicSparseColMat::new_checked(
-                a.n,
-                a.n,
-                a.col_ptr.clone(),
-                None,
-                a.rows.clone(),
-            );
-            let llt = SymbolicLlt::try_new(pattern.as_ref(), Side::Upper)
-                .map_err(|e| Error::field("system", format!("symbolic analysis failed: {e:?}")))?;
-            self.symbolic = Some((a.pattern_version, a.n, pattern, llt));
-            self.analyses += 1;
+            self.analyse(a)?;
         }
-        let (_, _, pattern, symbolic) = self.symbolic.as_ref().expect("set above");
-        let matrix = SparseColMatRef::new(pattern.as_ref(), &a.values);
-        let llt =
-            Llt::try_new_with_symbolic(symbolic.clone(), matrix, Side::Upper).map_err(|e| {
+        let Some(s) = self.analysis.as_mut() else {
+            return Err(Error::field("system", "no symbolic analysis"));
+        };
+        let matrix = SparseColMatRef::new(s.pattern.as_ref(), &a.values);
+        let par = Par::Seq;
+        s.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut s.factor,
+                matrix,
+                Side::Upper,
+                Default::default(),
+                par,
+                MemStack::new(&mut s.scratch),
+                Default::default(),
+            )
+            .map_err(|e| {
                 Error::field(
                     "system",
-                    format!("the system matrix is not positive definite: {e}"),
+                    format!("the system matrix is not positive definite: {e:?}"),
                 )
             })?;
         let mut rhs = faer::Mat::from_fn(a.n, 1, |i, _| b[i]);
-        llt.solve_in_place(rhs.as_mut());
+        LltRef::new(&s.symbolic, &s.factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs.as_mut(),
+            par,
+            MemStack::new(&mut s.scratch),
+        );
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = rhs[(i, 0)];
         }

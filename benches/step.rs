@@ -1,0 +1,91 @@
+//! Simulation cost: one implicit step of a pinned sheet (50 x 50 and 100 x 100) under each
+//! solver; the incremental matrix update after the ~150-triangle cut against a fresh
+//! assembly of the same mesh; steps after the cut against steps before.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use incise::fem::Assembly;
+use incise::{
+    CutPath, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
+};
+use nalgebra::Point2;
+
+fn sheet(n: usize, kind: SolverKind) -> Simulation {
+    let mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let config = SimConfig {
+        solver: SolverSettings {
+            kind,
+            ..SolverSettings::default()
+        },
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
+    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
+    sim.set_pinned(&top, true).unwrap();
+    // Let it fall into a deformed, moving state first: steps at rest are not typical.
+    for _ in 0..10 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    sim
+}
+
+fn the_cut() -> CutPath {
+    let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * 1.02, 0.5 + (y - 0.5) * 1.02);
+    CutPath::cubic(p(0.0, 0.47), p(0.35, 0.62), p(0.65, 0.36), p(1.0, 0.53)).unwrap()
+}
+
+fn steps(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step");
+    for n in [50usize, 100] {
+        for (name, kind) in [
+            ("direct", SolverKind::Direct),
+            ("pcg", SolverKind::Pcg),
+            ("cg", SolverKind::Cg),
+        ] {
+            let mut sim = sheet(n, kind);
+            group.bench_function(format!("{n}x{n} sheet, {name}"), |b| {
+                b.iter(|| sim.step(1.0 / 60.0).unwrap())
+            });
+        }
+    }
+    let mut cut = sheet(50, SolverKind::Direct);
+    cut.cut(&the_cut()).unwrap();
+    cut.step(1.0 / 60.0).unwrap();
+    group.bench_function("50x50 sheet, direct, after the cut", |b| {
+        b.iter(|| cut.step(1.0 / 60.0).unwrap())
+    });
+    group.finish();
+}
+
+fn assembly(c: &mut Criterion) {
+    let mut group = c.benchmark_group("assembly after the cut");
+    let before = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let mut after = before.clone();
+    let report = after.cut(&the_cut(), &Default::default()).unwrap();
+    let material = Material::default();
+    let assembled = Assembly::new(&before, &material, before.positions()).unwrap();
+    group.bench_function(
+        format!(
+            "50x50 sheet, incremental update ({} crossed, {} changed triangles)",
+            report.crossed_triangles,
+            report.delta.changed_triangles.len()
+        ),
+        |b| {
+            b.iter_batched(
+                || assembled.clone(),
+                |mut a| {
+                    a.apply_delta(&after, &report.delta, after.positions())
+                        .unwrap();
+                    a
+                },
+                BatchSize::LargeInput,
+            )
+        },
+    );
+    group.bench_function("50x50 sheet, fresh assembly of the cut mesh", |b| {
+        b.iter(|| Assembly::new(&after, &material, after.positions()).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, steps, assembly);
+criterion_main!(benches);
