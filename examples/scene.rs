@@ -26,13 +26,18 @@ fn main() -> ExitCode {
         Ok(output) => {
             let r = &output.report;
             println!(
-                "{}: {} vertices, {} triangles, {} piece(s), conformal {}, max aspect ratio {:.3} -> {}",
+                "{}: {} vertices, {} triangles, {} piece(s), conformal {}, max aspect ratio {:.3}, {} steps (median {} ms) -> {}",
                 scene.display(),
                 r.vertices,
                 r.triangles,
                 r.components,
                 r.conformal,
                 r.aspect_ratio.max,
+                r.steps.count,
+                r.steps
+                    .time_ms
+                    .median
+                    .map_or("-".to_string(), |m| format!("{m:.2}")),
                 out.display()
             );
             ExitCode::SUCCESS

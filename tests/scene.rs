@@ -81,7 +81,12 @@ fn bad_fields_are_named() {
         "pins[0].edge"
     );
     assert_eq!(field_of(&format!(r#"{{{GRID}, "dt": 0}}"#)), "dt");
-    assert_eq!(field_of(&format!(r#"{{{GRID}, "steps": 10}}"#)), "steps");
+    assert_eq!(
+        field_of(&format!(
+            r#"{{{GRID}, "solver": {{"normalisation": {{"kind": "newton_schulz"}}}}}}"#
+        )),
+        "solver.normalisation.kind"
+    );
     assert_eq!(
         field_of(&format!(
             r#"{{{GRID}, "steps": 1, "cuts": [{{"at_step": 2, "path": [{{"polyline": [[0, 0], [1, 1]]}}]}}]}}"#
@@ -105,8 +110,8 @@ fn bad_fields_are_named() {
         "refine.min_area_ratio"
     );
     assert_eq!(
-        field_of(&format!(r#"{{{GRID}, "dump": {{"stiffness": true}}}}"#)),
-        "dump"
+        field_of(&format!(r#"{{{GRID}, "dump": {{"stiffnes": true}}}}"#)),
+        "dump.stiffnes"
     );
     assert_eq!(field_of(r#"{"material": {}}"#), "scene");
     assert_eq!(
@@ -254,4 +259,100 @@ fn material_cuts_run_and_are_reported() {
     );
     let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
     assert!(json["cuts"][0]["time_ms"]["locate"].is_number());
+}
+
+#[test]
+fn a_scene_with_steps_cuts_between_them_and_dumps_runs_and_reports() {
+    let text = r#"{
+      "mesh": {"grid": {"nx": 12, "ny": 12, "width": 1.0, "height": 1.0}},
+      "pins": [{"edge": "top"}],
+      "steps": 20,
+      "cuts": [
+        {"at_step": 5, "path": [{"cubic": [[-0.1, 0.4], [0.3, 0.6], [0.6, 0.3], [1.1, 0.45]]}]},
+        {"at_step": 20, "path": [{"circle": {"center": [0.5, 0.75], "radius": 0.1}}]}
+      ],
+      "dump": {"stiffness": true, "mass": true, "system": true}
+    }"#;
+    let scene = Scene::from_json_str(text).unwrap();
+    let out = scene.run(std::path::Path::new(".")).unwrap();
+    let r = &out.report;
+    assert_eq!(r.steps.count, 20);
+    assert_eq!(r.cuts.len(), 2);
+    assert!(
+        r.cuts[0].next_step_ms.is_some(),
+        "a step follows the first cut"
+    );
+    assert!(r.cuts[1].next_step_ms.is_none(), "none follows the last");
+    assert!(r.cuts.iter().all(|c| c.time_ms.assemble.is_some()));
+    assert!(r.steps.time_ms.median_before_first_cut.is_some());
+    assert!(r.steps.time_ms.median_after_last_cut.is_none());
+    assert_eq!(
+        r.steps.relative_error, None,
+        "the last cut came after the last step"
+    );
+    let energy = r.energy.unwrap();
+    assert!(energy.kinetic > 0.0 && energy.gravitational < 0.0);
+    assert_eq!(
+        r.components, 3,
+        "a piece fell off and a disc was punched out"
+    );
+    let names: Vec<&str> = out.files.iter().map(|(n, _)| n.as_str()).collect();
+    for name in [
+        "report.json",
+        "rest.obj",
+        "deformed.obj",
+        "stiffness.mtx",
+        "mass.mtx",
+        "system.mtx",
+    ] {
+        assert!(names.contains(&name), "{name} in {names:?}");
+    }
+    for (name, text) in &out.files {
+        if name.ends_with(".mtx") {
+            assert!(
+                text.starts_with("%%MatrixMarket matrix coordinate real symmetric\n"),
+                "{name}"
+            );
+            let header: Vec<usize> = text
+                .lines()
+                .nth(1)
+                .unwrap()
+                .split(' ')
+                .map(|t| t.parse().unwrap())
+                .collect();
+            assert_eq!(header[2], text.lines().count() - 2, "{name}: entry count");
+        }
+    }
+    let mass = &out.files.iter().find(|(n, _)| n == "mass.mtx").unwrap().1;
+    let order: usize = mass
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(order, 3 * r.vertices, "vertex-major over every DOF");
+}
+
+#[test]
+fn the_same_scene_gives_bit_identical_geometry_twice() {
+    let text = r#"{
+      "mesh": {"grid": {"nx": 10, "ny": 10, "width": 1.0, "height": 1.0}},
+      "pins": [{"edge": "top"}],
+      "steps": 30,
+      "cuts": [{"at_step": 10, "path": [{"cubic": [[-0.1, 0.4], [0.3, 0.6], [0.6, 0.3], [1.1, 0.45]]}]}]
+    }"#;
+    let run = || {
+        let out = Scene::from_json_str(text)
+            .unwrap()
+            .run(std::path::Path::new("."))
+            .unwrap();
+        out.files
+            .into_iter()
+            .filter(|(n, _)| n.ends_with(".obj"))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
 }

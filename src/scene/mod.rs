@@ -19,5 +19,5 @@ pub use report::{
 pub use run::RunOutput;
 pub use schema::{
     CutSpec, DumpSpec, MeshSpec, NormalisationKind, NormalisationSpec, PinSpec, RefineSpec, Scene,
-    SegmentSpec, Side, SolverKind, SolverSpec, Space,
+    SegmentSpec, Side, SolverSpec, Space,
 };

@@ -60,6 +60,62 @@ pub struct IterationStats {
     pub max: usize,
 }
 
+/// Energies of the final state, J.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnergyReport {
+    /// ½ Σ m |v|².
+    pub kinetic: f64,
+    /// Co-rotational elastic energy.
+    pub elastic: f64,
+    /// -Σ m g·x (an extension of the contract).
+    pub gravitational: f64,
+}
+
+fn median(values: &[f64]) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+impl StepsReport {
+    /// The steps part of a report: `times[k]` and `iterations[k]` of step k; cuts
+    /// happened after `first_cut` and `last_cut` steps.
+    pub fn measured(
+        times: &[f64],
+        iterations: &[usize],
+        first_cut: Option<usize>,
+        last_cut: Option<usize>,
+        relative_error: Option<f64>,
+    ) -> StepsReport {
+        let mut sorted_iterations = iterations.to_vec();
+        sorted_iterations.sort_unstable();
+        StepsReport {
+            count: times.len(),
+            time_ms: StepTimes {
+                median: median(times),
+                max: times.iter().copied().reduce(f64::max),
+                median_before_first_cut: median(&times[..first_cut.unwrap_or(0).min(times.len())]),
+                median_after_last_cut: median(
+                    &times[last_cut.map_or(times.len(), |k| k.min(times.len()))..],
+                ),
+            },
+            iterations: (!iterations.is_empty()).then(|| IterationStats {
+                median: sorted_iterations[sorted_iterations.len() / 2],
+                max: sorted_iterations[sorted_iterations.len() - 1],
+            }),
+            relative_error,
+        }
+    }
+}
+
 /// Condition numbers of the system matrix.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct ConditionReport {
@@ -81,7 +137,7 @@ pub struct CutTimes {
     pub separate: f64,
     /// Bisection refinement (`null` when it is off).
     pub refine: Option<f64>,
-    /// Incremental assembly (`null` until FEM lands).
+    /// Incremental assembly of the matrices.
     pub assemble: Option<f64>,
     /// From path to a mesh ready to step.
     pub total: f64,
@@ -104,7 +160,7 @@ pub struct CutEntry {
     pub max_deviation: f64,
     /// Phase times.
     pub time_ms: CutTimes,
-    /// The step right after the cut (`null` until FEM lands).
+    /// The step right after the cut (`null` when no step follows it).
     pub next_step_ms: Option<f64>,
 }
 
@@ -123,7 +179,7 @@ impl CutEntry {
                 triangulate: r.time_ms.triangulate,
                 separate: r.time_ms.separate,
                 refine: r.refine.as_ref().map(|_| r.time_ms.refine),
-                assemble: None,
+                assemble: Some(r.time_ms.assemble),
                 total: r.time_ms.total,
             },
             next_step_ms: None,
@@ -156,10 +212,10 @@ pub struct Report {
     pub cuts: Vec<CutEntry>,
     /// Time steps.
     pub steps: StepsReport,
-    /// Condition numbers (`null` until the solvers land).
+    /// Condition numbers (`null` where not estimated: see docs/scene-format.md).
     pub condition_number: ConditionReport,
-    /// Kinetic and elastic energy at the end (`null` until the FEM lands).
-    pub energy: Option<serde_json::Value>,
+    /// Energies at the end of the run.
+    pub energy: Option<EnergyReport>,
 }
 
 impl Report {

@@ -3,10 +3,13 @@
 use std::path::Path;
 
 use super::paths::ResolvedCut;
-use super::report::{CutEntry, Report};
+use nalgebra::Vector3;
+
+use super::report::{ConditionReport, CutEntry, EnergyReport, Report, StepsReport};
 use super::schema::{MeshSpec, PinSpec, Scene, Side};
 use crate::cut::CutOptions;
 use crate::mesh::{Mesh, VertexId};
+use crate::sim::{SimConfig, Simulation};
 use crate::{Error, Result};
 
 /// Everything a run produces, held in memory until [`RunOutput::write_to`].
@@ -38,43 +41,130 @@ impl Scene {
     /// Validate and run the scene; `base` is the folder relative mesh paths start from.
     pub fn run(&self, base: &Path) -> Result<RunOutput> {
         self.validate()?;
-        let mut mesh = self.build_mesh(base)?;
+        let mesh = self.build_mesh(base)?;
         let pinned = self.pinned_vertices(&mesh)?;
-        let options = CutOptions {
-            refine: self.refine.options(),
-            ..CutOptions::default()
+        let config = SimConfig {
+            gravity: Vector3::from(self.gravity),
+            solver: self.solver.settings(),
+            cut: CutOptions {
+                refine: self.refine.options(),
+                ..CutOptions::default()
+            },
+            ground: None,
         };
-        let mut cut_entries = Vec::with_capacity(self.cuts.len());
-        for (i, spec) in self.cuts.iter().enumerate() {
-            let field = format!("cuts[{i}]");
-            let ResolvedCut::Material(path) = spec.resolve().map_err(|e| e.within(&field))? else {
-                return Err(Error::NotSupported {
-                    field: format!("{field}.space"),
-                    reason: "screen-space cuts land with the Simulation".into(),
-                });
-            };
-            let r = mesh
-                .cut(&path, &options)
-                .map_err(|e| Error::field(&field, e.to_string()))?;
-            cut_entries.push(CutEntry::from_report(spec.at_step, &r));
+        let mut sim = Simulation::new(mesh, self.material, config)?;
+        sim.set_pinned(&pinned, true)
+            .map_err(|e| Error::field("pins", e.to_string()))?;
+        let mut cut_entries: Vec<CutEntry> = Vec::with_capacity(self.cuts.len());
+        let mut step_times = Vec::with_capacity(self.steps);
+        let mut iterations = Vec::with_capacity(self.steps);
+        let mut first_cut_step = None;
+        let mut last_cut_step = None;
+        let mut condition_before = None;
+        for k in 0..=self.steps {
+            let mut cut_now = Vec::new();
+            for (i, spec) in self.cuts.iter().enumerate().filter(|(_, c)| c.at_step == k) {
+                let field = format!("cuts[{i}]");
+                let ResolvedCut::Material(path) = spec.resolve().map_err(|e| e.within(&field))?
+                else {
+                    return Err(Error::NotSupported {
+                        field: format!("{field}.space"),
+                        reason: "screen-space cuts are not implemented yet".into(),
+                    });
+                };
+                if first_cut_step.is_none() {
+                    condition_before = self.condition_number(&mut sim)?;
+                    first_cut_step = Some(k);
+                }
+                last_cut_step = Some(k);
+                let r = sim
+                    .cut(&path)
+                    .map_err(|e| Error::field(&field, e.to_string()))?;
+                cut_now.push(cut_entries.len());
+                cut_entries.push(CutEntry::from_report(spec.at_step, &r));
+            }
+            if k == self.steps {
+                break;
+            }
+            let r = sim
+                .step(self.dt)
+                .map_err(|e| Error::field(format!("steps[{k}]"), e.to_string()))?;
+            step_times.push(r.time_ms);
+            iterations.push(r.solve.iterations);
+            for i in cut_now {
+                cut_entries[i].next_step_ms = Some(r.time_ms);
+            }
         }
-        let mut report = Report::of_mesh(&mesh, pinned.len());
+        let condition_final = self.condition_number(&mut sim)?;
+        let relative_error = sim.last_solve_relative_error()?;
+        let energy = sim.energy();
+        let mut report = Report::of_mesh(sim.mesh(), pinned.len());
         report.cuts = cut_entries;
-        let json = serde_json::to_string_pretty(&report)
-            .map_err(|e| Error::field("report", e.to_string()))?;
-        let rest = mesh.to_obj();
-        // No steps run yet: the deformed sheet is the rest sheet.
-        let deformed = mesh.to_obj_with_positions(mesh.positions())?;
+        report.steps = StepsReport::measured(
+            &step_times,
+            &iterations,
+            first_cut_step,
+            last_cut_step,
+            relative_error,
+        );
+        report.condition_number = ConditionReport {
+            before_first_cut: condition_before.or(if first_cut_step.is_none() {
+                condition_final
+            } else {
+                None
+            }),
+            final_: condition_final,
+        };
+        report.energy = Some(EnergyReport {
+            kinetic: energy.kinetic,
+            elastic: energy.elastic,
+            gravitational: energy.gravitational,
+        });
+        let mut files = vec![
+            (
+                "report.json".to_string(),
+                serde_json::to_string_pretty(&report)
+                    .map_err(|e| Error::field("report", e.to_string()))?
+                    + "\n",
+            ),
+            ("rest.obj".into(), sim.mesh().to_obj()),
+            (
+                "deformed.obj".into(),
+                sim.mesh().to_obj_with_positions(sim.positions())?,
+            ),
+        ];
+        if self.dump.stiffness {
+            files.push((
+                "stiffness.mtx".into(),
+                sim.assembly().stiffness_matrix().to_matrix_market(),
+            ));
+        }
+        if self.dump.mass {
+            files.push((
+                "mass.mtx".into(),
+                sim.assembly().mass_matrix().to_matrix_market(),
+            ));
+        }
+        if self.dump.system {
+            // The last step's matrix; with no steps, the one the first step would solve.
+            let system = if self.steps == 0 {
+                sim.linear_system(self.dt)?.to_matrix_market()
+            } else {
+                sim.system_matrix().to_matrix_market()
+            };
+            files.push(("system.mtx".into(), system));
+        }
         Ok(RunOutput {
             report,
-            mesh,
+            mesh: sim.mesh().clone(),
             pinned,
-            files: vec![
-                ("report.json".into(), json + "\n"),
-                ("rest.obj".into(), rest),
-                ("deformed.obj".into(), deformed),
-            ],
+            files,
         })
+    }
+
+    /// The system matrix's condition number (`None` until the estimator lands).
+    fn condition_number(&self, _sim: &mut Simulation) -> Result<Option<f64>> {
+        Ok(None)
     }
 
     fn build_mesh(&self, base: &Path) -> Result<Mesh> {

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::fem::Material;
+use crate::solve::{SolverKind, SolverSettings};
 use crate::{Error, Result};
 
 /// A whole scene file.
@@ -168,21 +169,6 @@ pub struct CutSpec {
     pub clicks: Option<Vec<[f64; 2]>>,
 }
 
-/// Linear solver kinds.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum SolverKind {
-    /// Conjugate gradient.
-    Cg,
-    /// Jacobi-preconditioned conjugate gradient.
-    Pcg,
-    /// Symmetric Gauss–Seidel.
-    GaussSeidel,
-    /// Sparse direct (Cholesky / LDLᵀ).
-    #[default]
-    Direct,
-}
-
 /// Matrix normalisation kinds (METHOD.md §5).
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -237,6 +223,17 @@ pub struct SolverSpec {
     pub max_iterations: usize,
     /// Optional matrix normalisation.
     pub normalisation: NormalisationSpec,
+}
+
+impl SolverSpec {
+    /// The simulation's solver settings.
+    pub fn settings(&self) -> SolverSettings {
+        SolverSettings {
+            kind: self.kind,
+            tolerance: self.tolerance,
+            max_iterations: self.max_iterations,
+        }
+    }
 }
 
 impl Default for SolverSpec {
@@ -344,12 +341,6 @@ impl Scene {
                 ));
             }
         }
-        if self.steps > 0 {
-            return Err(Error::NotSupported {
-                field: "steps".into(),
-                reason: "time stepping lands with the FEM issue; use 0".into(),
-            });
-        }
         for (i, cut) in self.cuts.iter().enumerate() {
             if cut.space == Space::Screen {
                 return Err(Error::NotSupported {
@@ -360,10 +351,10 @@ impl Scene {
                 });
             }
         }
-        if self.dump.stiffness || self.dump.mass || self.dump.system {
+        if self.solver.normalisation.kind != NormalisationKind::None {
             return Err(Error::NotSupported {
-                field: "dump".into(),
-                reason: "matrices exist once the FEM issue lands".into(),
+                field: "solver.normalisation.kind".into(),
+                reason: "matrix normalisation lands with the solvers issue; use \"none\"".into(),
             });
         }
         Ok(())

@@ -32,6 +32,7 @@ impl Simulation {
         self.assembly
             .apply_delta(&self.mesh, &report.delta, &self.positions)?;
         self.warm_start.clear();
+        self.last_rhs.clear();
         self.topology_version += 1;
         self.buffers.update(&self.mesh, &self.positions, true);
         report.time_ms.assemble = start.elapsed().as_secs_f64() * 1e3;

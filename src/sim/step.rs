@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::Simulation;
-use crate::solve::SolveStats;
+use crate::solve::{LinearSolver, SolveStats};
 use crate::{Error, Result};
 
 /// What a step did.
@@ -53,43 +53,13 @@ impl Simulation {
                 format!("must be positive and finite, got {dt}"),
             ));
         }
-        let start = Instant::now();
-        self.assembly.refresh(&self.positions);
-        let assembled = start.elapsed();
-        if !self
-            .system
-            .is_current(self.assembly.pattern_version(), self.pins_version)
-        {
-            self.matrix_versions += 1;
-            self.system.build(
-                &self.assembly,
-                &self.pinned,
-                (self.assembly.pattern_version(), self.pins_version),
-                self.matrix_versions,
-            );
-        }
         let h = dt;
-        let damping = self.assembly.material().damping;
-        let (alpha, beta) = (damping.mass, damping.stiffness);
-        let mut kv = vec![Vector3::zeros(); self.positions.len()];
-        self.assembly
-            .stiffness()
-            .multiply(&self.velocities, &mut kv);
-        let mass = self.assembly.mass();
-        let forces = self.assembly.forces();
+        let start = Instant::now();
+        let b = self.build_system(h);
+        let assembled = start.elapsed();
         let n = self.system.matrix.n;
-        let mut b = vec![0.0; n];
-        for (k, &v) in self.system.free_vertices().iter().enumerate() {
-            let v = v as usize;
-            let f = forces[v] + self.config.gravity * mass[v] + self.external[v]
-                - self.velocities[v] * (alpha * mass[v])
-                - kv[v] * beta;
-            let rhs = (f - kv[v] * h) * h;
-            b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
-        }
-        self.system
-            .fill(&self.assembly, 1.0 + h * alpha, h * beta + h * h);
-        let mut dv = std::mem::take(&mut self.warm_start);
+        // A copy, so a failed solve leaves the warm start (part of the state) as it was.
+        let mut dv = self.warm_start.clone();
         if dv.len() != n {
             dv = vec![0.0; n];
         }
@@ -120,6 +90,7 @@ impl Simulation {
             }
         }
         self.warm_start = dv;
+        self.last_rhs = b;
         self.time += h;
         self.steps += 1;
         self.buffers.update(&self.mesh, &self.positions, false);
@@ -129,6 +100,57 @@ impl Simulation {
             assemble_ms: assembled.as_secs_f64() * 1e3,
             solve_ms: solve_time.as_secs_f64() * 1e3,
         })
+    }
+
+    /// Refresh the element pass at the current positions and fill the step's system
+    /// `(M + h D + h² K)` and right-hand side `h (f - h K v)` over the free DOFs.
+    fn build_system(&mut self, h: f64) -> Vec<f64> {
+        self.assembly.refresh(&self.positions);
+        if !self
+            .system
+            .is_current(self.assembly.pattern_version(), self.pins_version)
+        {
+            self.matrix_versions += 1;
+            self.system.build(
+                &self.assembly,
+                &self.pinned,
+                (self.assembly.pattern_version(), self.pins_version),
+                self.matrix_versions,
+            );
+        }
+        let damping = self.assembly.material().damping;
+        let (alpha, beta) = (damping.mass, damping.stiffness);
+        let mut kv = vec![Vector3::zeros(); self.positions.len()];
+        self.assembly
+            .stiffness()
+            .multiply(&self.velocities, &mut kv);
+        let mass = self.assembly.mass();
+        let forces = self.assembly.forces();
+        let mut b = vec![0.0; self.system.matrix.n];
+        for (k, &v) in self.system.free_vertices().iter().enumerate() {
+            let v = v as usize;
+            let f = forces[v] + self.config.gravity * mass[v] + self.external[v]
+                - self.velocities[v] * (alpha * mass[v])
+                - kv[v] * beta;
+            let rhs = (f - kv[v] * h) * h;
+            b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
+        }
+        self.system
+            .fill(&self.assembly, 1.0 + h * alpha, h * beta + h * h);
+        b
+    }
+
+    /// The linear system a step of `dt` would solve now (free DOFs only, free vertices in
+    /// id order, vertex-major), without stepping.
+    pub fn linear_system(&mut self, dt: f64) -> Result<&crate::solve::SymmetricCsc> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::field(
+                "dt",
+                format!("must be positive and finite, got {dt}"),
+            ));
+        }
+        self.build_system(dt);
+        Ok(&self.system.matrix)
     }
 
     /// Energies of the current state.
@@ -152,6 +174,27 @@ impl Simulation {
             elastic: self.assembly.elastic_energy_at(&self.positions),
             gravitational,
         }
+    }
+
+    /// Relative error `|Δv - Δv*| / |Δv*|` of the last step's solve against a direct
+    /// solve of the same (unnormalised) system; `None` before the first step or after a
+    /// cut (the system it solved no longer exists). 0 when both are the same direct
+    /// solve, bit for bit.
+    pub fn last_solve_relative_error(&self) -> Result<Option<f64>> {
+        let a = &self.system.matrix;
+        if self.last_rhs.len() != a.n || self.warm_start.len() != a.n || a.n == 0 {
+            return Ok(None);
+        }
+        let mut exact = vec![0.0; a.n];
+        crate::solve::DirectCholesky::default().solve(a, &self.last_rhs, &mut exact)?;
+        let norm = exact.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let diff = exact
+            .iter()
+            .zip(&self.warm_start)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt();
+        Ok(Some(if norm == 0.0 { diff } else { diff / norm }))
     }
 
     /// The linear system of the last step over the free DOFs (pinned vertices' DOFs
