@@ -30,8 +30,9 @@ use crate::refine::RefineOptions;
 #[serde(deny_unknown_fields, default)]
 pub struct CutOptions {
     /// Largest distance, in material units, allowed between the path and the crack's
-    /// straight edges inside a triangle; `None` takes 5% of the mesh's mean edge length
-    /// (measured when the mesh was first cut).
+    /// straight edges inside a triangle; `None` takes 5% of the original elements' mean
+    /// edge length (from their areas, which cuts never change, so the default is the
+    /// same for every cut of a sheet and after a snapshot is reloaded).
     pub chordal_tolerance: Option<f64>,
     /// Node snapping: a crossing closer than this fraction of its edge's length to one
     /// end moves that (interior) vertex onto the path instead of making a sliver; 0 turns
@@ -90,8 +91,8 @@ impl Mesh {
     pub fn cut_all(&mut self, paths: &[CutPath], options: &CutOptions) -> Result<CutReport> {
         options.validate()?;
         let start = Instant::now();
-        // The broad phase's cells are twice the mean edge length at build time: a cheap,
-        // stable measure of the local edge length.
+        // The broad phase's cells are about twice the original elements' mean edge: a
+        // cheap measure of the local edge length that no cut changes.
         let cell = self.broad_phase().cell_size();
         let tolerance = options.chordal_tolerance.unwrap_or(0.025 * cell);
         let mut crossings = locate::Crossings::find(self, paths);

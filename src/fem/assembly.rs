@@ -281,6 +281,46 @@ impl Assembly {
         self.pattern_version
     }
 
+    /// Put back the parts of the state a fresh assembly cannot recompute bit for bit: the
+    /// lumped masses (kept incrementally through cuts, so their rounding depends on the
+    /// history) and the element rotations (the fallback of collapsed elements). For
+    /// snapshots.
+    pub fn restore(&mut self, mass: Vec<f64>, rotations: Vec<Matrix3x2<f64>>) -> Result<()> {
+        if mass.len() != self.mass.len() {
+            return Err(Error::field(
+                "mass",
+                format!("{} given for {} vertices", mass.len(), self.mass.len()),
+            ));
+        }
+        if let Some(v) = mass.iter().position(|m| !(m.is_finite() && *m >= 0.0)) {
+            return Err(Error::field(
+                format!("mass[{v}]"),
+                "must be finite and non-negative",
+            ));
+        }
+        if rotations.len() != self.elements.len() {
+            return Err(Error::field(
+                "rotations",
+                format!(
+                    "{} given for {} elements",
+                    rotations.len(),
+                    self.elements.len()
+                ),
+            ));
+        }
+        if let Some(t) = rotations
+            .iter()
+            .position(|r| r.iter().any(|c| !c.is_finite()))
+        {
+            return Err(Error::field(format!("rotations[{t}]"), "must be finite"));
+        }
+        self.mass = mass;
+        for (e, r) in self.elements.iter_mut().zip(rotations) {
+            e.rotation = r;
+        }
+        Ok(())
+    }
+
     /// The element rotations, per triangle slot (for tests and diagnostics).
     pub fn rotations(&self) -> impl Iterator<Item = &Matrix3x2<f64>> {
         self.elements.iter().map(|e| &e.rotation)

@@ -24,6 +24,9 @@ struct Source {
 pub struct ReducedSystem {
     /// The matrix (values refreshed by [`ReducedSystem::fill`]).
     pub matrix: SymmetricCsc,
+    /// The stiffness alone in the same pattern (for `K v` over the free DOFs, summed in
+    /// the pattern's fixed order so that results never depend on hash-map history).
+    stiffness_values: Vec<f64>,
     /// Unknown index of each vertex's x DOF (`u32::MAX` for a pinned vertex).
     free_index: Vec<u32>,
     /// The vertex of each free block.
@@ -95,6 +98,7 @@ impl ReducedSystem {
             }
         }
         let values = vec![0.0; rows.len()];
+        self.stiffness_values = vec![0.0; rows.len()];
         self.matrix = SymmetricCsc {
             n,
             col_ptr,
@@ -109,14 +113,33 @@ impl ReducedSystem {
     pub fn fill(&mut self, assembly: &Assembly, a_m: f64, a_k: f64) {
         let blocks = assembly.stiffness();
         let mass = assembly.mass();
-        for (value, s) in self.matrix.values.iter_mut().zip(&self.sources) {
+        for ((value, stiffness), s) in self
+            .matrix
+            .values
+            .iter_mut()
+            .zip(&mut self.stiffness_values)
+            .zip(&self.sources)
+        {
             let b = blocks.value(s.slot);
             let k = if s.transposed {
                 b[(s.col as usize, s.row as usize)]
             } else {
                 b[(s.row as usize, s.col as usize)]
             };
+            *stiffness = k;
             *value = a_k * k + s.mass_vertex.map_or(0.0, |v| a_m * mass[v as usize]);
+        }
+    }
+
+    /// `y = K x` over the free DOFs, with the stiffness of the last fill.
+    pub fn multiply_stiffness(&self, x: &[f64], y: &mut [f64]) {
+        let m = &self.matrix;
+        y.fill(0.0);
+        for c in 0..m.n {
+            let xc = x[c];
+            for k in m.col_ptr[c]..m.col_ptr[c + 1] {
+                y[m.rows[k]] += self.stiffness_values[k] * xc;
+            }
         }
     }
 

@@ -29,19 +29,17 @@ impl TriangleGrid {
             lo = lo.inf(&p.xy());
             hi = hi.sup(&p.xy());
         }
-        let mean_edge = if mesh.edges.is_empty() {
+        // The cell size comes from the original elements' mean area, which no cut or
+        // refinement changes: the grid, and the cut tolerances derived from it, are the
+        // same whenever it is built (after a reload too), so cuts are reproducible.
+        let mean_origin_area = if mesh.origin_areas.is_empty() {
             1.0
         } else {
-            mesh.edges
-                .iter()
-                .map(|e| {
-                    (mesh.positions[e.vertices[1].index()].xy()
-                        - mesh.positions[e.vertices[0].index()].xy())
-                    .norm()
-                })
-                .sum::<f64>()
-                / mesh.edges.len() as f64
+            mesh.origin_areas.iter().sum::<f64>() / mesh.origin_areas.len() as f64
         };
+        // sqrt(2 A) is the leg of a right isosceles triangle of area A; the grid's mean
+        // edge is 1.138 legs, so this is about twice the original mean edge length.
+        let mean_edge = 1.138 * (2.0 * mean_origin_area).sqrt();
         let extent = (hi - lo).max().max(f64::MIN_POSITIVE);
         let mut cell = (2.0 * mean_edge).max(extent / MAX_CELLS_PER_AXIS as f64);
         if !(cell.is_finite() && cell > 0.0) {

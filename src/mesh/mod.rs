@@ -25,12 +25,14 @@ mod moving;
 mod obj;
 mod pieces;
 mod quality;
+mod snapshot;
 mod topology;
 
 pub use adjacency::Components;
 pub use check::Defect;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
 pub use quality::{QualityReport, Stats};
+pub use snapshot::MeshData;
 
 use nalgebra::{Point2, Point3};
 

@@ -6,11 +6,13 @@
 
 mod buffers;
 mod config;
+mod snapshot;
 mod state;
 mod step;
 
 pub use buffers::RenderBuffers;
 pub use config::SimConfig;
+pub use snapshot::{SNAPSHOT_FORMAT, Snapshot};
 pub use step::{Energy, StepReport};
 
 use nalgebra::{Point3, Vector3};

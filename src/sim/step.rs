@@ -120,23 +120,29 @@ impl Simulation {
         }
         let damping = self.assembly.material().damping;
         let (alpha, beta) = (damping.mass, damping.stiffness);
-        let mut kv = vec![Vector3::zeros(); self.positions.len()];
-        self.assembly
-            .stiffness()
-            .multiply(&self.velocities, &mut kv);
-        let mass = self.assembly.mass();
-        let forces = self.assembly.forces();
-        let mut b = vec![0.0; self.system.matrix.n];
-        for (k, &v) in self.system.free_vertices().iter().enumerate() {
-            let v = v as usize;
-            let f = forces[v] + self.config.gravity * mass[v] + self.external[v]
-                - self.velocities[v] * (alpha * mass[v])
-                - kv[v] * beta;
-            let rhs = (f - kv[v] * h) * h;
-            b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
-        }
         self.system
             .fill(&self.assembly, 1.0 + h * alpha, h * beta + h * h);
+        // K v over the free DOFs: pinned vertices have zero velocity.
+        let n = self.system.matrix.n;
+        let free = self.system.free_vertices();
+        let mut v_free = vec![0.0; n];
+        for (k, &v) in free.iter().enumerate() {
+            v_free[3 * k..3 * k + 3].copy_from_slice(self.velocities[v as usize].as_slice());
+        }
+        let mut kv = vec![0.0; n];
+        self.system.multiply_stiffness(&v_free, &mut kv);
+        let mass = self.assembly.mass();
+        let forces = self.assembly.forces();
+        let mut b = vec![0.0; n];
+        for (k, &v) in free.iter().enumerate() {
+            let v = v as usize;
+            let kv = Vector3::new(kv[3 * k], kv[3 * k + 1], kv[3 * k + 2]);
+            let f = forces[v] + self.config.gravity * mass[v] + self.external[v]
+                - self.velocities[v] * (alpha * mass[v])
+                - kv * beta;
+            let rhs = (f - kv * h) * h;
+            b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
+        }
         b
     }
 
