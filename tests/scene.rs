@@ -95,9 +95,9 @@ fn bad_fields_are_named() {
     );
     assert_eq!(
         field_of(&format!(
-            r#"{{{GRID}, "cuts": [{{"space": "screen", "view_projection": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "viewport": [800, 600], "clicks": [[0,0],[1,1],[2,2],[3,0]]}}]}}"#
+            r#"{{{GRID}, "cuts": [{{"space": "screen", "view_projection": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "viewport": [800, 600], "clicks": [[0,0],[1,1],[2,2]]}}]}}"#
         )),
-        "cuts[0].space"
+        "cuts[0].clicks"
     );
     assert_eq!(
         field_of(&format!(r#"{{{GRID}, "solver": {{"tolerance": 0}}}}"#)),
@@ -355,4 +355,25 @@ fn the_same_scene_gives_bit_identical_geometry_twice() {
             .collect::<Vec<_>>()
     };
     assert_eq!(run(), run());
+}
+
+#[test]
+fn a_screen_cut_in_a_scene_cuts_the_deformed_sheet() {
+    // Orthographic top view of the unit square: world (x, y) -> NDC (2x - 1, 2y - 1).
+    let text = r#"{
+      "mesh": {"grid": {"nx": 12, "ny": 12, "width": 1.0, "height": 1.0}},
+      "cuts": [{"at_step": 0, "space": "screen",
+                "view_projection": [2,0,0,0, 0,2,0,0, 0,0,-1,0, -1,-1,0,1],
+                "viewport": [800, 800],
+                "clicks": [[-80, 400], [240, 360], [560, 440], [880, 400]]}]
+    }"#;
+    let out = Scene::from_json_str(text)
+        .unwrap()
+        .run(std::path::Path::new("."))
+        .unwrap();
+    assert_eq!(out.report.cuts.len(), 1);
+    assert_eq!(
+        out.report.components, 2,
+        "the stroke across the middle splits the sheet"
+    );
 }

@@ -328,9 +328,28 @@ pub(super) fn plan(
             for (g, cross) in inner {
                 let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
                 let bary = barycentric(&corners, &q);
+                // A path point (a polyline corner, a subdivision or curvature point) a
+                // hair inside an edge would make a sliver no arithmetic resolves: within a
+                // quarter of the chordal tolerance of an edge it is dropped, and the chord
+                // past it stays within the tolerance of the path.
+                if cross.is_none()
+                    && bary.iter().all(|&x| x >= 1e-9)
+                    && edge_distance(&corners, &bary) < 0.25 * tol
+                {
+                    continue;
+                }
                 if bary.iter().any(|&x| x < 1e-9) {
                     // On the triangle's boundary (a polyline corner at a vertex or on an
                     // edge) it is a vertex or edge point; merely near it, it is dropped.
+                    // So is one that is, to rounding, the crossing it sits next to (a
+                    // corner a hair before the edge its next segment crosses).
+                    let size = (corners[1] - corners[0])
+                        .norm()
+                        .max((corners[2] - corners[1]).norm());
+                    let near = |i: usize| (p.plan.points[i].point - q).norm() < 1e-8 * size;
+                    if near(ia) || near(ib) {
+                        continue;
+                    }
                     if let Some(place) = boundary_place(mesh, t, &bary) {
                         let i = p.point(place, q);
                         chain.push((i, g));
@@ -432,6 +451,18 @@ fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> 
 
 fn is_crossing_pair(a: Place, b: Place) -> bool {
     matches!((a, b), (Place::Edge { .. }, Place::Edge { .. }))
+}
+
+/// Distance from the point with barycentric coordinates `bary` to the nearest edge of the
+/// triangle: `bary_i` times the height over the edge opposite corner i.
+fn edge_distance(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> f64 {
+    let twice_area = ((corners[1] - corners[0]).perp(&(corners[2] - corners[0]))).abs();
+    (0..3)
+        .map(|i| {
+            let edge = (corners[(i + 2) % 3] - corners[(i + 1) % 3]).norm();
+            bary[i] * twice_area / edge
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Parameters of the path points to insert strictly between `ga` and `gb` inside one

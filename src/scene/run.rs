@@ -65,21 +65,21 @@ impl Scene {
             let mut cut_now = Vec::new();
             for (i, spec) in self.cuts.iter().enumerate().filter(|(_, c)| c.at_step == k) {
                 let field = format!("cuts[{i}]");
-                let ResolvedCut::Material(path) = spec.resolve().map_err(|e| e.within(&field))?
-                else {
-                    return Err(Error::NotSupported {
-                        field: format!("{field}.space"),
-                        reason: "screen-space cuts are not implemented yet".into(),
-                    });
-                };
+                let resolved = spec.resolve().map_err(|e| e.within(&field))?;
                 if first_cut_step.is_none() {
                     condition_before = self.condition_number(&mut sim)?;
                     first_cut_step = Some(k);
                 }
                 last_cut_step = Some(k);
-                let r = sim
-                    .cut(&path)
-                    .map_err(|e| Error::field(&field, e.to_string()))?;
+                let r = match resolved {
+                    ResolvedCut::Material(path) => sim.cut(&path),
+                    ResolvedCut::Screen(camera, _) => sim.cut_screen(
+                        &camera.view_projection,
+                        camera.viewport,
+                        spec.clicks.as_deref().unwrap_or(&[]),
+                    ),
+                }
+                .map_err(|e| Error::field(&field, e.to_string()))?;
                 cut_now.push(cut_entries.len());
                 cut_entries.push(CutEntry::from_report(spec.at_step, &r));
             }

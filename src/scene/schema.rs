@@ -341,16 +341,6 @@ impl Scene {
                 ));
             }
         }
-        for (i, cut) in self.cuts.iter().enumerate() {
-            if cut.space == Space::Screen {
-                return Err(Error::NotSupported {
-                    field: format!("cuts[{i}].space"),
-                    reason:
-                        "screen-space cuts need the deformed sheet; they land with the Simulation"
-                            .into(),
-                });
-            }
-        }
         if self.solver.normalisation.kind != NormalisationKind::None {
             return Err(Error::NotSupported {
                 field: "solver.normalisation.kind".into(),

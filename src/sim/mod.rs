@@ -6,6 +6,7 @@
 
 mod buffers;
 mod config;
+mod screen_cut;
 mod snapshot;
 mod state;
 mod step;

@@ -1,0 +1,325 @@
+//! Cuts drawn on screen through a camera (METHOD.md §1, thesis Figs. 3.2-3.3 and 3.6.4):
+//! the clicks make a cubic in normalised device coordinates; wherever it passes over the
+//! projected *deformed* sheet, the point under it is found on every layer (a ray through
+//! the pixel against each deformed triangle it crosses, so perspective is exact) and
+//! mapped to material space by its barycentric coordinates. Each layer the path crosses
+//! becomes a material-space polyline, and all are cut at once: a cut through a folded
+//! sheet cuts every layer under it.
+//!
+//! The polyline's vertices are the path's samples, a few per projected triangle, except
+//! those close to an edge of their triangle: a polyline corner a hair from an edge would
+//! make a sliver the cut has to resolve, while the chord past it crosses the edge within
+//! the sampling's chordal error of the exact point.
+
+use nalgebra::{Matrix3, Matrix4, Point2, Point3, Vector3, Vector4};
+
+use super::Simulation;
+use crate::curve::{Camera, CutPath, Segment};
+use crate::cut::CutReport;
+use crate::mesh::{Mesh, TriangleId};
+use crate::{Error, Result};
+
+/// Samples per projected mean edge length along the path (at least 256 in all).
+const SAMPLES_PER_EDGE: f64 = 6.0;
+/// Samples whose smallest barycentric coordinate is below this are not polyline corners.
+const EDGE_CLEARANCE: f64 = 0.05;
+
+/// A hit of the screen path on one triangle of one layer.
+#[derive(Copy, Clone, Debug)]
+struct Hit {
+    triangle: TriangleId,
+    material: Point2<f64>,
+    /// Smallest barycentric coordinate in the triangle.
+    clearance: f64,
+}
+
+/// The projected sheet and the rays through it.
+struct Projection<'a> {
+    mesh: &'a Mesh,
+    x: &'a [Point3<f64>],
+    ndc: Vec<Option<Point2<f64>>>,
+    inverse: Matrix4<f64>,
+    /// Uniform grid over the projected triangles' boxes.
+    lo: Point2<f64>,
+    cell: f64,
+    dims: [usize; 2],
+    cells: Vec<Vec<TriangleId>>,
+}
+
+impl<'a> Projection<'a> {
+    fn new(mesh: &'a Mesh, x: &'a [Point3<f64>], camera: &Camera) -> Result<Projection<'a>> {
+        let inverse = camera
+            .view_projection
+            .try_inverse()
+            .ok_or_else(|| Error::field("view_projection", "must be invertible to cast rays"))?;
+        let ndc: Vec<Option<Point2<f64>>> = x
+            .iter()
+            .map(|p| camera.project(p).map(|q| q.xy()))
+            .collect();
+        let boxes: Vec<Option<(Point2<f64>, Point2<f64>)>> = mesh
+            .triangles()
+            .iter()
+            .map(|t| {
+                let c: Option<Vec<Point2<f64>>> =
+                    t.vertices.iter().map(|v| ndc[v.index()]).collect();
+                let c = c?;
+                Some((c[0].inf(&c[1]).inf(&c[2]), c[0].sup(&c[1]).sup(&c[2])))
+            })
+            .collect();
+        let (mut lo, mut hi) = (
+            Point2::new(f64::MAX, f64::MAX),
+            Point2::new(f64::MIN, f64::MIN),
+        );
+        let mut edge_sum = 0.0;
+        let mut count = 0usize;
+        for (a, b) in boxes.iter().flatten() {
+            lo = lo.inf(a);
+            hi = hi.sup(b);
+            edge_sum += (b - a).max();
+            count += 1;
+        }
+        let mean = if count > 0 {
+            edge_sum / count as f64
+        } else {
+            1.0
+        };
+        let extent = if count > 0 { (hi - lo).max() } else { 1.0 };
+        let cell = (2.0 * mean).max(extent / 512.0).max(f64::MIN_POSITIVE);
+        let dims = if count > 0 {
+            [
+                (((hi.x - lo.x) / cell) as usize + 1).min(512),
+                (((hi.y - lo.y) / cell) as usize + 1).min(512),
+            ]
+        } else {
+            [1, 1]
+        };
+        let mut p = Projection {
+            mesh,
+            x,
+            ndc,
+            inverse,
+            lo,
+            cell,
+            dims,
+            cells: vec![Vec::new(); dims[0] * dims[1]],
+        };
+        for (t, b) in boxes.iter().enumerate() {
+            if let Some((a, b)) = b {
+                let (i0, j0) = p.cell_of(a);
+                let (i1, j1) = p.cell_of(b);
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        p.cells[j * dims[0] + i].push(TriangleId(t as u32));
+                    }
+                }
+            }
+        }
+        Ok(p)
+    }
+
+    /// Mean projected triangle size, for the sampling density.
+    fn mean_size(&self) -> f64 {
+        self.cell / 2.0
+    }
+
+    fn cell_of(&self, q: &Point2<f64>) -> (usize, usize) {
+        let f =
+            |v: f64, o: f64, n: usize| (((v - o) / self.cell).floor().max(0.0) as usize).min(n - 1);
+        (
+            f(q.x, self.lo.x, self.dims[0]),
+            f(q.y, self.lo.y, self.dims[1]),
+        )
+    }
+
+    /// Whether NDC point `q` lies in the projection of `t` (either facing).
+    fn covers(&self, t: TriangleId, q: &Point2<f64>) -> bool {
+        let v = self.mesh.triangle(t).map(|t| t.vertices);
+        let Some(v) = v else { return false };
+        let c: Option<Vec<Point2<f64>>> = v.iter().map(|v| self.ndc[v.index()]).collect();
+        let Some(c) = c else { return false };
+        let area = |a: &Point2<f64>, b: &Point2<f64>, p: &Point2<f64>| {
+            (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
+        };
+        let (a0, a1, a2) = (
+            area(&c[1], &c[2], q),
+            area(&c[2], &c[0], q),
+            area(&c[0], &c[1], q),
+        );
+        (a0 >= 0.0 && a1 >= 0.0 && a2 >= 0.0) || (a0 <= 0.0 && a1 <= 0.0 && a2 <= 0.0)
+    }
+
+    /// The world ray through NDC point `q`.
+    fn ray(&self, q: &Point2<f64>) -> Option<(Point3<f64>, Vector3<f64>)> {
+        let at = |z: f64| {
+            let h = self.inverse * Vector4::new(q.x, q.y, z, 1.0);
+            (h.w != 0.0).then(|| Point3::new(h.x / h.w, h.y / h.w, h.z / h.w))
+        };
+        let (a, b) = (at(-1.0)?, at(1.0)?);
+        let d = b - a;
+        (d.norm_squared() > 0.0 && d.iter().all(|c| c.is_finite())).then_some((a, d))
+    }
+
+    /// Where the ray through `q` meets the plane of deformed triangle `t`, as material
+    /// coordinates (barycentric in the deformed triangle, applied to the rest one).
+    fn material_point(&self, t: TriangleId, q: &Point2<f64>) -> Option<Point2<f64>> {
+        self.material_point_with_clearance(t, q).map(|(p, _)| p)
+    }
+
+    fn material_point_with_clearance(
+        &self,
+        t: TriangleId,
+        q: &Point2<f64>,
+    ) -> Option<(Point2<f64>, f64)> {
+        let (o, d) = self.ray(q)?;
+        let v = self.mesh.triangle(t)?.vertices;
+        let x = v.map(|v| self.x[v.index()]);
+        let (e1, e2) = (x[1] - x[0], x[2] - x[0]);
+        let m = Matrix3::from_columns(&[d, -e1, -e2]);
+        let s = m.try_inverse()? * (x[0] - o);
+        let (u, w) = (s[1], s[2]);
+        let rest = self.mesh.corners(t)?;
+        let p = rest[0].coords * (1.0 - u - w) + rest[1].coords * u + rest[2].coords * w;
+        let p = Point2::new(p.x, p.y);
+        let clearance = (1.0 - u - w).min(u).min(w);
+        (p.x.is_finite() && p.y.is_finite()).then_some((p, clearance))
+    }
+
+    fn hits(&self, q: &Point2<f64>) -> Vec<Hit> {
+        if !(q.x >= self.lo.x - self.cell && q.y >= self.lo.y - self.cell) {
+            return Vec::new();
+        }
+        let (i, j) = self.cell_of(q);
+        self.cells[j * self.dims[0] + i]
+            .iter()
+            .filter(|&&t| self.covers(t, q))
+            .filter_map(|&t| {
+                self.material_point_with_clearance(t, q)
+                    .map(|(material, clearance)| Hit {
+                        triangle: t,
+                        material,
+                        clearance,
+                    })
+            })
+            .collect()
+    }
+
+    fn adjacent(&self, a: TriangleId, b: TriangleId) -> bool {
+        if a == b {
+            return true;
+        }
+        match (self.mesh.triangle(a), self.mesh.triangle(b)) {
+            (Some(x), Some(y)) => x.vertices.iter().any(|v| y.vertices.contains(v)),
+            _ => false,
+        }
+    }
+}
+
+/// One layer's material polyline under construction.
+struct Layer {
+    last: TriangleId,
+    points: Vec<Point2<f64>>,
+    alive: bool,
+}
+
+fn push_distinct(points: &mut Vec<Point2<f64>>, p: Point2<f64>) {
+    if points.last().is_none_or(|l| (l - p).norm() > 1e-12) {
+        points.push(p);
+    }
+}
+
+/// The material-space polylines of every layer the NDC segment passes over.
+fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
+    let length = path.arc_length();
+    let samples =
+        ((length / projection.mean_size()) * SAMPLES_PER_EDGE).clamp(256.0, 200_000.0) as usize;
+    let mut open: Vec<Layer> = Vec::new();
+    let mut done: Vec<Vec<Point2<f64>>> = Vec::new();
+    for k in 0..=samples {
+        let t = k as f64 / samples as f64;
+        let q = path.point(t);
+        let hits = projection.hits(&q);
+        for layer in &mut open {
+            layer.alive = false;
+        }
+        for hit in hits {
+            // A point on an edge or at a vertex covers every triangle there: those
+            // hits are one layer, continued once.
+            if open
+                .iter()
+                .any(|l| l.alive && projection.adjacent(l.last, hit.triangle))
+            {
+                continue;
+            }
+            let continuing = open
+                .iter()
+                .position(|l| !l.alive && projection.adjacent(l.last, hit.triangle));
+            match continuing {
+                Some(i) => {
+                    let layer = &mut open[i];
+                    if hit.clearance >= EDGE_CLEARANCE {
+                        push_distinct(&mut layer.points, hit.material);
+                    }
+                    layer.last = hit.triangle;
+                    layer.alive = true;
+                }
+                None => {
+                    // A new layer: the path enters the sheet here. Start one sample back
+                    // in the plane of this triangle, so the cut begins outside the sheet.
+                    let mut points = Vec::new();
+                    if k > 0
+                        && let Some(p) = projection.material_point(
+                            hit.triangle,
+                            &path.point((k - 1) as f64 / samples as f64),
+                        )
+                    {
+                        points.push(p);
+                    }
+                    if hit.clearance >= EDGE_CLEARANCE {
+                        push_distinct(&mut points, hit.material);
+                    }
+                    open.push(Layer {
+                        last: hit.triangle,
+                        points,
+                        alive: true,
+                    });
+                }
+            }
+        }
+        // Layers the path left: end one sample on, in the last triangle's plane.
+        let (alive, left): (Vec<Layer>, Vec<Layer>) = open.drain(..).partition(|l| l.alive);
+        for mut l in left {
+            if let Some(p) = projection.material_point(l.last, &q) {
+                push_distinct(&mut l.points, p);
+            }
+            done.push(l.points);
+        }
+        open = alive;
+    }
+    done.extend(open.into_iter().map(|l| l.points));
+    done.into_iter()
+        .filter(|p| p.len() >= 2)
+        .filter_map(|p| CutPath::polyline(&p).ok())
+        .collect()
+}
+
+impl Simulation {
+    /// Cut along a path drawn on screen: four clicks in pixels (origin top-left, y down)
+    /// are a cubic's control points; `view_projection` (world to clip, column-major like
+    /// OpenGL) and `viewport` (pixels) are the camera the user looks through. Every layer
+    /// of the *deformed* sheet under the path is cut (a fold is cut through).
+    pub fn cut_screen(
+        &mut self,
+        view_projection: &Matrix4<f64>,
+        viewport: [f64; 2],
+        clicks: &[[f64; 2]],
+    ) -> Result<CutReport> {
+        let camera = Camera::new(*view_projection, viewport)?;
+        let path = camera.clicks_to_path(clicks)?;
+        let Some(segment) = path.segments().first() else {
+            return Err(Error::field("clicks", "make no path"));
+        };
+        let projection = Projection::new(&self.mesh, &self.positions, &camera)?;
+        let paths = layers(&projection, segment);
+        self.cut_all(&paths)
+    }
+}
