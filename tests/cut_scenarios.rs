@@ -254,3 +254,26 @@ fn bad_options_are_refused_and_change_nothing() {
     );
     assert_eq!(mesh, before);
 }
+
+#[test]
+fn a_dense_polyline_sampled_from_a_cubic_cuts_like_the_cubic() {
+    // Found by the screen cut: samples a hair (1e-17) before a grid line made a corner
+    // and a crossing that were one point to rounding.
+    let cubic = CutPath::cubic(p(-0.1, 0.43), p(0.3, 0.47), p(0.7, 0.41), p(1.1, 0.45)).unwrap();
+    let s = &cubic.segments()[0];
+    for n in [20usize, 100, 200] {
+        let points: Vec<_> = (0..=n).map(|k| s.point(k as f64 / n as f64)).collect();
+        let path = CutPath::polyline(&points).unwrap();
+        for snap in [0.0, 0.3] {
+            let mut mesh = Mesh::grid(21, 21, 1.0, 1.0).unwrap();
+            let before = mesh.rest_area();
+            let options = CutOptions {
+                snap_fraction: snap,
+                ..CutOptions::default()
+            };
+            let report = mesh.cut(&path, &options).unwrap();
+            assert_cut_invariants(&mesh, before, &[&path]);
+            assert_eq!(report.pieces, 2, "n {n}, snap {snap}");
+        }
+    }
+}

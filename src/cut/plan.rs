@@ -329,12 +329,16 @@ pub(super) fn plan(
                 let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
                 let bary = barycentric(&corners, &q);
                 // A path point (a polyline corner, a subdivision or curvature point) a
-                // hair inside an edge would make a sliver no arithmetic resolves: within a
-                // quarter of the chordal tolerance of an edge it is dropped, and the chord
-                // past it stays within the tolerance of the path.
+                // hair inside an edge would make a sliver the triangulation cannot
+                // resolve: within 1e-7 of the triangle's size of an edge it is dropped.
+                // The path crosses that edge right beside it (a crossing is an event of
+                // its own), so the chords past it stay where they were to that distance.
+                let size = (corners[1] - corners[0])
+                    .norm()
+                    .max((corners[2] - corners[1]).norm());
                 if cross.is_none()
                     && bary.iter().all(|&x| x >= 1e-9)
-                    && edge_distance(&corners, &bary) < 0.25 * tol
+                    && edge_distance(&corners, &bary) < 1e-7 * size
                 {
                     continue;
                 }
@@ -343,9 +347,6 @@ pub(super) fn plan(
                     // edge) it is a vertex or edge point; merely near it, it is dropped.
                     // So is one that is, to rounding, the crossing it sits next to (a
                     // corner a hair before the edge its next segment crosses).
-                    let size = (corners[1] - corners[0])
-                        .norm()
-                        .max((corners[2] - corners[1]).norm());
                     let near = |i: usize| (p.plan.points[i].point - q).norm() < 1e-8 * size;
                     if near(ia) || near(ib) {
                         continue;
