@@ -385,3 +385,83 @@ fn bad_input_is_refused_naming_the_field_and_changes_nothing() {
             .all(|(a, b)| a == b)
     );
 }
+
+#[test]
+fn bending_resists_curvature_but_not_rigid_motion() {
+    let mesh = Mesh::grid(9, 9, 1.0, 1.0).unwrap();
+    let bends = Material {
+        bending: 1e-3,
+        ..material()
+    };
+    let rest = Assembly::new(&mesh, &bends, mesh.positions()).unwrap();
+    assert_eq!(
+        rest.bending_stencils(),
+        mesh.edges()
+            .iter()
+            .filter(|e| e.kind() == incise::EdgeKind::Interior)
+            .count()
+    );
+    assert_eq!(
+        Assembly::new(&mesh, &material(), mesh.positions())
+            .unwrap()
+            .bending_stencils(),
+        0,
+        "no bending, no stencils"
+    );
+    // A rigid motion of the flat sheet: no bending force (the stencils are exact on planes).
+    let rotation = Rotation3::from_euler_angles(0.3, 1.1, -0.4);
+    let moved: Vec<Point3<f64>> = mesh
+        .positions()
+        .iter()
+        .map(|p| rotation * p + Vector3::new(1.0, 2.0, 3.0))
+        .collect();
+    let a = Assembly::new(&mesh, &bends, &moved).unwrap();
+    assert!(max_abs(a.forces()) < 1e-9, "{}", max_abs(a.forces()));
+    // Rolled onto a cylinder (an isometry): membrane energy ~0, bending energy > 0.
+    let radius = 1.0;
+    let rolled: Vec<Point3<f64>> = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            Point3::new(
+                radius * (p.x / radius).sin(),
+                p.y,
+                radius * (1.0 - (p.x / radius).cos()),
+            )
+        })
+        .collect();
+    let with = Assembly::new(&mesh, &bends, &rolled).unwrap();
+    let without = Assembly::new(&mesh, &material(), &rolled).unwrap();
+    assert!(
+        with.energy() > without.energy() + 1e-6,
+        "{} vs {}",
+        with.energy(),
+        without.energy()
+    );
+}
+
+#[test]
+fn a_cantilever_with_bending_sags_less() {
+    let sag = |bending: f64| {
+        let mesh = Mesh::grid(12, 4, 1.0, 0.3).unwrap();
+        // Two columns clamped: one alone is a hinge that no bending stencil spans.
+        let left: Vec<VertexId> = (0..mesh.vertex_count())
+            .filter(|&v| mesh.positions()[v].x < 0.1)
+            .map(|v| VertexId(v as u32))
+            .collect();
+        let mut m = material();
+        m.bending = bending;
+        m.damping.mass = 5.0;
+        let mut sim = Simulation::new(mesh, m, SimConfig::default()).unwrap();
+        sim.set_pinned(&left, true).unwrap();
+        for _ in 0..200 {
+            sim.step(1.0 / 60.0).unwrap();
+        }
+        -sim.positions()
+            .iter()
+            .map(|p| p.z)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (free, stiff) = (sag(0.0), sag(0.5));
+    assert!(stiff < 0.3 * free, "bending {stiff} vs membrane {free}");
+}

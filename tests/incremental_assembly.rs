@@ -50,7 +50,11 @@ fn max_difference(a: &SymmetricCsc, b: &SymmetricCsc) -> (f64, f64) {
 }
 
 fn check(mesh: &mut Mesh, paths: &[CutPath]) -> Result<(), TestCaseError> {
-    let material = Material::default();
+    // With bending, so the stencils' incremental upkeep is checked too.
+    let material = Material {
+        bending: 1e-3,
+        ..Material::default()
+    };
     let x: Vec<Point3<f64>> = mesh.positions().iter().map(deformed).collect();
     let mut incremental = Assembly::new(mesh, &material, &x).unwrap();
     for path in paths {

@@ -3,9 +3,12 @@
 //! changes values, not the pattern) and updated incrementally by a cut's
 //! [`MeshDelta`](crate::MeshDelta) (thesis 3.20: `K' = K0 - Σ old + Σ G_i K_i G_iᵀ`).
 
+use std::collections::BTreeMap;
+
 use nalgebra::{Matrix3, Matrix3x2, Point3, Vector3};
 
 use super::Material;
+use super::bending::{STENCIL_PAIRS, Stencil, stencil};
 use super::blocks::SymmetricBlocks;
 use super::element::{CORNER_PAIRS as PAIRS, Evaluated, RestElement};
 use crate::cut::MeshDelta;
@@ -61,6 +64,10 @@ pub struct Assembly {
     forces: Vec<Vector3<f64>>,
     energy: f64,
     pattern_version: u64,
+    /// Bending stencils keyed by their triangle pair (sorted), with their block slots;
+    /// empty unless the material bends. A B-tree so that summation order is the same
+    /// however the map was built (snapshots step bit for bit).
+    bending: BTreeMap<(u32, u32), (Stencil, [u32; 10])>,
 }
 
 impl Assembly {
@@ -77,11 +84,16 @@ impl Assembly {
             forces: vec![Vector3::zeros(); mesh.vertex_count()],
             energy: 0.0,
             pattern_version: 0,
+            bending: BTreeMap::new(),
         };
         for t in 0..mesh.triangle_count() {
             let slot = a.make_element(mesh, TriangleId(t as u32), x);
             a.elements.push(slot);
         }
+        let all: Vec<TriangleId> = (0..mesh.triangle_count())
+            .map(TriangleId::from_index)
+            .collect();
+        a.add_stencils_around(mesh, &all);
         a.refresh(x);
         Ok(a)
     }
@@ -114,6 +126,65 @@ impl Assembly {
                 .add(slots[k], vertices[i], vertices[j], &e.added[k]);
         }
         e
+    }
+
+    /// Bending stencils for the interior edges of `triangles` not yet present.
+    fn add_stencils_around(&mut self, mesh: &Mesh, triangles: &[TriangleId]) {
+        let k = self.material.bending;
+        if k <= 0.0 {
+            return;
+        }
+        for &t in triangles {
+            for n in (0..3).filter_map(|i| mesh.neighbour(t, i)) {
+                let key = (t.0.min(n.0), t.0.max(n.0));
+                if self.bending.contains_key(&key) {
+                    continue;
+                }
+                if let Some(st) = stencil(mesh, TriangleId(key.0), TriangleId(key.1), k) {
+                    let v = st.vertices;
+                    let slots = STENCIL_PAIRS.map(|(i, j)| self.stiffness.acquire(v[i], v[j]));
+                    for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
+                        self.stiffness.add(
+                            slots[m],
+                            v[i],
+                            v[j],
+                            &(Matrix3::identity() * st.hessian[m]),
+                        );
+                    }
+                    self.bending.insert(key, (st, slots));
+                }
+            }
+        }
+    }
+
+    /// Take out the stencils that use any of `triangles` (as they were).
+    fn remove_stencils_of(&mut self, triangles: &[TriangleId]) {
+        if self.bending.is_empty() {
+            return;
+        }
+        let gone: Vec<(u32, u32)> = self
+            .bending
+            .keys()
+            .copied()
+            .filter(|(a, b)| {
+                triangles.binary_search(&TriangleId(*a)).is_ok()
+                    || triangles.binary_search(&TriangleId(*b)).is_ok()
+            })
+            .collect();
+        for key in gone {
+            if let Some((st, slots)) = self.bending.remove(&key) {
+                let v = st.vertices;
+                for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
+                    self.stiffness.subtract(
+                        slots[m],
+                        v[i],
+                        v[j],
+                        &(Matrix3::identity() * st.hessian[m]),
+                    );
+                    self.stiffness.release(slots[m]);
+                }
+            }
+        }
     }
 
     fn remove_element(&mut self, e: &ElementSlot) {
@@ -152,6 +223,23 @@ impl Assembly {
             }
             e.added = blocks;
         }
+        for (st, slots) in self.bending.values() {
+            let v = st.vertices;
+            for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
+                let q = st.hessian[m];
+                self.stiffness
+                    .add(slots[m], v[i], v[j], &(Matrix3::identity() * q));
+                let (xi, xj) = (x[v[i] as usize].coords, x[v[j] as usize].coords);
+                // f = -Q x; each off-diagonal entry stands for (i, j) and (j, i).
+                self.forces[v[i] as usize] -= xj * q;
+                if i != j {
+                    self.forces[v[j] as usize] -= xi * q;
+                    self.energy += q * xi.dot(&xj);
+                } else {
+                    self.energy += 0.5 * q * xi.dot(&xi);
+                }
+            }
+        }
     }
 
     /// Take a cut's changes in: remove the contributions of rewritten triangle slots, add
@@ -188,6 +276,7 @@ impl Assembly {
         changed.dedup();
         self.mass.resize(mesh.vertex_count(), 0.0);
         self.forces.resize(mesh.vertex_count(), Vector3::zeros());
+        self.remove_stencils_of(&changed);
         for &t in &changed {
             if t.index() < self.elements.len() {
                 let old = self.elements[t.index()].clone();
@@ -205,6 +294,7 @@ impl Assembly {
                 self.elements.push(fresh);
             }
         }
+        self.add_stencils_around(mesh, &changed);
         self.pattern_version += 1;
         Ok(())
     }
@@ -220,7 +310,35 @@ impl Assembly {
                 let q = e.rest.rotation(&current, &e.rotation);
                 e.rest.evaluate(&current, q).energy
             })
+            .sum::<f64>()
+            + self.bending_energy_at(x)
+    }
+
+    fn bending_energy_at(&self, x: &[Point3<f64>]) -> f64 {
+        let at = |v: u32| {
+            x.get(v as usize)
+                .copied()
+                .unwrap_or(Point3::origin())
+                .coords
+        };
+        self.bending
+            .values()
+            .map(|(st, _)| {
+                STENCIL_PAIRS
+                    .iter()
+                    .zip(&st.hessian)
+                    .map(|(&(i, j), &q)| {
+                        let d = q * at(st.vertices[i]).dot(&at(st.vertices[j]));
+                        if i == j { 0.5 * d } else { d }
+                    })
+                    .sum::<f64>()
+            })
             .sum()
+    }
+
+    /// Bending stencils in the assembly (0 unless the material bends).
+    pub fn bending_stencils(&self) -> usize {
+        self.bending.len()
     }
 
     /// The whole stiffness matrix over every DOF, vertex-major (x, y, z of vertex 0, ...).

@@ -104,6 +104,59 @@ impl Material {
         self.validate().map(|()| self)
     }
 
+    /// Office paper (80 g/m², 0.1 mm): E = 4 GPa, nu = 0.3, 800 kg/m³, bending stiffness
+    /// from the plate formula `E t³ / 12 (1 - nu²)`. Copy paper's in-plane modulus lies
+    /// between about 2 and 7 GPa depending on fibre direction (K. Niskanen (ed.), *Paper
+    /// Physics*, 2nd ed., 2008); 4 GPa is a direction-averaged middle. Stiff: at 60 Hz it
+    /// needs the implicit step, which is what this crate does.
+    pub fn paper() -> Material {
+        let (young, poisson, thickness) = (4.0e9, 0.3, 1.0e-4);
+        Material {
+            young,
+            poisson,
+            density: 800.0,
+            thickness,
+            bending: young * thickness.powi(3) / (12.0 * (1.0 - poisson * poisson)),
+            damping: Damping {
+                mass: 0.1,
+                stiffness: 1e-4,
+            },
+        }
+    }
+
+    /// A skin-like soft membrane for surgical scenes: E = 0.5 MPa, nu = 0.45 (nearly
+    /// incompressible; an isotropic membrane needs nu < 0.5), 1100 kg/m³, 2 mm. Measured
+    /// skin moduli span roughly 0.1 to 10 MPa with site, age and method; this is a
+    /// mid-range value to start from, not a measurement.
+    pub fn skin() -> Material {
+        Material {
+            young: 5.0e5,
+            poisson: 0.45,
+            density: 1100.0,
+            thickness: 2.0e-3,
+            bending: 0.0,
+            damping: Damping {
+                mass: 1.0,
+                stiffness: 1e-3,
+            },
+        }
+    }
+
+    /// The thesis's "wool" (Table 4.1) made consistent: its E = 3.1 GPa and density
+    /// 1.3 g/cm³ are kept; its nu = 0.63 (impossible for an isotropic solid) and its shear
+    /// modulus 0.51 GPa (which with that E implies nu = 2.04) are not, and nu = 0.3 is
+    /// used instead. Thickness 1 mm (the table gives none).
+    pub fn thesis_wool() -> Material {
+        Material {
+            young: 3.1e9,
+            poisson: 0.3,
+            density: 1300.0,
+            thickness: 1.0e-3,
+            bending: 0.0,
+            damping: Damping::default(),
+        }
+    }
+
     /// Shear modulus G = E / (2 (1 + nu)).
     pub fn shear_modulus(&self) -> f64 {
         self.young / (2.0 * (1.0 + self.poisson))
@@ -127,6 +180,15 @@ mod tests {
             matches!(&err, Error::InvalidField { field, .. } if field == "poisson"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn presets_are_valid() {
+        for m in [Material::paper(), Material::skin(), Material::thesis_wool()] {
+            m.validate().unwrap();
+        }
+        let paper = Material::paper();
+        assert!((paper.bending - 4e9 * 1e-12 / (12.0 * 0.91)).abs() < 1e-12);
     }
 
     #[test]

@@ -6,12 +6,14 @@
 //! solvers or of the simulation loop.
 
 mod assembly;
+mod bending;
 mod blocks;
 mod element;
 mod material;
 mod system;
 
 pub use assembly::Assembly;
+pub use bending::{STENCIL_PAIRS, Stencil, stencil};
 pub use blocks::SymmetricBlocks;
 pub use element::{CORNER_PAIRS, Evaluated, RestElement, RestStiffness, plane_stress, rest_frame};
 pub use material::{Damping, Material};
