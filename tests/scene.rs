@@ -83,9 +83,9 @@ fn bad_fields_are_named() {
     assert_eq!(field_of(&format!(r#"{{{GRID}, "dt": 0}}"#)), "dt");
     assert_eq!(
         field_of(&format!(
-            r#"{{{GRID}, "solver": {{"normalisation": {{"kind": "newton_schulz"}}}}}}"#
+            r#"{{{GRID}, "solver": {{"normalisation": {{"kind": "newton_schulz", "p": 0.3}}}}}}"#
         )),
-        "solver.normalisation.kind"
+        "solver.normalisation.p"
     );
     assert_eq!(
         field_of(&format!(

@@ -18,6 +18,5 @@ pub use report::{
 };
 pub use run::RunOutput;
 pub use schema::{
-    CutSpec, DumpSpec, MeshSpec, NormalisationKind, NormalisationSpec, PinSpec, RefineSpec, Scene,
-    SegmentSpec, Side, SolverSpec, Space,
+    CutSpec, DumpSpec, MeshSpec, PinSpec, RefineSpec, Scene, SegmentSpec, Side, SolverSpec, Space,
 };

@@ -10,6 +10,7 @@ use super::schema::{MeshSpec, PinSpec, Scene, Side};
 use crate::cut::CutOptions;
 use crate::mesh::{Mesh, VertexId};
 use crate::sim::{SimConfig, Simulation};
+use crate::solve::{CONDITION_ESTIMATE_LIMIT, estimate_condition};
 use crate::{Error, Result};
 
 /// Everything a run produces, held in memory until [`RunOutput::write_to`].
@@ -95,8 +96,9 @@ impl Scene {
                 cut_entries[i].next_step_ms = Some(r.time_ms);
             }
         }
-        let condition_final = self.condition_number(&mut sim)?;
+        // The last solve's error first: the condition estimate rebuilds the system.
         let relative_error = sim.last_solve_relative_error()?;
+        let condition_final = self.condition_number(&mut sim)?;
         let energy = sim.energy();
         let mut report = Report::of_mesh(sim.mesh(), pinned.len());
         report.cuts = cut_entries;
@@ -162,9 +164,19 @@ impl Scene {
         })
     }
 
-    /// The system matrix's condition number (`None` until the estimator lands).
-    fn condition_number(&self, _sim: &mut Simulation) -> Result<Option<f64>> {
-        Ok(None)
+    /// The condition number of the system a step would solve now, estimated by Lanczos
+    /// (300 steps at most); `None` above the estimator's size limit or for an empty
+    /// system (every vertex pinned).
+    fn condition_number(&self, sim: &mut Simulation) -> Result<Option<f64>> {
+        let a = sim.linear_system(self.dt)?;
+        if a.n == 0 || a.n > CONDITION_ESTIMATE_LIMIT {
+            return Ok(None);
+        }
+        Ok(Some(
+            estimate_condition(a, 300)
+                .map_err(|e| e.within("condition_number"))?
+                .condition_number,
+        ))
     }
 
     fn build_mesh(&self, base: &Path) -> Result<Mesh> {

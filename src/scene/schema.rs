@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::fem::Material;
-use crate::solve::{SolverKind, SolverSettings};
+use crate::solve::{NormalisationSettings, SolverKind, SolverSettings};
 use crate::{Error, Result};
 
 /// A whole scene file.
@@ -169,48 +169,6 @@ pub struct CutSpec {
     pub clicks: Option<Vec<[f64; 2]>>,
 }
 
-/// Matrix normalisation kinds (METHOD.md §5).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum NormalisationKind {
-    /// No normalisation.
-    #[default]
-    None,
-    /// Exact p-th power by eigendecomposition.
-    ExactPower,
-    /// The thesis's literal LDLᵀ-diagonal rebuild.
-    LdltDiagonal,
-    /// Coupled Newton–Schulz square root.
-    NewtonSchulz,
-    /// Matrix logarithm of the diagonal.
-    Log,
-}
-
-/// Matrix normalisation settings.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct NormalisationSpec {
-    /// Which normalisation.
-    pub kind: NormalisationKind,
-    /// The power p (default 1/2).
-    pub p: f64,
-    /// Regularisation added to the diagonal (default 1e-6).
-    pub epsilon: f64,
-    /// Newton–Schulz iterations (default 30).
-    pub iterations: usize,
-}
-
-impl Default for NormalisationSpec {
-    fn default() -> Self {
-        NormalisationSpec {
-            kind: NormalisationKind::None,
-            p: 0.5,
-            epsilon: 1e-6,
-            iterations: 30,
-        }
-    }
-}
-
 /// Linear solver settings.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -221,8 +179,9 @@ pub struct SolverSpec {
     pub tolerance: f64,
     /// Iteration cap of iterative solvers (default 2000).
     pub max_iterations: usize,
-    /// Optional matrix normalisation.
-    pub normalisation: NormalisationSpec,
+    /// Optional matrix normalisation (METHOD.md §5; `covariance`, `preserve_solution` and
+    /// `force` extend the contract).
+    pub normalisation: NormalisationSettings,
 }
 
 impl SolverSpec {
@@ -232,6 +191,7 @@ impl SolverSpec {
             kind: self.kind,
             tolerance: self.tolerance,
             max_iterations: self.max_iterations,
+            normalisation: self.normalisation,
         }
     }
 }
@@ -242,7 +202,7 @@ impl Default for SolverSpec {
             kind: SolverKind::Direct,
             tolerance: 1e-8,
             max_iterations: 2000,
-            normalisation: NormalisationSpec::default(),
+            normalisation: NormalisationSettings::default(),
         }
     }
 }
@@ -341,46 +301,11 @@ impl Scene {
                 ));
             }
         }
-        if self.solver.normalisation.kind != NormalisationKind::None {
-            return Err(Error::NotSupported {
-                field: "solver.normalisation.kind".into(),
-                reason: "matrix normalisation lands with the solvers issue; use \"none\"".into(),
-            });
-        }
         Ok(())
     }
 
     fn validate_solver(&self) -> Result<()> {
-        let s = &self.solver;
-        if !(s.tolerance.is_finite() && s.tolerance > 0.0) {
-            return Err(Error::field(
-                "tolerance",
-                format!("must be positive and finite, got {}", s.tolerance),
-            ));
-        }
-        if s.max_iterations == 0 {
-            return Err(Error::field("max_iterations", "must be at least 1"));
-        }
-        let n = &s.normalisation;
-        if !(n.p.is_finite() && n.p > 0.0) {
-            return Err(Error::field(
-                "normalisation.p",
-                format!("must be positive and finite, got {}", n.p),
-            ));
-        }
-        if !(n.epsilon.is_finite() && n.epsilon >= 0.0) {
-            return Err(Error::field(
-                "normalisation.epsilon",
-                format!("must be non-negative and finite, got {}", n.epsilon),
-            ));
-        }
-        if n.iterations == 0 {
-            return Err(Error::field(
-                "normalisation.iterations",
-                "must be at least 1",
-            ));
-        }
-        Ok(())
+        self.solver.settings().validate()
     }
 
     fn validate_refine(&self) -> Result<()> {

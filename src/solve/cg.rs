@@ -1,24 +1,69 @@
-//! Conjugate Gradient, plain or with the Jacobi (diagonal) preconditioner.
+//! Conjugate Gradient, plain, with the Jacobi (diagonal) preconditioner, or with the
+//! symmetric Gauss–Seidel preconditioner (the thesis's "pre-conditioned Gauss–Seidel",
+//! §5.6, read as SGS-preconditioned CG: `M = (D + L) D⁻¹ (D + U)`, symmetric positive
+//! definite when A is, so CG stays CG).
 
 use super::{LinearSolver, SolveStats, SymmetricCsc, check_sizes, dot, norm};
 use crate::Result;
+
+/// CG's preconditioner.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Preconditioner {
+    /// None.
+    Identity,
+    /// The diagonal.
+    Jacobi,
+    /// One symmetric Gauss–Seidel sweep.
+    SymmetricGaussSeidel,
+}
 
 /// (Preconditioned) Conjugate Gradient with a relative-residual stop.
 #[derive(Clone, Debug)]
 pub struct ConjugateGradient {
     tolerance: f64,
     max_iterations: usize,
-    jacobi: bool,
+    preconditioner: Preconditioner,
 }
 
 impl ConjugateGradient {
-    /// CG stopping at `|r| <= tolerance |b|` or after `max_iterations`; `jacobi` turns on
-    /// the diagonal preconditioner.
-    pub fn new(tolerance: f64, max_iterations: usize, jacobi: bool) -> Self {
+    /// CG stopping at `|r| <= tolerance |b|` or after `max_iterations`.
+    pub fn new(tolerance: f64, max_iterations: usize, preconditioner: Preconditioner) -> Self {
         ConjugateGradient {
             tolerance,
             max_iterations,
-            jacobi,
+            preconditioner,
+        }
+    }
+}
+
+/// `z = M⁻¹ r` for the symmetric Gauss–Seidel preconditioner: `(D + L) y = r`, then
+/// `(D + U) z = D y` (column i is row i: both triangles are stored).
+fn sgs_apply(a: &SymmetricCsc, diagonal: &[f64], r: &[f64], z: &mut [f64]) {
+    let n = a.n;
+    for i in 0..n {
+        let mut v = r[i];
+        for k in a.col_ptr[i]..a.col_ptr[i + 1] {
+            let j = a.rows[k];
+            if j < i {
+                v -= a.values[k] * z[j];
+            }
+        }
+        z[i] = if diagonal[i] != 0.0 {
+            v / diagonal[i]
+        } else {
+            v
+        };
+    }
+    for i in (0..n).rev() {
+        let mut v = 0.0;
+        for k in a.col_ptr[i]..a.col_ptr[i + 1] {
+            let j = a.rows[k];
+            if j > i {
+                v += a.values[k] * z[j];
+            }
+        }
+        if diagonal[i] != 0.0 {
+            z[i] -= v / diagonal[i];
         }
     }
 }
@@ -36,13 +81,21 @@ impl LinearSolver for ConjugateGradient {
                 converged: true,
             });
         }
-        let inverse_diagonal: Vec<f64> = if self.jacobi {
-            a.diagonal()
+        let diagonal = a.diagonal();
+        let inverse_diagonal: Vec<f64> = match self.preconditioner {
+            Preconditioner::Jacobi => diagonal
                 .iter()
                 .map(|&d| if d > 0.0 { 1.0 / d } else { 1.0 })
-                .collect()
-        } else {
-            vec![1.0; n]
+                .collect(),
+            _ => vec![1.0; n],
+        };
+        let precondition = |r: &[f64], z: &mut [f64]| match self.preconditioner {
+            Preconditioner::SymmetricGaussSeidel => sgs_apply(a, &diagonal, r, z),
+            _ => {
+                for i in 0..n {
+                    z[i] = r[i] * inverse_diagonal[i];
+                }
+            }
         };
         if x.iter().any(|v| !v.is_finite()) {
             x.fill(0.0);
@@ -71,9 +124,7 @@ impl LinearSolver for ConjugateGradient {
                 x[i] += alpha * p[i];
                 r[i] -= alpha * ap[i];
             }
-            for i in 0..n {
-                z[i] = r[i] * inverse_diagonal[i];
-            }
+            precondition(&r, &mut z);
             let rz_next = dot(&r, &z);
             let beta = rz_next / rz;
             rz = rz_next;
@@ -91,6 +142,10 @@ impl LinearSolver for ConjugateGradient {
     }
 
     fn name(&self) -> &'static str {
-        if self.jacobi { "pcg" } else { "cg" }
+        match self.preconditioner {
+            Preconditioner::Identity => "cg",
+            Preconditioner::Jacobi => "pcg",
+            Preconditioner::SymmetricGaussSeidel => "gauss_seidel_pcg",
+        }
     }
 }

@@ -4,14 +4,21 @@
 //! trait. Every solve reports its iterations, residual and whether it converged.
 
 mod cg;
+mod condition;
 mod direct;
 mod gauss_seidel;
 mod matrix;
+mod normalise;
 
-pub use cg::ConjugateGradient;
+pub use cg::{ConjugateGradient, Preconditioner};
+pub use condition::{CONDITION_ESTIMATE_LIMIT, ConditionEstimate, estimate_condition};
 pub use direct::DirectCholesky;
 pub use gauss_seidel::SymmetricGaussSeidel;
 pub use matrix::SymmetricCsc;
+pub use normalise::{
+    DENSE_LIMIT, NormalisationKind, NormalisationSettings, covariance, from_dense, ldlt,
+    newton_schulz_sqrt, normalise, to_dense,
+};
 
 use serde::{Deserialize, Serialize};
 
@@ -50,6 +57,9 @@ pub enum SolverKind {
     Pcg,
     /// Symmetric Gauss–Seidel sweeps.
     GaussSeidel,
+    /// CG preconditioned by a symmetric Gauss–Seidel sweep (the thesis's "pre-conditioned
+    /// Gauss–Seidel", §5.6; an extension of the scene contract).
+    GaussSeidelPcg,
     /// Sparse Cholesky (faer), symbolic analysis kept while the pattern is fixed.
     Direct,
 }
@@ -64,6 +74,8 @@ pub struct SolverSettings {
     pub tolerance: f64,
     /// Iteration cap (iterative solvers).
     pub max_iterations: usize,
+    /// Optional matrix normalisation (dense; small systems only).
+    pub normalisation: NormalisationSettings,
 }
 
 impl Default for SolverSettings {
@@ -72,6 +84,7 @@ impl Default for SolverSettings {
             kind: SolverKind::Direct,
             tolerance: 1e-8,
             max_iterations: 2000,
+            normalisation: NormalisationSettings::default(),
         }
     }
 }
@@ -88,29 +101,84 @@ impl SolverSettings {
         if self.max_iterations == 0 {
             return Err(Error::field("max_iterations", "must be at least 1"));
         }
-        Ok(())
+        self.normalisation
+            .validate()
+            .map_err(|e| e.within("normalisation"))
     }
 
     /// The solver these settings describe.
     pub fn build(&self) -> Result<Box<dyn LinearSolver>> {
         self.validate()?;
-        Ok(match self.kind {
+        let inner = self.build_plain();
+        Ok(if self.normalisation.kind == NormalisationKind::None {
+            inner
+        } else {
+            Box::new(NormalisedSolver {
+                settings: self.normalisation,
+                inner,
+                solves: 0,
+            })
+        })
+    }
+
+    fn build_plain(&self) -> Box<dyn LinearSolver> {
+        match self.kind {
             SolverKind::Cg => Box::new(ConjugateGradient::new(
                 self.tolerance,
                 self.max_iterations,
-                false,
+                Preconditioner::Identity,
             )),
             SolverKind::Pcg => Box::new(ConjugateGradient::new(
                 self.tolerance,
                 self.max_iterations,
-                true,
+                Preconditioner::Jacobi,
+            )),
+            SolverKind::GaussSeidelPcg => Box::new(ConjugateGradient::new(
+                self.tolerance,
+                self.max_iterations,
+                Preconditioner::SymmetricGaussSeidel,
             )),
             SolverKind::GaussSeidel => Box::new(SymmetricGaussSeidel::new(
                 self.tolerance,
                 self.max_iterations,
             )),
             SolverKind::Direct => Box::new(DirectCholesky::default()),
+        }
+    }
+}
+
+/// A solver that normalises the matrix first (dense) and solves the normalised system
+/// with the inner solver; with `preserve_solution`, twice, recovering `A⁻¹ b`.
+#[derive(Debug)]
+pub struct NormalisedSolver {
+    settings: NormalisationSettings,
+    inner: Box<dyn LinearSolver>,
+    solves: u64,
+}
+
+impl LinearSolver for NormalisedSolver {
+    fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
+        check_sizes(a, b, x)?;
+        let dense = normalise(a, &self.settings)?;
+        // Every normalised matrix gets a pattern of its own: a direct inner solver
+        // re-analyses it (its zeros need not match the last one's).
+        self.solves += 1;
+        let normalised = from_dense(&dense, u64::MAX - self.solves);
+        let first = self.inner.solve(&normalised, b, x)?;
+        if !self.settings.preserve_solution {
+            return Ok(first);
+        }
+        let y = x.to_vec();
+        let second = self.inner.solve(&normalised, &y, x)?;
+        Ok(SolveStats {
+            iterations: first.iterations + second.iterations,
+            residual: relative_residual(a, b, x),
+            converged: first.converged && second.converged,
         })
+    }
+
+    fn name(&self) -> &'static str {
+        "normalised"
     }
 }
 

@@ -1,0 +1,259 @@
+//! Solvers, the condition estimate and matrix normalisation (issue #7).
+
+use incise::solve::{
+    ConjugateGradient, DirectCholesky, LinearSolver, NormalisationKind, NormalisationSettings,
+    Preconditioner, SymmetricCsc, SymmetricGaussSeidel, estimate_condition, from_dense,
+    newton_schulz_sqrt, normalise, to_dense,
+};
+use incise::{
+    CutPath, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
+};
+use nalgebra::{DMatrix, Point2, SymmetricEigen};
+
+/// The system a step solves, taken from a sheet that has been cut.
+fn cut_sheet_system(n: usize) -> SymmetricCsc {
+    let mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
+    sim.set_pinned(&top, true).unwrap();
+    for _ in 0..5 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let path = CutPath::cubic(
+        Point2::new(-0.1, 0.4),
+        Point2::new(0.3, 0.7),
+        Point2::new(0.6, 0.3),
+        Point2::new(0.8, 0.5),
+    )
+    .unwrap();
+    sim.cut(&path).unwrap();
+    sim.step(1.0 / 60.0).unwrap();
+    sim.linear_system(1.0 / 60.0).unwrap().clone()
+}
+
+fn rhs(n: usize) -> Vec<f64> {
+    (0..n).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect()
+}
+
+fn solvers(tolerance: f64) -> Vec<Box<dyn LinearSolver>> {
+    [
+        SolverKind::Cg,
+        SolverKind::Pcg,
+        SolverKind::GaussSeidel,
+        SolverKind::GaussSeidelPcg,
+        SolverKind::Direct,
+    ]
+    .into_iter()
+    .map(|kind| {
+        SolverSettings {
+            kind,
+            tolerance,
+            max_iterations: 20_000,
+            ..SolverSettings::default()
+        }
+        .build()
+        .unwrap()
+    })
+    .collect()
+}
+
+#[test]
+fn every_solver_reaches_its_tolerance_on_a_cut_sheet_s_system() {
+    let a = cut_sheet_system(12);
+    let b = rhs(a.n);
+    let mut exact = vec![0.0; a.n];
+    DirectCholesky::default().solve(&a, &b, &mut exact).unwrap();
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for mut solver in solvers(1e-10) {
+        let mut x = vec![0.0; a.n];
+        let stats = solver.solve(&a, &b, &mut x).unwrap();
+        assert!(stats.converged, "{}: {stats:?}", solver.name());
+        assert!(stats.residual <= 1e-10, "{}: {stats:?}", solver.name());
+        let error: Vec<f64> = x.iter().zip(&exact).map(|(x, y)| x - y).collect();
+        assert!(norm(&error) <= 1e-6 * norm(&exact), "{}", solver.name());
+    }
+}
+
+#[test]
+fn non_convergence_is_reported_on_indefinite_and_singular_systems() {
+    // Singular, b outside the range: no solver can reach the tolerance, so each must say
+    // it did not (or refuse the matrix).
+    let singular =
+        SymmetricCsc::from_triplets(2, &[(0, 0, 1.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 1.0)]);
+    // Indefinite (eigenvalues 3 and -1): a solver may fail or, if it claims convergence,
+    // its answer must truly have the residual it claims.
+    let indefinite =
+        SymmetricCsc::from_triplets(2, &[(0, 0, 1.0), (0, 1, 2.0), (1, 0, 2.0), (1, 1, 1.0)]);
+    for mut solver in solvers(1e-10) {
+        let mut x = vec![0.0; 2];
+        match solver.solve(&singular, &[1.0, -1.0], &mut x) {
+            Ok(stats) => assert!(
+                !stats.converged,
+                "{}: {stats:?} claims convergence",
+                solver.name()
+            ),
+            Err(e) => assert!(
+                e.to_string().contains("positive definite"),
+                "{}: {e}",
+                solver.name()
+            ),
+        }
+        let mut x = vec![0.0; 2];
+        let b = [1.0, 0.0];
+        match solver.solve(&indefinite, &b, &mut x) {
+            Ok(stats) if stats.converged => {
+                let r = incise::solve::relative_residual(&indefinite, &b, &x);
+                assert!(
+                    r <= 1e-10,
+                    "{}: claims convergence at residual {r}",
+                    solver.name()
+                );
+            }
+            Ok(_) => {}
+            Err(e) => assert!(
+                e.to_string().contains("positive definite"),
+                "{}: {e}",
+                solver.name()
+            ),
+        }
+    }
+    // CG meets the negative curvature of this indefinite system and stops, unconverged.
+    let mut x = vec![0.0; 2];
+    let stats = ConjugateGradient::new(1e-10, 100, Preconditioner::Identity)
+        .solve(&indefinite, &[1.0, 0.0], &mut x)
+        .unwrap();
+    assert!(!stats.converged);
+    // Gauss–Seidel diverges on it (spectral radius 4) and says so.
+    let mut x = vec![0.0; 2];
+    let stats = SymmetricGaussSeidel::new(1e-10, 100)
+        .solve(&indefinite, &[1.0, 0.0], &mut x)
+        .unwrap();
+    assert!(!stats.converged);
+}
+
+#[test]
+fn the_condition_estimate_matches_a_dense_eigensolve() {
+    let a = cut_sheet_system(6);
+    let eigen = SymmetricEigen::new(to_dense(&a));
+    let (lo, hi) = eigen
+        .eigenvalues
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+    let estimate = estimate_condition(&a, 500).unwrap();
+    let exact = hi / lo;
+    assert!(
+        (estimate.condition_number - exact).abs() <= 1e-3 * exact,
+        "{} vs {exact}",
+        estimate.condition_number
+    );
+}
+
+fn spd(n: usize) -> DMatrix<f64> {
+    let m = DMatrix::from_fn(n, n, |i, j| ((i * 31 + j * 17) % 11) as f64 / 11.0 - 0.5);
+    &m * m.transpose() + DMatrix::identity(n, n) * 0.5
+}
+
+#[test]
+fn newton_schulz_agrees_with_the_eigendecomposition_square_root() {
+    let a = spd(40);
+    let (ns, iterations) = newton_schulz_sqrt(&a, 50).unwrap();
+    let exact = normalise(
+        &from_dense(&a, 0),
+        &NormalisationSettings {
+            kind: NormalisationKind::ExactPower,
+            epsilon: 0.0,
+            ..NormalisationSettings::default()
+        },
+    )
+    .unwrap();
+    let diff = (&ns - &exact).amax() / exact.amax();
+    assert!(diff <= 1e-8, "{diff:e} after {iterations} iterations");
+    assert!((&exact * &exact - &a).amax() <= 1e-10 * a.amax());
+}
+
+#[test]
+fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
+    let a = from_dense(&spd(20), 0);
+    let settings = |kind| NormalisationSettings {
+        kind,
+        epsilon: 0.0,
+        ..NormalisationSettings::default()
+    };
+    let exact = normalise(&a, &settings(NormalisationKind::ExactPower)).unwrap();
+    let literal = normalise(&a, &settings(NormalisationKind::LdltDiagonal)).unwrap();
+    // The pivots of LDLᵀ are not eigenvalues: the rebuild differs from the power.
+    assert!((&exact - &literal).amax() > 1e-3 * exact.amax());
+    // On a diagonal matrix they agree.
+    let d = from_dense(
+        &DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![4.0, 9.0, 16.0])),
+        0,
+    );
+    let (e, l) = (
+        normalise(&d, &settings(NormalisationKind::ExactPower)).unwrap(),
+        normalise(&d, &settings(NormalisationKind::LdltDiagonal)).unwrap(),
+    );
+    assert!((&e - &l).amax() < 1e-12);
+    // The log: a finite matrix or a clear error, never a crash; solving with it likewise.
+    let system = cut_sheet_system(5);
+    match normalise(&system, &settings(NormalisationKind::Log)) {
+        Ok(m) => {
+            assert!(m.iter().all(|v| v.is_finite()));
+            let mut x = vec![0.0; system.n];
+            let b = rhs(system.n);
+            let r = DirectCholesky::default().solve(&from_dense(&m, 7), &b, &mut x);
+            assert!(r.is_err() || x.iter().all(|v| v.is_finite()));
+        }
+        Err(e) => assert!(!e.to_string().is_empty()),
+    }
+}
+
+#[test]
+fn the_solution_preserving_square_root_solve_recovers_the_physical_solution() {
+    let a = cut_sheet_system(5);
+    let b = rhs(a.n);
+    let mut exact = vec![0.0; a.n];
+    DirectCholesky::default().solve(&a, &b, &mut exact).unwrap();
+    let relative_error = |preserve: bool| {
+        let mut solver = SolverSettings {
+            kind: SolverKind::Direct,
+            normalisation: NormalisationSettings {
+                kind: NormalisationKind::ExactPower,
+                epsilon: 0.0,
+                preserve_solution: preserve,
+                ..NormalisationSettings::default()
+            },
+            ..SolverSettings::default()
+        }
+        .build()
+        .unwrap();
+        let mut x = vec![0.0; a.n];
+        solver.solve(&a, &b, &mut x).unwrap();
+        let num: f64 = x
+            .iter()
+            .zip(&exact)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt();
+        num / exact.iter().map(|y| y * y).sum::<f64>().sqrt()
+    };
+    assert!(relative_error(true) < 1e-8, "{}", relative_error(true));
+    assert!(
+        relative_error(false) > 1e-2,
+        "the normalised system has another solution"
+    );
+}
+
+#[test]
+fn dense_normalisation_refuses_large_systems_unless_forced() {
+    let big =
+        SymmetricCsc::from_triplets(3001, &(0..3001).map(|i| (i, i, 1.0)).collect::<Vec<_>>());
+    let err = normalise(
+        &big,
+        &NormalisationSettings {
+            kind: NormalisationKind::ExactPower,
+            ..NormalisationSettings::default()
+        },
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("force"), "{err}");
+}
