@@ -35,6 +35,8 @@ fn the_cut() -> CutPath {
 
 fn steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
+    // Unpreconditioned CG on the 100 x 100 sheet takes seconds a step: ten samples.
+    group.sample_size(10);
     for n in [50usize, 100] {
         for (name, kind) in [
             ("direct", SolverKind::Direct),

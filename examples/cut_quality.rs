@@ -27,7 +27,10 @@ fn main() -> Result<(), incise::Error> {
     let configurations = [
         (0.0, None, "off"),
         (0.0, Some(refined), "on"),
+        (0.1, None, "off"),
+        (0.2, None, "off"),
         (0.3, None, "off"),
+        (0.4, None, "off"),
         (0.3, Some(refined), "on"),
         (
             0.3,

@@ -3,10 +3,37 @@
 //! Real-time cutting of deformable triangle-surface models — cloth, skin, paper and
 //! kirigami sheets — simulated with the finite element method.
 //!
-//! This version provides the [`Mesh`] (vertex, edge and triangle tables, validation,
-//! generators, adjacency, edits, quality, conformity check, OBJ I/O), cut paths
-//! ([`curve`]), the conditional Delaunay triangulation ([`delaunay`]), the cut itself
-//! ([`Mesh::cut`]), the validated [`Material`] and the [`scene`] runner's library side.
+//! Everything sits behind one [`Simulation`]: a sheet hangs, is cut, and keeps moving.
+//!
+//! ```
+//! use incise::{CutPath, Material, Mesh, SimConfig, Simulation, VertexId};
+//! use nalgebra::Point2;
+//!
+//! let sheet = Mesh::grid(50, 50, 1.0, 1.0)?; // the thesis's 2,500-vertex sheet
+//! let mut sim = Simulation::new(sheet, Material::default(), SimConfig::default())?;
+//! let top: Vec<VertexId> = (2450..2500).map(VertexId).collect();
+//! sim.set_pinned(&top, true)?; // hang it by its top edge
+//! let cut = CutPath::cubic(
+//!     Point2::new(-0.1, 0.4),
+//!     Point2::new(0.3, 0.7),
+//!     Point2::new(0.6, 0.3),
+//!     Point2::new(1.1, 0.5),
+//! )?;
+//! let report = sim.cut(&cut)?; // in the sheet's own (material) coordinates
+//! assert_eq!(report.pieces, 2);
+//! for _ in 0..10 {
+//!     sim.step(1.0 / 60.0)?; // the cut-off piece starts to fall
+//! }
+//! let buffers = sim.render_buffers(); // f32 positions and normals, u32 indices
+//! assert_eq!(buffers.indices.len(), 3 * sim.mesh().triangle_count());
+//! # Ok::<(), incise::Error>(())
+//! ```
+//!
+//! The pieces: the [`Mesh`] (vertex, edge and triangle tables, validation, generators,
+//! adjacency, edits, quality, conformity check, OBJ I/O, serde), cut paths ([`curve`]),
+//! the conditional Delaunay triangulation ([`delaunay`]), the cut ([`Mesh::cut`]), the
+//! bisection optimisation ([`refine`]), the finite elements ([`fem`]), the solvers
+//! ([`solve`]), the simulation ([`sim`]) and the [`scene`] runner's library side.
 //!
 //! ```
 //! use incise::Mesh;

@@ -108,13 +108,14 @@ fn a_screen_cut_on_a_flat_sheet_follows_the_pixels() {
             .fold(f64::INFINITY, f64::min)
     };
     let mesh = sim.mesh();
+    let mean_edge = Mesh::grid(21, 21, 1.0, 1.0).unwrap().mean_edge_length();
     for e in mesh.edges().iter().filter(|e| e.kind() == EdgeKind::Crack) {
         for v in e.vertices {
             let p = mesh.position(v).unwrap();
-            // The layer polyline's corners are on the path; where its chords cross an edge
-            // they are within the sampling's chordal error of it (4e-6 measured here, on
-            // triangles 0.05 wide).
-            assert!(distance(p.xy()) < 1e-5, "{p}: {}", distance(p.xy()));
+            // The layer polyline keeps the stroke's samples within 1% of an edge (its
+            // corners are on the stroke; chords between them stay that close).
+            let allowed = 0.01 * mean_edge + 1e-9;
+            assert!(distance(p.xy()) <= allowed, "{p}: {}", distance(p.xy()));
         }
     }
 }

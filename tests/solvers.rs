@@ -257,3 +257,31 @@ fn dense_normalisation_refuses_large_systems_unless_forced() {
     .unwrap_err();
     assert!(err.to_string().contains("force"), "{err}");
 }
+
+#[test]
+fn the_gauss_seidel_preconditioner_beats_jacobi_on_a_laplacian() {
+    let n = 400;
+    let mut t = Vec::new();
+    for i in 0..n {
+        t.push((i, i, 2.001));
+        if i + 1 < n {
+            t.push((i, i + 1, -1.0));
+            t.push((i + 1, i, -1.0));
+        }
+    }
+    let a = SymmetricCsc::from_triplets(n, &t);
+    let b: Vec<f64> = (0..n).map(|i| (i % 7) as f64).collect();
+    let iterations = |p| {
+        let mut x = vec![0.0; n];
+        let s = ConjugateGradient::new(1e-10, 10_000, p)
+            .solve(&a, &b, &mut x)
+            .unwrap();
+        assert!(s.converged);
+        s.iterations
+    };
+    let (jacobi, sgs) = (
+        iterations(Preconditioner::Jacobi),
+        iterations(Preconditioner::SymmetricGaussSeidel),
+    );
+    assert!(sgs * 2 < jacobi, "SGS-PCG {sgs} vs Jacobi {jacobi}");
+}

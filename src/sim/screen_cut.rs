@@ -296,9 +296,53 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
         open = alive;
     }
     done.extend(open.into_iter().map(|l| l.points));
+    // The samples are dense for accuracy; a polyline corner is a cut vertex, so keep only
+    // the corners needed to stay within 1% of an edge of the samples
+    // (Douglas–Peucker), far inside the cut's chordal tolerance (5% of an edge).
+    let keep = 0.01 * projection.mesh.mean_edge_length();
     done.into_iter()
+        .map(|p| simplify(&p, keep))
         .filter(|p| p.len() >= 2)
         .filter_map(|p| CutPath::polyline(&p).ok())
+        .collect()
+}
+
+/// Douglas–Peucker: the fewest of `points` (first and last kept) such that every point
+/// dropped lies within `tolerance` of the polyline kept.
+fn simplify(points: &[Point2<f64>], tolerance: f64) -> Vec<Point2<f64>> {
+    if points.len() <= 2 || !(tolerance > 0.0) {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut stack = vec![(0, points.len() - 1)];
+    while let Some((a, b)) = stack.pop() {
+        let (pa, pb) = (points[a], points[b]);
+        let d = pb - pa;
+        let len2 = d.norm_squared();
+        let mut worst = (0.0, a);
+        for (i, q) in points.iter().enumerate().take(b).skip(a + 1) {
+            let t = if len2 > 0.0 {
+                ((q - pa).dot(&d) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let dist = (pa + d * t - q).norm();
+            if dist > worst.0 {
+                worst = (dist, i);
+            }
+        }
+        if worst.0 > tolerance {
+            keep[worst.1] = true;
+            stack.push((a, worst.1));
+            stack.push((worst.1, b));
+        }
+    }
+    points
+        .iter()
+        .zip(keep)
+        .filter_map(|(p, k)| k.then_some(*p))
         .collect()
 }
 

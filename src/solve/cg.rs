@@ -103,11 +103,8 @@ impl LinearSolver for ConjugateGradient {
         let mut ap = vec![0.0; n];
         a.multiply(x, &mut ap);
         let mut r: Vec<f64> = b.iter().zip(&ap).map(|(b, ax)| b - ax).collect();
-        let mut z: Vec<f64> = r
-            .iter()
-            .zip(&inverse_diagonal)
-            .map(|(r, d)| r * d)
-            .collect();
+        let mut z = vec![0.0; n];
+        precondition(&r, &mut z);
         let mut p = z.clone();
         let mut rz = dot(&r, &z);
         let mut residual = norm(&r) / nb;

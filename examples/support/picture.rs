@@ -1,0 +1,187 @@
+//! Pictures without a GPU (tiny-skia): the rest mesh with its crack edges highlighted, and
+//! the deformed sheet through a camera, flat-shaded, with a texture-coordinate
+//! checkerboard that shows the UVs surviving the cuts.
+
+use incise::{EdgeKind, Mesh};
+use nalgebra::{Matrix4, Point3, Vector3, Vector4};
+use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
+
+/// The rest mesh in material (x, y), edges grey, crack edges red, `size` pixels wide.
+pub fn rest_mesh(mesh: &Mesh, path: &std::path::Path, size: u32) -> Result<(), String> {
+    let (lo, hi) = mesh
+        .positions()
+        .iter()
+        .fold(([f64::MAX; 2], [f64::MIN; 2]), |(lo, hi), p| {
+            (
+                [lo[0].min(p.x), lo[1].min(p.y)],
+                [hi[0].max(p.x), hi[1].max(p.y)],
+            )
+        });
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-12);
+    let margin = 20.0;
+    let scale = (size as f64 - 2.0 * margin) / extent;
+    let height = ((hi[1] - lo[1]) * scale + 2.0 * margin) as u32;
+    let mut pixmap = Pixmap::new(size, height.max(1)).ok_or("pixmap")?;
+    pixmap.fill(Color::WHITE);
+    let at = |p: &Point3<f64>| {
+        (
+            (margin + (p.x - lo[0]) * scale) as f32,
+            (height as f64 - margin - (p.y - lo[1]) * scale) as f32,
+        )
+    };
+    let mut fill = Paint::default();
+    fill.set_color_rgba8(235, 240, 250, 255);
+    for t in mesh.triangles() {
+        let mut pb = PathBuilder::new();
+        let c = t.vertices.map(|v| at(&mesh.positions()[v.index()]));
+        pb.move_to(c[0].0, c[0].1);
+        pb.line_to(c[1].0, c[1].1);
+        pb.line_to(c[2].0, c[2].1);
+        pb.close();
+        if let Some(p) = pb.finish() {
+            pixmap.fill_path(&p, &fill, FillRule::Winding, Transform::identity(), None);
+        }
+    }
+    let mut grey = Paint::default();
+    grey.set_color_rgba8(150, 160, 175, 255);
+    grey.anti_alias = true;
+    let mut red = Paint::default();
+    red.set_color_rgba8(220, 30, 30, 255);
+    red.anti_alias = true;
+    for pass in [false, true] {
+        let mut pb = PathBuilder::new();
+        for e in mesh
+            .edges()
+            .iter()
+            .filter(|e| (e.kind() == EdgeKind::Crack) == pass)
+        {
+            let (a, b) = (
+                at(&mesh.positions()[e.vertices[0].index()]),
+                at(&mesh.positions()[e.vertices[1].index()]),
+            );
+            pb.move_to(a.0, a.1);
+            pb.line_to(b.0, b.1);
+        }
+        if let Some(p) = pb.finish() {
+            let (paint, width) = if pass { (&red, 2.5) } else { (&grey, 0.6) };
+            pixmap.stroke_path(
+                &p,
+                paint,
+                &Stroke {
+                    width,
+                    ..Stroke::default()
+                },
+                Transform::identity(),
+                None,
+            );
+        }
+    }
+    pixmap.save_png(path).map_err(|e| e.to_string())
+}
+
+/// The deformed sheet through `view_projection` (world to clip), painter's order,
+/// Lambert-shaded, with an 8 x 8 checkerboard in texture space.
+pub fn deformed(
+    mesh: &Mesh,
+    positions: &[Point3<f64>],
+    view_projection: &Matrix4<f64>,
+    path: &std::path::Path,
+    size: [u32; 2],
+) -> Result<(), String> {
+    let mut pixmap = Pixmap::new(size[0], size[1]).ok_or("pixmap")?;
+    pixmap.fill(Color::from_rgba8(245, 245, 245, 255));
+    let project = |p: &Point3<f64>| {
+        let c = view_projection * Vector4::new(p.x, p.y, p.z, 1.0);
+        (c.w > 0.0).then(|| {
+            (
+                ((c.x / c.w + 1.0) * 0.5 * size[0] as f64) as f32,
+                ((1.0 - c.y / c.w) * 0.5 * size[1] as f64) as f32,
+                c.z / c.w,
+            )
+        })
+    };
+    let light = Vector3::new(0.3, 0.4, 1.0).normalize();
+    let uvs = mesh.uvs();
+    let mut order: Vec<(f64, usize)> = Vec::new();
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        let depth: Option<f64> = tri
+            .vertices
+            .iter()
+            .map(|v| project(&positions[v.index()]).map(|q| q.2))
+            .sum();
+        if let Some(d) = depth {
+            order.push((d, t));
+        }
+    }
+    // Far to near.
+    order.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, t) in order {
+        let tri = &mesh.triangles()[t];
+        let x = tri.vertices.map(|v| positions[v.index()]);
+        let n = (x[1] - x[0]).cross(&(x[2] - x[0]));
+        let shade = n
+            .try_normalize(1e-300)
+            .map_or(0.5, |n| 0.35 + 0.65 * n.dot(&light).abs());
+        let checker = uvs.is_none_or(|uv| {
+            let c = tri
+                .vertices
+                .iter()
+                .fold(nalgebra::Vector2::zeros(), |s, v| s + uv[v.index()].coords)
+                / 3.0;
+            ((c.x * 8.0).floor() as i64 + (c.y * 8.0).floor() as i64) % 2 == 0
+        });
+        let base = if checker {
+            [230.0, 120.0, 60.0]
+        } else {
+            [250.0, 230.0, 200.0]
+        };
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(
+            (base[0] * shade) as u8,
+            (base[1] * shade) as u8,
+            (base[2] * shade) as u8,
+            255,
+        );
+        paint.anti_alias = false;
+        let q: Option<Vec<(f32, f32, f64)>> = tri
+            .vertices
+            .iter()
+            .map(|v| project(&positions[v.index()]))
+            .collect();
+        let Some(q) = q else { continue };
+        let mut pb = PathBuilder::new();
+        pb.move_to(q[0].0, q[0].1);
+        pb.line_to(q[1].0, q[1].1);
+        pb.line_to(q[2].0, q[2].1);
+        pb.close();
+        if let Some(p) = pb.finish() {
+            pixmap.fill_path(&p, &paint, FillRule::Winding, Transform::identity(), None);
+            // A hairline of the same colour closes the seams between triangles.
+            pixmap.stroke_path(
+                &p,
+                &paint,
+                &Stroke {
+                    width: 0.7,
+                    ..Stroke::default()
+                },
+                Transform::identity(),
+                None,
+            );
+        }
+    }
+    pixmap.save_png(path).map_err(|e| e.to_string())
+}
+
+/// A perspective view-projection matrix (OpenGL conventions) looking from `eye` at
+/// `target`, y up... z up for a hanging sheet.
+pub fn look_at(
+    eye: Point3<f64>,
+    target: Point3<f64>,
+    up: Vector3<f64>,
+    fov_y: f64,
+    aspect: f64,
+) -> Matrix4<f64> {
+    let view = Matrix4::look_at_rh(&eye, &target, &up);
+    let projection = Matrix4::new_perspective(aspect, fov_y, 0.05, 50.0);
+    projection * view
+}

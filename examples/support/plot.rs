@@ -1,0 +1,106 @@
+//! A log-log scatter plot rendered without a GPU or fonts (tiny-skia): axes with a tick
+//! per decade, one colour per series. The caption in the Markdown names the series and
+//! the axis ranges, since the picture carries no text.
+
+use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
+
+/// One series: a colour and its points (x, y), both positive.
+pub struct Series {
+    pub rgb: [u8; 3],
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The decades spanned: floor(log10 min) .. ceil(log10 max).
+pub fn decades(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(v), h.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let (a, b) = (lo.log10().floor(), hi.log10().ceil());
+    (a, if b > a { b } else { a + 1.0 })
+}
+
+/// The decades an axis spans, as exponents of ten.
+pub type Decades = (f64, f64);
+
+/// Render the series to a PNG at `path`; returns the decade ranges used, for the caption.
+pub fn scatter(path: &std::path::Path, series: &[Series]) -> Result<(Decades, Decades), String> {
+    let (w, h) = (800u32, 560u32);
+    let margin = 60.0f32;
+    let mut pixmap = Pixmap::new(w, h).ok_or("pixmap")?;
+    pixmap.fill(Color::WHITE);
+    let xs = decades(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let ys = decades(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let to_px = |x: f64, y: f64| {
+        let fx = ((x.log10() - xs.0) / (xs.1 - xs.0)) as f32;
+        let fy = ((y.log10() - ys.0) / (ys.1 - ys.0)) as f32;
+        (
+            margin + fx * (w as f32 - 2.0 * margin),
+            h as f32 - margin - fy * (h as f32 - 2.0 * margin),
+        )
+    };
+    let mut black = Paint::default();
+    black.set_color_rgba8(0, 0, 0, 255);
+    let mut grey = Paint::default();
+    grey.set_color_rgba8(200, 200, 200, 255);
+    let thin = Stroke {
+        width: 1.0,
+        ..Stroke::default()
+    };
+    // Grid lines and ticks at each decade.
+    for d in (xs.0 as i32)..=(xs.1 as i32) {
+        let (px, _) = to_px(10f64.powi(d), 10f64.powf(ys.0));
+        let mut pb = PathBuilder::new();
+        pb.move_to(px, margin);
+        pb.line_to(px, h as f32 - margin + 6.0);
+        if let Some(p) = pb.finish() {
+            pixmap.stroke_path(&p, &grey, &thin, Transform::identity(), None);
+        }
+    }
+    for d in (ys.0 as i32)..=(ys.1 as i32) {
+        let (_, py) = to_px(10f64.powf(xs.0), 10f64.powi(d));
+        let mut pb = PathBuilder::new();
+        pb.move_to(margin - 6.0, py);
+        pb.line_to(w as f32 - margin, py);
+        if let Some(p) = pb.finish() {
+            pixmap.stroke_path(&p, &grey, &thin, Transform::identity(), None);
+        }
+    }
+    let mut axes = PathBuilder::new();
+    axes.move_to(margin, margin);
+    axes.line_to(margin, h as f32 - margin);
+    axes.line_to(w as f32 - margin, h as f32 - margin);
+    if let Some(p) = axes.finish() {
+        pixmap.stroke_path(
+            &p,
+            &black,
+            &Stroke {
+                width: 2.0,
+                ..Stroke::default()
+            },
+            Transform::identity(),
+            None,
+        );
+    }
+    for s in series {
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(s.rgb[0], s.rgb[1], s.rgb[2], 230);
+        paint.anti_alias = true;
+        for &(x, y) in &s.points {
+            if !(x > 0.0 && y > 0.0) {
+                continue;
+            }
+            let (px, py) = to_px(x, y);
+            if let Some(c) = PathBuilder::from_circle(px, py, 6.0) {
+                pixmap.fill_path(&c, &paint, FillRule::Winding, Transform::identity(), None);
+                pixmap.stroke_path(&c, &black, &thin, Transform::identity(), None);
+            }
+        }
+    }
+    pixmap.save_png(path).map_err(|e| e.to_string())?;
+    Ok((xs, ys))
+}

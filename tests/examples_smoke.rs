@@ -1,0 +1,50 @@
+//! Every example runs in a short smoke mode (issue #8): the README's main job writes its
+//! pictures and OBJs, the reports run on small inputs into a scratch folder.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("incise-smoke-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn run_example(name: &str, args: &[&str]) {
+    let status = Command::new(env!("CARGO"))
+        .args(["run", "--quiet", "--release", "--example", name, "--"])
+        .args(args)
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "example {name} failed: {status}");
+}
+
+#[test]
+fn the_quickstart_writes_pictures_and_objs() {
+    let out = scratch("quickstart");
+    run_example(
+        "quickstart",
+        &["--steps", "3", "--out", out.to_str().unwrap()],
+    );
+    for file in ["rest.png", "deformed.png", "rest.obj", "deformed.obj"] {
+        let bytes = std::fs::read(out.join(file)).unwrap_or_default();
+        assert!(bytes.len() > 1000, "{file}: {} bytes", bytes.len());
+        if file.ends_with(".png") {
+            assert_eq!(&bytes[1..4], b"PNG", "{file}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_speed_against_error_report_runs_in_smoke_mode() {
+    let out = scratch("speed");
+    run_example(
+        "speed_vs_error",
+        &["--quick", "--out", out.to_str().unwrap()],
+    );
+    let report = std::fs::read_to_string(out.join("speed-vs-error.md")).unwrap();
+    assert!(report.contains("| direct |"), "{report}");
+    assert!(out.join("images").join("speed-vs-error.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
