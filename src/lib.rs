@@ -81,6 +81,11 @@ pub mod scene;
 pub mod sim;
 pub mod solve;
 
+/// The `mint` crate, re-exported with the `mint` feature: every nalgebra point, vector and
+/// matrix at this crate's interface converts to and from its mint twin with `.into()`.
+#[cfg(feature = "mint")]
+pub use mint;
+
 pub use curve::CutPath;
 pub use cut::{CutOptions, CutReport, MeshDelta};
 pub use error::{Error, Result};

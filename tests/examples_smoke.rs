@@ -48,3 +48,23 @@ fn the_speed_against_error_report_runs_in_smoke_mode() {
     assert!(out.join("images").join("speed-vs-error.png").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn every_scenario_example_runs() {
+    let out = scratch("scenarios");
+    for name in [
+        "single_cut",
+        "partial_cut",
+        "cross_cuts",
+        "re_cut",
+        "punch",
+        "corner_cut_again",
+        "kirigami",
+        "folded_screen_cut",
+    ] {
+        run_example(name, &["--steps", "2", "--out", out.to_str().unwrap()]);
+        assert!(out.join(format!("{name}-rest.png")).exists(), "{name}");
+        assert!(out.join(format!("{name}-deformed.obj")).exists(), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

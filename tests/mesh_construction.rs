@@ -183,3 +183,13 @@ fn ids_out_of_range_are_none_not_a_panic() {
     assert!(mesh.edge_between(v, VertexId(0)).is_none() && mesh.neighbour(t, 0).is_none());
     assert!(mesh.position(VertexId(8)).is_some() && mesh.triangle(TriangleId(7)).is_some());
 }
+
+#[cfg(feature = "mint")]
+#[test]
+fn mint_types_convert_at_the_interface() {
+    let mesh = incise::Mesh::grid(3, 3, 1.0, 1.0).unwrap();
+    let p: incise::mint::Point3<f64> = mesh.positions()[4].into();
+    assert_eq!((p.x, p.y), (0.5, 0.5));
+    let back: nalgebra::Point3<f64> = p.into();
+    assert_eq!(back, mesh.positions()[4]);
+}

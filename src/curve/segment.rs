@@ -115,6 +115,18 @@ impl Segment {
                 ));
             }
         }
+        for (i, p) in points.iter().enumerate() {
+            let bound = crate::geometry::MAX_COORDINATE;
+            if p.x.abs() > bound || p.y.abs() > bound {
+                return Err(Error::field(
+                    format!("points[{i}]"),
+                    format!(
+                        "coordinates must lie within ±{bound:e}, got ({}, {})",
+                        p.x, p.y
+                    ),
+                ));
+            }
+        }
         for (i, w) in weights.iter().enumerate() {
             if !(w.is_finite() && *w > 0.0) {
                 return Err(Error::field(
@@ -122,6 +134,17 @@ impl Segment {
                     format!("must be positive and finite, got {w}"),
                 ));
             }
+        }
+        // Weights matter only through their ratios; beyond 1e12 to one the curve is its
+        // control polygon to rounding and the crossing arithmetic loses all precision.
+        let (lo, hi) = weights
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(l, h), &w| (l.min(w), h.max(w)));
+        if hi / lo > 1e12 {
+            return Err(Error::field(
+                "weights",
+                format!("must be within a ratio of 1e12 of each other, got {lo:e} to {hi:e}"),
+            ));
         }
         if points.iter().all(|p| p == &points[0]) {
             return Err(Error::field(

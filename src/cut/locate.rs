@@ -155,7 +155,7 @@ pub(super) fn events(
             if let Some((triangle, bary)) = locate_point(mesh, point) {
                 let event = Event {
                     g,
-                    place: Place::Inside { triangle, bary },
+                    place: tip_place(mesh, triangle, bary),
                     point,
                 };
                 if g == 0.0 {
@@ -251,6 +251,41 @@ pub(super) fn locate_point(mesh: &mut Mesh, p: Point2<f64>) -> Option<(TriangleI
         }
     }
     best
+}
+
+/// Where a tip inside triangle `t` goes: inside it, or — when it lies within the
+/// conformity check's tolerance (1e-9 of the edge's length) of an edge or a vertex — on
+/// that edge or vertex, so that the vertex the tip becomes is shared by the triangles
+/// there instead of hanging on their edge (the fuzzer found a tip 8e-18 from an edge).
+fn tip_place(mesh: &Mesh, t: TriangleId, bary: [f64; 3]) -> Place {
+    let c = mesh.tri(t).vertices.map(|v| xy(mesh, v));
+    let twice_area = (c[1] - c[0]).perp(&(c[2] - c[0])).abs();
+    let mut snapped = bary;
+    for k in 0..3 {
+        // Corner k is opposite the edge from corner k+1 to corner k+2.
+        let edge = (c[(k + 2) % 3] - c[(k + 1) % 3]).norm();
+        let distance = bary[k] * twice_area / edge;
+        if distance.abs() < 1e-9 * edge {
+            snapped[k] = 0.0;
+        }
+    }
+    if snapped == bary {
+        return Place::Inside { triangle: t, bary };
+    }
+    let total: f64 = snapped.iter().sum();
+    if !(total > 0.0) {
+        return Place::Inside { triangle: t, bary };
+    }
+    let snapped = snapped.map(|b| b / total);
+    let on_boundary = if snapped.iter().filter(|&&b| b == 0.0).count() == 2 {
+        snapped
+            .iter()
+            .position(|&b| b > 0.0)
+            .map(|k| Place::Vertex(mesh.tri(t).vertices[k]))
+    } else {
+        super::plan::boundary_place(mesh, t, &snapped)
+    };
+    on_boundary.unwrap_or(Place::Inside { triangle: t, bary })
 }
 
 fn min3(b: &[f64; 3]) -> f64 {

@@ -429,7 +429,7 @@ pub(super) fn plan(
 
 /// The vertex or edge of triangle `t` that a point with these barycentric coordinates
 /// lies on, if it lies on the boundary to rounding (1e-12).
-fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
+pub(super) fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
     let tri = mesh.tri(t);
     if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - 1e-12) {
         return Some(Place::Vertex(tri.vertices[k]));

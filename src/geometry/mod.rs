@@ -5,4 +5,10 @@
 
 mod predicates;
 
+/// The largest coordinate magnitude a mesh or a cut path may have. Geometry squares
+/// coordinates (areas, lengths, predicates), so beyond about 1e150 it overflows; well
+/// before that, exact predicates on huge values get slow. 1e12 leaves every sheet from
+/// micrometres to kilometres room to spare and keeps every product finite.
+pub const MAX_COORDINATE: f64 = 1e12;
+
 pub use predicates::{Orientation, incircle, orient2d, orientation};

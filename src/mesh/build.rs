@@ -62,6 +62,13 @@ impl Mesh {
                         value: *value,
                     });
                 }
+                let bound = crate::geometry::MAX_COORDINATE;
+                if value.abs() > bound {
+                    return Err(Error::field(
+                        format!("vertex {vertex}"),
+                        format!("coordinate {axis} = {value:e} is beyond ±{bound:e}"),
+                    ));
+                }
             }
         }
         if let Some(uvs) = uvs {

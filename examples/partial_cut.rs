@@ -1,0 +1,30 @@
+//! A partial cut from the left edge that ends inside the sheet: a flap opens.
+//!
+//! `cargo run --release --example partial_cut [-- --out DIR] [--steps N]`; writes
+//! `partial_cut-rest.png` (cracks in red), `partial_cut-deformed.png` and OBJs.
+
+#[path = "support/scenario.rs"]
+mod scenario;
+
+use incise::CutPath;
+use nalgebra::Point2;
+use scenario::Cut;
+
+#[allow(dead_code)]
+fn p(x: f64, y: f64) -> Point2<f64> {
+    Point2::new(x, y)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    scenario::run(
+        "partial_cut",
+        50,
+        false,
+        vec![Cut::Material(vec![CutPath::cubic(
+            p(-0.05, 0.45),
+            p(0.2, 0.6),
+            p(0.45, 0.3),
+            p(0.6, 0.5),
+        )?])],
+    )
+}

@@ -1,0 +1,266 @@
+//! The robustness catalogue (issue #9, docs/robustness.md): bad and hard input, each with
+//! what it gets — a clear `Err` naming the item, or a correct result; never a panic, a NaN
+//! or a half-changed state.
+
+mod common;
+
+use common::invariants::assert_cut_invariants;
+use incise::cut::CutOptions;
+use incise::{CutPath, Damping, Material, Mesh, SimConfig, Simulation, VertexId};
+use nalgebra::{Point2, Vector3};
+use std::time::Instant;
+
+fn p(x: f64, y: f64) -> Point2<f64> {
+    Point2::new(x, y)
+}
+
+fn finite(sim: &Simulation) -> bool {
+    sim.positions()
+        .iter()
+        .all(|q| q.iter().all(|c| c.is_finite()))
+        && sim
+            .velocities()
+            .iter()
+            .all(|v| v.iter().all(|c| c.is_finite()))
+}
+
+fn hanging(n: usize, material: Material) -> Simulation {
+    let mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, material, SimConfig::default()).unwrap();
+    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
+    sim.set_pinned(&top, true).unwrap();
+    sim
+}
+
+#[test]
+fn non_finite_and_huge_coordinates_are_refused_by_name() {
+    let tri = [[0u32, 1, 2]];
+    for (bad, needle) in [
+        ([f64::NAN, 0.0, 0.0], "not finite"),
+        ([f64::INFINITY, 0.0, 0.0], "not finite"),
+        ([1e300, 0.0, 0.0], "beyond"),
+        ([0.0, -1e13, 0.0], "beyond"),
+    ] {
+        let err = Mesh::from_indexed(&[bad, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], &tri).unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("vertex 0") && text.contains(needle), "{text}");
+    }
+    assert!(Mesh::grid(3, 3, 1e300, 1.0).is_err());
+    for q in [p(1e300, 0.0), p(0.0, f64::NAN), p(-2e12, 0.3)] {
+        let err = CutPath::cubic(p(0.0, 0.0), q, p(0.5, 0.5), p(1.0, 1.0)).unwrap_err();
+        assert!(err.to_string().contains("points[1]"), "{err}");
+    }
+}
+
+#[test]
+fn a_path_a_hundred_billion_times_the_sheet_finishes_quickly() {
+    // Within the coordinate bound but absurdly large next to the sheet (the unbounded
+    // version once ran for minutes).
+    let mut mesh = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let path = CutPath::cubic(p(-1e11, 0.5), p(1e11, 0.6), p(-1e11, 0.4), p(1e11, 0.5)).unwrap();
+    let start = Instant::now();
+    let before = mesh.clone();
+    let area = mesh.rest_area();
+    match mesh.cut(&path, &CutOptions::default()) {
+        // Evaluating a cubic whose coefficients are 1e11 loses 1e11 x 1e-16 = 1e-5 to
+        // rounding, so the crack is on the path only that well: check the rest.
+        Ok(_) => {
+            mesh.check_conformity().unwrap();
+            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
+        }
+        Err(_) => assert!(mesh == before),
+    }
+    // A generous bound against a hang, not a timing assertion of speed.
+    assert!(start.elapsed().as_secs() < 60, "{:?}", start.elapsed());
+}
+
+#[test]
+fn degenerate_inverted_and_non_manifold_meshes_are_refused() {
+    let zero = Mesh::from_indexed(&[[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]], &[[0, 1, 2]]);
+    assert!(zero.unwrap_err().to_string().contains("triangle 0"));
+    let inverted = Mesh::from_indexed(
+        &[[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        &[[0, 1, 2], [0, 3, 2]],
+    );
+    assert!(inverted.is_err());
+    let fan = Mesh::from_indexed(
+        &[
+            [0.0; 3],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+        ],
+        &[[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+    );
+    assert!(fan.is_err());
+}
+
+#[test]
+fn repeated_points_and_zero_length_segments_are_refused_or_cut_cleanly() {
+    assert!(CutPath::polyline(&[p(0.2, 0.2), p(0.2, 0.2)]).is_err());
+    assert!(CutPath::cubic(p(0.5, 0.5), p(0.5, 0.5), p(0.5, 0.5), p(0.5, 0.5)).is_err());
+    // Repeated interior points: refused or cut like the polyline without them.
+    if let Ok(path) = CutPath::polyline(&[p(-0.1, 0.5), p(0.4, 0.52), p(0.4, 0.52), p(1.1, 0.5)]) {
+        let mut mesh = Mesh::grid(15, 15, 1.0, 1.0).unwrap();
+        let area = mesh.rest_area();
+        let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+        assert_cut_invariants(&mesh, area, &[&path]);
+        assert_eq!(report.pieces, 2);
+    }
+}
+
+#[test]
+fn a_path_exactly_along_an_existing_crack_changes_nothing_or_keeps_the_invariants() {
+    let mut mesh = Mesh::grid(15, 15, 1.0, 1.0).unwrap();
+    let path = CutPath::cubic(p(-0.1, 0.45), p(0.3, 0.7), p(0.6, 0.3), p(1.1, 0.5)).unwrap();
+    let area = mesh.rest_area();
+    mesh.cut(&path, &CutOptions::default()).unwrap();
+    let before = mesh.clone();
+    match mesh.cut(&path, &CutOptions::default()) {
+        Ok(report) => {
+            assert_cut_invariants(&mesh, area, &[&path]);
+            assert_eq!(report.pieces, 2);
+        }
+        Err(_) => assert!(mesh == before),
+    }
+}
+
+#[test]
+fn hundreds_of_tiny_cuts_in_one_area_keep_every_invariant() {
+    let mut mesh = Mesh::grid(30, 30, 1.0, 1.0).unwrap();
+    let area = mesh.rest_area();
+    let mut done = Vec::new();
+    let mut cut = 0;
+    for i in 0..12 {
+        for j in 0..12 {
+            let (x, y) = (
+                0.35 + 0.025 * i as f64,
+                0.35 + 0.025 * j as f64 + 0.003 * i as f64,
+            );
+            let slit = CutPath::polyline(&[p(x, y), p(x + 0.012, y + 0.004)]).unwrap();
+            let before = mesh.clone();
+            match mesh.cut(&slit, &CutOptions::default()) {
+                Ok(_) => {
+                    cut += 1;
+                    done.push(slit);
+                }
+                Err(_) => assert!(mesh == before, "a refused cut changed the mesh"),
+            }
+        }
+    }
+    let refs: Vec<&CutPath> = done.iter().collect();
+    assert_cut_invariants(&mesh, area, &refs);
+    assert!(cut >= 140, "only {cut} of 144 tiny cuts were made");
+}
+
+#[test]
+fn pins_on_a_piece_that_is_cut_away_hold_it_and_the_rest_falls() {
+    let mut sim = hanging(12, Material::default());
+    // Also pin a few vertices in the lower half, then cut the lower half off.
+    let low: Vec<VertexId> = (0..12).map(VertexId).collect();
+    sim.set_pinned(&low, true).unwrap();
+    let path = CutPath::polyline(&[p(-0.1, 0.48), p(1.1, 0.52)]).unwrap();
+    assert_eq!(sim.cut(&path).unwrap().pieces, 2);
+    for _ in 0..30 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    assert!(finite(&sim));
+    for v in &low {
+        assert_eq!(
+            sim.positions()[v.index()],
+            sim.mesh().positions()[v.index()]
+        );
+    }
+}
+
+#[test]
+fn extreme_materials_and_time_steps_stay_finite() {
+    for (young, poisson) in [(1.0, 0.3), (1e12, 0.3), (1e5, -0.99), (1e5, 0.499)] {
+        let material = Material {
+            young,
+            poisson,
+            damping: Damping {
+                mass: 0.1,
+                stiffness: 0.0,
+            },
+            ..Material::default()
+        };
+        for dt in [1e-6, 1.0 / 60.0, 0.1] {
+            let mut sim = hanging(8, material);
+            for _ in 0..10 {
+                sim.step(dt).unwrap();
+            }
+            assert!(finite(&sim), "E {young}, nu {poisson}, dt {dt}");
+        }
+    }
+}
+
+#[test]
+fn slivers_of_aspect_ratio_a_million_keep_the_step_finite_and_bounded() {
+    // A sheet whose middle row of vertices sits 1e-6 of a cell from the row below: its
+    // triangles there have aspect ratios near 1e6; no refinement touches them.
+    let n = 8;
+    let mut positions = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let h = 1.0 / (n - 1) as f64;
+            let y = if j == 4 {
+                3.0 * h + 1e-6 * h
+            } else {
+                j as f64 * h
+            };
+            positions.push([i as f64 * h, y, 0.0]);
+        }
+    }
+    let grid = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    let mesh = Mesh::from_indexed(&positions, &triangles).unwrap();
+    assert!(mesh.quality().aspect_ratio.max > 1e5);
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
+    sim.set_pinned(&top, true).unwrap();
+    for _ in 0..120 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    assert!(finite(&sim));
+    // Bounded: nothing has gone further than free fall for two seconds would take it.
+    assert!(sim.positions().iter().all(|q| q.coords.norm() < 25.0));
+}
+
+#[test]
+fn a_failed_step_leaves_the_simulation_exactly_as_it_was() {
+    // The log normalisation makes an indefinite system the direct solver refuses.
+    let mut config = SimConfig::default();
+    config.solver.normalisation.kind = incise::solve::NormalisationKind::Log;
+    let mesh = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
+    sim.set_force(VertexId(3), Vector3::new(0.0, 0.0, 1.0))
+        .unwrap();
+    let before = sim.snapshot();
+    assert!(sim.step(1.0 / 60.0).is_err());
+    assert!(sim.snapshot() == before);
+}
+
+#[test]
+fn a_tip_a_hair_from_an_edge_is_placed_on_it() {
+    // Found by the cut_path fuzz target: a tiny slit whose start lies 8e-18 from the
+    // diagonal of the corner triangle became a vertex hanging on that diagonal.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let a = p(0.0004767922794117618, 0.00047679227941176995);
+    let b = p(0.0004767922794117647, 0.00048662704579970415);
+    let area = mesh.rest_area();
+    let path = CutPath::polyline(&[a, b]).unwrap();
+    let before = mesh.clone();
+    match mesh.cut(&path, &CutOptions::default()) {
+        Ok(_) => {
+            mesh.check_conformity().unwrap();
+            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
+        }
+        Err(_) => assert!(mesh == before),
+    }
+}
