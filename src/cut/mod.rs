@@ -10,6 +10,7 @@ mod apply;
 mod intersect;
 mod locate;
 mod plan;
+mod project;
 mod report;
 mod separate;
 mod snap;
@@ -151,7 +152,10 @@ impl Mesh {
             [located, triangulated, separated],
         );
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
-            let refined = self.refine(&report.delta.changed_triangles, refine)?;
+            let projector = project::Projector::new(paths, tolerance);
+            let crack_point = |a, b| projector.between(a, b);
+            let refined =
+                self.refine_with(&report.delta.changed_triangles, refine, Some(&crack_point))?;
             report.absorb_refinement(self, refined);
         }
         report.time_ms.total = start.elapsed().as_secs_f64() * 1e3;

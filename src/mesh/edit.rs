@@ -209,7 +209,7 @@ impl Mesh {
 
     /// The crack edges lying on the same material segment as crack edge `e`: the other
     /// side of the incision.
-    fn crack_twins(&self, e: super::EdgeId) -> Vec<super::EdgeId> {
+    pub(super) fn crack_twins(&self, e: super::EdgeId) -> Vec<super::EdgeId> {
         let [p, q] = self.edges[e.index()].vertices;
         let mut twins = Vec::new();
         for pc in self.seam_copies(p) {

@@ -111,3 +111,92 @@ impl Mesh {
         }
     }
 }
+
+impl Mesh {
+    /// Whether bisecting crack edge `e` and its twins at material point `q` (instead of
+    /// at the midpoint) leaves every child counter-clockwise with positive area.
+    pub(crate) fn crack_split_is_valid(&self, e: super::EdgeId, q: Point2<f64>) -> bool {
+        let Some(edge) = self.edges.get(e.index()) else {
+            return false;
+        };
+        if !(edge.crack && q.x.is_finite() && q.y.is_finite()) {
+            return false;
+        }
+        let mut split = vec![e];
+        split.extend(self.crack_twins(e));
+        for f in split {
+            let [a0, b0] = self.edges[f.index()].vertices;
+            let (first, second) = self.edges[f.index()].triangles();
+            for t in std::iter::once(first).chain(second) {
+                let v = self.triangles[t.index()].vertices;
+                let Some(i) = (0..3).find(|&i| {
+                    let (a, b) = (v[i], v[(i + 1) % 3]);
+                    (a == a0 && b == b0) || (a == b0 && b == a0)
+                }) else {
+                    return false;
+                };
+                let [x, y, o] =
+                    [v[i], v[(i + 1) % 3], v[(i + 2) % 3]].map(|w| self.positions[w.index()].xy());
+                if !(orient2d(&x, &q, &o) > 0.0 && orient2d(&q, &y, &o) > 0.0) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Move every copy in `copies` (one material point on both sides of a crack) to
+    /// material point `q`: x and y exactly, z and the texture coordinate from the star
+    /// triangle (of any copy) holding `q`. False, changing nothing, when no star triangle
+    /// holds it or a star triangle would fold.
+    pub(crate) fn move_seam_to(&mut self, copies: &[VertexId], q: Point2<f64>) -> bool {
+        let mut holder = None;
+        'search: for &v in copies {
+            for &t in &self.stars[v.index()] {
+                let c = self.triangles[t.index()]
+                    .vertices
+                    .map(|w| self.positions[w.index()].xy());
+                let o = [
+                    orient2d(&c[1], &c[2], &q),
+                    orient2d(&c[2], &c[0], &q),
+                    orient2d(&c[0], &c[1], &q),
+                ];
+                if o.iter().all(|&x| x >= 0.0) {
+                    let total = orient2d(&c[0], &c[1], &c[2]);
+                    holder = Some((t, [o[0] / total, o[1] / total, o[2] / total]));
+                    break 'search;
+                }
+            }
+        }
+        let Some((t, b)) = holder else {
+            return false;
+        };
+        for &v in copies {
+            for &s in &self.stars[v.index()] {
+                let c = self.triangles[s.index()].vertices.map(|w| {
+                    if copies.contains(&w) {
+                        q
+                    } else {
+                        self.positions[w.index()].xy()
+                    }
+                });
+                if !(orient2d(&c[0], &c[1], &c[2]) > 0.0) {
+                    return false;
+                }
+            }
+        }
+        let corners = self.triangles[t.index()].vertices;
+        let p = corners.map(|w| self.positions[w.index()].coords);
+        let mut position = Point3::from(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]);
+        position.x = q.x;
+        position.y = q.y;
+        let uv = self.uvs.as_ref().map(|u| {
+            let w = corners.map(|w| u[w.index()].coords);
+            Point2::from(w[0] * b[0] + w[1] * b[1] + w[2] * b[2])
+        });
+        for &v in copies {
+            self.restore_vertex(v, position, uv);
+        }
+        true
+    }
+}

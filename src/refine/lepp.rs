@@ -6,6 +6,8 @@
 //! Splitting terminal edges only means a neighbour is never cut across a short edge, so no
 //! split makes a worse triangle than the ones it replaces (Rivara's angle bound).
 
+use nalgebra::Point2;
+
 use super::{RefineLimits, RefineOptions, RefinedVertex};
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 
@@ -21,19 +23,30 @@ pub(super) struct Outcome {
     pub new_vertices: Vec<RefinedVertex>,
 }
 
+/// Where on its path a crack edge between two material points should be split, if the
+/// caller knows the path (the cut does).
+pub(crate) type CrackPoint<'a> = &'a dyn Fn(Point2<f64>, Point2<f64>) -> Option<Point2<f64>>;
+
 struct Refiner<'a> {
     mesh: &'a mut Mesh,
     options: &'a RefineOptions,
+    crack_point: Option<CrackPoint<'a>>,
     outcome: Outcome,
     work: Vec<TriangleId>,
     budget: usize,
 }
 
-pub(super) fn refine(mesh: &mut Mesh, seeds: &[TriangleId], options: &RefineOptions) -> Outcome {
+pub(super) fn refine(
+    mesh: &mut Mesh,
+    seeds: &[TriangleId],
+    options: &RefineOptions,
+    crack_point: Option<CrackPoint>,
+) -> Outcome {
     let budget = (options.max_splits_per_triangle.saturating_mul(seeds.len())).max(64);
     let mut r = Refiner {
         mesh,
         options,
+        crack_point,
         outcome: Outcome {
             splits: 0,
             flips: 0,
@@ -87,10 +100,10 @@ impl Refiner<'_> {
                 return Step::Blocked;
             }
             let own = self.longest_edge(t);
-            let Some(terminal) = self.terminal_edge(t) else {
+            let Some((terminal, on_path)) = self.terminal_edge(t) else {
                 return Step::Blocked;
             };
-            if !self.split(terminal) {
+            if !self.split(terminal, on_path) {
                 return Step::Refused;
             }
             if terminal == own {
@@ -99,20 +112,31 @@ impl Refiner<'_> {
         }
     }
 
-    /// The terminal edge of `t`'s propagation path, as its two end vertices; `None` when
-    /// the path ends on a crack edge that may not be split.
-    fn terminal_edge(&self, t: TriangleId) -> Option<[VertexId; 2]> {
+    /// The terminal edge of `t`'s propagation path, as its two end vertices, with the
+    /// path point to split it at when it is a crack edge split on its path; `None` when
+    /// the walk ends on a crack edge that may not be split.
+    fn terminal_edge(&self, t: TriangleId) -> Option<([VertexId; 2], Option<Point2<f64>>)> {
         let mut current = t;
         for _ in 0..MAX_PATH {
             let ends = self.longest_edge(current);
             let e = self.mesh.edge_between(ends[0], ends[1])?;
             let edge = self.mesh.edge(e)?;
             if edge.is_crack() {
-                return self.options.split_crack_edges.then_some(ends);
+                if self.options.split_crack_edges {
+                    return Some((ends, None));
+                }
+                // On the path between the ends, if the cut knows the path and the
+                // children stay counter-clockwise; otherwise the crack edge stays whole.
+                let [a, b] = ends.map(|v| self.mesh.position(v).map(|p| p.xy()));
+                let q = (self.crack_point?)(a?, b?)?;
+                return self
+                    .mesh
+                    .crack_split_is_valid(e, q)
+                    .then_some((ends, Some(q)));
             }
             match self.mesh.neighbour_across(current, e) {
-                None => return Some(ends),
-                Some(n) if self.longest_edge(n) == ends => return Some(ends),
+                None => return Some((ends, None)),
+                Some(n) if self.longest_edge(n) == ends => return Some((ends, None)),
                 Some(n) => current = n,
             }
         }
@@ -140,7 +164,7 @@ impl Refiner<'_> {
 
     /// Bisect the edge between `ends` in every triangle holding it (and its twin across a
     /// crack), queue the new triangles, flip around the new vertex. False if refused.
-    fn split(&mut self, ends: [VertexId; 2]) -> bool {
+    fn split(&mut self, ends: [VertexId; 2], on_path: Option<Point2<f64>>) -> bool {
         let Some(e) = self.mesh.edge_between(ends[0], ends[1]) else {
             return false;
         };
@@ -148,6 +172,15 @@ impl Refiner<'_> {
         let Ok(mid) = self.mesh.insert_vertex_on_edge(e, 0.5) else {
             return false;
         };
+        if let Some(q) = on_path {
+            // Checked before the split: the copies move from the chord onto the path.
+            let copies: Vec<VertexId> = (vertices_before..self.mesh.vertex_count())
+                .map(|i| VertexId(i as u32))
+                .collect();
+            if !self.mesh.move_seam_to(&copies, q) {
+                return false;
+            }
+        }
         self.outcome.splits += 1;
         for id in vertices_before..self.mesh.vertex_count() {
             let id = VertexId(id as u32);

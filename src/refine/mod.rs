@@ -78,7 +78,8 @@ pub struct RefineLimits {
     /// Ill-shaped triangles at or below the area-ratio floor (left as the thesis does).
     pub below_area_floor: usize,
     /// Other ill-shaped triangles left: their longest-edge path ends on a crack edge that
-    /// may not be split (`split_crack_edges` off), or the budget ran out first.
+    /// cannot be split on its path (an earlier cut's crack, or a split that would fold a
+    /// child) and `split_crack_edges` is off; or the budget ran out first.
     pub blocked_by_crack: usize,
     /// Whether the split budget (`max_splits_per_triangle`) ran out.
     pub budget_exhausted: bool,
@@ -105,7 +106,8 @@ pub struct RefineReport {
     /// Triangle slots refinement rewrote (split or flipped), in id order; slots at or
     /// above the triangle count before refinement are new.
     pub changed_triangles: Vec<TriangleId>,
-    /// Vertices refinement created, in id order: each the midpoint of an edge, or a copy
+    /// Vertices refinement created, in id order: each the midpoint of an edge (of a crack
+    /// edge: the path point between its ends), or a copy
     /// of such a midpoint on the other side of a crack.
     pub new_vertices: Vec<RefinedVertex>,
 }
@@ -131,6 +133,18 @@ impl Mesh {
         triangles: &[TriangleId],
         options: &RefineOptions,
     ) -> Result<RefineReport> {
+        self.refine_with(triangles, options, None)
+    }
+
+    /// As [`Mesh::refine`]; `crack_point` says where on its path a crack edge between two
+    /// material points is to be split (the cut knows its paths), so crack edges are split
+    /// on the path instead of being left whole.
+    pub(crate) fn refine_with(
+        &mut self,
+        triangles: &[TriangleId],
+        options: &RefineOptions,
+        crack_point: Option<lepp::CrackPoint>,
+    ) -> Result<RefineReport> {
         options.validate()?;
         if let Some(t) = triangles
             .iter()
@@ -145,7 +159,7 @@ impl Mesh {
         let start = Instant::now();
         let before = self.quality_of(triangles);
         let triangles_before = self.triangle_count();
-        let outcome = lepp::refine(self, triangles, options);
+        let outcome = lepp::refine(self, triangles, options, crack_point);
         let mut region: Vec<TriangleId> = triangles.to_vec();
         region.extend((triangles_before..self.triangle_count()).map(TriangleId::from_index));
         region.sort_unstable();
