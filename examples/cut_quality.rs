@@ -5,6 +5,7 @@
 //! fresh sheet 30 times with the same gently curved cubic (the bench's path) and reports
 //! the median times and the quality of the last result over the triangles the cut changed
 //! (the region; the rest of the sheet keeps its grid quality, aspect ratio 1.41).
+//! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 
 use incise::Mesh;
 use incise::curve::CutPath;
@@ -19,6 +20,11 @@ fn median(times: &[CutPhaseTimes], f: impl Fn(&CutPhaseTimes) -> f64) -> f64 {
 }
 
 fn main() -> Result<(), incise::Error> {
+    let runs = if std::env::args().any(|a| a == "--quick") {
+        3
+    } else {
+        30
+    };
     println!(
         "| sheet | snap | refine | crossed | new triangles per crossed | AR mean | AR p95 | AR max | min angle (deg) | area ratio min | max deviation | median cut (ms) | of which refine (ms) |"
     );
@@ -54,14 +60,16 @@ fn main() -> Result<(), incise::Error> {
             };
             let mut times = Vec::new();
             let mut last = None;
-            for _ in 0..30 {
+            for _ in 0..runs {
                 let mut mesh = base.clone();
                 mesh.reserve(10_000, 20_000);
                 let report = mesh.cut(&path, &options)?;
                 times.push(report.time_ms);
                 last = Some((report, mesh));
             }
-            let (report, mesh) = last.expect("30 runs");
+            let Some((report, mesh)) = last else {
+                continue;
+            };
             let q = mesh.quality_of(&report.delta.changed_triangles);
             println!(
                 "| {n}x{n} | {snap} | {label} | {} | {:.2} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.1e} | {:.3} | {:.3} |",

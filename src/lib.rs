@@ -86,11 +86,12 @@ pub mod solve;
 #[cfg(feature = "mint")]
 pub use mint;
 
+pub use curve::Camera;
 pub use curve::CutPath;
 pub use cut::{CutOptions, CutReport, MeshDelta};
 pub use error::{Error, Result};
 pub use fem::{Damping, Material};
 pub use mesh::{Defect, Edge, EdgeId, EdgeKind, Mesh, OriginId, Triangle, TriangleId, VertexId};
 pub use refine::{RefineOptions, RefineReport};
-pub use sim::{SimConfig, SimEvent, Simulation, StepReport};
+pub use sim::{Energy, RenderBuffers, SimConfig, SimEvent, Simulation, Snapshot, StepReport};
 pub use solve::{SolverKind, SolverSettings};

@@ -68,3 +68,25 @@ fn every_scenario_example_runs() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn the_cut_quality_table_prints() {
+    let output = Command::new(env!("CARGO"))
+        .args([
+            "run",
+            "--quiet",
+            "--release",
+            "--example",
+            "cut_quality",
+            "--",
+            "--quick",
+        ])
+        .output()
+        .expect("cargo runs");
+    assert!(output.status.success());
+    let table = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        table.lines().filter(|l| l.starts_with("| 50x50")).count() >= 6,
+        "{table}"
+    );
+}

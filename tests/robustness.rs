@@ -264,3 +264,45 @@ fn a_tip_a_hair_from_an_edge_is_placed_on_it() {
         Err(_) => assert!(mesh == before),
     }
 }
+
+#[test]
+fn an_obj_with_a_vertex_no_face_uses_is_refused_naming_it() {
+    // Found by the obj fuzz target: "v 0 0 0" alone parsed into a mesh that failed its own
+    // conformity check.
+    let err = Mesh::from_obj_str("v 0 0 0\n").unwrap_err();
+    assert!(err.to_string().contains("vertex 0"), "{err}");
+    let err = Mesh::from_obj_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 0\nf 1 2 3\n").unwrap_err();
+    assert!(err.to_string().contains("vertex 3"), "{err}");
+    // A T-junction: vertex 3 lies inside the edge of the first triangle it does not end.
+    let t = Mesh::from_indexed(
+        &[
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, -1.0, 0.0],
+        ],
+        &[[0, 1, 2], [0, 4, 3], [3, 4, 1]],
+    );
+    assert!(t.is_err());
+}
+
+#[test]
+fn a_path_down_the_sheet_s_edge_from_far_away_cuts_quickly() {
+    // Found by the cut_path fuzz target: it split a constraint forever in one triangle.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[
+        p(4.806159534375554e-306, 144.0),
+        p(4.030109579389318e-13, 2.37636446257145e-212),
+    ])
+    .unwrap();
+    let area = mesh.rest_area();
+    let before = mesh.clone();
+    match mesh.cut(&path, &CutOptions::default()) {
+        Ok(_) => {
+            mesh.check_conformity().unwrap();
+            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
+        }
+        Err(_) => assert!(mesh == before),
+    }
+}

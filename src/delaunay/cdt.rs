@@ -235,24 +235,40 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
         .copied()
         .collect();
     let mut done: Vec<(usize, usize)> = Vec::new();
-    while let Some((u, v)) = pending.pop() {
-        if let Some(m) = (0..p.len()).find(|&m| {
-            m != u && m != v && {
-                let d = p[v] - p[u];
-                let len2 = d.norm_squared();
+    // Split every constraint at all the points on it at once, in order along it. Split
+    // pieces are not split again: "on" is a tolerance, not transitive, and re-splitting
+    // let two points each lie on the other's piece, forever (found by the fuzzer).
+    let mut pieces: Vec<(usize, usize)> = Vec::new();
+    for (u, v) in pending.drain(..) {
+        let d = p[v] - p[u];
+        let len2 = d.norm_squared();
+        let mut on: Vec<(f64, usize)> = (0..p.len())
+            .filter(|&m| m != u && m != v)
+            .filter_map(|m| {
                 let r = (p[m] - p[u]).dot(&d);
                 let off = orient2d(&p[u], &p[v], &p[m]).abs();
-                r > 0.0 && r < len2 && off <= 1e-10 * len2
-            }
-        }) {
-            pending.push((u, m));
-            pending.push((m, v));
-            continue;
+                (r > 0.0 && r < len2 && off <= 1e-10 * len2).then_some((r, m))
+            })
+            .collect();
+        on.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut from = u;
+        for (_, m) in on {
+            pieces.push((from, m));
+            from = m;
         }
+        pieces.push((from, v));
+    }
+    let mut pending = pieces;
+    while let Some((u, v)) = pending.pop() {
+        // Each flip removes one crossing edge when the geometry resolves; a triangle of n
+        // points has at most 3n edges, so more flips than a small multiple of n² mean
+        // the flips are cycling on near-degenerate points (the fuzzer found such a case
+        // that took seconds per triangle with a fixed bound of 10,000).
+        let bound = 4 * p.len() * p.len() + 16;
         let mut guard = 0;
         while !t.has_edge(u, v) {
             guard += 1;
-            if guard > 10_000 {
+            if guard > bound {
                 return Err(Error::edit(
                     "conditional Delaunay",
                     "could not recover a cut segment",
@@ -328,6 +344,25 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn points_on_each_other_s_pieces_do_not_split_forever() {
+        // Found by the cut_path fuzz target: corner 0 lies on the constraint 4-3 and point
+        // 3 on the piece 4-0, each within the on-segment tolerance.
+        let p = |x: f64, y: f64| Point2::new(x, y);
+        let input = TriangleInput {
+            points: vec![
+                p(0.0, 0.0),
+                p(0.12856486930664504, 0.0),
+                p(0.06428243465332253, 0.06428243465332252),
+                p(5.628650623343102e-13, 0.0),
+                p(0.06428243465360661, 0.06428243465303844),
+            ],
+            sides: [vec![3], vec![4], vec![]],
+            constraints: vec![(4, 3)],
+        };
+        let _ = triangulate(&input);
+    }
 
     fn pt(x: f64, y: f64) -> Point2<f64> {
         Point2::new(x, y)

@@ -167,6 +167,10 @@ impl Mesh {
             let t = TriangleId::from_index(i);
             mesh.attach(t, tri.map(VertexId), OriginId(i as u32), &|_, _| false);
         }
+        // What the checks above cannot see — a vertex no triangle uses, a vertex lying
+        // inside another triangle's edge (a T-junction) — the conformity check does; a
+        // mesh is only ever handed out conformal (found by the OBJ fuzz target).
+        mesh.check_conformity()?;
         Ok(mesh)
     }
 }
