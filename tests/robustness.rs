@@ -306,3 +306,24 @@ fn a_path_down_the_sheet_s_edge_from_far_away_cuts_quickly() {
         Err(_) => assert!(mesh == before),
     }
 }
+
+#[test]
+fn a_path_that_doubles_back_onto_itself_is_refused_or_cut_in_bounded_time() {
+    // Found by the cut_path fuzz target: out from a corner and back to it (to a subnormal
+    // hair), the incision crossed itself without end inside one triangle.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[
+        p(0.0, 0.0),
+        p(2.000000001862702, 1.8852893305831355),
+        p(3.47667870520463e-310, 3.49962624816482e-310),
+    ])
+    .unwrap();
+    let before = mesh.clone();
+    let start = Instant::now();
+    if mesh.cut(&path, &CutOptions::default()).is_err() {
+        assert!(mesh == before);
+    } else {
+        mesh.check_conformity().unwrap();
+    }
+    assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
+}

@@ -390,7 +390,10 @@ fn split_crossing_constraints(
     material: &[Point2<f64>; 3],
 ) -> Result<()> {
     let p = |input: &TriangleInput, i: usize| input.points[i];
-    for _round in 0..10_000 {
+    // Each round resolves one crossing; paths that overlap themselves to rounding can make
+    // crossings without end (the fuzzer found one that took seconds a triangle with a
+    // bound of 10,000): a few hundred rounds is more than any real cut needs here.
+    for _round in 0..256 {
         let mut found = None;
         'search: for i in 0..constraints.len() {
             for j in i + 1..constraints.len() {
