@@ -48,6 +48,10 @@ impl SymmetricBlocks {
     /// One user fewer of `slot`; the block leaves the pattern when none is left.
     pub fn release(&mut self, slot: u32) {
         let s = slot as usize;
+        // A slot this matrix never handed out, or one already free: nothing to release.
+        if self.users.get(s).is_none_or(|&u| u == 0) {
+            return;
+        }
         self.users[s] -= 1;
         if self.users[s] == 0 {
             self.index.remove(&self.keys[s]);
@@ -59,7 +63,9 @@ impl SymmetricBlocks {
     /// Add `block` (the `(i, j)` block as the element sees it) into `slot`, transposing
     /// when the element's order is the lower half.
     pub fn add(&mut self, slot: u32, i: u32, j: u32, block: &Matrix3<f64>) {
-        let v = &mut self.values[slot as usize];
+        let Some(v) = self.values.get_mut(slot as usize) else {
+            return;
+        };
         if i <= j {
             *v += block;
         } else {
@@ -69,7 +75,9 @@ impl SymmetricBlocks {
 
     /// Subtract what [`SymmetricBlocks::add`] added.
     pub fn subtract(&mut self, slot: u32, i: u32, j: u32, block: &Matrix3<f64>) {
-        let v = &mut self.values[slot as usize];
+        let Some(v) = self.values.get_mut(slot as usize) else {
+            return;
+        };
         if i <= j {
             *v -= block;
         } else {
@@ -89,9 +97,12 @@ impl SymmetricBlocks {
             .map(|&s| (self.keys[s as usize], &self.values[s as usize], s))
     }
 
-    /// The value in `slot`.
-    pub fn value(&self, slot: u32) -> &Matrix3<f64> {
-        &self.values[slot as usize]
+    /// The value in `slot` (zero for a slot this matrix does not have).
+    pub fn value(&self, slot: u32) -> Matrix3<f64> {
+        self.values
+            .get(slot as usize)
+            .copied()
+            .unwrap_or_else(Matrix3::zeros)
     }
 
     /// The block `(i, j)` if it is in the pattern (as stored: `i <= j` orientation).
@@ -111,12 +122,15 @@ impl SymmetricBlocks {
         self.index.is_empty()
     }
 
-    /// `y = A x` over 3-vectors per vertex.
+    /// `y = A x` over 3-vectors per vertex (vertices beyond `x` or `y` are skipped).
     pub fn multiply(&self, x: &[Vector3<f64>], y: &mut [Vector3<f64>]) {
         y.fill(Vector3::zeros());
         for (&(i, j), &s) in &self.index {
             let b = &self.values[s as usize];
             let (i, j) = (i as usize, j as usize);
+            if i >= x.len() || j >= x.len() || i >= y.len() || j >= y.len() {
+                continue;
+            }
             y[i] += b * x[j];
             if i != j {
                 y[j] += b.transpose() * x[i];

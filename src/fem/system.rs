@@ -109,7 +109,8 @@ impl ReducedSystem {
         self.built_for = Some(versions);
     }
 
-    /// Refill the values: `a_m M + a_k K`.
+    /// Refill the values: `a_m M + a_k K`, from the assembly the pattern was built for
+    /// (entries another assembly lacks read as zero).
     pub fn fill(&mut self, assembly: &Assembly, a_m: f64, a_k: f64) {
         let blocks = assembly.stiffness();
         let mass = assembly.mass();
@@ -127,14 +128,21 @@ impl ReducedSystem {
                 b[(s.row as usize, s.col as usize)]
             };
             *stiffness = k;
-            *value = a_k * k + s.mass_vertex.map_or(0.0, |v| a_m * mass[v as usize]);
+            *value = a_k * k
+                + s.mass_vertex
+                    .and_then(|v| mass.get(v as usize))
+                    .map_or(0.0, |m| a_m * m);
         }
     }
 
-    /// `y = K x` over the free DOFs, with the stiffness of the last fill.
+    /// `y = K x` over the free DOFs, with the stiffness of the last fill (nothing when
+    /// `x` or `y` is not of the system's order).
     pub fn multiply_stiffness(&self, x: &[f64], y: &mut [f64]) {
         let m = &self.matrix;
         y.fill(0.0);
+        if x.len() != m.n || y.len() != m.n {
+            return;
+        }
         for c in 0..m.n {
             let xc = x[c];
             for k in m.col_ptr[c]..m.col_ptr[c + 1] {

@@ -83,32 +83,51 @@ impl SymmetricCsc {
         Ok(())
     }
 
-    /// `y = A x`.
+    /// `y = A x`. A matrix that fails [`SymmetricCsc::validate`], or vectors of the wrong
+    /// length, give `y = 0` (the solvers validate first and report the error).
     pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
         y.fill(0.0);
+        if x.len() != self.n || y.len() != self.n || self.col_ptr.len() != self.n + 1 {
+            return;
+        }
         for c in 0..self.n {
             let xc = x[c];
-            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                y[self.rows[k]] += self.values[k] * xc;
+            let (start, end) = (self.col_ptr[c], self.col_ptr[c + 1]);
+            let (Some(rows), Some(values)) =
+                (self.rows.get(start..end), self.values.get(start..end))
+            else {
+                return;
+            };
+            for (&r, &v) in rows.iter().zip(values) {
+                if let Some(yr) = y.get_mut(r) {
+                    *yr += v * xc;
+                }
             }
         }
     }
 
-    /// The diagonal (0 where no entry is stored).
+    /// The diagonal (0 where no entry is stored, or where the structure is invalid).
     pub fn diagonal(&self) -> Vec<f64> {
         (0..self.n)
             .map(|c| {
-                let range = self.col_ptr[c]..self.col_ptr[c + 1];
-                match self.rows[range.clone()].binary_search(&c) {
-                    Ok(k) => self.values[range.start + k],
-                    Err(_) => 0.0,
+                let range = match (self.col_ptr.get(c), self.col_ptr.get(c + 1)) {
+                    (Some(&a), Some(&b)) if a <= b => a..b,
+                    _ => return 0.0,
+                };
+                match self.rows.get(range.clone()).map(|r| r.binary_search(&c)) {
+                    Some(Ok(k)) => self.values.get(range.start + k).copied().unwrap_or(0.0),
+                    _ => 0.0,
                 }
             })
             .collect()
     }
 
-    /// The matrix as a dense row-major array (for tests and small dense checks).
+    /// The matrix as a dense row-major array (for tests and small dense checks; empty for
+    /// a matrix that fails [`SymmetricCsc::validate`]).
     pub fn to_dense(&self) -> Vec<Vec<f64>> {
+        if self.validate().is_err() {
+            return Vec::new();
+        }
         let mut d = vec![vec![0.0; self.n]; self.n];
         for c in 0..self.n {
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
@@ -118,9 +137,16 @@ impl SymmetricCsc {
         d
     }
 
-    /// Matrix Market coordinate text (`symmetric`: the lower triangle, 1-based).
+    /// Matrix Market coordinate text (`symmetric`: the lower triangle, 1-based; a header
+    /// with no entries for a matrix that fails [`SymmetricCsc::validate`]).
     pub fn to_matrix_market(&self) -> String {
         let mut lines = Vec::new();
+        if self.validate().is_err() {
+            return format!(
+                "%%MatrixMarket matrix coordinate real symmetric\n{} {} 0\n",
+                self.n, self.n
+            );
+        }
         for c in 0..self.n {
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
                 if self.rows[k] >= c {

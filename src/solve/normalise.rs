@@ -112,6 +112,9 @@ impl NormalisationSettings {
 /// The dense form of a symmetric CSC matrix.
 pub fn to_dense(a: &SymmetricCsc) -> DMatrix<f64> {
     let mut d = DMatrix::zeros(a.n, a.n);
+    if a.validate().is_err() {
+        return d;
+    }
     for c in 0..a.n {
         for k in a.col_ptr[c]..a.col_ptr[c + 1] {
             d[(a.rows[k], c)] += a.values[k];
@@ -122,7 +125,8 @@ pub fn to_dense(a: &SymmetricCsc) -> DMatrix<f64> {
 
 /// A dense symmetric matrix as CSC (both triangles, exact zeros dropped).
 pub fn from_dense(d: &DMatrix<f64>, pattern_version: u64) -> SymmetricCsc {
-    let n = d.nrows();
+    // A non-square matrix is read as its leading square block.
+    let n = d.nrows().min(d.ncols());
     let mut m = SymmetricCsc {
         n,
         col_ptr: Vec::with_capacity(n + 1),
@@ -157,6 +161,9 @@ pub fn covariance(a: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// `M = L D Lᵀ` without pivoting (the thesis's factorisation); `None` at a zero pivot.
 pub fn ldlt(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
+    if !m.is_square() {
+        return None;
+    }
     let n = m.nrows();
     let mut l = DMatrix::<f64>::identity(n, n);
     let mut d = vec![0.0; n];
@@ -184,6 +191,9 @@ pub fn ldlt(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
 /// eigenvalues of `A / c` lie in (0, 1] and `|I - A/c| < 1`. Converged when
 /// `|Y² - A/c|_F <= 1e-12 |A/c|_F`; otherwise an error after `iterations`.
 pub fn newton_schulz_sqrt(a: &DMatrix<f64>, iterations: usize) -> Result<(DMatrix<f64>, usize)> {
+    if !a.is_square() {
+        return Err(Error::field("matrix", "must be square"));
+    }
     let n = a.nrows();
     let c = a.norm();
     if !(c > 0.0 && c.is_finite()) {
