@@ -14,6 +14,20 @@ fn p(x: f64, y: f64) -> Point2<f64> {
     Point2::new(x, y)
 }
 
+/// Cut, then: conformal with the area kept, or refused with the mesh unchanged. (The crack
+/// is not checked against the path: these paths are beyond what rounding lets it follow.)
+fn cut_keeps_the_mesh_valid_or_changes_nothing(mesh: &mut Mesh, path: &CutPath) {
+    let area = mesh.rest_area();
+    let before = mesh.clone();
+    match mesh.cut(path, &CutOptions::default()) {
+        Ok(_) => {
+            mesh.check_conformity().unwrap();
+            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
+        }
+        Err(_) => assert!(*mesh == before, "a refused cut changed the mesh"),
+    }
+}
+
 fn finite(sim: &Simulation) -> bool {
     sim.positions()
         .iter()
@@ -59,17 +73,9 @@ fn a_path_a_hundred_billion_times_the_sheet_finishes_quickly() {
     let mut mesh = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
     let path = CutPath::cubic(p(-1e11, 0.5), p(1e11, 0.6), p(-1e11, 0.4), p(1e11, 0.5)).unwrap();
     let start = Instant::now();
-    let before = mesh.clone();
-    let area = mesh.rest_area();
-    match mesh.cut(&path, &CutOptions::default()) {
-        // Evaluating a cubic whose coefficients are 1e11 loses 1e11 x 1e-16 = 1e-5 to
-        // rounding, so the crack is on the path only that well: check the rest.
-        Ok(_) => {
-            mesh.check_conformity().unwrap();
-            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
-        }
-        Err(_) => assert!(mesh == before),
-    }
+    // Evaluating a cubic whose coefficients are 1e11 loses 1e11 x 1e-16 = 1e-5 to
+    // rounding, so the crack is on the path only that well: check the rest.
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
     // A generous bound against a hang, not a timing assertion of speed.
     assert!(start.elapsed().as_secs() < 60, "{:?}", start.elapsed());
 }
@@ -253,16 +259,8 @@ fn a_tip_a_hair_from_an_edge_is_placed_on_it() {
     let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
     let a = p(0.0004767922794117618, 0.00047679227941176995);
     let b = p(0.0004767922794117647, 0.00048662704579970415);
-    let area = mesh.rest_area();
     let path = CutPath::polyline(&[a, b]).unwrap();
-    let before = mesh.clone();
-    match mesh.cut(&path, &CutOptions::default()) {
-        Ok(_) => {
-            mesh.check_conformity().unwrap();
-            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
-        }
-        Err(_) => assert!(mesh == before),
-    }
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
 }
 
 #[test]
@@ -296,15 +294,7 @@ fn a_path_down_the_sheet_s_edge_from_far_away_cuts_quickly() {
         p(4.030109579389318e-13, 2.37636446257145e-212),
     ])
     .unwrap();
-    let area = mesh.rest_area();
-    let before = mesh.clone();
-    match mesh.cut(&path, &CutOptions::default()) {
-        Ok(_) => {
-            mesh.check_conformity().unwrap();
-            assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
-        }
-        Err(_) => assert!(mesh == before),
-    }
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
 }
 
 #[test]
@@ -318,12 +308,7 @@ fn a_path_that_doubles_back_onto_itself_is_refused_or_cut_in_bounded_time() {
         p(3.47667870520463e-310, 3.49962624816482e-310),
     ])
     .unwrap();
-    let before = mesh.clone();
     let start = Instant::now();
-    if mesh.cut(&path, &CutOptions::default()).is_err() {
-        assert!(mesh == before);
-    } else {
-        mesh.check_conformity().unwrap();
-    }
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
     assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
 }

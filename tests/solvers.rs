@@ -285,3 +285,23 @@ fn the_gauss_seidel_preconditioner_beats_jacobi_on_a_laplacian() {
     );
     assert!(sgs * 2 < jacobi, "SGS-PCG {sgs} vs Jacobi {jacobi}");
 }
+
+#[test]
+fn the_direct_solver_keeps_its_symbolic_analysis_until_the_pattern_changes() {
+    let mut a = cut_sheet_system(6);
+    let b = rhs(a.n);
+    let mut solver = DirectCholesky::default();
+    let mut x = vec![0.0; a.n];
+    for k in 0..3 {
+        // New values in the same pattern: a numeric factorisation only.
+        for v in &mut a.values {
+            *v *= 1.0 + 0.01 * k as f64;
+        }
+        solver.solve(&a, &b, &mut x).unwrap();
+    }
+    assert_eq!(solver.analyses(), 1);
+    // A cut changes the pattern version: analysed again.
+    a.pattern_version += 1;
+    solver.solve(&a, &b, &mut x).unwrap();
+    assert_eq!(solver.analyses(), 2);
+}
