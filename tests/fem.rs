@@ -465,3 +465,51 @@ fn a_cantilever_with_bending_sags_less() {
     let (free, stiff) = (sag(0.0), sag(0.5));
     assert!(stiff < 0.3 * free, "bending {stiff} vs membrane {free}");
 }
+
+/// A cut of an affinely deformed sheet (stretched, sheared, turned out of its plane) gives
+/// every vertex it makes or moves the same affine deformation: new elements start
+/// unstrained relative to their neighbours. Curved paths matter here: refinement splits
+/// their crack edges at the path point, off the chord, and node snapping moves vertices.
+#[test]
+fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map() {
+    let map = |p: &Point3<f64>| {
+        let f = nalgebra::Matrix3::new(1.3, 0.2, 0.0, -0.1, 0.8, 0.0, 0.4, 0.3, 1.0);
+        Rotation3::from_euler_angles(0.3, -0.5, 0.9) * (f * p.coords) + Vector3::new(2.0, -1.0, 0.5)
+    };
+    let paths = [
+        CutPath::cubic(
+            Point2::new(-0.02, 0.5),
+            Point2::new(0.3, 0.95),
+            Point2::new(0.7, 0.05),
+            Point2::new(1.02, 0.5),
+        )
+        .unwrap(),
+        CutPath::circle(Point2::new(0.43, 0.61), 0.17).unwrap(),
+    ];
+    for path in paths {
+        let mesh = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+        let sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
+        let mut snapshot = sim.snapshot();
+        snapshot.positions = sim
+            .mesh()
+            .positions()
+            .iter()
+            .map(|p| map(p).into())
+            .collect();
+        let mut sim = Simulation::from_snapshot(snapshot).unwrap();
+        let report = sim.cut(&path).unwrap();
+        assert!(report.refine.as_ref().is_some_and(|r| r.splits > 0));
+        for (v, (x, rest)) in sim
+            .positions()
+            .iter()
+            .zip(sim.mesh().positions())
+            .enumerate()
+        {
+            let expected = map(rest);
+            assert!(
+                (x.coords - expected).norm() <= 1e-12 * (1.0 + expected.norm()),
+                "vertex {v} is at {x}, the map puts it at {expected}"
+            );
+        }
+    }
+}

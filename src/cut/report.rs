@@ -125,9 +125,10 @@ impl CutReport {
             .new_vertices
             .extend(refined.new_vertices.iter().map(|v| NewVertex {
                 id: v.id,
-                source: match v.copy_of {
-                    Some(from) => VertexSource::SplitFrom { from },
-                    None => VertexSource::OnEdge {
+                source: match (v.copy_of, v.on_path_at) {
+                    (Some(from), _) => VertexSource::SplitFrom { from },
+                    (None, Some((corners, bary))) => VertexSource::Inside { corners, bary },
+                    (None, None) => VertexSource::OnEdge {
                         a: v.ends[0],
                         b: v.ends[1],
                         s: 0.5,

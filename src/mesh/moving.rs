@@ -145,6 +145,32 @@ impl Mesh {
         true
     }
 
+    /// The triangle on either side of edge `e` (or of its twins across a crack) that holds
+    /// material point `q`, as its corners and `q`'s barycentric coordinates.
+    pub(crate) fn locate_on_edge_sides(
+        &self,
+        e: super::EdgeId,
+        q: Point2<f64>,
+    ) -> Option<([VertexId; 3], [f64; 3])> {
+        let mut edges = vec![e];
+        edges.extend(self.crack_twins(e));
+        edges.into_iter().find_map(|f| {
+            let (first, second) = self.edges.get(f.index())?.triangles();
+            std::iter::once(first).chain(second).find_map(|t| {
+                let corners = self.triangles[t.index()].vertices;
+                let c = corners.map(|w| self.positions[w.index()].xy());
+                let o = [
+                    orient2d(&c[1], &c[2], &q),
+                    orient2d(&c[2], &c[0], &q),
+                    orient2d(&c[0], &c[1], &q),
+                ];
+                let total = orient2d(&c[0], &c[1], &c[2]);
+                (o.iter().all(|&x| x >= 0.0) && total > 0.0)
+                    .then(|| (corners, o.map(|x| x / total)))
+            })
+        })
+    }
+
     /// Move every copy in `copies` (one material point on both sides of a crack) to
     /// material point `q`: x and y exactly, z and the texture coordinate from the star
     /// triangle (of any copy) holding `q`. False, changing nothing, when no star triangle

@@ -169,6 +169,9 @@ impl Refiner<'_> {
             return false;
         };
         let vertices_before = self.mesh.vertex_count();
+        // Where the path point lies in the mesh before the split, for whoever must place
+        // the new vertex in a deformed sheet (the chord's midpoint would be wrong).
+        let on_path_at = on_path.and_then(|q| self.mesh.locate_on_edge_sides(e, q));
         let Ok(mid) = self.mesh.insert_vertex_on_edge(e, 0.5) else {
             return false;
         };
@@ -188,6 +191,7 @@ impl Refiner<'_> {
                 id,
                 ends,
                 copy_of: (id != mid).then_some(mid),
+                on_path_at: on_path_at.filter(|_| id == mid),
             });
         }
         let copies: Vec<VertexId> = (vertices_before..self.mesh.vertex_count())

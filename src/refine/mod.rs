@@ -121,6 +121,11 @@ pub struct RefinedVertex {
     pub ends: [VertexId; 2],
     /// The first copy when this vertex is the other side of a split crack edge.
     pub copy_of: Option<VertexId>,
+    /// For a crack edge split at its path point rather than its midpoint (the first copy
+    /// only): three vertices that existed before the split and the point's barycentric
+    /// coordinates over them, in rest space. A simulation places the new vertex in the
+    /// deformed sheet by these, not at the chord's midpoint, so it starts unstrained.
+    pub on_path_at: Option<([VertexId; 3], [f64; 3])>,
 }
 
 impl Mesh {
