@@ -312,3 +312,17 @@ fn a_path_that_doubles_back_onto_itself_is_refused_or_cut_in_bounded_time() {
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
     assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
 }
+
+#[test]
+fn a_path_up_the_sheet_s_edge_from_a_hair_inside_keeps_the_mesh_conformal() {
+    // Found by the cut_path fuzz target: from a subnormal distance beside the corner, up
+    // along the left edge (3e-5 inside it) and far off the sheet; the cut said Ok and left
+    // the mesh non-conformal.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[
+        p(6.577e-319, 0.014160163642372492),
+        p(3.0517578238921025e-05, 131072.00048928708),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
+}

@@ -262,8 +262,21 @@ impl Mesh {
             let cells = (0..3)
                 .map(|i| hi[i].saturating_sub(lo[i]).saturating_add(1).max(1) as u128)
                 .fold(1u128, u128::saturating_mul);
-            let test =
-                |v: u32| v != a.0 && v != b.0 && lies_inside(&self.positions[v as usize], &pa, &pb);
+            // The apex of a triangle on this edge, or a crack copy of it, may lie within
+            // the tolerance of the edge without hanging: that triangle is a thin sliver
+            // (its positive area is checked exactly elsewhere), the mesh conformal.
+            let (first, second) = edge.triangles();
+            let apexes: Vec<Point3<f64>> = std::iter::once(first)
+                .chain(second)
+                .filter_map(|t| self.triangles.get(t.index()))
+                .flat_map(|t| t.vertices)
+                .filter(|&w| w != a && w != b)
+                .filter_map(|w| self.positions.get(w.index()).copied())
+                .collect();
+            let test = |v: u32| {
+                let p = &self.positions[v as usize];
+                v != a.0 && v != b.0 && lies_inside(p, &pa, &pb) && !apexes.contains(p)
+            };
             let hit = if cells <= 64 {
                 let mut found = None;
                 'cells: for x in lo.x..=hi.x {

@@ -148,3 +148,18 @@ proptest! {
         prop_assert_eq!(defect(&mesh), Defect::Star { vertex: v as u32 });
     }
 }
+
+#[test]
+fn a_sliver_whose_apex_lies_a_hair_from_its_base_is_conformal() {
+    // Found by the cut_path fuzz target: a cut a hair inside the sheet's edge leaves a
+    // sliver between crack and boundary; its apex (and the apex's crack copy) lies within
+    // the hanging-node tolerance of the base without hanging on it.
+    let positions = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.5, 5e-10, 0.0],
+        [0.5, 1.0, 0.0],
+    ];
+    let mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 2, 3], [2, 1, 3]]).unwrap();
+    assert!(mesh.check_conformity().is_ok());
+}
