@@ -277,3 +277,32 @@ fn a_dense_polyline_sampled_from_a_cubic_cuts_like_the_cubic() {
         }
     }
 }
+
+#[test]
+fn a_polyline_corner_a_hair_from_a_crossing_makes_no_sliver() {
+    // The corner lies 0.5% of a cell below the grid line y = 7h, and its next segment
+    // crosses that line right beside it: kept, the corner and the crossing would make a
+    // sliver no bisection removes. Dropped (the crack moves by far less than the
+    // chordal tolerance), the triangles stay well-shaped.
+    let h = 1.0 / 19.0;
+    let corner = p(5.5 * h, 7.0 * h - 0.005 * h);
+    let path = CutPath::polyline(&[
+        p(corner.x - 2.0 * h, corner.y - 2.6 * h),
+        corner,
+        p(corner.x + 0.3 * h, corner.y + 2.7 * h),
+    ])
+    .unwrap();
+    let mut mesh = sheet();
+    let before = mesh.rest_area();
+    let options = CutOptions {
+        refine: None,
+        ..CutOptions::default()
+    };
+    let report = mesh.cut(&path, &options).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    let worst = mesh
+        .quality_of(&report.delta.changed_triangles)
+        .aspect_ratio
+        .max;
+    assert!(worst < 10.0, "aspect ratio {worst}");
+}

@@ -324,6 +324,19 @@ pub(super) fn plan(
                 curvature_rule && is_crossing_pair(evs[choice.a].place, evs[choice.b].place),
                 &corners,
             );
+            // A loop closing on itself inside one triangle (a circle smaller than it)
+            // keeps all its points: pruned, it could collapse to nothing.
+            let inner = if ia == ib {
+                inner
+            } else {
+                prune_sliver_points(
+                    path,
+                    inner,
+                    [(ga, p.plan.points[ia].point), (gb, p.plan.points[ib].point)],
+                    &corners,
+                    tol,
+                )
+            };
             let mut chain = vec![(ia, ga)];
             for (g, cross) in inner {
                 let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
@@ -515,6 +528,78 @@ fn interior_params(
         }
     }
     out
+}
+
+/// A path point closer than this fraction of its triangle's shortest edge to a chain
+/// neighbour or to an edge makes triangles about as thin (aspect ratio near its inverse).
+const SLIVER_FRACTION: f64 = 0.25;
+
+/// A dropped point may move the crack off the path by at most this fraction of the
+/// chordal tolerance. Half keeps curved cuts close to their path (a punched disc keeps
+/// its area to 1%) while removing the slivers of polyline corners a hair from a crossing
+/// (the flower scenario's worst aspect ratio falls from 35 to 4.7; docs/method.md).
+const PRUNE_DEVIATION: f64 = 0.5;
+
+/// Drop the interior path points of one triangle's chain (polyline corners, subdivision
+/// and curvature points; never a crossing of paths or a point on the triangle's
+/// boundary) that lie so close to a neighbour in the chain or to an edge that they would
+/// make slivers, where the chain without them still follows the path within the
+/// chordal tolerance. The crack stays on the path at every vertex it keeps; only its
+/// chords change, within the same tolerance as every curved cut's.
+fn prune_sliver_points(
+    path: &CutPath,
+    inner: Vec<(f64, Option<usize>)>,
+    ends: [(f64, Point2<f64>); 2],
+    corners: &[Point2<f64>; 3],
+    tol: f64,
+) -> Vec<(f64, Option<usize>)> {
+    let shortest = (0..3)
+        .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
+        .fold(f64::INFINITY, f64::min);
+    let near = SLIVER_FRACTION * shortest;
+    let mut points: Vec<(f64, Option<usize>, Point2<f64>)> =
+        std::iter::once((ends[0].0, None, ends[0].1))
+            .chain(inner.into_iter().map(|(g, c)| (g, c, point_at(path, g))))
+            .chain(std::iter::once((ends[1].0, None, ends[1].1)))
+            .collect();
+    let mut k = 1;
+    while k + 1 < points.len() {
+        let (_, cross, q) = points[k];
+        let bary = barycentric(corners, &q);
+        let free = cross.is_none() && bary.iter().all(|&x| x >= 1e-9);
+        let (prev, next) = (points[k - 1], points[k + 1]);
+        let crowded = (q - prev.2).norm() < near
+            || (q - next.2).norm() < near
+            || edge_distance(corners, &bary) < near;
+        if free
+            && crowded
+            && chord_deviation(path, prev.0, next.0, &prev.2, &next.2) <= PRUNE_DEVIATION * tol
+        {
+            points.remove(k);
+            // The previous point may now be droppable: its neighbour changed.
+            k = k.saturating_sub(1).max(1);
+            continue;
+        }
+        k += 1;
+    }
+    points.pop();
+    points.remove(0);
+    points.into_iter().map(|(g, c, _)| (g, c)).collect()
+}
+
+/// Largest distance of the path between parameters `a` and `b` from the chord `pa`–`pb`:
+/// at every polyline corner in between and at sixteen samples.
+fn chord_deviation(path: &CutPath, a: f64, b: f64, pa: &Point2<f64>, pb: &Point2<f64>) -> f64 {
+    let at = |g: f64| super::report::segment_distance(pa, pb, &point_at(path, g));
+    let mut corner = a.floor() + 1.0;
+    let mut worst = 0.0f64;
+    while corner < b {
+        worst = worst.max(at(corner));
+        corner += 1.0;
+    }
+    (1..16)
+        .map(|i| at(a + (b - a) * i as f64 / 16.0))
+        .fold(worst, f64::max)
 }
 
 /// The parameter of largest curvature strictly inside (ga, gb) on one segment, if the
