@@ -96,9 +96,12 @@ fn p(x: f64, y: f64) -> Point2<f64> {
     Point2::new(x, y)
 }
 
-/// The scenarios of tests/cut_scenarios.rs: a sheet (grid vertices per side) and the
-/// cuts made on it in turn, each one `cut_all` call.
-fn scenario_list() -> Result<Vec<(&'static str, usize, Vec<Vec<CutPath>>)>, incise::Error> {
+/// A scenario: its name, its sheet (grid vertices per side) and the cuts made on it in
+/// turn, each one `cut_all` call.
+type Scenario = (&'static str, usize, Vec<Vec<CutPath>>);
+
+/// The scenarios of tests/cut_scenarios.rs.
+fn scenario_list() -> Result<Vec<Scenario>, incise::Error> {
     let mut flower: Vec<Point2<f64>> = (0..=60)
         .map(|i| {
             let a = std::f64::consts::TAU * i as f64 / 60.0;
