@@ -193,3 +193,31 @@ fn mint_types_convert_at_the_interface() {
     let back: nalgebra::Point3<f64> = p.into();
     assert_eq!(back, mesh.positions()[4]);
 }
+
+#[test]
+fn a_boundary_vertex_slides_only_along_its_straight_piece_of_the_outline() {
+    // Grid 5 x 5 on the unit square: vertex 2 is (0.5, 0) on the bottom edge, vertex 0
+    // the corner, vertex 12 the centre.
+    let mut mesh = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+    let area = mesh.rest_area();
+    let before = mesh.clone();
+    // Off the line y = 0, past a neighbour, and a corner (whose outline turns): refused,
+    // nothing changed.
+    for (v, to) in [(2, (0.55, 0.01)), (2, (0.8, 0.0)), (0, (0.1, 0.0))] {
+        assert!(
+            mesh.move_vertex_within_star(VertexId(v), nalgebra::Point2::new(to.0, to.1))
+                .is_err()
+        );
+        assert_eq!(mesh, before);
+    }
+    // Along the line, between its neighbours: moved, outline and area kept.
+    mesh.move_vertex_within_star(VertexId(2), nalgebra::Point2::new(0.6, 0.0))
+        .unwrap();
+    assert_eq!(mesh.position(VertexId(2)).unwrap().x, 0.6);
+    assert!((mesh.rest_area() - area).abs() <= 1e-15);
+    mesh.check_conformity().unwrap();
+    // An interior vertex moves freely inside its star.
+    mesh.move_vertex_within_star(VertexId(12), nalgebra::Point2::new(0.52, 0.47))
+        .unwrap();
+    mesh.check_conformity().unwrap();
+}

@@ -60,7 +60,19 @@ pub(super) fn snap(
             if moved.iter().any(|m| m.vertex == near) {
                 continue;
             }
-            let target = closest_on_path(&paths[j], ev.g, mesh.pos(near).xy());
+            // A vertex of the sheet's outline may only slide along it: onto the point
+            // where the path crosses the outline, when the crossed edge is part of the
+            // outline (the point on the edge at the crossing's parameter: the path's own
+            // point may lie a rounding error off the edge's line).
+            let target = if mesh.is_on_outline(near) {
+                if mesh.edge_row(edge).triangles().1.is_some() {
+                    continue;
+                }
+                let (pa, pb) = (mesh.pos(a).xy(), mesh.pos(b).xy());
+                pa + (pb - pa) * s
+            } else {
+                closest_on_path(&paths[j], ev.g, mesh.pos(near).xy())
+            };
             // Snap only where it does no harm: the star's smallest angle may fall to half
             // of what it was (of 20 degrees at most), no further. An angle, not the
             // aspect ratio: three collinear points have a finite aspect ratio.

@@ -8,11 +8,14 @@ use crate::geometry::orient2d;
 use crate::{Error, Result};
 
 impl Mesh {
-    /// Move interior vertex `v` to the material point `to` (rest x, y) inside its star.
-    /// Its rest x and y become exactly `to`; z and the texture coordinate are interpolated
-    /// from the star triangle holding `to`, so the surface and the texture do not change;
-    /// the star's total area is kept. Refused, changing nothing: a boundary or crack vertex, a vertex with seam
-    /// copies, a point outside the star, or a move that would fold a star triangle.
+    /// Move vertex `v` to the material point `to` (rest x, y) inside its star. Its rest x
+    /// and y become exactly `to`; z and the texture coordinate are interpolated from the
+    /// star triangle holding `to`, so the surface and the texture do not change; the
+    /// star's total area is kept. A boundary vertex may only slide along a straight, flat
+    /// piece of the boundary (its two boundary neighbours and `to` exactly collinear with
+    /// it), so the outline does not change. Refused, changing nothing: a crack vertex, a
+    /// boundary vertex moved off its line, a vertex with seam copies, a point outside the
+    /// star, or a move that would fold a star triangle.
     pub fn move_vertex_within_star(&mut self, v: VertexId, to: Point2<f64>) -> Result<()> {
         self.check_vertex(v)?;
         let item = || format!("vertex {v}");
@@ -29,13 +32,23 @@ impl Mesh {
         if star.is_empty() {
             return Err(Error::edit(item(), "is used by no triangle"));
         }
+        let mut outline: Vec<VertexId> = Vec::new();
         for &t in &star {
             for &e in &self.triangles[t.index()].edges {
                 let edge = &self.edges[e.index()];
                 if edge.vertices.contains(&v) && edge.triangles().1.is_none() {
-                    return Err(Error::edit(item(), "lies on the boundary or a crack"));
+                    if edge.crack {
+                        return Err(Error::edit(item(), "lies on a crack"));
+                    }
+                    outline.extend(edge.vertices.iter().filter(|&&w| w != v));
                 }
             }
+        }
+        if !outline.is_empty() && !self.slides_along_boundary(v, &outline, to) {
+            return Err(Error::edit(
+                item(),
+                "lies on the boundary and the target is not on its straight piece of it",
+            ));
         }
         // The star triangle holding the target, and the target's barycentric coordinates.
         let mut holder = None;
@@ -88,6 +101,40 @@ impl Mesh {
         }
         self.restore_vertex(v, position, uv);
         Ok(())
+    }
+
+    /// Whether boundary vertex `v`, whose boundary neighbours are `outline`, may move to
+    /// `to` without changing the sheet's outline: exactly two neighbours, both and `to`
+    /// exactly on one line with `v` (robust orientation), `to` strictly between them, and
+    /// the star flat (one rest z), so the outline is the same in 3D too.
+    fn slides_along_boundary(&self, v: VertexId, outline: &[VertexId], to: Point2<f64>) -> bool {
+        let &[u, w] = outline else {
+            return false;
+        };
+        let (pu, pv, pw) = (
+            self.positions[u.index()].xy(),
+            self.positions[v.index()].xy(),
+            self.positions[w.index()].xy(),
+        );
+        let z = self.positions[v.index()].z;
+        let flat = self.stars[v.index()].iter().all(|&t| {
+            self.triangles[t.index()]
+                .vertices
+                .iter()
+                .all(|x| self.positions[x.index()].z == z)
+        });
+        let between = (to - pu).dot(&(pw - pu)) > 0.0 && (to - pw).dot(&(pu - pw)) > 0.0;
+        flat && orient2d(&pu, &pv, &pw) == 0.0 && orient2d(&pu, &to, &pw) == 0.0 && between
+    }
+
+    /// Whether `v` lies on the sheet's boundary (not a crack).
+    pub(crate) fn is_on_outline(&self, v: VertexId) -> bool {
+        self.stars[v.index()].iter().any(|&t| {
+            self.triangles[t.index()].edges.iter().any(|&e| {
+                let edge = &self.edges[e.index()];
+                edge.vertices.contains(&v) && edge.triangles().1.is_none() && !edge.crack
+            })
+        })
     }
 
     /// Set a vertex's rest position and texture coordinate, keeping the broad phase in
