@@ -73,7 +73,14 @@ pub(crate) fn bernstein_roots(c: &[f64]) -> Vec<(f64, RootKind)> {
     };
     for i in 0..breaks.len() {
         if i > 0 && values[i - 1] * values[i] < 0.0 {
-            let root = polish(c, breaks[i - 1], breaks[i], values[i - 1], values[i]);
+            let root = polish(
+                c,
+                breaks[i - 1],
+                breaks[i],
+                values[i - 1],
+                values[i],
+                zero_tol,
+            );
             out.push((root, RootKind::Crossing));
         }
         if values[i] == 0.0 {
@@ -146,7 +153,11 @@ fn solve_quadratic(a: f64, b: f64, k: f64) -> Vec<f64> {
 
 /// The one root in [a, b] of a polynomial monotone there with strictly opposite signs at
 /// the ends: Illinois iteration, with a bisection whenever it stops halving the bracket.
-fn polish(c: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
+/// It stops early at a point whose value is within a sixteenth of `zero_tol` (the
+/// evaluation's rounding bound) of zero, two units in the last place of the
+/// coefficients: closing the bracket further only chases rounding noise, and cost a
+/// quarter of the cut's locate phase.
+fn polish(c: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, zero_tol: f64) -> f64 {
     let mut side = 0i8;
     for _ in 0..200 {
         let width = b - a;
@@ -158,7 +169,7 @@ fn polish(c: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
             m = 0.5 * (a + b);
         }
         let fm = bernstein_eval(c, m);
-        if fm == 0.0 {
+        if fm.abs() <= zero_tol / 16.0 {
             return m;
         }
         if (fm > 0.0) == (fa > 0.0) {
