@@ -326,3 +326,21 @@ fn a_path_up_the_sheet_s_edge_from_a_hair_inside_keeps_the_mesh_conformal() {
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
 }
+
+#[test]
+fn a_path_out_to_six_billion_and_back_is_refused_or_cut_in_bounded_time() {
+    // Found by the cut_path fuzz target: from the corner out along the diagonal to 6e9
+    // and back to a subnormal hair from the corner, the incision crossed itself in one
+    // triangle until the round bound (0.9 s here with 256 rounds).
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[
+        p(4.451229943166706e-308, 2.1360073e-317),
+        p(6441402368.0, 6441402880.062495),
+        p(0.0, 5.092789898317e-312),
+        p(0.0, 1.8364857187598803e-40),
+    ])
+    .unwrap();
+    let start = Instant::now();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
+    assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
+}

@@ -392,8 +392,9 @@ fn split_crossing_constraints(
     let p = |input: &TriangleInput, i: usize| input.points[i];
     // Each round resolves one crossing; paths that overlap themselves to rounding can make
     // crossings without end (the fuzzer found one that took seconds a triangle with a
-    // bound of 10,000): a few hundred rounds is more than any real cut needs here.
-    for _round in 0..256 {
+    // bound of 10,000, and 0.9 s with 256): a round costs a pass over all constraint
+    // pairs, and 64 crossings inside one triangle are more than any real cut makes.
+    for _round in 0..64 {
         let mut found = None;
         'search: for i in 0..constraints.len() {
             for j in i + 1..constraints.len() {
