@@ -1,6 +1,8 @@
 //! Every cut scenario of the thesis and more, each with its expected pieces.
 
 mod common;
+#[path = "../examples/support/cut_scenarios.rs"]
+mod cut_scenarios;
 
 use common::invariants::assert_cut_invariants;
 use incise::Mesh;
@@ -305,4 +307,75 @@ fn a_polyline_corner_a_hair_from_a_crossing_makes_no_sliver() {
         .aspect_ratio
         .max;
     assert!(worst < 10.0, "aspect ratio {worst}");
+}
+
+/// Issue #5's aims for every scenario with refinement on (the defaults): worst aspect ratio
+/// at most 3, p95 at most 2.5, at most 6 new triangles per crossed one, over the triangles
+/// the scenario's cuts changed. Where a scenario misses an aim, the list below says why;
+/// a listed scenario that meets its aim fails the test, so the list stays true.
+#[test]
+fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
+    let exceptions: &[(&str, &str, &str)] = &[
+        (
+            "corner out, cut again",
+            "max",
+            "the longest-edge walk ends on an earlier cut's crack edge, which stays whole: refinement does not know that cut's path",
+        ),
+        (
+            "flower polyline",
+            "max",
+            "polyline corners every 6 degrees leave triangles below the 3% area floor, which refinement leaves alone (the thesis's rule)",
+        ),
+        (
+            "self-intersecting cubic",
+            "max",
+            "the path crosses itself 2.6% of an edge from an edge it crosses: two fixed crack points a hair apart, below the area floor",
+        ),
+        (
+            "slit",
+            "p95",
+            "triangles with aspect ratio between 2.5 and 3 are not refined (d = 3); in a small region p95 is the second-worst triangle",
+        ),
+        ("corner out, cut again", "p95", "as slit"),
+        ("flower polyline", "p95", "as slit"),
+        ("through grid vertices", "p95", "as slit"),
+        (
+            "flower polyline",
+            "new",
+            "every polyline corner is a crack vertex: about 1.2 corners per crossed triangle",
+        ),
+        (
+            "circle inside one triangle",
+            "new",
+            "a disc cut from one triangle needs a polygon of crack vertices and the ring around it: tens of triangles for the one crossed",
+        ),
+    ];
+    let mut missed = Vec::new();
+    for (name, n, cuts) in cut_scenarios::all().unwrap() {
+        let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let (mut crossed, mut new, mut changed) = (0, 0, Vec::new());
+        for paths in &cuts {
+            let report = mesh.cut_all(paths, &CutOptions::default()).unwrap();
+            crossed += report.crossed_triangles;
+            new += report.new_triangles;
+            changed.extend(report.delta.changed_triangles.iter().copied());
+        }
+        changed.sort_unstable();
+        changed.dedup();
+        let q = mesh.quality_of(&changed);
+        let per_crossed = new as f64 / crossed.max(1) as f64;
+        for (aim, value, bound) in [
+            ("max", q.aspect_ratio.max, 3.0),
+            ("p95", q.aspect_ratio.p95, 2.5),
+            ("new", per_crossed, 6.0),
+        ] {
+            let listed = exceptions.iter().any(|&(s, a, _)| s == name && a == aim);
+            if (value > bound) != listed {
+                missed.push(format!(
+                    "{name}: {aim} = {value:.3} (aim {bound}, listed as exception: {listed})"
+                ));
+            }
+        }
+    }
+    assert!(missed.is_empty(), "{missed:#?}");
 }
