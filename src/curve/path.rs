@@ -68,7 +68,7 @@ impl Piece {
 pub struct CutPath {
     segments: Vec<Segment>,
     closed: bool,
-    /// Per segment, the boxes of its pieces over [k/8, (k+1)/8]: a cheap, conservative
+    /// Per segment, its cull boxes (see `cull_boxes`): a cheap, conservative
     /// cull before the exact crossing test.
     boxes: Vec<Vec<Aabb>>,
 }
@@ -96,27 +96,50 @@ impl From<CutPath> for CutPathData {
     }
 }
 
-/// Pieces per segment in the crossing cull.
+/// Pieces per segment in the crossing cull's coarse level, and fine pieces per coarse
+/// one: a curve across a whole sheet has coarse boxes many cells wide, which most
+/// edges near the path overlap; the fine boxes (about a cell wide there) let through
+/// only edges the curve really passes.
 const CULL_PIECES: usize = 8;
 
+/// The cull boxes of a segment: for a curve, the `CULL_PIECES` coarse boxes over
+/// [k/8, (k+1)/8] followed by their fine boxes over [k/64, (k+1)/64]; a line has one.
 fn cull_boxes(s: &Segment) -> Vec<Aabb> {
     if s.degree() == 1 {
         return vec![s.bounding_box()];
     }
-    (0..CULL_PIECES)
-        .map(|k| {
-            let (t0, t1) = (
-                k as f64 / CULL_PIECES as f64,
-                (k + 1) as f64 / CULL_PIECES as f64,
-            );
-            let mut b = Aabb::of(&s.piece_points(t0, t1));
-            // Pad by the rounding of the subdivision, so the cull never drops a crossing.
-            let pad = 1e-12 * (b.max - b.min).norm().max(b.max.coords.norm());
-            b.min -= nalgebra::Vector2::new(pad, pad);
-            b.max += nalgebra::Vector2::new(pad, pad);
-            b
-        })
-        .collect()
+    let piece_box = |t0: f64, t1: f64| {
+        let mut b = Aabb::of(&s.piece_points(t0, t1));
+        // Pad by the rounding of the subdivision, so the cull never drops a crossing.
+        let pad = 1e-12 * (b.max - b.min).norm().max(b.max.coords.norm());
+        b.min -= nalgebra::Vector2::new(pad, pad);
+        b.max += nalgebra::Vector2::new(pad, pad);
+        b
+    };
+    let n = CULL_PIECES as f64;
+    let mut boxes: Vec<Aabb> = (0..CULL_PIECES)
+        .map(|k| piece_box(k as f64 / n, (k + 1) as f64 / n))
+        .collect();
+    boxes.extend(
+        (0..CULL_PIECES * CULL_PIECES)
+            .map(|k| piece_box(k as f64 / (n * n), (k + 1) as f64 / (n * n))),
+    );
+    boxes
+}
+
+/// Whether `edge` overlaps a piece of the segment these cull boxes describe (coarse
+/// first, then the fine boxes of each coarse piece it overlaps).
+fn overlaps_a_piece(boxes: &[Aabb], edge: &Aabb) -> bool {
+    if boxes.len() != CULL_PIECES * (CULL_PIECES + 1) {
+        return boxes.iter().any(|b| b.overlaps(edge));
+    }
+    let (coarse, fine) = boxes.split_at(CULL_PIECES);
+    coarse.iter().enumerate().any(|(k, b)| {
+        b.overlaps(edge)
+            && fine[k * CULL_PIECES..(k + 1) * CULL_PIECES]
+                .iter()
+                .any(|f| f.overlaps(edge))
+    })
 }
 
 impl CutPath {
@@ -288,7 +311,7 @@ impl CutPath {
         let edge_box = Aabb::of(&[*a, *b]);
         for (i, seg) in self.segments.iter().enumerate() {
             if let Some(boxes) = self.boxes.get(i)
-                && !boxes.iter().any(|bx| bx.overlaps(&edge_box))
+                && !overlaps_a_piece(boxes, &edge_box)
             {
                 continue;
             }

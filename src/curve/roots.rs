@@ -42,25 +42,30 @@ pub(crate) fn bernstein_roots(c: &[f64]) -> Vec<(f64, RootKind)> {
     let scale: f64 = c.iter().map(|x| x.abs()).sum();
     let zero_tol = 32.0 * f64::EPSILON * scale;
 
-    let mut breaks = vec![0.0];
-    let mut critical = vec![false];
-    for t in derivative_roots(c) {
-        if t > 0.0 && t < 1.0 && breaks.last().is_some_and(|&last| t > last) {
-            breaks.push(t);
-            critical.push(true);
+    // At most two critical points inside: breaks, flags and values fit in fixed arrays
+    // (this runs for every candidate edge of a cut; no allocation).
+    let mut breaks = [0.0f64; 4];
+    let mut critical = [false; 4];
+    let mut count = 1;
+    let (derivative, n_derivative) = derivative_roots(c);
+    for &t in &derivative[..n_derivative] {
+        if t > 0.0 && t < 1.0 && t > breaks[count - 1] {
+            breaks[count] = t;
+            critical[count] = true;
+            count += 1;
         }
     }
-    breaks.push(1.0);
-    critical.push(false);
-    let values: Vec<f64> = breaks
-        .iter()
-        .zip(&critical)
-        .map(|(&t, &crit)| {
-            let v = bernstein_eval(c, t);
-            // A critical value within rounding of zero is a (numerically) double root.
-            if crit && v.abs() <= zero_tol { 0.0 } else { v }
-        })
-        .collect();
+    breaks[count] = 1.0;
+    critical[count] = false;
+    count += 1;
+    let (breaks, critical) = (&breaks[..count], &critical[..count]);
+    let mut values = [0.0f64; 4];
+    for ((v, &t), &crit) in values.iter_mut().zip(breaks).zip(critical) {
+        let x = bernstein_eval(c, t);
+        // A critical value within rounding of zero is a (numerically) double root.
+        *v = if crit && x.abs() <= zero_tol { 0.0 } else { x };
+    }
+    let values = &values[..count];
 
     let sign = |v: f64| {
         if v > 0.0 {
@@ -103,52 +108,61 @@ pub(crate) fn bernstein_roots(c: &[f64]) -> Vec<(f64, RootKind)> {
     out
 }
 
-/// Roots of the derivative in (0, 1), unordered and possibly outside; the caller filters.
-fn derivative_roots(c: &[f64]) -> Vec<f64> {
-    let d: Vec<f64> = c.windows(2).map(|w| w[1] - w[0]).collect();
-    match d.len() {
-        1 => Vec::new(),
+/// Roots of the derivative, sorted, possibly outside (0, 1) (the caller filters): up to
+/// two, and how many.
+fn derivative_roots(c: &[f64]) -> ([f64; 2], usize) {
+    let mut d = [0.0f64; 3];
+    for (k, w) in c.windows(2).enumerate() {
+        d[k] = w[1] - w[0];
+    }
+    match c.len() - 1 {
+        1 => ([0.0; 2], 0),
         2 => {
             if (d[0] > 0.0) != (d[1] > 0.0) && d[0] != d[1] {
-                vec![d[0] / (d[0] - d[1])]
+                ([d[0] / (d[0] - d[1]), 0.0], 1)
             } else {
-                Vec::new()
+                ([0.0; 2], 0)
             }
         }
         _ => {
             // d0 (1-t)^2 + 2 d1 t (1-t) + d2 t^2 = a t^2 + b t + k.
             let (a, b, k) = (d[0] - 2.0 * d[1] + d[2], 2.0 * (d[1] - d[0]), d[0]);
-            let mut r = solve_quadratic(a, b, k);
-            r.sort_by(f64::total_cmp);
-            r
+            let (mut r, n) = solve_quadratic(a, b, k);
+            r[..n].sort_by(f64::total_cmp);
+            (r, n)
         }
     }
 }
 
-/// Real roots of a t² + b t + k, without cancellation; a vanishing a degrades to linear.
-fn solve_quadratic(a: f64, b: f64, k: f64) -> Vec<f64> {
+/// Real roots of a t² + b t + k, without cancellation (up to two, and how many); a
+/// vanishing a degrades to linear.
+fn solve_quadratic(a: f64, b: f64, k: f64) -> ([f64; 2], usize) {
     let scale = a.abs().max(b.abs()).max(k.abs());
     if scale == 0.0 {
-        return Vec::new();
+        return ([0.0; 2], 0);
     }
     let (a, b, k) = (a / scale, b / scale, k / scale);
     if a.abs() <= 1e-15 {
-        return if b != 0.0 { vec![-k / b] } else { Vec::new() };
+        return if b != 0.0 {
+            ([-k / b, 0.0], 1)
+        } else {
+            ([0.0; 2], 0)
+        };
     }
     let disc = b * b - 4.0 * a * k;
     if disc < 0.0 {
         // A tiny negative discriminant is a double root in rounding: keep the vertex.
         return if disc > -1e-14 {
-            vec![-b / (2.0 * a)]
+            ([-b / (2.0 * a), 0.0], 1)
         } else {
-            Vec::new()
+            ([0.0; 2], 0)
         };
     }
     let q = -0.5 * (b + b.signum() * disc.sqrt());
     if q == 0.0 {
-        return vec![0.0];
+        return ([0.0; 2], 1);
     }
-    vec![q / a, k / q]
+    ([q / a, k / q], 2)
 }
 
 /// The one root in [a, b] of a polynomial monotone there with strictly opposite signs at
