@@ -344,3 +344,18 @@ fn a_path_out_to_six_billion_and_back_is_refused_or_cut_in_bounded_time() {
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
     assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
 }
+
+#[test]
+fn a_path_into_the_corner_and_back_out_along_the_diagonal_keeps_the_mesh_conformal() {
+    // Found by the cut_path fuzz target: in from far away to a hair outside the corner,
+    // then out again a hair beside the grid's diagonal; the cut said Ok and left the
+    // mesh non-conformal.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[
+        p(18.0, 2.068847656250085),
+        p(-4.527840046788259e-70, -5.776622002767455e-275),
+        p(2.0000000000001137, 2.000000005301122),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
+}

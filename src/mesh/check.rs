@@ -17,6 +17,13 @@ use crate::{Error, Result};
 /// hanging node on it.
 const HANGING_TOLERANCE: f64 = 1e-9;
 
+/// The same for a crack edge. Only cuts make crack edges, and a cut may leave a sliver
+/// between a crack and a mesh edge a hair away (a path passing 1e-10 of an edge from a
+/// vertex): vertices of the far side then lie within 1e-9 of the crack edge without
+/// hanging on it (the two sides are not joined). A real hanging node, a vertex put on the
+/// edge by interpolation, lies on it to rounding (1e-16), far inside this tolerance.
+const CRACK_HANGING_TOLERANCE: f64 = 1e-12;
+
 /// The first defect the conformity check finds, naming the element that fails.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
@@ -273,9 +280,14 @@ impl Mesh {
                 .filter(|&w| w != a && w != b)
                 .filter_map(|w| self.positions.get(w.index()).copied())
                 .collect();
+            let tolerance = if edge.crack {
+                CRACK_HANGING_TOLERANCE
+            } else {
+                HANGING_TOLERANCE
+            };
             let test = |v: u32| {
                 let p = &self.positions[v as usize];
-                v != a.0 && v != b.0 && lies_inside(p, &pa, &pb) && !apexes.contains(p)
+                v != a.0 && v != b.0 && lies_inside(p, &pa, &pb, tolerance) && !apexes.contains(p)
             };
             let hit = if cells <= 64 {
                 let mut found = None;
@@ -308,13 +320,12 @@ impl Mesh {
 }
 
 /// Whether `p` lies inside the open segment `a`–`b` (not at or near either end) to
-/// [`HANGING_TOLERANCE`] of its length.
-fn lies_inside(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> bool {
+/// `tol` of its length.
+fn lies_inside(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>, tol: f64) -> bool {
     let d = b - a;
     let len2 = d.norm_squared();
     let r = p - a;
     let t = r.dot(&d) / len2;
-    let tol = HANGING_TOLERANCE;
     if !(t > tol && t < 1.0 - tol) {
         return false;
     }
