@@ -359,3 +359,25 @@ fn a_path_into_the_corner_and_back_out_along_the_diagonal_keeps_the_mesh_conform
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
 }
+
+#[test]
+fn a_tiny_loop_and_a_tiny_slit_at_the_corner_keep_the_mesh_conformal() {
+    // Found by the cut_path fuzz target: a cubic loop 5e-4 across (a 190th of a cell) at
+    // the sheet's corner, then a slit beside it; the second cut said Ok and left the mesh
+    // non-conformal.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let first = CutPath::cubic(
+        p(2.781342324105374e-309, 2.4988622434407e-310),
+        p(3.283629441038726e-288, 0.00047303410292833317),
+        p(0.0004767923885511289, 7.9994e-320),
+        p(0.0004767922795295837, 0.00047679227963913837),
+    )
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &first);
+    let second = CutPath::polyline(&[
+        p(0.000476777553558353, 0.0004767922795286536),
+        p(0.00047679227963913837, 1.4938594837523946e-305),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
+}

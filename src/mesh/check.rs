@@ -319,14 +319,15 @@ impl Mesh {
     }
 }
 
-/// Whether `p` lies inside the open segment `a`–`b` (not at or near either end) to
-/// `tol` of its length.
+/// Whether `p` lies inside the open segment `a`–`b` (not within [`HANGING_TOLERANCE`] of
+/// either end) and within `tol` of its length from it.
 fn lies_inside(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>, tol: f64) -> bool {
     let d = b - a;
     let len2 = d.norm_squared();
     let r = p - a;
     let t = r.dot(&d) / len2;
-    if !(t > tol && t < 1.0 - tol) {
+    // Within HANGING_TOLERANCE of an end it is at that end (whatever `tol` across).
+    if !(t > HANGING_TOLERANCE && t < 1.0 - HANGING_TOLERANCE) {
         return false;
     }
     (r - d * t).norm_squared() <= tol * tol * len2
