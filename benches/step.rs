@@ -4,6 +4,7 @@
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use incise::fem::Assembly;
+use incise::solve::{DirectCholesky, LinearSolver};
 use incise::{
     CutPath, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
 };
@@ -89,5 +90,28 @@ fn assembly(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, steps, assembly);
+/// The direct solve of one step's system alone (50 x 50 sheet): with the symbolic
+/// analysis kept, as in every step, it is faer's numeric factorisation and two triangular
+/// solves.
+fn direct_solve(c: &mut Criterion) {
+    let mut group = c.benchmark_group("direct solve");
+    let mut sim = sheet(50, SolverKind::Direct);
+    let a = sim.linear_system(1.0 / 60.0).unwrap().clone();
+    let b: Vec<f64> = (0..a.n).map(|i| ((i % 7) as f64 - 3.0) * 1e-3).collect();
+    let mut solver = DirectCholesky::default();
+    let mut x = vec![0.0; a.n];
+    solver.solve(&a, &b, &mut x).unwrap();
+    let entries = solver.factor_entries().unwrap_or(0);
+    group.bench_function(
+        format!(
+            "50x50 sheet's system ({} unknowns, {} matrix entries, {entries} factor entries), analysis kept",
+            a.n,
+            a.values.len()
+        ),
+        |bench| bench.iter(|| solver.solve(&a, &b, &mut x).unwrap()),
+    );
+    group.finish();
+}
+
+criterion_group!(benches, steps, assembly, direct_solve);
 criterion_main!(benches);

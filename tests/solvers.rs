@@ -291,6 +291,7 @@ fn the_direct_solver_keeps_its_symbolic_analysis_until_the_pattern_changes() {
     let mut a = cut_sheet_system(6);
     let b = rhs(a.n);
     let mut solver = DirectCholesky::default();
+    assert_eq!(solver.factor_entries(), None);
     let mut x = vec![0.0; a.n];
     for k in 0..3 {
         // New values in the same pattern: a numeric factorisation only.
@@ -300,6 +301,12 @@ fn the_direct_solver_keeps_its_symbolic_analysis_until_the_pattern_changes() {
         solver.solve(&a, &b, &mut x).unwrap();
     }
     assert_eq!(solver.analyses(), 1);
+    // The factor holds at least the lower triangle (diagonal included).
+    let lower = a.rows.iter().enumerate().filter(|&(k, &r)| {
+        let c = a.col_ptr.partition_point(|&p| p <= k) - 1;
+        r >= c
+    });
+    assert!(solver.factor_entries().unwrap() >= lower.count());
     // A cut changes the pattern version: analysed again.
     a.pattern_version += 1;
     solver.solve(&a, &b, &mut x).unwrap();

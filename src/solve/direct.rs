@@ -47,6 +47,12 @@ impl DirectCholesky {
         self.analyses
     }
 
+    /// Entries of the Cholesky factor of the last analysed pattern (`None` before the
+    /// first solve): what the numeric factorisation of every solve works through.
+    pub fn factor_entries(&self) -> Option<usize> {
+        self.analysis.as_ref().map(|a| a.factor.len())
+    }
+
     fn analyse(&mut self, a: &SymmetricCsc) -> Result<()> {
         let pattern =
             SymbolicSparseColMat::new_checked(a.n, a.n, a.col_ptr.clone(), None, a.rows.clone());
