@@ -381,3 +381,26 @@ fn a_tiny_loop_and_a_tiny_slit_at_the_corner_keep_the_mesh_conformal() {
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
 }
+
+#[test]
+fn two_paths_a_hair_above_the_sheet_s_edge_keep_the_mesh_conformal() {
+    // Found by the cut_path fuzz target: back and forth along the bottom edge at heights
+    // of 1e-304 and less, then along it again; the second cut split one side of the first
+    // one's crack and not the other (legitimately: the sides are not joined), which the
+    // conformity check took for a hanging node.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let first = CutPath::polyline(&[
+        p(6442094591.999999, 5.467507112023404e-304),
+        p(7.122015265264663e-304, 5.411102542407e-312),
+        p(6442449536.062499, 4.451234100240931e-308),
+        p(2.1360073e-317, 2.716154612594e-312),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &first);
+    let second = CutPath::polyline(&[
+        p(2261634.507839203, 1.2885442403635803e-231),
+        p(9.674367504365413e-150, 7.584831768889708e-304),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
+}
