@@ -7,8 +7,9 @@
 //! (the region; the rest of the sheet keeps its grid quality, aspect ratio 1.41).
 //! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 //!
-//! A second table cuts every scenario of tests/cut_scenarios.rs with the default options
-//! and reports the quality of the triangles each scenario's cuts changed.
+//! Two more tables cut every scenario of tests/cut_scenarios.rs with the default options,
+//! and with the refinement threshold d at 2.5 instead of 3, and report the quality of
+//! the triangles each scenario's cuts changed.
 
 #[path = "support/cut_scenarios.rs"]
 mod cut_scenarios;
@@ -97,35 +98,45 @@ fn main() -> Result<(), incise::Error> {
 
 /// Quality of each scenario's cut triangles with the default options.
 fn scenarios() -> Result<(), incise::Error> {
-    println!();
-    println!(
-        "| scenario | crossed | new triangles per crossed | AR p95 | AR max | min angle (deg) | above 3: below area floor | above 3: walk ends on a crack |"
-    );
-    println!("|---|---|---|---|---|---|---|---|");
-    for (name, n, cuts) in cut_scenarios::all()? {
-        let mut mesh = Mesh::grid(n, n, 1.0, 1.0)?;
-        let (mut crossed, mut new, mut changed) = (0, 0, Vec::new());
-        let (mut floor, mut crack) = (0, 0);
-        for paths in &cuts {
-            let report = mesh.cut_all(paths, &CutOptions::default())?;
-            crossed += report.crossed_triangles;
-            new += report.new_triangles;
-            changed.extend(report.delta.changed_triangles.iter().copied());
-            if let Some(r) = &report.refine {
-                floor += r.limits.below_area_floor;
-                crack += r.limits.blocked_by_crack;
-            }
-        }
-        changed.sort_unstable();
-        changed.dedup();
-        let q = mesh.quality_of(&changed);
+    // The thesis's threshold d = 3 (the default) and a stricter 2.5.
+    for d in [3.0, 2.5] {
+        let options = CutOptions {
+            refine: Some(RefineOptions {
+                max_aspect_ratio: d,
+                ..RefineOptions::default()
+            }),
+            ..CutOptions::default()
+        };
+        println!();
         println!(
-            "| {name} | {crossed} | {:.2} | {:.2} | {:.2} | {:.2} | {floor} | {crack} |",
-            new as f64 / crossed.max(1) as f64,
-            q.aspect_ratio.p95,
-            q.aspect_ratio.max,
-            q.min_angle_deg.min,
+            "| scenario (d = {d}) | crossed | new triangles per crossed | AR p95 | AR max | min angle (deg) | above d: below area floor | above d: walk ends on a crack |"
         );
+        println!("|---|---|---|---|---|---|---|---|");
+        for (name, n, cuts) in cut_scenarios::all()? {
+            let mut mesh = Mesh::grid(n, n, 1.0, 1.0)?;
+            let (mut crossed, mut new, mut changed) = (0, 0, Vec::new());
+            let (mut floor, mut crack) = (0, 0);
+            for paths in &cuts {
+                let report = mesh.cut_all(paths, &options)?;
+                crossed += report.crossed_triangles;
+                new += report.new_triangles;
+                changed.extend(report.delta.changed_triangles.iter().copied());
+                if let Some(r) = &report.refine {
+                    floor += r.limits.below_area_floor;
+                    crack += r.limits.blocked_by_crack;
+                }
+            }
+            changed.sort_unstable();
+            changed.dedup();
+            let q = mesh.quality_of(&changed);
+            println!(
+                "| {name} | {crossed} | {:.2} | {:.2} | {:.2} | {:.2} | {floor} | {crack} |",
+                new as f64 / crossed.max(1) as f64,
+                q.aspect_ratio.p95,
+                q.aspect_ratio.max,
+                q.min_angle_deg.min,
+            );
+        }
     }
     Ok(())
 }
