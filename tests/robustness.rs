@@ -404,3 +404,25 @@ fn two_paths_a_hair_above_the_sheet_s_edge_keep_the_mesh_conformal() {
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
 }
+
+#[test]
+fn a_sliver_piece_cut_off_along_the_sheet_s_edge_keeps_the_mesh_conformal() {
+    // Found by the cut_path fuzz target: up and down the left edge 1e-304 inside it, then
+    // along it again; a sliver piece 1e-18 wide was cut off along the edge, and a vertex
+    // of the main piece across the crack lay within 1e-9 of the sliver's boundary edge.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let first = CutPath::polyline(&[
+        p(7.290405823882494e-304, 3.785766995733679e-270),
+        p(3.2885e-320, 2261634.001499772),
+        p(8.758387515001771e-115, 5.43230922487e-312),
+        p(7.06329183983478e-304, 3.785766995733679e-270),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &first);
+    let second = CutPath::polyline(&[
+        p(3.2885e-320, 2261634.001499772),
+        p(8.758387515001771e-115, 5.43230922487e-312),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
+}

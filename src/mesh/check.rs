@@ -10,7 +10,7 @@ use std::collections::{HashMap, HashSet};
 
 use nalgebra::Point3;
 
-use super::{Mesh, NO_TRIANGLE, TriangleId};
+use super::{Mesh, NO_TRIANGLE, TriangleId, VertexId};
 use crate::{Error, Result};
 
 /// A vertex within this fraction of an edge's length from the edge's interior is a
@@ -280,9 +280,18 @@ impl Mesh {
                 .filter(|&w| w != a && w != b)
                 .filter_map(|w| self.positions.get(w.index()).copied())
                 .collect();
+            // A hanging node is joined to the edge's ends: the triangles that use it on
+            // the edge's far side hold the halves (a, v) and (v, b), or, when several
+            // vertices hang on one edge, the outer ones hold one of them. A vertex merely
+            // near the edge but joined to neither end lies across a crack from it (a
+            // sliver piece cut off along the sheet's edge: fuzz finding).
+            let joined = |v: u32| {
+                self.edge_between(VertexId(v), a).is_some()
+                    || self.edge_between(VertexId(v), b).is_some()
+            };
             let test = |v: u32| {
                 let p = &self.positions[v as usize];
-                v != a.0 && v != b.0 && lies_inside(p, &pa, &pb) && !apexes.contains(p)
+                v != a.0 && v != b.0 && lies_inside(p, &pa, &pb) && !apexes.contains(p) && joined(v)
             };
             let hit = if cells <= 64 {
                 let mut found = None;
