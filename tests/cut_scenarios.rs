@@ -379,3 +379,29 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
     }
     assert!(missed.is_empty(), "{missed:#?}");
 }
+
+#[test]
+fn a_straight_slit_that_snaps_two_neighbours_runs_along_their_edge() {
+    // A kirigami slit of the speed-against-error report: node snapping moves neighbouring
+    // vertices onto it, so the edges between them lie along the slit to rounding; a
+    // "crossing" that rounding found inside such an edge made a sliver beside the snapped
+    // vertex (aspect ratio 83 among the report's 20 slits). No new vertex may sit inside
+    // an edge between two snapped vertices.
+    let x = 0.08 + 0.18 * 4.0 + 0.09;
+    let path = CutPath::polyline(&[p(x, 0.65), p(x + 0.12, 0.654)]).unwrap();
+    let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let before = mesh.rest_area();
+    let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    let moved = &report.delta.moved_vertices;
+    assert!(moved.len() >= 2, "{moved:?}");
+    for v in &report.delta.new_vertices {
+        if let incise::cut::VertexSource::OnEdge { a, b, s } = v.source {
+            assert!(
+                !(moved.contains(&a) && moved.contains(&b)),
+                "vertex {:?} at {s} inside the edge between snapped {a:?} and {b:?}",
+                v.id
+            );
+        }
+    }
+}

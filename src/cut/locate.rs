@@ -112,6 +112,17 @@ pub(super) fn events(
         let near_snapped = |v: VertexId, q: Point2<f64>| {
             on_path.contains(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
         };
+        // Both ends snapped onto a straight piece of the path: the edge lies along the
+        // path to rounding, and a "crossing" inside it is a rounding artefact that would
+        // make a sliver beside the snapped vertex (kirigami slits snapped two neighbours).
+        // The plan runs the path along the edge between the two vertex events.
+        if c.crossing.at_end.is_none()
+            && on_path.contains(&a)
+            && on_path.contains(&b)
+            && along_segment(paths, j, c.at.segment, pa, pb)
+        {
+            continue;
+        }
         let place = match c.crossing.at_end {
             Some(0) => Place::Vertex(a),
             Some(_) => Place::Vertex(b),
@@ -172,6 +183,24 @@ pub(super) fn events(
         }
     }
     Ok(events)
+}
+
+/// Whether every control point of segment `segment` of path `j` lies within 1e-9 of the
+/// edge's length from the edge's line (the segment is straight along it, to rounding).
+fn along_segment(
+    paths: &[CutPath],
+    j: usize,
+    segment: usize,
+    pa: Point2<f64>,
+    pb: Point2<f64>,
+) -> bool {
+    let Some(seg) = paths.get(j).and_then(|p| p.segments().get(segment)) else {
+        return false;
+    };
+    let len = (pb - pa).norm();
+    seg.points()
+        .iter()
+        .all(|q| orient2d(&pa, &pb, q).abs() <= 1e-9 * len * len)
 }
 
 /// The edges of the triangles in every grid cell the path may pass through: for a
