@@ -426,3 +426,27 @@ fn a_sliver_piece_cut_off_along_the_sheet_s_edge_keeps_the_mesh_conformal() {
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
 }
+
+#[test]
+#[ignore = "open fuzz finding (2026-12-13): the second cut leaves a vertex 2.5e-8 of an edge from vertex 1 lying on a coincident edge; see docs/robustness.md"]
+fn a_cut_beside_a_crack_that_ends_on_the_sheet_s_edge_keeps_the_mesh_conformal() {
+    // Found by the cut_path fuzz target: in from far away to the bottom edge and along it
+    // to the corner, then a second path beside it; with node snapping on, the second cut
+    // says Ok and the conformity check finds a hanging node (without snapping it passes).
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let first = CutPath::polyline(&[
+        p(6293553151.999999, 6441652496.00561),
+        p(0.006348129361867905, 9.532824124368238e-130),
+        p(9.532824124368238e-130, 9.532824124368238e-130),
+        p(9.532824124368238e-130, 9.532824124368238e-130),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &first);
+    let second = CutPath::polyline(&[
+        p(6441652496.00561, 0.006348129361867905),
+        p(9.532824124368238e-130, 1.0622006197e-314),
+        p(2.90118256e-315, 1.0630532086e-314),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
+}
