@@ -428,11 +428,12 @@ fn a_sliver_piece_cut_off_along_the_sheet_s_edge_keeps_the_mesh_conformal() {
 }
 
 #[test]
-#[ignore = "open fuzz finding (2026-12-13): the second cut leaves a vertex 2.5e-8 of an edge from vertex 1 lying on a coincident edge; see docs/robustness.md"]
 fn a_cut_beside_a_crack_that_ends_on_the_sheet_s_edge_keeps_the_mesh_conformal() {
     // Found by the cut_path fuzz target: in from far away to the bottom edge and along it
-    // to the corner, then a second path beside it; with node snapping on, the second cut
-    // says Ok and the conformity check finds a hanging node (without snapping it passes).
+    // to the corner, then a second path beside it. The second cut put a vertex on an edge
+    // 2e-9 from its end, where another edge leaves that end at an angle of 5e-5 rad: the
+    // vertex lay within 1e-9 of that interior edge, which the conformity check took for
+    // a hanging node.
     let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
     let first = CutPath::polyline(&[
         p(6293553151.999999, 6441652496.00561),

@@ -256,11 +256,14 @@ impl Mesh {
             buckets.entry([k.x, k.y, k.z]).or_default().push(v as u32);
         }
         for edge in &self.edges {
-            // A crack edge has one side: a vertex lying on it belongs to the other side of
-            // the crack, which is not joined to this one (a cut along an earlier crack may
-            // split one side and not the other, or leave a far-side vertex a rounding
-            // error off the line: fuzz findings). Conformity holds within each side.
-            if edge.crack {
+            // A T-junction leaves the edge with one triangle: only outline edges can hold a
+            // hanging node. A vertex near an edge with triangles on both sides is no
+            // T-junction (an edge from the same end a hair of an angle away puts every
+            // vertex near that end within the tolerance: fuzz finding). A crack edge has
+            // one side, and a vertex lying on it belongs to the crack's other side, not
+            // joined to this one (a cut along an earlier crack may split one side and not
+            // the other: fuzz finding). Conformity holds within each side.
+            if edge.crack || edge.triangles().1.is_some() {
                 continue;
             }
             let [a, b] = edge.vertices;
