@@ -405,3 +405,25 @@ fn a_straight_slit_that_snaps_two_neighbours_runs_along_their_edge() {
         }
     }
 }
+
+#[test]
+fn a_slit_ending_a_hair_past_an_edge_ends_at_that_edge() {
+    // A kirigami slit of the speed-against-error report ends 3% of an edge past the last
+    // edge it crosses: its stub made a sliver (aspect ratio 44). The crack ends at the
+    // crossing instead, within the chordal tolerance of the path's end.
+    let x = 0.08 + 0.18 + 0.09;
+    let path = CutPath::polyline(&[p(x, 0.65), p(x + 0.12, 0.654)]).unwrap();
+    let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let before = mesh.rest_area();
+    let options = CutOptions {
+        refine: None,
+        ..CutOptions::default()
+    };
+    let report = mesh.cut(&path, &options).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    let worst = mesh
+        .quality_of(&report.delta.changed_triangles)
+        .aspect_ratio
+        .max;
+    assert!(worst < 10.0, "aspect ratio {worst}");
+}

@@ -185,6 +185,43 @@ pub(super) fn events(
     Ok(events)
 }
 
+/// Drop a path's end inside a triangle (a tip) that lies a hair past the crossing before
+/// it: the stub between them would make a sliver no bisection removes (a kirigami slit
+/// ending 3% of an edge past it made one of aspect ratio 44). The crack then ends at the
+/// crossing, on the path; the stub it leaves uncovered is shorter than the chordal
+/// tolerance (nine tenths of it, as for every chord), within which the crack covers the
+/// path anyway. Only where the path keeps
+/// at least two events, so a slit inside one or two triangles still opens.
+pub(super) fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+    for (list, path) in events.iter_mut().zip(paths) {
+        if path.is_closed() {
+            continue;
+        }
+        let last_g = path.segments().len() as f64;
+        let stub = |tip: &Event, next: &Event| {
+            let Place::Inside { triangle, .. } = tip.place else {
+                return false;
+            };
+            if matches!(next.place, Place::Inside { .. }) {
+                return false;
+            }
+            let c = mesh.tri(triangle).vertices.map(|v| xy(mesh, v));
+            let shortest = (0..3)
+                .map(|i| (c[(i + 1) % 3] - c[i]).norm())
+                .fold(f64::INFINITY, f64::min);
+            let length = (tip.point - next.point).norm();
+            length < 0.25 * shortest && length < 0.9 * tol
+        };
+        if list.len() > 2 && list[0].g == 0.0 && stub(&list[0], &list[1]) {
+            list.remove(0);
+        }
+        let n = list.len();
+        if n > 2 && list[n - 1].g == last_g && stub(&list[n - 1], &list[n - 2]) {
+            list.pop();
+        }
+    }
+}
+
 /// Whether every control point of segment `segment` of path `j` lies within 1e-9 of the
 /// edge's length from the edge's line (the segment is straight along it, to rounding).
 fn along_segment(

@@ -114,6 +114,7 @@ impl Mesh {
                 }
             };
         }
+        locate::drop_tip_stubs(self, paths, &mut events, tolerance);
         let located = start.elapsed();
         let applied = plan::plan(self, paths, &events, tolerance, options.curvature_points)
             .and_then(|plan| {
