@@ -451,3 +451,26 @@ fn a_cut_beside_a_crack_that_ends_on_the_sheet_s_edge_keeps_the_mesh_conformal()
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
 }
+
+#[test]
+fn a_vertex_just_above_a_sliver_on_the_sheet_s_edge_does_not_hang_on_it() {
+    // Found by the cut_path fuzz target: out to 2e6 and back to the corner, then along
+    // the bottom edge; the second cut left a sliver on the bottom edge (apex 1.5e-12
+    // above it) and a vertex 6e-11 above, within 1e-9 of the edge but on the sliver's
+    // side of it, which the conformity check took for a hanging node.
+    let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let first = CutPath::polyline(&[
+        p(7.8874581477917e-310, 5.70392468611465e-310),
+        p(2228224.007812381, 136736.00017356873),
+        p(2908290.5098039214, 2261634.5098039214),
+        p(7.290231990013047e-304, 6.007700283397659e-307),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &first);
+    let second = CutPath::polyline(&[
+        p(2261898.0012779236, 2.980324834015599e-76),
+        p(2.112894e-317, 7.2911207293829566e-304),
+    ])
+    .unwrap();
+    cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
+}

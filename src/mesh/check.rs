@@ -11,6 +11,7 @@ use std::collections::{HashMap, HashSet};
 use nalgebra::Point3;
 
 use super::{Mesh, NO_TRIANGLE, TriangleId, VertexId};
+use crate::geometry::orient2d;
 use crate::{Error, Result};
 
 /// A vertex within this fraction of an edge's length from the edge's interior is a
@@ -292,9 +293,30 @@ impl Mesh {
                 self.edge_between(VertexId(v), a).is_some()
                     || self.edge_between(VertexId(v), b).is_some()
             };
+            // A vertex put on the edge by interpolation lies on its line to rounding. One
+            // clearly inside the edge's own triangle's side of the line (beyond rounding,
+            // flat sheets) stands above a sliver on the edge, not on the edge (fuzz
+            // finding: 6e-11 above an edge whose sliver's apex was at 1.5e-12).
+            let inner_side = |p: &Point3<f64>| {
+                let Some(&c) = apexes.first() else {
+                    return false;
+                };
+                if !(pa.z == pb.z && pa.z == p.z && pa.z == c.z) {
+                    return false;
+                }
+                let (a2, b2) = (pa.xy(), pb.xy());
+                let (side_c, side_p) = (orient2d(&a2, &b2, &c.xy()), orient2d(&a2, &b2, &p.xy()));
+                let len2 = (b2 - a2).norm_squared();
+                side_c * side_p > 0.0 && side_p.abs() > 1e-12 * len2
+            };
             let test = |v: u32| {
                 let p = &self.positions[v as usize];
-                v != a.0 && v != b.0 && lies_inside(p, &pa, &pb) && !apexes.contains(p) && joined(v)
+                v != a.0
+                    && v != b.0
+                    && lies_inside(p, &pa, &pb)
+                    && !apexes.contains(p)
+                    && joined(v)
+                    && !inner_side(p)
             };
             let hit = if cells <= 64 {
                 let mut found = None;
