@@ -474,3 +474,40 @@ fn a_vertex_just_above_a_sliver_on_the_sheet_s_edge_does_not_hang_on_it() {
     .unwrap();
     cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &second);
 }
+
+/// Every input the cut_path fuzz target found (fuzz/regressions/cut_path/), replayed as
+/// the target reads it: each cut keeps the mesh conformal with its area, or is refused
+/// with the mesh unchanged.
+#[test]
+fn every_cut_path_fuzz_finding_replays_clean() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/cut_path");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for file in files {
+        let data = std::fs::read(&file).unwrap();
+        let numbers: Vec<f64> = data
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        let points: Vec<nalgebra::Point2<f64>> = numbers
+            .chunks_exact(2)
+            .map(|c| nalgebra::Point2::new(c[0], c[1]))
+            .collect();
+        let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+        for chunk in points.chunks(4) {
+            let path = if chunk.len() == 4 && data.first().is_some_and(|b| b % 2 == 0) {
+                CutPath::cubic(chunk[0], chunk[1], chunk[2], chunk[3])
+            } else {
+                CutPath::polyline(chunk)
+            };
+            let Ok(path) = path else { continue };
+            let start = Instant::now();
+            cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
+            assert!(start.elapsed().as_secs() < 30, "{}", file.display());
+        }
+    }
+}

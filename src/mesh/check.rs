@@ -293,21 +293,21 @@ impl Mesh {
                 self.edge_between(VertexId(v), a).is_some()
                     || self.edge_between(VertexId(v), b).is_some()
             };
-            // A vertex put on the edge by interpolation lies on its line to rounding. One
-            // clearly inside the edge's own triangle's side of the line (beyond rounding,
-            // flat sheets) stands above a sliver on the edge, not on the edge (fuzz
-            // finding: 6e-11 above an edge whose sliver's apex was at 1.5e-12).
-            let inner_side = |p: &Point3<f64>| {
+            // A vertex put on the edge by interpolation lies on it, inside the closed
+            // triangle the edge has. One strictly outside that triangle, across one of
+            // its other two edges (exact orientation, flat sheets), stands beside a
+            // sliver on the edge, not on the edge (fuzz findings: 6e-11 above a sliver
+            // whose apex was 1.5e-12 high; 3e-15 above an edge, past the sliver's top).
+            let beside_sliver = |p: &Point3<f64>| {
                 let Some(&c) = apexes.first() else {
                     return false;
                 };
                 if !(pa.z == pb.z && pa.z == p.z && pa.z == c.z) {
                     return false;
                 }
-                let (a2, b2) = (pa.xy(), pb.xy());
-                let (side_c, side_p) = (orient2d(&a2, &b2, &c.xy()), orient2d(&a2, &b2, &p.xy()));
-                let len2 = (b2 - a2).norm_squared();
-                side_c * side_p > 0.0 && side_p.abs() > 1e-12 * len2
+                let (a2, b2, c2, p2) = (pa.xy(), pb.xy(), c.xy(), p.xy());
+                let turn = orient2d(&a2, &b2, &c2);
+                turn * orient2d(&b2, &c2, &p2) < 0.0 || turn * orient2d(&c2, &a2, &p2) < 0.0
             };
             let test = |v: u32| {
                 let p = &self.positions[v as usize];
@@ -316,7 +316,7 @@ impl Mesh {
                     && lies_inside(p, &pa, &pb)
                     && !apexes.contains(p)
                     && joined(v)
-                    && !inner_side(p)
+                    && !beside_sliver(p)
             };
             let hit = if cells <= 64 {
                 let mut found = None;

@@ -55,7 +55,14 @@ pub struct QualityReport {
 impl Mesh {
     /// Rest area of triangle `t`.
     pub(crate) fn area_of(&self, t: TriangleId) -> f64 {
-        self.normal_vector(self.corners_of(t)).norm() / 2.0
+        // Scaled before squaring: the normal of a sliver 1e-306 high has components below
+        // 1e-154, whose squares underflow, and an unscaled norm would call it zero (fuzz).
+        let n = self.normal_vector(self.corners_of(t));
+        let scale = n.amax();
+        if !(scale > 0.0 && scale.is_finite()) {
+            return n.norm() / 2.0;
+        }
+        (n / scale).norm() * scale / 2.0
     }
 
     /// Aspect ratio l_max / l_min of triangle `t` (thesis 3.10).
