@@ -294,18 +294,7 @@ fn a_polyline_corner_a_hair_from_a_crossing_makes_no_sliver() {
         p(corner.x + 0.3 * h, corner.y + 2.7 * h),
     ])
     .unwrap();
-    let mut mesh = sheet();
-    let before = mesh.rest_area();
-    let options = CutOptions {
-        refine: None,
-        ..CutOptions::default()
-    };
-    let report = mesh.cut(&path, &options).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
-    let worst = mesh
-        .quality_of(&report.delta.changed_triangles)
-        .aspect_ratio
-        .max;
+    let worst = worst_aspect_ratio_without_refinement(sheet(), &path);
     assert!(worst < 10.0, "aspect ratio {worst}");
 }
 
@@ -413,17 +402,21 @@ fn a_slit_ending_a_hair_past_an_edge_ends_at_that_edge() {
     // crossing instead, within the chordal tolerance of the path's end.
     let x = 0.08 + 0.18 + 0.09;
     let path = CutPath::polyline(&[p(x, 0.65), p(x + 0.12, 0.654)]).unwrap();
-    let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let worst = worst_aspect_ratio_without_refinement(Mesh::grid(50, 50, 1.0, 1.0).unwrap(), &path);
+    assert!(worst < 10.0, "aspect ratio {worst}");
+}
+
+/// Cut `mesh` along `path` with refinement off (what the plan alone makes), check the
+/// cut's invariants, and return the worst aspect ratio among the triangles it changed.
+fn worst_aspect_ratio_without_refinement(mut mesh: Mesh, path: &CutPath) -> f64 {
     let before = mesh.rest_area();
     let options = CutOptions {
         refine: None,
         ..CutOptions::default()
     };
-    let report = mesh.cut(&path, &options).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
-    let worst = mesh
-        .quality_of(&report.delta.changed_triangles)
+    let report = mesh.cut(path, &options).unwrap();
+    assert_cut_invariants(&mesh, before, &[path]);
+    mesh.quality_of(&report.delta.changed_triangles)
         .aspect_ratio
-        .max;
-    assert!(worst < 10.0, "aspect ratio {worst}");
+        .max
 }
