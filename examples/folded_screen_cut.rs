@@ -8,13 +8,7 @@ mod scenario;
 
 #[allow(unused_imports)]
 use incise::CutPath as _;
-use nalgebra::Point2;
 use scenario::Cut;
-
-#[allow(dead_code)]
-fn p(x: f64, y: f64) -> Point2<f64> {
-    Point2::new(x, y)
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     scenario::run(

@@ -7,13 +7,7 @@
 mod scenario;
 
 use incise::CutPath;
-use nalgebra::Point2;
-use scenario::Cut;
-
-#[allow(dead_code)]
-fn p(x: f64, y: f64) -> Point2<f64> {
-    Point2::new(x, y)
-}
+use scenario::{Cut, p};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     scenario::run(

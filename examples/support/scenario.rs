@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use incise::{CutPath, Damping, Material, Mesh, SimConfig, Simulation, VertexId};
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point2, Point3, Vector3};
 
 #[path = "picture.rs"]
 mod picture;
@@ -17,6 +17,12 @@ pub enum Cut {
     Material(Vec<CutPath>),
     /// Four clicks through a top-down camera over the unit square (800 x 800 pixels).
     Screen([[f64; 2]; 4]),
+}
+
+/// A material-space point (shorthand for the examples' paths).
+#[allow(dead_code)]
+pub fn p(x: f64, y: f64) -> Point2<f64> {
+    Point2::new(x, y)
 }
 
 /// Run a scenario on an `n` x `n` sheet, `folded` in half along x = 0.5 before cutting.
