@@ -5,9 +5,9 @@ mod common;
 mod cut_scenarios;
 
 use common::invariants::assert_cut_invariants;
-use incise::Mesh;
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
+use incise::{Mesh, VertexId};
 use nalgebra::Point2;
 
 fn p(x: f64, y: f64) -> Point2<f64> {
@@ -308,12 +308,12 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
         (
             "corner out, cut again",
             "max",
-            "the longest-edge walk ends on an earlier cut's crack edge, which stays whole: refinement does not know that cut's path",
+            "two crack edges meet at a polyline corner in a triangle below the 3% area floor, which refinement leaves alone (the thesis's rule)",
         ),
         (
             "flower polyline",
             "max",
-            "polyline corners every 6 degrees leave triangles below the 3% area floor, which refinement leaves alone (the thesis's rule)",
+            "a crossing a tenth of an edge from one of the polyline's corners (every 6 degrees) leaves a crack edge that short, and the triangles on it below the 3% area floor, which refinement leaves alone (the thesis's rule)",
         ),
         (
             "self-intersecting cubic",
@@ -321,13 +321,12 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
             "the path crosses itself 2.6% of an edge from an edge it crosses: two fixed crack points a hair apart, below the area floor",
         ),
         (
-            "slit",
+            "circle punch",
             "p95",
-            "triangles with aspect ratio between 2.5 and 3 are not refined (d = 3); in a small region p95 is the second-worst triangle",
+            "triangles with aspect ratio between 2.5 and 3 are not refined (d = 3); the Delaunay flips around the cut bring grid neighbours of that shape into the measured region",
         ),
-        ("corner out, cut again", "p95", "as slit"),
-        ("flower polyline", "p95", "as slit"),
-        ("through grid vertices", "p95", "as slit"),
+        ("corner out, cut again", "p95", "as circle punch"),
+        ("through grid vertices", "p95", "as circle punch"),
         (
             "flower polyline",
             "new",
@@ -382,7 +381,7 @@ fn a_straight_slit_that_snaps_two_neighbours_runs_along_their_edge() {
     let before = mesh.rest_area();
     let report = mesh.cut(&path, &CutOptions::default()).unwrap();
     assert_cut_invariants(&mesh, before, &[&path]);
-    let moved = &report.delta.moved_vertices;
+    let moved: Vec<VertexId> = report.delta.moved_vertices.iter().map(|m| m.id).collect();
     assert!(moved.len() >= 2, "{moved:?}");
     for v in &report.delta.new_vertices {
         if let incise::cut::VertexSource::OnEdge { a, b, s } = v.source {
@@ -419,4 +418,53 @@ fn worst_aspect_ratio_without_refinement(mut mesh: Mesh, path: &CutPath) -> f64 
     mesh.quality_of(&report.delta.changed_triangles)
         .aspect_ratio
         .max
+}
+
+/// The 20 slits of the speed-against-error report's kirigami, on its 50 x 50 sheet.
+fn kirigami_slits() -> Vec<CutPath> {
+    let mut slits = Vec::new();
+    for row in 0..4 {
+        for col in 0..5 {
+            let y = 0.2 + 0.15 * row as f64;
+            let x = 0.08 + 0.18 * col as f64 + if row % 2 == 1 { 0.09 } else { 0.0 };
+            slits.push(CutPath::polyline(&[p(x, y), p(x + 0.12, y + 0.004)]).unwrap());
+        }
+    }
+    slits
+}
+
+#[test]
+fn a_slit_ending_a_hair_from_a_vertex_ends_at_that_vertex() {
+    // The first kirigami slit ends 0.4% of an edge beside a grid line, a fifth of an edge
+    // from a grid vertex: the fan from its tip had a cap of 0.15 degrees. The vertex moves
+    // onto the tip, so the crack ends at a vertex exactly at the path's end.
+    let path = kirigami_slits().swap_remove(0);
+    let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let before = mesh.rest_area();
+    let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    let end = path.end();
+    let tip = report.delta.moved_vertices.iter().find(|m| {
+        mesh.position(m.id)
+            .is_some_and(|q| q.x == end.x && q.y == end.y)
+    });
+    assert!(tip.is_some(), "no vertex moved onto the tip {end}");
+    let q = mesh.quality_of(&report.delta.changed_triangles);
+    assert!(q.min_angle_deg.min > 10.0, "{q:?}");
+}
+
+#[test]
+fn kirigami_slits_ending_a_hair_from_edges_leave_no_cap() {
+    // Slits that end a hair from a grid vertex (tip snapping) or from an edge (the
+    // Delaunay flips across it after the cut): before either, the pattern left caps of
+    // 0.15 degrees and the condition number after the cut was 23 times that before. The
+    // smallest angle is now 13 degrees.
+    let slits = kirigami_slits();
+    let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let before = mesh.rest_area();
+    mesh.cut_all(&slits, &CutOptions::default()).unwrap();
+    assert_cut_invariants(&mesh, before, &slits.iter().collect::<Vec<_>>());
+    let q = mesh.quality();
+    assert!(q.min_angle_deg.min > 10.0, "{q:?}");
+    assert!(q.aspect_ratio.max < 5.0, "{q:?}");
 }

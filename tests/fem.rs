@@ -485,7 +485,10 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
         )
         .unwrap(),
         CutPath::circle(Point2::new(0.43, 0.61), 0.17).unwrap(),
+        // A slit whose ends lie a fifth of an edge from grid vertices: both move onto them.
+        CutPath::polyline(&[Point2::new(0.2025, 0.3138), Point2::new(0.6902, 0.3188)]).unwrap(),
     ];
+    let mut splits = 0;
     for path in paths {
         let mesh = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
         let sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
@@ -498,7 +501,7 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
             .collect();
         let mut sim = Simulation::from_snapshot(snapshot).unwrap();
         let report = sim.cut(&path).unwrap();
-        assert!(report.refine.as_ref().is_some_and(|r| r.splits > 0));
+        splits += report.refine.as_ref().map_or(0, |r| r.splits);
         for (v, (x, rest)) in sim
             .positions()
             .iter()
@@ -512,4 +515,5 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
             );
         }
     }
+    assert!(splits > 0, "no refinement split was tested");
 }

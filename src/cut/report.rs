@@ -47,6 +47,20 @@ pub struct NewVertex {
     pub source: VertexSource,
 }
 
+/// An existing vertex the cut moved in rest space (node snapping).
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MovedVertex {
+    /// Its id.
+    pub id: VertexId,
+    /// Three corners of a triangle around it just before the move, in whose rest
+    /// positions then (after the moves listed before this one) its new rest position
+    /// has barycentric coordinates `bary`: a simulation carries the move through the
+    /// sheet's deformation by them.
+    pub corners: [VertexId; 3],
+    /// Barycentric coordinates of the new rest position over `corners`.
+    pub bary: [f64; 3],
+}
+
 /// What changed in the mesh: enough for FEM to update its matrices incrementally.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeshDelta {
@@ -60,8 +74,9 @@ pub struct MeshDelta {
     pub vertices_before: usize,
     /// The new vertices, in id order.
     pub new_vertices: Vec<NewVertex>,
-    /// Existing vertices whose rest position moved (node snapping), in id order.
-    pub moved_vertices: Vec<VertexId>,
+    /// Existing vertices whose rest position moved (node snapping), in the order they
+    /// were moved (the order in which to carry them).
+    pub moved_vertices: Vec<MovedVertex>,
 }
 
 /// Wall time of each phase, milliseconds.
@@ -210,11 +225,14 @@ pub(super) fn build(
             triangles_before: applied.triangles_before,
             vertices_before: applied.vertices_before,
             new_vertices,
-            moved_vertices: {
-                let mut v: Vec<VertexId> = snapped.iter().map(|m| m.vertex).collect();
-                v.sort_unstable();
-                v
-            },
+            moved_vertices: snapped
+                .iter()
+                .map(|m| MovedVertex {
+                    id: m.vertex,
+                    corners: m.corners,
+                    bary: m.bary,
+                })
+                .collect(),
         },
     }
 }

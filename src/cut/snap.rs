@@ -2,6 +2,13 @@
 //! length from one of its ends would make a sliver that no bisection can repair. Instead
 //! the vertex at that end is moved onto the path (within its star, which keeps its area),
 //! so the path passes through it and the crack stays exact.
+//!
+//! A path's end inside a triangle (a tip) a small fraction of an edge from one of its
+//! corners is the same trouble in another place: the triangles fanning from the tip
+//! then have a corner a hair from the tip (the kirigami's slits ending 0.4% of an edge
+//! short of a grid line made caps of 0.15 degrees). That corner moves onto the tip, so the
+//! crack ends at a vertex. Tips snap first: a corner near a tip is better on the tip than
+//! on the crossing beside it.
 
 use nalgebra::{Point2, Point3};
 
@@ -9,12 +16,15 @@ use super::locate::{Events, Place};
 use crate::curve::CutPath;
 use crate::mesh::{Mesh, VertexId};
 
-/// A vertex moved by snapping, with where it was.
+/// A vertex moved by snapping, with where it was and where it went: barycentric
+/// coordinates over a triangle of its star before the move.
 #[derive(Copy, Clone, Debug)]
 pub(super) struct Snapped {
     pub vertex: VertexId,
     pub position: Point3<f64>,
     pub uv: Option<Point2<f64>>,
+    pub corners: [VertexId; 3],
+    pub bary: [f64; 3],
 }
 
 /// The point of the path's segment holding `g` closest to `v`, by Newton's method on the
@@ -44,6 +54,7 @@ pub(super) fn snap(
     fraction: f64,
 ) -> Vec<Snapped> {
     let mut moved: Vec<Snapped> = Vec::new();
+    snap_tips(mesh, paths, events, fraction, &mut moved);
     for (j, evs) in events.iter().enumerate() {
         for ev in evs {
             let Place::Edge { edge, s } = ev.place else {
@@ -73,24 +84,105 @@ pub(super) fn snap(
             } else {
                 closest_on_path(&paths[j], ev.g, mesh.pos(near).xy())
             };
-            // Snap only where it does no harm: the star's smallest angle may fall to half
-            // of what it was (of 20 degrees at most), no further. An angle, not the
-            // aspect ratio: three collinear points have a finite aspect ratio.
-            let (before, after) = star_min_angle(mesh, near, target);
-            if after < 0.5 * before.min(20.0) {
-                continue;
-            }
-            let before = Snapped {
-                vertex: near,
-                position: mesh.pos(near),
-                uv: mesh.uvs().map(|u| u[near.index()]),
-            };
-            if mesh.move_vertex_within_star(near, target).is_ok() {
-                moved.push(before);
-            }
+            move_if_harmless(mesh, near, target, &mut moved);
         }
     }
     moved
+}
+
+/// Move the corner nearest each open path's end inside a triangle onto that end, when
+/// it lies within `fraction` of the shorter of the triangle's two edges at that corner
+/// and inside the sheet (an outline or crack vertex keeps its place).
+fn snap_tips(
+    mesh: &mut Mesh,
+    paths: &[CutPath],
+    events: &Events,
+    fraction: f64,
+    moved: &mut Vec<Snapped>,
+) {
+    for (path, evs) in paths.iter().zip(events) {
+        if path.is_closed() {
+            continue;
+        }
+        let last_g = path.segments().len() as f64;
+        let ends = [evs.first(), evs.last()];
+        for ev in ends.into_iter().flatten() {
+            let Place::Inside { triangle, .. } = ev.place else {
+                continue;
+            };
+            if ev.g != 0.0 && ev.g != last_g {
+                continue;
+            }
+            let corners = mesh.tri(triangle).vertices;
+            let c = corners.map(|v| mesh.pos(v).xy());
+            let nearest = (0..3)
+                .map(|k| {
+                    let local = (c[(k + 1) % 3] - c[k])
+                        .norm()
+                        .min((c[(k + 2) % 3] - c[k]).norm());
+                    ((c[k] - ev.point).norm() / local, k)
+                })
+                .min_by(|x, y| x.0.total_cmp(&y.0));
+            let Some((relative, k)) = nearest else {
+                continue;
+            };
+            let v = corners[k];
+            if !(relative < fraction)
+                || mesh.is_on_outline(v)
+                || moved.iter().any(|m| m.vertex == v)
+            {
+                continue;
+            }
+            move_if_harmless(mesh, v, ev.point, moved);
+        }
+    }
+}
+
+/// Move `v` to `target` and record where it was, unless the move harms its star: the
+/// star's smallest angle may fall to half of what it was (of 20 degrees at most), no
+/// further. An angle, not the aspect ratio: three collinear points have a finite aspect
+/// ratio. The mesh refuses moves that would fold the star (or move a crack vertex).
+fn move_if_harmless(mesh: &mut Mesh, v: VertexId, target: Point2<f64>, moved: &mut Vec<Snapped>) {
+    let (before, after) = star_min_angle(mesh, v, target);
+    if after < 0.5 * before.min(20.0) {
+        return;
+    }
+    let Some((corners, bary)) = locate_in_star(mesh, v, target) else {
+        return;
+    };
+    let was = Snapped {
+        vertex: v,
+        position: mesh.pos(v),
+        uv: mesh.uvs().map(|u| u[v.index()]),
+        corners,
+        bary,
+    };
+    if mesh.move_vertex_within_star(v, target).is_ok() {
+        moved.push(was);
+    }
+}
+
+/// The triangle of `v`'s star holding `target` (the one it lies deepest inside) and the
+/// target's barycentric coordinates over its corners.
+fn locate_in_star(
+    mesh: &Mesh,
+    v: VertexId,
+    target: Point2<f64>,
+) -> Option<([VertexId; 3], [f64; 3])> {
+    mesh.triangles_around(v)
+        .iter()
+        .map(|&t| {
+            let corners = mesh.tri(t).vertices;
+            let c = corners.map(|w| mesh.pos(w).xy());
+            (corners, super::locate::barycentric(&c, &target))
+        })
+        .filter(|(_, b)| b.iter().all(|x| x.is_finite()))
+        .max_by(|x, y| min3(&x.1).total_cmp(&min3(&y.1)))
+        .filter(|(_, b)| min3(b) >= -1e-9)
+}
+
+fn min3(b: &[f64; 3]) -> f64 {
+    b[0].min(b[1]).min(b[2])
 }
 
 /// The smallest angle (degrees) of `v`'s star now, and with `v` moved to `to`.

@@ -19,6 +19,36 @@ pub fn incircle(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>, d: &Point2<f6
     robust::incircle(coord(a), coord(b), coord(c), coord(d))
 }
 
+/// Whether `d` lies inside the circle through counter-clockwise `a b c` by more than the
+/// rounding of a floating-point evaluation could explain (a relative margin of 1e-12,
+/// thousands of times the error bound): a certain "inside", decided without the exact
+/// arithmetic. For a choice between two valid triangulations (a Delaunay flip), where a
+/// tie or near-tie means both diagonals are about as good: the exact evaluation is slow
+/// precisely at ties (the four corners of every grid cell are cocircular) and could only
+/// turn one into a flip of no value.
+pub fn clearly_incircle(
+    a: &Point2<f64>,
+    b: &Point2<f64>,
+    c: &Point2<f64>,
+    d: &Point2<f64>,
+) -> bool {
+    let (adx, ady) = (a.x - d.x, a.y - d.y);
+    let (bdx, bdy) = (b.x - d.x, b.y - d.y);
+    let (cdx, cdy) = (c.x - d.x, c.y - d.y);
+    let (alift, blift, clift) = (
+        adx * adx + ady * ady,
+        bdx * bdx + bdy * bdy,
+        cdx * cdx + cdy * cdy,
+    );
+    let det = alift * (bdx * cdy - cdx * bdy)
+        + blift * (cdx * ady - adx * cdy)
+        + clift * (adx * bdy - bdx * ady);
+    let permanent = ((bdx * cdy).abs() + (cdx * bdy).abs()) * alift
+        + ((cdx * ady).abs() + (adx * cdy).abs()) * blift
+        + ((adx * bdy).abs() + (bdx * ady).abs()) * clift;
+    det > 1e-12 * permanent && det.is_finite()
+}
+
 /// The turn from `a` to `b` to `c`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Orientation {
@@ -67,5 +97,27 @@ mod tests {
         assert!(incircle(&a, &b, &c, &Point2::new(0.5, 0.5)) > 0.0);
         assert!(incircle(&a, &b, &c, &Point2::new(2.0, 2.0)) < 0.0);
         assert_eq!(incircle(&a, &b, &c, &Point2::new(1.0, 1.0)), 0.0);
+    }
+
+    #[test]
+    fn clearly_incircle_says_inside_only_beyond_rounding() {
+        let (a, b, c) = (
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(0.0, 1.0),
+        );
+        assert!(clearly_incircle(&a, &b, &c, &Point2::new(0.5, 0.5)));
+        assert!(!clearly_incircle(&a, &b, &c, &Point2::new(2.0, 2.0)));
+        // Cocircular, and a hair inside: a tie either way.
+        assert!(!clearly_incircle(&a, &b, &c, &Point2::new(1.0, 1.0)));
+        assert!(!clearly_incircle(
+            &a,
+            &b,
+            &c,
+            &Point2::new(1.0 - 1e-15, 1.0)
+        ));
+        assert!(clearly_incircle(&a, &b, &c, &Point2::new(1.0 - 1e-6, 1.0)));
+        let huge = Point2::new(1e300, 1e300);
+        assert!(!clearly_incircle(&a, &b, &huge, &Point2::new(0.5, 0.5)));
     }
 }

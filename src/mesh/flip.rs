@@ -1,16 +1,20 @@
-//! Edge flips that restore the Delaunay property locally after a refinement split
-//! (METHOD.md §3). A flip is only made inside one original element (so every triangle
-//! still descends from one element and its area ratio keeps its meaning), never across a
-//! crack, and only where the two triangles form a strictly convex quadrilateral.
+//! Edge flips that restore the Delaunay property locally after a cut and after a
+//! refinement split (METHOD.md §3). A flip is never made across a crack, only where the
+//! two triangles form a strictly convex quadrilateral, and across two original elements
+//! only where all four corners lie in one plane z = const (a flat sheet: the flip keeps
+//! the rest surface; on a curved one it would not). Each new triangle keeps the origin of
+//! the slot it fills, so its area ratio still compares it with an element of about its
+//! neighbourhood's size.
 
 use nalgebra::{Point2, Point3};
 
 use super::{EdgeId, Mesh, TriangleId, VertexId};
-use crate::geometry::{incircle, orient2d};
+use crate::geometry::{clearly_incircle, orient2d};
 
 impl Mesh {
-    /// Flip interior edge `e` if the vertex across it lies strictly inside the
-    /// circumcircle of the triangle on this side (rest space, exact predicates). Returns
+    /// Flip interior edge `e` if the vertex across it lies clearly inside the
+    /// circumcircle of the triangle on this side (rest space; a near-tie is no reason to
+    /// flip, see [`clearly_incircle`]; the convexity that makes the flip valid is exact). Returns
     /// the two triangles (same slots) when it flipped.
     pub(crate) fn flip_if_not_delaunay(&mut self, e: EdgeId) -> Option<[TriangleId; 2]> {
         let edge = *self.edges.get(e.index())?;
@@ -20,9 +24,6 @@ impl Mesh {
         let (t1, t2) = edge.triangles();
         let t2 = t2?;
         let (r1, r2) = (self.triangles[t1.index()], self.triangles[t2.index()]);
-        if r1.origin != r2.origin {
-            return None;
-        }
         let [p, q] = edge.vertices;
         let i = (0..3).find(|&i| {
             let (x, y) = (r1.vertices[i], r1.vertices[(i + 1) % 3]);
@@ -37,8 +38,12 @@ impl Mesh {
         if c == d || self.edge_between(c, d).is_some() {
             return None;
         }
-        let [pa, pb, pc, pd] = plane_coords([a, b, c, d].map(|v| self.positions[v.index()]));
-        if incircle(&pa, &pb, &pc, &pd) <= 0.0
+        let corners = [a, b, c, d].map(|v| self.positions[v.index()]);
+        if r1.origin != r2.origin && corners.iter().any(|x| x.z != corners[0].z) {
+            return None;
+        }
+        let [pa, pb, pc, pd] = plane_coords(corners);
+        if !clearly_incircle(&pa, &pb, &pc, &pd)
             || orient2d(&pc, &pa, &pd) <= 0.0
             || orient2d(&pd, &pb, &pc) <= 0.0
         {
@@ -60,7 +65,7 @@ impl Mesh {
         self.detach(t1);
         self.detach(t2);
         self.attach(t1, [c, a, d], r1.origin, &hint);
-        self.attach(t2, [d, b, c], r1.origin, &hint);
+        self.attach(t2, [d, b, c], r2.origin, &hint);
         Some([t1, t2])
     }
 }

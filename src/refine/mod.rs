@@ -1,7 +1,8 @@
 //! Bisection optimisation (ACDM, METHOD.md §3, thesis Algorithm 1): after a cut, every
 //! triangle with aspect ratio above `d` whose area ratio is above a floor is refined by
 //! longest-edge bisection, conformally (the neighbour across the split edge is split too),
-//! with local Delaunay flips after each split, until no such triangle remains.
+//! with local Delaunay flips before the first split and after each, until no such
+//! triangle remains.
 //!
 //! Built on the mesh's edits only (`insert_vertex_on_edge`, an in-element edge flip); knows
 //! nothing of the cut except which triangles to start from, nor of FEM: what changed is
@@ -26,8 +27,11 @@ pub struct RefineOptions {
     /// floor (thesis: 3%). It bounds the depth of refinement: each bisection halves an
     /// area. 0 removes the floor, leaving `max_splits_per_triangle` as the only bound.
     pub min_area_ratio: f64,
-    /// Restore the Delaunay property around each new vertex by edge flips inside one
-    /// original element, never across a crack.
+    /// Restore the Delaunay property by edge flips, never across a crack: first over the
+    /// edges of the handed-in triangles (the cut triangulates each crossed triangle on
+    /// its own, so edges between them may be far from Delaunay), then around each new
+    /// vertex. Across two original elements only on a flat sheet (all four corners at one
+    /// z), where a flip keeps the rest surface.
     pub delaunay_flips: bool,
     /// Bisect crack edges too (the thesis: "cut edges stay cut edges", split on both
     /// sides). The new crack vertex then lies on the crack's chord, within the chordal

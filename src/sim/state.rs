@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use nalgebra::{Matrix3, Point3, Vector3};
+use nalgebra::{Point3, Vector3};
 
 use super::{SimEvent, Simulation};
 use crate::Result;
@@ -22,13 +22,12 @@ impl Simulation {
     /// Cut along several paths at once (see [`crate::Mesh::cut_all`]).
     pub fn cut_all(&mut self, paths: &[CutPath]) -> Result<CutReport> {
         let pieces_before = self.mesh.piece_count();
-        let rest_before: Vec<Point3<f64>> = self.mesh.positions().to_vec();
         let mut report = self.mesh.cut_all(paths, &self.config.cut)?;
         if !report.changed {
             return Ok(report);
         }
         let start = Instant::now();
-        self.take_in_new_vertices(&report.delta, &rest_before);
+        self.take_in_new_vertices(&report.delta);
         self.assembly
             .apply_delta(&self.mesh, &report.delta, &self.positions)?;
         self.warm_start.clear();
@@ -50,19 +49,26 @@ impl Simulation {
     }
 
     /// Current state of the vertices a cut made and moved.
-    fn take_in_new_vertices(&mut self, delta: &MeshDelta, rest_before: &[Point3<f64>]) {
+    fn take_in_new_vertices(&mut self, delta: &MeshDelta) {
         let n = self.mesh.vertex_count();
         let old = self.positions.len();
-        // Snapped vertices moved in rest space: carry the move through the deformation
-        // of a triangle around them (its old rest and current shape).
-        let moved: Vec<(usize, Point3<f64>)> = delta
-            .moved_vertices
-            .iter()
-            .filter(|m| m.index() < old)
-            .map(|&m| (m.index(), self.carried(m, rest_before)))
-            .collect();
-        for (m, x) in moved {
-            self.positions[m] = x;
+        // Snapped vertices moved in rest space: carry each move through the deformation
+        // by its barycentric coordinates over the triangle it moved within, in the order
+        // the moves were made (a later move's corners may include an earlier one).
+        for m in &delta.moved_vertices {
+            if m.id.index() >= old || m.corners.iter().any(|c| c.index() >= old) {
+                continue;
+            }
+            let x = m
+                .corners
+                .iter()
+                .zip(m.bary)
+                .fold(Vector3::zeros(), |x, (c, w)| {
+                    x + self.positions[c.index()].coords * w
+                });
+            if x.iter().all(|c| c.is_finite()) {
+                self.positions[m.id.index()] = Point3::from(x);
+            }
         }
         for k in old..n {
             // The delta lists the new vertices in id order, one per id.
@@ -110,37 +116,5 @@ impl Simulation {
             self.external.push(Vector3::zeros());
         }
         self.pins_version += 1;
-    }
-
-    /// Where vertex `m`, moved in rest space by node snapping, is now: its old current
-    /// position plus the rest move mapped by the deformation of a triangle around it.
-    fn carried(&self, m: VertexId, rest_before: &[Point3<f64>]) -> Point3<f64> {
-        let x_old = self.positions[m.index()];
-        let rest_old = rest_before[m.index()];
-        let rest_new = self.mesh.positions()[m.index()];
-        let old_count = self.positions.len();
-        for &t in self.mesh.triangles_around(m) {
-            let tri = self.mesh.triangle(t).map(|t| t.vertices);
-            let Some(c) = tri else { continue };
-            if c.iter().any(|v| v.index() >= old_count) {
-                continue;
-            }
-            let rest = c.map(|v| rest_before[v.index()]);
-            let cur = c.map(|v| self.positions[v.index()]);
-            let map = |p: [Point3<f64>; 3]| {
-                let (d1, d2) = (p[1] - p[0], p[2] - p[0]);
-                let n = d1.cross(&d2);
-                let n = n / n.norm().sqrt();
-                Matrix3::from_columns(&[d1, d2, n])
-            };
-            if let Some(inverse) = map(rest).try_inverse() {
-                let g = map(cur) * inverse;
-                let moved = x_old + g * (rest_new - rest_old);
-                if moved.iter().all(|c| c.is_finite()) {
-                    return moved;
-                }
-            }
-        }
-        x_old + (rest_new - rest_old)
     }
 }
