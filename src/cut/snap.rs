@@ -3,12 +3,14 @@
 //! the vertex at that end is moved onto the path (within its star, which keeps its area),
 //! so the path passes through it and the crack stays exact.
 //!
-//! A path's end inside a triangle (a tip) a small fraction of an edge from one of its
-//! corners is the same trouble in another place: the triangles fanning from the tip
-//! then have a corner a hair from the tip (the kirigami's slits ending 0.4% of an edge
-//! short of a grid line made caps of 0.15 degrees). That corner moves onto the tip, so the
-//! crack ends at a vertex. Tips snap first: a corner near a tip is better on the tip than
-//! on the crossing beside it.
+//! A path's end inside a triangle (a tip), or a polyline corner, a small fraction of an
+//! edge from one of the triangle's corners is the same trouble in another place: it
+//! becomes a crack vertex a hair from a mesh vertex (the kirigami's slits ending 0.4% of
+//! an edge short of a grid line made caps of 0.15 degrees). That mesh vertex moves onto
+//! the path's vertex, so the crack ends or turns at a mesh vertex. These snap first: a
+//! vertex near a path's vertex is better on it than on the crossing beside it (a vertex
+//! snapped onto the flower's crossing a twentieth of an edge from its closing corner made
+//! an aspect ratio of 14).
 
 use nalgebra::{Point2, Point3};
 
@@ -54,7 +56,7 @@ pub(super) fn snap(
     fraction: f64,
 ) -> Vec<Snapped> {
     let mut moved: Vec<Snapped> = Vec::new();
-    snap_tips(mesh, paths, events, fraction, &mut moved);
+    snap_path_vertices(mesh, paths, fraction, &mut moved);
     for (j, evs) in events.iter().enumerate() {
         for ev in evs {
             let Place::Edge { edge, s } = ev.place else {
@@ -90,51 +92,56 @@ pub(super) fn snap(
     moved
 }
 
-/// Move the corner nearest each open path's end inside a triangle onto that end, when
-/// it lies within `fraction` of the shorter of the triangle's two edges at that corner
-/// and inside the sheet (an outline or crack vertex keeps its place).
-fn snap_tips(
-    mesh: &mut Mesh,
-    paths: &[CutPath],
-    events: &Events,
-    fraction: f64,
-    moved: &mut Vec<Snapped>,
-) {
-    for (path, evs) in paths.iter().zip(events) {
-        if path.is_closed() {
+/// The points of a path that become crack vertices wherever they fall: an open path's
+/// ends, and the corners of its polyline pieces (joints next to a straight segment).
+fn path_vertices(path: &CutPath) -> Vec<Point2<f64>> {
+    let segments = path.segments();
+    let n = segments.len();
+    let mut points = Vec::new();
+    if !path.is_closed() {
+        points.push(path.start());
+        points.push(path.end());
+    }
+    let first = usize::from(!path.is_closed());
+    for k in first..n {
+        let before = &segments[(k + n - 1) % n];
+        if before.degree() == 1 || segments[k].degree() == 1 {
+            points.push(segments[k].start());
+        }
+    }
+    points
+}
+
+/// Move the mesh vertex nearest each path vertex (an end or a polyline corner) inside a
+/// triangle onto it, when that corner of the triangle lies within `fraction` of the
+/// shorter of its two edges there and inside the sheet (an outline or crack vertex keeps
+/// its place).
+fn snap_path_vertices(mesh: &mut Mesh, paths: &[CutPath], fraction: f64, moved: &mut Vec<Snapped>) {
+    for point in paths.iter().flat_map(path_vertices) {
+        let Some((triangle, bary)) = super::locate::locate_point(mesh, point) else {
+            continue;
+        };
+        if bary.iter().any(|&b| b <= 0.0) {
             continue;
         }
-        let last_g = path.segments().len() as f64;
-        let ends = [evs.first(), evs.last()];
-        for ev in ends.into_iter().flatten() {
-            let Place::Inside { triangle, .. } = ev.place else {
-                continue;
-            };
-            if ev.g != 0.0 && ev.g != last_g {
-                continue;
-            }
-            let corners = mesh.tri(triangle).vertices;
-            let c = corners.map(|v| mesh.pos(v).xy());
-            let nearest = (0..3)
-                .map(|k| {
-                    let local = (c[(k + 1) % 3] - c[k])
-                        .norm()
-                        .min((c[(k + 2) % 3] - c[k]).norm());
-                    ((c[k] - ev.point).norm() / local, k)
-                })
-                .min_by(|x, y| x.0.total_cmp(&y.0));
-            let Some((relative, k)) = nearest else {
-                continue;
-            };
-            let v = corners[k];
-            if !(relative < fraction)
-                || mesh.is_on_outline(v)
-                || moved.iter().any(|m| m.vertex == v)
-            {
-                continue;
-            }
-            move_if_harmless(mesh, v, ev.point, moved);
+        let corners = mesh.tri(triangle).vertices;
+        let c = corners.map(|v| mesh.pos(v).xy());
+        let nearest = (0..3)
+            .map(|k| {
+                let local = (c[(k + 1) % 3] - c[k])
+                    .norm()
+                    .min((c[(k + 2) % 3] - c[k]).norm());
+                ((c[k] - point).norm() / local, k)
+            })
+            .min_by(|x, y| x.0.total_cmp(&y.0));
+        let Some((relative, k)) = nearest else {
+            continue;
+        };
+        let v = corners[k];
+        if !(relative < fraction) || mesh.is_on_outline(v) || moved.iter().any(|m| m.vertex == v) {
+            continue;
         }
+        move_if_harmless(mesh, v, point, moved);
     }
 }
 
