@@ -12,7 +12,7 @@ use super::plan::{Plan, path_intersection};
 use super::report::{NewVertex, VertexSource};
 use crate::curve::CutPath;
 use crate::delaunay::{TriangleInput, triangulate};
-use crate::geometry::orient2d;
+use crate::geometry::{opposite_signs, orient2d};
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
 
@@ -407,7 +407,7 @@ fn split_crossing_constraints(
                 let o2 = orient2d(&pa, &pb, &pd);
                 let o3 = orient2d(&pc, &pd, &pa);
                 let o4 = orient2d(&pc, &pd, &pb);
-                if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+                if opposite_signs(o1, o2) && opposite_signs(o3, o4) {
                     let s1 = o3 / (o3 - o4);
                     let s2 = o1 / (o1 - o2);
                     found = Some((i, j, s1, s2, pa + (pb - pa) * s1));

@@ -6,7 +6,7 @@ use nalgebra::Point2;
 
 use super::plan::path_intersection;
 use crate::curve::CutPath;
-use crate::geometry::orient2d;
+use crate::geometry::{opposite_signs, orient2d};
 
 /// One crossing of two paths (or of a path with itself).
 #[derive(Copy, Clone, Debug)]
@@ -52,7 +52,7 @@ pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
                     let o2 = orient2d(&p, &q, &s);
                     let o3 = orient2d(&r, &s, &p);
                     let o4 = orient2d(&r, &s, &q);
-                    if !(o1 * o2 < 0.0 && o3 * o4 < 0.0) {
+                    if !(opposite_signs(o1, o2) && opposite_signs(o3, o4)) {
                         continue;
                     }
                     let (u, v) = (o3 / (o3 - o4), o1 / (o1 - o2));

@@ -2,7 +2,7 @@
 
 use nalgebra::Point2;
 
-use crate::geometry::{incircle, orient2d};
+use crate::geometry::{incircle, opposite_signs, orient2d};
 use crate::{Error, Result};
 
 /// The points of one crossed triangle, in a 2D frame where the triangle is
@@ -161,7 +161,7 @@ fn crosses(p: &[Point2<f64>], s: (usize, usize), a: usize, b: usize) -> bool {
     let o2 = orient2d(&p[u], &p[v], &p[b]);
     let o3 = orient2d(&p[a], &p[b], &p[u]);
     let o4 = orient2d(&p[a], &p[b], &p[v]);
-    o1 * o2 < 0.0 && o3 * o4 < 0.0
+    opposite_signs(o1, o2) && opposite_signs(o3, o4)
 }
 
 /// The result of [`triangulate`].

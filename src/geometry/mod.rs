@@ -11,4 +11,6 @@ mod predicates;
 /// micrometres to kilometres room to spare and keeps every product finite.
 pub const MAX_COORDINATE: f64 = 1e12;
 
-pub use predicates::{Orientation, clearly_incircle, incircle, orient2d, orientation};
+pub use predicates::{
+    Orientation, clearly_incircle, incircle, opposite_signs, orient2d, orientation,
+};

@@ -19,6 +19,14 @@ pub fn incircle(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>, d: &Point2<f6
     robust::incircle(coord(a), coord(b), coord(c), coord(d))
 }
 
+/// Whether two exact predicate values have strictly opposite signs. Compare the signs,
+/// never the product: two tiny exact values (subnormal coordinates give orientations of
+/// 1e-318) multiply to an underflowed zero (a fuzz finding: a vertex beside a sliver 1e-317
+/// high was taken for one hanging on the sheet's edge).
+pub fn opposite_signs(x: f64, y: f64) -> bool {
+    (x > 0.0 && y < 0.0) || (x < 0.0 && y > 0.0)
+}
+
 /// Whether `d` lies inside the circle through counter-clockwise `a b c` by more than the
 /// rounding of a floating-point evaluation could explain (a relative margin of 1e-12,
 /// thousands of times the error bound): a certain "inside", decided without the exact
@@ -97,6 +105,14 @@ mod tests {
         assert!(incircle(&a, &b, &c, &Point2::new(0.5, 0.5)) > 0.0);
         assert!(incircle(&a, &b, &c, &Point2::new(2.0, 2.0)) < 0.0);
         assert_eq!(incircle(&a, &b, &c, &Point2::new(1.0, 1.0)), 0.0);
+    }
+
+    #[test]
+    fn opposite_signs_of_tiny_values_do_not_underflow() {
+        assert!(-1.9e-318 * 4.8e-13 == 0.0);
+        assert!(opposite_signs(-1.9e-318, 4.8e-13));
+        assert!(!opposite_signs(0.0, -1.0));
+        assert!(!opposite_signs(2.0, 1e-320));
     }
 
     #[test]

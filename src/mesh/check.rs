@@ -11,7 +11,7 @@ use std::collections::{HashMap, HashSet};
 use nalgebra::Point3;
 
 use super::{Mesh, NO_TRIANGLE, TriangleId, VertexId};
-use crate::geometry::orient2d;
+use crate::geometry::{opposite_signs, orient2d};
 use crate::{Error, Result};
 
 /// A vertex within this fraction of an edge's length from the edge's interior is a
@@ -307,7 +307,8 @@ impl Mesh {
                 }
                 let (a2, b2, c2, p2) = (pa.xy(), pb.xy(), c.xy(), p.xy());
                 let turn = orient2d(&a2, &b2, &c2);
-                turn * orient2d(&b2, &c2, &p2) < 0.0 || turn * orient2d(&c2, &a2, &p2) < 0.0
+                opposite_signs(turn, orient2d(&b2, &c2, &p2))
+                    || opposite_signs(turn, orient2d(&c2, &a2, &p2))
             };
             let test = |v: u32| {
                 let p = &self.positions[v as usize];
