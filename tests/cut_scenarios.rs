@@ -308,7 +308,7 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
         (
             "corner out, cut again",
             "max",
-            "two crack edges meet at a polyline corner in a triangle below the 3% area floor, which refinement leaves alone (the thesis's rule)",
+            "the third cut crosses a grid line a ninth of an edge before it meets the first crack: two fixed crack points a hair apart, and a triangle between them below the 3% area floor, which refinement leaves alone (the thesis's rule)",
         ),
         (
             "flower polyline",
