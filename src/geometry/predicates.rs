@@ -109,7 +109,10 @@ mod tests {
 
     #[test]
     fn opposite_signs_of_tiny_values_do_not_underflow() {
-        let (tiny, small) = (std::hint::black_box(-1.9e-318), std::hint::black_box(4.8e-13));
+        let (tiny, small) = (
+            std::hint::black_box(-1.9e-318),
+            std::hint::black_box(4.8e-13),
+        );
         assert_eq!(tiny * small, 0.0, "the product underflows");
         assert!(opposite_signs(tiny, small));
         assert!(!opposite_signs(0.0, -1.0));
