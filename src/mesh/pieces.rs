@@ -17,6 +17,9 @@ pub(crate) struct PieceLabels {
     pub count: usize,
 }
 
+/// Vertices each flood takes per round.
+const FLOOD_BATCH: usize = 32;
+
 struct Flood {
     label: u32,
     frontier: VecDeque<VertexId>,
@@ -126,40 +129,46 @@ impl Mesh {
                 if per_label[&floods[g].label] < 2 || root(&mut parent, g) != g {
                     continue;
                 }
-                let Some(v) = floods[g].frontier.pop_front() else {
-                    continue;
-                };
-                progressed = true;
-                for &t in &self.stars[v.index()] {
-                    for w in self.triangles[t.index()].vertices {
-                        if w == v {
-                            continue;
-                        }
-                        // `g` may have been merged into another flood meanwhile: grow the
-                        // group it now belongs to.
-                        let gr = root(&mut parent, g);
-                        match claim[w.index()] {
-                            u32::MAX => {
-                                claim[w.index()] = gr as u32;
-                                claimed.push(w);
-                                floods[gr].frontier.push_back(w);
-                                floods[gr].members.push(w);
+                // A batch of vertices per flood and round: the round's bookkeeping costs
+                // more than one vertex's star, and a bounded lead keeps the lockstep bound
+                // (work proportional to the pieces cut off).
+                for _ in 0..FLOOD_BATCH {
+                    let Some(v) = floods[g].frontier.pop_front() else {
+                        break;
+                    };
+                    progressed = true;
+                    for &t in &self.stars[v.index()] {
+                        for w in self.triangles[t.index()].vertices {
+                            if w == v {
+                                continue;
                             }
-                            other => {
-                                let a = root(&mut parent, other as usize);
-                                if a != gr {
-                                    // Merge the smaller flood into the larger.
-                                    let (big, small) =
-                                        if floods[a].members.len() >= floods[gr].members.len() {
+                            // `g` may have been merged into another flood meanwhile: grow the
+                            // group it now belongs to.
+                            let gr = root(&mut parent, g);
+                            match claim[w.index()] {
+                                u32::MAX => {
+                                    claim[w.index()] = gr as u32;
+                                    claimed.push(w);
+                                    floods[gr].frontier.push_back(w);
+                                    floods[gr].members.push(w);
+                                }
+                                other => {
+                                    let a = root(&mut parent, other as usize);
+                                    if a != gr {
+                                        // Merge the smaller flood into the larger.
+                                        let (big, small) = if floods[a].members.len()
+                                            >= floods[gr].members.len()
+                                        {
                                             (a, gr)
                                         } else {
                                             (gr, a)
                                         };
-                                    parent[small] = big;
-                                    let moved = std::mem::take(&mut floods[small].frontier);
-                                    floods[big].frontier.extend(moved);
-                                    let members = std::mem::take(&mut floods[small].members);
-                                    floods[big].members.extend(members);
+                                        parent[small] = big;
+                                        let moved = std::mem::take(&mut floods[small].frontier);
+                                        floods[big].frontier.extend(moved);
+                                        let members = std::mem::take(&mut floods[small].members);
+                                        floods[big].members.extend(members);
+                                    }
                                 }
                             }
                         }
