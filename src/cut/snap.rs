@@ -194,13 +194,14 @@ fn min3(b: &[f64; 3]) -> f64 {
 
 /// The smallest angle (degrees) of `v`'s star now, and with `v` moved to `to`.
 fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
+    // The angle opposite the shortest edge is the smallest (the law of sines).
     let min_angle = |c: [Point2<f64>; 3]| {
-        (0..3)
-            .map(|i| {
-                let (u, w) = (c[(i + 1) % 3] - c[i], c[(i + 2) % 3] - c[i]);
-                (u.x * w.y - u.y * w.x).abs().atan2(u.dot(&w)).to_degrees()
-            })
-            .fold(180.0f64, f64::min)
+        let opposite = |i: usize| (c[(i + 2) % 3] - c[(i + 1) % 3]).norm_squared();
+        let i = (0..3)
+            .min_by(|&a, &b| opposite(a).total_cmp(&opposite(b)))
+            .unwrap_or(0);
+        let (u, w) = (c[(i + 1) % 3] - c[i], c[(i + 2) % 3] - c[i]);
+        (u.x * w.y - u.y * w.x).abs().atan2(u.dot(&w)).to_degrees()
     };
     let mut worst = (180.0f64, 180.0f64);
     for &t in mesh.triangles_around(v) {

@@ -76,16 +76,17 @@ impl Mesh {
         self.area_of(t) / self.origin_area_of(self.tri(t).origin)
     }
 
-    /// Smallest interior angle of `t`, in degrees.
+    /// Smallest interior angle of `t`, in degrees: the angle opposite its shortest edge
+    /// (the law of sines), so one arctangent instead of three.
     pub(crate) fn min_angle_of(&self, t: TriangleId) -> f64 {
         let p = self.corners_of(t);
-        (0..3)
-            .map(|i| {
-                let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
-                // atan2 of |u x w| and u.w is accurate for tiny and near-straight angles.
-                u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
-            })
-            .fold(180.0, f64::min)
+        let opposite = |i: usize| (p[(i + 2) % 3] - p[(i + 1) % 3]).norm_squared();
+        let i = (0..3)
+            .min_by(|&a, &b| opposite(a).total_cmp(&opposite(b)))
+            .unwrap_or(0);
+        let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+        // atan2 of |u x w| and u.w is accurate for tiny and near-straight angles.
+        u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
     }
 
     /// Lengths of the three edges of `t`, `[|v0 v1|, |v1 v2|, |v2 v0|]`.
