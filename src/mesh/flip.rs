@@ -82,3 +82,58 @@ fn plane_coords(p: [Point3<f64>; 4]) -> [Point2<f64>; 4] {
     let w = n.cross(&u).normalize();
     p.map(|x| Point2::new((x - p[0]).dot(&u), (x - p[0]).dot(&w)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two elements (two origins) over a thin quadrilateral whose diagonal is the long
+    /// one: far from Delaunay. `lift` raises the vertex across the diagonal.
+    fn thin_pair(lift: f64) -> (Mesh, EdgeId) {
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.5, 0.1, 0.0],
+            [0.5, -0.1, lift],
+        ];
+        let mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [1, 0, 3]]).unwrap();
+        let e = mesh.edge_between(VertexId(0), VertexId(1)).unwrap();
+        (mesh, e)
+    }
+
+    #[test]
+    fn a_flat_pair_of_elements_flips_across_their_shared_edge() {
+        let (mut mesh, e) = thin_pair(0.0);
+        let area = mesh.rest_area();
+        assert!(mesh.flip_if_not_delaunay(e).is_some());
+        assert!(mesh.edge_between(VertexId(2), VertexId(3)).is_some());
+        assert!(mesh.is_conformal());
+        assert!((mesh.rest_area() - area).abs() <= 1e-15);
+        // Each slot keeps its origin.
+        assert_eq!(mesh.triangle(TriangleId(0)).unwrap().origin.0, 0);
+        assert_eq!(mesh.triangle(TriangleId(1)).unwrap().origin.0, 1);
+    }
+
+    #[test]
+    fn elements_not_in_one_plane_are_never_flipped_across() {
+        // Flipping would change the rest surface.
+        let (mut mesh, e) = thin_pair(0.05);
+        assert!(mesh.flip_if_not_delaunay(e).is_none());
+    }
+
+    #[test]
+    fn a_near_tie_is_no_reason_to_flip() {
+        // The fourth corner a hair inside the circle through the other three.
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0 - 1e-15, 0.0],
+        ];
+        let p = |i: usize| Point2::new(positions[i][0], positions[i][1]);
+        assert!(crate::geometry::incircle(&p(0), &p(1), &p(2), &p(3)) > 0.0);
+        let mut mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 2, 3]]).unwrap();
+        let e = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
+        assert!(mesh.flip_if_not_delaunay(e).is_none());
+    }
+}
