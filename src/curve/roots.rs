@@ -19,15 +19,30 @@ pub(crate) enum RootKind {
 
 /// Value of the Bernstein polynomial `c` at `t` (de Casteljau: stable on [0, 1]).
 pub(crate) fn bernstein_eval(c: &[f64], t: f64) -> f64 {
-    let n = c.len() - 1;
-    let mut b = [0.0; 4];
-    b[..=n].copy_from_slice(c);
-    for r in 1..=n {
-        for i in 0..=n - r {
-            b[i] = b[i] * (1.0 - t) + b[i + 1] * t;
+    // Unrolled per degree (the same operations in the same order as the loop over a
+    // scratch array, so the same bits): the root polishing evaluates this a dozen times
+    // per crossing test, and the array's stores and reloads made it three times slower.
+    let s = 1.0 - t;
+    let lerp = |x: f64, y: f64| x * s + y * t;
+    match *c {
+        [c0] => c0,
+        [c0, c1] => lerp(c0, c1),
+        [c0, c1, c2] => lerp(lerp(c0, c1), lerp(c1, c2)),
+        [c0, c1, c2, c3] => {
+            let (a, b, d) = (lerp(c0, c1), lerp(c1, c2), lerp(c2, c3));
+            lerp(lerp(a, b), lerp(b, d))
+        }
+        _ => {
+            let n = c.len() - 1;
+            let mut b = c.to_vec();
+            for r in 1..=n {
+                for i in 0..=n - r {
+                    b[i] = b[i] * s + b[i + 1] * t;
+                }
+            }
+            b[0]
         }
     }
-    b[0]
 }
 
 /// Roots in [0, 1] of the Bernstein polynomial `c` (1 to 4 coefficients, not all zero),
