@@ -488,6 +488,8 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
         // A slit whose ends lie a fifth of an edge from grid vertices: both move onto them.
         CutPath::polyline(&[Point2::new(0.2025, 0.3138), Point2::new(0.6902, 0.3188)]).unwrap(),
     ];
+    let velocity =
+        |p: &Point3<f64>| Vector3::new(0.5 * p.x - 0.2 * p.y, 0.1 + 0.3 * p.x, -0.4 * p.y);
     let mut splits = 0;
     for path in paths {
         let mesh = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
@@ -499,9 +501,28 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
             .iter()
             .map(|p| map(p).into())
             .collect();
+        // An affine velocity field too: every new or moved vertex must get it.
+        snapshot.velocities = sim
+            .mesh()
+            .positions()
+            .iter()
+            .map(|p| velocity(p).into())
+            .collect();
         let mut sim = Simulation::from_snapshot(snapshot).unwrap();
         let report = sim.cut(&path).unwrap();
         splits += report.refine.as_ref().map_or(0, |r| r.splits);
+        for (v, (u, rest)) in sim
+            .velocities()
+            .iter()
+            .zip(sim.mesh().positions())
+            .enumerate()
+        {
+            let expected = velocity(rest);
+            assert!(
+                (u - expected).norm() <= 1e-12 * (1.0 + expected.norm()),
+                "vertex {v} moves at {u}, the field gives {expected}"
+            );
+        }
         for (v, (x, rest)) in sim
             .positions()
             .iter()

@@ -54,20 +54,20 @@ impl Simulation {
         let old = self.positions.len();
         // Snapped vertices moved in rest space: carry each move through the deformation
         // by its barycentric coordinates over the triangle it moved within, in the order
-        // the moves were made (a later move's corners may include an earlier one).
+        // the moves were made (a later move's corners may include an earlier one). The
+        // velocity is interpolated the same way, as for a new vertex inside a triangle.
         for m in &delta.moved_vertices {
             if m.id.index() >= old || m.corners.iter().any(|c| c.index() >= old) {
                 continue;
             }
-            let x = m
-                .corners
-                .iter()
-                .zip(m.bary)
-                .fold(Vector3::zeros(), |x, (c, w)| {
-                    x + self.positions[c.index()].coords * w
-                });
-            if x.iter().all(|c| c.is_finite()) {
+            let (mut x, mut v) = (Vector3::zeros(), Vector3::zeros());
+            for (c, w) in m.corners.iter().zip(m.bary) {
+                x += self.positions[c.index()].coords * w;
+                v += self.velocities[c.index()] * w;
+            }
+            if x.iter().chain(v.iter()).all(|c| c.is_finite()) {
                 self.positions[m.id.index()] = Point3::from(x);
+                self.velocities[m.id.index()] = v;
             }
         }
         for k in old..n {
