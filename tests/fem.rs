@@ -511,28 +511,18 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
         let mut sim = Simulation::from_snapshot(snapshot).unwrap();
         let report = sim.cut(&path).unwrap();
         splits += report.refine.as_ref().map_or(0, |r| r.splits);
-        for (v, (u, rest)) in sim
-            .velocities()
-            .iter()
-            .zip(sim.mesh().positions())
-            .enumerate()
-        {
-            let expected = velocity(rest);
+        let close = |a: Vector3<f64>, b: Vector3<f64>| (a - b).norm() <= 1e-12 * (1.0 + b.norm());
+        for (v, rest) in sim.mesh().positions().iter().enumerate() {
+            let (x, u) = (sim.positions()[v], sim.velocities()[v]);
             assert!(
-                (u - expected).norm() <= 1e-12 * (1.0 + expected.norm()),
-                "vertex {v} moves at {u}, the field gives {expected}"
+                close(x.coords, map(rest)),
+                "vertex {v} is at {x}, the map puts it at {}",
+                map(rest)
             );
-        }
-        for (v, (x, rest)) in sim
-            .positions()
-            .iter()
-            .zip(sim.mesh().positions())
-            .enumerate()
-        {
-            let expected = map(rest);
             assert!(
-                (x.coords - expected).norm() <= 1e-12 * (1.0 + expected.norm()),
-                "vertex {v} is at {x}, the map puts it at {expected}"
+                close(u, velocity(rest)),
+                "vertex {v} moves at {u}, the field gives {}",
+                velocity(rest)
             );
         }
     }
