@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Matrix3x2, Point3, Vector3};
 use super::Material;
 use super::bending::{STENCIL_PAIRS, Stencil, stencil};
 use super::blocks::SymmetricBlocks;
-use super::element::{CORNER_PAIRS as PAIRS, Evaluated, RestElement};
+use super::element::{CORNER_PAIRS as PAIRS, RestElement};
 use crate::cut::MeshDelta;
 use crate::mesh::{Mesh, TriangleId};
 use crate::solve::SymmetricCsc;
@@ -207,21 +207,15 @@ impl Assembly {
         for e in &mut self.elements {
             let current = e.vertices.map(|v| x[v as usize]);
             e.rotation = e.rest.rotation(&current, &e.rotation);
-            let Evaluated {
-                forces,
-                blocks,
-                energy,
-                ..
-            } = e.rest.evaluate(&current, e.rotation);
+            let (forces, energy) = e.rest.evaluate_into(&current, e.rotation, &mut e.added);
             self.energy += energy;
             for (i, f) in forces.iter().enumerate() {
                 self.forces[e.vertices[i] as usize] += f;
             }
             for (k, &(i, j)) in PAIRS.iter().enumerate() {
                 self.stiffness
-                    .add(e.slots[k], e.vertices[i], e.vertices[j], &blocks[k]);
+                    .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
             }
-            e.added = blocks;
         }
         for (st, slots) in self.bending.values() {
             let v = st.vertices;

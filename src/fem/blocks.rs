@@ -105,6 +105,15 @@ impl SymmetricBlocks {
             .unwrap_or_else(Matrix3::zeros)
     }
 
+    /// Entry `index % 9` (column-major) of the block in slot `index / 9` (zero for a slot
+    /// this matrix does not have): the flat view the system's refill gathers from.
+    #[inline]
+    pub fn entry(&self, index: usize) -> f64 {
+        self.values
+            .get(index / 9)
+            .map_or(0.0, |block| block[index % 9])
+    }
+
     /// The block `(i, j)` if it is in the pattern (as stored: `i <= j` orientation).
     pub fn get(&self, i: u32, j: u32) -> Option<Matrix3<f64>> {
         let s = *self.index.get(&(i.min(j), i.max(j)))?;

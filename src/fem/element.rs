@@ -18,7 +18,9 @@ pub const CORNER_PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (
 /// The 6 x 6 stiffness of the constant-strain triangle in its rest plane.
 pub type RestStiffness = SMatrix<f64, 6, 6>;
 
-/// What an element knows of its rest state.
+/// What an element knows of its rest state: only what a step reads (the 6 x 6 rest
+/// stiffness and the strain matrix are products of these, formed on demand), so that the
+/// element pass streams a few hundred bytes per element rather than a kilobyte.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RestElement {
     /// Inverse of the rest edge matrix `[X1 - X0, X2 - X0]` in the rest plane.
@@ -27,11 +29,7 @@ pub struct RestElement {
     pub rest: [Point2<f64>; 3],
     /// Rest area.
     pub area: f64,
-    /// `t A Bᵀ D B`, DOF order (x0, y0, x1, y1, x2, y2).
-    pub stiffness: RestStiffness,
-    /// The strain-displacement matrix B (Voigt xx, yy, 2xy).
-    pub strain: SMatrix<f64, 3, 6>,
-    /// Shape-function gradients in the rest plane, one per corner.
+    /// Shape-function gradients `(b_i, c_i)` in the rest plane, one per corner.
     pub gradients: [Vector2<f64>; 3],
     /// `D`, the plane-stress elasticity matrix, times the thickness.
     pub elasticity: Matrix3<f64>,
@@ -107,6 +105,12 @@ pub fn plane_stress(material: &Material) -> Matrix3<f64> {
     )
 }
 
+/// Corner `i`'s strain-displacement block `G_i` (Voigt xx, yy, 2xy by the corner's x, y):
+/// the strain is `Σ G_i u_i`.
+fn strain_block(g: &Vector2<f64>) -> Matrix3x2<f64> {
+    Matrix3x2::new(g.x, 0.0, 0.0, g.y, g.y, g.x)
+}
+
 impl RestElement {
     /// The element of a rest triangle (positive area: the mesh guarantees it).
     pub fn new(corners: &[Point3<f64>; 3], material: &Material) -> RestElement {
@@ -115,29 +119,45 @@ impl RestElement {
         let area = dm.determinant() / 2.0;
         let dm_inverse = dm.try_inverse().unwrap_or_else(Matrix2::zeros);
         // Shape-function gradients: b_i = y_j - y_k, c_i = x_k - x_j over 2A.
-        let mut b = SMatrix::<f64, 3, 6>::zeros();
-        let mut gradients = [Vector2::zeros(); 3];
-        for i in 0..3 {
+        let gradients = [0, 1, 2].map(|i| {
             let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            let bi = (rest[j].y - rest[k].y) / (2.0 * area);
-            let ci = (rest[k].x - rest[j].x) / (2.0 * area);
-            b[(0, 2 * i)] = bi;
-            b[(1, 2 * i + 1)] = ci;
-            b[(2, 2 * i)] = ci;
-            b[(2, 2 * i + 1)] = bi;
-            gradients[i] = Vector2::new(bi, ci);
-        }
-        let elasticity = plane_stress(material) * material.thickness;
-        let stiffness = b.transpose() * elasticity * b * area;
+            Vector2::new(
+                (rest[j].y - rest[k].y) / (2.0 * area),
+                (rest[k].x - rest[j].x) / (2.0 * area),
+            )
+        });
         RestElement {
             dm_inverse,
             rest,
             area,
-            stiffness,
-            strain: b,
             gradients,
-            elasticity,
+            elasticity: plane_stress(material) * material.thickness,
         }
+    }
+
+    /// The strain-displacement matrix B (Voigt xx, yy, 2xy; DOF order x0, y0, x1, y1, x2,
+    /// y2).
+    pub fn strain(&self) -> SMatrix<f64, 3, 6> {
+        let mut b = SMatrix::<f64, 3, 6>::zeros();
+        for (i, g) in self.gradients.iter().enumerate() {
+            b.fixed_view_mut::<3, 2>(0, 2 * i)
+                .copy_from(&strain_block(g));
+        }
+        b
+    }
+
+    /// The 6 x 6 rest stiffness `t A Bᵀ D B`, DOF order (x0, y0, x1, y1, x2, y2).
+    pub fn stiffness(&self) -> RestStiffness {
+        let b = self.strain();
+        b.transpose() * self.elasticity * b * self.area
+    }
+
+    /// The 2 x 2 rest stiffness block `A G_iᵀ D G_j` between corners `i` and `j`.
+    #[inline]
+    fn stiffness_block(&self, i: usize, j: usize) -> Matrix2<f64> {
+        let gi = strain_block(&self.gradients[i]);
+        let gj = strain_block(&self.gradients[j]);
+        gi.transpose() * (self.elasticity * gj) * self.area
     }
 
     /// The co-rotation at current corners `x`: the current plane's frame times the polar
@@ -156,41 +176,23 @@ impl RestElement {
         let ds = Matrix2::new(d1.dot(&e1), d2.dot(&e1), d1.dot(&e2), d2.dot(&e2));
         let f = ds * self.dm_inverse;
         // Polar rotation of a 2 x 2 matrix with positive determinant (the current triangle
-        // is counter-clockwise in its own frame): the angle of (f00 + f11, f10 - f01).
-        let angle = (f[(1, 0)] - f[(0, 1)]).atan2(f[(0, 0)] + f[(1, 1)]);
-        let (s, c) = angle.sin_cos();
+        // is counter-clockwise in its own frame): the direction of (f00 + f11, f10 - f01),
+        // whose length² is |F|² + 2 det F > 0 (no angle needed, so no atan2 or sin_cos).
+        let (c, s) = (f[(0, 0)] + f[(1, 1)], f[(1, 0)] - f[(0, 1)]);
+        // Not hypot: it is a slow libm call and these are deformation-gradient entries of
+        // order one, far from overflow.
+        let length = (c * c + s * s).sqrt();
+        if !(length > 0.0) {
+            return *previous;
+        }
+        let (c, s) = (c / length, s / length);
         frame * Matrix2::new(c, -s, s, c)
     }
 
     /// Forces, stiffness blocks and energy at current corners `x` with rotation `q`.
     pub fn evaluate(&self, x: &[Point3<f64>; 3], q: Matrix3x2<f64>) -> Evaluated {
-        // Relative to corner 0 (rest corner 0 is the origin): translation-free, so no
-        // large coordinates cancel in K_e u.
-        let mut u = SMatrix::<f64, 6, 1>::zeros();
-        for i in 1..3 {
-            let local: Vector2<f64> = q.transpose() * (x[i] - x[0]) - self.rest[i].coords;
-            u[2 * i] = local.x;
-            u[2 * i + 1] = local.y;
-        }
-        let f_local = -(self.stiffness * u);
-        let energy = 0.5 * u.dot(&(self.stiffness * u));
-        let forces = [0, 1, 2].map(|i| q * Vector2::new(f_local[2 * i], f_local[2 * i + 1]));
-        // The membrane's tension stiffens it across its plane (a string's T / L): the
-        // initial-stress matrix `A g_iᵀ σ₊ g_j I`, with σ₊ the tensile part of the
-        // element's stress, so the tangent stays positive semi-definite. Without it the
-        // out-of-plane tangent is zero and the once-linearised step gains energy when a
-        // taut sheet swings (measured in tests/fem.rs).
-        let stress = self.elasticity * (self.strain * u);
-        let tension = tensile_part(&Matrix2::new(stress[0], stress[2], stress[2], stress[1]));
-        let blocks = CORNER_PAIRS.map(|(i, j)| {
-            let k: Matrix2<f64> = self.stiffness.fixed_view::<2, 2>(2 * i, 2 * j).into_owned();
-            let geometric = self.area * self.gradients[i].dot(&(tension * self.gradients[j]));
-            let mut block = q * (k * q.transpose());
-            for d in 0..3 {
-                block[(d, d)] += geometric;
-            }
-            block
-        });
+        let mut blocks = [Matrix3::zeros(); 6];
+        let (forces, energy) = self.evaluate_into(x, q, &mut blocks);
         Evaluated {
             rotation: q,
             forces,
@@ -199,11 +201,119 @@ impl RestElement {
         }
     }
 
+    /// [`RestElement::evaluate`] writing the stiffness blocks into `blocks` (the element
+    /// pass keeps them there, with no copy); returns the forces and the energy.
+    pub fn evaluate_into(
+        &self,
+        x: &[Point3<f64>; 3],
+        q: Matrix3x2<f64>,
+        blocks: &mut [Matrix3<f64>; 6],
+    ) -> ([Vector3<f64>; 3], f64) {
+        // Relative to corner 0 (rest corner 0 is the origin): translation-free, so no
+        // large coordinates cancel, and corner 0's displacement is zero.
+        let qt = q.transpose();
+        let u1: Vector2<f64> = qt * (x[1] - x[0]) - self.rest[1].coords;
+        let u2: Vector2<f64> = qt * (x[2] - x[0]) - self.rest[2].coords;
+        // K_e u = A Bᵀ D (B u) without forming K_e: strain, stress, then per corner.
+        let strain = strain_block(&self.gradients[1]) * u1 + strain_block(&self.gradients[2]) * u2;
+        let stress = self.elasticity * strain;
+        let energy = 0.5 * self.area * strain.dot(&stress);
+        // Loops rather than array `map`s: those were not inlined and cost a fifth of the
+        // element pass in moves (measured with perf).
+        let mut forces = [Vector3::zeros(); 3];
+        for (f, g) in forces.iter_mut().zip(&self.gradients) {
+            *f = q * (strain_block(g).transpose() * stress * -self.area);
+        }
+        // The membrane's tension stiffens it across its plane (a string's T / L): the
+        // initial-stress matrix `A g_iᵀ σ₊ g_j I`, with σ₊ the tensile part of the
+        // element's stress, so the tangent stays positive semi-definite. Without it the
+        // out-of-plane tangent is zero and the once-linearised step gains energy when a
+        // taut sheet swings (measured in tests/fem.rs).
+        let tension = tensile_part(&Matrix2::new(stress[0], stress[2], stress[2], stress[1]));
+        for (block, &(i, j)) in blocks.iter_mut().zip(&CORNER_PAIRS) {
+            let geometric = self.area * self.gradients[i].dot(&(tension * self.gradients[j]));
+            *block = q * (self.stiffness_block(i, j) * qt);
+            for d in 0..3 {
+                block[(d, d)] += geometric;
+            }
+        }
+        (forces, energy)
+    }
+
     /// The rotation of an element at rest in the z = 0 plane (or of its rest plane).
     pub fn rest_rotation(corners: &[Point3<f64>; 3]) -> Matrix3x2<f64> {
         let e1 = (corners[1] - corners[0]).normalize();
         let n = (corners[1] - corners[0]).cross(&(corners[2] - corners[0]));
         let e2 = n.cross(&e1).normalize();
         Matrix3x2::from_columns(&[e1, e2])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    /// The element pass never forms the 6 x 6 rest stiffness: its forces, energy and
+    /// blocks must be those of `K_e` all the same.
+    #[test]
+    fn forces_energy_and_blocks_are_those_of_the_rest_stiffness() {
+        let material = Material::default();
+        let rest_corners = [
+            Point3::new(0.1, 0.2, 0.0),
+            Point3::new(1.3, 0.4, 0.0),
+            Point3::new(0.5, 1.1, 0.0),
+        ];
+        let element = RestElement::new(&rest_corners, &material);
+        let k = element.stiffness();
+        // Stretched, sheared, then rotated and moved out of the plane.
+        let turn = Rotation3::from_euler_angles(0.3, -0.5, 1.1);
+        let x = rest_corners.map(|p| {
+            let stretched = Point3::new(1.1 * p.x + 0.2 * p.y, 0.9 * p.y, 0.0);
+            turn * stretched + Vector3::new(2.0, -1.0, 0.5)
+        });
+        let q = element.rotation(&x, &RestElement::rest_rotation(&rest_corners));
+        let evaluated = element.evaluate(&x, q);
+        let mut u = SMatrix::<f64, 6, 1>::zeros();
+        for i in 0..3 {
+            let local: Vector2<f64> = q.transpose() * (x[i] - x[0]) - element.rest[i].coords;
+            u.fixed_view_mut::<2, 1>(2 * i, 0).copy_from(&local);
+        }
+        let ku = k * u;
+        let scale = k.amax() * u.amax();
+        for i in 0..3 {
+            let want = q * -Vector2::new(ku[2 * i], ku[2 * i + 1]);
+            assert!(
+                (evaluated.forces[i] - want).amax() <= 1e-12 * scale,
+                "force {i}"
+            );
+        }
+        let energy = 0.5 * u.dot(&ku);
+        assert!((evaluated.energy - energy).abs() <= 1e-12 * energy.abs());
+        // The blocks without the tension term: compare in the rotated frame's plane.
+        for (block, &(i, j)) in evaluated.blocks.iter().zip(&CORNER_PAIRS) {
+            let in_plane = q.transpose() * block * q;
+            let want = k.fixed_view::<2, 2>(2 * i, 2 * j).into_owned();
+            let geometric = in_plane - want;
+            // What is left is the initial-stress term, a multiple of the identity.
+            assert!(geometric[(0, 1)].abs() <= 1e-9 * k.amax(), "block {i}{j}");
+            assert!((geometric[(0, 0)] - geometric[(1, 1)]).abs() <= 1e-9 * k.amax());
+        }
+    }
+
+    #[test]
+    fn the_rotation_of_a_rotated_triangle_is_that_rotation() {
+        let rest_corners = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.1, 0.0),
+            Point3::new(0.2, 0.8, 0.0),
+        ];
+        let element = RestElement::new(&rest_corners, &Material::default());
+        let turn = Rotation3::from_euler_angles(0.0, 0.0, 2.5);
+        let x = rest_corners.map(|p| turn * p);
+        let q = element.rotation(&x, &RestElement::rest_rotation(&rest_corners));
+        // The rest frame's axes (the first along edge 0-1), turned.
+        let want = turn.matrix() * RestElement::rest_rotation(&rest_corners);
+        assert!((q - want).amax() <= 1e-14, "{q} vs {want}");
     }
 }

@@ -7,16 +7,13 @@
 use super::Assembly;
 use crate::solve::SymmetricCsc;
 
-/// Where one stored entry of the system gets its value from.
+/// Where one stored entry of the system gets its stiffness from: entry `index % 9`
+/// (column-major) of block slot `index / 9`, the transposition of a block's lower mirror
+/// already folded in. A flat index and no branch, because refilling ~20 entries per
+/// unknown every step is a gather the step waits for.
 #[derive(Copy, Clone, Debug)]
 struct Source {
-    slot: u32,
-    row: u8,
-    col: u8,
-    /// Transpose the stored block (the entry is in the block's lower mirror).
-    transposed: bool,
-    /// The vertex whose mass sits on this entry (diagonal entries only).
-    mass_vertex: Option<u32>,
+    index: u32,
 }
 
 /// The reduced system and the map between vertices and its unknowns.
@@ -32,6 +29,8 @@ pub struct ReducedSystem {
     /// The vertex of each free block.
     free_vertices: Vec<u32>,
     sources: Vec<Source>,
+    /// The diagonal entries that also carry a vertex's mass: (entry, vertex).
+    mass_entries: Vec<(u32, u32)>,
     built_for: Option<(u64, u64)>,
 }
 
@@ -74,23 +73,24 @@ impl ReducedSystem {
         let mut col_ptr = Vec::with_capacity(n + 1);
         let mut rows = Vec::new();
         self.sources.clear();
+        self.mass_entries.clear();
         col_ptr.push(0);
         for (fj, column) in columns.iter_mut().enumerate() {
             let vj = self.free_vertices[fj];
             column.sort_unstable();
-            for c in 0..3u8 {
+            for c in 0..3u32 {
                 for &(vi, slot) in column.iter() {
                     let fi = self.free_index[vi as usize] as usize;
-                    for r in 0..3u8 {
+                    for r in 0..3u32 {
+                        if vi == vj && r == c {
+                            self.mass_entries.push((rows.len() as u32, vj));
+                        }
                         rows.push(3 * fi + r as usize);
                         // Stored blocks are (min, max): entry (vi, vj) is the block itself
                         // when vi <= vj, else the transpose of block (vj, vi).
+                        let (row, col) = if vi > vj { (c, r) } else { (r, c) };
                         self.sources.push(Source {
-                            slot,
-                            row: r,
-                            col: c,
-                            transposed: vi > vj,
-                            mass_vertex: (vi == vj && r == c).then_some(vj),
+                            index: 9 * slot + 3 * col + row,
                         });
                     }
                 }
@@ -113,7 +113,6 @@ impl ReducedSystem {
     /// (entries another assembly lacks read as zero).
     pub fn fill(&mut self, assembly: &Assembly, a_m: f64, a_k: f64) {
         let blocks = assembly.stiffness();
-        let mass = assembly.mass();
         for ((value, stiffness), s) in self
             .matrix
             .values
@@ -121,17 +120,18 @@ impl ReducedSystem {
             .zip(&mut self.stiffness_values)
             .zip(&self.sources)
         {
-            let b = blocks.value(s.slot);
-            let k = if s.transposed {
-                b[(s.col as usize, s.row as usize)]
-            } else {
-                b[(s.row as usize, s.col as usize)]
-            };
+            let k = blocks.entry(s.index as usize);
             *stiffness = k;
-            *value = a_k * k
-                + s.mass_vertex
-                    .and_then(|v| mass.get(v as usize))
-                    .map_or(0.0, |m| a_m * m);
+            *value = a_k * k;
+        }
+        let mass = assembly.mass();
+        for &(entry, v) in &self.mass_entries {
+            if let (Some(value), Some(m)) = (
+                self.matrix.values.get_mut(entry as usize),
+                mass.get(v as usize),
+            ) {
+                *value += a_m * m;
+            }
         }
     }
 
