@@ -66,7 +66,7 @@ impl Segment {
             self.overlap_into(a, b, &edge_param, out);
             return;
         }
-        for (t, root) in bernstein_roots(c) {
+        for &(t, root) in bernstein_roots(c).iter() {
             let kind = match root {
                 RootKind::Crossing => CrossingKind::Transversal,
                 RootKind::Touch => CrossingKind::Touch,
@@ -97,7 +97,7 @@ impl Segment {
         for target in [0.0, 1.0] {
             let c: Vec<f64> = (0..=n).map(|i| w[i] * (s_ctrl[i] - target)).collect();
             if c.iter().any(|&x| x != 0.0) {
-                breaks.extend(bernstein_roots(&c).into_iter().map(|(t, _)| t));
+                breaks.extend(bernstein_roots(&c).iter().map(|&(t, _)| t));
             }
         }
         breaks.sort_by(f64::total_cmp);

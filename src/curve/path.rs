@@ -306,7 +306,19 @@ impl CutPath {
     /// path comes back to the side it came from.
     pub fn crossings(&self, a: &Point2<f64>, b: &Point2<f64>) -> Vec<PathCrossing> {
         let mut out = Vec::new();
-        let mut buf = Vec::new();
+        self.crossings_with(a, b, &mut out, &mut Vec::new());
+        out
+    }
+
+    /// As [`CutPath::crossings`], appending to `out` and using `buf` as scratch: the cut
+    /// tests hundreds of edges and allocated twice for each.
+    pub(crate) fn crossings_with(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        out: &mut Vec<PathCrossing>,
+        buf: &mut Vec<Crossing>,
+    ) {
         let n = self.segments.len();
         let edge_box = Aabb::of(&[*a, *b]);
         for (i, seg) in self.segments.iter().enumerate() {
@@ -316,7 +328,7 @@ impl CutPath {
                 continue;
             }
             buf.clear();
-            seg.crossings_into(a, b, &mut buf);
+            seg.crossings_into(a, b, buf);
             let has_predecessor = i > 0 || self.closed;
             for c in buf.drain(..) {
                 if c.t == 0.0
@@ -340,7 +352,6 @@ impl CutPath {
                 });
             }
         }
-        out
     }
 }
 

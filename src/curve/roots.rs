@@ -45,11 +45,44 @@ pub(crate) fn bernstein_eval(c: &[f64], t: f64) -> f64 {
     }
 }
 
+/// The roots of a polynomial of degree ≤ 3 on [0, 1], in a fixed array: at most one
+/// crossing between and one zero at each of at most four breaks. No allocation, because
+/// this runs for every candidate edge of a cut.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Roots {
+    items: [(f64, RootKind); 7],
+    len: usize,
+}
+
+impl Roots {
+    fn new() -> Roots {
+        Roots {
+            items: [(0.0, RootKind::Crossing); 7],
+            len: 0,
+        }
+    }
+
+    fn push(&mut self, root: (f64, RootKind)) {
+        if let Some(slot) = self.items.get_mut(self.len) {
+            *slot = root;
+            self.len += 1;
+        }
+    }
+}
+
+impl std::ops::Deref for Roots {
+    type Target = [(f64, RootKind)];
+
+    fn deref(&self) -> &[(f64, RootKind)] {
+        &self.items[..self.len]
+    }
+}
+
 /// Roots in [0, 1] of the Bernstein polynomial `c` (1 to 4 coefficients, not all zero),
 /// in increasing order.
-pub(crate) fn bernstein_roots(c: &[f64]) -> Vec<(f64, RootKind)> {
-    let n = c.len() - 1;
-    let mut out = Vec::new();
+pub(crate) fn bernstein_roots(c: &[f64]) -> Roots {
+    let n = c.len().saturating_sub(1);
+    let mut out = Roots::new();
     if n == 0 {
         return out;
     }

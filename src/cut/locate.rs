@@ -82,11 +82,14 @@ fn collect(
     edges: &[EdgeId],
     out: &mut Vec<(EdgeId, usize, crate::curve::PathCrossing)>,
 ) {
+    let (mut found, mut scratch) = (Vec::new(), Vec::new());
     for &e in edges {
         let [a, b] = mesh.edge_row(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
         for (j, path) in paths.iter().enumerate() {
-            for c in path.crossings(&pa, &pb) {
+            found.clear();
+            path.crossings_with(&pa, &pb, &mut found, &mut scratch);
+            for &c in &found {
                 if c.crossing.kind != CrossingKind::Touch {
                     out.push((e, j, c));
                 }

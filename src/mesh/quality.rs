@@ -29,14 +29,17 @@ impl Stats {
                 min: 0.0,
             };
         }
-        let mut sorted = values.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let rank = ((0.95 * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+        // A selection, not a sort: every cut's refinement report takes six of these.
+        let mut values = values.to_vec();
+        let rank = ((0.95 * values.len() as f64).ceil() as usize).clamp(1, values.len());
+        let (_, &mut p95, _) = values.select_nth_unstable_by(rank - 1, f64::total_cmp);
+        let min = values.iter().copied().min_by(f64::total_cmp).unwrap_or(p95);
+        let max = values.iter().copied().max_by(f64::total_cmp).unwrap_or(p95);
         Stats {
-            mean: sorted.iter().sum::<f64>() / sorted.len() as f64,
-            p95: sorted[rank - 1],
-            max: sorted[sorted.len() - 1],
-            min: sorted[0],
+            mean: values.iter().sum::<f64>() / values.len() as f64,
+            p95,
+            max,
+            min,
         }
     }
 }
