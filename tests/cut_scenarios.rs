@@ -318,7 +318,7 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
         (
             "self-intersecting cubic",
             "max",
-            "the path crosses itself 2.6% of an edge from an edge it crosses: two fixed crack points a hair apart, below the area floor",
+            "the loop's crossing lies 6% of an edge from a grid diagonal both branches cross: three crack vertices on one thin triangle whose longest edge is a crack chord that cannot be split on the path without folding a child (11.4; 30.3 before snaps were kept clear of branch points)",
         ),
         (
             "circle punch",
@@ -366,6 +366,39 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
         }
     }
     assert!(missed.is_empty(), "{missed:#?}");
+}
+
+#[test]
+fn snapping_keeps_edges_clear_of_where_two_cuts_cross() {
+    // With a snap fraction of 0.35 a vertex beside the crossing of the two cuts was moved
+    // onto one of them, bringing its edge 0.3% of an edge from the branch point: the
+    // other cut crossed that edge a hair from it, a triangle of aspect ratio 190. Snaps
+    // that bring an edge that close to a branch point are refused now.
+    let (_, n, cuts) = cut_scenarios::all()
+        .unwrap()
+        .into_iter()
+        .find(|(name, _, _)| *name == "cross cuts, one call")
+        .unwrap();
+    for snap_fraction in [0.3, 0.35, 0.4] {
+        let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let area = mesh.rest_area();
+        let options = CutOptions {
+            snap_fraction,
+            ..CutOptions::default()
+        };
+        let report = mesh.cut_all(&cuts[0], &options).unwrap();
+        assert!(report.snapped_vertices > 0);
+        let worst = mesh
+            .quality_of(&report.delta.changed_triangles)
+            .aspect_ratio
+            .max;
+        assert!(
+            worst <= 3.0,
+            "snap fraction {snap_fraction}: aspect ratio {worst}"
+        );
+        let paths: Vec<&CutPath> = cuts[0].iter().collect();
+        assert_cut_invariants(&mesh, area, &paths);
+    }
 }
 
 #[test]

@@ -98,8 +98,12 @@ impl Mesh {
         let tolerance = options.chordal_tolerance.unwrap_or(0.025 * cell);
         let mut crossings = locate::Crossings::find(self, paths);
         let mut events = locate::events(self, paths, &crossings, &[])?;
+        // Where the paths cross themselves or each other: the crack branches there, so a
+        // snap must keep its edges clear of these points, and the plan needs them.
+        let crosses = intersect::path_crossings(paths, tolerance);
         let snapped = if options.snap_fraction > 0.0 {
-            snap::snap(self, paths, &events, options.snap_fraction)
+            let branch_points: Vec<_> = crosses.iter().map(|c| c.point).collect();
+            snap::snap(self, paths, &events, options.snap_fraction, &branch_points)
         } else {
             Vec::new()
         };
@@ -116,10 +120,17 @@ impl Mesh {
         }
         locate::drop_tip_stubs(self, paths, &mut events, tolerance);
         let located = start.elapsed();
-        let applied = plan::plan(self, paths, &events, tolerance, options.curvature_points)
-            .and_then(|plan| {
-                apply::apply(self, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
-            });
+        let applied = plan::plan(
+            self,
+            paths,
+            &events,
+            &crosses,
+            tolerance,
+            options.curvature_points,
+        )
+        .and_then(|plan| {
+            apply::apply(self, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
+        });
         let (plan, applied) = match applied {
             Ok(done) => done,
             Err(e) => {

@@ -237,6 +237,7 @@ pub(super) fn plan(
     mesh: &Mesh,
     paths: &[CutPath],
     events: &Events,
+    crosses: &[super::intersect::PathCross],
     tol: f64,
     curvature_rule: bool,
 ) -> Result<Plan> {
@@ -247,7 +248,6 @@ pub(super) fn plan(
         edge_keys: FxHashMap::default(),
         cross_points: FxHashMap::default(),
     };
-    let crosses = super::intersect::path_crossings(paths, tol);
     for (j, path) in paths.iter().enumerate() {
         // Where other paths (or this one) cross this path: points every piece must pass.
         let n_seg = path.segments().len() as f64;

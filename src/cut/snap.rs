@@ -11,6 +11,10 @@
 //! vertex near a path's vertex is better on it than on the crossing beside it (a vertex
 //! snapped onto the flower's crossing a twentieth of an edge from its closing corner made
 //! an aspect ratio of 14).
+//!
+//! A snap is refused when it harms the moved vertex's star, and when it brings one of
+//! the star's edges close to a point where paths cross (a branch point of the crack): the
+//! other branch would cross that edge a hair from the branch point.
 
 use nalgebra::{Point2, Point3};
 
@@ -49,14 +53,23 @@ fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> Point2<f64> {
     s.point(t)
 }
 
+/// How close, relative to an edge's length, a moved vertex's edge may pass a branch point
+/// of the crack (where paths cross): closer, and the paths cross that edge a hair from
+/// the branch point, two fixed crack vertices no refinement separates (a snap beside the
+/// self-intersecting cubic's loop made an aspect ratio of 30, one beside two crossing
+/// cuts, with a larger snap fraction, 190).
+const BRANCH_CLEARANCE: f64 = 0.1;
+
 pub(super) fn snap(
     mesh: &mut Mesh,
     paths: &[CutPath],
     events: &Events,
     fraction: f64,
+    branch_points: &[Point2<f64>],
 ) -> Vec<Snapped> {
     let mut moved: Vec<Snapped> = Vec::new();
-    snap_path_vertices(mesh, paths, fraction, &mut moved);
+    let guard = Guard { branch_points };
+    snap_path_vertices(mesh, paths, fraction, &guard, &mut moved);
     for (j, evs) in events.iter().enumerate() {
         for ev in evs {
             let Place::Edge { edge, s } = ev.place else {
@@ -86,7 +99,7 @@ pub(super) fn snap(
             } else {
                 closest_on_path(&paths[j], ev.g, mesh.pos(near).xy())
             };
-            move_if_harmless(mesh, near, target, &mut moved);
+            move_if_harmless(mesh, near, target, &guard, &mut moved);
         }
     }
     moved
@@ -116,7 +129,13 @@ fn path_vertices(path: &CutPath) -> Vec<Point2<f64>> {
 /// triangle onto it, when that corner of the triangle lies within `fraction` of the
 /// shorter of its two edges there and inside the sheet (an outline or crack vertex keeps
 /// its place).
-fn snap_path_vertices(mesh: &mut Mesh, paths: &[CutPath], fraction: f64, moved: &mut Vec<Snapped>) {
+fn snap_path_vertices(
+    mesh: &mut Mesh,
+    paths: &[CutPath],
+    fraction: f64,
+    guard: &Guard,
+    moved: &mut Vec<Snapped>,
+) {
     for point in paths.iter().flat_map(path_vertices) {
         let Some((triangle, bary)) = super::locate::locate_point(mesh, point) else {
             continue;
@@ -141,17 +160,58 @@ fn snap_path_vertices(mesh: &mut Mesh, paths: &[CutPath], fraction: f64, moved: 
         if !(relative < fraction) || mesh.is_on_outline(v) || moved.iter().any(|m| m.vertex == v) {
             continue;
         }
-        move_if_harmless(mesh, v, point, moved);
+        move_if_harmless(mesh, v, point, guard, moved);
+    }
+}
+
+/// What a snap must respect besides its star's angles.
+struct Guard<'a> {
+    /// Where the paths cross (the crack's branch points).
+    branch_points: &'a [Point2<f64>],
+}
+
+impl Guard<'_> {
+    /// Whether the move keeps the edges from `v` to its neighbours clear of the branch
+    /// points: no edge may end up closer to one than [`BRANCH_CLEARANCE`] of its length
+    /// and closer than it was (an edge that already passed that close is the mesh's,
+    /// not the snap's), unless the branch point is `target` itself (then the crack
+    /// branches at the vertex, which is what snapping is for).
+    fn clears_branch_points(&self, mesh: &Mesh, v: VertexId, target: Point2<f64>) -> bool {
+        if self.branch_points.is_empty() {
+            return true;
+        }
+        let from = mesh.pos(v).xy();
+        mesh.triangles_around(v)
+            .iter()
+            .flat_map(|&t| mesh.tri(t).vertices)
+            .filter(|&w| w != v)
+            .all(|w| {
+                let end = mesh.pos(w).xy();
+                let length = (end - target).norm();
+                self.branch_points.iter().all(|x| {
+                    let after = super::report::segment_distance(&target, &end, x);
+                    *x == target
+                        || after >= BRANCH_CLEARANCE * length
+                        || after >= super::report::segment_distance(&from, &end, x)
+                })
+            })
     }
 }
 
 /// Move `v` to `target` and record where it was, unless the move harms its star: the
 /// star's smallest angle may fall to half of what it was (of 20 degrees at most), no
-/// further. An angle, not the aspect ratio: three collinear points have a finite aspect
-/// ratio. The mesh refuses moves that would fold the star (or move a crack vertex).
-fn move_if_harmless(mesh: &mut Mesh, v: VertexId, target: Point2<f64>, moved: &mut Vec<Snapped>) {
+/// further, and its edges keep clear of the crack's branch points. An angle, not the
+/// aspect ratio: three collinear points have a finite aspect ratio. The mesh refuses
+/// moves that would fold the star (or move a crack vertex).
+fn move_if_harmless(
+    mesh: &mut Mesh,
+    v: VertexId,
+    target: Point2<f64>,
+    guard: &Guard,
+    moved: &mut Vec<Snapped>,
+) {
     let (before, after) = star_min_angle(mesh, v, target);
-    if after < 0.5 * before.min(20.0) {
+    if after < 0.5 * before.min(20.0) || !guard.clears_branch_points(mesh, v, target) {
         return;
     }
     let Some((corners, bary)) = locate_in_star(mesh, v, target) else {
