@@ -138,7 +138,14 @@ impl Mesh {
                     };
                     progressed = true;
                     for &t in &self.stars[v.index()] {
-                        for w in self.triangles[t.index()].vertices {
+                        // Only the corner after `v` in each triangle: within a triangle
+                        // "next corner" is a 3-cycle, so following it from every claimed
+                        // vertex reaches every corner of every triangle touched — the same
+                        // pieces as all neighbours, for a third of the claims checked.
+                        let corners = self.triangles[t.index()].vertices;
+                        let at = corners.iter().position(|&c| c == v).unwrap_or(0);
+                        {
+                            let w = corners[(at + 1) % 3];
                             if w == v {
                                 continue;
                             }
@@ -211,6 +218,74 @@ impl Mesh {
                             p.of_triangle[t.index()] = new;
                         }
                     }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+
+    use crate::curve::CutPath;
+    use crate::cut::CutOptions;
+    use crate::mesh::Mesh;
+
+    /// The kept labels split the triangles exactly as a fresh component search does (the
+    /// same partition, whatever the numbering).
+    fn assert_labels_are_the_components(mesh: &mut Mesh) {
+        let fresh = mesh.components();
+        let kept = mesh.piece_labels().clone();
+        assert_eq!(kept.count, fresh.count);
+        let mut to_fresh = vec![u32::MAX; kept.count];
+        let mut to_kept = vec![u32::MAX; fresh.count];
+        for (&k, &f) in kept.of_triangle.iter().zip(&fresh.of_triangle) {
+            let (k, f) = (k as usize, f as usize);
+            assert!(
+                to_fresh[k] == u32::MAX || to_fresh[k] == f as u32,
+                "label {k} spans two components"
+            );
+            assert!(
+                to_kept[f] == u32::MAX || to_kept[f] == k as u32,
+                "component {f} has two labels"
+            );
+            to_fresh[k] = f as u32;
+            to_kept[f] = k as u32;
+        }
+    }
+
+    #[test]
+    fn the_floods_find_the_pieces_a_fresh_search_finds() {
+        // Random cubics, circles and slits on a small sheet, pieces checked after each.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let p = |x: f64, y: f64| Point2::new(x, y);
+        for _ in 0..6 {
+            let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+            for _ in 0..8 {
+                let kind = (next() * 3.0) as usize;
+                let path = match kind {
+                    0 => CutPath::cubic(
+                        p(-0.1, next()),
+                        p(next(), next()),
+                        p(next(), next()),
+                        p(1.1, next()),
+                    ),
+                    1 => CutPath::circle(
+                        p(0.2 + 0.6 * next(), 0.2 + 0.6 * next()),
+                        0.05 + 0.2 * next(),
+                    ),
+                    _ => CutPath::polyline(&[p(next(), next()), p(next(), next())]),
+                }
+                .unwrap();
+                if mesh.cut(&path, &CutOptions::default()).is_ok() {
+                    assert_labels_are_the_components(&mut mesh);
                 }
             }
         }
