@@ -144,38 +144,32 @@ impl Mesh {
                         // pieces as all neighbours, for a third of the claims checked.
                         let corners = self.triangles[t.index()].vertices;
                         let at = corners.iter().position(|&c| c == v).unwrap_or(0);
-                        {
-                            let w = corners[(at + 1) % 3];
-                            if w == v {
-                                continue;
+                        let w = corners[(at + 1) % 3];
+                        // `g` may have been merged into another flood meanwhile: grow the
+                        // group it now belongs to.
+                        let gr = root(&mut parent, g);
+                        match claim[w.index()] {
+                            u32::MAX => {
+                                claim[w.index()] = gr as u32;
+                                claimed.push(w);
+                                floods[gr].frontier.push_back(w);
+                                floods[gr].members.push(w);
                             }
-                            // `g` may have been merged into another flood meanwhile: grow the
-                            // group it now belongs to.
-                            let gr = root(&mut parent, g);
-                            match claim[w.index()] {
-                                u32::MAX => {
-                                    claim[w.index()] = gr as u32;
-                                    claimed.push(w);
-                                    floods[gr].frontier.push_back(w);
-                                    floods[gr].members.push(w);
-                                }
-                                other => {
-                                    let a = root(&mut parent, other as usize);
-                                    if a != gr {
-                                        // Merge the smaller flood into the larger.
-                                        let (big, small) = if floods[a].members.len()
-                                            >= floods[gr].members.len()
-                                        {
+                            other => {
+                                let a = root(&mut parent, other as usize);
+                                if a != gr {
+                                    // Merge the smaller flood into the larger.
+                                    let (big, small) =
+                                        if floods[a].members.len() >= floods[gr].members.len() {
                                             (a, gr)
                                         } else {
                                             (gr, a)
                                         };
-                                        parent[small] = big;
-                                        let moved = std::mem::take(&mut floods[small].frontier);
-                                        floods[big].frontier.extend(moved);
-                                        let members = std::mem::take(&mut floods[small].members);
-                                        floods[big].members.extend(members);
-                                    }
+                                    parent[small] = big;
+                                    let moved = std::mem::take(&mut floods[small].frontier);
+                                    floods[big].frontier.extend(moved);
+                                    let members = std::mem::take(&mut floods[small].members);
+                                    floods[big].members.extend(members);
                                 }
                             }
                         }
