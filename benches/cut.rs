@@ -1,6 +1,7 @@
 //! Cut latency: a gently curved cut across the thesis's 50 x 50 sheet, and the same cut
 //! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
-//! with node snapping (the default) and without; and the bisection optimisation after it.
+//! with node snapping (the default) and without; a disc punch crossing about 150
+//! triangles (the size); and the bisection optimisation after the first cut.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use incise::Mesh;
@@ -32,28 +33,52 @@ fn cuts(c: &mut Criterion) {
         sheet.prepare_for_cutting();
         let path = path(span);
         for (name, options) in &variants {
-            let crossed = sheet.clone().cut(&path, options).unwrap().crossed_triangles;
-            group.bench_function(
-                format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
-                |b| {
-                    b.iter_batched(
-                        || {
-                            let mut mesh = sheet.clone();
-                            mesh.reserve(10_000, 20_000);
-                            mesh
-                        },
-                        // Hand the mesh back so that dropping it is not timed.
-                        |mut mesh| {
-                            let report = mesh.cut(&path, options).unwrap();
-                            (mesh, report)
-                        },
-                        BatchSize::LargeInput,
-                    )
-                },
-            );
+            bench_cut(&mut group, &sheet, n, name, &path, options);
         }
+        // The size: a cut crossing about 150 triangles of the 50 x 50 sheet, here
+        // a disc punched from the middle (radius 0.4; six times smaller on 300 x 300).
+        let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.4 * span / 1.02).unwrap();
+        bench_cut(
+            &mut group,
+            &sheet,
+            n,
+            "punch, snapping",
+            &punch,
+            &variants[0].1,
+        );
     }
     group.finish();
+}
+
+/// One cut of `sheet` by `path`, timed from a fresh clone each time (with room reserved
+/// for the new rows, so no table grows inside the timed part).
+fn bench_cut(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    sheet: &Mesh,
+    n: usize,
+    name: &str,
+    path: &CutPath,
+    options: &CutOptions,
+) {
+    let crossed = sheet.clone().cut(path, options).unwrap().crossed_triangles;
+    group.bench_function(
+        format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
+        |b| {
+            b.iter_batched(
+                || {
+                    let mut mesh = sheet.clone();
+                    mesh.reserve(10_000, 20_000);
+                    mesh
+                },
+                // Hand the mesh back so that dropping it is not timed.
+                |mut mesh| {
+                    let report = mesh.cut(path, options).unwrap();
+                    (mesh, report)
+                },
+                BatchSize::LargeInput,
+            )
+        },
+    );
 }
 
 /// The bisection optimisation alone, on the triangles the cut (without refinement) changed.
