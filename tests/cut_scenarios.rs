@@ -128,7 +128,10 @@ fn a_re_cut_across_an_earlier_crack() {
 fn a_circle_punch_cuts_out_a_disc() {
     let mut mesh = sheet();
     let path = CutPath::circle(p(0.5, 0.5), 0.2).unwrap();
-    assert_eq!(cut(&mut mesh, &path), 2);
+    let before = mesh.rest_area();
+    let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_eq!(report.pieces, 2);
     let comps = mesh.components();
     let areas: Vec<f64> = (0..2)
         .map(|c| {
@@ -141,9 +144,15 @@ fn a_circle_punch_cuts_out_a_disc() {
         .collect();
     let disc = areas.iter().copied().fold(f64::INFINITY, f64::min);
     let exact = std::f64::consts::PI * 0.04;
+    // The crack's polygon has its vertices on the circle and its chords within the
+    // reported deviation of it, so the disc it cuts misses at most the band of that width
+    // along the circumference (1.1% of the disc here, the band 2.4%).
+    let band = std::f64::consts::TAU * 0.2 * report.max_deviation;
+    assert!(report.max_deviation > 0.0);
     assert!(
-        (disc - exact).abs() < 0.01 * exact,
-        "disc area {disc} vs {exact}"
+        disc <= exact && exact - disc <= band,
+        "disc area {disc} vs {exact}: short by {} (band {band})",
+        exact - disc
     );
 }
 
@@ -321,12 +330,15 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
             "the loop's crossing lies 6% of an edge from a grid diagonal both branches cross: three crack vertices on one thin triangle whose longest edge is a crack chord that cannot be split on the path without folding a child (11.4; 30.3 before snaps were kept clear of branch points)",
         ),
         (
-            "circle punch",
+            "corner out, cut again",
             "p95",
             "triangles with aspect ratio between 2.5 and 3 are not refined (d = 3); the Delaunay flips around the cut bring grid neighbours of that shape into the measured region",
         ),
-        ("corner out, cut again", "p95", "as circle punch"),
-        ("through grid vertices", "p95", "as circle punch"),
+        (
+            "through grid vertices",
+            "p95",
+            "a straight path crossing grid edges 0.36-0.43 of their length from a vertex: the pieces of the cut grid triangles have aspect ratios 2.5-3, which d = 3 leaves alone, and 4 of the region's 40 triangles are such",
+        ),
         (
             "flower polyline",
             "new",

@@ -494,8 +494,9 @@ fn interior_params(
 ) -> Vec<(f64, Option<usize>)> {
     let mut breaks: Vec<(f64, Option<usize>)> = vec![(ga, None)];
     let mut k = ga.floor() + 1.0;
+    let mut joints = Vec::new();
     while k < gb {
-        breaks.push((k, None));
+        joints.push(k);
         k += 1.0;
     }
     breaks.extend(
@@ -505,7 +506,25 @@ fn interior_params(
             .map(|&(g, k)| (g, Some(k))),
     );
     breaks.push((gb, None));
+    breaks.extend(joints.iter().map(|&k| (k, None)));
     breaks.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // A smooth joint is not a corner: it leaves the chain unless the path turns by more
+    // than a right angle between the breaks either side of it (a circle's quarter arcs
+    // would then become one chord; a disc inside one triangle keeps its four joints).
+    let mut kept: Vec<(f64, Option<usize>)> = Vec::with_capacity(breaks.len());
+    for (i, &b) in breaks.iter().enumerate() {
+        let droppable = b.1.is_none()
+            && i > 0
+            && i + 1 < breaks.len()
+            && joints.contains(&b.0)
+            && smooth_joint(path, b.0);
+        let prev = kept.last().map_or(ga, |k: &(f64, Option<usize>)| k.0);
+        if droppable && turning(path, prev, breaks[i + 1].0) <= std::f64::consts::FRAC_PI_2 {
+            continue;
+        }
+        kept.push(b);
+    }
+    let breaks = kept;
     let mut out = Vec::new();
     for w in breaks.windows(2) {
         let mut plain = Vec::new();
@@ -528,6 +547,40 @@ fn interior_params(
         }
     }
     out
+}
+
+/// Whether the path is tangent-continuous at the joint of segments `k - 1` and `k` (`k`
+/// a global parameter, wrapping on a closed path): a circle's or an ellipse's joints
+/// between its arcs. Such a joint is a point like any other, not a corner the crack must
+/// turn at: forcing a crack vertex there put one wherever the joint fell (a circle punch
+/// had four triangles of aspect ratio 2.6 at its four joints).
+fn smooth_joint(path: &CutPath, k: f64) -> bool {
+    let segments = path.segments();
+    let n = segments.len();
+    let j = (k as usize) % n.max(1);
+    if n < 2 || (j == 0 && !path.is_closed()) {
+        return false;
+    }
+    let before = segments[(j + n - 1) % n].derivative(1.0);
+    let after = segments[j].derivative(0.0);
+    let scale = before.norm() * after.norm();
+    let cross = before.x * after.y - before.y * after.x;
+    scale > 0.0 && cross.abs() <= 1e-9 * scale && before.dot(&after) > 0.0
+}
+
+/// How far the path's tangent turns between global parameters `a` and `b` (radians, the
+/// sum over eight steps, so more than a half-turn is measured too).
+fn turning(path: &CutPath, a: f64, b: f64) -> f64 {
+    let tangent = |g: f64| derivative_at(path, g);
+    (0..8)
+        .map(|i| {
+            let (u, w) = (
+                tangent(a + (b - a) * i as f64 / 8.0),
+                tangent(a + (b - a) * (i + 1) as f64 / 8.0),
+            );
+            (u.x * w.y - u.y * w.x).atan2(u.dot(&w)).abs()
+        })
+        .sum()
 }
 
 /// A path point closer than this fraction of its triangle's shortest edge to a chain
