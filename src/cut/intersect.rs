@@ -35,15 +35,38 @@ pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
                 .collect()
         })
         .collect();
+    // Each chord's bounding box: chords whose boxes are apart cannot cross, and comparing
+    // boxes is far cheaper than four exact orientations (a disc's flattening has hundreds
+    // of chords, and every pair is looked at).
+    let boxes: Vec<Vec<[f64; 4]>> = flat
+        .iter()
+        .map(|f| {
+            f.windows(2)
+                .map(|w| {
+                    let (p, q) = (w[0].1, w[1].1);
+                    [p.x.min(q.x), p.x.max(q.x), p.y.min(q.y), p.y.max(q.y)]
+                })
+                .collect()
+        })
+        .collect();
     let mut out: Vec<PathCross> = Vec::new();
     for j1 in 0..paths.len() {
         for j2 in j1..paths.len() {
             let (f1, f2) = (&flat[j1], &flat[j2]);
             for a in 0..f1.len().saturating_sub(1) {
                 let start = if j1 == j2 { a + 2 } else { 0 };
+                let box_a = boxes[j1][a];
                 for b in start..f2.len().saturating_sub(1) {
                     // Neighbouring chords of a closed path share its start point.
                     if j1 == j2 && paths[j1].is_closed() && a == 0 && b == f2.len() - 2 {
+                        continue;
+                    }
+                    let box_b = boxes[j2][b];
+                    if box_a[1] < box_b[0]
+                        || box_b[1] < box_a[0]
+                        || box_a[3] < box_b[2]
+                        || box_b[3] < box_a[2]
+                    {
                         continue;
                     }
                     let (p, q) = (f1[a].1, f1[a + 1].1);

@@ -59,6 +59,10 @@ impl Crossings {
 
     /// Recompute the crossings of every edge around the moved vertices.
     pub fn refresh_around(&mut self, mesh: &Mesh, paths: &[CutPath], moved: &[VertexId]) {
+        // Sorted, so that "is this vertex one of the moved" is a binary search: a punch
+        // snaps dozens of vertices, and the test runs for every edge of their stars.
+        let mut sorted = moved.to_vec();
+        sorted.sort_unstable();
         let mut edges: Vec<EdgeId> = moved
             .iter()
             .flat_map(|&v| {
@@ -66,7 +70,12 @@ impl Crossings {
                     .iter()
                     .flat_map(|&t| mesh.tri(t).edges)
             })
-            .filter(|&e| mesh.edge_row(e).vertices.iter().any(|w| moved.contains(w)))
+            .filter(|&e| {
+                mesh.edge_row(e)
+                    .vertices
+                    .iter()
+                    .any(|w| sorted.binary_search(w).is_ok())
+            })
             .collect();
         edges.sort_unstable();
         edges.dedup();
@@ -109,19 +118,22 @@ pub(super) fn events(
     on_path: &[VertexId],
 ) -> Result<Events> {
     let mut events: Events = vec![Vec::new(); paths.len()];
+    let mut sorted = on_path.to_vec();
+    sorted.sort_unstable();
+    let on_path = |v: &VertexId| sorted.binary_search(v).is_ok();
     for &(e, j, c) in &crossings.list {
         let [a, b] = mesh.edge_row(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
         let near_snapped = |v: VertexId, q: Point2<f64>| {
-            on_path.contains(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
+            on_path(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
         };
         // Both ends snapped onto a straight piece of the path: the edge lies along the
         // path to rounding, and a "crossing" inside it is a rounding artefact that would
         // make a sliver beside the snapped vertex (kirigami slits snapped two neighbours).
         // The plan runs the path along the edge between the two vertex events.
         if c.crossing.at_end.is_none()
-            && on_path.contains(&a)
-            && on_path.contains(&b)
+            && on_path(&a)
+            && on_path(&b)
             && along_segment(paths, j, c.at.segment, pa, pb)
         {
             continue;
