@@ -113,19 +113,31 @@ impl TriangleGrid {
         (a[1]..=b[1]).flat_map(move |y| (a[0]..=b[0]).map(move |x| y * self.dims[0] + x))
     }
 
+    /// The cells of the box from `lo` to `hi` as index ranges: row starts and the column
+    /// span, so that editing cells needs no list of them (every attach and detach of an
+    /// edit comes here, and collecting the cells allocated each time).
+    fn cell_span(&self, lo: Point2<f64>, hi: Point2<f64>) -> ([usize; 2], [usize; 2]) {
+        let (a, b) = (self.cell_of(lo), self.cell_of(hi));
+        ([a[0], b[0]], [a[1], b[1]])
+    }
+
     fn insert(&mut self, t: TriangleId, lo: Point2<f64>, hi: Point2<f64>) {
-        let cells: Vec<usize> = self.cells_in(lo, hi).collect();
-        for c in cells {
-            self.cells[c].push(t);
+        let ([x0, x1], [y0, y1]) = self.cell_span(lo, hi);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                self.cells[y * self.dims[0] + x].push(t);
+            }
         }
     }
 
     fn remove(&mut self, t: TriangleId, lo: Point2<f64>, hi: Point2<f64>) {
-        let cells: Vec<usize> = self.cells_in(lo, hi).collect();
-        for c in cells {
-            let list = &mut self.cells[c];
-            if let Some(i) = list.iter().position(|&x| x == t) {
-                list.swap_remove(i);
+        let ([x0, x1], [y0, y1]) = self.cell_span(lo, hi);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let list = &mut self.cells[y * self.dims[0] + x];
+                if let Some(i) = list.iter().position(|&x| x == t) {
+                    list.swap_remove(i);
+                }
             }
         }
     }
