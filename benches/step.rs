@@ -74,7 +74,14 @@ fn assembly(c: &mut Criterion) {
         ),
         |b| {
             b.iter_batched(
-                || assembled.clone(),
+                // Room reserved, as `Simulation::prepare_for_cutting` does: a clone has
+                // no spare capacity, and growing the element table and the block index
+                // inside the timed part cost several times the update itself.
+                || {
+                    let mut a = assembled.clone();
+                    a.reserve(1_000, 2_000);
+                    a
+                },
                 |mut a| {
                     a.apply_delta(&after, &report.delta, after.positions())
                         .unwrap();

@@ -298,6 +298,36 @@ fn a_cut_sheet_runs_ten_thousand_steps_and_stays_finite() {
 }
 
 #[test]
+fn preparing_for_cuts_changes_no_result() {
+    // `prepare_for_cutting` only builds indices and reserves room: the cuts and steps
+    // after it are the same, bit for bit, as without it.
+    let run = |prepare: bool| {
+        let mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+        let pins = top_edge(&mesh);
+        let mut sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
+        sim.set_pinned(&pins, true).unwrap();
+        if prepare {
+            sim.prepare_for_cutting(500, 1_000);
+        }
+        sim.step(1.0 / 60.0).unwrap();
+        let first = CutPath::polyline(&[Point2::new(-0.1, 0.43), Point2::new(1.1, 0.47)]).unwrap();
+        let punch = CutPath::circle(Point2::new(0.5, 0.75), 0.12).unwrap();
+        let mut reports = Vec::new();
+        for path in [first, punch] {
+            let mut r = sim.cut(&path).unwrap();
+            r.time_ms = Default::default();
+            if let Some(refine) = &mut r.refine {
+                refine.time_ms = 0.0;
+            }
+            reports.push(r);
+            sim.step(1.0 / 60.0).unwrap();
+        }
+        (reports, sim.snapshot())
+    };
+    assert_eq!(run(true), run(false));
+}
+
+#[test]
 fn a_piece_cut_off_falls_while_the_pinned_part_stays() {
     let mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
     let pins = top_edge(&mesh);

@@ -236,6 +236,18 @@ impl Assembly {
         }
     }
 
+    /// Reserve room for this many more vertices and triangles (the mesh's
+    /// [`Mesh::reserve`] for the matrices), so taking a cut in does not reallocate the
+    /// element table or rehash the block index inside a frame.
+    pub fn reserve(&mut self, vertices: usize, triangles: usize) {
+        self.elements.reserve(triangles);
+        self.mass.reserve(vertices);
+        self.forces.reserve(vertices);
+        // About three new vertex pairs per new triangle (its edges, shared by two, and its
+        // corners' own blocks).
+        self.stiffness.reserve(3 * triangles);
+    }
+
     /// Take a cut's changes in: remove the contributions of rewritten triangle slots, add
     /// those of the slots' new triangles and of appended ones, extend the mass for new
     /// vertices. `x` holds current positions for every vertex of the new mesh. Elastic

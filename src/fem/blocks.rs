@@ -45,6 +45,14 @@ impl SymmetricBlocks {
         slot
     }
 
+    /// Reserve room for this many more blocks.
+    pub fn reserve(&mut self, blocks: usize) {
+        self.index.reserve(blocks);
+        self.keys.reserve(blocks);
+        self.values.reserve(blocks);
+        self.users.reserve(blocks);
+    }
+
     /// One user fewer of `slot`; the block leaves the pattern when none is left.
     pub fn release(&mut self, slot: u32) {
         let s = slot as usize;

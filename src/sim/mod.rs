@@ -151,6 +151,23 @@ impl Simulation {
         self.topology_version
     }
 
+    /// Make the next cuts cost only what they change: build the cutter's broad phase and
+    /// piece labels now ([`Mesh::prepare_for_cutting`]) and reserve room for this many
+    /// more vertices and triangles in the mesh, the matrices and the per-vertex state, so
+    /// that no table is reallocated (and no block index rehashed) inside the frame of a
+    /// cut. Without it the first cut pays for both (the matrices' share measured about
+    /// 1.6 ms on the 50 x 50 sheet; docs/performance.md).
+    pub fn prepare_for_cutting(&mut self, vertices: usize, triangles: usize) {
+        self.mesh.prepare_for_cutting();
+        self.mesh.reserve(vertices, triangles);
+        self.assembly.reserve(vertices, triangles);
+        for v in [&mut self.external, &mut self.velocities] {
+            v.reserve(vertices);
+        }
+        self.positions.reserve(vertices);
+        self.pinned.reserve(vertices);
+    }
+
     /// Take the events collected since the last call.
     pub fn poll_events(&mut self) -> Vec<SimEvent> {
         std::mem::take(&mut self.events)
