@@ -22,6 +22,7 @@ fn cut_keeps_the_mesh_valid_or_changes_nothing(mesh: &mut Mesh, path: &CutPath) 
     match mesh.cut(path, &CutOptions::default()) {
         Ok(_) => {
             mesh.check_conformity().unwrap();
+            common::invariants::assert_every_triangle_turns_counter_clockwise(mesh);
             assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
         }
         Err(_) => assert!(*mesh == before, "a refused cut changed the mesh"),

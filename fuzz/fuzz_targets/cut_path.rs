@@ -29,6 +29,14 @@ fuzz_target!(|data: &[u8]| {
         match mesh.cut(&path, &CutOptions::default()) {
             Ok(_) => {
                 assert!(mesh.is_conformal());
+                // Every triangle the right way round, judged exactly.
+                for t in 0..mesh.triangle_count() {
+                    let c = mesh
+                        .corners(incise::TriangleId(t as u32))
+                        .expect("an id in range")
+                        .map(|p| p.xy());
+                    assert!(incise::geometry::orient2d(&c[0], &c[1], &c[2]) > 0.0);
+                }
                 assert!((mesh.rest_area() - area).abs() <= 1e-9 * area);
             }
             Err(_) => assert!(mesh == before),

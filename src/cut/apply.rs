@@ -79,6 +79,27 @@ impl Places {
     }
 }
 
+/// Whether triangle `child` turns the same way as `parent` (a plane triangle it lies
+/// in), exactly: both projected onto the coordinate plane across the parent's largest
+/// normal component, where the parent's projection is not flat.
+fn turns_like(mesh: &Mesh, parent: [VertexId; 3], child: [VertexId; 3]) -> bool {
+    let p = parent.map(|v| mesh.pos(v));
+    let normal = (p[1] - p[0]).cross(&(p[2] - p[0]));
+    let axis = normal.iamax();
+    let project = |q: Point3<f64>| match axis {
+        0 => Point2::new(q.y, q.z),
+        1 => Point2::new(q.z, q.x),
+        _ => Point2::new(q.x, q.y),
+    };
+    let turn = |c: [VertexId; 3]| {
+        let q = c.map(|v| project(mesh.pos(v)));
+        orient2d(&q[0], &q[1], &q[2])
+    };
+    let reference = turn(parent);
+    let own = turn(child);
+    reference != 0.0 && own != 0.0 && !opposite_signs(reference, own)
+}
+
 /// `strict`: refuse children with an angle under 1e-6 degrees (a snapped cut then falls
 /// back to cutting without snapping).
 pub(super) fn apply(
@@ -184,6 +205,20 @@ pub(super) fn apply(
                     ));
                 }
             }
+        }
+    }
+    // The children were triangulated in the parent's own frame; their corners' rest
+    // positions were computed apart from it, and the two roundings can disagree on a
+    // child thin enough (a tip 1e-13 from a corner, 2e-20 rad wide: fuzz). Judged
+    // exactly in the rest positions, every child must turn the way its parent does.
+    for (t, children) in &replacements {
+        let parent = mesh.tri(*t).vertices;
+        if children.iter().any(|c| !turns_like(mesh, parent, *c)) {
+            mesh.truncate_isolated_vertices(vertices_before);
+            return Err(Error::edit(
+                format!("triangle {t}"),
+                "a child would be inverted or flat in rest space",
+            ));
         }
     }
     if let Err(e) = mesh.replace_triangles(&replacements) {

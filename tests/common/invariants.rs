@@ -37,6 +37,19 @@ pub fn distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
     best
 }
 
+/// Every triangle of a flat sheet turns counter-clockwise, judged exactly (robust
+/// orientation): a sliver 2e-20 rad wide is still the right way round.
+pub fn assert_every_triangle_turns_counter_clockwise(mesh: &Mesh) {
+    for t in 0..mesh.triangle_count() {
+        let c = mesh.corners(TriangleId(t as u32)).unwrap().map(|p| p.xy());
+        let turn = incise::geometry::orient2d(&c[0], &c[1], &c[2]);
+        assert!(
+            turn > 0.0,
+            "triangle {t} is not counter-clockwise: {turn:e}"
+        );
+    }
+}
+
 /// The invariants of a cut on a flat sheet: conformal, area kept, every triangle
 /// counter-clockwise with positive area, every crack vertex on one of the paths.
 pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) {
@@ -46,11 +59,7 @@ pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) 
         (area - area_before).abs() <= 1e-12 * area_before,
         "area {area} vs {area_before}"
     );
-    for t in 0..mesh.triangle_count() {
-        let c = mesh.corners(TriangleId(t as u32)).unwrap();
-        let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
-        assert!(n.z > 0.0, "triangle {t} is not counter-clockwise: {n:?}");
-    }
+    assert_every_triangle_turns_counter_clockwise(mesh);
     for e in mesh.edges() {
         if e.kind() != EdgeKind::Crack {
             continue;
