@@ -67,7 +67,7 @@ fn bench_cut(
             b.iter_batched(
                 || {
                     let mut mesh = sheet.clone();
-                    mesh.reserve(10_000, 20_000);
+                    mesh.reserve(10_000, 20_000).unwrap();
                     mesh
                 },
                 // Hand the mesh back so that dropping it is not timed.
@@ -104,7 +104,7 @@ fn refinement(c: &mut Criterion) {
                         // grows (copying the whole sheet) inside the timed part.
                         || {
                             let mut mesh = sheet.clone();
-                            mesh.reserve(10_000, 20_000);
+                            mesh.reserve(10_000, 20_000).unwrap();
                             mesh
                         },
                         |mut mesh| {

@@ -79,7 +79,7 @@ fn assembly(c: &mut Criterion) {
                 // inside the timed part cost several times the update itself.
                 || {
                     let mut a = assembled.clone();
-                    a.reserve(1_000, 2_000);
+                    a.reserve(1_000, 2_000).unwrap();
                     a
                 },
                 |mut a| {

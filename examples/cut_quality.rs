@@ -69,7 +69,7 @@ fn main() -> Result<(), incise::Error> {
             let mut last = None;
             for _ in 0..runs {
                 let mut mesh = base.clone();
-                mesh.reserve(10_000, 20_000);
+                mesh.reserve(10_000, 20_000).unwrap();
                 let report = mesh.cut(&path, &options)?;
                 times.push(report.time_ms);
                 last = Some((report, mesh));

@@ -37,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     sim.set_pinned(&top, true)?;
     // What a game would do while loading: the cuts to come then cost only what they
     // change (no broad phase to build, no table to grow inside their frame).
-    sim.prepare_for_cutting(2_000, 4_000);
+    sim.prepare_for_cutting(2_000, 4_000)?;
     println!("incise quickstart: the thesis's 50 x 50 sheet, pinned along its top edge");
     println!(
         "  {} vertices, {} triangles",

@@ -135,6 +135,12 @@ impl Error {
         }
     }
 
+    /// An [`Error::InvalidField`] for a reservation of `count` more `what` that cannot be
+    /// had (a count too large to address, or no memory for it).
+    pub(crate) fn cannot_reserve(what: &str, count: usize) -> Self {
+        Error::field(what, format!("cannot reserve room for {count} more"))
+    }
+
     /// An [`Error::InvalidEdit`] from the item and a reason.
     pub(crate) fn edit(item: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::InvalidEdit {

@@ -307,7 +307,7 @@ fn preparing_for_cuts_changes_no_result() {
         let mut sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
         sim.set_pinned(&pins, true).unwrap();
         if prepare {
-            sim.prepare_for_cutting(500, 1_000);
+            sim.prepare_for_cutting(500, 1_000).unwrap();
         }
         sim.step(1.0 / 60.0).unwrap();
         let first = CutPath::polyline(&[Point2::new(-0.1, 0.43), Point2::new(1.1, 0.47)]).unwrap();
@@ -325,6 +325,26 @@ fn preparing_for_cuts_changes_no_result() {
         (reports, sim.snapshot())
     };
     assert_eq!(run(true), run(false));
+}
+
+#[test]
+fn an_impossible_reservation_is_refused_and_changes_nothing() {
+    let mesh = Mesh::grid(6, 6, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, material(), SimConfig::default()).unwrap();
+    sim.step(1.0 / 60.0).unwrap();
+    let before = sim.snapshot();
+    for (vertices, triangles) in [(usize::MAX, 0), (0, usize::MAX), (usize::MAX / 2, 3)] {
+        let err = sim.prepare_for_cutting(vertices, triangles).unwrap_err();
+        assert!(
+            err.to_string().contains("vertices") || err.to_string().contains("triangles"),
+            "{err}"
+        );
+        assert_eq!(sim.snapshot(), before);
+    }
+    let mut bare = Mesh::grid(6, 6, 1.0, 1.0).unwrap();
+    let copy = bare.clone();
+    assert!(bare.reserve(usize::MAX, usize::MAX).is_err());
+    assert_eq!(bare, copy);
 }
 
 #[test]

@@ -238,14 +238,23 @@ impl Assembly {
 
     /// Reserve room for this many more vertices and triangles (the mesh's
     /// [`Mesh::reserve`] for the matrices), so taking a cut in does not reallocate the
-    /// element table or rehash the block index inside a frame.
-    pub fn reserve(&mut self, vertices: usize, triangles: usize) {
-        self.elements.reserve(triangles);
-        self.mass.reserve(vertices);
-        self.forces.reserve(vertices);
+    /// element table or rehash the block index inside a frame. An `Err` naming the count
+    /// when the room cannot be had; the assembly is unchanged either way.
+    pub fn reserve(&mut self, vertices: usize, triangles: usize) -> Result<()> {
+        self.elements
+            .try_reserve(triangles)
+            .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
+        self.mass
+            .try_reserve(vertices)
+            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
+        self.forces
+            .try_reserve(vertices)
+            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
         // About three new vertex pairs per new triangle (its edges, shared by two, and its
         // corners' own blocks).
-        self.stiffness.reserve(3 * triangles);
+        self.stiffness
+            .reserve(triangles.saturating_mul(3))
+            .map_err(|_| Error::cannot_reserve("triangles", triangles))
     }
 
     /// Take a cut's changes in: remove the contributions of rewritten triangle slots, add

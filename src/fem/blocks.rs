@@ -45,12 +45,12 @@ impl SymmetricBlocks {
         slot
     }
 
-    /// Reserve room for this many more blocks.
-    pub fn reserve(&mut self, blocks: usize) {
-        self.index.reserve(blocks);
-        self.keys.reserve(blocks);
-        self.values.reserve(blocks);
-        self.users.reserve(blocks);
+    /// Reserve room for this many more blocks (`Err` when it cannot be had).
+    pub fn reserve(&mut self, blocks: usize) -> Result<(), std::collections::TryReserveError> {
+        self.index.try_reserve(blocks)?;
+        self.keys.try_reserve(blocks)?;
+        self.values.try_reserve(blocks)?;
+        self.users.try_reserve(blocks)
     }
 
     /// One user fewer of `slot`; the block leaves the pattern when none is left.

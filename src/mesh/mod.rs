@@ -36,6 +36,8 @@ pub use snapshot::MeshData;
 
 use nalgebra::{Point2, Point3};
 
+use crate::{Error, Result};
+
 /// Sentinel for "no triangle" in an edge's second slot.
 const NO_TRIANGLE: u32 = u32::MAX;
 
@@ -200,19 +202,35 @@ impl Mesh {
     }
 
     /// Reserve room for this many more vertices and triangles, so the edits of a cut do
-    /// not reallocate the tables inside a frame.
-    pub fn reserve(&mut self, vertices: usize, triangles: usize) {
-        self.positions.reserve(vertices);
+    /// not reallocate the tables inside a frame. An `Err` naming the count when the room
+    /// cannot be had (too large to address, or out of memory); the mesh itself is
+    /// unchanged either way (only spare capacity differs).
+    pub fn reserve(&mut self, vertices: usize, triangles: usize) -> Result<()> {
+        self.positions
+            .try_reserve(vertices)
+            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
         if let Some(uvs) = &mut self.uvs {
-            uvs.reserve(vertices);
+            uvs.try_reserve(vertices)
+                .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
         }
-        self.stars.reserve(vertices);
-        self.seams.reserve(vertices);
-        self.triangles.reserve(triangles);
-        self.edges.reserve(triangles * 3 / 2);
+        self.stars
+            .try_reserve(vertices)
+            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
+        self.seams
+            .try_reserve(vertices)
+            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
+        self.triangles
+            .try_reserve(triangles)
+            .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
+        self.edges
+            .try_reserve(triangles.saturating_mul(3) / 2)
+            .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
         if let Some(p) = &mut self.pieces {
-            p.of_triangle.reserve(triangles);
+            p.of_triangle
+                .try_reserve(triangles)
+                .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
         }
+        Ok(())
     }
 
     /// Every copy of the material point at vertex `v` (the vertex itself included): the

@@ -157,15 +157,19 @@ impl Simulation {
     /// that no table is reallocated (and no block index rehashed) inside the frame of a
     /// cut. Without it the first cut pays for both (the matrices' share measured about
     /// 1.6 ms on the 50 x 50 sheet; docs/performance.md).
-    pub fn prepare_for_cutting(&mut self, vertices: usize, triangles: usize) {
+    ///
+    /// An `Err` naming the count when the room cannot be had (too large to address, or
+    /// out of memory); the simulation's state is unchanged either way.
+    pub fn prepare_for_cutting(&mut self, vertices: usize, triangles: usize) -> Result<()> {
         self.mesh.prepare_for_cutting();
-        self.mesh.reserve(vertices, triangles);
-        self.assembly.reserve(vertices, triangles);
+        self.mesh.reserve(vertices, triangles)?;
+        self.assembly.reserve(vertices, triangles)?;
+        let refused = |_| Error::cannot_reserve("vertices", vertices);
         for v in [&mut self.external, &mut self.velocities] {
-            v.reserve(vertices);
+            v.try_reserve(vertices).map_err(refused)?;
         }
-        self.positions.reserve(vertices);
-        self.pinned.reserve(vertices);
+        self.positions.try_reserve(vertices).map_err(refused)?;
+        self.pinned.try_reserve(vertices).map_err(refused)
     }
 
     /// Take the events collected since the last call.
