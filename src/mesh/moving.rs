@@ -3,8 +3,8 @@
 
 use nalgebra::{Point2, Point3};
 
-use super::{Mesh, VertexId};
-use crate::geometry::orient2d;
+use super::{Mesh, TriangleId, VertexId};
+use crate::geometry::{opposite_signs, orient2d};
 use crate::{Error, Result};
 
 impl Mesh {
@@ -171,6 +171,34 @@ impl Mesh {
         }
         let mut split = vec![e];
         split.extend(self.crack_twins(e));
+        // The point leaves the chord: one side of the crack gains the sliver between them
+        // and the other loses it, so the area is kept only with exactly one triangle on
+        // each side (a crack edge with a side missing, along the sheet's outline, would
+        // lose or gain it outright: fuzz).
+        let sides: Vec<TriangleId> = split
+            .iter()
+            .flat_map(|f| {
+                let (first, second) = self.edges[f.index()].triangles();
+                std::iter::once(first).chain(second)
+            })
+            .collect();
+        let [a0, b0] = self.edges[e.index()]
+            .vertices
+            .map(|w| self.positions[w.index()].xy());
+        let side_of = |t: TriangleId| {
+            let apex = self.triangles[t.index()]
+                .vertices
+                .iter()
+                .map(|w| self.positions[w.index()].xy())
+                .find(|p| *p != a0 && *p != b0);
+            apex.map_or(0.0, |p| orient2d(&a0, &b0, &p))
+        };
+        let &[one, other] = sides.as_slice() else {
+            return false;
+        };
+        if !opposite_signs(side_of(one), side_of(other)) {
+            return false;
+        }
         for f in split {
             let [a0, b0] = self.edges[f.index()].vertices;
             let (first, second) = self.edges[f.index()].triangles();
