@@ -215,6 +215,13 @@ impl Mesh {
                 if !(orient2d(&x, &q, &o) > 0.0 && orient2d(&q, &y, &o) > 0.0) {
                     return false;
                 }
+                // And of an area the conformity check can see (flat: z plays no part).
+                let lift = |p: Point2<f64>| Point3::new(p.x, p.y, 0.0);
+                if !(self.area_of_corners([x, q, o].map(lift)) > 0.0
+                    && self.area_of_corners([q, y, o].map(lift)) > 0.0)
+                {
+                    return false;
+                }
             }
         }
         true

@@ -58,9 +58,16 @@ pub struct QualityReport {
 impl Mesh {
     /// Rest area of triangle `t`.
     pub(crate) fn area_of(&self, t: TriangleId) -> f64 {
+        self.area_of_corners(self.corners_of(t))
+    }
+
+    /// Rest area of a triangle with these corners, in this order: the measure the
+    /// conformity check calls zero, so an edit that makes a triangle asks it first (an
+    /// exact orientation can be positive where this product underflows: fuzz).
+    pub(crate) fn area_of_corners(&self, corners: [nalgebra::Point3<f64>; 3]) -> f64 {
         // Scaled before squaring: the normal of a sliver 1e-306 high has components below
         // 1e-154, whose squares underflow, and an unscaled norm would call it zero (fuzz).
-        let n = self.normal_vector(self.corners_of(t));
+        let n = self.normal_vector(corners);
         let scale = n.amax();
         if !(scale > 0.0 && scale.is_finite()) {
             return n.norm() / 2.0;
