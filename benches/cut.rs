@@ -50,6 +50,14 @@ fn cuts(c: &mut Criterion) {
     group.finish();
 }
 
+/// A clone of `sheet` with room reserved: a clone drops spare capacity, and a table
+/// growing (copying the whole sheet) inside the timed part would be timed.
+fn roomy_clone(sheet: &Mesh) -> Mesh {
+    let mut mesh = sheet.clone();
+    mesh.reserve(10_000, 20_000).unwrap();
+    mesh
+}
+
 /// One cut of `sheet` by `path`, timed from a fresh clone each time (with room reserved
 /// for the new rows, so no table grows inside the timed part).
 fn bench_cut(
@@ -65,11 +73,7 @@ fn bench_cut(
         format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
         |b| {
             b.iter_batched(
-                || {
-                    let mut mesh = sheet.clone();
-                    mesh.reserve(10_000, 20_000).unwrap();
-                    mesh
-                },
+                || roomy_clone(sheet),
                 // Hand the mesh back so that dropping it is not timed.
                 |mut mesh| {
                     let report = mesh.cut(path, options).unwrap();
@@ -100,13 +104,7 @@ fn refinement(c: &mut Criterion) {
                 format!("{n}x{n} sheet, snap {snap}, {} cut triangles", seeds.len()),
                 |b| {
                     b.iter_batched(
-                        // A clone drops spare capacity: reserve again so that no table
-                        // grows (copying the whole sheet) inside the timed part.
-                        || {
-                            let mut mesh = sheet.clone();
-                            mesh.reserve(10_000, 20_000).unwrap();
-                            mesh
-                        },
+                        || roomy_clone(&sheet),
                         |mut mesh| {
                             let report = mesh.refine(&seeds, &refine).unwrap();
                             (mesh, report)
