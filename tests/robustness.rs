@@ -3,6 +3,8 @@
 //! or a half-changed state.
 
 mod common;
+#[path = "../fuzz/fuzz_targets/simulation_calls.rs"]
+mod simulation_calls;
 
 use common::invariants::assert_cut_invariants;
 use incise::cut::CutOptions;
@@ -251,6 +253,27 @@ fn a_failed_step_leaves_the_simulation_exactly_as_it_was() {
     let before = sim.snapshot();
     assert!(sim.step(1.0 / 60.0).is_err());
     assert!(sim.snapshot() == before);
+}
+
+#[test]
+fn a_step_that_fails_after_moving_on_keeps_the_rotations_and_changes_no_later_step() {
+    // Found by the simulation fuzz target: after a step had moved the sheet, a step of
+    // 2.7e24 s (its system not positive definite) was refused, but the element rotations
+    // it had refreshed at the new positions stayed: the snapshot differed. The step now
+    // refreshes them as a trial and commits them only once it has succeeded.
+    let mesh = Mesh::grid(8, 8, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, Material::paper(), SimConfig::default()).unwrap();
+    sim.step(0.04).unwrap();
+    let before = sim.snapshot();
+    assert!(sim.step(2.7e24).is_err());
+    assert!(sim.snapshot() == before, "a refused step changed the state");
+    // And the next steps are those of a run that never tried it, bit for bit.
+    let mut untried = Simulation::from_snapshot(before).unwrap();
+    for _ in 0..3 {
+        sim.step(0.04).unwrap();
+        untried.step(0.04).unwrap();
+    }
+    assert!(sim.snapshot() == untried.snapshot());
 }
 
 #[test]
@@ -510,5 +533,22 @@ fn every_cut_path_fuzz_finding_replays_clean() {
             cut_keeps_the_mesh_valid_or_changes_nothing(&mut mesh, &path);
             assert!(start.elapsed().as_secs() < 30, "{}", file.display());
         }
+    }
+}
+
+#[test]
+fn every_simulation_fuzz_finding_replays_clean() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/simulation");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for file in files {
+        let data = std::fs::read(&file).unwrap();
+        let start = Instant::now();
+        simulation_calls::run(&data);
+        assert!(start.elapsed().as_secs() < 30, "{}", file.display());
     }
 }

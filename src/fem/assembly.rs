@@ -48,7 +48,9 @@ struct ElementSlot {
     vertices: [u32; 3],
     rest: RestElement,
     slots: [u32; 6],
-    rotation: Matrix3x2<f64>,
+    /// The committed rotation and the one a trial refresh computed from it, in the slots
+    /// [`Assembly::committed`] names (see [`Assembly::refresh_trial`]).
+    rotations: [Matrix3x2<f64>; 2],
     /// The six blocks last added to the global matrix, to take them out again.
     added: [Matrix3<f64>; 6],
     mass: f64,
@@ -68,6 +70,11 @@ pub struct Assembly {
     /// empty unless the material bends. A B-tree so that summation order is the same
     /// however the map was built (snapshots step bit for bit).
     bending: BTreeMap<(u32, u32), (Stencil, [u32; 10])>,
+    /// Which of each element's two rotation slots holds the committed rotation: a trial
+    /// refresh writes the other, and committing it flips this index, so a step that
+    /// fails after its refresh leaves the rotations (part of the state: the fallback of
+    /// collapsed elements) as they were, at no copying cost.
+    committed: usize,
 }
 
 impl Assembly {
@@ -85,6 +92,7 @@ impl Assembly {
             energy: 0.0,
             pattern_version: 0,
             bending: BTreeMap::new(),
+            committed: 0,
         };
         for t in 0..mesh.triangle_count() {
             let slot = a.make_element(mesh, TriangleId(t as u32), x);
@@ -115,7 +123,7 @@ impl Assembly {
             vertices,
             rest,
             slots,
-            rotation,
+            rotations: [rotation; 2],
             added: [Matrix3::zeros(); 6],
             mass,
         };
@@ -199,15 +207,30 @@ impl Assembly {
     }
 
     /// Recompute every element's rotation, forces and stiffness at positions `x`, in the
-    /// fixed pattern.
+    /// fixed pattern, and keep the new rotations.
     pub fn refresh(&mut self, x: &[Point3<f64>]) {
+        self.refresh_trial(x);
+        self.commit_rotations();
+    }
+
+    /// As [`Assembly::refresh`], but the new rotations are a trial: [`Assembly::rotations`]
+    /// still gives the committed ones (from which the trial ones were computed) until
+    /// [`Assembly::commit_rotations`]. Forces, stiffness and energy are those at `x`
+    /// either way. A step refreshes this way and commits only once it has succeeded, so
+    /// a failed step leaves the state as it was; refreshing again at the same positions
+    /// gives the same trial, so the next step is the same as if the failed one had not
+    /// been tried.
+    pub fn refresh_trial(&mut self, x: &[Point3<f64>]) {
         self.stiffness.zero_values();
         self.forces.fill(Vector3::zeros());
         self.energy = 0.0;
+        let (old, new) = (self.committed, 1 - self.committed);
         for e in &mut self.elements {
             let current = e.vertices.map(|v| x[v as usize]);
-            e.rotation = e.rest.rotation(&current, &e.rotation);
-            let (forces, energy) = e.rest.evaluate_into(&current, e.rotation, &mut e.added);
+            e.rotations[new] = e.rest.rotation(&current, &e.rotations[old]);
+            let (forces, energy) = e
+                .rest
+                .evaluate_into(&current, e.rotations[new], &mut e.added);
             self.energy += energy;
             for (i, f) in forces.iter().enumerate() {
                 self.forces[e.vertices[i] as usize] += f;
@@ -234,6 +257,11 @@ impl Assembly {
                 }
             }
         }
+    }
+
+    /// Keep the rotations of the last [`Assembly::refresh_trial`].
+    pub fn commit_rotations(&mut self) {
+        self.committed = 1 - self.committed;
     }
 
     /// Reserve room for this many more vertices and triangles (the mesh's
@@ -322,7 +350,7 @@ impl Assembly {
                 let current = e
                     .vertices
                     .map(|v| x.get(v as usize).copied().unwrap_or(Point3::origin()));
-                let q = e.rest.rotation(&current, &e.rotation);
+                let q = e.rest.rotation(&current, &e.rotations[self.committed]);
                 e.rest.evaluate(&current, q).energy
             })
             .sum::<f64>()
@@ -449,13 +477,13 @@ impl Assembly {
         }
         self.mass = mass;
         for (e, r) in self.elements.iter_mut().zip(rotations) {
-            e.rotation = r;
+            e.rotations = [r; 2];
         }
         Ok(())
     }
 
     /// The element rotations, per triangle slot (for tests and diagnostics).
     pub fn rotations(&self) -> impl Iterator<Item = &Matrix3x2<f64>> {
-        self.elements.iter().map(|e| &e.rotation)
+        self.elements.iter().map(|e| &e.rotations[self.committed])
     }
 }

@@ -89,6 +89,7 @@ impl Simulation {
                 }
             }
         }
+        self.assembly.commit_rotations();
         self.warm_start = dv;
         self.last_rhs = b;
         self.time += h;
@@ -105,7 +106,8 @@ impl Simulation {
     /// Refresh the element pass at the current positions and fill the step's system
     /// `(M + h D + h² K)` and right-hand side `h (f - h K v)` over the free DOFs.
     fn build_system(&mut self, h: f64) -> Vec<f64> {
-        self.assembly.refresh(&self.positions);
+        // A trial: `step` commits it once it has succeeded; `linear_system` never does.
+        self.assembly.refresh_trial(&self.positions);
         if !self
             .system
             .is_current(self.assembly.pattern_version(), self.pins_version)
