@@ -276,6 +276,56 @@ fn a_step_that_fails_after_moving_on_keeps_the_rotations_and_changes_no_later_st
     assert!(sim.snapshot() == untried.snapshot());
 }
 
+/// A 4 x 4 sheet moved (by its pins) out to x = 1.797e308, a hair below the largest float.
+fn sheet_at_the_largest_floats() -> Simulation {
+    let mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    for v in 0..16 {
+        let y = sim.positions()[v].y;
+        let v = VertexId(v as u32);
+        sim.pin(v).unwrap();
+        sim.move_pinned(v, nalgebra::Point3::new(1.797e308, y, 0.0))
+            .unwrap();
+    }
+    sim
+}
+
+#[test]
+fn a_step_that_would_carry_a_vertex_past_the_largest_float_is_refused() {
+    // The velocity change is finite; the position it leads to was not, and the step
+    // returned Ok with an infinite position.
+    let mut sim = sheet_at_the_largest_floats();
+    sim.unpin(VertexId(5)).unwrap();
+    sim.set_force(VertexId(5), Vector3::new(1e308, 0.0, 0.0))
+        .unwrap();
+    let before = sim.snapshot();
+    let refused = sim.step(1.0).unwrap_err();
+    assert!(format!("{refused}").contains("positions[5]"), "{refused}");
+    assert!(sim.snapshot() == before);
+}
+
+#[test]
+fn a_cut_of_a_sheet_moved_out_to_the_largest_floats_never_fails_half_way() {
+    // Pins moved to x = +1.797e308 and -1.797e308 alternately: a new crack vertex
+    // interpolated between two of them overflowed, and the simulation's cut returned an
+    // Err after the mesh had been cut. A new vertex whose interpolated state overflows now
+    // starts at a source vertex's state.
+    let mut sim = sheet_at_the_largest_floats();
+    for v in (1..16).step_by(2) {
+        let y = sim.positions()[v].y;
+        sim.move_pinned(
+            VertexId(v as u32),
+            nalgebra::Point3::new(-1.797e308, y, 0.0),
+        )
+        .unwrap();
+    }
+    let path = CutPath::polyline(&[p(-0.1, 0.48), p(1.1, 0.52)]).unwrap();
+    assert_eq!(sim.cut(&path).unwrap().pieces, 2);
+    assert!(finite(&sim));
+    sim.step(0.01).unwrap();
+    assert!(finite(&sim));
+}
+
 #[test]
 fn a_tip_a_hair_from_an_edge_is_placed_on_it() {
     // Found by the cut_path fuzz target: a tiny slit whose start lies 8e-18 from the

@@ -80,12 +80,14 @@ impl Simulation {
                 .map(|nv| nv.source);
             let at = |v: VertexId, x: &[Point3<f64>]| x.get(v.index()).copied();
             let (x, v, pinned) = match source {
-                Some(VertexSource::OnEdge { a, b, s }) if a.index() < k && b.index() < k => (
-                    self.positions[a.index()]
-                        + (self.positions[b.index()] - self.positions[a.index()]) * s,
-                    self.velocities[a.index()] * (1.0 - s) + self.velocities[b.index()] * s,
-                    self.pinned[a.index()] && self.pinned[b.index()],
-                ),
+                Some(VertexSource::OnEdge { a, b, s }) if a.index() < k && b.index() < k => {
+                    let (xa, va) = (self.positions[a.index()], self.velocities[a.index()]);
+                    (
+                        finite_point_or(xa + (self.positions[b.index()] - xa) * s, xa),
+                        finite_or(va * (1.0 - s) + self.velocities[b.index()] * s, va),
+                        self.pinned[a.index()] && self.pinned[b.index()],
+                    )
+                }
                 Some(VertexSource::Inside { corners, bary })
                     if corners.iter().all(|c| c.index() < k) =>
                 {
@@ -95,7 +97,12 @@ impl Simulation {
                         x += self.positions[c.index()].coords * w;
                         v += self.velocities[c.index()] * w;
                     }
-                    (Point3::from(x), v, false)
+                    let c = corners[0].index();
+                    (
+                        finite_point_or(Point3::from(x), self.positions[c]),
+                        finite_or(v, self.velocities[c]),
+                        false,
+                    )
                 }
                 Some(VertexSource::SplitFrom { from }) if from.index() < k => (
                     self.positions[from.index()],
@@ -117,4 +124,20 @@ impl Simulation {
         }
         self.pins_version += 1;
     }
+}
+
+/// `value`, or `fallback` (a source vertex's own, finite, state) when interpolating
+/// overflowed: positions near the largest floats (a pin moved there) must not make a cut
+/// fail after the mesh has been cut, so taking the new vertices in never fails.
+fn finite_or(value: Vector3<f64>, fallback: Vector3<f64>) -> Vector3<f64> {
+    if value.iter().all(|c| c.is_finite()) {
+        value
+    } else {
+        fallback
+    }
+}
+
+/// [`finite_or`] for a position.
+fn finite_point_or(value: Point3<f64>, fallback: Point3<f64>) -> Point3<f64> {
+    Point3::from(finite_or(value.coords, fallback.coords))
 }

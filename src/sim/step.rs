@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::Simulation;
@@ -76,10 +76,26 @@ impl Simulation {
                 "the solve gave a non-finite velocity change",
             ));
         }
-        for (k, &v) in self.system.free_vertices().iter().enumerate() {
+        // Checked before anything is written: a finite velocity change can still carry a
+        // position past the largest float (huge forces or time steps).
+        let free = self.system.free_vertices();
+        let (x, u) = (&self.positions, &self.velocities);
+        if let Some(k) = free.iter().enumerate().position(|(k, &v)| {
+            let (velocity, position) = advanced(x, u, &dv, h, k, v as usize);
+            !velocity
+                .iter()
+                .chain(position.iter())
+                .all(|c| c.is_finite())
+        }) {
+            return Err(Error::field(
+                format!("step.positions[{}]", free[k]),
+                "the step would carry the vertex beyond the largest float",
+            ));
+        }
+        for (k, &v) in free.iter().enumerate() {
             let v = v as usize;
-            self.velocities[v] += Vector3::new(dv[3 * k], dv[3 * k + 1], dv[3 * k + 2]);
-            self.positions[v] += self.velocities[v] * h;
+            (self.velocities[v], self.positions[v]) =
+                advanced(&self.positions, &self.velocities, &dv, h, k, v);
         }
         if let Some(ground) = self.config.ground {
             for (x, v) in self.positions.iter_mut().zip(&mut self.velocities) {
@@ -210,4 +226,18 @@ impl Simulation {
     pub fn system_matrix(&self) -> &crate::solve::SymmetricCsc {
         &self.system.matrix
     }
+}
+
+/// Velocity and position of vertex `v` (free DOF block `k`) after a step of `h` with
+/// velocity change `dv` (semi-implicit: the new velocity moves the vertex).
+fn advanced(
+    x: &[Point3<f64>],
+    u: &[Vector3<f64>],
+    dv: &[f64],
+    h: f64,
+    k: usize,
+    v: usize,
+) -> (Vector3<f64>, Point3<f64>) {
+    let velocity = u[v] + Vector3::new(dv[3 * k], dv[3 * k + 1], dv[3 * k + 2]);
+    (velocity, x[v] + velocity * h)
 }
