@@ -70,6 +70,17 @@ fn every_scenario_example_runs() {
 }
 
 #[test]
+fn the_refinement_pictures_are_written() {
+    let out = scratch("refinement");
+    run_example("refinement_pictures", &["--out", out.to_str().unwrap()]);
+    for name in ["plain", "snapped", "refined"] {
+        let bytes = std::fs::read(out.join(format!("refine-{name}.png"))).unwrap_or_default();
+        assert!(bytes.len() > 1000 && &bytes[1..4] == b"PNG", "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn the_cut_quality_table_prints() {
     let output = Command::new(env!("CARGO"))
         .args([

@@ -2,21 +2,37 @@
 //! the deformed sheet through a camera, flat-shaded, with a texture-coordinate
 //! checkerboard that shows the UVs surviving the cuts.
 
-use incise::{EdgeKind, Mesh};
+use incise::{EdgeKind, Mesh, TriangleId};
 use nalgebra::{Matrix4, Point3, Vector3, Vector4};
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
 /// The rest mesh in material (x, y), edges grey, crack edges red, `size` pixels wide.
 pub fn rest_mesh(mesh: &Mesh, path: &std::path::Path, size: u32) -> Result<(), String> {
-    let (lo, hi) = mesh
-        .positions()
-        .iter()
-        .fold(([f64::MAX; 2], [f64::MIN; 2]), |(lo, hi), p| {
-            (
-                [lo[0].min(p.x), lo[1].min(p.y)],
-                [hi[0].max(p.x), hi[1].max(p.y)],
-            )
-        });
+    rest_mesh_in(mesh, path, size, None, &|_| [235, 240, 250])
+}
+
+/// The rest mesh as [`rest_mesh`] draws it, but only the part inside `window`
+/// (`[x0, y0, x1, y1]` in material space; the whole mesh for `None`), each triangle
+/// filled with the colour `fill` gives it.
+pub fn rest_mesh_in(
+    mesh: &Mesh,
+    path: &std::path::Path,
+    size: u32,
+    window: Option<[f64; 4]>,
+    fill: &dyn Fn(TriangleId) -> [u8; 3],
+) -> Result<(), String> {
+    let (lo, hi) = match window {
+        Some([x0, y0, x1, y1]) => ([x0, y0], [x1, y1]),
+        None => mesh
+            .positions()
+            .iter()
+            .fold(([f64::MAX; 2], [f64::MIN; 2]), |(lo, hi), p| {
+                (
+                    [lo[0].min(p.x), lo[1].min(p.y)],
+                    [hi[0].max(p.x), hi[1].max(p.y)],
+                )
+            }),
+    };
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-12);
     let margin = 20.0;
     let scale = (size as f64 - 2.0 * margin) / extent;
@@ -29,17 +45,28 @@ pub fn rest_mesh(mesh: &Mesh, path: &std::path::Path, size: u32) -> Result<(), S
             (height as f64 - margin - (p.y - lo[1]) * scale) as f32,
         )
     };
-    let mut fill = Paint::default();
-    fill.set_color_rgba8(235, 240, 250, 255);
-    for t in mesh.triangles() {
+    // Only what overlaps the window (with a margin's worth of slack) is drawn; the
+    // margin is then cleared, so the picture ends cleanly at the window's edge.
+    let slack = margin / scale;
+    let inside = |p: &Point3<f64>| {
+        p.x >= lo[0] - slack && p.x <= hi[0] + slack && p.y >= lo[1] - slack && p.y <= hi[1] + slack
+    };
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        let corners = tri.vertices.map(|v| mesh.positions()[v.index()]);
+        if !corners.iter().any(inside) {
+            continue;
+        }
         let mut pb = PathBuilder::new();
-        let c = t.vertices.map(|v| at(&mesh.positions()[v.index()]));
+        let c = corners.map(|p| at(&p));
         pb.move_to(c[0].0, c[0].1);
         pb.line_to(c[1].0, c[1].1);
         pb.line_to(c[2].0, c[2].1);
         pb.close();
         if let Some(p) = pb.finish() {
-            pixmap.fill_path(&p, &fill, FillRule::Winding, Transform::identity(), None);
+            let [r, g, b] = fill(TriangleId(t as u32));
+            let mut paint = Paint::default();
+            paint.set_color_rgba8(r, g, b, 255);
+            pixmap.fill_path(&p, &paint, FillRule::Winding, Transform::identity(), None);
         }
     }
     let mut grey = Paint::default();
@@ -55,10 +82,14 @@ pub fn rest_mesh(mesh: &Mesh, path: &std::path::Path, size: u32) -> Result<(), S
             .iter()
             .filter(|e| (e.kind() == EdgeKind::Crack) == pass)
         {
-            let (a, b) = (
-                at(&mesh.positions()[e.vertices[0].index()]),
-                at(&mesh.positions()[e.vertices[1].index()]),
+            let (pa, pb_) = (
+                mesh.positions()[e.vertices[0].index()],
+                mesh.positions()[e.vertices[1].index()],
             );
+            if !(inside(&pa) || inside(&pb_)) {
+                continue;
+            }
+            let (a, b) = (at(&pa), at(&pb_));
             pb.move_to(a.0, a.1);
             pb.line_to(b.0, b.1);
         }
@@ -74,6 +105,22 @@ pub fn rest_mesh(mesh: &Mesh, path: &std::path::Path, size: u32) -> Result<(), S
                 Transform::identity(),
                 None,
             );
+        }
+    }
+    if window.is_some() {
+        let mut white = Paint::default();
+        white.set_color_rgba8(255, 255, 255, 255);
+        let (w, h, m) = (size as f32, height as f32, margin as f32);
+        for r in [
+            tiny_skia::Rect::from_xywh(0.0, 0.0, w, m),
+            tiny_skia::Rect::from_xywh(0.0, h - m, w, m),
+            tiny_skia::Rect::from_xywh(0.0, 0.0, m, h),
+            tiny_skia::Rect::from_xywh(w - m, 0.0, m, h),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            pixmap.fill_rect(r, &white, Transform::identity(), None);
         }
     }
     pixmap.save_png(path).map_err(|e| e.to_string())
