@@ -74,6 +74,10 @@ fn check(mesh: &mut Mesh, paths: &[CutPath]) -> Result<(), TestCaseError> {
         );
         let (dm, sm) = max_difference(&incremental.mass_matrix(), &fresh.mass_matrix());
         prop_assert!(dm <= 1e-12 * sm, "mass differs by {dm:e} (scale {sm:e})");
+        // Each vertex a cut touches has its mass summed afresh, in the fresh assembly's
+        // order: the lumped masses agree to the bit, and none is negative.
+        prop_assert!(incremental.mass() == fresh.mass(), "lumped masses differ");
+        prop_assert!(incremental.mass().iter().all(|&m| m >= 0.0));
     }
     Ok(())
 }

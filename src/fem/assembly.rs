@@ -12,7 +12,7 @@ use super::bending::{STENCIL_PAIRS, Stencil, stencil};
 use super::blocks::SymmetricBlocks;
 use super::element::{CORNER_PAIRS as PAIRS, RestElement};
 use crate::cut::MeshDelta;
-use crate::mesh::{Mesh, TriangleId};
+use crate::mesh::{Mesh, TriangleId, VertexId};
 use crate::solve::SymmetricCsc;
 use crate::{Error, Result};
 
@@ -320,9 +320,13 @@ impl Assembly {
         self.mass.resize(mesh.vertex_count(), 0.0);
         self.forces.resize(mesh.vertex_count(), Vector3::zeros());
         self.remove_stencils_of(&changed);
+        // The vertices whose lumped mass the cut changes: those of the old elements and of
+        // the new ones.
+        let mut touched: Vec<u32> = Vec::new();
         for &t in &changed {
             if t.index() < self.elements.len() {
                 let old = self.elements[t.index()].clone();
+                touched.extend(old.vertices);
                 self.remove_element(&old);
             }
         }
@@ -337,9 +341,32 @@ impl Assembly {
                 self.elements.push(fresh);
             }
         }
+        for &t in &changed {
+            touched.extend(self.elements[t.index()].vertices);
+        }
+        self.recount_mass(mesh, touched);
         self.add_stencils_around(mesh, &changed);
         self.pattern_version += 1;
         Ok(())
+    }
+
+    /// Sum the lumped mass of each listed vertex afresh over its star, in triangle id
+    /// order — the order [`Assembly::new`] adds them in, so the result is the fresh
+    /// assembly's to the bit. Subtracting old elements' shares and adding new ones left
+    /// rounding behind instead: a vertex whose star had shrunk to one sliver kept
+    /// -5e-20 kg (fuzz), a negative mass its own snapshot refused to load.
+    fn recount_mass(&mut self, mesh: &Mesh, mut vertices: Vec<u32>) {
+        vertices.sort_unstable();
+        vertices.dedup();
+        let mut star: Vec<TriangleId> = Vec::new();
+        for v in vertices {
+            star.clear();
+            star.extend_from_slice(mesh.triangles_around(VertexId(v)));
+            star.sort_unstable();
+            self.mass[v as usize] = star
+                .iter()
+                .fold(0.0, |sum, t| sum + self.elements[t.index()].mass);
+        }
     }
 
     /// Elastic energy at positions `x` (one per vertex), without touching the assembly.
@@ -442,10 +469,11 @@ impl Assembly {
         self.pattern_version
     }
 
-    /// Put back the parts of the state a fresh assembly cannot recompute bit for bit: the
-    /// lumped masses (kept incrementally through cuts, so their rounding depends on the
-    /// history) and the element rotations (the fallback of collapsed elements). For
-    /// snapshots.
+    /// Put back the parts of the state a snapshot stores: the lumped masses and the
+    /// element rotations (the fallback of collapsed elements: history a fresh assembly
+    /// cannot recompute). The masses now equal a fresh assembly's to the bit (every
+    /// vertex a cut touches is summed afresh); they stay in the snapshot so that one
+    /// written by a version that kept them by subtraction loads to the state it saved.
     pub fn restore(&mut self, mass: Vec<f64>, rotations: Vec<Matrix3x2<f64>>) -> Result<()> {
         if mass.len() != self.mass.len() {
             return Err(Error::field(
