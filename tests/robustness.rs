@@ -554,14 +554,7 @@ fn a_vertex_just_above_a_sliver_on_the_sheet_s_edge_does_not_hang_on_it() {
 /// with the mesh unchanged.
 #[test]
 fn every_cut_path_fuzz_finding_replays_clean() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/cut_path");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty());
-    for file in files {
+    for file in fuzz_findings("cut_path") {
         let data = std::fs::read(&file).unwrap();
         let numbers: Vec<f64> = data
             .chunks_exact(8)
@@ -588,17 +581,24 @@ fn every_cut_path_fuzz_finding_replays_clean() {
 
 #[test]
 fn every_simulation_fuzz_finding_replays_clean() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/simulation");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty());
-    for file in files {
+    for file in fuzz_findings("simulation") {
         let data = std::fs::read(&file).unwrap();
         let start = Instant::now();
         simulation_calls::run(&data);
         assert!(start.elapsed().as_secs() < 30, "{}", file.display());
     }
+}
+
+/// The inputs a fuzz target found, kept in fuzz/regressions/`target`, in name order.
+fn fuzz_findings(target: &str) -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/regressions")
+        .join(target);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no findings in {}", dir.display());
+    files
 }

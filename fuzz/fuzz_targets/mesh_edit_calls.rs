@@ -7,40 +7,9 @@ use incise::refine::RefineOptions;
 use incise::{CutPath, EdgeId, Mesh, TriangleId, VertexId};
 use nalgebra::{Point2, Point3};
 
-/// Reads the input: bytes, numbers and ids.
-struct Reader<'a> {
-    data: &'a [u8],
-}
-
-impl Reader<'_> {
-    fn byte(&mut self) -> Option<u8> {
-        let (&b, rest) = self.data.split_first()?;
-        self.data = rest;
-        Some(b)
-    }
-
-    /// A number: mostly from [-0.5, 1.5] in steps of 1/112 (a tag byte below 224), so
-    /// the fuzzer reaches the sheet easily, otherwise any f64 bits.
-    fn num(&mut self) -> Option<f64> {
-        let tag = self.byte()?;
-        if tag < 224 {
-            return Some(tag as f64 / 112.0 - 0.5);
-        }
-        let bytes: [u8; 8] = self.data.get(..8)?.try_into().ok()?;
-        self.data = &self.data[8..];
-        Some(f64::from_le_bytes(bytes))
-    }
-
-    /// An id, mostly within `count`, sometimes just past it or far out.
-    fn id(&mut self, count: usize) -> Option<u32> {
-        let b = self.byte()?;
-        Some(match b {
-            255 => u32::MAX,
-            254 => count as u32,
-            _ => (b as usize % count.max(1)) as u32,
-        })
-    }
-}
+#[path = "reader.rs"]
+mod reader;
+use reader::Reader;
 
 /// What a call promises when it succeeds.
 enum Promise {
@@ -180,7 +149,7 @@ fn call(mesh: &mut Mesh, r: &mut Reader<'_>) -> Option<(Result<(), incise::Error
 /// Make up to 12 calls on a 6 x 6 sheet, checking each: a refused call leaves the mesh
 /// exactly as it was, an accepted one keeps what it promises. Panics on a violation.
 pub fn run(data: &[u8]) {
-    let mut r = Reader { data };
+    let mut r = Reader::new(data);
     let mut mesh = Mesh::grid(6, 6, 1.0, 1.0).expect("a valid grid");
     let area = mesh.rest_area();
     // Once a partial edit succeeded, later calls are only checked for panics and for

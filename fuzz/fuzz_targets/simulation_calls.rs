@@ -6,43 +6,26 @@ use incise::solve::SolverKind;
 use incise::{CutPath, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Matrix4, Point2, Point3, Vector3};
 
-/// Reads the input: bytes, numbers and vertex ids.
-struct Reader<'a> {
-    data: &'a [u8],
+// It reads no ids: vertex ids here come from one byte each (`vertex`).
+#[allow(dead_code)]
+#[path = "reader.rs"]
+mod reader;
+use reader::Reader;
+
+/// A point of the sheet's plane.
+fn point(r: &mut Reader<'_>) -> Option<Point2<f64>> {
+    Some(Point2::new(r.num()?, r.num()?))
 }
 
-impl Reader<'_> {
-    fn byte(&mut self) -> Option<u8> {
-        let (&b, rest) = self.data.split_first()?;
-        self.data = rest;
-        Some(b)
-    }
+/// A 3D vector.
+fn vector(r: &mut Reader<'_>) -> Option<Vector3<f64>> {
+    Some(Vector3::new(r.num()?, r.num()?, r.num()?))
+}
 
-    /// A number: mostly from a sane range (a tag byte below 224 maps to [-0.5, 1.5] in
-    /// steps of 1/112, so the fuzzer reaches the sheet easily), otherwise any f64 bits.
-    fn num(&mut self) -> Option<f64> {
-        let tag = self.byte()?;
-        if tag < 224 {
-            return Some(tag as f64 / 112.0 - 0.5);
-        }
-        let bytes: [u8; 8] = self.data.get(..8)?.try_into().ok()?;
-        self.data = &self.data[8..];
-        Some(f64::from_le_bytes(bytes))
-    }
-
-    fn point(&mut self) -> Option<Point2<f64>> {
-        Some(Point2::new(self.num()?, self.num()?))
-    }
-
-    fn vector(&mut self) -> Option<Vector3<f64>> {
-        Some(Vector3::new(self.num()?, self.num()?, self.num()?))
-    }
-
-    /// A vertex id, mostly in range of a small sheet, sometimes far out of it.
-    fn vertex(&mut self) -> Option<VertexId> {
-        let b = self.byte()?;
-        Some(VertexId(if b == 255 { u32::MAX } else { b as u32 }))
-    }
+/// A vertex id, mostly in range of a small sheet, sometimes far out of it.
+fn vertex(r: &mut Reader<'_>) -> Option<VertexId> {
+    let b = r.byte()?;
+    Some(VertexId(if b == 255 { u32::MAX } else { b as u32 }))
 }
 
 /// Orthographic camera looking down -z at [0, 1]², 800 x 800 pixels.
@@ -66,14 +49,14 @@ fn call(sim: &mut Simulation, r: &mut Reader<'_>) -> Option<Result<(), incise::E
         }
         1 => {
             let k = 2 + r.byte()? as usize % 4;
-            let points: Option<Vec<_>> = (0..k).map(|_| r.point()).collect();
+            let points: Option<Vec<_>> = (0..k).map(|_| point(r)).collect();
             match CutPath::polyline(&points?) {
                 Ok(path) => sim.cut(&path).map(|_| ()),
                 Err(_) => return Some(Ok(())),
             }
         }
         2 => {
-            let (a, b, c, d) = (r.point()?, r.point()?, r.point()?, r.point()?);
+            let (a, b, c, d) = (point(r)?, point(r)?, point(r)?, point(r)?);
             match CutPath::cubic(a, b, c, d) {
                 Ok(path) => sim.cut(&path).map(|_| ()),
                 Err(_) => return Some(Ok(())),
@@ -99,7 +82,7 @@ fn call(sim: &mut Simulation, r: &mut Reader<'_>) -> Option<Result<(), incise::E
             sim.cut_screen(&m, viewport, &clicks?).map(|_| ())
         }
         4 => {
-            let v = r.vertex()?;
+            let v = vertex(r)?;
             if r.byte()? % 2 == 0 {
                 sim.pin(v)
             } else {
@@ -107,18 +90,18 @@ fn call(sim: &mut Simulation, r: &mut Reader<'_>) -> Option<Result<(), incise::E
             }
         }
         5 => {
-            let v = r.vertex()?;
-            let f = r.vector()?;
+            let v = vertex(r)?;
+            let f = vector(r)?;
             sim.set_force(v, f * 10.0)
         }
         6 => {
-            let v = r.vertex()?;
-            let p = r.vector()?;
+            let v = vertex(r)?;
+            let p = vector(r)?;
             sim.move_pinned(v, Point3::from(p))
         }
         7 => {
             let k = r.byte()? as usize % 8;
-            let vertices: Option<Vec<VertexId>> = (0..k).map(|_| r.vertex()).collect();
+            let vertices: Option<Vec<VertexId>> = (0..k).map(|_| vertex(r)).collect();
             let pinned = r.byte()? % 2 == 0;
             sim.set_pinned(&vertices?, pinned)
         }
@@ -141,7 +124,7 @@ fn call(sim: &mut Simulation, r: &mut Reader<'_>) -> Option<Result<(), incise::E
 /// checking each: a refused call leaves the snapshot unchanged, an accepted one a
 /// conformal mesh and finite positions and velocities. Panics on a violation.
 pub fn run(data: &[u8]) {
-    let mut r = Reader { data };
+    let mut r = Reader::new(data);
     let Some(setup) = r.byte() else { return };
     let kind = match setup % 4 {
         0 | 1 => SolverKind::Direct,

@@ -1,0 +1,44 @@
+//! Reading a fuzz input as a sequence of calls: bytes, numbers and ids. Shared by the
+//! call decoders of the `simulation` and `mesh_edits` targets (and, through them, by the
+//! replay tests).
+
+/// The input still to read.
+pub struct Reader<'a> {
+    data: &'a [u8],
+}
+
+impl<'a> Reader<'a> {
+    /// Read `data` from its start.
+    pub fn new(data: &'a [u8]) -> Reader<'a> {
+        Reader { data }
+    }
+
+    /// The next byte, if any.
+    pub fn byte(&mut self) -> Option<u8> {
+        let (&b, rest) = self.data.split_first()?;
+        self.data = rest;
+        Some(b)
+    }
+
+    /// A number: mostly from [-0.5, 1.5] in steps of 1/112 (a tag byte below 224), so
+    /// the fuzzer reaches the sheet easily, otherwise any f64 bits.
+    pub fn num(&mut self) -> Option<f64> {
+        let tag = self.byte()?;
+        if tag < 224 {
+            return Some(tag as f64 / 112.0 - 0.5);
+        }
+        let bytes: [u8; 8] = self.data.get(..8)?.try_into().ok()?;
+        self.data = &self.data[8..];
+        Some(f64::from_le_bytes(bytes))
+    }
+
+    /// An id, mostly within `count`, sometimes just past it or far out.
+    pub fn id(&mut self, count: usize) -> Option<u32> {
+        let b = self.byte()?;
+        Some(match b {
+            255 => u32::MAX,
+            254 => count as u32,
+            _ => (b as usize % count.max(1)) as u32,
+        })
+    }
+}
