@@ -1,0 +1,41 @@
+//! Random call sequences through the public API, decoded from random bytes by the same
+//! decoders the `simulation` and `mesh_edits` fuzz targets use (fuzz/fuzz_targets/): every
+//! call either succeeds keeping its invariants or is refused leaving the state exactly as
+//! it was. The fuzzers search these sequences guided by coverage; this runs a fixed-seed
+//! sample on every test run, so a regression shows without a fuzzer.
+
+#[path = "../fuzz/fuzz_targets/mesh_edit_calls.rs"]
+mod mesh_edit_calls;
+#[path = "../fuzz/fuzz_targets/simulation_calls.rs"]
+mod simulation_calls;
+
+use proptest::prelude::*;
+
+/// Bytes biased towards what the decoders read as the sheet's range and small ids
+/// (low values), with some raw bytes.
+fn call_bytes() -> impl Strategy<Value = Vec<u8>> {
+    prop::collection::vec(prop_oneof![4 => 0u8..224, 1 => any::<u8>()], 0..300)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: ProptestConfig::default().cases.max(256),
+        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
+            ProptestConfig::default().rng_seed
+        } else {
+            proptest::test_runner::RngSeed::Fixed(6)
+        },
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn random_simulation_calls_keep_the_state_valid_or_unchanged(data in call_bytes()) {
+        simulation_calls::run(&data);
+    }
+
+    #[test]
+    fn random_mesh_edits_keep_the_mesh_valid_or_unchanged(data in call_bytes()) {
+        mesh_edit_calls::run(&data);
+    }
+}
