@@ -25,6 +25,11 @@ struct Tri {
     tris: Vec<[usize; 3]>,
     /// Edges that may not be flipped: boundary sub-edges and constraints.
     fixed: Vec<(usize, usize)>,
+    /// Scratch of [`Tri::insert`], kept so the insertions of a triangulation reuse
+    /// one allocation (a cut triangulates every crossed triangle: perf showed these
+    /// small allocations).
+    cavity: Vec<usize>,
+    boundary: Vec<(usize, usize)>,
 }
 
 fn key(a: usize, b: usize) -> (usize, usize) {
@@ -74,7 +79,9 @@ impl Tri {
     ) -> Result<()> {
         // The cavity: triangles whose circumcircle holds m, connected to `start` across
         // edges that are not fixed.
-        let mut cavity = vec![start];
+        let mut cavity = std::mem::take(&mut self.cavity);
+        cavity.clear();
+        cavity.push(start);
         let mut k = 0;
         while k < cavity.len() {
             let t = self.tris[cavity[k]];
@@ -95,7 +102,8 @@ impl Tri {
             }
         }
         // Its boundary: directed edges of cavity triangles whose twin is not in the cavity.
-        let mut boundary = Vec::new();
+        let mut boundary = std::mem::take(&mut self.boundary);
+        boundary.clear();
         for &c in &cavity {
             let t = self.tris[c];
             for e in 0..3 {
@@ -110,6 +118,7 @@ impl Tri {
         }
         for &(a, b) in &boundary {
             if !(orient2d(&p[a], &p[b], &p[m]) > 0.0) {
+                (self.cavity, self.boundary) = (cavity, boundary);
                 return Err(Error::edit(
                     "conditional Delaunay",
                     "a point lies on or beyond a cavity edge (points too close to resolve)",
@@ -117,12 +126,13 @@ impl Tri {
             }
         }
         cavity.sort_unstable_by(|x, y| y.cmp(x));
-        for c in cavity {
+        for &c in &cavity {
             self.tris.swap_remove(c);
         }
-        for (a, b) in boundary {
+        for &(a, b) in &boundary {
             self.tris.push([a, b, m]);
         }
+        (self.cavity, self.boundary) = (cavity, boundary);
         if let Some((a, b)) = on_side {
             let pos = self.fixed.iter().position(|&f| f == key(a, b));
             if let Some(pos) = pos {
@@ -196,9 +206,16 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
             on_a_side[i] = true;
         }
     }
+    // Each point adds two triangles; each side point and constraint a fixed edge or two.
+    let mut tris = Vec::with_capacity(2 * p.len());
+    tris.push([0, 1, 2]);
+    let mut fixed = Vec::with_capacity(3 + p.len() + 2 * input.constraints.len());
+    fixed.extend([key(0, 1), key(1, 2), key(0, 2)]);
     let mut t = Tri {
-        tris: vec![[0, 1, 2]],
-        fixed: vec![key(0, 1), key(1, 2), key(0, 2)],
+        tris,
+        fixed,
+        cavity: Vec::new(),
+        boundary: Vec::new(),
     };
     // Side points first, in order along each side: each splits the boundary sub-edge from
     // the previous point to the side's far corner (combinatorially, no predicate).

@@ -1,7 +1,7 @@
 //! The mesh edits the cut and the refinement are built from. Each validates everything
 //! first and only then touches the tables, so a refused edit leaves the mesh as it was.
 
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 use nalgebra::{Point2, Point3, Vector3};
 
@@ -278,7 +278,8 @@ impl Mesh {
         // after the rename, so edges recreated by the re-attach keep them.
         let copy = VertexId::from_index(self.positions.len());
         let rename = |x: VertexId| if x == v { copy } else { x };
-        let mut flags: FxHashMap<(VertexId, VertexId), bool> = FxHashMap::default();
+        let mut flags: FxHashMap<(VertexId, VertexId), bool> =
+            FxHashMap::with_capacity_and_hasher(3 * moved.len(), Default::default());
         let mut interior_neighbours = Vec::new();
         for &t in moved {
             let tri = self.triangles[t.index()];
@@ -354,7 +355,11 @@ impl Mesh {
         &self,
         replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
     ) -> Result<()> {
-        let mut replaced = rustc_hash::FxHashSet::default();
+        // Sized up front: a cut validates a few hundred children in one call, and growing
+        // these sets and maps rehashed them several times (perf).
+        let children: usize = replacements.iter().map(|(_, c)| c.len()).sum();
+        let mut replaced =
+            FxHashSet::with_capacity_and_hasher(replacements.len(), Default::default());
         let mut new_count = self.triangles.len();
         for (t, children) in replacements {
             self.check_triangle(*t)?;
@@ -405,9 +410,16 @@ impl Mesh {
         // Directed edges after the edit: those of untouched triangles around the children's
         // vertices, plus the children's own. Each must appear once, each undirected edge at
         // most twice.
-        let mut directed: FxHashMap<(VertexId, VertexId), usize> = FxHashMap::default();
-        let mut undirected: FxHashMap<(VertexId, VertexId), usize> = FxHashMap::default();
-        let mut seen_untouched = rustc_hash::FxHashSet::default();
+        // Each child brings three directed edges, and the untouched triangles around its
+        // corners more: counted on the bench's punch, 9.5 directed edges per child for the
+        // cut's 270 children (a refinement split's 4 children bring 13.5 each, but so few
+        // that growing once costs nothing; 14 measured no faster than 12).
+        let edges = 12 * children;
+        let mut directed: FxHashMap<(VertexId, VertexId), usize> =
+            FxHashMap::with_capacity_and_hasher(edges, Default::default());
+        let mut undirected: FxHashMap<(VertexId, VertexId), usize> =
+            FxHashMap::with_capacity_and_hasher(edges, Default::default());
+        let mut seen_untouched = FxHashSet::with_capacity_and_hasher(children, Default::default());
         let mut count = |a: VertexId, b: VertexId, item: &dyn Fn() -> String| -> Result<()> {
             let d = directed.entry((a, b)).or_insert(0);
             *d += 1;

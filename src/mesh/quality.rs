@@ -116,10 +116,18 @@ impl Mesh {
     /// Quality statistics over the listed triangles (ids out of range are skipped).
     pub fn quality_of(&self, triangles: &[TriangleId]) -> QualityReport {
         let n = self.triangle_count();
-        let ids = || triangles.iter().copied().filter(|t| t.index() < n);
-        let aspect: Vec<f64> = ids().map(|t| self.aspect_ratio_of(t)).collect();
-        let area: Vec<f64> = ids().map(|t| self.area_ratio_of(t)).collect();
-        let angle: Vec<f64> = ids().map(|t| self.min_angle_of(t)).collect();
+        // Sized up front (a filtered iterator's collect grows by doubling): every cut's
+        // refinement report takes two of these.
+        let (mut aspect, mut area, mut angle) = (
+            Vec::with_capacity(triangles.len()),
+            Vec::with_capacity(triangles.len()),
+            Vec::with_capacity(triangles.len()),
+        );
+        for &t in triangles.iter().filter(|t| t.index() < n) {
+            aspect.push(self.aspect_ratio_of(t));
+            area.push(self.area_ratio_of(t));
+            angle.push(self.min_angle_of(t));
+        }
         QualityReport {
             aspect_ratio: Stats::of(&aspect),
             area_ratio: Stats::of(&area),
