@@ -241,11 +241,20 @@ pub(super) fn plan(
     tol: f64,
     curvature_rule: bool,
 ) -> Result<Plan> {
+    // Sized from the events up front: every event makes a point, most on an edge, and
+    // a chord or two; growing these tables rehashed and copied them several times a cut.
+    let n: usize = events.iter().map(Vec::len).sum();
     let mut p = Planner {
         mesh,
-        plan: Plan::default(),
+        plan: Plan {
+            points: Vec::with_capacity(2 * n),
+            edge_points: FxHashMap::with_capacity_and_hasher(n, Default::default()),
+            chords: Vec::with_capacity(2 * n),
+            chord_of: FxHashMap::with_capacity_and_hasher(2 * n, Default::default()),
+            ..Plan::default()
+        },
         vertex_points: FxHashMap::default(),
-        edge_keys: FxHashMap::default(),
+        edge_keys: FxHashMap::with_capacity_and_hasher(n, Default::default()),
         cross_points: FxHashMap::default(),
     };
     for (j, path) in paths.iter().enumerate() {
