@@ -4,6 +4,10 @@
 //! it was. The fuzzers search these sequences guided by coverage; this runs a fixed-seed
 //! sample on every test run, so a regression shows without a fuzzer.
 
+// Each decoder includes the shared input reader itself (each fuzz target is built
+// alone), so this crate, which holds both, loads that file twice.
+#![allow(clippy::duplicate_mod)]
+
 #[path = "../fuzz/fuzz_targets/mesh_edit_calls.rs"]
 mod mesh_edit_calls;
 #[path = "../fuzz/fuzz_targets/simulation_calls.rs"]
