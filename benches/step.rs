@@ -51,7 +51,22 @@ fn steps(c: &mut Criterion) {
         }
     }
     let mut cut = sheet(50, SolverKind::Direct);
+    cut.prepare_for_cutting(2_000, 4_000).unwrap();
     cut.cut(&the_cut()).unwrap();
+    // The first step after a cut also rebuilds the reduced system's pattern and redoes
+    // the direct solver's symbolic analysis (the pattern changed); timed on its own, from
+    // a fresh copy of the cut sheet each time.
+    let cut_state = cut.snapshot();
+    group.bench_function("50x50 sheet, direct, first step after the cut", |b| {
+        b.iter_batched(
+            || Simulation::from_snapshot(cut_state.clone()).unwrap(),
+            |mut sim| {
+                sim.step(1.0 / 60.0).unwrap();
+                sim
+            },
+            BatchSize::LargeInput,
+        )
+    });
     cut.step(1.0 / 60.0).unwrap();
     group.bench_function("50x50 sheet, direct, after the cut", |b| {
         b.iter(|| cut.step(1.0 / 60.0).unwrap())
