@@ -5,7 +5,9 @@
 //! factorisation measured twice as slow here (docs/performance.md).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::perm::PermRef;
 use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
     factorize_symbolic_cholesky,
@@ -60,13 +62,15 @@ impl DirectCholesky {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()
         };
-        let symbolic = factorize_symbolic_cholesky(
-            pattern.as_ref(),
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            params,
-        )
-        .map_err(|e| Error::field("system", format!("symbolic analysis failed: {e:?}")))?;
+        let ordering = vertex_ordering(a)?;
+        let order = match &ordering {
+            Some((forward, inverse)) => {
+                SymmetricOrdering::Custom(PermRef::new_checked(forward, inverse, a.n))
+            }
+            None => SymmetricOrdering::Amd,
+        };
+        let symbolic = factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params)
+            .map_err(|e| Error::field("system", format!("symbolic analysis failed: {e:?}")))?;
         let par = Par::Seq;
         let scratch = MemBuffer::try_new(
             symbolic
@@ -84,6 +88,62 @@ impl DirectCholesky {
         self.analyses += 1;
         Ok(())
     }
+}
+
+/// A fill-reducing ordering of a system whose unknowns come in threes (a vertex's x, y
+/// and z), found by AMD on the graph of the vertices and expanded to their unknowns:
+/// `None` when the order is not a multiple of three (faer's AMD on the unknowns then).
+/// The three unknowns of a vertex couple to the same unknowns, so AMD on the unknowns
+/// would merge them anyway; on the vertices it reads a ninth of the entries. Measured
+/// on the 50 x 50 sheet after a cut (scratch harness): the symbolic analysis with AMD on
+/// the unknowns 5.0-6.6 ms, of which 2.7-3.9 ms the ordering; this ordering gives the
+/// same factor size (469,746 entries) and the first step after the cut, which pays for
+/// the analysis, 17.9-18.2 -> 16.9-17.1 ms (docs/performance.md).
+fn vertex_ordering(a: &SymmetricCsc) -> Result<Option<(Vec<usize>, Vec<usize>)>> {
+    if a.n % 3 != 0 || a.n == 0 {
+        return Ok(None);
+    }
+    let nb = a.n / 3;
+    // The upper pattern of the vertex graph: block (I, J) is stored when any of its
+    // entries is.
+    let mut col_ptr = Vec::with_capacity(nb + 1);
+    let mut rows: Vec<usize> = Vec::with_capacity(a.rows.len() / 9 + nb);
+    col_ptr.push(0);
+    let mut column: Vec<usize> = Vec::new();
+    for j in 0..nb {
+        column.clear();
+        for c in 3 * j..3 * j + 3 {
+            column.extend(
+                a.rows[a.col_ptr[c]..a.col_ptr[c + 1]]
+                    .iter()
+                    .map(|&i| i / 3)
+                    .filter(|&i| i <= j),
+            );
+        }
+        column.sort_unstable();
+        column.dedup();
+        rows.extend_from_slice(&column);
+        col_ptr.push(rows.len());
+    }
+    let graph = SymbolicSparseColMat::new_checked(nb, nb, col_ptr, None, rows);
+    let (mut forward, mut inverse) = (vec![0usize; nb], vec![0usize; nb]);
+    let mut scratch = MemBuffer::try_new(amd::order_scratch::<usize>(nb, graph.compute_nnz()))
+        .map_err(|_| Error::field("system", "out of memory for the ordering"))?;
+    amd::order(
+        &mut forward,
+        &mut inverse,
+        graph.as_ref(),
+        amd::Control::default(),
+        MemStack::new(&mut scratch),
+    )
+    .map_err(|e| Error::field("system", format!("ordering failed: {e:?}")))?;
+    let expand = |blocks: &[usize]| -> Vec<usize> {
+        blocks
+            .iter()
+            .flat_map(|&b| [3 * b, 3 * b + 1, 3 * b + 2])
+            .collect()
+    };
+    Ok(Some((expand(&forward), expand(&inverse))))
 }
 
 impl LinearSolver for DirectCholesky {
