@@ -128,7 +128,7 @@ fn a_simulation_s_matrices_after_cuts_equal_a_fresh_assembly_at_its_positions() 
     // The simulation's blocks for untouched elements were computed at the last step's
     // start positions; refresh both at the current positions to compare like with like.
     let mut kept = sim.assembly().clone();
-    kept.refresh(sim.positions());
+    kept.refresh(sim.positions()).unwrap();
     let (dr, sr) = max_difference(&kept.stiffness_matrix(), &fresh.stiffness_matrix());
     assert!(
         dr <= 1e-12 * sr,

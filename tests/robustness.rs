@@ -602,3 +602,23 @@ fn fuzz_findings(target: &str) -> Vec<std::path::PathBuf> {
     assert!(!files.is_empty(), "no findings in {}", dir.display());
     files
 }
+
+#[test]
+fn an_assembly_refresh_at_bad_positions_is_refused_naming_them() {
+    let mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+    let material = Material::default();
+    let mut assembly = incise::fem::Assembly::new(&mesh, &material, mesh.positions()).unwrap();
+    let (forces, rotations) = (
+        assembly.forces().to_vec(),
+        assembly.rotations().copied().collect::<Vec<_>>(),
+    );
+    let short = &mesh.positions()[..5];
+    let refused = assembly.refresh(short).unwrap_err();
+    assert!(format!("{refused}").contains("positions"), "{refused}");
+    let mut nan = mesh.positions().to_vec();
+    nan[7].y = f64::NAN;
+    let refused = assembly.refresh_trial(&nan).unwrap_err();
+    assert!(format!("{refused}").contains('7'), "{refused}");
+    assert_eq!(assembly.forces(), &forces[..]);
+    assert!(assembly.rotations().copied().eq(rotations));
+}

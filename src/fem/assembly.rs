@@ -102,7 +102,7 @@ impl Assembly {
             .map(TriangleId::from_index)
             .collect();
         a.add_stencils_around(mesh, &all);
-        a.refresh(x);
+        a.refresh(x)?;
         Ok(a)
     }
 
@@ -206,11 +206,13 @@ impl Assembly {
         }
     }
 
-    /// Recompute every element's rotation, forces and stiffness at positions `x`, in the
-    /// fixed pattern, and keep the new rotations.
-    pub fn refresh(&mut self, x: &[Point3<f64>]) {
-        self.refresh_trial(x);
+    /// Recompute every element's rotation, forces and stiffness at positions `x` (one per
+    /// vertex, finite), in the fixed pattern, and keep the new rotations. An `Err` naming
+    /// the count or the vertex otherwise, the assembly unchanged.
+    pub fn refresh(&mut self, x: &[Point3<f64>]) -> Result<()> {
+        self.refresh_trial(x)?;
         self.commit_rotations();
+        Ok(())
     }
 
     /// As [`Assembly::refresh`], but the new rotations are a trial: [`Assembly::rotations`]
@@ -219,8 +221,9 @@ impl Assembly {
     /// either way. A step refreshes this way and commits only once it has succeeded, so
     /// a failed step leaves the state as it was; refreshing again at the same positions
     /// gives the same trial, so the next step is the same as if the failed one had not
-    /// been tried.
-    pub fn refresh_trial(&mut self, x: &[Point3<f64>]) {
+    /// been tried. Refused like [`Assembly::refresh`].
+    pub fn refresh_trial(&mut self, x: &[Point3<f64>]) -> Result<()> {
+        self.check_current(x)?;
         self.stiffness.zero_values();
         self.forces.fill(Vector3::zeros());
         self.energy = 0.0;
@@ -257,6 +260,29 @@ impl Assembly {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// Current positions as a refresh needs them: one per vertex, every coordinate finite.
+    fn check_current(&self, x: &[Point3<f64>]) -> Result<()> {
+        if x.len() != self.mass.len() {
+            return Err(Error::field(
+                "positions",
+                format!("{} given for {} vertices", x.len(), self.mass.len()),
+            ));
+        }
+        if let Some((v, axis)) = x
+            .iter()
+            .enumerate()
+            .find_map(|(v, p)| p.iter().position(|c| !c.is_finite()).map(|a| (v, a)))
+        {
+            return Err(Error::NonFiniteCoordinate {
+                vertex: v,
+                axis: ["x", "y", "z"][axis],
+                value: x[v][axis],
+            });
+        }
+        Ok(())
     }
 
     /// Keep the rotations of the last [`Assembly::refresh_trial`].

@@ -55,7 +55,7 @@ impl Simulation {
         }
         let h = dt;
         let start = Instant::now();
-        let b = self.build_system(h);
+        let b = self.build_system(h)?;
         let assembled = start.elapsed();
         let n = self.system.matrix.n;
         // A copy, so a failed solve leaves the warm start (part of the state) as it was.
@@ -121,9 +121,11 @@ impl Simulation {
 
     /// Refresh the element pass at the current positions and fill the step's system
     /// `(M + h D + h² K)` and right-hand side `h (f - h K v)` over the free DOFs.
-    fn build_system(&mut self, h: f64) -> Vec<f64> {
+    fn build_system(&mut self, h: f64) -> Result<Vec<f64>> {
         // A trial: `step` commits it once it has succeeded; `linear_system` never does.
-        self.assembly.refresh_trial(&self.positions);
+        self.assembly
+            .refresh_trial(&self.positions)
+            .map_err(|e| e.within("step"))?;
         if !self
             .system
             .is_current(self.assembly.pattern_version(), self.pins_version)
@@ -161,7 +163,7 @@ impl Simulation {
             let rhs = (f - kv * h) * h;
             b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
         }
-        b
+        Ok(b)
     }
 
     /// The linear system a step of `dt` would solve now (free DOFs only, free vertices in
@@ -173,7 +175,7 @@ impl Simulation {
                 format!("must be positive and finite, got {dt}"),
             ));
         }
-        self.build_system(dt);
+        self.build_system(dt)?;
         Ok(&self.system.matrix)
     }
 
