@@ -92,8 +92,9 @@ impl DirectCholesky {
 
 /// A fill-reducing ordering of a system whose unknowns come in threes (a vertex's x, y
 /// and z), found by AMD on the graph of the vertices and expanded to their unknowns:
-/// `None` when the order is not a multiple of three (faer's AMD on the unknowns then).
-/// The three unknowns of a vertex couple to the same unknowns, so AMD on the unknowns
+/// `None` when the order is not a multiple of three or the stored pattern is not made of
+/// full 3 x 3 blocks (faer's AMD on the unknowns then: this solver takes any symmetric
+/// matrix, and a vertex graph would overstate another pattern's coupling). The three unknowns of a vertex couple to the same unknowns, so AMD on the unknowns
 /// would merge them anyway; on the vertices it reads a ninth of the entries. Measured
 /// on the 50 x 50 sheet after a cut (scratch harness): the symbolic analysis with AMD on
 /// the unknowns 5.0-6.6 ms, of which 2.7-3.9 ms the ordering; this ordering gives the
@@ -110,20 +111,29 @@ fn vertex_ordering(a: &SymmetricCsc) -> Result<Option<(Vec<usize>, Vec<usize>)>>
     let mut rows: Vec<usize> = Vec::with_capacity(a.rows.len() / 9 + nb);
     col_ptr.push(0);
     let mut column: Vec<usize> = Vec::new();
+    // Stored entries of the upper triangle, the part the factorisation reads (the matrix
+    // may store both).
+    let mut upper = 0;
     for j in 0..nb {
         column.clear();
         for c in 3 * j..3 * j + 3 {
-            column.extend(
-                a.rows[a.col_ptr[c]..a.col_ptr[c + 1]]
-                    .iter()
-                    .map(|&i| i / 3)
-                    .filter(|&i| i <= j),
-            );
+            let stored = &a.rows[a.col_ptr[c]..a.col_ptr[c + 1]];
+            upper += stored.iter().filter(|&&i| i <= c).count();
+            column.extend(stored.iter().map(|&i| i / 3).filter(|&i| i <= j));
         }
         column.sort_unstable();
         column.dedup();
         rows.extend_from_slice(&column);
         col_ptr.push(rows.len());
+    }
+    // Full blocks only: each block above the diagonal holds 9 upper entries, each
+    // diagonal block 6. Every upper entry lies in exactly one block and no block holds
+    // more, so equal counts mean every block is full.
+    let diagonal = (0..nb)
+        .filter(|&j| rows[col_ptr[j]..col_ptr[j + 1]].last() == Some(&j))
+        .count();
+    if 9 * (rows.len() - diagonal) + 6 * diagonal != upper {
+        return Ok(None);
     }
     let graph = SymbolicSparseColMat::new_checked(nb, nb, col_ptr, None, rows);
     let (mut forward, mut inverse) = (vec![0usize; nb], vec![0usize; nb]);
@@ -204,5 +214,49 @@ impl LinearSolver for DirectCholesky {
 
     fn name(&self) -> &'static str {
         "direct"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An upper pattern given column by column (rows per column).
+    fn upper(columns: &[&[usize]]) -> SymmetricCsc {
+        let mut col_ptr = vec![0];
+        let mut rows = Vec::new();
+        for c in columns {
+            rows.extend_from_slice(c);
+            col_ptr.push(rows.len());
+        }
+        let values = vec![1.0; rows.len()];
+        SymmetricCsc {
+            n: columns.len(),
+            col_ptr,
+            rows,
+            values,
+            pattern_version: 0,
+        }
+    }
+
+    #[test]
+    fn the_vertex_ordering_is_used_for_full_blocks_only() {
+        // Two vertices coupled by a full block: the vertex graph's ordering, expanded.
+        let full: Vec<Vec<usize>> = (0..6).map(|c| (0..=c).collect()).collect();
+        let full: Vec<&[usize]> = full.iter().map(|c| c.as_slice()).collect();
+        let (forward, inverse) = vertex_ordering(&upper(&full)).unwrap().unwrap();
+        // The same stored in full (both triangles), as the step's system is.
+        let both: Vec<Vec<usize>> = (0..6).map(|_| (0..6).collect()).collect();
+        let both: Vec<&[usize]> = both.iter().map(|c| c.as_slice()).collect();
+        assert!(vertex_ordering(&upper(&both)).unwrap().is_some());
+        for (i, &f) in forward.iter().enumerate() {
+            assert_eq!(inverse[f], i);
+            assert_eq!(f % 3, i % 3);
+        }
+        // Six unknowns that do not come in full blocks (a diagonal matrix): AMD on the
+        // unknowns instead.
+        let diagonal: Vec<Vec<usize>> = (0..6).map(|c| vec![c]).collect();
+        let diagonal: Vec<&[usize]> = diagonal.iter().map(|c| c.as_slice()).collect();
+        assert!(vertex_ordering(&upper(&diagonal)).unwrap().is_none());
     }
 }
