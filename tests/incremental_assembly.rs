@@ -99,6 +99,36 @@ proptest! {
         let mut mesh = mesh;
         check(&mut mesh, &paths)?;
     }
+
+    /// The building blocks are public: a cut's delta handed to the assembly of another
+    /// mesh is refused leaving it as it was, or taken in; either way nothing panics and
+    /// the system built from it stays in bounds.
+    #[test]
+    fn a_foreign_delta_is_refused_or_taken_in_never_a_panic(
+        own in common::strategies::sheet(),
+        (other, paths) in sheet_and_cuts(1),
+    ) {
+        let material = Material::default();
+        let mut assembly = Assembly::new(&own, &material, own.positions()).unwrap();
+        let mut other = other;
+        let Some(Ok(report)) = paths.first().map(|p| other.cut(p, &CutOptions::default()))
+        else {
+            return Ok(());
+        };
+        let before = (assembly.mass().to_vec(), assembly.stiffness_matrix());
+        if assembly.apply_delta(&other, &report.delta, other.positions()).is_err() {
+            prop_assert!((assembly.mass().to_vec(), assembly.stiffness_matrix()) == before);
+        } else {
+            let _ = assembly.refresh(other.positions());
+        }
+        let mut system = incise::fem::ReducedSystem::default();
+        system.build(&assembly, &[], (0, 0), 1);
+        system.fill(&assembly, 1.0, 1e-3);
+        let n = system.matrix.n;
+        let mut y = vec![0.0; n];
+        system.multiply_stiffness(&vec![1.0; n], &mut y);
+        prop_assert!(system.matrix.validate().is_ok());
+    }
 }
 
 #[test]

@@ -622,3 +622,46 @@ fn an_assembly_refresh_at_bad_positions_is_refused_naming_them() {
     assert_eq!(assembly.forces(), &forces[..]);
     assert!(assembly.rotations().copied().eq(rotations));
 }
+
+/// The FEM building blocks are public too: handed a mesh and delta that are not the ones
+/// the assembly was built for, they must refuse or stay in bounds, never panic.
+#[test]
+fn low_level_fem_pieces_refuse_a_foreign_mesh_and_delta() {
+    use incise::TriangleId;
+    use incise::cut::MeshDelta;
+    use incise::fem::{Assembly, ReducedSystem};
+    // A strip (20 vertices, 18 triangles) and a square grid with as many triangles
+    // but fewer vertices (16).
+    let strip = Mesh::grid(10, 2, 4.0, 1.0).unwrap();
+    let square = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+    let material = Material::default();
+    let mut assembly = Assembly::new(&strip, &material, strip.positions()).unwrap();
+    let before = (assembly.mass().to_vec(), assembly.stiffness_matrix());
+    let delta = MeshDelta {
+        changed_triangles: (0..18).map(TriangleId).collect(),
+        ..MeshDelta::default()
+    };
+    let result = assembly.apply_delta(&square, &delta, square.positions());
+    assert!(
+        result.is_err(),
+        "a mesh with fewer vertices is not a cut of this one"
+    );
+    assert_eq!(
+        (assembly.mass().to_vec(), assembly.stiffness_matrix()),
+        before
+    );
+    // A reduced system built for one assembly and filled from another reads zeros where
+    // the other lacks entries; its products with vectors of the wrong length give zero.
+    let other = Assembly::new(&square, &material, square.positions()).unwrap();
+    let mut system = ReducedSystem::default();
+    system.build(&assembly, &[], (0, 0), 1);
+    system.fill(&other, 1.0, 1e-3);
+    let mut y = vec![1.0; 3];
+    system.multiply_stiffness(&[1.0; 5], &mut y);
+    assert_eq!(y, vec![0.0; 3]);
+    let k = other.stiffness();
+    assert_eq!(k.value(u32::MAX), nalgebra::Matrix3::zeros());
+    let mut ys = vec![Vector3::new(1.0, 1.0, 1.0); 2];
+    k.multiply(&[Vector3::zeros(); 40], &mut ys);
+    assert!(ys.iter().all(|v| v.iter().all(|c| c.is_finite())));
+}

@@ -323,6 +323,14 @@ impl Assembly {
                 "the mesh has fewer triangles than the assembly: not this mesh's delta",
             ));
         }
+        // A cut only adds vertices: a mesh with fewer is another mesh, whose vertex ids
+        // the old elements would index past.
+        if mesh.vertex_count() < self.mass.len() {
+            return Err(Error::field(
+                "delta",
+                "the mesh has fewer vertices than the assembly: not this mesh's delta",
+            ));
+        }
         let appended = self.elements.len()..mesh.triangle_count();
         let listed = delta
             .changed_triangles
