@@ -105,6 +105,18 @@ impl SymmetricBlocks {
             .map(|&s| (self.keys[s as usize], &self.values[s as usize], s))
     }
 
+    /// The live blocks in slot order: `((i, j), slot)` with `i <= j`. The same set as
+    /// [`SymmetricBlocks::iter`], read straight down the slot table instead of through
+    /// the hash index (the order the system's pattern build wants: no cache misses).
+    pub fn slots(&self) -> impl Iterator<Item = ((u32, u32), u32)> + '_ {
+        self.keys
+            .iter()
+            .zip(&self.users)
+            .enumerate()
+            .filter(|(_, (_, users))| **users > 0)
+            .map(|(s, (&key, _))| (key, s as u32))
+    }
+
     /// The value in `slot` (zero for a slot this matrix does not have).
     pub fn value(&self, slot: u32) -> Matrix3<f64> {
         self.values

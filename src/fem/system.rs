@@ -57,44 +57,74 @@ impl ReducedSystem {
                 self.free_vertices.push(v as u32);
             }
         }
-        // Per free vertex, the stored blocks it couples to: (other vertex, slot).
-        let mut columns: Vec<Vec<(u32, u32)>> = vec![Vec::new(); self.free_vertices.len()];
-        for ((i, j), _, slot) in assembly.stiffness().iter() {
+        // Per free vertex, the stored blocks it couples to, (other vertex, slot), in one
+        // flat table bucketed by vertex: counted, then filled (a Vec per vertex and the
+        // hash index's order cost most of this build, which the first step after every
+        // cut pays).
+        let free_pair = |(i, j): (u32, u32)| {
             let (fi, fj) = (self.free_index[i as usize], self.free_index[j as usize]);
-            if fi == u32::MAX || fj == u32::MAX {
-                continue;
-            }
-            columns[fj as usize].push((i, slot));
-            if i != j {
-                columns[fi as usize].push((j, slot));
+            (fi != u32::MAX && fj != u32::MAX).then_some((fi as usize, fj as usize))
+        };
+        let n_free = self.free_vertices.len();
+        let mut start = vec![0usize; n_free + 1];
+        for (key, _) in assembly.stiffness().slots() {
+            if let Some((fi, fj)) = free_pair(key) {
+                start[fj + 1] += 1;
+                if fi != fj {
+                    start[fi + 1] += 1;
+                }
             }
         }
-        let n = 3 * self.free_vertices.len();
+        for k in 0..n_free {
+            start[k + 1] += start[k];
+        }
+        let mut next = start.clone();
+        let mut coupled = vec![(0u32, 0u32); start[n_free]];
+        for ((i, j), slot) in assembly.stiffness().slots() {
+            if let Some((fi, fj)) = free_pair((i, j)) {
+                coupled[next[fj]] = (i, slot);
+                next[fj] += 1;
+                if fi != fj {
+                    coupled[next[fi]] = (j, slot);
+                    next[fi] += 1;
+                }
+            }
+        }
+        let n = 3 * n_free;
+        let entries = 9 * coupled.len();
+        // Written by index into tables of their final size: a push per entry kept its
+        // capacity check and length store in the innermost loop.
         let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut rows = Vec::new();
+        let mut rows = vec![0usize; entries];
         self.sources.clear();
+        self.sources.resize(entries, Source { index: 0 });
         self.mass_entries.clear();
+        self.mass_entries.reserve(n);
         col_ptr.push(0);
-        for (fj, column) in columns.iter_mut().enumerate() {
+        let mut k = 0;
+        for fj in 0..n_free {
             let vj = self.free_vertices[fj];
+            let column = &mut coupled[start[fj]..start[fj + 1]];
             column.sort_unstable();
             for c in 0..3u32 {
                 for &(vi, slot) in column.iter() {
-                    let fi = self.free_index[vi as usize] as usize;
+                    let first_row = 3 * self.free_index[vi as usize] as usize;
+                    if vi == vj {
+                        self.mass_entries.push(((k + c as usize) as u32, vj));
+                    }
+                    // Stored blocks are (min, max): entry (vi, vj) is the block itself
+                    // when vi <= vj, else the transpose of block (vj, vi).
+                    let (row_step, col_step) = if vi > vj { (3, 1) } else { (1, 3) };
+                    let base = 9 * slot + col_step * c;
                     for r in 0..3u32 {
-                        if vi == vj && r == c {
-                            self.mass_entries.push((rows.len() as u32, vj));
-                        }
-                        rows.push(3 * fi + r as usize);
-                        // Stored blocks are (min, max): entry (vi, vj) is the block itself
-                        // when vi <= vj, else the transpose of block (vj, vi).
-                        let (row, col) = if vi > vj { (c, r) } else { (r, c) };
-                        self.sources.push(Source {
-                            index: 9 * slot + 3 * col + row,
-                        });
+                        rows[k] = first_row + r as usize;
+                        self.sources[k] = Source {
+                            index: base + row_step * r,
+                        };
+                        k += 1;
                     }
                 }
-                col_ptr.push(rows.len());
+                col_ptr.push(k);
             }
         }
         let values = vec![0.0; rows.len()];
