@@ -110,20 +110,29 @@ fn vertex_ordering(a: &SymmetricCsc) -> Result<Option<(Vec<usize>, Vec<usize>)>>
     let mut col_ptr = Vec::with_capacity(nb + 1);
     let mut rows: Vec<usize> = Vec::with_capacity(a.rows.len() / 9 + nb);
     col_ptr.push(0);
-    let mut column: Vec<usize> = Vec::new();
     // Stored entries of the upper triangle, the part the factorisation reads (the matrix
     // may store both).
     let mut upper = 0;
+    // The column a block row was last listed in: each block row is listed once per
+    // vertex column, though each of its three unknown columns holds it up to three times.
+    let mut listed_in = vec![usize::MAX; nb];
     for j in 0..nb {
-        column.clear();
+        let first = rows.len();
         for c in 3 * j..3 * j + 3 {
             let stored = &a.rows[a.col_ptr[c]..a.col_ptr[c + 1]];
-            upper += stored.iter().filter(|&&i| i <= c).count();
-            column.extend(stored.iter().map(|&i| i / 3).filter(|&i| i <= j));
+            // Rows are sorted within a column (validated), so the upper part is a prefix.
+            let in_upper = stored.partition_point(|&i| i <= c);
+            upper += in_upper;
+            for &i in &stored[..in_upper] {
+                let block = i / 3;
+                if listed_in[block] != j {
+                    listed_in[block] = j;
+                    rows.push(block);
+                }
+            }
         }
-        column.sort_unstable();
-        column.dedup();
-        rows.extend_from_slice(&column);
+        // Already sorted when the first column holds every block, as full blocks do.
+        rows[first..].sort_unstable();
         col_ptr.push(rows.len());
     }
     // Full blocks only: each block above the diagonal holds 9 upper entries, each
