@@ -1,17 +1,19 @@
 //! Random call sequences through the public API, decoded from random bytes by the same
-//! decoders the `simulation` and `mesh_edits` fuzz targets use (fuzz/fuzz_targets/): every
-//! call either succeeds keeping its invariants or is refused leaving the state exactly as
-//! it was. The fuzzers search these sequences guided by coverage; this runs a fixed-seed
+//! decoders the `simulation`, `mesh_edits` and `solvers` fuzz targets use
+//! (fuzz/fuzz_targets/): every call either succeeds keeping its invariants or is refused
+//! leaving the state exactly as it was (the solvers' calls: returns, never panics). The fuzzers search these sequences guided by coverage; this runs a fixed-seed
 //! sample on every test run, so a regression shows without a fuzzer.
 
 // Each decoder includes the shared input reader itself (each fuzz target is built
-// alone), so this crate, which holds both, loads that file twice.
+// alone), so this crate, which holds all three, loads that file three times.
 #![allow(clippy::duplicate_mod)]
 
 #[path = "../fuzz/fuzz_targets/mesh_edit_calls.rs"]
 mod mesh_edit_calls;
 #[path = "../fuzz/fuzz_targets/simulation_calls.rs"]
 mod simulation_calls;
+#[path = "../fuzz/fuzz_targets/solver_calls.rs"]
+mod solver_calls;
 
 use proptest::prelude::*;
 
@@ -41,5 +43,10 @@ proptest! {
     #[test]
     fn random_mesh_edits_keep_the_mesh_valid_or_unchanged(data in call_bytes()) {
         mesh_edit_calls::run(&data);
+    }
+
+    #[test]
+    fn random_solver_calls_return_never_panic(data in call_bytes()) {
+        solver_calls::run(&data);
     }
 }

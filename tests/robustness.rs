@@ -5,6 +5,10 @@
 mod common;
 #[path = "../fuzz/fuzz_targets/simulation_calls.rs"]
 mod simulation_calls;
+// The solver decoder loads the input reader the simulation decoder loads too.
+#[allow(clippy::duplicate_mod)]
+#[path = "../fuzz/fuzz_targets/solver_calls.rs"]
+mod solver_calls;
 
 use common::invariants::assert_cut_invariants;
 use incise::cut::CutOptions;
@@ -585,6 +589,16 @@ fn every_simulation_fuzz_finding_replays_clean() {
         let data = std::fs::read(&file).unwrap();
         let start = Instant::now();
         simulation_calls::run(&data);
+        assert!(start.elapsed().as_secs() < 30, "{}", file.display());
+    }
+}
+
+#[test]
+fn every_solvers_fuzz_finding_replays_clean() {
+    for file in fuzz_findings("solvers") {
+        let data = std::fs::read(&file).unwrap();
+        let start = Instant::now();
+        solver_calls::run(&data);
         assert!(start.elapsed().as_secs() < 30, "{}", file.display());
     }
 }

@@ -79,11 +79,13 @@ fn non_convergence_is_reported_on_indefinite_and_singular_systems() {
     // Singular, b outside the range: no solver can reach the tolerance, so each must say
     // it did not (or refuse the matrix).
     let singular =
-        SymmetricCsc::from_triplets(2, &[(0, 0, 1.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 1.0)]);
+        SymmetricCsc::from_triplets(2, &[(0, 0, 1.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 1.0)])
+            .unwrap();
     // Indefinite (eigenvalues 3 and -1): a solver may fail or, if it claims convergence,
     // its answer must truly have the residual it claims.
     let indefinite =
-        SymmetricCsc::from_triplets(2, &[(0, 0, 1.0), (0, 1, 2.0), (1, 0, 2.0), (1, 1, 1.0)]);
+        SymmetricCsc::from_triplets(2, &[(0, 0, 1.0), (0, 1, 2.0), (1, 0, 2.0), (1, 1, 1.0)])
+            .unwrap();
     for mut solver in solvers(1e-10) {
         let mut x = vec![0.0; 2];
         match solver.solve(&singular, &[1.0, -1.0], &mut x) {
@@ -246,7 +248,8 @@ fn the_solution_preserving_square_root_solve_recovers_the_physical_solution() {
 #[test]
 fn dense_normalisation_refuses_large_systems_unless_forced() {
     let big =
-        SymmetricCsc::from_triplets(3001, &(0..3001).map(|i| (i, i, 1.0)).collect::<Vec<_>>());
+        SymmetricCsc::from_triplets(3001, &(0..3001).map(|i| (i, i, 1.0)).collect::<Vec<_>>())
+            .unwrap();
     let err = normalise(
         &big,
         &NormalisationSettings {
@@ -269,7 +272,7 @@ fn the_gauss_seidel_preconditioner_beats_jacobi_on_a_laplacian() {
             t.push((i + 1, i, -1.0));
         }
     }
-    let a = SymmetricCsc::from_triplets(n, &t);
+    let a = SymmetricCsc::from_triplets(n, &t).unwrap();
     let b: Vec<f64> = (0..n).map(|i| (i % 7) as f64).collect();
     let iterations = |p| {
         let mut x = vec![0.0; n];

@@ -459,7 +459,7 @@ impl Assembly {
                 }
             }
         }
-        SymmetricCsc::from_triplets(3 * self.mass.len(), &entries)
+        SymmetricCsc::from_triplets_in_range(vec![0; 3 * self.mass.len() + 1], &entries)
     }
 
     /// The lumped mass matrix over every DOF, vertex-major.
@@ -470,7 +470,7 @@ impl Assembly {
             .enumerate()
             .flat_map(|(v, &m)| (0..3).map(move |k| (3 * v + k, 3 * v + k, m)))
             .collect();
-        SymmetricCsc::from_triplets(3 * self.mass.len(), &entries)
+        SymmetricCsc::from_triplets_in_range(vec![0; 3 * self.mass.len() + 1], &entries)
     }
 
     /// The material.

@@ -4,7 +4,9 @@
 //! `T_{j,j+1} = √β_j / α_j`; its extreme eigenvalues (Ritz values) approach A's extreme
 //! eigenvalues from inside, so the estimate is a lower bound that tightens with k.
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::DMatrix;
+
+use super::eigen::symmetric_eigen;
 use serde::{Deserialize, Serialize};
 
 use super::{SymmetricCsc, dot, norm};
@@ -35,6 +37,12 @@ pub fn estimate_condition(a: &SymmetricCsc, max_iterations: usize) -> Result<Con
     let n = a.n;
     if n == 0 {
         return Err(Error::field("matrix", "is empty"));
+    }
+    if max_iterations == 0 {
+        return Err(Error::field(
+            "max_iterations",
+            "must be at least 1 (no Lanczos step, no estimate)",
+        ));
     }
     if n > CONDITION_ESTIMATE_LIMIT {
         return Err(Error::field(
@@ -102,7 +110,7 @@ pub fn estimate_condition(a: &SymmetricCsc, max_iterations: usize) -> Result<Con
             t[(j + 1, j)] = off;
         }
     }
-    let eigen = SymmetricEigen::new(t);
+    let eigen = symmetric_eigen(t, "matrix")?;
     let lambda_min = eigen
         .eigenvalues
         .iter()

@@ -15,7 +15,9 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, Par, Side};
 
-use super::{LinearSolver, SolveStats, SymmetricCsc, check_sizes, relative_residual};
+use super::{
+    LinearSolver, SolveStats, SymmetricCsc, check_sizes, check_vectors, relative_residual,
+};
 use crate::{Error, Result};
 
 struct Analysis {
@@ -167,7 +169,23 @@ fn vertex_ordering(a: &SymmetricCsc) -> Result<Option<(Vec<usize>, Vec<usize>)>>
 
 impl LinearSolver for DirectCholesky {
     fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
-        check_sizes(a, b, x)?;
+        // The analysis is kept for a pattern equal to the one analysed, not merely of the
+        // same version: the fields are public, and a pattern changed under an unchanged
+        // version made faer's numeric factorisation panic on the value count (fuzz).
+        // Equal to an analysed pattern means valid too, so a kept analysis skips the
+        // structural validation (a compare of the two index tables costs less).
+        let kept = self.analysis.as_ref().is_some_and(|s| {
+            s.version == a.pattern_version
+                && s.symbolic.nrows() == a.n
+                && s.pattern.col_ptr() == a.col_ptr.as_slice()
+                && s.pattern.row_idx() == a.rows.as_slice()
+                && a.values.len() == a.rows.len()
+        });
+        if kept {
+            check_vectors(a, b, x)?;
+        } else {
+            check_sizes(a, b, x)?;
+        }
         if a.n == 0 {
             return Ok(SolveStats {
                 iterations: 0,
@@ -175,11 +193,7 @@ impl LinearSolver for DirectCholesky {
                 converged: true,
             });
         }
-        let stale = self
-            .analysis
-            .as_ref()
-            .is_none_or(|s| s.version != a.pattern_version || s.symbolic.nrows() != a.n);
-        if stale {
+        if !kept {
             self.analyse(a)?;
         }
         let Some(s) = self.analysis.as_mut() else {

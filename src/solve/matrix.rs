@@ -22,17 +22,40 @@ pub struct SymmetricCsc {
 
 impl SymmetricCsc {
     /// The matrix of these entries `(row, column, value)` (duplicates summed; each
-    /// off-diagonal entry must be given in both orders).
-    pub fn from_triplets(n: usize, entries: &[(usize, usize, f64)]) -> SymmetricCsc {
-        let mut sorted: Vec<(usize, usize, f64)> = entries
+    /// off-diagonal entry must be given in both orders). Refused: an entry whose row or
+    /// column is not below `n` (the error names it), and an order whose column starts
+    /// cannot be had.
+    pub fn from_triplets(n: usize, entries: &[(usize, usize, f64)]) -> Result<SymmetricCsc> {
+        if let Some((k, (r, c, _))) = entries
             .iter()
-            .copied()
-            .filter(|&(r, c, _)| r < n && c < n)
-            .collect();
+            .enumerate()
+            .find(|(_, (r, c, _))| *r >= n || *c >= n)
+        {
+            return Err(Error::field(
+                format!("entries[{k}]"),
+                format!("({r}, {c}) must lie below the order {n}"),
+            ));
+        }
+        let mut col_ptr = Vec::new();
+        col_ptr
+            .try_reserve_exact(n.saturating_add(1))
+            .map_err(|_| Error::cannot_reserve("n", n))?;
+        col_ptr.resize(n + 1, 0);
+        Ok(SymmetricCsc::from_triplets_in_range(col_ptr, entries))
+    }
+
+    /// [`SymmetricCsc::from_triplets`] for entries known to lie below the order, with its
+    /// column starts given (`n + 1` zeros).
+    pub(crate) fn from_triplets_in_range(
+        col_ptr: Vec<usize>,
+        entries: &[(usize, usize, f64)],
+    ) -> SymmetricCsc {
+        let n = col_ptr.len().saturating_sub(1);
+        let mut sorted = entries.to_vec();
         sorted.sort_by_key(|&(r, c, _)| (c, r));
         let mut m = SymmetricCsc {
             n,
-            col_ptr: vec![0; n + 1],
+            col_ptr,
             ..SymmetricCsc::default()
         };
         let mut col = 0;

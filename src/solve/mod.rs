@@ -6,6 +6,7 @@
 mod cg;
 mod condition;
 mod direct;
+mod eigen;
 mod gauss_seidel;
 mod matrix;
 mod normalise;
@@ -184,6 +185,11 @@ impl LinearSolver for NormalisedSolver {
 
 fn check_sizes(a: &SymmetricCsc, b: &[f64], x: &[f64]) -> Result<()> {
     a.validate()?;
+    check_vectors(a, b, x)
+}
+
+/// The vectors' part of [`check_sizes`], for a matrix known to be valid.
+fn check_vectors(a: &SymmetricCsc, b: &[f64], x: &[f64]) -> Result<()> {
     if b.len() != a.n || x.len() != a.n {
         return Err(Error::field(
             "b",

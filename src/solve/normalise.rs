@@ -6,7 +6,9 @@
 //! Dense matrix functions cost O(n³) time and n² memory: above [`DENSE_LIMIT`] unknowns
 //! they refuse unless forced.
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::DMatrix;
+
+use super::eigen::symmetric_eigen;
 use serde::{Deserialize, Serialize};
 
 use super::SymmetricCsc;
@@ -110,11 +112,13 @@ impl NormalisationSettings {
 }
 
 /// The dense form of a symmetric CSC matrix.
+/// A matrix that fails [`SymmetricCsc::validate`] gives the empty matrix (its order may
+/// be any number: allocating `n²` for it first was a capacity-overflow panic).
 pub fn to_dense(a: &SymmetricCsc) -> DMatrix<f64> {
-    let mut d = DMatrix::zeros(a.n, a.n);
     if a.validate().is_err() {
-        return d;
+        return DMatrix::zeros(0, 0);
     }
+    let mut d = DMatrix::zeros(a.n, a.n);
     for c in 0..a.n {
         for k in a.col_ptr[c]..a.col_ptr[c + 1] {
             d[(a.rows[k], c)] += a.values[k];
@@ -224,6 +228,7 @@ pub fn newton_schulz_sqrt(a: &DMatrix<f64>, iterations: usize) -> Result<(DMatri
 /// The normalised matrix of `a` (dense).
 pub fn normalise(a: &SymmetricCsc, s: &NormalisationSettings) -> Result<DMatrix<f64>> {
     s.validate()?;
+    a.validate()?;
     if a.n > DENSE_LIMIT && !s.force {
         return Err(Error::field(
             "normalisation",
@@ -240,11 +245,15 @@ pub fn normalise(a: &SymmetricCsc, s: &NormalisationSettings) -> Result<DMatrix<
         dense
     };
     let n = base.nrows();
+    if n == 0 {
+        // Every function of the empty matrix is the empty matrix.
+        return Ok(base);
+    }
     let regularised = &base + DMatrix::<f64>::identity(n, n) * s.epsilon;
     match s.kind {
         NormalisationKind::None => Ok(base),
         NormalisationKind::ExactPower => {
-            let eigen = SymmetricEigen::new(regularised);
+            let eigen = symmetric_eigen(regularised, "normalisation")?;
             if let Some(l) = eigen.eigenvalues.iter().find(|l| !(**l > 0.0)) {
                 return Err(Error::field(
                     "normalisation",

@@ -1,0 +1,194 @@
+//! The calls of the `solvers` fuzz target, read from its bytes: the public linear algebra
+//! (`incise::solve`) handed any matrix — including one whose public fields disagree with
+//! each other, or whose pattern changed under an unchanged version — any vectors and any
+//! settings. Every call must return (`Ok` or a named `Err`), never panic or hang; shared
+//! with tests/api_call_sequences.rs, which runs random inputs through it on every test.
+
+use incise::solve::{
+    LinearSolver, NormalisationKind, NormalisationSettings, SolverKind, SolverSettings,
+    SymmetricCsc, covariance, estimate_condition, from_dense, ldlt, newton_schulz_sqrt,
+    normalise, to_dense,
+};
+
+#[path = "reader.rs"]
+mod reader;
+use reader::Reader;
+
+/// Largest order the decoder builds (the dense routines are cubic).
+const MAX_ORDER: usize = 24;
+
+const KINDS: [SolverKind; 5] = [
+    SolverKind::Cg,
+    SolverKind::Pcg,
+    SolverKind::GaussSeidel,
+    SolverKind::GaussSeidelPcg,
+    SolverKind::Direct,
+];
+
+const NORMALISATIONS: [NormalisationKind; 5] = [
+    NormalisationKind::None,
+    NormalisationKind::ExactPower,
+    NormalisationKind::LdltDiagonal,
+    NormalisationKind::NewtonSchulz,
+    NormalisationKind::Log,
+];
+
+/// A vector of `len` numbers, or shorter when the input runs out.
+fn vector(r: &mut Reader<'_>, len: usize) -> Vec<f64> {
+    (0..len).map_while(|_| r.num()).collect()
+}
+
+/// A length: mostly the matrix's order, sometimes one off or empty.
+fn length(r: &mut Reader<'_>, n: usize) -> Option<usize> {
+    Some(match r.byte()? % 8 {
+        0 => n + 1,
+        1 => n.saturating_sub(1),
+        2 => 0,
+        _ => n,
+    })
+}
+
+/// A symmetric matrix from triplets of a small order, diagonally dominant or not.
+fn matrix(r: &mut Reader<'_>) -> Option<SymmetricCsc> {
+    let n = r.byte()? as usize % (MAX_ORDER + 1);
+    let entries = r.byte()? as usize % 64;
+    let mut triplets = Vec::new();
+    for _ in 0..entries {
+        let (i, j) = (r.id(n)? as usize, r.id(n)? as usize);
+        let v = r.num()?;
+        triplets.push((i, j, v));
+        if i != j {
+            triplets.push((j, i, v));
+        }
+    }
+    if r.byte()? % 2 == 0 {
+        // Diagonally dominant: positive definite, which the solvers can finish.
+        for i in 0..n {
+            triplets.push((i, i, 4.0 * entries as f64 + 1.0));
+        }
+    }
+    let version = r.byte()? as u64;
+    SymmetricCsc::from_triplets(n, &triplets)
+        .ok()
+        .map(|m| SymmetricCsc {
+            pattern_version: version,
+            ..m
+        })
+}
+
+/// Break the matrix's fields the way a caller of a struct with public fields can.
+fn tamper(a: &mut SymmetricCsc, r: &mut Reader<'_>) -> Option<()> {
+    match r.byte()? % 8 {
+        0 => a.n = r.byte()? as usize,
+        1 => {
+            a.col_ptr.pop();
+        }
+        2 => a.col_ptr.push(r.byte()? as usize),
+        3 => {
+            let k = r.byte()? as usize % a.rows.len().max(1);
+            let row = r.byte()? as usize;
+            if let Some(slot) = a.rows.get_mut(k) {
+                *slot = row;
+            }
+        }
+        4 => {
+            a.rows.pop();
+        }
+        5 => {
+            a.values.pop();
+        }
+        6 => {
+            let k = r.byte()? as usize % a.values.len().max(1);
+            let v = r.num()?;
+            if let Some(x) = a.values.get_mut(k) {
+                *x = v;
+            }
+        }
+        _ => a.pattern_version = a.pattern_version.wrapping_add(1),
+    }
+    Some(())
+}
+
+fn settings(r: &mut Reader<'_>) -> Option<SolverSettings> {
+    let normalisation = NormalisationSettings {
+        kind: NORMALISATIONS[r.byte()? as usize % NORMALISATIONS.len()],
+        p: if r.byte()? % 2 == 0 { 0.5 } else { r.num()? },
+        epsilon: r.num()?,
+        iterations: r.byte()? as usize % 40,
+        covariance: r.byte()? % 2 == 0,
+        preserve_solution: r.byte()? % 2 == 0,
+        force: r.byte()? % 2 == 0,
+    };
+    Some(SolverSettings {
+        kind: KINDS[r.byte()? as usize % KINDS.len()],
+        tolerance: if r.byte()? % 2 == 0 { 1e-8 } else { r.num()? },
+        max_iterations: r.byte()? as usize * 4,
+        normalisation: if r.byte()? % 2 == 0 {
+            NormalisationSettings::default()
+        } else {
+            normalisation
+        },
+    })
+}
+
+/// Run the calls `data` encodes.
+pub fn run(data: &[u8]) {
+    let mut r = Reader::new(data);
+    let Some(mut a) = matrix(&mut r) else {
+        return;
+    };
+    // Solvers kept across calls, so cached analyses meet changed matrices.
+    let mut solvers: Vec<Box<dyn LinearSolver>> = Vec::new();
+    for _ in 0..24 {
+        let Some(op) = r.byte() else { return };
+        let ok = match op % 8 {
+            0 => match matrix(&mut r) {
+                Some(m) => {
+                    a = m;
+                    Some(())
+                }
+                None => None,
+            },
+            1 => tamper(&mut a, &mut r),
+            2 => settings(&mut r).map(|s| {
+                if let Ok(solver) = s.build() {
+                    solvers.push(solver);
+                }
+            }),
+            3 => (|| {
+                let k = r.byte()? as usize;
+                let (lb, lx) = (length(&mut r, a.n)?, length(&mut r, a.n)?);
+                let b = vector(&mut r, lb);
+                let mut x = vector(&mut r, lx);
+                x.resize(lx, 0.0);
+                let n = solvers.len();
+                if let Some(solver) = solvers.get_mut(k % n.max(1)) {
+                    let _ = solver.solve(&a, &b, &mut x);
+                }
+                Some(())
+            })(),
+            4 => r.byte().map(|k| {
+                let _ = estimate_condition(&a, k as usize);
+            }),
+            5 => settings(&mut r).map(|s| {
+                let _ = normalise(&a, &s.normalisation);
+            }),
+            6 => r.byte().map(|k| {
+                let dense = to_dense(&a);
+                let _ = from_dense(&dense, 0);
+                let _ = covariance(&dense);
+                let _ = ldlt(&dense);
+                let _ = newton_schulz_sqrt(&dense, k as usize % 40);
+            }),
+            _ => length(&mut r, a.n).map(|len| {
+                let x = vec![1.0; len];
+                let mut y = vec![0.0; len];
+                a.multiply(&x, &mut y);
+                let _ = (a.diagonal(), a.to_dense(), a.to_matrix_market(), a.validate());
+            }),
+        };
+        if ok.is_none() {
+            return;
+        }
+    }
+}
