@@ -38,7 +38,8 @@ fn recut(mesh: &mut Mesh, path: &CutPath, earlier: &[&CutPath]) -> usize {
 /// Refinement (on by default) leaves a triangle with aspect ratio above 3 only for a
 /// reason it reports: below the area-ratio floor, or its longest-edge path ends on a crack
 /// edge (which stays unsplit so the crack stays on the path). Issue #5's stricter aims
-/// (max 3 everywhere, p95 2.5) are not met yet; docs/method.md has the measured figures.
+/// (max 3 everywhere, p95 2.5) are checked per scenario below, with the exceptions named;
+/// docs/method.md has the measured figures.
 fn assert_refinement_accounts_for_every_ill_shaped_triangle(
     mesh: &Mesh,
     report: &incise::CutReport,
@@ -315,11 +316,6 @@ fn a_polyline_corner_a_hair_from_a_crossing_makes_no_sliver() {
 fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
     let exceptions: &[(&str, &str, &str)] = &[
         (
-            "corner out, cut again",
-            "max",
-            "the third cut crosses a grid line a ninth of an edge before it meets the first crack: two fixed crack points a hair apart, and a triangle between them below the 3% area floor, which refinement leaves alone (the thesis's rule)",
-        ),
-        (
             "flower polyline",
             "max",
             "a crossing a tenth of an edge from one of the polyline's corners (every 6 degrees) leaves a crack edge that short, and the triangles on it below the 3% area floor, which refinement leaves alone (the thesis's rule)",
@@ -328,16 +324,6 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
             "self-intersecting cubic",
             "max",
             "the loop's crossing lies 6% of an edge from a grid diagonal both branches cross: three crack vertices on one thin triangle whose longest edge is a crack chord that cannot be split on the path without folding a child (11.4; 30.3 before snaps were kept clear of branch points)",
-        ),
-        (
-            "corner out, cut again",
-            "p95",
-            "triangles with aspect ratio between 2.5 and 3 are not refined (d = 3); the Delaunay flips around the cut bring grid neighbours of that shape into the measured region",
-        ),
-        (
-            "through grid vertices",
-            "p95",
-            "a straight path crossing grid edges 0.36-0.43 of their length from a vertex: the pieces of the cut grid triangles have aspect ratios 2.5-3, which d = 3 leaves alone, and 4 of the region's 40 triangles are such",
         ),
         (
             "flower polyline",

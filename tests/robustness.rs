@@ -679,3 +679,60 @@ fn low_level_fem_pieces_refuse_a_foreign_mesh_and_delta() {
     k.multiply(&[Vector3::zeros(); 40], &mut ys);
     assert!(ys.iter().all(|v| v.iter().all(|c| c.is_finite())));
 }
+
+/// A cut beside pinned vertices moves none of them: node snapping and the refinement's
+/// smoothing would move them in rest space and so carry them through the deformation,
+/// away from where the user pinned them.
+#[test]
+fn a_cut_beside_pinned_vertices_moves_none_of_them() {
+    let n = 20;
+    let h = 1.0 / (n - 1) as f64;
+    // A straight cut a tenth of an edge above grid row 10: snapping moves that row's
+    // vertices onto it, and smoothing moves the rows beside it, on a bare mesh.
+    let path = CutPath::polyline(&[p(-0.1, 10.1 * h), p(1.1, 10.1 * h)]).unwrap();
+    let row: Vec<VertexId> = (0..n).map(|i| VertexId((10 * n + i) as u32)).collect();
+    let mut bare = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let report = bare.cut(&path, &CutOptions::default()).unwrap();
+    assert!(
+        report
+            .delta
+            .moved_vertices
+            .iter()
+            .any(|m| row.contains(&m.id)),
+        "the bare mesh snaps the row"
+    );
+    let mut sim = hanging(n, Material::default());
+    sim.set_pinned(&row, true).unwrap();
+    for _ in 0..5 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let pinned: Vec<VertexId> = (0..sim.mesh().vertex_count() as u32)
+        .map(VertexId)
+        .filter(|&v| sim.is_pinned(v))
+        .collect();
+    let rest_before: Vec<_> = pinned
+        .iter()
+        .map(|v| sim.mesh().positions()[v.index()])
+        .collect();
+    let world_before: Vec<_> = pinned.iter().map(|v| sim.positions()[v.index()]).collect();
+    let report = sim.cut(&path).unwrap();
+    assert!(report.changed);
+    let moved: Vec<VertexId> = report
+        .delta
+        .moved_vertices
+        .iter()
+        .chain(&report.delta.smoothed_vertices)
+        .map(|m| m.id)
+        .collect();
+    assert!(pinned.iter().all(|v| !moved.contains(v)), "{moved:?}");
+    for (k, v) in pinned.iter().enumerate() {
+        assert_eq!(
+            sim.mesh().positions()[v.index()],
+            rest_before[k],
+            "rest of {v}"
+        );
+        assert_eq!(sim.positions()[v.index()], world_before[k], "world of {v}");
+    }
+    sim.step(1.0 / 60.0).unwrap();
+    assert!(finite(&sim));
+}

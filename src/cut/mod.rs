@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::Result;
 use crate::curve::CutPath;
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, VertexId};
 use crate::refine::RefineOptions;
 
 /// How a cut is made.
@@ -90,6 +90,32 @@ impl Mesh {
     /// Cut along several paths at once; where they cross, inside a triangle or on an edge,
     /// the crack branches there.
     pub fn cut_all(&mut self, paths: &[CutPath], options: &CutOptions) -> Result<CutReport> {
+        self.cut_all_keeping(paths, options, &[])
+    }
+
+    /// [`Mesh::cut_all`] that never moves the vertices in `fixed` in rest space: node
+    /// snapping and the refinement's smoothing leave them where they are (a simulation
+    /// passes its pinned vertices, whose place the user set). Ids past the mesh are
+    /// ignored.
+    pub fn cut_all_keeping(
+        &mut self,
+        paths: &[CutPath],
+        options: &CutOptions,
+        fixed: &[VertexId],
+    ) -> Result<CutReport> {
+        let mut fixed = fixed.to_vec();
+        fixed.sort_unstable();
+        fixed.dedup();
+        self.cut_all_fixed(paths, options, &fixed)
+    }
+
+    /// The cut, with `fixed` sorted.
+    fn cut_all_fixed(
+        &mut self,
+        paths: &[CutPath],
+        options: &CutOptions,
+        fixed: &[VertexId],
+    ) -> Result<CutReport> {
         options.validate()?;
         let start = Instant::now();
         // The broad phase's cells are about twice the original elements' mean edge: a
@@ -103,7 +129,14 @@ impl Mesh {
         let crosses = intersect::path_crossings(paths, tolerance);
         let snapped = if options.snap_fraction > 0.0 {
             let branch_points: Vec<_> = crosses.iter().map(|c| c.point).collect();
-            snap::snap(self, paths, &events, options.snap_fraction, &branch_points)
+            snap::snap(
+                self,
+                paths,
+                &events,
+                options.snap_fraction,
+                &branch_points,
+                fixed,
+            )
         } else {
             Vec::new()
         };
@@ -140,12 +173,13 @@ impl Mesh {
                 }
                 // Snapping is an improvement, never a condition: if the snapped geometry
                 // cannot be triangulated, cut the mesh as it was.
-                return self.cut_all(
+                return self.cut_all_fixed(
                     paths,
                     &CutOptions {
                         snap_fraction: 0.0,
                         ..*options
                     },
+                    fixed,
                 );
             }
         };
@@ -166,8 +200,12 @@ impl Mesh {
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
             let projector = project::Projector::new(paths, tolerance);
             let crack_point = |a, b| projector.between(a, b);
-            let refined =
-                self.refine_with(&report.delta.changed_triangles, refine, Some(&crack_point))?;
+            let refined = self.refine_with(
+                &report.delta.changed_triangles,
+                refine,
+                Some(&crack_point),
+                fixed,
+            )?;
             report.absorb_refinement(self, refined);
         }
         report.time_ms.total = start.elapsed().as_secs_f64() * 1e3;

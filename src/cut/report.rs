@@ -47,7 +47,8 @@ pub struct NewVertex {
     pub source: VertexSource,
 }
 
-/// An existing vertex the cut moved in rest space (node snapping).
+/// An existing vertex the cut moved in rest space (node snapping, or the refinement's
+/// smoothing).
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MovedVertex {
     /// Its id.
@@ -75,8 +76,13 @@ pub struct MeshDelta {
     /// The new vertices, in id order.
     pub new_vertices: Vec<NewVertex>,
     /// Existing vertices whose rest position moved (node snapping), in the order they
-    /// were moved (the order in which to carry them).
+    /// were moved (the order in which to carry them), before any new vertex was made.
     pub moved_vertices: Vec<MovedVertex>,
+    /// Vertices the refinement's smoothing moved in rest space, in the order moved, after
+    /// every new vertex was made: carry them after placing the new vertices (their
+    /// corners may be new vertices).
+    #[serde(default)]
+    pub smoothed_vertices: Vec<MovedVertex>,
 }
 
 /// Wall time of each phase, milliseconds.
@@ -151,6 +157,7 @@ impl CutReport {
                 },
             }));
         delta.new_vertices.sort_by_key(|n| n.id);
+        delta.smoothed_vertices = refined.moved_vertices.clone();
         self.new_triangles = mesh.triangle_count() - delta.triangles_before;
         self.new_vertices = mesh.vertex_count() - delta.vertices_before;
         self.time_ms.refine = refined.time_ms;
@@ -233,6 +240,7 @@ pub(super) fn build(
                     bary: m.bary,
                 })
                 .collect(),
+            smoothed_vertices: Vec::new(),
         },
     }
 }

@@ -66,9 +66,13 @@ pub(super) fn snap(
     events: &Events,
     fraction: f64,
     branch_points: &[Point2<f64>],
+    fixed: &[VertexId],
 ) -> Vec<Snapped> {
     let mut moved: Vec<Snapped> = Vec::new();
-    let guard = Guard { branch_points };
+    let guard = Guard {
+        branch_points,
+        fixed,
+    };
     snap_path_vertices(mesh, paths, fraction, &guard, &mut moved);
     for (j, evs) in events.iter().enumerate() {
         for ev in evs {
@@ -168,6 +172,8 @@ fn snap_path_vertices(
 struct Guard<'a> {
     /// Where the paths cross (the crack's branch points).
     branch_points: &'a [Point2<f64>],
+    /// Vertices the caller keeps in place (sorted).
+    fixed: &'a [VertexId],
 }
 
 impl Guard<'_> {
@@ -210,6 +216,9 @@ fn move_if_harmless(
     guard: &Guard,
     moved: &mut Vec<Snapped>,
 ) {
+    if guard.fixed.binary_search(&v).is_ok() {
+        return;
+    }
     let (before, after) = star_min_angle(mesh, v, target);
     if after < 0.5 * before.min(20.0) || !guard.clears_branch_points(mesh, v, target) {
         return;

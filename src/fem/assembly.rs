@@ -378,10 +378,73 @@ impl Assembly {
         for &t in &changed {
             touched.extend(self.elements[t.index()].vertices);
         }
-        self.recount_mass(mesh, touched);
+        touched.sort_unstable();
+        touched.dedup();
         self.add_stencils_around(mesh, &changed);
+        self.resum_blocks_around(mesh, &touched);
+        self.recount_mass(mesh, touched);
         self.pattern_version += 1;
         Ok(())
+    }
+
+    /// Sum every stiffness block at a touched vertex (sorted) afresh from its users, in
+    /// the order a fresh assembly adds them: elements by triangle id, then bending
+    /// stencils by key. Subtracting old contributions and adding new ones left rounding
+    /// behind, which grew with the number of cuts over a block (1.1e-12 of the largest
+    /// entry after three cuts with smoothing, past the 1e-12 the incremental assembly
+    /// promises); now the touched blocks equal a fresh assembly's to the bit. Every user
+    /// of a block at vertex `a` holds `a`, so it lies in `a`'s star: the stars of the
+    /// touched vertices hold every user of every block re-summed.
+    fn resum_blocks_around(&mut self, mesh: &Mesh, touched: &[u32]) {
+        let is_touched = |v: u32| touched.binary_search(&v).is_ok();
+        let mut users: Vec<TriangleId> = touched
+            .iter()
+            .flat_map(|&v| mesh.triangles_around(VertexId(v)).iter().copied())
+            .collect();
+        users.sort_unstable();
+        users.dedup();
+        let mut slots: Vec<u32> = Vec::with_capacity(6 * users.len());
+        for &t in &users {
+            let e = &self.elements[t.index()];
+            for (k, &(i, j)) in PAIRS.iter().enumerate() {
+                if is_touched(e.vertices[i]) || is_touched(e.vertices[j]) {
+                    slots.push(e.slots[k]);
+                }
+            }
+        }
+        slots.sort_unstable();
+        slots.dedup();
+        let resummed = |slot: u32| slots.binary_search(&slot).is_ok();
+        for &slot in &slots {
+            self.stiffness.set(slot, &Matrix3::zeros());
+        }
+        for &t in &users {
+            let e = &self.elements[t.index()];
+            for (k, &(i, j)) in PAIRS.iter().enumerate() {
+                if resummed(e.slots[k]) {
+                    self.stiffness
+                        .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+                }
+            }
+        }
+        for (&(a, b), (st, stencil_slots)) in &self.bending {
+            if users.binary_search(&TriangleId(a)).is_err()
+                && users.binary_search(&TriangleId(b)).is_err()
+            {
+                continue;
+            }
+            let v = st.vertices;
+            for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
+                if resummed(stencil_slots[m]) {
+                    self.stiffness.add(
+                        stencil_slots[m],
+                        v[i],
+                        v[j],
+                        &(Matrix3::identity() * st.hessian[m]),
+                    );
+                }
+            }
+        }
     }
 
     /// Sum the lumped mass of each listed vertex afresh over its star, in triangle id

@@ -81,6 +81,14 @@ impl SymmetricBlocks {
         }
     }
 
+    /// Overwrite the value in `slot` (as stored: the `i <= j` orientation); nothing for a
+    /// slot this matrix does not have.
+    pub fn set(&mut self, slot: u32, block: &Matrix3<f64>) {
+        if let Some(v) = self.values.get_mut(slot as usize) {
+            *v = *block;
+        }
+    }
+
     /// Subtract what [`SymmetricBlocks::add`] added.
     pub fn subtract(&mut self, slot: u32, i: u32, j: u32, block: &Matrix3<f64>) {
         let Some(v) = self.values.get_mut(slot as usize) else {

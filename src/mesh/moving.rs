@@ -17,6 +17,17 @@ impl Mesh {
     /// boundary vertex moved off its line, a vertex with seam copies, a point outside the
     /// star, or a move that would fold a star triangle.
     pub fn move_vertex_within_star(&mut self, v: VertexId, to: Point2<f64>) -> Result<()> {
+        self.move_vertex_in_star(v, to).map(|_| ())
+    }
+
+    /// [`Mesh::move_vertex_within_star`], returning the corners of the star triangle that
+    /// held `to` and its barycentric coordinates there (before the move): what a
+    /// simulation carries the move through its deformation by.
+    pub(crate) fn move_vertex_in_star(
+        &mut self,
+        v: VertexId,
+        to: Point2<f64>,
+    ) -> Result<([VertexId; 3], [f64; 3])> {
         self.check_vertex(v)?;
         let item = || format!("vertex {v}");
         if !(to.x.is_finite() && to.y.is_finite()) {
@@ -100,7 +111,7 @@ impl Mesh {
             }
         }
         self.restore_vertex(v, position, uv);
-        Ok(())
+        Ok((corners, b))
     }
 
     /// Whether boundary vertex `v`, whose boundary neighbours are `outline`, may move to

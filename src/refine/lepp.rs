@@ -61,7 +61,6 @@ pub(super) fn refine(
         r.flip_seeds(seeds);
     }
     r.run();
-    r.count_leftovers(seeds);
     let mut out = r.outcome;
     out.changed.sort_unstable();
     out.changed.dedup();
@@ -300,23 +299,29 @@ impl Refiner<'_> {
             })
             .collect()
     }
+}
 
-    fn count_leftovers(&mut self, seeds: &[TriangleId]) {
-        let mut region: Vec<TriangleId> =
-            self.outcome.changed.iter().chain(seeds).copied().collect();
-        region.sort_unstable();
-        region.dedup();
-        for t in region {
-            if t.index() >= self.mesh.triangle_count()
-                || self.mesh.aspect_ratio_of(t) <= self.options.max_aspect_ratio
-            {
-                continue;
-            }
-            if self.mesh.area_ratio_of(t) <= self.options.min_area_ratio {
-                self.outcome.limits.below_area_floor += 1;
-            } else {
-                self.outcome.limits.blocked_by_crack += 1;
-            }
+/// Sort the ill-shaped triangles left among `seeds` and `changed` by why they are left:
+/// below the area floor, or (refinement having run to its end) blocked by a crack.
+pub(super) fn count_leftovers(
+    mesh: &Mesh,
+    options: &RefineOptions,
+    seeds: &[TriangleId],
+    changed: &[TriangleId],
+    limits: &mut RefineLimits,
+) {
+    let mut region: Vec<TriangleId> = changed.iter().chain(seeds).copied().collect();
+    region.sort_unstable();
+    region.dedup();
+    for t in region {
+        if t.index() >= mesh.triangle_count() || mesh.aspect_ratio_of(t) <= options.max_aspect_ratio
+        {
+            continue;
+        }
+        if mesh.area_ratio_of(t) <= options.min_area_ratio {
+            limits.below_area_floor += 1;
+        } else {
+            limits.blocked_by_crack += 1;
         }
     }
 }

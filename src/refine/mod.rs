@@ -9,6 +9,7 @@
 //! returned so the caller can extend its [`crate::MeshDelta`].
 
 mod lepp;
+mod smooth;
 
 use std::time::Instant;
 
@@ -41,6 +42,10 @@ pub struct RefineOptions {
     /// Hard bound on the work: at most this many bisections per triangle handed in
     /// (at least 64 in all). Reaching it is reported, never silent.
     pub max_splits_per_triangle: usize,
+    /// Sweeps of smoothing after the bisections (beyond the thesis): each free vertex of
+    /// the refined region moves to its neighbours' centroid when that lowers its star's
+    /// worst aspect ratio. Crack, outline and fixed vertices stay; 0 turns it off.
+    pub smoothing_sweeps: usize,
 }
 
 impl Default for RefineOptions {
@@ -51,6 +56,7 @@ impl Default for RefineOptions {
             delaunay_flips: true,
             split_crack_edges: false,
             max_splits_per_triangle: 16,
+            smoothing_sweeps: 3,
         }
     }
 }
@@ -107,13 +113,18 @@ pub struct RefineReport {
     pub limits: RefineLimits,
     /// Wall time, milliseconds.
     pub time_ms: f64,
-    /// Triangle slots refinement rewrote (split or flipped), in id order; slots at or
-    /// above the triangle count before refinement are new.
+    /// Triangle slots refinement rewrote (split or flipped) or whose rest shape smoothing
+    /// changed, in id order; slots at or above the triangle count before refinement are
+    /// new.
     pub changed_triangles: Vec<TriangleId>,
     /// Vertices refinement created, in id order: each the midpoint of an edge (of a crack
     /// edge: the path point between its ends), or a copy
     /// of such a midpoint on the other side of a crack.
     pub new_vertices: Vec<RefinedVertex>,
+    /// Vertices smoothing moved in rest space, in the order moved (after every new
+    /// vertex was made: their corners may be new vertices). Their stars are in
+    /// `changed_triangles`.
+    pub moved_vertices: Vec<crate::cut::MovedVertex>,
 }
 
 /// A vertex made by bisection.
@@ -142,17 +153,19 @@ impl Mesh {
         triangles: &[TriangleId],
         options: &RefineOptions,
     ) -> Result<RefineReport> {
-        self.refine_with(triangles, options, None)
+        self.refine_with(triangles, options, None, &[])
     }
 
     /// As [`Mesh::refine`]; `crack_point` says where on its path a crack edge between two
     /// material points is to be split (the cut knows its paths), so crack edges are split
-    /// on the path instead of being left whole.
+    /// on the path instead of being left whole. Smoothing never moves the vertices in
+    /// `fixed` (sorted).
     pub(crate) fn refine_with(
         &mut self,
         triangles: &[TriangleId],
         options: &RefineOptions,
         crack_point: Option<lepp::CrackPoint>,
+        fixed: &[VertexId],
     ) -> Result<RefineReport> {
         options.validate()?;
         if let Some(t) = triangles
@@ -168,11 +181,24 @@ impl Mesh {
         let start = Instant::now();
         let before = self.quality_of(triangles);
         let triangles_before = self.triangle_count();
-        let outcome = lepp::refine(self, triangles, options, crack_point);
+        let mut outcome = lepp::refine(self, triangles, options, crack_point);
         let mut region: Vec<TriangleId> = triangles.to_vec();
         region.extend((triangles_before..self.triangle_count()).map(TriangleId::from_index));
         region.sort_unstable();
         region.dedup();
+        let smoothed = smooth::smooth(self, &region, options, fixed);
+        outcome.changed.extend_from_slice(&smoothed.changed);
+        outcome.changed.sort_unstable();
+        outcome.changed.dedup();
+        // Counted after smoothing, which may lift a triangle out of the list (it never
+        // adds one above the floor: see smooth.rs).
+        lepp::count_leftovers(
+            self,
+            options,
+            triangles,
+            &outcome.changed,
+            &mut outcome.limits,
+        );
         let after = self.quality_of(&region);
         Ok(RefineReport {
             splits: outcome.splits,
@@ -183,6 +209,7 @@ impl Mesh {
             time_ms: start.elapsed().as_secs_f64() * 1e3,
             changed_triangles: outcome.changed,
             new_vertices: outcome.new_vertices,
+            moved_vertices: smoothed.moved,
         })
     }
 }

@@ -217,6 +217,9 @@ pub struct RefineSpec {
     pub max_aspect_ratio: f64,
     /// Area-ratio floor below which a triangle is left alone (default 0.03).
     pub min_area_ratio: f64,
+    /// Sweeps of smoothing after the bisections (default 3; 0 turns it off; an
+    /// extension of the contract).
+    pub smoothing_sweeps: usize,
 }
 
 impl RefineSpec {
@@ -225,6 +228,7 @@ impl RefineSpec {
         self.enabled.then(|| crate::refine::RefineOptions {
             max_aspect_ratio: self.max_aspect_ratio,
             min_area_ratio: self.min_area_ratio,
+            smoothing_sweeps: self.smoothing_sweeps,
             ..crate::refine::RefineOptions::default()
         })
     }
@@ -236,6 +240,7 @@ impl Default for RefineSpec {
             enabled: true,
             max_aspect_ratio: 3.0,
             min_area_ratio: 0.03,
+            smoothing_sweeps: crate::refine::RefineOptions::default().smoothing_sweeps,
         }
     }
 }

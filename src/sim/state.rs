@@ -9,7 +9,7 @@ use nalgebra::{Point3, Vector3};
 use super::{SimEvent, Simulation};
 use crate::Result;
 use crate::curve::CutPath;
-use crate::cut::{CutReport, MeshDelta, VertexSource};
+use crate::cut::{CutReport, MeshDelta, MovedVertex, VertexSource};
 use crate::mesh::VertexId;
 
 impl Simulation {
@@ -22,7 +22,15 @@ impl Simulation {
     /// Cut along several paths at once (see [`crate::Mesh::cut_all`]).
     pub fn cut_all(&mut self, paths: &[CutPath]) -> Result<CutReport> {
         let pieces_before = self.mesh.piece_count();
-        let mut report = self.mesh.cut_all(paths, &self.config.cut)?;
+        // Pinned vertices stay where the user put them: snapping and smoothing may not
+        // move them in rest space (that would carry them through the deformation).
+        let pinned: Vec<VertexId> = (0..self.pinned.len())
+            .filter(|&v| self.pinned[v])
+            .map(|v| VertexId(v as u32))
+            .collect();
+        let mut report = self
+            .mesh
+            .cut_all_keeping(paths, &self.config.cut, &pinned)?;
         if !report.changed {
             return Ok(report);
         }
@@ -52,24 +60,8 @@ impl Simulation {
     fn take_in_new_vertices(&mut self, delta: &MeshDelta) {
         let n = self.mesh.vertex_count();
         let old = self.positions.len();
-        // Snapped vertices moved in rest space: carry each move through the deformation
-        // by its barycentric coordinates over the triangle it moved within, in the order
-        // the moves were made (a later move's corners may include an earlier one). The
-        // velocity is interpolated the same way, as for a new vertex inside a triangle.
-        for m in &delta.moved_vertices {
-            if m.id.index() >= old || m.corners.iter().any(|c| c.index() >= old) {
-                continue;
-            }
-            let (mut x, mut v) = (Vector3::zeros(), Vector3::zeros());
-            for (c, w) in m.corners.iter().zip(m.bary) {
-                x += self.positions[c.index()].coords * w;
-                v += self.velocities[c.index()] * w;
-            }
-            if x.iter().chain(v.iter()).all(|c| c.is_finite()) {
-                self.positions[m.id.index()] = Point3::from(x);
-                self.velocities[m.id.index()] = v;
-            }
-        }
+        // Snapped vertices moved in rest space before the cut made any vertex.
+        self.carry_moves(&delta.moved_vertices);
         for k in old..n {
             // The delta lists the new vertices in id order, one per id.
             let source = delta
@@ -122,7 +114,31 @@ impl Simulation {
             self.pinned.push(pinned);
             self.external.push(Vector3::zeros());
         }
+        // Smoothed vertices moved after every new vertex was made.
+        self.carry_moves(&delta.smoothed_vertices);
         self.pins_version += 1;
+    }
+
+    /// Carry rest-space moves through the deformation: each moved vertex takes the
+    /// position and velocity interpolated by its barycentric coordinates over the
+    /// triangle it moved within, in the order the moves were made (a later move's corners
+    /// may include an earlier one), as a new vertex inside a triangle does.
+    fn carry_moves(&mut self, moves: &[MovedVertex]) {
+        let n = self.positions.len();
+        for m in moves {
+            if m.id.index() >= n || m.corners.iter().any(|c| c.index() >= n) {
+                continue;
+            }
+            let (mut x, mut v) = (Vector3::zeros(), Vector3::zeros());
+            for (c, w) in m.corners.iter().zip(m.bary) {
+                x += self.positions[c.index()].coords * w;
+                v += self.velocities[c.index()] * w;
+            }
+            if x.iter().chain(v.iter()).all(|c| c.is_finite()) {
+                self.positions[m.id.index()] = Point3::from(x);
+                self.velocities[m.id.index()] = v;
+            }
+        }
     }
 }
 
