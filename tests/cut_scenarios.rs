@@ -316,6 +316,11 @@ fn a_polyline_corner_a_hair_from_a_crossing_makes_no_sliver() {
 fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
     let exceptions: &[(&str, &str, &str)] = &[
         (
+            "corner out, cut again",
+            "max",
+            "the third cut crosses a grid line a ninth of an edge before it meets the first crack: two fixed crack points a hair apart, and a triangle between them below the 3% area floor, which refinement leaves alone (the thesis's rule)",
+        ),
+        (
             "flower polyline",
             "max",
             "a crossing a tenth of an edge from one of the polyline's corners (every 6 degrees) leaves a crack edge that short, and the triangles on it below the 3% area floor, which refinement leaves alone (the thesis's rule)",

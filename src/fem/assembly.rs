@@ -396,46 +396,54 @@ impl Assembly {
     /// of a block at vertex `a` holds `a`, so it lies in `a`'s star: the stars of the
     /// touched vertices hold every user of every block re-summed.
     fn resum_blocks_around(&mut self, mesh: &Mesh, touched: &[u32]) {
-        let is_touched = |v: u32| touched.binary_search(&v).is_ok();
+        // Flags, not searches: a cut touches a few hundred vertices, whose stars hold
+        // about a thousand elements and several thousand blocks.
+        let mut is_touched = vec![false; self.mass.len()];
+        for &v in touched {
+            is_touched[v as usize] = true;
+        }
         let mut users: Vec<TriangleId> = touched
             .iter()
             .flat_map(|&v| mesh.triangles_around(VertexId(v)).iter().copied())
             .collect();
         users.sort_unstable();
         users.dedup();
-        let mut slots: Vec<u32> = Vec::with_capacity(6 * users.len());
+        let mut resummed = vec![false; self.stiffness.slot_count()];
         for &t in &users {
             let e = &self.elements[t.index()];
             for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                if is_touched(e.vertices[i]) || is_touched(e.vertices[j]) {
-                    slots.push(e.slots[k]);
+                let slot = e.slots[k] as usize;
+                if (is_touched[e.vertices[i] as usize] || is_touched[e.vertices[j] as usize])
+                    && !resummed[slot]
+                {
+                    resummed[slot] = true;
+                    self.stiffness.set(e.slots[k], &Matrix3::zeros());
                 }
             }
         }
-        slots.sort_unstable();
-        slots.dedup();
-        let resummed = |slot: u32| slots.binary_search(&slot).is_ok();
-        for &slot in &slots {
-            self.stiffness.set(slot, &Matrix3::zeros());
-        }
         for &t in &users {
             let e = &self.elements[t.index()];
             for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                if resummed(e.slots[k]) {
+                if resummed[e.slots[k] as usize] {
                     self.stiffness
                         .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
                 }
             }
         }
+        if self.bending.is_empty() {
+            return;
+        }
+        let mut is_user = vec![false; self.elements.len()];
+        for &t in &users {
+            is_user[t.index()] = true;
+        }
         for (&(a, b), (st, stencil_slots)) in &self.bending {
-            if users.binary_search(&TriangleId(a)).is_err()
-                && users.binary_search(&TriangleId(b)).is_err()
-            {
+            if !is_user[a as usize] && !is_user[b as usize] {
                 continue;
             }
             let v = st.vertices;
             for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
-                if resummed(stencil_slots[m]) {
+                if resummed[stencil_slots[m] as usize] {
                     self.stiffness.add(
                         stencil_slots[m],
                         v[i],

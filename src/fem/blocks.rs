@@ -149,6 +149,11 @@ impl SymmetricBlocks {
         Some(if i <= j { v } else { v.transpose() })
     }
 
+    /// Slots handed out so far, live or free: every slot id is below this.
+    pub(crate) fn slot_count(&self) -> usize {
+        self.keys.len()
+    }
+
     /// Live blocks in the pattern.
     pub fn len(&self) -> usize {
         self.index.len()

@@ -47,10 +47,17 @@ impl Mesh {
         for &t in &star {
             for &e in &self.triangles[t.index()].edges {
                 let edge = &self.edges[e.index()];
-                if edge.vertices.contains(&v) && edge.triangles().1.is_none() {
-                    if edge.crack {
-                        return Err(Error::edit(item(), "lies on a crack"));
-                    }
+                if !edge.vertices.contains(&v) {
+                    continue;
+                }
+                // Any crack edge, opened or not: a slit between two tips cannot open (no
+                // vertex of it may be duplicated) and keeps both triangles, yet its ends
+                // lie on its path (smoothing moved one off it, found by a test of 144
+                // tiny slits).
+                if edge.crack {
+                    return Err(Error::edit(item(), "lies on a crack"));
+                }
+                if edge.triangles().1.is_none() {
                     outline.extend(edge.vertices.iter().filter(|&&w| w != v));
                 }
             }

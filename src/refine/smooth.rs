@@ -24,6 +24,12 @@ use crate::mesh::{Mesh, TriangleId, VertexId};
 /// nothing.
 const MIN_GAIN: f64 = 1e-6;
 
+/// A star whose worst aspect ratio is at most this is left alone: the grid's own
+/// triangles are 1.41, and moving a vertex whose star is already this good buys nothing
+/// the refinement's aims measure (p95 2.5, max 3) while costing a move, a changed star
+/// and its incremental update.
+const LEAVE_AT_OR_BELOW: f64 = 2.0;
+
 /// What smoothing did.
 pub(super) struct Smoothed {
     /// The moves, in the order made.
@@ -56,12 +62,26 @@ pub(super) fn smooth(
         .collect();
     candidates.sort_unstable();
     candidates.dedup();
-    candidates.retain(|&v| !mesh.is_on_outline(v) && flat_star(mesh, v));
     let mut link: Vec<VertexId> = Vec::new();
     let (mut now_shapes, mut moved_shapes) = (Vec::new(), Vec::new());
+    let worst = |shapes: &[Shape]| shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max);
+    // A sweep after the first looks again only at the candidates a move of the last
+    // sweep touched (the moved vertices and their neighbours): the others' stars are
+    // as they were, and were left for a reason that still holds.
+    let mut looking = candidates.clone();
+    let mut touched: Vec<VertexId> = Vec::new();
     for _ in 0..sweeps {
-        let mut moved_any = false;
-        for &v in &candidates {
+        touched.clear();
+        for &v in &looking {
+            // Most stars are good: the cheap test first, the outline and flatness tests
+            // (which read the star's edges and corners) only for the rest.
+            if !(worst_squared_ratio(mesh, v) > LEAVE_AT_OR_BELOW * LEAVE_AT_OR_BELOW)
+                || mesh.is_on_outline(v)
+                || !flat_star(mesh, v)
+            {
+                continue;
+            }
+            star_shapes(mesh, v, mesh.pos(v).xy(), &mut now_shapes);
             link.clear();
             link.extend(
                 mesh.triangles_around(v)
@@ -78,10 +98,7 @@ pub(super) fn smooth(
                 .iter()
                 .fold(Vector2::zeros(), |s, &w| s + mesh.pos(w).xy().coords);
             let target = Point2::from(sum / link.len() as f64);
-            star_shapes(mesh, v, mesh.pos(v).xy(), &mut now_shapes);
             star_shapes(mesh, v, target, &mut moved_shapes);
-            let worst =
-                |shapes: &[Shape]| shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max);
             let ill = |s: &Shape| {
                 s.aspect_ratio > options.max_aspect_ratio && s.area_ratio > options.min_area_ratio
             };
@@ -95,7 +112,7 @@ pub(super) fn smooth(
             let smallest = |shapes: &[Shape]| {
                 shapes
                     .iter()
-                    .map(|s| s.min_angle)
+                    .map(|s| s.min_angle_sine)
                     .fold(f64::INFINITY, f64::min)
             };
             if newly_ill
@@ -112,12 +129,21 @@ pub(super) fn smooth(
                     bary,
                 });
                 done.changed.extend_from_slice(mesh.triangles_around(v));
-                moved_any = true;
+                touched.push(v);
+                touched.extend_from_slice(&link);
             }
         }
-        if !moved_any {
+        if touched.is_empty() {
             break;
         }
+        touched.sort_unstable();
+        touched.dedup();
+        looking.clear();
+        looking.extend(
+            touched
+                .iter()
+                .filter(|v| candidates.binary_search(v).is_ok()),
+        );
     }
     done.changed.sort_unstable();
     done.changed.dedup();
@@ -133,14 +159,34 @@ fn flat_star(mesh: &Mesh, v: VertexId) -> bool {
         .all(|&t| mesh.tri(t).vertices.iter().all(|&w| mesh.pos(w).z == z))
 }
 
+/// The square of the largest aspect ratio in `v`'s star as it is (no square roots).
+fn worst_squared_ratio(mesh: &Mesh, v: VertexId) -> f64 {
+    mesh.triangles_around(v)
+        .iter()
+        .map(|&t| {
+            let c = mesh.tri(t).vertices.map(|w| mesh.pos(w).xy());
+            let l = [
+                (c[1] - c[0]).norm_squared(),
+                (c[2] - c[1]).norm_squared(),
+                (c[0] - c[2]).norm_squared(),
+            ];
+            l[0].max(l[1]).max(l[2]) / l[0].min(l[1]).min(l[2])
+        })
+        .fold(
+            0.0,
+            |worst, r| if r > worst || r.is_nan() { r } else { worst },
+        )
+}
+
 /// A star triangle's shape with the star's vertex placed somewhere.
 struct Shape {
     /// Longest over shortest edge (3.10); infinite for a degenerate triangle.
     aspect_ratio: f64,
     /// Area over the original element's.
     area_ratio: f64,
-    /// Smallest interior angle, radians.
-    min_angle: f64,
+    /// Sine of the smallest interior angle (at most 60 degrees, where the sine rises
+    /// with the angle: it orders angles without an arctangent).
+    min_angle_sine: f64,
 }
 
 /// The shapes of `v`'s star triangles, in star order, with `v` at `at` (the star is flat:
@@ -167,7 +213,7 @@ fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, out: &mut Vec<Shape>) 
             .min_by(|&a, &b| lengths[(a + 1) % 3].total_cmp(&lengths[(b + 1) % 3]))
             .unwrap_or(0);
         let (u, w) = (c[(k + 1) % 3] - c[k], c[(k + 2) % 3] - c[k]);
-        let min_angle = twice_area.atan2(u.dot(&w));
+        let min_angle_sine = twice_area / (u.norm() * w.norm());
         Shape {
             aspect_ratio: if shortest > 0.0 {
                 longest / shortest
@@ -175,7 +221,11 @@ fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, out: &mut Vec<Shape>) 
                 f64::INFINITY
             },
             area_ratio: area / mesh.origin_area_of(row.origin),
-            min_angle,
+            min_angle_sine: if min_angle_sine.is_finite() {
+                min_angle_sine
+            } else {
+                0.0
+            },
         }
     }));
 }
