@@ -6,8 +6,8 @@
 
 use incise::solve::{
     LinearSolver, NormalisationKind, NormalisationSettings, SolverKind, SolverSettings,
-    SymmetricCsc, covariance, estimate_condition, from_dense, ldlt, newton_schulz_sqrt,
-    normalise, to_dense,
+    SymmetricCsc, covariance, estimate_condition, from_dense, ldlt, newton_schulz_sqrt, normalise,
+    to_dense,
 };
 
 #[path = "reader.rs"]
@@ -184,7 +184,12 @@ pub fn run(data: &[u8]) {
                 let x = vec![1.0; len];
                 let mut y = vec![0.0; len];
                 a.multiply(&x, &mut y);
-                let _ = (a.diagonal(), a.to_dense(), a.to_matrix_market(), a.validate());
+                let _ = (
+                    a.diagonal(),
+                    a.to_dense(),
+                    a.to_matrix_market(),
+                    a.validate(),
+                );
             }),
         };
         if ok.is_none() {
