@@ -736,3 +736,39 @@ fn a_cut_beside_pinned_vertices_moves_none_of_them() {
     sim.step(1.0 / 60.0).unwrap();
     assert!(finite(&sim));
 }
+
+/// A pin on the outline between two pinned outline neighbours (a sheet hung from a rod)
+/// may slide along the outline when a cut crosses the rod beside it: it stays on the
+/// pinned line, and no sliver is left beside it.
+#[test]
+fn a_cut_through_a_pinned_rod_slides_its_pins_along_it() {
+    let n = 20;
+    let h = 1.0 / (n - 1) as f64;
+    let mut sim = hanging(n, Material::default());
+    for _ in 0..5 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    // Down through the top edge a tenth of an edge beside vertex (7, 19).
+    let x = 7.1 * h;
+    let path = CutPath::polyline(&[p(x, 1.1), p(x, 0.6)]).unwrap();
+    let report = sim.cut(&path).unwrap();
+    let top = (n * (n - 1)) as u32;
+    assert!(
+        report
+            .delta
+            .moved_vertices
+            .iter()
+            .any(|m| m.id == VertexId(top + 7)),
+        "the pin beside the crossing slides onto it"
+    );
+    for v in (0..sim.mesh().vertex_count() as u32).map(VertexId) {
+        if sim.is_pinned(v) {
+            let q = sim.positions()[v.index()];
+            assert!((q.y - 1.0).abs() <= 1e-12 && q.z.abs() <= 1e-12, "{v} at {q:?}");
+        }
+    }
+    let worst = sim.mesh().quality().aspect_ratio.max;
+    assert!(worst < 3.0, "aspect ratio {worst}");
+    sim.step(1.0 / 60.0).unwrap();
+    assert!(finite(&sim));
+}

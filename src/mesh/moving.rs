@@ -155,6 +155,24 @@ impl Mesh {
         })
     }
 
+    /// The other ends of the outline edges (one triangle, not a crack) at `v`: none for
+    /// an interior vertex, two for a vertex on a simple stretch of the outline.
+    pub(crate) fn outline_neighbours(&self, v: VertexId) -> Vec<VertexId> {
+        let mut out: Vec<VertexId> = self.stars[v.index()]
+            .iter()
+            .flat_map(|&t| self.triangles[t.index()].edges)
+            .map(|e| &self.edges[e.index()])
+            .filter(|edge| {
+                edge.vertices.contains(&v) && edge.triangles().1.is_none() && !edge.crack
+            })
+            .flat_map(|edge| edge.vertices)
+            .filter(|&w| w != v)
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// Set a vertex's rest position and texture coordinate, keeping the broad phase in
     /// step (also how a snap of a cut that then failed is undone).
     pub(crate) fn restore_vertex(

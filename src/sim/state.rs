@@ -23,14 +23,22 @@ impl Simulation {
     pub fn cut_all(&mut self, paths: &[CutPath]) -> Result<CutReport> {
         let pieces_before = self.mesh.piece_count();
         // Pinned vertices stay where the user put them: snapping and smoothing may not
-        // move them in rest space (that would carry them through the deformation).
-        let pinned: Vec<VertexId> = (0..self.pinned.len())
+        // move them in rest space (that would carry them through the deformation). One
+        // exception: a pin on the outline between two pinned outline neighbours (a sheet
+        // hung from a rod) may slide along the outline, as snapping slides outline
+        // vertices: carried through the deformation it lands between its two pinned
+        // neighbours, on the pinned line. Keeping it fixed would leave a sliver beside it
+        // (a screen cut through the pinned top edge of a folded sheet: aspect ratio 12.7
+        // against 1.7).
+        let fixed: Vec<VertexId> = (0..self.pinned.len())
             .filter(|&v| self.pinned[v])
             .map(|v| VertexId(v as u32))
+            .filter(|&v| {
+                let rod = self.mesh.outline_neighbours(v);
+                !(rod.len() == 2 && rod.iter().all(|w| self.pinned[w.index()]))
+            })
             .collect();
-        let mut report = self
-            .mesh
-            .cut_all_keeping(paths, &self.config.cut, &pinned)?;
+        let mut report = self.mesh.cut_all_keeping(paths, &self.config.cut, &fixed)?;
         if !report.changed {
             return Ok(report);
         }
