@@ -764,7 +764,10 @@ fn a_cut_through_a_pinned_rod_slides_its_pins_along_it() {
     for v in (0..sim.mesh().vertex_count() as u32).map(VertexId) {
         if sim.is_pinned(v) {
             let q = sim.positions()[v.index()];
-            assert!((q.y - 1.0).abs() <= 1e-12 && q.z.abs() <= 1e-12, "{v} at {q:?}");
+            assert!(
+                (q.y - 1.0).abs() <= 1e-12 && q.z.abs() <= 1e-12,
+                "{v} at {q:?}"
+            );
         }
     }
     let worst = sim.mesh().quality().aspect_ratio.max;

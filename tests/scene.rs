@@ -110,6 +110,12 @@ fn bad_fields_are_named() {
         "refine.min_area_ratio"
     );
     assert_eq!(
+        field_of(&format!(
+            r#"{{{GRID}, "refine": {{"smoothing_sweeps": 1000}}}}"#
+        )),
+        "refine.smoothing_sweeps"
+    );
+    assert_eq!(
         field_of(&format!(r#"{{{GRID}, "dump": {{"stiffnes": true}}}}"#)),
         "dump.stiffnes"
     );

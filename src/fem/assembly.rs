@@ -128,11 +128,9 @@ impl Assembly {
             mass,
         };
         let evaluated = e.rest.evaluate(&current, rotation);
+        // Its blocks are summed into the matrix by whoever made it: a refresh (a fresh
+        // assembly) or the re-sum of the touched blocks (a cut's update).
         e.added = evaluated.blocks;
-        for (k, &(i, j)) in PAIRS.iter().enumerate() {
-            self.stiffness
-                .add(slots[k], vertices[i], vertices[j], &e.added[k]);
-        }
         e
     }
 
@@ -195,14 +193,12 @@ impl Assembly {
         }
     }
 
+    /// Give up an element's blocks. Its contributions are not subtracted: every block of
+    /// it lies at vertices the update touches, which are summed afresh afterwards
+    /// (`resum_blocks_around`), as are their masses (`recount_mass`).
     fn remove_element(&mut self, e: &ElementSlot) {
-        for (k, &(i, j)) in PAIRS.iter().enumerate() {
-            self.stiffness
-                .subtract(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
-            self.stiffness.release(e.slots[k]);
-        }
-        for v in e.vertices {
-            self.mass[v as usize] -= e.mass;
+        for &slot in &e.slots {
+            self.stiffness.release(slot);
         }
     }
 

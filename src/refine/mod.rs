@@ -44,7 +44,8 @@ pub struct RefineOptions {
     pub max_splits_per_triangle: usize,
     /// Sweeps of smoothing after the bisections (beyond the thesis): each free vertex of
     /// the refined region moves to its neighbours' centroid when that lowers its star's
-    /// worst aspect ratio. Crack, outline and fixed vertices stay; 0 turns it off.
+    /// worst aspect ratio. Crack, outline and fixed vertices stay; 0 turns it off; at most
+    /// [`MAX_SMOOTHING_SWEEPS`].
     pub smoothing_sweeps: usize,
 }
 
@@ -61,6 +62,11 @@ impl Default for RefineOptions {
     }
 }
 
+/// Most smoothing sweeps allowed: each sweep only looks where the last one moved, and in
+/// the scenarios a third sweep rarely moves anything, so this is a bound on the work,
+/// not a setting anyone needs.
+pub const MAX_SMOOTHING_SWEEPS: usize = 64;
+
 impl RefineOptions {
     pub(crate) fn validate(&self) -> Result<()> {
         if !(self.max_aspect_ratio.is_finite() && self.max_aspect_ratio >= 1.0) {
@@ -69,6 +75,15 @@ impl RefineOptions {
                 format!(
                     "must be finite and at least 1, got {}",
                     self.max_aspect_ratio
+                ),
+            ));
+        }
+        if self.smoothing_sweeps > MAX_SMOOTHING_SWEEPS {
+            return Err(Error::field(
+                "smoothing_sweeps",
+                format!(
+                    "must be at most {MAX_SMOOTHING_SWEEPS}, got {}",
+                    self.smoothing_sweeps
                 ),
             ));
         }

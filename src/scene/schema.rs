@@ -327,6 +327,7 @@ impl Scene {
                 format!("must lie in [0, 1), got {}", r.min_area_ratio),
             ));
         }
-        Ok(())
+        // The rest of the check is the cutter's own (its message names the field).
+        r.options().map_or(Ok(()), |o| o.validate())
     }
 }
