@@ -82,6 +82,16 @@ pub(super) fn smooth(
                 continue;
             }
             star_shapes(mesh, v, mesh.pos(v).xy(), &mut now_shapes);
+            // A star with a triangle at or below the area floor is left, as refinement
+            // leaves such triangles: smoothing among them reshaped the micro-geometry a
+            // fuzzed cut had left at the sheet's corner (triangles 1e-4 of an element),
+            // and a later cut there left a hanging node.
+            if now_shapes
+                .iter()
+                .any(|s| !(s.area_ratio > options.min_area_ratio))
+            {
+                continue;
+            }
             link.clear();
             link.extend(
                 mesh.triangles_around(v)
