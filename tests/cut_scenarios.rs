@@ -331,11 +331,6 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
             "the loop's crossing lies 6% of an edge from a grid diagonal both branches cross: three crack vertices on one thin triangle whose longest edge is a crack chord that cannot be split on the path without folding a child (11.4; 30.3 before snaps were kept clear of branch points)",
         ),
         (
-            "flower polyline",
-            "new",
-            "every polyline corner is a crack vertex: about 1.2 corners per crossed triangle",
-        ),
-        (
             "circle inside one triangle",
             "new",
             "a disc cut from one triangle needs a polygon of crack vertices and the ring around it: tens of triangles for the one crossed",
@@ -503,4 +498,89 @@ fn kirigami_slits_ending_a_hair_from_edges_leave_no_cap() {
     let q = mesh.quality();
     assert!(q.min_angle_deg.min > 10.0, "{q:?}");
     assert!(q.aspect_ratio.max < 5.0, "{q:?}");
+}
+
+/// Crack vertices of the mesh (ends of crack edges), each once.
+fn crack_vertices(mesh: &Mesh) -> Vec<Point2<f64>> {
+    let mut points: Vec<Point2<f64>> = mesh
+        .edges()
+        .iter()
+        .filter(|e| e.kind() == incise::EdgeKind::Crack)
+        .flat_map(|e| e.vertices)
+        .map(|v| mesh.position(v).unwrap().xy())
+        .collect();
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup();
+    points
+}
+
+#[test]
+fn a_densely_sampled_polyline_is_followed_like_the_curve_it_samples() {
+    // A freehand stroke is a polyline of many slight corners. Corners the crack does not
+    // need (the chord past one stays within the chordal tolerance) are not crack
+    // vertices: the stroke cuts about as the circle it samples does, not with a crack
+    // vertex and a short crack edge at each sample for refinement to grade down to (the
+    // code before made 92 and 184 new triangles for the circle's 20, with 60 and 120
+    // samples about a third and a sixth of an edge apart).
+    let tol = 0.003;
+    let options = CutOptions {
+        chordal_tolerance: Some(tol),
+        ..CutOptions::default()
+    };
+    let (centre, radius) = (p(0.5, 0.5), 0.3);
+    let circle = CutPath::circle(centre, radius).unwrap();
+    let mut by_circle = sheet();
+    let circle_report = by_circle.cut(&circle, &options).unwrap();
+    let circle_vertices = crack_vertices(&by_circle).len();
+    for count in [60usize, 120] {
+        let samples: Vec<Point2<f64>> = (0..=count)
+            .map(|i| {
+                let a = std::f64::consts::TAU * (i % count) as f64 / count as f64;
+                p(centre.x + radius * a.cos(), centre.y + radius * a.sin())
+            })
+            .collect();
+        let stroke = CutPath::polyline(&samples).unwrap();
+        let mut mesh = sheet();
+        let before = mesh.rest_area();
+        let report = mesh.cut(&stroke, &options).unwrap();
+        assert_cut_invariants(&mesh, before, &[&stroke]);
+        assert_eq!(report.pieces, 2);
+        assert!(
+            report.max_deviation <= tol,
+            "deviation {}",
+            report.max_deviation
+        );
+        let vertices = crack_vertices(&mesh).len();
+        assert!(
+            (vertices as f64) <= 1.25 * circle_vertices as f64,
+            "{count} samples: {vertices} crack vertices, the circle {circle_vertices}"
+        );
+        assert!(
+            report.new_triangles <= 2 * circle_report.new_triangles,
+            "{count} samples: {} new triangles, the circle {}",
+            report.new_triangles,
+            circle_report.new_triangles
+        );
+        let worst = mesh
+            .quality_of(&report.delta.changed_triangles)
+            .aspect_ratio
+            .max;
+        assert!(worst <= 3.0, "{count} samples: aspect ratio {worst}");
+    }
+}
+
+#[test]
+fn a_sharp_polyline_corner_stays_a_crack_vertex() {
+    // A corner the chord past it would miss by more than the tolerance is where the
+    // crack turns, exactly: a vertex of the mesh lies on it.
+    let corner = p(0.512, 0.537);
+    let path = CutPath::polyline(&[p(0.2, 0.2), corner, p(0.8, 0.25)]).unwrap();
+    let mut mesh = sheet();
+    let before = mesh.rest_area();
+    mesh.cut(&path, &CutOptions::default()).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    let at_corner = crack_vertices(&mesh)
+        .iter()
+        .any(|q| (q - corner).norm() <= 1e-12);
+    assert!(at_corner, "no crack vertex at the corner");
 }

@@ -602,12 +602,21 @@ const SLIVER_FRACTION: f64 = 0.25;
 /// (the flower scenario's worst aspect ratio falls from 35 to 4.7; docs/method.md).
 const PRUNE_DEVIATION: f64 = 0.5;
 
+/// A polyline corner may be dropped wherever it lies when the chord past it stays within
+/// this fraction of the chordal tolerance: the margin a subdivided chord is held to, so a
+/// densely sampled polyline (a freehand stroke, the flower) is followed as closely as a
+/// curve, not with a crack vertex at every sample. The flower's 60 corners made 7.45 new
+/// triangles per crossed one after refinement (each corner a short crack edge to grade
+/// down to), 4.08 without the corners it did not need (docs/method.md).
+const JOINT_DEVIATION: f64 = 0.9;
+
 /// Drop the interior path points of one triangle's chain (polyline corners, subdivision
 /// and curvature points; never a crossing of paths or a point on the triangle's
 /// boundary) that lie so close to a neighbour in the chain or to an edge that they would
-/// make slivers, where the chain without them still follows the path within the
-/// chordal tolerance. The crack stays on the path at every vertex it keeps; only its
-/// chords change, within the same tolerance as every curved cut's.
+/// make slivers, and polyline corners the chain does not need, where the chain without
+/// them still follows the path within the chordal tolerance. The crack stays on the path
+/// at every vertex it keeps; only its chords change, within the same tolerance as every
+/// curved cut's.
 fn prune_sliver_points(
     path: &CutPath,
     inner: Vec<(f64, Option<usize>)>,
@@ -626,16 +635,26 @@ fn prune_sliver_points(
             .collect();
     let mut k = 1;
     while k + 1 < points.len() {
-        let (_, cross, q) = points[k];
+        let (g, cross, q) = points[k];
         let bary = barycentric(corners, &q);
         let free = cross.is_none() && bary.iter().all(|&x| x >= 1e-9);
         let (prev, next) = (points[k - 1], points[k + 1]);
         let crowded = (q - prev.2).norm() < near
             || (q - next.2).norm() < near
             || edge_distance(corners, &bary) < near;
+        // A join of two segments (an integral parameter; subdivision and curvature points
+        // lie strictly inside a segment's piece).
+        let joint = g == g.floor();
+        let bound = if joint {
+            JOINT_DEVIATION
+        } else if crowded {
+            PRUNE_DEVIATION
+        } else {
+            0.0
+        };
         if free
-            && crowded
-            && chord_deviation(path, prev.0, next.0, &prev.2, &next.2) <= PRUNE_DEVIATION * tol
+            && bound > 0.0
+            && chord_deviation(path, prev.0, next.0, &prev.2, &next.2) <= bound * tol
         {
             points.remove(k);
             // The previous point may now be droppable: its neighbour changed.
