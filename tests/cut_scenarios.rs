@@ -328,7 +328,7 @@ fn refinement_aims_hold_in_every_scenario_but_those_named_with_their_reason() {
         (
             "self-intersecting cubic",
             "max",
-            "the loop's crossing lies 6% of an edge from a grid diagonal both branches cross: three crack vertices on one thin triangle whose longest edge is a crack chord that cannot be split on the path without folding a child (11.4; 30.3 before snaps were kept clear of branch points)",
+            "the loop's crossing lies 6% of an edge from a grid diagonal both branches cross: a crack edge a tenth of an edge long between the crossing and the branch point, and the triangle on it below the 3% area floor, which refinement leaves alone (the thesis's rule; 5.52, 11.4 while crack edges at the branch point were never split on the path, 30.3 before snaps were kept clear of branch points)",
         ),
         (
             "circle inside one triangle",
@@ -583,4 +583,65 @@ fn a_sharp_polyline_corner_stays_a_crack_vertex() {
         .iter()
         .any(|q| (q - corner).norm() <= 1e-12);
     assert!(at_corner, "no crack vertex at the corner");
+}
+
+#[test]
+fn crack_edges_at_a_branch_point_are_split_on_the_path() {
+    // A crack edge ending where the path crosses itself has two path parameters at that
+    // end, one per branch; the split point between its ends was looked up from whichever
+    // came first, the far branch's gave a point off the chord, and the edge was never
+    // split (the self-intersecting cubic's aspect ratio of 11.4, its walk "blocked by a
+    // crack"). Now the pair of parameters closest along the path is taken.
+    let (_, n, cuts) = cut_scenarios::all()
+        .unwrap()
+        .into_iter()
+        .find(|(name, _, _)| *name == "self-intersecting cubic")
+        .unwrap();
+    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let before = mesh.rest_area();
+    let report = mesh.cut_all(&cuts[0], &CutOptions::default()).unwrap();
+    let paths: Vec<&CutPath> = cuts[0].iter().collect();
+    assert_cut_invariants(&mesh, before, &paths);
+    let refined = report.refine.as_ref().unwrap();
+    assert_eq!(refined.limits.blocked_by_crack, 0, "{:?}", refined.limits);
+    let worst = mesh
+        .quality_of(&report.delta.changed_triangles)
+        .aspect_ratio
+        .max;
+    assert!(worst < 6.0, "aspect ratio {worst}");
+}
+
+#[test]
+fn with_the_area_floor_at_one_percent_the_flower_and_the_loop_meet_the_worst_aspect_ratio_aim() {
+    // Their exceptions above are the thesis's 3% area floor, not a limit of the method:
+    // the worst triangle of each lies just below it, and one bisection further mends it.
+    for name in ["flower polyline", "self-intersecting cubic"] {
+        let (_, n, cuts) = cut_scenarios::all()
+            .unwrap()
+            .into_iter()
+            .find(|(s, _, _)| *s == name)
+            .unwrap();
+        let options = CutOptions {
+            refine: Some(incise::RefineOptions {
+                min_area_ratio: 0.01,
+                ..incise::RefineOptions::default()
+            }),
+            ..CutOptions::default()
+        };
+        let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let mut changed = Vec::new();
+        for paths in &cuts {
+            let report = mesh.cut_all(paths, &options).unwrap();
+            changed.extend(report.delta.changed_triangles);
+        }
+        changed.sort_unstable();
+        changed.dedup();
+        let q = mesh.quality_of(&changed);
+        assert!(q.aspect_ratio.max <= 3.0, "{name}: {}", q.aspect_ratio.max);
+        assert!(
+            q.aspect_ratio.p95 <= 2.5,
+            "{name}: p95 {}",
+            q.aspect_ratio.p95
+        );
+    }
 }

@@ -34,23 +34,56 @@ impl<'a> Projector<'a> {
         }
     }
 
-    /// The parameter on path `j` of point `x`, which lies on it to rounding.
-    fn parameter(&self, j: usize, x: &Point2<f64>, scale: f64) -> Option<f64> {
+    /// Every parameter on path `j` of point `x`, which lies on it to rounding: one per
+    /// pass of the path through it (a branch point, where the path crosses itself, has
+    /// two). Each piece of the flattened path that passes within the flattening's
+    /// tolerance of `x` is a candidate, polished by Newton's method from the nearest
+    /// point of that piece; the ones that reach `x` are kept, each pass once.
+    fn parameters(&self, j: usize, x: &Point2<f64>, scale: f64) -> Vec<f64> {
         let path = &self.paths[j];
-        let (mut g, _) = self.samples[j]
-            .iter()
-            .map(|(g, q)| (*g, (q - x).norm()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let samples = &self.samples[j];
         let n = path.segments().len() as f64;
-        for _ in 0..8 {
-            let d = derivative_at(path, g);
-            let len2 = d.norm_squared();
-            if !(len2 > 0.0) {
-                break;
+        let near = 0.05 * self.tolerance + 1e-9 * scale;
+        let polish = |found: &mut Vec<f64>, mut g: f64| {
+            for _ in 0..8 {
+                let d = derivative_at(path, g);
+                let len2 = d.norm_squared();
+                if !(len2 > 0.0) {
+                    break;
+                }
+                g = (g - (point_at(path, g) - x).dot(&d) / len2).clamp(0.0, n);
             }
-            g = (g - (point_at(path, g) - x).dot(&d) / len2).clamp(0.0, n);
+            let on = (point_at(path, g) - x).norm() <= 1e-9 * scale;
+            // Two pieces either side of one sample polish to one pass.
+            if on && found.iter().all(|&f| (f - g).abs() > 1e-9 * n.max(1.0)) {
+                found.push(g);
+            }
+        };
+        let mut found: Vec<f64> = Vec::new();
+        for w in samples.windows(2) {
+            let ((g0, p0), (g1, p1)) = (w[0], w[1]);
+            let d = p1 - p0;
+            let len2 = d.norm_squared();
+            let u = if len2 > 0.0 {
+                ((x - p0).dot(&d) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            if (p0 + d * u - x).norm() <= near {
+                polish(&mut found, g0 + (g1 - g0) * u);
+            }
         }
-        ((point_at(path, g) - x).norm() <= 1e-9 * scale).then_some(g)
+        if found.is_empty() {
+            // The nearest sample, as before (a single sample, or rounding past `near`).
+            if let Some((g, _)) = samples
+                .iter()
+                .map(|(g, q)| (*g, (q - x).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+            {
+                polish(&mut found, g);
+            }
+        }
+        found
     }
 
     /// The parameter in `[lo, hi]` of path `j`'s point nearest `x`: the nearest sample in
@@ -85,7 +118,15 @@ impl<'a> Projector<'a> {
             // crack's chord), the path point between them nearest the chord's midpoint.
             // Ends found on a wrong pass of a path that comes back near itself give a
             // point far from the chord, which the tolerance refuses.
-            let (ga, gb) = (self.parameter(j, &a, scale)?, self.parameter(j, &b, scale)?);
+            // Of the passes through each end, the pair closest along the path: the chord
+            // follows the path between them (an end at a branch point has a pass on
+            // each branch, and the far one gave a point off the chord, so such crack
+            // edges were never split: the self-intersecting cubic's aspect ratio 11.4).
+            let (pa, pb) = (self.parameters(j, &a, scale), self.parameters(j, &b, scale));
+            let (ga, gb) = pa
+                .iter()
+                .flat_map(|&ga| pb.iter().map(move |&gb| (ga, gb)))
+                .min_by(|x, y| (x.0 - x.1).abs().total_cmp(&(y.0 - y.1).abs()))?;
             let one_segment = ga.floor() == gb.floor() || ga.fract() == 0.0 || gb.fract() == 0.0;
             let g = if one_segment && (ga - gb).abs() <= 1.0 {
                 0.5 * (ga + gb)
