@@ -7,9 +7,10 @@
 //! (the region; the rest of the sheet keeps its grid quality, aspect ratio 1.41).
 //! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 //!
-//! Two more tables cut every scenario of tests/cut_scenarios.rs with the default options,
-//! and with the refinement threshold d at 2.5 instead of 3, and report the quality of
-//! the triangles each scenario's cuts changed.
+//! Three more tables cut every scenario of tests/cut_scenarios.rs with the default options,
+//! with the refinement threshold d at 2.5 instead of 3, and with the area floor at 1%
+//! instead of the thesis's 3%, and report the quality of the triangles each scenario's
+//! cuts changed.
 
 #[path = "support/cut_scenarios.rs"]
 mod cut_scenarios;
@@ -98,18 +99,25 @@ fn main() -> Result<(), incise::Error> {
 
 /// Quality of each scenario's cut triangles with the default options.
 fn scenarios() -> Result<(), incise::Error> {
-    // The thesis's threshold d = 3 (the default) and a stricter 2.5.
-    for d in [3.0, 2.5] {
+    // The thesis's threshold d = 3 and area floor 3% (the defaults), a stricter d = 2.5,
+    // and a lower floor of 1%.
+    for (d, area_floor) in [(3.0, 0.03), (2.5, 0.03), (3.0, 0.01)] {
         let options = CutOptions {
             refine: Some(RefineOptions {
                 max_aspect_ratio: d,
+                min_area_ratio: area_floor,
                 ..RefineOptions::default()
             }),
             ..CutOptions::default()
         };
+        let floor_label = if area_floor == 0.03 {
+            String::new()
+        } else {
+            format!(", area floor {}%", area_floor * 100.0)
+        };
         println!();
         println!(
-            "| scenario (d = {d}) | crossed | new triangles per crossed | AR p95 | AR max | min angle (deg) | above d: below area floor | above d: walk ends on a crack |"
+            "| scenario (d = {d}{floor_label}) | crossed | new triangles per crossed | AR p95 | AR max | min angle (deg) | above d: below area floor | above d: walk ends on a crack |"
         );
         println!("|---|---|---|---|---|---|---|---|");
         for (name, n, cuts) in cut_scenarios::all()? {
