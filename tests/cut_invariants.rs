@@ -60,11 +60,15 @@ proptest! {
                     assert_cut_invariants(&mesh, area, &done);
                     prop_assert_eq!(report.pieces, mesh.components().count);
                     prop_assert!(report.max_deviation <= tol * 1.0001, "deviation {}", report.max_deviation);
-                    // Coverage: path points well inside the sheet lie near a crack edge.
+                    // Coverage: path points more than the chordal tolerance inside the
+                    // sheet lie near a crack edge. Nearer the outline the path may be cut
+                    // as running along it: a path poking 3e-4 into the sheet, a tenth of
+                    // the tolerance, ends in a stub the cutter drops (the sliver it would
+                    // make no refinement mends), which leaves nothing to cut (proptest).
                     for s in path.segments() {
                         for k in 0..=64 {
                             let q = s.point(k as f64 / 64.0);
-                            let margin = 1e-6 * size.x.max(size.y);
+                            let margin = tol;
                             if q.x > margin && q.y > margin && q.x < size.x - margin && q.y < size.y - margin {
                                 let d = distance_to_crack(&mesh, q);
                                 prop_assert!(d <= tol * 1.0001 + 1e-12, "path point {:?} is {} from the crack", q, d);

@@ -645,3 +645,16 @@ fn with_the_area_floor_at_one_percent_the_flower_and_the_loop_meet_the_worst_asp
         );
     }
 }
+
+#[test]
+fn a_circle_a_hair_across_a_diagonal_cuts_out_its_disc() {
+    // Found by a random proptest hunt: a circle of radius 0.001 centred on a grid
+    // diagonal crosses it twice, so each of its halves enters and leaves its triangle by
+    // the same edge. Pruning the halves' crowded points (each within the tolerance of
+    // the chord between the crossings) left that one chord on both sides, along the
+    // diagonal: the disc collapsed and no piece was cut out. A closed path meeting the
+    // mesh at two points only keeps a point inside each half now.
+    let mut mesh = Mesh::grid(16, 16, 1.0, 1.0).unwrap();
+    let path = CutPath::circle(p(0.3, 0.3), 0.001).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+}

@@ -344,6 +344,7 @@ pub(super) fn plan(
                     [(ga, p.plan.points[ia].point), (gb, p.plan.points[ib].point)],
                     &corners,
                     tol,
+                    path.is_closed() && groups.len() == 2,
                 )
             };
             let mut chain = vec![(ia, ga)];
@@ -623,6 +624,7 @@ fn prune_sliver_points(
     ends: [(f64, Point2<f64>); 2],
     corners: &[Point2<f64>; 3],
     tol: f64,
+    two_point_loop: bool,
 ) -> Vec<(f64, Option<usize>)> {
     let shortest = (0..3)
         .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
@@ -633,8 +635,20 @@ fn prune_sliver_points(
             .chain(inner.into_iter().map(|(g, c)| (g, c, point_at(path, g))))
             .chain(std::iter::once((ends[1].0, None, ends[1].1)))
             .collect();
+    // A closed path meeting the mesh at two points only, both on one edge of this
+    // triangle (a circle a hair across a grid diagonal): pruned to its one chord, each
+    // half would run along that edge, the two halves would coincide and the disc would
+    // collapse to nothing (no piece cut out: proptest). Such a chain keeps a point
+    // inside. (An open path's chain along an edge is a crack along part of it, which
+    // is fine: a point kept there would make a sliver instead.)
+    let on_edge = |p: &Point2<f64>| barycentric(corners, p).map(|b| b.abs() <= 1e-9);
+    let (on_a, on_b) = (on_edge(&ends[0].1), on_edge(&ends[1].1));
+    let one_edge = two_point_loop && (0..3).any(|i| on_a[i] && on_b[i]);
     let mut k = 1;
     while k + 1 < points.len() {
+        if one_edge && points.len() == 3 {
+            break;
+        }
         let (g, cross, q) = points[k];
         let bary = barycentric(corners, &q);
         let free = cross.is_none() && bary.iter().all(|&x| x >= 1e-9);
