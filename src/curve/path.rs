@@ -239,7 +239,10 @@ impl CutPath {
         CutPath::new(Ellipse::new(center, radii, angle)?.segments()?)
     }
 
-    /// A polyline (closed if its last point is its first).
+    /// A polyline (closed if its last point is its first). A cut turns exactly at each
+    /// corner it needs; a corner so slight that the crack's chord past it stays within
+    /// nine tenths of the chordal tolerance is not made a crack vertex, so a densely
+    /// sampled stroke cuts like the curve it samples (`CutOptions::chordal_tolerance`).
     pub fn polyline(points: &[Point2<f64>]) -> Result<CutPath> {
         CutPath::new(Polyline::new(points)?.segments()?)
     }
