@@ -2,30 +2,13 @@
 
 mod common;
 
-use common::invariants::{assert_cut_invariants, distance_to_path};
+use common::invariants::{assert_cut_invariants, distance_to_crack, distance_to_path};
 use common::strategies::sheet_and_cuts;
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
 use incise::{EdgeKind, Mesh};
 use nalgebra::Point2;
 use proptest::prelude::*;
-
-/// Distance from `q` to the nearest crack edge.
-fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
-    mesh.edges()
-        .iter()
-        .filter(|e| e.kind() == EdgeKind::Crack)
-        .map(|e| {
-            let (a, b) = (
-                mesh.position(e.vertices[0]).unwrap().xy(),
-                mesh.position(e.vertices[1]).unwrap().xy(),
-            );
-            let d = b - a;
-            let t = ((q - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-            (a + d * t - q).norm()
-        })
-        .fold(f64::INFINITY, f64::min)
-}
 
 proptest! {
     // A fixed seed unless PROPTEST_RNG_SEED is set: CI must not pass or fail by the luck

@@ -4,7 +4,7 @@ mod common;
 #[path = "../examples/support/cut_scenarios.rs"]
 mod cut_scenarios;
 
-use common::invariants::assert_cut_invariants;
+use common::invariants::{assert_cut_invariants, distance_to_crack};
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
 use incise::{Mesh, VertexId};
@@ -657,4 +657,37 @@ fn a_circle_a_hair_across_a_diagonal_cuts_out_its_disc() {
     let mut mesh = Mesh::grid(16, 16, 1.0, 1.0).unwrap();
     let path = CutPath::circle(p(0.3, 0.3), 0.001).unwrap();
     assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+#[test]
+fn a_path_looping_back_to_end_beside_a_crossing_keeps_its_loop() {
+    // Found by a random proptest hunt: a cubic on a sheet of thin elements crosses an edge
+    // at 0.76 of its length, loops back 0.06 and ends 5e-3 from that crossing. The
+    // straight distance from the crossing to the end made the last stretch look like a
+    // stub a hair past the crossing, and dropping the end dropped the loop: path points
+    // 0.015 from the crack, three times the tolerance. The stub is measured along the
+    // path now.
+    let (w, h) = (3.839605610788764, 0.6014194599067445);
+    let mut mesh = Mesh::grid(12, 20, w, h).unwrap();
+    let path = CutPath::cubic(
+        p(1.466695902752948, 0.009667365625760512),
+        p(4.477294822540728, 0.6235015597253604),
+        p(2.663774107377164, 0.15132589465206256),
+        p(3.045724623108659, 0.25662726650863105),
+    )
+    .unwrap();
+    let tol = 0.01 * w.min(h);
+    let options = CutOptions {
+        chordal_tolerance: Some(tol),
+        ..CutOptions::default()
+    };
+    let before = mesh.rest_area();
+    mesh.cut(&path, &options).unwrap();
+    assert_cut_invariants(&mesh, before, &[&path]);
+    let s = &path.segments()[0];
+    for k in 0..=64 {
+        let q = s.point(k as f64 / 64.0);
+        let d = distance_to_crack(&mesh, q);
+        assert!(d <= tol * 1.0001, "path point {q:?} is {d} from the crack");
+    }
 }

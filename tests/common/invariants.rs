@@ -74,3 +74,20 @@ pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) 
         }
     }
 }
+
+/// Distance from `q` to the nearest crack edge.
+pub fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
+    mesh.edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+        .map(|e| {
+            let (a, b) = (
+                mesh.position(e.vertices[0]).unwrap().xy(),
+                mesh.position(e.vertices[1]).unwrap().xy(),
+            );
+            let d = b - a;
+            let t = ((q - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            (a + d * t - q).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
