@@ -18,6 +18,16 @@ fn sheet() -> Mesh {
     Mesh::grid(20, 20, 1.0, 1.0).unwrap()
 }
 
+/// The sheet size and cuts of the scenario named `name` (examples/support/cut_scenarios.rs).
+fn scenario(name: &str) -> (usize, Vec<Vec<CutPath>>) {
+    let (_, n, cuts) = cut_scenarios::all()
+        .unwrap()
+        .into_iter()
+        .find(|(s, _, _)| *s == name)
+        .unwrap();
+    (n, cuts)
+}
+
 /// Cut and check the invariants; returns the pieces.
 fn cut(mesh: &mut Mesh, path: &CutPath) -> usize {
     recut(mesh, path, &[])
@@ -372,11 +382,7 @@ fn snapping_keeps_edges_clear_of_where_two_cuts_cross() {
     // onto one of them, bringing its edge 0.3% of an edge from the branch point: the
     // other cut crossed that edge a hair from it, a triangle of aspect ratio 190. Snaps
     // that bring an edge that close to a branch point are refused now.
-    let (_, n, cuts) = cut_scenarios::all()
-        .unwrap()
-        .into_iter()
-        .find(|(name, _, _)| *name == "cross cuts, one call")
-        .unwrap();
+    let (n, cuts) = scenario("cross cuts, one call");
     for snap_fraction in [0.3, 0.35, 0.4] {
         let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let area = mesh.rest_area();
@@ -592,11 +598,7 @@ fn crack_edges_at_a_branch_point_are_split_on_the_path() {
     // came first, the far branch's gave a point off the chord, and the edge was never
     // split (the self-intersecting cubic's aspect ratio of 11.4, its walk "blocked by a
     // crack"). Now the pair of parameters closest along the path is taken.
-    let (_, n, cuts) = cut_scenarios::all()
-        .unwrap()
-        .into_iter()
-        .find(|(name, _, _)| *name == "self-intersecting cubic")
-        .unwrap();
+    let (n, cuts) = scenario("self-intersecting cubic");
     let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
     let before = mesh.rest_area();
     let report = mesh.cut_all(&cuts[0], &CutOptions::default()).unwrap();
@@ -616,11 +618,7 @@ fn with_the_area_floor_at_one_percent_the_flower_and_the_loop_meet_the_worst_asp
     // Their exceptions above are the thesis's 3% area floor, not a limit of the method:
     // the worst triangle of each lies just below it, and one bisection further mends it.
     for name in ["flower polyline", "self-intersecting cubic"] {
-        let (_, n, cuts) = cut_scenarios::all()
-            .unwrap()
-            .into_iter()
-            .find(|(s, _, _)| *s == name)
-            .unwrap();
+        let (n, cuts) = scenario(name);
         let options = CutOptions {
             refine: Some(incise::RefineOptions {
                 min_area_ratio: 0.01,

@@ -201,12 +201,12 @@ pub(super) fn events(
 }
 
 /// Drop a path's end inside a triangle (a tip) that lies a hair past the crossing before
-/// it, along the path: the stub between them would make a sliver no bisection removes (a kirigami slit
-/// ending 3% of an edge past it made one of aspect ratio 44). The crack then ends at the
-/// crossing, on the path; the stub it leaves uncovered is shorter than the chordal
-/// tolerance (nine tenths of it, as for every chord), within which the crack covers the
-/// path anyway. Only where the path keeps
-/// at least two events, so a slit inside one or two triangles still opens.
+/// it, along the path: the stub between them would make a sliver no bisection removes (a
+/// kirigami slit ending 3% of an edge past it made one of aspect ratio 44). The crack
+/// then ends at the crossing, on the path; the stub it leaves uncovered reaches less
+/// than the chordal tolerance from it (nine tenths of it, as for every chord), within
+/// which the crack covers the path anyway. Only where the path keeps at least two
+/// events, so a slit inside one or two triangles still opens.
 pub(super) fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
     for (list, path) in events.iter_mut().zip(paths) {
         if path.is_closed() {
@@ -228,12 +228,12 @@ pub(super) fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events
             // not straight across: a cubic that loops back to end 5e-3 from a crossing
             // it made 0.2 of its length earlier had its whole loop dropped (proptest).
             let (g0, g1) = (next.g.min(tip.g), next.g.max(tip.g));
-            let corners = (g0.floor() as usize + 1..)
+            let joints = (g0.floor() as usize + 1..)
                 .map(|k| k as f64)
                 .take_while(|&k| k < g1);
             let length = (0..=16)
                 .map(|i| g0 + (g1 - g0) * i as f64 / 16.0)
-                .chain(corners)
+                .chain(joints)
                 .map(|g| (super::plan::point_at(path, g) - next.point).norm())
                 .fold(0.0, f64::max);
             length < 0.25 * shortest && length < 0.9 * tol
