@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use nalgebra::Point3;
+
 use super::{Mesh, TriangleId};
 
 /// Summary statistics of one quality measure over all triangles.
@@ -77,8 +79,7 @@ impl Mesh {
 
     /// Aspect ratio l_max / l_min of triangle `t` (thesis 3.10).
     pub(crate) fn aspect_ratio_of(&self, t: TriangleId) -> f64 {
-        let l = self.edge_lengths_of(t);
-        l.iter().copied().fold(0.0, f64::max) / l.iter().copied().fold(f64::INFINITY, f64::min)
+        aspect_ratio_of_corners(&self.corners_of(t))
     }
 
     /// Area of `t` over the area of the original element it descends from.
@@ -89,20 +90,12 @@ impl Mesh {
     /// Smallest interior angle of `t`, in degrees: the angle opposite its shortest edge
     /// (the law of sines), so one arctangent instead of three.
     pub(crate) fn min_angle_of(&self, t: TriangleId) -> f64 {
-        let p = self.corners_of(t);
-        let opposite = |i: usize| (p[(i + 2) % 3] - p[(i + 1) % 3]).norm_squared();
-        let i = (0..3)
-            .min_by(|&a, &b| opposite(a).total_cmp(&opposite(b)))
-            .unwrap_or(0);
-        let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
-        // atan2 of |u x w| and u.w is accurate for tiny and near-straight angles.
-        u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
+        min_angle_of_corners(&self.corners_of(t))
     }
 
     /// Lengths of the three edges of `t`, `[|v0 v1|, |v1 v2|, |v2 v0|]`.
     pub(crate) fn edge_lengths_of(&self, t: TriangleId) -> [f64; 3] {
-        let p = self.corners_of(t);
-        [0, 1, 2].map(|i| (p[(i + 1) % 3] - p[i]).norm())
+        edge_lengths_of_corners(&self.corners_of(t))
     }
 
     /// Quality statistics over all triangles.
@@ -124,9 +117,13 @@ impl Mesh {
             Vec::with_capacity(triangles.len()),
         );
         for &t in triangles.iter().filter(|t| t.index() < n) {
-            aspect.push(self.aspect_ratio_of(t));
-            area.push(self.area_ratio_of(t));
-            angle.push(self.min_angle_of(t));
+            // The corners read once for all three measures (the same arithmetic as the
+            // one-measure functions): on a large sheet the region's rows are scattered,
+            // and three reads of each were a quarter of the refinement's time.
+            let corners = self.corners_of(t);
+            aspect.push(aspect_ratio_of_corners(&corners));
+            area.push(self.area_of_corners(corners) / self.origin_area_of(self.tri(t).origin));
+            angle.push(min_angle_of_corners(&corners));
         }
         QualityReport {
             aspect_ratio: Stats::of(&aspect),
@@ -134,6 +131,28 @@ impl Mesh {
             min_angle_deg: Stats::of(&angle),
         }
     }
+}
+
+/// Lengths of a triangle's three edges, `[|p0 p1|, |p1 p2|, |p2 p0|]`.
+fn edge_lengths_of_corners(p: &[Point3<f64>; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| (p[(i + 1) % 3] - p[i]).norm())
+}
+
+/// Aspect ratio l_max / l_min of a triangle with these corners (thesis 3.10).
+fn aspect_ratio_of_corners(p: &[Point3<f64>; 3]) -> f64 {
+    let l = edge_lengths_of_corners(p);
+    l.iter().copied().fold(0.0, f64::max) / l.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+/// Smallest interior angle, in degrees, of a triangle with these corners.
+fn min_angle_of_corners(p: &[Point3<f64>; 3]) -> f64 {
+    let opposite = |i: usize| (p[(i + 2) % 3] - p[(i + 1) % 3]).norm_squared();
+    let i = (0..3)
+        .min_by(|&a, &b| opposite(a).total_cmp(&opposite(b)))
+        .unwrap_or(0);
+    let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+    // atan2 of |u x w| and u.w is accurate for tiny and near-straight angles.
+    u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
 }
 
 #[cfg(test)]
