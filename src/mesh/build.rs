@@ -156,7 +156,7 @@ impl Mesh {
             uvs: uvs.map(|u| u.iter().map(|uv| Point2::from(*uv)).collect()),
             triangles: Vec::with_capacity(triangles.len()),
             edges: Vec::with_capacity(triangles.len() * 3 / 2 + 8),
-            stars: vec![Vec::new(); positions.len()],
+            stars: vec![super::Star::new(); positions.len()],
             seams: (0..positions.len() as u32).map(VertexId).collect(),
             origin_areas: areas,
             grid: None,

@@ -72,7 +72,7 @@ impl Mesh {
         if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
             uvs.push(uv);
         }
-        self.stars.push(Vec::new());
+        self.stars.push(super::Star::new());
         self.seams.push(VertexId::from_index(index));
         Ok(VertexId::from_index(index))
     }

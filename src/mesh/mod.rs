@@ -106,6 +106,12 @@ pub struct Triangle {
     pub origin: OriginId,
 }
 
+/// The triangles around one vertex. Inline up to the valence refinement usually leaves
+/// (a grid vertex has six), so the star table is one flat array: a heap row per vertex
+/// scattered the lookups of a large sheet over memory (the 300 x 300 refinement's cache
+/// misses, docs/performance.md).
+type Star = smallvec::SmallVec<[TriangleId; 6]>;
+
 /// A triangle-surface mesh in rest (material) coordinates.
 ///
 /// See the [module docs](self) for the invariants it keeps.
@@ -115,7 +121,7 @@ pub struct Mesh {
     uvs: Option<Vec<Point2<f64>>>,
     triangles: Vec<Triangle>,
     edges: Vec<Edge>,
-    stars: Vec<Vec<TriangleId>>,
+    stars: Vec<Star>,
     /// Seam rings: each vertex points to the next copy of the same material point (itself
     /// when it was never split), so both sides of a crack can find each other.
     seams: Vec<VertexId>,
