@@ -315,3 +315,96 @@ fn the_direct_solver_keeps_its_symbolic_analysis_until_the_pattern_changes() {
     solver.solve(&a, &b, &mut x).unwrap();
     assert_eq!(solver.analyses(), 2);
 }
+
+/// A symmetric positive definite matrix of full 3 x 3 blocks over a random vertex graph
+/// (the shape of every step's system, which the direct solver analyses on its vertex
+/// graph), stored in full or as its upper triangle only, with its dense copy.
+fn block_matrix(
+    vertices: usize,
+    couplings: &[(usize, usize, [f64; 9])],
+    upper_only: bool,
+) -> (SymmetricCsc, DMatrix<f64>) {
+    let n = 3 * vertices;
+    let mut dense = DMatrix::<f64>::zeros(n, n);
+    for &(p, q, block) in couplings {
+        let (p, q) = (p % vertices, q % vertices);
+        if p == q {
+            continue;
+        }
+        for r in 0..3 {
+            for c in 0..3 {
+                dense[(3 * p + r, 3 * q + c)] += block[3 * r + c];
+                dense[(3 * q + c, 3 * p + r)] += block[3 * r + c];
+            }
+        }
+    }
+    // Diagonal blocks full and dominant: positive definite.
+    for v in 0..vertices {
+        for r in 0..3 {
+            for c in 0..3 {
+                let i = 3 * v + r;
+                let row_sum: f64 = (0..n).map(|j| dense[(i, j)].abs()).sum();
+                dense[(i, 3 * v + c)] += if r == c { row_sum + 10.0 } else { 0.5 };
+            }
+        }
+    }
+    // Every entry of a coupled block stored, zeros too: full blocks.
+    let mut triplets = Vec::new();
+    for c in 0..n {
+        for r in 0..n {
+            let coupled = dense[(r, c)] != 0.0 || (r / 3 == c / 3);
+            let blocks_coupled = (0..3).any(|i| {
+                (0..3).any(|j| dense[(3 * (r / 3) + i, 3 * (c / 3) + j)] != 0.0)
+            });
+            if (coupled || blocks_coupled) && (!upper_only || r <= c) {
+                triplets.push((r, c, dense[(r, c)]));
+            }
+        }
+    }
+    let mut a = SymmetricCsc::from_triplets(n, &triplets).unwrap();
+    a.pattern_version = 1;
+    (a, dense)
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// The vertex-graph analysis solves any matrix of full vertex blocks, stored in full
+    /// or as the upper triangle, as a dense solve does; kept and refactorised with new
+    /// values, it still does.
+    #[test]
+    fn the_direct_solver_solves_block_matrices_as_a_dense_solve_does(
+        vertices in 1usize..24,
+        couplings in proptest::collection::vec(
+            (0usize..24, 0usize..24, proptest::array::uniform9(-1.0f64..1.0)),
+            0..60,
+        ),
+        upper_only in proptest::bool::ANY,
+    ) {
+        let (mut a, dense) = block_matrix(vertices, &couplings, upper_only);
+        let b = rhs(a.n);
+        let mut solver = DirectCholesky::default();
+        for round in 0..2 {
+            let scale = 1.0 + round as f64;
+            let mut x = vec![0.0; a.n];
+            solver.solve(&a, &b, &mut x).unwrap();
+            let expected = (&dense * scale)
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(&b))
+                .unwrap();
+            for (i, xi) in x.iter().enumerate() {
+                proptest::prop_assert!(
+                    (xi - expected[i]).abs() <= 1e-9 * (1.0 + expected[i].abs()),
+                    "unknown {}: {} against {}", i, xi, expected[i]
+                );
+            }
+            for v in &mut a.values {
+                *v *= 2.0;
+            }
+        }
+        proptest::prop_assert_eq!(solver.analyses(), 1);
+        // Analysed on the vertex graph (the analysis's debug form says which path).
+        let described = format!("{:?}", solver);
+        proptest::prop_assert!(described.contains("vertex_blocks: true"));
+    }
+}

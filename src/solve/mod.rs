@@ -3,6 +3,7 @@
 //! Gauss–Seidel and a direct sparse Cholesky through faer, behind one [`LinearSolver`]
 //! trait. Every solve reports its iterations, residual and whether it converged.
 
+mod blocked;
 mod cg;
 mod condition;
 mod direct;
