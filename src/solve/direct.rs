@@ -36,7 +36,7 @@ enum Symbolic {
     /// The analysis on the vertex graph, with the permuted matrix it factorises.
     Blocked {
         analysis: BlockedAnalysis,
-        /// The entries of the permuted lower triangle, refilled every solve.
+        /// The entries of the permuted lower triangle, gathered anew every solve.
         permuted: Vec<f64>,
     },
 }
@@ -95,7 +95,7 @@ impl DirectCholesky {
                 )
                 .or(analysis.symbolic.solve_in_place_scratch::<f64>(1, par));
                 let len = analysis.symbolic.len_val();
-                let permuted = vec![0.0; analysis.gather.len()];
+                let permuted = Vec::with_capacity(analysis.gather.len());
                 (Symbolic::Blocked { analysis, permuted }, len, scratch)
             }
             None => {
@@ -204,9 +204,8 @@ impl LinearSolver for DirectCholesky {
                 }
             }
             Symbolic::Blocked { analysis, permuted } => {
-                for (v, &k) in permuted.iter_mut().zip(&analysis.gather) {
-                    *v = a.values[k];
-                }
+                permuted.clear();
+                permuted.extend(analysis.gather.iter().map(|&k| a.values[k]));
                 let matrix = SparseColMatRef::new(analysis.lower.as_ref(), permuted);
                 factorize_supernodal_numeric_llt::<usize, f64>(
                     &mut s.factor,
