@@ -49,4 +49,9 @@ proptest! {
     fn random_solver_calls_return_never_panic(data in call_bytes()) {
         solver_calls::run(&data);
     }
+
+    #[test]
+    fn random_block_solver_calls_return_never_panic(data in call_bytes()) {
+        solver_calls::run_blocks(&data);
+    }
 }

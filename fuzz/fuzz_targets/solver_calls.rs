@@ -76,6 +76,49 @@ fn matrix(r: &mut Reader<'_>) -> Option<SymmetricCsc> {
         })
 }
 
+/// A matrix of full 3 x 3 vertex blocks (the shape of every step's system, which the
+/// direct solver analyses on its vertex graph) over random couplings, every diagonal
+/// block present; dominant or not, stored in full or as the upper triangle.
+fn block_matrix(r: &mut Reader<'_>) -> Option<SymmetricCsc> {
+    let vertices = r.byte()? as usize % (MAX_ORDER / 3 + 1);
+    let couplings = r.byte()? as usize % 24;
+    let mut triplets = Vec::new();
+    // Block (p, q) and its transpose, all nine entries stored (zeros too).
+    let couple = |p: usize, q: usize, v: f64, triplets: &mut Vec<(usize, usize, f64)>| {
+        for i in 0..3 {
+            for j in 0..3 {
+                let x = v * (1 + i + 2 * j) as f64 / 8.0;
+                triplets.push((3 * p + i, 3 * q + j, x));
+                triplets.push((3 * q + j, 3 * p + i, x));
+            }
+        }
+    };
+    for _ in 0..couplings {
+        let (p, q) = (r.id(vertices)? as usize, r.id(vertices)? as usize);
+        let v = r.num()?;
+        couple(p, q, v, &mut triplets);
+    }
+    let dominant = r.byte()? % 2 == 0;
+    for v in 0..vertices {
+        couple(v, v, if dominant { 0.0 } else { r.num()? }, &mut triplets);
+        if dominant {
+            for i in 0..3 {
+                triplets.push((3 * v + i, 3 * v + i, 4.0 * couplings as f64 + 1.0));
+            }
+        }
+    }
+    if r.byte()? % 2 == 0 {
+        triplets.retain(|&(i, j, _)| i <= j);
+    }
+    let version = r.byte()? as u64;
+    SymmetricCsc::from_triplets(3 * vertices, &triplets)
+        .ok()
+        .map(|m| SymmetricCsc {
+            pattern_version: version,
+            ..m
+        })
+}
+
 /// Break the matrix's fields the way a caller of a struct with public fields can.
 fn tamper(a: &mut SymmetricCsc, r: &mut Reader<'_>) -> Option<()> {
     match r.byte()? % 8 {
@@ -133,6 +176,15 @@ fn settings(r: &mut Reader<'_>) -> Option<SolverSettings> {
 
 /// Run the calls `data` encodes.
 pub fn run(data: &[u8]) {
+    run_with(data, matrix)
+}
+
+/// [`run`] with every matrix made of full vertex blocks (until tampered with).
+pub fn run_blocks(data: &[u8]) {
+    run_with(data, block_matrix)
+}
+
+fn run_with(data: &[u8], matrix: fn(&mut Reader<'_>) -> Option<SymmetricCsc>) {
     let mut r = Reader::new(data);
     let Some(mut a) = matrix(&mut r) else {
         return;
