@@ -353,9 +353,8 @@ fn block_matrix(
     for c in 0..n {
         for r in 0..n {
             let coupled = dense[(r, c)] != 0.0 || (r / 3 == c / 3);
-            let blocks_coupled = (0..3).any(|i| {
-                (0..3).any(|j| dense[(3 * (r / 3) + i, 3 * (c / 3) + j)] != 0.0)
-            });
+            let blocks_coupled =
+                (0..3).any(|i| (0..3).any(|j| dense[(3 * (r / 3) + i, 3 * (c / 3) + j)] != 0.0));
             if (coupled || blocks_coupled) && (!upper_only || r <= c) {
                 triplets.push((r, c, dense[(r, c)]));
             }
