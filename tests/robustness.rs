@@ -603,6 +603,16 @@ fn every_solvers_fuzz_finding_replays_clean() {
     }
 }
 
+#[test]
+fn every_block_solvers_fuzz_finding_replays_clean() {
+    for file in fuzz_findings("block_solvers") {
+        let data = std::fs::read(&file).unwrap();
+        let start = Instant::now();
+        solver_calls::run_blocks(&data);
+        assert!(start.elapsed().as_secs() < 30, "{}", file.display());
+    }
+}
+
 /// The inputs a fuzz target found, kept in fuzz/regressions/`target`, in name order.
 fn fuzz_findings(target: &str) -> Vec<std::path::PathBuf> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

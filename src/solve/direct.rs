@@ -148,6 +148,9 @@ impl LinearSolver for DirectCholesky {
         // structural validation (a compare of the two index tables costs less).
         let kept = self.analysis.as_ref().is_some_and(|s| {
             s.version == a.pattern_version
+                // The order too: it is a field of its own (fuzz: an order changed under an
+                // unchanged pattern indexed past the right-hand side).
+                && a.col_ptr.len() == a.n + 1
                 && s.col_ptr == a.col_ptr
                 && s.rows == a.rows
                 && a.values.len() == a.rows.len()
