@@ -67,6 +67,28 @@ fn steps(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
+    // The same in a running simulation: cut in place (untimed), then the step, which
+    // replaces the solver's analysis of the pattern before the cut.
+    let before = sheet(50, SolverKind::Direct).snapshot();
+    group.bench_function(
+        "50x50 sheet, direct, first step after an in-place cut",
+        |b| {
+            b.iter_batched(
+                || {
+                    let mut sim = Simulation::from_snapshot(before.clone()).unwrap();
+                    sim.step(1.0 / 60.0).unwrap();
+                    sim.prepare_for_cutting(2_000, 4_000).unwrap();
+                    sim.cut(&the_cut()).unwrap();
+                    sim
+                },
+                |mut sim| {
+                    sim.step(1.0 / 60.0).unwrap();
+                    sim
+                },
+                BatchSize::LargeInput,
+            )
+        },
+    );
     cut.step(1.0 / 60.0).unwrap();
     group.bench_function("50x50 sheet, direct, after the cut", |b| {
         b.iter(|| cut.step(1.0 / 60.0).unwrap())
