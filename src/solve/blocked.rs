@@ -4,7 +4,7 @@
 //!
 //! faer's symbolic analysis of the unknowns walks the elimination tree once per entry of
 //! the factor to count its columns; on the 50 x 50 sheet after a cut that is 470,000
-//! entries, the larger part of the analysis a cut makes the next step pay. The three
+//! entries, the hottest loop of the analysis a cut makes the next step pay. The three
 //! unknowns of a vertex are indistinguishable (each couples to the same unknowns), so the
 //! elimination tree and column counts of the unknowns follow from those of the vertices,
 //! a ninth of the work: vertex b's unknowns form a chain 3b -> 3b+1 -> 3b+2 -> 3 parent(b),
