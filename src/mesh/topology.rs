@@ -6,14 +6,19 @@ use super::{Edge, EdgeId, Mesh, NO_TRIANGLE, OriginId, Triangle, TriangleId, Ver
 
 impl Mesh {
     /// The edge joining `a` and `b`, if one exists. Searches the star of `a`, so its cost is
-    /// the valence of `a`, not the size of the mesh.
+    /// the valence of `a`, not the size of the mesh. It reads the star's triangle rows
+    /// only: `edges[i]` joins `vertices[i]` and the next corner, so the corners name the
+    /// edge (reading the edge rows too cost the 300 x 300 sheet's refinement a cache miss
+    /// per edge, docs/performance.md).
     pub fn edge_between(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
         let star = self.stars.get(a.index())?;
         for &t in star {
-            for &e in &self.triangles[t.index()].edges {
-                let [p, q] = self.edges[e.index()].vertices;
-                if (p == a && q == b) || (p == b && q == a) {
-                    return Some(e);
+            let row = &self.triangles[t.index()];
+            let v = row.vertices;
+            for i in 0..3 {
+                let next = (i + 1) % 3;
+                if (v[i] == a && v[next] == b) || (v[i] == b && v[next] == a) {
+                    return Some(row.edges[i]);
                 }
             }
         }
