@@ -106,10 +106,9 @@ pub struct Triangle {
     pub origin: OriginId,
 }
 
-/// The triangles around one vertex. Inline up to the valence refinement usually leaves
-/// (a grid vertex has six), so the star table is one flat array: a heap row per vertex
-/// scattered the lookups of a large sheet over memory (the 300 x 300 refinement's cache
-/// misses, docs/performance.md).
+/// The triangles around one vertex, inline up to six (a grid vertex's valence), so the
+/// star table is one flat array instead of a heap row per vertex: fewer allocations and
+/// scattered rows (a clone of the 300 x 300 sheet 2.92 -> 2.48 ms; CHANGELOG.md).
 type Star = smallvec::SmallVec<[TriangleId; 6]>;
 
 /// A triangle-surface mesh in rest (material) coordinates.

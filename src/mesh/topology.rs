@@ -8,8 +8,8 @@ impl Mesh {
     /// The edge joining `a` and `b`, if one exists. Searches the star of `a`, so its cost is
     /// the valence of `a`, not the size of the mesh. It reads the star's triangle rows
     /// only: `edges[i]` joins `vertices[i]` and the next corner, so the corners name the
-    /// edge (reading the edge rows too cost the 300 x 300 sheet's refinement a cache miss
-    /// per edge, docs/performance.md).
+    /// edge (perf counted the edge rows' reads at two fifths of what the 300 x 300
+    /// sheet's refinement spends beyond the 50 x 50 one's, docs/performance.md).
     pub fn edge_between(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
         let star = self.stars.get(a.index())?;
         for &t in star {
