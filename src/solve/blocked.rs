@@ -164,7 +164,7 @@ impl VertexGraph {
             }
             // Already sorted when the first column holds every block, as full blocks do.
             rows[first..].sort_unstable();
-            if rows.last() != Some(&j) || rows.len() == first {
+            if rows[first..].last() != Some(&j) {
                 return None;
             }
             col_ptr.push(rows.len());
