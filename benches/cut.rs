@@ -1,7 +1,11 @@
 //! Cut latency: a gently curved cut across the thesis's 50 x 50 sheet, and the same cut
 //! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
 //! with node snapping (the default) and without; a disc punch crossing about 150
-//! triangles (the size); and the bisection optimisation after the first cut.
+//! triangles (the size); and the bisection optimisation after the first cut, both
+//! on a fresh clone of the cut sheet and right after the cut, as a cut runs it.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use incise::Mesh;
@@ -97,9 +101,12 @@ fn refinement(c: &mut Criterion) {
                 refine: None,
                 ..CutOptions::default()
             };
+            let uncut = sheet.clone();
             let report = sheet.cut(&path(span), &options).unwrap();
             let seeds = report.delta.changed_triangles;
             let refine = RefineOptions::default();
+            // On a fresh clone of the cut sheet: the clone has just written every table,
+            // so on the large sheet the rows the refinement reads have left the cache.
             group.bench_function(
                 format!("{n}x{n} sheet, snap {snap}, {} cut triangles", seeds.len()),
                 |b| {
@@ -111,6 +118,29 @@ fn refinement(c: &mut Criterion) {
                         },
                         BatchSize::LargeInput,
                     )
+                },
+            );
+            // As a cut with refinement on runs it: right after the cut (untimed) on the
+            // same mesh, whose rows around the crack the cut has just touched.
+            group.bench_function(
+                format!(
+                    "{n}x{n} sheet, snap {snap}, {} cut triangles, right after the cut",
+                    seeds.len()
+                ),
+                |b| {
+                    b.iter_custom(|iters| {
+                        let mut total = Duration::ZERO;
+                        for _ in 0..iters {
+                            let mut mesh = roomy_clone(&uncut);
+                            let cut = mesh.cut(&path(span), &options).unwrap();
+                            let start = Instant::now();
+                            let report =
+                                mesh.refine(&cut.delta.changed_triangles, &refine).unwrap();
+                            total += start.elapsed();
+                            black_box((mesh, report));
+                        }
+                        total
+                    })
                 },
             );
         }

@@ -406,4 +406,62 @@ proptest::proptest! {
         let described = format!("{:?}", solver);
         proptest::prop_assert!(described.contains("vertex_blocks: true"));
     }
+
+    /// A solver that has analysed other patterns (a larger one, then a smaller one) reuses
+    /// their memory for the next analysis: its solutions are bit for bit those of a fresh
+    /// solver, whichever path (vertex blocks or unknowns) analysed before.
+    #[test]
+    fn a_reanalysed_direct_solver_solves_as_a_fresh_one_bit_for_bit(
+        sizes in proptest::collection::vec(1usize..24, 2..5),
+        couplings in proptest::collection::vec(
+            (0usize..24, 0usize..24, proptest::array::uniform9(-1.0f64..1.0)),
+            0..60,
+        ),
+        upper_only in proptest::bool::ANY,
+        not_blocks in proptest::bool::ANY,
+    ) {
+        let mut reused = DirectCholesky::default();
+        for (k, &vertices) in sizes.iter().enumerate() {
+            let (mut a, _) = block_matrix(vertices, &couplings, upper_only);
+            a.pattern_version = k as u64 + 1;
+            let blocks = !(not_blocks && k % 2 == 0) || {
+                // Drop one stored off-diagonal entry pair: no longer full vertex blocks,
+                // so faer analyses it on the unknowns.
+                let stored = a.rows.len();
+                a = without_first_off_diagonal(&a);
+                a.rows.len() == stored
+            };
+            let b = rhs(a.n);
+            let (mut x, mut fresh_x) = (vec![0.0; a.n], vec![0.0; a.n]);
+            reused.solve(&a, &b, &mut x).unwrap();
+            let described = format!("{:?}", reused);
+            let path = format!("vertex_blocks: {}", blocks);
+            proptest::prop_assert!(described.contains(&path), "{}", described);
+            DirectCholesky::default().solve(&a, &b, &mut fresh_x).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(bits(&x), bits(&fresh_x));
+        }
+        proptest::prop_assert_eq!(reused.analyses(), sizes.len());
+    }
+}
+
+/// `a` without the first stored entry off the diagonal blocks (and its mirror, if stored).
+fn without_first_off_diagonal(a: &SymmetricCsc) -> SymmetricCsc {
+    let mut triplets = Vec::new();
+    let mut dropped = None;
+    for c in 0..a.n {
+        for k in a.col_ptr[c]..a.col_ptr[c + 1] {
+            let r = a.rows[k];
+            if dropped.is_none() && r / 3 != c / 3 {
+                dropped = Some((r.min(c), r.max(c)));
+            }
+            if dropped == Some((r.min(c), r.max(c))) {
+                continue;
+            }
+            triplets.push((r, c, a.values[k]));
+        }
+    }
+    let mut out = SymmetricCsc::from_triplets(a.n, &triplets).unwrap();
+    out.pattern_version = a.pattern_version;
+    out
 }
