@@ -432,6 +432,54 @@ fn a_straight_slit_that_snaps_two_neighbours_runs_along_their_edge() {
 }
 
 #[test]
+fn a_slit_from_tip_to_tip_along_one_edge_opens() {
+    // A slit whose two ends are the two ends of one edge — drawn so, or snapped so (a
+    // random cut sequence's short slit a few percent of an edge from two grid vertices:
+    // proptest) — ran along that edge between two tips, which are never duplicated: the
+    // crack stayed shut and the mesh kept no crack edge. The edge's middle opens it now.
+    let slits = [
+        ("along a grid edge", p(0.4, 0.5), p(0.5, 0.5), 0.3),
+        ("along a grid diagonal", p(0.4, 0.4), p(0.5, 0.5), 0.3),
+        (
+            "along a grid edge, no snapping",
+            p(0.4, 0.5),
+            p(0.5, 0.5),
+            0.0,
+        ),
+        (
+            "snapped onto a grid edge",
+            p(0.41, 0.501),
+            p(0.49, 0.502),
+            0.3,
+        ),
+    ];
+    for (name, a, b, snap_fraction) in slits {
+        let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+        let before = mesh.rest_area();
+        let path = CutPath::polyline(&[a, b]).unwrap();
+        let options = CutOptions {
+            snap_fraction,
+            ..CutOptions::default()
+        };
+        let report = mesh.cut(&path, &options).unwrap();
+        assert!(report.changed, "{name}");
+        assert_cut_invariants(&mesh, before, &[&path]);
+        // Two crack edges, each held by one triangle on either side: four boundary rows.
+        let cracks = mesh
+            .edges()
+            .iter()
+            .filter(|e| e.kind() == incise::EdgeKind::Crack)
+            .count();
+        assert_eq!(cracks, 4, "{name}");
+        assert_eq!(report.crack_edges, 2, "{name}");
+        assert!(
+            distance_to_crack(&mesh, nalgebra::center(&a, &b)) <= 1e-12,
+            "{name}"
+        );
+    }
+}
+
+#[test]
 fn a_slit_ending_a_hair_past_an_edge_ends_at_that_edge() {
     // A kirigami slit of the speed-against-error report ends 3% of an edge past the last
     // edge it crosses: its stub made a sliver (aspect ratio 44). The crack ends at the

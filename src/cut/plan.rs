@@ -311,14 +311,28 @@ pub(super) fn plan(
             let (ia, ib) = (ids[choice.a], ids[choice.b]);
             let t = match choice.along {
                 Some(e) => {
-                    p.plan.along.push((e, ia, ib));
-                    p.plan.chords.push(Chord {
-                        from: ia,
-                        to: ib,
-                        path: j,
-                        g0: ga,
-                        g1: gb,
-                    });
+                    let mut chain = vec![(ia, ga), (ib, gb)];
+                    // A slit from tip to tip along one edge (a short path whose ends are
+                    // at, or were snapped onto, the two ends of an edge) needs a vertex
+                    // between its tips to open, as inside one triangle below: the edge's
+                    // middle, on the path to rounding (the path runs along the edge). It
+                    // splits the edge's two triangles.
+                    let is_end = |g: f64| g == 0.0 || g == n;
+                    if ia != ib && !path.is_closed() && is_end(ga) && is_end(gb) {
+                        let [u, v] = mesh.edge_row(e).vertices.map(|v| xy(mesh, v));
+                        let middle = p.point(Place::Edge { edge: e, s: 0.5 }, u + (v - u) * 0.5);
+                        chain.insert(1, (middle, 0.5 * (ga + gb)));
+                    }
+                    for w in chain.windows(2) {
+                        p.plan.along.push((e, w[0].0, w[1].0));
+                        p.plan.chords.push(Chord {
+                            from: w[0].0,
+                            to: w[1].0,
+                            path: j,
+                            g0: w[0].1,
+                            g1: w[1].1,
+                        });
+                    }
                     continue;
                 }
                 None => choice.triangle,

@@ -4,15 +4,18 @@ use incise::curve::CutPath;
 use incise::{EdgeKind, Mesh, TriangleId};
 use nalgebra::Point2;
 
-/// Distance from `q` to the path: dense sampling, then a golden-section search around
-/// every local minimum (a looping path can pass near `q` more than once).
+/// Distance from `q` to the path: dense sampling, then around every local minimum a
+/// zoom that samples its bracket afresh and keeps the best sample's neighbours (a looping
+/// path can pass near `q` more than once). A golden-section search assumed the distance
+/// unimodal within a sample's bracket; beside the sharp turn of a loop it is not, and it
+/// settled 6e-8 from a crack vertex that lies on the path (proptest).
 pub fn distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
+    const N: usize = 400;
+    const ZOOM: usize = 16;
     let mut best = f64::INFINITY;
     for s in path.segments() {
-        const N: usize = 400;
-        let d: Vec<f64> = (0..=N)
-            .map(|i| (s.point(i as f64 / N as f64) - q).norm())
-            .collect();
+        let at = |t: f64| (s.point(t) - q).norm();
+        let d: Vec<f64> = (0..=N).map(|i| at(i as f64 / N as f64)).collect();
         for i in 0..=N {
             best = best.min(d[i]);
             let left = if i == 0 { f64::INFINITY } else { d[i - 1] };
@@ -20,18 +23,23 @@ pub fn distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
             if d[i] > left || d[i] > right {
                 continue;
             }
-            let t = i as f64 / N as f64;
-            let (mut a, mut b) = ((t - 1.0 / N as f64).max(0.0), (t + 1.0 / N as f64).min(1.0));
-            let g = (5f64.sqrt() - 1.0) / 2.0;
-            for _ in 0..100 {
-                let (c, e) = (b - g * (b - a), a + g * (b - a));
-                if (s.point(c) - q).norm() < (s.point(e) - q).norm() {
-                    b = e;
-                } else {
-                    a = c;
-                }
+            let (mut a, mut b) = (
+                (i as f64 - 1.0).max(0.0) / N as f64,
+                (i as f64 + 1.0).min(N as f64) / N as f64,
+            );
+            // Each round keeps two of sixteen steps: the bracket shrinks eightfold,
+            // to below 1e-16 of the parameter in twenty rounds.
+            for _ in 0..20 {
+                let step = (b - a) / ZOOM as f64;
+                let (k, dk) = (0..=ZOOM)
+                    .map(|k| (k, at(a + step * k as f64)))
+                    .fold((0, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
+                best = best.min(dk);
+                (a, b) = (
+                    a + step * (k as f64 - 1.0).max(0.0),
+                    a + step * (k as f64 + 1.0).min(ZOOM as f64),
+                );
             }
-            best = best.min((s.point(0.5 * (a + b)) - q).norm());
         }
     }
     best
