@@ -480,6 +480,25 @@ fn a_slit_from_tip_to_tip_along_one_edge_opens() {
 }
 
 #[test]
+fn a_path_along_the_outline_opens_nothing_and_marks_nothing() {
+    // A path along the sheet's outline from vertex to vertex has nothing to separate: the
+    // cut reports no change, and it used to leave those outline edges marked as cracks.
+    // One from the outline inwards along one edge opens by splitting its outline end (no
+    // vertex at the edge's middle: that is only for a slit from tip to tip).
+    for (a, b) in [(p(0.4, 0.0), p(0.5, 0.0)), (p(0.4, 0.0), p(0.6, 0.0))] {
+        let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+        let before = mesh.clone();
+        let report = mesh.cut(&CutPath::polyline(&[a, b]).unwrap(), &CutOptions::default());
+        assert!(!report.unwrap().changed);
+        assert!(mesh == before, "a path along the outline changed the mesh");
+    }
+    let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[p(0.4, 0.0), p(0.4, 0.1)]).unwrap();
+    let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+    assert_eq!((report.crack_edges, report.new_vertices), (1, 1));
+}
+
+#[test]
 fn a_slit_ending_a_hair_past_an_edge_ends_at_that_edge() {
     // A kirigami slit of the speed-against-error report ends 3% of an edge past the last
     // edge it crosses: its stub made a sliver (aspect ratio 44). The crack ends at the

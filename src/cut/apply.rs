@@ -228,7 +228,11 @@ pub(super) fn apply(
     let mut crack_vertices = Vec::new();
     let mut crack_edges = 0;
     for (a, b) in crack_pairs {
-        if let Some(e) = mesh.edge_between(a, b) {
+        // A stretch of path along the outline opens nothing: the edge is not marked (it
+        // was, and a cut reporting no change left the outline marked as a crack).
+        if let Some(e) = mesh.edge_between(a, b)
+            && (mesh.edge_row(e).triangles().1.is_some() || mesh.edge_row(e).is_crack())
+        {
             crack_edges += 1;
             mesh.set_crack(e, true);
             crack_vertices.push(a);

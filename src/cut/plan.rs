@@ -39,6 +39,19 @@ pub(super) struct Chord {
     pub g1: f64,
 }
 
+impl Chord {
+    /// The chord between two consecutive (plan point, path parameter) links of a chain.
+    fn between(from: (usize, f64), to: (usize, f64), path: usize) -> Chord {
+        Chord {
+            from: from.0,
+            to: to.0,
+            path,
+            g0: from.1,
+            g1: to.1,
+        }
+    }
+}
+
 /// The whole plan of a cut.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Plan {
@@ -313,25 +326,39 @@ pub(super) fn plan(
                 Some(e) => {
                     let mut chain = vec![(ia, ga), (ib, gb)];
                     // A slit from tip to tip along one edge (a short path whose ends are
-                    // at, or were snapped onto, the two ends of an edge) needs a vertex
-                    // between its tips to open, as inside one triangle below: the edge's
-                    // middle, on the path to rounding (the path runs along the edge). It
-                    // splits the edge's two triangles.
+                    // at, or were snapped onto, two points of an edge inside the sheet)
+                    // needs a vertex between its tips to open, as inside one triangle
+                    // below: the middle of the stretch, on the path to rounding (the path
+                    // runs along the edge). It splits the edge's two triangles. An end on
+                    // a boundary (the outline, an earlier crack) splits and opens it.
                     let is_end = |g: f64| g == 0.0 || g == n;
-                    if ia != ib && !path.is_closed() && is_end(ga) && is_end(gb) {
-                        let [u, v] = mesh.edge_row(e).vertices.map(|v| xy(mesh, v));
-                        let middle = p.point(Place::Edge { edge: e, s: 0.5 }, u + (v - u) * 0.5);
+                    let [v0, v1] = mesh.edge_row(e).vertices;
+                    let place = |i: usize| p.plan.points[i].place;
+                    let tip = |i: usize| match place(i) {
+                        Place::Vertex(v) => !mesh.is_on_boundary(v),
+                        Place::Edge { edge, .. } => mesh.edge_row(edge).triangles().1.is_some(),
+                        Place::Inside { .. } => false,
+                    };
+                    let s_of = |i: usize| match place(i) {
+                        Place::Vertex(v) if v == v0 => 0.0,
+                        Place::Edge { s, .. } => s,
+                        _ => 1.0,
+                    };
+                    if ia != ib
+                        && !path.is_closed()
+                        && is_end(ga)
+                        && is_end(gb)
+                        && tip(ia)
+                        && tip(ib)
+                    {
+                        let s = 0.5 * (s_of(ia) + s_of(ib));
+                        let (u, v) = (xy(mesh, v0), xy(mesh, v1));
+                        let middle = p.point(Place::Edge { edge: e, s }, u + (v - u) * s);
                         chain.insert(1, (middle, 0.5 * (ga + gb)));
                     }
                     for w in chain.windows(2) {
                         p.plan.along.push((e, w[0].0, w[1].0));
-                        p.plan.chords.push(Chord {
-                            from: w[0].0,
-                            to: w[1].0,
-                            path: j,
-                            g0: w[0].1,
-                            g1: w[1].1,
-                        });
+                        p.plan.chords.push(Chord::between(w[0], w[1], j));
                     }
                     continue;
                 }
@@ -428,13 +455,7 @@ pub(super) fn plan(
             for w in chain.windows(2) {
                 if w[0].0 != w[1].0 {
                     work.constraints.push((w[0].0, w[1].0));
-                    p.plan.chords.push(Chord {
-                        from: w[0].0,
-                        to: w[1].0,
-                        path: j,
-                        g0: w[0].1,
-                        g1: w[1].1,
-                    });
+                    p.plan.chords.push(Chord::between(w[0], w[1], j));
                 }
             }
         }

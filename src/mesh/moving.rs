@@ -155,6 +155,18 @@ impl Mesh {
         })
     }
 
+    /// Whether `v` lies on any boundary, the outline or a side of a crack: an edge at `v`
+    /// is held by one triangle. Such a vertex splits when a new crack reaches it; one
+    /// inside the sheet does not (a crack's tip).
+    pub(crate) fn is_on_boundary(&self, v: VertexId) -> bool {
+        self.stars[v.index()].iter().any(|&t| {
+            self.triangles[t.index()].edges.iter().any(|&e| {
+                let edge = &self.edges[e.index()];
+                edge.vertices.contains(&v) && edge.triangles().1.is_none()
+            })
+        })
+    }
+
     /// The other ends of the outline edges (one triangle, not a crack) at `v`: none for
     /// an interior vertex, two for a vertex on a simple stretch of the outline.
     pub(crate) fn outline_neighbours(&self, v: VertexId) -> Vec<VertexId> {
