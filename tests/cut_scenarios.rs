@@ -463,6 +463,9 @@ fn a_slit_from_tip_to_tip_along_one_edge_opens() {
         };
         let report = mesh.cut(&path, &options).unwrap();
         assert!(report.changed, "{name}");
+        // The snapped case is the proptest's: both ends moved onto the path's ends.
+        let snapped = if name.starts_with("snapped") { 2 } else { 0 };
+        assert_eq!(report.snapped_vertices, snapped, "{name}");
         assert_cut_invariants(&mesh, before, &[&path]);
         // Two crack edges, each held by one triangle on either side: four boundary rows.
         let cracks = mesh
