@@ -483,6 +483,70 @@ fn a_slit_from_tip_to_tip_along_one_edge_opens() {
 }
 
 #[test]
+fn a_slit_whose_crack_is_one_edge_from_a_crossing_to_an_end_opens() {
+    // A slit across three thin triangles (a random cut sequence: proptest, seed 22): its
+    // start lies a hair past the first edge it crosses, so the stub before that crossing
+    // is dropped, and the vertex beside its end snaps onto the end. What is left is one
+    // chord inside one triangle, from the crossing to the snapped vertex: two tips, which
+    // are never duplicated, so the crack stayed shut and the mesh kept no crack edge.
+    let mut mesh = Mesh::grid(12, 21, 2.8586710559434207, 1.3213124040939774).unwrap();
+    let path = CutPath::polyline(&[
+        p(0.970595125062675, 0.7319045483308293),
+        p(0.8063154552285736, 0.6411686281451955),
+    ])
+    .unwrap();
+    let before = mesh.rest_area();
+    let options = CutOptions {
+        chordal_tolerance: Some(0.01 * 1.3213124040939774),
+        ..CutOptions::default()
+    };
+    let report = mesh.cut(&path, &options).unwrap();
+    assert_eq!(report.snapped_vertices, 1, "the case snaps its end");
+    assert_cut_invariants(&mesh, before, &[&path]);
+    assert!(
+        report.crack_edges >= 2,
+        "{} crack edges",
+        report.crack_edges
+    );
+    // The crack covers the path from the crossing to the end.
+    for k in 1..=8 {
+        let q = path.segments()[0].point(0.06 + 0.94 * k as f64 / 8.0);
+        assert!(
+            distance_to_crack(&mesh, q) <= 0.01 * 1.3213124040939774,
+            "{q:?}"
+        );
+    }
+}
+
+#[test]
+fn chords_crossing_at_a_near_cusp_meet_at_one_point() {
+    // A cubic whose loop beside a near-cusp crosses itself inside one triangle (a random
+    // cut sequence: proptest): several pairs of its short chords cross there, and each
+    // pair's exact crossing is the path's one self-crossing. Each was made a new point,
+    // 1e-13 from the last, and their chords kept crossing until the rounds ran out: the
+    // cut was refused ("too many crossing incision segments"). They meet at one point now.
+    for snap_fraction in [0.3, 0.0] {
+        let mut mesh = Mesh::grid(13, 21, 2.8586710559434207, 1.3213124040939774).unwrap();
+        let path = CutPath::cubic(
+            p(3.0144836887035815, 1.400923054241283),
+            p(0.7195765814205773, -0.246776576227732),
+            p(2.6853469763307833, 0.25344684121743466),
+            p(2.021478377635857, 0.14230942095571808),
+        )
+        .unwrap();
+        let before = mesh.rest_area();
+        let options = CutOptions {
+            chordal_tolerance: Some(0.01 * 1.3213124040939774),
+            snap_fraction,
+            ..CutOptions::default()
+        };
+        let report = mesh.cut(&path, &options).unwrap();
+        assert!(report.changed);
+        assert_cut_invariants(&mesh, before, &[&path]);
+    }
+}
+
+#[test]
 fn a_path_along_the_outline_opens_nothing_and_marks_nothing() {
     // A path along the sheet's outline from vertex to vertex has nothing to separate: the
     // cut reports no change, and it used to leave those outline edges marked as cracks.

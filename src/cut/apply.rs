@@ -16,6 +16,9 @@ use crate::geometry::{opposite_signs, orient2d};
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
 
+/// tan(1e-6 degrees): a child of a snapped cut with a smaller angle is degenerate.
+const MIN_CHILD_ANGLE_TANGENT: f64 = 1.745_329_251_994_329_8e-8;
+
 /// What applying the plan did.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Applied {
@@ -191,13 +194,19 @@ pub(super) fn apply(
         for (t, children) in &replacements {
             for c in children {
                 let p = c.map(|v| mesh.pos(v));
-                let angle = (0..3)
-                    .map(|i| {
-                        let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
-                        u.cross(&w).norm().atan2(u.dot(&w)).to_degrees()
-                    })
-                    .fold(180.0f64, f64::min);
-                if !(angle > 1e-6) {
+                // Every angle above 1e-6 degrees, judged by its tangent (an angle is at
+                // least that wide when its cosine side is not positive and it is not
+                // empty): no arc tangent for each corner of each child.
+                let wide_enough = (0..3).all(|i| {
+                    let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+                    let (sine, cosine) = (u.cross(&w).norm(), u.dot(&w));
+                    if cosine > 0.0 {
+                        sine > cosine * MIN_CHILD_ANGLE_TANGENT
+                    } else {
+                        sine > 0.0 || cosine < 0.0
+                    }
+                });
+                if !wide_enough {
                     mesh.truncate_isolated_vertices(vertices_before);
                     return Err(Error::edit(
                         format!("triangle {t}"),
@@ -415,6 +424,51 @@ struct Constraint {
     stretch: Option<Stretch>,
 }
 
+/// The input point within a billionth of the triangle's size of `x`, if any: where
+/// incision segments cross there, they meet at that point. A path's one self-crossing
+/// beside a near-cusp is where several pairs of its short chords cross; each pair's exact
+/// crossing is that same point, and making it a new point each time left points 1e-13
+/// apart whose chords kept crossing until the rounds ran out (proptest).
+fn point_at(input: &TriangleInput, x: Point2<f64>) -> Option<usize> {
+    let corners = &input.points[..3];
+    let size = (0..3)
+        .map(|k| (corners[(k + 1) % 3] - corners[k]).norm())
+        .fold(0.0, f64::max);
+    input
+        .points
+        .iter()
+        .position(|q| (q - x).norm() <= 1e-9 * size)
+}
+
+/// Split the crossing segments `i` and `j` at the existing point `e` instead of a new
+/// one (each unless `e` already ends it), at the fractions `s` along them where they
+/// cross, for their stretches of path.
+fn route_through(constraints: &mut Vec<Constraint>, i: usize, j: usize, e: usize, s: (f64, f64)) {
+    for (k, s) in [(i, s.0), (j, s.1)] {
+        let c = constraints[k];
+        if c.ends.0 == e || c.ends.1 == e {
+            continue;
+        }
+        let part = |first: bool| {
+            c.stretch.map(|st| {
+                let m = st.g.0 + (st.g.1 - st.g.0) * s;
+                Stretch {
+                    path: st.path,
+                    g: if first { (st.g.0, m) } else { (m, st.g.1) },
+                }
+            })
+        };
+        constraints[k] = Constraint {
+            ends: (c.ends.0, e),
+            stretch: part(true),
+        };
+        constraints.push(Constraint {
+            ends: (e, c.ends.1),
+            stretch: part(false),
+        });
+    }
+}
+
 /// Where two incision segments cross inside the triangle (a path crossing itself, or two
 /// cuts crossing), add the crossing point and split both segments there. The point is
 /// where the paths themselves cross (Newton from the chords' crossing), so it lies on both.
@@ -459,6 +513,10 @@ fn split_crossing_constraints(
         };
         let local_frame = [input.points[0], input.points[1], input.points[2]];
         let (ci, cj) = (constraints[i], constraints[j]);
+        if let Some(e) = point_at(input, x) {
+            route_through(constraints, i, j, e, (s1, s2));
+            continue;
+        }
         let at = |s: f64, st: Option<Stretch>| st.map(|st| (st, st.g.0 + (st.g.1 - st.g.0) * s));
         let (a1, a2) = (at(s1, ci.stretch), at(s2, cj.stretch));
         let exact = match (a1, a2) {
@@ -506,35 +564,14 @@ fn split_crossing_constraints(
         }
         let bary = exact.unwrap_or_else(|| super::locate::barycentric(&local_frame, &x));
         let x = combine(&local_frame, &bary);
+        if let Some(e) = point_at(input, x) {
+            route_through(constraints, i, j, e, (s1, s2));
+            continue;
+        }
         let local = input.points.len();
         input.points.push(x);
         global.push(places.push(Place::Inside { triangle: t, bary }));
-        let ((a, b), (c, d)) = (ci.ends, cj.ends);
-        let part = |st: Option<Stretch>, s: f64, first: bool| {
-            st.map(|st| {
-                let m = st.g.0 + (st.g.1 - st.g.0) * s;
-                Stretch {
-                    path: st.path,
-                    g: if first { (st.g.0, m) } else { (m, st.g.1) },
-                }
-            })
-        };
-        constraints[i] = Constraint {
-            ends: (a, local),
-            stretch: part(ci.stretch, s1, true),
-        };
-        constraints[j] = Constraint {
-            ends: (c, local),
-            stretch: part(cj.stretch, s2, true),
-        };
-        constraints.push(Constraint {
-            ends: (local, b),
-            stretch: part(ci.stretch, s1, false),
-        });
-        constraints.push(Constraint {
-            ends: (local, d),
-            stretch: part(cj.stretch, s2, false),
-        });
+        route_through(constraints, i, j, local, (s1, s2));
     }
     Err(Error::edit(
         format!("triangle {t}"),

@@ -311,6 +311,16 @@ pub(super) fn plan(
         } else {
             groups.len() - 1
         };
+        // Whether the crack of this path is the one piece between its first and last
+        // events, and a plan point is a tip of it there (not on the outline or an
+        // earlier crack, which split and open it): such a crack of one edge needs a
+        // vertex between its tips to open, since tips are never duplicated.
+        let whole_crack = !path.is_closed() && groups.len() == 2;
+        let tip = |p: &Planner, i: usize| match p.plan.points[i].place {
+            Place::Vertex(v) => !mesh.is_on_boundary(v),
+            Place::Edge { edge, .. } => mesh.edge_row(edge).triangles().1.is_some(),
+            Place::Inside { .. } => true,
+        };
         for k in 0..count {
             let (group_a, group_b) = (&groups[k], &groups[(k + 1) % groups.len()]);
             let (ga, mut gb) = (evs[group_a[0]].g, evs[group_b[0]].g);
@@ -329,28 +339,14 @@ pub(super) fn plan(
                     // at, or were snapped onto, two points of an edge inside the sheet)
                     // needs a vertex between its tips to open, as inside one triangle
                     // below: the middle of the stretch, on the path to rounding (the path
-                    // runs along the edge). It splits the edge's two triangles. An end on
-                    // a boundary (the outline, an earlier crack) splits and opens it.
-                    let is_end = |g: f64| g == 0.0 || g == n;
+                    // runs along the edge). It splits the edge's two triangles.
                     let [v0, v1] = mesh.edge_row(e).vertices;
-                    let place = |i: usize| p.plan.points[i].place;
-                    let tip = |i: usize| match place(i) {
-                        Place::Vertex(v) => !mesh.is_on_boundary(v),
-                        Place::Edge { edge, .. } => mesh.edge_row(edge).triangles().1.is_some(),
-                        Place::Inside { .. } => false,
-                    };
-                    let s_of = |i: usize| match place(i) {
+                    let s_of = |i: usize| match p.plan.points[i].place {
                         Place::Vertex(v) if v == v0 => 0.0,
                         Place::Edge { s, .. } => s,
                         _ => 1.0,
                     };
-                    if ia != ib
-                        && !path.is_closed()
-                        && is_end(ga)
-                        && is_end(gb)
-                        && tip(ia)
-                        && tip(ib)
-                    {
+                    if ia != ib && whole_crack && tip(&p, ia) && tip(&p, ib) {
                         let s = 0.5 * (s_of(ia) + s_of(ib));
                         let (u, v) = (xy(mesh, v0), xy(mesh, v1));
                         let middle = p.point(Place::Edge { edge: e, s }, u + (v - u) * s);
@@ -436,12 +432,14 @@ pub(super) fn plan(
                 };
                 chain.push((i, g));
             }
-            // A slit from tip to tip needs a vertex between its tips to open: tips are
-            // never duplicated, so a single edge between the path's two ends would stay
-            // shut.
-            // (Both ends of the path: inside triangles or at vertices the path ends on.)
+            // A slit from tip to tip inside one triangle needs a vertex between them:
+            // both ends of the path inside it (or at vertices it ends on), or a crossing
+            // and an end once a tip's stub is dropped or a vertex snapped onto an end
+            // (a slit across a few thin triangles then lay in one and stayed shut:
+            // proptest).
             let is_end = |g: f64| g == 0.0 || g == n;
-            if chain.len() == 1 && !path.is_closed() && is_end(ga) && is_end(gb) {
+            let slit = (is_end(ga) && is_end(gb)) || (whole_crack && tip(&p, ia) && tip(&p, ib));
+            if chain.len() == 1 && !path.is_closed() && slit {
                 let gm = 0.5 * (ga + gb);
                 let q = point_at(path, gm);
                 let bary = barycentric(&corners, &q);

@@ -10,22 +10,34 @@ use nalgebra::Point2;
 /// unimodal within a sample's bracket; beside the sharp turn of a loop it is not, and it
 /// settled 6e-8 from a crack vertex that lies on the path (proptest).
 pub fn distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
-    const N: usize = 400;
+    sampled_distance(path, q, 400, 1)
+}
+
+/// [`distance_to_path`] with 200,000 samples a segment and a zoom bracket of two
+/// samples each side: for the rare vertex the coarse search puts off the path. Beside a
+/// near-cusp of a loopy cubic the nearest point lay 1.5 coarse samples from the sampled
+/// local minimum, so the coarse zoom settled 1.7e-5 off a vertex lying on the path
+/// (proptest, seed 22). Too slow to run for every vertex and path.
+pub fn dense_distance_to_path(path: &CutPath, q: Point2<f64>) -> f64 {
+    sampled_distance(path, q, 200_000, 2)
+}
+
+fn sampled_distance(path: &CutPath, q: Point2<f64>, n: usize, bracket: usize) -> f64 {
     const ZOOM: usize = 16;
     let mut best = f64::INFINITY;
     for s in path.segments() {
         let at = |t: f64| (s.point(t) - q).norm();
-        let d: Vec<f64> = (0..=N).map(|i| at(i as f64 / N as f64)).collect();
-        for i in 0..=N {
+        let d: Vec<f64> = (0..=n).map(|i| at(i as f64 / n as f64)).collect();
+        for i in 0..=n {
             best = best.min(d[i]);
             let left = if i == 0 { f64::INFINITY } else { d[i - 1] };
-            let right = if i == N { f64::INFINITY } else { d[i + 1] };
+            let right = if i == n { f64::INFINITY } else { d[i + 1] };
             if d[i] > left || d[i] > right {
                 continue;
             }
             let (mut a, mut b) = (
-                (i as f64 - 1.0).max(0.0) / N as f64,
-                (i as f64 + 1.0).min(N as f64) / N as f64,
+                i.saturating_sub(bracket) as f64 / n as f64,
+                (i + bracket).min(n) as f64 / n as f64,
             );
             // Each round keeps two of sixteen steps: the bracket shrinks eightfold,
             // to below 1e-16 of the parameter in twenty rounds.
@@ -74,10 +86,16 @@ pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) 
         }
         for v in e.vertices {
             let q = mesh.position(v).unwrap().xy();
-            let d = paths
-                .iter()
-                .map(|p| distance_to_path(p, q))
-                .fold(f64::INFINITY, f64::min);
+            let nearest = |distance: fn(&CutPath, Point2<f64>) -> f64| {
+                paths
+                    .iter()
+                    .map(|p| distance(p, q))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let mut d = nearest(distance_to_path);
+            if d > 1e-12 {
+                d = nearest(dense_distance_to_path);
+            }
             assert!(d <= 1e-12, "crack vertex {v} at {q:?} is {d} off the path");
         }
     }
