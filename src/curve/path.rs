@@ -127,6 +127,15 @@ fn cull_boxes(s: &Segment) -> Vec<Aabb> {
     boxes
 }
 
+/// The finest cull boxes of a segment: the fine boxes of a curve, the one box of a line.
+fn finest(boxes: &[Aabb]) -> &[Aabb] {
+    if boxes.len() == CULL_PIECES * (CULL_PIECES + 1) {
+        &boxes[CULL_PIECES..]
+    } else {
+        boxes
+    }
+}
+
 /// Whether `edge` overlaps a piece of the segment these cull boxes describe (coarse
 /// first, then the fine boxes of each coarse piece it overlaps).
 fn overlaps_a_piece(boxes: &[Aabb], edge: &Aabb) -> bool {
@@ -311,6 +320,13 @@ impl CutPath {
         let mut out = Vec::new();
         self.crossings_with(a, b, &mut out, &mut Vec::new());
         out
+    }
+
+    /// Boxes that hold segment `i`'s pieces, each its 1/64th of a curve (the crossing
+    /// cull's fine boxes, padded for rounding) or the whole of a line: an edge that
+    /// meets the segment overlaps one of them.
+    pub(crate) fn piece_boxes(&self, i: usize) -> &[Aabb] {
+        self.boxes.get(i).map_or(&[], |b| finest(b))
     }
 
     /// As [`CutPath::crossings`], appending to `out` and using `buf` as scratch: the cut

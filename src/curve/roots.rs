@@ -124,16 +124,23 @@ pub(crate) fn bernstein_roots(c: &[f64]) -> Roots {
             0
         }
     };
+    // A quadratic's roots in closed form, as first guesses for the polish: most meet
+    // its tolerance at once, where the iteration took about eight evaluations (the
+    // crossing tests of a disc's quarter arcs were a fifth of its cut).
+    let guesses = if n == 2 {
+        let (a, b, k) = (c[0] - 2.0 * c[1] + c[2], 2.0 * (c[1] - c[0]), c[0]);
+        solve_quadratic(a, b, k)
+    } else {
+        ([0.0; 2], 0)
+    };
     for i in 0..breaks.len() {
         if i > 0 && values[i - 1] * values[i] < 0.0 {
-            let root = polish(
-                c,
-                breaks[i - 1],
-                breaks[i],
-                values[i - 1],
-                values[i],
-                zero_tol,
-            );
+            let (a, b) = (breaks[i - 1], breaks[i]);
+            let guess = guesses.0[..guesses.1]
+                .iter()
+                .copied()
+                .find(|&t| t > a && t < b);
+            let root = polish(c, a, b, values[i - 1], values[i], zero_tol, guess);
             out.push((root, RootKind::Crossing));
         }
         if values[i] == 0.0 {
@@ -218,8 +225,29 @@ fn solve_quadratic(a: f64, b: f64, k: f64) -> ([f64; 2], usize) {
 /// It stops early at a point whose value is within a sixteenth of `zero_tol` (the
 /// evaluation's rounding bound) of zero, two units in the last place of the
 /// coefficients: closing the bracket further only chases rounding noise, and cost a
-/// quarter of the cut's locate phase.
-fn polish(c: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, zero_tol: f64) -> f64 {
+/// quarter of the cut's locate phase. A `guess` inside the bracket is tried first.
+fn polish(
+    c: &[f64],
+    mut a: f64,
+    mut b: f64,
+    mut fa: f64,
+    mut fb: f64,
+    zero_tol: f64,
+    guess: Option<f64>,
+) -> f64 {
+    if let Some(m) = guess {
+        // A guess inside the bracket: done if it meets the tolerance, else it narrows
+        // the bracket like any iterate.
+        let fm = bernstein_eval(c, m);
+        if fm.abs() <= zero_tol / 16.0 {
+            return m;
+        }
+        if (fm > 0.0) == (fa > 0.0) {
+            (a, fa) = (m, fm);
+        } else {
+            (b, fb) = (m, fm);
+        }
+    }
     let mut side = 0i8;
     for _ in 0..200 {
         let width = b - a;

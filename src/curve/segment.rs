@@ -200,20 +200,25 @@ impl Segment {
     /// The point B(t), by de Casteljau's algorithm on homogeneous points (stable for every
     /// t in [0, 1]).
     pub fn point(&self, t: f64) -> Point2<f64> {
-        let n = self.degree;
-        let mut h = [[0.0; 3]; 4];
-        for i in 0..=n {
+        let h = |i: usize| {
             let w = self.weights[i];
-            h[i] = [self.points[i].x * w, self.points[i].y * w, w];
-        }
-        for r in 1..=n {
-            for i in 0..=n - r {
-                for k in 0..3 {
-                    h[i][k] = h[i][k] * (1.0 - t) + h[i + 1][k] * t;
-                }
+            [self.points[i].x * w, self.points[i].y * w, w]
+        };
+        let s = 1.0 - t;
+        let lerp = |a: [f64; 3], b: [f64; 3]| [0, 1, 2].map(|k| a[k] * s + b[k] * t);
+        // De Casteljau in homogeneous coordinates, unrolled per degree: the cut evaluates
+        // points thousands of times (chords, the report's deviation), and the loop over a
+        // scratch array cost twice as much. The same operations in the same order.
+        let p = match self.degree {
+            0 => h(0),
+            1 => lerp(h(0), h(1)),
+            2 => lerp(lerp(h(0), h(1)), lerp(h(1), h(2))),
+            _ => {
+                let (a, b, c) = (lerp(h(0), h(1)), lerp(h(1), h(2)), lerp(h(2), h(3)));
+                lerp(lerp(a, b), lerp(b, c))
             }
-        }
-        Point2::new(h[0][0] / h[0][2], h[0][1] / h[0][2])
+        };
+        Point2::new(p[0] / p[2], p[1] / p[2])
     }
 
     /// Power-form coefficients of the homogeneous numerator (x w, y w) and of the

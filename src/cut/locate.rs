@@ -3,7 +3,7 @@
 
 use nalgebra::Point2;
 
-use crate::curve::{CrossingKind, CutPath};
+use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::orient2d;
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
@@ -266,53 +266,67 @@ fn along_segment(
         .all(|q| orient2d(&pa, &pb, q).abs() <= 1e-9 * len * len)
 }
 
-/// The edges of the triangles in every grid cell the path may pass through: for a
-/// straight segment the cells along it, for a curve the cells under the control hulls of
-/// its pieces (a hull holds its piece, so no crossing is missed).
+/// The edges that may meet the paths: the edges whose boxes overlap a box holding a
+/// piece of a path — for a straight segment a box per quarter cell along it, for a curve
+/// the crossing cull's fine boxes (each holds its 1/64th of the segment, so no crossing
+/// is missed) — found through the grid cells under those boxes. Testing the triangles'
+/// and edges' own boxes, not just taking every edge in those cells, leaves a quarter of
+/// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
 fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
-    const PIECES: usize = 32;
-    let grid = mesh.broad_phase();
-    let pad = nalgebra::Vector2::new(1.0, 1.0) * (1e-9 * grid.cell_size());
-    let mut cells = Vec::new();
+    let cell_size = mesh.broad_phase().cell_size();
+    let pad = nalgebra::Vector2::new(1.0, 1.0) * (1e-9 * cell_size);
+    let mut boxes: Vec<Aabb> = Vec::new();
     for path in paths {
-        for seg in path.segments() {
+        for (i, seg) in path.segments().iter().enumerate() {
             if seg.degree() == 1 {
-                // Cells along the part of the segment over the sheet, a quarter cell at a time.
+                // The part of the segment over the sheet, a quarter cell at a time.
                 let (p0, q0) = (seg.start(), seg.end());
-                let Some((u0, u1)) = grid.clip(p0, q0) else {
+                let Some((u0, u1)) = mesh.broad_phase().clip(p0, q0) else {
                     continue;
                 };
                 let (p, q) = (p0 + (q0 - p0) * u0, p0 + (q0 - p0) * u1);
-                let steps = ((q - p).norm() / (0.25 * grid.cell_size()))
-                    .ceil()
-                    .clamp(1.0, 1e6) as usize;
-                for k in 0..steps {
+                let steps = ((q - p).norm() / (0.25 * cell_size)).ceil().clamp(1.0, 1e6) as usize;
+                boxes.extend((0..steps).map(|k| {
                     let (a, b) = (
                         p + (q - p) * (k as f64 / steps as f64),
                         p + (q - p) * ((k + 1) as f64 / steps as f64),
                     );
-                    cells.extend(grid.cells_in(a.inf(&b) - pad, a.sup(&b) + pad));
-                }
+                    Aabb {
+                        min: a.inf(&b) - pad,
+                        max: a.sup(&b) + pad,
+                    }
+                }));
             } else {
-                for k in 0..PIECES {
-                    let hull =
-                        seg.piece_points(k as f64 / PIECES as f64, (k + 1) as f64 / PIECES as f64);
-                    let b = crate::curve::Aabb::of(&hull);
-                    let grow = pad + (b.max - b.min) * 1e-12;
-                    cells.extend(grid.cells_in(b.min - grow, b.max + grow));
+                boxes.extend(path.piece_boxes(i).iter().map(|b| Aabb {
+                    min: b.min - pad,
+                    max: b.max + pad,
+                }));
+            }
+        }
+    }
+    let mesh: &Mesh = mesh;
+    let mut edges: Vec<EdgeId> = Vec::new();
+    let Some(grid) = mesh.built_broad_phase() else {
+        return edges; // built above
+    };
+    for b in &boxes {
+        for c in grid.cells_in(b.min, b.max) {
+            for &t in grid.cell(c) {
+                let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
+                let triangle = Aabb::of(&corners);
+                if !triangle.overlaps(b) {
+                    continue;
+                }
+                for (k, &e) in mesh.tri(t).edges.iter().enumerate() {
+                    // Edge k joins corners k and k + 1.
+                    let ends = [corners[k], corners[(k + 1) % 3]];
+                    if Aabb::of(&ends).overlaps(b) {
+                        edges.push(e);
+                    }
                 }
             }
         }
     }
-    cells.sort_unstable();
-    cells.dedup();
-    let mut triangles: Vec<TriangleId> = cells
-        .iter()
-        .flat_map(|&c| grid.cell(c).iter().copied())
-        .collect();
-    triangles.sort_unstable();
-    triangles.dedup();
-    let mut edges: Vec<EdgeId> = triangles.iter().flat_map(|&t| mesh.tri(t).edges).collect();
     edges.sort_unstable();
     edges.dedup();
     edges

@@ -263,25 +263,44 @@ fn min3(b: &[f64; 3]) -> f64 {
 
 /// The smallest angle (degrees) of `v`'s star now, and with `v` moved to `to`.
 fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
-    // The angle opposite the shortest edge is the smallest (the law of sines).
+    // The angle opposite the shortest edge is the smallest (the law of sines), at most
+    // 60 degrees, as (sine side, cosine side) with the cosine side never negative.
     let min_angle = |c: [Point2<f64>; 3]| {
         let opposite = |i: usize| (c[(i + 2) % 3] - c[(i + 1) % 3]).norm_squared();
         let i = (0..3)
             .min_by(|&a, &b| opposite(a).total_cmp(&opposite(b)))
             .unwrap_or(0);
         let (u, w) = (c[(i + 1) % 3] - c[i], c[(i + 2) % 3] - c[i]);
-        (u.x * w.y - u.y * w.x).abs().atan2(u.dot(&w)).to_degrees()
+        let (sine, cosine) = ((u.x * w.y - u.y * w.x).abs(), u.dot(&w));
+        // Two or three corners in one place: an empty angle.
+        if sine == 0.0 && cosine == 0.0 {
+            (0.0, 1.0)
+        } else {
+            (sine, cosine)
+        }
     };
-    let mut worst = (180.0f64, 180.0f64);
+    // Compared by their tangents: one arc tangent per star, not one per triangle (they
+    // were a sixth of the snapping's time).
+    let narrower = |a: (f64, f64), b: Option<(f64, f64)>| match b {
+        Some(b) if !(a.0 / a.1 < b.0 / b.1) => Some(b),
+        _ => Some(a),
+    };
+    let (mut now_worst, mut moved_worst) = (None, None);
     for &t in mesh.triangles_around(v) {
         let now = mesh.tri(t).vertices.map(|w| mesh.pos(w).xy());
         let moved = mesh
             .tri(t)
             .vertices
             .map(|w| if w == v { to } else { mesh.pos(w).xy() });
-        worst = (worst.0.min(min_angle(now)), worst.1.min(min_angle(moved)));
+        now_worst = narrower(min_angle(now), now_worst);
+        moved_worst = narrower(min_angle(moved), moved_worst);
     }
-    worst
+    let degrees = |angle: Option<(f64, f64)>| {
+        angle.map_or(180.0, |(sine, cosine): (f64, f64)| {
+            sine.atan2(cosine).to_degrees()
+        })
+    };
+    (degrees(now_worst), degrees(moved_worst))
 }
 
 /// Undo snaps, last first.

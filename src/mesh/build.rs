@@ -165,6 +165,7 @@ impl Mesh {
         };
         for (i, tri) in triangles.iter().enumerate() {
             let t = TriangleId::from_index(i);
+            // No broad phase yet: it is built on first use.
             mesh.attach(t, tri.map(VertexId), OriginId(i as u32), &|_, _| false);
         }
         // What the checks above cannot see — a vertex no triangle uses, a vertex lying

@@ -95,12 +95,18 @@ impl Mesh {
             .iter()
             .map(|(t, _)| self.crack_segments(*t))
             .collect();
+        let parent_boxes: Vec<_> = replacements
+            .iter()
+            .map(|(t, _)| self.triangle_box(*t))
+            .collect();
         for (t, _) in replacements {
             self.detach(*t);
         }
         let mut ids = Vec::with_capacity(replacements.len());
         let mut inherited = Vec::new();
-        for ((t, children), cracks) in replacements.iter().zip(&parent_cracks) {
+        for (((t, children), cracks), &parent_box) in
+            replacements.iter().zip(&parent_cracks).zip(&parent_boxes)
+        {
             let origin = self.triangles[t.index()].origin;
             let positions = &self.positions;
             let hint = |a: VertexId, b: VertexId| {
@@ -130,6 +136,11 @@ impl Mesh {
                     })
                 };
                 self.attach(slot, *child, origin, &lookup);
+                if k == 0 {
+                    self.grid_reinsert(slot, parent_box);
+                } else {
+                    self.grid_insert(slot);
+                }
                 child_ids.push(slot);
                 inherited.push((slot, *t));
             }
@@ -302,6 +313,8 @@ impl Mesh {
         let copy_id = self.add_vertex(position, uv)?;
         debug_assert_eq!(copy_id, copy);
         self.link_seam(v, copy);
+        // The moved triangles keep their shape (the copy sits where `v` is), so their
+        // broad-phase entries stay as they are.
         for &t in moved {
             self.detach(t);
         }

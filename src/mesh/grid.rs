@@ -142,6 +142,21 @@ impl TriangleGrid {
         }
     }
 
+    /// Move triangle `t`'s entries from the cells of its old box to those of its new one;
+    /// nothing to do when both cover the same cells, as they mostly do when a vertex
+    /// moves by a fraction of an edge (a snap: the cells are twice an edge wide).
+    fn reinsert(
+        &mut self,
+        t: TriangleId,
+        old: (Point2<f64>, Point2<f64>),
+        new: (Point2<f64>, Point2<f64>),
+    ) {
+        if self.cell_span(old.0, old.1) != self.cell_span(new.0, new.1) {
+            self.remove(t, old.0, old.1);
+            self.insert(t, new.0, new.1);
+        }
+    }
+
     /// The triangles listed in one cell.
     pub(crate) fn cell(&self, c: usize) -> &[TriangleId] {
         &self.cells[c]
@@ -170,6 +185,31 @@ impl Mesh {
         self.grid.as_deref().expect("just built")
     }
 
+    /// The broad-phase grid if it is built (see [`Mesh::broad_phase`]): a shared borrow,
+    /// for reading the grid beside the mesh's tables.
+    pub(crate) fn built_broad_phase(&self) -> Option<&TriangleGrid> {
+        self.grid.as_deref()
+    }
+
+    /// Put vertex `v` at `position` in rest space, keeping the grid's entries of its star.
+    pub(super) fn move_vertex_in_grid(
+        &mut self,
+        v: super::VertexId,
+        position: nalgebra::Point3<f64>,
+    ) {
+        if self.grid.is_none() {
+            self.positions[v.index()] = position;
+            return;
+        }
+        let star = std::mem::take(&mut self.stars[v.index()]);
+        let old: smallvec::SmallVec<[_; 16]> = star.iter().map(|&s| self.triangle_box(s)).collect();
+        self.positions[v.index()] = position;
+        for (&s, &old) in star.iter().zip(&old) {
+            self.grid_reinsert(s, old);
+        }
+        self.stars[v.index()] = star;
+    }
+
     pub(super) fn grid_insert(&mut self, t: TriangleId) {
         if self.grid.is_some() {
             let (a, b) = self.triangle_box(t);
@@ -179,11 +219,81 @@ impl Mesh {
         }
     }
 
-    pub(super) fn grid_remove(&mut self, t: TriangleId) {
+    /// Move `t`'s grid entries from the cells of `old`, its box before an edit, to those
+    /// of its box now.
+    pub(super) fn grid_reinsert(&mut self, t: TriangleId, old: (Point2<f64>, Point2<f64>)) {
         if self.grid.is_some() {
-            let (a, b) = self.triangle_box(t);
+            let new = self.triangle_box(t);
             if let Some(g) = self.grid.as_deref_mut() {
-                g.remove(t, a, b);
+                g.reinsert(t, old, new);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use proptest::prelude::*;
+
+    use super::TriangleGrid;
+    use crate::curve::CutPath;
+    use crate::cut::CutOptions;
+    use crate::mesh::{Mesh, TriangleId};
+
+    /// Every cell's triangles, sorted: the grid as a set, whatever order edits left.
+    fn sorted_cells(grid: &TriangleGrid) -> Vec<Vec<TriangleId>> {
+        grid.cells
+            .iter()
+            .map(|c| {
+                let mut c = c.clone();
+                c.sort_unstable();
+                c
+            })
+            .collect()
+    }
+
+    /// The same grid (origin, cells) filled afresh with every triangle of `mesh`.
+    fn refilled(grid: &TriangleGrid, mesh: &Mesh) -> TriangleGrid {
+        let mut fresh = TriangleGrid {
+            cells: vec![Vec::new(); grid.cells.len()],
+            ..grid.clone()
+        };
+        for t in 0..mesh.triangle_count() {
+            let t = TriangleId::from_index(t);
+            let (a, b) = mesh.triangle_box(t);
+            fresh.insert(t, a, b);
+        }
+        fresh
+    }
+
+    proptest! {
+        /// The edits keep the broad phase exact without rebuilding it (a split keeps
+        /// shapes, a replacement's first child and a snap often keep their cells): after
+        /// cuts that snap, split, re-triangulate and refine (flips, bisections, smoothing),
+        /// every cell lists exactly the triangles whose boxes overlap it.
+        #[test]
+        fn the_kept_broad_phase_equals_a_fresh_one(
+            n in 3usize..16,
+            cuts in prop::collection::vec(
+                (0.05f64..0.95, 0.05f64..0.95, 0.05f64..0.95, 0.05f64..0.95, 0.0f64..1.0, 0.0f64..1.0),
+                1..4,
+            ),
+        ) {
+            let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+            mesh.prepare_for_cutting();
+            for (x0, y0, x1, y1, bend, kind) in cuts {
+                let path = if kind < 0.3 {
+                    CutPath::circle(Point2::new(x0, y0), 0.05 + 0.3 * bend)
+                } else {
+                    let (p, q) = (Point2::new(x0, y0), Point2::new(x1, y1));
+                    let side = (q - p).yx().component_mul(&nalgebra::Vector2::new(-1.0, 1.0)) * (bend - 0.5);
+                    CutPath::cubic(p, p + (q - p) / 3.0 + side, p + (q - p) * (2.0 / 3.0) - side, q)
+                };
+                let Ok(path) = path else { continue };
+                let _ = mesh.cut(&path, &CutOptions::default());
+                let grid = mesh.built_broad_phase().expect("prepared").clone();
+                prop_assert_eq!(sorted_cells(&grid), sorted_cells(&refilled(&grid, &mesh)));
             }
         }
     }

@@ -193,16 +193,9 @@ impl Mesh {
         position: Point3<f64>,
         uv: Option<Point2<f64>>,
     ) {
-        let star = self.stars[v.index()].clone();
-        for &s in &star {
-            self.grid_remove(s);
-        }
-        self.positions[v.index()] = position;
+        self.move_vertex_in_grid(v, position);
         if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
             uvs[v.index()] = uv;
-        }
-        for &s in &star {
-            self.grid_insert(s);
         }
     }
 }

@@ -27,11 +27,11 @@ impl Mesh {
 
     /// Remove `t` from its edges and vertex stars. Edges left without a triangle are
     /// deleted (swap-remove, with the moved edge's references fixed). `t`'s own row is
-    /// left stale: the caller overwrites it with [`Mesh::attach`].
+    /// left stale: the caller overwrites it with [`Mesh::attach`]. The broad phase is the
+    /// caller's to update (see [`Mesh::attach`]).
     pub(super) fn detach(&mut self, t: TriangleId) {
-        self.grid_remove(t);
         let tri = self.triangles[t.index()];
-        let mut emptied = Vec::new();
+        let mut emptied: smallvec::SmallVec<[EdgeId; 3]> = smallvec::SmallVec::new();
         for e in tri.edges {
             let slots = &mut self.edges[e.index()].triangles;
             if slots[0] == t.0 {
@@ -80,7 +80,10 @@ impl Mesh {
     /// Write triangle `t` (an existing slot, or `triangle_count()` to append) with the
     /// given vertices and hook it into edges and stars. A newly created edge gets its
     /// crack flag from `crack_hint`. The caller has checked that no edge gets a third
-    /// triangle.
+    /// triangle. The broad-phase grid is the caller's: a vertex split detaches and
+    /// reattaches triangles that keep their shape, and a replacement's first child takes
+    /// its parent's slot inside its parent's cells, where removing and reinserting every
+    /// triangle cost a tenth of a cut's triangulation.
     pub(super) fn attach(
         &mut self,
         t: TriangleId,
@@ -122,7 +125,6 @@ impl Mesh {
         for v in vertices {
             self.stars[v.index()].push(t);
         }
-        self.grid_insert(t);
     }
 
     /// Set or clear the crack flag of an edge (the cutter marks incision edges).
