@@ -243,21 +243,23 @@ impl Segment {
 
     /// B(t), B'(t) and B''(t).
     pub fn derivatives(&self, t: f64) -> (Point2<f64>, Vector2<f64>, Vector2<f64>) {
-        let (num, den) = self.power_form();
-        let (mut x, mut x1, mut x2) = (Vector2::zeros(), Vector2::zeros(), Vector2::zeros());
-        let (mut w, mut w1, mut w2) = (0.0, 0.0, 0.0);
-        for k in (0..4).rev() {
-            x2 = x2 * t + x1 * 2.0;
-            x1 = x1 * t + x;
-            x = x * t + num[k];
-            w2 = w2 * t + w1 * 2.0;
-            w1 = w1 * t + w;
-            w = w * t + den[k];
-        }
-        let b = x / w;
-        let d1 = (x1 - b * w1) / w;
-        let d2 = (x2 - d1 * (2.0 * w1) - b * w2) / w;
-        (Point2::from(b), d1, d2)
+        derivatives_from(&self.power_form(), t)
+    }
+
+    /// [`Segment::derivatives`] as a function of t, its power form computed once (for a
+    /// search that evaluates it many times).
+    pub(crate) fn derivatives_fn(
+        &self,
+    ) -> impl Fn(f64) -> (Point2<f64>, Vector2<f64>, Vector2<f64>) {
+        let form = self.power_form();
+        move |t| derivatives_from(&form, t)
+    }
+
+    /// [`Segment::curvature`] as a function of t, its power form computed once (a search
+    /// for the largest curvature evaluates it dozens of times).
+    fn curvature_fn(&self) -> impl Fn(f64) -> f64 {
+        let derivatives = self.derivatives_fn();
+        move |t| curvature_of(derivatives(t))
     }
 
     /// First derivative B'(t).
@@ -280,14 +282,7 @@ impl Segment {
     /// Curvature k(t) = |B' x B''| / |B'|³. The thesis prints |B'|² in (3.8); the cube is
     /// right (a circle of radius r must give 1/r). Infinite at a cusp.
     pub fn curvature(&self, t: f64) -> f64 {
-        let (_, d1, d2) = self.derivatives(t);
-        let speed = d1.norm();
-        let cross = (d1.x * d2.y - d1.y * d2.x).abs();
-        if speed == 0.0 {
-            if cross == 0.0 { 0.0 } else { f64::INFINITY }
-        } else {
-            cross / (speed * speed * speed)
-        }
+        curvature_of(self.derivatives(t))
     }
 
     /// The parameter and value of the largest curvature on [t0, t1]: 12 samples, then a
@@ -296,11 +291,12 @@ impl Segment {
         let (t0, t1) = (t0.clamp(0.0, 1.0), t1.clamp(0.0, 1.0));
         let (lo, hi) = (t0.min(t1), t0.max(t1));
         const SAMPLES: usize = 12;
+        let curvature = self.curvature_fn();
         let h = (hi - lo) / SAMPLES as f64;
-        let mut best = (lo, self.curvature(lo));
+        let mut best = (lo, curvature(lo));
         for i in 1..=SAMPLES {
             let t = lo + h * i as f64;
-            let k = self.curvature(t);
+            let k = curvature(t);
             if k > best.1 {
                 best = (t, k);
             }
@@ -310,16 +306,23 @@ impl Segment {
         }
         let (mut a, mut b) = ((best.0 - h).max(lo), (best.0 + h).min(hi));
         let g = (5f64.sqrt() - 1.0) / 2.0;
+        // Golden section: each round keeps one of its two inner points as an inner point
+        // of the next, so it evaluates once a round.
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        let (mut kc, mut kd) = (curvature(c), curvature(d));
         for _ in 0..24 {
-            let (c, d) = (b - g * (b - a), a + g * (b - a));
-            if self.curvature(c) > self.curvature(d) {
-                b = d;
+            if kc > kd {
+                (b, d, kd) = (d, c, kc);
+                c = b - g * (b - a);
+                kc = curvature(c);
             } else {
-                a = c;
+                (a, c, kc) = (c, d, kd);
+                d = a + g * (b - a);
+                kd = curvature(d);
             }
         }
         let t = 0.5 * (a + b);
-        let k = self.curvature(t);
+        let k = curvature(t);
         if k > best.1 { (t, k) } else { best }
     }
 
@@ -487,5 +490,36 @@ impl Segment {
         let mut s = *self;
         s.points[self.degree] = p;
         s
+    }
+}
+/// B(t), B'(t) and B''(t) from the power form (numerator, denominator) of a segment.
+fn derivatives_from(
+    (num, den): &([Vector2<f64>; 4], [f64; 4]),
+    t: f64,
+) -> (Point2<f64>, Vector2<f64>, Vector2<f64>) {
+    let (mut x, mut x1, mut x2) = (Vector2::zeros(), Vector2::zeros(), Vector2::zeros());
+    let (mut w, mut w1, mut w2) = (0.0, 0.0, 0.0);
+    for k in (0..4).rev() {
+        x2 = x2 * t + x1 * 2.0;
+        x1 = x1 * t + x;
+        x = x * t + num[k];
+        w2 = w2 * t + w1 * 2.0;
+        w1 = w1 * t + w;
+        w = w * t + den[k];
+    }
+    let b = x / w;
+    let d1 = (x1 - b * w1) / w;
+    let d2 = (x2 - d1 * (2.0 * w1) - b * w2) / w;
+    (Point2::from(b), d1, d2)
+}
+
+/// Curvature |B' x B''| / |B'|³ from the derivatives; infinite at a cusp.
+fn curvature_of((_, d1, d2): (Point2<f64>, Vector2<f64>, Vector2<f64>)) -> f64 {
+    let speed = d1.norm();
+    let cross = (d1.x * d2.y - d1.y * d2.x).abs();
+    if speed == 0.0 {
+        if cross == 0.0 { 0.0 } else { f64::INFINITY }
+    } else {
+        cross / (speed * speed * speed)
     }
 }

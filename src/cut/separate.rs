@@ -38,8 +38,9 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
 /// The star of `v` partitioned into sides: triangles connected through edges at `v` that
 /// are interior and not on a crack.
 fn sides_around(mesh: &Mesh, v: VertexId) -> Vec<Vec<TriangleId>> {
-    let star = mesh.triangles_around(v).to_vec();
-    let mut label: Vec<usize> = (0..star.len()).collect();
+    let star = mesh.triangles_around(v);
+    // On the stack: this runs for every crack vertex.
+    let mut label: smallvec::SmallVec<[usize; 12]> = (0..star.len()).collect();
     fn root(label: &mut [usize], mut i: usize) -> usize {
         while label[i] != i {
             label[i] = label[label[i]];

@@ -40,8 +40,9 @@ fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> Point2<f64> {
     let seg = (g.floor() as usize).min(n - 1);
     let s = &path.segments()[seg];
     let mut t = (g - seg as f64).clamp(0.0, 1.0);
+    let derivatives = s.derivatives_fn();
     for _ in 0..8 {
-        let (p, d1, d2) = s.derivatives(t);
+        let (p, d1, d2) = derivatives(t);
         let r = p - v;
         let h1 = r.dot(&d1);
         let h2 = d1.dot(&d1) + r.dot(&d2);

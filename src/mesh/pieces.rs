@@ -137,6 +137,8 @@ impl Mesh {
                         break;
                     };
                     progressed = true;
+                    // The root of `g`'s group; only a merge below changes it.
+                    let mut gr = root(&mut parent, g);
                     for &t in &self.stars[v.index()] {
                         // Only the corner after `v` in each triangle: within a triangle
                         // "next corner" is a 3-cycle, so following it from every claimed
@@ -145,9 +147,6 @@ impl Mesh {
                         let corners = self.triangles[t.index()].vertices;
                         let at = corners.iter().position(|&c| c == v).unwrap_or(0);
                         let w = corners[(at + 1) % 3];
-                        // `g` may have been merged into another flood meanwhile: grow the
-                        // group it now belongs to.
-                        let gr = root(&mut parent, g);
                         match claim[w.index()] {
                             u32::MAX => {
                                 claim[w.index()] = gr as u32;
@@ -155,6 +154,7 @@ impl Mesh {
                                 floods[gr].frontier.push_back(w);
                                 floods[gr].members.push(w);
                             }
+                            other if other as usize == gr => {}
                             other => {
                                 let a = root(&mut parent, other as usize);
                                 if a != gr {
@@ -170,6 +170,8 @@ impl Mesh {
                                     floods[big].frontier.extend(moved);
                                     let members = std::mem::take(&mut floods[small].members);
                                     floods[big].members.extend(members);
+                                    // `g`'s group now grows as the merged one.
+                                    gr = big;
                                 }
                             }
                         }
