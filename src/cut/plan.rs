@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use rustc_hash::FxHashMap;
 
 use nalgebra::Point2;
+use smallvec::SmallVec;
 
 use super::locate::{Events, Place, barycentric, xy};
 use crate::curve::CutPath;
@@ -165,14 +166,14 @@ impl Planner<'_> {
         i
     }
 
-    fn candidates(&self, place: Place) -> Vec<TriangleId> {
+    fn candidates(&self, place: Place) -> SmallVec<[TriangleId; 8]> {
         match place {
-            Place::Vertex(v) => self.mesh.triangles_around(v).to_vec(),
+            Place::Vertex(v) => self.mesh.triangles_around(v).iter().copied().collect(),
             Place::Edge { edge, .. } => {
                 let (a, b) = self.mesh.edge_row(edge).triangles();
                 std::iter::once(a).chain(b).collect()
             }
-            Place::Inside { triangle, .. } => vec![triangle],
+            Place::Inside { triangle, .. } => smallvec::smallvec![triangle],
         }
     }
 
@@ -235,14 +236,12 @@ impl Planner<'_> {
             Place::Edge { edge, .. } => edge == e,
             Place::Inside { .. } => false,
         };
-        let options: Vec<EdgeId> = match (a, b) {
-            (Place::Edge { edge, .. }, _) | (_, Place::Edge { edge, .. }) => vec![edge],
-            (Place::Vertex(u), Place::Vertex(v)) => {
-                self.mesh.edge_between(u, v).into_iter().collect()
-            }
-            _ => Vec::new(),
+        let option = match (a, b) {
+            (Place::Edge { edge, .. }, _) | (_, Place::Edge { edge, .. }) => Some(edge),
+            (Place::Vertex(u), Place::Vertex(v)) => self.mesh.edge_between(u, v),
+            _ => None,
         };
-        options.into_iter().find(|&e| on(a, e) && on(b, e))
+        option.filter(|&e| on(a, e) && on(b, e))
     }
 }
 
@@ -293,7 +292,7 @@ pub(super) fn plan(
         // Events at one point of the path (the two sides of an earlier crack, or copies
         // of a split vertex) form a group; a piece of path joins the members of two
         // consecutive groups that share a triangle.
-        let mut groups: Vec<Vec<usize>> = Vec::new();
+        let mut groups: Vec<SmallVec<[usize; 2]>> = Vec::new();
         for (k, ev) in evs.iter().enumerate() {
             let same = groups.last().is_some_and(|g| {
                 let first = &evs[g[0]];
@@ -303,7 +302,7 @@ pub(super) fn plan(
             if same {
                 groups.last_mut().expect("checked").push(k);
             } else {
-                groups.push(vec![k]);
+                groups.push(smallvec::smallvec![k]);
             }
         }
         let count = if path.is_closed() {
@@ -384,7 +383,7 @@ pub(super) fn plan(
                     path.is_closed() && groups.len() == 2,
                 )
             };
-            let mut chain = vec![(ia, ga)];
+            let mut chain: SmallVec<[(usize, f64); 8]> = smallvec::smallvec![(ia, ga)];
             for (g, cross) in inner {
                 let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
                 let bary = barycentric(&corners, &q);
@@ -522,6 +521,10 @@ fn edge_distance(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Path parameters of the points inside one triangle's chain, each with the path
+/// crossing it is, if any: on the stack, since every crossed triangle makes a few.
+type Params = SmallVec<[(f64, Option<usize>); 8]>;
+
 /// Parameters of the path points to insert strictly between `ga` and `gb` inside one
 /// triangle: every join of two segments (a polyline corner), then as many points as keep
 /// the chords within `tol` of the path, and the thesis's curvature point where its rule
@@ -534,8 +537,8 @@ fn interior_params(
     tol: f64,
     curvature_rule: bool,
     corners: &[Point2<f64>; 3],
-) -> Vec<(f64, Option<usize>)> {
-    let mut breaks: Vec<(f64, Option<usize>)> = vec![(ga, None)];
+) -> Params {
+    let mut breaks: Params = smallvec::smallvec![(ga, None)];
     let mut k = ga.floor() + 1.0;
     let mut joints = Vec::new();
     while k < gb {
@@ -554,7 +557,7 @@ fn interior_params(
     // A smooth joint is not a corner: it leaves the chain unless the path turns by more
     // than a right angle between the breaks either side of it (a circle's quarter arcs
     // would then become one chord; a disc inside one triangle keeps its four joints).
-    let mut kept: Vec<(f64, Option<usize>)> = Vec::with_capacity(breaks.len());
+    let mut kept: Params = SmallVec::with_capacity(breaks.len());
     for (i, &b) in breaks.iter().enumerate() {
         let droppable = b.1.is_none()
             && i > 0
@@ -568,9 +571,9 @@ fn interior_params(
         kept.push(b);
     }
     let breaks = kept;
-    let mut out = Vec::new();
+    let mut out = Params::new();
     for w in breaks.windows(2) {
-        let mut plain = Vec::new();
+        let mut plain = SmallVec::new();
         subdivide(path, w[0].0, w[1].0, tol, 16, &mut plain);
         out.extend(plain.into_iter().map(|g| (g, None)));
         out.push(w[1]);
@@ -653,21 +656,22 @@ const JOINT_DEVIATION: f64 = 0.9;
 /// curved cut's.
 fn prune_sliver_points(
     path: &CutPath,
-    inner: Vec<(f64, Option<usize>)>,
+    inner: Params,
     ends: [(f64, Point2<f64>); 2],
     corners: &[Point2<f64>; 3],
     tol: f64,
     two_point_loop: bool,
-) -> Vec<(f64, Option<usize>)> {
+) -> Params {
     let shortest = (0..3)
         .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
         .fold(f64::INFINITY, f64::min);
     let near = SLIVER_FRACTION * shortest;
-    let mut points: Vec<(f64, Option<usize>, Point2<f64>)> =
-        std::iter::once((ends[0].0, None, ends[0].1))
-            .chain(inner.into_iter().map(|(g, c)| (g, c, point_at(path, g))))
-            .chain(std::iter::once((ends[1].0, None, ends[1].1)))
-            .collect();
+    // (parameter, path crossing, point) of the chain's ends and inner points.
+    type ChainPoint = (f64, Option<usize>, Point2<f64>);
+    let mut points: SmallVec<[ChainPoint; 16]> = std::iter::once((ends[0].0, None, ends[0].1))
+        .chain(inner.into_iter().map(|(g, c)| (g, c, point_at(path, g))))
+        .chain(std::iter::once((ends[1].0, None, ends[1].1)))
+        .collect();
     // A closed path meeting the mesh at two points only, both on one edge of this
     // triangle (a circle a hair across a grid diagonal): pruned to its one chord, each
     // half would run along that edge, the two halves would coincide and the disc would
@@ -746,7 +750,7 @@ fn max_curvature_param(path: &CutPath, ga: f64, gb: f64) -> Option<f64> {
     (k * chord > 1e-6 && t > t0 + margin && t < t1 - margin).then_some(seg as f64 + t)
 }
 
-fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Vec<f64>) {
+fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut SmallVec<[f64; 8]>) {
     let (pa, pb) = (point_at(path, a), point_at(path, b));
     // Distance to the chord as a segment, at the sixteen samples the report measures;
     // the 10% margin covers the peaks between them.

@@ -3,6 +3,8 @@
 //! boundary nor on a crack are one side; each side beyond the first gets a copy. A tip
 //! has one side and stays whole; where cracks cross, four sides get four vertices.
 
+use smallvec::SmallVec;
+
 use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// One vertex split: the copy, the vertex it was split from, and the triangles it took.
@@ -10,8 +12,12 @@ use crate::mesh::{Mesh, TriangleId, VertexId};
 pub(super) struct Split {
     pub copy: VertexId,
     pub from: VertexId,
-    pub triangles: Vec<TriangleId>,
+    pub triangles: Side,
 }
+
+/// Triangles of one side of a vertex: on the stack for an ordinary valence (every crack
+/// vertex has two or more).
+pub(super) type Side = SmallVec<[TriangleId; 6]>;
 
 pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Split> {
     let mut splits = Vec::new();
@@ -37,7 +43,7 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
 
 /// The star of `v` partitioned into sides: triangles connected through edges at `v` that
 /// are interior and not on a crack.
-fn sides_around(mesh: &Mesh, v: VertexId) -> Vec<Vec<TriangleId>> {
+fn sides_around(mesh: &Mesh, v: VertexId) -> SmallVec<[Side; 2]> {
     let star = mesh.triangles_around(v);
     // On the stack: this runs for every crack vertex.
     let mut label: smallvec::SmallVec<[usize; 12]> = (0..star.len()).collect();
@@ -62,12 +68,12 @@ fn sides_around(mesh: &Mesh, v: VertexId) -> Vec<Vec<TriangleId>> {
             }
         }
     }
-    let mut sides: Vec<(usize, Vec<TriangleId>)> = Vec::new();
+    let mut sides: SmallVec<[(usize, Side); 2]> = SmallVec::new();
     for (i, &t) in star.iter().enumerate() {
         let r = root(&mut label, i);
         match sides.iter_mut().find(|(k, _)| *k == r) {
             Some((_, list)) => list.push(t),
-            None => sides.push((r, vec![t])),
+            None => sides.push((r, smallvec::smallvec![t])),
         }
     }
     sides.into_iter().map(|(_, list)| list).collect()

@@ -1,6 +1,7 @@
 //! The triangulation of one triangle's point set with constraint segments.
 
 use nalgebra::Point2;
+use smallvec::SmallVec;
 
 use crate::geometry::{incircle, opposite_signs, orient2d};
 use crate::{Error, Result};
@@ -24,13 +25,18 @@ pub struct TriangleInput {
 struct Tri {
     tris: Vec<[usize; 3]>,
     /// Edges that may not be flipped: boundary sub-edges and constraints.
-    fixed: Vec<(usize, usize)>,
+    fixed: Small<(usize, usize)>,
     /// Scratch of [`Tri::insert`], kept so the insertions of a triangulation reuse
     /// one allocation (a cut triangulates every crossed triangle: perf showed these
     /// small allocations).
-    cavity: Vec<usize>,
-    boundary: Vec<(usize, usize)>,
+    cavity: Small<usize>,
+    boundary: Small<(usize, usize)>,
 }
+
+/// A list on the stack while it is as short as a crossed triangle's usually are: a cut
+/// triangulates every crossed triangle, and its scratch lists were a sixth of the cut's
+/// 7,400 allocations (the punch of the 50 x 50 sheet).
+type Small<T> = SmallVec<[T; 24]>;
 
 fn key(a: usize, b: usize) -> (usize, usize) {
     (a.min(b), a.max(b))
@@ -194,7 +200,7 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
             "the corners are not counter-clockwise",
         ));
     }
-    let mut on_a_side = vec![false; p.len()];
+    let mut on_a_side: Small<bool> = smallvec::smallvec![false; p.len()];
     for side in &input.sides {
         for &i in side {
             if i < 3 || i >= p.len() {
@@ -209,13 +215,13 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
     // Each point adds two triangles; each side point and constraint a fixed edge or two.
     let mut tris = Vec::with_capacity(2 * p.len());
     tris.push([0, 1, 2]);
-    let mut fixed = Vec::with_capacity(3 + p.len() + 2 * input.constraints.len());
+    let mut fixed = Small::new();
     fixed.extend([key(0, 1), key(1, 2), key(0, 2)]);
     let mut t = Tri {
         tris,
         fixed,
-        cavity: Vec::new(),
-        boundary: Vec::new(),
+        cavity: Small::new(),
+        boundary: Small::new(),
     };
     // Side points first, in order along each side: each splits the boundary sub-edge from
     // the previous point to the side's far corner (combinatorially, no predicate).
@@ -245,7 +251,7 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
     // Constraints: split at points lying on them, then flip crossing edges away. "On" is
     // within 1e-10 of the segment's length: points are mapped into this frame with
     // rounding, so a vertex the path passes through exactly may miss the line by an ulp.
-    let mut pending: Vec<(usize, usize)> = input
+    let mut pending: Small<(usize, usize)> = input
         .constraints
         .iter()
         .filter(|(a, b)| a != b)
@@ -255,11 +261,11 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
     // Split every constraint at all the points on it at once, in order along it. Split
     // pieces are not split again: "on" is a tolerance, not transitive, and re-splitting
     // let two points each lie on the other's piece, forever (found by the fuzzer).
-    let mut pieces: Vec<(usize, usize)> = Vec::new();
+    let mut pieces: Small<(usize, usize)> = Small::new();
     for (u, v) in pending.drain(..) {
         let d = p[v] - p[u];
         let len2 = d.norm_squared();
-        let mut on: Vec<(f64, usize)> = (0..p.len())
+        let mut on: Small<(f64, usize)> = (0..p.len())
             .filter(|&m| m != u && m != v)
             .filter_map(|m| {
                 let r = (p[m] - p[u]).dot(&d);
@@ -291,7 +297,7 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
                     "could not recover a cut segment",
                 ));
             }
-            let crossing: Vec<(usize, usize)> = t
+            let crossing: Small<(usize, usize)> = t
                 .tris
                 .iter()
                 .flat_map(|tr| (0..3).map(move |e| (tr[e], tr[(e + 1) % 3])))
@@ -324,7 +330,7 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
     let mut guard = 0;
     loop {
         let mut changed = false;
-        let edges: Vec<(usize, usize)> = t
+        let edges: Small<(usize, usize)> = t
             .tris
             .iter()
             .flat_map(|tr| (0..3).map(move |e| (tr[e], tr[(e + 1) % 3])))

@@ -289,15 +289,17 @@ impl Mesh {
         // after the rename, so edges recreated by the re-attach keep them.
         let copy = VertexId::from_index(self.positions.len());
         let rename = |x: VertexId| if x == v { copy } else { x };
-        let mut flags: FxHashMap<(VertexId, VertexId), bool> =
-            FxHashMap::with_capacity_and_hasher(3 * moved.len(), Default::default());
-        let mut interior_neighbours = Vec::new();
+        // Sorted pairs, searched by bisection: on the stack for a vertex of ordinary
+        // valence (a cut splits hundreds, and their hash maps were allocations each).
+        let mut flags: smallvec::SmallVec<[((VertexId, VertexId), bool); 24]> =
+            smallvec::SmallVec::new();
+        let mut interior_neighbours: smallvec::SmallVec<[VertexId; 8]> = smallvec::SmallVec::new();
         for &t in moved {
             let tri = self.triangles[t.index()];
             for e in tri.edges {
                 let edge = self.edges[e.index()];
                 let [a, b] = edge.vertices.map(rename);
-                flags.insert((a.min(b), a.max(b)), edge.crack);
+                flags.push(((a.min(b), a.max(b)), edge.crack));
                 if edge.vertices.contains(&v) && edge.triangles().1.is_some() {
                     let other = if edge.vertices[0] == v {
                         edge.vertices[1]
@@ -308,6 +310,7 @@ impl Mesh {
                 }
             }
         }
+        flags.sort_unstable_by_key(|f| f.0);
         let position = self.positions[v.index()];
         let uv = self.uvs.as_ref().map(|uvs| uvs[v.index()]);
         let copy_id = self.add_vertex(position, uv)?;
@@ -322,7 +325,9 @@ impl Mesh {
             let tri = self.triangles[t.index()];
             let vertices = tri.vertices.map(rename);
             let hint = |a: VertexId, b: VertexId| {
-                flags.get(&(a.min(b), a.max(b))).copied().unwrap_or(false)
+                flags
+                    .binary_search_by_key(&(a.min(b), a.max(b)), |f| f.0)
+                    .is_ok_and(|i| flags[i].1)
             };
             self.attach(t, vertices, tri.origin, &hint);
         }

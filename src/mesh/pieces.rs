@@ -4,9 +4,8 @@
 //! piece. Once one flood per old piece is left running it must be the rest of that piece,
 //! so the work is proportional to the pieces cut off, not to the sheet.
 
-use std::collections::VecDeque;
-
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 use super::{Mesh, TriangleId, VertexId};
 
@@ -22,8 +21,46 @@ const FLOOD_BATCH: usize = 32;
 
 struct Flood {
     label: u32,
-    frontier: VecDeque<VertexId>,
-    members: Vec<VertexId>,
+    frontier: Queue,
+    members: SmallVec<[VertexId; 8]>,
+}
+
+/// A first-in, first-out queue of vertices, on the stack while short: a cut seeds a flood
+/// at each of its few hundred split vertices and most merge into a neighbour's within a
+/// few vertices (their queues and member lists were a tenth of the cut's allocations).
+#[derive(Default)]
+struct Queue {
+    items: SmallVec<[VertexId; 8]>,
+    head: usize,
+}
+
+impl Queue {
+    fn of(v: VertexId) -> Queue {
+        Queue {
+            items: smallvec::smallvec![v],
+            head: 0,
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.head >= self.items.len()
+    }
+
+    fn pop_front(&mut self) -> Option<VertexId> {
+        let v = self.items.get(self.head).copied()?;
+        self.head += 1;
+        Some(v)
+    }
+
+    fn push_back(&mut self, v: VertexId) {
+        self.items.push(v);
+    }
+
+    /// Move the other queue's waiting vertices to the back of this one.
+    fn append(&mut self, other: Queue) {
+        self.items
+            .extend_from_slice(&other.items[other.head.min(other.items.len())..]);
+    }
 }
 
 impl Mesh {
@@ -98,8 +135,8 @@ impl Mesh {
             parent.push(floods.len());
             floods.push(Flood {
                 label,
-                frontier: VecDeque::from([v]),
-                members: vec![v],
+                frontier: Queue::of(v),
+                members: smallvec::smallvec![v],
             });
         }
         fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -167,7 +204,7 @@ impl Mesh {
                                         };
                                     parent[small] = big;
                                     let moved = std::mem::take(&mut floods[small].frontier);
-                                    floods[big].frontier.extend(moved);
+                                    floods[big].frontier.append(moved);
                                     let members = std::mem::take(&mut floods[small].members);
                                     floods[big].members.extend(members);
                                     // `g`'s group now grows as the merged one.
