@@ -1,8 +1,9 @@
 //! Cut latency: a gently curved cut across the thesis's 50 x 50 sheet, and the same cut
 //! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
 //! with node snapping (the default) and without; a disc punch crossing about 150
-//! triangles (the size); and the bisection optimisation after the first cut, both
-//! on a fresh clone of the cut sheet and right after the cut, as a cut runs it.
+//! triangles (the size), with refinement and without it (the phases
+//! alone); and the bisection optimisation after the first cut, both on a fresh clone of
+//! the cut sheet and right after the cut, as a cut runs it.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -49,6 +50,19 @@ fn cuts(c: &mut Criterion) {
             "punch, snapping",
             &punch,
             &variants[0].1,
+        );
+        // The phases alone (locate, triangulate, separate): the punch without the
+        // bisection optimisation.
+        bench_cut(
+            &mut group,
+            &sheet,
+            n,
+            "punch, snapping, no refinement",
+            &punch,
+            &CutOptions {
+                refine: None,
+                ..CutOptions::default()
+            },
         );
     }
     group.finish();
