@@ -424,20 +424,19 @@ struct Constraint {
     stretch: Option<Stretch>,
 }
 
-/// The input point within a billionth of the triangle's size of `x`, if any: where
-/// incision segments cross there, they meet at that point. A path's one self-crossing
-/// beside a near-cusp is where several pairs of its short chords cross; each pair's exact
-/// crossing is that same point, and making it a new point each time left points 1e-13
-/// apart whose chords kept crossing until the rounds ran out (proptest).
+/// The path point (not a corner) within a billionth of the triangle's size of `x`, if
+/// any: where incision segments cross there, they meet at that point. A path's one
+/// self-crossing beside a near-cusp is where several pairs of its short chords cross;
+/// each pair's exact crossing is that same point, and making it a new point each time
+/// left points 1e-13 apart whose chords kept crossing until the rounds ran out
+/// (proptest). Every point past the corners lies on a path, so the crack stays on them; a
+/// corner may not.
 fn point_at(input: &TriangleInput, x: Point2<f64>) -> Option<usize> {
     let corners = &input.points[..3];
     let size = (0..3)
         .map(|k| (corners[(k + 1) % 3] - corners[k]).norm())
         .fold(0.0, f64::max);
-    input
-        .points
-        .iter()
-        .position(|q| (q - x).norm() <= 1e-9 * size)
+    (3..input.points.len()).find(|&k| (input.points[k] - x).norm() <= 1e-9 * size)
 }
 
 /// Split the crossing segments `i` and `j` at the existing point `e` instead of a new
