@@ -326,6 +326,34 @@ mod tests {
         b
     }
 
+    /// Bernstein coefficients of k (t - r1)(t - r2).
+    fn quadratic_with_roots(k: f64, r1: f64, r2: f64) -> [f64; 3] {
+        let (p0, p1, p2) = (k * r1 * r2, -k * (r1 + r2), k);
+        [p0, p0 + 0.5 * p1, p0 + p1 + p2]
+    }
+
+    proptest::proptest! {
+        /// A quadratic's two roots, polished from their closed form, are as exact as the
+        /// iteration alone makes them: within 1e-12 of the true roots, whatever the
+        /// scale and sign, and in order.
+        #[test]
+        fn a_quadratics_roots_from_their_closed_form_are_exact(
+            r1 in 0.001f64..0.999,
+            gap in 0.001f64..0.998,
+            k in proptest::prop_oneof![-1e6f64..-1e-6, 1e-6f64..1e6],
+        ) {
+            let r2 = (r1 + gap).min(0.9999);
+            proptest::prop_assume!(r2 - r1 > 1e-3);
+            let c = quadratic_with_roots(k, r1, r2);
+            let roots = bernstein_roots(&c);
+            proptest::prop_assert_eq!(roots.len(), 2, "{:?}", &*roots);
+            for ((t, kind), want) in roots.iter().zip([r1, r2]) {
+                proptest::prop_assert!((t - want).abs() <= 1e-12, "{} vs {}", t, want);
+                proptest::prop_assert_eq!(*kind, RootKind::Crossing);
+            }
+        }
+    }
+
     #[test]
     fn a_cubic_with_three_known_roots() {
         let roots = bernstein_roots(&cubic_with_roots([0.1, 0.45, 0.8]));
