@@ -208,7 +208,8 @@ impl Segment {
         let lerp = |a: [f64; 3], b: [f64; 3]| [0, 1, 2].map(|k| a[k] * s + b[k] * t);
         // De Casteljau in homogeneous coordinates, unrolled per degree: the cut evaluates
         // points thousands of times (chords, the report's deviation), and the loop over a
-        // scratch array cost twice as much. The same operations in the same order.
+        // scratch array was a visible share of it in perf. The same operations in the
+        // same order, so the same bits.
         let p = match self.degree {
             0 => h(0),
             1 => lerp(h(0), h(1)),

@@ -34,8 +34,8 @@ struct Tri {
 }
 
 /// A list on the stack while it is as short as a crossed triangle's usually are: a cut
-/// triangulates every crossed triangle, and its scratch lists were a sixth of the cut's
-/// 7,400 allocations (the punch of the 50 x 50 sheet).
+/// triangulates every crossed triangle, and its scratch lists were 946 of the cut's
+/// 7,438 allocations (the punch of the 50 x 50 sheet).
 type Small<T> = SmallVec<[T; 24]>;
 
 fn key(a: usize, b: usize) -> (usize, usize) {

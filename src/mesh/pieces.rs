@@ -27,7 +27,7 @@ struct Flood {
 
 /// A first-in, first-out queue of vertices, on the stack while short: a cut seeds a flood
 /// at each of its few hundred split vertices and most merge into a neighbour's within a
-/// few vertices (their queues and member lists were a tenth of the cut's allocations).
+/// few vertices (their queues and member lists were 584 of a punch's 7,438 allocations).
 #[derive(Default)]
 struct Queue {
     items: SmallVec<[VertexId; 8]>,
