@@ -1,8 +1,6 @@
 //! The mesh edits the cut and the refinement are built from. Each validates everything
 //! first and only then touches the tables, so a refused edit leaves the mesh as it was.
 
-use rustc_hash::{FxHashMap, FxHashSet};
-
 use nalgebra::{Point2, Point3, Vector3};
 
 use super::{Mesh, TriangleId, VertexId};
@@ -12,9 +10,6 @@ use crate::{Error, Result};
 /// crack flag to its pieces. Pieces are made by interpolation, so they sit on the segment
 /// to rounding; 1e-9 leaves room for that and nothing else.
 const ON_SEGMENT_TOLERANCE: f64 = 1e-9;
-
-/// Relative tolerance for children tiling their parent's area.
-const TILING_TOLERANCE: f64 = 1e-9;
 
 impl Mesh {
     /// Append an isolated vertex, to be used by a following [`Mesh::replace_triangles`].
@@ -367,117 +362,6 @@ impl Mesh {
                 )
             })
             .collect()
-    }
-
-    fn validate_replacements(
-        &self,
-        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
-    ) -> Result<()> {
-        // Sized up front: a cut validates a few hundred children in one call, and growing
-        // these sets and maps rehashed them several times (perf).
-        let children: usize = replacements.iter().map(|(_, c)| c.len()).sum();
-        let mut replaced =
-            FxHashSet::with_capacity_and_hasher(replacements.len(), Default::default());
-        let mut new_count = self.triangles.len();
-        for (t, children) in replacements {
-            self.check_triangle(*t)?;
-            if !replaced.insert(*t) {
-                return Err(Error::edit(
-                    format!("triangle {t}"),
-                    "replaced twice in one edit",
-                ));
-            }
-            if children.is_empty() {
-                return Err(Error::edit(format!("triangle {t}"), "no children given"));
-            }
-            new_count += children.len() - 1;
-            let parent_normal = self.normal_vector(self.corners_of(*t));
-            let parent_area = parent_normal.norm();
-            let mut area_sum = 0.0;
-            for (k, child) in children.iter().enumerate() {
-                let item = || format!("triangle {t} child {k}");
-                for &v in child {
-                    self.check_vertex(v)?;
-                }
-                if child[0] == child[1] || child[1] == child[2] || child[0] == child[2] {
-                    return Err(Error::edit(item(), "repeats a vertex"));
-                }
-                let n = self.normal_vector(child.map(|v| self.positions[v.index()]));
-                if !(n.dot(&parent_normal) > 0.0) {
-                    return Err(Error::edit(
-                        item(),
-                        "zero area or clockwise about its parent's normal",
-                    ));
-                }
-                area_sum += n.norm();
-            }
-            if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area) {
-                return Err(Error::edit(
-                    format!("triangle {t}"),
-                    format!(
-                        "children's area {} differs from the parent's {}",
-                        area_sum / 2.0,
-                        parent_area / 2.0
-                    ),
-                ));
-            }
-        }
-        if new_count >= (u32::MAX - 1) as usize {
-            return Err(Error::edit("triangle table", "would overflow u32 ids"));
-        }
-        // Directed edges after the edit: those of untouched triangles around the children's
-        // vertices, plus the children's own. Each must appear once, each undirected edge at
-        // most twice.
-        // Each child brings three directed edges, and the untouched triangles around its
-        // corners more: counted on the bench's punch, 9.5 directed edges per child for the
-        // cut's 270 children (a refinement split's 4 children bring 13.5 each, but so few
-        // that growing once costs nothing; 14 measured no faster than 12).
-        let edges = 12 * children;
-        let mut directed: FxHashMap<(VertexId, VertexId), usize> =
-            FxHashMap::with_capacity_and_hasher(edges, Default::default());
-        let mut undirected: FxHashMap<(VertexId, VertexId), usize> =
-            FxHashMap::with_capacity_and_hasher(edges, Default::default());
-        let mut seen_untouched = FxHashSet::with_capacity_and_hasher(children, Default::default());
-        let mut count = |a: VertexId, b: VertexId, item: &dyn Fn() -> String| -> Result<()> {
-            let d = directed.entry((a, b)).or_insert(0);
-            *d += 1;
-            if *d > 1 {
-                return Err(Error::edit(
-                    item(),
-                    format!("edge ({a}, {b}) would be traversed twice in one direction"),
-                ));
-            }
-            let u = undirected.entry((a.min(b), a.max(b))).or_insert(0);
-            *u += 1;
-            if *u > 2 {
-                return Err(Error::edit(
-                    item(),
-                    format!("edge ({a}, {b}) would be shared by three triangles"),
-                ));
-            }
-            Ok(())
-        };
-        for (t, children) in replacements {
-            for (k, child) in children.iter().enumerate() {
-                for i in 0..3 {
-                    count(child[i], child[(i + 1) % 3], &|| {
-                        format!("triangle {t} child {k}")
-                    })?;
-                }
-                for &v in child {
-                    for &s in &self.stars[v.index()] {
-                        if replaced.contains(&s) || !seen_untouched.insert(s) {
-                            continue;
-                        }
-                        let sv = self.triangles[s.index()].vertices;
-                        for i in 0..3 {
-                            count(sv[i], sv[(i + 1) % 3], &|| format!("triangle {s}"))?;
-                        }
-                    }
-                }
-            }
-        }
-        Ok(())
     }
 
     /// Twice the area times the unit normal of a triangle with these corners.

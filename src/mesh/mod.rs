@@ -27,6 +27,7 @@ mod pieces;
 mod quality;
 mod snapshot;
 mod topology;
+mod validate;
 
 pub use adjacency::Components;
 pub use check::Defect;

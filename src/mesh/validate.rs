@@ -1,0 +1,150 @@
+//! Validating an index replacement before it touches the tables: each parent listed once,
+//! its children tiling it, and no edge afterwards traversed twice in one direction (a
+//! third triangle on an edge always repeats a direction, so this also keeps every edge
+//! to two triangles).
+//!
+//! Only the children's edges are counted, sorted, each with the untouched triangles on
+//! it: counting every directed edge around the children in two hash maps (2,600 of them
+//! for the punch of docs/performance.md) was 0.10 ms of that cut's 1.45 ms in the
+//! session-12 harness.
+
+use super::{Mesh, TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// Relative tolerance for children tiling their parent's area.
+const TILING_TOLERANCE: f64 = 1e-9;
+
+/// The edge from `a` to `b` as the pair of its ends, smaller first, packed in one word,
+/// and whether it runs from the larger end to the smaller.
+fn edge_key(a: VertexId, b: VertexId) -> (u64, bool) {
+    let (lo, hi) = (a.0.min(b.0) as u64, a.0.max(b.0) as u64);
+    ((lo << 32) | hi, a.0 > b.0)
+}
+
+impl Mesh {
+    /// Check a replacement for [`Mesh::replace_triangles`] without changing anything.
+    pub(super) fn validate_replacements(
+        &self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+    ) -> Result<()> {
+        let mut replaced: Vec<TriangleId> = Vec::with_capacity(replacements.len());
+        for (t, _) in replacements {
+            self.check_triangle(*t)?;
+            replaced.push(*t);
+        }
+        replaced.sort_unstable();
+        if let Some(w) = replaced.windows(2).find(|w| w[0] == w[1]) {
+            return Err(Error::edit(
+                format!("triangle {}", w[0]),
+                "replaced twice in one edit",
+            ));
+        }
+        let mut new_count = self.triangles.len();
+        for (t, children) in replacements {
+            if children.is_empty() {
+                return Err(Error::edit(format!("triangle {t}"), "no children given"));
+            }
+            new_count += children.len() - 1;
+            self.check_tiling(*t, children)?;
+        }
+        if new_count >= (u32::MAX - 1) as usize {
+            return Err(Error::edit("triangle table", "would overflow u32 ids"));
+        }
+        self.check_edge_counts(replacements, &replaced)
+    }
+
+    /// The children of `t` use valid, distinct vertices, each counter-clockwise about the
+    /// parent's normal with positive area, their areas summing to the parent's.
+    fn check_tiling(&self, t: TriangleId, children: &[[VertexId; 3]]) -> Result<()> {
+        let parent_normal = self.normal_vector(self.corners_of(t));
+        let parent_area = parent_normal.norm();
+        let mut area_sum = 0.0;
+        for (k, child) in children.iter().enumerate() {
+            let item = || format!("triangle {t} child {k}");
+            for &v in child {
+                self.check_vertex(v)?;
+            }
+            if child[0] == child[1] || child[1] == child[2] || child[0] == child[2] {
+                return Err(Error::edit(item(), "repeats a vertex"));
+            }
+            let n = self.normal_vector(child.map(|v| self.positions[v.index()]));
+            if !(n.dot(&parent_normal) > 0.0) {
+                return Err(Error::edit(
+                    item(),
+                    "zero area or clockwise about its parent's normal",
+                ));
+            }
+            area_sum += n.norm();
+        }
+        if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area) {
+            return Err(Error::edit(
+                format!("triangle {t}"),
+                format!(
+                    "children's area {} differs from the parent's {}",
+                    area_sum / 2.0,
+                    parent_area / 2.0
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The directed edges after the edit appear once each, and each undirected edge at
+    /// most twice. Only an edge of a child can break this (the untouched triangles are
+    /// the mesh's own, which keeps it): the children's edges are sorted, and each is
+    /// counted with the untouched triangles on it, found in the star of one of its ends.
+    /// `replaced` is sorted.
+    pub(super) fn check_edge_counts(
+        &self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replaced: &[TriangleId],
+    ) -> Result<()> {
+        let mut names: Vec<(TriangleId, usize)> = Vec::new();
+        let mut edges: Vec<((u64, bool), u32)> = Vec::new();
+        for (t, children) in replacements {
+            for (k, child) in children.iter().enumerate() {
+                let name = names.len() as u32;
+                names.push((*t, k));
+                for i in 0..3 {
+                    edges.push((edge_key(child[i], child[(i + 1) % 3]), name));
+                }
+            }
+        }
+        edges.sort_unstable();
+        for run in edges.chunk_by(|x, y| x.0.0 == y.0.0) {
+            let ((pair, _), name) = run[0];
+            let (lo, hi) = (VertexId((pair >> 32) as u32), VertexId(pair as u32));
+            let item = || {
+                format!(
+                    "triangle {} child {}",
+                    names[name as usize].0, names[name as usize].1
+                )
+            };
+            // Directions: the children's, then the untouched triangles' on this edge.
+            let mut reversed: smallvec::SmallVec<[bool; 4]> = run.iter().map(|e| e.0.1).collect();
+            for &s in &self.stars[lo.index()] {
+                let v = self.triangles[s.index()].vertices;
+                if let Some(i) = v.iter().position(|&w| w == hi)
+                    && replaced.binary_search(&s).is_err()
+                {
+                    // Corner i is `hi`: the triangle runs hi -> lo when lo follows it.
+                    reversed.push(v[(i + 1) % 3] == lo);
+                }
+            }
+            // Two directions: a third triangle on the edge repeats one of them.
+            for (dir, (a, b)) in [(false, (lo, hi)), (true, (hi, lo))] {
+                if reversed.iter().filter(|&&r| r == dir).count() > 1 {
+                    return Err(Error::edit(
+                        item(),
+                        format!("edge ({a}, {b}) would be traversed twice in one direction"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+#[path = "validate_tests.rs"]
+mod tests;
