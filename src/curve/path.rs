@@ -102,8 +102,10 @@ impl From<CutPath> for CutPathData {
 /// only edges the curve really passes.
 const CULL_PIECES: usize = 8;
 
-/// The cull boxes of a segment: for a curve, the `CULL_PIECES` coarse boxes over
-/// [k/8, (k+1)/8] followed by their fine boxes over [k/64, (k+1)/64]; a line has one.
+/// The cull boxes of a segment: for a curve, its whole box, then the `CULL_PIECES` coarse
+/// boxes over [k/8, (k+1)/8], then their fine boxes over [k/64, (k+1)/64]; a line has one.
+/// The whole box first: most edges near a path of several curves (a circle's four arcs)
+/// lie near one of them, and one test each rules out the others.
 fn cull_boxes(s: &Segment) -> Vec<Aabb> {
     if s.degree() == 1 {
         return vec![s.bounding_box()];
@@ -117,9 +119,8 @@ fn cull_boxes(s: &Segment) -> Vec<Aabb> {
         b
     };
     let n = CULL_PIECES as f64;
-    let mut boxes: Vec<Aabb> = (0..CULL_PIECES)
-        .map(|k| piece_box(k as f64 / n, (k + 1) as f64 / n))
-        .collect();
+    let mut boxes = vec![s.bounding_box()];
+    boxes.extend((0..CULL_PIECES).map(|k| piece_box(k as f64 / n, (k + 1) as f64 / n)));
     boxes.extend(
         (0..CULL_PIECES * CULL_PIECES)
             .map(|k| piece_box(k as f64 / (n * n), (k + 1) as f64 / (n * n))),
@@ -127,22 +128,28 @@ fn cull_boxes(s: &Segment) -> Vec<Aabb> {
     boxes
 }
 
+/// How many cull boxes a curve has: its whole box, the coarse ones and the fine ones.
+const CURVE_BOXES: usize = 1 + CULL_PIECES * (CULL_PIECES + 1);
+
 /// The finest cull boxes of a segment: the fine boxes of a curve, the one box of a line.
 fn finest(boxes: &[Aabb]) -> &[Aabb] {
-    if boxes.len() == CULL_PIECES * (CULL_PIECES + 1) {
-        &boxes[CULL_PIECES..]
+    if boxes.len() == CURVE_BOXES {
+        &boxes[1 + CULL_PIECES..]
     } else {
         boxes
     }
 }
 
-/// Whether `edge` overlaps a piece of the segment these cull boxes describe (coarse
-/// first, then the fine boxes of each coarse piece it overlaps).
+/// Whether `edge` overlaps a piece of the segment these cull boxes describe (the whole
+/// box first, then the coarse boxes, then the fine boxes of each coarse piece it overlaps).
 fn overlaps_a_piece(boxes: &[Aabb], edge: &Aabb) -> bool {
-    if boxes.len() != CULL_PIECES * (CULL_PIECES + 1) {
+    if boxes.len() != CURVE_BOXES {
         return boxes.iter().any(|b| b.overlaps(edge));
     }
-    let (coarse, fine) = boxes.split_at(CULL_PIECES);
+    if !boxes[0].overlaps(edge) {
+        return false;
+    }
+    let (coarse, fine) = boxes[1..].split_at(CULL_PIECES);
     coarse.iter().enumerate().any(|(k, b)| {
         b.overlaps(edge)
             && fine[k * CULL_PIECES..(k + 1) * CULL_PIECES]
