@@ -2,6 +2,7 @@
 //! the path with their edges, and the path's tips inside triangles.
 
 use nalgebra::Point2;
+use smallvec::SmallVec;
 
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::orient2d;
@@ -309,20 +310,29 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     let Some(grid) = mesh.built_broad_phase() else {
         return edges; // built above
     };
-    for b in &boxes {
-        for c in grid.cells_in(b.min, b.max) {
-            for &t in grid.cell(c) {
-                let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
-                let triangle = Aabb::of(&corners);
-                if !triangle.overlaps(b) {
-                    continue;
-                }
-                for (k, &e) in mesh.tri(t).edges.iter().enumerate() {
-                    // Edge k joins corners k and k + 1.
-                    let ends = [corners[k], corners[(k + 1) % 3]];
-                    if Aabb::of(&ends).overlaps(b) {
-                        edges.push(e);
-                    }
+    // Cell by cell, each triangle there against the boxes over that cell: a cell lies
+    // under several boxes (a fine box is a fifth of a cell on the punch), and going box
+    // by box read each of its triangles once per box.
+    let mut under: Vec<(usize, u32)> = Vec::with_capacity(2 * boxes.len());
+    for (i, b) in boxes.iter().enumerate() {
+        under.extend(grid.cells_in(b.min, b.max).map(|c| (c, i as u32)));
+    }
+    under.sort_unstable();
+    let mut over: SmallVec<[Aabb; 16]> = SmallVec::new();
+    for run in under.chunk_by(|x, y| x.0 == y.0) {
+        over.clear();
+        over.extend(run.iter().map(|&(_, i)| boxes[i as usize]));
+        for &t in grid.cell(run[0].0) {
+            let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
+            let triangle = Aabb::of(&corners);
+            if !overlaps_any(&over, &triangle) {
+                continue;
+            }
+            for (k, &e) in mesh.tri(t).edges.iter().enumerate() {
+                // Edge k joins corners k and k + 1.
+                let ends = Aabb::of(&[corners[k], corners[(k + 1) % 3]]);
+                if overlaps_any(&over, &ends) {
+                    edges.push(e);
                 }
             }
         }
@@ -330,6 +340,18 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     edges.sort_unstable();
     edges.dedup();
     edges
+}
+
+/// Whether `b` overlaps one of `boxes`, without a branch per box: most triangles in a
+/// cell under the path overlap none of its boxes, and testing them one by one with an
+/// early exit mispredicted (perf).
+fn overlaps_any(boxes: &[Aabb], b: &Aabb) -> bool {
+    boxes.iter().fold(false, |hit, o| {
+        hit | ((o.min.x <= b.max.x)
+            & (b.min.x <= o.max.x)
+            & (o.min.y <= b.max.y)
+            & (b.min.y <= o.max.y))
+    })
 }
 
 /// The triangle holding `p` in material space and its barycentric coordinates, if any.
