@@ -3,7 +3,7 @@
 
 use nalgebra::{Point2, Point3, Vector3};
 
-use super::{Mesh, TriangleId, VertexId};
+use super::{EdgeId, Mesh, NO_TRIANGLE, TriangleId, VertexId};
 use crate::{Error, Result};
 
 /// Relative tolerance for "this point lies on that segment" when a split edge passes its
@@ -280,58 +280,57 @@ impl Mesh {
                 "every triangle would move: nothing is split",
             ));
         }
-        // Crack flags of every edge of the moved triangles, keyed by their vertex pairs
-        // after the rename, so edges recreated by the re-attach keep them.
-        let copy = VertexId::from_index(self.positions.len());
-        let rename = |x: VertexId| if x == v { copy } else { x };
-        // Sorted pairs, searched by bisection: on the stack for a vertex of ordinary
-        // valence (a cut splits hundreds, and their hash maps were allocations each).
-        let mut flags: smallvec::SmallVec<[((VertexId, VertexId), bool); 24]> =
-            smallvec::SmallVec::new();
-        let mut interior_neighbours: smallvec::SmallVec<[VertexId; 8]> = smallvec::SmallVec::new();
-        for &t in moved {
-            let tri = self.triangles[t.index()];
-            for e in tri.edges {
-                let edge = self.edges[e.index()];
-                let [a, b] = edge.vertices.map(rename);
-                flags.push(((a.min(b), a.max(b)), edge.crack));
-                if edge.vertices.contains(&v) && edge.triangles().1.is_some() {
-                    let other = if edge.vertices[0] == v {
-                        edge.vertices[1]
-                    } else {
-                        edge.vertices[0]
-                    };
-                    interior_neighbours.push(other);
-                }
-            }
-        }
-        flags.sort_unstable_by_key(|f| f.0);
         let position = self.positions[v.index()];
         let uv = self.uvs.as_ref().map(|uvs| uvs[v.index()]);
-        let copy_id = self.add_vertex(position, uv)?;
-        debug_assert_eq!(copy_id, copy);
+        let copy = self.add_vertex(position, uv)?;
         self.link_seam(v, copy);
-        // The moved triangles keep their shape (the copy sits where `v` is), so their
-        // broad-phase entries stay as they are.
-        for &t in moved {
-            self.detach(t);
-        }
+        // In place: the moved triangles keep their ids, their shape (the copy sits where
+        // `v` is, so their broad-phase entries stay) and every edge away from `v`. Of
+        // their edges at `v`, one whose triangles all move is renamed to the copy; one
+        // shared with a kept triangle stays with that triangle and the moved one gets a
+        // new edge from the copy, both crack edges. (Detaching and re-attaching the
+        // moved triangles deleted and recreated all their edges: 6% of a punch.)
         for &t in moved {
             let tri = self.triangles[t.index()];
-            let vertices = tri.vertices.map(rename);
-            let hint = |a: VertexId, b: VertexId| {
-                flags
-                    .binary_search_by_key(&(a.min(b), a.max(b)), |f| f.0)
-                    .is_ok_and(|i| flags[i].1)
-            };
-            self.attach(t, vertices, tri.origin, &hint);
-        }
-        for x in interior_neighbours {
-            if let (Some(kept), Some(split)) = (self.edge_between(v, x), self.edge_between(copy, x))
-            {
-                self.set_crack(kept, true);
-                self.set_crack(split, true);
+            for (i, &e) in tri.edges.iter().enumerate() {
+                let edge = self.edges[e.index()];
+                if !edge.vertices.contains(&v) {
+                    continue;
+                }
+                let other = if edge.vertices[0] == v {
+                    edge.vertices[1]
+                } else {
+                    edge.vertices[0]
+                };
+                let neighbour = edge.other_triangle(t);
+                if neighbour.is_none_or(|n| moved.contains(&n)) {
+                    // Every id is below the copy's, the newest.
+                    self.edges[e.index()].vertices = [other, copy];
+                    continue;
+                }
+                let slots = &mut self.edges[e.index()].triangles;
+                if slots[0] == t.0 {
+                    slots[0] = slots[1];
+                }
+                slots[1] = NO_TRIANGLE;
+                self.edges[e.index()].crack = true;
+                self.triangles[t.index()].edges[i] = EdgeId::from_index(self.edges.len());
+                self.edges.push(super::Edge {
+                    vertices: [other, copy],
+                    triangles: [t.0, NO_TRIANGLE],
+                    crack: true,
+                });
             }
+            for corner in &mut self.triangles[t.index()].vertices {
+                if *corner == v {
+                    *corner = copy;
+                }
+            }
+            let star = &mut self.stars[v.index()];
+            if let Some(pos) = star.iter().position(|&s| s == t) {
+                star.swap_remove(pos);
+            }
+            self.stars[copy.index()].push(t);
         }
         Ok(copy)
     }
