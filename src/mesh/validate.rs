@@ -14,11 +14,13 @@ use crate::{Error, Result};
 /// Relative tolerance for children tiling their parent's area.
 const TILING_TOLERANCE: f64 = 1e-9;
 
-/// The edge from `a` to `b` as the pair of its ends, smaller first, packed in one word,
-/// and whether it runs from the larger end to the smaller.
-fn edge_key(a: VertexId, b: VertexId) -> (u64, bool) {
-    let (lo, hi) = (a.0.min(b.0) as u64, a.0.max(b.0) as u64);
-    ((lo << 32) | hi, a.0 > b.0)
+/// Child `name`'s edge from `a` to `b` as one sortable word: the pair of its ends,
+/// smaller first, in the high half (so the entries of one edge sort together), whether it
+/// runs from the larger end to the smaller, and the child. One integer compares faster
+/// than a tuple (the sort was most of this check).
+fn edge_key(a: VertexId, b: VertexId, name: u32) -> u128 {
+    let (lo, hi) = (a.0.min(b.0) as u128, a.0.max(b.0) as u128);
+    (lo << 96) | (hi << 64) | (u128::from(a.0 > b.0) << 32) | name as u128
 }
 
 impl Mesh {
@@ -100,42 +102,42 @@ impl Mesh {
         replaced: &[TriangleId],
     ) -> Result<()> {
         let mut names: Vec<(TriangleId, usize)> = Vec::new();
-        let mut edges: Vec<((u64, bool), u32)> = Vec::new();
+        let mut edges: Vec<u128> = Vec::new();
         for (t, children) in replacements {
             for (k, child) in children.iter().enumerate() {
                 let name = names.len() as u32;
                 names.push((*t, k));
                 for i in 0..3 {
-                    edges.push((edge_key(child[i], child[(i + 1) % 3]), name));
+                    edges.push(edge_key(child[i], child[(i + 1) % 3], name));
                 }
             }
         }
         edges.sort_unstable();
-        for run in edges.chunk_by(|x, y| x.0.0 == y.0.0) {
-            let ((pair, _), name) = run[0];
-            let (lo, hi) = (VertexId((pair >> 32) as u32), VertexId(pair as u32));
-            let item = || {
-                format!(
-                    "triangle {} child {}",
-                    names[name as usize].0, names[name as usize].1
-                )
-            };
-            // Directions: the children's, then the untouched triangles' on this edge.
-            let mut reversed: smallvec::SmallVec<[bool; 4]> = run.iter().map(|e| e.0.1).collect();
+        for run in edges.chunk_by(|x, y| x >> 64 == y >> 64) {
+            let (lo, hi) = (
+                VertexId((run[0] >> 96) as u32),
+                VertexId((run[0] >> 64) as u32),
+            );
+            // Triangles on the edge each way: the children's, then the untouched ones'.
+            let mut ways = [0usize; 2];
+            for &key in run {
+                ways[((key >> 32) & 1) as usize] += 1;
+            }
             for &s in &self.stars[lo.index()] {
                 let v = self.triangles[s.index()].vertices;
                 if let Some(i) = v.iter().position(|&w| w == hi)
                     && replaced.binary_search(&s).is_err()
                 {
                     // Corner i is `hi`: the triangle runs hi -> lo when lo follows it.
-                    reversed.push(v[(i + 1) % 3] == lo);
+                    ways[usize::from(v[(i + 1) % 3] == lo)] += 1;
                 }
             }
-            // Two directions: a third triangle on the edge repeats one of them.
-            for (dir, (a, b)) in [(false, (lo, hi)), (true, (hi, lo))] {
-                if reversed.iter().filter(|&&r| r == dir).count() > 1 {
+            // Two ways: a third triangle on the edge repeats one of them.
+            for (way, (a, b)) in [(0, (lo, hi)), (1, (hi, lo))] {
+                if ways[way] > 1 {
+                    let (t, k) = names[run[0] as u32 as usize];
                     return Err(Error::edit(
-                        item(),
+                        format!("triangle {t} child {k}"),
                         format!("edge ({a}, {b}) would be traversed twice in one direction"),
                     ));
                 }
