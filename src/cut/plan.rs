@@ -66,12 +66,20 @@ pub(super) struct Plan {
     pub chord_of: FxHashMap<(usize, usize), usize>,
 }
 
+/// The segment of `n` holding global parameter `g`: its integral part, clamped. `as
+/// usize` rounds toward zero and takes negatives and NaN to 0, the floor clamped at 0
+/// without a call of libm's floor (the x86-64 baseline has no rounding instruction, and
+/// the cut evaluates points thousands of times).
+pub(super) fn segment_of(g: f64, n: usize) -> usize {
+    (g as usize).min(n - 1)
+}
+
 /// The point at global parameter `g` (segment index plus parameter), wrapping for closed
 /// paths.
 pub(super) fn point_at(path: &CutPath, g: f64) -> Point2<f64> {
     let n = path.segments().len();
     let g = if g > n as f64 { g - n as f64 } else { g };
-    let seg = (g.floor() as usize).min(n - 1);
+    let seg = segment_of(g, n);
     path.segments()[seg].point((g - seg as f64).clamp(0.0, 1.0))
 }
 
@@ -79,7 +87,7 @@ pub(super) fn point_at(path: &CutPath, g: f64) -> Point2<f64> {
 pub(super) fn derivative_at(path: &CutPath, g: f64) -> nalgebra::Vector2<f64> {
     let n = path.segments().len();
     let g = if g > n as f64 { g - n as f64 } else { g };
-    let seg = (g.floor() as usize).min(n - 1);
+    let seg = segment_of(g, n);
     path.segments()[seg].derivative((g - seg as f64).clamp(0.0, 1.0))
 }
 

@@ -37,7 +37,7 @@ pub(super) struct Snapped {
 /// squared distance from `g`.
 fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> Point2<f64> {
     let n = path.segments().len();
-    let seg = (g.floor() as usize).min(n - 1);
+    let seg = super::plan::segment_of(g, n);
     let s = &path.segments()[seg];
     let mut t = (g - seg as f64).clamp(0.0, 1.0);
     let derivatives = s.derivatives_fn();

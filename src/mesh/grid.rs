@@ -64,14 +64,10 @@ impl TriangleGrid {
     }
 
     fn cell_of(&self, p: Point2<f64>) -> [usize; 2] {
-        let f = |v: f64, o: f64, n: usize| {
-            let c = ((v - o) / self.cell).floor();
-            if c.is_nan() || c < 0.0 {
-                0
-            } else {
-                (c as usize).min(n - 1)
-            }
-        };
+        // `as usize` rounds toward zero and takes negatives and NaN to 0: the floor,
+        // clamped at 0, without a call of libm's floor (the x86-64 baseline has no
+        // rounding instruction; the calls were a percent of a cut).
+        let f = |v: f64, o: f64, n: usize| (((v - o) / self.cell) as usize).min(n - 1);
         [
             f(p.x, self.origin.x, self.dims[0]),
             f(p.y, self.origin.y, self.dims[1]),
