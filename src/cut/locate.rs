@@ -159,7 +159,7 @@ pub(super) fn events(
     }
     for (j, path) in paths.iter().enumerate() {
         let list = &mut events[j];
-        list.sort_by(|x, y| x.g.total_cmp(&y.g));
+        sort_along(list);
         // One passage through a vertex is reported by every edge around it: merge those,
         // but not a later return to the same vertex.
         list.dedup_by(|later, earlier| {
@@ -199,6 +199,28 @@ pub(super) fn events(
         }
     }
     Ok(events)
+}
+
+/// Order events by their parameter, ties in their order (a stable sort by `total_cmp`),
+/// as one integer each: the float's bits mapped to an unsigned key in the same total
+/// order, and the event's index. A punch sorts a thousand events twice, and the stable
+/// sort moving 48-byte events was 2% of it (perf).
+fn sort_along(list: &mut Vec<Event>) {
+    let key = |g: f64| {
+        let bits = g.to_bits();
+        if bits >> 63 == 1 {
+            !bits
+        } else {
+            bits | 1 << 63
+        }
+    };
+    let mut order: Vec<u128> = list
+        .iter()
+        .enumerate()
+        .map(|(i, ev)| (u128::from(key(ev.g)) << 64) | i as u128)
+        .collect();
+    order.sort_unstable();
+    *list = order.iter().map(|&k| list[k as u64 as usize]).collect();
 }
 
 /// Drop a path's end inside a triangle (a tip) that lies a hair past the crossing before
@@ -426,4 +448,38 @@ pub(super) fn barycentric(c: &[Point2<f64>; 3], p: &Point2<f64>) -> [f64; 3] {
     let b0 = orient2d(&c[1], &c[2], p) / total;
     let b1 = orient2d(&c[2], &c[0], p) / total;
     [b0, b1, 1.0 - b0 - b1]
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::{Event, Place, sort_along};
+    use crate::mesh::VertexId;
+
+    proptest! {
+        /// The integer-key sort orders events exactly as a stable sort by `total_cmp`:
+        /// ties (drawn often from a few values), signed zeros and NaN included.
+        #[test]
+        fn events_sort_as_a_stable_sort_by_total_order(
+            picks in prop::collection::vec(0usize..8, 0..60),
+        ) {
+            let values = [0.0, -0.0, 1.0, 0.5, 2.25, f64::NAN, 1e-300, 3.0];
+            let events: Vec<Event> = picks
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| Event {
+                    g: values[k],
+                    place: Place::Vertex(VertexId::from_index(i)),
+                    point: nalgebra::Point2::origin(),
+                })
+                .collect();
+            let mut stable = events.clone();
+            stable.sort_by(|x, y| x.g.total_cmp(&y.g));
+            let mut ours = events;
+            sort_along(&mut ours);
+            let ids = |list: &[Event]| list.iter().map(|e| e.place).collect::<Vec<_>>();
+            prop_assert_eq!(ids(&ours), ids(&stable));
+        }
+    }
 }
