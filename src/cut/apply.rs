@@ -127,8 +127,9 @@ pub(super) fn apply(
         touched.extend(b);
     }
     let mut jobs = Vec::with_capacity(touched.len());
+    let mut scratch = Scratch::default();
     for &t in &touched {
-        jobs.push(retriangulate(mesh, plan, paths, t, &mut places)?);
+        jobs.push(retriangulate(mesh, plan, paths, t, &mut places, &mut scratch)?);
     }
     // Create the new vertices: rest position and texture coordinate interpolated from
     // the element they lie in.
@@ -296,6 +297,19 @@ fn along_chain(
     inside.windows(2).map(|w| (w[0], w[1])).collect()
 }
 
+/// The tables one triangle's retriangulation fills, kept across the crossed triangles so
+/// their memory is reused (they were eight allocations a triangle, 1,178 of a punch's
+/// 2,725).
+#[derive(Default)]
+struct Scratch {
+    input: TriangleInput,
+    /// Plan point index of each local point past the corners.
+    global: Vec<usize>,
+    /// One side's plan points, by their parameter from the side's first corner.
+    side: Vec<(f64, usize)>,
+    constraints: Vec<Constraint>,
+}
+
 /// Build and triangulate one crossed triangle's point set in its rest-space frame.
 fn retriangulate(
     mesh: &Mesh,
@@ -303,30 +317,37 @@ fn retriangulate(
     paths: &[CutPath],
     t: TriangleId,
     places: &mut Places,
+    scratch: &mut Scratch,
 ) -> Result<Retriangulated> {
     let tri = *mesh.tri(t);
     let corners3 = mesh.corners_of(t);
     let frame = frame(&corners3);
-    let mut input = TriangleInput {
-        points: frame.to_vec(),
-        ..Default::default()
-    };
-    // Plan point index of each local point.
-    let mut global: Vec<usize> = Vec::new();
+    let Scratch {
+        input,
+        global,
+        side,
+        constraints,
+    } = scratch;
+    input.points.clear();
+    input.points.extend_from_slice(&frame);
+    for list in &mut input.sides {
+        list.clear();
+    }
+    input.constraints.clear();
+    global.clear();
+    constraints.clear();
     let corner_of = |v: VertexId| tri.vertices.iter().position(|&c| c == v);
     for k in 0..3 {
         let e = tri.edges[k];
         let forward = mesh.edge_row(e).vertices[0] == tri.vertices[k];
         if let Some(list) = plan.edge_points.get(&e) {
-            let mut side: Vec<(f64, usize)> = list
-                .iter()
-                .map(|&i| match plan.points[i].place {
-                    Place::Edge { s, .. } => (if forward { s } else { 1.0 - s }, i),
-                    _ => (0.5, i),
-                })
-                .collect();
+            side.clear();
+            side.extend(list.iter().map(|&i| match plan.points[i].place {
+                Place::Edge { s, .. } => (if forward { s } else { 1.0 - s }, i),
+                _ => (0.5, i),
+            }));
             side.sort_by(|x, y| x.0.total_cmp(&y.0));
-            for (u, i) in side {
+            for &(u, i) in side.iter() {
                 let local = input.points.len();
                 input
                     .points
@@ -352,10 +373,9 @@ fn retriangulate(
             _ => global.iter().position(|&g| g == i).map(|k| k + 3),
         }
     };
-    let mut constraints = Vec::new();
     if let Some(w) = work {
         for &(a, b) in &w.constraints {
-            let (Some(la), Some(lb)) = (local_of(a, &global), local_of(b, &global)) else {
+            let (Some(la), Some(lb)) = (local_of(a, global), local_of(b, global)) else {
                 return Err(Error::edit(
                     format!("triangle {t}"),
                     "an incision segment ends outside it",
@@ -375,18 +395,9 @@ fn retriangulate(
         }
     }
     let material = tri.vertices.map(|v| mesh.pos(v).xy());
-    split_crossing_constraints(
-        &mut input,
-        &mut constraints,
-        &mut global,
-        places,
-        t,
-        paths,
-        &material,
-    )?;
-    let constraints: Vec<(usize, usize)> = constraints.iter().map(|c| c.ends).collect();
-    input.constraints = constraints;
-    let result = triangulate(&input).map_err(|e| match e {
+    split_crossing_constraints(input, constraints, global, places, t, paths, &material)?;
+    input.constraints.extend(constraints.iter().map(|c| c.ends));
+    let result = triangulate(input).map_err(|e| match e {
         Error::InvalidEdit { reason, .. } => Error::edit(format!("triangle {t}"), reason),
         other => other,
     })?;
@@ -399,14 +410,18 @@ fn retriangulate(
             global[l - 3]
         }
     };
+    // Mapped in place: the result's own tables become the job's.
+    let (mut children, mut incision) = (result.triangles, result.constraint_edges);
+    for c in &mut children {
+        *c = c.map(map);
+    }
+    for e in &mut incision {
+        *e = (map(e.0), map(e.1));
+    }
     Ok(Retriangulated {
         triangle: t,
-        children: result.triangles.iter().map(|c| c.map(map)).collect(),
-        incision: result
-            .constraint_edges
-            .iter()
-            .map(|&(a, b)| (map(a), map(b)))
-            .collect(),
+        children,
+        incision,
     })
 }
 

@@ -112,7 +112,8 @@ impl Mesh {
             };
             // `hint` borrows positions only; attach needs the whole mesh mutably, so
             // evaluate hints up front for the children's edges.
-            let hints: Vec<[bool; 3]> = children
+            // On the stack: a crossed triangle has a handful of children.
+            let hints: smallvec::SmallVec<[[bool; 3]; 8]> = children
                 .iter()
                 .map(|c| [0, 1, 2].map(|i| hint(c[i], c[(i + 1) % 3])))
                 .collect();
