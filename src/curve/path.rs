@@ -111,7 +111,8 @@ fn cull_boxes(s: &Segment) -> Vec<Aabb> {
         return vec![s.bounding_box()];
     }
     let piece_box = |t0: f64, t1: f64| {
-        let mut b = Aabb::of(&s.piece_points(t0, t1));
+        let (points, count) = s.piece_points(t0, t1);
+        let mut b = Aabb::of(&points[..count]);
         // Pad by the rounding of the subdivision, so the cull never drops a crossing.
         let pad = 1e-12 * (b.max - b.min).norm().max(b.max.coords.norm());
         b.min -= nalgebra::Vector2::new(pad, pad);

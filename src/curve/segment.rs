@@ -328,39 +328,35 @@ impl Segment {
     }
 
     /// Control points (projected from homogeneous ones) of the piece of the curve over
-    /// [t0, t1]; their hull holds that piece (positive weights).
-    pub(crate) fn piece_points(&self, t0: f64, t1: f64) -> Vec<Point2<f64>> {
+    /// [t0, t1], and how many (degree + 1); their hull holds that piece (positive
+    /// weights). In a fixed array: the cut asks for one per chord it checks.
+    pub(crate) fn piece_points(&self, t0: f64, t1: f64) -> ([Point2<f64>; 4], usize) {
         let n = self.degree;
-        let mut h: Vec<[f64; 3]> = (0..=n)
-            .map(|i| {
-                let w = self.weights[i];
-                [self.points[i].x * w, self.points[i].y * w, w]
-            })
-            .collect();
+        let mut h = [[0.0f64; 3]; 4];
+        for (i, q) in h.iter_mut().enumerate().take(n + 1) {
+            let w = self.weights[i];
+            *q = [self.points[i].x * w, self.points[i].y * w, w];
+        }
         // Split at t1, keep the left part; then split that at t0 / t1, keep the right.
-        let split = |h: &mut Vec<[f64; 3]>, t: f64, keep_left: bool| {
-            let mut left = Vec::with_capacity(n + 1);
-            let mut right = Vec::with_capacity(n + 1);
-            let mut row = h.clone();
+        let split = |h: &mut [[f64; 3]; 4], t: f64, keep_left: bool| {
+            let (mut left, mut right) = ([[0.0f64; 3]; 4], [[0.0f64; 3]; 4]);
+            let mut row = *h;
             for r in 0..=n {
-                left.push(row[0]);
-                right.push(row[n - r]);
+                left[r] = row[0];
+                right[n - r] = row[n - r];
                 for i in 0..n - r {
                     for k in 0..3 {
                         row[i][k] = row[i][k] * (1.0 - t) + row[i + 1][k] * t;
                     }
                 }
             }
-            right.reverse();
             *h = if keep_left { left } else { right };
         };
         split(&mut h, t1, true);
         if t1 > 0.0 {
             split(&mut h, t0 / t1, false);
         }
-        h.iter()
-            .map(|q| Point2::new(q[0] / q[2], q[1] / q[2]))
-            .collect()
+        (h.map(|q| Point2::new(q[0] / q[2], q[1] / q[2])), n + 1)
     }
 
     /// Bounding box of the control polygon, which holds the curve (positive weights).

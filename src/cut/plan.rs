@@ -713,7 +713,9 @@ fn prune_sliver_points(
         };
         if free
             && bound > 0.0
-            && chord_deviation(path, prev.0, next.0, &prev.2, &next.2) <= bound * tol
+            && (hull_deviation(path, prev.0, next.0, &prev.2, &next.2)
+                .is_some_and(|h| h <= bound * tol)
+                || chord_deviation(path, prev.0, next.0, &prev.2, &next.2) <= bound * tol)
         {
             points.remove(k);
             // The previous point may now be droppable: its neighbour changed.
@@ -725,6 +727,43 @@ fn prune_sliver_points(
     points.pop();
     points.remove(0);
     points.into_iter().map(|(g, c, _)| (g, c)).collect()
+}
+
+/// An upper bound of every distance [`chord_deviation`] and `subdivide` sample between
+/// parameters `a` and `b` from the chord `pa`–`pb`, when `a` and `b` lie on one segment:
+/// the largest distance of that piece's control points, whose hull holds the piece
+/// (positive weights), and the distance to a segment is convex. Padded for the rounding
+/// of the points, so a sample computed a hair outside the hull stays under it.
+fn hull_deviation(
+    path: &CutPath,
+    a: f64,
+    b: f64,
+    pa: &Point2<f64>,
+    pb: &Point2<f64>,
+) -> Option<f64> {
+    let n = path.segments().len();
+    // Wrapped as `point_at` wraps, each on its own: both must land on one segment.
+    let wrap = |g: f64| if g > n as f64 { g - n as f64 } else { g };
+    let (wa, wb) = (wrap(a), wrap(b));
+    let k = segment_of(wa, n);
+    if (a > n as f64) != (b > n as f64) || !(wa <= wb && wb <= (k + 1) as f64) {
+        return None;
+    }
+    let segment = &path.segments()[k];
+    let (t0, t1) = ((wa - k as f64).clamp(0.0, 1.0), (wb - k as f64).clamp(0.0, 1.0));
+    let (points, count) = segment.piece_points(t0, t1);
+    let points = &points[..count];
+    let size = points
+        .iter()
+        .chain([pa, pb])
+        .map(|p| p.coords.amax())
+        .fold(0.0, f64::max);
+    let bound = points
+        .iter()
+        .map(|q| super::report::segment_distance(pa, pb, q))
+        .fold(0.0, f64::max);
+    let bound = bound + 1e-12 * size;
+    bound.is_finite().then_some(bound)
 }
 
 /// Largest distance of the path between parameters `a` and `b` from the chord `pa`–`pb`:
@@ -760,6 +799,12 @@ fn max_curvature_param(path: &CutPath, ga: f64, gb: f64) -> Option<f64> {
 
 fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut SmallVec<[f64; 8]>) {
     let (pa, pb) = (point_at(path, a), point_at(path, b));
+    // The samples below lie in the hull of the piece's control points: when all of those
+    // are close enough, so is every sample, and the decision is the same without them
+    // (most chords of a cut are; the samples were a third of the plan).
+    if hull_deviation(path, a, b, &pa, &pb).is_some_and(|h| h <= 0.9 * tol) {
+        return;
+    }
     // Distance to the chord as a segment, at the sixteen samples the report measures;
     // the 10% margin covers the peaks between them.
     let deviation = (1..16)
