@@ -129,7 +129,14 @@ pub(super) fn apply(
     let mut jobs = Vec::with_capacity(touched.len());
     let mut scratch = Scratch::default();
     for &t in &touched {
-        jobs.push(retriangulate(mesh, plan, paths, t, &mut places, &mut scratch)?);
+        jobs.push(retriangulate(
+            mesh,
+            plan,
+            paths,
+            t,
+            &mut places,
+            &mut scratch,
+        )?);
     }
     // Create the new vertices: rest position and texture coordinate interpolated from
     // the element they lie in.

@@ -750,7 +750,10 @@ fn hull_deviation(
         return None;
     }
     let segment = &path.segments()[k];
-    let (t0, t1) = ((wa - k as f64).clamp(0.0, 1.0), (wb - k as f64).clamp(0.0, 1.0));
+    let (t0, t1) = (
+        (wa - k as f64).clamp(0.0, 1.0),
+        (wb - k as f64).clamp(0.0, 1.0),
+    );
     let (points, count) = segment.piece_points(t0, t1);
     let points = &points[..count];
     let size = points
@@ -823,4 +826,41 @@ fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Sma
     subdivide(path, a, m, tol, depth - 1, out);
     out.push(m);
     subdivide(path, m, b, tol, depth - 1, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use proptest::prelude::*;
+
+    use super::{chord_deviation, hull_deviation, point_at};
+    use crate::curve::{CutPath, Segment};
+
+    proptest! {
+        /// The hull bound that lets a chord skip its samples is a bound of them: on
+        /// random rational cubics, against chords between random points of one segment
+        /// (and chords from points off the path, as the pruning passes).
+        #[test]
+        fn the_hull_bound_bounds_the_sampled_deviation(
+            coords in prop::array::uniform8(-2.0f64..2.0),
+            weights in prop::array::uniform4(0.05f64..5.0),
+            span in (0.0f64..1.0, 0.0f64..1.0),
+            offset in prop::array::uniform4(-0.01f64..0.01),
+            segment in 0usize..2,
+        ) {
+            let p: Vec<Point2<f64>> = (0..4).map(|i| Point2::new(coords[2 * i], coords[2 * i + 1])).collect();
+            let Ok(first) = Segment::rational(&p, &weights) else { return Ok(()) };
+            let back: Vec<Point2<f64>> = p.iter().rev().copied().collect();
+            let Ok(second) = Segment::rational(&back, &weights) else { return Ok(()) };
+            let Ok(path) = CutPath::new(vec![first, second]) else { return Ok(()) };
+            let (a, b) = (span.0.min(span.1), span.0.max(span.1));
+            let (a, b) = (segment as f64 + a, segment as f64 + b);
+            let shift = |q: Point2<f64>, d: (f64, f64)| Point2::new(q.x + d.0, q.y + d.1);
+            let pa = shift(point_at(&path, a), (offset[0], offset[1]));
+            let pb = shift(point_at(&path, b), (offset[2], offset[3]));
+            if let Some(bound) = hull_deviation(&path, a, b, &pa, &pb) {
+                prop_assert!(chord_deviation(&path, a, b, &pa, &pb) <= bound);
+            }
+        }
+    }
 }
