@@ -238,7 +238,7 @@ pub(super) fn apply(
             ));
         }
     }
-    if let Err(e) = mesh.replace_triangles(&replacements) {
+    if let Err(e) = mesh.replace_triangles_in_place(&replacements) {
         mesh.truncate_isolated_vertices(vertices_before);
         return Err(e);
     }

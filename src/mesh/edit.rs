@@ -85,6 +85,29 @@ impl Mesh {
         &mut self,
         replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
     ) -> Result<Vec<Vec<TriangleId>>> {
+        // The ids follow from the rule above; the cutter, which needs none, calls
+        // `replace_triangles_in_place` (a list per parent was a fifth of its allocations).
+        let mut next = self.triangles.len();
+        let ids = replacements
+            .iter()
+            .map(|(t, children)| {
+                std::iter::once(*t)
+                    .chain((1..children.len()).map(|_| {
+                        next += 1;
+                        TriangleId::from_index(next - 1)
+                    }))
+                    .collect()
+            })
+            .collect();
+        self.replace_triangles_in_place(replacements)?;
+        Ok(ids)
+    }
+
+    /// [`Mesh::replace_triangles`] without the list of ids.
+    pub(crate) fn replace_triangles_in_place(
+        &mut self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+    ) -> Result<()> {
         self.validate_replacements(replacements)?;
         let parent_cracks: Vec<Vec<(Point3<f64>, Point3<f64>)>> = replacements
             .iter()
@@ -97,7 +120,6 @@ impl Mesh {
         for (t, _) in replacements {
             self.detach(*t);
         }
-        let mut ids = Vec::with_capacity(replacements.len());
         let mut inherited = Vec::new();
         for (((t, children), cracks), &parent_box) in
             replacements.iter().zip(&parent_cracks).zip(&parent_boxes)
@@ -117,7 +139,6 @@ impl Mesh {
                 .iter()
                 .map(|c| [0, 1, 2].map(|i| hint(c[i], c[(i + 1) % 3])))
                 .collect();
-            let mut child_ids = Vec::with_capacity(children.len());
             for (k, (child, child_hints)) in children.iter().zip(hints).enumerate() {
                 let slot = if k == 0 {
                     *t
@@ -137,13 +158,11 @@ impl Mesh {
                 } else {
                     self.grid_insert(slot);
                 }
-                child_ids.push(slot);
                 inherited.push((slot, *t));
             }
-            ids.push(child_ids);
         }
         self.inherit_piece_labels(&inherited);
-        Ok(ids)
+        Ok(())
     }
 
     /// Insert a vertex on edge `e` at parameter `s` in (0, 1) from its first to its second
@@ -199,8 +218,8 @@ impl Mesh {
                 replacements.push((t, vec![[a, m, c], [m, b, c]]));
             }
         }
-        match self.replace_triangles(&replacements) {
-            Ok(_) => {
+        match self.replace_triangles_in_place(&replacements) {
+            Ok(()) => {
                 // The copies made on the twins are one material point with `mids[0]`.
                 for &m in &mids[1..] {
                     self.link_seam(mids[0], m);

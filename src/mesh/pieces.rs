@@ -147,17 +147,17 @@ impl Mesh {
             i
         }
         // The groups still growing, as flood roots; refreshed each round from the last.
+        // Both tables live across the rounds (a punch's flood takes 39 of them).
         let mut active: Vec<usize> = (0..floods.len()).collect();
+        let mut per_label: FxHashMap<u32, usize> = FxHashMap::default();
         loop {
-            let mut next: Vec<usize> = active
-                .iter()
-                .map(|&i| root(&mut parent, i))
-                .filter(|&r| !floods[r].frontier.is_empty())
-                .collect();
-            next.sort_unstable();
-            next.dedup();
-            active = next;
-            let mut per_label: FxHashMap<u32, usize> = FxHashMap::default();
+            for i in &mut active {
+                *i = root(&mut parent, *i);
+            }
+            active.retain(|&r| !floods[r].frontier.is_empty());
+            active.sort_unstable();
+            active.dedup();
+            per_label.clear();
             for &r in &active {
                 *per_label.entry(floods[r].label).or_default() += 1;
             }
