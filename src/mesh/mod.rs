@@ -317,3 +317,5 @@ impl Mesh {
 mod check_tests;
 #[cfg(test)]
 mod edit_tests;
+#[cfg(test)]
+mod validate_tests;

@@ -146,7 +146,3 @@ impl Mesh {
         Ok(())
     }
 }
-
-#[cfg(test)]
-#[path = "validate_tests.rs"]
-mod tests;

@@ -4,7 +4,7 @@
 use proptest::prelude::*;
 use rustc_hash::{FxHashMap, FxHashSet};
 
-use super::super::{Mesh, TriangleId, VertexId};
+use super::{Mesh, TriangleId, VertexId};
 
 /// The count as it was before session 12: directed edges once, undirected at most twice,
 /// over the children and the untouched triangles around their corners.
