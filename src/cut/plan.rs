@@ -21,13 +21,15 @@ pub(super) struct PlanPoint {
     pub point: Point2<f64>,
 }
 
-/// What one crossed triangle receives.
+/// What one crossed triangle receives: a few points and segments, on the stack (two
+/// lists a triangle, and one a crossed edge below, were a fifth of a punch's
+/// allocations).
 #[derive(Clone, Debug, Default)]
 pub(super) struct Work {
     /// Plan points strictly inside it.
-    pub interior: Vec<usize>,
+    pub interior: SmallVec<[usize; 4]>,
     /// Incision segments between plan points.
-    pub constraints: Vec<(usize, usize)>,
+    pub constraints: SmallVec<[(usize, usize); 4]>,
 }
 
 /// A straight piece of the crack and the stretch of path it stands for.
@@ -57,7 +59,7 @@ impl Chord {
 #[derive(Clone, Debug, Default)]
 pub(super) struct Plan {
     pub points: Vec<PlanPoint>,
-    pub edge_points: FxHashMap<EdgeId, Vec<usize>>,
+    pub edge_points: FxHashMap<EdgeId, SmallVec<[usize; 2]>>,
     pub work: BTreeMap<TriangleId, Work>,
     /// Incisions running along an existing edge between two plan points on it.
     pub along: Vec<(EdgeId, usize, usize)>,
