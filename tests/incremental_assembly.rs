@@ -178,3 +178,71 @@ fn a_simulation_s_matrices_after_cuts_equal_a_fresh_assembly_at_its_positions() 
             .all(|v| v.iter().all(|c| c.is_finite()))
     );
 }
+
+/// A rational quadratic quarter arc through three points (a circle's or an ellipse's).
+fn quarter(p: [(f64, f64); 3]) -> incise::curve::Segment {
+    let p = p.map(|(x, y)| Point2::new(x, y));
+    incise::curve::Segment::rational(&p, &[1.0, std::f64::consts::FRAC_1_SQRT_2, 1.0]).unwrap()
+}
+
+/// The case a hunt (seed 32) shrank to: after a circle, a straight cut and an ellipse on a
+/// bending sheet, two vertices that no element joins any more are still opposite
+/// vertices of a bending stencil. Their block, used by the stencil alone, kept the
+/// removed element's part (40.5 against a largest entry of 4,773): the re-sum after a
+/// cut only reset blocks that elements use.
+#[test]
+fn a_block_left_to_a_bending_stencil_alone_is_summed_afresh() {
+    let mut mesh = Mesh::grid(11, 8, 0.2825448912020198, 0.8489453506128536).unwrap();
+    let circle = CutPath::new(vec![
+        quarter([
+            (0.1279541038164626, 0.648583453290056),
+            (0.1279541038164626, 0.6749036756592496),
+            (0.10163388144726901, 0.6749036756592496),
+        ]),
+        quarter([
+            (0.10163388144726901, 0.6749036756592496),
+            (0.07531365907807541, 0.6749036756592496),
+            (0.07531365907807541, 0.648583453290056),
+        ]),
+        quarter([
+            (0.07531365907807541, 0.648583453290056),
+            (0.07531365907807541, 0.6222632309208623),
+            (0.10163388144726901, 0.6222632309208623),
+        ]),
+        quarter([
+            (0.10163388144726901, 0.6222632309208623),
+            (0.1279541038164626, 0.6222632309208623),
+            (0.1279541038164626, 0.648583453290056),
+        ]),
+    ])
+    .unwrap();
+    let line = CutPath::polyline(&[
+        Point2::new(0.23992175757029457, 1.0108965119364264),
+        Point2::new(0.24314274665933952, 0.0),
+    ])
+    .unwrap();
+    let ellipse = CutPath::new(vec![
+        quarter([
+            (0.11219261530434027, 0.5304704649601782),
+            (-0.009461492536483845, 0.5655593668334149),
+            (-0.041164507966385405, 0.4556442126937451),
+        ]),
+        quarter([
+            (-0.041164507966385405, 0.4556442126937451),
+            (-0.07286752339628697, 0.3457290585540753),
+            (0.04878658444453715, 0.31064015668083866),
+        ]),
+        quarter([
+            (0.04878658444453715, 0.31064015668083866),
+            (0.17044069228536127, 0.275551254807602),
+            (0.20214370771526283, 0.3854664089472718),
+        ]),
+        quarter([
+            (0.20214370771526283, 0.3854664089472718),
+            (0.2338467231451644, 0.4953815630869416),
+            (0.11219261530434027, 0.5304704649601782),
+        ]),
+    ])
+    .unwrap();
+    check(&mut mesh, &[circle, line, ellipse]).unwrap();
+}

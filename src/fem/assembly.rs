@@ -433,6 +433,24 @@ impl Assembly {
         for &t in &users {
             is_user[t.index()] = true;
         }
+        // A block at a touched vertex that only stencils use now (two opposite vertices
+        // of a stencil, whose shared element the cut replaced) kept that element's part:
+        // it is summed afresh too (a hunt of tests/incremental_assembly.rs, seed 32, found
+        // one 40.5 off in 4,773). Every stencil using a block at a touched vertex has a
+        // user triangle, the one holding that vertex.
+        for (&(a, b), (st, stencil_slots)) in &self.bending {
+            if !is_user[a as usize] && !is_user[b as usize] {
+                continue;
+            }
+            let v = st.vertices;
+            for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
+                let slot = stencil_slots[m] as usize;
+                if (is_touched[v[i] as usize] || is_touched[v[j] as usize]) && !resummed[slot] {
+                    resummed[slot] = true;
+                    self.stiffness.set(stencil_slots[m], &Matrix3::zeros());
+                }
+            }
+        }
         for (&(a, b), (st, stencil_slots)) in &self.bending {
             if !is_user[a as usize] && !is_user[b as usize] {
                 continue;
