@@ -86,7 +86,7 @@ impl Mesh {
         replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
     ) -> Result<Vec<Vec<TriangleId>>> {
         // The ids follow from the rule above; the cutter, which needs none, calls
-        // `replace_triangles_in_place` (a list per parent was a fifth of its allocations).
+        // `replace_triangles_in_place` (a list per parent: 146 allocations of a punch).
         let mut next = self.triangles.len();
         let ids = replacements
             .iter()
