@@ -736,7 +736,7 @@ fn prune_sliver_points(
 /// the largest distance of that piece's control points, whose hull holds the piece
 /// (positive weights), and the distance to a segment is convex. Padded for the rounding
 /// of the points, so a sample computed a hair outside the hull stays under it.
-fn hull_deviation(
+pub(super) fn hull_deviation(
     path: &CutPath,
     a: f64,
     b: f64,

@@ -6,7 +6,7 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 
 use super::apply::Applied;
-use super::plan::{Plan, point_at};
+use super::plan::{Plan, hull_deviation, point_at};
 use super::separate::Split;
 use crate::curve::CutPath;
 use crate::mesh::{Mesh, TriangleId, VertexId};
@@ -196,19 +196,7 @@ pub(super) fn build(
         });
     }
     new_vertices.sort_by_key(|n| n.id);
-    let max_deviation = plan
-        .chords
-        .iter()
-        .map(|c| {
-            let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
-            (0..=16)
-                .map(|i| {
-                    let q = point_at(&paths[c.path], c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
-                    segment_distance(&a, &b, &q)
-                })
-                .fold(0.0, f64::max)
-        })
-        .fold(0.0, f64::max);
+    let max_deviation = max_deviation(plan, paths);
     CutReport {
         changed: !changed.is_empty(),
         crossed_triangles: applied.replaced.len(),
@@ -243,6 +231,42 @@ pub(super) fn build(
             smoothed_vertices: Vec::new(),
         },
     }
+}
+
+/// The crack's largest distance from the path: over every chord, at seventeen samples of
+/// its stretch of path. A chord whose control-point bound (`hull_deviation`) is no more
+/// than the largest found so far cannot raise it: taken from the largest bound down, the
+/// samples stop there, with the same result (on a punch most chords are skipped).
+fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
+    let ends = |c: &super::plan::Chord| (plan_point(plan, c.from), plan_point(plan, c.to));
+    let mut order: Vec<(f64, usize)> = plan
+        .chords
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let (a, b) = ends(c);
+            let bound = paths
+                .get(c.path)
+                .and_then(|path| hull_deviation(path, c.g0, c.g1, &a, &b));
+            (bound.unwrap_or(f64::INFINITY), k)
+        })
+        .collect();
+    order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    let mut worst = 0.0f64;
+    for (bound, k) in order {
+        if bound <= worst {
+            break;
+        }
+        let c = &plan.chords[k];
+        let (a, b) = ends(c);
+        worst = (0..=16)
+            .map(|i| {
+                let q = point_at(&paths[c.path], c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
+                segment_distance(&a, &b, &q)
+            })
+            .fold(worst, f64::max);
+    }
+    worst
 }
 
 fn plan_point(plan: &Plan, i: usize) -> nalgebra::Point2<f64> {
