@@ -182,8 +182,14 @@ impl Mesh {
                         // vertex reaches every corner of every triangle touched — the same
                         // pieces as all neighbours, for a third of the claims checked.
                         let corners = self.triangles[t.index()].vertices;
-                        let at = corners.iter().position(|&c| c == v).unwrap_or(0);
-                        let w = corners[(at + 1) % 3];
+                        // Selects, not a search and a remainder (perf).
+                        let w = if corners[0] == v {
+                            corners[1]
+                        } else if corners[1] == v {
+                            corners[2]
+                        } else {
+                            corners[0]
+                        };
                         match claim[w.index()] {
                             u32::MAX => {
                                 claim[w.index()] = gr as u32;
