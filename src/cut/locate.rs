@@ -60,24 +60,19 @@ impl Crossings {
 
     /// Recompute the crossings of every edge around the moved vertices.
     pub fn refresh_around(&mut self, mesh: &Mesh, paths: &[CutPath], moved: &[VertexId]) {
-        // Sorted, so that "is this vertex one of the moved" is a binary search: a punch
-        // snaps dozens of vertices, and the test runs for every edge of their stars.
-        let mut sorted = moved.to_vec();
-        sorted.sort_unstable();
-        let mut edges: Vec<EdgeId> = moved
-            .iter()
-            .flat_map(|&v| {
-                mesh.triangles_around(v)
-                    .iter()
-                    .flat_map(|&t| mesh.tri(t).edges)
-            })
-            .filter(|&e| {
-                mesh.edge_row(e)
-                    .vertices
-                    .iter()
-                    .any(|w| sorted.binary_search(w).is_ok())
-            })
-            .collect();
+        // The edges at each moved vertex, read off its star's rows: edge k of a triangle
+        // joins its corners k and k + 1.
+        let mut edges: Vec<EdgeId> = Vec::with_capacity(7 * moved.len());
+        for &v in moved {
+            for &t in mesh.triangles_around(v) {
+                let tri = mesh.tri(t);
+                for k in 0..3 {
+                    if tri.vertices[k] == v || tri.vertices[(k + 1) % 3] == v {
+                        edges.push(tri.edges[k]);
+                    }
+                }
+            }
+        }
         edges.sort_unstable();
         edges.dedup();
         self.list

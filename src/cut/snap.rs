@@ -49,7 +49,12 @@ fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> Point2<f64> {
         if !(h2 > 0.0) {
             break;
         }
-        t = (t - h1 / h2).clamp(0.0, 1.0);
+        let next = (t - h1 / h2).clamp(0.0, 1.0);
+        // A fixed point stays one: the remaining rounds would change nothing.
+        if next == t {
+            break;
+        }
+        t = next;
     }
     s.point(t)
 }
