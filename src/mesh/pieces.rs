@@ -3,6 +3,16 @@
 //! in lockstep, merging where they meet; a flood that runs out of triangles has found a
 //! piece. Once one flood per old piece is left running it must be the rest of that piece,
 //! so the work is proportional to the pieces cut off, not to the sheet.
+//!
+//! The lockstep is uneven by a bounded factor: each round, the group with the shortest
+//! frontier of its piece takes `FLOOD_LEAD` batches, the others one. A piece being
+//! closed off has a front that shrinks as it fills (a disc's front is a circle closing
+//! in), where the rest of the sheet's front spreads, so the flood that will finish first
+//! is usually the one that leads: a punch of half the sheet took 1,857 vertices instead
+//! of the even lockstep's 2,666, the cubic through it 1,851 instead of 2,580 (a scratch
+//! harness; the smaller side has about 1,300). The bound stays proportional to the
+//! smallest piece: until it is done it takes a batch a round, and no other group more
+//! than the lead.
 
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
@@ -18,6 +28,11 @@ pub(crate) struct PieceLabels {
 
 /// Vertices each flood takes per round.
 const FLOOD_BATCH: usize = 32;
+
+/// How many batches a round gives the group with the shortest frontier of its piece
+/// (the module docs say why). 8 and 16 took more vertices than 4 on the punch and the
+/// cubic (1,913 and 2,060; 2,191 and 2,037).
+const FLOOD_LEAD: usize = 4;
 
 struct Flood {
     label: u32,
@@ -44,6 +59,10 @@ impl Queue {
 
     fn is_empty(&self) -> bool {
         self.head >= self.items.len()
+    }
+
+    fn waiting(&self) -> usize {
+        self.items.len().saturating_sub(self.head)
     }
 
     fn pop_front(&mut self) -> Option<VertexId> {
@@ -149,7 +168,8 @@ impl Mesh {
         // The groups still growing, as flood roots; refreshed each round from the last.
         // Both tables live across the rounds (a punch's flood takes 39 of them).
         let mut active: Vec<usize> = (0..floods.len()).collect();
-        let mut per_label: FxHashMap<u32, usize> = FxHashMap::default();
+        // Per label: how many groups still grow, and the shortest frontier among them.
+        let mut per_label: FxHashMap<u32, (usize, usize)> = FxHashMap::default();
         loop {
             for i in &mut active {
                 *i = root(&mut parent, *i);
@@ -159,17 +179,27 @@ impl Mesh {
             active.dedup();
             per_label.clear();
             for &r in &active {
-                *per_label.entry(floods[r].label).or_default() += 1;
+                let waiting = floods[r].frontier.waiting();
+                let entry = per_label.entry(floods[r].label).or_insert((0, usize::MAX));
+                entry.0 += 1;
+                entry.1 = entry.1.min(waiting);
             }
             let mut progressed = false;
             for &g in &active {
-                if per_label[&floods[g].label] < 2 || root(&mut parent, g) != g {
+                let (groups, shortest) = per_label[&floods[g].label];
+                if groups < 2 || root(&mut parent, g) != g {
                     continue;
                 }
-                // A batch of vertices per flood and round: the round's bookkeeping costs
-                // more than one vertex's star, and a bounded lead keeps the lockstep bound
-                // (work proportional to the pieces cut off).
-                for _ in 0..FLOOD_BATCH {
+                let batch = if floods[g].frontier.waiting() == shortest {
+                    FLOOD_BATCH * FLOOD_LEAD
+                } else {
+                    FLOOD_BATCH
+                };
+                // A batch of vertices per flood and round (the lead's more for the shortest
+                // front): the round's bookkeeping costs more than one vertex's star, and a
+                // bounded lead keeps the lockstep bound (work proportional to the pieces
+                // cut off).
+                for _ in 0..batch {
                     let Some(v) = floods[g].frontier.pop_front() else {
                         break;
                     };
