@@ -2,6 +2,7 @@
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 use super::crossing::{Crossing, CrossingKind};
 use super::segment::{Aabb, Segment};
@@ -346,6 +347,21 @@ impl CutPath {
         out: &mut Vec<PathCrossing>,
         buf: &mut Vec<Crossing>,
     ) {
+        self.crossings_with_known(a, b, &[], out, buf);
+    }
+
+    /// As [`CutPath::crossings_with`], where `known` lists the edge's ends known to lie
+    /// on the path: (end, segment, parameter), 0 for `a` and 1 for `b`. A segment holding
+    /// one or two of them is tested by [`Segment::crossings_at_known_ends`] first, the
+    /// full test only where that cannot decide.
+    pub(crate) fn crossings_with_known(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        known: &[(u8, usize, f64)],
+        out: &mut Vec<PathCrossing>,
+        buf: &mut Vec<Crossing>,
+    ) {
         let n = self.segments.len();
         let edge_box = Aabb::of(&[*a, *b]);
         for (i, seg) in self.segments.iter().enumerate() {
@@ -355,7 +371,16 @@ impl CutPath {
                 continue;
             }
             buf.clear();
-            seg.crossings_into(a, b, buf);
+            let mut on_segment: SmallVec<[(u8, f64); 2]> = SmallVec::new();
+            on_segment.extend(
+                known
+                    .iter()
+                    .filter(|k| k.1 == i)
+                    .map(|&(end, _, t)| (end, t)),
+            );
+            if on_segment.is_empty() || !seg.crossings_at_known_ends(a, b, &on_segment, buf) {
+                seg.crossings_into(a, b, buf);
+            }
             let has_predecessor = i > 0 || self.closed;
             for c in buf.drain(..) {
                 if c.t == 0.0

@@ -4,6 +4,7 @@
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
+use super::snap::PathPoint;
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::orient2d;
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
@@ -58,26 +59,57 @@ impl Crossings {
         Crossings { list }
     }
 
-    /// Recompute the crossings of every edge around the moved vertices.
-    pub fn refresh_around(&mut self, mesh: &Mesh, paths: &[CutPath], moved: &[VertexId]) {
-        // The edges at each moved vertex, read off its star's rows: edge k of a triangle
-        // joins its corners k and k + 1.
-        let mut edges: Vec<EdgeId> = Vec::with_capacity(7 * moved.len());
-        for &v in moved {
+    /// Recompute the crossings of every edge around the moved vertices, each with where
+    /// on a path it went when that is known (the crossing at that end is then proven
+    /// rather than searched for, where it is the edge's only one on that segment).
+    pub fn refresh_around(
+        &mut self,
+        mesh: &Mesh,
+        paths: &[CutPath],
+        moved: &[(VertexId, Option<PathPoint>)],
+    ) {
+        // The edges at each moved vertex, read off its star's rows (edge k of a triangle
+        // joins its corners k and k + 1), each with the vertex and where it went: sorted
+        // by edge, an edge between two moved vertices is two neighbouring entries.
+        let mut at: Vec<(EdgeId, VertexId, Option<PathPoint>)> =
+            Vec::with_capacity(12 * moved.len());
+        for &(v, on) in moved {
             for &t in mesh.triangles_around(v) {
                 let tri = mesh.tri(t);
                 for k in 0..3 {
                     if tri.vertices[k] == v || tri.vertices[(k + 1) % 3] == v {
-                        edges.push(tri.edges[k]);
+                        at.push((tri.edges[k], v, on));
                     }
                 }
             }
         }
-        edges.sort_unstable();
-        edges.dedup();
+        at.sort_unstable_by_key(|x| (x.0, x.1));
+        at.dedup_by_key(|x| (x.0, x.1));
         self.list
-            .retain(|(e, _, _)| edges.binary_search(e).is_err());
-        collect(mesh, paths, &edges, &mut self.list);
+            .retain(|(e, _, _)| at.binary_search_by_key(e, |x| x.0).is_err());
+        let (mut found, mut scratch) = (Vec::new(), Vec::new());
+        for group in at.chunk_by(|x, y| x.0 == y.0) {
+            let e = group[0].0;
+            let [a, b] = mesh.edge_row(e).vertices;
+            let (pa, pb) = (xy(mesh, a), xy(mesh, b));
+            for (j, path) in paths.iter().enumerate() {
+                let known: SmallVec<[(u8, usize, f64); 2]> = group
+                    .iter()
+                    .filter_map(|&(_, v, on)| {
+                        let (p, segment, t) = on?;
+                        (p == j).then_some((u8::from(v != a), segment, t))
+                    })
+                    .collect();
+                found.clear();
+                path.crossings_with_known(&pa, &pb, &known, &mut found, &mut scratch);
+                self.list.extend(
+                    found
+                        .iter()
+                        .filter(|c| c.crossing.kind != CrossingKind::Touch)
+                        .map(|&c| (e, j, c)),
+                );
+            }
+        }
     }
 }
 

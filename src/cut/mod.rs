@@ -142,7 +142,8 @@ impl Mesh {
         };
         if !snapped.is_empty() {
             let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
-            crossings.refresh_around(self, paths, &on_path);
+            let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
+            crossings.refresh_around(self, paths, &moved);
             events = match locate::events(self, paths, &crossings, &on_path) {
                 Ok(e) => e,
                 Err(e) => {

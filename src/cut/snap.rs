@@ -31,11 +31,18 @@ pub(super) struct Snapped {
     pub uv: Option<Point2<f64>>,
     pub corners: [VertexId; 3],
     pub bary: [f64; 3],
+    /// Where on a path the vertex went, when it went to a point strictly inside one of
+    /// its segments: (path, segment, parameter on the segment). The re-test of its edges
+    /// knows that crossing beforehand.
+    pub on_path: Option<PathPoint>,
 }
 
+/// A point of a path: (path, segment, parameter on the segment).
+pub(super) type PathPoint = (usize, usize, f64);
+
 /// The point of the path's segment holding `g` closest to `v`, by Newton's method on the
-/// squared distance from `g`.
-fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> Point2<f64> {
+/// squared distance from `g`, with the segment and its parameter there.
+fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> (Point2<f64>, usize, f64) {
     let n = path.segments().len();
     let seg = super::plan::segment_of(g, n);
     let s = &path.segments()[seg];
@@ -56,7 +63,7 @@ fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> Point2<f64> {
         }
         t = next;
     }
-    s.point(t)
+    (s.point(t), seg, t)
 }
 
 /// How close, relative to an edge's length, a moved vertex's edge may pass a branch point
@@ -100,16 +107,17 @@ pub(super) fn snap(
             // where the path crosses the outline, when the crossed edge is part of the
             // outline (the point on the edge at the crossing's parameter: the path's own
             // point may lie a rounding error off the edge's line).
-            let target = if mesh.is_on_outline(near) {
+            let (target, on_path) = if mesh.is_on_outline(near) {
                 if mesh.edge_row(edge).triangles().1.is_some() {
                     continue;
                 }
                 let (pa, pb) = (mesh.pos(a).xy(), mesh.pos(b).xy());
-                pa + (pb - pa) * s
+                (pa + (pb - pa) * s, None)
             } else {
-                closest_on_path(&paths[j], ev.g, mesh.pos(near).xy())
+                let (point, seg, t) = closest_on_path(&paths[j], ev.g, mesh.pos(near).xy());
+                (point, Some((j, seg, t)))
             };
-            move_if_harmless(mesh, near, target, &guard, &mut moved);
+            move_if_harmless(mesh, near, target, on_path, &guard, &mut moved);
         }
     }
     moved
@@ -170,7 +178,7 @@ fn snap_path_vertices(
         if !(relative < fraction) || mesh.is_on_outline(v) || moved.iter().any(|m| m.vertex == v) {
             continue;
         }
-        move_if_harmless(mesh, v, point, guard, moved);
+        move_if_harmless(mesh, v, point, None, guard, moved);
     }
 }
 
@@ -219,6 +227,7 @@ fn move_if_harmless(
     mesh: &mut Mesh,
     v: VertexId,
     target: Point2<f64>,
+    on_path: Option<PathPoint>,
     guard: &Guard,
     moved: &mut Vec<Snapped>,
 ) {
@@ -238,6 +247,7 @@ fn move_if_harmless(
         uv: mesh.uvs().map(|u| u[v.index()]),
         corners,
         bary,
+        on_path,
     };
     if mesh.move_vertex_within_star(v, target).is_ok() {
         moved.push(was);
