@@ -117,7 +117,7 @@ impl Segment {
             return false;
         }
         let (c, n) = self.line_function(a, b);
-        if known.len() >= n + 1 {
+        if known.len() > n {
             return false;
         }
         // Power form of the Bernstein coefficients (degree n <= 3).
