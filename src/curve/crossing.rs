@@ -365,7 +365,7 @@ mod tests {
         /// Wherever the known-end test answers, its crossings are the only ones: one or
         /// two ends of an edge exactly at points of a (rational) segment of degree 1 to 3.
         #[test]
-        fn the_known_end_test_agrees_with_the_full_test(
+        fn the_known_end_test_finds_the_only_crossings(
             degree in 1usize..=3,
             coords in proptest::collection::vec(-1.0f64..2.0, 8),
             weights in proptest::collection::vec(0.3f64..3.0, 4),
