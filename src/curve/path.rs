@@ -371,14 +371,16 @@ impl CutPath {
                 continue;
             }
             buf.clear();
-            let mut on_segment: SmallVec<[(u8, f64); 2]> = SmallVec::new();
-            on_segment.extend(
-                known
+            // The first pass knows no ends: it goes straight to the full test.
+            let proven = !known.is_empty() && {
+                let on_segment: SmallVec<[(u8, f64); 2]> = known
                     .iter()
                     .filter(|k| k.1 == i)
-                    .map(|&(end, _, t)| (end, t)),
-            );
-            if on_segment.is_empty() || !seg.crossings_at_known_ends(a, b, &on_segment, buf) {
+                    .map(|&(end, _, t)| (end, t))
+                    .collect();
+                !on_segment.is_empty() && seg.crossings_at_known_ends(a, b, &on_segment, buf)
+            };
+            if !proven {
                 seg.crossings_into(a, b, buf);
             }
             let has_predecessor = i > 0 || self.closed;

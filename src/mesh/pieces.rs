@@ -10,9 +10,9 @@
 //! in), where the rest of the sheet's front spreads, so the flood that will finish first
 //! is usually the one that leads: a punch of half the sheet took 1,857 vertices instead
 //! of the even lockstep's 2,666, the cubic through it 1,851 instead of 2,580 (a scratch
-//! harness; the smaller side has about 1,300). The bound stays proportional to the
-//! smallest piece: until it is done it takes a batch a round, and no other group more
-//! than the lead.
+//! harness; either side is about half of the sheet's 2,601 vertices, so no flood can
+//! take fewer than about 1,300). The bound stays proportional to the smallest piece:
+//! until it is done it takes a batch a round, and no other group more than the lead.
 
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
