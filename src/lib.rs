@@ -77,6 +77,7 @@ pub mod fem;
 pub mod geometry;
 pub mod mesh;
 pub mod refine;
+mod reuse;
 pub mod scene;
 pub mod sim;
 pub mod solve;

@@ -5,6 +5,7 @@
 //! step refills the values from the blocks through a precomputed scatter list.
 
 use super::Assembly;
+use crate::reuse::{emptied, refill, resized};
 use crate::solve::SymmetricCsc;
 
 /// Where one stored entry of the system gets its stiffness from: entry `index % 9`
@@ -31,7 +32,18 @@ pub struct ReducedSystem {
     sources: Vec<Source>,
     /// The diagonal entries that also carry a vertex's mass: (entry, vertex).
     mass_entries: Vec<(u32, u32)>,
+    /// The build's working tables, kept for the next build (see [`crate::reuse`]).
+    scratch: BuildScratch,
     built_for: Option<(u64, u64)>,
+}
+
+/// Per free vertex, the stored blocks it couples to, in one flat table bucketed by vertex.
+#[derive(Clone, Debug, Default)]
+struct BuildScratch {
+    start: Vec<usize>,
+    next: Vec<usize>,
+    /// (other vertex, block slot).
+    coupled: Vec<(u32, u32)>,
 }
 
 impl ReducedSystem {
@@ -49,7 +61,8 @@ impl ReducedSystem {
         next_matrix_version: u64,
     ) {
         let n_vertices = assembly.mass().len();
-        self.free_index = vec![u32::MAX; n_vertices];
+        // Every table is refilled in the memory of the last build's (crate::reuse).
+        refill(&mut self.free_index, n_vertices, u32::MAX);
         self.free_vertices.clear();
         for v in 0..n_vertices {
             if !pinned.get(v).copied().unwrap_or(false) {
@@ -66,7 +79,12 @@ impl ReducedSystem {
             (fi != u32::MAX && fj != u32::MAX).then_some((fi as usize, fj as usize))
         };
         let n_free = self.free_vertices.len();
-        let mut start = vec![0usize; n_free + 1];
+        let BuildScratch {
+            start,
+            next,
+            coupled,
+        } = &mut self.scratch;
+        refill(start, n_free + 1, 0);
         for (key, _) in assembly.stiffness().slots() {
             if let Some((fi, fj)) = free_pair(key) {
                 start[fj + 1] += 1;
@@ -78,8 +96,10 @@ impl ReducedSystem {
         for k in 0..n_free {
             start[k + 1] += start[k];
         }
-        let mut next = start.clone();
-        let mut coupled = vec![(0u32, 0u32); start[n_free]];
+        emptied(next, n_free + 1);
+        next.extend_from_slice(start);
+        // Every entry is written below (the counts are exact), so none is cleared first.
+        resized(coupled, start[n_free], (0, 0));
         for ((i, j), slot) in assembly.stiffness().slots() {
             if let Some((fi, fj)) = free_pair((i, j)) {
                 coupled[next[fj]] = (i, slot);
@@ -94,12 +114,13 @@ impl ReducedSystem {
         let entries = 9 * coupled.len();
         // Written by index into tables of their final size: a push per entry kept its
         // capacity check and length store in the innermost loop.
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut rows = vec![0usize; entries];
-        self.sources.clear();
-        self.sources.resize(entries, Source { index: 0 });
-        self.mass_entries.clear();
-        self.mass_entries.reserve(n);
+        let mut col_ptr = std::mem::take(&mut self.matrix.col_ptr);
+        emptied(&mut col_ptr, n + 1);
+        // Rows and sources are written for every entry below: neither is cleared first.
+        let mut rows = std::mem::take(&mut self.matrix.rows);
+        resized(&mut rows, entries, 0);
+        resized(&mut self.sources, entries, Source { index: 0 });
+        emptied(&mut self.mass_entries, n);
         col_ptr.push(0);
         let mut k = 0;
         for fj in 0..n_free {
@@ -127,8 +148,10 @@ impl ReducedSystem {
                 col_ptr.push(k);
             }
         }
-        let values = vec![0.0; rows.len()];
-        self.stiffness_values = vec![0.0; rows.len()];
+        // The values read zero until the next fill, as a new matrix's would.
+        let mut values = std::mem::take(&mut self.matrix.values);
+        refill(&mut values, entries, 0.0);
+        refill(&mut self.stiffness_values, entries, 0.0);
         self.matrix = SymmetricCsc {
             n,
             col_ptr,

@@ -6,7 +6,7 @@
 //! automatic choice picks the simplicial one for some cut sheets, whose numeric
 //! factorisation measured twice as slow here (docs/performance.md).
 
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::supernodal::{
     SupernodalLltRef, factorize_supernodal_numeric_llt, factorize_supernodal_numeric_llt_scratch,
@@ -22,6 +22,7 @@ use super::blocked::{BlockedAnalysis, analyse_blocked};
 use super::{
     LinearSolver, SolveStats, SymmetricCsc, check_sizes, check_vectors, relative_residual,
 };
+use crate::reuse::{emptied, resized};
 use crate::{Error, Result};
 
 /// The symbolic factorisation of one pattern, by whichever path analysed it.
@@ -48,7 +49,34 @@ struct Analysis {
     rows: Vec<usize>,
     symbolic: Symbolic,
     factor: Vec<f64>,
-    scratch: MemBuffer,
+    /// faer's working memory, with the request it was allocated for.
+    scratch: (MemBuffer, StackReq),
+}
+
+/// The tables of a replaced analysis, whose memory the next one refills.
+#[derive(Default)]
+struct Recycled {
+    col_ptr: Vec<usize>,
+    rows: Vec<usize>,
+    factor: Vec<f64>,
+    permuted: Vec<f64>,
+    scratch: Option<(MemBuffer, StackReq)>,
+}
+
+impl From<Analysis> for Recycled {
+    fn from(a: Analysis) -> Recycled {
+        let permuted = match a.symbolic {
+            Symbolic::Blocked { permuted, .. } => permuted,
+            Symbolic::Unknowns { .. } => Vec::new(),
+        };
+        Recycled {
+            col_ptr: a.col_ptr,
+            rows: a.rows,
+            factor: a.factor,
+            permuted,
+            scratch: Some(a.scratch),
+        }
+    }
 }
 
 impl std::fmt::Debug for Analysis {
@@ -86,7 +114,7 @@ impl DirectCholesky {
 
     fn analyse(&mut self, a: &SymmetricCsc) -> Result<()> {
         let par = Par::Seq;
-        let (symbolic, factor_len, scratch) = match analyse_blocked(a)? {
+        let (mut symbolic, factor_len, scratch) = match analyse_blocked(a)? {
             Some(analysis) => {
                 let scratch = factorize_supernodal_numeric_llt_scratch::<usize, f64>(
                     &analysis.symbolic,
@@ -95,7 +123,7 @@ impl DirectCholesky {
                 )
                 .or(analysis.symbolic.solve_in_place_scratch::<f64>(1, par));
                 let len = analysis.symbolic.len_val();
-                let permuted = Vec::with_capacity(analysis.gather.len());
+                let permuted = Vec::new();
                 (Symbolic::Blocked { analysis, permuted }, len, scratch)
             }
             None => {
@@ -124,14 +152,42 @@ impl DirectCholesky {
                 (Symbolic::Unknowns { symbolic, pattern }, len, scratch)
             }
         };
-        let scratch = MemBuffer::try_new(scratch)
-            .map_err(|_| Error::field("system", "out of memory for the factorisation"))?;
+        // The replaced analysis lends its tables' memory to the new one (crate::reuse),
+        // once the new one has succeeded (a failed analysis keeps the old).
+        let mut recycled = self.analysis.take().map(Recycled::from).unwrap_or_default();
+        if let Symbolic::Blocked { analysis, permuted } = &mut symbolic {
+            *permuted = std::mem::take(&mut recycled.permuted);
+            emptied(permuted, analysis.gather.len());
+        }
+        let scratch_req = scratch;
+        let scratch = match recycled.scratch {
+            Some((buffer, req))
+                if req.size_bytes() >= scratch_req.size_bytes()
+                    && req.align_bytes() >= scratch_req.align_bytes() =>
+            {
+                (buffer, req)
+            }
+            _ => (
+                MemBuffer::try_new(scratch_req)
+                    .map_err(|_| Error::field("system", "out of memory for the factorisation"))?,
+                scratch_req,
+            ),
+        };
+        let mut col_ptr = recycled.col_ptr;
+        emptied(&mut col_ptr, a.col_ptr.len());
+        col_ptr.extend_from_slice(&a.col_ptr);
+        let mut rows = recycled.rows;
+        emptied(&mut rows, a.rows.len());
+        rows.extend_from_slice(&a.rows);
+        // faer clears the factor itself before each factorisation.
+        let mut factor = recycled.factor;
+        resized(&mut factor, factor_len, 0.0);
         self.analysis = Some(Analysis {
             version: a.pattern_version,
-            col_ptr: a.col_ptr.clone(),
-            rows: a.rows.clone(),
+            col_ptr,
+            rows,
             symbolic,
-            factor: vec![0.0; factor_len],
+            factor,
             scratch,
         });
         self.analyses += 1;
@@ -180,7 +236,7 @@ impl LinearSolver for DirectCholesky {
             )
         };
         let par = Par::Seq;
-        let stack = MemStack::new(&mut s.scratch);
+        let stack = MemStack::new(&mut s.scratch.0);
         match &mut s.symbolic {
             Symbolic::Unknowns { symbolic, pattern } => {
                 let matrix = SparseColMatRef::new(pattern.as_ref(), &a.values);
