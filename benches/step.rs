@@ -89,6 +89,29 @@ fn steps(c: &mut Criterion) {
             )
         },
     );
+    // The same with the analysis on the caller's thread (by default the step runs it on
+    // a second thread beside its element pass).
+    let mut sequential = before.clone();
+    sequential.config.solver.background_analysis = false;
+    group.bench_function(
+        "50x50 sheet, direct, first step after an in-place cut, analysis on the caller's thread",
+        |b| {
+            b.iter_batched(
+                || {
+                    let mut sim = Simulation::from_snapshot(sequential.clone()).unwrap();
+                    sim.step(1.0 / 60.0).unwrap();
+                    sim.prepare_for_cutting(2_000, 4_000).unwrap();
+                    sim.cut(&the_cut()).unwrap();
+                    sim
+                },
+                |mut sim| {
+                    sim.step(1.0 / 60.0).unwrap();
+                    sim
+                },
+                BatchSize::LargeInput,
+            )
+        },
+    );
     cut.step(1.0 / 60.0).unwrap();
     group.bench_function("50x50 sheet, direct, after the cut", |b| {
         b.iter(|| cut.step(1.0 / 60.0).unwrap())

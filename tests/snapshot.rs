@@ -130,3 +130,37 @@ fn a_bad_snapshot_is_refused_naming_the_field() {
     let err = serde_json::from_value::<Snapshot>(json).unwrap_err();
     assert!(err.to_string().contains("triangles[0]"), "{err}");
 }
+
+/// The first step after each cut analyses the new pattern beside its element pass on a
+/// second thread, or on the caller's thread with `background_analysis` off: the runs are
+/// the same bit for bit, through cuts and a change of pins.
+#[test]
+fn the_background_analysis_changes_no_bit() {
+    let run = |background: bool| {
+        let mesh = Mesh::grid(14, 14, 1.0, 1.0).unwrap();
+        let mut config = SimConfig::default();
+        config.solver.background_analysis = background;
+        let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
+        let top: Vec<VertexId> = (0..14).map(|i| VertexId(13 * 14 + i)).collect();
+        sim.set_pinned(&top, true).unwrap();
+        let cuts = [
+            CutPath::circle(Point2::new(0.4, 0.4), 0.2).unwrap(),
+            CutPath::polyline(&[Point2::new(-0.1, 0.7), Point2::new(0.6, 0.75)]).unwrap(),
+        ];
+        for cut in &cuts {
+            for _ in 0..3 {
+                sim.step(1.0 / 60.0).unwrap();
+            }
+            sim.cut(cut).unwrap();
+        }
+        sim.set_pinned(&[VertexId(0)], true).unwrap();
+        for _ in 0..3 {
+            sim.step(1.0 / 60.0).unwrap();
+        }
+        let mut snapshot = sim.snapshot();
+        snapshot.config.solver.background_analysis = true;
+        // Debug's digits round-trip and keep a zero's sign: equal text, equal bits.
+        format!("{snapshot:?}")
+    };
+    assert_eq!(run(true), run(false));
+}

@@ -142,6 +142,8 @@ pub fn run(data: &[u8]) {
     if setup & 8 != 0 {
         config.ground = Some(-0.2);
     }
+    // The first step after a cut analyses beside its element pass, or not.
+    config.solver.background_analysis = setup & 16 == 0;
     let mesh = Mesh::grid(8, 8, 1.0, 1.0).expect("a valid grid");
     let mut sim = Simulation::new(mesh, material, config).expect("a valid simulation");
     for _ in 0..16 {

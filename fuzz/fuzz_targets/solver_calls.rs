@@ -171,6 +171,7 @@ fn settings(r: &mut Reader<'_>) -> Option<SolverSettings> {
         } else {
             normalisation
         },
+        background_analysis: r.byte()? % 2 == 0,
     })
 }
 
@@ -215,6 +216,11 @@ fn run_with(data: &[u8], matrix: fn(&mut Reader<'_>) -> Option<SymmetricCsc>) {
                 x.resize(lx, 0.0);
                 let n = solvers.len();
                 if let Some(solver) = solvers.get_mut(k % n.max(1)) {
+                    // Sometimes prepared for the matrix's pattern first, as a step after
+                    // a cut prepares the direct solver on a second thread.
+                    if k % 3 == 0 {
+                        let _ = (solver.needs_preparing(&a), solver.prepare(&a));
+                    }
                     let _ = solver.solve(&a, &b, &mut x);
                 }
                 Some(())

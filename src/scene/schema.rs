@@ -192,6 +192,7 @@ impl SolverSpec {
             tolerance: self.tolerance,
             max_iterations: self.max_iterations,
             normalisation: self.normalisation,
+            ..SolverSettings::default()
         }
     }
 }

@@ -122,21 +122,25 @@ impl Simulation {
     /// Refresh the element pass at the current positions and fill the step's system
     /// `(M + h D + h² K)` and right-hand side `h (f - h K v)` over the free DOFs.
     fn build_system(&mut self, h: f64) -> Result<Vec<f64>> {
-        // A trial: `step` commits it once it has succeeded; `linear_system` never does.
-        self.assembly
-            .refresh_trial(&self.positions)
-            .map_err(|e| e.within("step"))?;
-        if !self
-            .system
-            .is_current(self.assembly.pattern_version(), self.pins_version)
-        {
+        let versions = (self.assembly.pattern_version(), self.pins_version);
+        if self.system.is_current(versions.0, versions.1) {
+            // A trial: `step` commits it once it has succeeded; `linear_system` never
+            // does.
+            self.assembly
+                .refresh_trial(&self.positions)
+                .map_err(|e| e.within("step"))?;
+        } else {
+            // The positions are checked first, so that nothing below fails once the
+            // pattern is rebuilt (the element pass fails only on them).
+            self.assembly
+                .check_positions(&self.positions)
+                .map_err(|e| e.within("step"))?;
             self.matrix_versions += 1;
-            self.system.build(
-                &self.assembly,
-                &self.pinned,
-                (self.assembly.pattern_version(), self.pins_version),
-                self.matrix_versions,
-            );
+            // The pattern depends on the assembly's pattern only, not on the values the
+            // element pass refreshes.
+            self.system
+                .build(&self.assembly, &self.pinned, versions, self.matrix_versions);
+            self.refresh_beside_analysis()?;
         }
         let damping = self.assembly.material().damping;
         let (alpha, beta) = (damping.mass, damping.stiffness);
@@ -164,6 +168,44 @@ impl Simulation {
             b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
         }
         Ok(b)
+    }
+
+    /// The element pass of the first step on a new pattern, with the solver's analysis of
+    /// that pattern on a second thread beside it when the settings allow one and the
+    /// solver has work to do (the analysis reads the pattern only; the element pass
+    /// writes the assembly only). The analysis's result is the same on either thread; a
+    /// failed one is left for the solve, which redoes it and reports the error.
+    fn refresh_beside_analysis(&mut self) -> Result<()> {
+        let Simulation {
+            assembly,
+            positions,
+            system,
+            solver,
+            config,
+            ..
+        } = self;
+        let matrix = &system.matrix;
+        if !(config.solver.background_analysis && solver.needs_preparing(matrix)) {
+            return assembly
+                .refresh_trial(positions)
+                .map_err(|e| e.within("step"));
+        }
+        std::thread::scope(|scope| {
+            // Where no thread can be started (a platform without them), the solve
+            // analyses on this one.
+            let analysis = std::thread::Builder::new()
+                .name("incise-analysis".into())
+                .spawn_scoped(scope, || solver.prepare(matrix));
+            let refreshed = assembly
+                .refresh_trial(positions)
+                .map_err(|e| e.within("step"));
+            // Joined here, its outcome dropped: a failed analysis is redone by the solve,
+            // and a thread that panicked would make the scope panic if left unjoined.
+            if let Ok(analysis) = analysis {
+                let _ = analysis.join();
+            }
+            refreshed
+        })
     }
 
     /// The linear system a step of `dt` would solve now (free DOFs only, free vertices in

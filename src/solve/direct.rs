@@ -195,14 +195,15 @@ impl DirectCholesky {
     }
 }
 
-impl LinearSolver for DirectCholesky {
-    fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
-        // The analysis is kept for a pattern equal to the one analysed, not merely of the
-        // same version: the fields are public, and a pattern changed under an unchanged
-        // version made faer's numeric factorisation panic on the value count (fuzz).
-        // Equal to an analysed pattern means valid too, so a kept analysis skips the
-        // structural validation (a compare of the two index tables costs less).
-        let kept = self.analysis.as_ref().is_some_and(|s| {
+impl DirectCholesky {
+    /// Whether the kept analysis is of `a`'s pattern. Kept for a pattern equal to the one
+    /// analysed, not merely of the same version: the fields are public, and a pattern
+    /// changed under an unchanged version made faer's numeric factorisation panic on the
+    /// value count (fuzz). Equal to an analysed pattern means valid too, so a kept
+    /// analysis skips the structural validation (a compare of the two index tables costs
+    /// less).
+    fn keeps_analysis_of(&self, a: &SymmetricCsc) -> bool {
+        self.analysis.as_ref().is_some_and(|s| {
             s.version == a.pattern_version
                 // The order too: it is a field of its own (fuzz: an order changed under an
                 // unchanged pattern indexed past the right-hand side).
@@ -210,7 +211,25 @@ impl LinearSolver for DirectCholesky {
                 && s.col_ptr == a.col_ptr
                 && s.rows == a.rows
                 && a.values.len() == a.rows.len()
-        });
+        })
+    }
+}
+
+impl LinearSolver for DirectCholesky {
+    fn needs_preparing(&self, a: &SymmetricCsc) -> bool {
+        a.n > 0 && !self.keeps_analysis_of(a)
+    }
+
+    fn prepare(&mut self, a: &SymmetricCsc) -> Result<()> {
+        if !self.needs_preparing(a) {
+            return Ok(());
+        }
+        a.validate()?;
+        self.analyse(a)
+    }
+
+    fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
+        let kept = self.keeps_analysis_of(a);
         if kept {
             check_vectors(a, b, x)?;
         } else {

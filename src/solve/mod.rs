@@ -47,6 +47,22 @@ pub trait LinearSolver: std::fmt::Debug + Send {
 
     /// A short name for reports.
     fn name(&self) -> &'static str;
+
+    /// Whether [`LinearSolver::prepare`] would do work for matrices of `a`'s pattern:
+    /// true for the direct solver when it has not analysed that pattern. A step asks
+    /// this after a cut to decide whether to analyse beside its element pass.
+    fn needs_preparing(&self, a: &SymmetricCsc) -> bool {
+        let _ = a;
+        false
+    }
+
+    /// Do now, for `a`'s pattern, the work a first solve with it would do before reading
+    /// the values (the direct solver's symbolic analysis); `a`'s values are not read. An
+    /// `Err` for a pattern the solver cannot handle, which leaves it as it was.
+    fn prepare(&mut self, a: &SymmetricCsc) -> Result<()> {
+        let _ = a;
+        Ok(())
+    }
 }
 
 /// Which solver.
@@ -78,6 +94,12 @@ pub struct SolverSettings {
     pub max_iterations: usize,
     /// Optional matrix normalisation (dense; small systems only).
     pub normalisation: NormalisationSettings,
+    /// Let the first step after a cut (or a change of pins) run the direct solver's
+    /// symbolic analysis of the new pattern on a second thread, beside its element pass
+    /// (default true). The thread lives for that step only; the results are the same
+    /// bit for bit either way. False keeps every step on the caller's thread; where no
+    /// thread can be started, the step runs it there anyway.
+    pub background_analysis: bool,
 }
 
 impl Default for SolverSettings {
@@ -87,6 +109,7 @@ impl Default for SolverSettings {
             tolerance: 1e-8,
             max_iterations: 2000,
             normalisation: NormalisationSettings::default(),
+            background_analysis: true,
         }
     }
 }
