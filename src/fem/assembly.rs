@@ -259,13 +259,13 @@ impl Assembly {
         Ok(())
     }
 
-    /// Current positions as a refresh needs them: one per vertex, every coordinate finite.
     /// The check [`Assembly::refresh_trial`] makes of the positions before it writes
     /// anything (their count and that each is finite): the only way it fails.
     pub fn check_positions(&self, x: &[Point3<f64>]) -> Result<()> {
         self.check_current(x)
     }
 
+    /// Current positions as a refresh needs them: one per vertex, every coordinate finite.
     fn check_current(&self, x: &[Point3<f64>]) -> Result<()> {
         if x.len() != self.mass.len() {
             return Err(Error::field(
