@@ -17,4 +17,5 @@ pub use bending::{STENCIL_PAIRS, Stencil, stencil};
 pub use blocks::SymmetricBlocks;
 pub use element::{CORNER_PAIRS, Evaluated, RestElement, RestStiffness, plane_stress, rest_frame};
 pub use material::{Damping, Material};
+pub(crate) use system::DetachedValues;
 pub use system::ReducedSystem;

@@ -37,6 +37,15 @@ pub struct ReducedSystem {
     built_for: Option<(u64, u64)>,
 }
 
+/// The system's values taken out of it ([`ReducedSystem::detach_values`]).
+#[derive(Debug, Default)]
+pub(crate) struct DetachedValues {
+    /// The matrix's stored values.
+    pub matrix: Vec<f64>,
+    /// The stiffness alone, in the same pattern.
+    pub stiffness: Vec<f64>,
+}
+
 /// Per free vertex, the stored blocks it couples to, in one flat table bucketed by vertex.
 #[derive(Clone, Debug, Default)]
 struct BuildScratch {
@@ -165,12 +174,39 @@ impl ReducedSystem {
     /// Refill the values: `a_m M + a_k K`, from the assembly the pattern was built for
     /// (entries another assembly lacks read as zero).
     pub fn fill(&mut self, assembly: &Assembly, a_m: f64, a_k: f64) {
+        let mut values = self.detach_values();
+        self.fill_detached(assembly, a_m, a_k, &mut values);
+        self.attach_values(values);
+    }
+
+    /// Take the matrix's values and the stiffness out, so that they can be filled while
+    /// the pattern is lent elsewhere (the step's analysis beside its fill).
+    pub(crate) fn detach_values(&mut self) -> DetachedValues {
+        DetachedValues {
+            matrix: std::mem::take(&mut self.matrix.values),
+            stiffness: std::mem::take(&mut self.stiffness_values),
+        }
+    }
+
+    /// Put detached values back.
+    pub(crate) fn attach_values(&mut self, values: DetachedValues) {
+        self.matrix.values = values.matrix;
+        self.stiffness_values = values.stiffness;
+    }
+
+    /// [`ReducedSystem::fill`] into detached values.
+    pub(crate) fn fill_detached(
+        &self,
+        assembly: &Assembly,
+        a_m: f64,
+        a_k: f64,
+        values: &mut DetachedValues,
+    ) {
         let blocks = assembly.stiffness();
-        for ((value, stiffness), s) in self
+        for ((value, stiffness), s) in values
             .matrix
-            .values
             .iter_mut()
-            .zip(&mut self.stiffness_values)
+            .zip(&mut values.stiffness)
             .zip(&self.sources)
         {
             let k = blocks.entry(s.index as usize);
@@ -179,10 +215,9 @@ impl ReducedSystem {
         }
         let mass = assembly.mass();
         for &(entry, v) in &self.mass_entries {
-            if let (Some(value), Some(m)) = (
-                self.matrix.values.get_mut(entry as usize),
-                mass.get(v as usize),
-            ) {
+            if let (Some(value), Some(m)) =
+                (values.matrix.get_mut(entry as usize), mass.get(v as usize))
+            {
                 *value += a_m * m;
             }
         }
@@ -191,15 +226,20 @@ impl ReducedSystem {
     /// `y = K x` over the free DOFs, with the stiffness of the last fill (nothing when
     /// `x` or `y` is not of the system's order).
     pub fn multiply_stiffness(&self, x: &[f64], y: &mut [f64]) {
+        self.multiply_detached(&self.stiffness_values, x, y);
+    }
+
+    /// [`ReducedSystem::multiply_stiffness`] with detached stiffness values.
+    pub(crate) fn multiply_detached(&self, stiffness: &[f64], x: &[f64], y: &mut [f64]) {
         let m = &self.matrix;
         y.fill(0.0);
-        if x.len() != m.n || y.len() != m.n {
+        if x.len() != m.n || y.len() != m.n || stiffness.len() != m.rows.len() {
             return;
         }
         for c in 0..m.n {
             let xc = x[c];
             for k in m.col_ptr[c]..m.col_ptr[c + 1] {
-                y[m.rows[k]] += self.stiffness_values[k] * xc;
+                y[m.rows[k]] += stiffness[k] * xc;
             }
         }
     }

@@ -9,6 +9,7 @@ use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::Simulation;
+use crate::fem::{Assembly, DetachedValues, ReducedSystem};
 use crate::solve::{LinearSolver, SolveStats};
 use crate::{Error, Result};
 
@@ -121,91 +122,69 @@ impl Simulation {
 
     /// Refresh the element pass at the current positions and fill the step's system
     /// `(M + h D + h² K)` and right-hand side `h (f - h K v)` over the free DOFs.
+    ///
+    /// On a new pattern (after a cut or a change of pins) the positions are checked
+    /// first, so that nothing fails once the pattern is rebuilt (the element pass fails
+    /// only on them); the pattern depends on the assembly's pattern only, not on the
+    /// values the element pass refreshes. The solver's analysis of it then runs on a
+    /// second thread beside the element pass, the fill and the right-hand side, when the
+    /// settings allow one and the solver has work to do: the analysis reads the pattern
+    /// only, and the values it does not read are filled detached from it. Its result is
+    /// the same on either thread; a failed one is left for the solve, which redoes it and
+    /// reports the error.
     fn build_system(&mut self, h: f64) -> Result<Vec<f64>> {
         let versions = (self.assembly.pattern_version(), self.pins_version);
-        if self.system.is_current(versions.0, versions.1) {
-            // A trial: `step` commits it once it has succeeded; `linear_system` never
-            // does.
-            self.assembly
-                .refresh_trial(&self.positions)
-                .map_err(|e| e.within("step"))?;
-        } else {
-            // The positions are checked first, so that nothing below fails once the
-            // pattern is rebuilt (the element pass fails only on them).
+        let new_pattern = !self.system.is_current(versions.0, versions.1);
+        if new_pattern {
             self.assembly
                 .check_positions(&self.positions)
                 .map_err(|e| e.within("step"))?;
             self.matrix_versions += 1;
-            // The pattern depends on the assembly's pattern only, not on the values the
-            // element pass refreshes.
             self.system
                 .build(&self.assembly, &self.pinned, versions, self.matrix_versions);
-            self.refresh_beside_analysis()?;
         }
-        let damping = self.assembly.material().damping;
-        let (alpha, beta) = (damping.mass, damping.stiffness);
-        self.system
-            .fill(&self.assembly, 1.0 + h * alpha, h * beta + h * h);
-        // K v over the free DOFs: pinned vertices have zero velocity.
-        let n = self.system.matrix.n;
-        let free = self.system.free_vertices();
-        let mut v_free = vec![0.0; n];
-        for (k, &v) in free.iter().enumerate() {
-            v_free[3 * k..3 * k + 3].copy_from_slice(self.velocities[v as usize].as_slice());
-        }
-        let mut kv = vec![0.0; n];
-        self.system.multiply_stiffness(&v_free, &mut kv);
-        let mass = self.assembly.mass();
-        let forces = self.assembly.forces();
-        let mut b = vec![0.0; n];
-        for (k, &v) in free.iter().enumerate() {
-            let v = v as usize;
-            let kv = Vector3::new(kv[3 * k], kv[3 * k + 1], kv[3 * k + 2]);
-            let f = forces[v] + self.config.gravity * mass[v] + self.external[v]
-                - self.velocities[v] * (alpha * mass[v])
-                - kv * beta;
-            let rhs = (f - kv * h) * h;
-            b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
-        }
-        Ok(b)
-    }
-
-    /// The element pass of the first step on a new pattern, with the solver's analysis of
-    /// that pattern on a second thread beside it when the settings allow one and the
-    /// solver has work to do (the analysis reads the pattern only; the element pass
-    /// writes the assembly only). The analysis's result is the same on either thread; a
-    /// failed one is left for the solve, which redoes it and reports the error.
-    fn refresh_beside_analysis(&mut self) -> Result<()> {
+        let background = new_pattern
+            && self.config.solver.background_analysis
+            && self.solver.needs_preparing(&self.system.matrix);
+        let mut values = self.system.detach_values();
         let Simulation {
             assembly,
             positions,
+            velocities,
+            external,
             system,
             solver,
             config,
             ..
         } = self;
-        let matrix = &system.matrix;
-        if !(config.solver.background_analysis && solver.needs_preparing(matrix)) {
-            return assembly
-                .refresh_trial(positions)
-                .map_err(|e| e.within("step"));
-        }
-        std::thread::scope(|scope| {
-            // Where no thread can be started (a platform without them), the solve
-            // analyses on this one.
-            let analysis = std::thread::Builder::new()
-                .name("incise-analysis".into())
-                .spawn_scoped(scope, || solver.prepare(matrix));
-            let refreshed = assembly
-                .refresh_trial(positions)
-                .map_err(|e| e.within("step"));
-            // Joined here, its outcome dropped: a failed analysis is redone by the solve,
-            // and a thread that panicked would make the scope panic if left unjoined.
-            if let Ok(analysis) = analysis {
-                let _ = analysis.join();
-            }
-            refreshed
-        })
+        let system: &ReducedSystem = system;
+        let state = StepState {
+            positions,
+            velocities,
+            external,
+            gravity: config.gravity,
+        };
+        let built = if background {
+            std::thread::scope(|scope| {
+                // Where no thread can be started (a platform without them), the solve
+                // analyses on this one.
+                let analysis = std::thread::Builder::new()
+                    .name("incise-analysis".into())
+                    .spawn_scoped(scope, || solver.prepare(&system.matrix));
+                let built = refresh_and_fill(assembly, system, &mut values, &state, h);
+                // Joined here, its outcome dropped: a failed analysis is redone by the
+                // solve, and a thread that panicked would make the scope panic if left
+                // unjoined.
+                if let Ok(analysis) = analysis {
+                    let _ = analysis.join();
+                }
+                built
+            })
+        } else {
+            refresh_and_fill(assembly, system, &mut values, &state, h)
+        };
+        self.system.attach_values(values);
+        built
     }
 
     /// The linear system a step of `dt` would solve now (free DOFs only, free vertices in
@@ -284,4 +263,52 @@ fn advanced(
 ) -> (Vector3<f64>, Point3<f64>) {
     let velocity = u[v] + Vector3::new(dv[3 * k], dv[3 * k + 1], dv[3 * k + 2]);
     (velocity, x[v] + velocity * h)
+}
+
+/// What a step reads of the simulation besides its assembly and system.
+struct StepState<'a> {
+    positions: &'a [Point3<f64>],
+    velocities: &'a [Vector3<f64>],
+    external: &'a [Vector3<f64>],
+    gravity: Vector3<f64>,
+}
+
+/// The element pass at the current positions (a trial: `step` commits it once it has
+/// succeeded; `linear_system` never does), the system's values filled into `values`, and
+/// the right-hand side `h (f - h K v)` over the free DOFs.
+fn refresh_and_fill(
+    assembly: &mut Assembly,
+    system: &ReducedSystem,
+    values: &mut DetachedValues,
+    state: &StepState<'_>,
+    h: f64,
+) -> Result<Vec<f64>> {
+    assembly
+        .refresh_trial(state.positions)
+        .map_err(|e| e.within("step"))?;
+    let damping = assembly.material().damping;
+    let (alpha, beta) = (damping.mass, damping.stiffness);
+    system.fill_detached(assembly, 1.0 + h * alpha, h * beta + h * h, values);
+    // K v over the free DOFs: pinned vertices have zero velocity.
+    let n = system.matrix.n;
+    let free = system.free_vertices();
+    let mut v_free = vec![0.0; n];
+    for (k, &v) in free.iter().enumerate() {
+        v_free[3 * k..3 * k + 3].copy_from_slice(state.velocities[v as usize].as_slice());
+    }
+    let mut kv = vec![0.0; n];
+    system.multiply_detached(&values.stiffness, &v_free, &mut kv);
+    let mass = assembly.mass();
+    let forces = assembly.forces();
+    let mut b = vec![0.0; n];
+    for (k, &v) in free.iter().enumerate() {
+        let v = v as usize;
+        let kv = Vector3::new(kv[3 * k], kv[3 * k + 1], kv[3 * k + 2]);
+        let f = forces[v] + state.gravity * mass[v] + state.external[v]
+            - state.velocities[v] * (alpha * mass[v])
+            - kv * beta;
+        let rhs = (f - kv * h) * h;
+        b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
+    }
+    Ok(b)
 }

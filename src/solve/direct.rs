@@ -203,6 +203,11 @@ impl DirectCholesky {
     /// analysis skips the structural validation (a compare of the two index tables costs
     /// less).
     fn keeps_analysis_of(&self, a: &SymmetricCsc) -> bool {
+        self.analysed(a) && a.values.len() == a.rows.len()
+    }
+
+    /// Whether the kept analysis is of `a`'s pattern, whatever `a`'s values.
+    fn analysed(&self, a: &SymmetricCsc) -> bool {
         self.analysis.as_ref().is_some_and(|s| {
             s.version == a.pattern_version
                 // The order too: it is a field of its own (fuzz: an order changed under an
@@ -210,21 +215,20 @@ impl DirectCholesky {
                 && a.col_ptr.len() == a.n + 1
                 && s.col_ptr == a.col_ptr
                 && s.rows == a.rows
-                && a.values.len() == a.rows.len()
         })
     }
 }
 
 impl LinearSolver for DirectCholesky {
     fn needs_preparing(&self, a: &SymmetricCsc) -> bool {
-        a.n > 0 && !self.keeps_analysis_of(a)
+        a.n > 0 && !self.analysed(a)
     }
 
     fn prepare(&mut self, a: &SymmetricCsc) -> Result<()> {
         if !self.needs_preparing(a) {
             return Ok(());
         }
-        a.validate()?;
+        a.validate_pattern()?;
         self.analyse(a)
     }
 

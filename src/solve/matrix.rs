@@ -81,13 +81,30 @@ impl SymmetricCsc {
     }
 
     /// Check the structure: `n + 1` column starts rising from 0 to the entry count, row
-    /// indices in range and strictly increasing within each column.
+    /// indices in range and strictly increasing within each column, a value per entry.
     pub fn validate(&self) -> Result<()> {
+        self.validate_pattern()?;
+        if self.rows.len() != self.values.len() {
+            return Err(Error::field(
+                "matrix",
+                format!(
+                    "{} values for {} entries",
+                    self.values.len(),
+                    self.rows.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// [`SymmetricCsc::validate`] without the values: the pattern alone, which is what a
+    /// solver's [`prepare`](super::LinearSolver::prepare) reads.
+    pub fn validate_pattern(&self) -> Result<()> {
         let bad = |reason: String| Err(Error::field("matrix", reason));
         if self.col_ptr.len() != self.n + 1 || self.col_ptr[0] != 0 {
             return bad(format!("needs {} column starts from 0", self.n + 1));
         }
-        if self.rows.len() != self.values.len() || self.col_ptr[self.n] != self.rows.len() {
+        if self.col_ptr[self.n] != self.rows.len() {
             return bad("entry count disagrees with the column starts".into());
         }
         for c in 0..self.n {

@@ -57,8 +57,9 @@ pub trait LinearSolver: std::fmt::Debug + Send {
     }
 
     /// Do now, for `a`'s pattern, the work a first solve with it would do before reading
-    /// the values (the direct solver's symbolic analysis); `a`'s values are not read. An
-    /// `Err` for a pattern the solver cannot handle, which leaves it as it was.
+    /// the values (the direct solver's symbolic analysis); `a`'s values are not read, and
+    /// may be absent (the step fills them meanwhile). An `Err` for a pattern the solver
+    /// cannot handle, which leaves it as it was.
     fn prepare(&mut self, a: &SymmetricCsc) -> Result<()> {
         let _ = a;
         Ok(())
