@@ -3,6 +3,7 @@
 //! `v1 = v0 + Δv`, `x1 = x0 + h v1`, with `D = α M + β K` and
 //! `f = f_elastic + M g + f_external - D v0`.
 
+use std::sync::Mutex;
 use std::time::Instant;
 
 use nalgebra::{Point3, Vector3};
@@ -10,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Simulation;
 use crate::fem::{Assembly, DetachedValues, ReducedSystem};
-use crate::solve::{LinearSolver, SolveStats};
+use crate::solve::{LinearSolver, SolveStats, SymmetricCsc};
 use crate::{Error, Result};
 
 /// What a step did.
@@ -127,11 +128,10 @@ impl Simulation {
     /// first, so that nothing fails once the pattern is rebuilt (the element pass fails
     /// only on them); the pattern depends on the assembly's pattern only, not on the
     /// values the element pass refreshes. The solver's analysis of it then runs on a
-    /// second thread beside the element pass, the fill and the right-hand side, when the
-    /// settings allow one and the solver has work to do: the analysis reads the pattern
-    /// only, and the values it does not read are filled detached from it. Its result is
-    /// the same on either thread; a failed one is left for the solve, which redoes it and
-    /// reports the error.
+    /// second thread beside the element pass, the fill and the right-hand side
+    /// ([`prepared_beside`]), when the settings allow one and the solver has work to do:
+    /// the analysis reads the pattern only, and the values it does not read are filled
+    /// detached from it. Its result is the same on either thread.
     fn build_system(&mut self, h: f64) -> Result<Vec<f64>> {
         let versions = (self.assembly.pattern_version(), self.pins_version);
         let new_pattern = !self.system.is_current(versions.0, versions.1);
@@ -165,20 +165,8 @@ impl Simulation {
             gravity: config.gravity,
         };
         let built = if background {
-            std::thread::scope(|scope| {
-                // Where no thread can be started (a platform without them), the solve
-                // analyses on this one.
-                let analysis = std::thread::Builder::new()
-                    .name("incise-analysis".into())
-                    .spawn_scoped(scope, || solver.prepare(&system.matrix));
-                let built = refresh_and_fill(assembly, system, &mut values, &state, h);
-                // Joined here, its outcome dropped: a failed analysis is redone by the
-                // solve, and a thread that panicked would make the scope panic if left
-                // unjoined.
-                if let Ok(analysis) = analysis {
-                    let _ = analysis.join();
-                }
-                built
+            prepared_beside(solver.as_mut(), &system.matrix, || {
+                refresh_and_fill(assembly, system, &mut values, &state, h)
             })
         } else {
             refresh_and_fill(assembly, system, &mut values, &state, h)
@@ -311,4 +299,80 @@ fn refresh_and_fill(
         b[3 * k..3 * k + 3].copy_from_slice(rhs.as_slice());
     }
     Ok(b)
+}
+
+/// Run `work` on this thread while a second one prepares `solver` for `matrix`'s pattern
+/// ([`LinearSolver::prepare`]). Whichever thread gets to the preparation first does it:
+/// the helper as soon as it runs, or this one once `work` is done, when the helper has
+/// not started (no free core) or could not be started (a platform without threads). Its
+/// outcome is dropped: a failed preparation is redone by the solve, which reports it.
+fn prepared_beside<R>(
+    solver: &mut dyn LinearSolver,
+    matrix: &SymmetricCsc,
+    work: impl FnOnce() -> R,
+) -> R {
+    // Taking the solver out is the claim: whoever takes it prepares it, unlocked.
+    let pending = Mutex::new(Some(solver));
+    let prepare = |claimed: Option<&mut dyn LinearSolver>| {
+        if let Some(solver) = claimed {
+            let _ = solver.prepare(matrix);
+        }
+    };
+    std::thread::scope(|scope| {
+        let helper = std::thread::Builder::new()
+            .name("incise-analysis".into())
+            .spawn_scoped(scope, || {
+                prepare(pending.lock().ok().and_then(|mut p| p.take()));
+            });
+        let done = work();
+        prepare(pending.try_lock().ok().and_then(|mut p| p.take()));
+        // Joined here: a thread that panicked would make the scope panic if left
+        // unjoined.
+        if let Ok(helper) = helper {
+            let _ = helper.join();
+        }
+        done
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Counts its preparations.
+    #[derive(Debug, Default)]
+    struct Counting {
+        prepared: std::sync::atomic::AtomicUsize,
+    }
+
+    impl LinearSolver for Counting {
+        fn solve(&mut self, _: &SymmetricCsc, _: &[f64], _: &mut [f64]) -> Result<SolveStats> {
+            Err(Error::field("solver", "not a solver"))
+        }
+
+        fn name(&self) -> &'static str {
+            "counting"
+        }
+
+        fn prepare(&mut self, _: &SymmetricCsc) -> Result<()> {
+            self.prepared
+                .fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_preparation_beside_the_work_runs_once_whichever_thread_claims_it() {
+        let matrix = SymmetricCsc::from_triplets(1, &[(0, 0, 1.0)]).unwrap();
+        // Work long enough for the helper to claim it, and work done at once (either).
+        for pause_ms in [20u64, 0] {
+            let mut solver = Counting::default();
+            let done = prepared_beside(&mut solver, &matrix, || {
+                std::thread::sleep(std::time::Duration::from_millis(pause_ms));
+                7
+            });
+            assert_eq!(done, 7);
+            assert_eq!(solver.prepared.into_inner(), 1);
+        }
+    }
 }
