@@ -133,15 +133,17 @@ fn a_bad_snapshot_is_refused_naming_the_field() {
 
 /// The first step after each cut analyses the new pattern beside its element pass on a
 /// second thread, or on the caller's thread with `background_analysis` off: the runs are
-/// the same bit for bit, through cuts and a change of pins.
+/// the same bit for bit, through cuts and a change of pins. (A sheet large enough for
+/// the helper: 45 x 45, 121,554 stored entries.)
 #[test]
 fn the_background_analysis_changes_no_bit() {
     let run = |background: bool| {
-        let mesh = Mesh::grid(14, 14, 1.0, 1.0).unwrap();
+        let n = 45;
+        let mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let mut config = SimConfig::default();
         config.solver.background_analysis = background;
         let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
-        let top: Vec<VertexId> = (0..14).map(|i| VertexId(13 * 14 + i)).collect();
+        let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
         sim.set_pinned(&top, true).unwrap();
         let cuts = [
             CutPath::circle(Point2::new(0.4, 0.4), 0.2).unwrap(),

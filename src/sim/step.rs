@@ -45,6 +45,13 @@ impl Energy {
     }
 }
 
+/// The fewest stored entries of a step's system for which its analysis moves to a second
+/// thread: below, starting and joining the thread costs about what it hides (the first
+/// step after a circle cut measured 0.63 -> 0.67-0.77 ms on an 8 x 8 sheet, 1.41-1.44 ->
+/// 1.44-1.61 ms on 15 x 15, 5.48-5.57 -> 5.59-5.67 ms on 30 x 30, 52,704 entries before
+/// the cut; the 50 x 50 sheet's 150,804 gained up to 2.5 ms; docs/performance.md).
+const BACKGROUND_ANALYSIS_MIN_ENTRIES: usize = 100_000;
+
 impl Simulation {
     /// Advance by `dt` seconds. On error (a bad `dt`, a system the solver cannot solve, a
     /// non-finite result) the state is left as it was.
@@ -145,6 +152,7 @@ impl Simulation {
         }
         let background = new_pattern
             && self.config.solver.background_analysis
+            && self.system.matrix.rows.len() >= BACKGROUND_ANALYSIS_MIN_ENTRIES
             && self.solver.needs_preparing(&self.system.matrix);
         let mut values = self.system.detach_values();
         let Simulation {

@@ -97,9 +97,11 @@ pub struct SolverSettings {
     pub normalisation: NormalisationSettings,
     /// Let the first step after a cut (or a change of pins) run the direct solver's
     /// symbolic analysis of the new pattern on a second thread, beside its element pass
-    /// (default true). The thread lives for that step only; the results are the same
-    /// bit for bit either way. False keeps every step on the caller's thread; where no
-    /// thread can be started, the step runs it there anyway.
+    /// (default true), for a system of 100,000 stored entries or more (about a 45 x 45
+    /// sheet; below, the thread costs what it hides). The thread lives for that step
+    /// only; the results are the same bit for bit either way. False keeps every step on
+    /// the caller's thread; where no thread can be started, the step runs it there
+    /// anyway.
     pub background_analysis: bool,
 }
 
