@@ -68,50 +68,36 @@ fn steps(c: &mut Criterion) {
         )
     });
     // The same in a running simulation: cut in place (untimed), then the step, which
-    // replaces the solver's analysis of the pattern before the cut.
+    // replaces the solver's analysis of the pattern before the cut; by default it runs
+    // that analysis on a second thread beside its element pass, and the second row keeps
+    // it on the caller's thread.
     let before = sheet(50, SolverKind::Direct).snapshot();
-    group.bench_function(
-        "50x50 sheet, direct, first step after an in-place cut",
-        |b| {
-            b.iter_batched(
-                || {
-                    let mut sim = Simulation::from_snapshot(before.clone()).unwrap();
-                    sim.step(1.0 / 60.0).unwrap();
-                    sim.prepare_for_cutting(2_000, 4_000).unwrap();
-                    sim.cut(&the_cut()).unwrap();
-                    sim
-                },
-                |mut sim| {
-                    sim.step(1.0 / 60.0).unwrap();
-                    sim
-                },
-                BatchSize::LargeInput,
-            )
-        },
-    );
-    // The same with the analysis on the caller's thread (by default the step runs it on
-    // a second thread beside its element pass).
     let mut sequential = before.clone();
     sequential.config.solver.background_analysis = false;
-    group.bench_function(
-        "50x50 sheet, direct, first step after an in-place cut, analysis on the caller's thread",
-        |b| {
-            b.iter_batched(
-                || {
-                    let mut sim = Simulation::from_snapshot(sequential.clone()).unwrap();
-                    sim.step(1.0 / 60.0).unwrap();
-                    sim.prepare_for_cutting(2_000, 4_000).unwrap();
-                    sim.cut(&the_cut()).unwrap();
-                    sim
-                },
-                |mut sim| {
-                    sim.step(1.0 / 60.0).unwrap();
-                    sim
-                },
-                BatchSize::LargeInput,
-            )
-        },
-    );
+    for (name, state) in [
+        ("", &before),
+        (", analysis on the caller's thread", &sequential),
+    ] {
+        group.bench_function(
+            format!("50x50 sheet, direct, first step after an in-place cut{name}"),
+            |b| {
+                b.iter_batched(
+                    || {
+                        let mut sim = Simulation::from_snapshot(state.clone()).unwrap();
+                        sim.step(1.0 / 60.0).unwrap();
+                        sim.prepare_for_cutting(2_000, 4_000).unwrap();
+                        sim.cut(&the_cut()).unwrap();
+                        sim
+                    },
+                    |mut sim| {
+                        sim.step(1.0 / 60.0).unwrap();
+                        sim
+                    },
+                    BatchSize::LargeInput,
+                )
+            },
+        );
+    }
     cut.step(1.0 / 60.0).unwrap();
     group.bench_function("50x50 sheet, direct, after the cut", |b| {
         b.iter(|| cut.step(1.0 / 60.0).unwrap())
