@@ -49,7 +49,8 @@ impl Energy {
 /// thread: below, starting and joining the thread costs about what it hides (the first
 /// step after a circle cut measured 0.63 -> 0.67-0.77 ms on an 8 x 8 sheet, 1.41-1.44 ->
 /// 1.44-1.61 ms on 15 x 15, 5.48-5.57 -> 5.59-5.67 ms on 30 x 30, 52,704 entries before
-/// the cut; the 50 x 50 sheet's 150,804 gained up to 2.5 ms; docs/performance.md).
+/// the cut; the 50 x 50 sheet's 150,804 gained 0.8-3.5 ms in one stretch and nothing in
+/// the host's slowest; docs/performance.md).
 const BACKGROUND_ANALYSIS_MIN_ENTRIES: usize = 100_000;
 
 impl Simulation {
