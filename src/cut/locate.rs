@@ -69,24 +69,38 @@ impl Crossings {
         moved: &[(VertexId, Option<PathPoint>)],
     ) {
         // The edges at each moved vertex, read off its star's rows (edge k of a triangle
-        // joins its corners k and k + 1), each with the vertex and where it went: sorted
-        // by edge, an edge between two moved vertices is two neighbouring entries.
-        let mut at: Vec<(EdgeId, VertexId, Option<PathPoint>)> =
-            Vec::with_capacity(12 * moved.len());
-        for &(v, on) in moved {
+        // joins its corners k and k + 1), as one sortable word each: the edge in the high
+        // half, the vertex's place among the moved ones sorted by id in the low half. So
+        // the words sort by edge, then vertex, and an edge between two moved vertices is
+        // two neighbouring entries (sorting 40-byte records by a tuple key was a fifth of
+        // this re-test, callgrind).
+        let mut by_id: Vec<(VertexId, Option<PathPoint>)> = moved.to_vec();
+        by_id.sort_unstable_by_key(|m| m.0);
+        by_id.dedup_by_key(|m| m.0);
+        let mut keys: Vec<u64> = Vec::with_capacity(12 * moved.len());
+        for (place, &(v, _)) in by_id.iter().enumerate() {
             for &t in mesh.triangles_around(v) {
                 let tri = mesh.tri(t);
                 for k in 0..3 {
                     if tri.vertices[k] == v || tri.vertices[(k + 1) % 3] == v {
-                        at.push((tri.edges[k], v, on));
+                        keys.push((u64::from(tri.edges[k].0) << 32) | place as u64);
                     }
                 }
             }
         }
-        at.sort_unstable_by_key(|x| (x.0, x.1));
-        at.dedup_by_key(|x| (x.0, x.1));
+        keys.sort_unstable();
+        keys.dedup();
+        let at: Vec<(EdgeId, VertexId, Option<PathPoint>)> = keys
+            .iter()
+            .map(|&key| {
+                let (v, on) = by_id[key as u32 as usize];
+                (EdgeId((key >> 32) as u32), v, on)
+            })
+            .collect();
+        let mut edges: Vec<EdgeId> = at.iter().map(|x| x.0).collect();
+        edges.dedup();
         self.list
-            .retain(|(e, _, _)| at.binary_search_by_key(e, |x| x.0).is_err());
+            .retain(|(e, _, _)| edges.binary_search(e).is_err());
         let (mut found, mut scratch) = (Vec::new(), Vec::new());
         for group in at.chunk_by(|x, y| x.0 == y.0) {
             let e = group[0].0;

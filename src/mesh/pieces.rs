@@ -37,7 +37,10 @@ const FLOOD_LEAD: usize = 4;
 struct Flood {
     label: u32,
     frontier: Queue,
-    members: SmallVec<[VertexId; 8]>,
+    /// Vertices claimed by the group this flood is the root of (the smaller of two
+    /// merging groups joins the larger). Who they are is read off the claims at the end:
+    /// a member list per flood, grown and merged, was a fifth of the update (perf).
+    size: usize,
 }
 
 /// A first-in, first-out queue of vertices, on the stack while short: a cut seeds a flood
@@ -155,7 +158,7 @@ impl Mesh {
             floods.push(Flood {
                 label,
                 frontier: Queue::of(v),
-                members: smallvec::smallvec![v],
+                size: 1,
             });
         }
         fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -225,24 +228,22 @@ impl Mesh {
                                 claim[w.index()] = gr as u32;
                                 claimed.push(w);
                                 floods[gr].frontier.push_back(w);
-                                floods[gr].members.push(w);
+                                floods[gr].size += 1;
                             }
                             other if other as usize == gr => {}
                             other => {
                                 let a = root(&mut parent, other as usize);
                                 if a != gr {
                                     // Merge the smaller flood into the larger.
-                                    let (big, small) =
-                                        if floods[a].members.len() >= floods[gr].members.len() {
-                                            (a, gr)
-                                        } else {
-                                            (gr, a)
-                                        };
+                                    let (big, small) = if floods[a].size >= floods[gr].size {
+                                        (a, gr)
+                                    } else {
+                                        (gr, a)
+                                    };
                                     parent[small] = big;
                                     let moved = std::mem::take(&mut floods[small].frontier);
                                     floods[big].frontier.append(moved);
-                                    let members = std::mem::take(&mut floods[small].members);
-                                    floods[big].members.extend(members);
+                                    floods[big].size += floods[small].size;
                                     // `g`'s group now grows as the merged one.
                                     gr = big;
                                 }
@@ -255,10 +256,6 @@ impl Mesh {
                 break;
             }
         }
-        for v in claimed {
-            claim[v.index()] = u32::MAX;
-        }
-        self.flood_claims = claim;
         // Each old label keeps one group (a still-running one if any); the others are new
         // pieces.
         let mut kept: FxHashMap<u32, usize> = FxHashMap::default();
@@ -272,6 +269,8 @@ impl Mesh {
             .collect();
         roots.sort_unstable();
         let p = self.pieces.as_mut().expect("checked");
+        // The new label of each group that is a new piece, by its root.
+        let mut new_label = vec![u32::MAX; floods.len()];
         for r in roots {
             let label = floods[r].label;
             match kept.get(&label) {
@@ -280,16 +279,24 @@ impl Mesh {
                     kept.insert(label, r);
                 }
                 Some(_) => {
-                    let new = p.count as u32;
+                    new_label[r] = p.count as u32;
                     p.count += 1;
-                    for &v in &floods[r].members {
-                        for &t in &self.stars[v.index()] {
-                            p.of_triangle[t.index()] = new;
-                        }
+                }
+            }
+        }
+        let relabel = new_label.iter().any(|&l| l != u32::MAX);
+        for v in claimed {
+            let flood = std::mem::replace(&mut claim[v.index()], u32::MAX) as usize;
+            if relabel {
+                let label = new_label[root(&mut parent, flood)];
+                if label != u32::MAX {
+                    for &t in &self.stars[v.index()] {
+                        p.of_triangle[t.index()] = label;
                     }
                 }
             }
         }
+        self.flood_claims = claim;
     }
 }
 
