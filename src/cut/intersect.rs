@@ -53,56 +53,95 @@ pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
     for j1 in 0..paths.len() {
         for j2 in j1..paths.len() {
             let (f1, f2) = (&flat[j1], &flat[j2]);
-            for a in 0..f1.len().saturating_sub(1) {
-                let start = if j1 == j2 { a + 2 } else { 0 };
-                let box_a = boxes[j1][a];
-                for b in start..f2.len().saturating_sub(1) {
-                    // Neighbouring chords of a closed path share its start point.
-                    if j1 == j2 && paths[j1].is_closed() && a == 0 && b == f2.len() - 2 {
-                        continue;
-                    }
-                    let box_b = boxes[j2][b];
-                    if box_a[1] < box_b[0]
-                        || box_b[1] < box_a[0]
-                        || box_a[3] < box_b[2]
-                        || box_b[3] < box_a[2]
-                    {
-                        continue;
-                    }
-                    let (p, q) = (f1[a].1, f1[a + 1].1);
-                    let (r, s) = (f2[b].1, f2[b + 1].1);
-                    let o1 = orient2d(&p, &q, &r);
-                    let o2 = orient2d(&p, &q, &s);
-                    let o3 = orient2d(&r, &s, &p);
-                    let o4 = orient2d(&r, &s, &q);
-                    if !(opposite_signs(o1, o2) && opposite_signs(o3, o4)) {
-                        continue;
-                    }
-                    let (u, v) = (o3 / (o3 - o4), o1 / (o1 - o2));
-                    let g1 = f1[a].0 + (f1[a + 1].0 - f1[a].0) * u;
-                    let g2 = f2[b].0 + (f2[b + 1].0 - f2[b].0) * v;
-                    let found = path_intersection(
-                        &paths[j1],
-                        (f1[a].0, f1[a + 1].0),
-                        &paths[j2],
-                        (f2[b].0, f2[b + 1].0),
-                        (g1, g2),
-                    );
-                    if let Some((g1, g2, point)) = found {
-                        let duplicate = out.iter().any(|c| {
-                            (c.point - point).norm() <= 1e-12 * (1.0 + point.coords.norm())
+            for (a, b) in overlapping_chords(&boxes, j1, j2, paths[j1].is_closed()) {
+                let (p, q) = (f1[a].1, f1[a + 1].1);
+                let (r, s) = (f2[b].1, f2[b + 1].1);
+                let o1 = orient2d(&p, &q, &r);
+                let o2 = orient2d(&p, &q, &s);
+                let o3 = orient2d(&r, &s, &p);
+                let o4 = orient2d(&r, &s, &q);
+                if !(opposite_signs(o1, o2) && opposite_signs(o3, o4)) {
+                    continue;
+                }
+                let (u, v) = (o3 / (o3 - o4), o1 / (o1 - o2));
+                let g1 = f1[a].0 + (f1[a + 1].0 - f1[a].0) * u;
+                let g2 = f2[b].0 + (f2[b + 1].0 - f2[b].0) * v;
+                let found = path_intersection(
+                    &paths[j1],
+                    (f1[a].0, f1[a + 1].0),
+                    &paths[j2],
+                    (f2[b].0, f2[b + 1].0),
+                    (g1, g2),
+                );
+                if let Some((g1, g2, point)) = found {
+                    let duplicate = out
+                        .iter()
+                        .any(|c| (c.point - point).norm() <= 1e-12 * (1.0 + point.coords.norm()));
+                    if !duplicate {
+                        out.push(PathCross {
+                            paths: [j1, j2],
+                            g: [g1, g2],
+                            point,
                         });
-                        if !duplicate {
-                            out.push(PathCross {
-                                paths: [j1, j2],
-                                g: [g1, g2],
-                                point,
-                            });
-                        }
                     }
                 }
             }
         }
     }
     out
+}
+
+/// The pairs of chords, one of path `j1` and one of `j2`, whose boxes overlap, in the
+/// order of a loop over the first chord then the second (the order the crossings are
+/// found in decides which of two near-duplicates is kept). Of one path, only chords that
+/// are not neighbours: each chord with a later one two or more places on, and not the
+/// first with the last of a closed path (they share its start point). Found by a sweep
+/// over the boxes sorted by their left side: comparing every pair was a disc's flattening
+/// of about 90 chords squared (2% of a punch, callgrind).
+fn overlapping_chords(
+    boxes: &[Vec<[f64; 4]>],
+    j1: usize,
+    j2: usize,
+    closed: bool,
+) -> Vec<(usize, usize)> {
+    // (left side, path 0 or 1 of the pair, chord).
+    let mut sides: Vec<(f64, u8, usize)> = boxes[j1]
+        .iter()
+        .enumerate()
+        .map(|(a, b)| (b[0], 0, a))
+        .collect();
+    if j1 != j2 {
+        sides.extend(boxes[j2].iter().enumerate().map(|(b, bx)| (bx[0], 1, b)));
+    }
+    sides.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    let last = boxes[j2].len().saturating_sub(1);
+    let mut pairs = Vec::new();
+    for (i, &(_, side_i, ci)) in sides.iter().enumerate() {
+        let box_i = boxes[if side_i == 0 { j1 } else { j2 }][ci];
+        for &(left, side_k, ck) in &sides[i + 1..] {
+            if left > box_i[1] {
+                break;
+            }
+            let box_k = boxes[if side_k == 0 { j1 } else { j2 }][ck];
+            if box_i[3] < box_k[2] || box_k[3] < box_i[2] || box_k[1] < box_i[0] {
+                continue;
+            }
+            let pair = if j1 == j2 {
+                let (a, b) = (ci.min(ck), ci.max(ck));
+                if b < a + 2 || (closed && a == 0 && b == last) {
+                    continue;
+                }
+                (a, b)
+            } else if side_i == side_k {
+                continue;
+            } else if side_i == 0 {
+                (ci, ck)
+            } else {
+                (ck, ci)
+            };
+            pairs.push(pair);
+        }
+    }
+    pairs.sort_unstable();
+    pairs
 }

@@ -54,7 +54,9 @@ impl Crossings {
     /// Every crossing of the paths with the edges near them.
     pub fn find(mesh: &mut Mesh, paths: &[CutPath]) -> Crossings {
         let edges = candidate_edges(mesh, paths);
-        let mut list = Vec::new();
+        // About one crossing for every other candidate edge on a punch: room for that,
+        // not a table grown (and copied) a dozen times.
+        let mut list = Vec::with_capacity(edges.len() / 2);
         collect(mesh, paths, &edges, &mut list);
         Crossings { list }
     }
@@ -159,7 +161,10 @@ pub(super) fn events(
     crossings: &Crossings,
     on_path: &[VertexId],
 ) -> Result<Events> {
-    let mut events: Events = vec![Vec::new(); paths.len()];
+    // Room for every crossing on each path (one path holds them all, as a rule).
+    let mut events: Events = (0..paths.len())
+        .map(|_| Vec::with_capacity(crossings.list.len() + 2))
+        .collect();
     let mut sorted = on_path.to_vec();
     sorted.sort_unstable();
     let on_path = |v: &VertexId| sorted.binary_search(v).is_ok();

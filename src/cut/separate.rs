@@ -20,7 +20,9 @@ pub(super) struct Split {
 pub(super) type Side = SmallVec<[TriangleId; 6]>;
 
 pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Split> {
-    let mut splits = Vec::new();
+    // Most crack vertices split once: room for that from the start (growing the list
+    // copied it seven times a punch).
+    let mut splits = Vec::with_capacity(crack_vertices.len());
     for &v in crack_vertices {
         let sides = sides_around(mesh, v);
         for side in sides.into_iter().skip(1) {

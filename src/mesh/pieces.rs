@@ -146,7 +146,9 @@ impl Mesh {
         // only where this update wrote.
         let mut claim = std::mem::take(&mut self.flood_claims);
         claim.resize(self.positions.len(), u32::MAX);
-        let mut claimed: Vec<VertexId> = Vec::new();
+        // Room for the punch of docs/performance.md, whose floods claim about six vertices
+        // a seed, without growing the table a dozen times.
+        let mut claimed: Vec<VertexId> = Vec::with_capacity(8 * seeds.len());
         for &v in seeds {
             let Some(label) = label_of(v) else { continue };
             if claim[v.index()] != u32::MAX {
