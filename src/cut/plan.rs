@@ -178,7 +178,7 @@ impl Planner<'_> {
 
     fn candidates(&self, place: Place) -> SmallVec<[TriangleId; 8]> {
         match place {
-            Place::Vertex(v) => self.mesh.triangles_around(v).iter().copied().collect(),
+            Place::Vertex(v) => SmallVec::from_slice(self.mesh.triangles_around(v)),
             Place::Edge { edge, .. } => {
                 let (a, b) = self.mesh.edge_row(edge).triangles();
                 std::iter::once(a).chain(b).collect()

@@ -178,16 +178,20 @@ pub(super) fn build(
     snapped: &[super::snap::Snapped],
     t: [Duration; 3],
 ) -> CutReport {
+    // The triangles the cut made are one run of ids above every older one: only the older
+    // ones the splits and snaps touched need sorting (the whole list was 1.7% of a punch).
+    let before = applied.triangles_before;
+    let older = |t: &&TriangleId| t.index() < before;
     let mut changed: Vec<TriangleId> = applied.replaced.clone();
-    changed.extend((applied.triangles_before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
     for s in &splits {
-        changed.extend(&s.triangles);
+        changed.extend(s.triangles.iter().filter(older));
     }
     for m in snapped {
-        changed.extend(mesh.triangles_around(m.vertex));
+        changed.extend(mesh.triangles_around(m.vertex).iter().filter(older));
     }
     changed.sort_unstable();
     changed.dedup();
+    changed.extend((before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
     let mut new_vertices = applied.sources.clone();
     for s in &splits {
         new_vertices.push(NewVertex {

@@ -39,11 +39,13 @@ impl Mesh {
                 "has seam copies: both sides would have to move",
             ));
         }
-        let star = self.stars[v.index()].clone();
+        // Copied whole (an element-by-element clone of a star was a tenth of a move).
+        let star: smallvec::SmallVec<[TriangleId; 12]> =
+            smallvec::SmallVec::from_slice(&self.stars[v.index()]);
         if star.is_empty() {
             return Err(Error::edit(item(), "is used by no triangle"));
         }
-        let mut outline: Vec<VertexId> = Vec::new();
+        let mut outline: smallvec::SmallVec<[VertexId; 4]> = smallvec::SmallVec::new();
         for &t in &star {
             for &e in &self.triangles[t.index()].edges {
                 let edge = &self.edges[e.index()];
@@ -58,7 +60,7 @@ impl Mesh {
                     return Err(Error::edit(item(), "lies on a crack"));
                 }
                 if edge.triangles().1.is_none() {
-                    outline.extend(edge.vertices.iter().filter(|&&w| w != v));
+                    outline.extend(edge.vertices.iter().copied().filter(|&w| w != v));
                 }
             }
         }
