@@ -204,13 +204,13 @@ impl Mesh {
                 // front): the round's bookkeeping costs more than one vertex's star, and a
                 // bounded lead keeps the lockstep bound (work proportional to the pieces
                 // cut off).
+                // The root of `g`'s group (`g`, checked above); only a merge below changes it.
+                let mut gr = g;
                 for _ in 0..batch {
                     let Some(v) = floods[g].frontier.pop_front() else {
                         break;
                     };
                     progressed = true;
-                    // The root of `g`'s group; only a merge below changes it.
-                    let mut gr = root(&mut parent, g);
                     for &t in &self.stars[v.index()] {
                         // Only the corner after `v` in each triangle: within a triangle
                         // "next corner" is a 3-cycle, so following it from every claimed
