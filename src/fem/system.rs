@@ -146,13 +146,18 @@ impl ReducedSystem {
                     // when vi <= vj, else the transpose of block (vj, vi).
                     let (row_step, col_step) = if vi > vj { (3, 1) } else { (1, 3) };
                     let base = 9 * slot + col_step * c;
-                    for r in 0..3u32 {
-                        rows[k] = first_row + r as usize;
-                        self.sources[k] = Source {
-                            index: base + row_step * r,
-                        };
-                        k += 1;
-                    }
+                    // Three rows at a time: one bounds check each table, not one an entry.
+                    rows[k..k + 3].copy_from_slice(&[first_row, first_row + 1, first_row + 2]);
+                    self.sources[k..k + 3].copy_from_slice(&[
+                        Source { index: base },
+                        Source {
+                            index: base + row_step,
+                        },
+                        Source {
+                            index: base + 2 * row_step,
+                        },
+                    ]);
+                    k += 3;
                 }
                 col_ptr.push(k);
             }

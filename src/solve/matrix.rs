@@ -113,7 +113,10 @@ impl SymmetricCsc {
                 return bad(format!("column {c} has a bad range"));
             }
             let rows = &self.rows[start..end];
-            if rows.iter().any(|&r| r >= self.n) || rows.windows(2).any(|w| w[0] >= w[1]) {
+            // Strictly increasing, so only the last row can reach `n`; one pass without an
+            // early exit (two passes with one were a tenth of the first step's analysis).
+            let increasing = rows.windows(2).fold(true, |ok, w| ok & (w[0] < w[1]));
+            if !increasing || rows.last().is_some_and(|&r| r >= self.n) {
                 return bad(format!(
                     "column {c}: rows must be below {} and strictly increasing",
                     self.n
