@@ -271,8 +271,9 @@ impl PermutedPatterns {
             }
         }
         for j in 0..nb {
-            // The diagonal block first: its row is the column's own.
-            blocks[block_ptr[j]..block_ptr[j + 1]].sort_unstable();
+            // The diagonal block first: its row is the column's own. A column holds each
+            // row once, so the row alone orders it.
+            blocks[block_ptr[j]..block_ptr[j + 1]].sort_unstable_by_key(|b| b.row);
         }
         let entries = 9 * blocks.len() - 3 * nb;
         let (mut col_ptr, mut rows, mut gather) = (
