@@ -145,3 +145,67 @@ fn overlapping_chords(
     pairs.sort_unstable();
     pairs
 }
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::overlapping_chords;
+
+    /// The pairs the loop over every pair of chords took before the sweep, in its order.
+    fn every_pair(
+        boxes: &[Vec<[f64; 4]>],
+        j1: usize,
+        j2: usize,
+        closed: bool,
+    ) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let last = boxes[j2].len().saturating_sub(1);
+        for a in 0..boxes[j1].len() {
+            let start = if j1 == j2 { a + 2 } else { 0 };
+            for b in start..boxes[j2].len() {
+                if j1 == j2 && closed && a == 0 && b == last {
+                    continue;
+                }
+                let (p, q) = (boxes[j1][a], boxes[j2][b]);
+                if p[1] < q[0] || q[1] < p[0] || p[3] < q[2] || q[3] < p[2] {
+                    continue;
+                }
+                out.push((a, b));
+            }
+        }
+        out
+    }
+
+    fn chord_boxes() -> impl Strategy<Value = Vec<[f64; 4]>> {
+        // Corners on a coarse lattice, so boxes often touch and share sides exactly.
+        prop::collection::vec((0u8..12, 0u8..12, 0u8..12, 0u8..12), 0..40).prop_map(|v| {
+            v.into_iter()
+                .map(|(a, b, c, d)| {
+                    let (x0, x1, y0, y1) = (a as f64, b as f64, c as f64, d as f64);
+                    [x0.min(x1), x0.max(x1), y0.min(y1), y0.max(y1)]
+                })
+                .collect()
+        })
+    }
+
+    proptest! {
+        /// The sweep over the boxes sorted by their left side takes exactly the pairs, in
+        /// exactly the order, of the loop over every pair it replaced: of one path (open
+        /// or closed) and of two.
+        #[test]
+        fn the_sweep_finds_every_overlapping_pair_in_order(
+            first in chord_boxes(),
+            second in chord_boxes(),
+            closed in any::<bool>(),
+        ) {
+            let boxes = vec![first, second];
+            for (j1, j2) in [(0, 0), (1, 1), (0, 1)] {
+                prop_assert_eq!(
+                    overlapping_chords(&boxes, j1, j2, closed),
+                    every_pair(&boxes, j1, j2, closed)
+                );
+            }
+        }
+    }
+}
