@@ -74,8 +74,8 @@ impl Crossings {
         // joins its corners k and k + 1), as one sortable word each: the edge in the high
         // half, the vertex's place among the moved ones sorted by id in the low half. So
         // the words sort by edge, then vertex, and an edge between two moved vertices is
-        // two neighbouring entries (sorting 40-byte records by a tuple key was a fifth of
-        // this re-test, callgrind).
+        // two neighbouring entries (sorting 40-byte records by a tuple key was nearly a
+        // third of this re-test's instructions, callgrind).
         let mut by_id: Vec<(VertexId, Option<PathPoint>)> = moved.to_vec();
         by_id.sort_unstable_by_key(|m| m.0);
         by_id.dedup_by_key(|m| m.0);

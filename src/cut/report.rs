@@ -179,7 +179,8 @@ pub(super) fn build(
     t: [Duration; 3],
 ) -> CutReport {
     // The triangles the cut made are one run of ids above every older one: only the older
-    // ones the splits and snaps touched need sorting (the whole list was 1.7% of a punch).
+    // ones the splits and snaps touched need sorting (sorting the whole list was 1.6% of a punch's
+    // instructions).
     let before = applied.triangles_before;
     let older = |t: &&TriangleId| t.index() < before;
     let mut changed: Vec<TriangleId> = applied.replaced.clone();

@@ -39,7 +39,8 @@ impl Mesh {
                 "has seam copies: both sides would have to move",
             ));
         }
-        // Copied whole (an element-by-element clone of a star was a tenth of a move).
+        // Copied whole: an element-by-element clone took about 100 of a move's 3,700
+        // instructions (callgrind, the punch's snaps).
         let star: smallvec::SmallVec<[TriangleId; 12]> =
             smallvec::SmallVec::from_slice(&self.stars[v.index()]);
         if star.is_empty() {

@@ -39,7 +39,8 @@ struct Flood {
     frontier: Queue,
     /// Vertices claimed by the group this flood is the root of (the smaller of two
     /// merging groups joins the larger). Who they are is read off the claims at the end:
-    /// a member list per flood, grown and merged, was a fifth of the update (perf).
+    /// a member list per flood, grown and merged, was a tenth of the update's instructions
+    /// (callgrind).
     size: usize,
 }
 
