@@ -147,7 +147,7 @@ impl Mesh {
         // only where this update wrote.
         let mut claim = std::mem::take(&mut self.flood_claims);
         claim.resize(self.positions.len(), u32::MAX);
-        // Room for the punch of docs/performance.md, whose floods claim about six vertices
+        // Room for the punch of docs/performance.md, whose floods claim about seven vertices
         // a seed, without growing the table a dozen times.
         let mut claimed: Vec<VertexId> = Vec::with_capacity(8 * seeds.len());
         for &v in seeds {
