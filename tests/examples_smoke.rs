@@ -101,3 +101,26 @@ fn the_cut_quality_table_prints() {
         "{table}"
     );
 }
+
+#[test]
+fn the_cut_phases_print_for_the_punch() {
+    let output = Command::new(env!("CARGO"))
+        .args([
+            "run",
+            "--quiet",
+            "--release",
+            "--example",
+            "cut_phases",
+            "--",
+            "--reps",
+            "3",
+        ])
+        .output()
+        .expect("cargo runs");
+    assert!(output.status.success());
+    let text = String::from_utf8_lossy(&output.stdout);
+    // The punch of docs/performance.md: 146 crossed triangles, the disc a piece of its own.
+    assert!(text.contains("crossed triangles 146,"), "{text}");
+    assert!(text.contains("pieces 2"), "{text}");
+    assert!(text.contains("medians of 3 cuts, ms: total "), "{text}");
+}
