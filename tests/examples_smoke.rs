@@ -19,6 +19,21 @@ fn run_example(name: &str, args: &[&str]) {
     assert!(status.success(), "example {name} failed: {status}");
 }
 
+/// What an example printed, after checking that it succeeded.
+fn example_output(name: &str, args: &[&str]) -> String {
+    let output = Command::new(env!("CARGO"))
+        .args(["run", "--quiet", "--release", "--example", name, "--"])
+        .args(args)
+        .output()
+        .expect("cargo runs");
+    assert!(
+        output.status.success(),
+        "example {name} failed: {}",
+        output.status
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
 #[test]
 fn the_quickstart_writes_pictures_and_objs() {
     let out = scratch("quickstart");
@@ -82,20 +97,7 @@ fn the_refinement_pictures_are_written() {
 
 #[test]
 fn the_cut_quality_table_prints() {
-    let output = Command::new(env!("CARGO"))
-        .args([
-            "run",
-            "--quiet",
-            "--release",
-            "--example",
-            "cut_quality",
-            "--",
-            "--quick",
-        ])
-        .output()
-        .expect("cargo runs");
-    assert!(output.status.success());
-    let table = String::from_utf8_lossy(&output.stdout);
+    let table = example_output("cut_quality", &["--quick"]);
     assert!(
         table.lines().filter(|l| l.starts_with("| 50x50")).count() >= 6,
         "{table}"
@@ -104,21 +106,7 @@ fn the_cut_quality_table_prints() {
 
 #[test]
 fn the_cut_phases_print_for_the_punch() {
-    let output = Command::new(env!("CARGO"))
-        .args([
-            "run",
-            "--quiet",
-            "--release",
-            "--example",
-            "cut_phases",
-            "--",
-            "--reps",
-            "3",
-        ])
-        .output()
-        .expect("cargo runs");
-    assert!(output.status.success());
-    let text = String::from_utf8_lossy(&output.stdout);
+    let text = example_output("cut_phases", &["--reps", "3"]);
     // The punch of docs/performance.md: 146 crossed triangles, the disc a piece of its own.
     assert!(text.contains("crossed triangles 146,"), "{text}");
     assert!(text.contains("pieces 2"), "{text}");
