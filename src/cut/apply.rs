@@ -1,8 +1,6 @@
 //! Triangulate every crossed triangle in its own rest-space frame, create the new
 //! vertices, replace the triangles (index replacement) and mark the incision's edges.
 
-use std::collections::BTreeSet;
-
 use rustc_hash::FxHashMap;
 
 use nalgebra::{Point2, Point3};
@@ -120,12 +118,16 @@ pub(super) fn apply(
             places.of_vertex.insert(v, i);
         }
     }
-    let mut touched: BTreeSet<TriangleId> = plan.work.keys().copied().collect();
+    // In id order, each once: a sorted table (a tree set's nodes cost more to build
+    // than sorting a few hundred ids).
+    let mut touched: Vec<TriangleId> = plan.work.iter().map(|w| w.0).collect();
     for e in plan.edge_points.keys() {
         let (a, b) = mesh.edge_row(*e).triangles();
-        touched.insert(a);
+        touched.push(a);
         touched.extend(b);
     }
+    touched.sort_unstable();
+    touched.dedup();
     let mut jobs = Vec::with_capacity(touched.len());
     let mut scratch = Scratch::default();
     for &t in &touched {
@@ -364,7 +366,11 @@ fn retriangulate(
             }
         }
     }
-    let work = plan.work.get(&t);
+    let work = plan
+        .work
+        .binary_search_by_key(&t, |w| w.0)
+        .ok()
+        .map(|k| &plan.work[k].1);
     if let Some(w) = work {
         for &i in &w.interior {
             let Place::Inside { bary, .. } = plan.points[i].place else {

@@ -2,8 +2,6 @@
 //! and incision segments (the Dynamic Edge Map's chains, 3.6.4, fall out of the events'
 //! order along the path).
 
-use std::collections::BTreeMap;
-
 use rustc_hash::FxHashMap;
 
 use nalgebra::Point2;
@@ -60,7 +58,9 @@ impl Chord {
 pub(super) struct Plan {
     pub points: Vec<PlanPoint>,
     pub edge_points: FxHashMap<EdgeId, SmallVec<[usize; 2]>>,
-    pub work: BTreeMap<TriangleId, Work>,
+    /// Sorted by triangle once planned (a tree map moved its 128-byte values about as
+    /// it grew; this table cut the punch's instructions by 1%, callgrind).
+    pub work: Vec<(TriangleId, Work)>,
     /// Incisions running along an existing edge between two plan points on it.
     pub along: Vec<(EdgeId, usize, usize)>,
     pub chords: Vec<Chord>,
@@ -147,6 +147,8 @@ struct Planner<'a> {
     edge_keys: FxHashMap<(EdgeId, u64), usize>,
     /// Plan point of each path crossing, once placed.
     cross_points: FxHashMap<usize, usize>,
+    /// Where each triangle's entry is in `plan.work` while planning.
+    work_slot: FxHashMap<TriangleId, usize>,
 }
 
 impl Planner<'_> {
@@ -170,10 +172,20 @@ impl Planner<'_> {
                 self.plan.edge_points.entry(edge).or_default().push(i);
             }
             Place::Inside { triangle, .. } => {
-                self.plan.work.entry(triangle).or_default().interior.push(i)
+                let slot = self.work_slot(triangle);
+                self.plan.work[slot].1.interior.push(i);
             }
         }
         i
+    }
+
+    /// Where the work of triangle `t` is in `plan.work`, made empty on first use.
+    fn work_slot(&mut self, t: TriangleId) -> usize {
+        let work = &mut self.plan.work;
+        *self.work_slot.entry(t).or_insert_with(|| {
+            work.push((t, Work::default()));
+            work.len() - 1
+        })
     }
 
     fn candidates(&self, place: Place) -> SmallVec<[TriangleId; 8]> {
@@ -272,12 +284,13 @@ pub(super) fn plan(
             points: Vec::with_capacity(2 * n),
             edge_points: FxHashMap::with_capacity_and_hasher(n, Default::default()),
             chords: Vec::with_capacity(2 * n),
-            chord_of: FxHashMap::with_capacity_and_hasher(2 * n, Default::default()),
+            work: Vec::with_capacity(n),
             ..Plan::default()
         },
         vertex_points: FxHashMap::default(),
         edge_keys: FxHashMap::with_capacity_and_hasher(n, Default::default()),
         cross_points: FxHashMap::default(),
+        work_slot: FxHashMap::with_capacity_and_hasher(n, Default::default()),
     };
     for (j, path) in paths.iter().enumerate() {
         // Where other paths (or this one) cross this path: points every piece must pass.
@@ -458,10 +471,10 @@ pub(super) fn plan(
                 }
             }
             chain.push((ib, gb));
-            let work = p.plan.work.entry(t).or_default();
+            let slot = p.work_slot(t);
             for w in chain.windows(2) {
                 if w[0].0 != w[1].0 {
-                    work.constraints.push((w[0].0, w[1].0));
+                    p.plan.work[slot].1.constraints.push((w[0].0, w[1].0));
                     p.plan.chords.push(Chord::between(w[0], w[1], j));
                 }
             }
@@ -483,6 +496,7 @@ pub(super) fn plan(
         .enumerate()
         .map(|(k, c)| ((c.from, c.to), k))
         .collect();
+    p.plan.work.sort_unstable_by_key(|w| w.0);
     if p.plan.points.len() > 4_000_000 {
         return Err(Error::field(
             "path",
