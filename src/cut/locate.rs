@@ -393,13 +393,16 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
         for &t in grid.cell(run[0].0) {
             let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
             let triangle = Aabb::of(&corners);
-            if !overlaps_any(&over, &triangle) {
+            // An edge's box lies in its triangle's, so only the boxes over the triangle
+            // can meet it: usually one or two of the cell's several.
+            let hits = overlapping(&over, &triangle);
+            if hits == 0 {
                 continue;
             }
             for (k, &e) in mesh.tri(t).edges.iter().enumerate() {
                 // Edge k joins corners k and k + 1.
                 let ends = Aabb::of(&[corners[k], corners[(k + 1) % 3]]);
-                if overlaps_any(&over, &ends) {
+                if overlaps_any_of(&over, hits, &ends) {
                     edges.push(e);
                 }
             }
@@ -410,16 +413,41 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     edges
 }
 
-/// Whether `b` overlaps one of `boxes`, without a branch per box: most triangles in a
-/// cell under the path overlap none of its boxes, and testing them one by one with an
-/// early exit mispredicted (perf).
-fn overlaps_any(boxes: &[Aabb], b: &Aabb) -> bool {
-    boxes.iter().fold(false, |hit, o| {
-        hit | ((o.min.x <= b.max.x)
+/// Which of `boxes` overlap `b`, as bits (bit i for box i; every bit set past the 64th
+/// box, so those are always tested), without a branch per box: most triangles in a cell
+/// under the path overlap none of its boxes, and testing them one by one with an early
+/// exit mispredicted (perf).
+fn overlapping(boxes: &[Aabb], b: &Aabb) -> u64 {
+    let mut hits = boxes.iter().enumerate().fold(0u64, |hits, (i, o)| {
+        let hit = (o.min.x <= b.max.x)
             & (b.min.x <= o.max.x)
             & (o.min.y <= b.max.y)
-            & (b.min.y <= o.max.y))
-    })
+            & (b.min.y <= o.max.y);
+        hits | (u64::from(hit) << (i & 63))
+    });
+    if boxes.len() > 64 && hits != 0 {
+        hits = u64::MAX;
+    }
+    hits
+}
+
+/// Whether `b` overlaps one of the boxes named by the bits `among` (from
+/// [`overlapping`]; all bits set means every box).
+fn overlaps_any_of(boxes: &[Aabb], among: u64, b: &Aabb) -> bool {
+    let meets = |o: &Aabb| {
+        (o.min.x <= b.max.x) & (b.min.x <= o.max.x) & (o.min.y <= b.max.y) & (b.min.y <= o.max.y)
+    };
+    if among == u64::MAX {
+        return boxes.iter().any(meets);
+    }
+    let mut bits = among;
+    while bits != 0 {
+        if meets(&boxes[bits.trailing_zeros() as usize]) {
+            return true;
+        }
+        bits &= bits - 1;
+    }
+    false
 }
 
 /// The triangle holding `p` in material space and its barycentric coordinates, if any.
