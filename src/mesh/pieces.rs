@@ -236,7 +236,12 @@ impl Mesh {
                             other if other as usize == gr => {}
                             other => {
                                 let a = root(&mut parent, other as usize);
-                                if a != gr {
+                                if a == gr {
+                                    // Claimed by a flood merged into this group: name the
+                                    // group, so the next visit needs no root search (those
+                                    // searches were a fifth of the flood's instructions).
+                                    claim[w.index()] = gr as u32;
+                                } else {
                                     // Merge the smaller flood into the larger.
                                     let (big, small) = if floods[a].size >= floods[gr].size {
                                         (a, gr)
