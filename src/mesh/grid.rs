@@ -74,6 +74,14 @@ impl TriangleGrid {
         ]
     }
 
+    /// Whether `p` and `q` fall in the same cell. Then moving a vertex from one to the
+    /// other changes no triangle's cells: a box's cell span is the cells of its corners'
+    /// least and greatest coordinates, and the cell of a coordinate is monotone in it,
+    /// so the cell of the least is the least of the cells, which the move keeps.
+    fn same_cell(&self, p: Point2<f64>, q: Point2<f64>) -> bool {
+        self.cell_of(p) == self.cell_of(q)
+    }
+
     /// The part of segment p-q inside the grid's box (grown by one cell), as parameters
     /// `[u0, u1]` of p + u (q - p); `None` when it misses the box.
     pub(crate) fn clip(&self, p: Point2<f64>, q: Point2<f64>) -> Option<(f64, f64)> {
@@ -193,7 +201,9 @@ impl Mesh {
         v: super::VertexId,
         position: nalgebra::Point3<f64>,
     ) {
-        if self.grid.is_none() {
+        let unmoved = |g: &TriangleGrid| g.same_cell(self.positions[v.index()].xy(), position.xy());
+        if self.grid.as_deref().is_none_or(unmoved) {
+            // Most snaps: a fraction of an edge, within a cell twice an edge wide.
             self.positions[v.index()] = position;
             return;
         }
