@@ -3,10 +3,14 @@
 //! third triangle on an edge always repeats a direction, so this also keeps every edge
 //! to two triangles).
 //!
-//! Only the children's edges are counted, sorted, each with the untouched triangles on
-//! it: counting every directed edge around the children in two hash maps (2,600 of them
-//! for the punch of docs/performance.md) was 0.10 ms of that cut's 1.45 ms in the
-//! session-12 harness.
+//! Only the children's edges are counted, each with the untouched triangles on it:
+//! counting every directed edge around the children in two hash maps (2,600 of them for
+//! the punch of docs/performance.md) was 0.10 ms of that cut's 1.45 ms in the session-12
+//! harness. The children's own directed edges go into one set (about 900 for the punch;
+//! sorting them instead was 1.6% of the punch's instructions, callgrind); only a
+//! replacement that fails runs the sorted form, which names the first offender.
+
+use rustc_hash::FxHashSet;
 
 use super::{Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
@@ -97,6 +101,63 @@ impl Mesh {
     /// counted with the untouched triangles on it, found in the star of one of its ends.
     /// `replaced` is sorted.
     pub(super) fn check_edge_counts(
+        &self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replaced: &[TriangleId],
+    ) -> Result<()> {
+        if self.edge_counts_hold(replacements, replaced) {
+            return Ok(());
+        }
+        self.edge_count_error(replacements, replaced)
+    }
+
+    /// The same property as [`Mesh::edge_count_error`] checks, without sorting: each
+    /// child's directed edge entered in a set once, and counted with the untouched
+    /// triangles on it, found in the star of its first end. Only when it fails does the
+    /// sorted check run, to name the same offender as before.
+    pub(super) fn edge_counts_hold(
+        &self,
+        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replaced: &[TriangleId],
+    ) -> bool {
+        let n = replacements.iter().map(|(_, c)| 3 * c.len()).sum();
+        let mut seen: FxHashSet<u64> = FxHashSet::with_capacity_and_hasher(n, Default::default());
+        for (_, children) in replacements {
+            for child in children {
+                for i in 0..3 {
+                    let (a, b) = (child[i], child[(i + 1) % 3]);
+                    if !seen.insert((u64::from(a.0) << 32) | u64::from(b.0)) {
+                        return false;
+                    }
+                    // The untouched triangles on the edge: none may run a -> b, and at
+                    // most one b -> a.
+                    let mut reverse = 0;
+                    for &s in &self.stars[a.index()] {
+                        let v = self.triangles[s.index()].vertices;
+                        let Some(k) = v.iter().position(|&w| w == b) else {
+                            continue;
+                        };
+                        if replaced.binary_search(&s).is_ok() {
+                            continue;
+                        }
+                        // Corner k is `b`: the triangle runs b -> a when a follows it.
+                        if v[(k + 1) % 3] == a {
+                            reverse += 1;
+                            if reverse > 1 {
+                                return false;
+                            }
+                        } else {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// The sorted form of the check, naming the first offending child and edge.
+    pub(super) fn edge_count_error(
         &self,
         replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
         replaced: &[TriangleId],

@@ -1,5 +1,6 @@
-//! The sorted edge count against the two-hash-map count it replaced, on random
-//! replacements (the tiling left out, so that the edges alone decide).
+//! The edge count against the two-hash-map count it replaced, and its set-based fast
+//! path against its sorted form, on random replacements (the tiling left out, so that
+//! the edges alone decide).
 
 use proptest::prelude::*;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -84,6 +85,11 @@ proptest! {
         prop_assert_eq!(
             mesh.check_edge_counts(&replacements, &replaced).is_ok(),
             counts_by_hashing(&mesh, &replacements)
+        );
+        // The set-based fast path and the sorted form it falls back to agree.
+        prop_assert_eq!(
+            mesh.edge_counts_hold(&replacements, &replaced),
+            mesh.edge_count_error(&replacements, &replaced).is_ok()
         );
     }
 }
