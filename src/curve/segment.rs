@@ -338,23 +338,9 @@ impl Segment {
             *q = [self.points[i].x * w, self.points[i].y * w, w];
         }
         // Split at t1, keep the left part; then split that at t0 / t1, keep the right.
-        let split = |h: &mut [[f64; 3]; 4], t: f64, keep_left: bool| {
-            let (mut left, mut right) = ([[0.0f64; 3]; 4], [[0.0f64; 3]; 4]);
-            let mut row = *h;
-            for r in 0..=n {
-                left[r] = row[0];
-                right[n - r] = row[n - r];
-                for i in 0..n - r {
-                    for k in 0..3 {
-                        row[i][k] = row[i][k] * (1.0 - t) + row[i + 1][k] * t;
-                    }
-                }
-            }
-            *h = if keep_left { left } else { right };
-        };
-        split(&mut h, t1, true);
+        h = split_homogeneous(&h, n, t1).0;
         if t1 > 0.0 {
-            split(&mut h, t0 / t1, false);
+            h = split_homogeneous(&h, n, t0 / t1).1;
         }
         (h.map(|q| Point2::new(q[0] / q[2], q[1] / q[2])), n + 1)
     }
@@ -489,6 +475,33 @@ impl Segment {
         s
     }
 }
+/// De Casteljau's split at `t` of a degree-`n` curve's homogeneous control points: the
+/// pieces over [0, t] and [t, 1], unused rows zero. Unrolled per degree (the cut splits a
+/// piece for every chord it bounds, and the loop over rows was most of that); each point
+/// is the same `a (1 - t) + b t` as the loop computed, so the same bits.
+fn split_homogeneous(h: &[[f64; 3]; 4], n: usize, t: f64) -> ([[f64; 3]; 4], [[f64; 3]; 4]) {
+    let lerp = |a: [f64; 3], b: [f64; 3]| [0, 1, 2].map(|k| a[k] * (1.0 - t) + b[k] * t);
+    let z = [0.0; 3];
+    match n {
+        0 => ([h[0], z, z, z], [h[0], z, z, z]),
+        1 => {
+            let m = lerp(h[0], h[1]);
+            ([h[0], m, z, z], [m, h[1], z, z])
+        }
+        2 => {
+            let (a, b) = (lerp(h[0], h[1]), lerp(h[1], h[2]));
+            let m = lerp(a, b);
+            ([h[0], a, m, z], [m, b, h[2], z])
+        }
+        _ => {
+            let (a, b, c) = (lerp(h[0], h[1]), lerp(h[1], h[2]), lerp(h[2], h[3]));
+            let (ab, bc) = (lerp(a, b), lerp(b, c));
+            let m = lerp(ab, bc);
+            ([h[0], a, ab, m], [m, bc, c, h[3]])
+        }
+    }
+}
+
 /// B(t), B'(t) and B''(t) from the power form (numerator, denominator) of a segment.
 fn derivatives_from(
     (num, den): &([Vector2<f64>; 4], [f64; 4]),
@@ -518,5 +531,47 @@ fn curvature_of((_, d1, d2): (Point2<f64>, Vector2<f64>, Vector2<f64>)) -> f64 {
         if cross == 0.0 { 0.0 } else { f64::INFINITY }
     } else {
         cross / (speed * speed * speed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use proptest::prelude::*;
+
+    use super::Segment;
+
+    proptest! {
+        /// A piece's control points start and end at the curve's points there, and hold
+        /// the piece: no sample of it lies farther from a line than the farthest of them
+        /// (what the cut's chord bound relies on).
+        #[test]
+        fn a_piece_s_control_points_hold_the_piece(
+            coords in prop::collection::vec(-2.0f64..2.0, 8),
+            weights in prop::collection::vec(0.2f64..3.0, 4),
+            degree in 1usize..4,
+            t0 in 0.0f64..1.0,
+            t1 in 0.0f64..1.0,
+            line in prop::collection::vec(-2.0f64..2.0, 4),
+        ) {
+            let points: Vec<_> = (0..=degree).map(|i| Point2::new(coords[2 * i], coords[2 * i + 1])).collect();
+            let Ok(s) = Segment::rational(&points, &weights[..=degree]) else { return Ok(()) };
+            let (t0, t1) = (t0.min(t1), t0.max(t1));
+            let (piece, count) = s.piece_points(t0, t1);
+            prop_assert_eq!(count, degree + 1);
+            prop_assert!((piece[0] - s.point(t0)).norm() <= 1e-9);
+            prop_assert!((piece[degree] - s.point(t1)).norm() <= 1e-9);
+            let (a, b) = (Point2::new(line[0], line[1]), Point2::new(line[2], line[3]));
+            let n = (b - a).yx().component_mul(&nalgebra::Vector2::new(-1.0, 1.0));
+            prop_assume!(n.norm() > 1e-3);
+            let side = |p: Point2<f64>| n.dot(&(p - a)) / n.norm();
+            let (lo, hi) = piece[..count].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(side(*p)), hi.max(side(*p)))
+            });
+            for k in 0..=32 {
+                let d = side(s.point(t0 + (t1 - t0) * k as f64 / 32.0));
+                prop_assert!(d >= lo - 1e-9 && d <= hi + 1e-9, "sample {} at {} outside [{}, {}]", k, d, lo, hi);
+            }
+        }
     }
 }
