@@ -126,7 +126,7 @@ pub(super) fn apply(
         touched.push(a);
         touched.extend(b);
     }
-    touched.sort_unstable();
+    radsort::sort_by_key(&mut touched, |t| t.0);
     touched.dedup();
     let mut jobs = Vec::with_capacity(touched.len());
     let mut scratch = Scratch::default();
@@ -258,7 +258,7 @@ pub(super) fn apply(
             crack_vertices.push(b);
         }
     }
-    crack_vertices.sort_unstable();
+    radsort::sort_by_key(&mut crack_vertices, |v| v.0);
     crack_vertices.dedup();
     let sources = vertex_of
         .iter()

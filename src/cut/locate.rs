@@ -90,7 +90,7 @@ impl Crossings {
                 }
             }
         }
-        keys.sort_unstable();
+        radsort::sort(&mut keys);
         keys.dedup();
         let at: Vec<(EdgeId, VertexId, Option<PathPoint>)> = keys
             .iter()
@@ -250,7 +250,8 @@ pub(super) fn events(
 /// Order events by their parameter, ties in their order (a stable sort by `total_cmp`),
 /// as one integer each: the float's bits mapped to an unsigned key in the same total
 /// order, and the event's index. A punch sorts a thousand events twice, and the stable
-/// sort moving 48-byte events was 2% of it (perf).
+/// sort moving 48-byte events was 2% of it (perf). (A radix sort by the 64-bit key took
+/// more instructions: a float's key differs in every byte.)
 fn sort_along(list: &mut Vec<Event>) {
     let key = |g: f64| {
         let bits = g.to_bits();
@@ -385,7 +386,8 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     for (i, b) in boxes.iter().enumerate() {
         under.extend(grid.cells_in(b.min, b.max).map(|c| (c, i as u32)));
     }
-    under.sort_unstable();
+    // Each (cell, box) once: the same order as sorting the pairs.
+    radsort::sort_by_key(&mut under, |&(c, i)| ((c as u64) << 32) | u64::from(i));
     let mut over: SmallVec<[Aabb; 16]> = SmallVec::new();
     for run in under.chunk_by(|x, y| x.0 == y.0) {
         over.clear();
@@ -408,7 +410,7 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
             }
         }
     }
-    edges.sort_unstable();
+    radsort::sort_by_key(&mut edges, |e| e.0);
     edges.dedup();
     edges
 }

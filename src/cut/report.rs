@@ -190,7 +190,7 @@ pub(super) fn build(
     for m in snapped {
         changed.extend(mesh.triangles_around(m.vertex).iter().filter(older));
     }
-    changed.sort_unstable();
+    radsort::sort_by_key(&mut changed, |t| t.0);
     changed.dedup();
     changed.extend((before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
     let mut new_vertices = applied.sources.clone();
