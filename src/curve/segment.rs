@@ -331,6 +331,13 @@ impl Segment {
     /// [t0, t1], and how many (degree + 1); their hull holds that piece (positive
     /// weights). In a fixed array: the cut asks for one per chord it checks.
     pub(crate) fn piece_points(&self, t0: f64, t1: f64) -> ([Point2<f64>; 4], usize) {
+        let (points, _, count) = self.piece(t0, t1);
+        (points, count)
+    }
+
+    /// [`Segment::piece_points`] with the piece's weights (the homogeneous coordinates'
+    /// last components).
+    pub(crate) fn piece(&self, t0: f64, t1: f64) -> ([Point2<f64>; 4], [f64; 4], usize) {
         let n = self.degree;
         let mut h = [[0.0f64; 3]; 4];
         for (i, q) in h.iter_mut().enumerate().take(n + 1) {
@@ -342,7 +349,11 @@ impl Segment {
         if t1 > 0.0 {
             h = split_homogeneous(&h, n, t0 / t1).1;
         }
-        (h.map(|q| Point2::new(q[0] / q[2], q[1] / q[2])), n + 1)
+        (
+            h.map(|q| Point2::new(q[0] / q[2], q[1] / q[2])),
+            h.map(|q| q[2]),
+            n + 1,
+        )
     }
 
     /// Bounding box of the control polygon, which holds the curve (positive weights).

@@ -746,10 +746,19 @@ fn prune_sliver_points(
 }
 
 /// An upper bound of every distance [`chord_deviation`] and `subdivide` sample between
-/// parameters `a` and `b` from the chord `pa`–`pb`, when `a` and `b` lie on one segment:
-/// the largest distance of that piece's control points, whose hull holds the piece
-/// (positive weights), and the distance to a segment is convex. Padded for the rounding
-/// of the points, so a sample computed a hair outside the hull stays under it.
+/// parameters `a` and `b` from the chord `pa`–`pb`, when `a` and `b` lie on one segment.
+/// Each point of the piece is a convex combination of its control points (positive
+/// weights), and the distance to a segment is convex, so the distance is at most the
+/// combination of the control points' distances. The share of the inner control points
+/// is bounded: for a conic (degree 2) at most w / (1 + w), w the middle weight in
+/// standard form (w1 / sqrt(w0 w2)), which is where the middle of the piece has it; for a
+/// polynomial cubic 3 t (1 - t) <= 3/4. So the bound is that share of the farthest inner
+/// point plus the rest of the farther end, where an inner point is the farthest; the
+/// largest distance of all the control points otherwise (a rational cubic). A circle's
+/// arc then gets about the deviation of its middle where the largest control distance
+/// was twice it, and the report samples a few chords instead of a third of them.
+/// Padded for the rounding of the points, so a sample computed a hair outside stays
+/// under it.
 pub(super) fn hull_deviation(
     path: &CutPath,
     a: f64,
@@ -770,17 +779,34 @@ pub(super) fn hull_deviation(
         (wa - k as f64).clamp(0.0, 1.0),
         (wb - k as f64).clamp(0.0, 1.0),
     );
-    let (points, count) = segment.piece_points(t0, t1);
+    let (points, weights, count) = segment.piece(t0, t1);
     let points = &points[..count];
     let size = points
         .iter()
         .chain([pa, pb])
         .map(|p| p.coords.amax())
         .fold(0.0, f64::max);
-    let bound = points
-        .iter()
-        .map(|q| super::report::segment_distance(pa, pb, q))
-        .fold(0.0, f64::max);
+    let mut d = [0.0f64; 4];
+    for (di, q) in d.iter_mut().zip(points) {
+        *di = super::report::segment_distance(pa, pb, q);
+    }
+    let ends = d[0].max(d[count - 1]);
+    let inner = d
+        .get(1..count.saturating_sub(1))
+        .map_or(0.0, |m| m.iter().copied().fold(0.0, f64::max));
+    let share = match count {
+        3 => {
+            let w = weights[1] / (weights[0] * weights[2]).sqrt();
+            w / (1.0 + w)
+        }
+        4 if segment.weights().iter().all(|&w| w == segment.weights()[0]) => 0.75,
+        _ => 1.0,
+    };
+    let bound = if inner > ends && share.is_finite() && (0.0..1.0).contains(&share) {
+        share * inner + (1.0 - share) * ends
+    } else {
+        ends.max(inner)
+    };
     let bound = bound + 1e-12 * size;
     bound.is_finite().then_some(bound)
 }
@@ -854,28 +880,40 @@ mod tests {
 
     proptest! {
         /// The hull bound that lets a chord skip its samples is a bound of them: on
-        /// random rational cubics, against chords between random points of one segment
-        /// (and chords from points off the path, as the pruning passes).
+        /// random conics and cubics, rational and polynomial (whose inner control
+        /// points get a bounded share), against chords between random points of one
+        /// segment (exactly on the path, as the report's chords nearly are, or off it,
+        /// as the pruning passes), at the plan's and the report's samples.
         #[test]
         fn the_hull_bound_bounds_the_sampled_deviation(
             coords in prop::array::uniform8(-2.0f64..2.0),
             weights in prop::array::uniform4(0.05f64..5.0),
+            (cubic, polynomial, on_path) in (any::<bool>(), any::<bool>(), any::<bool>()),
             span in (0.0f64..1.0, 0.0f64..1.0),
             offset in prop::array::uniform4(-0.01f64..0.01),
             segment in 0usize..2,
         ) {
-            let p: Vec<Point2<f64>> = (0..4).map(|i| Point2::new(coords[2 * i], coords[2 * i + 1])).collect();
-            let Ok(first) = Segment::rational(&p, &weights) else { return Ok(()) };
+            let n = if cubic { 4 } else { 3 };
+            let p: Vec<Point2<f64>> = (0..n).map(|i| Point2::new(coords[2 * i], coords[2 * i + 1])).collect();
+            let w = if polynomial { [1.0; 4] } else { weights };
+            let Ok(first) = Segment::rational(&p, &w[..n]) else { return Ok(()) };
             let back: Vec<Point2<f64>> = p.iter().rev().copied().collect();
-            let Ok(second) = Segment::rational(&back, &weights) else { return Ok(()) };
+            let Ok(second) = Segment::rational(&back, &w[..n]) else { return Ok(()) };
             let Ok(path) = CutPath::new(vec![first, second]) else { return Ok(()) };
             let (a, b) = (span.0.min(span.1), span.0.max(span.1));
             let (a, b) = (segment as f64 + a, segment as f64 + b);
-            let shift = |q: Point2<f64>, d: (f64, f64)| Point2::new(q.x + d.0, q.y + d.1);
+            let shift = |q: Point2<f64>, d: (f64, f64)| {
+                if on_path { q } else { Point2::new(q.x + d.0, q.y + d.1) }
+            };
             let pa = shift(point_at(&path, a), (offset[0], offset[1]));
             let pb = shift(point_at(&path, b), (offset[2], offset[3]));
             if let Some(bound) = hull_deviation(&path, a, b, &pa, &pb) {
                 prop_assert!(chord_deviation(&path, a, b, &pa, &pb) <= bound);
+                for i in 0..=16 {
+                    let q = point_at(&path, a + (b - a) * i as f64 / 16.0);
+                    let sample = crate::cut::report::segment_distance(&pa, &pb, &q);
+                    prop_assert!(sample <= bound, "sample {} {} over the bound {}", i, sample, bound);
+                }
             }
         }
     }
