@@ -174,6 +174,7 @@ impl Mesh {
         // The groups still growing, as flood roots; refreshed each round from the last.
         // Both tables live across the rounds (a punch's flood takes 39 of them).
         let mut active: Vec<usize> = (0..floods.len()).collect();
+        let (stars, triangles) = (&self.stars[..], &self.triangles[..]);
         // Per label: how many groups still grow, and the shortest frontier among them.
         let mut per_label: FxHashMap<u32, (usize, usize)> = FxHashMap::default();
         loop {
@@ -212,12 +213,12 @@ impl Mesh {
                         break;
                     };
                     progressed = true;
-                    for &t in &self.stars[v.index()] {
+                    for &t in &stars[v.index()] {
                         // Only the corner after `v` in each triangle: within a triangle
                         // "next corner" is a 3-cycle, so following it from every claimed
                         // vertex reaches every corner of every triangle touched — the same
                         // pieces as all neighbours, for a third of the claims checked.
-                        let corners = self.triangles[t.index()].vertices;
+                        let corners = triangles[t.index()].vertices;
                         // Selects, not a search and a remainder (perf).
                         let w = if corners[0] == v {
                             corners[1]
@@ -293,13 +294,14 @@ impl Mesh {
             }
         }
         let relabel = new_label.iter().any(|&l| l != u32::MAX);
+        let labels = &mut p.of_triangle[..];
         for v in claimed {
             let flood = std::mem::replace(&mut claim[v.index()], u32::MAX) as usize;
             if relabel {
                 let label = new_label[root(&mut parent, flood)];
                 if label != u32::MAX {
                     for &t in &self.stars[v.index()] {
-                        p.of_triangle[t.index()] = label;
+                        labels[t.index()] = label;
                     }
                 }
             }
