@@ -15,11 +15,22 @@ impl Mesh {
         for &t in star {
             let row = &self.triangles[t.index()];
             let v = row.vertices;
-            for i in 0..3 {
-                let next = (i + 1) % 3;
-                if (v[i] == a && v[next] == b) || (v[i] == b && v[next] == a) {
-                    return Some(row.edges[i]);
-                }
+            // Where `b` is, then which neighbouring corner is `a`: the edge from corner k
+            // to k + 1 is edge k (three comparisons for most triangles, not twelve).
+            let k = if v[0] == b {
+                0
+            } else if v[1] == b {
+                1
+            } else if v[2] == b {
+                2
+            } else {
+                continue;
+            };
+            if v[(k + 1) % 3] == a {
+                return Some(row.edges[k]);
+            }
+            if v[(k + 2) % 3] == a {
+                return Some(row.edges[(k + 2) % 3]);
             }
         }
         None
