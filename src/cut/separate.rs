@@ -57,9 +57,15 @@ fn sides_around(mesh: &Mesh, v: VertexId) -> SmallVec<[Side; 2]> {
         i
     }
     for (i, &t) in star.iter().enumerate() {
-        for &e in &mesh.tri(t).edges {
+        let tri = mesh.tri(t);
+        // The two edges at `v`: edge k joins corners k and k + 1. (The joins below give
+        // the same sides in any order: each side's root is its first triangle.)
+        let Some(c) = tri.vertices.iter().position(|&w| w == v) else {
+            continue;
+        };
+        for e in [tri.edges[c], tri.edges[(c + 2) % 3]] {
             let edge = mesh.edge_row(e);
-            if !edge.vertices.contains(&v) || edge.is_crack() {
+            if edge.is_crack() {
                 continue;
             }
             if let Some(n) = edge.other_triangle(t)
