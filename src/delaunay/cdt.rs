@@ -26,11 +26,6 @@ struct Tri {
     tris: Vec<[usize; 3]>,
     /// Edges that may not be flipped: boundary sub-edges and constraints.
     fixed: Small<(usize, usize)>,
-    /// Scratch of [`Tri::insert`], kept so the insertions of a triangulation reuse
-    /// one allocation (a cut triangulates every crossed triangle: perf showed these
-    /// small allocations).
-    cavity: Small<usize>,
-    boundary: Small<(usize, usize)>,
 }
 
 /// A list on the stack while it is as short as a crossed triangle's usually are: a cut
@@ -84,9 +79,10 @@ impl Tri {
         on_side: Option<(usize, usize)>,
     ) -> Result<()> {
         // The cavity: triangles whose circumcircle holds m, connected to `start` across
-        // edges that are not fixed.
-        let mut cavity = std::mem::take(&mut self.cavity);
-        cavity.clear();
+        // edges that are not fixed. It and its boundary are on the stack (a crossed
+        // triangle's cavities are a few triangles); kept in the triangulation and taken
+        // out for each insertion, their inline buffers were copied four times a point.
+        let mut cavity: Small<usize> = Small::new();
         cavity.push(start);
         let mut k = 0;
         while k < cavity.len() {
@@ -108,8 +104,7 @@ impl Tri {
             }
         }
         // Its boundary: directed edges of cavity triangles whose twin is not in the cavity.
-        let mut boundary = std::mem::take(&mut self.boundary);
-        boundary.clear();
+        let mut boundary: Small<(usize, usize)> = Small::new();
         for &c in &cavity {
             let t = self.tris[c];
             for e in 0..3 {
@@ -124,7 +119,6 @@ impl Tri {
         }
         for &(a, b) in &boundary {
             if !(orient2d(&p[a], &p[b], &p[m]) > 0.0) {
-                (self.cavity, self.boundary) = (cavity, boundary);
                 return Err(Error::edit(
                     "conditional Delaunay",
                     "a point lies on or beyond a cavity edge (points too close to resolve)",
@@ -138,7 +132,6 @@ impl Tri {
         for &(a, b) in &boundary {
             self.tris.push([a, b, m]);
         }
-        (self.cavity, self.boundary) = (cavity, boundary);
         if let Some((a, b)) = on_side {
             let pos = self.fixed.iter().position(|&f| f == key(a, b));
             if let Some(pos) = pos {
@@ -217,12 +210,7 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
     tris.push([0, 1, 2]);
     let mut fixed = Small::new();
     fixed.extend([key(0, 1), key(1, 2), key(0, 2)]);
-    let mut t = Tri {
-        tris,
-        fixed,
-        cavity: Small::new(),
-        boundary: Small::new(),
-    };
+    let mut t = Tri { tris, fixed };
     // Side points first, in order along each side: each splits the boundary sub-edge from
     // the previous point to the side's far corner (combinatorially, no predicate).
     for (k, side) in input.sides.iter().enumerate() {
