@@ -128,6 +128,10 @@ pub(super) fn apply(
     }
     radsort::sort_by_key(&mut touched, |t| t.0);
     touched.dedup();
+    // Room for the corners the retriangulations name: a band of triangles has about
+    // half as many vertices as triangles, and its outline more (growing this index and
+    // the plan's of vertex points was 0.4% of the punch's instructions).
+    places.of_vertex.reserve(2 * touched.len());
     let mut jobs = Vec::with_capacity(touched.len());
     let mut scratch = Scratch::default();
     for &t in &touched {

@@ -287,7 +287,7 @@ pub(super) fn plan(
             work: Vec::with_capacity(n),
             ..Plan::default()
         },
-        vertex_points: FxHashMap::default(),
+        vertex_points: FxHashMap::with_capacity_and_hasher(n, Default::default()),
         edge_keys: FxHashMap::with_capacity_and_hasher(n, Default::default()),
         cross_points: FxHashMap::default(),
         work_slot: FxHashMap::with_capacity_and_hasher(n, Default::default()),
