@@ -275,6 +275,55 @@ impl CutPath {
         self.closed
     }
 
+    /// Whether the path is a closed loop around a convex region, traversed once: its
+    /// control polygon (every segment's control points in order) turns the same way at
+    /// every corner (robust orientation; a turn within 1e-12 of straight counts as
+    /// straight), never doubles back, and goes once around.
+    /// Then it cannot cross itself: each segment lies in the hull of its own control
+    /// points (positive weights), which meets another segment's hull only at a joint they
+    /// share, and a segment whose control polygon is convex has no loop (a line meets
+    /// it no more often than its control polygon). A circle or an ellipse is one.
+    pub(crate) fn is_convex_loop(&self) -> bool {
+        if !self.closed {
+            return false;
+        }
+        // Each segment's points but its last, which is the next one's first.
+        let mut corners: Vec<Point2<f64>> = Vec::new();
+        for s in &self.segments {
+            corners.extend_from_slice(&s.points()[..s.degree()]);
+        }
+        corners.dedup();
+        if corners.len() > 1 && corners.first() == corners.last() {
+            corners.pop();
+        }
+        let n = corners.len();
+        if n < 3 {
+            return false;
+        }
+        let (mut side, mut turning) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            let (p, q, r) = (corners[i], corners[(i + 1) % n], corners[(i + 2) % n]);
+            let (u, w) = (q - p, r - q);
+            let o = crate::geometry::orient2d(&p, &q, &r);
+            // Straight on (to the rounding of a rotated ellipse's control points, whose
+            // joints lie on the sides of its box), or back on itself.
+            if o.abs() <= 1e-12 * u.norm() * w.norm() {
+                if !(u.dot(&w) > 0.0) {
+                    return false;
+                }
+                continue;
+            }
+            if side == 0.0 {
+                side = o.signum();
+            } else if o.signum() != side {
+                return false;
+            }
+            turning += (u.x * w.y - u.y * w.x).atan2(u.dot(&w)).abs();
+        }
+        // Once around is a full turn; twice (a star polygon) would be two.
+        side != 0.0 && (turning - std::f64::consts::TAU).abs() < 1.0
+    }
+
     /// The point at a path parameter (`None` for a segment index out of range).
     pub fn point(&self, at: PathParam) -> Option<Point2<f64>> {
         self.segments

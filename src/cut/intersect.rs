@@ -17,6 +17,18 @@ pub(super) struct PathCross {
 }
 
 pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
+    // A convex loop cannot cross itself (`CutPath::is_convex_loop`): alone, a disc punch
+    // needs no flattening and no search (2% of the punch's instructions).
+    let searched: Vec<bool> = paths.iter().map(|p| !p.is_convex_loop()).collect();
+    crossings_among(paths, tol, &searched)
+}
+
+/// [`path_crossings`], searching each path against itself only where `searched` says so
+/// (every pair of different paths is searched).
+fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCross> {
+    if paths.len() == 1 && !searched[0] {
+        return Vec::new();
+    }
     let flat: Vec<Vec<(f64, Point2<f64>)>> = paths
         .iter()
         .map(|p| {
@@ -52,6 +64,9 @@ pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
     let mut out: Vec<PathCross> = Vec::new();
     for j1 in 0..paths.len() {
         for j2 in j1..paths.len() {
+            if j1 == j2 && !searched[j1] {
+                continue;
+            }
             let (f1, f2) = (&flat[j1], &flat[j2]);
             for (a, b) in overlapping_chords(&boxes, j1, j2, paths[j1].is_closed()) {
                 let (p, q) = (f1[a].1, f1[a + 1].1);
@@ -148,9 +163,62 @@ fn overlapping_chords(
 
 #[cfg(test)]
 mod tests {
+    use nalgebra::Point2;
     use proptest::prelude::*;
 
-    use super::overlapping_chords;
+    use super::{crossings_among, overlapping_chords};
+    use crate::curve::CutPath;
+
+    #[test]
+    fn circles_and_ellipses_are_convex_loops_and_stars_and_figures_of_eight_are_not() {
+        let p = Point2::new;
+        assert!(CutPath::circle(p(0.5, 0.5), 0.4).unwrap().is_convex_loop());
+        assert!(
+            CutPath::ellipse(p(0.2, -0.3), [2.0, 0.1], 0.7)
+                .unwrap()
+                .is_convex_loop()
+        );
+        let square = [
+            p(0.0, 0.0),
+            p(1.0, 0.0),
+            p(1.0, 1.0),
+            p(0.0, 1.0),
+            p(0.0, 0.0),
+        ];
+        assert!(CutPath::polyline(&square).unwrap().is_convex_loop());
+        // Clockwise is as convex; a straight run through a corner point too.
+        let clockwise: Vec<_> = square.iter().rev().copied().collect();
+        assert!(CutPath::polyline(&clockwise).unwrap().is_convex_loop());
+        let run = [
+            p(0.0, 0.0),
+            p(0.5, 0.0),
+            p(1.0, 0.0),
+            p(0.0, 1.0),
+            p(0.0, 0.0),
+        ];
+        assert!(CutPath::polyline(&run).unwrap().is_convex_loop());
+        // Every turn the same way, twice around: a pentagram crosses itself.
+        let star: Vec<_> = (0..=5)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (2 * k % 5) as f64 / 5.0;
+                p(a.cos(), a.sin())
+            })
+            .collect();
+        assert!(!CutPath::polyline(&star).unwrap().is_convex_loop());
+        let eight = [
+            p(0.0, 0.0),
+            p(1.0, 1.0),
+            p(1.0, 0.0),
+            p(0.0, 1.0),
+            p(0.0, 0.0),
+        ];
+        assert!(!CutPath::polyline(&eight).unwrap().is_convex_loop());
+        // Back on itself, and open.
+        let back = [p(0.0, 0.0), p(1.0, 0.0), p(2.0, 0.0), p(0.0, 0.0)];
+        assert!(CutPath::polyline(&back).map_or(true, |c| !c.is_convex_loop()));
+        let open = [p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0)];
+        assert!(!CutPath::polyline(&open).unwrap().is_convex_loop());
+    }
 
     /// The pairs the loop over every pair of chords took before the sweep, in its order.
     fn every_pair(
@@ -190,6 +258,45 @@ mod tests {
     }
 
     proptest! {
+        /// A path taken for a convex loop has no crossing with itself that the full
+        /// search finds: ellipses, jittered polygons (convex or not) and random closed
+        /// polylines.
+        #[test]
+        fn a_convex_loop_has_no_self_crossing(
+            center in (-1.0f64..1.0, -1.0f64..1.0),
+            radii in (0.01f64..2.0, 0.01f64..2.0),
+            angle in 0.0f64..7.0,
+            corners in 3usize..12,
+            jitter in prop::collection::vec((-0.6f64..0.6, -0.6f64..0.6), 12),
+            kind in 0u8..3,
+        ) {
+            let c = Point2::new(center.0, center.1);
+            let path = match kind {
+                0 => CutPath::ellipse(c, [radii.0, radii.1], angle),
+                1 => {
+                    let mut pts: Vec<Point2<f64>> = (0..corners)
+                        .map(|k| {
+                            let a = angle + std::f64::consts::TAU * k as f64 / corners as f64;
+                            let (dx, dy) = jitter[k];
+                            Point2::new(c.x + radii.0 * a.cos() + 0.2 * dx, c.y + radii.0 * a.sin() + 0.2 * dy)
+                        })
+                        .collect();
+                    pts.push(pts[0]);
+                    CutPath::polyline(&pts)
+                }
+                _ => {
+                    let mut pts: Vec<Point2<f64>> = jitter[..corners].iter().map(|&(x, y)| Point2::new(x, y)).collect();
+                    pts.push(pts[0]);
+                    CutPath::polyline(&pts)
+                }
+            };
+            let Ok(path) = path else { return Ok(()) };
+            if path.is_convex_loop() {
+                let found = crossings_among(std::slice::from_ref(&path), 1e-3, &[true]);
+                prop_assert!(found.is_empty(), "{} crossings of a convex loop", found.len());
+            }
+        }
+
         /// The sweep over the boxes sorted by their left side takes exactly the pairs, in
         /// exactly the order, of the loop over every pair it replaced: of one path (open
         /// or closed) and of two.
