@@ -240,7 +240,8 @@ impl Mesh {
                                 if a == gr {
                                     // Claimed by a flood merged into this group: name the
                                     // group, so the next visit needs no root search (those
-                                    // searches were a fifth of the flood's instructions).
+                                    // searches were about a tenth of the flood's
+                                    // instructions, callgrind).
                                     claim[w.index()] = gr as u32;
                                 } else {
                                     // Merge the smaller flood into the larger.
