@@ -168,6 +168,8 @@ pub(super) fn events(
     let mut sorted = on_path.to_vec();
     sorted.sort_unstable();
     let on_path = |v: &VertexId| sorted.binary_search(v).is_ok();
+    let mut snapped_seen: rustc_hash::FxHashSet<(usize, VertexId, u64)> =
+        rustc_hash::FxHashSet::with_capacity_and_hasher(sorted.len(), Default::default());
     for &(e, j, c) in &crossings.list {
         let [a, b] = mesh.edge_row(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
@@ -195,10 +197,22 @@ pub(super) fn events(
                 s: c.crossing.s,
             },
         };
+        let g = c.at.segment as f64 + c.at.t;
+        // Every edge around a snapped vertex reports it at the same parameter. The
+        // merge below keeps the first of those in the list's order, which the sort keeps
+        // together: no other place is at that point (a snapped vertex has no seam
+        // copies), so dropping the later copies here changes nothing and sorts fewer
+        // events (a punch's re-test reports its 84 snapped vertices about six times each).
+        if let Place::Vertex(v) = place
+            && on_path(&v)
+            && !snapped_seen.insert((j, v, g.to_bits()))
+        {
+            continue;
+        }
         // Overlap ends are events like crossings: the plan sees that the piece between
         // two of them runs along their common edge.
         events[j].push(Event {
-            g: c.at.segment as f64 + c.at.t,
+            g,
             place,
             point: c.crossing.point,
         });
