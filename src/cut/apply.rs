@@ -9,7 +9,7 @@ use super::locate::Place;
 use super::plan::{Plan, path_intersection};
 use super::report::{NewVertex, VertexSource};
 use crate::curve::CutPath;
-use crate::delaunay::{TriangleInput, triangulate};
+use crate::delaunay::{TriangleInput, Triangulation, triangulate_into};
 use crate::geometry::{opposite_signs, orient2d};
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
@@ -34,9 +34,18 @@ pub(super) struct Applied {
     pub triangles_before: usize,
 }
 
-/// One triangle's triangulation, in plan point indices.
+/// One triangle's triangulation, in plan point indices: its children and incision
+/// segments as ranges of the lists all crossed triangles share ([`Retriangulations`]).
 struct Retriangulated {
     triangle: TriangleId,
+    children: std::ops::Range<usize>,
+    incision: std::ops::Range<usize>,
+}
+
+/// The children and incision segments of every crossed triangle, one list each: a list
+/// per triangle was a third of a punch's allocations (with the triangulation's own two).
+#[derive(Default)]
+struct Retriangulations {
     children: Vec<[usize; 3]>,
     incision: Vec<(usize, usize)>,
 }
@@ -134,6 +143,11 @@ pub(super) fn apply(
     places.of_vertex.reserve(2 * touched.len());
     let mut jobs = Vec::with_capacity(touched.len());
     let mut scratch = Scratch::default();
+    // A crossed triangle has a handful of children and incision segments.
+    let mut all = Retriangulations {
+        children: Vec::with_capacity(8 * touched.len()),
+        incision: Vec::with_capacity(4 * touched.len()),
+    };
     for &t in &touched {
         jobs.push(retriangulate(
             mesh,
@@ -142,6 +156,7 @@ pub(super) fn apply(
             t,
             &mut places,
             &mut scratch,
+            &mut all,
         )?);
     }
     // Create the new vertices: rest position and texture coordinate interpolated from
@@ -182,21 +197,21 @@ pub(super) fn apply(
             }
         }
     }
-    let replacements: Vec<(TriangleId, Vec<[VertexId; 3]>)> = jobs
+    let children: Vec<[VertexId; 3]> = all
+        .children
         .iter()
-        .map(|j| {
-            (
-                j.triangle,
-                j.children.iter().map(|c| c.map(|i| vertex_of[i])).collect(),
-            )
-        })
+        .map(|c| c.map(|i| vertex_of[i]))
+        .collect();
+    let replacements: Vec<(TriangleId, &[[VertexId; 3]])> = jobs
+        .iter()
+        .map(|j| (j.triangle, &children[j.children.clone()]))
         .collect();
     // The incision as vertex pairs; edges along an existing edge are read before the
     // replacement renumbers edges.
     let mut crack_pairs: Vec<(VertexId, VertexId)> = jobs
         .iter()
         .flat_map(|j| {
-            j.incision
+            all.incision[j.incision.clone()]
                 .iter()
                 .map(|&(a, b)| (vertex_of[a], vertex_of[b]))
         })
@@ -206,7 +221,7 @@ pub(super) fn apply(
     }
     if strict {
         for (t, children) in &replacements {
-            for c in children {
+            for c in children.iter() {
                 let p = c.map(|v| mesh.pos(v));
                 // Every angle above 1e-6 degrees, judged by its tangent (an angle is at
                 // least that wide when its cosine side is not positive and it is not
@@ -321,6 +336,7 @@ struct Scratch {
     /// One side's plan points, by their parameter from the side's first corner.
     side: Vec<(f64, usize)>,
     constraints: Vec<Constraint>,
+    result: Triangulation,
 }
 
 /// Build and triangulate one crossed triangle's point set in its rest-space frame.
@@ -331,6 +347,7 @@ fn retriangulate(
     t: TriangleId,
     places: &mut Places,
     scratch: &mut Scratch,
+    all: &mut Retriangulations,
 ) -> Result<Retriangulated> {
     let tri = *mesh.tri(t);
     let corners3 = mesh.corners_of(t);
@@ -340,6 +357,7 @@ fn retriangulate(
         global,
         side,
         constraints,
+        result,
     } = scratch;
     input.points.clear();
     input.points.extend_from_slice(&frame);
@@ -414,7 +432,7 @@ fn retriangulate(
     let material = tri.vertices.map(|v| mesh.pos(v).xy());
     split_crossing_constraints(input, constraints, global, places, t, paths, &material)?;
     input.constraints.extend(constraints.iter().map(|c| c.ends));
-    let result = triangulate(input).map_err(|e| match e {
+    triangulate_into(input, result).map_err(|e| match e {
         Error::InvalidEdit { reason, .. } => Error::edit(format!("triangle {t}"), reason),
         other => other,
     })?;
@@ -427,18 +445,15 @@ fn retriangulate(
             global[l - 3]
         }
     };
-    // Mapped in place: the result's own tables become the job's.
-    let (mut children, mut incision) = (result.triangles, result.constraint_edges);
-    for c in &mut children {
-        *c = c.map(map);
-    }
-    for e in &mut incision {
-        *e = (map(e.0), map(e.1));
-    }
+    let (children, incision) = (all.children.len(), all.incision.len());
+    all.children
+        .extend(result.triangles.iter().map(|c| c.map(map)));
+    all.incision
+        .extend(result.constraint_edges.iter().map(|e| (map(e.0), map(e.1))));
     Ok(Retriangulated {
         triangle: t,
-        children,
-        incision,
+        children: children..all.children.len(),
+        incision: incision..all.incision.len(),
     })
 }
 

@@ -186,6 +186,19 @@ pub struct Triangulation {
 /// index triples covering the triangle exactly, every constraint an edge, every other
 /// interior edge locally Delaunay.
 pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
+    let mut out = Triangulation::default();
+    triangulate_into(input, &mut out)?;
+    Ok(out)
+}
+
+/// As [`triangulate`], into `out`, whose tables are cleared and refilled: a cutter
+/// triangulates every crossed triangle, and two fresh tables each were a fifth of a
+/// punch's allocations. On an error `out` is left empty.
+pub fn triangulate_into(input: &TriangleInput, out: &mut Triangulation) -> Result<()> {
+    let mut tris = std::mem::take(&mut out.triangles);
+    let mut done = std::mem::take(&mut out.constraint_edges);
+    tris.clear();
+    done.clear();
     let p = &input.points;
     if p.len() < 3 || !(orient2d(&p[0], &p[1], &p[2]) > 0.0) {
         return Err(Error::edit(
@@ -206,7 +219,7 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
         }
     }
     // Each point adds two triangles; each side point and constraint a fixed edge or two.
-    let mut tris = Vec::with_capacity(2 * p.len());
+    tris.reserve(2 * p.len());
     tris.push([0, 1, 2]);
     let mut fixed = Small::new();
     fixed.extend([key(0, 1), key(1, 2), key(0, 2)]);
@@ -245,7 +258,6 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
         .filter(|(a, b)| a != b)
         .copied()
         .collect();
-    let mut done: Vec<(usize, usize)> = Vec::new();
     // Split every constraint at all the points on it at once, in order along it. Split
     // pieces are not split again: "on" is a tolerance, not transitive, and re-splitting
     // let two points each lie on the other's piece, forever (found by the fuzzer).
@@ -346,10 +358,9 @@ pub fn triangulate(input: &TriangleInput) -> Result<Triangulation> {
             ));
         }
     }
-    Ok(Triangulation {
-        triangles: t.tris,
-        constraint_edges: done,
-    })
+    out.triangles = t.tris;
+    out.constraint_edges = done;
+    Ok(())
 }
 
 #[cfg(test)]

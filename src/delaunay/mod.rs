@@ -7,4 +7,4 @@
 
 mod cdt;
 
-pub use cdt::{TriangleInput, Triangulation, triangulate};
+pub use cdt::{TriangleInput, Triangulation, triangulate, triangulate_into};

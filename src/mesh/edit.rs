@@ -104,9 +104,9 @@ impl Mesh {
     }
 
     /// [`Mesh::replace_triangles`] without the list of ids.
-    pub(crate) fn replace_triangles_in_place(
+    pub(crate) fn replace_triangles_in_place<C: AsRef<[[VertexId; 3]]>>(
         &mut self,
-        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replacements: &[(TriangleId, C)],
     ) -> Result<()> {
         self.validate_replacements(replacements)?;
         let parent_cracks: Vec<Vec<(Point3<f64>, Point3<f64>)>> = replacements
@@ -135,6 +135,7 @@ impl Mesh {
             // `hint` borrows positions only; attach needs the whole mesh mutably, so
             // evaluate hints up front for the children's edges.
             // On the stack: a crossed triangle has a handful of children.
+            let children = children.as_ref();
             let hints: smallvec::SmallVec<[[bool; 3]; 8]> = children
                 .iter()
                 .map(|c| [0, 1, 2].map(|i| hint(c[i], c[(i + 1) % 3])))

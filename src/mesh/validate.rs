@@ -29,9 +29,9 @@ fn edge_key(a: VertexId, b: VertexId, name: u32) -> u128 {
 
 impl Mesh {
     /// Check a replacement for [`Mesh::replace_triangles`] without changing anything.
-    pub(super) fn validate_replacements(
+    pub(super) fn validate_replacements<C: AsRef<[[VertexId; 3]]>>(
         &self,
-        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replacements: &[(TriangleId, C)],
     ) -> Result<()> {
         let mut replaced: Vec<TriangleId> = Vec::with_capacity(replacements.len());
         for (t, _) in replacements {
@@ -47,6 +47,7 @@ impl Mesh {
         }
         let mut new_count = self.triangles.len();
         for (t, children) in replacements {
+            let children = children.as_ref();
             if children.is_empty() {
                 return Err(Error::edit(format!("triangle {t}"), "no children given"));
             }
@@ -100,9 +101,9 @@ impl Mesh {
     /// the mesh's own, which keeps it): the children's edges are sorted, and each is
     /// counted with the untouched triangles on it, found in the star of one of its ends.
     /// `replaced` is sorted.
-    pub(super) fn check_edge_counts(
+    pub(super) fn check_edge_counts<C: AsRef<[[VertexId; 3]]>>(
         &self,
-        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replacements: &[(TriangleId, C)],
         replaced: &[TriangleId],
     ) -> Result<()> {
         if self.edge_counts_hold(replacements, replaced) {
@@ -115,15 +116,15 @@ impl Mesh {
     /// child's directed edge entered in a set once, and counted with the untouched
     /// triangles on it, found in the star of its first end. Only when it fails does the
     /// sorted check run, to name the same offender as before.
-    pub(super) fn edge_counts_hold(
+    pub(super) fn edge_counts_hold<C: AsRef<[[VertexId; 3]]>>(
         &self,
-        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replacements: &[(TriangleId, C)],
         replaced: &[TriangleId],
     ) -> bool {
-        let n = replacements.iter().map(|(_, c)| 3 * c.len()).sum();
+        let n = replacements.iter().map(|(_, c)| 3 * c.as_ref().len()).sum();
         let mut seen: FxHashSet<u64> = FxHashSet::with_capacity_and_hasher(n, Default::default());
         for (_, children) in replacements {
-            for child in children {
+            for child in children.as_ref() {
                 for i in 0..3 {
                     let (a, b) = (child[i], child[(i + 1) % 3]);
                     if !seen.insert((u64::from(a.0) << 32) | u64::from(b.0)) {
@@ -157,15 +158,15 @@ impl Mesh {
     }
 
     /// The sorted form of the check, naming the first offending child and edge.
-    pub(super) fn edge_count_error(
+    pub(super) fn edge_count_error<C: AsRef<[[VertexId; 3]]>>(
         &self,
-        replacements: &[(TriangleId, Vec<[VertexId; 3]>)],
+        replacements: &[(TriangleId, C)],
         replaced: &[TriangleId],
     ) -> Result<()> {
         let mut names: Vec<(TriangleId, usize)> = Vec::new();
         let mut edges: Vec<u128> = Vec::new();
         for (t, children) in replacements {
-            for (k, child) in children.iter().enumerate() {
+            for (k, child) in children.as_ref().iter().enumerate() {
                 let name = names.len() as u32;
                 names.push((*t, k));
                 for i in 0..3 {
