@@ -54,9 +54,11 @@ impl Crossings {
     /// Every crossing of the paths with the edges near them.
     pub fn find(mesh: &mut Mesh, paths: &[CutPath]) -> Crossings {
         let edges = candidate_edges(mesh, paths);
-        // About one crossing for every other candidate edge on a punch: room for that,
-        // not a table grown (and copied) a dozen times.
-        let mut list = Vec::with_capacity(edges.len() / 2);
+        // A punch finds about three crossings for every four candidate edges (270 of
+        // 368), and after snapping its re-test (`refresh_around`) leaves about one and a
+        // half per candidate (566): room for both, not a table grown and copied (the
+        // re-test's growth alone was 0.65% of the punch's instructions).
+        let mut list = Vec::with_capacity(2 * edges.len());
         collect(mesh, paths, &edges, &mut list);
         Crossings { list }
     }
