@@ -2,7 +2,6 @@
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
-use smallvec::SmallVec;
 
 use super::crossing::{Crossing, CrossingKind};
 use super::segment::{Aabb, Segment};
@@ -422,12 +421,18 @@ impl CutPath {
             buf.clear();
             // The first pass knows no ends: it goes straight to the full test.
             let proven = !known.is_empty() && {
-                let on_segment: SmallVec<[(u8, f64); 2]> = known
-                    .iter()
-                    .filter(|k| k.1 == i)
-                    .map(|&(end, _, t)| (end, t))
-                    .collect();
-                !on_segment.is_empty() && seg.crossings_at_known_ends(a, b, &on_segment, buf)
+                // At most two known ends can be proven (`crossings_at_known_ends`
+                // refuses more); a fixed array, not a collected list (SmallVec's
+                // `extend` was 0.4% of a punch's instructions here).
+                let mut on_segment = [(0u8, 0.0f64); 3];
+                let mut count = 0;
+                for &(end, segment, t) in known {
+                    if segment == i && count < on_segment.len() {
+                        on_segment[count] = (end, t);
+                        count += 1;
+                    }
+                }
+                count > 0 && seg.crossings_at_known_ends(a, b, &on_segment[..count], buf)
             };
             if !proven {
                 seg.crossings_into(a, b, buf);

@@ -111,13 +111,16 @@ impl Crossings {
             let [a, b] = mesh.edge_row(e).vertices;
             let (pa, pb) = (xy(mesh, a), xy(mesh, b));
             for (j, path) in paths.iter().enumerate() {
-                let known: SmallVec<[(u8, usize, f64); 2]> = group
-                    .iter()
-                    .filter_map(|&(_, v, on)| {
-                        let (p, segment, t) = on?;
-                        (p == j).then_some((u8::from(v != a), segment, t))
-                    })
-                    .collect();
+                // Pushed, not collected (SmallVec's `extend` was 0.5% of a punch's
+                // instructions here).
+                let mut known: SmallVec<[(u8, usize, f64); 2]> = SmallVec::new();
+                for &(_, v, on) in group {
+                    if let Some((p, segment, t)) = on
+                        && p == j
+                    {
+                        known.push((u8::from(v != a), segment, t));
+                    }
+                }
                 found.clear();
                 path.crossings_with_known(&pa, &pb, &known, &mut found, &mut scratch);
                 self.list.extend(

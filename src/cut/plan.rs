@@ -193,7 +193,14 @@ impl Planner<'_> {
             Place::Vertex(v) => SmallVec::from_slice(self.mesh.triangles_around(v)),
             Place::Edge { edge, .. } => {
                 let (a, b) = self.mesh.edge_row(edge).triangles();
-                std::iter::once(a).chain(b).collect()
+                // Pushed, not collected: SmallVec's `extend` is a call with its own
+                // bookkeeping, and this runs for every link of a chain.
+                let mut both = SmallVec::new();
+                both.push(a);
+                if let Some(b) = b {
+                    both.push(b);
+                }
+                both
             }
             Place::Inside { triangle, .. } => smallvec::smallvec![triangle],
         }
@@ -569,14 +576,18 @@ fn interior_params(
         joints.push(k);
         k += 1.0;
     }
-    breaks.extend(
-        marks
-            .iter()
-            .filter(|(g, _)| *g > ga && *g < gb)
-            .map(|&(g, k)| (g, Some(k))),
-    );
+    // Pushed one by one: SmallVec's `extend` over a filter was a call with its own
+    // bookkeeping for every crossed triangle, mostly for nothing (a few percent of the
+    // plan, callgrind).
+    for &(g, k) in marks {
+        if g > ga && g < gb {
+            breaks.push((g, Some(k)));
+        }
+    }
     breaks.push((gb, None));
-    breaks.extend(joints.iter().map(|&k| (k, None)));
+    for &k in &joints {
+        breaks.push((k, None));
+    }
     breaks.sort_by(|x, y| x.0.total_cmp(&y.0));
     // A smooth joint is not a corner: it leaves the chain unless the path turns by more
     // than a right angle between the breaks either side of it (a circle's quarter arcs
@@ -599,7 +610,9 @@ fn interior_params(
     for w in breaks.windows(2) {
         let mut plain = SmallVec::new();
         subdivide(path, w[0].0, w[1].0, tol, 16, &mut plain);
-        out.extend(plain.into_iter().map(|g| (g, None)));
+        for g in plain {
+            out.push((g, None));
+        }
         out.push(w[1]);
     }
     out.pop();

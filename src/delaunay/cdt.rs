@@ -221,9 +221,15 @@ pub fn triangulate_into(input: &TriangleInput, out: &mut Triangulation) -> Resul
     // Each point adds two triangles; each side point and constraint a fixed edge or two.
     tris.reserve(2 * p.len());
     tris.push([0, 1, 2]);
-    let mut fixed = Small::new();
-    fixed.extend([key(0, 1), key(1, 2), key(0, 2)]);
-    let mut t = Tri { tris, fixed };
+    // Built in place: a list this size moved into the struct, and filled by `extend`,
+    // cost more than the pushes.
+    let mut t = Tri {
+        tris,
+        fixed: Small::new(),
+    };
+    for edge in [key(0, 1), key(1, 2), key(0, 2)] {
+        t.fixed.push(edge);
+    }
     // Side points first, in order along each side: each splits the boundary sub-edge from
     // the previous point to the side's far corner (combinatorially, no predicate).
     for (k, side) in input.sides.iter().enumerate() {

@@ -136,10 +136,15 @@ impl Mesh {
             // evaluate hints up front for the children's edges.
             // On the stack: a crossed triangle has a handful of children.
             let children = children.as_ref();
-            let hints: smallvec::SmallVec<[[bool; 3]; 8]> = children
-                .iter()
-                .map(|c| [0, 1, 2].map(|i| hint(c[i], c[(i + 1) % 3])))
-                .collect();
+            // A parent with no crack edge (nearly every one) hints nothing.
+            let hints: smallvec::SmallVec<[[bool; 3]; 8]> = if cracks.is_empty() {
+                smallvec::smallvec![[false; 3]; children.len()]
+            } else {
+                children
+                    .iter()
+                    .map(|c| [0, 1, 2].map(|i| hint(c[i], c[(i + 1) % 3])))
+                    .collect()
+            };
             for (k, (child, child_hints)) in children.iter().zip(hints).enumerate() {
                 let slot = if k == 0 {
                     *t
