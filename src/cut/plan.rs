@@ -699,6 +699,11 @@ fn prune_sliver_points(
     tol: f64,
     two_point_loop: bool,
 ) -> Params {
+    // Most crossed triangles have no inner point: nothing to prune (gathering the chain
+    // anyway was 2.4% of a punch's instructions, callgrind).
+    if inner.is_empty() {
+        return inner;
+    }
     let shortest = (0..3)
         .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
         .fold(f64::INFINITY, f64::min);
