@@ -410,10 +410,22 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     let mut over: SmallVec<[Aabb; 16]> = SmallVec::new();
     for run in under.chunk_by(|x, y| x.0 == y.0) {
         over.clear();
-        over.extend(run.iter().map(|&(_, i)| boxes[i as usize]));
+        for &(_, i) in run {
+            over.push(boxes[i as usize]);
+        }
+        // The boxes over a cell cover a thin band of it: a triangle clear of the band's
+        // box meets none of them (most of a cell's triangles), tested once instead of
+        // box by box.
+        let band = over.iter().skip(1).fold(over[0], |u, b| Aabb {
+            min: u.min.inf(&b.min),
+            max: u.max.sup(&b.max),
+        });
         for &t in grid.cell(run[0].0) {
             let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
             let triangle = Aabb::of(&corners);
+            if !band.overlaps(&triangle) {
+                continue;
+            }
             // An edge's box lies in its triangle's, so only the boxes over the triangle
             // can meet it: usually one or two of the cell's several.
             let hits = overlapping(&over, &triangle);
