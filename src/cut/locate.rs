@@ -81,14 +81,23 @@ impl Crossings {
         let mut by_id: Vec<(VertexId, Option<PathPoint>)> = moved.to_vec();
         by_id.sort_unstable_by_key(|m| m.0);
         by_id.dedup_by_key(|m| m.0);
-        let mut keys: Vec<u64> = Vec::with_capacity(12 * moved.len());
+        // Each edge once per vertex where it can be: an edge held by two triangles runs
+        // out of `v` in one of them (the triangles turn one way, so no directed edge is
+        // used twice), and only an edge held by one triangle may run into `v` alone. That
+        // is half the words to sort, the same set after the sort's dedup (the sort was
+        // an eighth of this re-test).
+        let mut keys: Vec<u64> = Vec::with_capacity(8 * moved.len());
         for (place, &(v, _)) in by_id.iter().enumerate() {
             for &t in mesh.triangles_around(v) {
                 let tri = mesh.tri(t);
-                for k in 0..3 {
-                    if tri.vertices[k] == v || tri.vertices[(k + 1) % 3] == v {
-                        keys.push((u64::from(tri.edges[k].0) << 32) | place as u64);
-                    }
+                let Some(c) = tri.vertices.iter().position(|&w| w == v) else {
+                    continue;
+                };
+                // Edge k joins corners k and k + 1: edge c leaves `v`, edge c + 2 enters.
+                let (out, into) = (tri.edges[c], tri.edges[(c + 2) % 3]);
+                keys.push((u64::from(out.0) << 32) | place as u64);
+                if mesh.edge_row(into).triangles().1.is_none() {
+                    keys.push((u64::from(into.0) << 32) | place as u64);
                 }
             }
         }
