@@ -89,10 +89,11 @@ impl Places {
     }
 }
 
-/// Whether triangle `child` turns the same way as `parent` (a plane triangle it lies
-/// in), exactly: both projected onto the coordinate plane across the parent's largest
-/// normal component, where the parent's projection is not flat.
-fn turns_like(mesh: &Mesh, parent: [VertexId; 3], child: [VertexId; 3]) -> bool {
+/// Whether every triangle of `children` turns the same way as `parent` (a plane triangle
+/// they lie in), exactly: each projected onto the coordinate plane across the parent's
+/// largest normal component, where the parent's projection is not flat. The parent's
+/// plane and turn are found once for all its children.
+fn children_turn_like(mesh: &Mesh, parent: [VertexId; 3], children: &[[VertexId; 3]]) -> bool {
     let p = parent.map(|v| mesh.pos(v));
     let normal = (p[1] - p[0]).cross(&(p[2] - p[0]));
     let axis = normal.iamax();
@@ -106,8 +107,10 @@ fn turns_like(mesh: &Mesh, parent: [VertexId; 3], child: [VertexId; 3]) -> bool 
         orient2d(&q[0], &q[1], &q[2])
     };
     let reference = turn(parent);
-    let own = turn(child);
-    reference != 0.0 && own != 0.0 && !opposite_signs(reference, own)
+    children.iter().all(|&child| {
+        let own = turn(child);
+        reference != 0.0 && own != 0.0 && !opposite_signs(reference, own)
+    })
 }
 
 /// `strict`: refuse children with an angle under 1e-6 degrees (a snapped cut then falls
@@ -251,7 +254,7 @@ pub(super) fn apply(
     // exactly in the rest positions, every child must turn the way its parent does.
     for (t, children) in &replacements {
         let parent = mesh.tri(*t).vertices;
-        if children.iter().any(|c| !turns_like(mesh, parent, *c)) {
+        if !children_turn_like(mesh, parent, children) {
             mesh.truncate_isolated_vertices(vertices_before);
             return Err(Error::edit(
                 format!("triangle {t}"),
