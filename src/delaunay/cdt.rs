@@ -427,6 +427,43 @@ mod tests {
     }
 
     #[test]
+    fn triangulating_into_used_tables_gives_what_a_fresh_triangulation_gives() {
+        let cut = TriangleInput {
+            points: vec![
+                pt(0.0, 0.0),
+                pt(1.0, 0.0),
+                pt(0.0, 1.0),
+                pt(0.3, 0.0),
+                pt(0.0, 0.6),
+            ],
+            sides: [vec![3], vec![], vec![4]],
+            constraints: vec![(3, 4)],
+        };
+        let mut inner = cut.clone();
+        inner.points.push(pt(0.2, 0.2));
+        inner.constraints.push((3, 5));
+        // A point outside the triangle: an error, which leaves the tables empty.
+        let mut outside = cut.clone();
+        outside.points.push(pt(2.0, 2.0));
+        let mut out = Triangulation {
+            triangles: vec![[7, 8, 9]; 5],
+            constraint_edges: vec![(7, 8); 3],
+        };
+        for input in [&inner, &cut, &inner, &outside, &cut] {
+            match triangulate(input) {
+                Ok(fresh) => {
+                    triangulate_into(input, &mut out).unwrap();
+                    assert_eq!(out, fresh);
+                }
+                Err(_) => {
+                    assert!(triangulate_into(input, &mut out).is_err());
+                    assert_eq!(out, Triangulation::default());
+                }
+            }
+        }
+    }
+
+    #[test]
     fn an_interior_loop_is_kept() {
         // A small square loop strictly inside: four interior points, four constraints.
         let mut points = vec![pt(0.0, 0.0), pt(1.0, 0.0), pt(0.0, 1.0)];
