@@ -183,7 +183,9 @@ pub(super) fn build(
     // instructions).
     let before = applied.triangles_before;
     let older = |t: &&TriangleId| t.index() < before;
-    let mut changed: Vec<TriangleId> = applied.replaced.clone();
+    let crossed_triangles = applied.replaced.len();
+    // Taken, not copied: the report owns what the replacement handed over.
+    let mut changed: Vec<TriangleId> = applied.replaced;
     for s in &splits {
         changed.extend(s.triangles.iter().filter(older));
     }
@@ -193,7 +195,7 @@ pub(super) fn build(
     radsort::sort_by_key(&mut changed, |t| t.0);
     changed.dedup();
     changed.extend((before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
-    let mut new_vertices = applied.sources.clone();
+    let mut new_vertices = applied.sources;
     for s in &splits {
         new_vertices.push(NewVertex {
             id: s.copy,
@@ -204,7 +206,7 @@ pub(super) fn build(
     let max_deviation = max_deviation(plan, paths);
     CutReport {
         changed: !changed.is_empty(),
-        crossed_triangles: applied.replaced.len(),
+        crossed_triangles,
         new_triangles: mesh.triangle_count() - applied.triangles_before,
         new_vertices: mesh.vertex_count() - applied.vertices_before,
         pieces: mesh.piece_count(),
