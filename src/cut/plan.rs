@@ -38,6 +38,18 @@ pub(super) struct Chord {
     pub path: usize,
     pub g0: f64,
     pub g1: f64,
+    /// The plan's own bound on the stretch's distance from the chord between its path
+    /// points at `g0` and `g1` ([`hull_deviation`]), with those two points, where the
+    /// plan found it for exactly this stretch: the report widens it by how far the
+    /// chord's ends lie from them instead of computing it again.
+    pub bound: Option<ChordBound>,
+}
+
+/// A chord bound and the chord ends it was found for.
+#[derive(Copy, Clone, Debug)]
+pub(super) struct ChordBound {
+    pub deviation: f64,
+    pub ends: [Point2<f64>; 2],
 }
 
 impl Chord {
@@ -49,6 +61,7 @@ impl Chord {
             path,
             g0: from.1,
             g1: to.1,
+            bound: None,
         }
     }
 }
@@ -390,7 +403,7 @@ pub(super) fn plan(
                 None => choice.triangle,
             };
             let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
-            let inner = interior_params(
+            let (inner, whole) = interior_params(
                 &marks,
                 path,
                 ga,
@@ -478,11 +491,16 @@ pub(super) fn plan(
                 }
             }
             chain.push((ib, gb));
+            // One chord for the whole stretch: it keeps the bound its subdivision found.
+            let whole = whole.filter(|_| chain.len() == 2);
             let slot = p.work_slot(t);
             for w in chain.windows(2) {
                 if w[0].0 != w[1].0 {
                     p.plan.work[slot].1.constraints.push((w[0].0, w[1].0));
-                    p.plan.chords.push(Chord::between(w[0], w[1], j));
+                    p.plan.chords.push(Chord {
+                        bound: whole,
+                        ..Chord::between(w[0], w[1], j)
+                    });
                 }
             }
         }
@@ -568,7 +586,7 @@ fn interior_params(
     tol: f64,
     curvature_rule: bool,
     corners: &[Point2<f64>; 3],
-) -> Params {
+) -> (Params, Option<ChordBound>) {
     let mut breaks: Params = smallvec::smallvec![(ga, None)];
     let mut k = ga.floor() + 1.0;
     let mut joints = Vec::new();
@@ -607,9 +625,13 @@ fn interior_params(
     }
     let breaks = kept;
     let mut out = Params::new();
+    let mut whole = None;
     for w in breaks.windows(2) {
         let mut plain = SmallVec::new();
-        subdivide(path, w[0].0, w[1].0, tol, 16, &mut plain);
+        let bound = subdivide(path, w[0].0, w[1].0, tol, 16, &mut plain);
+        if breaks.len() == 2 {
+            whole = bound;
+        }
         for g in plain {
             out.push((g, None));
         }
@@ -629,7 +651,10 @@ fn interior_params(
             out.push((g, None));
         }
     }
-    out
+    // With no point inside, the stretch from `ga` to `gb` is one chord: the bound its
+    // subdivision found is that chord's.
+    let whole = whole.filter(|_| out.is_empty());
+    (out, whole)
 }
 
 /// Whether the path is tangent-continuous at the joint of segments `k - 1` and `k` (`k`
@@ -860,13 +885,28 @@ fn max_curvature_param(path: &CutPath, ga: f64, gb: f64) -> Option<f64> {
     (k * chord > 1e-6 && t > t0 + margin && t < t1 - margin).then_some(seg as f64 + t)
 }
 
-fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut SmallVec<[f64; 8]>) {
+/// Split the stretch from `a` to `b` until every chord stays within `tol` of the path,
+/// appending the split parameters to `out`. When it does not split, the stretch's hull
+/// bound (if found) and the ends it was found for: the chord's bound for the report.
+fn subdivide(
+    path: &CutPath,
+    a: f64,
+    b: f64,
+    tol: f64,
+    depth: u32,
+    out: &mut SmallVec<[f64; 8]>,
+) -> Option<ChordBound> {
     let (pa, pb) = (point_at(path, a), point_at(path, b));
     // The samples below lie in the hull of the piece's control points: when all of those
     // are close enough, so is every sample, and the decision is the same without them
     // (most chords of a cut are; the samples were a third of the plan).
-    if hull_deviation(path, a, b, &pa, &pb).is_some_and(|h| h <= 0.9 * tol) {
-        return;
+    let hull = hull_deviation(path, a, b, &pa, &pb);
+    let bound = hull.map(|deviation| ChordBound {
+        deviation,
+        ends: [pa, pb],
+    });
+    if hull.is_some_and(|h| h <= 0.9 * tol) {
+        return bound;
     }
     // Distance to the chord as a segment, at the sixteen samples the report measures;
     // the 10% margin covers the peaks between them.
@@ -880,12 +920,13 @@ fn subdivide(path: &CutPath, a: f64, b: f64, tol: f64, depth: u32, out: &mut Sma
         })
         .fold(0.0, f64::max);
     if deviation <= 0.9 * tol || depth == 0 || !deviation.is_finite() {
-        return;
+        return bound;
     }
     let m = 0.5 * (a + b);
     subdivide(path, a, m, tol, depth - 1, out);
     out.push(m);
     subdivide(path, m, b, tol, depth - 1, out);
+    None
 }
 
 #[cfg(test)]

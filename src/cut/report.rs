@@ -241,10 +241,15 @@ pub(super) fn build(
 }
 
 /// The crack's largest distance from the path: over every chord, at seventeen samples of
-/// its stretch of path. A chord whose control-point bound (`hull_deviation`) is no more
-/// than the largest found so far cannot raise it: taken from the largest bound down, the
-/// samples stop there, with the same result (the punch's report 0.069 -> 0.056 ms in the
-/// session-12 harness).
+/// its stretch of path. A chord whose bound is no more than the largest found so far
+/// cannot raise it: taken from the largest bound down, the samples stop there (the
+/// punch's report 0.069 -> 0.056 ms in the session-12 harness). The result is the
+/// largest sample of all, whatever the bounds, so long as each bounds its chord's
+/// samples: a chord's control-point bound (`hull_deviation`), or the one the plan found
+/// for its stretch between the path's own points there, widened by how far the chord's
+/// ends lie from those (a point's distance from a segment moves by at most as much as
+/// the segment's ends; the plan has it for 135 of the punch's 146 chords, and not
+/// computing those again here was 1.3% of its instructions).
 fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
     let ends = |c: &super::plan::Chord| (plan_point(plan, c.from), plan_point(plan, c.to));
     let mut order: Vec<(f64, usize)> = plan
@@ -253,9 +258,14 @@ fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
         .enumerate()
         .map(|(k, c)| {
             let (a, b) = ends(c);
-            let bound = paths
-                .get(c.path)
-                .and_then(|path| hull_deviation(path, c.g0, c.g1, &a, &b));
+            let bound = match c.bound {
+                Some(known) => Some(
+                    known.deviation + (a - known.ends[0]).norm().max((b - known.ends[1]).norm()),
+                ),
+                None => paths
+                    .get(c.path)
+                    .and_then(|path| hull_deviation(path, c.g0, c.g1, &a, &b)),
+            };
             (bound.unwrap_or(f64::INFINITY), k)
         })
         .collect();
@@ -296,4 +306,87 @@ pub(super) fn segment_distance(
         ((q - a).dot(&d) / len2).clamp(0.0, 1.0)
     };
     (a + d * t - q).norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use proptest::prelude::*;
+
+    use super::{max_deviation, plan_point, segment_distance};
+    use crate::curve::CutPath;
+    use crate::cut::plan::{Plan, point_at};
+    use crate::cut::{intersect, locate, plan, snap};
+    use crate::mesh::Mesh;
+
+    /// The largest of every chord's seventeen samples, with no bound to stop early.
+    fn every_sample(plan: &Plan, paths: &[CutPath]) -> f64 {
+        plan.chords
+            .iter()
+            .map(|c| {
+                let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
+                (0..=16)
+                    .map(|i| {
+                        let g = c.g0 + (c.g1 - c.g0) * i as f64 / 16.0;
+                        segment_distance(&a, &b, &point_at(&paths[c.path], g))
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The plan of a cut as `Mesh::cut` makes it (snapped when `snap` is positive).
+    fn plan_of(mesh: &mut Mesh, paths: &[CutPath], snap_fraction: f64) -> Option<Plan> {
+        let tolerance = 0.025 * mesh.broad_phase().cell_size();
+        let mut crossings = locate::Crossings::find(mesh, paths);
+        let mut events = locate::events(mesh, paths, &crossings, &[]).ok()?;
+        let crosses = intersect::path_crossings(paths, tolerance);
+        if snap_fraction > 0.0 {
+            let branch: Vec<_> = crosses.iter().map(|c| c.point).collect();
+            let snapped = snap::snap(mesh, paths, &events, snap_fraction, &branch, &[]);
+            if !snapped.is_empty() {
+                let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
+                let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
+                crossings.refresh_around(mesh, paths, &moved);
+                events = locate::events(mesh, paths, &crossings, &on_path).ok()?;
+            }
+        }
+        locate::drop_tip_stubs(mesh, paths, &mut events, tolerance);
+        plan::plan(mesh, paths, &events, &crosses, tolerance, true).ok()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: ProptestConfig::default().cases.max(256),
+            ..ProptestConfig::default()
+        })]
+
+        /// The report's deviation is the largest sample of all: the chords' bounds, the
+        /// plan's widened ones among them, bound their samples, so stopping at them
+        /// changes nothing.
+        #[test]
+        fn the_deviation_is_the_largest_sample_of_every_chord(
+            n in 3usize..14,
+            kind in 0usize..3,
+            c in proptest::collection::vec(-0.2f64..1.2, 8),
+            radius in 0.02f64..0.6,
+            snap_fraction in prop_oneof![Just(0.0), Just(0.3)],
+        ) {
+            let p = |i: usize| Point2::new(c[2 * i], c[2 * i + 1]);
+            let path = match kind {
+                0 => CutPath::cubic(p(0), p(1), p(2), p(3)),
+                1 => CutPath::circle(p(0), radius),
+                _ => CutPath::polyline(&[p(0), p(1), p(2), p(3)]),
+            };
+            let Ok(path) = path else { return Ok(()) };
+            let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+            let paths = [path];
+            if let Some(plan) = plan_of(&mut mesh, &paths, snap_fraction) {
+                prop_assert_eq!(
+                    max_deviation(&plan, &paths).to_bits(),
+                    every_sample(&plan, &paths).to_bits()
+                );
+            }
+        }
+    }
 }
