@@ -577,7 +577,8 @@ type Params = SmallVec<[(f64, Option<usize>); 8]>;
 /// Parameters of the path points to insert strictly between `ga` and `gb` inside one
 /// triangle: every join of two segments (a polyline corner), then as many points as keep
 /// the chords within `tol` of the path, and the thesis's curvature point where its rule
-/// asks for one.
+/// asks for one. With none, also the bound the subdivision found for the stretch's one
+/// chord (between the path's points at `ga` and `gb`), for the report.
 fn interior_params(
     marks: &[(f64, usize)],
     path: &CutPath,
