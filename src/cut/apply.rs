@@ -43,7 +43,8 @@ struct Retriangulated {
 }
 
 /// The children and incision segments of every crossed triangle, one list each: a list
-/// per triangle was a third of a punch's allocations (with the triangulation's own two).
+/// per triangle, with the triangulation's own two, was more than half of a punch's
+/// allocations (417 of 726, DHAT).
 #[derive(Default)]
 struct Retriangulations {
     children: Vec<[usize; 3]>,
