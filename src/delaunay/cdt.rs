@@ -400,9 +400,9 @@ mod tests {
         orient2d(&p[t[0]], &p[t[1]], &p[t[2]]) / 2.0
     }
 
-    #[test]
-    fn a_cut_across_a_triangle_becomes_an_edge() {
-        let input = TriangleInput {
+    /// The unit triangle with a cut from a point on side 0 to a point on side 2.
+    fn cut_across_a_corner() -> TriangleInput {
+        TriangleInput {
             points: vec![
                 pt(0.0, 0.0),
                 pt(1.0, 0.0),
@@ -412,7 +412,12 @@ mod tests {
             ],
             sides: [vec![3], vec![], vec![4]],
             constraints: vec![(3, 4)],
-        };
+        }
+    }
+
+    #[test]
+    fn a_cut_across_a_triangle_becomes_an_edge() {
+        let input = cut_across_a_corner();
         let tris = triangulate(&input).unwrap().triangles;
         assert_eq!(tris.len(), 3);
         let total: f64 = tris.iter().map(|t| area(&input.points, t)).sum();
@@ -428,23 +433,14 @@ mod tests {
 
     #[test]
     fn triangulating_into_used_tables_gives_what_a_fresh_triangulation_gives() {
-        let cut = TriangleInput {
-            points: vec![
-                pt(0.0, 0.0),
-                pt(1.0, 0.0),
-                pt(0.0, 1.0),
-                pt(0.3, 0.0),
-                pt(0.0, 0.6),
-            ],
-            sides: [vec![3], vec![], vec![4]],
-            constraints: vec![(3, 4)],
-        };
+        let cut = cut_across_a_corner();
         let mut inner = cut.clone();
         inner.points.push(pt(0.2, 0.2));
         inner.constraints.push((3, 5));
         // A point outside the triangle: an error, which leaves the tables empty.
         let mut outside = cut.clone();
         outside.points.push(pt(2.0, 2.0));
+        assert!(triangulate(&outside).is_err());
         let mut out = Triangulation {
             triangles: vec![[7, 8, 9]; 5],
             constraint_edges: vec![(7, 8); 3],
