@@ -23,6 +23,9 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
     // Most crack vertices split once: room for that from the start (growing the list
     // copied it seven times a punch).
     let mut splits = Vec::with_capacity(crack_vertices.len());
+    // Counted pieces need the boundary loops through the crack before it opens.
+    let before = mesh.before_split(crack_vertices);
+    let counted = mesh.pieces_are_counted();
     for &v in crack_vertices {
         let sides = sides_around(mesh, v);
         for side in sides.into_iter().skip(1) {
@@ -36,8 +39,17 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
             }
         }
     }
-    let seeds: Vec<VertexId> = splits.iter().flat_map(|s| [s.copy, s.from]).collect();
-    if !seeds.is_empty() {
+    if splits.is_empty() {
+        return splits;
+    }
+    if counted {
+        let copies: Vec<VertexId> = splits.iter().map(|s| s.copy).collect();
+        match before {
+            Some(before) => mesh.count_pieces_after_split(before, crack_vertices, &copies),
+            None => mesh.recount_pieces(),
+        }
+    } else {
+        let seeds: Vec<VertexId> = splits.iter().flat_map(|s| [s.copy, s.from]).collect();
         mesh.update_pieces(&seeds);
     }
     splits

@@ -17,6 +17,7 @@ mod adjacency;
 mod build;
 mod check;
 mod edit;
+mod euler;
 mod flip;
 mod generate;
 mod grid;
@@ -231,7 +232,7 @@ impl Mesh {
         self.edges
             .try_reserve(triangles.saturating_mul(3) / 2)
             .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
-        if let Some(p) = &mut self.pieces {
+        if let Some(p) = self.pieces.as_mut().filter(|p| !p.counted) {
             p.of_triangle
                 .try_reserve(triangles)
                 .map_err(|_| Error::cannot_reserve("triangles", triangles))?;

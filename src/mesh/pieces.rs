@@ -1,5 +1,8 @@
 //! The pieces (connected components) kept up to date across cuts without a pass over the
-//! whole mesh: after a cut, floods start from every triangle around the new crack and run
+//! whole mesh. A mesh whose pieces are all genus-0 surfaces of manifold vertices (every
+//! sheet, disc or sphere) keeps only their number, which a crack changes by Euler's
+//! formula ([`super::euler`]); any other keeps a label per triangle, updated by floods:
+//! after a cut, floods start from every triangle around the new crack and run
 //! in lockstep, merging where they meet; a flood that runs out of triangles has found a
 //! piece. Once one flood per old piece is left running it must be the rest of that piece,
 //! so the work is proportional to the pieces cut off, not to the sheet.
@@ -19,11 +22,25 @@ use smallvec::SmallVec;
 
 use super::{Mesh, TriangleId, VertexId};
 
-/// Piece label of every triangle, and how many pieces there are.
+/// How many pieces there are, and the piece label of every triangle unless the count is
+/// kept by Euler's formula ([`super::euler`]), which needs no labels.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct PieceLabels {
+    /// Empty when `counted`.
     pub of_triangle: Vec<u32>,
     pub count: usize,
+    /// Every piece was a genus-0 surface of manifold vertices when the count was made, so
+    /// cracks update it by Euler's formula; the labels are not kept.
+    pub counted: bool,
+}
+
+/// What the piece count's update needs from the mesh before a crack opens.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BeforeSplit {
+    vertices: usize,
+    edges: usize,
+    /// The boundary loops through the crack's vertices.
+    loops: usize,
 }
 
 /// Vertices each flood takes per round.
@@ -93,24 +110,82 @@ impl Mesh {
     }
 
     pub(crate) fn piece_labels(&mut self) -> &PieceLabels {
-        if self
-            .pieces
-            .as_ref()
-            .is_none_or(|p| p.of_triangle.len() != self.triangles.len())
-        {
+        if !self.pieces_are_current() {
             let c = self.components();
+            let counted = self.pieces_are_genus_zero_manifolds(c.count);
             self.pieces = Some(PieceLabels {
-                of_triangle: c.of_triangle,
+                of_triangle: if counted { Vec::new() } else { c.of_triangle },
                 count: c.count,
+                counted,
             });
         }
         self.pieces.as_ref().expect("just filled")
     }
 
+    /// Whether the cached pieces describe the mesh as it is (labels that missed appended
+    /// triangles do not).
+    fn pieces_are_current(&self) -> bool {
+        self.pieces
+            .as_ref()
+            .is_some_and(|p| p.counted || p.of_triangle.len() == self.triangles.len())
+    }
+
+    /// The counts a crack's piece update starts from, taken before the crack's vertices
+    /// split; `None` when the pieces are labelled, not counted (the floods then update
+    /// them), or a loop through the crack is not a manifold boundary.
+    pub(crate) fn before_split(&mut self, crack_vertices: &[VertexId]) -> Option<BeforeSplit> {
+        if !self.pieces.as_ref().is_some_and(|p| p.counted) {
+            return None;
+        }
+        Some(BeforeSplit {
+            vertices: self.positions.len(),
+            edges: self.edges.len(),
+            loops: self.boundary_loops_through(crack_vertices)?,
+        })
+    }
+
+    /// Update the piece count after the crack's vertices split, `copies` being the new
+    /// vertices, by Euler's formula: each split adds a vertex and the edges it opens, no
+    /// face, and changes only the boundary loops through the crack, so the pieces grow
+    /// by `(ΔV - ΔE + ΔB) / 2` ([`super::euler`]). Where that cannot be shown (a loop
+    /// that is not a manifold boundary, a change that is odd or negative, neither of
+    /// which a genus-0 manifold can give), the pieces are counted afresh.
+    pub(crate) fn count_pieces_after_split(
+        &mut self,
+        before: BeforeSplit,
+        crack_vertices: &[VertexId],
+        copies: &[VertexId],
+    ) {
+        let mut through: Vec<VertexId> = Vec::with_capacity(crack_vertices.len() + copies.len());
+        through.extend_from_slice(crack_vertices);
+        through.extend_from_slice(copies);
+        let change = self.boundary_loops_through(&through).and_then(|after| {
+            let twice = (self.positions.len() - before.vertices) as i64
+                - (self.edges.len() as i64 - before.edges as i64)
+                + (after as i64 - before.loops as i64);
+            (twice >= 0 && twice % 2 == 0).then_some((twice / 2) as usize)
+        });
+        match (change, self.pieces.as_mut()) {
+            (Some(change), Some(p)) if p.counted => p.count += change,
+            _ => self.recount_pieces(),
+        }
+    }
+
+    /// Whether the piece count is kept by Euler's formula (no labels).
+    pub(crate) fn pieces_are_counted(&self) -> bool {
+        self.pieces.as_ref().is_some_and(|p| p.counted)
+    }
+
+    /// Count the pieces afresh (one pass over the mesh).
+    pub(crate) fn recount_pieces(&mut self) {
+        self.forget_pieces();
+        self.piece_labels();
+    }
+
     /// Extend the labels to triangles appended since they were computed (children keep
     /// their parent's piece: a replacement never joins or splits pieces).
     pub(crate) fn inherit_piece_labels(&mut self, parent_of_new: &[(TriangleId, TriangleId)]) {
-        if let Some(p) = &mut self.pieces {
+        if let Some(p) = self.pieces.as_mut().filter(|p| !p.counted) {
             for &(child, parent) in parent_of_new {
                 let label = p.of_triangle.get(parent.index()).copied().unwrap_or(0);
                 if child.index() == p.of_triangle.len() {
@@ -131,12 +206,10 @@ impl Mesh {
     /// floods walk vertices (each vertex's star is read once), which is what connects
     /// pieces: a shared vertex is a shared degree of freedom.
     pub(crate) fn update_pieces(&mut self, seeds: &[VertexId]) {
-        if self
-            .pieces
-            .as_ref()
-            .is_none_or(|p| p.of_triangle.len() != self.triangles.len())
-        {
-            self.piece_labels();
+        if !self.pieces_are_current() || self.pieces_are_counted() {
+            // Counted pieces are updated by `count_pieces_after_split`; labels that missed
+            // an edit are made afresh.
+            self.recount_pieces();
             return;
         }
         let old = &self.pieces.as_ref().expect("checked").of_triangle;
@@ -315,16 +388,20 @@ impl Mesh {
 mod tests {
     use nalgebra::Point2;
 
+    use super::PieceLabels;
     use crate::curve::CutPath;
     use crate::cut::CutOptions;
     use crate::mesh::Mesh;
 
-    /// The kept labels split the triangles exactly as a fresh component search does (the
+    /// The kept labels (when there are any) split the triangles exactly as a fresh component search does (the
     /// same partition, whatever the numbering).
     fn assert_labels_are_the_components(mesh: &mut Mesh) {
         let fresh = mesh.components();
         let kept = mesh.piece_labels().clone();
         assert_eq!(kept.count, fresh.count);
+        if kept.counted {
+            return;
+        }
         let mut to_fresh = vec![u32::MAX; kept.count];
         let mut to_kept = vec![u32::MAX; fresh.count];
         for (&k, &f) in kept.of_triangle.iter().zip(&fresh.of_triangle) {
@@ -344,7 +421,17 @@ mod tests {
 
     #[test]
     fn the_floods_find_the_pieces_a_fresh_search_finds() {
-        // Random cubics, circles and slits on a small sheet, pieces checked after each.
+        random_cuts(true);
+    }
+
+    #[test]
+    fn the_count_by_eulers_formula_is_a_fresh_searchs() {
+        random_cuts(false);
+    }
+
+    /// Random cubics, circles and slits on a small sheet, the pieces checked after each:
+    /// labelled and flooded, or counted by Euler's formula (the sheet qualifies).
+    fn random_cuts(flooded: bool) {
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = move || {
             seed ^= seed << 13;
@@ -355,6 +442,17 @@ mod tests {
         let p = |x: f64, y: f64| Point2::new(x, y);
         for _ in 0..6 {
             let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+            assert!(!mesh.pieces_are_counted());
+            mesh.piece_labels();
+            assert!(mesh.pieces_are_counted());
+            if flooded {
+                let c = mesh.components();
+                mesh.pieces = Some(PieceLabels {
+                    of_triangle: c.of_triangle,
+                    count: c.count,
+                    counted: false,
+                });
+            }
             for _ in 0..8 {
                 let kind = (next() * 3.0) as usize;
                 let path = match kind {
@@ -372,6 +470,7 @@ mod tests {
                 }
                 .unwrap();
                 if mesh.cut(&path, &CutOptions::default()).is_ok() {
+                    assert_eq!(mesh.pieces_are_counted(), !flooded);
                     assert_labels_are_the_components(&mut mesh);
                 }
             }

@@ -1,0 +1,286 @@
+//! Counting the pieces a crack makes by Euler's formula instead of flooding them.
+//!
+//! On a mesh whose every piece is a genus-0 surface (a disc with holes, or a sphere) and
+//! whose every vertex is a manifold one (its triangles form a single fan), each piece
+//! has Euler characteristic `2 - b` for its `b` boundary loops, so the pieces number
+//! `C = (V - E + F + B) / 2` over the used vertices, edges, faces and boundary loops of
+//! the whole mesh. Opening a crack keeps both properties (the pieces are parts of the
+//! old ones, and each copy of a split vertex takes one fan), so the change in pieces
+//! follows from the change in the counts: `ΔC = (ΔV - ΔE + ΔB) / 2` (a split adds no
+//! face). `ΔB` needs only the boundary loops through the crack's vertices, traced before
+//! and after the split; every other loop is untouched.
+//!
+//! Why: the floods of [`super::pieces`] must visit a whole piece to know it is cut off
+//! (a punch of half the 50 x 50 sheet visited 1,857 vertices, 13.7% of the cut's
+//! instructions); the loops through a crack are about as long as the crack (the punch's
+//! two loops, 146 vertices each). A mesh that does not qualify (a torus, a vertex where
+//! two fans touch) keeps the floods.
+//!
+//! The check is made once, when the count is first needed (one pass over the edges and a
+//! walk around each vertex: 5-6 ms on the 300 x 300 sheet against 2 ms for the component
+//! search it adds to, session 18's scratch timing). Later edits cannot add a handle (a
+//! replacement tiles the region it replaces, a crack cuts), but a public replacement that
+//! leaves a hanging node makes a vertex with four boundary edges; a crack whose loops
+//! meet one cannot be counted, and the pieces are then counted afresh. A vertex off the
+//! crack's loops changes nothing the count's difference reads.
+
+use smallvec::SmallVec;
+
+use super::{EdgeId, Mesh, VertexId};
+
+/// The boundary edges at one vertex.
+enum BoundaryAt {
+    /// None: the vertex is inside its piece (or no triangle uses it).
+    Inside,
+    /// Exactly two, as on a manifold boundary.
+    Two([EdgeId; 2]),
+    /// Any other number: not a manifold boundary vertex.
+    Other,
+}
+
+impl Mesh {
+    /// The boundary edges (edges of one triangle) at `v`: each lies in exactly one
+    /// triangle of `v`'s star, as its edge out of `v` or into it.
+    fn boundary_at(&self, v: VertexId) -> BoundaryAt {
+        let mut found: SmallVec<[EdgeId; 2]> = SmallVec::new();
+        for &t in &self.stars[v.index()] {
+            let tri = &self.triangles[t.index()];
+            let Some(c) = tri.vertices.iter().position(|&w| w == v) else {
+                return BoundaryAt::Other;
+            };
+            for e in [tri.edges[c], tri.edges[(c + 2) % 3]] {
+                if self.edges[e.index()].triangles().1.is_none() {
+                    found.push(e);
+                }
+            }
+        }
+        match found.as_slice() {
+            [] => BoundaryAt::Inside,
+            &[a, b] => BoundaryAt::Two([a, b]),
+            _ => BoundaryAt::Other,
+        }
+    }
+
+    /// How many boundary loops pass through `vertices`, each counted once; `None` when a
+    /// loop meets a vertex with other than two boundary edges (not a manifold boundary).
+    pub(crate) fn boundary_loops_through(&mut self, vertices: &[VertexId]) -> Option<usize> {
+        // Visited vertices are marked in the flood scratch (all `u32::MAX` between uses)
+        // and cleared after.
+        let mut mark = std::mem::take(&mut self.flood_claims);
+        mark.resize(self.positions.len(), u32::MAX);
+        let mut visited: Vec<VertexId> = Vec::new();
+        let counted = self.trace_loops(vertices, &mut mark, &mut visited);
+        for v in visited {
+            mark[v.index()] = u32::MAX;
+        }
+        self.flood_claims = mark;
+        counted
+    }
+
+    fn trace_loops(
+        &self,
+        vertices: &[VertexId],
+        mark: &mut [u32],
+        visited: &mut Vec<VertexId>,
+    ) -> Option<usize> {
+        let mut loops = 0;
+        for &start in vertices {
+            if mark[start.index()] != u32::MAX {
+                continue;
+            }
+            let [first, _] = match self.boundary_at(start) {
+                BoundaryAt::Inside => continue,
+                BoundaryAt::Two(pair) => pair,
+                BoundaryAt::Other => return None,
+            };
+            loops += 1;
+            let (mut v, mut along) = (start, first);
+            // Each step marks a new vertex, so a loop ends within a pass over the edges;
+            // the bound only guards against a table that breaks the invariants.
+            for _ in 0..=self.edges.len() {
+                mark[v.index()] = 0;
+                visited.push(v);
+                let [a, b] = self.edges[along.index()].vertices;
+                let w = if a == v { b } else { a };
+                if w == start {
+                    break;
+                }
+                if mark[w.index()] != u32::MAX {
+                    // A loop that returns to a vertex other than its start.
+                    return None;
+                }
+                along = match self.boundary_at(w) {
+                    BoundaryAt::Two([x, y]) => {
+                        if x == along {
+                            y
+                        } else {
+                            x
+                        }
+                    }
+                    _ => return None,
+                };
+                v = w;
+            }
+        }
+        Some(loops)
+    }
+
+    /// Whether every piece is a genus-0 surface and every used vertex a manifold one,
+    /// given the number of pieces: then a crack's pieces can be counted by Euler's
+    /// formula. One pass over the edges and one walk around each vertex, made when the
+    /// piece count is first needed.
+    pub(crate) fn pieces_are_genus_zero_manifolds(&mut self, pieces: usize) -> bool {
+        // Boundary edges at each vertex (saturating: more than two already disqualifies).
+        let mut boundary = vec![0u8; self.positions.len()];
+        let mut on_boundary: Vec<VertexId> = Vec::new();
+        for edge in &self.edges {
+            if edge.triangles().1.is_none() {
+                for v in edge.vertices {
+                    if boundary[v.index()] == 0 {
+                        on_boundary.push(v);
+                    }
+                    boundary[v.index()] = boundary[v.index()].saturating_add(1);
+                }
+            }
+        }
+        let mut used = 0usize;
+        for (v, &edges_on_boundary) in boundary.iter().enumerate() {
+            let v = VertexId::from_index(v);
+            if self.stars[v.index()].is_empty() {
+                continue;
+            }
+            used += 1;
+            if !matches!(edges_on_boundary, 0 | 2) || !self.is_single_fan(v, edges_on_boundary == 2)
+            {
+                return false;
+            }
+        }
+        let Some(loops) = self.boundary_loops_through(&on_boundary) else {
+            return false;
+        };
+        // Each genus-0 piece with b loops has V - E + F = 2 - b; a handle lowers that by
+        // two, so equality holds exactly when no piece has one.
+        let chi = used as i64 - self.edges.len() as i64 + self.triangles.len() as i64;
+        chi + loops as i64 == 2 * pieces as i64
+    }
+
+    /// Whether the triangles around `v` form one fan: walking from triangle to triangle
+    /// across the edges at `v` reaches all of them, from one end of the fan to the other
+    /// (from the triangle whose edge out of `v` is on the boundary), or around to the
+    /// start. (Every edge holds one or two triangles, consistently oriented, so the walk
+    /// never branches.) `on_boundary` tells whether `v` has boundary edges, so an inner
+    /// vertex's walk starts anywhere without a search.
+    fn is_single_fan(&self, v: VertexId, on_boundary: bool) -> bool {
+        let star = &self.stars[v.index()];
+        let corner = |t: super::TriangleId| {
+            self.triangles[t.index()]
+                .vertices
+                .iter()
+                .position(|&w| w == v)
+        };
+        let out_edge_is_boundary = |t: super::TriangleId| {
+            corner(t).is_some_and(|c| {
+                let e = self.triangles[t.index()].edges[c];
+                self.edges[e.index()].triangles().1.is_none()
+            })
+        };
+        let Some(&first) = star.first() else {
+            return true;
+        };
+        let start = if on_boundary {
+            star.iter()
+                .copied()
+                .find(|&t| out_edge_is_boundary(t))
+                .unwrap_or(first)
+        } else {
+            first
+        };
+        let mut t = start;
+        for walked in 1..=star.len() {
+            let Some(c) = corner(t) else {
+                return false;
+            };
+            // Across the edge into `v` (edge k joins corners k and k + 1).
+            let into = self.triangles[t.index()].edges[(c + 2) % 3];
+            match self.edges[into.index()].other_triangle(t) {
+                None => return walked == star.len(),
+                Some(n) if n == start => return walked == star.len(),
+                Some(n) => t = n,
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::mesh::{Mesh, VertexId};
+
+    #[test]
+    fn a_sheet_is_a_genus_zero_manifold_with_one_boundary_loop() {
+        let mut mesh = Mesh::grid(4, 3, 1.0, 1.0).unwrap();
+        assert!(mesh.pieces_are_genus_zero_manifolds(1));
+        assert!(!mesh.pieces_are_genus_zero_manifolds(2));
+        let every: Vec<VertexId> = (0..mesh.vertex_count()).map(VertexId::from_index).collect();
+        assert_eq!(mesh.boundary_loops_through(&every), Some(1));
+        // The centre vertex of the grid is on no loop.
+        assert_eq!(mesh.boundary_loops_through(&[VertexId(6)]), Some(0));
+    }
+
+    #[test]
+    fn a_closed_surface_qualifies_and_a_torus_does_not() {
+        // A tetrahedron's surface: a sphere, no boundary.
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        let triangles = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+        let mut sphere = Mesh::from_indexed(&positions, &triangles).unwrap();
+        assert!(sphere.pieces_are_genus_zero_manifolds(1));
+        let mut torus = torus(4, 4);
+        assert_eq!(torus.components().count, 1);
+        assert!(!torus.pieces_are_genus_zero_manifolds(1));
+    }
+
+    #[test]
+    fn two_fans_at_one_vertex_do_not_qualify() {
+        // Two triangles touching at vertex 0 only (a bow tie).
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [-1.0, -1.0, 0.0],
+        ];
+        let mut bow_tie = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 3, 4]]).unwrap();
+        assert_eq!(bow_tie.components().count, 1);
+        assert!(!bow_tie.pieces_are_genus_zero_manifolds(1));
+    }
+
+    /// A torus of `n x m` quads, each two triangles, counter-clockwise seen from outside.
+    fn torus(n: usize, m: usize) -> Mesh {
+        let (big, small) = (2.0, 0.7);
+        let mut positions = Vec::new();
+        for i in 0..n {
+            for j in 0..m {
+                let (u, w) = (
+                    i as f64 / n as f64 * std::f64::consts::TAU,
+                    j as f64 / m as f64 * std::f64::consts::TAU,
+                );
+                let r = big + small * w.cos();
+                positions.push([r * u.cos(), r * u.sin(), small * w.sin()]);
+            }
+        }
+        let id = |i: usize, j: usize| ((i % n) * m + j % m) as u32;
+        let mut triangles = Vec::new();
+        for i in 0..n {
+            for j in 0..m {
+                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        Mesh::from_indexed(&positions, &triangles).unwrap()
+    }
+}
