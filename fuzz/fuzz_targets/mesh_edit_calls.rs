@@ -147,7 +147,8 @@ fn call(mesh: &mut Mesh, r: &mut Reader<'_>) -> Option<(Result<(), incise::Error
 }
 
 /// Make up to 12 calls on a 6 x 6 sheet, checking each: a refused call leaves the mesh
-/// exactly as it was, an accepted one keeps what it promises. Panics on a violation.
+/// exactly as it was, an accepted one keeps what it promises; the piece count is always a
+/// fresh search's. Panics on a violation.
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
     let mut mesh = Mesh::grid(6, 6, 1.0, 1.0).expect("a valid grid");
@@ -176,5 +177,8 @@ pub fn run(data: &[u8]) {
             (Ok(()), Promise::Conformal) => {}
             (Err(_), _) => assert!(mesh == before, "a refused call changed the mesh"),
         }
+        // The count the cuts keep (by Euler's formula on this grid, or by labels) is a
+        // fresh component search's, whatever edits came before.
+        assert_eq!(mesh.piece_count(), mesh.components().count);
     }
 }

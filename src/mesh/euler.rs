@@ -20,7 +20,7 @@
 //! walk around each vertex: 5-6 ms on the 300 x 300 sheet against 2 ms for the component
 //! search it adds to, session 18's scratch timing). Later edits cannot add a handle (a
 //! replacement tiles the region it replaces, a crack cuts), but a public replacement that
-//! leaves a hanging node makes a vertex with four boundary edges; a crack whose loops
+//! leaves a hanging node can make a vertex with four boundary edges; a crack whose loops
 //! meet one cannot be counted, and the pieces are then counted afresh. A vertex off the
 //! crack's loops changes nothing the count's difference reads.
 
