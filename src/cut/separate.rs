@@ -70,22 +70,24 @@ fn sides_around(mesh: &Mesh, v: VertexId) -> SmallVec<[Side; 2]> {
     }
     for (i, &t) in star.iter().enumerate() {
         let tri = mesh.tri(t);
-        // The two edges at `v`: edge k joins corners k and k + 1. (The joins below give
-        // the same sides in any order: each side's root is its first triangle.)
+        // The edge out of `v` only (edge k joins corners k and k + 1): the two triangles
+        // on an interior edge run it opposite ways, so it leaves `v` in exactly one of
+        // them, and joining across every triangle's edge out of `v` joins across every
+        // edge at `v` once (the edge into `v` as well was each join twice: a fifth of the
+        // separation, callgrind). The joins give the same sides in any order: each
+        // side's root is its first triangle.
         let Some(c) = tri.vertices.iter().position(|&w| w == v) else {
             continue;
         };
-        for e in [tri.edges[c], tri.edges[(c + 2) % 3]] {
-            let edge = mesh.edge_row(e);
-            if edge.is_crack() {
-                continue;
-            }
-            if let Some(n) = edge.other_triangle(t)
-                && let Some(j) = star.iter().position(|&s| s == n)
-            {
-                let (ri, rj) = (root(&mut label, i), root(&mut label, j));
-                label[ri.max(rj)] = ri.min(rj);
-            }
+        let edge = mesh.edge_row(tri.edges[c]);
+        if edge.is_crack() {
+            continue;
+        }
+        if let Some(n) = edge.other_triangle(t)
+            && let Some(j) = star.iter().position(|&s| s == n)
+        {
+            let (ri, rj) = (root(&mut label, i), root(&mut label, j));
+            label[ri.max(rj)] = ri.min(rj);
         }
     }
     let mut sides: SmallVec<[(usize, Side); 2]> = SmallVec::new();
