@@ -1,6 +1,6 @@
 //! Cut paths on a fixed sheet: the bytes are read as control points (f64 pairs) of
-//! polylines and cubics; every cut either keeps the mesh conformal with its area, or is
-//! refused with the mesh unchanged.
+//! polylines and cubics; every cut either keeps the mesh conformal with its area and
+//! counts its pieces right, or is refused with the mesh unchanged.
 #![no_main]
 
 use incise::{CutOptions, CutPath, Mesh};
@@ -27,8 +27,11 @@ fuzz_target!(|data: &[u8]| {
         let Ok(path) = path else { continue };
         let before = mesh.clone();
         match mesh.cut(&path, &CutOptions::default()) {
-            Ok(_) => {
+            Ok(report) => {
                 assert!(mesh.is_conformal());
+                // The pieces the cut counted (by Euler's formula on this grid) are a fresh
+                // component search's.
+                assert_eq!(report.pieces, mesh.components().count);
                 // Every triangle the right way round, judged exactly.
                 for t in 0..mesh.triangle_count() {
                     let c = mesh

@@ -45,7 +45,7 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
     if counted {
         let copies: Vec<VertexId> = splits.iter().map(|s| s.copy).collect();
         match before {
-            Some(before) => mesh.count_pieces_after_split(before, crack_vertices, &copies),
+            Some(before) => mesh.count_pieces_after_split(before, &copies),
             None => mesh.recount_pieces(),
         }
     } else {

@@ -7,8 +7,10 @@
 //! the whole mesh. Opening a crack keeps both properties (the pieces are parts of the
 //! old ones, and each copy of a split vertex takes one fan), so the change in pieces
 //! follows from the change in the counts: `ΔC = (ΔV - ΔE + ΔB) / 2` (a split adds no
-//! face). `ΔB` needs only the boundary loops through the crack's vertices, traced before
-//! and after the split; every other loop is untouched.
+//! face). `ΔB` needs only the boundary loops through the crack's vertices and the far
+//! ends of their crack edges (an edge opens only at a split end; an older slit that
+//! never opened may end off this crack), traced before and after the split, with the
+//! new copies after it; every other loop is untouched.
 //!
 //! Why: the floods of [`super::pieces`] must visit a whole piece to know it is cut off
 //! (a punch of half the 50 x 50 sheet visited 1,857 vertices, 13.7% of the cut's
@@ -27,6 +29,12 @@
 use smallvec::SmallVec;
 
 use super::{EdgeId, Mesh, VertexId};
+
+/// Mark of [`Mesh::boundary_loops_through`] for a vertex it was given and has not yet
+/// traced (unmarked is `u32::MAX`).
+const LISTED: u32 = 1;
+/// Mark for a vertex whose loop (or whose lack of one) it has seen.
+const TRACED: u32 = 0;
 
 /// The boundary edges at one vertex.
 enum BoundaryAt {
@@ -61,15 +69,60 @@ impl Mesh {
         }
     }
 
+    /// As [`Mesh::boundary_at`], appending to `ends` the far ends of the crack edges at
+    /// `v` (opened or not) that `mark` leaves unmarked, read in the same pass over the
+    /// star. (A function of its own: the loop walks, which gather nothing, keep the plain
+    /// one inlined.)
+    fn boundary_and_crack_ends_at(
+        &self,
+        v: VertexId,
+        ends: &mut Vec<VertexId>,
+        mark: &[u32],
+    ) -> BoundaryAt {
+        let mut found: SmallVec<[EdgeId; 2]> = SmallVec::new();
+        for &t in &self.stars[v.index()] {
+            let tri = &self.triangles[t.index()];
+            let Some(c) = tri.vertices.iter().position(|&w| w == v) else {
+                return BoundaryAt::Other;
+            };
+            for e in [tri.edges[c], tri.edges[(c + 2) % 3]] {
+                let edge = &self.edges[e.index()];
+                if edge.triangles().1.is_none() {
+                    found.push(e);
+                }
+                if edge.crack {
+                    let [a, b] = edge.vertices;
+                    let w = if a == v { b } else { a };
+                    if mark[w.index()] == u32::MAX {
+                        ends.push(w);
+                    }
+                }
+            }
+        }
+        match found.as_slice() {
+            [] => BoundaryAt::Inside,
+            &[a, b] => BoundaryAt::Two([a, b]),
+            _ => BoundaryAt::Other,
+        }
+    }
+
     /// How many boundary loops pass through `vertices`, each counted once; `None` when a
     /// loop meets a vertex with other than two boundary edges (not a manifold boundary).
-    pub(crate) fn boundary_loops_through(&mut self, vertices: &[VertexId]) -> Option<usize> {
+    /// With `crack_ends`, the far ends of the crack edges at `vertices` are appended to
+    /// it, and the loops through them counted too: before a crack opens, those and the
+    /// crack's vertices are every vertex whose boundary edges its splits can change (an
+    /// edge opens only at a split end).
+    pub(crate) fn boundary_loops_through(
+        &mut self,
+        vertices: &[VertexId],
+        crack_ends: Option<&mut Vec<VertexId>>,
+    ) -> Option<usize> {
         // Visited vertices are marked in the flood scratch (all `u32::MAX` between uses)
         // and cleared after.
         let mut mark = std::mem::take(&mut self.flood_claims);
         mark.resize(self.positions.len(), u32::MAX);
         let mut visited: Vec<VertexId> = Vec::new();
-        let counted = self.trace_loops(vertices, &mut mark, &mut visited);
+        let counted = self.trace_loops(vertices, crack_ends, &mut mark, &mut visited);
         for v in visited {
             mark[v.index()] = u32::MAX;
         }
@@ -80,49 +133,95 @@ impl Mesh {
     fn trace_loops(
         &self,
         vertices: &[VertexId],
+        mut crack_ends: Option<&mut Vec<VertexId>>,
         mark: &mut [u32],
         visited: &mut Vec<VertexId>,
     ) -> Option<usize> {
+        // Listed vertices are marked `LISTED` first, so only crack ends that are not
+        // listed themselves (almost never any) are gathered; a traced vertex is marked
+        // `TRACED`.
+        for &v in vertices {
+            if mark[v.index()] == u32::MAX {
+                mark[v.index()] = LISTED;
+                visited.push(v);
+            }
+        }
         let mut loops = 0;
-        for &start in vertices {
-            if mark[start.index()] != u32::MAX {
+        for &v in vertices {
+            if mark[v.index()] == TRACED {
+                // On a loop already counted; its crack edges still count.
+                if let Some(ends) = crack_ends.as_deref_mut() {
+                    self.boundary_and_crack_ends_at(v, ends, mark);
+                }
                 continue;
             }
-            let [first, _] = match self.boundary_at(start) {
-                BoundaryAt::Inside => continue,
-                BoundaryAt::Two(pair) => pair,
-                BoundaryAt::Other => return None,
-            };
-            loops += 1;
-            let (mut v, mut along) = (start, first);
-            // Each step marks a new vertex, so a loop ends within a pass over the edges;
-            // the bound only guards against a table that breaks the invariants.
-            for _ in 0..=self.edges.len() {
-                mark[v.index()] = 0;
-                visited.push(v);
-                let [a, b] = self.edges[along.index()].vertices;
-                let w = if a == v { b } else { a };
-                if w == start {
-                    break;
+            loops += self.trace_loop_from(v, crack_ends.as_deref_mut(), mark, visited)?;
+        }
+        if let Some(ends) = crack_ends {
+            for &w in ends.iter() {
+                if mark[w.index()] != TRACED {
+                    loops += self.trace_loop_from(w, None, mark, visited)?;
                 }
-                if mark[w.index()] != u32::MAX {
-                    // A loop that returns to a vertex other than its start.
-                    return None;
-                }
-                along = match self.boundary_at(w) {
-                    BoundaryAt::Two([x, y]) => {
-                        if x == along {
-                            y
-                        } else {
-                            x
-                        }
-                    }
-                    _ => return None,
-                };
-                v = w;
             }
         }
         Some(loops)
+    }
+
+    /// Trace the loop through `start` if it is on one and mark its vertices (or mark
+    /// `start` alone, inside its piece): one loop found, or none.
+    fn trace_loop_from(
+        &self,
+        start: VertexId,
+        crack_ends: Option<&mut Vec<VertexId>>,
+        mark: &mut [u32],
+        visited: &mut Vec<VertexId>,
+    ) -> Option<usize> {
+        let boundary = match crack_ends {
+            Some(ends) => self.boundary_and_crack_ends_at(start, ends, mark),
+            None => self.boundary_at(start),
+        };
+        let mut traced = |v: VertexId, mark: &mut [u32]| {
+            if mark[v.index()] == u32::MAX {
+                visited.push(v);
+            }
+            mark[v.index()] = TRACED;
+        };
+        let [first, _] = match boundary {
+            BoundaryAt::Inside => {
+                // Marked too, so a vertex listed twice is looked at once.
+                traced(start, mark);
+                return Some(0);
+            }
+            BoundaryAt::Two(pair) => pair,
+            BoundaryAt::Other => return None,
+        };
+        let (mut v, mut along) = (start, first);
+        // Each step marks a new vertex, so a loop ends within a pass over the edges; the
+        // bound only guards against a table that breaks the invariants.
+        for _ in 0..=self.edges.len() {
+            traced(v, mark);
+            let [a, b] = self.edges[along.index()].vertices;
+            let w = if a == v { b } else { a };
+            if w == start {
+                return Some(1);
+            }
+            if mark[w.index()] == TRACED {
+                // A loop that returns to a vertex other than its start.
+                return None;
+            }
+            along = match self.boundary_at(w) {
+                BoundaryAt::Two([x, y]) => {
+                    if x == along {
+                        y
+                    } else {
+                        x
+                    }
+                }
+                _ => return None,
+            };
+            v = w;
+        }
+        None
     }
 
     /// Whether every piece is a genus-0 surface and every used vertex a manifold one,
@@ -155,7 +254,7 @@ impl Mesh {
                 return false;
             }
         }
-        let Some(loops) = self.boundary_loops_through(&on_boundary) else {
+        let Some(loops) = self.boundary_loops_through(&on_boundary, None) else {
             return false;
         };
         // Each genus-0 piece with b loops has V - E + F = 2 - b; a handle lowers that by
@@ -222,9 +321,9 @@ mod tests {
         assert!(mesh.pieces_are_genus_zero_manifolds(1));
         assert!(!mesh.pieces_are_genus_zero_manifolds(2));
         let every: Vec<VertexId> = (0..mesh.vertex_count()).map(VertexId::from_index).collect();
-        assert_eq!(mesh.boundary_loops_through(&every), Some(1));
+        assert_eq!(mesh.boundary_loops_through(&every, None), Some(1));
         // The centre vertex of the grid is on no loop.
-        assert_eq!(mesh.boundary_loops_through(&[VertexId(6)]), Some(0));
+        assert_eq!(mesh.boundary_loops_through(&[VertexId(6)], None), Some(0));
     }
 
     #[test]

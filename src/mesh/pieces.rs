@@ -35,11 +35,14 @@ pub(crate) struct PieceLabels {
 }
 
 /// What the piece count's update needs from the mesh before a crack opens.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct BeforeSplit {
     vertices: usize,
     edges: usize,
-    /// The boundary loops through the crack's vertices.
+    /// The crack's vertices and the far ends of their crack edges: every vertex whose
+    /// boundary edges a split of them can change (an edge opens only at a split end).
+    through: Vec<VertexId>,
+    /// The boundary loops through them.
     loops: usize,
 }
 
@@ -137,34 +140,38 @@ impl Mesh {
         if !self.pieces.as_ref().is_some_and(|p| p.counted) {
             return None;
         }
+        // Every crack edge this cut made joins two of its vertices; an older one that
+        // never opened (a slit between tips) may end elsewhere.
+        let mut ends = Vec::new();
+        let loops = self.boundary_loops_through(crack_vertices, Some(&mut ends))?;
+        let mut through = crack_vertices.to_vec();
+        through.append(&mut ends);
         Some(BeforeSplit {
             vertices: self.positions.len(),
             edges: self.edges.len(),
-            loops: self.boundary_loops_through(crack_vertices)?,
+            through,
+            loops,
         })
     }
 
     /// Update the piece count after the crack's vertices split, `copies` being the new
     /// vertices, by Euler's formula: each split adds a vertex and the edges it opens, no
-    /// face, and changes only the boundary loops through the crack, so the pieces grow
+    /// face, and changes only the boundary loops through the vertices `before` lists and
+    /// the copies (every loop that changed passes through one), so the pieces grow
     /// by `(ΔV - ΔE + ΔB) / 2` ([`super::euler`]). Where that cannot be shown (a loop
     /// that is not a manifold boundary, a change that is odd or negative, neither of
     /// which a genus-0 manifold can give), the pieces are counted afresh.
-    pub(crate) fn count_pieces_after_split(
-        &mut self,
-        before: BeforeSplit,
-        crack_vertices: &[VertexId],
-        copies: &[VertexId],
-    ) {
-        let mut through: Vec<VertexId> = Vec::with_capacity(crack_vertices.len() + copies.len());
-        through.extend_from_slice(crack_vertices);
+    pub(crate) fn count_pieces_after_split(&mut self, before: BeforeSplit, copies: &[VertexId]) {
+        let mut through = before.through;
         through.extend_from_slice(copies);
-        let change = self.boundary_loops_through(&through).and_then(|after| {
-            let twice = (self.positions.len() - before.vertices) as i64
-                - (self.edges.len() as i64 - before.edges as i64)
-                + (after as i64 - before.loops as i64);
-            (twice >= 0 && twice % 2 == 0).then_some((twice / 2) as usize)
-        });
+        let change = self
+            .boundary_loops_through(&through, None)
+            .and_then(|after| {
+                let twice = (self.positions.len() - before.vertices) as i64
+                    - (self.edges.len() as i64 - before.edges as i64)
+                    + (after as i64 - before.loops as i64);
+                (twice >= 0 && twice % 2 == 0).then_some((twice / 2) as usize)
+            });
         match (change, self.pieces.as_mut()) {
             (Some(change), Some(p)) if p.counted => p.count += change,
             _ => self.recount_pieces(),
