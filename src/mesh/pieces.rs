@@ -483,4 +483,88 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn a_mesh_with_two_fans_at_a_vertex_keeps_labels_and_floods() {
+        // Two 4 x 4 grids, on [0, 1]^2 and [1, 2]^2, sharing the corner (1, 1): one piece
+        // through that vertex, which is not a manifold one.
+        let n = 4;
+        let mut positions: Vec<[f64; 3]> = Vec::new();
+        let mut index = std::collections::HashMap::new();
+        let mut id = |x: usize, y: usize, positions: &mut Vec<[f64; 3]>| {
+            *index.entry((x, y)).or_insert_with(|| {
+                positions.push([x as f64 / n as f64, y as f64 / n as f64, 0.0]);
+                (positions.len() - 1) as u32
+            })
+        };
+        let mut triangles = Vec::new();
+        for (ox, oy) in [(0, 0), (n, n)] {
+            for i in 0..n {
+                for j in 0..n {
+                    let (x, y) = (ox + i, oy + j);
+                    let a = id(x, y, &mut positions);
+                    let b = id(x + 1, y, &mut positions);
+                    let c = id(x + 1, y + 1, &mut positions);
+                    let d = id(x, y + 1, &mut positions);
+                    triangles.push([a, b, c]);
+                    triangles.push([a, c, d]);
+                }
+            }
+        }
+        let mut mesh = Mesh::from_indexed(&positions, &triangles).unwrap();
+        assert_eq!(mesh.piece_count(), 1);
+        assert!(!mesh.pieces_are_counted());
+        // Across the first grid: its halves part, the upper one still holding the second
+        // grid at the shared corner.
+        let path = CutPath::polyline(&[Point2::new(-0.1, 0.4), Point2::new(1.1, 0.45)]).unwrap();
+        let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+        assert_eq!(report.pieces, 2);
+        assert!(!mesh.pieces_are_counted());
+        assert_labels_are_the_components(&mut mesh);
+    }
+
+    #[test]
+    fn a_crack_whose_loops_meet_a_hanging_node_recounts() {
+        use crate::mesh::{EdgeKind, TriangleId};
+        let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+        assert_eq!(mesh.piece_count(), 1);
+        assert!(mesh.pieces_are_counted());
+        // An interior edge from a vertex on the outline, split at its midpoint in one of
+        // its two triangles only: the outline vertex then has four boundary edges.
+        let on_outline = |mesh: &Mesh, v| {
+            mesh.edges()
+                .iter()
+                .any(|e| e.kind() == EdgeKind::Boundary && e.vertices.contains(&v))
+        };
+        let edge = *mesh
+            .edges()
+            .iter()
+            .find(|e| e.kind() == EdgeKind::Interior && on_outline(&mesh, e.vertices[0]))
+            .unwrap();
+        let t: TriangleId = edge.triangles().0;
+        let corners = mesh.triangles()[t.index()].vertices;
+        let k = (0..3)
+            .find(|&k| {
+                let (u, v) = (corners[k], corners[(k + 1) % 3]);
+                edge.vertices.contains(&u) && edge.vertices.contains(&v)
+            })
+            .unwrap();
+        let (u, v, w) = (corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]);
+        let mid = nalgebra::center(&mesh.positions()[u.index()], &mesh.positions()[v.index()]);
+        let uv = mesh
+            .uvs()
+            .map(|uvs| nalgebra::center(&uvs[u.index()], &uvs[v.index()]));
+        let m = mesh.add_vertex(mid, uv).unwrap();
+        mesh.replace_triangles(&[(t, vec![[u, m, w], [m, v, w]])])
+            .unwrap();
+        assert_eq!(mesh.piece_count(), 1);
+        // A cut right across: its loops include the outline, through that vertex.
+        let path = CutPath::polyline(&[Point2::new(-0.1, 0.55), Point2::new(1.1, 0.6)]).unwrap();
+        let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+        assert_eq!(report.pieces, mesh.components().count);
+        assert_eq!(report.pieces, 2);
+        // Counted afresh, and the mesh no longer qualifies.
+        assert!(!mesh.pieces_are_counted());
+        assert_labels_are_the_components(&mut mesh);
+    }
 }
