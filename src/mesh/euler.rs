@@ -28,7 +28,7 @@
 
 use smallvec::SmallVec;
 
-use super::{EdgeId, Mesh, VertexId};
+use super::{Edge, EdgeId, Mesh, VertexId};
 
 /// Mark of [`Mesh::boundary_loops_through`] for a vertex it was given and has not yet
 /// traced (unmarked is `u32::MAX`).
@@ -50,35 +50,33 @@ impl Mesh {
     /// The boundary edges (edges of one triangle) at `v`: each lies in exactly one
     /// triangle of `v`'s star, as its edge out of `v` or into it.
     fn boundary_at(&self, v: VertexId) -> BoundaryAt {
-        let mut found: SmallVec<[EdgeId; 2]> = SmallVec::new();
-        for &t in &self.stars[v.index()] {
-            let tri = &self.triangles[t.index()];
-            let Some(c) = tri.vertices.iter().position(|&w| w == v) else {
-                return BoundaryAt::Other;
-            };
-            for e in [tri.edges[c], tri.edges[(c + 2) % 3]] {
-                if self.edges[e.index()].triangles().1.is_none() {
-                    found.push(e);
-                }
-            }
-        }
-        match found.as_slice() {
-            [] => BoundaryAt::Inside,
-            &[a, b] => BoundaryAt::Two([a, b]),
-            _ => BoundaryAt::Other,
-        }
+        self.boundary_at_seeing(v, |_| {})
     }
 
     /// As [`Mesh::boundary_at`], appending to `ends` the far ends of the crack edges at
     /// `v` (opened or not) that `mark` leaves unmarked, read in the same pass over the
-    /// star. (A function of its own: the loop walks, which gather nothing, keep the plain
-    /// one inlined.)
+    /// star.
     fn boundary_and_crack_ends_at(
         &self,
         v: VertexId,
         ends: &mut Vec<VertexId>,
         mark: &[u32],
     ) -> BoundaryAt {
+        self.boundary_at_seeing(v, |edge| {
+            if edge.crack {
+                let [a, b] = edge.vertices;
+                let w = if a == v { b } else { a };
+                if mark[w.index()] == u32::MAX {
+                    ends.push(w);
+                }
+            }
+        })
+    }
+
+    /// The boundary edges at `v`, showing `see` every edge at `v` on the way (generic, so
+    /// the loop walks, which see nothing, keep a pass with nothing added).
+    #[inline]
+    fn boundary_at_seeing(&self, v: VertexId, mut see: impl FnMut(&Edge)) -> BoundaryAt {
         let mut found: SmallVec<[EdgeId; 2]> = SmallVec::new();
         for &t in &self.stars[v.index()] {
             let tri = &self.triangles[t.index()];
@@ -90,13 +88,7 @@ impl Mesh {
                 if edge.triangles().1.is_none() {
                     found.push(e);
                 }
-                if edge.crack {
-                    let [a, b] = edge.vertices;
-                    let w = if a == v { b } else { a };
-                    if mark[w.index()] == u32::MAX {
-                        ends.push(w);
-                    }
-                }
+                see(edge);
             }
         }
         match found.as_slice() {
