@@ -226,6 +226,12 @@ impl Mesh {
         self.seams
             .try_reserve(vertices)
             .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
+        // The piece update's per-vertex scratch grows with the vertices too: growing it
+        // inside a cut copied the whole table (360 kB on the 300 x 300 sheet).
+        let scratch = (self.positions.len() + vertices).saturating_sub(self.flood_claims.len());
+        self.flood_claims
+            .try_reserve(scratch)
+            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
         self.triangles
             .try_reserve(triangles)
             .map_err(|_| Error::cannot_reserve("triangles", triangles))?;

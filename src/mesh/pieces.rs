@@ -121,6 +121,10 @@ impl Mesh {
                 count: c.count,
                 counted,
             });
+            // The scratch every cut's piece update marks vertices in, sized now with the
+            // labels (`prepare_for_cutting`), not filled by the first cut: on a fresh
+            // 300 x 300 sheet that was a 360 kB table written inside the cut.
+            self.flood_claims.resize(self.positions.len(), u32::MAX);
         }
         self.pieces.as_ref().expect("just filled")
     }
