@@ -234,7 +234,8 @@ struct PermutedPatterns {
     lower: SymbolicSparseColMat<usize>,
     /// For each entry of `lower`, the index of the stored value it takes.
     gather: Vec<usize>,
-    /// The upper triangle over the unknowns, rows sorted.
+    /// The upper triangle over the unknowns as faer's supernodal analysis needs it: the
+    /// first row of each off-diagonal vertex block only, rows sorted.
     upper: SymbolicSparseColMat<usize>,
     /// The upper triangle over the vertices.
     vertex_upper: SymbolicSparseColMat<usize>,
@@ -329,18 +330,24 @@ impl PermutedPatterns {
                 next[b.row] += 1;
             }
         }
-        let (mut col_ptr, mut rows) = (Vec::with_capacity(n + 1), Vec::with_capacity(entries));
+        // What faer's supernodal analysis reads of the upper triangle: for each column k,
+        // the rows above k, each walked up the supernodal tree until a supernode already
+        // reached from k (`ereach_super`). A vertex's three unknowns always share a
+        // supernode (a chain with counts 3c, 3c - 1, 3c - 2), so rows 3p + 1 and 3p + 2
+        // end that walk at once after 3p, and the diagonal block's rows at once too:
+        // one row per coupled vertex gives the same supernodes, to the bit (tested), for
+        // a third of the entries to build, validate and walk.
+        let off_diagonal = blocks.len() - nb;
+        let (mut col_ptr, mut rows) = (
+            Vec::with_capacity(n + 1),
+            Vec::with_capacity(3 * off_diagonal),
+        );
         col_ptr.push(0);
         for j in 0..nb {
-            let column = &upper_rows[upper_ptr[j]..upper_ptr[j + 1]];
-            for c in 0..3 {
-                for &i in column {
-                    if i == j {
-                        rows.extend((0..=c).map(|r| 3 * i + r));
-                    } else {
-                        rows.extend_from_slice(&[3 * i, 3 * i + 1, 3 * i + 2]);
-                    }
-                }
+            // Sorted, the diagonal last.
+            let above = &upper_rows[upper_ptr[j]..upper_ptr[j + 1] - 1];
+            for _ in 0..3 {
+                rows.extend(above.iter().map(|&i| 3 * i));
                 col_ptr.push(rows.len());
             }
         }
@@ -395,7 +402,8 @@ mod tests {
     use faer::sparse::SparseColMatRef;
     use faer::sparse::linalg::SupernodalThreshold;
     use faer::sparse::linalg::cholesky::{
-        CholeskySymbolicParams, LltRef, SymmetricOrdering, factorize_symbolic_cholesky,
+        CholeskySymbolicParams, LltRef, SymbolicCholeskyRaw, SymmetricOrdering,
+        factorize_symbolic_cholesky,
     };
     use faer::{Conj, Par, Side};
     use nalgebra::Point2;
@@ -445,7 +453,7 @@ mod tests {
         let (_, vertex_inverse) = graph.ordering().unwrap();
         let patterns = PermutedPatterns::new(&a, &graph, &vertex_inverse);
         let (parent, counts) = expanded_tree(&patterns.vertex_upper).unwrap();
-        let upper = patterns.upper;
+        let upper = full_permuted_upper(&a, &vertex_inverse);
         let (mut etree, mut faer_counts) = (vec![0isize; a.n], vec![0usize; a.n]);
         let mut mem = MemBuffer::new(prefactorize_symbolic_cholesky_scratch::<usize>(
             a.n,
@@ -482,6 +490,20 @@ mod tests {
         let symbolic =
             factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params).unwrap();
         assert_eq!(solver.factor_entries(), Some(symbolic.len_val()));
+        // The same supernodes and row patterns, from the thinned upper pattern.
+        let ours_symbolic = analyse_blocked(&a).unwrap().unwrap().symbolic;
+        let SymbolicCholeskyRaw::Supernodal(theirs_symbolic) = symbolic.raw() else {
+            panic!("faer's analysis was forced supernodal");
+        };
+        assert_eq!(
+            ours_symbolic.supernode_begin(),
+            theirs_symbolic.supernode_begin()
+        );
+        assert_eq!(
+            ours_symbolic.col_ptr_for_row_idx(),
+            theirs_symbolic.col_ptr_for_row_idx()
+        );
+        assert_eq!(ours_symbolic.row_idx(), theirs_symbolic.row_idx());
         let mut factor = vec![0.0; symbolic.len_val()];
         let mut mem = MemBuffer::new(
             symbolic
@@ -509,6 +531,32 @@ mod tests {
         for (i, x) in ours.iter().enumerate() {
             assert_eq!(x.to_bits(), theirs[(i, 0)].to_bits(), "unknown {i}");
         }
+    }
+
+    /// The upper triangle of `P A Pᵀ` over the unknowns, every stored entry (the pattern
+    /// faer's own analysis of that ordering reads), rows sorted.
+    fn full_permuted_upper(
+        a: &SymmetricCsc,
+        vertex_inverse: &[usize],
+    ) -> SymbolicSparseColMat<usize> {
+        let place = |i: usize| 3 * vertex_inverse[i / 3] + i % 3;
+        let mut columns = vec![Vec::new(); a.n];
+        for j in 0..a.n {
+            for &i in &a.rows[a.col_ptr[j]..a.col_ptr[j + 1]] {
+                if i <= j {
+                    let (pi, pj) = (place(i), place(j));
+                    columns[pi.max(pj)].push(pi.min(pj));
+                }
+            }
+        }
+        let mut col_ptr = vec![0];
+        let mut rows = Vec::new();
+        for mut column in columns {
+            column.sort_unstable();
+            rows.extend(column);
+            col_ptr.push(rows.len());
+        }
+        SymbolicSparseColMat::new_checked(a.n, a.n, col_ptr, None, rows)
     }
 
     /// An upper pattern given column by column (rows per column).
