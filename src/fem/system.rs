@@ -61,8 +61,25 @@ impl ReducedSystem {
         self.built_for == Some((pattern_version, pins_version))
     }
 
-    /// Build the pattern for the assembly and pin flags (`pinned[v]`).
+    /// Build the pattern for the assembly and pin flags (`pinned[v]`); the values read
+    /// zero until the next [`ReducedSystem::fill`].
     pub fn build(
+        &mut self,
+        assembly: &Assembly,
+        pinned: &[bool],
+        versions: (u64, u64),
+        next_matrix_version: u64,
+    ) {
+        self.build_unfilled(assembly, pinned, versions, next_matrix_version);
+        self.matrix.values.fill(0.0);
+        self.stiffness_values.fill(0.0);
+    }
+
+    /// [`ReducedSystem::build`] for a caller that fills the values next (the step): they
+    /// are left as the memory they reuse held, since a fill writes every one of them.
+    /// Zeroing them was about a third of the build's instructions after a cut (two
+    /// tables of 1.2 MB on the 50 x 50 sheet, callgrind).
+    pub(crate) fn build_unfilled(
         &mut self,
         assembly: &Assembly,
         pinned: &[bool],
@@ -162,10 +179,10 @@ impl ReducedSystem {
                 col_ptr.push(k);
             }
         }
-        // The values read zero until the next fill, as a new matrix's would.
+        // Sized only: the fill that follows writes every value.
         let mut values = std::mem::take(&mut self.matrix.values);
-        refill(&mut values, entries, 0.0);
-        refill(&mut self.stiffness_values, entries, 0.0);
+        resized(&mut values, entries, 0.0);
+        resized(&mut self.stiffness_values, entries, 0.0);
         self.matrix = SymmetricCsc {
             n,
             col_ptr,
@@ -260,5 +277,36 @@ impl ReducedSystem {
     /// The free vertices, in unknown order.
     pub fn free_vertices(&self) -> &[u32] {
         &self.free_vertices
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fem::Material;
+    use crate::mesh::Mesh;
+
+    #[test]
+    fn a_build_reads_zero_and_an_unfilled_build_fills_as_it_does() {
+        let coarse = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+        let fine = Mesh::grid(6, 5, 1.0, 1.0).unwrap();
+        let assembly = |m: &Mesh| Assembly::new(m, &Material::default(), m.positions()).unwrap();
+        let (a, b) = (assembly(&coarse), assembly(&fine));
+        let pins = |m: &Mesh| (0..m.vertex_count()).map(|v| v < 3).collect::<Vec<_>>();
+        // Each system first built and filled for the other sheet, so the rebuilt one
+        // reuses tables that held values.
+        let (mut public, mut unfilled) = (ReducedSystem::default(), ReducedSystem::default());
+        for system in [&mut public, &mut unfilled] {
+            system.build(&a, &pins(&coarse), (0, 0), 1);
+            system.fill(&a, 1.0, 1.0);
+        }
+        public.build(&b, &pins(&fine), (1, 0), 2);
+        assert!(public.matrix.values.iter().all(|&v| v == 0.0));
+        assert!(public.stiffness_values.iter().all(|&v| v == 0.0));
+        unfilled.build_unfilled(&b, &pins(&fine), (1, 0), 2);
+        public.fill(&b, 1.5, 0.25);
+        unfilled.fill(&b, 1.5, 0.25);
+        assert_eq!(public.matrix, unfilled.matrix);
+        assert_eq!(public.stiffness_values, unfilled.stiffness_values);
     }
 }

@@ -148,8 +148,13 @@ impl Simulation {
                 .check_positions(&self.positions)
                 .map_err(|e| e.within("step"))?;
             self.matrix_versions += 1;
-            self.system
-                .build(&self.assembly, &self.pinned, versions, self.matrix_versions);
+            // Its values are written by the fill below.
+            self.system.build_unfilled(
+                &self.assembly,
+                &self.pinned,
+                versions,
+                self.matrix_versions,
+            );
         }
         let background = new_pattern
             && self.config.solver.background_analysis
