@@ -404,6 +404,30 @@ mod tests {
     use crate::cut::CutOptions;
     use crate::mesh::Mesh;
 
+    #[test]
+    fn a_cut_into_reserved_room_writes_the_piece_scratch_in_place() {
+        let mut sheet = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+        sheet.prepare_for_cutting();
+        // Sized with the labels, all clear, for every vertex.
+        assert_eq!(sheet.flood_claims.len(), sheet.vertex_count());
+        assert!(sheet.flood_claims.iter().all(|&c| c == u32::MAX));
+        let mut mesh = sheet.clone();
+        mesh.reserve(2_000, 4_000).unwrap();
+        let at = mesh.flood_claims.as_ptr();
+        let options = CutOptions {
+            refine: None,
+            ..CutOptions::default()
+        };
+        let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.3).unwrap();
+        let report = mesh.cut(&punch, &options).unwrap();
+        assert_eq!(report.pieces, 2);
+        assert!(mesh.vertex_count() > sheet.vertex_count());
+        // Grown with the vertices inside the room `reserve` made, and left clear.
+        assert_eq!(mesh.flood_claims.as_ptr(), at);
+        assert_eq!(mesh.flood_claims.len(), mesh.vertex_count());
+        assert!(mesh.flood_claims.iter().all(|&c| c == u32::MAX));
+    }
+
     /// The kept labels (when there are any) split the triangles exactly as a fresh component search does (the
     /// same partition, whatever the numbering).
     fn assert_labels_are_the_components(mesh: &mut Mesh) {
