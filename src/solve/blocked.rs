@@ -559,6 +559,77 @@ mod tests {
         SymbolicSparseColMat::new_checked(a.n, a.n, col_ptr, None, rows)
     }
 
+    /// The upper triangle of a matrix of full 3 x 3 blocks over `nb` vertices coupled
+    /// where `coupled` says (each pair (p, q), p < q, once; every vertex has its
+    /// diagonal block).
+    fn full_blocks(nb: usize, coupled: &[(usize, usize)]) -> SymmetricCsc {
+        let mut above: Vec<Vec<usize>> = (0..nb).map(|q| vec![q]).collect();
+        for &(p, q) in coupled {
+            above[q].push(p);
+        }
+        let mut columns: Vec<Vec<usize>> = Vec::new();
+        for (q, vertices) in above.iter_mut().enumerate() {
+            vertices.sort_unstable();
+            vertices.dedup();
+            for c in 0..3 {
+                let mut rows = Vec::new();
+                for &p in vertices.iter() {
+                    let last = if p == q { c } else { 2 };
+                    rows.extend((0..=last).map(|r| 3 * p + r));
+                }
+                columns.push(rows);
+            }
+        }
+        let columns: Vec<&[usize]> = columns.iter().map(|c| c.as_slice()).collect();
+        upper(&columns)
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+        /// The supernodes and their row patterns from the vertex graph (with the thinned
+        /// upper pattern) are faer's own analysis of the unknowns in the same ordering,
+        /// index for index, on random vertex graphs.
+        #[test]
+        fn the_vertex_graph_analysis_has_faers_supernodes(
+            nb in 1usize..40,
+            pairs in proptest::collection::vec((0usize..40, 0usize..40), 0..120),
+        ) {
+            let coupled: Vec<(usize, usize)> = pairs
+                .iter()
+                .map(|&(p, q)| (p % nb, q % nb))
+                .filter(|&(p, q)| p != q)
+                .map(|(p, q)| (p.min(q), p.max(q)))
+                .collect();
+            let a = full_blocks(nb, &coupled);
+            let ours = analyse_blocked(&a).unwrap().unwrap();
+            let (forward, inverse) = vertex_ordering(&a).unwrap();
+            proptest::prop_assert_eq!(&ours.forward, &forward);
+            let pattern = SymbolicSparseColMat::new_checked(
+                a.n,
+                a.n,
+                a.col_ptr.clone(),
+                None,
+                a.rows.clone(),
+            );
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            };
+            let order = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, a.n));
+            let theirs =
+                factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params).unwrap();
+            let SymbolicCholeskyRaw::Supernodal(theirs) = theirs.raw() else {
+                panic!("faer's analysis was forced supernodal");
+            };
+            proptest::prop_assert_eq!(ours.symbolic.supernode_begin(), theirs.supernode_begin());
+            proptest::prop_assert_eq!(
+                ours.symbolic.col_ptr_for_row_idx(),
+                theirs.col_ptr_for_row_idx()
+            );
+            proptest::prop_assert_eq!(ours.symbolic.row_idx(), theirs.row_idx());
+        }
+    }
+
     /// An upper pattern given column by column (rows per column).
     fn upper(columns: &[&[usize]]) -> SymmetricCsc {
         let mut col_ptr = vec![0];
