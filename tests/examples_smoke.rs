@@ -112,3 +112,24 @@ fn the_cut_phases_print_for_the_punch() {
     assert!(text.contains("pieces 2"), "{text}");
     assert!(text.contains("medians of 3 cuts, ms: total "), "{text}");
 }
+
+#[test]
+fn the_first_step_ratios_print_for_both_ways_of_analysing() {
+    let text = example_output("first_step", &["--rounds", "1"]);
+    assert!(text.contains("1 rounds each (medians)"), "{text}");
+    for row in ["beside (default)", "caller's thread"] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(row))
+            .unwrap_or_else(|| panic!("no row {row}: {text}"));
+        // Five positive figures, then how many of the one round passed 1.3x.
+        let figures: Vec<f64> = line[row.len()..]
+            .split_whitespace()
+            .take(5)
+            .map(|f| f.parse().unwrap())
+            .collect();
+        assert_eq!(figures.len(), 5, "{line}");
+        assert!(figures.iter().all(|&f| f > 0.0 && f.is_finite()), "{line}");
+        assert!(line.ends_with("of 1"), "{line}");
+    }
+}
