@@ -402,7 +402,7 @@ mod tests {
     use faer::sparse::SparseColMatRef;
     use faer::sparse::linalg::SupernodalThreshold;
     use faer::sparse::linalg::cholesky::{
-        CholeskySymbolicParams, LltRef, SymbolicCholeskyRaw, SymmetricOrdering,
+        CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
         factorize_symbolic_cholesky,
     };
     use faer::{Conj, Par, Side};
@@ -479,31 +479,10 @@ mod tests {
         let mut solver = DirectCholesky::default();
         solver.solve(&a, &b, &mut ours).unwrap();
 
-        let (forward, inverse) = vertex_ordering(&a).unwrap();
-        let pattern =
-            SymbolicSparseColMat::new_checked(a.n, a.n, a.col_ptr.clone(), None, a.rows.clone());
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
-        let order = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, a.n));
-        let symbolic =
-            factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params).unwrap();
+        let (pattern, symbolic) = faers_own_analysis(&a);
         assert_eq!(solver.factor_entries(), Some(symbolic.len_val()));
         // The same supernodes and row patterns, from the thinned upper pattern.
-        let ours_symbolic = analyse_blocked(&a).unwrap().unwrap().symbolic;
-        let SymbolicCholeskyRaw::Supernodal(theirs_symbolic) = symbolic.raw() else {
-            panic!("faer's analysis was forced supernodal");
-        };
-        assert_eq!(
-            ours_symbolic.supernode_begin(),
-            theirs_symbolic.supernode_begin()
-        );
-        assert_eq!(
-            ours_symbolic.col_ptr_for_row_idx(),
-            theirs_symbolic.col_ptr_for_row_idx()
-        );
-        assert_eq!(ours_symbolic.row_idx(), theirs_symbolic.row_idx());
+        assert_same_supernodes(&analyse_blocked(&a).unwrap().unwrap().symbolic, &symbolic);
         let mut factor = vec![0.0; symbolic.len_val()];
         let mut mem = MemBuffer::new(
             symbolic
@@ -531,6 +510,37 @@ mod tests {
         for (i, x) in ours.iter().enumerate() {
             assert_eq!(x.to_bits(), theirs[(i, 0)].to_bits(), "unknown {i}");
         }
+    }
+
+    /// faer's own supernodal analysis of `a`'s unknowns in the vertex ordering, with the
+    /// pattern it was made for.
+    fn faers_own_analysis(
+        a: &SymmetricCsc,
+    ) -> (SymbolicSparseColMat<usize>, SymbolicCholesky<usize>) {
+        let (forward, inverse) = vertex_ordering(a).unwrap();
+        let pattern =
+            SymbolicSparseColMat::new_checked(a.n, a.n, a.col_ptr.clone(), None, a.rows.clone());
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let order = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, a.n));
+        let symbolic =
+            factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params).unwrap();
+        (pattern, symbolic)
+    }
+
+    /// The same supernodes and row patterns, index for index.
+    fn assert_same_supernodes(
+        ours: &SymbolicSupernodalCholesky<usize>,
+        theirs: &SymbolicCholesky<usize>,
+    ) {
+        let SymbolicCholeskyRaw::Supernodal(theirs) = theirs.raw() else {
+            panic!("faer's analysis was forced supernodal");
+        };
+        assert_eq!(ours.supernode_begin(), theirs.supernode_begin());
+        assert_eq!(ours.col_ptr_for_row_idx(), theirs.col_ptr_for_row_idx());
+        assert_eq!(ours.row_idx(), theirs.row_idx());
     }
 
     /// The upper triangle of `P A Pᵀ` over the unknowns, every stored entry (the pattern
@@ -602,31 +612,8 @@ mod tests {
                 .collect();
             let a = full_blocks(nb, &coupled);
             let ours = analyse_blocked(&a).unwrap().unwrap();
-            let (forward, inverse) = vertex_ordering(&a).unwrap();
-            proptest::prop_assert_eq!(&ours.forward, &forward);
-            let pattern = SymbolicSparseColMat::new_checked(
-                a.n,
-                a.n,
-                a.col_ptr.clone(),
-                None,
-                a.rows.clone(),
-            );
-            let params = CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-                ..Default::default()
-            };
-            let order = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, a.n));
-            let theirs =
-                factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params).unwrap();
-            let SymbolicCholeskyRaw::Supernodal(theirs) = theirs.raw() else {
-                panic!("faer's analysis was forced supernodal");
-            };
-            proptest::prop_assert_eq!(ours.symbolic.supernode_begin(), theirs.supernode_begin());
-            proptest::prop_assert_eq!(
-                ours.symbolic.col_ptr_for_row_idx(),
-                theirs.col_ptr_for_row_idx()
-            );
-            proptest::prop_assert_eq!(ours.symbolic.row_idx(), theirs.row_idx());
+            proptest::prop_assert_eq!(&ours.forward, &vertex_ordering(&a).unwrap().0);
+            assert_same_supernodes(&ours.symbolic, &faers_own_analysis(&a).1);
         }
     }
 
