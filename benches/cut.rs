@@ -2,8 +2,9 @@
 //! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
 //! with node snapping (the default) and without; a disc punch crossing about 150
 //! triangles (the size), with refinement and without it (the phases
-//! alone); and the bisection optimisation after the first cut, both on a fresh clone of
-//! the cut sheet and right after the cut, as a cut runs it.
+//! alone); the punch again with every cache emptied first, on both sheets; and the
+//! bisection optimisation after the first cut, both on a fresh clone of the cut sheet and
+//! right after the cut, as a cut runs it.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -62,6 +63,56 @@ fn cuts(c: &mut Criterion) {
             &CutOptions {
                 refine: None,
                 ..CutOptions::default()
+            },
+        );
+    }
+    group.finish();
+}
+
+/// The punch without refinement with the caches emptied before each cut, on both sheets.
+///
+/// The warm benchmarks above compare unlike states: the 50 x 50 sheet (under a megabyte)
+/// is still in the cache after its clone, the 300 x 300 one (about 17 MB) mostly is not.
+/// In an application neither is: between two cuts the frames' simulation and drawing
+/// stream through other memory. Here a buffer twice the size of this machine's last-level
+/// cache (32 MB) is read after the clone, so both cuts start from memory.
+fn cold_cuts(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cut, cold cache");
+    // Each iteration reads 64 MB untimed: fewer samples keep the run to a minute.
+    group.sample_size(30);
+    let evict: Vec<u64> = (0..8u64 << 20).collect();
+    for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
+        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        sheet.prepare_for_cutting();
+        let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.4 * span / 1.02).unwrap();
+        let options = CutOptions {
+            refine: None,
+            ..CutOptions::default()
+        };
+        let crossed = sheet
+            .clone()
+            .cut(&punch, &options)
+            .unwrap()
+            .crossed_triangles;
+        group.bench_function(
+            format!("{n}x{n} sheet, punch, snapping, no refinement, {crossed} crossed triangles"),
+            |b| {
+                b.iter_batched(
+                    || {
+                        let mesh = roomy_clone(&sheet);
+                        // Through `black_box`, so the sum cannot be hoisted out of the loop.
+                        let sum = black_box(&evict)
+                            .iter()
+                            .fold(0u64, |s, &x| s.wrapping_add(x));
+                        black_box(sum);
+                        mesh
+                    },
+                    |mut mesh| {
+                        let report = mesh.cut(&punch, &options).unwrap();
+                        (mesh, report)
+                    },
+                    BatchSize::LargeInput,
+                )
             },
         );
     }
@@ -162,5 +213,5 @@ fn refinement(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cuts, refinement);
+criterion_group!(benches, cuts, cold_cuts, refinement);
 criterion_main!(benches);
