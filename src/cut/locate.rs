@@ -365,25 +365,26 @@ fn along_segment(
 }
 
 /// The edges that may meet the paths: the edges whose boxes overlap a box holding a
-/// piece of a path — for a straight segment a box per quarter cell along it, for a curve
+/// piece of a path — for a straight segment a box per quarter of the broad phase's length
+/// scale (a quarter cell on a compact sheet) along it, for a curve
 /// the crossing cull's fine boxes (each holds its 1/64th of the segment, so no crossing
 /// is missed) — found through the grid cells under those boxes. Testing the triangles'
 /// and edges' own boxes, not just taking every edge in those cells, leaves a quarter of
 /// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
 fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
-    let cell_size = mesh.broad_phase().cell_size();
-    let pad = nalgebra::Vector2::new(1.0, 1.0) * (1e-9 * cell_size);
+    let scale = mesh.broad_phase().length_scale();
+    let pad = nalgebra::Vector2::new(1.0, 1.0) * (1e-9 * scale);
     let mut boxes: Vec<Aabb> = Vec::new();
     for path in paths {
         for (i, seg) in path.segments().iter().enumerate() {
             if seg.degree() == 1 {
-                // The part of the segment over the sheet, a quarter cell at a time.
+                // The part of the segment over the sheet, a quarter scale at a time.
                 let (p0, q0) = (seg.start(), seg.end());
                 let Some((u0, u1)) = mesh.broad_phase().clip(p0, q0) else {
                     continue;
                 };
                 let (p, q) = (p0 + (q0 - p0) * u0, p0 + (q0 - p0) * u1);
-                let steps = ((q - p).norm() / (0.25 * cell_size)).ceil().clamp(1.0, 1e6) as usize;
+                let steps = ((q - p).norm() / (0.25 * scale)).ceil().clamp(1.0, 1e6) as usize;
                 boxes.extend((0..steps).map(|k| {
                     let (a, b) = (
                         p + (q - p) * (k as f64 / steps as f64),

@@ -118,10 +118,10 @@ impl Mesh {
     ) -> Result<CutReport> {
         options.validate()?;
         let start = Instant::now();
-        // The broad phase's cells are about twice the original elements' mean edge: a
-        // cheap measure of the local edge length that no cut changes.
-        let cell = self.broad_phase().cell_size();
-        let tolerance = options.chordal_tolerance.unwrap_or(0.025 * cell);
+        // The broad phase's length scale is about twice the original elements' mean
+        // edge: a cheap measure of the local edge length that no cut changes.
+        let scale = self.broad_phase().length_scale();
+        let tolerance = options.chordal_tolerance.unwrap_or(0.025 * scale);
         let mut crossings = locate::Crossings::find(self, paths);
         let mut events = locate::events(self, paths, &crossings, &[])?;
         // Where the paths cross themselves or each other: the crack branches there, so a

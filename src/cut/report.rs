@@ -337,7 +337,7 @@ mod tests {
 
     /// The plan of a cut as `Mesh::cut` makes it (snapped when `snap` is positive).
     fn plan_of(mesh: &mut Mesh, paths: &[CutPath], snap_fraction: f64) -> Option<Plan> {
-        let tolerance = 0.025 * mesh.broad_phase().cell_size();
+        let tolerance = 0.025 * mesh.broad_phase().length_scale();
         let mut crossings = locate::Crossings::find(mesh, paths);
         let mut events = locate::events(mesh, paths, &crossings, &[]).ok()?;
         let crosses = intersect::path_crossings(paths, tolerance);

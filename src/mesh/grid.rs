@@ -9,14 +9,30 @@ use super::{Mesh, TriangleId};
 /// Most cells along one axis; past this the cells grow instead.
 const MAX_CELLS_PER_AXIS: usize = 2048;
 
+/// Most cells per triangle (and at least `MIN_CELLS` cells): a compact sheet has about one
+/// cell for ten triangles; a mesh whose box is mostly empty (two small patches far apart)
+/// gets larger cells instead of millions of empty ones, each an inline list.
+const MAX_CELLS_PER_TRIANGLE: usize = 1;
+const MIN_CELLS: usize = 64;
+
+/// The triangles listed in one cell, inline up to 32: a cell twice the mean edge of a
+/// sheet of square grid cells overlaps the boxes of 18 to 32 of its triangles, so such a
+/// sheet's cells never spill to the heap (other meshes' crowded cells do, as they must). Inline, the lists sit in one flat table: a clone copies it
+/// instead of allocating a list per cell, and a cut's first insert into a cell of a
+/// fresh clone (a list cloned to its exact length) no longer reallocates it.
+type Cell = smallvec::SmallVec<[TriangleId; 32]>;
+
 /// The grid: dense cells over the mesh's rest bounding box at build time. Points outside
 /// it fall into the border cells, so it stays valid for any later vertex.
 #[derive(Clone, Debug)]
 pub(crate) struct TriangleGrid {
     origin: Point2<f64>,
+    /// The cells' edge: the length scale, or more where the budget of cells requires.
     cell: f64,
+    /// The length scale cuts derive their tolerances from (see [`TriangleGrid::build`]).
+    scale: f64,
     dims: [usize; 2],
-    cells: Vec<Vec<TriangleId>>,
+    cells: Vec<Cell>,
 }
 
 impl TriangleGrid {
@@ -29,9 +45,10 @@ impl TriangleGrid {
             lo = lo.inf(&p.xy());
             hi = hi.sup(&p.xy());
         }
-        // The cell size comes from the original elements' mean area, which no cut or
-        // refinement changes: the grid, and the cut tolerances derived from it, are the
-        // same whenever it is built (after a reload too), so cuts are reproducible.
+        // The length scale (and with it the cells) comes from the original elements' mean
+        // area, which no cut or refinement changes: the grid, and the cut tolerances
+        // derived from it, are the same whenever it is built (after a reload too), so cuts
+        // are reproducible.
         let mean_origin_area = if mesh.origin_areas.is_empty() {
             1.0
         } else {
@@ -41,10 +58,14 @@ impl TriangleGrid {
         // edge is 1.138 legs, so this is about twice the original mean edge length.
         let mean_edge = 1.138 * (2.0 * mean_origin_area).sqrt();
         let extent = (hi - lo).max().max(f64::MIN_POSITIVE);
-        let mut cell = (2.0 * mean_edge).max(extent / MAX_CELLS_PER_AXIS as f64);
-        if !(cell.is_finite() && cell > 0.0) {
-            cell = extent.max(1.0);
+        let mut scale = (2.0 * mean_edge).max(extent / MAX_CELLS_PER_AXIS as f64);
+        if !(scale.is_finite() && scale > 0.0) {
+            scale = extent.max(1.0);
         }
+        // Which triangles share a cell changes no result (the cut tests the exact
+        // geometry of every candidate), so the cells may be larger than the scale.
+        let budget = (MAX_CELLS_PER_TRIANGLE * mesh.triangles.len()).max(MIN_CELLS) as f64;
+        let cell = scale.max(((hi.x - lo.x) * (hi.y - lo.y) / budget).sqrt());
         let dims = [
             (((hi.x - lo.x) / cell).floor() as usize + 1).clamp(1, MAX_CELLS_PER_AXIS),
             (((hi.y - lo.y) / cell).floor() as usize + 1).clamp(1, MAX_CELLS_PER_AXIS),
@@ -52,8 +73,9 @@ impl TriangleGrid {
         let mut grid = TriangleGrid {
             origin: lo,
             cell,
+            scale,
             dims,
-            cells: vec![Vec::new(); dims[0] * dims[1]],
+            cells: vec![Cell::new(); dims[0] * dims[1]],
         };
         for t in 0..mesh.triangles.len() {
             let t = TriangleId::from_index(t);
@@ -166,9 +188,11 @@ impl TriangleGrid {
         &self.cells[c]
     }
 
-    /// Cell size.
-    pub(crate) fn cell_size(&self) -> f64 {
-        self.cell
+    /// The length scale of the mesh the cut derives its tolerances and its path boxes'
+    /// size from: about twice the original elements' mean edge (from their areas, which no
+    /// cut changes), and the cells' edge unless the mesh's box is mostly empty.
+    pub(crate) fn length_scale(&self) -> f64 {
+        self.scale
     }
 }
 
@@ -252,7 +276,7 @@ mod tests {
         grid.cells
             .iter()
             .map(|c| {
-                let mut c = c.clone();
+                let mut c = c.to_vec();
                 c.sort_unstable();
                 c
             })
@@ -262,7 +286,7 @@ mod tests {
     /// The same grid (origin, cells) filled afresh with every triangle of `mesh`.
     fn refilled(grid: &TriangleGrid, mesh: &Mesh) -> TriangleGrid {
         let mut fresh = TriangleGrid {
-            cells: vec![Vec::new(); grid.cells.len()],
+            cells: vec![super::Cell::new(); grid.cells.len()],
             ..grid.clone()
         };
         for t in 0..mesh.triangle_count() {
@@ -271,6 +295,67 @@ mod tests {
             fresh.insert(t, a, b);
         }
         fresh
+    }
+
+    /// Two 5 x 5 patches 500 units apart: the cells' budget (one per triangle) makes the
+    /// cells large instead of the 2 million of the length scale, the scale stays the
+    /// elements' (so the cuts' tolerances are a lone patch's), and a cut through one patch
+    /// makes the same crack there as in the patch alone.
+    #[test]
+    fn a_mostly_empty_box_gets_few_cells_and_the_same_cuts() {
+        let patch = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+        let mut positions: Vec<[f64; 3]> = Vec::new();
+        let mut triangles: Vec<[u32; 3]> = Vec::new();
+        for offset in [0.0, 500.0] {
+            let base = positions.len() as u32;
+            positions.extend(
+                patch
+                    .positions()
+                    .iter()
+                    .map(|p| [p.x + offset, p.y + offset, p.z]),
+            );
+            for t in 0..patch.triangle_count() {
+                let tri = patch.triangle(TriangleId::from_index(t)).unwrap();
+                triangles.push(tri.vertices.map(|v| base + v.0));
+            }
+        }
+        let mut both = Mesh::from_indexed(&positions, &triangles).unwrap();
+        both.prepare_for_cutting();
+        let mut alone = Mesh::from_indexed(&positions[..25], &triangles[..32]).unwrap();
+        alone.prepare_for_cutting();
+        let grid = both.built_broad_phase().unwrap();
+        assert!(
+            grid.cells.len() <= 2 * both.triangle_count(),
+            "{} cells",
+            grid.cells.len()
+        );
+        assert_eq!(
+            grid.length_scale(),
+            alone.built_broad_phase().unwrap().length_scale()
+        );
+        let path = CutPath::circle(Point2::new(0.5, 0.5), 0.3).unwrap();
+        let options = CutOptions::default();
+        let (a, b) = (
+            both.cut(&path, &options).unwrap(),
+            alone.cut(&path, &options).unwrap(),
+        );
+        assert_eq!(a.crossed_triangles, b.crossed_triangles);
+        assert_eq!(a.pieces, b.pieces + 1);
+        // The crack edges' end points, as bits.
+        let crack = |m: &Mesh| {
+            let mut v: Vec<[u64; 2]> = (0..m.edge_count())
+                .map(|e| m.edge(crate::mesh::EdgeId::from_index(e)).unwrap())
+                .filter(|e| e.is_crack())
+                .flat_map(|e| e.vertices)
+                .map(|w| {
+                    let p = m.positions()[w.index()];
+                    [p.x.to_bits(), p.y.to_bits()]
+                })
+                .collect();
+            v.sort_unstable();
+            v
+        };
+        assert_eq!(crack(&both), crack(&alone));
     }
 
     proptest! {
