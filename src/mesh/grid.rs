@@ -297,65 +297,96 @@ mod tests {
         fresh
     }
 
-    /// Two 5 x 5 patches 500 units apart: the cells' budget (one per triangle) makes the
-    /// cells large instead of the 2 million of the length scale, the scale stays the
-    /// elements' (so the cuts' tolerances are a lone patch's), and a cut through one patch
-    /// makes the same crack there as in the patch alone.
-    #[test]
-    fn a_mostly_empty_box_gets_few_cells_and_the_same_cuts() {
-        let patch = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+    /// An n x n patch of the unit square, and the same with a second copy `offset` away
+    /// along the diagonal.
+    fn patch_alone_and_with_a_far_copy(n: usize, offset: f64) -> (Mesh, Mesh) {
+        let patch = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let mut positions: Vec<[f64; 3]> = Vec::new();
         let mut triangles: Vec<[u32; 3]> = Vec::new();
-        for offset in [0.0, 500.0] {
+        for shift in [0.0, offset] {
             let base = positions.len() as u32;
             positions.extend(
                 patch
                     .positions()
                     .iter()
-                    .map(|p| [p.x + offset, p.y + offset, p.z]),
+                    .map(|p| [p.x + shift, p.y + shift, p.z]),
             );
             for t in 0..patch.triangle_count() {
                 let tri = patch.triangle(TriangleId::from_index(t)).unwrap();
                 triangles.push(tri.vertices.map(|v| base + v.0));
             }
         }
+        let (nv, nt) = (patch.vertex_count(), patch.triangle_count());
+        let mut alone = Mesh::from_indexed(&positions[..nv], &triangles[..nt]).unwrap();
         let mut both = Mesh::from_indexed(&positions, &triangles).unwrap();
-        both.prepare_for_cutting();
-        let mut alone = Mesh::from_indexed(&positions[..25], &triangles[..32]).unwrap();
         alone.prepare_for_cutting();
-        let grid = both.built_broad_phase().unwrap();
-        assert!(
-            grid.cells.len() <= 2 * both.triangle_count(),
-            "{} cells",
-            grid.cells.len()
-        );
-        assert_eq!(
-            grid.length_scale(),
-            alone.built_broad_phase().unwrap().length_scale()
-        );
-        let path = CutPath::circle(Point2::new(0.5, 0.5), 0.3).unwrap();
-        let options = CutOptions::default();
-        let (a, b) = (
-            both.cut(&path, &options).unwrap(),
-            alone.cut(&path, &options).unwrap(),
-        );
-        assert_eq!(a.crossed_triangles, b.crossed_triangles);
-        assert_eq!(a.pieces, b.pieces + 1);
-        // The crack edges' end points, as bits.
-        let crack = |m: &Mesh| {
-            let mut v: Vec<[u64; 2]> = (0..m.edge_count())
-                .map(|e| m.edge(crate::mesh::EdgeId::from_index(e)).unwrap())
-                .filter(|e| e.is_crack())
-                .flat_map(|e| e.vertices)
-                .map(|w| {
-                    let p = m.positions()[w.index()];
-                    [p.x.to_bits(), p.y.to_bits()]
-                })
-                .collect();
-            v.sort_unstable();
-            v
-        };
-        assert_eq!(crack(&both), crack(&alone));
+        both.prepare_for_cutting();
+        (alone, both)
+    }
+
+    /// The crack edges' end points, as bits, sorted.
+    fn crack_points(m: &Mesh) -> Vec<[u64; 2]> {
+        let mut v: Vec<[u64; 2]> = (0..m.edge_count())
+            .map(|e| m.edge(crate::mesh::EdgeId::from_index(e)).unwrap())
+            .filter(|e| e.is_crack())
+            .flat_map(|e| e.vertices)
+            .map(|w| {
+                let p = m.positions()[w.index()];
+                [p.x.to_bits(), p.y.to_bits()]
+            })
+            .collect();
+        v.sort_unstable();
+        v
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        /// A patch with a far copy (20 to 500 units away, so the box stays within 2,048
+        /// lengths of the scale): the cells' budget (one per
+        /// triangle) makes the cells large instead of up to millions of the length
+        /// scale's, the scale stays the patch's own (so the cuts' tolerances are a lone
+        /// patch's), and a cut of the patch, a circle or a cubic, makes the same crack,
+        /// bit for bit, as in the patch alone, or fails alike: which triangles share a
+        /// cell changes no result.
+        #[test]
+        fn a_mostly_empty_box_gets_few_cells_and_the_same_cuts(
+            // Dyadic vertices and a whole offset: the copy's coordinates and areas are
+            // exact, so the mean element area, and with it the length scale, is the
+            // patch's own to the bit.
+            n in prop::sample::select(vec![3usize, 5, 9]),
+            offset in 20u32..500,
+            (x0, y0, x1, y1) in (0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0),
+            bend in -0.5f64..0.5,
+            circle in any::<bool>(),
+        ) {
+            let (mut alone, mut both) = patch_alone_and_with_a_far_copy(n, f64::from(offset));
+            let grid = both.built_broad_phase().unwrap();
+            // The budget, doubled for the rounding up of each axis's count.
+            let budget = both.triangle_count().max(super::MIN_CELLS);
+            prop_assert!(grid.cells.len() <= 2 * budget, "{} cells", grid.cells.len());
+            prop_assert_eq!(
+                grid.length_scale(),
+                alone.built_broad_phase().unwrap().length_scale()
+            );
+            let path = if circle {
+                CutPath::circle(Point2::new(x0, y0), 0.05 + 0.4 * x1)
+            } else {
+                let (p, q) = (Point2::new(x0, y0), Point2::new(x1, y1));
+                let side = (q - p).yx().component_mul(&nalgebra::Vector2::new(-1.0, 1.0)) * bend;
+                CutPath::cubic(p, p + (q - p) / 3.0 + side, p + (q - p) * (2.0 / 3.0) - side, q)
+            };
+            let Ok(path) = path else { return Ok(()) };
+            let options = CutOptions::default();
+            match (both.cut(&path, &options), alone.cut(&path, &options)) {
+                (Ok(a), Ok(b)) => {
+                    prop_assert_eq!(a.crossed_triangles, b.crossed_triangles);
+                    prop_assert_eq!(a.pieces, b.pieces + 1);
+                    prop_assert_eq!(crack_points(&both), crack_points(&alone));
+                }
+                (Err(_), Err(_)) => {}
+                (a, b) => prop_assert!(false, "one failed: {:?} / {:?}", a.map(|r| r.pieces), b.map(|r| r.pieces)),
+            }
+        }
     }
 
     proptest! {
