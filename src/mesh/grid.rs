@@ -17,9 +17,10 @@ const MIN_CELLS: usize = 64;
 
 /// The triangles listed in one cell, inline up to 32: a cell twice the mean edge of a
 /// sheet of square grid cells overlaps the boxes of 18 to 32 of its triangles, so such a
-/// sheet's cells never spill to the heap (other meshes' crowded cells do, as they must). Inline, the lists sit in one flat table: a clone copies it
-/// instead of allocating a list per cell, and a cut's first insert into a cell of a
-/// fresh clone (a list cloned to its exact length) no longer reallocates it.
+/// sheet's cells never spill to the heap (other meshes' crowded cells do, as they must).
+/// Inline, the lists sit in one flat table: a clone copies it instead of allocating a
+/// list per cell, and a cut's first insert into a cell of a fresh clone (a list cloned to
+/// its exact length) no longer reallocates it.
 type Cell = smallvec::SmallVec<[TriangleId; 32]>;
 
 /// The grid: dense cells over the mesh's rest bounding box at build time. Points outside
@@ -384,7 +385,12 @@ mod tests {
                     prop_assert_eq!(crack_points(&both), crack_points(&alone));
                 }
                 (Err(_), Err(_)) => {}
-                (a, b) => prop_assert!(false, "one failed: {:?} / {:?}", a.map(|r| r.pieces), b.map(|r| r.pieces)),
+                (a, b) => prop_assert!(
+                    false,
+                    "one failed: {:?} / {:?}",
+                    a.map(|r| r.pieces),
+                    b.map(|r| r.pieces)
+                ),
             }
         }
     }
