@@ -108,10 +108,13 @@ pub struct Triangle {
     pub origin: OriginId,
 }
 
-/// The triangles around one vertex, inline up to six (a grid vertex's valence), so the
-/// star table is one flat array instead of a heap row per vertex: fewer allocations and
-/// scattered rows (a clone of the 300 x 300 sheet 2.92 -> 2.48 ms; CHANGELOG.md).
-type Star = smallvec::SmallVec<[TriangleId; 6]>;
+/// The triangles around one vertex, inline up to eight, so the star table is one flat
+/// array instead of a heap row per vertex: fewer allocations and scattered rows (a clone
+/// of the 300 x 300 sheet 2.92 -> 2.48 ms; CHANGELOG.md). Eight, not a grid vertex's six:
+/// a vertex on a crossed edge holds the triangles of both sides until the crack opens,
+/// and bisection leaves valences up to eight; at six, a punch spilled about 80 stars to
+/// the heap (0.6% of its instructions; a spilled star is one more row to fetch).
+type Star = smallvec::SmallVec<[TriangleId; 8]>;
 
 /// A triangle-surface mesh in rest (material) coordinates.
 ///
