@@ -112,8 +112,9 @@ pub struct Triangle {
 /// array instead of a heap row per vertex: fewer allocations and scattered rows (a clone
 /// of the 300 x 300 sheet 2.92 -> 2.48 ms; CHANGELOG.md). Eight, not a grid vertex's six:
 /// a vertex on a crossed edge holds the triangles of both sides until the crack opens,
-/// and bisection leaves valences up to eight; at six, a punch spilled about 80 stars to
-/// the heap (0.6% of its instructions; a spilled star is one more row to fetch).
+/// and after the refined punch of the 50 x 50 sheet 118 of its 2,716 vertices have seven
+/// or eight triangles; at six, a punch spilled about 80 stars to the heap (0.6% of its
+/// instructions; a spilled star is one more row to fetch).
 type Star = smallvec::SmallVec<[TriangleId; 8]>;
 
 /// A triangle-surface mesh in rest (material) coordinates.
