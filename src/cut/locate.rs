@@ -365,10 +365,10 @@ fn along_segment(
 }
 
 /// The edges that may meet the paths: the edges whose boxes overlap a box holding a
-/// piece of a path — for a straight segment a box per quarter of the broad phase's length
-/// scale (a quarter cell on a compact sheet) along it, for a curve
-/// the crossing cull's fine boxes (each holds its 1/64th of the segment, so no crossing
-/// is missed) — found through the grid cells under those boxes. Testing the triangles'
+/// piece of a path — for a straight segment a box per quarter of the broad phase's
+/// length scale (a quarter cell on a compact sheet) along it, for a curve the crossing
+/// cull's fine boxes (each holds its 1/64th of the segment, so no crossing is missed) —
+/// found through the grid cells under those boxes. Testing the triangles'
 /// and edges' own boxes, not just taking every edge in those cells, leaves a quarter of
 /// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
 fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
@@ -378,7 +378,7 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     for path in paths {
         for (i, seg) in path.segments().iter().enumerate() {
             if seg.degree() == 1 {
-                // The part of the segment over the sheet, a quarter scale at a time.
+                // The part of the segment over the sheet, a quarter of the scale at a time.
                 let (p0, q0) = (seg.start(), seg.end());
                 let Some((u0, u1)) = mesh.broad_phase().clip(p0, q0) else {
                     continue;
