@@ -10,6 +10,7 @@ mod roots;
 mod screen;
 mod segment;
 mod shapes;
+mod tree;
 
 pub use crossing::{Crossing, CrossingKind, ENDPOINT_TOLERANCE};
 pub use path::{CutPath, CutPathData, PathCrossing, PathParam, Piece};

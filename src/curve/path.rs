@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::crossing::{Crossing, CrossingKind};
 use super::segment::{Aabb, Segment};
 use super::shapes::{Circle, CubicBezier, Ellipse, Polyline, RationalBezier};
+use super::tree::SegmentTree;
 use crate::{Error, Result};
 
 /// A join is accepted when the gap is within this fraction of the path's size; the next
@@ -71,6 +72,9 @@ pub struct CutPath {
     /// Per segment, its cull boxes (see `cull_boxes`): a cheap, conservative
     /// cull before the exact crossing test.
     boxes: Vec<Vec<Aabb>>,
+    /// The segments' whole boxes in a hierarchy: an edge is tested against the
+    /// segments near it only, not against every segment of a long polyline.
+    tree: SegmentTree,
 }
 
 /// The serialised form of a [`CutPath`]: its segments.
@@ -201,11 +205,15 @@ impl CutPath {
             let n = segments.len() - 1;
             segments[n] = segments[n].with_end(first);
         }
-        let boxes = segments.iter().map(cull_boxes).collect();
+        let boxes: Vec<Vec<Aabb>> = segments.iter().map(cull_boxes).collect();
+        // A segment's first cull box holds everything of it the cull lets through.
+        let whole: Vec<Aabb> = boxes.iter().map(|b| b[0]).collect();
+        let tree = SegmentTree::new(&whole);
         Ok(CutPath {
             segments,
             closed,
             boxes,
+            tree,
         })
     }
 
@@ -412,10 +420,14 @@ impl CutPath {
     ) {
         let n = self.segments.len();
         let edge_box = Aabb::of(&[*a, *b]);
-        for (i, seg) in self.segments.iter().enumerate() {
-            if let Some(boxes) = self.boxes.get(i)
-                && !overlaps_a_piece(boxes, &edge_box)
-            {
+        // The segments near the edge, in their order (the order the crossings are
+        // reported in).
+        let near = self.tree.near(&edge_box);
+        let first = near.start;
+        let candidates = self.segments[near.clone()].iter().zip(&self.boxes[near]);
+        for (k, (seg, boxes)) in candidates.enumerate() {
+            let i = first + k;
+            if !overlaps_a_piece(boxes, &edge_box) {
                 continue;
             }
             buf.clear();
@@ -482,5 +494,46 @@ impl Segment {
             .iter()
             .find(|&&x| x != 0.0)
             .map_or(0, |&x| if x > 0.0 { 1 } else { -1 })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// A long polyline's crossings with an edge, found through the segment tree, are
+        /// those of testing every segment, bit for bit and in the same order.
+        #[test]
+        fn the_tree_finds_every_crossing_of_a_long_polyline(
+            start in (0.0..1.0f64, 0.0..1.0f64),
+            turns in prop::collection::vec(-1.0..1.0f64, 5..150),
+            step in 0.005..0.2f64,
+            closed in any::<bool>(),
+            edges in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, -0.1..0.1f64,
+                -0.1..0.1f64), 1..40),
+        ) {
+            let mut points = vec![Point2::new(start.0, start.1)];
+            let mut angle: f64 = 0.0;
+            for turn in turns {
+                angle += turn;
+                let last = points[points.len() - 1];
+                points.push(last + nalgebra::Vector2::new(angle.cos(), angle.sin()) * step);
+            }
+            if closed {
+                points.push(points[0]);
+            }
+            let Ok(path) = CutPath::polyline(&points) else {
+                return Ok(());
+            };
+            let mut every = path.clone();
+            every.tree = SegmentTree::one_leaf(path.segments.len());
+            for (x, y, dx, dy) in edges {
+                let (a, b) = (Point2::new(x, y), Point2::new(x + dx, y + dy));
+                let (found, reference) = (path.crossings(&a, &b), every.crossings(&a, &b));
+                prop_assert_eq!(found, reference);
+            }
+        }
     }
 }

@@ -9,6 +9,7 @@ fn coord(p: &Point2<f64>) -> robust::Coord<f64> {
 
 /// Twice the signed area of triangle `a b c`, with the exact sign: positive when
 /// counter-clockwise, negative when clockwise, zero only when exactly collinear.
+#[inline]
 pub fn orient2d(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>) -> f64 {
     robust::orient2d(coord(a), coord(b), coord(c))
 }

@@ -64,8 +64,31 @@ fn point_in(size: (f64, f64)) -> impl Strategy<Value = Point2<f64>> {
     (-0.2f64..1.2, -0.2f64..1.2).prop_map(move |(x, y)| Point2::new(x * size.0, y * size.1))
 }
 
-/// A random cut path over a sheet of the given size: a cubic, a circle, an ellipse or
-/// an open or closed polyline.
+/// A freehand stroke: a polyline of 8 to 80 points, each a short step from the last in
+/// a heading that turns a little at a time (a drawn curve, not a zigzag), so long paths
+/// cross the sheet's triangles many segments at a time.
+fn freehand_over(size: (f64, f64)) -> impl Strategy<Value = CutPath> {
+    let scale = size.0.min(size.1);
+    (
+        point_in(size),
+        0.0f64..std::f64::consts::TAU,
+        0.01f64..0.08,
+        prop::collection::vec(-0.7f64..0.7, 7..80),
+    )
+        .prop_filter_map("freehand", move |(start, heading, step, turns)| {
+            let mut points = vec![start];
+            let mut angle = heading;
+            for turn in turns {
+                angle += turn;
+                let last = points[points.len() - 1];
+                points.push(last + nalgebra::Vector2::new(angle.cos(), angle.sin()) * step * scale);
+            }
+            CutPath::polyline(&points).ok()
+        })
+}
+
+/// A random cut path over a sheet of the given size: a cubic, a circle, an ellipse, an
+/// open or closed polyline, or a freehand stroke of many points.
 pub fn path_over(size: (f64, f64)) -> impl Strategy<Value = CutPath> {
     let scale = size.0.min(size.1);
     prop_oneof![
@@ -95,6 +118,7 @@ pub fn path_over(size: (f64, f64)) -> impl Strategy<Value = CutPath> {
                 CutPath::polyline(&pts).ok()
             }
         ),
+        freehand_over(size),
     ]
 }
 
