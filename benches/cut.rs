@@ -4,7 +4,10 @@
 //! triangles (the size), with refinement and without it (the phases
 //! alone); the punch again with every cache emptied first, on both sheets; and the
 //! bisection optimisation after the first cut, both on a fresh clone of the cut sheet and
-//! right after the cut, as a cut runs it.
+//! right after the cut, as a cut runs it. Then the thesis's own measure of the issue's
+//! size (Table 5.1: the elements of the uncut sheet the path intersects, about 150): its
+//! straight-ish, curvy and flower-like patterns and a disc, each intersecting about 150
+//! triangles of either sheet, without refinement.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -78,43 +81,49 @@ fn cuts(c: &mut Criterion) {
 /// cache (32 MB) is read after the clone, so both cuts start from memory.
 fn cold_cuts(c: &mut Criterion) {
     let mut group = c.benchmark_group("cut, cold cache");
-    // Each iteration reads 64 MB untimed: fewer samples keep the run to a minute.
+    // Each iteration reads 64 MB untimed: fewer samples keep the run to a minute a cut.
     group.sample_size(30);
     let evict: Vec<u64> = (0..8u64 << 20).collect();
-    for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
+    let options = CutOptions {
+        refine: None,
+        ..CutOptions::default()
+    };
+    for (n, span, thesis_span) in [(50usize, 1.02, 1.0), (300, 1.02 / 6.0, 49.0 / 299.0)] {
         let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         sheet.prepare_for_cutting();
         let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.4 * span / 1.02).unwrap();
-        let options = CutOptions {
-            refine: None,
-            ..CutOptions::default()
-        };
-        let crossed = sheet
-            .clone()
-            .cut(&punch, &options)
-            .unwrap()
-            .crossed_triangles;
-        group.bench_function(
-            format!("{n}x{n} sheet, punch, snapping, no refinement, {crossed} crossed triangles"),
-            |b| {
-                b.iter_batched(
-                    || {
-                        let mesh = roomy_clone(&sheet);
-                        // Through `black_box`, so the sum cannot be hoisted out of the loop.
-                        let sum = black_box(&evict)
-                            .iter()
-                            .fold(0u64, |s, &x| s.wrapping_add(x));
-                        black_box(sum);
-                        mesh
-                    },
-                    |mut mesh| {
-                        let report = mesh.cut(&punch, &options).unwrap();
-                        (mesh, report)
-                    },
-                    BatchSize::LargeInput,
-                )
-            },
-        );
+        let mut cuts = vec![("punch, snapping, no refinement".to_string(), punch)];
+        // The thesis's closed patterns at its size: the same cut on either sheet.
+        for (name, path) in thesis_patterns(thesis_span) {
+            if path.is_closed() {
+                cuts.push((format!("thesis's {name}, no refinement"), path));
+            }
+        }
+        for (name, path) in &cuts {
+            let crossed = sheet.clone().cut(path, &options).unwrap().crossed_triangles;
+            group.bench_function(
+                format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
+                |b| {
+                    b.iter_batched(
+                        || {
+                            let mesh = roomy_clone(&sheet);
+                            // Through `black_box`, so the sum cannot be hoisted out of the
+                            // loop.
+                            let sum = black_box(&evict)
+                                .iter()
+                                .fold(0u64, |s, &x| s.wrapping_add(x));
+                            black_box(sum);
+                            mesh
+                        },
+                        |mut mesh| {
+                            let report = mesh.cut(path, &options).unwrap();
+                            (mesh, report)
+                        },
+                        BatchSize::LargeInput,
+                    )
+                },
+            );
+        }
     }
     group.finish();
 }
@@ -213,5 +222,69 @@ fn refinement(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cuts, cold_cuts, refinement);
+/// The thesis's patterns (Fig. 5.1: straight-ish, curvy, flower-like) and a disc, each
+/// intersecting about 150 triangles of the uncut 50 x 50 sheet (Table 5.1's 151 +- 3),
+/// drawn in a window `span` wide centred on (0.5, 0.5). On the 300 x 300 sheet the window
+/// is 49/299 wide: the same number of grid cells as the 50 x 50 sheet's 49, centred on a
+/// cell's middle as there, so each path meets the same triangles in the same way (the
+/// same cut, not just the same length).
+fn thesis_patterns(span: f64) -> Vec<(&'static str, CutPath)> {
+    let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span);
+    let flower: Vec<Point2<f64>> = (0..=72)
+        .map(|k| {
+            let a = k as f64 / 72.0 * std::f64::consts::TAU;
+            let r = 0.14 + 0.042 * (6.0 * a).cos();
+            p(0.5 + r * a.cos(), 0.5 + r * a.sin())
+        })
+        .collect();
+    vec![
+        (
+            "straight-ish",
+            CutPath::polyline(&[p(-0.02, 0.77), p(1.02, 0.23)]).unwrap(),
+        ),
+        (
+            "curvy",
+            CutPath::cubic(p(-0.02, 0.5), p(0.3, 1.25), p(0.7, -0.25), p(1.02, 0.5)).unwrap(),
+        ),
+        ("flower-like", CutPath::polyline(&flower).unwrap()),
+        ("disc", CutPath::circle(p(0.5, 0.5), 0.22 * span).unwrap()),
+    ]
+}
+
+/// The thesis's patterns without refinement (the phases), named with the
+/// triangles each path intersects on the uncut sheet and those it crosses once node
+/// snapping has moved vertices onto it.
+fn thesis_cuts(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cut, the thesis's patterns");
+    let options = CutOptions {
+        refine: None,
+        ..CutOptions::default()
+    };
+    let unsnapped = CutOptions {
+        snap_fraction: 0.0,
+        ..options
+    };
+    for (n, span) in [(50usize, 1.0), (300, 49.0 / 299.0)] {
+        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        sheet.prepare_for_cutting();
+        for (name, path) in thesis_patterns(span) {
+            let intersected = sheet
+                .clone()
+                .cut(&path, &unsnapped)
+                .unwrap()
+                .crossed_triangles;
+            bench_cut(
+                &mut group,
+                &sheet,
+                n,
+                &format!("{name}, {intersected} intersected"),
+                &path,
+                &options,
+            );
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, cuts, cold_cuts, thesis_cuts, refinement);
 criterion_main!(benches);
