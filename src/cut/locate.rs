@@ -496,15 +496,20 @@ fn overlaps_any_of(boxes: &[Aabb], among: u64, b: &Aabb) -> bool {
 /// The triangle holding `p` in material space and its barycentric coordinates, if any.
 /// Exact orientation tests decide containment.
 pub(super) fn locate_point(mesh: &mut Mesh, p: Point2<f64>) -> Option<(TriangleId, [f64; 3])> {
-    let grid = mesh.broad_phase();
-    let cell: Vec<usize> = grid.cells_in(p, p).collect();
-    let candidates: Vec<TriangleId> = cell
-        .iter()
-        .flat_map(|&c| grid.cell(c).iter().copied())
-        .collect();
+    mesh.broad_phase();
+    let mesh: &Mesh = mesh;
+    let Some(grid) = mesh.built_broad_phase() else {
+        return None; // built above
+    };
     let mut best: Option<(TriangleId, [f64; 3])> = None;
-    for t in candidates {
+    for t in grid.cells_in(p, p).flat_map(|c| grid.cell(c).iter().copied()) {
         let c = mesh.tri(t).vertices.map(|v| xy(mesh, v));
+        // A triangle holding `p` holds it in its box: four comparisons rule out most of
+        // the cell's triangles before three exact orientations would (a flower's 72
+        // corners, each located, spent 2% of its cut in them).
+        if !Aabb::of(&c).overlaps(&Aabb { min: p, max: p }) {
+            continue;
+        }
         let o = [
             orient2d(&c[1], &c[2], &p),
             orient2d(&c[2], &c[0], &p),
