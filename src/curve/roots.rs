@@ -220,78 +220,79 @@ fn solve_quadratic(a: f64, b: f64, k: f64) -> ([f64; 2], usize) {
     ([q / a, k / q], 2)
 }
 
+/// Value and derivative of the Bernstein polynomial `c` (degree at most 3) at `t`, by de
+/// Casteljau: the derivative is the degree times the difference of the last level's two
+/// points, at no extra cost.
+fn bernstein_eval_with_slope(c: &[f64], t: f64) -> (f64, f64) {
+    let s = 1.0 - t;
+    let lerp = |x: f64, y: f64| x * s + y * t;
+    match *c {
+        [c0, c1] => (lerp(c0, c1), c1 - c0),
+        [c0, c1, c2] => {
+            let (a, b) = (lerp(c0, c1), lerp(c1, c2));
+            (lerp(a, b), 2.0 * (b - a))
+        }
+        [c0, c1, c2, c3] => {
+            let (a, b, d) = (lerp(c0, c1), lerp(c1, c2), lerp(c2, c3));
+            let (e, g) = (lerp(a, b), lerp(b, d));
+            (lerp(e, g), 3.0 * (g - e))
+        }
+        _ => (bernstein_eval(c, t), f64::NAN),
+    }
+}
+
 /// The one root in [a, b] of a polynomial monotone there with strictly opposite signs at
-/// the ends: Illinois iteration, with a bisection whenever it stops halving the bracket.
-/// It stops early at a point whose value is within a sixteenth of `zero_tol` (the
-/// evaluation's rounding bound) of zero, two units in the last place of the
-/// coefficients: closing the bracket further only chases rounding noise, and cost a
-/// quarter of the cut's locate phase. A `guess` inside the bracket is tried first.
+/// the ends: Newton's method kept inside the bracket (each evaluation's sign closes the
+/// bracket on the root; a step that leaves it, or does not halve the step before, is a
+/// bisection instead), from the secant point of the bracket. It stops at a point whose
+/// value is within a sixteenth of `zero_tol` (the evaluation's rounding bound) of zero,
+/// two units in the last place of the coefficients: closing the bracket further only
+/// chases rounding noise. A `guess` inside the bracket is tried first. (An Illinois
+/// iteration took about sixteen evaluations a root on a cubic, a fifth of a curvy
+/// cut's instructions; Newton converges quadratically, the slope coming free with the
+/// value.)
 fn polish(
     c: &[f64],
     mut a: f64,
     mut b: f64,
     mut fa: f64,
-    mut fb: f64,
+    fb: f64,
     zero_tol: f64,
     guess: Option<f64>,
 ) -> f64 {
-    if let Some(m) = guess {
-        // A guess inside the bracket: done if it meets the tolerance, else it narrows
-        // the bracket like any iterate.
-        let fm = bernstein_eval(c, m);
-        if fm.abs() <= zero_tol / 16.0 {
-            return m;
+    let done = zero_tol / 16.0;
+    let mut t = match guess {
+        Some(m) => m,
+        None => {
+            let m = (a * fb - b * fa) / (fb - fa);
+            if m > a && m < b { m } else { 0.5 * (a + b) }
         }
-        if (fm > 0.0) == (fa > 0.0) {
-            (a, fa) = (m, fm);
-        } else {
-            (b, fb) = (m, fm);
-        }
-    }
-    let mut side = 0i8;
+    };
+    let mut fb = fb;
+    let mut last_step = b - a;
     for _ in 0..200 {
+        let (f, slope) = bernstein_eval_with_slope(c, t);
+        if f.abs() <= done {
+            return t;
+        }
+        if (f > 0.0) == (fa > 0.0) {
+            (a, fa) = (t, f);
+        } else {
+            (b, fb) = (t, f);
+        }
         let width = b - a;
         if width <= 2.0 * f64::EPSILON * a.abs().max(b.abs()) || width <= f64::MIN_POSITIVE {
             break;
         }
-        let mut m = (a * fb - b * fa) / (fb - fa);
-        if !(m > a && m < b) {
-            m = 0.5 * (a + b);
-        }
-        let fm = bernstein_eval(c, m);
-        if fm.abs() <= zero_tol / 16.0 {
-            return m;
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-            fa = fm;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
+        let newton = t - f / slope;
+        let step = (newton - t).abs();
+        t = if newton > a && newton < b && step <= 0.5 * last_step {
+            last_step = step;
+            newton
         } else {
-            b = m;
-            fb = fm;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        }
-        // Safeguard: if the secant step kept one end fixed for long, bisect.
-        if (b - a) > 0.5 * width {
-            let mid = 0.5 * (a + b);
-            let fmid = bernstein_eval(c, mid);
-            if fmid == 0.0 {
-                return mid;
-            }
-            if (fmid > 0.0) == (fa > 0.0) {
-                a = mid;
-                fa = fmid;
-            } else {
-                b = mid;
-                fb = fmid;
-            }
-        }
+            last_step = 0.5 * width;
+            0.5 * (a + b)
+        };
     }
     if fa.abs() <= fb.abs() { a } else { b }
 }
@@ -349,6 +350,35 @@ mod tests {
             proptest::prop_assert_eq!(roots.len(), 2, "{:?}", &*roots);
             for ((t, kind), want) in roots.iter().zip([r1, r2]) {
                 proptest::prop_assert!((t - want).abs() <= 1e-12, "{} vs {}", t, want);
+                proptest::prop_assert_eq!(*kind, RootKind::Crossing);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// A cubic's roots in [0, 1], polished by the safeguarded Newton iteration: each
+        /// within its conditioning of the true root (the stopping value over the slope
+        /// there, plus rounding), whatever the scale and sign, in order, each once.
+        #[test]
+        fn a_cubics_roots_are_found_to_their_conditioning(
+            r1 in 0.001f64..0.999,
+            gap1 in 0.002f64..0.9,
+            gap2 in 0.002f64..0.9,
+            k in proptest::prop_oneof![-1e6f64..-1e-6, 1e-6f64..1e6],
+        ) {
+            let (r2, r3) = (r1 + gap1, r1 + gap1 + gap2);
+            let c = cubic_with_roots([r1, r2, r3]).map(|x| x * k);
+            proptest::prop_assume!([r2, r3].iter().all(|r| (r - 1.0).abs() > 1e-6));
+            let want: Vec<f64> = [r1, r2, r3].into_iter().filter(|&r| r < 1.0).collect();
+            let roots = bernstein_roots(&c);
+            proptest::prop_assert_eq!(roots.len(), want.len(), "{:?} vs {:?}", &*roots, want);
+            let scale: f64 = c.iter().map(|x| x.abs()).sum();
+            for ((t, kind), r) in roots.iter().zip(&want) {
+                // |p'(r)| = |k| times the product of the distances to the other roots.
+                let slope = k.abs() * [r1, r2, r3].iter().filter(|&&o| o != *r)
+                    .map(|o| (r - o).abs()).product::<f64>();
+                let bound = 64.0 * f64::EPSILON * scale / slope + 1e-15;
+                proptest::prop_assert!((t - r).abs() <= bound, "{} vs {} (bound {:e})", t, r, bound);
                 proptest::prop_assert_eq!(*kind, RootKind::Crossing);
             }
         }

@@ -502,7 +502,10 @@ pub(super) fn locate_point(mesh: &mut Mesh, p: Point2<f64>) -> Option<(TriangleI
         return None; // built above
     };
     let mut best: Option<(TriangleId, [f64; 3])> = None;
-    for t in grid.cells_in(p, p).flat_map(|c| grid.cell(c).iter().copied()) {
+    for t in grid
+        .cells_in(p, p)
+        .flat_map(|c| grid.cell(c).iter().copied())
+    {
         let c = mesh.tri(t).vertices.map(|v| xy(mesh, v));
         // A triangle holding `p` holds it in its box: four comparisons rule out most of
         // the cell's triangles before three exact orientations would (a flower's 72
