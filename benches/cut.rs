@@ -1,8 +1,9 @@
 //! Cut latency: a gently curved cut across the thesis's 50 x 50 sheet, and the same cut
 //! six times shorter on a 300 x 300 sheet (about the same number of crossed triangles),
-//! with node snapping (the default) and without; a disc punch crossing about 150
-//! triangles (the size), with refinement and without it (the phases
-//! alone); the punch again with every cache emptied first, on both sheets; and the
+//! with node snapping (the default) and without; a disc punch crossing 146 triangles
+//! once snapping has moved vertices onto it (its path intersects 270 of the uncut sheet),
+//! with refinement and without it (the phases alone); the punch again with every
+//! cache emptied first, on both sheets; and the
 //! bisection optimisation after the first cut, both on a fresh clone of the cut sheet and
 //! right after the cut, as a cut runs it. Then the thesis's own measure of the issue's
 //! size (Table 5.1: the elements of the uncut sheet the path intersects, about 150): its
@@ -44,8 +45,9 @@ fn cuts(c: &mut Criterion) {
         for (name, options) in &variants {
             bench_cut(&mut group, &sheet, n, name, &path, options);
         }
-        // The size: a cut crossing about 150 triangles of the 50 x 50 sheet, here
-        // a disc punched from the middle (radius 0.4; six times smaller on 300 x 300).
+        // A disc punched from the middle (radius 0.4; six times smaller on 300 x 300): 146
+        // triangles crossed after snapping, 270 intersected by its path on the uncut
+        // sheet, 1.8 times the size by the thesis's measure (`thesis_cuts`).
         let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.4 * span / 1.02).unwrap();
         bench_cut(
             &mut group,

@@ -248,15 +248,15 @@ fn bernstein_eval_with_slope(c: &[f64], t: f64) -> (f64, f64) {
 /// value is within a sixteenth of `zero_tol` (the evaluation's rounding bound) of zero,
 /// two units in the last place of the coefficients: closing the bracket further only
 /// chases rounding noise. A `guess` inside the bracket is tried first. (An Illinois
-/// iteration took about sixteen evaluations a root on a cubic, a fifth of a curvy
-/// cut's instructions; Newton converges quadratically, the slope coming free with the
-/// value.)
+/// iteration took about sixteen evaluations a root on a cubic, most of the root
+/// finder's 29% of a curvy cut's instructions; Newton converges quadratically, the
+/// slope coming free with the value.)
 fn polish(
     c: &[f64],
     mut a: f64,
     mut b: f64,
     mut fa: f64,
-    fb: f64,
+    mut fb: f64,
     zero_tol: f64,
     guess: Option<f64>,
 ) -> f64 {
@@ -268,7 +268,6 @@ fn polish(
             if m > a && m < b { m } else { 0.5 * (a + b) }
         }
     };
-    let mut fb = fb;
     let mut last_step = b - a;
     for _ in 0..200 {
         let (f, slope) = bernstein_eval_with_slope(c, t);

@@ -1,5 +1,6 @@
 //! A box hierarchy over a path's segments, in their order along it: which segments can
-//! meet an edge, found in time logarithmic in the path's length.
+//! meet an edge, found by a walk that skips every stretch of the path whose box misses
+//! the edge (logarithmic in the path's length for an edge near one stretch of it).
 //!
 //! Every crossing test of an edge with a path looked at each segment's box in turn; a
 //! polyline drawn with many points (the thesis's flower has 72) made that loop the
@@ -31,7 +32,7 @@ struct Node {
 
 /// The nodes in preorder: each node's children follow it, the left one first, so the
 /// walk is a loop over the array that jumps past a subtree whose box misses the query
-/// (no recursion and no stack: the recursive walk took a tenth of a flower's cut). A
+/// (no recursion and no stack: a recursive walk took 8% of a flower's cut). A
 /// range of at most [`LEAF`] segments is a leaf.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct SegmentTree {
@@ -56,16 +57,17 @@ fn union(a: &Aabb, b: &Aabb) -> Aabb {
 
 impl SegmentTree {
     /// The tree over the segments' boxes, `boxes[i]` holding everything of segment `i`
-    /// that a crossing test looks at (a node's box holds its segments' boxes). Segment
-    /// indices are `u32` (a path of four billion segments is refused long before).
+    /// that a crossing test looks at (a node's box holds its segments' boxes). Nodes
+    /// hold `u32` indices: a path of more segments (more than memory holds) is one leaf.
     pub(crate) fn new(boxes: &[Aabb]) -> SegmentTree {
-        let len = boxes.len().min(u32::MAX as usize);
+        let len = boxes.len();
         let mut tree = SegmentTree {
-            nodes: Vec::with_capacity(2 * len.div_ceil(LEAF)),
+            nodes: Vec::new(),
             len,
         };
-        if len > LEAF {
-            tree.push(0..len, &boxes[..len]);
+        if len > LEAF && u32::try_from(len).is_ok() {
+            tree.nodes.reserve(2 * len.div_ceil(LEAF));
+            tree.push(0..len, boxes);
         }
         tree
     }
