@@ -34,13 +34,22 @@ fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCr
         .map(|p| {
             // A tolerance relative to the path's size too, so a huge path does not flatten
             // into millions of chords (the crossings are refined by Newton anyway).
-            // At most about 2,000 chords a path: the pairwise search is quadratic.
+            // About 2,000 chords a path where a coarser tolerance gets there (the sweep
+            // below looks at pairs of nearby chords). A polyline's chords are its own
+            // segments, which no tolerance makes fewer: stop once a coarser flattening is
+            // no shorter (before, a stroke of 3,000 points was flattened again about 500
+            // times, the tolerance growing to infinity: 0.4 s of its cut).
             let b = p.bounding_box();
             let mut t = (0.25 * tol).max(1e-4 * (b.max - b.min).norm());
             let mut flat = p.flatten(t);
             while flat.len() > 2048 && t.is_finite() {
                 t *= 4.0;
-                flat = p.flatten(t);
+                let coarser = p.flatten(t);
+                let shrank = coarser.len() < flat.len();
+                flat = coarser;
+                if !shrank {
+                    break;
+                }
             }
             flat.into_iter()
                 .map(|(at, q)| (at.segment as f64 + at.t, q))
@@ -218,6 +227,29 @@ mod tests {
         assert!(CutPath::polyline(&back).map_or(true, |c| !c.is_convex_loop()));
         let open = [p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0)];
         assert!(!CutPath::polyline(&open).unwrap().is_convex_loop());
+    }
+
+    /// A freehand stroke of 3,000 points, more than the flattening's 2,048 chords and
+    /// made of segments no tolerance makes fewer, that crosses itself once: the one
+    /// crossing is found, on both passes, at the point where its two lines meet.
+    #[test]
+    fn a_stroke_of_thousands_of_points_has_its_one_self_crossing_found() {
+        // Along y = 0 from x = 0 to 1, up and back left, then down along x = x0 to below
+        // the first stretch: the last stretch crosses the first at (x0, 0), between
+        // points of both.
+        let (n, x0) = (1000, 0.50037);
+        let mut points: Vec<Point2<f64>> = (0..=n)
+            .map(|k| Point2::new(k as f64 / n as f64, 0.0))
+            .collect();
+        let up = |k: usize| k as f64 / n as f64;
+        points.extend((1..=n).map(|k| Point2::new(1.0 - (1.0 - x0) * up(k), 0.5 * up(k))));
+        points.extend((1..=n).map(|k| Point2::new(x0, 0.5 - (k as f64 - 0.3) / n as f64)));
+        let path = CutPath::polyline(&points).unwrap();
+        assert!(path.segments().len() > 2048);
+        let found = super::path_crossings(std::slice::from_ref(&path), 1e-3);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!((found[0].point - Point2::new(x0, 0.0)).norm() < 1e-12);
+        assert_eq!(found[0].paths, [0, 0]);
     }
 
     /// The pairs the loop over every pair of chords took before the sweep, in its order.
