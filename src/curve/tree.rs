@@ -3,9 +3,10 @@
 //! the edge (logarithmic in the path's length for an edge near one stretch of it).
 //!
 //! Every crossing test of an edge with a path looked at each segment's box in turn; a
-//! polyline drawn with many points (the thesis's flower has 72) made that loop the
-//! largest part of a cut (a third of the flower's instructions), and one of a thousand
-//! points would cost a thousand box tests per edge. The segments of a path follow each
+//! polyline drawn with many points (the thesis's flower has 72) made the crossing tests
+//! the largest part of a cut (31% of the flower's instructions, mostly that loop; the
+//! tree took 16% off the cut), and one of a thousand points would cost a thousand box
+//! tests per edge. The segments of a path follow each
 //! other, so ranges of consecutive segments have tight boxes: a balanced tree over index
 //! ranges, walked left first, yields the candidates in increasing order, the order the
 //! crossings were always reported in.
