@@ -150,23 +150,22 @@ mod tests {
     }
 
     proptest! {
-        /// The tree visits, in increasing order and once each, a superset of the
-        /// segments whose box overlaps the query, and only segments of the path.
+        /// The tree's range lies within the path and holds every segment whose box
+        /// overlaps the query (random boxes, not a path's: the tree assumes nothing of
+        /// their layout).
         #[test]
-        fn visits_every_overlapping_segment_in_order(
+        fn the_range_holds_every_overlapping_segment(
             raw in prop::collection::vec((-10.0..10.0f64, -10.0..10.0f64, -10.0..10.0f64,
                 -10.0..10.0f64), 1..200),
             q in (-12.0..12.0f64, -12.0..12.0f64, -12.0..12.0f64, -12.0..12.0f64),
         ) {
             let boxes: Vec<Aabb> = raw.iter().map(|&(a, b, c, d)| aabb(a, b, c, d)).collect();
             let query = aabb(q.0, q.1, q.2, q.3);
-            let tree = SegmentTree::new(&boxes);
-            let seen: Vec<usize> = tree.near(&query).collect();
-            prop_assert!(seen.windows(2).all(|w| w[0] < w[1]));
-            prop_assert!(seen.iter().all(|&i| i < boxes.len()));
+            let range = SegmentTree::new(&boxes).near(&query);
+            prop_assert!(range.end <= boxes.len());
             for (i, b) in boxes.iter().enumerate() {
                 if b.overlaps(&query) {
-                    prop_assert!(seen.binary_search(&i).is_ok(), "segment {i} missed");
+                    prop_assert!(range.contains(&i), "segment {i} missed by {range:?}");
                 }
             }
         }
