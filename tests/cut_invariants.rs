@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::invariants::{assert_cut_invariants, distance_to_crack, distance_to_path};
+use common::invariants::{Before, assert_cut_invariants, distance_to_crack, distance_to_path};
 use common::strategies::sheet_and_cuts;
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
@@ -36,11 +36,11 @@ proptest! {
         let mut done: Vec<&CutPath> = Vec::new();
         for path in &paths {
             let before = mesh.clone();
-            let area = mesh.rest_area();
+            let baseline = Before::of(&mesh);
             match mesh.cut(path, &options) {
                 Ok(report) => {
                     done.push(path);
-                    assert_cut_invariants(&mesh, area, &done);
+                    assert_cut_invariants(&mesh, &baseline, &done);
                     prop_assert_eq!(report.pieces, mesh.components().count);
                     prop_assert!(report.max_deviation <= tol * 1.0001, "deviation {}", report.max_deviation);
                     // Coverage: path points more than the chordal tolerance inside the
@@ -73,9 +73,9 @@ proptest! {
     fn a_circle_inside_the_sheet_adds_one_piece(n in 4usize..30, cx in 0.3f64..0.7, cy in 0.3f64..0.7, r in 0.001f64..0.25) {
         let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let path = CutPath::circle(Point2::new(cx, cy), r).unwrap();
-        let area = mesh.rest_area();
+        let before = Before::of(&mesh);
         let report = mesh.cut(&path, &CutOptions::default()).unwrap();
-        assert_cut_invariants(&mesh, area, &[&path]);
+        assert_cut_invariants(&mesh, &before, &[&path]);
         prop_assert_eq!(report.pieces, 2);
         for e in mesh.edges().iter().filter(|e| e.kind() == EdgeKind::Crack) {
             let d = distance_to_path(&path, mesh.position(e.vertices[0]).unwrap().xy());

@@ -4,7 +4,7 @@ mod common;
 #[path = "../examples/support/cut_scenarios.rs"]
 mod cut_scenarios;
 
-use common::invariants::{assert_cut_invariants, distance_to_crack};
+use common::invariants::{Before, assert_cut_invariants, distance_to_crack};
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
 use incise::{Mesh, VertexId};
@@ -35,11 +35,11 @@ fn cut(mesh: &mut Mesh, path: &CutPath) -> usize {
 
 /// Cut a mesh already cut along `earlier`, checking the crack lies on one of the paths.
 fn recut(mesh: &mut Mesh, path: &CutPath, earlier: &[&CutPath]) -> usize {
-    let before = mesh.rest_area();
+    let before = Before::of(mesh);
     let report = mesh.cut(path, &CutOptions::default()).unwrap();
     let mut all = earlier.to_vec();
     all.push(path);
-    assert_cut_invariants(mesh, before, &all);
+    assert_cut_invariants(mesh, &before, &all);
     assert_eq!(report.pieces, mesh.components().count);
     assert_refinement_accounts_for_every_ill_shaped_triangle(mesh, &report);
     report.pieces
@@ -109,11 +109,11 @@ fn two_crossing_cuts_make_four_pieces_in_one_call_and_in_two() {
     let a = CutPath::cubic(p(-0.1, 0.43), p(0.3, 0.6), p(0.6, 0.3), p(1.1, 0.57)).unwrap();
     let b = CutPath::cubic(p(0.47, -0.1), p(0.3, 0.3), p(0.7, 0.6), p(0.52, 1.1)).unwrap();
     let mut one = sheet();
-    let before = one.rest_area();
+    let before = Before::of(&one);
     let report = one
         .cut_all(&[a.clone(), b.clone()], &CutOptions::default())
         .unwrap();
-    assert_cut_invariants(&one, before, &[&a, &b]);
+    assert_cut_invariants(&one, &before, &[&a, &b]);
     assert_eq!(report.pieces, 4);
     let mut two = sheet();
     assert_eq!(cut(&mut two, &a), 2);
@@ -139,9 +139,9 @@ fn a_re_cut_across_an_earlier_crack() {
 fn a_circle_punch_cuts_out_a_disc() {
     let mut mesh = sheet();
     let path = CutPath::circle(p(0.5, 0.5), 0.2).unwrap();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     let report = mesh.cut(&path, &CutOptions::default()).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_cut_invariants(&mesh, &before, &[&path]);
     assert_eq!(report.pieces, 2);
     let comps = mesh.components();
     let areas: Vec<f64> = (0..2)
@@ -288,13 +288,13 @@ fn a_dense_polyline_sampled_from_a_cubic_cuts_like_the_cubic() {
         let path = CutPath::polyline(&points).unwrap();
         for snap in [0.0, 0.3] {
             let mut mesh = Mesh::grid(21, 21, 1.0, 1.0).unwrap();
-            let before = mesh.rest_area();
+            let before = Before::of(&mesh);
             let options = CutOptions {
                 snap_fraction: snap,
                 ..CutOptions::default()
             };
             let report = mesh.cut(&path, &options).unwrap();
-            assert_cut_invariants(&mesh, before, &[&path]);
+            assert_cut_invariants(&mesh, &before, &[&path]);
             assert_eq!(report.pieces, 2, "n {n}, snap {snap}");
         }
     }
@@ -385,7 +385,7 @@ fn snapping_keeps_edges_clear_of_where_two_cuts_cross() {
     let (n, cuts) = scenario("cross cuts, one call");
     for snap_fraction in [0.3, 0.35, 0.4] {
         let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-        let area = mesh.rest_area();
+        let before = Before::of(&mesh);
         let options = CutOptions {
             snap_fraction,
             ..CutOptions::default()
@@ -401,7 +401,7 @@ fn snapping_keeps_edges_clear_of_where_two_cuts_cross() {
             "snap fraction {snap_fraction}: aspect ratio {worst}"
         );
         let paths: Vec<&CutPath> = cuts[0].iter().collect();
-        assert_cut_invariants(&mesh, area, &paths);
+        assert_cut_invariants(&mesh, &before, &paths);
     }
 }
 
@@ -415,9 +415,9 @@ fn a_straight_slit_that_snaps_two_neighbours_runs_along_their_edge() {
     let x = 0.08 + 0.18 * 4.0 + 0.09;
     let path = CutPath::polyline(&[p(x, 0.65), p(x + 0.12, 0.654)]).unwrap();
     let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     let report = mesh.cut(&path, &CutOptions::default()).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_cut_invariants(&mesh, &before, &[&path]);
     let moved: Vec<VertexId> = report.delta.moved_vertices.iter().map(|m| m.id).collect();
     assert!(moved.len() >= 2, "{moved:?}");
     for v in &report.delta.new_vertices {
@@ -455,7 +455,7 @@ fn a_slit_from_tip_to_tip_along_one_edge_opens() {
     ];
     for (name, a, b, snap_fraction) in slits {
         let mut mesh = Mesh::grid(11, 11, 1.0, 1.0).unwrap();
-        let before = mesh.rest_area();
+        let before = Before::of(&mesh);
         let path = CutPath::polyline(&[a, b]).unwrap();
         let options = CutOptions {
             snap_fraction,
@@ -466,7 +466,7 @@ fn a_slit_from_tip_to_tip_along_one_edge_opens() {
         // The snapped case is the proptest's: both ends moved onto the path's ends.
         let snapped = if name.starts_with("snapped") { 2 } else { 0 };
         assert_eq!(report.snapped_vertices, snapped, "{name}");
-        assert_cut_invariants(&mesh, before, &[&path]);
+        assert_cut_invariants(&mesh, &before, &[&path]);
         // Two crack edges, each held by one triangle on either side: four boundary rows.
         let cracks = mesh
             .edges()
@@ -495,14 +495,14 @@ fn a_slit_whose_crack_is_one_edge_from_a_crossing_to_an_end_opens() {
         p(0.8063154552285736, 0.6411686281451955),
     ])
     .unwrap();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     let options = CutOptions {
         chordal_tolerance: Some(0.01 * 1.3213124040939774),
         ..CutOptions::default()
     };
     let report = mesh.cut(&path, &options).unwrap();
     assert_eq!(report.snapped_vertices, 1, "the case snaps its end");
-    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_cut_invariants(&mesh, &before, &[&path]);
     assert!(
         report.crack_edges >= 2,
         "{} crack edges",
@@ -534,7 +534,7 @@ fn chords_crossing_at_a_near_cusp_meet_at_one_point() {
             p(2.021478377635857, 0.14230942095571808),
         )
         .unwrap();
-        let before = mesh.rest_area();
+        let before = Before::of(&mesh);
         let options = CutOptions {
             chordal_tolerance: Some(0.01 * 1.3213124040939774),
             snap_fraction,
@@ -542,7 +542,7 @@ fn chords_crossing_at_a_near_cusp_meet_at_one_point() {
         };
         let report = mesh.cut(&path, &options).unwrap();
         assert!(report.changed);
-        assert_cut_invariants(&mesh, before, &[&path]);
+        assert_cut_invariants(&mesh, &before, &[&path]);
     }
 }
 
@@ -579,13 +579,13 @@ fn a_slit_ending_a_hair_past_an_edge_ends_at_that_edge() {
 /// Cut `mesh` along `path` with refinement off (what the plan alone makes), check the
 /// cut's invariants, and return the worst aspect ratio among the triangles it changed.
 fn worst_aspect_ratio_without_refinement(mut mesh: Mesh, path: &CutPath) -> f64 {
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     let options = CutOptions {
         refine: None,
         ..CutOptions::default()
     };
     let report = mesh.cut(path, &options).unwrap();
-    assert_cut_invariants(&mesh, before, &[path]);
+    assert_cut_invariants(&mesh, &before, &[path]);
     mesh.quality_of(&report.delta.changed_triangles)
         .aspect_ratio
         .max
@@ -611,9 +611,9 @@ fn a_slit_ending_a_hair_from_a_vertex_ends_at_that_vertex() {
     // onto the tip, so the crack ends at a vertex exactly at the path's end.
     let path = kirigami_slits().swap_remove(0);
     let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     let report = mesh.cut(&path, &CutOptions::default()).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_cut_invariants(&mesh, &before, &[&path]);
     let end = path.end();
     let tip = report.delta.moved_vertices.iter().find(|m| {
         mesh.position(m.id)
@@ -632,9 +632,9 @@ fn kirigami_slits_ending_a_hair_from_edges_leave_no_cap() {
     // smallest angle is now 13 degrees.
     let slits = kirigami_slits();
     let mut mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     mesh.cut_all(&slits, &CutOptions::default()).unwrap();
-    assert_cut_invariants(&mesh, before, &slits.iter().collect::<Vec<_>>());
+    assert_cut_invariants(&mesh, &before, &slits.iter().collect::<Vec<_>>());
     let q = mesh.quality();
     assert!(q.min_angle_deg.min > 10.0, "{q:?}");
     assert!(q.aspect_ratio.max < 5.0, "{q:?}");
@@ -681,9 +681,9 @@ fn a_densely_sampled_polyline_is_followed_like_the_curve_it_samples() {
             .collect();
         let stroke = CutPath::polyline(&samples).unwrap();
         let mut mesh = sheet();
-        let before = mesh.rest_area();
+        let before = Before::of(&mesh);
         let report = mesh.cut(&stroke, &options).unwrap();
-        assert_cut_invariants(&mesh, before, &[&stroke]);
+        assert_cut_invariants(&mesh, &before, &[&stroke]);
         assert_eq!(report.pieces, 2);
         assert!(
             report.max_deviation <= tol,
@@ -716,9 +716,9 @@ fn a_sharp_polyline_corner_stays_a_crack_vertex() {
     let corner = p(0.512, 0.537);
     let path = CutPath::polyline(&[p(0.2, 0.2), corner, p(0.8, 0.25)]).unwrap();
     let mut mesh = sheet();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     mesh.cut(&path, &CutOptions::default()).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_cut_invariants(&mesh, &before, &[&path]);
     let at_corner = crack_vertices(&mesh)
         .iter()
         .any(|q| (q - corner).norm() <= 1e-12);
@@ -734,10 +734,10 @@ fn crack_edges_at_a_branch_point_are_split_on_the_path() {
     // crack"). Now the pair of parameters closest along the path is taken.
     let (n, cuts) = scenario("self-intersecting cubic");
     let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     let report = mesh.cut_all(&cuts[0], &CutOptions::default()).unwrap();
     let paths: Vec<&CutPath> = cuts[0].iter().collect();
-    assert_cut_invariants(&mesh, before, &paths);
+    assert_cut_invariants(&mesh, &before, &paths);
     let refined = report.refine.as_ref().unwrap();
     assert_eq!(refined.limits.blocked_by_crack, 0, "{:?}", refined.limits);
     let worst = mesh
@@ -813,9 +813,9 @@ fn a_path_looping_back_to_end_beside_a_crossing_keeps_its_loop() {
         chordal_tolerance: Some(tol),
         ..CutOptions::default()
     };
-    let before = mesh.rest_area();
+    let before = Before::of(&mesh);
     mesh.cut(&path, &options).unwrap();
-    assert_cut_invariants(&mesh, before, &[&path]);
+    assert_cut_invariants(&mesh, &before, &[&path]);
     let s = &path.segments()[0];
     for k in 0..=64 {
         let q = s.point(k as f64 / 64.0);

@@ -10,7 +10,7 @@ mod simulation_calls;
 #[path = "../fuzz/fuzz_targets/solver_calls.rs"]
 mod solver_calls;
 
-use common::invariants::assert_cut_invariants;
+use common::invariants::{Before, assert_cut_invariants};
 use incise::cut::CutOptions;
 use incise::{CutPath, Damping, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Point2, Vector3};
@@ -116,9 +116,9 @@ fn repeated_points_and_zero_length_segments_are_refused_or_cut_cleanly() {
     // Repeated interior points: refused or cut like the polyline without them.
     if let Ok(path) = CutPath::polyline(&[p(-0.1, 0.5), p(0.4, 0.52), p(0.4, 0.52), p(1.1, 0.5)]) {
         let mut mesh = Mesh::grid(15, 15, 1.0, 1.0).unwrap();
-        let area = mesh.rest_area();
+        let before = Before::of(&mesh);
         let report = mesh.cut(&path, &CutOptions::default()).unwrap();
-        assert_cut_invariants(&mesh, area, &[&path]);
+        assert_cut_invariants(&mesh, &before, &[&path]);
         assert_eq!(report.pieces, 2);
     }
 }
@@ -127,12 +127,12 @@ fn repeated_points_and_zero_length_segments_are_refused_or_cut_cleanly() {
 fn a_path_exactly_along_an_existing_crack_changes_nothing_or_keeps_the_invariants() {
     let mut mesh = Mesh::grid(15, 15, 1.0, 1.0).unwrap();
     let path = CutPath::cubic(p(-0.1, 0.45), p(0.3, 0.7), p(0.6, 0.3), p(1.1, 0.5)).unwrap();
-    let area = mesh.rest_area();
+    let first = Before::of(&mesh);
     mesh.cut(&path, &CutOptions::default()).unwrap();
     let before = mesh.clone();
     match mesh.cut(&path, &CutOptions::default()) {
         Ok(report) => {
-            assert_cut_invariants(&mesh, area, &[&path]);
+            assert_cut_invariants(&mesh, &first, &[&path]);
             assert_eq!(report.pieces, 2);
         }
         Err(_) => assert!(mesh == before),
@@ -142,7 +142,7 @@ fn a_path_exactly_along_an_existing_crack_changes_nothing_or_keeps_the_invariant
 #[test]
 fn hundreds_of_tiny_cuts_in_one_area_keep_every_invariant() {
     let mut mesh = Mesh::grid(30, 30, 1.0, 1.0).unwrap();
-    let area = mesh.rest_area();
+    let mut baseline = Before::of(&mesh);
     let mut done = Vec::new();
     let mut cut = 0;
     for i in 0..12 {
@@ -153,6 +153,7 @@ fn hundreds_of_tiny_cuts_in_one_area_keep_every_invariant() {
             );
             let slit = CutPath::polyline(&[p(x, y), p(x + 0.012, y + 0.004)]).unwrap();
             let before = mesh.clone();
+            baseline.include(&mesh);
             match mesh.cut(&slit, &CutOptions::default()) {
                 Ok(_) => {
                     cut += 1;
@@ -163,7 +164,7 @@ fn hundreds_of_tiny_cuts_in_one_area_keep_every_invariant() {
         }
     }
     let refs: Vec<&CutPath> = done.iter().collect();
-    assert_cut_invariants(&mesh, area, &refs);
+    assert_cut_invariants(&mesh, &baseline, &refs);
     assert!(cut >= 140, "only {cut} of 144 tiny cuts were made");
 }
 

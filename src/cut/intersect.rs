@@ -8,12 +8,21 @@ use super::plan::path_intersection;
 use crate::curve::CutPath;
 use crate::geometry::{opposite_signs, orient2d};
 
+/// Crossings of different pairs of paths closer than this fraction of the chordal
+/// tolerance are one branch point of the crack (three cuts through one point): a point
+/// for each would stand a hair from the others, making triangles of no size between.
+const SITE_MERGE_OF_TOLERANCE: f64 = 0.05;
+
 /// One crossing of two paths (or of a path with itself).
 #[derive(Copy, Clone, Debug)]
 pub(super) struct PathCross {
     pub paths: [usize; 2],
     pub g: [f64; 2],
+    /// The branch point: the site's, where several crossings share one.
     pub point: Point2<f64>,
+    /// The index of the first crossing at this branch point (its own index when it is
+    /// the first): the plan makes one crack vertex a site.
+    pub site: usize,
 }
 
 pub(super) fn path_crossings(paths: &[CutPath], tol: f64) -> Vec<PathCross> {
@@ -98,16 +107,29 @@ fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCr
                     (g1, g2),
                 );
                 if let Some((g1, g2, point)) = found {
+                    let rounding = 1e-12 * (1.0 + point.coords.norm());
+                    // The same crossing found from two pairs of chords.
                     let duplicate = out
                         .iter()
-                        .any(|c| (c.point - point).norm() <= 1e-12 * (1.0 + point.coords.norm()));
-                    if !duplicate {
-                        out.push(PathCross {
-                            paths: [j1, j2],
-                            g: [g1, g2],
-                            point,
-                        });
+                        .any(|c| c.paths == [j1, j2] && (c.point - point).norm() <= rounding);
+                    if duplicate {
+                        continue;
                     }
+                    // Another pair of paths crossing at (or a hair from) a branch point
+                    // already found: one point of the crack where three or more
+                    // branches meet, not points a hair apart.
+                    let reach = (SITE_MERGE_OF_TOLERANCE * tol).max(rounding);
+                    let site = out
+                        .iter()
+                        .enumerate()
+                        .position(|(k, c)| c.site == k && (c.point - point).norm() <= reach);
+                    let index = out.len();
+                    out.push(PathCross {
+                        paths: [j1, j2],
+                        g: [g1, g2],
+                        point: site.map_or(point, |k| out[k].point),
+                        site: site.unwrap_or(index),
+                    });
                 }
             }
         }

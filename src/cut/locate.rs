@@ -298,6 +298,155 @@ fn sort_along(list: &mut Vec<Event>) {
     *list = order.iter().map(|&k| list[k as u64 as usize]).collect();
 }
 
+/// The last touches to the events once no vertex moves any more: crossings a hair from a
+/// vertex become that vertex, crossings of one edge a hair apart become one, then tip
+/// stubs are dropped.
+pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+    merge_near_vertices(mesh, events, tol);
+    merge_close_crossings(mesh, events, tol);
+    drop_tip_stubs(mesh, paths, events, tol);
+}
+
+/// Two paths crossing the same edge a hair apart (they cross each other on it, or
+/// beside it) would make two points of no distance between them: every crossing of an
+/// edge within [`merge_reach`] of an earlier one along the edge is moved onto it, so
+/// the paths meet there.
+fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
+    // (edge, s, path, index) of every edge crossing, by edge then s.
+    let mut on_edges: Vec<(EdgeId, f64, usize, usize)> = events
+        .iter()
+        .enumerate()
+        .flat_map(|(j, list)| {
+            list.iter()
+                .enumerate()
+                .filter_map(move |(k, ev)| match ev.place {
+                    Place::Edge { edge, s } => Some((edge, s, j, k)),
+                    _ => None,
+                })
+        })
+        .collect();
+    if on_edges.len() < 2 {
+        return;
+    }
+    on_edges.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    let mut moved = vec![false; events.len()];
+    for run in on_edges.chunk_by(|x, y| x.0 == y.0) {
+        let [a, b] = mesh.edge_row(run[0].0).vertices;
+        let len = (xy(mesh, b) - xy(mesh, a)).norm();
+        let reach = merge_reach(len, tol);
+        let mut anchor = run[0];
+        for &here in &run[1..] {
+            if (here.1 - anchor.1) * len > reach {
+                anchor = here;
+                continue;
+            }
+            if here.1 == anchor.1 {
+                continue;
+            }
+            let (place, point) = {
+                let ev = &events[anchor.2][anchor.3];
+                (ev.place, ev.point)
+            };
+            let ev = &mut events[here.2][here.3];
+            (ev.place, ev.point) = (place, point);
+            moved[here.2] = true;
+        }
+    }
+    for (list, moved) in events.iter_mut().zip(moved) {
+        if moved {
+            merge_repeated_places(list);
+        }
+    }
+}
+
+/// How near a vertex, or an edge, a point of the crack may come before it is taken to
+/// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`] and
+/// [`VERTEX_MERGE_OF_TOLERANCE`]).
+pub(super) fn merge_reach(len: f64, tol: f64) -> f64 {
+    (VERTEX_MERGE_OF_EDGE * len).min(VERTEX_MERGE_OF_TOLERANCE * tol)
+}
+
+/// A crossing that lies closer to an end of its edge than this fraction of the edge's
+/// length, once snapping is done, is taken as that end. A point nearer a vertex than
+/// this would stand beside it on the crack and make a triangle of less than about
+/// `fraction²` of its neighbours' area, or one as flat as `fraction`, that no bisection
+/// can mend: the vertex is one that snapping may not move (on an earlier crack, whose
+/// own crossing lies a rounding error off the new path's; on the outline; pinned) or
+/// was not allowed to (snapping off, or the move would harm its star).
+const VERTEX_MERGE_OF_EDGE: f64 = 1e-3;
+
+/// ... and never farther from the crossing than this fraction of the chordal tolerance:
+/// the crack then passes through the vertex that far off the path, inside the margin
+/// every chord keeps (a chord is subdivided down to nine tenths of the tolerance).
+const VERTEX_MERGE_OF_TOLERANCE: f64 = 0.05;
+
+/// Where a path crosses an edge a hair from one of its ends (see [`VERTEX_MERGE_OF_EDGE`]),
+/// let it pass through that end: the crossing becomes a vertex event. The crossings it
+/// made of every edge around that vertex become one passage, at the first one's path
+/// parameter, each copy of the vertex (the sides of an earlier crack) once.
+fn merge_near_vertices(mesh: &Mesh, events: &mut Events, tol: f64) {
+    for list in events.iter_mut() {
+        let mut merged_any = false;
+        for ev in list.iter_mut() {
+            let Place::Edge { edge, s } = ev.place else {
+                continue;
+            };
+            let [a, b] = mesh.edge_row(edge).vertices;
+            let (pa, pb) = (xy(mesh, a), xy(mesh, b));
+            let len = (pb - pa).norm();
+            let reach = merge_reach(len, tol);
+            let (v, p) = if s * len < reach {
+                (a, pa)
+            } else if (1.0 - s) * len < reach {
+                (b, pb)
+            } else {
+                continue;
+            };
+            ev.place = Place::Vertex(v);
+            ev.point = p;
+            merged_any = true;
+        }
+        if !merged_any {
+            continue;
+        }
+        merge_repeated_places(list);
+    }
+}
+
+/// Events in a run at one point (a passage through a vertex, or through its copies, or
+/// two crossings of an edge moved onto one point) take the run's first parameter, so
+/// the plan sees one passage; each place of the run is kept once.
+fn merge_repeated_places(list: &mut Vec<Event>) {
+    let mut k = 0;
+    while k < list.len() {
+        let mut end = k + 1;
+        while end < list.len()
+            && list[end].point == list[k].point
+            && !matches!(list[end].place, Place::Inside { .. })
+            && !matches!(list[k].place, Place::Inside { .. })
+        {
+            end += 1;
+        }
+        let g = list[k].g;
+        for ev in &mut list[k + 1..end] {
+            ev.g = g;
+        }
+        k = end;
+    }
+    let mut kept: Vec<Event> = Vec::with_capacity(list.len());
+    for ev in list.drain(..) {
+        let repeat = kept
+            .iter()
+            .rev()
+            .take_while(|e| e.g == ev.g && e.point == ev.point)
+            .any(|e| e.place == ev.place);
+        if !repeat {
+            kept.push(ev);
+        }
+    }
+    *list = kept;
+}
+
 /// Drop a path's end inside a triangle (a tip) that lies a hair past the crossing before
 /// it, along the path: the stub between them would make a sliver no bisection removes (a
 /// kirigami slit ending 3% of an edge past it made one of aspect ratio 44). The crack
@@ -305,7 +454,7 @@ fn sort_along(list: &mut Vec<Event>) {
 /// than the chordal tolerance from it (nine tenths of it, as for every chord), within
 /// which the crack covers the path anyway. Only where the path keeps at least two
 /// events, so a slit inside one or two triangles still opens.
-pub(super) fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
     for (list, path) in events.iter_mut().zip(paths) {
         if path.is_closed() {
             continue;

@@ -152,7 +152,7 @@ impl Mesh {
                 }
             };
         }
-        locate::drop_tip_stubs(self, paths, &mut events, tolerance);
+        locate::settle(self, paths, &mut events, tolerance);
         let located = start.elapsed();
         let applied = plan::plan(
             self,

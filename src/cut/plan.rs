@@ -429,6 +429,15 @@ pub(super) fn plan(
             let mut chain: SmallVec<[(usize, f64); 8]> = smallvec::smallvec![(ia, ga)];
             for (g, cross) in inner {
                 let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
+                // A branch point the chain's end was moved onto (it lay within the merge
+                // reach of that end's edge or vertex): the end is the branch point.
+                let merged = |i: usize| {
+                    (p.plan.points[i].point - q).norm()
+                        <= super::locate::merge_reach(size_of(&corners), tol)
+                };
+                if cross.is_some() && (merged(ia) || merged(ib)) {
+                    continue;
+                }
                 let bary = barycentric(&corners, &q);
                 // A path point (a polyline corner, a subdivision or curvature point) a
                 // hair inside an edge would make a sliver the triangulation cannot
@@ -459,6 +468,7 @@ pub(super) fn plan(
                     }
                     continue;
                 }
+                let cross = cross.map(|k| crosses[k].site);
                 let i = match cross.and_then(|k| p.cross_points.get(&k).copied()) {
                     Some(i) if matches!(p.plan.points[i].place, Place::Inside { triangle, .. } if triangle == t) => {
                         i
@@ -529,6 +539,13 @@ pub(super) fn plan(
         ));
     }
     Ok(p.plan)
+}
+
+/// The longest edge of a triangle with these corners.
+fn size_of(corners: &[Point2<f64>; 3]) -> f64 {
+    (0..3)
+        .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
+        .fold(0.0, f64::max)
 }
 
 /// The vertex or edge of triangle `t` that a point with these barycentric coordinates

@@ -351,7 +351,7 @@ mod tests {
                 events = locate::events(mesh, paths, &crossings, &on_path).ok()?;
             }
         }
-        locate::drop_tip_stubs(mesh, paths, &mut events, tolerance);
+        locate::settle(mesh, paths, &mut events, tolerance);
         plan::plan(mesh, paths, &events, &crosses, tolerance, true).ok()
     }
 

@@ -8,10 +8,6 @@ use nalgebra::{Point2, Point3};
 use super::{Mesh, OriginId, TriangleId, VertexId};
 use crate::{Error, Result};
 
-/// A triangle whose doubled area is below this fraction of its longest edge squared is
-/// taken as degenerate (zero area). Slivers of aspect ratio up to about 1e11 pass.
-const ZERO_AREA_TOLERANCE: f64 = 1e-12;
-
 impl Mesh {
     /// Build a mesh from rest positions and counter-clockwise vertex triples.
     ///
@@ -107,10 +103,8 @@ impl Mesh {
             }
             let p = tri.map(|v| points[v as usize]);
             let doubled = (p[1] - p[0]).cross(&(p[2] - p[0])).norm();
-            let longest = (0..3)
-                .map(|i| (p[(i + 1) % 3] - p[i]).norm_squared())
-                .fold(0.0, f64::max);
-            if !(doubled > ZERO_AREA_TOLERANCE * longest) || !doubled.is_finite() {
+            // A flat triangle (see the tolerance's doc) is refused as of zero area.
+            if super::quality::is_flat(doubled, &p) {
                 return Err(Error::ZeroAreaTriangle {
                     triangle,
                     vertices: *tri,

@@ -28,6 +28,13 @@ pub enum Defect {
         /// The triangle.
         triangle: u32,
     },
+    /// A triangle is flat: its smallest height is under a trillionth of its longest edge
+    /// (the threshold below which [`Mesh::from_indexed`] refuses a triangle).
+    #[error("triangle {triangle} is flat: its height is under 1e-12 of its longest edge")]
+    FlatTriangle {
+        /// The triangle.
+        triangle: u32,
+    },
     /// Two triangles use the same three vertices.
     #[error("triangles {first} and {second} are duplicates")]
     DuplicateTriangle {
@@ -118,6 +125,9 @@ impl Mesh {
                 || !(self.area_of(TriangleId::from_index(t)) > 0.0);
             if degenerate {
                 return Some(Defect::DegenerateTriangle { triangle: t as u32 });
+            }
+            if self.is_flat_corners(self.corners_of(TriangleId::from_index(t))) {
+                return Some(Defect::FlatTriangle { triangle: t as u32 });
             }
             let mut key = v;
             key.sort_unstable();

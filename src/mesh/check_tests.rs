@@ -163,3 +163,24 @@ fn a_sliver_whose_apex_lies_a_hair_from_its_base_is_conformal() {
     let mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 2, 3], [2, 1, 3]]).unwrap();
     assert!(mesh.check_conformity().is_ok());
 }
+
+#[test]
+fn a_flat_triangle_is_not_conformal_and_is_counted() {
+    // The apex of the first triangle pulled to 1e-13 of its base's length above it:
+    // positive area, but flatter than any mesh the constructor accepts.
+    let positions = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 1.0, 0.0],
+    ];
+    let mut mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 2, 3], [2, 1, 3]]).unwrap();
+    assert!(mesh.is_conformal());
+    mesh.positions[2] = Point3::new(0.5, 1e-13, 0.0);
+    assert!(mesh.area_of(TriangleId(0)) > 0.0);
+    assert!(matches!(
+        mesh.check_conformity(),
+        Err(Error::NotConformal(Defect::FlatTriangle { triangle: 0 }))
+    ));
+    assert_eq!(mesh.quality().flat_triangles, 1);
+}

@@ -46,10 +46,10 @@ impl Mesh {
         if !clearly_incircle(&pa, &pb, &pc, &pd)
             || orient2d(&pc, &pa, &pd) <= 0.0
             || orient2d(&pd, &pb, &pc) <= 0.0
-            // The new triangles' areas must not underflow where the conformity check
-            // measures them (an exact orientation can be positive where they do).
-            || !(self.area_of_corners([corners[2], corners[0], corners[3]]) > 0.0)
-            || !(self.area_of_corners([corners[3], corners[1], corners[2]]) > 0.0)
+            // The new triangles must not be flat where the conformity check measures
+            // them (an exact orientation can be positive where their areas underflow).
+            || self.is_flat_corners([corners[2], corners[0], corners[3]])
+            || self.is_flat_corners([corners[3], corners[1], corners[2]])
         {
             return None;
         }

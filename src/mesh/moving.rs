@@ -261,8 +261,8 @@ impl Mesh {
                 }
                 // And of an area the conformity check can see (flat: z plays no part).
                 let lift = |p: Point2<f64>| Point3::new(p.x, p.y, 0.0);
-                if !(self.area_of_corners([x, q, o].map(lift)) > 0.0
-                    && self.area_of_corners([q, y, o].map(lift)) > 0.0)
+                if self.is_flat_corners([x, q, o].map(lift))
+                    || self.is_flat_corners([q, y, o].map(lift))
                 {
                     return false;
                 }

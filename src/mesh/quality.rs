@@ -55,9 +55,35 @@ pub struct QualityReport {
     pub area_ratio: Stats,
     /// Smallest interior angle of each triangle, in degrees.
     pub min_angle_deg: Stats,
+    /// How many triangles are flat: a smallest height under a trillionth of the longest
+    /// edge. The conformity check refuses a mesh with one, so this is 0 for every mesh
+    /// the crate builds; it says so where a reader of the report would ask.
+    #[serde(default)]
+    pub flat_triangles: usize,
+}
+
+/// A triangle is flat when its doubled area is at most this fraction of its longest
+/// edge squared (its smallest height under a trillionth of its longest edge): no FEM
+/// element, no quality measure and no bisection can do anything with it. The same
+/// threshold makes [`Mesh::from_indexed`] refuse a triangle, the conformity check flag
+/// one, every edit refuse to make one, and [`QualityReport::flat_triangles`] count them.
+pub(crate) const FLAT_TRIANGLE_TOLERANCE: f64 = 1e-12;
+
+/// Whether a triangle with this doubled area and these corners is flat (see
+/// [`FLAT_TRIANGLE_TOLERANCE`]). A NaN area is flat.
+pub(crate) fn is_flat(doubled_area: f64, corners: &[Point3<f64>; 3]) -> bool {
+    let longest = (0..3)
+        .map(|i| (corners[(i + 1) % 3] - corners[i]).norm_squared())
+        .fold(0.0, f64::max);
+    !(doubled_area > FLAT_TRIANGLE_TOLERANCE * longest) || !doubled_area.is_finite()
 }
 
 impl Mesh {
+    /// Whether the triangle with these corners, in this order, is flat in rest space.
+    pub(crate) fn is_flat_corners(&self, corners: [Point3<f64>; 3]) -> bool {
+        is_flat(2.0 * self.area_of_corners(corners), &corners)
+    }
+
     /// Rest area of triangle `t`.
     pub(crate) fn area_of(&self, t: TriangleId) -> f64 {
         self.area_of_corners(self.corners_of(t))
@@ -111,6 +137,7 @@ impl Mesh {
         let n = self.triangle_count();
         // Sized up front (a filtered iterator's collect grows by doubling): every cut's
         // refinement report takes two of these.
+        let mut flat = 0;
         let (mut aspect, mut area, mut angle) = (
             Vec::with_capacity(triangles.len()),
             Vec::with_capacity(triangles.len()),
@@ -122,13 +149,16 @@ impl Mesh {
             // and three reads of each were a quarter of the refinement's time.
             let corners = self.corners_of(t);
             aspect.push(aspect_ratio_of_corners(&corners));
-            area.push(self.area_of_corners(corners) / self.origin_area_of(self.tri(t).origin));
+            let a = self.area_of_corners(corners);
+            flat += usize::from(is_flat(2.0 * a, &corners));
+            area.push(a / self.origin_area_of(self.tri(t).origin));
             angle.push(min_angle_of_corners(&corners));
         }
         QualityReport {
             aspect_ratio: Stats::of(&aspect),
             area_ratio: Stats::of(&area),
             min_angle_deg: Stats::of(&angle),
+            flat_triangles: flat,
         }
     }
 }

@@ -81,6 +81,10 @@ impl Mesh {
                     "zero area or clockwise about its parent's normal",
                 ));
             }
+            let corners = child.map(|v| self.positions[v.index()]);
+            if super::quality::is_flat(n.norm(), &corners) {
+                return Err(Error::edit(item(), "would be flat (no height to speak of)"));
+            }
             area_sum += n.norm();
         }
         if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area) {

@@ -70,16 +70,86 @@ pub fn assert_every_triangle_turns_counter_clockwise(mesh: &Mesh) {
     }
 }
 
+/// What a cut's invariants are judged against: the mesh's area and vertices before it.
+pub struct Before {
+    area: f64,
+    positions: Vec<Point2<f64>>,
+    longest_edge: f64,
+}
+
+impl Before {
+    /// The baseline of `mesh` as it is now.
+    pub fn of(mesh: &Mesh) -> Before {
+        let mut positions: Vec<Point2<f64>> = mesh.positions().iter().map(|p| p.xy()).collect();
+        positions.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        let longest_edge = mesh
+            .edges()
+            .iter()
+            .map(|e| {
+                (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()])
+                    .norm()
+            })
+            .fold(0.0, f64::max);
+        Before {
+            area: mesh.rest_area(),
+            positions,
+            longest_edge,
+        }
+    }
+
+    /// Count the vertices of `mesh` off every crack as there before the cut too (for a
+    /// sequence of cuts checked once at its end, called before each cut): the cutter may
+    /// pass a later path through any of them.
+    pub fn include(&mut self, mesh: &Mesh) {
+        let on_crack: std::collections::HashSet<u32> = mesh
+            .edges()
+            .iter()
+            .filter(|e| e.kind() == EdgeKind::Crack)
+            .flat_map(|e| e.vertices.map(|v| v.0))
+            .collect();
+        for (v, p) in mesh.positions().iter().enumerate() {
+            if !on_crack.contains(&(v as u32)) {
+                self.positions.push(p.xy());
+            }
+        }
+        self.positions
+            .sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        self.positions.dedup();
+    }
+
+    /// The rest area before the cut.
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// Whether a vertex stood at `q` before the cut.
+    fn had_vertex_at(&self, q: Point2<f64>) -> bool {
+        self.positions
+            .binary_search_by(|a| a.x.total_cmp(&q.x).then(a.y.total_cmp(&q.y)))
+            .is_ok()
+    }
+}
+
+/// How far off its path a vertex that was there before the cut may lie on the new crack,
+/// as a fraction of the longest edge before it: the cutter passes a path through a vertex
+/// it crosses an edge within a thousandth of an edge from (rather than making a sliver
+/// beside it), and snapping may lengthen an edge a little first.
+const MERGED_VERTEX_OFFSET: f64 = 2e-3;
+
 /// The invariants of a cut on a flat sheet: conformal, area kept, every triangle
-/// counter-clockwise with positive area, every crack vertex on one of the paths.
-pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) {
+/// counter-clockwise with positive area and none flat (its height under 1e-12 of its
+/// longest edge), every crack vertex the cut made on one of the paths to 1e-12, and one
+/// that was there before within [`MERGED_VERTEX_OFFSET`] of an edge.
+pub fn assert_cut_invariants(mesh: &Mesh, before: &Before, paths: &[&CutPath]) {
     mesh.check_conformity().expect("conformal after the cut");
     let area = mesh.rest_area();
+    let area_before = before.area;
     assert!(
         (area - area_before).abs() <= 1e-12 * area_before,
         "area {area} vs {area_before}"
     );
     assert_every_triangle_turns_counter_clockwise(mesh);
+    assert_eq!(mesh.quality().flat_triangles, 0, "a flat triangle");
     for e in mesh.edges() {
         if e.kind() != EdgeKind::Crack {
             continue;
@@ -96,7 +166,15 @@ pub fn assert_cut_invariants(mesh: &Mesh, area_before: f64, paths: &[&CutPath]) 
             if d > 1e-12 {
                 d = nearest(dense_distance_to_path);
             }
-            assert!(d <= 1e-12, "crack vertex {v} at {q:?} is {d} off the path");
+            if before.had_vertex_at(q) {
+                let reach = MERGED_VERTEX_OFFSET * before.longest_edge;
+                assert!(
+                    d <= reach.max(1e-12),
+                    "crack vertex {v} at {q:?} (there before the cut) is {d} off the path"
+                );
+            } else {
+                assert!(d <= 1e-12, "crack vertex {v} at {q:?} is {d} off the path");
+            }
         }
     }
 }

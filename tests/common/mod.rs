@@ -1,5 +1,24 @@
-//! Shared test support: the proptest strategies every invariant test reuses.
+//! Shared test support: the proptest configuration and strategies every invariant test
+//! reuses, and the checks every cut must pass.
 #![allow(dead_code)]
 
 pub mod invariants;
 pub mod strategies;
+
+use proptest::test_runner::{Config, RngSeed};
+
+/// The property tests' configuration: at least `cases` cases, and a fixed seed unless
+/// PROPTEST_RNG_SEED is set, so CI does not pass or fail by the luck of the draw. Longer
+/// random hunts (PROPTEST_CASES=2000 with a random seed) find the cases the
+/// `*.proptest-regressions` files replay on every run.
+pub fn config(cases: u32) -> Config {
+    Config {
+        cases: Config::default().cases.max(cases),
+        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
+            Config::default().rng_seed
+        } else {
+            RngSeed::Fixed(2026)
+        },
+        ..Config::default()
+    }
+}
