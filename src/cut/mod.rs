@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::Result;
 use crate::curve::CutPath;
-use crate::mesh::{Mesh, VertexId};
+use crate::mesh::{FlipScope, Mesh, VertexId};
 use crate::refine::RefineOptions;
 
 /// How a cut is made.
@@ -198,6 +198,18 @@ impl Mesh {
             &snapped,
             [located, triangulated, separated],
         );
+        // The conditional Delaunay property inside each original element (3.6): every
+        // edge there that is not the crack is locally Delaunay. Snapping moved vertices
+        // after the elements around them were triangulated, and a re-cut triangulates a
+        // piece of an element on its own, so Lawson's flips restore it, never across the
+        // crack or an element's own edges.
+        let flipped = self.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
+        if !flipped.is_empty() {
+            let changed = &mut report.delta.changed_triangles;
+            changed.extend(flipped.iter().flatten());
+            radsort::sort_by_key(changed, |t| t.0);
+            changed.dedup();
+        }
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
             let projector = project::Projector::new(paths, tolerance);
             let crack_point = |a, b| projector.between(a, b);

@@ -77,6 +77,83 @@ impl Mesh {
     }
 }
 
+/// Which interior edges Lawson's flips start from.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) enum FlipScope {
+    /// Edges inside one original element (both triangles descend from it), and only
+    /// those: the conditional Delaunay triangulation of the cut, which never flips an
+    /// element's own edges (they are its constraints, as the crack is).
+    WithinElements,
+    /// Edges between two original elements first, then any edge a flip makes: the
+    /// refinement's repair of edges the per-triangle triangulations never saw.
+    BetweenElements,
+}
+
+impl Mesh {
+    /// Lawson's flips over the edges of the triangles in `region` (see [`FlipScope`]),
+    /// until every candidate is locally Delaunay; a flipped pair's edges become
+    /// candidates. Only an edge of a triangle in `region` is flipped (a flip keeps its
+    /// triangles' slots, so the region stays the same set), which keeps the flips near
+    /// the cut on a mesh that is not Delaunay elsewhere. Returns each flipped pair.
+    pub(crate) fn lawson_flips(
+        &mut self,
+        region: &[TriangleId],
+        scope: FlipScope,
+    ) -> Vec<[TriangleId; 2]> {
+        let mut region: Vec<TriangleId> = region.to_vec();
+        region.sort_unstable();
+        region.dedup();
+        let in_region = |t: TriangleId| region.binary_search(&t).is_ok();
+        let same_origin = |mesh: &Mesh, e: EdgeId| match mesh.edges[e.index()].triangles() {
+            (t1, Some(t2)) => mesh.tri(t1).origin == mesh.tri(t2).origin,
+            _ => false,
+        };
+        let starts = |mesh: &Mesh, e: EdgeId| match scope {
+            FlipScope::WithinElements => same_origin(mesh, e),
+            FlipScope::BetweenElements => {
+                mesh.edges[e.index()].triangles().1.is_some() && !same_origin(mesh, e)
+            }
+        };
+        // Edges by their end vertices: a flip deletes and renumbers edges (the diagonal,
+        // and edges held by one triangle, are deleted and made again).
+        let mut pending: Vec<[VertexId; 2]> = region
+            .iter()
+            .flat_map(|&t| self.tri(t).edges)
+            .filter(|&e| starts(self, e))
+            .map(|e| self.edges[e.index()].vertices)
+            .collect();
+        pending.sort_unstable();
+        pending.dedup();
+        // Each flip strictly raises the triangulation's sorted angle vector, so this
+        // bound only guards the time, never the result in practice.
+        let bound = 4 * pending.len() + 64;
+        let mut flipped = Vec::new();
+        while let Some([a, b]) = pending.pop() {
+            if flipped.len() >= bound {
+                break;
+            }
+            let Some(e) = self.edge_between(a, b) else {
+                continue;
+            };
+            if scope == FlipScope::WithinElements && !same_origin(self, e) {
+                continue;
+            }
+            let (t1, t2) = self.edges[e.index()].triangles();
+            if !(in_region(t1) || t2.is_some_and(in_region)) {
+                continue;
+            }
+            if let Some(pair) = self.flip_if_not_delaunay(e) {
+                flipped.push(pair);
+                for t in pair {
+                    let row = self.tri(t);
+                    pending.extend(row.edges.map(|f| self.edges[f.index()].vertices));
+                }
+            }
+        }
+        flipped
+    }
+}
+
 /// Coordinates of four coplanar rest points in their plane. A flat sheet (all z equal)
 /// uses (x, y) exactly, so the predicates judge the very numbers the mesh stores;
 /// otherwise an isometry of the plane of the first three.

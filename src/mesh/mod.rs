@@ -32,6 +32,7 @@ mod validate;
 
 pub use adjacency::Components;
 pub use check::Defect;
+pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
 pub use quality::{QualityReport, Stats};
 pub use snapshot::MeshData;

@@ -241,50 +241,14 @@ impl Refiner<'_> {
     /// flips stay within one ring of the cut even on a mesh that is not Delaunay.
     /// Flipped triangles join the work list: a neighbour's slot may now hold a bad one.
     fn flip_seeds(&mut self, seeds: &[TriangleId]) {
-        let mut region: Vec<TriangleId> = seeds.to_vec();
-        region.sort_unstable();
-        region.dedup();
-        let in_region = |t: TriangleId| region.binary_search(&t).is_ok();
-        // Edges by their end vertices: a flip deletes and renumbers edges (the diagonal,
-        // and edges held by one triangle, are deleted and made again).
-        let mesh = &*self.mesh;
-        let mut pending: Vec<[VertexId; 2]> = region
-            .iter()
-            .flat_map(|&t| mesh.tri(t).edges)
-            .filter(|&e| match mesh.edge_row(e).triangles() {
-                (t1, Some(t2)) => mesh.tri(t1).origin != mesh.tri(t2).origin,
-                _ => false,
-            })
-            .map(|e| mesh.edge_row(e).vertices)
-            .collect();
-        pending.sort_unstable();
-        pending.dedup();
-        // Each flip strictly raises the triangulation's sorted angle vector, so this
-        // bound only guards the time, never the result in practice.
-        let bound = 4 * pending.len() + 64;
-        let mut flips = 0;
-        while let Some([a, b]) = pending.pop() {
-            if flips >= bound {
-                break;
-            }
-            let Some(e) = self.mesh.edge_between(a, b) else {
-                continue;
-            };
-            let (t1, t2) = self.mesh.edge_row(e).triangles();
-            if !(in_region(t1) || t2.is_some_and(in_region)) {
-                continue;
-            }
-            if let Some(pair) = self.mesh.flip_if_not_delaunay(e) {
-                flips += 1;
-                self.outcome.changed.extend(pair);
-                self.work.extend(pair);
-                for t in pair {
-                    let row = self.mesh.tri(t);
-                    pending.extend(row.edges.map(|f| self.mesh.edge_row(f).vertices));
-                }
-            }
+        let flipped = self
+            .mesh
+            .lawson_flips(seeds, crate::mesh::FlipScope::BetweenElements);
+        for pair in &flipped {
+            self.outcome.changed.extend(pair);
+            self.work.extend(pair);
         }
-        self.outcome.flips += flips;
+        self.outcome.flips += flipped.len();
     }
 
     fn opposite_edges(&self, m: VertexId) -> Vec<EdgeId> {

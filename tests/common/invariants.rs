@@ -195,3 +195,51 @@ pub fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
         })
         .fold(f64::INFINITY, f64::min)
 }
+
+/// How far inside a circumcircle, relative to the in-circle determinant's rounding
+/// scale, a vertex may lie before its edge counts as not locally Delaunay: far above
+/// rounding, far below the 1.5% of a real violation.
+const DELAUNAY_SLACK: f64 = 1e-10;
+
+/// The edges inside one original element (both triangles descend from it) that are not
+/// cracks yet fail the empty-circumcircle test: the conditional Delaunay property of the
+/// cut says there are none. Returns (edge, how far inside, relative).
+pub fn conditional_delaunay_violations(mesh: &Mesh) -> Vec<(usize, f64)> {
+    let mut out = Vec::new();
+    for (k, e) in mesh.edges().iter().enumerate() {
+        let (first, second) = e.triangles();
+        let Some(second) = second else { continue };
+        if e.kind() == EdgeKind::Crack {
+            continue;
+        }
+        let (t1, t2) = (
+            mesh.triangles()[first.index()],
+            mesh.triangles()[second.index()],
+        );
+        if t1.origin != t2.origin {
+            continue;
+        }
+        let apex = |t: &incise::mesh::Triangle| {
+            *t.vertices
+                .iter()
+                .find(|v| !e.vertices.contains(v))
+                .expect("a triangle has a vertex off each of its edges")
+        };
+        let corners = t1.vertices.map(|v| mesh.position(v).unwrap().xy());
+        let d = mesh.position(apex(&t2)).unwrap().xy();
+        let inside = incise::geometry::incircle(&corners[0], &corners[1], &corners[2], &d);
+        let scale = corners
+            .iter()
+            .map(|c| (c - d).norm_squared())
+            .fold(0.0, f64::max)
+            * corners
+                .iter()
+                .map(|c| (c - d).norm())
+                .fold(0.0, f64::max)
+                .powi(2);
+        if inside > DELAUNAY_SLACK * scale {
+            out.push((k, inside / scale));
+        }
+    }
+    out
+}
