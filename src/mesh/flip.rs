@@ -92,9 +92,10 @@ pub(crate) enum FlipScope {
 impl Mesh {
     /// Lawson's flips over the edges of the triangles in `region` (see [`FlipScope`]),
     /// until every candidate is locally Delaunay; a flipped pair's edges become
-    /// candidates. Only an edge of a triangle in `region` is flipped (a flip keeps its
-    /// triangles' slots, so the region stays the same set), which keeps the flips near
-    /// the cut on a mesh that is not Delaunay elsewhere. Returns each flipped pair.
+    /// candidates. Only an edge of a triangle in `region` is flipped, which keeps the
+    /// flips near the cut on a mesh that is not Delaunay elsewhere: between elements the
+    /// region is the handed-in set, within elements it grows by each flipped pair (the
+    /// elements bound it). Returns each flipped pair.
     pub(crate) fn lawson_flips(
         &mut self,
         region: &[TriangleId],
@@ -103,7 +104,6 @@ impl Mesh {
         let mut region: Vec<TriangleId> = region.to_vec();
         region.sort_unstable();
         region.dedup();
-        let in_region = |t: TriangleId| region.binary_search(&t).is_ok();
         let same_origin = |mesh: &Mesh, e: EdgeId| match mesh.edges[e.index()].triangles() {
             (t1, Some(t2)) => mesh.tri(t1).origin == mesh.tri(t2).origin,
             _ => false,
@@ -139,10 +139,21 @@ impl Mesh {
                 continue;
             }
             let (t1, t2) = self.edges[e.index()].triangles();
+            let in_region = |t: TriangleId| region.binary_search(&t).is_ok();
             if !(in_region(t1) || t2.is_some_and(in_region)) {
                 continue;
             }
             if let Some(pair) = self.flip_if_not_delaunay(e) {
+                // Inside elements a flipped triangle joins the region, so the edges it
+                // now has are flipped in turn (an element's triangles outside the cut's
+                // region are one flip away from it; the element bounds the flips).
+                if scope == FlipScope::WithinElements {
+                    for t in pair {
+                        if let Err(at) = region.binary_search(&t) {
+                            region.insert(at, t);
+                        }
+                    }
+                }
                 flipped.push(pair);
                 for t in pair {
                     let row = self.tri(t);
