@@ -3,6 +3,8 @@
 //! the cut as returned (after node snapping moved vertices onto the path).
 
 mod common;
+#[path = "../examples/support/cut_scenarios.rs"]
+mod cut_scenarios;
 
 use common::invariants::conditional_delaunay_violations;
 use common::strategies::path_over;
@@ -37,32 +39,25 @@ proptest! {
     }
 }
 
-/// The examples' interior slit and flower polyline on their 20 x 20 sheet, snapping on.
+/// The examples' interior slit and flower polyline (examples/support/cut_scenarios.rs),
+/// on their 20 x 20 sheet and on the thesis's 50 x 50 one, snapping on.
 #[test]
 fn the_slit_and_the_flower_are_conditionally_delaunay() {
-    use nalgebra::Point2;
-    let p = Point2::new;
-    let mut flower: Vec<Point2<f64>> = (0..=60)
-        .map(|i| {
-            let a = std::f64::consts::TAU * i as f64 / 60.0;
-            let r = 0.25 + 0.08 * (5.0 * a).cos();
-            p(0.5 + r * a.cos(), 0.5 + r * a.sin())
-        })
-        .collect();
-    flower[60] = flower[0];
-    let paths = [
-        incise::CutPath::cubic(p(0.23, 0.41), p(0.4, 0.6), p(0.6, 0.3), p(0.77, 0.52)).unwrap(),
-        incise::CutPath::polyline(&flower).unwrap(),
-    ];
-    for n in [20, 50] {
-        for path in &paths {
+    for name in ["slit", "flower polyline"] {
+        let (_, _, cuts) = cut_scenarios::all()
+            .unwrap()
+            .into_iter()
+            .find(|(s, _, _)| *s == name)
+            .unwrap();
+        let path = &cuts[0][0];
+        for n in [20, 50] {
             let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
             let report = mesh.cut(path, &unrefined(0.3)).unwrap();
             assert!(report.snapped_vertices > 0);
             let bad = conditional_delaunay_violations(&mesh);
             assert!(
                 bad.is_empty(),
-                "{n} x {n}: {} edges not locally Delaunay: {bad:?}",
+                "{name}, {n} x {n}: {} edges not locally Delaunay: {bad:?}",
                 bad.len()
             );
         }

@@ -30,9 +30,13 @@ enum Meeting {
     Vertex,
 }
 
-/// The point of cell (i, j) of an n x n unit grid where the cuts meet, moved by
-/// `nudge` (zero, or within 1e-12 of the point).
-fn meeting_point(n: usize, cell: (usize, usize), at: Meeting, nudge: Vector2<f64>) -> Point2<f64> {
+/// The point of an n x n unit grid's cell where the cuts meet, the cell given as a
+/// fraction of the sheet, moved by `nudge` (zero, or within 1e-12 of the point).
+fn meeting_point(n: usize, cell: (f64, f64), at: Meeting, nudge: Vector2<f64>) -> Point2<f64> {
+    let cell = (
+        (cell.0 * (n - 1) as f64) as usize,
+        (cell.1 * (n - 1) as f64) as usize,
+    );
     let h = 1.0 / (n - 1) as f64;
     let corner = Point2::new(cell.0 as f64 * h, cell.1 as f64 * h);
     let along = match at {
@@ -164,9 +168,7 @@ proptest! {
         snap in any::<bool>(),
         refine in any::<bool>(),
     ) {
-        let cell = ((cell.0 * (n - 1) as f64) as usize, (cell.1 * (n - 1) as f64) as usize);
-        let x = meeting_point(n, cell, at, nudge);
-        let paths = fan_through(x, &shapes);
+        let paths = fan_through(meeting_point(n, cell, at, nudge), &shapes);
         let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let mut done: Vec<&CutPath> = Vec::new();
         for path in &paths {
@@ -226,9 +228,7 @@ proptest! {
         snap in any::<bool>(),
         refine in any::<bool>(),
     ) {
-        let cell = ((cell.0 * (n - 1) as f64) as usize, (cell.1 * (n - 1) as f64) as usize);
-        let x = meeting_point(n, cell, at, nudge);
-        let paths = fan_through(x, &shapes);
+        let paths = fan_through(meeting_point(n, cell, at, nudge), &shapes);
         let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let before = Before::of(&mesh);
         let report = mesh.cut_all(&paths, &options(snap, refine)).expect("a valid cut");
