@@ -309,8 +309,8 @@ pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f
 
 /// Two paths crossing the same edge a hair apart (they cross each other on it, or
 /// beside it) would make two points of no distance between them: every crossing of an
-/// edge within [`merge_reach`] of an earlier one along the edge is moved onto it, so
-/// the paths meet there.
+/// edge within [`merge_reach`] of an earlier one of another path along the edge is
+/// moved onto it, so the paths meet there.
 fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
     // (edge, s, path, index) of every edge crossing, by edge then s.
     let mut on_edges: Vec<(EdgeId, f64, usize, usize)> = events
@@ -340,7 +340,9 @@ fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
                 anchor = here;
                 continue;
             }
-            if here.1 == anchor.1 {
+            // Two passages of one path are its own business (the plan joins them along
+            // the path); only different paths meet here.
+            if here.1 == anchor.1 || here.2 == anchor.2 {
                 continue;
             }
             let (place, point) = {
