@@ -89,10 +89,12 @@ pub use mint;
 
 pub use curve::Camera;
 pub use curve::CutPath;
-pub use cut::{CutOptions, CutReport, MeshDelta};
+pub use cut::{CutOptions, CutReport};
 pub use error::{Error, Result};
 pub use fem::{Damping, Material};
-pub use mesh::{Defect, Edge, EdgeId, EdgeKind, Mesh, OriginId, Triangle, TriangleId, VertexId};
+pub use mesh::{
+    Defect, Edge, EdgeId, EdgeKind, Mesh, MeshDelta, OriginId, Triangle, TriangleId, VertexId,
+};
 pub use refine::{RefineOptions, RefineReport};
 pub use sim::{Energy, RenderBuffers, SimConfig, SimEvent, Simulation, Snapshot, StepReport};
 pub use solve::{SolverKind, SolverSettings};

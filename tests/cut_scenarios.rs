@@ -421,7 +421,7 @@ fn a_straight_slit_that_snaps_two_neighbours_runs_along_their_edge() {
     let moved: Vec<VertexId> = report.delta.moved_vertices.iter().map(|m| m.id).collect();
     assert!(moved.len() >= 2, "{moved:?}");
     for v in &report.delta.new_vertices {
-        if let incise::cut::VertexSource::OnEdge { a, b, s } = v.source {
+        if let incise::mesh::VertexSource::OnEdge { a, b, s } = v.source {
             assert!(
                 !(moved.contains(&a) && moved.contains(&b)),
                 "vertex {:?} at {s} inside the edge between snapped {a:?} and {b:?}",

@@ -653,7 +653,7 @@ fn an_assembly_refresh_at_bad_positions_is_refused_naming_them() {
 #[test]
 fn low_level_fem_pieces_refuse_a_foreign_mesh_and_delta() {
     use incise::TriangleId;
-    use incise::cut::MeshDelta;
+    use incise::mesh::MeshDelta;
     use incise::fem::{Assembly, ReducedSystem};
     // A strip (20 vertices, 18 triangles) and a square grid with as many triangles
     // but fewer vertices (16).

@@ -7,11 +7,10 @@ use nalgebra::{Point2, Point3};
 
 use super::locate::Place;
 use super::plan::{Plan, path_intersection};
-use super::report::{NewVertex, VertexSource};
 use crate::curve::CutPath;
 use crate::delaunay::{TriangleInput, Triangulation, triangulate_into};
 use crate::geometry::{opposite_signs, orient2d};
-use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+use crate::mesh::{EdgeId, Mesh, NewVertex, TriangleId, VertexId, VertexSource};
 use crate::{Error, Result};
 
 /// tan(1e-6 degrees): a child of a snapped cut with a smaller angle is degenerate.

@@ -15,7 +15,7 @@ mod report;
 mod separate;
 mod snap;
 
-pub use report::{CutPhaseTimes, CutReport, MeshDelta, MovedVertex, NewVertex, VertexSource};
+pub use report::{CutPhaseTimes, CutReport};
 
 use std::time::Instant;
 

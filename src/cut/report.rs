@@ -9,81 +9,8 @@ use super::apply::Applied;
 use super::plan::{Plan, hull_deviation, point_at};
 use super::separate::Split;
 use crate::curve::CutPath;
-use crate::mesh::{Mesh, TriangleId, VertexId};
+use crate::mesh::{Mesh, MeshDelta, MovedVertex, NewVertex, TriangleId, VertexSource};
 use crate::refine::RefineReport;
-
-/// Where a new vertex came from.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum VertexSource {
-    /// A crossing on the edge between `a` and `b`, at parameter `s` from `a`.
-    OnEdge {
-        /// First end.
-        a: VertexId,
-        /// Second end.
-        b: VertexId,
-        /// Parameter from `a`.
-        s: f64,
-    },
-    /// A point inside the triangle with these corners, at these barycentric coordinates.
-    Inside {
-        /// The triangle's corners.
-        corners: [VertexId; 3],
-        /// Barycentric coordinates.
-        bary: [f64; 3],
-    },
-    /// A copy of `from` made when the crack opened (same position and attributes).
-    SplitFrom {
-        /// The vertex it was split from.
-        from: VertexId,
-    },
-}
-
-/// A vertex the cut created.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct NewVertex {
-    /// Its id.
-    pub id: VertexId,
-    /// Where it came from.
-    pub source: VertexSource,
-}
-
-/// An existing vertex the cut moved in rest space (node snapping, or the refinement's
-/// smoothing).
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MovedVertex {
-    /// Its id.
-    pub id: VertexId,
-    /// Three corners of a triangle around it just before the move, in whose rest
-    /// positions then (after the moves listed before this one) its new rest position
-    /// has barycentric coordinates `bary`: a simulation carries the move through the
-    /// sheet's deformation by them.
-    pub corners: [VertexId; 3],
-    /// Barycentric coordinates of the new rest position over `corners`.
-    pub bary: [f64; 3],
-}
-
-/// What changed in the mesh: enough for FEM to update its matrices incrementally.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct MeshDelta {
-    /// Triangles whose rows changed (replaced slots and triangles that took a vertex copy)
-    /// or were appended, in id order. Their old contributions must be removed and new ones
-    /// added.
-    pub changed_triangles: Vec<TriangleId>,
-    /// The triangle count before the cut: ids at or above it are new.
-    pub triangles_before: usize,
-    /// The vertex count before the cut: ids at or above it are new.
-    pub vertices_before: usize,
-    /// The new vertices, in id order.
-    pub new_vertices: Vec<NewVertex>,
-    /// Existing vertices whose rest position moved (node snapping), in the order they
-    /// were moved (the order in which to carry them), before any new vertex was made.
-    pub moved_vertices: Vec<MovedVertex>,
-    /// Vertices the refinement's smoothing moved in rest space, in the order moved, after
-    /// every new vertex was made: carry them after placing the new vertices (their
-    /// corners may be new vertices).
-    #[serde(default)]
-    pub smoothed_vertices: Vec<MovedVertex>,
-}
 
 /// Wall time of each phase, milliseconds.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

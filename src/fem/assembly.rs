@@ -11,7 +11,7 @@ use super::Material;
 use super::bending::{STENCIL_PAIRS, Stencil, stencil};
 use super::blocks::SymmetricBlocks;
 use super::element::{CORNER_PAIRS as PAIRS, RestElement};
-use crate::cut::MeshDelta;
+use crate::mesh::MeshDelta;
 use crate::mesh::{Mesh, TriangleId, VertexId};
 use crate::solve::SymmetricCsc;
 use crate::{Error, Result};

@@ -17,6 +17,7 @@ mod adjacency;
 mod build;
 mod check;
 mod edit;
+mod delta;
 mod euler;
 mod flip;
 mod generate;
@@ -34,6 +35,7 @@ pub use adjacency::Components;
 pub use check::Defect;
 pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
+pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
 pub use quality::{QualityReport, Stats};
 pub use snapshot::MeshData;
 

@@ -139,7 +139,7 @@ pub struct RefineReport {
     /// Vertices smoothing moved in rest space, in the order moved (after every new
     /// vertex was made: their corners may be new vertices). Their stars are in
     /// `changed_triangles`.
-    pub moved_vertices: Vec<crate::cut::MovedVertex>,
+    pub moved_vertices: Vec<crate::mesh::MovedVertex>,
 }
 
 /// A vertex made by bisection.

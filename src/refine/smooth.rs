@@ -16,7 +16,7 @@
 use nalgebra::{Point2, Vector2};
 
 use super::RefineOptions;
-use crate::cut::MovedVertex;
+use crate::mesh::MovedVertex;
 use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// A move is kept when it lowers the star's worst aspect ratio by more than this

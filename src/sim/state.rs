@@ -9,7 +9,8 @@ use nalgebra::{Point3, Vector3};
 use super::{SimEvent, Simulation};
 use crate::Result;
 use crate::curve::CutPath;
-use crate::cut::{CutReport, MeshDelta, MovedVertex, VertexSource};
+use crate::cut::CutReport;
+use crate::mesh::{MeshDelta, MovedVertex, VertexSource};
 use crate::mesh::VertexId;
 
 impl Simulation {
