@@ -4,8 +4,6 @@
 //! offending item (a field, a vertex, a triangle, an edge, a line) so that a user can
 //! find and fix it without a debugger.
 
-use crate::mesh::Defect;
-
 /// Shorthand for `std::result::Result<T, incise::Error>`.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -164,4 +162,79 @@ impl Error {
             other => other,
         }
     }
+}
+
+/// The first defect the conformity check finds, naming the element that fails.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Defect {
+    /// A triangle repeats a vertex, refers to a missing one, or has zero area.
+    #[error("triangle {triangle} is degenerate")]
+    DegenerateTriangle {
+        /// The triangle.
+        triangle: u32,
+    },
+    /// A triangle is flat: its smallest height is under a trillionth of its longest edge
+    /// (the threshold below which [`Mesh::from_indexed`] refuses a triangle).
+    #[error("triangle {triangle} is flat: its height is under 1e-12 of its longest edge")]
+    FlatTriangle {
+        /// The triangle.
+        triangle: u32,
+    },
+    /// Two triangles use the same three vertices.
+    #[error("triangles {first} and {second} are duplicates")]
+    DuplicateTriangle {
+        /// The first.
+        first: u32,
+        /// The second.
+        second: u32,
+    },
+    /// An edge is shared by more than two triangles.
+    #[error("edge ({a}, {b}) is shared by more than two triangles")]
+    NonManifoldEdge {
+        /// One end.
+        a: u32,
+        /// The other end.
+        b: u32,
+    },
+    /// Two triangles sharing an edge traverse it in the same direction.
+    #[error("triangles {first} and {second} traverse edge ({a}, {b}) in the same direction")]
+    OrientationMismatch {
+        /// One end.
+        a: u32,
+        /// The other end.
+        b: u32,
+        /// One triangle.
+        first: u32,
+        /// The other.
+        second: u32,
+    },
+    /// A vertex lies inside an edge it is not an end of.
+    #[error("vertex {vertex} hangs inside edge ({a}, {b})")]
+    HangingNode {
+        /// The hanging vertex.
+        vertex: u32,
+        /// One end of the edge.
+        a: u32,
+        /// The other end.
+        b: u32,
+    },
+    /// No triangle uses this vertex.
+    #[error("vertex {vertex} is used by no triangle")]
+    IsolatedVertex {
+        /// The vertex.
+        vertex: u32,
+    },
+    /// The edge table disagrees with the triangles.
+    #[error("edge table: {reason}")]
+    EdgeTable {
+        /// What disagrees.
+        reason: String,
+    },
+    /// A vertex's star disagrees with the triangles.
+    #[error("vertex {vertex}: its star disagrees with the triangles")]
+    Star {
+        /// The vertex.
+        vertex: u32,
+    },
 }

@@ -75,6 +75,7 @@ pub mod delaunay;
 mod error;
 pub mod fem;
 pub mod geometry;
+mod incision;
 pub mod mesh;
 pub mod refine;
 mod reuse;

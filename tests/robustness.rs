@@ -653,8 +653,8 @@ fn an_assembly_refresh_at_bad_positions_is_refused_naming_them() {
 #[test]
 fn low_level_fem_pieces_refuse_a_foreign_mesh_and_delta() {
     use incise::TriangleId;
-    use incise::mesh::MeshDelta;
     use incise::fem::{Assembly, ReducedSystem};
+    use incise::mesh::MeshDelta;
     // A strip (20 vertices, 18 triangles) and a square grid with as many triangles
     // but fewer vertices (16).
     let strip = Mesh::grid(10, 2, 4.0, 1.0).unwrap();

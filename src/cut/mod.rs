@@ -1,19 +1,14 @@
-//! The cut (METHOD.md §1-2, DESIGN.md's data flow): locate the path's crossings with the
-//! mesh, plan each crossed triangle's points and incision segments, re-triangulate each by
-//! the conditional Delaunay triangulation, and separate the two sides of the crack.
+//! The cut, as a user makes it (METHOD.md §1-3, DESIGN.md's data flow): one pipeline that
+//! runs the stages in order and times them — the incision (`crate::incision`: locate the
+//! path's crossings, plan and triangulate each crossed triangle by the conditional
+//! Delaunay triangulation, open the crack), then the bisection optimisation
+//! (`crate::refine`) on the triangles the incision changed. No stage calls another; this
+//! module is the only one that knows both. A simulation adds the incremental assembly
+//! (`Simulation::cut`).
 //!
-//! Uses the mesh's public edits and crate-internal broad phase; the curve module for the
-//! path; the delaunay module per triangle. Knows nothing of FEM or the simulation: what
-//! changed is reported in a [`MeshDelta`].
+//! What changed is reported in a [`crate::mesh::MeshDelta`], the mesh's change record.
 
-mod apply;
-mod intersect;
-mod locate;
-mod plan;
-mod project;
 mod report;
-mod separate;
-mod snap;
 
 pub use report::{CutPhaseTimes, CutReport};
 
@@ -23,7 +18,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::Result;
 use crate::curve::CutPath;
-use crate::mesh::{FlipScope, Mesh, VertexId};
+use crate::incision::{self, Incision};
+use crate::mesh::{Mesh, VertexId};
 use crate::refine::RefineOptions;
 
 /// How a cut is made.
@@ -74,6 +70,15 @@ impl CutOptions {
         }
         Ok(())
     }
+
+    /// The incision stage's share of the options.
+    fn incision(&self) -> Incision {
+        Incision {
+            chordal_tolerance: self.chordal_tolerance,
+            snap_fraction: self.snap_fraction,
+            curvature_points: self.curvature_points,
+        }
+    }
 }
 
 impl Mesh {
@@ -103,121 +108,22 @@ impl Mesh {
         options: &CutOptions,
         fixed: &[VertexId],
     ) -> Result<CutReport> {
+        options.validate()?;
         let mut fixed = fixed.to_vec();
         fixed.sort_unstable();
         fixed.dedup();
-        self.cut_all_fixed(paths, options, &fixed)
-    }
-
-    /// The cut, with `fixed` sorted.
-    fn cut_all_fixed(
-        &mut self,
-        paths: &[CutPath],
-        options: &CutOptions,
-        fixed: &[VertexId],
-    ) -> Result<CutReport> {
-        options.validate()?;
         let start = Instant::now();
-        // The broad phase's length scale is about twice the original elements' mean
-        // edge: a cheap measure of the local edge length that no cut changes.
-        let scale = self.broad_phase().length_scale();
-        let tolerance = options.chordal_tolerance.unwrap_or(0.025 * scale);
-        let mut crossings = locate::Crossings::find(self, paths);
-        let mut events = locate::events(self, paths, &crossings, &[])?;
-        // Where the paths cross themselves or each other: the crack branches there, so a
-        // snap must keep its edges clear of these points, and the plan needs them.
-        let crosses = intersect::path_crossings(paths, tolerance);
-        let snapped = if options.snap_fraction > 0.0 {
-            let branch_points: Vec<_> = crosses.iter().map(|c| c.point).collect();
-            snap::snap(
-                self,
-                paths,
-                &events,
-                options.snap_fraction,
-                &branch_points,
-                fixed,
-            )
-        } else {
-            Vec::new()
-        };
-        if !snapped.is_empty() {
-            let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
-            let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
-            crossings.refresh_around(self, paths, &moved);
-            events = match locate::events(self, paths, &crossings, &on_path) {
-                Ok(e) => e,
-                Err(e) => {
-                    snap::unsnap(self, &snapped);
-                    return Err(e);
-                }
-            };
-        }
-        locate::settle(self, paths, &mut events, tolerance);
-        let located = start.elapsed();
-        let applied = plan::plan(
-            self,
-            paths,
-            &events,
-            &crosses,
-            tolerance,
-            options.curvature_points,
-        )
-        .and_then(|plan| {
-            apply::apply(self, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
-        });
-        let (plan, applied) = match applied {
-            Ok(done) => done,
-            Err(e) => {
-                snap::unsnap(self, &snapped);
-                if snapped.is_empty() {
-                    return Err(e);
-                }
-                // Snapping is an improvement, never a condition: if the snapped geometry
-                // cannot be triangulated, cut the mesh as it was.
-                return self.cut_all_fixed(
-                    paths,
-                    &CutOptions {
-                        snap_fraction: 0.0,
-                        ..*options
-                    },
-                    fixed,
-                );
-            }
-        };
-        let triangulated = start.elapsed();
-        // The piece labels must exist before the crack opens, to be updated by it.
-        self.piece_labels();
-        let splits = separate::separate(self, &applied.crack_vertices);
-        let separated = start.elapsed();
-        let mut report = report::build(
-            self,
-            paths,
-            &plan,
-            applied,
-            splits,
-            &snapped,
-            [located, triangulated, separated],
-        );
-        // The conditional Delaunay property inside each original element (3.6): every
-        // edge there that is not the crack is locally Delaunay. Snapping moved vertices
-        // after the elements around them were triangulated, and a re-cut triangulates a
-        // piece of an element on its own, so Lawson's flips restore it, never across the
-        // crack or an element's own edges.
-        let flipped = self.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
-        if !flipped.is_empty() {
-            let changed = &mut report.delta.changed_triangles;
-            changed.extend(flipped.iter().flatten());
-            radsort::sort_by_key(changed, |t| t.0);
-            changed.dedup();
-        }
+        let incised = self.incise(paths, &options.incision(), &fixed)?;
+        let tolerance = incised.tolerance;
+        let mut report = CutReport::from_incision(incised);
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
-            let projector = project::Projector::new(paths, tolerance);
+            let projector = incision::Projector::new(paths, tolerance);
             let crack_point = |a, b| projector.between(a, b);
             let refined = self.refine_with(
                 &report.delta.changed_triangles,
                 refine,
                 Some(&crack_point),
-                fixed,
+                &fixed,
             )?;
             report.absorb_refinement(self, refined);
         }

@@ -11,87 +11,13 @@ use std::collections::{HashMap, HashSet};
 use nalgebra::Point3;
 
 use super::{Mesh, NO_TRIANGLE, TriangleId, VertexId};
+use crate::error::Defect;
 use crate::geometry::{opposite_signs, orient2d};
 use crate::{Error, Result};
 
 /// A vertex within this fraction of an edge's length from the edge's interior is a
 /// hanging node on it.
 const HANGING_TOLERANCE: f64 = 1e-9;
-
-/// The first defect the conformity check finds, naming the element that fails.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[non_exhaustive]
-pub enum Defect {
-    /// A triangle repeats a vertex, refers to a missing one, or has zero area.
-    #[error("triangle {triangle} is degenerate")]
-    DegenerateTriangle {
-        /// The triangle.
-        triangle: u32,
-    },
-    /// A triangle is flat: its smallest height is under a trillionth of its longest edge
-    /// (the threshold below which [`Mesh::from_indexed`] refuses a triangle).
-    #[error("triangle {triangle} is flat: its height is under 1e-12 of its longest edge")]
-    FlatTriangle {
-        /// The triangle.
-        triangle: u32,
-    },
-    /// Two triangles use the same three vertices.
-    #[error("triangles {first} and {second} are duplicates")]
-    DuplicateTriangle {
-        /// The first.
-        first: u32,
-        /// The second.
-        second: u32,
-    },
-    /// An edge is shared by more than two triangles.
-    #[error("edge ({a}, {b}) is shared by more than two triangles")]
-    NonManifoldEdge {
-        /// One end.
-        a: u32,
-        /// The other end.
-        b: u32,
-    },
-    /// Two triangles sharing an edge traverse it in the same direction.
-    #[error("triangles {first} and {second} traverse edge ({a}, {b}) in the same direction")]
-    OrientationMismatch {
-        /// One end.
-        a: u32,
-        /// The other end.
-        b: u32,
-        /// One triangle.
-        first: u32,
-        /// The other.
-        second: u32,
-    },
-    /// A vertex lies inside an edge it is not an end of.
-    #[error("vertex {vertex} hangs inside edge ({a}, {b})")]
-    HangingNode {
-        /// The hanging vertex.
-        vertex: u32,
-        /// One end of the edge.
-        a: u32,
-        /// The other end.
-        b: u32,
-    },
-    /// No triangle uses this vertex.
-    #[error("vertex {vertex} is used by no triangle")]
-    IsolatedVertex {
-        /// The vertex.
-        vertex: u32,
-    },
-    /// The edge table disagrees with the triangles.
-    #[error("edge table: {reason}")]
-    EdgeTable {
-        /// What disagrees.
-        reason: String,
-    },
-    /// A vertex's star disagrees with the triangles.
-    #[error("vertex {vertex}: its star disagrees with the triangles")]
-    Star {
-        /// The vertex.
-        vertex: u32,
-    },
-}
 
 impl Mesh {
     /// Check that the mesh is conformal and its tables consistent; the error names the

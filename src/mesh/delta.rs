@@ -78,4 +78,3 @@ pub struct MeshDelta {
     #[serde(default)]
     pub smoothed_vertices: Vec<MovedVertex>,
 }
-

@@ -16,8 +16,8 @@ mod access;
 mod adjacency;
 mod build;
 mod check;
-mod edit;
 mod delta;
+mod edit;
 mod euler;
 mod flip;
 mod generate;
@@ -31,11 +31,11 @@ mod snapshot;
 mod topology;
 mod validate;
 
+pub use crate::error::Defect;
 pub use adjacency::Components;
-pub use check::Defect;
+pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
 pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
-pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
 pub use quality::{QualityReport, Stats};
 pub use snapshot::MeshData;
 

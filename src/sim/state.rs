@@ -10,8 +10,8 @@ use super::{SimEvent, Simulation};
 use crate::Result;
 use crate::curve::CutPath;
 use crate::cut::CutReport;
-use crate::mesh::{MeshDelta, MovedVertex, VertexSource};
 use crate::mesh::VertexId;
+use crate::mesh::{MeshDelta, MovedVertex, VertexSource};
 
 impl Simulation {
     /// Cut along `path` in material coordinates (the rest (x, y)); see [`crate::Mesh::cut`].

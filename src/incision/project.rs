@@ -8,7 +8,7 @@ use super::plan::{derivative_at, point_at};
 use crate::curve::CutPath;
 
 /// Path parameters near which each path passes, sampled once per cut.
-pub(super) struct Projector<'a> {
+pub(crate) struct Projector<'a> {
     paths: &'a [CutPath],
     samples: Vec<Vec<(f64, Point2<f64>)>>,
     tolerance: f64,
@@ -17,7 +17,7 @@ pub(super) struct Projector<'a> {
 impl<'a> Projector<'a> {
     /// `tolerance`: the cut's chordal tolerance (the path point may be no further than
     /// this from the chord's midpoint).
-    pub(super) fn new(paths: &'a [CutPath], tolerance: f64) -> Projector<'a> {
+    pub(crate) fn new(paths: &'a [CutPath], tolerance: f64) -> Projector<'a> {
         let samples = paths
             .iter()
             .map(|p| {
@@ -109,7 +109,7 @@ impl<'a> Projector<'a> {
 
     /// The path point between crack-edge ends `a` and `b`, when one path holds both and
     /// that point is within the chordal tolerance of the chord's midpoint.
-    pub(super) fn between(&self, a: Point2<f64>, b: Point2<f64>) -> Option<Point2<f64>> {
+    pub(crate) fn between(&self, a: Point2<f64>, b: Point2<f64>) -> Option<Point2<f64>> {
         let scale = (b - a).norm();
         let mid = Point2::from((a.coords + b.coords) * 0.5);
         (0..self.paths.len()).find_map(|j| {

@@ -988,7 +988,7 @@ mod tests {
                 prop_assert!(chord_deviation(&path, a, b, &pa, &pb) <= bound);
                 for i in 0..=16 {
                     let q = point_at(&path, a + (b - a) * i as f64 / 16.0);
-                    let sample = crate::cut::report::segment_distance(&pa, &pb, &q);
+                    let sample = crate::incision::report::segment_distance(&pa, &pb, &q);
                     prop_assert!(sample <= bound, "sample {} {} over the bound {}", i, sample, bound);
                 }
             }

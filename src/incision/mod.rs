@@ -1,0 +1,143 @@
+//! The incision, the cut's first stage (METHOD.md §1-2, DESIGN.md's data flow): locate
+//! the path's crossings with the mesh, plan each crossed triangle's points and incision
+//! segments, re-triangulate each by the conditional Delaunay triangulation, and separate
+//! the two sides of the crack.
+//!
+//! Uses the mesh's public edits and crate-internal broad phase; the curve module for the
+//! path; the delaunay module per triangle. Knows nothing of the refinement, FEM or the
+//! simulation (the pipeline in `crate::cut` runs the stages): what changed is reported
+//! in a [`crate::mesh::MeshDelta`].
+
+mod apply;
+mod intersect;
+mod locate;
+mod plan;
+mod project;
+mod report;
+mod separate;
+mod snap;
+
+pub(crate) use project::Projector;
+pub(crate) use report::Incised;
+
+use std::time::Instant;
+
+use crate::Result;
+use crate::curve::CutPath;
+use crate::mesh::{FlipScope, Mesh, VertexId};
+
+/// The incision's share of the cut's options (`crate::incision::CutOptions`).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Incision {
+    pub chordal_tolerance: Option<f64>,
+    pub snap_fraction: f64,
+    pub curvature_points: bool,
+}
+
+impl Mesh {
+    /// Cut along `paths`, leaving the vertices in `fixed` (sorted) where they are, and
+    /// open the crack; on error the mesh is as it was. The options are validated by the
+    /// caller (the pipeline, `crate::cut`).
+    pub(crate) fn incise(
+        &mut self,
+        paths: &[CutPath],
+        options: &Incision,
+        fixed: &[VertexId],
+    ) -> Result<Incised> {
+        let start = Instant::now();
+        // The broad phase's length scale is about twice the original elements' mean
+        // edge: a cheap measure of the local edge length that no cut changes.
+        let scale = self.broad_phase().length_scale();
+        let tolerance = options.chordal_tolerance.unwrap_or(0.025 * scale);
+        let mut crossings = locate::Crossings::find(self, paths);
+        let mut events = locate::events(self, paths, &crossings, &[])?;
+        // Where the paths cross themselves or each other: the crack branches there, so a
+        // snap must keep its edges clear of these points, and the plan needs them.
+        let crosses = intersect::path_crossings(paths, tolerance);
+        let snapped = if options.snap_fraction > 0.0 {
+            let branch_points: Vec<_> = crosses.iter().map(|c| c.point).collect();
+            snap::snap(
+                self,
+                paths,
+                &events,
+                options.snap_fraction,
+                &branch_points,
+                fixed,
+            )
+        } else {
+            Vec::new()
+        };
+        if !snapped.is_empty() {
+            let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
+            let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
+            crossings.refresh_around(self, paths, &moved);
+            events = match locate::events(self, paths, &crossings, &on_path) {
+                Ok(e) => e,
+                Err(e) => {
+                    snap::unsnap(self, &snapped);
+                    return Err(e);
+                }
+            };
+        }
+        locate::settle(self, paths, &mut events, tolerance);
+        let located = start.elapsed();
+        let applied = plan::plan(
+            self,
+            paths,
+            &events,
+            &crosses,
+            tolerance,
+            options.curvature_points,
+        )
+        .and_then(|plan| {
+            apply::apply(self, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
+        });
+        let (plan, applied) = match applied {
+            Ok(done) => done,
+            Err(e) => {
+                snap::unsnap(self, &snapped);
+                if snapped.is_empty() {
+                    return Err(e);
+                }
+                // Snapping is an improvement, never a condition: if the snapped geometry
+                // cannot be triangulated, cut the mesh as it was.
+                return self.incise(
+                    paths,
+                    &Incision {
+                        snap_fraction: 0.0,
+                        ..*options
+                    },
+                    fixed,
+                );
+            }
+        };
+        let triangulated = start.elapsed();
+        // The piece labels must exist before the crack opens, to be updated by it.
+        self.piece_labels();
+        let splits = separate::separate(self, &applied.crack_vertices);
+        let separated = start.elapsed();
+        let mut report = report::build(
+            self,
+            paths,
+            &plan,
+            applied,
+            splits,
+            &snapped,
+            [located, triangulated, separated],
+        );
+        report.tolerance = tolerance;
+        // The conditional Delaunay property inside each original element (3.6): every
+        // edge there that is not the crack is locally Delaunay. Snapping moved vertices
+        // after the elements around them were triangulated, and a re-cut triangulates a
+        // piece of an element on its own, so Lawson's flips restore it, never across the
+        // crack or an element's own edges.
+        let flipped = self.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
+        if !flipped.is_empty() {
+            let changed = &mut report.delta.changed_triangles;
+            changed.extend(flipped.iter().flatten());
+            radsort::sort_by_key(changed, |t| t.0);
+            changed.dedup();
+        }
+        Ok(report)
+    }
+}

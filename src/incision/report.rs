@@ -1,0 +1,248 @@
+//! What the incision did: counts, pieces, the crack's deviation from the path, phase
+//! times, and the [`MeshDelta`] that tells FEM what changed.
+
+use std::time::Duration;
+
+use super::apply::Applied;
+use super::plan::{Plan, hull_deviation, point_at};
+use super::separate::Split;
+use crate::curve::CutPath;
+use crate::mesh::{Mesh, MeshDelta, MovedVertex, NewVertex, TriangleId, VertexSource};
+
+/// What the incision did: the pipeline's report is made from it (`crate::incision::CutReport`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Incised {
+    pub changed: bool,
+    pub crossed_triangles: usize,
+    pub new_triangles: usize,
+    pub new_vertices: usize,
+    pub pieces: usize,
+    pub max_deviation: f64,
+    pub crack_edges: usize,
+    pub snapped_vertices: usize,
+    /// Milliseconds: locate, triangulate, separate.
+    pub time_ms: [f64; 3],
+    pub delta: MeshDelta,
+    /// The chordal tolerance the cut was made to (what the refinement's projection onto
+    /// the path needs too); set by the stage once the report is built.
+    pub tolerance: f64,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+pub(super) fn build(
+    mesh: &mut Mesh,
+    paths: &[CutPath],
+    plan: &Plan,
+    applied: Applied,
+    splits: Vec<Split>,
+    snapped: &[super::snap::Snapped],
+    t: [Duration; 3],
+) -> Incised {
+    // The triangles the cut made are one run of ids above every older one: only the older
+    // ones the splits and snaps touched need sorting (sorting the whole list was 1.6% of a punch's
+    // instructions).
+    let before = applied.triangles_before;
+    let older = |t: &&TriangleId| t.index() < before;
+    let crossed_triangles = applied.replaced.len();
+    // Taken, not copied: the report owns what the replacement handed over.
+    let mut changed: Vec<TriangleId> = applied.replaced;
+    for s in &splits {
+        changed.extend(s.triangles.iter().filter(older));
+    }
+    for m in snapped {
+        changed.extend(mesh.triangles_around(m.vertex).iter().filter(older));
+    }
+    radsort::sort_by_key(&mut changed, |t| t.0);
+    changed.dedup();
+    changed.extend((before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
+    let mut new_vertices = applied.sources;
+    for s in &splits {
+        new_vertices.push(NewVertex {
+            id: s.copy,
+            source: VertexSource::SplitFrom { from: s.from },
+        });
+    }
+    new_vertices.sort_by_key(|n| n.id);
+    let max_deviation = max_deviation(plan, paths);
+    Incised {
+        changed: !changed.is_empty(),
+        crossed_triangles,
+        new_triangles: mesh.triangle_count() - applied.triangles_before,
+        new_vertices: mesh.vertex_count() - applied.vertices_before,
+        pieces: mesh.piece_count(),
+        max_deviation,
+        crack_edges: applied.crack_edges,
+        snapped_vertices: snapped.len(),
+        time_ms: [ms(t[0]), ms(t[1] - t[0]), ms(t[2] - t[1])],
+        tolerance: 0.0,
+        delta: MeshDelta {
+            changed_triangles: changed,
+            triangles_before: applied.triangles_before,
+            vertices_before: applied.vertices_before,
+            new_vertices,
+            moved_vertices: snapped
+                .iter()
+                .map(|m| MovedVertex {
+                    id: m.vertex,
+                    corners: m.corners,
+                    bary: m.bary,
+                })
+                .collect(),
+            smoothed_vertices: Vec::new(),
+        },
+    }
+}
+
+/// The crack's largest distance from the path: over every chord, at seventeen samples of
+/// its stretch of path. A chord whose bound is no more than the largest found so far
+/// cannot raise it: taken from the largest bound down, the samples stop there (the
+/// punch's report 0.069 -> 0.056 ms in the session-12 harness). The result is the
+/// largest sample of all, whatever the bounds, so long as each bounds its chord's
+/// samples: a chord's control-point bound (`hull_deviation`), or the one the plan found
+/// for its stretch between the path's own points there, widened by how far the chord's
+/// ends lie from those (a point's distance from a segment moves by at most as much as
+/// the segment's ends; the plan has it for 135 of the punch's 146 chords, and not
+/// computing those again here was 1.3% of its instructions).
+fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
+    let ends = |c: &super::plan::Chord| (plan_point(plan, c.from), plan_point(plan, c.to));
+    let mut order: Vec<(f64, usize)> = plan
+        .chords
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let (a, b) = ends(c);
+            let bound = match c.bound {
+                Some(known) => Some(
+                    known.deviation + (a - known.ends[0]).norm().max((b - known.ends[1]).norm()),
+                ),
+                None => paths
+                    .get(c.path)
+                    .and_then(|path| hull_deviation(path, c.g0, c.g1, &a, &b)),
+            };
+            (bound.unwrap_or(f64::INFINITY), k)
+        })
+        .collect();
+    order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    let mut worst = 0.0f64;
+    for (bound, k) in order {
+        if bound <= worst {
+            break;
+        }
+        let c = &plan.chords[k];
+        let (a, b) = ends(c);
+        worst = (0..=16)
+            .map(|i| {
+                let q = point_at(&paths[c.path], c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
+                segment_distance(&a, &b, &q)
+            })
+            .fold(worst, f64::max);
+    }
+    worst
+}
+
+fn plan_point(plan: &Plan, i: usize) -> nalgebra::Point2<f64> {
+    plan.points
+        .get(i)
+        .map_or_else(nalgebra::Point2::origin, |p| p.point)
+}
+
+pub(super) fn segment_distance(
+    a: &nalgebra::Point2<f64>,
+    b: &nalgebra::Point2<f64>,
+    q: &nalgebra::Point2<f64>,
+) -> f64 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        ((q - a).dot(&d) / len2).clamp(0.0, 1.0)
+    };
+    (a + d * t - q).norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use proptest::prelude::*;
+
+    use super::{max_deviation, plan_point, segment_distance};
+    use crate::curve::CutPath;
+    use crate::incision::plan::{Plan, point_at};
+    use crate::incision::{intersect, locate, plan, snap};
+    use crate::mesh::Mesh;
+
+    /// The largest of every chord's seventeen samples, with no bound to stop early.
+    fn every_sample(plan: &Plan, paths: &[CutPath]) -> f64 {
+        plan.chords
+            .iter()
+            .map(|c| {
+                let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
+                (0..=16)
+                    .map(|i| {
+                        let g = c.g0 + (c.g1 - c.g0) * i as f64 / 16.0;
+                        segment_distance(&a, &b, &point_at(&paths[c.path], g))
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The plan of a cut as `Mesh::cut` makes it (snapped when `snap` is positive).
+    fn plan_of(mesh: &mut Mesh, paths: &[CutPath], snap_fraction: f64) -> Option<Plan> {
+        let tolerance = 0.025 * mesh.broad_phase().length_scale();
+        let mut crossings = locate::Crossings::find(mesh, paths);
+        let mut events = locate::events(mesh, paths, &crossings, &[]).ok()?;
+        let crosses = intersect::path_crossings(paths, tolerance);
+        if snap_fraction > 0.0 {
+            let branch: Vec<_> = crosses.iter().map(|c| c.point).collect();
+            let snapped = snap::snap(mesh, paths, &events, snap_fraction, &branch, &[]);
+            if !snapped.is_empty() {
+                let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
+                let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
+                crossings.refresh_around(mesh, paths, &moved);
+                events = locate::events(mesh, paths, &crossings, &on_path).ok()?;
+            }
+        }
+        locate::settle(mesh, paths, &mut events, tolerance);
+        plan::plan(mesh, paths, &events, &crosses, tolerance, true).ok()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: ProptestConfig::default().cases.max(256),
+            ..ProptestConfig::default()
+        })]
+
+        /// The report's deviation is the largest sample of all: the chords' bounds, the
+        /// plan's widened ones among them, bound their samples, so stopping at them
+        /// changes nothing.
+        #[test]
+        fn the_deviation_is_the_largest_sample_of_every_chord(
+            n in 3usize..14,
+            kind in 0usize..3,
+            c in proptest::collection::vec(-0.2f64..1.2, 8),
+            radius in 0.02f64..0.6,
+            snap_fraction in prop_oneof![Just(0.0), Just(0.3)],
+        ) {
+            let p = |i: usize| Point2::new(c[2 * i], c[2 * i + 1]);
+            let path = match kind {
+                0 => CutPath::cubic(p(0), p(1), p(2), p(3)),
+                1 => CutPath::circle(p(0), radius),
+                _ => CutPath::polyline(&[p(0), p(1), p(2), p(3)]),
+            };
+            let Ok(path) = path else { return Ok(()) };
+            let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+            let paths = [path];
+            if let Some(plan) = plan_of(&mut mesh, &paths, snap_fraction) {
+                prop_assert_eq!(
+                    max_deviation(&plan, &paths).to_bits(),
+                    every_sample(&plan, &paths).to_bits()
+                );
+            }
+        }
+    }
+}
