@@ -175,7 +175,7 @@ pub enum Defect {
         triangle: u32,
     },
     /// A triangle is flat: its smallest height is under a trillionth of its longest edge
-    /// (the threshold below which [`Mesh::from_indexed`] refuses a triangle).
+    /// (the threshold below which [`crate::Mesh::from_indexed`] refuses a triangle).
     #[error("triangle {triangle} is flat: its height is under 1e-12 of its longest edge")]
     FlatTriangle {
         /// The triangle.
