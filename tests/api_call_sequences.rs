@@ -8,6 +8,8 @@
 // alone), so this crate, which holds all three, loads that file three times.
 #![allow(clippy::duplicate_mod)]
 
+mod common;
+
 #[path = "../fuzz/fuzz_targets/mesh_edit_calls.rs"]
 mod mesh_edit_calls;
 #[path = "../fuzz/fuzz_targets/simulation_calls.rs"]
@@ -24,16 +26,7 @@ fn call_bytes() -> impl Strategy<Value = Vec<u8>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: ProptestConfig::default().cases.max(256),
-        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
-            ProptestConfig::default().rng_seed
-        } else {
-            proptest::test_runner::RngSeed::Fixed(6)
-        },
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::unpersisted(256, 6))]
 
     #[test]
     fn random_simulation_calls_keep_the_state_valid_or_unchanged(data in call_bytes()) {

@@ -1,5 +1,7 @@
 //! Cut curves against closed forms, and crossings against dense sampling.
 
+mod common;
+
 use incise::Error;
 use incise::curve::{
     Camera, Circle, CrossingKind, CubicBezier, CutPath, Ellipse, Piece, Polyline, RationalBezier,
@@ -320,7 +322,7 @@ fn line_distance(a: &Point2<f64>, b: &Point2<f64>, q: &Point2<f64>) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    #![proptest_config(common::config(512))]
 
     /// Every reported crossing lies on the curve and on the segment to 1e-12 of the scene
     /// size, and dense sampling finds no sign change inside the segment that was missed.

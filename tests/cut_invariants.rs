@@ -11,19 +11,7 @@ use nalgebra::Point2;
 use proptest::prelude::*;
 
 proptest! {
-    // A fixed seed unless PROPTEST_RNG_SEED is set: CI must not pass or fail by the luck
-    // of the draw. Longer random hunts (PROPTEST_CASES=2000 with a random seed) are how
-    // the regression seeds in cut_invariants.proptest-regressions were found; those
-    // cases are replayed on every run.
-    #![proptest_config(ProptestConfig {
-        cases: ProptestConfig::default().cases.max(256),
-        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
-            ProptestConfig::default().rng_seed
-        } else {
-            proptest::test_runner::RngSeed::Fixed(2026)
-        },
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::config(256))]
 
     /// After every cut of a random sequence: conformal, area kept, counter-clockwise,
     /// crack on the paths, the path inside the sheet covered by crack edges within the

@@ -83,16 +83,7 @@ fn check(mesh: &mut Mesh, paths: &[CutPath]) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: ProptestConfig::default().cases.max(256),
-        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
-            ProptestConfig::default().rng_seed
-        } else {
-            proptest::test_runner::RngSeed::Fixed(2026)
-        },
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::unpersisted(256, 2026))]
 
     #[test]
     fn incremental_assembly_equals_a_fresh_one((mesh, paths) in sheet_and_cuts(3)) {

@@ -142,7 +142,7 @@ fn adjacency_queries_agree_with_the_tables() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(common::config(256))]
 
     /// Every generated and edited sheet passes the conformity check and keeps its area.
     #[test]

@@ -6,7 +6,7 @@ use incise::{Error, Mesh};
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(common::config(256))]
 
     /// Export then import gives back the same positions, texture coordinates and
     /// triangles, bit for bit.

@@ -8,16 +8,7 @@ use incise::{Material, SimConfig, Simulation, VertexId};
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: ProptestConfig::default().cases.max(1000),
-        rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
-            ProptestConfig::default().rng_seed
-        } else {
-            proptest::test_runner::RngSeed::Fixed(9)
-        },
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::unpersisted(1000, 9))]
 
     #[test]
     fn random_cut_sequences_through_a_simulation((mesh, paths) in sheet_and_cuts(3)) {

@@ -1,5 +1,7 @@
 //! Solvers, the condition estimate and matrix normalisation (issue #7).
 
+mod common;
+
 use incise::solve::{
     ConjugateGradient, DirectCholesky, LinearSolver, NormalisationKind, NormalisationSettings,
     Preconditioner, SymmetricCsc, SymmetricGaussSeidel, estimate_condition, from_dense,
@@ -366,7 +368,7 @@ fn block_matrix(
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    #![proptest_config(common::config(64))]
 
     /// The vertex-graph analysis solves any matrix of full vertex blocks, stored in full
     /// or as the upper triangle, as a dense solve does; kept and refactorised with new

@@ -12,13 +12,27 @@ use proptest::test_runner::{Config, RngSeed};
 /// random hunts (PROPTEST_CASES=2000 with a random seed) find the cases the
 /// `*.proptest-regressions` files replay on every run.
 pub fn config(cases: u32) -> Config {
+    seeded(cases, 2026)
+}
+
+/// [`config`] with its own fixed seed (a file whose cases were drawn with it keeps them).
+pub fn seeded(cases: u32, seed: u64) -> Config {
     Config {
         cases: Config::default().cases.max(cases),
         rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
             Config::default().rng_seed
         } else {
-            RngSeed::Fixed(2026)
+            RngSeed::Fixed(seed)
         },
         ..Config::default()
+    }
+}
+
+/// [`seeded`] without a regressions file: for inputs (raw call bytes) whose failures are
+/// kept as named tests instead.
+pub fn unpersisted(cases: u32, seed: u64) -> Config {
+    Config {
+        failure_persistence: None,
+        ..seeded(cases, seed)
     }
 }
