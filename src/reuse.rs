@@ -5,7 +5,7 @@
 //! them is a page fault whenever the allocator hands back memory the system had taken
 //! away (glibc returns large freed blocks to it): on the 50 x 50 sheet a harness that
 //! reloads the simulation before every cut found a third of that step's samples in page
-//! faults, all in these tables (docs/performance.md, session 14). Refilled in place, they
+//! faults, all in these tables (a scratch harness). Refilled in place, they
 //! touch only pages they touched before.
 
 /// Make `table` hold `len` copies of `value`, in its own memory when that is large

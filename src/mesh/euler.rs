@@ -20,7 +20,7 @@
 //!
 //! The check is made once, when the count is first needed (one pass over the edges and a
 //! walk around each vertex: 5-6 ms on the 300 x 300 sheet against 2 ms for the component
-//! search it adds to, session 18's scratch timing). Later edits cannot add a handle (a
+//! search it adds to, in a scratch timing). Later edits cannot add a handle (a
 //! replacement tiles the region it replaces, a crack cuts), but a public replacement that
 //! leaves a hanging node can make a vertex with four boundary edges; a crack whose loops
 //! meet one cannot be counted, and the pieces are then counted afresh. A vertex off the

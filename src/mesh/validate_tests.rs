@@ -7,8 +7,9 @@ use rustc_hash::{FxHashMap, FxHashSet};
 
 use super::{Mesh, TriangleId, VertexId};
 
-/// The count as it was before session 12: directed edges once, undirected at most twice,
-/// over the children and the untouched triangles around their corners.
+/// The count by hashing, the plain reference the fast check must agree with: directed
+/// edges once, undirected at most twice, over the children and the untouched triangles
+/// around their corners.
 fn counts_by_hashing(mesh: &Mesh, replacements: &[(TriangleId, Vec<[VertexId; 3]>)]) -> bool {
     let replaced: FxHashSet<TriangleId> = replacements.iter().map(|(t, _)| *t).collect();
     let mut directed: FxHashMap<(VertexId, VertexId), usize> = FxHashMap::default();
