@@ -170,3 +170,94 @@ fn the_path_reader_sees_every_form_of_import() {
         ["cut", "mesh"]
     );
 }
+
+/// Inside each module's folder, the files' `super::<file>` paths run one way too: no two
+/// files (nor a longer ring of them) import each other. The module's own `mod.rs` is
+/// left out: it declares its files, and they use what it defines.
+#[test]
+fn the_files_inside_each_module_import_each_other_one_way() {
+    let mut folders: Vec<std::path::PathBuf> = fs::read_dir("src")
+        .expect("src")
+        .map(|e| e.expect("an entry").path())
+        .filter(|p| p.is_dir())
+        .collect();
+    folders.sort();
+    let mut rings = Vec::new();
+    for folder in folders {
+        let mut files = Vec::new();
+        rust_files(&folder, &mut files);
+        let stems: Vec<String> = files
+            .iter()
+            .filter(|f| f.parent() == Some(folder.as_path()))
+            .map(|f| {
+                f.file_stem()
+                    .expect("a name")
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .filter(|s| s != "mod")
+            .collect();
+        let uses = |stem: &str| -> BTreeSet<String> {
+            let file = folder.join(format!("{stem}.rs"));
+            let mut out = BTreeSet::new();
+            for line in library_lines(&file) {
+                let code = line.trim_start();
+                if code.starts_with("//") {
+                    continue;
+                }
+                for (at, _) in code.match_indices("super::") {
+                    let name: String = code[at + "super::".len()..]
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    if name != stem && stems.contains(&name) {
+                        out.insert(name);
+                    }
+                }
+            }
+            out
+        };
+        let graph: Vec<(String, BTreeSet<String>)> =
+            stems.iter().map(|s| (s.clone(), uses(s))).collect();
+        // Depth-first search for a ring.
+        fn visit(
+            node: &str,
+            graph: &[(String, BTreeSet<String>)],
+            path: &mut Vec<String>,
+            done: &mut BTreeSet<String>,
+            rings: &mut Vec<String>,
+        ) {
+            if let Some(at) = path.iter().position(|p| p == node) {
+                rings.push(format!("{} -> {node}", path[at..].join(" -> ")));
+                return;
+            }
+            if done.contains(node) {
+                return;
+            }
+            path.push(node.to_owned());
+            if let Some((_, next)) = graph.iter().find(|(n, _)| n == node) {
+                for m in next {
+                    visit(m, graph, path, done, rings);
+                }
+            }
+            path.pop();
+            done.insert(node.to_owned());
+        }
+        let mut done = BTreeSet::new();
+        for (node, _) in &graph {
+            let mut path = Vec::new();
+            let mut found = Vec::new();
+            visit(node, &graph, &mut path, &mut done, &mut found);
+            rings.extend(
+                found
+                    .into_iter()
+                    .map(|r| format!("{}: {r}", folder.display())),
+            );
+        }
+    }
+    assert!(
+        rings.is_empty(),
+        "files importing each other:\n{}",
+        rings.join("\n")
+    );
+}

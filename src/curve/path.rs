@@ -331,6 +331,31 @@ impl CutPath {
         side != 0.0 && (turning - std::f64::consts::TAU).abs() < 1.0
     }
 
+    /// The segment holding global parameter `g` (segment index plus the parameter on
+    /// it): its integral part, clamped. `as usize` rounds toward zero and takes
+    /// negatives and NaN to 0, the floor clamped at 0 without a call of libm's floor
+    /// (the x86-64 baseline has no rounding instruction, and a cut evaluates points
+    /// thousands of times).
+    pub(crate) fn segment_at(&self, g: f64) -> usize {
+        (g as usize).min(self.segments.len() - 1)
+    }
+
+    /// The point at global parameter `g`, wrapping past the end for a closed path.
+    pub(crate) fn point_at(&self, g: f64) -> Point2<f64> {
+        let n = self.segments.len();
+        let g = if g > n as f64 { g - n as f64 } else { g };
+        let seg = self.segment_at(g);
+        self.segments[seg].point((g - seg as f64).clamp(0.0, 1.0))
+    }
+
+    /// The derivative of the point with respect to the global parameter.
+    pub(crate) fn derivative_at(&self, g: f64) -> nalgebra::Vector2<f64> {
+        let n = self.segments.len();
+        let g = if g > n as f64 { g - n as f64 } else { g };
+        let seg = self.segment_at(g);
+        self.segments[seg].derivative((g - seg as f64).clamp(0.0, 1.0))
+    }
+
     /// The point at a path parameter (`None` for a segment index out of range).
     pub fn point(&self, at: PathParam) -> Option<Point2<f64>> {
         self.segments

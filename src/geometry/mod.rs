@@ -1,8 +1,10 @@
 //! Geometric primitives shared by the curve, cut and Delaunay stages: exact orientation
-//! and in-circle predicates (Shewchuk's adaptive arithmetic, through the `robust` crate).
+//! and in-circle predicates (Shewchuk's adaptive arithmetic, through the `robust` crate),
+//! barycentric coordinates and distances.
 //!
 //! Owns no mesh state; imports nothing from the rest of the crate.
 
+mod measures;
 mod predicates;
 
 /// The largest coordinate magnitude a mesh or a cut path may have. Geometry squares
@@ -11,6 +13,7 @@ mod predicates;
 /// micrometres to kilometres room to spare and keeps every product finite.
 pub const MAX_COORDINATE: f64 = 1e12;
 
+pub(crate) use measures::{barycentric, segment_distance};
 pub use predicates::{
     Orientation, clearly_incircle, incircle, opposite_signs, orient2d, orientation,
 };

@@ -5,8 +5,9 @@ use rustc_hash::FxHashMap;
 
 use nalgebra::{Point2, Point3};
 
-use super::locate::Place;
-use super::plan::{Plan, path_intersection};
+use super::intersect::path_intersection;
+use super::places::Place;
+use super::plan::Plan;
 use crate::curve::CutPath;
 use crate::delaunay::{TriangleInput, Triangulation, triangulate_into};
 use crate::geometry::{opposite_signs, orient2d};
@@ -571,7 +572,7 @@ fn split_crossing_constraints(
         let exact = match (a1, a2) {
             (Some((st1, g1)), Some((st2, g2))) => {
                 path_intersection(&paths[st1.path], st1.g, &paths[st2.path], st2.g, (g1, g2))
-                    .map(|(_, _, q)| super::locate::barycentric(material, &q))
+                    .map(|(_, _, q)| crate::geometry::barycentric(material, &q))
                     .filter(|b| b.iter().all(|&x| x > 1e-9))
             }
             _ => None,
@@ -583,8 +584,8 @@ fn split_crossing_constraints(
             // at their path midpoints and look again.
             for (idx, c, st) in [(i, ci, st1), (j, cj, st2)] {
                 let gm = 0.5 * (st.g.0 + st.g.1);
-                let q = super::plan::point_at(&paths[st.path], gm);
-                let bary = super::locate::barycentric(material, &q);
+                let q = paths[st.path].point_at(gm);
+                let bary = crate::geometry::barycentric(material, &q);
                 if bary.iter().any(|&x| x <= 1e-9) {
                     return Err(Error::edit(
                         format!("triangle {t}"),
@@ -611,7 +612,7 @@ fn split_crossing_constraints(
             }
             continue;
         }
-        let bary = exact.unwrap_or_else(|| super::locate::barycentric(&local_frame, &x));
+        let bary = exact.unwrap_or_else(|| crate::geometry::barycentric(&local_frame, &x));
         let x = combine(&local_frame, &bary);
         if let Some(e) = point_at(input, x) {
             route_through(constraints, i, j, e, (s1, s2));

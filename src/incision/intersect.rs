@@ -4,7 +4,6 @@
 
 use nalgebra::Point2;
 
-use super::plan::path_intersection;
 use crate::curve::CutPath;
 use crate::geometry::{opposite_signs, orient2d};
 
@@ -190,6 +189,45 @@ fn overlapping_chords(
     }
     pairs.sort_unstable();
     pairs
+}
+
+/// Where two stretches of path cross, refined by Newton's method from a first guess
+/// `(g1, g2)`; `None` when it does not converge near both stretches.
+pub(super) fn path_intersection(
+    p1: &CutPath,
+    r1: (f64, f64),
+    p2: &CutPath,
+    r2: (f64, f64),
+    guess: (f64, f64),
+) -> Option<(f64, f64, Point2<f64>)> {
+    let (mut g1, mut g2) = guess;
+    for _ in 0..30 {
+        let f = p1.point_at(g1) - p2.point_at(g2);
+        let (d1, d2) = (p1.derivative_at(g1), p2.derivative_at(g2));
+        // Solve [d1, -d2] (dg1, dg2) = -f.
+        let det = -d1.x * d2.y + d2.x * d1.y;
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let dg1 = (-f.x * -d2.y - -d2.x * -f.y) / det;
+        let dg2 = (d1.x * -f.y - -f.x * d1.y) / det;
+        g1 += dg1;
+        g2 += dg2;
+        // The chords cross inside both stretches; the curves may cross just beyond one
+        // (in the neighbouring stretch), so allow one stretch's width either side.
+        let within = |g: f64, r: (f64, f64)| {
+            let (lo, hi) = (r.0.min(r.1), r.0.max(r.1));
+            g >= lo - (hi - lo) && g <= hi + (hi - lo)
+        };
+        if !(within(g1, r1) && within(g2, r2)) {
+            return None;
+        }
+        if dg1.abs() < 1e-15 && dg2.abs() < 1e-15 {
+            break;
+        }
+    }
+    let (a, b) = (p1.point_at(g1), p2.point_at(g2));
+    ((a - b).norm() <= 1e-13 * (1.0 + a.coords.norm())).then_some((g1, g2, a))
 }
 
 #[cfg(test)]

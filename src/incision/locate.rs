@@ -4,44 +4,12 @@
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
-use super::snap::PathPoint;
+use super::places::{Event, Events, PathPoint, Place, merge_reach, xy};
 use crate::curve::{Aabb, CrossingKind, CutPath};
+use crate::geometry::barycentric;
 use crate::geometry::orient2d;
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
-
-/// Where on the mesh a point of the incision lies.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub(super) enum Place {
-    /// At an existing vertex.
-    Vertex(VertexId),
-    /// On an edge, at parameter `s` from its first vertex (strictly inside).
-    Edge { edge: EdgeId, s: f64 },
-    /// Strictly inside a triangle, with barycentric coordinates in its vertex order.
-    Inside {
-        triangle: TriangleId,
-        bary: [f64; 3],
-    },
-}
-
-/// One event along a path: the path meets the mesh at `place`.
-#[derive(Copy, Clone, Debug)]
-pub(super) struct Event {
-    /// Global path parameter: segment index plus the parameter on it.
-    pub g: f64,
-    /// Where.
-    pub place: Place,
-    /// Its position in material space.
-    pub point: Point2<f64>,
-}
-
-/// Events of each path, ordered along it.
-pub(super) type Events = Vec<Vec<Event>>;
-
-/// Material-space (rest x, y) position of a vertex.
-pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
-    mesh.pos(v).xy()
-}
 
 /// The raw crossings of the paths with a set of edges, kept per edge so that a snap can
 /// recompute just the edges it moved.
@@ -361,27 +329,6 @@ fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
     }
 }
 
-/// How near a vertex, or an edge, a point of the crack may come before it is taken to
-/// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`] and
-/// [`VERTEX_MERGE_OF_TOLERANCE`]).
-pub(super) fn merge_reach(len: f64, tol: f64) -> f64 {
-    (VERTEX_MERGE_OF_EDGE * len).min(VERTEX_MERGE_OF_TOLERANCE * tol)
-}
-
-/// A crossing that lies closer to an end of its edge than this fraction of the edge's
-/// length, once snapping is done, is taken as that end. A point nearer a vertex than
-/// this would stand beside it on the crack and make a triangle of less than about
-/// `fraction²` of its neighbours' area, or one as flat as `fraction`, that no bisection
-/// can mend: the vertex is one that snapping may not move (on an earlier crack, whose
-/// own crossing lies a rounding error off the new path's; on the outline; pinned) or
-/// was not allowed to (snapping off, or the move would harm its star).
-const VERTEX_MERGE_OF_EDGE: f64 = 1e-3;
-
-/// ... and never farther from the crossing than this fraction of the chordal tolerance:
-/// the crack then passes through the vertex that far off the path, inside the margin
-/// every chord keeps (a chord is subdivided down to nine tenths of the tolerance).
-const VERTEX_MERGE_OF_TOLERANCE: f64 = 0.05;
-
 /// Where a path crosses an edge a hair from one of its ends (see [`VERTEX_MERGE_OF_EDGE`]),
 /// let it pass through that end: the crossing becomes a vertex event. The crossings it
 /// made of every edge around that vertex become one passage, at the first one's path
@@ -483,7 +430,7 @@ fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64)
             let length = (0..=16)
                 .map(|i| g0 + (g1 - g0) * i as f64 / 16.0)
                 .chain(joints)
-                .map(|g| (super::plan::point_at(path, g) - next.point).norm())
+                .map(|g| (path.point_at(g) - next.point).norm())
                 .fold(0.0, f64::max);
             length < 0.25 * shortest && length < 0.9 * tol
         };
@@ -709,21 +656,13 @@ fn tip_place(mesh: &Mesh, t: TriangleId, bary: [f64; 3]) -> Place {
             .position(|&b| b > 0.0)
             .map(|k| Place::Vertex(mesh.tri(t).vertices[k]))
     } else {
-        super::plan::boundary_place(mesh, t, &snapped)
+        super::places::boundary_place(mesh, t, &snapped)
     };
     on_boundary.unwrap_or(Place::Inside { triangle: t, bary })
 }
 
 fn min3(b: &[f64; 3]) -> f64 {
     b[0].min(b[1]).min(b[2])
-}
-
-/// Barycentric coordinates of `p` in triangle `c` (counter-clockwise), summing to one.
-pub(super) fn barycentric(c: &[Point2<f64>; 3], p: &Point2<f64>) -> [f64; 3] {
-    let total = orient2d(&c[0], &c[1], &c[2]);
-    let b0 = orient2d(&c[1], &c[2], p) / total;
-    let b1 = orient2d(&c[2], &c[0], p) / total;
-    [b0, b1, 1.0 - b0 - b1]
 }
 
 #[cfg(test)]

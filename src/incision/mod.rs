@@ -11,6 +11,7 @@
 mod apply;
 mod intersect;
 mod locate;
+mod places;
 mod plan;
 mod project;
 mod report;

@@ -7,8 +7,9 @@ use rustc_hash::FxHashMap;
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
-use super::locate::{Events, Place, barycentric, xy};
+use super::places::{Events, Place, boundary_place, xy};
 use crate::curve::CutPath;
+use crate::geometry::barycentric;
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
 
@@ -79,70 +80,6 @@ pub(super) struct Plan {
     pub chords: Vec<Chord>,
     /// Index into `chords` by (from, to).
     pub chord_of: FxHashMap<(usize, usize), usize>,
-}
-
-/// The segment of `n` holding global parameter `g`: its integral part, clamped. `as
-/// usize` rounds toward zero and takes negatives and NaN to 0, the floor clamped at 0
-/// without a call of libm's floor (the x86-64 baseline has no rounding instruction, and
-/// the cut evaluates points thousands of times).
-pub(super) fn segment_of(g: f64, n: usize) -> usize {
-    (g as usize).min(n - 1)
-}
-
-/// The point at global parameter `g` (segment index plus parameter), wrapping for closed
-/// paths.
-pub(super) fn point_at(path: &CutPath, g: f64) -> Point2<f64> {
-    let n = path.segments().len();
-    let g = if g > n as f64 { g - n as f64 } else { g };
-    let seg = segment_of(g, n);
-    path.segments()[seg].point((g - seg as f64).clamp(0.0, 1.0))
-}
-
-/// The derivative of the path's point with respect to the global parameter.
-pub(super) fn derivative_at(path: &CutPath, g: f64) -> nalgebra::Vector2<f64> {
-    let n = path.segments().len();
-    let g = if g > n as f64 { g - n as f64 } else { g };
-    let seg = segment_of(g, n);
-    path.segments()[seg].derivative((g - seg as f64).clamp(0.0, 1.0))
-}
-
-/// Where two stretches of path cross, refined by Newton's method from a first guess
-/// `(g1, g2)`; `None` when it does not converge near both stretches.
-pub(super) fn path_intersection(
-    p1: &CutPath,
-    r1: (f64, f64),
-    p2: &CutPath,
-    r2: (f64, f64),
-    guess: (f64, f64),
-) -> Option<(f64, f64, Point2<f64>)> {
-    let (mut g1, mut g2) = guess;
-    for _ in 0..30 {
-        let f = point_at(p1, g1) - point_at(p2, g2);
-        let (d1, d2) = (derivative_at(p1, g1), derivative_at(p2, g2));
-        // Solve [d1, -d2] (dg1, dg2) = -f.
-        let det = -d1.x * d2.y + d2.x * d1.y;
-        if det == 0.0 || !det.is_finite() {
-            return None;
-        }
-        let dg1 = (-f.x * -d2.y - -d2.x * -f.y) / det;
-        let dg2 = (d1.x * -f.y - -f.x * d1.y) / det;
-        g1 += dg1;
-        g2 += dg2;
-        // The chords cross inside both stretches; the curves may cross just beyond one
-        // (in the neighbouring stretch), so allow one stretch's width either side.
-        let within = |g: f64, r: (f64, f64)| {
-            let (lo, hi) = (r.0.min(r.1), r.0.max(r.1));
-            g >= lo - (hi - lo) && g <= hi + (hi - lo)
-        };
-        if !(within(g1, r1) && within(g2, r2)) {
-            return None;
-        }
-        if dg1.abs() < 1e-15 && dg2.abs() < 1e-15 {
-            break;
-        }
-    }
-    let (a, b) = (point_at(p1, g1), point_at(p2, g2));
-    ((a - b).norm() <= 1e-13 * (1.0 + a.coords.norm())).then_some((g1, g2, a))
 }
 
 /// How a piece of path between two event groups is cut.
@@ -226,7 +163,7 @@ impl Planner<'_> {
         &self,
         group_a: &[usize],
         group_b: &[usize],
-        evs: &[super::locate::Event],
+        evs: &[super::places::Event],
         mid: Point2<f64>,
     ) -> Option<Choice> {
         let mut best: Option<(Choice, f64)> = None;
@@ -369,7 +306,7 @@ pub(super) fn plan(
             if gb <= ga {
                 gb += n; // the closing piece of a closed path wraps past its start
             }
-            let mid = point_at(path, 0.5 * (ga + gb));
+            let mid = path.point_at(0.5 * (ga + gb));
             let Some(choice) = p.choose(group_a, group_b, evs, mid) else {
                 continue;
             };
@@ -428,12 +365,12 @@ pub(super) fn plan(
             };
             let mut chain: SmallVec<[(usize, f64); 8]> = smallvec::smallvec![(ia, ga)];
             for (g, cross) in inner {
-                let q = cross.map_or_else(|| point_at(path, g), |k| crosses[k].point);
+                let q = cross.map_or_else(|| path.point_at(g), |k| crosses[k].point);
                 // A branch point the chain's end was moved onto (it lay within the merge
                 // reach of that end's edge or vertex): the end is the branch point.
                 let merged = |i: usize| {
                     (p.plan.points[i].point - q).norm()
-                        <= super::locate::merge_reach(size_of(&corners), tol)
+                        <= super::places::merge_reach(size_of(&corners), tol)
                 };
                 if cross.is_some() && (merged(ia) || merged(ib)) {
                     continue;
@@ -493,7 +430,7 @@ pub(super) fn plan(
             let slit = (is_end(ga) && is_end(gb)) || (whole_crack && tip(&p, ia) && tip(&p, ib));
             if chain.len() == 1 && !path.is_closed() && slit {
                 let gm = 0.5 * (ga + gb);
-                let q = point_at(path, gm);
+                let q = path.point_at(gm);
                 let bary = barycentric(&corners, &q);
                 if bary.iter().all(|&x| x >= 1e-9) {
                     let i = p.point(Place::Inside { triangle: t, bary }, q);
@@ -546,29 +483,6 @@ fn size_of(corners: &[Point2<f64>; 3]) -> f64 {
     (0..3)
         .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
         .fold(0.0, f64::max)
-}
-
-/// The vertex or edge of triangle `t` that a point with these barycentric coordinates
-/// lies on, if it lies on the boundary to rounding (1e-12).
-pub(super) fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
-    let tri = mesh.tri(t);
-    if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - 1e-12) {
-        return Some(Place::Vertex(tri.vertices[k]));
-    }
-    let zero: Vec<usize> = (0..3).filter(|&k| bary[k].abs() < 1e-12).collect();
-    if zero.len() != 1 {
-        return None;
-    }
-    // Side k joins vertices k and k + 1 and is opposite vertex k + 2.
-    let k = (zero[0] + 1) % 3;
-    let local = bary[(k + 1) % 3] / (bary[k] + bary[(k + 1) % 3]);
-    let edge = tri.edges[k];
-    let s = if mesh.edge_row(edge).vertices[0] == tri.vertices[k] {
-        local
-    } else {
-        1.0 - local
-    };
-    (s > 0.0 && s < 1.0).then_some(Place::Edge { edge, s })
 }
 
 fn is_crossing_pair(a: Place, b: Place) -> bool {
@@ -657,7 +571,7 @@ fn interior_params(
     }
     out.pop();
     if curvature_rule && out.is_empty() {
-        let (pa, pb) = (point_at(path, ga), point_at(path, gb));
+        let (pa, pb) = (path.point_at(ga), path.point_at(gb));
         // The thesis compares the crossing chord with the segment between the crossed
         // edges' midpoints; any two edge midpoints of a triangle are half an edge apart.
         let half_edges =
@@ -697,7 +611,7 @@ fn smooth_joint(path: &CutPath, k: f64) -> bool {
 /// How far the path's tangent turns between global parameters `a` and `b` (radians, the
 /// sum over eight steps, so more than a half-turn is measured too).
 fn turning(path: &CutPath, a: f64, b: f64) -> f64 {
-    let tangent = |g: f64| derivative_at(path, g);
+    let tangent = |g: f64| path.derivative_at(g);
     (0..8)
         .map(|i| {
             let (u, w) = (
@@ -754,7 +668,7 @@ fn prune_sliver_points(
     // (parameter, path crossing, point) of the chain's ends and inner points.
     type ChainPoint = (f64, Option<usize>, Point2<f64>);
     let mut points: SmallVec<[ChainPoint; 16]> = std::iter::once((ends[0].0, None, ends[0].1))
-        .chain(inner.into_iter().map(|(g, c)| (g, c, point_at(path, g))))
+        .chain(inner.into_iter().map(|(g, c)| (g, c, path.point_at(g))))
         .chain(std::iter::once((ends[1].0, None, ends[1].1)))
         .collect();
     // A closed path meeting the mesh at two points only, both on one edge of this
@@ -828,10 +742,10 @@ pub(super) fn hull_deviation(
     pb: &Point2<f64>,
 ) -> Option<f64> {
     let n = path.segments().len();
-    // Wrapped as `point_at` wraps, each on its own: both must land on one segment.
+    // Wrapped as `CutPath::point_at` wraps, each on its own: both must land on one segment.
     let wrap = |g: f64| if g > n as f64 { g - n as f64 } else { g };
     let (wa, wb) = (wrap(a), wrap(b));
-    let k = segment_of(wa, n);
+    let k = path.segment_at(wa);
     if (a > n as f64) != (b > n as f64) || !(wa <= wb && wb <= (k + 1) as f64) {
         return None;
     }
@@ -849,7 +763,7 @@ pub(super) fn hull_deviation(
         .fold(0.0, f64::max);
     let mut d = [0.0f64; 4];
     for (di, q) in d.iter_mut().zip(points) {
-        *di = super::report::segment_distance(pa, pb, q);
+        *di = crate::geometry::segment_distance(pa, pb, q);
     }
     let ends = d[0].max(d[count - 1]);
     let inner = d
@@ -875,7 +789,7 @@ pub(super) fn hull_deviation(
 /// Largest distance of the path between parameters `a` and `b` from the chord `pa`–`pb`:
 /// at every polyline corner in between and at sixteen samples.
 fn chord_deviation(path: &CutPath, a: f64, b: f64, pa: &Point2<f64>, pb: &Point2<f64>) -> f64 {
-    let at = |g: f64| super::report::segment_distance(pa, pb, &point_at(path, g));
+    let at = |g: f64| crate::geometry::segment_distance(pa, pb, &path.point_at(g));
     let mut corner = a.floor() + 1.0;
     let mut worst = 0.0f64;
     while corner < b {
@@ -914,7 +828,7 @@ fn subdivide(
     depth: u32,
     out: &mut SmallVec<[f64; 8]>,
 ) -> Option<ChordBound> {
-    let (pa, pb) = (point_at(path, a), point_at(path, b));
+    let (pa, pb) = (path.point_at(a), path.point_at(b));
     // The samples below lie in the hull of the piece's control points: when all of those
     // are close enough, so is every sample, and the decision is the same without them
     // (most chords of a cut are; the samples were a third of the plan).
@@ -930,10 +844,10 @@ fn subdivide(
     // the 10% margin covers the peaks between them.
     let deviation = (1..16)
         .map(|i| {
-            super::report::segment_distance(
+            crate::geometry::segment_distance(
                 &pa,
                 &pb,
-                &point_at(path, a + (b - a) * i as f64 / 16.0),
+                &path.point_at(a + (b - a) * i as f64 / 16.0),
             )
         })
         .fold(0.0, f64::max);
@@ -952,7 +866,7 @@ mod tests {
     use nalgebra::Point2;
     use proptest::prelude::*;
 
-    use super::{chord_deviation, hull_deviation, point_at};
+    use super::{chord_deviation, hull_deviation};
     use crate::curve::{CutPath, Segment};
 
     proptest! {
@@ -982,13 +896,13 @@ mod tests {
             let shift = |q: Point2<f64>, d: (f64, f64)| {
                 if on_path { q } else { Point2::new(q.x + d.0, q.y + d.1) }
             };
-            let pa = shift(point_at(&path, a), (offset[0], offset[1]));
-            let pb = shift(point_at(&path, b), (offset[2], offset[3]));
+            let pa = shift(path.point_at(a), (offset[0], offset[1]));
+            let pb = shift(path.point_at(b), (offset[2], offset[3]));
             if let Some(bound) = hull_deviation(&path, a, b, &pa, &pb) {
                 prop_assert!(chord_deviation(&path, a, b, &pa, &pb) <= bound);
                 for i in 0..=16 {
-                    let q = point_at(&path, a + (b - a) * i as f64 / 16.0);
-                    let sample = crate::incision::report::segment_distance(&pa, &pb, &q);
+                    let q = path.point_at(a + (b - a) * i as f64 / 16.0);
+                    let sample = crate::geometry::segment_distance(&pa, &pb, &q);
                     prop_assert!(sample <= bound, "sample {} {} over the bound {}", i, sample, bound);
                 }
             }

@@ -4,7 +4,6 @@
 
 use nalgebra::Point2;
 
-use super::plan::{derivative_at, point_at};
 use crate::curve::CutPath;
 
 /// Path parameters near which each path passes, sampled once per cut.
@@ -46,14 +45,14 @@ impl<'a> Projector<'a> {
         let near = 0.05 * self.tolerance + 1e-9 * scale;
         let polish = |found: &mut Vec<f64>, mut g: f64| {
             for _ in 0..8 {
-                let d = derivative_at(path, g);
+                let d = path.derivative_at(g);
                 let len2 = d.norm_squared();
                 if !(len2 > 0.0) {
                     break;
                 }
-                g = (g - (point_at(path, g) - x).dot(&d) / len2).clamp(0.0, n);
+                g = (g - (path.point_at(g) - x).dot(&d) / len2).clamp(0.0, n);
             }
-            let on = (point_at(path, g) - x).norm() <= 1e-9 * scale;
+            let on = (path.point_at(g) - x).norm() <= 1e-9 * scale;
             // Two pieces either side of one sample polish to one pass.
             if on && found.iter().all(|&f| (f - g).abs() > 1e-9 * n.max(1.0)) {
                 found.push(g);
@@ -97,12 +96,12 @@ impl<'a> Projector<'a> {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map_or(0.5 * (lo + hi), |(g, _)| g);
         for _ in 0..8 {
-            let d = derivative_at(path, g);
+            let d = path.derivative_at(g);
             let len2 = d.norm_squared();
             if !(len2 > 0.0) {
                 break;
             }
-            g = (g - (point_at(path, g) - x).dot(&d) / len2).clamp(lo, hi);
+            g = (g - (path.point_at(g) - x).dot(&d) / len2).clamp(lo, hi);
         }
         g
     }
@@ -133,7 +132,7 @@ impl<'a> Projector<'a> {
             } else {
                 self.nearest_between(j, &mid, ga.min(gb), ga.max(gb))
             };
-            let q = point_at(&self.paths[j], g);
+            let q = self.paths[j].point_at(g);
             ((q - mid).norm() <= self.tolerance).then_some(q)
         })
     }

@@ -4,9 +4,10 @@
 use std::time::Duration;
 
 use super::apply::Applied;
-use super::plan::{Plan, hull_deviation, point_at};
+use super::plan::{Plan, hull_deviation};
 use super::separate::Split;
 use crate::curve::CutPath;
+use crate::geometry::segment_distance;
 use crate::mesh::{Mesh, MeshDelta, MovedVertex, NewVertex, TriangleId, VertexSource};
 
 /// What the incision did: the pipeline's report is made from it (`crate::incision::CutReport`).
@@ -135,7 +136,7 @@ fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
         let (a, b) = ends(c);
         worst = (0..=16)
             .map(|i| {
-                let q = point_at(&paths[c.path], c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
+                let q = paths[c.path].point_at(c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
                 segment_distance(&a, &b, &q)
             })
             .fold(worst, f64::max);
@@ -149,21 +150,6 @@ fn plan_point(plan: &Plan, i: usize) -> nalgebra::Point2<f64> {
         .map_or_else(nalgebra::Point2::origin, |p| p.point)
 }
 
-pub(super) fn segment_distance(
-    a: &nalgebra::Point2<f64>,
-    b: &nalgebra::Point2<f64>,
-    q: &nalgebra::Point2<f64>,
-) -> f64 {
-    let d = b - a;
-    let len2 = d.norm_squared();
-    let t = if len2 == 0.0 {
-        0.0
-    } else {
-        ((q - a).dot(&d) / len2).clamp(0.0, 1.0)
-    };
-    (a + d * t - q).norm()
-}
-
 #[cfg(test)]
 mod tests {
     use nalgebra::Point2;
@@ -171,7 +157,7 @@ mod tests {
 
     use super::{max_deviation, plan_point, segment_distance};
     use crate::curve::CutPath;
-    use crate::incision::plan::{Plan, point_at};
+    use crate::incision::plan::Plan;
     use crate::incision::{intersect, locate, plan, snap};
     use crate::mesh::Mesh;
 
@@ -184,7 +170,7 @@ mod tests {
                 (0..=16)
                     .map(|i| {
                         let g = c.g0 + (c.g1 - c.g0) * i as f64 / 16.0;
-                        segment_distance(&a, &b, &point_at(&paths[c.path], g))
+                        segment_distance(&a, &b, &paths[c.path].point_at(g))
                     })
                     .fold(0.0, f64::max)
             })

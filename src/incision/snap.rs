@@ -18,7 +18,7 @@
 
 use nalgebra::{Point2, Point3};
 
-use super::locate::{Events, Place};
+use super::places::{Events, PathPoint, Place};
 use crate::curve::CutPath;
 use crate::mesh::{Mesh, VertexId};
 
@@ -37,14 +37,10 @@ pub(super) struct Snapped {
     pub on_path: Option<PathPoint>,
 }
 
-/// A point of a path: (path, segment, parameter on the segment).
-pub(super) type PathPoint = (usize, usize, f64);
-
 /// The point of the path's segment holding `g` closest to `v`, by Newton's method on the
 /// squared distance from `g`, with the segment and its parameter there.
 fn closest_on_path(path: &CutPath, g: f64, v: Point2<f64>) -> (Point2<f64>, usize, f64) {
-    let n = path.segments().len();
-    let seg = super::plan::segment_of(g, n);
+    let seg = path.segment_at(g);
     let s = &path.segments()[seg];
     let mut t = (g - seg as f64).clamp(0.0, 1.0);
     let derivatives = s.derivatives_fn();
@@ -209,10 +205,10 @@ impl Guard<'_> {
                 let end = mesh.pos(w).xy();
                 let length = (end - target).norm();
                 self.branch_points.iter().all(|x| {
-                    let after = super::report::segment_distance(&target, &end, x);
+                    let after = crate::geometry::segment_distance(&target, &end, x);
                     *x == target
                         || after >= BRANCH_CLEARANCE * length
-                        || after >= super::report::segment_distance(&from, &end, x)
+                        || after >= crate::geometry::segment_distance(&from, &end, x)
                 })
             })
     }
@@ -266,7 +262,7 @@ fn locate_in_star(
         .map(|&t| {
             let corners = mesh.tri(t).vertices;
             let c = corners.map(|w| mesh.pos(w).xy());
-            (corners, super::locate::barycentric(&c, &target))
+            (corners, crate::geometry::barycentric(&c, &target))
         })
         .filter(|(_, b)| b.iter().all(|x| x.is_finite()))
         .max_by(|x, y| min3(&x.1).total_cmp(&min3(&y.1)))

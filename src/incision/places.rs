@@ -1,0 +1,87 @@
+//! The vocabulary of the incision: where on the mesh a point of the crack lies (a vertex,
+//! an edge and its parameter, or a triangle and barycentric coordinates), the events a
+//! path makes there, and how near two places must be to be one.
+
+use nalgebra::Point2;
+
+use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+
+/// Where on the mesh a point of the incision lies.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(super) enum Place {
+    /// At an existing vertex.
+    Vertex(VertexId),
+    /// On an edge, at parameter `s` from its first vertex (strictly inside).
+    Edge { edge: EdgeId, s: f64 },
+    /// Strictly inside a triangle, with barycentric coordinates in its vertex order.
+    Inside {
+        triangle: TriangleId,
+        bary: [f64; 3],
+    },
+}
+
+/// One event along a path: the path meets the mesh at `place`.
+#[derive(Copy, Clone, Debug)]
+pub(super) struct Event {
+    /// Global path parameter: segment index plus the parameter on it.
+    pub g: f64,
+    /// Where.
+    pub place: Place,
+    /// Its position in material space.
+    pub point: Point2<f64>,
+}
+
+/// Events of each path, ordered along it.
+pub(super) type Events = Vec<Vec<Event>>;
+
+/// Material-space (rest x, y) position of a vertex.
+pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
+    mesh.pos(v).xy()
+}
+
+/// A point of a path: (path, segment, parameter on the segment).
+pub(super) type PathPoint = (usize, usize, f64);
+
+/// A crossing that lies closer to an end of its edge than this fraction of the edge's
+/// length, once snapping is done, is taken as that end. A point nearer a vertex than
+/// this would stand beside it on the crack and make a triangle of less than about
+/// `fraction²` of its neighbours' area, or one as flat as `fraction`, that no bisection
+/// can mend: the vertex is one that snapping may not move (on an earlier crack, whose
+/// own crossing lies a rounding error off the new path's; on the outline; pinned) or
+/// was not allowed to (snapping off, or the move would harm its star).
+const VERTEX_MERGE_OF_EDGE: f64 = 1e-3;
+
+/// ... and never farther from the crossing than this fraction of the chordal tolerance:
+/// the crack then passes through the vertex that far off the path, inside the margin
+/// every chord keeps (a chord is subdivided down to nine tenths of the tolerance).
+const VERTEX_MERGE_OF_TOLERANCE: f64 = 0.05;
+
+/// How near a vertex, or an edge, a point of the crack may come before it is taken to
+/// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`] and
+/// [`VERTEX_MERGE_OF_TOLERANCE`]).
+pub(super) fn merge_reach(len: f64, tol: f64) -> f64 {
+    (VERTEX_MERGE_OF_EDGE * len).min(VERTEX_MERGE_OF_TOLERANCE * tol)
+}
+
+/// The vertex or edge of triangle `t` that a point with these barycentric coordinates
+/// lies on, if it lies on the boundary to rounding (1e-12).
+pub(super) fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
+    let tri = mesh.tri(t);
+    if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - 1e-12) {
+        return Some(Place::Vertex(tri.vertices[k]));
+    }
+    let zero: Vec<usize> = (0..3).filter(|&k| bary[k].abs() < 1e-12).collect();
+    if zero.len() != 1 {
+        return None;
+    }
+    // Side k joins vertices k and k + 1 and is opposite vertex k + 2.
+    let k = (zero[0] + 1) % 3;
+    let local = bary[(k + 1) % 3] / (bary[k] + bary[(k + 1) % 3]);
+    let edge = tri.edges[k];
+    let s = if mesh.edge_row(edge).vertices[0] == tri.vertices[k] {
+        local
+    } else {
+        1.0 - local
+    };
+    (s > 0.0 && s < 1.0).then_some(Place::Edge { edge, s })
+}
