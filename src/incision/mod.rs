@@ -9,6 +9,7 @@
 //! in a [`crate::mesh::MeshDelta`].
 
 mod apply;
+mod bounds;
 mod intersect;
 mod locate;
 mod places;

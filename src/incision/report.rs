@@ -4,7 +4,8 @@
 use std::time::Duration;
 
 use super::apply::Applied;
-use super::plan::{Plan, hull_deviation};
+use super::bounds::hull_deviation;
+use super::plan::Plan;
 use super::separate::Split;
 use crate::curve::CutPath;
 use crate::geometry::segment_distance;
