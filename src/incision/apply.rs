@@ -6,7 +6,7 @@ use rustc_hash::FxHashMap;
 use nalgebra::{Point2, Point3};
 
 use super::intersect::path_intersection;
-use super::places::Place;
+use super::places::{ON_EDGE, Place};
 use super::plan::Plan;
 use crate::curve::CutPath;
 use crate::delaunay::{TriangleInput, Triangulation, triangulate_into};
@@ -487,7 +487,7 @@ fn point_at(input: &TriangleInput, x: Point2<f64>) -> Option<usize> {
     let size = (0..3)
         .map(|k| (corners[(k + 1) % 3] - corners[k]).norm())
         .fold(0.0, f64::max);
-    (3..input.points.len()).find(|&k| (input.points[k] - x).norm() <= 1e-9 * size)
+    (3..input.points.len()).find(|&k| (input.points[k] - x).norm() <= ON_EDGE * size)
 }
 
 /// Split the crossing segments `i` and `j` at the existing point `e` instead of a new
@@ -573,7 +573,7 @@ fn split_crossing_constraints(
             (Some((st1, g1)), Some((st2, g2))) => {
                 path_intersection(&paths[st1.path], st1.g, &paths[st2.path], st2.g, (g1, g2))
                     .map(|(_, _, q)| crate::geometry::barycentric(material, &q))
-                    .filter(|b| b.iter().all(|&x| x > 1e-9))
+                    .filter(|b| b.iter().all(|&x| x > ON_EDGE))
             }
             _ => None,
         };
@@ -586,7 +586,7 @@ fn split_crossing_constraints(
                 let gm = 0.5 * (st.g.0 + st.g.1);
                 let q = paths[st.path].point_at(gm);
                 let bary = crate::geometry::barycentric(material, &q);
-                if bary.iter().any(|&x| x <= 1e-9) {
+                if bary.iter().any(|&x| x <= ON_EDGE) {
                     return Err(Error::edit(
                         format!("triangle {t}"),
                         "two stretches of path pass too close to resolve",

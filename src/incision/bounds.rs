@@ -6,7 +6,12 @@ use nalgebra::Point2;
 
 use smallvec::SmallVec;
 
+use super::places::ROUNDING;
 use crate::curve::CutPath;
+
+/// A stretch whose largest curvature times its chord is under this turns by less than a
+/// micro-radian, about: it is straight, and the curvature rule adds no point to it.
+const STRAIGHT_STRETCH: f64 = 1e-6;
 
 /// A chord bound and the chord ends it was found for.
 #[derive(Copy, Clone, Debug)]
@@ -77,7 +82,7 @@ pub(super) fn hull_deviation(
     } else {
         ends.max(inner)
     };
-    let bound = bound + 1e-12 * size;
+    let bound = bound + ROUNDING * size;
     bound.is_finite().then_some(bound)
 }
 
@@ -115,7 +120,7 @@ pub(super) fn max_curvature_param(path: &CutPath, ga: f64, gb: f64) -> Option<f6
     let (t, k) = s.max_curvature(t0, t1);
     let chord = (s.point(t1) - s.point(t0)).norm();
     let margin = 0.1 * (t1 - t0);
-    (k * chord > 1e-6 && t > t0 + margin && t < t1 - margin).then_some(seg as f64 + t)
+    (k * chord > STRAIGHT_STRETCH && t > t0 + margin && t < t1 - margin).then_some(seg as f64 + t)
 }
 
 /// Split the stretch from `a` to `b` until every chord stays within `tol` of the path,

@@ -4,8 +4,22 @@
 
 use nalgebra::Point2;
 
+use super::places::ROUNDING;
 use crate::curve::CutPath;
 use crate::geometry::{opposite_signs, orient2d};
+
+/// The paths are flattened no finer than this fraction of their size (the crossings are
+/// refined by Newton's method on the curves anyway), so a huge path does not flatten
+/// into millions of chords.
+const FLATTENING_OF_PATH_SIZE: f64 = 1e-4;
+
+/// Newton's method on two paths' crossing stops once both parameter steps are below this
+/// (a few ulps of a parameter of order one).
+const NEWTON_STEP: f64 = 1e-15;
+
+/// ... and the crossing counts once the two paths' points there agree to this, relative
+/// to `1 + |p|` (a hundred ulps: a converged root, not a near miss).
+const NEWTON_AGREEMENT: f64 = 1e-13;
 
 /// Crossings of different pairs of paths closer than this fraction of the chordal
 /// tolerance are one branch point of the crack (three cuts through one point): a point
@@ -48,7 +62,7 @@ fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCr
             // no shorter (before, a stroke of 3,000 points was flattened again about 500
             // times, the tolerance growing to infinity: 0.4 s of its cut).
             let b = p.bounding_box();
-            let mut t = (0.25 * tol).max(1e-4 * (b.max - b.min).norm());
+            let mut t = (0.25 * tol).max(FLATTENING_OF_PATH_SIZE * (b.max - b.min).norm());
             let mut flat = p.flatten(t);
             while flat.len() > 2048 && t.is_finite() {
                 t *= 4.0;
@@ -106,7 +120,7 @@ fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCr
                     (g1, g2),
                 );
                 if let Some((g1, g2, point)) = found {
-                    let rounding = 1e-12 * (1.0 + point.coords.norm());
+                    let rounding = ROUNDING * (1.0 + point.coords.norm());
                     // The same crossing found from two pairs of chords.
                     let duplicate = out
                         .iter()
@@ -222,12 +236,12 @@ pub(super) fn path_intersection(
         if !(within(g1, r1) && within(g2, r2)) {
             return None;
         }
-        if dg1.abs() < 1e-15 && dg2.abs() < 1e-15 {
+        if dg1.abs() < NEWTON_STEP && dg2.abs() < NEWTON_STEP {
             break;
         }
     }
     let (a, b) = (p1.point_at(g1), p2.point_at(g2));
-    ((a - b).norm() <= 1e-13 * (1.0 + a.coords.norm())).then_some((g1, g2, a))
+    ((a - b).norm() <= NEWTON_AGREEMENT * (1.0 + a.coords.norm())).then_some((g1, g2, a))
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
-use super::places::{Event, Events, PathPoint, Place, merge_reach, xy};
+use super::places::{Event, Events, ON_EDGE, PathPoint, Place, SAME_PARAMETER, merge_reach, xy};
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::barycentric;
 use crate::geometry::orient2d;
@@ -156,7 +156,7 @@ pub(super) fn events(
         let [a, b] = mesh.edge_row(e).vertices;
         let (pa, pb) = (xy(mesh, a), xy(mesh, b));
         let near_snapped = |v: VertexId, q: Point2<f64>| {
-            on_path(&v) && (c.crossing.point - q).norm() <= 1e-9 * (pb - pa).norm()
+            on_path(&v) && (c.crossing.point - q).norm() <= ON_EDGE * (pb - pa).norm()
         };
         // Both ends snapped onto a straight piece of the path: the edge lies along the
         // path to rounding, and a "crossing" inside it is a rounding artefact that would
@@ -205,7 +205,7 @@ pub(super) fn events(
         // One passage through a vertex is reported by every edge around it: merge those,
         // but not a later return to the same vertex.
         list.dedup_by(|later, earlier| {
-            later.place == earlier.place && (later.g - earlier.g).abs() <= 1e-9
+            later.place == earlier.place && (later.g - earlier.g).abs() <= SAME_PARAMETER
         });
         let last_g = path.segments().len() as f64;
         let tips: Vec<(f64, Point2<f64>)> = if path.is_closed() {
@@ -459,7 +459,7 @@ fn along_segment(
     let len = (pb - pa).norm();
     seg.points()
         .iter()
-        .all(|q| orient2d(&pa, &pb, q).abs() <= 1e-9 * len * len)
+        .all(|q| orient2d(&pa, &pb, q).abs() <= ON_EDGE * len * len)
 }
 
 /// The edges that may meet the paths: the edges whose boxes overlap a box holding a
@@ -471,7 +471,7 @@ fn along_segment(
 /// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
 fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
     let scale = mesh.broad_phase().length_scale();
-    let pad = nalgebra::Vector2::new(1.0, 1.0) * (1e-9 * scale);
+    let pad = nalgebra::Vector2::new(1.0, 1.0) * (ON_EDGE * scale);
     let mut boxes: Vec<Aabb> = Vec::new();
     for path in paths {
         for (i, seg) in path.segments().iter().enumerate() {
@@ -638,7 +638,7 @@ fn tip_place(mesh: &Mesh, t: TriangleId, bary: [f64; 3]) -> Place {
         // Corner k is opposite the edge from corner k+1 to corner k+2.
         let edge = (c[(k + 2) % 3] - c[(k + 1) % 3]).norm();
         let distance = bary[k] * twice_area / edge;
-        if distance.abs() < 1e-9 * edge {
+        if distance.abs() < ON_EDGE * edge {
             snapped[k] = 0.0;
         }
     }

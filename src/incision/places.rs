@@ -42,6 +42,20 @@ pub(super) fn xy(mesh: &Mesh, v: VertexId) -> Point2<f64> {
 /// A point of a path: (path, segment, parameter on the segment).
 pub(super) type PathPoint = (usize, usize, f64);
 
+/// A point within this fraction of an edge's length from the edge lies on it: the
+/// conformity check's hanging-node tolerance, so what the incision puts on an edge the
+/// check sees there. In barycentric terms (relative to the triangle) the same bound
+/// decides "on the triangle's boundary".
+pub(super) const ON_EDGE: f64 = 1e-9;
+
+/// Two events of one path closer than this in its global parameter are one passage (a
+/// vertex every edge around it reports).
+pub(super) const SAME_PARAMETER: f64 = 1e-9;
+
+/// Two points closer than this, relative to `1 + |p|`, are one to rounding; a barycentric
+/// coordinate within it of 0 or 1 puts a point on the boundary exactly.
+pub(super) const ROUNDING: f64 = 1e-12;
+
 /// A crossing that lies closer to an end of its edge than this fraction of the edge's
 /// length, once snapping is done, is taken as that end. A point nearer a vertex than
 /// this would stand beside it on the crack and make a triangle of less than about
@@ -64,13 +78,13 @@ pub(super) fn merge_reach(len: f64, tol: f64) -> f64 {
 }
 
 /// The vertex or edge of triangle `t` that a point with these barycentric coordinates
-/// lies on, if it lies on the boundary to rounding (1e-12).
+/// lies on, if it lies on the boundary to rounding ([`ROUNDING`]).
 pub(super) fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Option<Place> {
     let tri = mesh.tri(t);
-    if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - 1e-12) {
+    if let Some(k) = (0..3).find(|&k| bary[k] > 1.0 - ROUNDING) {
         return Some(Place::Vertex(tri.vertices[k]));
     }
-    let zero: Vec<usize> = (0..3).filter(|&k| bary[k].abs() < 1e-12).collect();
+    let zero: Vec<usize> = (0..3).filter(|&k| bary[k].abs() < ROUNDING).collect();
     if zero.len() != 1 {
         return None;
     }

@@ -8,11 +8,26 @@ use nalgebra::Point2;
 use smallvec::SmallVec;
 
 use super::bounds::{ChordBound, chord_deviation, hull_deviation, max_curvature_param, subdivide};
-use super::places::{Events, Place, boundary_place, xy};
+use super::places::{Events, ON_EDGE, Place, ROUNDING, SAME_PARAMETER, boundary_place, xy};
 use crate::curve::CutPath;
 use crate::geometry::barycentric;
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
+
+/// A path point (a polyline corner, a subdivision or curvature point) closer than this
+/// fraction of its triangle's longest edge to one of the edges is dropped: the sliver it
+/// would make is one no triangulation resolves, and the path crosses that edge right
+/// beside it (an event of its own), so the chords past it move by no more than that.
+const NEAR_EDGE_POINT: f64 = 1e-7;
+
+/// A path point on a triangle's boundary closer than this fraction of its longest edge
+/// to the crossing it sits next to is that crossing, to rounding (a corner a hair before
+/// the edge its next segment crosses).
+const NEAR_CROSSING_POINT: f64 = 1e-8;
+
+/// A joint of two segments whose tangents' cross product is within this fraction of
+/// their lengths' product is tangent-continuous: a point, not a corner.
+const SMOOTH_JOINT_SINE: f64 = 1e-9;
 
 /// A point of the incision.
 #[derive(Copy, Clone, Debug)]
@@ -169,7 +184,7 @@ impl Planner<'_> {
                     let d = v - u;
                     let off = (d.x * (mid.y - u.y) - d.y * (mid.x - u.x)).abs() / d.norm();
                     let along = (mid - u).dot(&d) / d.norm_squared();
-                    if off <= 1e-9 * d.norm() && (0.0..=1.0).contains(&along) {
+                    if off <= ON_EDGE * d.norm() && (0.0..=1.0).contains(&along) {
                         return Some(Choice {
                             a,
                             b,
@@ -199,7 +214,7 @@ impl Planner<'_> {
         }
         // Below zero the piece's middle lies outside every shared triangle: outside the
         // sheet, or across a hole.
-        best.filter(|(_, score)| *score >= -1e-9).map(|(c, _)| c)
+        best.filter(|(_, score)| *score >= -ON_EDGE).map(|(c, _)| c)
     }
 
     /// The mesh edge both places lie on, if any.
@@ -270,8 +285,9 @@ pub(super) fn plan(
         for (k, ev) in evs.iter().enumerate() {
             let same = groups.last().is_some_and(|g| {
                 let first = &evs[g[0]];
-                (ev.g - first.g).abs() <= 1e-9
-                    && (ev.point - first.point).norm() <= 1e-12 * (1.0 + first.point.coords.norm())
+                (ev.g - first.g).abs() <= SAME_PARAMETER
+                    && (ev.point - first.point).norm()
+                        <= ROUNDING * (1.0 + first.point.coords.norm())
             });
             if same {
                 groups.last_mut().expect("checked").push(k);
@@ -379,17 +395,18 @@ pub(super) fn plan(
                     .norm()
                     .max((corners[2] - corners[1]).norm());
                 if cross.is_none()
-                    && bary.iter().all(|&x| x >= 1e-9)
-                    && edge_distance(&corners, &bary) < 1e-7 * size
+                    && bary.iter().all(|&x| x >= ON_EDGE)
+                    && edge_distance(&corners, &bary) < NEAR_EDGE_POINT * size
                 {
                     continue;
                 }
-                if bary.iter().any(|&x| x < 1e-9) {
+                if bary.iter().any(|&x| x < ON_EDGE) {
                     // On the triangle's boundary (a polyline corner at a vertex or on an
                     // edge) it is a vertex or edge point; merely near it, it is dropped.
                     // So is one that is, to rounding, the crossing it sits next to (a
                     // corner a hair before the edge its next segment crosses).
-                    let near = |i: usize| (p.plan.points[i].point - q).norm() < 1e-8 * size;
+                    let near =
+                        |i: usize| (p.plan.points[i].point - q).norm() < NEAR_CROSSING_POINT * size;
                     if near(ia) || near(ib) {
                         continue;
                     }
@@ -426,7 +443,7 @@ pub(super) fn plan(
                 let gm = 0.5 * (ga + gb);
                 let q = path.point_at(gm);
                 let bary = barycentric(&corners, &q);
-                if bary.iter().all(|&x| x >= 1e-9) {
+                if bary.iter().all(|&x| x >= ON_EDGE) {
                     let i = p.point(Place::Inside { triangle: t, bary }, q);
                     chain.push((i, gm));
                 }
@@ -599,7 +616,7 @@ fn smooth_joint(path: &CutPath, k: f64) -> bool {
     let after = segments[j].derivative(0.0);
     let scale = before.norm() * after.norm();
     let cross = before.x * after.y - before.y * after.x;
-    scale > 0.0 && cross.abs() <= 1e-9 * scale && before.dot(&after) > 0.0
+    scale > 0.0 && cross.abs() <= SMOOTH_JOINT_SINE * scale && before.dot(&after) > 0.0
 }
 
 /// How far the path's tangent turns between global parameters `a` and `b` (radians, the
@@ -671,7 +688,7 @@ fn prune_sliver_points(
     // collapse to nothing (no piece cut out: proptest). Such a chain keeps a point
     // inside. (An open path's chain along an edge is a crack along part of it, which
     // is fine: a point kept there would make a sliver instead.)
-    let on_edge = |p: &Point2<f64>| barycentric(corners, p).map(|b| b.abs() <= 1e-9);
+    let on_edge = |p: &Point2<f64>| barycentric(corners, p).map(|b| b.abs() <= ON_EDGE);
     let (on_a, on_b) = (on_edge(&ends[0].1), on_edge(&ends[1].1));
     let one_edge = two_point_loop && (0..3).any(|i| on_a[i] && on_b[i]);
     let mut k = 1;
@@ -681,7 +698,7 @@ fn prune_sliver_points(
         }
         let (g, cross, q) = points[k];
         let bary = barycentric(corners, &q);
-        let free = cross.is_none() && bary.iter().all(|&x| x >= 1e-9);
+        let free = cross.is_none() && bary.iter().all(|&x| x >= ON_EDGE);
         let (prev, next) = (points[k - 1], points[k + 1]);
         let crowded = (q - prev.2).norm() < near
             || (q - next.2).norm() < near

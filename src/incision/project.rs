@@ -4,6 +4,7 @@
 
 use nalgebra::Point2;
 
+use super::places::{ON_EDGE, SAME_PARAMETER};
 use crate::curve::CutPath;
 
 /// Path parameters near which each path passes, sampled once per cut.
@@ -42,7 +43,7 @@ impl<'a> Projector<'a> {
         let path = &self.paths[j];
         let samples = &self.samples[j];
         let n = path.segments().len() as f64;
-        let near = 0.05 * self.tolerance + 1e-9 * scale;
+        let near = 0.05 * self.tolerance + ON_EDGE * scale;
         let polish = |found: &mut Vec<f64>, mut g: f64| {
             for _ in 0..8 {
                 let d = path.derivative_at(g);
@@ -52,9 +53,13 @@ impl<'a> Projector<'a> {
                 }
                 g = (g - (path.point_at(g) - x).dot(&d) / len2).clamp(0.0, n);
             }
-            let on = (path.point_at(g) - x).norm() <= 1e-9 * scale;
+            let on = (path.point_at(g) - x).norm() <= ON_EDGE * scale;
             // Two pieces either side of one sample polish to one pass.
-            if on && found.iter().all(|&f| (f - g).abs() > 1e-9 * n.max(1.0)) {
+            if on
+                && found
+                    .iter()
+                    .all(|&f| (f - g).abs() > SAME_PARAMETER * n.max(1.0))
+            {
                 found.push(g);
             }
         };

@@ -18,7 +18,7 @@
 
 use nalgebra::{Point2, Point3};
 
-use super::places::{Events, PathPoint, Place};
+use super::places::{Events, ON_EDGE, PathPoint, Place};
 use crate::curve::CutPath;
 use crate::mesh::{Mesh, VertexId};
 
@@ -266,7 +266,7 @@ fn locate_in_star(
         })
         .filter(|(_, b)| b.iter().all(|x| x.is_finite()))
         .max_by(|x, y| min3(&x.1).total_cmp(&min3(&y.1)))
-        .filter(|(_, b)| min3(b) >= -1e-9)
+        .filter(|(_, b)| min3(b) >= -ON_EDGE)
 }
 
 fn min3(b: &[f64; 3]) -> f64 {
