@@ -6,6 +6,19 @@ use serde::{Deserialize, Serialize};
 use super::roots::{RootKind, bernstein_roots};
 use super::segment::{Aabb, Segment};
 
+/// A known root (a vertex snapped onto the path) is taken as proven only this far, in the
+/// segment's parameter, from the segment's ends and from another known root, and with no
+/// other root within this of [0, 1]; closer, the full test decides.
+const KNOWN_ROOT_CLEARANCE: f64 = 1e-3;
+
+/// The line function at a known root must vanish to this fraction of its coefficients'
+/// scale: a check of the caller's claim, far above rounding.
+const KNOWN_ROOT_RESIDUAL: f64 = 1e-8;
+
+/// The quotient's hull must keep this fraction of the coefficients' scale clear of zero
+/// for "no other root" to be proven.
+const KNOWN_ROOT_MARGIN: f64 = 1e-9;
+
 /// An edge parameter within this fraction of the edge's ends (or within 64 ulps of the
 /// coordinates, if that is more) is taken as the end itself: the path passes through the
 /// mesh vertex, and the cutter treats it once, as a vertex.
@@ -107,10 +120,12 @@ impl Segment {
         // parameter, and no other root within a thousandth of [0, 1]: the full test
         // decides the rest (the joints of a path, where neighbouring segments share the
         // crossing, and roots too close to tell apart).
-        let clear = |t: f64| (1e-3..=1.0 - 1e-3).contains(&t);
+        let clear = |t: f64| (KNOWN_ROOT_CLEARANCE..=1.0 - KNOWN_ROOT_CLEARANCE).contains(&t);
         let separate = match known {
             [(_, t)] => clear(*t),
-            [(e0, t0), (e1, t1)] => clear(*t0) && clear(*t1) && e0 != e1 && (t0 - t1).abs() > 1e-3,
+            [(e0, t0), (e1, t1)] => {
+                clear(*t0) && clear(*t1) && e0 != e1 && (t0 - t1).abs() > KNOWN_ROOT_CLEARANCE
+            }
             _ => false,
         };
         if a == b || !separate {
@@ -148,7 +163,7 @@ impl Segment {
                 carry = p[k] + t * carry;
                 q[k - 1] = carry;
             }
-            if (p[0] + t * carry).abs() > 1e-8 * scale {
+            if (p[0] + t * carry).abs() > KNOWN_ROOT_RESIDUAL * scale {
                 return false;
             }
             p = q;
@@ -156,7 +171,7 @@ impl Segment {
         }
         // The quotient on [L, L + W] as a polynomial in u in [0, 1], then its Bernstein
         // coefficients, whose hull holds its values.
-        let (l, w) = (-1e-3, 1.0 + 2e-3);
+        let (l, w) = (-KNOWN_ROOT_CLEARANCE, 1.0 + 2.0 * KNOWN_ROOT_CLEARANCE);
         let (q0, q1, q2) = (p[0], p[1], p[2]);
         let power = [
             q0 + q1 * l + q2 * l * l,
@@ -172,7 +187,7 @@ impl Segment {
                 power[0] + power[1] + power[2],
             ],
         };
-        let margin = 1e-9 * scale;
+        let margin = KNOWN_ROOT_MARGIN * scale;
         if !(hull.iter().all(|&h| h > margin) || hull.iter().all(|&h| h < -margin)) {
             return false;
         }

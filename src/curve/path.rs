@@ -9,6 +9,14 @@ use super::shapes::{Circle, CubicBezier, Ellipse, Polyline, RationalBezier};
 use super::tree::SegmentTree;
 use crate::{Error, Result};
 
+/// The cull boxes are padded by this fraction of their size (or of their coordinates,
+/// if larger): the rounding of the subdivision that made them, so no crossing is culled.
+const CULL_PAD: f64 = 1e-12;
+
+/// Three points whose turn is within this fraction of their two sides' product go
+/// straight on (to the rounding of a rotated ellipse's control points).
+const STRAIGHT_TURN: f64 = 1e-12;
+
 /// A join is accepted when the gap is within this fraction of the path's size; the next
 /// segment's start is then snapped onto the previous end so the join is exact.
 const JOIN_TOLERANCE: f64 = 1e-9;
@@ -118,7 +126,7 @@ fn cull_boxes(s: &Segment) -> Vec<Aabb> {
         let (points, count) = s.piece_points(t0, t1);
         let mut b = Aabb::of(&points[..count]);
         // Pad by the rounding of the subdivision, so the cull never drops a crossing.
-        let pad = 1e-12 * (b.max - b.min).norm().max(b.max.coords.norm());
+        let pad = CULL_PAD * (b.max - b.min).norm().max(b.max.coords.norm());
         b.min -= nalgebra::Vector2::new(pad, pad);
         b.max += nalgebra::Vector2::new(pad, pad);
         b
@@ -314,7 +322,7 @@ impl CutPath {
             let o = crate::geometry::orient2d(&p, &q, &r);
             // Straight on (to the rounding of a rotated ellipse's control points, whose
             // joints lie on the sides of its box), or back on itself.
-            if o.abs() <= 1e-12 * u.norm() * w.norm() {
+            if o.abs() <= STRAIGHT_TURN * u.norm() * w.norm() {
                 if !(u.dot(&w) > 0.0) {
                     return false;
                 }

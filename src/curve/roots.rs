@@ -8,6 +8,13 @@
 //! reported once, as a touch. Bernstein form has no leading coefficient to vanish, so a
 //! cubic that is really a quadratic or a line needs no special case.
 
+/// A quadratic whose leading coefficient, scaled by the largest, is under this is linear
+/// (a few ulps).
+const QUADRATIC_VANISHES: f64 = 1e-15;
+
+/// A scaled discriminant this little below zero is a double root in rounding.
+const DOUBLE_ROOT_DISCRIMINANT: f64 = 1e-14;
+
 /// How the curve meets the line at a root.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub(crate) enum RootKind {
@@ -197,7 +204,7 @@ fn solve_quadratic(a: f64, b: f64, k: f64) -> ([f64; 2], usize) {
         return ([0.0; 2], 0);
     }
     let (a, b, k) = (a / scale, b / scale, k / scale);
-    if a.abs() <= 1e-15 {
+    if a.abs() <= QUADRATIC_VANISHES {
         return if b != 0.0 {
             ([-k / b, 0.0], 1)
         } else {
@@ -207,7 +214,7 @@ fn solve_quadratic(a: f64, b: f64, k: f64) -> ([f64; 2], usize) {
     let disc = b * b - 4.0 * a * k;
     if disc < 0.0 {
         // A tiny negative discriminant is a double root in rounding: keep the vertex.
-        return if disc > -1e-14 {
+        return if disc > -DOUBLE_ROOT_DISCRIMINANT {
             ([-b / (2.0 * a), 0.0], 1)
         } else {
             ([0.0; 2], 0)

@@ -8,6 +8,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
+/// Adaptive Gauss quadrature of the arc length stops where halving a piece changes its
+/// length by less than this, relative (a few hundred ulps).
+const ARC_LENGTH_AGREEMENT: f64 = 1e-13;
+
+/// The flattening tolerance taken for one that is not positive and finite.
+const FALLBACK_FLATTENING: f64 = 1e-3;
+
 /// A rational Bézier segment of degree 1, 2 or 3 with positive weights.
 ///
 /// Deserialising validates like [`Segment::rational`]: a stored segment cannot smuggle in
@@ -393,7 +400,10 @@ impl Segment {
         fn adapt(s: &Segment, a: f64, b: f64, whole: f64, depth: u32) -> f64 {
             let m = 0.5 * (a + b);
             let (l, r) = (gauss(s, a, m), gauss(s, m, b));
-            if depth == 0 || (l + r - whole).abs() <= 1e-13 * (l + r).abs().max(1e-300) {
+            if depth == 0
+                || (l + r - whole).abs()
+                    <= ARC_LENGTH_AGREEMENT * (l + r).abs().max(f64::MIN_POSITIVE)
+            {
                 l + r
             } else {
                 adapt(s, a, m, l, depth - 1) + adapt(s, m, b, r, depth - 1)
@@ -413,7 +423,7 @@ impl Segment {
         let tol = if tolerance.is_finite() && tolerance > 0.0 {
             tolerance
         } else {
-            1e-3
+            FALLBACK_FLATTENING
         };
         // Depth 16: at most 65,536 chords, however small the tolerance against the curve.
         self.flatten_into(0.0, 1.0, self.start(), self.end(), tol, 16, &mut out);

@@ -6,6 +6,11 @@ use smallvec::SmallVec;
 use crate::geometry::{incircle, opposite_signs, orient2d};
 use crate::{Error, Result};
 
+/// A point within this fraction of a constraint's length from it (its turn against the
+/// constraint's ends, over the length squared) lies on the constraint, which is split
+/// there.
+const ON_CONSTRAINT: f64 = 1e-10;
+
 /// The points of one crossed triangle, in a 2D frame where the triangle is
 /// counter-clockwise.
 #[derive(Clone, Debug, Default)]
@@ -276,7 +281,7 @@ pub fn triangulate_into(input: &TriangleInput, out: &mut Triangulation) -> Resul
             .filter_map(|m| {
                 let r = (p[m] - p[u]).dot(&d);
                 let off = orient2d(&p[u], &p[v], &p[m]).abs();
-                (r > 0.0 && r < len2 && off <= 1e-10 * len2).then_some((r, m))
+                (r > 0.0 && r < len2 && off <= ON_CONSTRAINT * len2).then_some((r, m))
             })
             .collect();
         on.sort_by(|a, b| a.0.total_cmp(&b.0));

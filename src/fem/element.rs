@@ -12,6 +12,10 @@ use nalgebra::{Matrix2, Matrix3, Matrix3x2, Point2, Point3, SMatrix, Vector2, Ve
 
 use super::Material;
 
+/// An element whose deformed normal is shorter than 1e-12 of its longest side squared
+/// (this, squared twice) has collapsed to a line: it keeps its last rotation.
+const COLLAPSED_NORMAL_SQUARED: f64 = 1e-24;
+
 /// The corner pairs `(i, j)` of an element's six distinct stiffness blocks.
 pub const CORNER_PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
 
@@ -167,7 +171,7 @@ impl RestElement {
         let (d1, d2) = (x[1] - x[0], x[2] - x[0]);
         let normal = d1.cross(&d2);
         let scale = d1.norm_squared().max(d2.norm_squared());
-        if !(normal.norm_squared() > 1e-24 * scale * scale) {
+        if !(normal.norm_squared() > COLLAPSED_NORMAL_SQUARED * scale * scale) {
             return *previous;
         }
         let e1 = d1.normalize();

@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 use super::{SymmetricCsc, dot, norm};
 use crate::{Error, Result};
 
+/// The Lanczos run stops once the residual is this small against the right-hand side:
+/// the Krylov space is exhausted, further coefficients would be rounding.
+const LANCZOS_BREAKDOWN: f64 = 1e-12;
+
 /// Matrices above this order are not estimated (each iteration is one product, but the
 /// estimate is a report, not a step: it must stay cheap next to the run).
 pub const CONDITION_ESTIMATE_LIMIT: usize = 500_000;
@@ -88,7 +92,7 @@ pub fn estimate_condition(a: &SymmetricCsc, max_iterations: usize) -> Result<Con
         alphas.push(alpha);
         betas.push(beta);
         rr = rr_next;
-        if rr.sqrt() <= 1e-12 * nb {
+        if rr.sqrt() <= LANCZOS_BREAKDOWN * nb {
             break;
         }
         for i in 0..n {

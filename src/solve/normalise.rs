@@ -14,6 +14,12 @@ use serde::{Deserialize, Serialize};
 use super::SymmetricCsc;
 use crate::{Error, Result};
 
+/// A power this close to 1/2 is the square root (Newton–Schulz applies).
+const HALF_POWER: f64 = 1e-15;
+
+/// Newton–Schulz's square root has converged once `|Y² - A| / |A|` is under this.
+const NEWTON_SCHULZ_CONVERGED: f64 = 1e-12;
+
 /// Largest order normalised without `force` (a 3,000 x 3,000 eigendecomposition takes
 /// seconds and 72 MB here; each step would pay it).
 pub const DENSE_LIMIT: usize = 3000;
@@ -94,7 +100,7 @@ impl NormalisationSettings {
         if self.iterations == 0 {
             return Err(Error::field("iterations", "must be at least 1"));
         }
-        let half = (self.p - 0.5).abs() < 1e-15;
+        let half = (self.p - 0.5).abs() < HALF_POWER;
         if self.kind == NormalisationKind::NewtonSchulz && !half {
             return Err(Error::field(
                 "p",
@@ -215,7 +221,7 @@ pub fn newton_schulz_sqrt(a: &DMatrix<f64>, iterations: usize) -> Result<(DMatri
         if !residual.is_finite() {
             break;
         }
-        if residual <= 1e-12 {
+        if residual <= NEWTON_SCHULZ_CONVERGED {
             return Ok((y * c.sqrt(), k));
         }
     }
