@@ -114,6 +114,16 @@ pub enum Error {
         /// What is wrong on that line.
         reason: String,
     },
+    /// A computation could not be carried out on valid input: a matrix that is not
+    /// positive definite, memory that a factorisation needs, an iteration that did not
+    /// converge, a result that is not finite.
+    #[error("{item}: {reason}")]
+    Numerical {
+        /// What failed (a system, a matrix, a step's field).
+        item: String,
+        /// Why.
+        reason: String,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {message}")]
     Io {
@@ -139,6 +149,14 @@ impl Error {
         Error::field(what, format!("cannot reserve room for {count} more"))
     }
 
+    /// An [`Error::Numerical`] from the item and a reason.
+    pub(crate) fn numerical(item: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Numerical {
+            item: item.into(),
+            reason: reason.into(),
+        }
+    }
+
     /// An [`Error::InvalidEdit`] from the item and a reason.
     pub(crate) fn edit(item: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::InvalidEdit {
@@ -147,8 +165,8 @@ impl Error {
         }
     }
 
-    /// Prefix the field path of an [`Error::InvalidField`] or [`Error::NotSupported`]
-    /// with `prefix.` so nested validation can name the full path.
+    /// Prefix the field path of an [`Error::InvalidField`], [`Error::NotSupported`] or
+    /// [`Error::Numerical`] with `prefix.` so nested validation can name the full path.
     pub fn within(self, prefix: &str) -> Self {
         match self {
             Error::InvalidField { field, reason } => Error::InvalidField {
@@ -157,6 +175,10 @@ impl Error {
             },
             Error::NotSupported { field, reason } => Error::NotSupported {
                 field: format!("{prefix}.{field}"),
+                reason,
+            },
+            Error::Numerical { item, reason } => Error::Numerical {
+                item: format!("{prefix}.{item}"),
                 reason,
             },
             other => other,

@@ -96,8 +96,10 @@ fn non_convergence_is_reported_on_indefinite_and_singular_systems() {
                 "{}: {stats:?} claims convergence",
                 solver.name()
             ),
+            // A numerical failure, by kind, not a bad field.
             Err(e) => assert!(
-                e.to_string().contains("positive definite"),
+                matches!(e, incise::Error::Numerical { .. })
+                    && e.to_string().contains("positive definite"),
                 "{}: {e}",
                 solver.name()
             ),

@@ -81,7 +81,7 @@ impl Simulation {
             Err(e) => return Err(e.within("step")),
         };
         if let Some(i) = dv.iter().position(|d| !d.is_finite()) {
-            return Err(Error::field(
+            return Err(Error::numerical(
                 format!("step.dv[{i}]"),
                 "the solve gave a non-finite velocity change",
             ));
@@ -97,7 +97,7 @@ impl Simulation {
                 .chain(position.iter())
                 .all(|c| c.is_finite())
         }) {
-            return Err(Error::field(
+            return Err(Error::numerical(
                 format!("step.positions[{}]", free[k]),
                 "the step would carry the vertex beyond the largest float",
             ));

@@ -81,7 +81,7 @@ pub(super) fn analyse_blocked(a: &SymmetricCsc) -> Result<Option<BlockedAnalysis
     let scratch = prefactorize_symbolic_cholesky_scratch::<usize>(n, tree.compute_nnz())
         .or(factorize_supernodal_symbolic_cholesky_scratch::<usize>(n));
     let mut mem = MemBuffer::try_new(scratch)
-        .map_err(|_| Error::field("system", "out of memory for the analysis"))?;
+        .map_err(|_| Error::numerical("system", "out of memory for the analysis"))?;
     let mut etree = vec![0isize; n];
     let mut tree_counts = vec![0usize; n];
     let etree = prefactorize_symbolic_cholesky::<usize>(
@@ -101,7 +101,7 @@ pub(super) fn analyse_blocked(a: &SymmetricCsc) -> Result<Option<BlockedAnalysis
         MemStack::new(&mut mem),
         Default::default(),
     )
-    .map_err(|e| Error::field("system", format!("symbolic analysis failed: {e:?}")))?;
+    .map_err(|e| Error::numerical("system", format!("symbolic analysis failed: {e:?}")))?;
     let expand = |blocks: &[usize]| -> Vec<usize> {
         blocks
             .iter()
@@ -201,7 +201,7 @@ impl VertexGraph {
         );
         let (mut forward, mut inverse) = (vec![0usize; nb], vec![0usize; nb]);
         let mut scratch = MemBuffer::try_new(amd::order_scratch::<usize>(nb, graph.compute_nnz()))
-            .map_err(|_| Error::field("system", "out of memory for the ordering"))?;
+            .map_err(|_| Error::numerical("system", "out of memory for the ordering"))?;
         amd::order(
             &mut forward,
             &mut inverse,
@@ -209,7 +209,7 @@ impl VertexGraph {
             amd::Control::default(),
             MemStack::new(&mut scratch),
         )
-        .map_err(|e| Error::field("system", format!("ordering failed: {e:?}")))?;
+        .map_err(|e| Error::numerical("system", format!("ordering failed: {e:?}")))?;
         Ok((forward, inverse))
     }
 }
@@ -369,7 +369,7 @@ fn expanded_tree(vertex_upper: &SymbolicSparseColMat<usize>) -> Result<(Vec<isiz
         nb,
         vertex_upper.compute_nnz(),
     ))
-    .map_err(|_| Error::field("system", "out of memory for the analysis"))?;
+    .map_err(|_| Error::numerical("system", "out of memory for the analysis"))?;
     let (mut block_parent, mut block_counts) = (vec![0isize; nb], vec![0usize; nb]);
     prefactorize_symbolic_cholesky::<usize>(
         &mut block_parent,

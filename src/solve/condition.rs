@@ -126,7 +126,7 @@ pub fn estimate_condition(a: &SymmetricCsc, max_iterations: usize) -> Result<Con
         .copied()
         .fold(f64::NEG_INFINITY, f64::max);
     if !(lambda_min > 0.0 && lambda_max.is_finite()) {
-        return Err(Error::field("matrix", "is not positive definite"));
+        return Err(Error::numerical("matrix", "is not positive definite"));
     }
     Ok(ConditionEstimate {
         lambda_min,

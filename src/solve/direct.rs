@@ -144,7 +144,9 @@ impl DirectCholesky {
                     SymmetricOrdering::Amd,
                     params,
                 )
-                .map_err(|e| Error::field("system", format!("symbolic analysis failed: {e:?}")))?;
+                .map_err(|e| {
+                    Error::numerical("system", format!("symbolic analysis failed: {e:?}"))
+                })?;
                 let scratch = symbolic
                     .factorize_numeric_llt_scratch::<f64>(par, Default::default())
                     .or(symbolic.solve_in_place_scratch::<f64>(1, par));
@@ -168,8 +170,9 @@ impl DirectCholesky {
                 (buffer, req)
             }
             _ => (
-                MemBuffer::try_new(scratch_req)
-                    .map_err(|_| Error::field("system", "out of memory for the factorisation"))?,
+                MemBuffer::try_new(scratch_req).map_err(|_| {
+                    Error::numerical("system", "out of memory for the factorisation")
+                })?,
                 scratch_req,
             ),
         };
@@ -253,7 +256,7 @@ impl LinearSolver for DirectCholesky {
             return Err(Error::field("system", "no symbolic analysis"));
         };
         let not_definite = |e: &dyn std::fmt::Debug| {
-            Error::field(
+            Error::numerical(
                 "system",
                 format!("the system matrix is not positive definite: {e:?}"),
             )

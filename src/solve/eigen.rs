@@ -30,5 +30,5 @@ pub(crate) fn symmetric_eigen(
     }
     let bound = SWEEPS_PER_ORDER.saturating_mul(m.nrows()).max(1);
     SymmetricEigen::try_new(m, f64::EPSILON, bound)
-        .ok_or_else(|| Error::field(what, "the eigendecomposition did not converge"))
+        .ok_or_else(|| Error::numerical(what, "the eigendecomposition did not converge"))
 }

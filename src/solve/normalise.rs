@@ -207,7 +207,7 @@ pub fn newton_schulz_sqrt(a: &DMatrix<f64>, iterations: usize) -> Result<(DMatri
     let n = a.nrows();
     let c = a.norm();
     if !(c > 0.0 && c.is_finite()) {
-        return Err(Error::field("matrix", "has no finite positive norm"));
+        return Err(Error::numerical("matrix", "has no finite positive norm"));
     }
     let target = a / c;
     let identity = DMatrix::<f64>::identity(n, n);
