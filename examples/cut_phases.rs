@@ -10,7 +10,7 @@
 //!
 //! ```sh
 //! cargo build --release --example cut_phases
-//! valgrind --tool=callgrind --toggle-collect='*cut_all_fixed*' \
+//! valgrind --tool=callgrind --toggle-collect='*cut_all_keeping*' \
 //!     target/release/examples/cut_phases --reps 20
 //! ```
 
