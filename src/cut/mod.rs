@@ -108,6 +108,9 @@ impl Mesh {
         options: &CutOptions,
         fixed: &[VertexId],
     ) -> Result<CutReport> {
+        // Every stage's options are checked before any stage runs: the incision is the
+        // one stage that can fail afterwards, and it restores the mesh itself; the
+        // refinement, handed valid options and the incision's own triangles, cannot.
         options.validate()?;
         let mut fixed = fixed.to_vec();
         fixed.sort_unstable();
