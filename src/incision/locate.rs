@@ -4,7 +4,10 @@
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
-use super::places::{Event, Events, ON_EDGE, PathPoint, Place, SAME_PARAMETER, merge_reach, xy};
+use super::places::{
+    Event, Events, ON_EDGE, PathPoint, Place, SAME_PARAMETER, VERTEX_MERGE_OF_TOLERANCE,
+    merge_reach, xy,
+};
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::barycentric;
 use crate::geometry::orient2d;
@@ -270,8 +273,8 @@ fn sort_along(list: &mut Vec<Event>) {
 /// vertex become that vertex, crossings of one edge a hair apart become one, then tip
 /// stubs are dropped.
 pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
-    merge_near_vertices(mesh, events, tol);
-    merge_close_crossings(mesh, events, tol);
+    merge_near_vertices(mesh, paths, events, tol);
+    merge_close_crossings(mesh, paths, events, tol);
     drop_tip_stubs(mesh, paths, events, tol);
 }
 
@@ -279,7 +282,7 @@ pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f
 /// beside it) would make two points of no distance between them: every crossing of an
 /// edge within [`merge_reach`] of an earlier one of another path along the edge is
 /// moved onto it, so the paths meet there.
-fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
+fn merge_close_crossings(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
     // (edge, s, path, index) of every edge crossing, by edge then s.
     let mut on_edges: Vec<(EdgeId, f64, usize, usize)> = events
         .iter()
@@ -322,9 +325,9 @@ fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
             moved[here.2] = true;
         }
     }
-    for (list, moved) in events.iter_mut().zip(moved) {
+    for ((list, moved), path) in events.iter_mut().zip(moved).zip(paths) {
         if moved {
-            merge_repeated_places(list);
+            merge_repeated_places(list, path, tol);
         }
     }
 }
@@ -333,8 +336,8 @@ fn merge_close_crossings(mesh: &Mesh, events: &mut Events, tol: f64) {
 /// let it pass through that end: the crossing becomes a vertex event. The crossings it
 /// made of every edge around that vertex become one passage, at the first one's path
 /// parameter, each copy of the vertex (the sides of an earlier crack) once.
-fn merge_near_vertices(mesh: &Mesh, events: &mut Events, tol: f64) {
-    for list in events.iter_mut() {
+fn merge_near_vertices(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+    for (list, path) in events.iter_mut().zip(paths) {
         let mut merged_any = false;
         for ev in list.iter_mut() {
             let Place::Edge { edge, s } = ev.place else {
@@ -358,14 +361,31 @@ fn merge_near_vertices(mesh: &Mesh, events: &mut Events, tol: f64) {
         if !merged_any {
             continue;
         }
-        merge_repeated_places(list);
+        merge_repeated_places(list, path, tol);
     }
 }
 
+/// How far, as a fraction of the chordal tolerance, the path may stray between two events
+/// merged onto one point for them to be one passage (four times the largest merge reach:
+/// the path between two crossings a hair from a vertex stays that close to it).
+const PASSAGE_REACH: f64 = 4.0 * VERTEX_MERGE_OF_TOLERANCE;
+
+/// Points of the path tested between two such events.
+const PASSAGE_SAMPLES: usize = 8;
+
 /// Events in a run at one point (a passage through a vertex, or through its copies, or
 /// two crossings of an edge moved onto one point) take the run's first parameter, so
-/// the plan sees one passage; each place of the run is kept once.
-fn merge_repeated_places(list: &mut Vec<Event>) {
+/// the plan sees one passage; each place of the run is kept once. Only one passage: the
+/// path between two events of the run stays within [`PASSAGE_REACH`] of the point (a
+/// path that leaves the sheet at a vertex and comes back in beside it is two passages,
+/// the stretch outside between them).
+fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
+    let one_passage = |g0: f64, g1: f64, point: Point2<f64>| {
+        (1..PASSAGE_SAMPLES).all(|i| {
+            let g = g0 + (g1 - g0) * i as f64 / PASSAGE_SAMPLES as f64;
+            (path.point_at(g) - point).norm() <= PASSAGE_REACH * tol
+        })
+    };
     let mut k = 0;
     while k < list.len() {
         let mut end = k + 1;
@@ -373,6 +393,7 @@ fn merge_repeated_places(list: &mut Vec<Event>) {
             && list[end].point == list[k].point
             && !matches!(list[end].place, Place::Inside { .. })
             && !matches!(list[k].place, Place::Inside { .. })
+            && one_passage(list[end - 1].g, list[end].g, list[k].point)
         {
             end += 1;
         }

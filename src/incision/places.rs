@@ -68,7 +68,7 @@ const VERTEX_MERGE_OF_EDGE: f64 = 1e-3;
 /// ... and never farther from the crossing than this fraction of the chordal tolerance:
 /// the crack then passes through the vertex that far off the path, inside the margin
 /// every chord keeps (a chord is subdivided down to nine tenths of the tolerance).
-const VERTEX_MERGE_OF_TOLERANCE: f64 = 0.05;
+pub(super) const VERTEX_MERGE_OF_TOLERANCE: f64 = 0.05;
 
 /// How near a vertex, or an edge, a point of the crack may come before it is taken to
 /// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`] and
