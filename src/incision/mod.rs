@@ -28,7 +28,7 @@ use crate::Result;
 use crate::curve::CutPath;
 use crate::mesh::{FlipScope, Mesh, VertexId};
 
-/// The incision's share of the cut's options (`crate::incision::CutOptions`).
+/// The incision's share of the cut's options (`crate::cut::CutOptions`).
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct Incision {
     pub chordal_tolerance: Option<f64>,

@@ -11,7 +11,7 @@ use crate::curve::CutPath;
 use crate::geometry::segment_distance;
 use crate::mesh::{Mesh, MeshDelta, MovedVertex, NewVertex, TriangleId, VertexSource};
 
-/// What the incision did: the pipeline's report is made from it (`crate::incision::CutReport`).
+/// What the incision did: the pipeline makes its report from it (`crate::cut::CutReport`).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Incised {
     pub changed: bool,
@@ -101,7 +101,7 @@ pub(super) fn build(
 /// The crack's largest distance from the path: over every chord, at seventeen samples of
 /// its stretch of path. A chord whose bound is no more than the largest found so far
 /// cannot raise it: taken from the largest bound down, the samples stop there (the
-/// punch's report 0.069 -> 0.056 ms in the session-12 harness). The result is the
+/// punch's report took a fifth less in a scratch harness). The result is the
 /// largest sample of all, whatever the bounds, so long as each bounds its chord's
 /// samples: a chord's control-point bound (`hull_deviation`), or the one the plan found
 /// for its stretch between the path's own points there, widened by how far the chord's

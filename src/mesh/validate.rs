@@ -5,7 +5,7 @@
 //!
 //! Only the children's edges are counted, each with the untouched triangles on it:
 //! counting every directed edge around the children in two hash maps (2,600 of them for
-//! the punch of docs/performance.md) was 0.10 ms of that cut's 1.45 ms in the session-12
+//! the punch of docs/performance.md) was 0.10 ms of that cut's 1.45 ms in a scratch
 //! harness. The children's own directed edges go into one set (about 900 for the punch;
 //! sorting them instead was 1.6% of the punch's instructions, callgrind); only a
 //! replacement that fails runs the sorted form, which names the first offender.
