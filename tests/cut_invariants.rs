@@ -71,3 +71,53 @@ proptest! {
         }
     }
 }
+
+/// An outline vertex snaps onto the point where the path leaves the sheet even when the
+/// other end of the crossed outline edge has slid first (hunt finding, shrunk): the
+/// crossing's parameter belongs to the edge as it was, so the vertex used to land 4.3e-4
+/// off the path, a crack vertex off the cut.
+#[test]
+fn an_outline_vertex_snaps_onto_the_crossing_after_its_neighbour_slid() {
+    use incise::curve::Segment;
+    let p = Point2::new;
+    let w = [1.0, std::f64::consts::FRAC_1_SQRT_2, 1.0];
+    let arcs = [
+        [
+            p(-0.29736927737051577, 2.2646533258809125),
+            p(-0.8974240939897162, 2.04018104304818),
+            p(-0.7841785567550938, 1.7374553380269488),
+        ],
+        [
+            p(-0.7841785567550938, 1.7374553380269488),
+            p(-0.6709330195204715, 1.4347296330057173),
+            p(-0.07087820290127095, 1.6592019158384497),
+        ],
+        [
+            p(-0.07087820290127095, 1.6592019158384497),
+            p(0.5291766137179295, 1.883674198671182),
+            p(0.41593107648330707, 2.1863999036924135),
+        ],
+        [
+            p(0.41593107648330707, 2.1863999036924135),
+            p(0.3026855392486847, 2.4891256087136453),
+            p(-0.29736927737051577, 2.2646533258809125),
+        ],
+    ];
+    let path = CutPath::new(
+        arcs.iter()
+            .map(|a| Segment::rational(a, &w).unwrap())
+            .collect(),
+    )
+    .unwrap();
+    let (width, height) = (1.3690751630030151, 3.3800192121905654);
+    let mut mesh = Mesh::grid(5, 5, width, height).unwrap();
+    let before = Before::of(&mesh);
+    let tol = 0.01 * f64::min(width, height);
+    let options = CutOptions {
+        chordal_tolerance: Some(tol),
+        ..CutOptions::default()
+    };
+    let report = mesh.cut(&path, &options).unwrap();
+    assert_cut_invariants(&mesh, &before, &[&path]);
+    assert_eq!(report.pieces, 2);
+}

@@ -102,12 +102,18 @@ pub(super) fn snap(
             // A vertex of the sheet's outline may only slide along it: onto the point
             // where the path crosses the outline, when the crossed edge is part of the
             // outline (the point on the edge at the crossing's parameter: the path's own
-            // point may lie a rounding error off the edge's line).
+            // point may lie a rounding error off the edge's line). The parameter was
+            // found on the edge as it was: when the other end has slid since, the point
+            // is taken between the ends as they were (both slid along the same line), or
+            // the vertex would land off the crossing by the other end's slide.
             let (target, on_path) = if mesh.is_on_outline(near) {
                 if mesh.edge_row(edge).triangles().1.is_some() {
                     continue;
                 }
-                let (pa, pb) = (mesh.pos(a).xy(), mesh.pos(b).xy());
+                let (pa, pb) = (
+                    position_before(mesh, &moved, a),
+                    position_before(mesh, &moved, b),
+                );
                 (pa + (pb - pa) * s, None)
             } else {
                 let (point, seg, t) = closest_on_path(&paths[j], ev.g, mesh.pos(near).xy());
@@ -117,6 +123,14 @@ pub(super) fn snap(
         }
     }
     moved
+}
+
+/// Where `v` was before snapping moved it (where it is, when it has not moved).
+fn position_before(mesh: &Mesh, moved: &[Snapped], v: VertexId) -> Point2<f64> {
+    moved
+        .iter()
+        .find(|m| m.vertex == v)
+        .map_or_else(|| mesh.pos(v).xy(), |m| m.position.xy())
 }
 
 /// The points of a path that become crack vertices wherever they fall: an open path's
