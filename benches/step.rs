@@ -150,16 +150,16 @@ fn direct_solve(c: &mut Criterion) {
     let mut group = c.benchmark_group("direct solve");
     let mut sim = sheet(50, SolverKind::Direct);
     let a = sim.linear_system(1.0 / 60.0).unwrap().clone();
-    let b: Vec<f64> = (0..a.n).map(|i| ((i % 7) as f64 - 3.0) * 1e-3).collect();
+    let b: Vec<f64> = (0..a.n()).map(|i| ((i % 7) as f64 - 3.0) * 1e-3).collect();
     let mut solver = DirectCholesky::default();
-    let mut x = vec![0.0; a.n];
+    let mut x = vec![0.0; a.n()];
     solver.solve(&a, &b, &mut x).unwrap();
     let entries = solver.factor_entries().unwrap_or(0);
     group.bench_function(
         format!(
             "50x50 sheet's system ({} unknowns, {} matrix entries, {entries} factor entries), analysis kept",
-            a.n,
-            a.values.len()
+            a.n(),
+            a.values().len()
         ),
         |bench| bench.iter(|| solver.solve(&a, &b, &mut x).unwrap()),
     );

@@ -235,7 +235,7 @@ fn main() -> Fallible<()> {
     let mut base = pinned_sheet(small)?;
     let curvy = &patterns()?[1].1;
     base.cut_all(curvy)?;
-    let unknowns = base.linear_system(1.0 / 60.0)?.n;
+    let unknowns = base.linear_system(1.0 / 60.0)?.n();
     writeln!(
         md,
         "## Matrix normalisation\n\nDense matrix functions cost O(n³): these runs use a \
@@ -302,9 +302,7 @@ fn main() -> Fallible<()> {
         } else {
             normalise(&a, settings)
                 .map_err(|e| e.to_string())
-                .and_then(|m| {
-                    estimate_condition(&from_dense(&m, 0), 400).map_err(|e| e.to_string())
-                })
+                .and_then(|m| estimate_condition(&from_dense(&m), 400).map_err(|e| e.to_string()))
                 .map(|c| c.condition_number)
         };
         for (solver_label, kind) in [
@@ -357,7 +355,7 @@ fn main() -> Fallible<()> {
     for p in [0.25, 0.5, 0.75, 1.0] {
         let settings = norm(NormalisationKind::ExactPower, p, false, false);
         let cond =
-            estimate_condition(&from_dense(&normalise(&a, &settings)?, 0), 400)?.condition_number;
+            estimate_condition(&from_dense(&normalise(&a, &settings)?), 400)?.condition_number;
         let row = run(
             &base,
             SolverSettings {

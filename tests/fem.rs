@@ -188,9 +188,9 @@ fn a_hanging_sheet_settles_where_a_static_solve_puts_it() {
     let mut solver = DirectCholesky::default();
     for _ in 0..50 {
         let a = Assembly::new(&mesh, &damped, &x).unwrap();
-        system.build(&a, &pinned, (0, 0), 1);
+        system.build(&a, &pinned, (0, 0));
         system.fill(&a, 0.0, 1.0);
-        let mut b = vec![0.0; system.matrix.n];
+        let mut b = vec![0.0; system.matrix.n()];
         for (k, &v) in system.free_vertices().iter().enumerate() {
             let f = a.forces()[v as usize] + gravity * a.mass()[v as usize];
             b[3 * k..3 * k + 3].copy_from_slice(f.as_slice());
@@ -198,7 +198,7 @@ fn a_hanging_sheet_settles_where_a_static_solve_puts_it() {
         // Out of the plane the flat membrane has no stiffness: pin those DOFs by a tiny
         // mass term (the load has no z component, so z stays 0).
         system.fill(&a, 1e-9, 1.0);
-        let mut dx = vec![0.0; system.matrix.n];
+        let mut dx = vec![0.0; system.matrix.n()];
         solver.solve(&system.matrix, &b, &mut dx).unwrap();
         for (k, &v) in system.free_vertices().iter().enumerate() {
             x[v as usize] += Vector3::new(dx[3 * k], dx[3 * k + 1], dx[3 * k + 2]);

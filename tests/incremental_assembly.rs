@@ -25,9 +25,9 @@ fn deformed(rest: &Point3<f64>) -> Point3<f64> {
 
 fn entries(a: &SymmetricCsc) -> BTreeMap<(usize, usize), f64> {
     let mut m = BTreeMap::new();
-    for c in 0..a.n {
-        for k in a.col_ptr[c]..a.col_ptr[c + 1] {
-            *m.entry((a.rows[k], c)).or_insert(0.0) += a.values[k];
+    for c in 0..a.n() {
+        for k in a.col_ptr()[c]..a.col_ptr()[c + 1] {
+            *m.entry((a.rows()[k], c)).or_insert(0.0) += a.values()[k];
         }
     }
     m
@@ -36,7 +36,7 @@ fn entries(a: &SymmetricCsc) -> BTreeMap<(usize, usize), f64> {
 /// Largest entry-wise difference (an entry missing on one side counts as 0) and the
 /// largest entry.
 fn max_difference(a: &SymmetricCsc, b: &SymmetricCsc) -> (f64, f64) {
-    assert_eq!(a.n, b.n, "orders differ");
+    assert_eq!(a.n(), b.n(), "orders differ");
     let (ea, eb) = (entries(a), entries(b));
     let scale = ea.values().map(|v| v.abs()).fold(0.0, f64::max);
     let mut diff: f64 = 0.0;
@@ -113,12 +113,17 @@ proptest! {
             let _ = assembly.refresh(other.positions());
         }
         let mut system = incise::fem::ReducedSystem::default();
-        system.build(&assembly, &[], (0, 0), 1);
+        system.build(&assembly, &[], (0, 0));
         system.fill(&assembly, 1.0, 1e-3);
-        let n = system.matrix.n;
+        let n = system.matrix.n();
         let mut y = vec![0.0; n];
         system.multiply_stiffness(&vec![1.0; n], &mut y);
-        prop_assert!(system.matrix.validate().is_ok());
+        // The pattern the build made, checked again from its tables.
+        let m = &system.matrix;
+        prop_assert!(
+            incise::solve::SparsityPattern::new(n, m.col_ptr().to_vec(), m.rows().to_vec()).is_ok()
+        );
+        prop_assert_eq!(m.values().len(), m.rows().len());
     }
 }
 

@@ -679,7 +679,7 @@ fn low_level_fem_pieces_refuse_a_foreign_mesh_and_delta() {
     // the other lacks entries; its products with vectors of the wrong length give zero.
     let other = Assembly::new(&square, &material, square.positions()).unwrap();
     let mut system = ReducedSystem::default();
-    system.build(&assembly, &[], (0, 0), 1);
+    system.build(&assembly, &[], (0, 0));
     system.fill(&other, 1.0, 1e-3);
     let mut y = vec![1.0; 3];
     system.multiply_stiffness(&[1.0; 5], &mut y);

@@ -2,10 +2,12 @@
 
 mod common;
 
+use std::sync::Arc;
+
 use incise::solve::{
-    ConjugateGradient, DirectCholesky, LinearSolver, NormalisationKind, NormalisationSettings,
-    Preconditioner, SymmetricCsc, SymmetricGaussSeidel, estimate_condition, from_dense,
-    newton_schulz_sqrt, normalise, to_dense,
+    CholeskySymbolic, ConjugateGradient, DirectCholesky, LinearSolver, NormalisationKind,
+    NormalisationSettings, Preconditioner, SparsityPattern, SymmetricCsc, SymmetricGaussSeidel,
+    estimate_condition, from_dense, newton_schulz_sqrt, normalise, to_dense,
 };
 use incise::{
     CutPath, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
@@ -62,12 +64,12 @@ fn solvers(tolerance: f64) -> Vec<Box<dyn LinearSolver>> {
 #[test]
 fn every_solver_reaches_its_tolerance_on_a_cut_sheet_s_system() {
     let a = cut_sheet_system(12);
-    let b = rhs(a.n);
-    let mut exact = vec![0.0; a.n];
+    let b = rhs(a.n());
+    let mut exact = vec![0.0; a.n()];
     DirectCholesky::default().solve(&a, &b, &mut exact).unwrap();
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
     for mut solver in solvers(1e-10) {
-        let mut x = vec![0.0; a.n];
+        let mut x = vec![0.0; a.n()];
         let stats = solver.solve(&a, &b, &mut x).unwrap();
         assert!(stats.converged, "{}: {stats:?}", solver.name());
         assert!(stats.residual <= 1e-10, "{}: {stats:?}", solver.name());
@@ -164,7 +166,7 @@ fn newton_schulz_agrees_with_the_eigendecomposition_square_root() {
     let a = spd(40);
     let (ns, iterations) = newton_schulz_sqrt(&a, 50).unwrap();
     let exact = normalise(
-        &from_dense(&a, 0),
+        &from_dense(&a),
         &NormalisationSettings {
             kind: NormalisationKind::ExactPower,
             epsilon: 0.0,
@@ -179,7 +181,7 @@ fn newton_schulz_agrees_with_the_eigendecomposition_square_root() {
 
 #[test]
 fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
-    let a = from_dense(&spd(20), 0);
+    let a = from_dense(&spd(20));
     let settings = |kind| NormalisationSettings {
         kind,
         epsilon: 0.0,
@@ -190,10 +192,9 @@ fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
     // The pivots of LDLᵀ are not eigenvalues: the rebuild differs from the power.
     assert!((&exact - &literal).amax() > 1e-3 * exact.amax());
     // On a diagonal matrix they agree.
-    let d = from_dense(
-        &DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![4.0, 9.0, 16.0])),
-        0,
-    );
+    let d = from_dense(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+        4.0, 9.0, 16.0,
+    ])));
     let (e, l) = (
         normalise(&d, &settings(NormalisationKind::ExactPower)).unwrap(),
         normalise(&d, &settings(NormalisationKind::LdltDiagonal)).unwrap(),
@@ -204,9 +205,9 @@ fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
     match normalise(&system, &settings(NormalisationKind::Log)) {
         Ok(m) => {
             assert!(m.iter().all(|v| v.is_finite()));
-            let mut x = vec![0.0; system.n];
-            let b = rhs(system.n);
-            let r = DirectCholesky::default().solve(&from_dense(&m, 7), &b, &mut x);
+            let mut x = vec![0.0; system.n()];
+            let b = rhs(system.n());
+            let r = DirectCholesky::default().solve(&from_dense(&m), &b, &mut x);
             assert!(r.is_err() || x.iter().all(|v| v.is_finite()));
         }
         Err(e) => assert!(!e.to_string().is_empty()),
@@ -216,8 +217,8 @@ fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
 #[test]
 fn the_solution_preserving_square_root_solve_recovers_the_physical_solution() {
     let a = cut_sheet_system(5);
-    let b = rhs(a.n);
-    let mut exact = vec![0.0; a.n];
+    let b = rhs(a.n());
+    let mut exact = vec![0.0; a.n()];
     DirectCholesky::default().solve(&a, &b, &mut exact).unwrap();
     let relative_error = |preserve: bool| {
         let mut solver = SolverSettings {
@@ -232,7 +233,7 @@ fn the_solution_preserving_square_root_solve_recovers_the_physical_solution() {
         }
         .build()
         .unwrap();
-        let mut x = vec![0.0; a.n];
+        let mut x = vec![0.0; a.n()];
         solver.solve(&a, &b, &mut x).unwrap();
         let num: f64 = x
             .iter()
@@ -296,28 +297,67 @@ fn the_gauss_seidel_preconditioner_beats_jacobi_on_a_laplacian() {
 #[test]
 fn the_direct_solver_keeps_its_symbolic_analysis_until_the_pattern_changes() {
     let mut a = cut_sheet_system(6);
-    let b = rhs(a.n);
+    let b = rhs(a.n());
     let mut solver = DirectCholesky::default();
     assert_eq!(solver.factor_entries(), None);
-    let mut x = vec![0.0; a.n];
+    let mut x = vec![0.0; a.n()];
     for k in 0..3 {
         // New values in the same pattern: a numeric factorisation only.
-        for v in &mut a.values {
+        for v in a.values_mut() {
             *v *= 1.0 + 0.01 * k as f64;
         }
         solver.solve(&a, &b, &mut x).unwrap();
     }
     assert_eq!(solver.analyses(), 1);
     // The factor holds at least the lower triangle (diagonal included).
-    let lower = a.rows.iter().enumerate().filter(|&(k, &r)| {
-        let c = a.col_ptr.partition_point(|&p| p <= k) - 1;
+    let lower = a.rows().iter().enumerate().filter(|&(k, &r)| {
+        let c = a.col_ptr().partition_point(|&p| p <= k) - 1;
         r >= c
     });
     assert!(solver.factor_entries().unwrap() >= lower.count());
-    // A cut changes the pattern version: analysed again.
-    a.pattern_version += 1;
+    // A clone shares the pattern: still one analysis.
+    solver.solve(&a.clone(), &b, &mut x).unwrap();
+    assert_eq!(solver.analyses(), 1);
+    // A new pattern (here equal tables in a new `Arc`, as a rebuilt system's after a cut):
+    // analysed again.
+    let rebuilt = SparsityPattern::new(a.n(), a.col_ptr().to_vec(), a.rows().to_vec()).unwrap();
+    let a = SymmetricCsc::new(Arc::new(rebuilt), a.values().to_vec()).unwrap();
     solver.solve(&a, &b, &mut x).unwrap();
     assert_eq!(solver.analyses(), 2);
+}
+
+#[test]
+fn a_symbolic_analysis_made_on_another_thread_solves_as_the_solver_s_own_bit_for_bit() {
+    let a = cut_sheet_system(6);
+    let b = rhs(a.n());
+    let pattern = Arc::clone(a.pattern());
+    let symbolic = std::thread::spawn(move || CholeskySymbolic::analyse(&pattern))
+        .join()
+        .unwrap()
+        .unwrap();
+    assert!(symbolic.is_of(&a));
+    let mut given = DirectCholesky::with_symbolic(symbolic).unwrap();
+    let mut own = DirectCholesky::default();
+    let (mut x, mut y) = (vec![0.0; a.n()], vec![0.0; a.n()]);
+    given.solve(&a, &b, &mut x).unwrap();
+    own.solve(&a, &b, &mut y).unwrap();
+    // The given analysis was used: no second one.
+    assert_eq!(given.analyses(), 1);
+    assert!(!given.needs_preparing(&a));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&x), bits(&y));
+}
+
+#[test]
+fn broken_tables_are_refused_when_the_matrix_is_made() {
+    // Column starts that do not rise, a row out of range, rows out of order, a value
+    // count that disagrees: each refused with what is wrong.
+    assert!(SparsityPattern::new(2, vec![0, 2, 1], vec![0, 1]).is_err());
+    assert!(SparsityPattern::new(2, vec![0, 1, 2], vec![0, 2]).is_err());
+    assert!(SparsityPattern::new(2, vec![0, 2, 2], vec![1, 0]).is_err());
+    let pattern = Arc::new(SparsityPattern::new(2, vec![0, 1, 2], vec![0, 1]).unwrap());
+    let refused = SymmetricCsc::new(pattern, vec![1.0]).unwrap_err();
+    assert!(refused.to_string().contains("values"), "{refused}");
 }
 
 /// A symmetric positive definite matrix of full 3 x 3 blocks over a random vertex graph
@@ -364,9 +404,7 @@ fn block_matrix(
             }
         }
     }
-    let mut a = SymmetricCsc::from_triplets(n, &triplets).unwrap();
-    a.pattern_version = 1;
-    (a, dense)
+    (SymmetricCsc::from_triplets(n, &triplets).unwrap(), dense)
 }
 
 proptest::proptest! {
@@ -385,11 +423,11 @@ proptest::proptest! {
         upper_only in proptest::bool::ANY,
     ) {
         let (mut a, dense) = block_matrix(vertices, &couplings, upper_only);
-        let b = rhs(a.n);
+        let b = rhs(a.n());
         let mut solver = DirectCholesky::default();
         for round in 0..2 {
             let scale = 1.0 + round as f64;
-            let mut x = vec![0.0; a.n];
+            let mut x = vec![0.0; a.n()];
             solver.solve(&a, &b, &mut x).unwrap();
             let expected = (&dense * scale)
                 .lu()
@@ -401,7 +439,7 @@ proptest::proptest! {
                     "unknown {}: {} against {}", i, xi, expected[i]
                 );
             }
-            for v in &mut a.values {
+            for v in a.values_mut() {
                 *v *= 2.0;
             }
         }
@@ -427,16 +465,15 @@ proptest::proptest! {
         let mut reused = DirectCholesky::default();
         for (k, &vertices) in sizes.iter().enumerate() {
             let (mut a, _) = block_matrix(vertices, &couplings, upper_only);
-            a.pattern_version = k as u64 + 1;
             let blocks = !(not_blocks && k % 2 == 0) || {
                 // Drop one stored off-diagonal entry pair: no longer full vertex blocks,
                 // so faer analyses it on the unknowns.
-                let stored = a.rows.len();
+                let stored = a.rows().len();
                 a = without_first_off_diagonal(&a);
-                a.rows.len() == stored
+                a.rows().len() == stored
             };
-            let b = rhs(a.n);
-            let (mut x, mut fresh_x) = (vec![0.0; a.n], vec![0.0; a.n]);
+            let b = rhs(a.n());
+            let (mut x, mut fresh_x) = (vec![0.0; a.n()], vec![0.0; a.n()]);
             reused.solve(&a, &b, &mut x).unwrap();
             let described = format!("{:?}", reused);
             let path = format!("vertex_blocks: {}", blocks);
@@ -453,19 +490,17 @@ proptest::proptest! {
 fn without_first_off_diagonal(a: &SymmetricCsc) -> SymmetricCsc {
     let mut triplets = Vec::new();
     let mut dropped = None;
-    for c in 0..a.n {
-        for k in a.col_ptr[c]..a.col_ptr[c + 1] {
-            let r = a.rows[k];
+    for c in 0..a.n() {
+        for k in a.col_ptr()[c]..a.col_ptr()[c + 1] {
+            let r = a.rows()[k];
             if dropped.is_none() && r / 3 != c / 3 {
                 dropped = Some((r.min(c), r.max(c)));
             }
             if dropped == Some((r.min(c), r.max(c))) {
                 continue;
             }
-            triplets.push((r, c, a.values[k]));
+            triplets.push((r, c, a.values()[k]));
         }
     }
-    let mut out = SymmetricCsc::from_triplets(a.n, &triplets).unwrap();
-    out.pattern_version = a.pattern_version;
-    out
+    SymmetricCsc::from_triplets(a.n(), &triplets).unwrap()
 }

@@ -1,13 +1,15 @@
 //! The calls of the `solvers` fuzz target, read from its bytes: the public linear algebra
-//! (`incise::solve`) handed any matrix — including one whose public fields disagree with
-//! each other, or whose pattern changed under an unchanged version — any vectors and any
-//! settings. Every call must return (`Ok` or a named `Err`), never panic or hang; shared
+//! (`incise::solve`) handed any matrix — including patterns and values that disagree
+//! with each other (which the constructors must refuse), the same pattern in a new `Arc`
+//! and values changed under a kept analysis — any vectors and any settings. Every call must return (`Ok` or a named `Err`), never panic or hang; shared
 //! with tests/api_call_sequences.rs, which runs random inputs through it on every test.
+
+use std::sync::Arc;
 
 use incise::solve::{
     LinearSolver, NormalisationKind, NormalisationSettings, SolverKind, SolverSettings,
-    SymmetricCsc, covariance, estimate_condition, from_dense, ldlt, newton_schulz_sqrt, normalise,
-    to_dense,
+    SparsityPattern, SymmetricCsc, covariance, estimate_condition, from_dense, ldlt,
+    newton_schulz_sqrt, normalise, to_dense,
 };
 
 #[path = "reader.rs"]
@@ -67,13 +69,7 @@ fn matrix(r: &mut Reader<'_>) -> Option<SymmetricCsc> {
             triplets.push((i, i, 4.0 * entries as f64 + 1.0));
         }
     }
-    let version = r.byte()? as u64;
-    SymmetricCsc::from_triplets(n, &triplets)
-        .ok()
-        .map(|m| SymmetricCsc {
-            pattern_version: version,
-            ..m
-        })
+    SymmetricCsc::from_triplets(n, &triplets).ok()
 }
 
 /// A matrix of full 3 x 3 vertex blocks (the shape of every step's system, which the
@@ -110,44 +106,49 @@ fn block_matrix(r: &mut Reader<'_>) -> Option<SymmetricCsc> {
     if r.byte()? % 2 == 0 {
         triplets.retain(|&(i, j, _)| i <= j);
     }
-    let version = r.byte()? as u64;
-    SymmetricCsc::from_triplets(3 * vertices, &triplets)
-        .ok()
-        .map(|m| SymmetricCsc {
-            pattern_version: version,
-            ..m
-        })
+    SymmetricCsc::from_triplets(3 * vertices, &triplets).ok()
 }
 
-/// Break the matrix's fields the way a caller of a struct with public fields can.
+/// Change the matrix the ways a caller can: its tables taken apart and put together
+/// again broken (the constructors must refuse, and the matrix then stays as it was), the
+/// same pattern in a new `Arc` (a kept analysis no longer applies), or a value changed
+/// under a kept analysis.
 fn tamper(a: &mut SymmetricCsc, r: &mut Reader<'_>) -> Option<()> {
+    let (mut n, mut col_ptr, mut rows) = (a.n(), a.col_ptr().to_vec(), a.rows().to_vec());
+    let mut values = a.values().to_vec();
     match r.byte()? % 8 {
-        0 => a.n = r.byte()? as usize,
+        0 => n = r.byte()? as usize,
         1 => {
-            a.col_ptr.pop();
+            col_ptr.pop();
         }
-        2 => a.col_ptr.push(r.byte()? as usize),
+        2 => col_ptr.push(r.byte()? as usize),
         3 => {
-            let k = r.byte()? as usize % a.rows.len().max(1);
+            let k = r.byte()? as usize % rows.len().max(1);
             let row = r.byte()? as usize;
-            if let Some(slot) = a.rows.get_mut(k) {
+            if let Some(slot) = rows.get_mut(k) {
                 *slot = row;
             }
         }
         4 => {
-            a.rows.pop();
+            rows.pop();
         }
         5 => {
-            a.values.pop();
+            values.pop();
         }
         6 => {
-            let k = r.byte()? as usize % a.values.len().max(1);
+            let k = r.byte()? as usize % a.values().len().max(1);
             let v = r.num()?;
-            if let Some(x) = a.values.get_mut(k) {
+            if let Some(x) = a.values_mut().get_mut(k) {
                 *x = v;
             }
+            return Some(());
         }
-        _ => a.pattern_version = a.pattern_version.wrapping_add(1),
+        _ => {}
+    }
+    if let Ok(pattern) = SparsityPattern::new(n, col_ptr, rows) {
+        if let Ok(m) = SymmetricCsc::new(Arc::new(pattern), values) {
+            *a = m;
+        }
     }
     Some(())
 }
@@ -210,7 +211,7 @@ fn run_with(data: &[u8], matrix: fn(&mut Reader<'_>) -> Option<SymmetricCsc>) {
             }),
             3 => (|| {
                 let k = r.byte()? as usize;
-                let (lb, lx) = (length(&mut r, a.n)?, length(&mut r, a.n)?);
+                let (lb, lx) = (length(&mut r, a.n())?, length(&mut r, a.n())?);
                 let b = vector(&mut r, lb);
                 let mut x = vector(&mut r, lx);
                 x.resize(lx, 0.0);
@@ -233,21 +234,16 @@ fn run_with(data: &[u8], matrix: fn(&mut Reader<'_>) -> Option<SymmetricCsc>) {
             }),
             6 => r.byte().map(|k| {
                 let dense = to_dense(&a);
-                let _ = from_dense(&dense, 0);
+                let _ = from_dense(&dense);
                 let _ = covariance(&dense);
                 let _ = ldlt(&dense);
                 let _ = newton_schulz_sqrt(&dense, k as usize % 40);
             }),
-            _ => length(&mut r, a.n).map(|len| {
+            _ => length(&mut r, a.n()).map(|len| {
                 let x = vec![1.0; len];
                 let mut y = vec![0.0; len];
                 a.multiply(&x, &mut y);
-                let _ = (
-                    a.diagonal(),
-                    a.to_dense(),
-                    a.to_matrix_market(),
-                    a.validate(),
-                );
+                let _ = (a.diagonal(), a.to_dense(), a.to_matrix_market());
             }),
         };
         if ok.is_none() {

@@ -6,7 +6,9 @@
 
 use super::Assembly;
 use crate::reuse::{emptied, refill, resized};
-use crate::solve::SymmetricCsc;
+use std::sync::Arc;
+
+use crate::solve::{SparsityPattern, SymmetricCsc};
 
 /// Where one stored entry of the system gets its stiffness from: entry `index % 9`
 /// (column-major) of block slot `index / 9`, the transposition of a block's lower mirror
@@ -63,15 +65,9 @@ impl ReducedSystem {
 
     /// Build the pattern for the assembly and pin flags (`pinned[v]`); the values read
     /// zero until the next [`ReducedSystem::fill`].
-    pub fn build(
-        &mut self,
-        assembly: &Assembly,
-        pinned: &[bool],
-        versions: (u64, u64),
-        next_matrix_version: u64,
-    ) {
-        self.build_unfilled(assembly, pinned, versions, next_matrix_version);
-        self.matrix.values.fill(0.0);
+    pub fn build(&mut self, assembly: &Assembly, pinned: &[bool], versions: (u64, u64)) {
+        self.build_unfilled(assembly, pinned, versions);
+        self.matrix.values_mut().fill(0.0);
         self.stiffness_values.fill(0.0);
     }
 
@@ -84,7 +80,6 @@ impl ReducedSystem {
         assembly: &Assembly,
         pinned: &[bool],
         versions: (u64, u64),
-        next_matrix_version: u64,
     ) {
         let n_vertices = assembly.mass().len();
         // Every table is refilled in the memory of the last build's (crate::reuse).
@@ -140,10 +135,14 @@ impl ReducedSystem {
         let entries = 9 * coupled.len();
         // Written by index into tables of their final size: a push per entry kept its
         // capacity check and length store in the innermost loop.
-        let mut col_ptr = std::mem::take(&mut self.matrix.col_ptr);
+        // The old pattern's tables are refilled when no solver's analysis still holds it
+        // (a direct solver keeps the pattern it analysed until it meets the new one).
+        let (old_pattern, mut values) = std::mem::take(&mut self.matrix).into_parts();
+        let (mut col_ptr, mut rows) = Arc::try_unwrap(old_pattern)
+            .map(SparsityPattern::into_tables)
+            .unwrap_or_default();
         emptied(&mut col_ptr, n + 1);
         // Rows and sources are written for every entry below: neither is cleared first.
-        let mut rows = std::mem::take(&mut self.matrix.rows);
         resized(&mut rows, entries, 0);
         resized(&mut self.sources, entries, Source { index: 0 });
         emptied(&mut self.mass_entries, n);
@@ -180,16 +179,10 @@ impl ReducedSystem {
             }
         }
         // Sized only: the fill that follows writes every value.
-        let mut values = std::mem::take(&mut self.matrix.values);
         resized(&mut values, entries, 0.0);
         resized(&mut self.stiffness_values, entries, 0.0);
-        self.matrix = SymmetricCsc {
-            n,
-            col_ptr,
-            rows,
-            values,
-            pattern_version: next_matrix_version,
-        };
+        let pattern = SparsityPattern::new_trusted(n, col_ptr, rows);
+        self.matrix = SymmetricCsc::new_trusted(Arc::new(pattern), values);
         self.built_for = Some(versions);
     }
 
@@ -205,14 +198,14 @@ impl ReducedSystem {
     /// the pattern is lent elsewhere (the step's analysis beside its fill).
     pub(crate) fn detach_values(&mut self) -> DetachedValues {
         DetachedValues {
-            matrix: std::mem::take(&mut self.matrix.values),
+            matrix: self.matrix.detach_values(),
             stiffness: std::mem::take(&mut self.stiffness_values),
         }
     }
 
     /// Put detached values back.
     pub(crate) fn attach_values(&mut self, values: DetachedValues) {
-        self.matrix.values = values.matrix;
+        self.matrix.attach_values(values.matrix);
         self.stiffness_values = values.stiffness;
     }
 
@@ -255,13 +248,14 @@ impl ReducedSystem {
     pub(crate) fn multiply_detached(&self, stiffness: &[f64], x: &[f64], y: &mut [f64]) {
         let m = &self.matrix;
         y.fill(0.0);
-        if x.len() != m.n || y.len() != m.n || stiffness.len() != m.rows.len() {
+        let (n, col_ptr, rows) = (m.n(), m.col_ptr(), m.rows());
+        if x.len() != n || y.len() != n || stiffness.len() != rows.len() {
             return;
         }
-        for c in 0..m.n {
+        for c in 0..n {
             let xc = x[c];
-            for k in m.col_ptr[c]..m.col_ptr[c + 1] {
-                y[m.rows[k]] += stiffness[k] * xc;
+            for k in col_ptr[c]..col_ptr[c + 1] {
+                y[rows[k]] += stiffness[k] * xc;
             }
         }
     }
@@ -297,13 +291,13 @@ mod tests {
         // reuses tables that held values.
         let (mut public, mut unfilled) = (ReducedSystem::default(), ReducedSystem::default());
         for system in [&mut public, &mut unfilled] {
-            system.build(&a, &pins(&coarse), (0, 0), 1);
+            system.build(&a, &pins(&coarse), (0, 0));
             system.fill(&a, 1.0, 1.0);
         }
-        public.build(&b, &pins(&fine), (1, 0), 2);
-        assert!(public.matrix.values.iter().all(|&v| v == 0.0));
+        public.build(&b, &pins(&fine), (1, 0));
+        assert!(public.matrix.values().iter().all(|&v| v == 0.0));
         assert!(public.stiffness_values.iter().all(|&v| v == 0.0));
-        unfilled.build_unfilled(&b, &pins(&fine), (1, 0), 2);
+        unfilled.build_unfilled(&b, &pins(&fine), (1, 0));
         public.fill(&b, 1.5, 0.25);
         unfilled.fill(&b, 1.5, 0.25);
         assert_eq!(public.matrix, unfilled.matrix);

@@ -169,7 +169,7 @@ impl Scene {
     /// system (every vertex pinned).
     fn condition_number(&self, sim: &mut Simulation) -> Result<Option<f64>> {
         let a = sim.linear_system(self.dt)?;
-        if a.n == 0 || a.n > CONDITION_ESTIMATE_LIMIT {
+        if a.n() == 0 || a.n() > CONDITION_ESTIMATE_LIMIT {
             return Ok(None);
         }
         Ok(Some(

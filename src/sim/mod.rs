@@ -53,7 +53,7 @@ pub struct Simulation {
     external: Vec<Vector3<f64>>,
     assembly: Assembly,
     system: ReducedSystem,
-    matrix_versions: u64,
+
     solver: Box<dyn LinearSolver>,
     warm_start: Vec<f64>,
     last_rhs: Vec<f64>,
@@ -90,7 +90,6 @@ impl Simulation {
             external: vec![Vector3::zeros(); n],
             assembly,
             system: ReducedSystem::default(),
-            matrix_versions: 0,
             warm_start: Vec::new(),
             last_rhs: Vec::new(),
             buffers,

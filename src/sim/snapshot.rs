@@ -155,7 +155,6 @@ impl Simulation {
             external,
             assembly,
             system: ReducedSystem::default(),
-            matrix_versions: 0,
             warm_start: s.warm_start,
             last_rhs: s.last_rhs,
             buffers,

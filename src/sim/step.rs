@@ -67,7 +67,7 @@ impl Simulation {
         let start = Instant::now();
         let b = self.build_system(h)?;
         let assembled = start.elapsed();
-        let n = self.system.matrix.n;
+        let n = self.system.matrix.n();
         // A copy, so a failed solve leaves the warm start (part of the state) as it was.
         let mut dv = self.warm_start.clone();
         if dv.len() != n {
@@ -147,18 +147,13 @@ impl Simulation {
             self.assembly
                 .check_positions(&self.positions)
                 .map_err(|e| e.within("step"))?;
-            self.matrix_versions += 1;
             // Its values are written by the fill below.
-            self.system.build_unfilled(
-                &self.assembly,
-                &self.pinned,
-                versions,
-                self.matrix_versions,
-            );
+            self.system
+                .build_unfilled(&self.assembly, &self.pinned, versions);
         }
         let background = new_pattern
             && self.config.solver.background_analysis
-            && self.system.matrix.rows.len() >= BACKGROUND_ANALYSIS_MIN_ENTRIES
+            && self.system.matrix.rows().len() >= BACKGROUND_ANALYSIS_MIN_ENTRIES
             && self.solver.needs_preparing(&self.system.matrix);
         let mut values = self.system.detach_values();
         let Simulation {
@@ -231,10 +226,10 @@ impl Simulation {
     /// solve, bit for bit.
     pub fn last_solve_relative_error(&self) -> Result<Option<f64>> {
         let a = &self.system.matrix;
-        if self.last_rhs.len() != a.n || self.warm_start.len() != a.n || a.n == 0 {
+        if self.last_rhs.len() != a.n() || self.warm_start.len() != a.n() || a.n() == 0 {
             return Ok(None);
         }
-        let mut exact = vec![0.0; a.n];
+        let mut exact = vec![0.0; a.n()];
         crate::solve::DirectCholesky::default().solve(a, &self.last_rhs, &mut exact)?;
         let norm = exact.iter().map(|x| x * x).sum::<f64>().sqrt();
         let diff = exact
@@ -292,7 +287,7 @@ fn refresh_and_fill(
     let (alpha, beta) = (damping.mass, damping.stiffness);
     system.fill_detached(assembly, 1.0 + h * alpha, h * beta + h * h, values);
     // K v over the free DOFs: pinned vertices have zero velocity.
-    let n = system.matrix.n;
+    let n = system.matrix.n();
     let free = system.free_vertices();
     let mut v_free = vec![0.0; n];
     for (k, &v) in free.iter().enumerate() {

@@ -27,7 +27,7 @@ use faer::sparse::linalg::cholesky::supernodal::{
     factorize_supernodal_symbolic_cholesky_scratch,
 };
 
-use super::SymmetricCsc;
+use super::SparsityPattern;
 use crate::{Error, Result};
 
 /// The symbolic factorisation of `P A Pᵀ` for the vertex ordering `P`, and how to fill the
@@ -47,14 +47,14 @@ pub(super) struct BlockedAnalysis {
 
 /// The analysis, or `None` when `a` is not made of full 3 x 3 blocks (the caller then
 /// lets faer analyse the unknowns).
-pub(super) fn analyse_blocked(a: &SymmetricCsc) -> Result<Option<BlockedAnalysis>> {
+pub(super) fn analyse_blocked(a: &SparsityPattern) -> Result<Option<BlockedAnalysis>> {
     let Some(graph) = VertexGraph::of(a) else {
         return Ok(None);
     };
     let (vertex_forward, vertex_inverse) = graph.ordering()?;
     let patterns = PermutedPatterns::new(a, &graph, &vertex_inverse);
     let (parent, counts) = expanded_tree(&patterns.vertex_upper)?;
-    let n = a.n;
+    let n = a.order();
     // The tree handed to faer as the pattern it is the elimination tree of: column p holds
     // p's children and p (children come first: a parent follows its children).
     let mut tree_ptr = vec![0usize; n + 1];
@@ -121,7 +121,7 @@ pub(super) fn analyse_blocked(a: &SymmetricCsc) -> Result<Option<BlockedAnalysis
 /// `rows[col_ptr[q]..col_ptr[q + 1]]` are the vertices `p <= q` coupled to `q`, sorted, so
 /// `q` itself comes last. A vertex's place `k` in that list places its rows in the upper
 /// part of each of `q`'s three unknown columns: row `3 p + r` is stored at
-/// `a.col_ptr[3 q + c] + 3 k + r`.
+/// `a.col_ptr()[3 q + c] + 3 k + r`.
 struct VertexGraph {
     col_ptr: Vec<usize>,
     rows: Vec<usize>,
@@ -131,13 +131,13 @@ impl VertexGraph {
     /// `None` when the order is not a multiple of three, the stored pattern is not made of
     /// full 3 x 3 blocks or a vertex has no diagonal block (the solver takes any symmetric
     /// matrix, and a vertex graph would overstate another pattern's coupling).
-    fn of(a: &SymmetricCsc) -> Option<VertexGraph> {
-        if a.n % 3 != 0 || a.n == 0 {
+    fn of(a: &SparsityPattern) -> Option<VertexGraph> {
+        if a.order() % 3 != 0 || a.order() == 0 {
             return None;
         }
-        let nb = a.n / 3;
+        let nb = a.order() / 3;
         let mut col_ptr = Vec::with_capacity(nb + 1);
-        let mut rows: Vec<usize> = Vec::with_capacity(a.rows.len() / 9 + nb);
+        let mut rows: Vec<usize> = Vec::with_capacity(a.rows().len() / 9 + nb);
         col_ptr.push(0);
         // Stored entries of the upper triangle, the part the factorisation reads (the
         // matrix may store both).
@@ -149,7 +149,7 @@ impl VertexGraph {
         for j in 0..nb {
             let first = rows.len();
             for c in 3 * j..3 * j + 3 {
-                let stored = &a.rows[a.col_ptr[c]..a.col_ptr[c + 1]];
+                let stored = &a.rows()[a.col_ptr()[c]..a.col_ptr()[c + 1]];
                 // Rows are sorted within a column (validated), so the upper part is a
                 // prefix.
                 let in_upper = stored.partition_point(|&i| i <= c);
@@ -242,7 +242,7 @@ struct PermutedPatterns {
 }
 
 impl PermutedPatterns {
-    fn new(a: &SymmetricCsc, graph: &VertexGraph, vertex_inverse: &[usize]) -> PermutedPatterns {
+    fn new(a: &SparsityPattern, graph: &VertexGraph, vertex_inverse: &[usize]) -> PermutedPatterns {
         let nb = graph.vertices();
         // The permuted lower triangle over the vertices: each stored block lands in the
         // column of the earlier of its two vertices.
@@ -293,17 +293,17 @@ impl PermutedPatterns {
                     if b.row == j {
                         for r in c..3 {
                             rows.push(row + r);
-                            gather.push(a.col_ptr[q + r] + base + c);
+                            gather.push(a.col_ptr()[q + r] + base + c);
                         }
                     } else if b.transposed {
                         rows.extend_from_slice(&[row, row + 1, row + 2]);
                         gather.extend_from_slice(&[
-                            a.col_ptr[q] + base + c,
-                            a.col_ptr[q + 1] + base + c,
-                            a.col_ptr[q + 2] + base + c,
+                            a.col_ptr()[q] + base + c,
+                            a.col_ptr()[q + 1] + base + c,
+                            a.col_ptr()[q + 2] + base + c,
                         ]);
                     } else {
-                        let k = a.col_ptr[q + c] + base;
+                        let k = a.col_ptr()[q + c] + base;
                         rows.extend_from_slice(&[row, row + 1, row + 2]);
                         gather.extend_from_slice(&[k, k + 1, k + 2]);
                     }
@@ -397,7 +397,7 @@ fn expanded_tree(vertex_upper: &SymbolicSparseColMat<usize>) -> Result<(Vec<isiz
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solve::{DirectCholesky, LinearSolver};
+    use crate::solve::{DirectCholesky, LinearSolver, SymmetricCsc};
     use faer::perm::PermRef;
     use faer::sparse::SparseColMatRef;
     use faer::sparse::linalg::SupernodalThreshold;
@@ -411,7 +411,7 @@ mod tests {
     /// The vertex ordering expanded to the unknowns, or `None` where the vertex graph
     /// does not apply.
     fn vertex_ordering(a: &SymmetricCsc) -> Option<(Vec<usize>, Vec<usize>)> {
-        let (forward, inverse) = VertexGraph::of(a)?.ordering().unwrap();
+        let (forward, inverse) = VertexGraph::of(a.pattern())?.ordering().unwrap();
         let expand = |v: Vec<usize>| {
             v.iter()
                 .flat_map(|&b| [3 * b, 3 * b + 1, 3 * b + 2])
@@ -449,14 +449,14 @@ mod tests {
     #[test]
     fn the_tree_and_column_counts_from_the_vertex_graph_are_faers_own() {
         let a = cut_sheet_system();
-        let graph = VertexGraph::of(&a).unwrap();
+        let graph = VertexGraph::of(a.pattern()).unwrap();
         let (_, vertex_inverse) = graph.ordering().unwrap();
-        let patterns = PermutedPatterns::new(&a, &graph, &vertex_inverse);
+        let patterns = PermutedPatterns::new(a.pattern(), &graph, &vertex_inverse);
         let (parent, counts) = expanded_tree(&patterns.vertex_upper).unwrap();
         let upper = full_permuted_upper(&a, &vertex_inverse);
-        let (mut etree, mut faer_counts) = (vec![0isize; a.n], vec![0usize; a.n]);
+        let (mut etree, mut faer_counts) = (vec![0isize; a.n()], vec![0usize; a.n()]);
         let mut mem = MemBuffer::new(prefactorize_symbolic_cholesky_scratch::<usize>(
-            a.n,
+            a.n(),
             upper.compute_nnz(),
         ));
         let faer_tree = prefactorize_symbolic_cholesky::<usize>(
@@ -472,17 +472,20 @@ mod tests {
     #[test]
     fn the_vertex_graph_analysis_solves_as_faers_analysis_of_the_same_ordering_to_the_bit() {
         let a = cut_sheet_system();
-        let b: Vec<f64> = (0..a.n)
+        let b: Vec<f64> = (0..a.n())
             .map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0)
             .collect();
-        let mut ours = vec![0.0; a.n];
+        let mut ours = vec![0.0; a.n()];
         let mut solver = DirectCholesky::default();
         solver.solve(&a, &b, &mut ours).unwrap();
 
         let (pattern, symbolic) = faers_own_analysis(&a);
         assert_eq!(solver.factor_entries(), Some(symbolic.len_val()));
         // The same supernodes and row patterns, from the thinned upper pattern.
-        assert_same_supernodes(&analyse_blocked(&a).unwrap().unwrap().symbolic, &symbolic);
+        assert_same_supernodes(
+            &analyse_blocked(a.pattern()).unwrap().unwrap().symbolic,
+            &symbolic,
+        );
         let mut factor = vec![0.0; symbolic.len_val()];
         let mut mem = MemBuffer::new(
             symbolic
@@ -492,7 +495,7 @@ mod tests {
         symbolic
             .factorize_numeric_llt::<f64>(
                 &mut factor,
-                SparseColMatRef::new(pattern.as_ref(), &a.values),
+                SparseColMatRef::new(pattern.as_ref(), &a.values()),
                 Side::Upper,
                 Default::default(),
                 Par::Seq,
@@ -500,7 +503,7 @@ mod tests {
                 Default::default(),
             )
             .unwrap();
-        let mut theirs = faer::Mat::from_fn(a.n, 1, |i, _| b[i]);
+        let mut theirs = faer::Mat::from_fn(a.n(), 1, |i, _| b[i]);
         LltRef::new(&symbolic, &factor).solve_in_place_with_conj(
             Conj::No,
             theirs.as_mut(),
@@ -518,13 +521,18 @@ mod tests {
         a: &SymmetricCsc,
     ) -> (SymbolicSparseColMat<usize>, SymbolicCholesky<usize>) {
         let (forward, inverse) = vertex_ordering(a).unwrap();
-        let pattern =
-            SymbolicSparseColMat::new_checked(a.n, a.n, a.col_ptr.clone(), None, a.rows.clone());
+        let pattern = SymbolicSparseColMat::new_checked(
+            a.n(),
+            a.n(),
+            a.col_ptr().to_vec(),
+            None,
+            a.rows().to_vec(),
+        );
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()
         };
-        let order = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, a.n));
+        let order = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, a.n()));
         let symbolic =
             factorize_symbolic_cholesky(pattern.as_ref(), Side::Upper, order, params).unwrap();
         (pattern, symbolic)
@@ -550,9 +558,9 @@ mod tests {
         vertex_inverse: &[usize],
     ) -> SymbolicSparseColMat<usize> {
         let place = |i: usize| 3 * vertex_inverse[i / 3] + i % 3;
-        let mut columns = vec![Vec::new(); a.n];
-        for j in 0..a.n {
-            for &i in &a.rows[a.col_ptr[j]..a.col_ptr[j + 1]] {
+        let mut columns = vec![Vec::new(); a.n()];
+        for j in 0..a.n() {
+            for &i in &a.rows()[a.col_ptr()[j]..a.col_ptr()[j + 1]] {
                 if i <= j {
                     let (pi, pj) = (place(i), place(j));
                     columns[pi.max(pj)].push(pi.min(pj));
@@ -566,7 +574,7 @@ mod tests {
             rows.extend(column);
             col_ptr.push(rows.len());
         }
-        SymbolicSparseColMat::new_checked(a.n, a.n, col_ptr, None, rows)
+        SymbolicSparseColMat::new_checked(a.n(), a.n(), col_ptr, None, rows)
     }
 
     /// The upper triangle of a matrix of full 3 x 3 blocks over `nb` vertices coupled
@@ -611,7 +619,7 @@ mod tests {
                 .map(|(p, q)| (p.min(q), p.max(q)))
                 .collect();
             let a = full_blocks(nb, &coupled);
-            let ours = analyse_blocked(&a).unwrap().unwrap();
+            let ours = analyse_blocked(a.pattern()).unwrap().unwrap();
             proptest::prop_assert_eq!(&ours.forward, &vertex_ordering(&a).unwrap().0);
             assert_same_supernodes(&ours.symbolic, &faers_own_analysis(&a).1);
         }
@@ -626,13 +634,8 @@ mod tests {
             col_ptr.push(rows.len());
         }
         let values = vec![1.0; rows.len()];
-        SymmetricCsc {
-            n: columns.len(),
-            col_ptr,
-            rows,
-            values,
-            pattern_version: 0,
-        }
+        let pattern = SparsityPattern::new(columns.len(), col_ptr, rows).unwrap();
+        SymmetricCsc::new(std::sync::Arc::new(pattern), values).unwrap()
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! §5.6, read as SGS-preconditioned CG: `M = (D + L) D⁻¹ (D + U)`, symmetric positive
 //! definite when A is, so CG stays CG).
 
-use super::{LinearSolver, SolveStats, SymmetricCsc, check_sizes, dot, norm};
+use super::{LinearSolver, SolveStats, SymmetricCsc, check_vectors, dot, norm};
 use crate::Result;
 
 /// CG's preconditioner.
@@ -39,13 +39,13 @@ impl ConjugateGradient {
 /// `z = M⁻¹ r` for the symmetric Gauss–Seidel preconditioner: `(D + L) y = r`, then
 /// `(D + U) z = D y` (column i is row i: both triangles are stored).
 fn sgs_apply(a: &SymmetricCsc, diagonal: &[f64], r: &[f64], z: &mut [f64]) {
-    let n = a.n;
+    let n = a.n();
     for i in 0..n {
         let mut v = r[i];
-        for k in a.col_ptr[i]..a.col_ptr[i + 1] {
-            let j = a.rows[k];
+        for k in a.col_ptr()[i]..a.col_ptr()[i + 1] {
+            let j = a.rows()[k];
             if j < i {
-                v -= a.values[k] * z[j];
+                v -= a.values()[k] * z[j];
             }
         }
         z[i] = if diagonal[i] != 0.0 {
@@ -56,10 +56,10 @@ fn sgs_apply(a: &SymmetricCsc, diagonal: &[f64], r: &[f64], z: &mut [f64]) {
     }
     for i in (0..n).rev() {
         let mut v = 0.0;
-        for k in a.col_ptr[i]..a.col_ptr[i + 1] {
-            let j = a.rows[k];
+        for k in a.col_ptr()[i]..a.col_ptr()[i + 1] {
+            let j = a.rows()[k];
             if j > i {
-                v += a.values[k] * z[j];
+                v += a.values()[k] * z[j];
             }
         }
         if diagonal[i] != 0.0 {
@@ -70,8 +70,8 @@ fn sgs_apply(a: &SymmetricCsc, diagonal: &[f64], r: &[f64], z: &mut [f64]) {
 
 impl LinearSolver for ConjugateGradient {
     fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
-        check_sizes(a, b, x)?;
-        let n = a.n;
+        check_vectors(a, b, x)?;
+        let n = a.n();
         let nb = norm(b);
         if nb == 0.0 {
             x.fill(0.0);

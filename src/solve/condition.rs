@@ -37,8 +37,7 @@ pub struct ConditionEstimate {
 /// `max_iterations` Lanczos steps (stopping early when CG's residual falls below 1e-12,
 /// when the Krylov space is exhausted).
 pub fn estimate_condition(a: &SymmetricCsc, max_iterations: usize) -> Result<ConditionEstimate> {
-    a.validate()?;
-    let n = a.n;
+    let n = a.n();
     if n == 0 {
         return Err(Error::field("matrix", "is empty"));
     }

@@ -1,10 +1,15 @@
-//! Direct sparse Cholesky through faer. The symbolic analysis (ordering, elimination
-//! tree, supernodes) depends on the pattern only: it is kept while the pattern is
-//! unchanged and redone after a cut. A system of full 3 x 3 vertex blocks, which every
-//! step builds, is analysed on its vertex graph ([`super::blocked`]); any other matrix by
-//! faer on its unknowns. The supernodal factorisation is used either way: faer's
-//! automatic choice picks the simplicial one for some cut sheets, whose numeric
-//! factorisation measured twice as slow here (docs/performance.md).
+//! Direct sparse Cholesky through faer, in its two phases. The symbolic analysis
+//! (ordering, elimination tree, supernodes) depends on the pattern only: a
+//! [`CholeskySymbolic`] made once per [`SparsityPattern`], on any thread, and kept while
+//! the matrices solved share that pattern (the same `Arc`, as faer shares its own
+//! symbolic factorisations). The numeric factorisation runs every solve. A system of full
+//! 3 x 3 vertex blocks, which every step builds, is analysed on its vertex graph
+//! ([`super::blocked`]); any other pattern by faer on its unknowns. The supernodal
+//! factorisation is used either way: faer's automatic choice picks the simplicial one
+//! for some cut sheets, whose numeric factorisation measured twice as slow here
+//! (docs/performance.md).
+
+use std::sync::Arc;
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::SupernodalThreshold;
@@ -20,7 +25,7 @@ use faer::{Conj, Par, Side};
 
 use super::blocked::{BlockedAnalysis, analyse_blocked};
 use super::{
-    LinearSolver, SolveStats, SymmetricCsc, check_sizes, check_vectors, relative_residual,
+    LinearSolver, SolveStats, SparsityPattern, SymmetricCsc, check_vectors, relative_residual,
 };
 use crate::reuse::{emptied, resized};
 use crate::{Error, Result};
@@ -34,87 +39,45 @@ enum Symbolic {
         /// The analysed pattern as faer reads it.
         pattern: SymbolicSparseColMat<usize>,
     },
-    /// The analysis on the vertex graph, with the permuted matrix it factorises.
-    Blocked {
-        analysis: BlockedAnalysis,
-        /// The entries of the permuted lower triangle, gathered anew every solve.
-        permuted: Vec<f64>,
-    },
+    /// The analysis on the vertex graph.
+    Blocked(BlockedAnalysis),
 }
 
-struct Analysis {
-    version: u64,
-    /// The analysed pattern, to tell whether a later matrix still has it.
-    col_ptr: Vec<usize>,
-    rows: Vec<usize>,
+/// The symbolic Cholesky analysis of one [`SparsityPattern`]: the fill-reducing
+/// ordering, the elimination tree and the supernodes, everything the factorisation of a
+/// matrix of that pattern needs before it reads a value. Made by
+/// [`CholeskySymbolic::analyse`] (on any thread: it is `Send`) and handed to a
+/// [`DirectCholesky`] with [`DirectCholesky::set_symbolic`], or made by the solver itself
+/// on the first solve of a pattern.
+pub struct CholeskySymbolic {
+    /// The analysed pattern: a matrix is of it when it shares this `Arc`.
+    pattern: Arc<SparsityPattern>,
     symbolic: Symbolic,
-    factor: Vec<f64>,
-    /// faer's working memory, with the request it was allocated for.
-    scratch: (MemBuffer, StackReq),
+    /// Entries of the Cholesky factor.
+    factor_len: usize,
+    /// faer's working memory for a factorisation and a solve.
+    scratch: StackReq,
 }
 
-/// The tables of a replaced analysis, whose memory the next one refills.
-#[derive(Default)]
-struct Recycled {
-    col_ptr: Vec<usize>,
-    rows: Vec<usize>,
-    factor: Vec<f64>,
-    permuted: Vec<f64>,
-    scratch: Option<(MemBuffer, StackReq)>,
-}
-
-impl From<Analysis> for Recycled {
-    fn from(a: Analysis) -> Recycled {
-        let permuted = match a.symbolic {
-            Symbolic::Blocked { permuted, .. } => permuted,
-            Symbolic::Unknowns { .. } => Vec::new(),
-        };
-        Recycled {
-            col_ptr: a.col_ptr,
-            rows: a.rows,
-            factor: a.factor,
-            permuted,
-            scratch: Some(a.scratch),
-        }
-    }
-}
-
-impl std::fmt::Debug for Analysis {
+impl std::fmt::Debug for CholeskySymbolic {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Analysis")
-            .field("version", &self.version)
-            .field("order", &(self.col_ptr.len() - 1))
+        f.debug_struct("CholeskySymbolic")
+            .field("order", &self.pattern.order())
             .field(
                 "vertex_blocks",
-                &matches!(self.symbolic, Symbolic::Blocked { .. }),
+                &matches!(self.symbolic, Symbolic::Blocked(_)),
             )
-            .field("factor_entries", &self.factor.len())
+            .field("factor_entries", &self.factor_len)
             .finish()
     }
 }
 
-/// Sparse LLᵀ with a cached symbolic factorisation.
-#[derive(Debug, Default)]
-pub struct DirectCholesky {
-    analysis: Option<Analysis>,
-    analyses: usize,
-}
-
-impl DirectCholesky {
-    /// How many symbolic analyses have run (one per pattern).
-    pub fn analyses(&self) -> usize {
-        self.analyses
-    }
-
-    /// Entries of the Cholesky factor of the last analysed pattern (`None` before the
-    /// first solve): what the numeric factorisation of every solve works through.
-    pub fn factor_entries(&self) -> Option<usize> {
-        self.analysis.as_ref().map(|a| a.factor.len())
-    }
-
-    fn analyse(&mut self, a: &SymmetricCsc) -> Result<()> {
+impl CholeskySymbolic {
+    /// Analyse `pattern`. Refused (a numerical error) when faer's analysis fails or its
+    /// working memory cannot be had.
+    pub fn analyse(pattern: &Arc<SparsityPattern>) -> Result<CholeskySymbolic> {
         let par = Par::Seq;
-        let (mut symbolic, factor_len, scratch) = match analyse_blocked(a)? {
+        let (symbolic, factor_len, scratch) = match analyse_blocked(pattern)? {
             Some(analysis) => {
                 let scratch = factorize_supernodal_numeric_llt_scratch::<usize, f64>(
                     &analysis.symbolic,
@@ -123,23 +86,23 @@ impl DirectCholesky {
                 )
                 .or(analysis.symbolic.solve_in_place_scratch::<f64>(1, par));
                 let len = analysis.symbolic.len_val();
-                let permuted = Vec::new();
-                (Symbolic::Blocked { analysis, permuted }, len, scratch)
+                (Symbolic::Blocked(analysis), len, scratch)
             }
             None => {
-                let pattern = SymbolicSparseColMat::new_checked(
-                    a.n,
-                    a.n,
-                    a.col_ptr.clone(),
+                let n = pattern.order();
+                let faer_pattern = SymbolicSparseColMat::new_checked(
+                    n,
+                    n,
+                    pattern.col_ptr().to_vec(),
                     None,
-                    a.rows.clone(),
+                    pattern.rows().to_vec(),
                 );
                 let params = CholeskySymbolicParams {
                     supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
                     ..Default::default()
                 };
                 let symbolic = factorize_symbolic_cholesky(
-                    pattern.as_ref(),
+                    faer_pattern.as_ref(),
                     Side::Upper,
                     SymmetricOrdering::Amd,
                     params,
@@ -151,108 +114,162 @@ impl DirectCholesky {
                     .factorize_numeric_llt_scratch::<f64>(par, Default::default())
                     .or(symbolic.solve_in_place_scratch::<f64>(1, par));
                 let len = symbolic.len_val();
-                (Symbolic::Unknowns { symbolic, pattern }, len, scratch)
+                let symbolic = Symbolic::Unknowns {
+                    symbolic,
+                    pattern: faer_pattern,
+                };
+                (symbolic, len, scratch)
             }
         };
-        // The replaced analysis lends its tables' memory to the new one (crate::reuse),
-        // once the new one has succeeded (a failed analysis keeps the old).
-        let mut recycled = self.analysis.take().map(Recycled::from).unwrap_or_default();
-        if let Symbolic::Blocked { analysis, permuted } = &mut symbolic {
-            *permuted = std::mem::take(&mut recycled.permuted);
-            emptied(permuted, analysis.gather.len());
-        }
-        let scratch_req = scratch;
-        let scratch = match recycled.scratch {
-            Some((buffer, req))
-                if req.size_bytes() >= scratch_req.size_bytes()
-                    && req.align_bytes() >= scratch_req.align_bytes() =>
-            {
-                (buffer, req)
-            }
-            _ => (
-                MemBuffer::try_new(scratch_req).map_err(|_| {
+        Ok(CholeskySymbolic {
+            pattern: Arc::clone(pattern),
+            symbolic,
+            factor_len,
+            scratch,
+        })
+    }
+
+    /// Whether `a` is of the analysed pattern (shares its `Arc`).
+    pub fn is_of(&self, a: &SymmetricCsc) -> bool {
+        Arc::ptr_eq(&self.pattern, a.pattern())
+    }
+
+    /// The analysed pattern.
+    pub fn pattern(&self) -> &Arc<SparsityPattern> {
+        &self.pattern
+    }
+
+    /// Entries of the Cholesky factor: what every numeric factorisation works through.
+    pub fn factor_entries(&self) -> usize {
+        self.factor_len
+    }
+}
+
+/// A kept symbolic analysis with the memory its factorisations fill.
+struct Factorisation {
+    symbolic: CholeskySymbolic,
+    /// The Cholesky factor's values.
+    factor: Vec<f64>,
+    /// The entries of the permuted lower triangle (the vertex-graph path), gathered anew
+    /// every solve.
+    permuted: Vec<f64>,
+    /// faer's working memory, with the request it was allocated for.
+    scratch: (MemBuffer, StackReq),
+}
+
+/// Sparse LLᵀ: a kept [`CholeskySymbolic`] and a numeric factorisation every solve.
+#[derive(Default)]
+pub struct DirectCholesky {
+    kept: Option<Factorisation>,
+    analyses: usize,
+}
+
+impl std::fmt::Debug for DirectCholesky {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DirectCholesky")
+            .field("symbolic", &self.kept.as_ref().map(|k| &k.symbolic))
+            .field("analyses", &self.analyses)
+            .finish()
+    }
+}
+
+impl DirectCholesky {
+    /// A solver that starts with this analysis (its pattern's matrices are factorised at
+    /// once).
+    pub fn with_symbolic(symbolic: CholeskySymbolic) -> Result<DirectCholesky> {
+        let mut solver = DirectCholesky::default();
+        solver.set_symbolic(symbolic)?;
+        Ok(solver)
+    }
+
+    /// How many symbolic analyses this solver has taken up (made or given), one per
+    /// pattern.
+    pub fn analyses(&self) -> usize {
+        self.analyses
+    }
+
+    /// The kept analysis (`None` before the first solve or analysis).
+    pub fn symbolic(&self) -> Option<&CholeskySymbolic> {
+        self.kept.as_ref().map(|k| &k.symbolic)
+    }
+
+    /// Entries of the Cholesky factor of the kept analysis (`None` before the first
+    /// solve): what the numeric factorisation of every solve works through.
+    pub fn factor_entries(&self) -> Option<usize> {
+        self.symbolic().map(CholeskySymbolic::factor_entries)
+    }
+
+    /// Take up `symbolic` for the solves of its pattern's matrices (made elsewhere, for
+    /// instance on another thread while the matrix's values were filled). The replaced
+    /// analysis lends its tables' memory to the new one (crate::reuse). Refused, keeping
+    /// the old analysis, when the factorisation's working memory cannot be had.
+    pub fn set_symbolic(&mut self, symbolic: CholeskySymbolic) -> Result<()> {
+        let request = symbolic.scratch;
+        let fits = |req: &StackReq| {
+            req.size_bytes() >= request.size_bytes() && req.align_bytes() >= request.align_bytes()
+        };
+        // Allocated before the old analysis is let go, so that a refusal keeps it.
+        let fresh = match &self.kept {
+            Some(k) if fits(&k.scratch.1) => None,
+            _ => Some((
+                MemBuffer::try_new(request).map_err(|_| {
                     Error::numerical("system", "out of memory for the factorisation")
                 })?,
-                scratch_req,
-            ),
+                request,
+            )),
         };
-        let mut col_ptr = recycled.col_ptr;
-        emptied(&mut col_ptr, a.col_ptr.len());
-        col_ptr.extend_from_slice(&a.col_ptr);
-        let mut rows = recycled.rows;
-        emptied(&mut rows, a.rows.len());
-        rows.extend_from_slice(&a.rows);
+        let (mut factor, mut permuted, kept_scratch) = match self.kept.take() {
+            Some(k) => (k.factor, k.permuted, Some(k.scratch)),
+            None => (Vec::new(), Vec::new(), None),
+        };
+        // Fresh memory exactly when none was kept or it was too small.
+        let scratch = fresh
+            .or(kept_scratch)
+            .ok_or_else(|| Error::numerical("system", "no working memory"))?;
         // faer clears the factor itself before each factorisation.
-        let mut factor = recycled.factor;
-        resized(&mut factor, factor_len, 0.0);
-        self.analysis = Some(Analysis {
-            version: a.pattern_version,
-            col_ptr,
-            rows,
+        resized(&mut factor, symbolic.factor_len, 0.0);
+        if let Symbolic::Blocked(analysis) = &symbolic.symbolic {
+            emptied(&mut permuted, analysis.gather.len());
+        }
+        self.kept = Some(Factorisation {
             symbolic,
             factor,
+            permuted,
             scratch,
         });
         self.analyses += 1;
         Ok(())
     }
-}
 
-impl DirectCholesky {
-    /// Whether the kept analysis is of `a`'s pattern. Kept for a pattern equal to the one
-    /// analysed, not merely of the same version: the fields are public, and a pattern
-    /// changed under an unchanged version made faer's numeric factorisation panic on the
-    /// value count (fuzz). Equal to an analysed pattern means valid too, so a kept
-    /// analysis skips the structural validation (a compare of the two index tables costs
-    /// less).
-    fn keeps_analysis_of(&self, a: &SymmetricCsc) -> bool {
-        self.analysed(a) && a.values.len() == a.rows.len()
-    }
-
-    /// Whether the kept analysis is of `a`'s pattern, whatever `a`'s values.
-    fn analysed(&self, a: &SymmetricCsc) -> bool {
-        self.analysis.as_ref().is_some_and(|s| {
-            s.version == a.pattern_version
-                // The order too: it is a field of its own (fuzz: an order changed under an
-                // unchanged pattern indexed past the right-hand side).
-                && a.col_ptr.len() == a.n + 1
-                && s.col_ptr == a.col_ptr
-                && s.rows == a.rows
-        })
+    /// Whether the kept analysis is of `a`'s pattern.
+    fn has_analysed(&self, a: &SymmetricCsc) -> bool {
+        self.symbolic().is_some_and(|s| s.is_of(a))
     }
 }
 
 impl LinearSolver for DirectCholesky {
     fn needs_preparing(&self, a: &SymmetricCsc) -> bool {
-        a.n > 0 && !self.analysed(a)
+        a.n() > 0 && !self.has_analysed(a)
     }
 
     fn prepare(&mut self, a: &SymmetricCsc) -> Result<()> {
         if !self.needs_preparing(a) {
             return Ok(());
         }
-        a.validate_pattern()?;
-        self.analyse(a)
+        self.set_symbolic(CholeskySymbolic::analyse(a.pattern())?)
     }
 
     fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
-        let kept = self.keeps_analysis_of(a);
-        if kept {
-            check_vectors(a, b, x)?;
-        } else {
-            check_sizes(a, b, x)?;
-        }
-        if a.n == 0 {
+        check_vectors(a, b, x)?;
+        if a.n() == 0 {
             return Ok(SolveStats {
                 iterations: 0,
                 residual: 0.0,
                 converged: true,
             });
         }
-        if !kept {
-            self.analyse(a)?;
-        }
-        let Some(s) = self.analysis.as_mut() else {
+        self.prepare(a)?;
+        let Some(k) = self.kept.as_mut() else {
             return Err(Error::field("system", "no symbolic analysis"));
         };
         let not_definite = |e: &dyn std::fmt::Debug| {
@@ -262,13 +279,14 @@ impl LinearSolver for DirectCholesky {
             )
         };
         let par = Par::Seq;
-        let stack = MemStack::new(&mut s.scratch.0);
-        match &mut s.symbolic {
+        let stack = MemStack::new(&mut k.scratch.0);
+        let n = a.n();
+        match &k.symbolic.symbolic {
             Symbolic::Unknowns { symbolic, pattern } => {
-                let matrix = SparseColMatRef::new(pattern.as_ref(), &a.values);
+                let matrix = SparseColMatRef::new(pattern.as_ref(), a.values());
                 symbolic
                     .factorize_numeric_llt::<f64>(
-                        &mut s.factor,
+                        &mut k.factor,
                         matrix,
                         Side::Upper,
                         Default::default(),
@@ -277,8 +295,8 @@ impl LinearSolver for DirectCholesky {
                         Default::default(),
                     )
                     .map_err(|e| not_definite(&e))?;
-                let mut rhs = faer::Mat::from_fn(a.n, 1, |i, _| b[i]);
-                LltRef::new(symbolic, &s.factor).solve_in_place_with_conj(
+                let mut rhs = faer::Mat::from_fn(n, 1, |i, _| b[i]);
+                LltRef::new(symbolic, &k.factor).solve_in_place_with_conj(
                     Conj::No,
                     rhs.as_mut(),
                     par,
@@ -288,12 +306,13 @@ impl LinearSolver for DirectCholesky {
                     *xi = rhs[(i, 0)];
                 }
             }
-            Symbolic::Blocked { analysis, permuted } => {
+            Symbolic::Blocked(analysis) => {
+                let permuted = &mut k.permuted;
                 permuted.clear();
-                permuted.extend(analysis.gather.iter().map(|&k| a.values[k]));
+                permuted.extend(analysis.gather.iter().map(|&g| a.values()[g]));
                 let matrix = SparseColMatRef::new(analysis.lower.as_ref(), permuted);
                 factorize_supernodal_numeric_llt::<usize, f64>(
-                    &mut s.factor,
+                    &mut k.factor,
                     matrix,
                     Default::default(),
                     &analysis.symbolic,
@@ -302,11 +321,11 @@ impl LinearSolver for DirectCholesky {
                     Default::default(),
                 )
                 .map_err(|e| not_definite(&e))?;
-                let mut rhs = faer::Mat::from_fn(a.n, 1, |i, _| b[analysis.forward[i]]);
-                SupernodalLltRef::<usize, f64>::new(&analysis.symbolic, &s.factor)
+                let mut rhs = faer::Mat::from_fn(n, 1, |i, _| b[analysis.forward[i]]);
+                SupernodalLltRef::<usize, f64>::new(&analysis.symbolic, &k.factor)
                     .solve_in_place_with_conj(Conj::No, rhs.as_mut(), par, stack);
-                for (xi, &k) in x.iter_mut().zip(&analysis.inverse) {
-                    *xi = rhs[(k, 0)];
+                for (xi, &j) in x.iter_mut().zip(&analysis.inverse) {
+                    *xi = rhs[(j, 0)];
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! Symmetric Gauss–Seidel: a forward then a backward sweep per iteration (so the
 //! iteration is symmetric, as the thesis's preconditioned variant of §5.6 needs).
 
-use super::{LinearSolver, SolveStats, SymmetricCsc, check_sizes, norm, relative_residual};
+use super::{LinearSolver, SolveStats, SymmetricCsc, check_vectors, norm, relative_residual};
 use crate::Result;
 
 /// Symmetric Gauss–Seidel iteration with a relative-residual stop.
@@ -25,12 +25,12 @@ fn relax(a: &SymmetricCsc, b: &[f64], x: &mut [f64], i: usize) {
     // Column i is row i (both triangles are stored).
     let mut sum = b[i];
     let mut diagonal = 0.0;
-    for k in a.col_ptr[i]..a.col_ptr[i + 1] {
-        let j = a.rows[k];
+    for k in a.col_ptr()[i]..a.col_ptr()[i + 1] {
+        let j = a.rows()[k];
         if j == i {
-            diagonal = a.values[k];
+            diagonal = a.values()[k];
         } else {
-            sum -= a.values[k] * x[j];
+            sum -= a.values()[k] * x[j];
         }
     }
     if diagonal != 0.0 {
@@ -40,7 +40,7 @@ fn relax(a: &SymmetricCsc, b: &[f64], x: &mut [f64], i: usize) {
 
 impl LinearSolver for SymmetricGaussSeidel {
     fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
-        check_sizes(a, b, x)?;
+        check_vectors(a, b, x)?;
         if norm(b) == 0.0 {
             x.fill(0.0);
             return Ok(SolveStats {
@@ -55,10 +55,10 @@ impl LinearSolver for SymmetricGaussSeidel {
         let mut residual = relative_residual(a, b, x);
         let mut iterations = 0;
         while residual > self.tolerance && iterations < self.max_iterations {
-            for i in 0..a.n {
+            for i in 0..a.n() {
                 relax(a, b, x, i);
             }
-            for i in (0..a.n).rev() {
+            for i in (0..a.n()).rev() {
                 relax(a, b, x, i);
             }
             iterations += 1;

@@ -14,9 +14,9 @@ mod normalise;
 
 pub use cg::{ConjugateGradient, Preconditioner};
 pub use condition::{CONDITION_ESTIMATE_LIMIT, ConditionEstimate, estimate_condition};
-pub use direct::DirectCholesky;
+pub use direct::{CholeskySymbolic, DirectCholesky};
 pub use gauss_seidel::SymmetricGaussSeidel;
-pub use matrix::SymmetricCsc;
+pub use matrix::{SparsityPattern, SymmetricCsc};
 pub use normalise::{
     DENSE_LIMIT, NormalisationKind, NormalisationSettings, covariance, from_dense, ldlt,
     newton_schulz_sqrt, normalise, to_dense,
@@ -144,7 +144,6 @@ impl SolverSettings {
             Box::new(NormalisedSolver {
                 settings: self.normalisation,
                 inner,
-                solves: 0,
             })
         })
     }
@@ -181,17 +180,15 @@ impl SolverSettings {
 pub struct NormalisedSolver {
     settings: NormalisationSettings,
     inner: Box<dyn LinearSolver>,
-    solves: u64,
 }
 
 impl LinearSolver for NormalisedSolver {
     fn solve(&mut self, a: &SymmetricCsc, b: &[f64], x: &mut [f64]) -> Result<SolveStats> {
-        check_sizes(a, b, x)?;
+        check_vectors(a, b, x)?;
         let dense = normalise(a, &self.settings)?;
         // Every normalised matrix gets a pattern of its own: a direct inner solver
         // re-analyses it (its zeros need not match the last one's).
-        self.solves += 1;
-        let normalised = from_dense(&dense, u64::MAX - self.solves);
+        let normalised = from_dense(&dense);
         let first = self.inner.solve(&normalised, b, x)?;
         if !self.settings.preserve_solution {
             return Ok(first);
@@ -210,19 +207,15 @@ impl LinearSolver for NormalisedSolver {
     }
 }
 
-fn check_sizes(a: &SymmetricCsc, b: &[f64], x: &[f64]) -> Result<()> {
-    a.validate()?;
-    check_vectors(a, b, x)
-}
-
-/// The vectors' part of [`check_sizes`], for a matrix known to be valid.
+/// Refuse a right-hand side or start of the wrong length, and a right-hand side that is
+/// not finite (the matrix is valid by construction).
 fn check_vectors(a: &SymmetricCsc, b: &[f64], x: &[f64]) -> Result<()> {
-    if b.len() != a.n || x.len() != a.n {
+    if b.len() != a.n() || x.len() != a.n() {
         return Err(Error::field(
             "b",
             format!(
                 "matrix of order {} with right-hand side of {} and start of {}",
-                a.n,
+                a.n(),
                 b.len(),
                 x.len()
             ),
@@ -247,7 +240,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// Relative residual |b - A x| / |b|.
 pub fn relative_residual(a: &SymmetricCsc, b: &[f64], x: &[f64]) -> f64 {
-    let mut ax = vec![0.0; a.n];
+    let mut ax = vec![0.0; a.n()];
     a.multiply(x, &mut ax);
     let r: Vec<f64> = b.iter().zip(&ax).map(|(b, ax)| b - ax).collect();
     let nb = norm(b);

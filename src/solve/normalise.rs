@@ -11,7 +11,7 @@ use nalgebra::DMatrix;
 use super::eigen::symmetric_eigen;
 use serde::{Deserialize, Serialize};
 
-use super::SymmetricCsc;
+use super::{SparsityPattern, SymmetricCsc};
 use crate::{Error, Result};
 
 /// A power this close to 1/2 is the square root (Newton–Schulz applies).
@@ -118,44 +118,34 @@ impl NormalisationSettings {
 }
 
 /// The dense form of a symmetric CSC matrix.
-/// A matrix that fails [`SymmetricCsc::validate`] gives the empty matrix (its order may
-/// be any number: allocating `n²` for it first was a capacity-overflow panic).
 pub fn to_dense(a: &SymmetricCsc) -> DMatrix<f64> {
-    if a.validate().is_err() {
-        return DMatrix::zeros(0, 0);
-    }
-    let mut d = DMatrix::zeros(a.n, a.n);
-    for c in 0..a.n {
-        for k in a.col_ptr[c]..a.col_ptr[c + 1] {
-            d[(a.rows[k], c)] += a.values[k];
+    let mut d = DMatrix::zeros(a.n(), a.n());
+    for c in 0..a.n() {
+        for k in a.col_ptr()[c]..a.col_ptr()[c + 1] {
+            d[(a.rows()[k], c)] += a.values()[k];
         }
     }
     d
 }
 
 /// A dense symmetric matrix as CSC (both triangles, exact zeros dropped).
-pub fn from_dense(d: &DMatrix<f64>, pattern_version: u64) -> SymmetricCsc {
+pub fn from_dense(d: &DMatrix<f64>) -> SymmetricCsc {
     // A non-square matrix is read as its leading square block.
     let n = d.nrows().min(d.ncols());
-    let mut m = SymmetricCsc {
-        n,
-        col_ptr: Vec::with_capacity(n + 1),
-        rows: Vec::new(),
-        values: Vec::new(),
-        pattern_version,
-    };
-    m.col_ptr.push(0);
+    let (mut col_ptr, mut rows, mut values) = (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
+    col_ptr.push(0);
     for c in 0..n {
         for r in 0..n {
             let v = 0.5 * (d[(r, c)] + d[(c, r)]);
             if v != 0.0 {
-                m.rows.push(r);
-                m.values.push(v);
+                rows.push(r);
+                values.push(v);
             }
         }
-        m.col_ptr.push(m.rows.len());
+        col_ptr.push(rows.len());
     }
-    m
+    let pattern = SparsityPattern::new_trusted(n, col_ptr, rows);
+    SymmetricCsc::new_trusted(std::sync::Arc::new(pattern), values)
 }
 
 /// The covariance form (3.21): `1/(n-1) Σ_i (a_i - ā)ᵀ (a_i - ā)` over the rows a_i.
@@ -234,13 +224,12 @@ pub fn newton_schulz_sqrt(a: &DMatrix<f64>, iterations: usize) -> Result<(DMatri
 /// The normalised matrix of `a` (dense).
 pub fn normalise(a: &SymmetricCsc, s: &NormalisationSettings) -> Result<DMatrix<f64>> {
     s.validate()?;
-    a.validate()?;
-    if a.n > DENSE_LIMIT && !s.force {
+    if a.n() > DENSE_LIMIT && !s.force {
         return Err(Error::field(
             "normalisation",
             format!(
                 "a dense matrix function of order {} costs O(n³); above {DENSE_LIMIT} set force",
-                a.n
+                a.n()
             ),
         ));
     }
