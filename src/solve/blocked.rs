@@ -495,7 +495,7 @@ mod tests {
         symbolic
             .factorize_numeric_llt::<f64>(
                 &mut factor,
-                SparseColMatRef::new(pattern.as_ref(), &a.values()),
+                SparseColMatRef::new(pattern.as_ref(), a.values()),
                 Side::Upper,
                 Default::default(),
                 Par::Seq,
