@@ -684,11 +684,6 @@ fn low_level_fem_pieces_refuse_a_foreign_mesh_and_delta() {
     let mut y = vec![1.0; 3];
     system.multiply_stiffness(&[1.0; 5], &mut y);
     assert_eq!(y, vec![0.0; 3]);
-    let k = other.stiffness();
-    assert_eq!(k.value(u32::MAX), nalgebra::Matrix3::zeros());
-    let mut ys = vec![Vector3::new(1.0, 1.0, 1.0); 2];
-    k.multiply(&[Vector3::zeros(); 40], &mut ys);
-    assert!(ys.iter().all(|v| v.iter().all(|c| c.is_finite())));
 }
 
 /// A cut beside pinned vertices moves none of them: node snapping and the refinement's

@@ -127,10 +127,9 @@ impl Assembly {
             added: [Matrix3::zeros(); 6],
             mass,
         };
-        let evaluated = e.rest.evaluate(&current, rotation);
         // Its blocks are summed into the matrix by whoever made it: a refresh (a fresh
         // assembly) or the re-sum of the touched blocks (a cut's update).
-        e.added = evaluated.blocks;
+        e.rest.evaluate_into(&current, rotation, &mut e.added);
         e
     }
 
@@ -503,7 +502,8 @@ impl Assembly {
                     .vertices
                     .map(|v| x.get(v as usize).copied().unwrap_or(Point3::origin()));
                 let q = e.rest.rotation(&current, &e.rotations[self.committed]);
-                e.rest.evaluate(&current, q).energy
+                let mut blocks = [Matrix3::zeros(); 6];
+                e.rest.evaluate_into(&current, q, &mut blocks).1
             })
             .sum::<f64>()
             + self.bending_energy_at(x)
@@ -570,7 +570,7 @@ impl Assembly {
     }
 
     /// The stiffness blocks.
-    pub fn stiffness(&self) -> &SymmetricBlocks {
+    pub(crate) fn stiffness(&self) -> &SymmetricBlocks {
         &self.stiffness
     }
 
@@ -590,7 +590,7 @@ impl Assembly {
     }
 
     /// Changes whenever the pattern may have changed (after a cut).
-    pub fn pattern_version(&self) -> u64 {
+    pub(crate) fn pattern_version(&self) -> u64 {
         self.pattern_version
     }
 

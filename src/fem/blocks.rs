@@ -3,7 +3,7 @@
 //! refreshing the values each step is a scatter, and a cut only acquires blocks for new
 //! vertex pairs and releases those no element uses any more (thesis 3.20).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
 use rustc_hash::FxHashMap;
 
 /// Upper-triangular block storage (block `(i, j)` with `i <= j`; the lower half is its
@@ -125,14 +125,6 @@ impl SymmetricBlocks {
             .map(|(s, (&key, _))| (key, s as u32))
     }
 
-    /// The value in `slot` (zero for a slot this matrix does not have).
-    pub fn value(&self, slot: u32) -> Matrix3<f64> {
-        self.values
-            .get(slot as usize)
-            .copied()
-            .unwrap_or_else(Matrix3::zeros)
-    }
-
     /// Entry `index % 9` (column-major) of the block in slot `index / 9` (zero for a slot
     /// this matrix does not have): the flat view the system's refill gathers from.
     #[inline]
@@ -140,13 +132,6 @@ impl SymmetricBlocks {
         self.values
             .get(index / 9)
             .map_or(0.0, |block| block[index % 9])
-    }
-
-    /// The block `(i, j)` if it is in the pattern (as stored: `i <= j` orientation).
-    pub fn get(&self, i: u32, j: u32) -> Option<Matrix3<f64>> {
-        let s = *self.index.get(&(i.min(j), i.max(j)))?;
-        let v = self.values[s as usize];
-        Some(if i <= j { v } else { v.transpose() })
     }
 
     /// Slots handed out so far, live or free: every slot id is below this.
@@ -158,25 +143,21 @@ impl SymmetricBlocks {
     pub fn len(&self) -> usize {
         self.index.len()
     }
+}
 
-    /// Whether the pattern is empty.
-    pub fn is_empty(&self) -> bool {
-        self.index.is_empty()
-    }
+#[cfg(test)]
+mod tests {
+    use crate::fem::assembly::Assembly;
+    use crate::{Material, Mesh};
 
-    /// `y = A x` over 3-vectors per vertex (vertices beyond `x` or `y` are skipped).
-    pub fn multiply(&self, x: &[Vector3<f64>], y: &mut [Vector3<f64>]) {
-        y.fill(Vector3::zeros());
-        for (&(i, j), &s) in &self.index {
-            let b = &self.values[s as usize];
-            let (i, j) = (i as usize, j as usize);
-            if i >= x.len() || j >= x.len() || i >= y.len() || j >= y.len() {
-                continue;
-            }
-            y[i] += b * x[j];
-            if i != j {
-                y[j] += b.transpose() * x[i];
-            }
-        }
+    /// An entry past the table reads zero: a reduced system built for another assembly
+    /// gathers through this.
+    #[test]
+    fn an_entry_past_the_table_reads_zero() {
+        let square = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+        let assembly = Assembly::new(&square, &Material::default(), square.positions()).unwrap();
+        let k = assembly.stiffness();
+        assert_eq!(k.entry(usize::MAX), 0.0);
+        assert_eq!(k.entry(9 * k.slot_count()), 0.0);
     }
 }

@@ -8,7 +8,9 @@
 //! `f_i = -Q (K_e u)_i` (the exact gradient when Q is the polar rotation) and the stiffness
 //! blocks `K_ij = Q K_e,ij Qᵀ` (the usual co-rotational tangent without the derivative of Q).
 
-use nalgebra::{Matrix2, Matrix3, Matrix3x2, Point2, Point3, SMatrix, Vector2, Vector3};
+#[cfg(test)]
+use nalgebra::SMatrix;
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Point2, Point3, Vector2, Vector3};
 
 use super::Material;
 
@@ -20,6 +22,7 @@ const COLLAPSED_NORMAL_SQUARED: f64 = 1e-24;
 pub const CORNER_PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
 
 /// The 6 x 6 stiffness of the constant-strain triangle in its rest plane.
+#[cfg(test)]
 pub type RestStiffness = SMatrix<f64, 6, 6>;
 
 /// What an element knows of its rest state: only what a step reads (the 6 x 6 rest
@@ -40,10 +43,9 @@ pub struct RestElement {
 }
 
 /// One element evaluated at the current positions.
+#[cfg(test)]
 #[derive(Clone, Debug)]
 pub struct Evaluated {
-    /// The rotation used (rest plane to current plane).
-    pub rotation: Matrix3x2<f64>,
     /// Elastic forces on the three corners.
     pub forces: [Vector3<f64>; 3],
     /// Stiffness blocks `K_ij` for the corner pairs of [`CORNER_PAIRS`] (the other three
@@ -139,6 +141,7 @@ impl RestElement {
         }
     }
 
+    #[cfg(test)]
     /// The strain-displacement matrix B (Voigt xx, yy, 2xy; DOF order x0, y0, x1, y1, x2,
     /// y2).
     pub fn strain(&self) -> SMatrix<f64, 3, 6> {
@@ -150,6 +153,7 @@ impl RestElement {
         b
     }
 
+    #[cfg(test)]
     /// The 6 x 6 rest stiffness `t A Bᵀ D B`, DOF order (x0, y0, x1, y1, x2, y2).
     pub fn stiffness(&self) -> RestStiffness {
         let b = self.strain();
@@ -193,12 +197,12 @@ impl RestElement {
         frame * Matrix2::new(c, -s, s, c)
     }
 
+    #[cfg(test)]
     /// Forces, stiffness blocks and energy at current corners `x` with rotation `q`.
     pub fn evaluate(&self, x: &[Point3<f64>; 3], q: Matrix3x2<f64>) -> Evaluated {
         let mut blocks = [Matrix3::zeros(); 6];
         let (forces, energy) = self.evaluate_into(x, q, &mut blocks);
         Evaluated {
-            rotation: q,
             forces,
             blocks,
             energy,

@@ -13,9 +13,8 @@ mod material;
 mod system;
 
 pub use assembly::Assembly;
-pub use bending::{STENCIL_PAIRS, Stencil, stencil};
-pub use blocks::SymmetricBlocks;
-pub use element::{CORNER_PAIRS, Evaluated, RestElement, RestStiffness, plane_stress, rest_frame};
 pub use material::{Damping, Material};
+// The element, bending-stencil and block-matrix modules stay inside the crate: a user
+// reaches the physics through `Assembly` (matrices, forces, energy) and `Simulation`.
 pub(crate) use system::DetachedValues;
 pub use system::ReducedSystem;
