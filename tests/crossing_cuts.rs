@@ -49,14 +49,19 @@ fn meeting_point(n: usize, cell: (f64, f64), at: Meeting, nudge: Vector2<f64>) -
 }
 
 /// A cut through `x` in direction `angle`: a cubic whose midpoint is `x` (its control
-/// points symmetric about it), or a polyline with a corner at `x`.
+/// points symmetric about it), or a polyline with a corner at `x` (bent there by up to
+/// about 5 degrees). The corner is `x` itself: with it beside `x` (7e-3 to 2e-2 of the
+/// reach away, as it once was) the cuts only nearly meet, three crossings of the paths
+/// a ten-thousandth of a cell apart, which with node snapping off leaves triangles of
+/// aspect ratio in the thousands (the snapping is what mends those); the property here
+/// is about cuts that do meet.
 fn cut_through(x: Point2<f64>, angle: f64, reach: f64, bend: f64, cubic: bool) -> CutPath {
     let u = Vector2::new(angle.cos(), angle.sin()) * reach;
     let w = Vector2::new(-u.y, u.x) * bend + u * 0.3;
     if cubic {
         CutPath::cubic(x - u, x - w, x + w, x + u).expect("distinct control points")
     } else {
-        CutPath::polyline(&[x - u, x + w * 0.2, x + u]).expect("distinct points")
+        CutPath::polyline(&[x - u, x, x + u + w * 0.2]).expect("distinct points")
     }
 }
 
@@ -331,4 +336,56 @@ fn an_edit_that_would_make_a_flat_triangle_is_refused() {
     assert!(err.to_string().contains("flat"), "{err}");
     assert!(mesh.is_conformal());
     assert_eq!(mesh.quality().flat_triangles, 0);
+}
+
+/// Polylines with their corners at one point, cut in one call: found by the property
+/// test above once its polylines' corners were put at the meeting point, each refused as
+/// making a flat triangle or chords "too close to resolve". Two polylines cornering at a
+/// cell diagonal's midpoint, one of them only touching the diagonal there: its second
+/// crossing of the edge lay 1.4e-14 from the meeting point, left beside it.
+#[test]
+fn two_polylines_cornering_on_a_diagonal_cut_in_one_call_meet_at_one_vertex() {
+    let n = 12;
+    let shapes = [
+        (5.365224148627735, 0.12, 0.0, false),
+        (4.227546245435077, 0.12, -0.47433667256333045, false),
+    ];
+    let x = meeting_point(
+        n,
+        (0.5792884010055835, 0.2),
+        Meeting::Edge { side: 0, s: 0.5 },
+        Vector2::zeros(),
+    );
+    let paths = fan_through(x, &shapes);
+    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let before = Before::of(&mesh);
+    let report = mesh
+        .cut_all(&paths, &options(false, false))
+        .expect("a valid cut");
+    let refs: Vec<&CutPath> = paths.iter().collect();
+    assert_sound(&mesh, &before, &refs, report.pieces);
+}
+
+/// Three polylines cornering 6e-13 beside a diagonal's midpoint, one of them only
+/// touching the diagonal: the point where they cross lay between `ON_EDGE` and rounding
+/// of the edge, and was dropped, so that polyline's chord crossed the others' a hair
+/// beside the meeting point.
+#[test]
+fn three_polylines_cornering_beside_a_diagonal_cut_in_one_call_meet_at_one_vertex() {
+    let n = 8;
+    let shapes = [
+        (1.8223943981671273, 0.12, 0.0, false),
+        (0.0, 0.12, 0.0, false),
+        (3.802037852963097, 0.12, -0.31465086939363324, false),
+    ];
+    let nudge = Vector2::new(-5.965287604961017e-13, 0.0);
+    let x = meeting_point(n, (0.2, 0.2), Meeting::Edge { side: 0, s: 0.5 }, nudge);
+    let paths = fan_through(x, &shapes);
+    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let before = Before::of(&mesh);
+    let report = mesh
+        .cut_all(&paths, &options(false, false))
+        .expect("a valid cut");
+    let refs: Vec<&CutPath> = paths.iter().collect();
+    assert_sound(&mesh, &before, &refs, report.pieces);
 }

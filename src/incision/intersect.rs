@@ -106,10 +106,13 @@ fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCr
                 let o2 = orient2d(&p, &q, &s);
                 let o3 = orient2d(&r, &s, &p);
                 let o4 = orient2d(&r, &s, &q);
-                if !(opposite_signs(o1, o2) && opposite_signs(o3, o4)) {
+                let (u, v) = if opposite_signs(o1, o2) && opposite_signs(o3, o4) {
+                    (o3 / (o3 - o4), o1 / (o1 - o2))
+                } else if let Some(at) = touching(&[p, q], &[r, s], [o1, o2, o3, o4]) {
+                    at
+                } else {
                     continue;
-                }
-                let (u, v) = (o3 / (o3 - o4), o1 / (o1 - o2));
+                };
                 let g1 = f1[a].0 + (f1[a + 1].0 - f1[a].0) * u;
                 let g2 = f2[b].0 + (f2[b + 1].0 - f2[b].0) * v;
                 let found = path_intersection(
@@ -148,6 +151,46 @@ fn crossings_among(paths: &[CutPath], tol: f64, searched: &[bool]) -> Vec<PathCr
         }
     }
     out
+}
+
+/// Where two chords that do not cross properly still meet: an end of one exactly on the
+/// other (two polylines through one point with corners there, which meet at chord ends
+/// only: missed, their crack vertices lay a hair apart and the chords beside them
+/// crossed where no path crossing was known; proptest). The chord parameters of the
+/// meeting, or `None` for chords apart or collinear. `o` are the orientations of `c`'s
+/// ends about `d` and of `d`'s about `c`, as the proper test computes them.
+fn touching(c: &[Point2<f64>; 2], d: &[Point2<f64>; 2], o: [f64; 4]) -> Option<(f64, f64)> {
+    if o.iter().all(|&x| x == 0.0) {
+        return None;
+    }
+    // The parameter of `x` along the chord `a b`, when it lies on it.
+    let along = |a: Point2<f64>, b: Point2<f64>, x: Point2<f64>| {
+        let ab = b - a;
+        let t = (x - a).dot(&ab) / ab.norm_squared();
+        (0.0..=1.0).contains(&t).then_some(t)
+    };
+    let [o1, o2, o3, o4] = o;
+    if o1 == 0.0
+        && let Some(u) = along(c[0], c[1], d[0])
+    {
+        return Some((u, 0.0));
+    }
+    if o2 == 0.0
+        && let Some(u) = along(c[0], c[1], d[1])
+    {
+        return Some((u, 1.0));
+    }
+    if o3 == 0.0
+        && let Some(v) = along(d[0], d[1], c[0])
+    {
+        return Some((0.0, v));
+    }
+    if o4 == 0.0
+        && let Some(v) = along(d[0], d[1], c[1])
+    {
+        return Some((1.0, v));
+    }
+    None
 }
 
 /// The pairs of chords, one of path `j1` and one of `j2`, whose boxes overlap, in the

@@ -305,24 +305,34 @@ fn merge_close_crossings(mesh: &Mesh, paths: &[CutPath], events: &mut Events, to
         let [a, b] = mesh.edge_row(run[0].0).vertices;
         let len = (xy(mesh, b) - xy(mesh, a)).norm();
         let reach = merge_reach(len, tol);
-        let mut anchor = run[0];
-        for &here in &run[1..] {
-            if (here.1 - anchor.1) * len > reach {
-                anchor = here;
-                continue;
+        // Clusters of crossings each within the reach of the cluster's first. One path
+        // alone in a cluster is its own business (the plan joins its passages along the
+        // path); where two or more paths meet, every crossing of the cluster, a second
+        // passage of one of them too, is moved onto the first (a path touching the edge
+        // where another crosses it crossed it twice 1.4e-14 apart by rounding, one of
+        // the two left beside the meeting point: proptest). `merge_repeated_places` then
+        // tells one passage from two.
+        let mut start = 0;
+        while start < run.len() {
+            let anchor = run[start];
+            let end = start
+                + run[start..]
+                    .iter()
+                    .take_while(|here| (here.1 - anchor.1) * len <= reach)
+                    .count();
+            let cluster = &run[start..end];
+            if cluster.iter().any(|here| here.2 != anchor.2) {
+                let (place, point) = {
+                    let ev = &events[anchor.2][anchor.3];
+                    (ev.place, ev.point)
+                };
+                for &here in &cluster[1..] {
+                    let ev = &mut events[here.2][here.3];
+                    (ev.place, ev.point) = (place, point);
+                    moved[here.2] = true;
+                }
             }
-            // Two passages of one path are its own business (the plan joins them along
-            // the path); only different paths meet here.
-            if here.1 == anchor.1 || here.2 == anchor.2 {
-                continue;
-            }
-            let (place, point) = {
-                let ev = &events[anchor.2][anchor.3];
-                (ev.place, ev.point)
-            };
-            let ev = &mut events[here.2][here.3];
-            (ev.place, ev.point) = (place, point);
-            moved[here.2] = true;
+            start = end;
         }
     }
     for ((list, moved), path) in events.iter_mut().zip(moved).zip(paths) {

@@ -106,6 +106,11 @@ struct Planner<'a> {
     edge_keys: FxHashMap<(EdgeId, u64), usize>,
     /// Plan point of each path crossing, once placed.
     cross_points: FxHashMap<usize, usize>,
+    /// Plan points where a path only touches an edge (a polyline corner on it): a later
+    /// crossing of that edge within the merge reach is the same point.
+    touch_points: Vec<usize>,
+    /// The chordal tolerance, which bounds the merge reach.
+    tol: f64,
     /// Where each triangle's entry is in `plan.work` while planning.
     work_slot: FxHashMap<TriangleId, usize>,
 }
@@ -114,7 +119,16 @@ impl Planner<'_> {
     fn point(&mut self, place: Place, point: Point2<f64>) -> usize {
         let existing = match place {
             Place::Vertex(v) => self.vertex_points.get(&v).copied(),
-            Place::Edge { edge, s } => self.edge_keys.get(&(edge, s.to_bits())).copied(),
+            Place::Edge { edge, s } => self
+                .edge_keys
+                .get(&(edge, s.to_bits()))
+                .copied()
+                // Rare (a polyline corner on an edge): no search when there is none.
+                .or_else(|| {
+                    (!self.touch_points.is_empty())
+                        .then(|| self.edge_point_near(place, self.tol, true))
+                        .flatten()
+                }),
             Place::Inside { .. } => None,
         };
         if let Some(i) = existing {
@@ -136,6 +150,23 @@ impl Planner<'_> {
             }
         }
         i
+    }
+
+    /// A plan point already on the edge of `place` within [`merge_reach`] of it (with
+    /// `touches_only`, one where a path only touches the edge).
+    ///
+    /// [`merge_reach`]: super::places::merge_reach
+    fn edge_point_near(&self, place: Place, tol: f64, touches_only: bool) -> Option<usize> {
+        let Place::Edge { edge, s } = place else {
+            return None;
+        };
+        let [a, b] = self.mesh.edge_row(edge).vertices;
+        let len = (xy(self.mesh, b) - xy(self.mesh, a)).norm();
+        let reach = super::places::merge_reach(len, tol);
+        self.plan.edge_points.get(&edge)?.iter().copied().find(|&i| {
+            (!touches_only || self.touch_points.contains(&i))
+                && matches!(self.plan.points[i].place, Place::Edge { s: other, .. } if (other - s).abs() * len <= reach)
+        })
     }
 
     /// Where the work of triangle `t` is in `plan.work`, made empty on first use.
@@ -256,6 +287,8 @@ pub(super) fn plan(
         vertex_points: FxHashMap::with_capacity_and_hasher(n, Default::default()),
         edge_keys: FxHashMap::with_capacity_and_hasher(n, Default::default()),
         cross_points: FxHashMap::default(),
+        touch_points: Vec::new(),
+        tol,
         work_slot: FxHashMap::with_capacity_and_hasher(n, Default::default()),
     };
     for (j, path) in paths.iter().enumerate() {
@@ -385,20 +418,34 @@ pub(super) fn plan(
                 if cross.is_some() && (merged(ia) || merged(ib)) {
                     continue;
                 }
-                let bary = barycentric(&corners, &q);
+                let mut bary = barycentric(&corners, &q);
+                let mut q = q;
                 // A path point (a polyline corner, a subdivision or curvature point) a
                 // hair inside an edge would make a sliver the triangulation cannot
-                // resolve: within 1e-7 of the triangle's size of an edge it is dropped.
-                // The path crosses that edge right beside it (a crossing is an event of
-                // its own), so the chords past it stay where they were to that distance.
+                // resolve: within 1e-7 of the triangle's size of an edge it is on that
+                // edge, and so is a point where paths cross. Where the path crosses the
+                // edge right beside it (a crossing is an
+                // event of its own) it is that crossing, below; where the path only
+                // touches the edge there, it is a point of the edge (a polyline whose
+                // corner lies 6e-13 inside a cell's diagonal where two other paths cross
+                // it, dropped, left its chord crossing theirs a hair beside the meeting
+                // point: proptest).
                 let size = (corners[1] - corners[0])
                     .norm()
                     .max((corners[2] - corners[1]).norm());
-                if cross.is_none()
-                    && bary.iter().all(|&x| x >= ON_EDGE)
-                    && edge_distance(&corners, &bary) < NEAR_EDGE_POINT * size
+                if edge_distance(&corners, &bary) < NEAR_EDGE_POINT * size
+                    && boundary_place(mesh, t, &bary).is_none()
                 {
-                    continue;
+                    bary = onto_nearest_edge(&corners, &bary);
+                    // Within the merge reach of an end of that edge, it is that end.
+                    let reach = super::places::merge_reach(size, tol);
+                    if let Some(k) = (0..3)
+                        .find(|&k| (combine_corners(&corners, &bary) - corners[k]).norm() <= reach)
+                    {
+                        bary = [0.0; 3];
+                        bary[k] = 1.0;
+                    }
+                    q = combine_corners(&corners, &bary);
                 }
                 if bary.iter().any(|&x| x < ON_EDGE) {
                     // On the triangle's boundary (a polyline corner at a vertex or on an
@@ -411,8 +458,25 @@ pub(super) fn plan(
                         continue;
                     }
                     if let Some(place) = boundary_place(mesh, t, &bary) {
-                        let i = p.point(place, q);
-                        chain.push((i, g));
+                        // Another path's point of that edge within the merge reach (a
+                        // crossing of the edge where the two paths meet) is this one:
+                        // the same point by two computations (one from the edge's
+                        // parameter, one from the path) differs by rounding, two crack
+                        // vertices an ulp apart (proptest: two polylines with their
+                        // corners at one point of a cell's diagonal, cut in one call).
+                        let i = match p.edge_point_near(place, tol, false) {
+                            Some(i) => i,
+                            None => {
+                                let i = p.point(place, q);
+                                if cross.is_none() {
+                                    p.touch_points.push(i);
+                                }
+                                i
+                            }
+                        };
+                        if i != ia && i != ib {
+                            chain.push((i, g));
+                        }
                     }
                     continue;
                 }
@@ -487,6 +551,29 @@ pub(super) fn plan(
         ));
     }
     Ok(p.plan)
+}
+
+/// These barycentric coordinates moved onto the nearest edge of a triangle with these
+/// corners (the coordinate of the corner opposite it set to zero, the others rescaled).
+fn onto_nearest_edge(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> [f64; 3] {
+    let heights = [0, 1, 2].map(|i| {
+        let edge = (corners[(i + 2) % 3] - corners[(i + 1) % 3]).norm();
+        bary[i] / edge
+    });
+    let k = (0..3)
+        .min_by(|&a, &b| heights[a].total_cmp(&heights[b]))
+        .unwrap_or(0);
+    let rest = 1.0 - bary[k];
+    let mut out = bary.map(|x| x / rest);
+    out[k] = 0.0;
+    out
+}
+
+/// The point of a triangle with these corners at these barycentric coordinates.
+fn combine_corners(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> Point2<f64> {
+    Point2::from(
+        corners[0].coords * bary[0] + corners[1].coords * bary[1] + corners[2].coords * bary[2],
+    )
 }
 
 /// The longest edge of a triangle with these corners.
