@@ -33,7 +33,8 @@
 //! adjacency, edits, quality, conformity check, OBJ I/O, serde), cut paths ([`curve`]),
 //! the conditional Delaunay triangulation ([`delaunay`]), the cut ([`Mesh::cut`]), the
 //! bisection optimisation ([`refine`]), the finite elements ([`fem`]), the solvers
-//! ([`solve`]), the simulation ([`sim`]) and the [`scene`] runner's library side.
+//! ([`solve`]), the simulation ([`sim`]) and, with the `scene` feature, the scene
+//! runner's library side (`incise::scene`, which `examples/scene.rs` drives).
 //!
 //! ```
 //! use incise::Mesh;
@@ -79,6 +80,7 @@ mod incision;
 pub mod mesh;
 pub mod refine;
 mod reuse;
+#[cfg(feature = "scene")]
 pub mod scene;
 pub mod sim;
 pub mod solve;
