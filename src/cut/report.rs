@@ -12,7 +12,8 @@ use crate::refine::RefineReport;
 pub struct CutPhaseTimes {
     /// Broad phase and exact crossings.
     pub locate: f64,
-    /// Plan, conditional Delaunay and index replacement.
+    /// Plan, conditional Delaunay (with the flips that restore it after snapping) and
+    /// index replacement.
     pub triangulate: f64,
     /// Opening the crack.
     pub separate: f64,

@@ -133,6 +133,7 @@ impl Mesh {
         // after the elements around them were triangulated, and a re-cut triangulates a
         // piece of an element on its own, so Lawson's flips restore it, never across the
         // crack or an element's own edges.
+        let flips_started = Instant::now();
         let flipped = self.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
         if !flipped.is_empty() {
             let changed = &mut report.delta.changed_triangles;
@@ -140,6 +141,9 @@ impl Mesh {
             radsort::sort_by_key(changed, |t| t.0);
             changed.dedup();
         }
+        // The flips finish the conditional Delaunay triangulation: their time is the
+        // triangulation's (it was counted in no phase, nor in the total).
+        report.time_ms[1] += flips_started.elapsed().as_secs_f64() * 1e3;
         Ok(report)
     }
 }
