@@ -110,6 +110,17 @@ fn assert_sound(mesh: &Mesh, before: &Before, paths: &[&CutPath], pieces: usize)
     assert_eq!(pieces, mesh.components().count, "the mesh's components");
 }
 
+/// Cut `paths` in one call on an n x n unit grid; the result must be sound.
+fn assert_sound_cut_in_one_call(n: usize, paths: &[CutPath], snap: bool, refine: bool) {
+    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let before = Before::of(&mesh);
+    let report = mesh
+        .cut_all(paths, &options(snap, refine))
+        .expect("a valid cut");
+    let refs: Vec<&CutPath> = paths.iter().collect();
+    assert_sound(&mesh, &before, &refs, report.pieces);
+}
+
 fn options(snap: bool, refine: bool) -> CutOptions {
     CutOptions {
         snap_fraction: if snap { 0.3 } else { 0.0 },
@@ -234,11 +245,7 @@ proptest! {
         refine in any::<bool>(),
     ) {
         let paths = fan_through(meeting_point(n, cell, at, nudge), &shapes);
-        let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-        let before = Before::of(&mesh);
-        let report = mesh.cut_all(&paths, &options(snap, refine)).expect("a valid cut");
-        let refs: Vec<&CutPath> = paths.iter().collect();
-        assert_sound(&mesh, &before, &refs, report.pieces);
+        assert_sound_cut_in_one_call(n, &paths, snap, refine);
     }
 }
 
@@ -356,14 +363,7 @@ fn two_polylines_cornering_on_a_diagonal_cut_in_one_call_meet_at_one_vertex() {
         Meeting::Edge { side: 0, s: 0.5 },
         Vector2::zeros(),
     );
-    let paths = fan_through(x, &shapes);
-    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-    let before = Before::of(&mesh);
-    let report = mesh
-        .cut_all(&paths, &options(false, false))
-        .expect("a valid cut");
-    let refs: Vec<&CutPath> = paths.iter().collect();
-    assert_sound(&mesh, &before, &refs, report.pieces);
+    assert_sound_cut_in_one_call(n, &fan_through(x, &shapes), false, false);
 }
 
 /// Three polylines cornering 6e-13 beside a diagonal's midpoint, one of them only
@@ -380,12 +380,5 @@ fn three_polylines_cornering_beside_a_diagonal_cut_in_one_call_meet_at_one_verte
     ];
     let nudge = Vector2::new(-5.965287604961017e-13, 0.0);
     let x = meeting_point(n, (0.2, 0.2), Meeting::Edge { side: 0, s: 0.5 }, nudge);
-    let paths = fan_through(x, &shapes);
-    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-    let before = Before::of(&mesh);
-    let report = mesh
-        .cut_all(&paths, &options(false, false))
-        .expect("a valid cut");
-    let refs: Vec<&CutPath> = paths.iter().collect();
-    assert_sound(&mesh, &before, &refs, report.pieces);
+    assert_sound_cut_in_one_call(n, &fan_through(x, &shapes), false, false);
 }
