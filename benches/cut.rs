@@ -14,10 +14,10 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use incise::Mesh;
 use incise::curve::CutPath;
-use incise::cut::CutOptions;
+use incise::cut::{CutOptions, Cutter};
 use incise::refine::RefineOptions;
+use incise::{CutReport, Mesh};
 use nalgebra::Point2;
 
 /// A gently curved cubic across the middle of the sheet, `span` long, centred on (0.5, 0.5).
@@ -39,8 +39,7 @@ fn cuts(c: &mut Criterion) {
         ),
     ];
     for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
-        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-        sheet.prepare_for_cutting();
+        let sheet = prepared(n);
         let path = path(span);
         for (name, options) in &variants {
             bench_cut(&mut group, &sheet, n, name, &path, options);
@@ -91,8 +90,7 @@ fn cold_cuts(c: &mut Criterion) {
         ..CutOptions::default()
     };
     for (n, span, thesis_span) in [(50usize, 1.02, 1.0), (300, 1.02 / 6.0, 49.0 / 299.0)] {
-        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-        sheet.prepare_for_cutting();
+        let sheet = prepared(n);
         let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.4 * span / 1.02).unwrap();
         let mut cuts = vec![("punch, snapping, no refinement".to_string(), punch)];
         // The thesis's closed patterns at its size: the same cut on either sheet.
@@ -102,7 +100,7 @@ fn cold_cuts(c: &mut Criterion) {
             }
         }
         for (name, path) in &cuts {
-            let crossed = sheet.clone().cut(path, &options).unwrap().crossed_triangles;
+            let crossed = cut(roomy_clone(&sheet), path, &options).1.crossed_triangles;
             group.bench_function(
                 format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
                 |b| {
@@ -117,10 +115,7 @@ fn cold_cuts(c: &mut Criterion) {
                             black_box(sum);
                             mesh
                         },
-                        |mut mesh| {
-                            let report = mesh.cut(path, &options).unwrap();
-                            (mesh, report)
-                        },
+                        |mesh| cut(mesh, path, &options),
                         BatchSize::LargeInput,
                     )
                 },
@@ -130,35 +125,52 @@ fn cold_cuts(c: &mut Criterion) {
     group.finish();
 }
 
-/// A clone of `sheet` with room reserved: a clone drops spare capacity, and a table
-/// growing (copying the whole sheet) inside the timed part would be timed.
-fn roomy_clone(sheet: &Mesh) -> Mesh {
-    let mut mesh = sheet.clone();
+/// An n x n sheet and a cutter with its broad phase and pieces prepared, as a
+/// simulation keeps them.
+fn prepared(n: usize) -> (Mesh, Cutter) {
+    let sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let mut cutter = Cutter::new();
+    cutter.prepare(&sheet);
+    (sheet, cutter)
+}
+
+/// A clone of `sheet` and its cutter with room reserved: a clone drops spare capacity,
+/// and a table growing (copying the whole sheet) inside the timed part would be timed.
+fn roomy_clone((sheet, cutter): &(Mesh, Cutter)) -> (Mesh, Cutter) {
+    let (mut mesh, mut cutter) = (sheet.clone(), cutter.clone());
     mesh.reserve(10_000, 20_000).unwrap();
-    mesh
+    cutter.reserve(&mesh, 10_000, 20_000).unwrap();
+    (mesh, cutter)
+}
+
+/// Cut the mesh with its cutter; both handed back with the report, so that dropping
+/// them is not timed.
+fn cut(
+    (mut mesh, mut cutter): (Mesh, Cutter),
+    path: &CutPath,
+    options: &CutOptions,
+) -> ((Mesh, Cutter), CutReport) {
+    let report = cutter.cut(&mut mesh, path, options).unwrap();
+    ((mesh, cutter), report)
 }
 
 /// One cut of `sheet` by `path`, timed from a fresh clone each time (with room reserved
 /// for the new rows, so no table grows inside the timed part).
 fn bench_cut(
     group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    sheet: &Mesh,
+    sheet: &(Mesh, Cutter),
     n: usize,
     name: &str,
     path: &CutPath,
     options: &CutOptions,
 ) {
-    let crossed = sheet.clone().cut(path, options).unwrap().crossed_triangles;
+    let crossed = cut(roomy_clone(sheet), path, options).1.crossed_triangles;
     group.bench_function(
         format!("{n}x{n} sheet, {name}, {crossed} crossed triangles"),
         |b| {
             b.iter_batched(
                 || roomy_clone(sheet),
-                // Hand the mesh back so that dropping it is not timed.
-                |mut mesh| {
-                    let report = mesh.cut(path, options).unwrap();
-                    (mesh, report)
-                },
+                |mesh| cut(mesh, path, options),
                 BatchSize::LargeInput,
             )
         },
@@ -170,15 +182,14 @@ fn refinement(c: &mut Criterion) {
     let mut group = c.benchmark_group("refine after cut");
     for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
         for snap in [0.3, 0.0] {
-            let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-            sheet.prepare_for_cutting();
+            let mut sheet = prepared(n);
             let options = CutOptions {
                 snap_fraction: snap,
                 refine: None,
                 ..CutOptions::default()
             };
             let uncut = sheet.clone();
-            let report = sheet.cut(&path(span), &options).unwrap();
+            let report = sheet.1.cut(&mut sheet.0, &path(span), &options).unwrap();
             let seeds = report.delta.changed_triangles;
             let refine = RefineOptions::default();
             // On a fresh clone of the cut sheet: the clone has just written every table,
@@ -188,9 +199,9 @@ fn refinement(c: &mut Criterion) {
                 |b| {
                     b.iter_batched(
                         || roomy_clone(&sheet),
-                        |mut mesh| {
+                        |(mut mesh, cutter)| {
                             let report = mesh.refine(&seeds, &refine).unwrap();
-                            (mesh, report)
+                            ((mesh, cutter), report)
                         },
                         BatchSize::LargeInput,
                     )
@@ -207,8 +218,8 @@ fn refinement(c: &mut Criterion) {
                     b.iter_custom(|iters| {
                         let mut total = Duration::ZERO;
                         for _ in 0..iters {
-                            let mut mesh = roomy_clone(&uncut);
-                            let cut = mesh.cut(&path(span), &options).unwrap();
+                            let (mut mesh, mut cutter) = roomy_clone(&uncut);
+                            let cut = cutter.cut(&mut mesh, &path(span), &options).unwrap();
                             let start = Instant::now();
                             let report =
                                 mesh.refine(&cut.delta.changed_triangles, &refine).unwrap();
@@ -267,13 +278,10 @@ fn thesis_cuts(c: &mut Criterion) {
         ..options
     };
     for (n, span) in [(50usize, 1.0), (300, 49.0 / 299.0)] {
-        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-        sheet.prepare_for_cutting();
+        let sheet = prepared(n);
         for (name, path) in thesis_patterns(span) {
-            let intersected = sheet
-                .clone()
-                .cut(&path, &unsnapped)
-                .unwrap()
+            let intersected = cut(roomy_clone(&sheet), &path, &unsnapped)
+                .1
                 .crossed_triangles;
             bench_cut(
                 &mut group,

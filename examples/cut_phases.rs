@@ -16,7 +16,7 @@
 
 use incise::Mesh;
 use incise::curve::CutPath;
-use incise::cut::CutOptions;
+use incise::cut::{CutOptions, Cutter};
 use nalgebra::Point2;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -32,8 +32,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if args.iter().any(|a| a == "--no-snap") {
         options.snap_fraction = 0.0;
     }
-    let mut sheet = Mesh::grid(50, 50, 1.0, 1.0)?;
-    sheet.prepare_for_cutting();
+    let sheet = Mesh::grid(50, 50, 1.0, 1.0)?;
+    // The broad phase and pieces prepared and kept beside the sheet, as a simulation
+    // keeps them.
+    let mut prepared = Cutter::new();
+    prepared.prepare(&sheet);
     let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.4)?;
 
     let report = sheet.clone().cut(&punch, &options)?;
@@ -49,9 +52,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let mut phases: [Vec<f64>; 4] = Default::default();
     for _ in 0..reps {
-        let mut mesh = sheet.clone();
+        let (mut mesh, mut cutter) = (sheet.clone(), prepared.clone());
         mesh.reserve(10_000, 20_000)?;
-        let t = mesh.cut(&punch, &options)?.time_ms;
+        cutter.reserve(&mesh, 10_000, 20_000)?;
+        let t = cutter.cut(&mut mesh, &punch, &options)?.time_ms;
         for (list, ms) in phases
             .iter_mut()
             .zip([t.total, t.locate, t.triangulate, t.separate])

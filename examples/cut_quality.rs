@@ -17,7 +17,7 @@ mod cut_scenarios;
 
 use incise::Mesh;
 use incise::curve::CutPath;
-use incise::cut::{CutOptions, CutPhaseTimes};
+use incise::cut::{CutOptions, CutPhaseTimes, Cutter};
 use incise::refine::RefineOptions;
 use nalgebra::Point2;
 
@@ -58,8 +58,11 @@ fn main() -> Result<(), incise::Error> {
     for (n, span) in [(50usize, 1.02), (300, 1.02 / 6.0)] {
         let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span);
         let path = CutPath::cubic(p(0.0, 0.47), p(0.35, 0.62), p(0.65, 0.36), p(1.0, 0.53))?;
-        let mut base = Mesh::grid(n, n, 1.0, 1.0)?;
-        base.prepare_for_cutting();
+        let base = Mesh::grid(n, n, 1.0, 1.0)?;
+        // The broad phase and pieces prepared and kept beside the sheet, as a simulation
+        // keeps them.
+        let mut prepared = Cutter::new();
+        prepared.prepare(&base);
         for (snap, refine, label) in configurations {
             let options = CutOptions {
                 snap_fraction: snap,
@@ -69,9 +72,10 @@ fn main() -> Result<(), incise::Error> {
             let mut times = Vec::new();
             let mut last = None;
             for _ in 0..runs {
-                let mut mesh = base.clone();
-                mesh.reserve(10_000, 20_000).unwrap();
-                let report = mesh.cut(&path, &options)?;
+                let (mut mesh, mut cutter) = (base.clone(), prepared.clone());
+                mesh.reserve(10_000, 20_000)?;
+                cutter.reserve(&mesh, 10_000, 20_000)?;
+                let report = cutter.cut(&mut mesh, &path, &options)?;
                 times.push(report.time_ms);
                 last = Some((report, mesh));
             }

@@ -92,7 +92,7 @@ pub use mint;
 
 pub use curve::Camera;
 pub use curve::CutPath;
-pub use cut::{CutOptions, CutReport};
+pub use cut::{CutOptions, CutReport, Cutter};
 pub use error::{Error, Result};
 pub use fem::{Damping, Material};
 pub use mesh::{

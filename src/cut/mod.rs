@@ -8,18 +8,18 @@
 //!
 //! What changed is reported in a [`crate::mesh::MeshDelta`], the mesh's change record.
 
+mod cutter;
 mod report;
 
+pub use cutter::Cutter;
 pub use report::{CutPhaseTimes, CutReport};
-
-use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use crate::Result;
 use crate::curve::CutPath;
-use crate::incision::{self, Incision};
-use crate::mesh::{Mesh, VertexId};
+use crate::incision::Incision;
+use crate::mesh::Mesh;
 use crate::refine::RefineOptions;
 
 /// How a cut is made.
@@ -88,57 +88,18 @@ impl Mesh {
     /// segments and the crack is opened: its vertices are duplicated, each side keeping its
     /// own copy. A path that misses the sheet changes nothing (`changed` is false). On
     /// error the mesh is left exactly as it was.
+    ///
+    /// A call builds the cutter's broad phase and piece count for this one cut (a pass
+    /// over the mesh); to cut a mesh again and again, keep a [`Cutter`] beside it, which
+    /// keeps both up to date, so each cut costs what its path crosses.
     pub fn cut(&mut self, path: &CutPath, options: &CutOptions) -> Result<CutReport> {
-        self.cut_all(std::slice::from_ref(path), options)
+        Cutter::new().cut(self, path, options)
     }
 
     /// Cut along several paths at once; where they cross, inside a triangle or on an edge,
-    /// the crack branches there.
+    /// the crack branches there. See [`Mesh::cut`].
     pub fn cut_all(&mut self, paths: &[CutPath], options: &CutOptions) -> Result<CutReport> {
-        self.cut_all_keeping(paths, options, &[])
-    }
-
-    /// [`Mesh::cut_all`] that never moves the vertices in `fixed` in rest space: node
-    /// snapping and the refinement's smoothing leave them where they are (a simulation
-    /// passes its pinned vertices, whose place the user set). Ids past the mesh are
-    /// ignored.
-    pub fn cut_all_keeping(
-        &mut self,
-        paths: &[CutPath],
-        options: &CutOptions,
-        fixed: &[VertexId],
-    ) -> Result<CutReport> {
-        // Every stage's options are checked before any stage runs: the incision is the
-        // one stage that can fail afterwards, and it restores the mesh itself; the
-        // refinement, handed valid options and the incision's own triangles, cannot.
-        options.validate()?;
-        let mut fixed = fixed.to_vec();
-        fixed.sort_unstable();
-        fixed.dedup();
-        let start = Instant::now();
-        let incised = self.incise(paths, &options.incision(), &fixed)?;
-        let tolerance = incised.tolerance;
-        let mut report = CutReport::from_incision(incised);
-        if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
-            let projector = incision::Projector::new(paths, tolerance);
-            let crack_point = |a, b| projector.between(a, b);
-            let refined = self.refine_with(
-                &report.delta.changed_triangles,
-                refine,
-                Some(&crack_point),
-                &fixed,
-            )?;
-            report.absorb_refinement(self, refined);
-        }
-        report.time_ms.total = start.elapsed().as_secs_f64() * 1e3;
-        Ok(report)
-    }
-
-    /// Build the cutter's broad-phase index now instead of on the first cut, so the
-    /// first cut in a frame costs no more than the others. Edits keep it up to date.
-    pub fn prepare_for_cutting(&mut self) {
-        self.broad_phase();
-        self.piece_labels();
+        Cutter::new().cut_all(self, paths, options)
     }
 
     /// Mean edge length in rest space (0 for a mesh without edges).

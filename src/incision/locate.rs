@@ -4,6 +4,7 @@
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
+use super::broad_phase::BroadPhase;
 use super::places::{
     Event, Events, ON_EDGE, PathPoint, Place, SAME_PARAMETER, VERTEX_MERGE_OF_TOLERANCE,
     merge_reach, xy,
@@ -23,8 +24,8 @@ pub(super) struct Crossings {
 
 impl Crossings {
     /// Every crossing of the paths with the edges near them.
-    pub fn find(mesh: &mut Mesh, paths: &[CutPath]) -> Crossings {
-        let edges = candidate_edges(mesh, paths);
+    pub fn find(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Crossings {
+        let edges = candidate_edges(mesh, grid, paths);
         // A punch finds about three crossings for every four candidate edges (270 of
         // 368), and after snapping its re-test (`refresh_around`) leaves about one and a
         // half per candidate (566): room for both, not a table grown and copied (the
@@ -141,7 +142,8 @@ fn collect(
 /// 1e-9 of an edge's length from one is that vertex (the computed root can stray by
 /// rounding amplified where the path meets the edge at a shallow angle).
 pub(super) fn events(
-    mesh: &mut Mesh,
+    mesh: &Mesh,
+    grid: &BroadPhase,
     paths: &[CutPath],
     crossings: &Crossings,
     on_path: &[VertexId],
@@ -224,7 +226,7 @@ pub(super) fn events(
             if list.iter().any(|ev| ev.g == g) {
                 continue;
             }
-            if let Some((triangle, bary)) = locate_point(mesh, point) {
+            if let Some((triangle, bary)) = locate_point(mesh, grid, point) {
                 let event = Event {
                     g,
                     place: tip_place(mesh, triangle, bary),
@@ -500,8 +502,8 @@ fn along_segment(
 /// found through the grid cells under those boxes. Testing the triangles'
 /// and edges' own boxes, not just taking every edge in those cells, leaves a quarter of
 /// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
-fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
-    let scale = mesh.broad_phase().length_scale();
+fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<EdgeId> {
+    let scale = grid.length_scale();
     let pad = nalgebra::Vector2::new(1.0, 1.0) * (ON_EDGE * scale);
     let mut boxes: Vec<Aabb> = Vec::new();
     for path in paths {
@@ -509,7 +511,7 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
             if seg.degree() == 1 {
                 // The part of the segment over the sheet, a quarter of the scale at a time.
                 let (p0, q0) = (seg.start(), seg.end());
-                let Some((u0, u1)) = mesh.broad_phase().clip(p0, q0) else {
+                let Some((u0, u1)) = grid.clip(p0, q0) else {
                     continue;
                 };
                 let (p, q) = (p0 + (q0 - p0) * u0, p0 + (q0 - p0) * u1);
@@ -532,11 +534,7 @@ fn candidate_edges(mesh: &mut Mesh, paths: &[CutPath]) -> Vec<EdgeId> {
             }
         }
     }
-    let mesh: &Mesh = mesh;
     let mut edges: Vec<EdgeId> = Vec::new();
-    let Some(grid) = mesh.built_broad_phase() else {
-        return edges; // built above
-    };
     // Cell by cell, each triangle there against the boxes over that cell: a cell lies
     // under several boxes (a fine box is a fifth of a cell on the punch), and going box
     // by box read each of its triangles once per box.
@@ -624,12 +622,11 @@ fn overlaps_any_of(boxes: &[Aabb], among: u64, b: &Aabb) -> bool {
 
 /// The triangle holding `p` in material space and its barycentric coordinates, if any.
 /// Exact orientation tests decide containment.
-pub(super) fn locate_point(mesh: &mut Mesh, p: Point2<f64>) -> Option<(TriangleId, [f64; 3])> {
-    mesh.broad_phase();
-    let mesh: &Mesh = mesh;
-    let Some(grid) = mesh.built_broad_phase() else {
-        return None; // built above
-    };
+pub(super) fn locate_point(
+    mesh: &Mesh,
+    grid: &BroadPhase,
+    p: Point2<f64>,
+) -> Option<(TriangleId, [f64; 3])> {
     let mut best: Option<(TriangleId, [f64; 3])> = None;
     for t in grid
         .cells_in(p, p)

@@ -3,24 +3,29 @@
 //! segments, re-triangulate each by the conditional Delaunay triangulation, and separate
 //! the two sides of the crack.
 //!
-//! Uses the mesh's public edits and crate-internal broad phase; the curve module for the
-//! path; the delaunay module per triangle. Knows nothing of the refinement, FEM or the
+//! Uses the mesh's edits; its own state beside the mesh (the broad phase and the pieces,
+//! [`CutterState`]); the curve module for the path; the delaunay module per triangle. Knows nothing of the refinement, FEM or the
 //! simulation (the pipeline in `crate::cut` runs the stages): what changed is reported
 //! in a [`crate::mesh::MeshDelta`].
 
 mod apply;
 mod bounds;
+mod broad_phase;
+mod euler;
 mod intersect;
 mod locate;
+mod pieces;
 mod places;
 mod plan;
 mod project;
 mod report;
 mod separate;
 mod snap;
+mod state;
 
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
+pub(crate) use state::CutterState;
 
 use std::time::Instant;
 
@@ -36,114 +41,122 @@ pub(crate) struct Incision {
     pub curvature_points: bool,
 }
 
-impl Mesh {
-    /// Cut along `paths`, leaving the vertices in `fixed` (sorted) where they are, and
-    /// open the crack; on error the mesh is as it was. The options are validated by the
-    /// caller (the pipeline, `crate::cut`).
-    pub(crate) fn incise(
-        &mut self,
-        paths: &[CutPath],
-        options: &Incision,
-        fixed: &[VertexId],
-    ) -> Result<Incised> {
-        let start = Instant::now();
-        // The broad phase's length scale is about twice the original elements' mean
-        // edge: a cheap measure of the local edge length that no cut changes.
-        let scale = self.broad_phase().length_scale();
-        let tolerance = options.chordal_tolerance.unwrap_or(0.025 * scale);
-        let mut crossings = locate::Crossings::find(self, paths);
-        let mut events = locate::events(self, paths, &crossings, &[])?;
-        // Where the paths cross themselves or each other: the crack branches there, so a
-        // snap must keep its edges clear of these points, and the plan needs them.
-        let crosses = intersect::path_crossings(paths, tolerance);
-        let snapped = if options.snap_fraction > 0.0 {
-            let branch_points: Vec<_> = crosses.iter().map(|c| c.point).collect();
-            snap::snap(
-                self,
-                paths,
-                &events,
-                options.snap_fraction,
-                &branch_points,
-                fixed,
-            )
-        } else {
-            Vec::new()
-        };
-        if !snapped.is_empty() {
-            let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
-            let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
-            crossings.refresh_around(self, paths, &moved);
-            events = match locate::events(self, paths, &crossings, &on_path) {
-                Ok(e) => e,
-                Err(e) => {
-                    snap::unsnap(self, &snapped);
-                    return Err(e);
-                }
-            };
-        }
-        locate::settle(self, paths, &mut events, tolerance);
-        let located = start.elapsed();
-        let applied = plan::plan(
-            self,
+/// Cut `mesh` along `paths`, leaving the vertices in `fixed` (sorted) where they are, and
+/// open the crack; on error the mesh is as it was. `state` is the cutter's state beside
+/// `mesh`, in step with it (the caller syncs it); the incision keeps its broad phase in
+/// step while it runs and its pieces counted, and leaves the rest of its update to the
+/// caller's [`CutterState::absorb`] of the delta. The options are validated by the caller
+/// (the pipeline, `crate::cut`).
+pub(crate) fn incise(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    paths: &[CutPath],
+    options: &Incision,
+    fixed: &[VertexId],
+) -> Result<Incised> {
+    let start = Instant::now();
+    // The broad phase's length scale is about twice the original elements' mean
+    // edge: a cheap measure of the local edge length that no cut changes.
+    let scale = state.grid(mesh).length_scale();
+    let tolerance = options.chordal_tolerance.unwrap_or(0.025 * scale);
+    let mut crossings = locate::Crossings::find(mesh, state.grid(mesh), paths);
+    let mut events = locate::events(mesh, state.grid(mesh), paths, &crossings, &[])?;
+    // Where the paths cross themselves or each other: the crack branches there, so a
+    // snap must keep its edges clear of these points, and the plan needs them.
+    let crosses = intersect::path_crossings(paths, tolerance);
+    let snapped = if options.snap_fraction > 0.0 {
+        let branch_points: Vec<_> = crosses.iter().map(|c| c.point).collect();
+        snap::snap(
+            mesh,
+            state.grid(mesh),
             paths,
             &events,
-            &crosses,
-            tolerance,
-            options.curvature_points,
+            options.snap_fraction,
+            &branch_points,
+            fixed,
         )
-        .and_then(|plan| {
-            apply::apply(self, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
-        });
-        let (plan, applied) = match applied {
-            Ok(done) => done,
+    } else {
+        Vec::new()
+    };
+    if !snapped.is_empty() {
+        let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
+        let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
+        crossings.refresh_around(mesh, paths, &moved);
+        events = match locate::events(mesh, state.grid(mesh), paths, &crossings, &on_path) {
+            Ok(e) => e,
             Err(e) => {
-                snap::unsnap(self, &snapped);
-                if snapped.is_empty() {
-                    return Err(e);
-                }
-                // Snapping is an improvement, never a condition: if the snapped geometry
-                // cannot be triangulated, cut the mesh as it was.
-                return self.incise(
-                    paths,
-                    &Incision {
-                        snap_fraction: 0.0,
-                        ..*options
-                    },
-                    fixed,
-                );
+                snap::unsnap(mesh, state.grid(mesh), &snapped);
+                return Err(e);
             }
         };
-        let triangulated = start.elapsed();
-        // The piece labels must exist before the crack opens, to be updated by it.
-        self.piece_labels();
-        let splits = separate::separate(self, &applied.crack_vertices);
-        let separated = start.elapsed();
-        let mut report = report::build(
-            self,
-            paths,
-            &plan,
-            applied,
-            splits,
-            &snapped,
-            [located, triangulated, separated],
-        );
-        report.tolerance = tolerance;
-        // The conditional Delaunay property inside each original element (3.6): every
-        // edge there that is not the crack is locally Delaunay. Snapping moved vertices
-        // after the elements around them were triangulated, and a re-cut triangulates a
-        // piece of an element on its own, so Lawson's flips restore it, never across the
-        // crack or an element's own edges.
-        let flips_started = Instant::now();
-        let flipped = self.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
-        if !flipped.is_empty() {
-            let changed = &mut report.delta.changed_triangles;
-            changed.extend(flipped.iter().flatten());
-            radsort::sort_by_key(changed, |t| t.0);
-            changed.dedup();
-        }
-        // The flips finish the conditional Delaunay triangulation: their time is the
-        // triangulation's (it was counted in no phase, nor in the total).
-        report.time_ms[1] += flips_started.elapsed().as_secs_f64() * 1e3;
-        Ok(report)
     }
+    locate::settle(mesh, paths, &mut events, tolerance);
+    let located = start.elapsed();
+    let applied = plan::plan(
+        mesh,
+        paths,
+        &events,
+        &crosses,
+        tolerance,
+        options.curvature_points,
+    )
+    .and_then(|plan| {
+        apply::apply(mesh, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
+    });
+    let (plan, applied) = match applied {
+        Ok(done) => done,
+        Err(e) => {
+            snap::unsnap(mesh, state.grid(mesh), &snapped);
+            if snapped.is_empty() {
+                return Err(e);
+            }
+            // Snapping is an improvement, never a condition: if the snapped geometry
+            // cannot be triangulated, cut the mesh as it was.
+            return incise(
+                mesh,
+                state,
+                paths,
+                &Incision {
+                    snap_fraction: 0.0,
+                    ..*options
+                },
+                fixed,
+            );
+        }
+    };
+    let triangulated = start.elapsed();
+    // The piece labels must cover the new triangles before the crack opens, to be
+    // updated by it (a replacement neither joins pieces nor splits them).
+    state.pieces.label_appended(mesh);
+    state.pieces.labels(mesh);
+    let splits = separate::separate(mesh, &mut state.pieces, &applied.crack_vertices);
+    let separated = start.elapsed();
+    let mut report = report::build(
+        mesh,
+        paths,
+        &plan,
+        applied,
+        splits,
+        &snapped,
+        [located, triangulated, separated],
+    );
+    report.tolerance = tolerance;
+    report.pieces = state.pieces.count(mesh);
+    // The conditional Delaunay property inside each original element (3.6): every
+    // edge there that is not the crack is locally Delaunay. Snapping moved vertices
+    // after the elements around them were triangulated, and a re-cut triangulates a
+    // piece of an element on its own, so Lawson's flips restore it, never across the
+    // crack or an element's own edges.
+    let flips_started = Instant::now();
+    let flipped = mesh.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
+    if !flipped.is_empty() {
+        let changed = &mut report.delta.changed_triangles;
+        changed.extend(flipped.iter().flatten());
+        radsort::sort_by_key(changed, |t| t.0);
+        changed.dedup();
+    }
+    // The flips finish the conditional Delaunay triangulation: their time is the
+    // triangulation's (it was counted in no phase, nor in the total).
+    report.time_ms[1] += flips_started.elapsed().as_secs_f64() * 1e3;
+    Ok(report)
 }

@@ -18,6 +18,8 @@ pub(crate) struct Incised {
     pub crossed_triangles: usize,
     pub new_triangles: usize,
     pub new_vertices: usize,
+    /// The pieces after the cut: counted by the cutter's state, set by the stage once
+    /// the report is built.
     pub pieces: usize,
     pub max_deviation: f64,
     pub crack_edges: usize,
@@ -35,7 +37,7 @@ fn ms(d: Duration) -> f64 {
 }
 
 pub(super) fn build(
-    mesh: &mut Mesh,
+    mesh: &Mesh,
     paths: &[CutPath],
     plan: &Plan,
     applied: Applied,
@@ -74,7 +76,7 @@ pub(super) fn build(
         crossed_triangles,
         new_triangles: mesh.triangle_count() - applied.triangles_before,
         new_vertices: mesh.vertex_count() - applied.vertices_before,
-        pieces: mesh.piece_count(),
+        pieces: 0,
         max_deviation,
         crack_edges: applied.crack_edges,
         snapped_vertices: snapped.len(),
@@ -180,18 +182,19 @@ mod tests {
 
     /// The plan of a cut as `Mesh::cut` makes it (snapped when `snap` is positive).
     fn plan_of(mesh: &mut Mesh, paths: &[CutPath], snap_fraction: f64) -> Option<Plan> {
-        let tolerance = 0.025 * mesh.broad_phase().length_scale();
-        let mut crossings = locate::Crossings::find(mesh, paths);
-        let mut events = locate::events(mesh, paths, &crossings, &[]).ok()?;
+        let mut grid = crate::incision::broad_phase::BroadPhase::build(mesh);
+        let tolerance = 0.025 * grid.length_scale();
+        let mut crossings = locate::Crossings::find(mesh, &grid, paths);
+        let mut events = locate::events(mesh, &grid, paths, &crossings, &[]).ok()?;
         let crosses = intersect::path_crossings(paths, tolerance);
         if snap_fraction > 0.0 {
             let branch: Vec<_> = crosses.iter().map(|c| c.point).collect();
-            let snapped = snap::snap(mesh, paths, &events, snap_fraction, &branch, &[]);
+            let snapped = snap::snap(mesh, &mut grid, paths, &events, snap_fraction, &branch, &[]);
             if !snapped.is_empty() {
                 let on_path: Vec<_> = snapped.iter().map(|s| s.vertex).collect();
                 let moved: Vec<_> = snapped.iter().map(|s| (s.vertex, s.on_path)).collect();
                 crossings.refresh_around(mesh, paths, &moved);
-                events = locate::events(mesh, paths, &crossings, &on_path).ok()?;
+                events = locate::events(mesh, &grid, paths, &crossings, &on_path).ok()?;
             }
         }
         locate::settle(mesh, paths, &mut events, tolerance);

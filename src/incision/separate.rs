@@ -5,6 +5,7 @@
 
 use smallvec::SmallVec;
 
+use super::pieces::PieceTracker;
 use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// One vertex split: the copy, the vertex it was split from, and the triangles it took.
@@ -19,18 +20,22 @@ pub(super) struct Split {
 /// vertex has two or more).
 pub(super) type Side = SmallVec<[TriangleId; 6]>;
 
-pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Split> {
+pub(super) fn separate(
+    mesh: &mut Mesh,
+    pieces: &mut PieceTracker,
+    crack_vertices: &[VertexId],
+) -> Vec<Split> {
     // Most crack vertices split once: room for that from the start (growing the list
     // copied it seven times a punch).
     let mut splits = Vec::with_capacity(crack_vertices.len());
     // Counted pieces need the boundary loops through the crack before it opens.
-    let before = mesh.before_split(crack_vertices);
-    let counted = mesh.pieces_are_counted();
+    let before = pieces.before_split(mesh, crack_vertices);
+    let counted = pieces.are_counted();
     for &v in crack_vertices {
         let sides = sides_around(mesh, v);
         for side in sides.into_iter().skip(1) {
             // A proper, non-empty subset of the star by construction.
-            if let Ok(copy) = mesh.split_vertex_keeping_piece_labels(v, &side) {
+            if let Ok(copy) = mesh.split_vertex(v, &side) {
                 splits.push(Split {
                     copy,
                     from: v,
@@ -45,12 +50,12 @@ pub(super) fn separate(mesh: &mut Mesh, crack_vertices: &[VertexId]) -> Vec<Spli
     if counted {
         let copies: Vec<VertexId> = splits.iter().map(|s| s.copy).collect();
         match before {
-            Some(before) => mesh.count_pieces_after_split(before, &copies),
-            None => mesh.recount_pieces(),
+            Some(before) => pieces.count_after_split(mesh, before, &copies),
+            None => pieces.recount(mesh),
         }
     } else {
         let seeds: Vec<VertexId> = splits.iter().flat_map(|s| [s.copy, s.from]).collect();
-        mesh.update_pieces(&seeds);
+        pieces.update(mesh, &seeds);
     }
     splits
 }

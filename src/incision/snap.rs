@@ -18,6 +18,7 @@
 
 use nalgebra::{Point2, Point3};
 
+use super::broad_phase::BroadPhase;
 use super::places::{Events, ON_EDGE, PathPoint, Place};
 use crate::curve::CutPath;
 use crate::mesh::{Mesh, VertexId};
@@ -71,6 +72,7 @@ const BRANCH_CLEARANCE: f64 = 0.1;
 
 pub(super) fn snap(
     mesh: &mut Mesh,
+    grid: &mut BroadPhase,
     paths: &[CutPath],
     events: &Events,
     fraction: f64,
@@ -82,7 +84,7 @@ pub(super) fn snap(
         branch_points,
         fixed,
     };
-    snap_path_vertices(mesh, paths, fraction, &guard, &mut moved);
+    snap_path_vertices(mesh, grid, paths, fraction, &guard, &mut moved);
     for (j, evs) in events.iter().enumerate() {
         for ev in evs {
             let Place::Edge { edge, s } = ev.place else {
@@ -119,7 +121,7 @@ pub(super) fn snap(
                 let (point, seg, t) = closest_on_path(&paths[j], ev.g, mesh.pos(near).xy());
                 (point, Some((j, seg, t)))
             };
-            move_if_harmless(mesh, near, target, on_path, &guard, &mut moved);
+            move_if_harmless(mesh, grid, near, target, on_path, &guard, &mut moved);
         }
     }
     moved
@@ -159,13 +161,14 @@ fn path_vertices(path: &CutPath) -> Vec<Point2<f64>> {
 /// its place).
 fn snap_path_vertices(
     mesh: &mut Mesh,
+    grid: &mut BroadPhase,
     paths: &[CutPath],
     fraction: f64,
     guard: &Guard,
     moved: &mut Vec<Snapped>,
 ) {
     for point in paths.iter().flat_map(path_vertices) {
-        let Some((triangle, bary)) = super::locate::locate_point(mesh, point) else {
+        let Some((triangle, bary)) = super::locate::locate_point(mesh, grid, point) else {
             continue;
         };
         if bary.iter().any(|&b| b <= 0.0) {
@@ -188,7 +191,7 @@ fn snap_path_vertices(
         if !(relative < fraction) || mesh.is_on_outline(v) || moved.iter().any(|m| m.vertex == v) {
             continue;
         }
-        move_if_harmless(mesh, v, point, None, guard, moved);
+        move_if_harmless(mesh, grid, v, point, None, guard, moved);
     }
 }
 
@@ -235,6 +238,7 @@ impl Guard<'_> {
 /// moves that would fold the star (or move a crack vertex).
 fn move_if_harmless(
     mesh: &mut Mesh,
+    grid: &mut BroadPhase,
     v: VertexId,
     target: Point2<f64>,
     on_path: Option<PathPoint>,
@@ -260,6 +264,8 @@ fn move_if_harmless(
         on_path,
     };
     if mesh.move_vertex_within_star(v, target).is_ok() {
+        // Later snaps locate points through the grid: it follows each move.
+        grid.update_around(mesh, [v]);
         moved.push(was);
     }
 }
@@ -329,9 +335,10 @@ fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
     (degrees(now_worst), degrees(moved_worst))
 }
 
-/// Undo snaps, last first.
-pub(super) fn unsnap(mesh: &mut Mesh, moved: &[Snapped]) {
+/// Undo snaps, last first, the grid following.
+pub(super) fn unsnap(mesh: &mut Mesh, grid: &mut BroadPhase, moved: &[Snapped]) {
     for m in moved.iter().rev() {
         mesh.restore_vertex(m.vertex, m.position, m.uv);
     }
+    grid.update_around(mesh, moved.iter().map(|m| m.vertex));
 }

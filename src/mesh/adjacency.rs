@@ -58,6 +58,13 @@ impl Mesh {
         out
     }
 
+    /// Number of pieces (connected components through shared vertices), counted afresh:
+    /// one pass over the mesh. A [`crate::cut::Cutter`] keeps the count across its cuts
+    /// instead, as a simulation does.
+    pub fn piece_count(&self) -> usize {
+        self.components().count
+    }
+
     /// Connected components through shared vertices (union-find, near-linear).
     pub fn components(&self) -> Components {
         let n = self.positions.len();

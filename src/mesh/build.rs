@@ -153,13 +153,10 @@ impl Mesh {
             stars: vec![super::Star::new(); positions.len()],
             seams: (0..positions.len() as u32).map(VertexId).collect(),
             origin_areas: areas,
-            grid: None,
-            pieces: None,
-            flood_claims: Vec::new(),
+            revision: super::new_revision(),
         };
         for (i, tri) in triangles.iter().enumerate() {
             let t = TriangleId::from_index(i);
-            // No broad phase yet: it is built on first use.
             mesh.attach(t, tri.map(VertexId), OriginId(i as u32), &|_, _| false);
         }
         // What the checks above cannot see — a vertex no triangle uses, a vertex lying

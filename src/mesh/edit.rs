@@ -63,6 +63,7 @@ impl Mesh {
                 "vertex table is full",
             ));
         }
+        self.revise();
         self.positions.push(position);
         if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
             uvs.push(uv);
@@ -113,17 +114,10 @@ impl Mesh {
             .iter()
             .map(|(t, _)| self.crack_segments(*t))
             .collect();
-        let parent_boxes: Vec<_> = replacements
-            .iter()
-            .map(|(t, _)| self.triangle_box(*t))
-            .collect();
         for (t, _) in replacements {
             self.detach(*t);
         }
-        let mut inherited = Vec::new();
-        for (((t, children), cracks), &parent_box) in
-            replacements.iter().zip(&parent_cracks).zip(&parent_boxes)
-        {
+        for ((t, children), cracks) in replacements.iter().zip(&parent_cracks) {
             let origin = self.triangles[t.index()].origin;
             let positions = &self.positions;
             let hint = |a: VertexId, b: VertexId| {
@@ -159,15 +153,8 @@ impl Mesh {
                     })
                 };
                 self.attach(slot, *child, origin, &lookup);
-                if k == 0 {
-                    self.grid_reinsert(slot, parent_box);
-                } else {
-                    self.grid_insert(slot);
-                }
-                inherited.push((slot, *t));
             }
         }
-        self.inherit_piece_labels(&inherited);
         Ok(())
     }
 
@@ -269,18 +256,6 @@ impl Mesh {
     /// position and texture coordinate: a seam), the rest keep `v`. Edges that were shared
     /// by a moved and a kept triangle become two crack edges. Returns the copy.
     pub fn split_vertex(&mut self, v: VertexId, moved: &[TriangleId]) -> Result<VertexId> {
-        let copy = self.split_vertex_keeping_piece_labels(v, moved)?;
-        self.forget_pieces();
-        Ok(copy)
-    }
-
-    /// [`Mesh::split_vertex`] without forgetting the piece labels: for the cutter, which
-    /// updates them itself.
-    pub(crate) fn split_vertex_keeping_piece_labels(
-        &mut self,
-        v: VertexId,
-        moved: &[TriangleId],
-    ) -> Result<VertexId> {
         self.check_vertex(v)?;
         if moved.is_empty() {
             return Err(Error::edit(
@@ -311,7 +286,7 @@ impl Mesh {
         let copy = self.add_vertex(position, uv)?;
         self.link_seam(v, copy);
         // In place: the moved triangles keep their ids, their shape (the copy sits where
-        // `v` is, so their broad-phase entries stay) and every edge away from `v`. Of
+        // `v` is, so their boxes stay) and every edge away from `v`. Of
         // their edges at `v`, one whose triangles all move is renamed to the copy; one
         // shared with a kept triangle stays with that triangle and the moved one gets a
         // new edge from the copy, both crack edges. (Detaching and re-attaching the
@@ -365,6 +340,7 @@ impl Mesh {
     /// the vertices removed are isolated and in no seam ring.
     pub(crate) fn truncate_isolated_vertices(&mut self, len: usize) {
         debug_assert!(self.stars[len..].iter().all(|s| s.is_empty()));
+        self.revise();
         self.positions.truncate(len);
         self.stars.truncate(len);
         self.seams.truncate(len);

@@ -66,13 +66,10 @@ impl Mesh {
             })
             .collect();
         let hint = move |x: VertexId, y: VertexId| outer.contains(&(x.min(y), x.max(y)));
-        let boxes = [self.triangle_box(t1), self.triangle_box(t2)];
         self.detach(t1);
         self.detach(t2);
         self.attach(t1, [c, a, d], r1.origin, &hint);
         self.attach(t2, [d, b, c], r2.origin, &hint);
-        self.grid_reinsert(t1, boxes[0]);
-        self.grid_reinsert(t2, boxes[1]);
         Some([t1, t2])
     }
 }

@@ -18,14 +18,11 @@ mod build;
 mod check;
 mod delta;
 mod edit;
-mod euler;
 mod flip;
 mod generate;
-mod grid;
 mod ids;
 mod moving;
 mod obj;
-mod pieces;
 mod quality;
 mod snapshot;
 mod topology;
@@ -123,7 +120,7 @@ type Star = smallvec::SmallVec<[TriangleId; 8]>;
 /// A triangle-surface mesh in rest (material) coordinates.
 ///
 /// See the [module docs](self) for the invariants it keeps.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Mesh {
     positions: Vec<Point3<f64>>,
     uvs: Option<Vec<Point2<f64>>>,
@@ -134,13 +131,35 @@ pub struct Mesh {
     /// when it was never split), so both sides of a crack can find each other.
     seams: Vec<VertexId>,
     origin_areas: Vec<f64>,
-    /// Broad-phase index for cutting, built on first use and kept up to date by edits.
+    /// Which state of the tables this is: a number no other mesh or state has had, new
+    /// with every edit and kept by a clone (which is the same state). State kept beside
+    /// a mesh (the cutter's broad phase and pieces) knows by it that it is still in step.
     /// Not part of the mesh's value: equality ignores it.
-    grid: Option<Box<grid::TriangleGrid>>,
-    /// Cached piece labels, kept up to date by cuts; not part of the mesh's value.
-    pieces: Option<pieces::PieceLabels>,
-    /// Scratch space of the piece update (all `u32::MAX` between uses).
-    flood_claims: Vec<u32>,
+    revision: u64,
+}
+
+/// The source of [`Mesh::revision`]s: every edit of every mesh draws a new one.
+static NEXT_REVISION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+/// A revision no mesh state has had yet.
+fn new_revision() -> u64 {
+    NEXT_REVISION.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+impl std::fmt::Debug for Mesh {
+    /// The tables, without the revision: like equality, the mesh's value (two equal
+    /// meshes print alike).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Mesh")
+            .field("positions", &self.positions)
+            .field("uvs", &self.uvs)
+            .field("triangles", &self.triangles)
+            .field("edges", &self.edges)
+            .field("stars", &self.stars)
+            .field("seams", &self.seams)
+            .field("origin_areas", &self.origin_areas)
+            .finish()
+    }
 }
 
 impl PartialEq for Mesh {
@@ -233,24 +252,24 @@ impl Mesh {
         self.seams
             .try_reserve(vertices)
             .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
-        // The piece update's per-vertex scratch grows with the vertices too: growing it
-        // inside a cut copied the whole table (360 kB on the 300 x 300 sheet).
-        let scratch = (self.positions.len() + vertices).saturating_sub(self.flood_claims.len());
-        self.flood_claims
-            .try_reserve(scratch)
-            .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
         self.triangles
             .try_reserve(triangles)
             .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
         self.edges
             .try_reserve(triangles.saturating_mul(3) / 2)
             .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
-        if let Some(p) = self.pieces.as_mut().filter(|p| !p.counted) {
-            p.of_triangle
-                .try_reserve(triangles)
-                .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
-        }
         Ok(())
+    }
+
+    /// Which state of the tables this is (see the field): equal for a mesh and its
+    /// clone until either is edited, new after every edit.
+    pub(crate) fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Mark the tables as changed (every edit calls it).
+    fn revise(&mut self) {
+        self.revision = new_revision();
     }
 
     /// Every copy of the material point at vertex `v` (the vertex itself included): the
@@ -273,6 +292,20 @@ impl Mesh {
     /// Rest area of the original element `origin` (the denominator of the area ratio).
     pub(crate) fn origin_area_of(&self, origin: OriginId) -> f64 {
         self.origin_areas[origin.index()]
+    }
+
+    /// The original elements' mean rest area; `None` for a mesh without triangles.
+    pub(crate) fn mean_origin_area(&self) -> Option<f64> {
+        (!self.origin_areas.is_empty())
+            .then(|| self.origin_areas.iter().sum::<f64>() / self.origin_areas.len() as f64)
+    }
+
+    /// Rest (x, y) bounding box of a triangle.
+    pub(crate) fn triangle_box(&self, t: TriangleId) -> (Point2<f64>, Point2<f64>) {
+        let p = self.triangles[t.index()]
+            .vertices
+            .map(|v| self.positions[v.index()].xy());
+        (p[0].inf(&p[1]).inf(&p[2]), p[0].sup(&p[1]).sup(&p[2]))
     }
 
     /// Rest positions of a triangle's three corners.

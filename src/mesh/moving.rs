@@ -1,5 +1,6 @@
-//! Moving a vertex within its star: the node snapping of the cut (a vertex a crossing
-//! passes very close to is moved onto the path, so no sliver is made).
+//! Moving a vertex within its star: the edit the cut's node snapping makes (a vertex a
+//! crossing passes very close to is moved onto the path, so no sliver is made) and the
+//! refinement's smoothing; which vertex moves where is theirs to choose.
 
 use nalgebra::{Point2, Point3};
 
@@ -188,15 +189,16 @@ impl Mesh {
         out
     }
 
-    /// Set a vertex's rest position and texture coordinate, keeping the broad phase in
-    /// step (also how a snap of a cut that then failed is undone).
+    /// Set a vertex's rest position and texture coordinate (also how a snap of a cut that
+    /// then failed is undone).
     pub(crate) fn restore_vertex(
         &mut self,
         v: VertexId,
         position: Point3<f64>,
         uv: Option<Point2<f64>>,
     ) {
-        self.move_vertex_in_grid(v, position);
+        self.revise();
+        self.positions[v.index()] = position;
         if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
             uvs[v.index()] = uv;
         }

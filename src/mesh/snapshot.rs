@@ -99,9 +99,7 @@ impl TryFrom<MeshData> for Mesh {
                 .collect(),
             seams: d.seams.iter().map(|&v| VertexId(v)).collect(),
             origin_areas: d.origin_areas,
-            grid: None,
-            pieces: None,
-            flood_claims: Vec::new(),
+            revision: super::new_revision(),
         };
         mesh.check_conformity()?;
         Ok(mesh)

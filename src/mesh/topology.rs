@@ -38,9 +38,9 @@ impl Mesh {
 
     /// Remove `t` from its edges and vertex stars. Edges left without a triangle are
     /// deleted (swap-remove, with the moved edge's references fixed). `t`'s own row is
-    /// left stale: the caller overwrites it with [`Mesh::attach`]. The broad phase is the
-    /// caller's to update (see [`Mesh::attach`]).
+    /// left stale: the caller overwrites it with [`Mesh::attach`].
     pub(super) fn detach(&mut self, t: TriangleId) {
+        self.revise();
         let tri = self.triangles[t.index()];
         let mut emptied: smallvec::SmallVec<[EdgeId; 3]> = smallvec::SmallVec::new();
         for e in tri.edges {
@@ -91,10 +91,7 @@ impl Mesh {
     /// Write triangle `t` (an existing slot, or `triangle_count()` to append) with the
     /// given vertices and hook it into edges and stars. A newly created edge gets its
     /// crack flag from `crack_hint`. The caller has checked that no edge gets a third
-    /// triangle. The broad-phase grid is the caller's: a vertex split detaches and
-    /// reattaches triangles that keep their shape, and a replacement's first child takes
-    /// its parent's slot inside its parent's cells, where removing and reinserting every
-    /// triangle cost a tenth of a cut's triangulation.
+    /// triangle.
     pub(super) fn attach(
         &mut self,
         t: TriangleId,
@@ -102,6 +99,7 @@ impl Mesh {
         origin: OriginId,
         crack_hint: &dyn Fn(VertexId, VertexId) -> bool,
     ) {
+        self.revise();
         let mut edges = [EdgeId(0); 3];
         for (i, edge) in edges.iter_mut().enumerate() {
             let (a, b) = (vertices[i], vertices[(i + 1) % 3]);
@@ -140,6 +138,7 @@ impl Mesh {
 
     /// Set or clear the crack flag of an edge (the cutter marks incision edges).
     pub(crate) fn set_crack(&mut self, e: EdgeId, crack: bool) {
+        self.revise();
         self.edges[e.index()].crack = crack;
     }
 }

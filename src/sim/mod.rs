@@ -18,6 +18,7 @@ pub use step::{Energy, StepReport};
 
 use nalgebra::{Point3, Vector3};
 
+use crate::cut::Cutter;
 use crate::fem::{Assembly, Material, ReducedSystem};
 use crate::mesh::{Mesh, VertexId};
 use crate::solve::LinearSolver;
@@ -45,6 +46,8 @@ pub enum SimEvent {
 #[derive(Debug)]
 pub struct Simulation {
     mesh: Mesh,
+    /// The cutter's broad phase and pieces, kept beside the mesh across cuts.
+    cutter: Cutter,
     config: SimConfig,
     positions: Vec<Point3<f64>>,
     velocities: Vec<Vector3<f64>>,
@@ -82,6 +85,7 @@ impl Simulation {
                 .build()
                 .map_err(|e| e.within("config.solver"))?,
             mesh,
+            cutter: Cutter::new(),
             config,
             positions,
             velocities: vec![Vector3::zeros(); n],
@@ -151,7 +155,7 @@ impl Simulation {
     }
 
     /// Make the next cuts cost only what they change: build the cutter's broad phase and
-    /// piece labels now ([`Mesh::prepare_for_cutting`]) and reserve room for this many
+    /// piece labels now ([`crate::Cutter::prepare`]) and reserve room for this many
     /// more vertices and triangles in the mesh, the matrices and the per-vertex state, so
     /// that no table is reallocated (and no block index rehashed) inside the frame of a
     /// cut. Without it the first cut pays for both (the matrices' share measured about
@@ -160,8 +164,9 @@ impl Simulation {
     /// An `Err` naming the count when the room cannot be had (too large to address, or
     /// out of memory); the simulation's state is unchanged either way.
     pub fn prepare_for_cutting(&mut self, vertices: usize, triangles: usize) -> Result<()> {
-        self.mesh.prepare_for_cutting();
+        self.cutter.prepare(&self.mesh);
         self.mesh.reserve(vertices, triangles)?;
+        self.cutter.reserve(&self.mesh, vertices, triangles)?;
         self.assembly.reserve(vertices, triangles)?;
         let refused = |_| Error::cannot_reserve("vertices", vertices);
         for v in [&mut self.external, &mut self.velocities] {
@@ -178,7 +183,7 @@ impl Simulation {
 
     /// Connected components, each its own body.
     pub fn piece_count(&mut self) -> usize {
-        self.mesh.piece_count()
+        self.cutter.piece_count(&self.mesh)
     }
 
     fn check_vertex(&self, v: VertexId) -> Result<()> {

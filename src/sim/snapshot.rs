@@ -147,6 +147,7 @@ impl Simulation {
                 .build()
                 .map_err(|e| e.within("config.solver"))?,
             mesh: s.mesh,
+            cutter: crate::cut::Cutter::new(),
             config: s.config,
             positions,
             velocities,

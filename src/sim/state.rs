@@ -22,7 +22,7 @@ impl Simulation {
 
     /// Cut along several paths at once (see [`crate::Mesh::cut_all`]).
     pub fn cut_all(&mut self, paths: &[CutPath]) -> Result<CutReport> {
-        let pieces_before = self.mesh.piece_count();
+        let pieces_before = self.cutter.piece_count(&self.mesh);
         // Pinned vertices stay where the user put them: snapping and smoothing may not
         // move them in rest space (that would carry them through the deformation). One
         // exception: a pin on the outline between two pinned outline neighbours (a sheet
@@ -39,7 +39,9 @@ impl Simulation {
                 !(rod.len() == 2 && rod.iter().all(|w| self.pinned[w.index()]))
             })
             .collect();
-        let mut report = self.mesh.cut_all_keeping(paths, &self.config.cut, &fixed)?;
+        let mut report =
+            self.cutter
+                .cut_all_keeping(&mut self.mesh, paths, &self.config.cut, &fixed)?;
         if !report.changed {
             return Ok(report);
         }

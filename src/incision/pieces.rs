@@ -1,5 +1,5 @@
 //! The pieces (connected components) kept up to date across cuts without a pass over the
-//! whole mesh. A mesh whose pieces are all genus-0 surfaces of manifold vertices (every
+//! whole mesh: the cutter's own state, held beside the mesh (`crate::cut::Cutter`). A mesh whose pieces are all genus-0 surfaces of manifold vertices (every
 //! sheet, disc or sphere) keeps only their number, which a crack changes by Euler's
 //! formula ([`super::euler`]); any other keeps a label per triangle, updated by floods:
 //! after a cut, floods start from every triangle around the new crack and run
@@ -20,7 +20,8 @@
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
-use super::{Mesh, TriangleId, VertexId};
+use super::euler;
+use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// How many pieces there are, and the piece label of every triangle unless the count is
 /// kept by Euler's formula ([`super::euler`]), which needs no labels.
@@ -32,6 +33,14 @@ pub(crate) struct PieceLabels {
     /// Every piece was a genus-0 surface of manifold vertices when the count was made, so
     /// cracks update it by Euler's formula; the labels are not kept.
     pub counted: bool,
+}
+
+/// The piece count (and labels) the cutter keeps, and the per-vertex scratch its updates
+/// mark vertices in (all `u32::MAX` between uses).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PieceTracker {
+    pieces: Option<PieceLabels>,
+    claims: Vec<u32>,
 }
 
 /// What the piece count's update needs from the mesh before a crack opens.
@@ -106,53 +115,84 @@ impl Queue {
     }
 }
 
-impl Mesh {
-    /// Number of pieces, using (and filling) the cache.
-    pub fn piece_count(&mut self) -> usize {
-        self.piece_labels().count
+impl PieceTracker {
+    /// Number of pieces of `mesh`, counting them if they are not kept yet.
+    pub(crate) fn count(&mut self, mesh: &Mesh) -> usize {
+        self.labels(mesh).count
     }
 
-    pub(crate) fn piece_labels(&mut self) -> &PieceLabels {
-        if !self.pieces_are_current() {
-            let c = self.components();
-            let counted = self.pieces_are_genus_zero_manifolds(c.count);
+    /// The piece count if it is kept (without counting).
+    pub(crate) fn kept_count(&self) -> Option<usize> {
+        self.pieces.as_ref().map(|p| p.count)
+    }
+
+    /// Room for this many more vertices in the scratch, so a cut does not grow it.
+    pub(crate) fn reserve(
+        &mut self,
+        mesh: &Mesh,
+        vertices: usize,
+        triangles: usize,
+    ) -> crate::Result<()> {
+        // The piece update's per-vertex scratch grows with the vertices too: growing it
+        // inside a cut copied the whole table (360 kB on the 300 x 300 sheet).
+        let scratch = (mesh.vertex_count() + vertices).saturating_sub(self.claims.len());
+        self.claims
+            .try_reserve(scratch)
+            .map_err(|_| crate::Error::cannot_reserve("vertices", vertices))?;
+        if let Some(p) = self.pieces.as_mut().filter(|p| !p.counted) {
+            p.of_triangle
+                .try_reserve(triangles)
+                .map_err(|_| crate::Error::cannot_reserve("triangles", triangles))?;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn labels(&mut self, mesh: &Mesh) -> &PieceLabels {
+        if !self.is_current(mesh) {
+            let c = mesh.components();
+            let counted = euler::pieces_are_genus_zero_manifolds(mesh, c.count, &mut self.claims);
             self.pieces = Some(PieceLabels {
                 of_triangle: if counted { Vec::new() } else { c.of_triangle },
                 count: c.count,
                 counted,
             });
             // The scratch every cut's piece update marks vertices in, sized now with the
-            // labels (`prepare_for_cutting`), not filled by the first cut: on a fresh
+            // labels (`Cutter::prepare`), not filled by the first cut: on a fresh
             // 300 x 300 sheet that was a 360 kB table written inside the cut.
-            self.flood_claims.resize(self.positions.len(), u32::MAX);
+            self.claims.resize(mesh.vertex_count(), u32::MAX);
         }
         self.pieces.as_ref().expect("just filled")
     }
 
     /// Whether the cached pieces describe the mesh as it is (labels that missed appended
     /// triangles do not).
-    fn pieces_are_current(&self) -> bool {
+    fn is_current(&self, mesh: &Mesh) -> bool {
         self.pieces
             .as_ref()
-            .is_some_and(|p| p.counted || p.of_triangle.len() == self.triangles.len())
+            .is_some_and(|p| p.counted || p.of_triangle.len() == mesh.triangle_count())
     }
 
     /// The counts a crack's piece update starts from, taken before the crack's vertices
     /// split; `None` when the pieces are labelled, not counted (the floods then update
     /// them), or a loop through the crack is not a manifold boundary.
-    pub(crate) fn before_split(&mut self, crack_vertices: &[VertexId]) -> Option<BeforeSplit> {
+    pub(crate) fn before_split(
+        &mut self,
+        mesh: &Mesh,
+        crack_vertices: &[VertexId],
+    ) -> Option<BeforeSplit> {
         if !self.pieces.as_ref().is_some_and(|p| p.counted) {
             return None;
         }
         // Every crack edge this cut made joins two of its vertices; an older one that
         // never opened (a slit between tips) may end elsewhere.
         let mut ends = Vec::new();
-        let loops = self.boundary_loops_through(crack_vertices, Some(&mut ends))?;
+        let loops =
+            euler::boundary_loops_through(mesh, crack_vertices, Some(&mut ends), &mut self.claims)?;
         let mut through = crack_vertices.to_vec();
         through.append(&mut ends);
         Some(BeforeSplit {
-            vertices: self.positions.len(),
-            edges: self.edges.len(),
+            vertices: mesh.vertex_count(),
+            edges: mesh.edge_count(),
             through,
             loops,
         })
@@ -165,72 +205,110 @@ impl Mesh {
     /// by `(ΔV - ΔE + ΔB) / 2` ([`super::euler`]). Where that cannot be shown (a loop
     /// that is not a manifold boundary, a change that is odd or negative, neither of
     /// which a genus-0 manifold can give), the pieces are counted afresh.
-    pub(crate) fn count_pieces_after_split(&mut self, before: BeforeSplit, copies: &[VertexId]) {
+    pub(crate) fn count_after_split(
+        &mut self,
+        mesh: &Mesh,
+        before: BeforeSplit,
+        copies: &[VertexId],
+    ) {
         let mut through = before.through;
         through.extend_from_slice(copies);
-        let change = self
-            .boundary_loops_through(&through, None)
+        let change = euler::boundary_loops_through(mesh, &through, None, &mut self.claims)
             .and_then(|after| {
-                let twice = (self.positions.len() - before.vertices) as i64
-                    - (self.edges.len() as i64 - before.edges as i64)
+                let twice = (mesh.vertex_count() - before.vertices) as i64
+                    - (mesh.edge_count() as i64 - before.edges as i64)
                     + (after as i64 - before.loops as i64);
                 (twice >= 0 && twice % 2 == 0).then_some((twice / 2) as usize)
             });
         match (change, self.pieces.as_mut()) {
             (Some(change), Some(p)) if p.counted => p.count += change,
-            _ => self.recount_pieces(),
+            _ => self.recount(mesh),
         }
     }
 
     /// Whether the piece count is kept by Euler's formula (no labels).
-    pub(crate) fn pieces_are_counted(&self) -> bool {
+    pub(crate) fn are_counted(&self) -> bool {
         self.pieces.as_ref().is_some_and(|p| p.counted)
     }
 
     /// Count the pieces afresh (one pass over the mesh).
-    pub(crate) fn recount_pieces(&mut self) {
-        self.forget_pieces();
-        self.piece_labels();
+    pub(crate) fn recount(&mut self, mesh: &Mesh) {
+        self.forget();
+        self.labels(mesh);
     }
 
-    /// Extend the labels to triangles appended since they were computed (children keep
-    /// their parent's piece: a replacement never joins or splits pieces).
-    pub(crate) fn inherit_piece_labels(&mut self, parent_of_new: &[(TriangleId, TriangleId)]) {
-        if let Some(p) = self.pieces.as_mut().filter(|p| !p.counted) {
-            for &(child, parent) in parent_of_new {
-                let label = p.of_triangle.get(parent.index()).copied().unwrap_or(0);
-                if child.index() == p.of_triangle.len() {
-                    p.of_triangle.push(label);
-                } else if let Some(l) = p.of_triangle.get_mut(child.index()) {
-                    *l = label;
+    /// Label the triangles appended to `mesh` since the labels were made, each with the
+    /// label of a neighbour across an interior edge: an edit that appends triangles tiles
+    /// the region it replaces (a re-triangulation, a bisection), which joins no pieces and
+    /// splits none, and every edge across lies inside one piece. A triangle with no
+    /// labelled neighbour at all (never made by the cutter's edits) has the labels made
+    /// afresh.
+    pub(crate) fn label_appended(&mut self, mesh: &Mesh) {
+        let Some(p) = self.pieces.as_mut().filter(|p| !p.counted) else {
+            return;
+        };
+        let first = p.of_triangle.len();
+        if first >= mesh.triangle_count() {
+            return;
+        }
+        p.of_triangle.resize(mesh.triangle_count(), u32::MAX);
+        let labels = &mut p.of_triangle;
+        // Breadth first from the appended triangles that touch a labelled one.
+        let mut queue: Vec<TriangleId> = Vec::new();
+        let neighbours = |t: TriangleId| {
+            mesh.tri(t)
+                .edges
+                .map(|e| mesh.edge_row(e).other_triangle(t))
+        };
+        for t in first..mesh.triangle_count() {
+            let t = TriangleId::from_index(t);
+            if let Some(n) = neighbours(t)
+                .into_iter()
+                .flatten()
+                .find(|n| labels[n.index()] != u32::MAX)
+            {
+                labels[t.index()] = labels[n.index()];
+                queue.push(t);
+            }
+        }
+        let mut head = 0;
+        while let Some(&t) = queue.get(head) {
+            head += 1;
+            for n in neighbours(t).into_iter().flatten() {
+                if labels[n.index()] == u32::MAX {
+                    labels[n.index()] = labels[t.index()];
+                    queue.push(n);
                 }
             }
+        }
+        if labels.contains(&u32::MAX) {
+            self.recount(mesh);
         }
     }
 
     /// Forget the cached labels (after an edit that may split a piece without telling).
-    pub(crate) fn forget_pieces(&mut self) {
+    pub(crate) fn forget(&mut self) {
         self.pieces = None;
     }
 
     /// Update the labels after vertex splits at `seeds` may have cut pieces apart. The
     /// floods walk vertices (each vertex's star is read once), which is what connects
     /// pieces: a shared vertex is a shared degree of freedom.
-    pub(crate) fn update_pieces(&mut self, seeds: &[VertexId]) {
-        if !self.pieces_are_current() || self.pieces_are_counted() {
+    pub(crate) fn update(&mut self, mesh: &Mesh, seeds: &[VertexId]) {
+        if !self.is_current(mesh) || self.are_counted() {
             // Counted pieces are updated by `count_pieces_after_split`; labels that missed
             // an edit are made afresh.
-            self.recount_pieces();
+            self.recount(mesh);
             return;
         }
         let old = &self.pieces.as_ref().expect("checked").of_triangle;
-        let label_of = |v: VertexId| self.stars[v.index()].first().map(|t| old[t.index()]);
+        let label_of = |v: VertexId| mesh.triangles_around(v).first().map(|t| old[t.index()]);
         let mut floods: Vec<Flood> = Vec::new();
         let mut parent: Vec<usize> = Vec::new();
         // Which flood claimed each vertex: a dense array, reused across cuts and cleared
         // only where this update wrote.
-        let mut claim = std::mem::take(&mut self.flood_claims);
-        claim.resize(self.positions.len(), u32::MAX);
+        let mut claim = std::mem::take(&mut self.claims);
+        claim.resize(mesh.vertex_count(), u32::MAX);
         // Room for the punch of docs/performance.md, whose floods claim about seven vertices
         // a seed, without growing the table a dozen times.
         let mut claimed: Vec<VertexId> = Vec::with_capacity(8 * seeds.len());
@@ -258,7 +336,7 @@ impl Mesh {
         // The groups still growing, as flood roots; refreshed each round from the last.
         // Both tables live across the rounds (a punch's flood takes 39 of them).
         let mut active: Vec<usize> = (0..floods.len()).collect();
-        let (stars, triangles) = (&self.stars[..], &self.triangles[..]);
+
         // Per label: how many groups still grow, and the shortest frontier among them.
         let mut per_label: FxHashMap<u32, (usize, usize)> = FxHashMap::default();
         loop {
@@ -297,12 +375,12 @@ impl Mesh {
                         break;
                     };
                     progressed = true;
-                    for &t in &stars[v.index()] {
+                    for &t in mesh.triangles_around(v) {
                         // Only the corner after `v` in each triangle: within a triangle
                         // "next corner" is a 3-cycle, so following it from every claimed
                         // vertex reaches every corner of every triangle touched — the same
                         // pieces as all neighbours, for a third of the claims checked.
-                        let corners = triangles[t.index()].vertices;
+                        let corners = mesh.tri(t).vertices;
                         // Selects, not a search and a remainder (perf).
                         let w = if corners[0] == v {
                             corners[1]
@@ -385,13 +463,13 @@ impl Mesh {
             if relabel {
                 let label = new_label[root(&mut parent, flood)];
                 if label != u32::MAX {
-                    for &t in &self.stars[v.index()] {
+                    for &t in mesh.triangles_around(v) {
                         labels[t.index()] = label;
                     }
                 }
             }
         }
-        self.flood_claims = claim;
+        self.claims = claim;
     }
 }
 
@@ -399,40 +477,48 @@ impl Mesh {
 mod tests {
     use nalgebra::Point2;
 
-    use super::PieceLabels;
+    use super::{PieceLabels, PieceTracker};
     use crate::curve::CutPath;
-    use crate::cut::CutOptions;
+    use crate::cut::{CutOptions, Cutter};
     use crate::mesh::Mesh;
+
+    fn tracker(cutter: &mut Cutter) -> &mut PieceTracker {
+        &mut cutter.state_mut().pieces
+    }
 
     #[test]
     fn a_cut_into_reserved_room_writes_the_piece_scratch_in_place() {
-        let mut sheet = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
-        sheet.prepare_for_cutting();
+        let sheet = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+        let mut prepared = Cutter::new();
+        prepared.prepare(&sheet);
         // Sized with the labels, all clear, for every vertex.
-        assert_eq!(sheet.flood_claims.len(), sheet.vertex_count());
-        assert!(sheet.flood_claims.iter().all(|&c| c == u32::MAX));
-        let mut mesh = sheet.clone();
+        let claims = &tracker(&mut prepared).claims;
+        assert_eq!(claims.len(), sheet.vertex_count());
+        assert!(claims.iter().all(|&c| c == u32::MAX));
+        let (mut mesh, mut cutter) = (sheet.clone(), prepared.clone());
         mesh.reserve(2_000, 4_000).unwrap();
-        let at = mesh.flood_claims.as_ptr();
+        cutter.reserve(&mesh, 2_000, 4_000).unwrap();
+        let at = tracker(&mut cutter).claims.as_ptr();
         let options = CutOptions {
             refine: None,
             ..CutOptions::default()
         };
         let punch = CutPath::circle(Point2::new(0.5, 0.5), 0.3).unwrap();
-        let report = mesh.cut(&punch, &options).unwrap();
+        let report = cutter.cut(&mut mesh, &punch, &options).unwrap();
         assert_eq!(report.pieces, 2);
         assert!(mesh.vertex_count() > sheet.vertex_count());
         // Grown with the vertices inside the room `reserve` made, and left clear.
-        assert_eq!(mesh.flood_claims.as_ptr(), at);
-        assert_eq!(mesh.flood_claims.len(), mesh.vertex_count());
-        assert!(mesh.flood_claims.iter().all(|&c| c == u32::MAX));
+        let claims = &tracker(&mut cutter).claims;
+        assert_eq!(claims.as_ptr(), at);
+        assert_eq!(claims.len(), mesh.vertex_count());
+        assert!(claims.iter().all(|&c| c == u32::MAX));
     }
 
     /// The kept labels (when there are any) split the triangles exactly as a fresh component search does (the
     /// same partition, whatever the numbering).
-    fn assert_labels_are_the_components(mesh: &mut Mesh) {
+    fn assert_labels_are_the_components(mesh: &Mesh, cutter: &mut Cutter) {
         let fresh = mesh.components();
-        let kept = mesh.piece_labels().clone();
+        let kept = tracker(cutter).labels(mesh).clone();
         assert_eq!(kept.count, fresh.count);
         if kept.counted {
             return;
@@ -477,12 +563,13 @@ mod tests {
         let p = |x: f64, y: f64| Point2::new(x, y);
         for _ in 0..6 {
             let mut mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
-            assert!(!mesh.pieces_are_counted());
-            mesh.piece_labels();
-            assert!(mesh.pieces_are_counted());
+            let mut cutter = Cutter::new();
+            assert!(!tracker(&mut cutter).are_counted());
+            cutter.prepare(&mesh);
+            assert!(tracker(&mut cutter).are_counted());
             if flooded {
                 let c = mesh.components();
-                mesh.pieces = Some(PieceLabels {
+                tracker(&mut cutter).pieces = Some(PieceLabels {
                     of_triangle: c.of_triangle,
                     count: c.count,
                     counted: false,
@@ -504,9 +591,13 @@ mod tests {
                     _ => CutPath::polyline(&[p(next(), next()), p(next(), next())]),
                 }
                 .unwrap();
-                if mesh.cut(&path, &CutOptions::default()).is_ok() {
-                    assert_eq!(mesh.pieces_are_counted(), !flooded);
-                    assert_labels_are_the_components(&mut mesh);
+                if cutter.cut(&mut mesh, &path, &CutOptions::default()).is_ok() {
+                    assert_eq!(tracker(&mut cutter).are_counted(), !flooded);
+                    assert_labels_are_the_components(&mesh, &mut cutter);
+                } else {
+                    // A failed cut leaves the cutter to start afresh, which counts a
+                    // sheet by Euler's formula again: keep flooding.
+                    break;
                 }
             }
         }
@@ -540,23 +631,30 @@ mod tests {
             }
         }
         let mut mesh = Mesh::from_indexed(&positions, &triangles).unwrap();
-        assert_eq!(mesh.piece_count(), 1);
-        assert!(!mesh.pieces_are_counted());
+        let mut cutter = Cutter::new();
+        assert_eq!(cutter.piece_count(&mesh), 1);
+        assert!(!tracker(&mut cutter).are_counted());
         // Across the first grid: its halves part, the upper one still holding the second
         // grid at the shared corner.
         let path = CutPath::polyline(&[Point2::new(-0.1, 0.4), Point2::new(1.1, 0.45)]).unwrap();
-        let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+        let report = cutter
+            .cut(&mut mesh, &path, &CutOptions::default())
+            .unwrap();
         assert_eq!(report.pieces, 2);
-        assert!(!mesh.pieces_are_counted());
-        assert_labels_are_the_components(&mut mesh);
+        assert!(!tracker(&mut cutter).are_counted());
+        assert_labels_are_the_components(&mesh, &mut cutter);
     }
 
+    /// An edit made without the cutter (a replacement that leaves a hanging node) is
+    /// noticed: the cutter counts afresh, finds the vertex with four boundary edges, which
+    /// no genus-0 manifold has, and keeps labels and floods from then on.
     #[test]
-    fn a_crack_whose_loops_meet_a_hanging_node_recounts() {
+    fn an_edit_without_the_cutter_is_noticed_and_a_hanging_node_floods() {
         use crate::mesh::{EdgeKind, TriangleId};
         let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
-        assert_eq!(mesh.piece_count(), 1);
-        assert!(mesh.pieces_are_counted());
+        let mut cutter = Cutter::new();
+        assert_eq!(cutter.piece_count(&mesh), 1);
+        assert!(tracker(&mut cutter).are_counted());
         // An interior edge from a vertex on the outline, split at its midpoint in one of
         // its two triangles only: the outline vertex then has four boundary edges.
         let on_outline = |mesh: &Mesh, v| {
@@ -583,16 +681,19 @@ mod tests {
             .uvs()
             .map(|uvs| nalgebra::center(&uvs[u.index()], &uvs[v.index()]));
         let m = mesh.add_vertex(mid, uv).unwrap();
+        // Counted before the edit, by Euler's formula; the cutter notices the edit.
         mesh.replace_triangles(&[(t, vec![[u, m, w], [m, v, w]])])
             .unwrap();
-        assert_eq!(mesh.piece_count(), 1);
+        assert_eq!(cutter.piece_count(&mesh), 1);
         // A cut right across: its loops include the outline, through that vertex.
         let path = CutPath::polyline(&[Point2::new(-0.1, 0.55), Point2::new(1.1, 0.6)]).unwrap();
-        let report = mesh.cut(&path, &CutOptions::default()).unwrap();
+        let report = cutter
+            .cut(&mut mesh, &path, &CutOptions::default())
+            .unwrap();
         assert_eq!(report.pieces, mesh.components().count);
         assert_eq!(report.pieces, 2);
-        // Counted afresh, and the mesh no longer qualifies.
-        assert!(!mesh.pieces_are_counted());
-        assert_labels_are_the_components(&mut mesh);
+        // The mesh no longer qualifies for Euler's formula.
+        assert!(!tracker(&mut cutter).are_counted());
+        assert_labels_are_the_components(&mesh, &mut cutter);
     }
 }

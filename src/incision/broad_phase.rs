@@ -1,10 +1,13 @@
 //! A uniform grid over the triangles' rest (x, y) bounding boxes: the broad phase of the
-//! cut. It is built once, on first use, and then kept up to date by every edit (attach
-//! and detach), so a cut costs what the triangles near its path cost, not the mesh size.
+//! cut. It is the cutter's own state, held beside the mesh (`crate::cut::Cutter`): built
+//! once, then updated from what each cut changed (the triangles whose rows changed and
+//! the stars of the vertices that moved), so a cut costs what the triangles near its
+//! path cost, not the mesh size. Each triangle's span of cells is kept, so an update
+//! needs no box from before the edit.
 
 use nalgebra::Point2;
 
-use super::{Mesh, TriangleId};
+use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// Most cells along one axis; past this the cells grow instead.
 const MAX_CELLS_PER_AXIS: usize = 2048;
@@ -23,26 +26,32 @@ const MIN_CELLS: usize = 64;
 /// its exact length) no longer reallocates it.
 type Cell = smallvec::SmallVec<[TriangleId; 32]>;
 
+/// The cells a triangle's box covers: first and last column, first and last row (each
+/// below `MAX_CELLS_PER_AXIS`, so 16 bits hold it).
+type Span = [u16; 4];
+
 /// The grid: dense cells over the mesh's rest bounding box at build time. Points outside
 /// it fall into the border cells, so it stays valid for any later vertex.
 #[derive(Clone, Debug)]
-pub(crate) struct TriangleGrid {
+pub(crate) struct BroadPhase {
     origin: Point2<f64>,
     /// The cells' edge: the length scale, or more where the budget of cells requires.
     cell: f64,
-    /// The length scale cuts derive their tolerances from (see [`TriangleGrid::build`]).
+    /// The length scale cuts derive their tolerances from (see [`BroadPhase::build`]).
     scale: f64,
     dims: [usize; 2],
     cells: Vec<Cell>,
+    /// The span of cells each triangle is listed in, by triangle id.
+    spans: Vec<Span>,
 }
 
-impl TriangleGrid {
-    fn build(mesh: &Mesh) -> TriangleGrid {
+impl BroadPhase {
+    pub(crate) fn build(mesh: &Mesh) -> BroadPhase {
         let (mut lo, mut hi) = (
             Point2::new(f64::INFINITY, f64::INFINITY),
             Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
         );
-        for p in &mesh.positions {
+        for p in mesh.positions() {
             lo = lo.inf(&p.xy());
             hi = hi.sup(&p.xy());
         }
@@ -50,11 +59,7 @@ impl TriangleGrid {
         // area, which no cut or refinement changes: the grid, and the cut tolerances
         // derived from it, are the same whenever it is built (after a reload too), so cuts
         // are reproducible.
-        let mean_origin_area = if mesh.origin_areas.is_empty() {
-            1.0
-        } else {
-            mesh.origin_areas.iter().sum::<f64>() / mesh.origin_areas.len() as f64
-        };
+        let mean_origin_area = mesh.mean_origin_area().unwrap_or(1.0);
         // sqrt(2 A) is the leg of a right isosceles triangle of area A; the grid's mean
         // edge is 1.138 legs, so this is about twice the original mean edge length.
         let mean_edge = 1.138 * (2.0 * mean_origin_area).sqrt();
@@ -65,24 +70,21 @@ impl TriangleGrid {
         }
         // Which triangles share a cell changes no result (the cut tests the exact
         // geometry of every candidate), so the cells may be larger than the scale.
-        let budget = (MAX_CELLS_PER_TRIANGLE * mesh.triangles.len()).max(MIN_CELLS) as f64;
+        let budget = (MAX_CELLS_PER_TRIANGLE * mesh.triangle_count()).max(MIN_CELLS) as f64;
         let cell = scale.max(((hi.x - lo.x) * (hi.y - lo.y) / budget).sqrt());
         let dims = [
             (((hi.x - lo.x) / cell).floor() as usize + 1).clamp(1, MAX_CELLS_PER_AXIS),
             (((hi.y - lo.y) / cell).floor() as usize + 1).clamp(1, MAX_CELLS_PER_AXIS),
         ];
-        let mut grid = TriangleGrid {
+        let mut grid = BroadPhase {
             origin: lo,
             cell,
             scale,
             dims,
             cells: vec![Cell::new(); dims[0] * dims[1]],
+            spans: Vec::with_capacity(mesh.triangle_count()),
         };
-        for t in 0..mesh.triangles.len() {
-            let t = TriangleId::from_index(t);
-            let (a, b) = mesh.triangle_box(t);
-            grid.insert(t, a, b);
-        }
+        grid.add_appended(mesh);
         grid
     }
 
@@ -95,14 +97,6 @@ impl TriangleGrid {
             f(p.x, self.origin.x, self.dims[0]),
             f(p.y, self.origin.y, self.dims[1]),
         ]
-    }
-
-    /// Whether `p` and `q` fall in the same cell. Then moving a vertex from one to the
-    /// other changes no triangle's cells: a box's cell span is the cells of its corners'
-    /// least and greatest coordinates, and the cell of a coordinate is monotone in it,
-    /// so the cell of the least is the least of the cells, which the move keeps.
-    fn same_cell(&self, p: Point2<f64>, q: Point2<f64>) -> bool {
-        self.cell_of(p) == self.cell_of(q)
     }
 
     /// The part of segment p-q inside the grid's box (grown by one cell), as parameters
@@ -140,27 +134,25 @@ impl TriangleGrid {
         (a[1]..=b[1]).flat_map(move |y| (a[0]..=b[0]).map(move |x| y * self.dims[0] + x))
     }
 
-    /// The cells of the box from `lo` to `hi` as index ranges: row starts and the column
-    /// span, so that editing cells needs no list of them (every attach and detach of an
-    /// edit comes here, and collecting the cells allocated each time).
-    fn cell_span(&self, lo: Point2<f64>, hi: Point2<f64>) -> ([usize; 2], [usize; 2]) {
+    /// The cells of triangle `t`'s box as it is in `mesh` now.
+    fn span_of(&self, mesh: &Mesh, t: TriangleId) -> Span {
+        let (lo, hi) = mesh.triangle_box(t);
         let (a, b) = (self.cell_of(lo), self.cell_of(hi));
-        ([a[0], b[0]], [a[1], b[1]])
+        // Below `MAX_CELLS_PER_AXIS` by `cell_of`'s clamp.
+        [a[0] as u16, b[0] as u16, a[1] as u16, b[1] as u16]
     }
 
-    fn insert(&mut self, t: TriangleId, lo: Point2<f64>, hi: Point2<f64>) {
-        let ([x0, x1], [y0, y1]) = self.cell_span(lo, hi);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
+    fn list(&mut self, t: TriangleId, [x0, x1, y0, y1]: Span) {
+        for y in usize::from(y0)..=usize::from(y1) {
+            for x in usize::from(x0)..=usize::from(x1) {
                 self.cells[y * self.dims[0] + x].push(t);
             }
         }
     }
 
-    fn remove(&mut self, t: TriangleId, lo: Point2<f64>, hi: Point2<f64>) {
-        let ([x0, x1], [y0, y1]) = self.cell_span(lo, hi);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
+    fn unlist(&mut self, t: TriangleId, [x0, x1, y0, y1]: Span) {
+        for y in usize::from(y0)..=usize::from(y1) {
+            for x in usize::from(x0)..=usize::from(x1) {
                 let list = &mut self.cells[y * self.dims[0] + x];
                 if let Some(i) = list.iter().position(|&x| x == t) {
                     list.swap_remove(i);
@@ -169,19 +161,50 @@ impl TriangleGrid {
         }
     }
 
-    /// Move triangle `t`'s entries from the cells of its old box to those of its new one;
-    /// nothing to do when both cover the same cells, as they mostly do when a vertex
-    /// moves by a fraction of an edge (a snap: the cells are twice an edge wide).
-    fn reinsert(
-        &mut self,
-        t: TriangleId,
-        old: (Point2<f64>, Point2<f64>),
-        new: (Point2<f64>, Point2<f64>),
-    ) {
-        if self.cell_span(old.0, old.1) != self.cell_span(new.0, new.1) {
-            self.remove(t, old.0, old.1);
-            self.insert(t, new.0, new.1);
+    /// List the triangles appended to `mesh` since the grid last saw it.
+    fn add_appended(&mut self, mesh: &Mesh) {
+        for t in self.spans.len()..mesh.triangle_count() {
+            let t = TriangleId::from_index(t);
+            let span = self.span_of(mesh, t);
+            self.list(t, span);
+            self.spans.push(span);
         }
+    }
+
+    /// Bring the grid up to date after an edit of `mesh` that changed the rows or shapes
+    /// of `triangles` (ids below the count the grid has seen) and appended any others.
+    /// A triangle whose box covers the cells it did (most: a snap moves a vertex by a
+    /// fraction of an edge, and the cells are twice an edge wide) costs a comparison.
+    pub(crate) fn update(&mut self, mesh: &Mesh, triangles: impl IntoIterator<Item = TriangleId>) {
+        for t in triangles {
+            let Some(&old) = self.spans.get(t.index()) else {
+                continue; // appended: listed below
+            };
+            let new = self.span_of(mesh, t);
+            if new != old {
+                self.unlist(t, old);
+                self.list(t, new);
+                self.spans[t.index()] = new;
+            }
+        }
+        self.add_appended(mesh);
+    }
+
+    /// [`BroadPhase::update`] for the triangles around `vertices`, after they moved.
+    pub(crate) fn update_around(
+        &mut self,
+        mesh: &Mesh,
+        vertices: impl IntoIterator<Item = VertexId>,
+    ) {
+        for v in vertices {
+            self.update(mesh, mesh.triangles_around(v).iter().copied());
+        }
+    }
+
+    /// Whether the grid has listed every triangle of `mesh` (a grid is made for one mesh
+    /// and kept in step with it; this guards against any other).
+    pub(crate) fn covers(&self, mesh: &Mesh) -> bool {
+        self.spans.len() == mesh.triangle_count()
     }
 
     /// The triangles listed in one cell.
@@ -197,83 +220,18 @@ impl TriangleGrid {
     }
 }
 
-impl Mesh {
-    /// Rest (x, y) bounding box of a triangle.
-    pub(crate) fn triangle_box(&self, t: TriangleId) -> (Point2<f64>, Point2<f64>) {
-        let p = self.triangles[t.index()]
-            .vertices
-            .map(|v| self.positions[v.index()].xy());
-        (p[0].inf(&p[1]).inf(&p[2]), p[0].sup(&p[1]).sup(&p[2]))
-    }
-
-    /// The broad-phase grid, built on first use.
-    pub(crate) fn broad_phase(&mut self) -> &TriangleGrid {
-        if self.grid.is_none() {
-            self.grid = Some(Box::new(TriangleGrid::build(self)));
-        }
-        self.grid.as_deref().expect("just built")
-    }
-
-    /// The broad-phase grid if it is built (see [`Mesh::broad_phase`]): a shared borrow,
-    /// for reading the grid beside the mesh's tables.
-    pub(crate) fn built_broad_phase(&self) -> Option<&TriangleGrid> {
-        self.grid.as_deref()
-    }
-
-    /// Put vertex `v` at `position` in rest space, keeping the grid's entries of its star.
-    pub(super) fn move_vertex_in_grid(
-        &mut self,
-        v: super::VertexId,
-        position: nalgebra::Point3<f64>,
-    ) {
-        let unmoved = |g: &TriangleGrid| g.same_cell(self.positions[v.index()].xy(), position.xy());
-        if self.grid.as_deref().is_none_or(unmoved) {
-            // Most snaps: a fraction of an edge, within a cell twice an edge wide.
-            self.positions[v.index()] = position;
-            return;
-        }
-        let star = std::mem::take(&mut self.stars[v.index()]);
-        let old: smallvec::SmallVec<[_; 16]> = star.iter().map(|&s| self.triangle_box(s)).collect();
-        self.positions[v.index()] = position;
-        for (&s, &old) in star.iter().zip(&old) {
-            self.grid_reinsert(s, old);
-        }
-        self.stars[v.index()] = star;
-    }
-
-    pub(super) fn grid_insert(&mut self, t: TriangleId) {
-        if self.grid.is_some() {
-            let (a, b) = self.triangle_box(t);
-            if let Some(g) = self.grid.as_deref_mut() {
-                g.insert(t, a, b);
-            }
-        }
-    }
-
-    /// Move `t`'s grid entries from the cells of `old`, its box before an edit, to those
-    /// of its box now.
-    pub(super) fn grid_reinsert(&mut self, t: TriangleId, old: (Point2<f64>, Point2<f64>)) {
-        if self.grid.is_some() {
-            let new = self.triangle_box(t);
-            if let Some(g) = self.grid.as_deref_mut() {
-                g.reinsert(t, old, new);
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use nalgebra::Point2;
     use proptest::prelude::*;
 
-    use super::TriangleGrid;
+    use super::BroadPhase;
     use crate::curve::CutPath;
-    use crate::cut::CutOptions;
+    use crate::cut::{CutOptions, Cutter};
     use crate::mesh::{Mesh, TriangleId};
 
     /// Every cell's triangles, sorted: the grid as a set, whatever order edits left.
-    fn sorted_cells(grid: &TriangleGrid) -> Vec<Vec<TriangleId>> {
+    fn sorted_cells(grid: &BroadPhase) -> Vec<Vec<TriangleId>> {
         grid.cells
             .iter()
             .map(|c| {
@@ -285,22 +243,19 @@ mod tests {
     }
 
     /// The same grid (origin, cells) filled afresh with every triangle of `mesh`.
-    fn refilled(grid: &TriangleGrid, mesh: &Mesh) -> TriangleGrid {
-        let mut fresh = TriangleGrid {
+    fn refilled(grid: &BroadPhase, mesh: &Mesh) -> BroadPhase {
+        let mut fresh = BroadPhase {
             cells: vec![super::Cell::new(); grid.cells.len()],
+            spans: Vec::new(),
             ..grid.clone()
         };
-        for t in 0..mesh.triangle_count() {
-            let t = TriangleId::from_index(t);
-            let (a, b) = mesh.triangle_box(t);
-            fresh.insert(t, a, b);
-        }
+        fresh.add_appended(mesh);
         fresh
     }
 
     /// An n x n patch of the unit square, and the same with a second copy `offset` away
     /// along the diagonal.
-    fn patch_alone_and_with_a_far_copy(n: usize, offset: f64) -> (Mesh, Mesh) {
+    fn patch_alone_and_with_a_far_copy(n: usize, offset: f64) -> ((Mesh, Cutter), (Mesh, Cutter)) {
         let patch = Mesh::grid(n, n, 1.0, 1.0).unwrap();
         let mut positions: Vec<[f64; 3]> = Vec::new();
         let mut triangles: Vec<[u32; 3]> = Vec::new();
@@ -318,11 +273,15 @@ mod tests {
             }
         }
         let (nv, nt) = (patch.vertex_count(), patch.triangle_count());
-        let mut alone = Mesh::from_indexed(&positions[..nv], &triangles[..nt]).unwrap();
-        let mut both = Mesh::from_indexed(&positions, &triangles).unwrap();
-        alone.prepare_for_cutting();
-        both.prepare_for_cutting();
-        (alone, both)
+        let prepared = |mesh: Mesh| {
+            let mut cutter = Cutter::new();
+            cutter.prepare(&mesh);
+            (mesh, cutter)
+        };
+        (
+            prepared(Mesh::from_indexed(&positions[..nv], &triangles[..nt]).unwrap()),
+            prepared(Mesh::from_indexed(&positions, &triangles).unwrap()),
+        )
     }
 
     /// The crack edges' end points, as bits, sorted.
@@ -360,14 +319,15 @@ mod tests {
             bend in -0.5f64..0.5,
             circle in any::<bool>(),
         ) {
-            let (mut alone, mut both) = patch_alone_and_with_a_far_copy(n, f64::from(offset));
-            let grid = both.built_broad_phase().unwrap();
+            let ((mut alone, mut alone_cutter), (mut both, mut both_cutter)) =
+                patch_alone_and_with_a_far_copy(n, f64::from(offset));
+            let grid = both_cutter.state_mut().built_grid().unwrap().clone();
             // The budget, doubled for the rounding up of each axis's count.
             let budget = both.triangle_count().max(super::MIN_CELLS);
             prop_assert!(grid.cells.len() <= 2 * budget, "{} cells", grid.cells.len());
             prop_assert_eq!(
                 grid.length_scale(),
-                alone.built_broad_phase().unwrap().length_scale()
+                alone_cutter.state_mut().built_grid().unwrap().length_scale()
             );
             let path = if circle {
                 CutPath::circle(Point2::new(x0, y0), 0.05 + 0.4 * x1)
@@ -378,7 +338,10 @@ mod tests {
             };
             let Ok(path) = path else { return Ok(()) };
             let options = CutOptions::default();
-            match (both.cut(&path, &options), alone.cut(&path, &options)) {
+            match (
+                both_cutter.cut(&mut both, &path, &options),
+                alone_cutter.cut(&mut alone, &path, &options),
+            ) {
                 (Ok(a), Ok(b)) => {
                     prop_assert_eq!(a.crossed_triangles, b.crossed_triangles);
                     prop_assert_eq!(a.pieces, b.pieces + 1);
@@ -396,7 +359,7 @@ mod tests {
     }
 
     proptest! {
-        /// The edits keep the broad phase exact without rebuilding it (a split keeps
+        /// The cutter keeps the broad phase exact without rebuilding it (a split keeps
         /// shapes, a replacement's first child and a snap often keep their cells): after
         /// cuts that snap, split, re-triangulate and refine (flips, bisections, smoothing),
         /// every cell lists exactly the triangles whose boxes overlap it.
@@ -409,7 +372,8 @@ mod tests {
             ),
         ) {
             let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-            mesh.prepare_for_cutting();
+            let mut cutter = Cutter::new();
+            cutter.prepare(&mesh);
             for (x0, y0, x1, y1, bend, kind) in cuts {
                 let path = if kind < 0.3 {
                     CutPath::circle(Point2::new(x0, y0), 0.05 + 0.3 * bend)
@@ -419,9 +383,13 @@ mod tests {
                     CutPath::cubic(p, p + (q - p) / 3.0 + side, p + (q - p) * (2.0 / 3.0) - side, q)
                 };
                 let Ok(path) = path else { continue };
-                let _ = mesh.cut(&path, &CutOptions::default());
-                let grid = mesh.built_broad_phase().expect("prepared").clone();
+                if cutter.cut(&mut mesh, &path, &CutOptions::default()).is_err() {
+                    // A failed cut leaves the state to start afresh.
+                    continue;
+                }
+                let grid = cutter.state_mut().built_grid().expect("kept").clone();
                 prop_assert_eq!(sorted_cells(&grid), sorted_cells(&refilled(&grid, &mesh)));
+                prop_assert_eq!(&grid.spans, &refilled(&grid, &mesh).spans);
             }
         }
     }

@@ -1,0 +1,91 @@
+//! What the cutter keeps beside a mesh between cuts (as a physics pipeline keeps its broad
+//! phase beside the collider set): the broad-phase grid and the piece count. The mesh
+//! knows nothing of it; the state follows the mesh through the change record each cut
+//! returns, and through the mesh's revision it knows whether anyone else edited the
+//! mesh since (then it starts afresh, so it is never out of step).
+
+use super::broad_phase::BroadPhase;
+use super::pieces::PieceTracker;
+use crate::Result;
+use crate::mesh::{Mesh, MeshDelta};
+
+/// The broad phase and the pieces of one mesh, and which state of it they describe.
+#[derive(Clone, Default)]
+pub(crate) struct CutterState {
+    /// Built on first use.
+    grid: Option<Box<BroadPhase>>,
+    pub(crate) pieces: PieceTracker,
+    /// The [`Mesh::revision`] the grid and the pieces describe; `None` before the first
+    /// use and after a cut that failed part-way.
+    revision: Option<u64>,
+}
+
+impl std::fmt::Debug for CutterState {
+    /// A summary: the grid's and labels' tables are the mesh's size.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CutterState")
+            .field("broad_phase_built", &self.grid.is_some())
+            .field("pieces", &self.pieces.kept_count())
+            .field("revision", &self.revision)
+            .finish()
+    }
+}
+
+impl CutterState {
+    /// Start afresh unless the state describes `mesh` as it is: a mesh edited by
+    /// someone else since, or another mesh, has a revision the state never saw.
+    pub(crate) fn sync_with(&mut self, mesh: &Mesh) {
+        if self.revision != Some(mesh.revision()) {
+            self.grid = None;
+            self.pieces.forget();
+            self.revision = Some(mesh.revision());
+        }
+    }
+
+    /// The broad phase of `mesh`, built now if it is not yet.
+    pub(crate) fn grid(&mut self, mesh: &Mesh) -> &mut BroadPhase {
+        let grid = self
+            .grid
+            .get_or_insert_with(|| Box::new(BroadPhase::build(mesh)));
+        debug_assert!(grid.covers(mesh), "the broad phase lags the mesh");
+        grid
+    }
+
+    /// The broad phase if it is built.
+    #[cfg(test)]
+    pub(crate) fn built_grid(&self) -> Option<&BroadPhase> {
+        self.grid.as_deref()
+    }
+
+    /// Build the broad phase and count the pieces of `mesh` now.
+    pub(crate) fn prepare(&mut self, mesh: &Mesh) {
+        self.sync_with(mesh);
+        self.grid(mesh);
+        self.pieces.labels(mesh);
+    }
+
+    /// Room for this many more vertices and triangles in the state's tables.
+    pub(crate) fn reserve(&mut self, mesh: &Mesh, vertices: usize, triangles: usize) -> Result<()> {
+        self.pieces.reserve(mesh, vertices, triangles)
+    }
+
+    /// Follow a cut of `mesh` whose changes `delta` records (the triangles whose rows
+    /// changed or were appended, the vertices moved in rest space): the grid re-lists
+    /// them, the pieces label the appended triangles, and the state is in step again.
+    pub(crate) fn absorb(&mut self, mesh: &Mesh, delta: &MeshDelta) {
+        if let Some(grid) = self.grid.as_deref_mut() {
+            grid.update(mesh, delta.changed_triangles.iter().copied());
+            let moved = delta.moved_vertices.iter().chain(&delta.smoothed_vertices);
+            grid.update_around(mesh, moved.map(|m| m.id));
+        }
+        self.pieces.label_appended(mesh);
+        self.revision = Some(mesh.revision());
+    }
+
+    /// Forget everything (after a cut that failed part-way, the next starts afresh).
+    pub(crate) fn forget(&mut self) {
+        self.grid = None;
+        self.pieces.forget();
+        self.revision = None;
+    }
+}
