@@ -190,15 +190,24 @@ impl BroadPhase {
         self.add_appended(mesh);
     }
 
-    /// [`BroadPhase::update`] for the triangles around `vertices`, after they moved.
-    pub(crate) fn update_around(
-        &mut self,
-        mesh: &Mesh,
-        vertices: impl IntoIterator<Item = VertexId>,
-    ) {
-        for v in vertices {
+    /// Follow vertex `v` of `mesh` moved from `from`: nothing to do when both lie in one
+    /// cell, as a snap's fraction of an edge mostly does (the cells are twice an edge
+    /// wide). Then no triangle of its star changes cells: a box's span is the cells of
+    /// its corners' least and greatest coordinates, and the cell of a coordinate is
+    /// monotone in it, so the cell of the least is the least of the cells, which the
+    /// move keeps.
+    pub(crate) fn follow_move(&mut self, mesh: &Mesh, v: VertexId, from: Point2<f64>) {
+        let Some(to) = mesh.position(v) else { return };
+        if self.cell_of(from) != self.cell_of(to.xy()) {
             self.update(mesh, mesh.triangles_around(v).iter().copied());
         }
+    }
+
+    /// Room for this many more triangles' spans, so a cut does not grow the table.
+    pub(crate) fn reserve(&mut self, triangles: usize) -> crate::Result<()> {
+        self.spans
+            .try_reserve(triangles)
+            .map_err(|_| crate::Error::cannot_reserve("triangles", triangles))
     }
 
     /// Whether the grid has listed every triangle of `mesh` (a grid is made for one mesh

@@ -265,7 +265,7 @@ fn move_if_harmless(
     };
     if mesh.move_vertex_within_star(v, target).is_ok() {
         // Later snaps locate points through the grid: it follows each move.
-        grid.update_around(mesh, [v]);
+        grid.follow_move(mesh, v, was.position.xy());
         moved.push(was);
     }
 }
@@ -338,7 +338,8 @@ fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
 /// Undo snaps, last first, the grid following.
 pub(super) fn unsnap(mesh: &mut Mesh, grid: &mut BroadPhase, moved: &[Snapped]) {
     for m in moved.iter().rev() {
+        let from = mesh.pos(m.vertex).xy();
         mesh.restore_vertex(m.vertex, m.position, m.uv);
+        grid.follow_move(mesh, m.vertex, from);
     }
-    grid.update_around(mesh, moved.iter().map(|m| m.vertex));
 }

@@ -66,17 +66,19 @@ impl CutterState {
 
     /// Room for this many more vertices and triangles in the state's tables.
     pub(crate) fn reserve(&mut self, mesh: &Mesh, vertices: usize, triangles: usize) -> Result<()> {
+        if let Some(grid) = self.grid.as_deref_mut() {
+            grid.reserve(triangles)?;
+        }
         self.pieces.reserve(mesh, vertices, triangles)
     }
 
-    /// Follow a cut of `mesh` whose changes `delta` records (the triangles whose rows
-    /// changed or were appended, the vertices moved in rest space): the grid re-lists
-    /// them, the pieces label the appended triangles, and the state is in step again.
+    /// Follow a cut of `mesh` whose changes `delta` records: the grid re-lists the
+    /// triangles whose rows or shapes changed (the stars of the vertices moved in rest
+    /// space among them, as FEM needs too) and lists the appended ones, the pieces label
+    /// the appended triangles, and the state is in step again.
     pub(crate) fn absorb(&mut self, mesh: &Mesh, delta: &MeshDelta) {
         if let Some(grid) = self.grid.as_deref_mut() {
             grid.update(mesh, delta.changed_triangles.iter().copied());
-            let moved = delta.moved_vertices.iter().chain(&delta.smoothed_vertices);
-            grid.update_around(mesh, moved.map(|m| m.id));
         }
         self.pieces.label_appended(mesh);
         self.revision = Some(mesh.revision());
