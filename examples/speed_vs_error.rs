@@ -1,4 +1,4 @@
-//! The speed-against-error report (issue #7, METHOD.md §6): the thesis's experiments under
+//! The speed-against-error report (METHOD.md §6): the thesis's experiments under
 //! every solver and normalisation, written to `docs/speed-vs-error.md` with a plot of
 //! time against error in `docs/images/speed-vs-error.png`.
 //!
@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use incise::solve::{
-    NormalisationKind, NormalisationSettings, estimate_condition, from_dense, normalise,
+    NormalisationKind, NormalisationSettings, SymmetricCsc, estimate_condition, normalise,
 };
 use incise::{
     CutPath, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
@@ -302,7 +302,10 @@ fn main() -> Fallible<()> {
         } else {
             normalise(&a, settings)
                 .map_err(|e| e.to_string())
-                .and_then(|m| estimate_condition(&from_dense(&m), 400).map_err(|e| e.to_string()))
+                .and_then(|m| {
+                    estimate_condition(&SymmetricCsc::from_dense(&m), 400)
+                        .map_err(|e| e.to_string())
+                })
                 .map(|c| c.condition_number)
         };
         for (solver_label, kind) in [
@@ -354,8 +357,8 @@ fn main() -> Fallible<()> {
     writeln!(md, "|---|---|---|---|")?;
     for p in [0.25, 0.5, 0.75, 1.0] {
         let settings = norm(NormalisationKind::ExactPower, p, false, false);
-        let cond =
-            estimate_condition(&from_dense(&normalise(&a, &settings)?), 400)?.condition_number;
+        let cond = estimate_condition(&SymmetricCsc::from_dense(&normalise(&a, &settings)?), 400)?
+            .condition_number;
         let row = run(
             &base,
             SolverSettings {

@@ -1,6 +1,6 @@
-//! Verification of the membrane element, the assembly and the implicit step (issue #6,
-//! item 7): the textbook stiffness, the patch test, co-rotation, equilibrium against a
-//! static solve, energy, long runs, falling pieces.
+//! Verification of the membrane element, the assembly and the implicit step: the
+//! textbook stiffness, the patch test, co-rotation, equilibrium against a static solve,
+//! energy, long runs, falling pieces.
 
 use incise::fem::{Assembly, Material, ReducedSystem};
 use incise::solve::{DirectCholesky, LinearSolver};
@@ -72,7 +72,7 @@ fn rest_stiffness_is_the_textbook_constant_strain_triangle() {
     for i in 0..3 {
         for j in 0..3 {
             for (r, c) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-                let got = k[3 * i + r][3 * j + c];
+                let got = k[(3 * i + r, 3 * j + c)];
                 let want = expected[2 * i + r][2 * j + c];
                 assert!(
                     (got - want).abs() <= 1e-12 * scale,
@@ -81,8 +81,8 @@ fn rest_stiffness_is_the_textbook_constant_strain_triangle() {
             }
             // A flat membrane has no stiffness out of its plane.
             for r in 0..3 {
-                assert!(k[3 * i + r][3 * j + 2].abs() <= 1e-12 * scale);
-                assert!(k[3 * i + 2][3 * j + r].abs() <= 1e-12 * scale);
+                assert!(k[(3 * i + r, 3 * j + 2)].abs() <= 1e-12 * scale);
+                assert!(k[(3 * i + 2, 3 * j + r)].abs() <= 1e-12 * scale);
             }
         }
     }

@@ -1,4 +1,4 @@
-//! Solvers, the condition estimate and matrix normalisation (issue #7).
+//! Solvers, the condition estimate and matrix normalisation.
 
 mod common;
 
@@ -7,7 +7,7 @@ use std::sync::Arc;
 use incise::solve::{
     CholeskySymbolic, ConjugateGradient, DirectCholesky, LinearSolver, NormalisationKind,
     NormalisationSettings, Preconditioner, SparsityPattern, SymmetricCsc, SymmetricGaussSeidel,
-    estimate_condition, from_dense, newton_schulz_sqrt, normalise, to_dense,
+    estimate_condition, normalise,
 };
 use incise::{
     CutPath, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
@@ -142,7 +142,7 @@ fn non_convergence_is_reported_on_indefinite_and_singular_systems() {
 #[test]
 fn the_condition_estimate_matches_a_dense_eigensolve() {
     let a = cut_sheet_system(6);
-    let eigen = SymmetricEigen::new(to_dense(&a));
+    let eigen = SymmetricEigen::new(a.to_dense());
     let (lo, hi) = eigen
         .eigenvalues
         .iter()
@@ -164,24 +164,27 @@ fn spd(n: usize) -> DMatrix<f64> {
 #[test]
 fn newton_schulz_agrees_with_the_eigendecomposition_square_root() {
     let a = spd(40);
-    let (ns, iterations) = newton_schulz_sqrt(&a, 50).unwrap();
-    let exact = normalise(
-        &from_dense(&a),
-        &NormalisationSettings {
-            kind: NormalisationKind::ExactPower,
+    let sqrt = |kind| {
+        let settings = NormalisationSettings {
+            kind,
             epsilon: 0.0,
+            iterations: 50,
             ..NormalisationSettings::default()
-        },
-    )
-    .unwrap();
+        };
+        normalise(&SymmetricCsc::from_dense(&a), &settings).unwrap()
+    };
+    let (ns, exact) = (
+        sqrt(NormalisationKind::NewtonSchulz),
+        sqrt(NormalisationKind::ExactPower),
+    );
     let diff = (&ns - &exact).amax() / exact.amax();
-    assert!(diff <= 1e-8, "{diff:e} after {iterations} iterations");
+    assert!(diff <= 1e-8, "{diff:e}");
     assert!((&exact * &exact - &a).amax() <= 1e-10 * a.amax());
 }
 
 #[test]
 fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
-    let a = from_dense(&spd(20));
+    let a = SymmetricCsc::from_dense(&spd(20));
     let settings = |kind| NormalisationSettings {
         kind,
         epsilon: 0.0,
@@ -192,7 +195,7 @@ fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
     // The pivots of LDLᵀ are not eigenvalues: the rebuild differs from the power.
     assert!((&exact - &literal).amax() > 1e-3 * exact.amax());
     // On a diagonal matrix they agree.
-    let d = from_dense(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+    let d = SymmetricCsc::from_dense(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
         4.0, 9.0, 16.0,
     ])));
     let (e, l) = (
@@ -207,7 +210,7 @@ fn the_ldlt_rebuild_is_not_the_matrix_power_and_the_log_never_crashes() {
             assert!(m.iter().all(|v| v.is_finite()));
             let mut x = vec![0.0; system.n()];
             let b = rhs(system.n());
-            let r = DirectCholesky::default().solve(&from_dense(&m), &b, &mut x);
+            let r = DirectCholesky::default().solve(&SymmetricCsc::from_dense(&m), &b, &mut x);
             assert!(r.is_err() || x.iter().all(|v| v.is_finite()));
         }
         Err(e) => assert!(!e.to_string().is_empty()),

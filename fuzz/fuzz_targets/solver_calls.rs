@@ -8,8 +8,7 @@ use std::sync::Arc;
 
 use incise::solve::{
     LinearSolver, NormalisationKind, NormalisationSettings, SolverKind, SolverSettings,
-    SparsityPattern, SymmetricCsc, covariance, estimate_condition, from_dense, ldlt,
-    newton_schulz_sqrt, normalise, to_dense,
+    SparsityPattern, SymmetricCsc, estimate_condition, normalise,
 };
 
 #[path = "reader.rs"]
@@ -233,11 +232,21 @@ fn run_with(data: &[u8], matrix: fn(&mut Reader<'_>) -> Option<SymmetricCsc>) {
                 let _ = normalise(&a, &s.normalisation);
             }),
             6 => r.byte().map(|k| {
-                let dense = to_dense(&a);
-                let _ = from_dense(&dense);
-                let _ = covariance(&dense);
-                let _ = ldlt(&dense);
-                let _ = newton_schulz_sqrt(&dense, k as usize % 40);
+                let _ = SymmetricCsc::from_dense(&a.to_dense());
+                // The dense matrix functions with few or many iterations, on the matrix
+                // and on its covariance form.
+                for kind in [
+                    NormalisationKind::LdltDiagonal,
+                    NormalisationKind::NewtonSchulz,
+                ] {
+                    let s = NormalisationSettings {
+                        kind,
+                        iterations: 1 + k as usize % 40,
+                        covariance: k % 2 == 0,
+                        ..NormalisationSettings::default()
+                    };
+                    let _ = normalise(&a, &s);
+                }
             }),
             _ => length(&mut r, a.n()).map(|len| {
                 let x = vec![1.0; len];

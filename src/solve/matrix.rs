@@ -247,16 +247,37 @@ impl SymmetricCsc {
             .collect()
     }
 
-    /// The matrix as a dense row-major array (for tests and small dense checks).
-    pub fn to_dense(&self) -> Vec<Vec<f64>> {
+    /// The matrix in dense form (for small dense checks and the dense normalisations).
+    pub fn to_dense(&self) -> nalgebra::DMatrix<f64> {
         let (n, col_ptr, rows) = (self.n(), self.col_ptr(), self.rows());
-        let mut d = vec![vec![0.0; n]; n];
+        let mut d = nalgebra::DMatrix::zeros(n, n);
         for c in 0..n {
             for k in col_ptr[c]..col_ptr[c + 1] {
-                d[rows[k]][c] += self.values[k];
+                d[(rows[k], c)] += self.values[k];
             }
         }
         d
+    }
+
+    /// A dense matrix as CSC: its symmetric part `(D + Dᵀ) / 2`, both triangles, exact
+    /// zeros dropped; a matrix that is not square is read as its leading square block.
+    pub fn from_dense(d: &nalgebra::DMatrix<f64>) -> SymmetricCsc {
+        let n = d.nrows().min(d.ncols());
+        let (mut col_ptr, mut rows, mut values) =
+            (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
+        col_ptr.push(0);
+        for c in 0..n {
+            for r in 0..n {
+                let v = 0.5 * (d[(r, c)] + d[(c, r)]);
+                if v != 0.0 {
+                    rows.push(r);
+                    values.push(v);
+                }
+            }
+            col_ptr.push(rows.len());
+        }
+        let pattern = SparsityPattern::new_trusted(n, col_ptr, rows);
+        SymmetricCsc::new_trusted(Arc::new(pattern), values)
     }
 
     /// Matrix Market coordinate text (`symmetric`: the lower triangle, 1-based).

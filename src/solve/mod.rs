@@ -17,10 +17,7 @@ pub use condition::{CONDITION_ESTIMATE_LIMIT, ConditionEstimate, estimate_condit
 pub use direct::{CholeskySymbolic, DirectCholesky};
 pub use gauss_seidel::SymmetricGaussSeidel;
 pub use matrix::{SparsityPattern, SymmetricCsc};
-pub use normalise::{
-    DENSE_LIMIT, NormalisationKind, NormalisationSettings, covariance, from_dense, ldlt,
-    newton_schulz_sqrt, normalise, to_dense,
-};
+pub use normalise::{DENSE_LIMIT, NormalisationKind, NormalisationSettings, normalise};
 
 use serde::{Deserialize, Serialize};
 
@@ -188,7 +185,7 @@ impl LinearSolver for NormalisedSolver {
         let dense = normalise(a, &self.settings)?;
         // Every normalised matrix gets a pattern of its own: a direct inner solver
         // re-analyses it (its zeros need not match the last one's).
-        let normalised = from_dense(&dense);
+        let normalised = SymmetricCsc::from_dense(&dense);
         let first = self.inner.solve(&normalised, b, x)?;
         if !self.settings.preserve_solution {
             return Ok(first);

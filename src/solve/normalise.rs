@@ -11,7 +11,7 @@ use nalgebra::DMatrix;
 use super::eigen::symmetric_eigen;
 use serde::{Deserialize, Serialize};
 
-use super::{SparsityPattern, SymmetricCsc};
+use super::SymmetricCsc;
 use crate::{Error, Result};
 
 /// A power this close to 1/2 is the square root (Newton–Schulz applies).
@@ -117,39 +117,8 @@ impl NormalisationSettings {
     }
 }
 
-/// The dense form of a symmetric CSC matrix.
-pub fn to_dense(a: &SymmetricCsc) -> DMatrix<f64> {
-    let mut d = DMatrix::zeros(a.n(), a.n());
-    for c in 0..a.n() {
-        for k in a.col_ptr()[c]..a.col_ptr()[c + 1] {
-            d[(a.rows()[k], c)] += a.values()[k];
-        }
-    }
-    d
-}
-
-/// A dense symmetric matrix as CSC (both triangles, exact zeros dropped).
-pub fn from_dense(d: &DMatrix<f64>) -> SymmetricCsc {
-    // A non-square matrix is read as its leading square block.
-    let n = d.nrows().min(d.ncols());
-    let (mut col_ptr, mut rows, mut values) = (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
-    col_ptr.push(0);
-    for c in 0..n {
-        for r in 0..n {
-            let v = 0.5 * (d[(r, c)] + d[(c, r)]);
-            if v != 0.0 {
-                rows.push(r);
-                values.push(v);
-            }
-        }
-        col_ptr.push(rows.len());
-    }
-    let pattern = SparsityPattern::new_trusted(n, col_ptr, rows);
-    SymmetricCsc::new_trusted(std::sync::Arc::new(pattern), values)
-}
-
 /// The covariance form (3.21): `1/(n-1) Σ_i (a_i - ā)ᵀ (a_i - ā)` over the rows a_i.
-pub fn covariance(a: &DMatrix<f64>) -> DMatrix<f64> {
+pub(crate) fn covariance(a: &DMatrix<f64>) -> DMatrix<f64> {
     let n = a.nrows();
     let mean = a.row_mean();
     let mut centred = a.clone();
@@ -160,7 +129,7 @@ pub fn covariance(a: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 /// `M = L D Lᵀ` without pivoting (the thesis's factorisation); `None` at a zero pivot.
-pub fn ldlt(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
+pub(crate) fn ldlt(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
     if !m.is_square() {
         return None;
     }
@@ -190,7 +159,10 @@ pub fn ldlt(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
 /// `sqrt(A)` by the coupled Newton–Schulz iteration (3.27) on `A / c`, `c = |A|_F`, so the
 /// eigenvalues of `A / c` lie in (0, 1] and `|I - A/c| < 1`. Converged when
 /// `|Y² - A/c|_F <= 1e-12 |A/c|_F`; otherwise an error after `iterations`.
-pub fn newton_schulz_sqrt(a: &DMatrix<f64>, iterations: usize) -> Result<(DMatrix<f64>, usize)> {
+pub(crate) fn newton_schulz_sqrt(
+    a: &DMatrix<f64>,
+    iterations: usize,
+) -> Result<(DMatrix<f64>, usize)> {
     if !a.is_square() {
         return Err(Error::field("matrix", "must be square"));
     }
@@ -233,7 +205,7 @@ pub fn normalise(a: &SymmetricCsc, s: &NormalisationSettings) -> Result<DMatrix<
             ),
         ));
     }
-    let dense = to_dense(a);
+    let dense = a.to_dense();
     let base = if s.covariance {
         covariance(&dense)
     } else {
