@@ -28,9 +28,13 @@ pub fn opposite_signs(x: f64, y: f64) -> bool {
     (x > 0.0 && y < 0.0) || (x < 0.0 && y > 0.0)
 }
 
+/// The relative margin of [`clearly_incircle`]: thousands of times the error bound of the
+/// floating-point in-circle determinant over its permanent, so no rounding passes it.
+const CLEARLY_INSIDE_MARGIN: f64 = 1e-12;
+
 /// Whether `d` lies inside the circle through counter-clockwise `a b c` by more than the
-/// rounding of a floating-point evaluation could explain (a relative margin of 1e-12,
-/// thousands of times the error bound): a certain "inside", decided without the exact
+/// rounding of a floating-point evaluation could explain (a relative margin of
+/// `CLEARLY_INSIDE_MARGIN`, 1e-12): a certain "inside", decided without the exact
 /// arithmetic. For a choice between two valid triangulations (a Delaunay flip), where a
 /// tie or near-tie means both diagonals are about as good: the exact evaluation is slow
 /// precisely at ties (the four corners of every grid cell are cocircular) and could only
@@ -55,7 +59,7 @@ pub fn clearly_incircle(
     let permanent = ((bdx * cdy).abs() + (cdx * bdy).abs()) * alift
         + ((cdx * ady).abs() + (adx * cdy).abs()) * blift
         + ((adx * bdy).abs() + (bdx * ady).abs()) * clift;
-    det > 1e-12 * permanent && det.is_finite()
+    det > CLEARLY_INSIDE_MARGIN * permanent && det.is_finite()
 }
 
 /// The turn from `a` to `b` to `c`.

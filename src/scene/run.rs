@@ -13,6 +13,11 @@ use crate::sim::{SimConfig, Simulation};
 use crate::solve::{CONDITION_ESTIMATE_LIMIT, estimate_condition};
 use crate::{Error, Result};
 
+/// How far from a side's line, relative to the sheet's extent, a vertex still lies on
+/// that side (a pinned edge): the rounding of a generated or loaded grid's coordinates,
+/// far below any element's size.
+const PIN_SIDE_TOLERANCE: f64 = 1e-9;
+
 /// Everything a run produces, held in memory until [`RunOutput::write_to`].
 #[derive(Clone, Debug)]
 pub struct RunOutput {
@@ -200,6 +205,8 @@ impl Scene {
         }
     }
 
+    /// The vertices a scene's pins name: a side of the sheet is the vertices within
+    /// [`PIN_SIDE_TOLERANCE`] of the sheet's extent of that side's line.
     fn pinned_vertices(&self, mesh: &Mesh) -> Result<Vec<VertexId>> {
         let p = mesh.positions();
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -210,7 +217,7 @@ impl Scene {
             }
         }
         let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-        let tol = 1e-9 * extent;
+        let tol = PIN_SIDE_TOLERANCE * extent;
         let mut out = Vec::new();
         for (i, pin) in self.pins.iter().enumerate() {
             match pin {

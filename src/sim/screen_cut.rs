@@ -23,6 +23,10 @@ use crate::{Error, Result};
 const SAMPLES_PER_EDGE: f64 = 6.0;
 /// Samples whose smallest barycentric coordinate is below this are not polyline corners.
 const EDGE_CLEARANCE: f64 = 0.05;
+/// Consecutive material points closer than this are one (a ray hitting the edge two
+/// triangles share gives the point twice, to rounding): material units, far below any
+/// edge and far above the rounding of a unit sheet's coordinates.
+const SAME_POINT: f64 = 1e-12;
 
 /// A hit of the screen path on one triangle of one layer.
 #[derive(Copy, Clone, Debug)]
@@ -222,7 +226,7 @@ struct Layer {
 }
 
 fn push_distinct(points: &mut Vec<Point2<f64>>, p: Point2<f64>) {
-    if points.last().is_none_or(|l| (l - p).norm() > 1e-12) {
+    if points.last().is_none_or(|l| (l - p).norm() > SAME_POINT) {
         points.push(p);
     }
 }
