@@ -1,4 +1,4 @@
-//! Every example runs in a short smoke mode (issue #8): the README's main job writes its
+//! Every example runs in a short smoke mode: the README's main job writes its
 //! pictures and OBJs, the reports run on small inputs into a scratch folder.
 
 use std::path::PathBuf;

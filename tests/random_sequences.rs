@@ -1,4 +1,4 @@
-//! 1,000 random cut sequences through a running simulation (issue #9): no panic, no
+//! 1,000 random cut sequences through a running simulation: no panic, no
 //! broken invariant, no NaN; a refused cut leaves the simulation as it was.
 
 mod common;

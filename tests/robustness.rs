@@ -1,4 +1,4 @@
-//! The robustness catalogue (issue #9, docs/robustness.md): bad and hard input, each with
+//! The robustness catalogue (docs/robustness.md): bad and hard input, each with
 //! what it gets — a clear `Err` naming the item, or a correct result; never a panic, a NaN
 //! or a half-changed state.
 

@@ -1,4 +1,4 @@
-//! The cut scenarios of issue #4 as data: a sheet and the cuts made on it in turn. Shared
+//! The cut scenarios as data: a sheet and the cuts made on it in turn. Shared
 //! by the cut_quality example (its scenario table) and tests/cut_scenarios.rs (the
 //! refinement aims), so both measure the same cuts.
 
