@@ -6,8 +6,8 @@ use smallvec::SmallVec;
 
 use super::broad_phase::BroadPhase;
 use super::places::{
-    Event, Events, ON_EDGE, PathPoint, Place, SAME_PARAMETER, VERTEX_MERGE_OF_TOLERANCE,
-    merge_reach, xy,
+    Event, Events, NEAR_EDGE_POINT, ON_EDGE, PathPoint, Place, SAME_PARAMETER,
+    VERTEX_MERGE_OF_TOLERANCE, merge_reach, xy,
 };
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::barycentric;
@@ -283,7 +283,11 @@ pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f
 /// Two paths crossing the same edge a hair apart (they cross each other on it, or
 /// beside it) would make two points of no distance between them: every crossing of an
 /// edge within [`merge_reach`] of an earlier one of another path along the edge is
-/// moved onto it, so the paths meet there.
+/// moved onto it, so the paths meet there. So is a path's crossing of an edge right
+/// after its crossing of the same edge within that reach, where the path between the
+/// two runs along the edge (it strays no further from the edge's line than
+/// [`NEAR_EDGE_POINT`] of its length: a path dipping a hair across an edge and back
+/// would leave two crack vertices a hair apart on the edge, a sliver between).
 fn merge_close_crossings(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
     // (edge, s, path, index) of every edge crossing, by edge then s.
     let mut on_edges: Vec<(EdgeId, f64, usize, usize)> = events
@@ -323,12 +327,23 @@ fn merge_close_crossings(mesh: &Mesh, paths: &[CutPath], events: &mut Events, to
                     .take_while(|here| (here.1 - anchor.1) * len <= reach)
                     .count();
             let cluster = &run[start..end];
-            if cluster.iter().any(|here| here.2 != anchor.2) {
-                let (place, point) = {
-                    let ev = &events[anchor.2][anchor.3];
-                    (ev.place, ev.point)
+            let (place, point) = {
+                let ev = &events[anchor.2][anchor.3];
+                (ev.place, ev.point)
+            };
+            let meeting = cluster.iter().any(|here| here.2 != anchor.2);
+            for &here in &cluster[1..] {
+                let dip = |j: usize, k: usize| {
+                    let list = &events[j];
+                    k.abs_diff(anchor.3) == 1
+                        && runs_along(
+                            &paths[j],
+                            list[k].g,
+                            list[anchor.3].g,
+                            (xy(mesh, a), xy(mesh, b)),
+                        )
                 };
-                for &here in &cluster[1..] {
+                if meeting || dip(here.2, here.3) {
                     let ev = &mut events[here.2][here.3];
                     (ev.place, ev.point) = (place, point);
                     moved[here.2] = true;
@@ -392,12 +407,6 @@ const PASSAGE_SAMPLES: usize = 8;
 /// path that leaves the sheet at a vertex and comes back in beside it is two passages,
 /// the stretch outside between them).
 fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
-    let one_passage = |g0: f64, g1: f64, point: Point2<f64>| {
-        (1..PASSAGE_SAMPLES).all(|i| {
-            let g = g0 + (g1 - g0) * i as f64 / PASSAGE_SAMPLES as f64;
-            (path.point_at(g) - point).norm() <= PASSAGE_REACH * tol
-        })
-    };
     let mut k = 0;
     while k < list.len() {
         let mut end = k + 1;
@@ -405,7 +414,7 @@ fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
             && list[end].point == list[k].point
             && !matches!(list[end].place, Place::Inside { .. })
             && !matches!(list[k].place, Place::Inside { .. })
-            && one_passage(list[end - 1].g, list[end].g, list[k].point)
+            && one_passage(path, list[end - 1].g, list[end].g, list[k].point, tol)
         {
             end += 1;
         }
@@ -427,6 +436,37 @@ fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
         }
     }
     *list = kept;
+}
+
+/// Whether the path between parameters `g0` and `g1` stays within [`PASSAGE_REACH`] of
+/// `point`: two events there are one passage of the path.
+fn one_passage(path: &CutPath, g0: f64, g1: f64, point: Point2<f64>, tol: f64) -> bool {
+    (1..PASSAGE_SAMPLES).all(|i| {
+        let g = g0 + (g1 - g0) * i as f64 / PASSAGE_SAMPLES as f64;
+        (path.point_at(g) - point).norm() <= PASSAGE_REACH * tol
+    })
+}
+
+/// Whether the path between parameters `g0` and `g1` runs along the edge from `pa` to
+/// `pb`: it strays no further than [`NEAR_EDGE_POINT`] of the edge's length from the
+/// edge's line.
+fn runs_along(path: &CutPath, g0: f64, g1: f64, (pa, pb): (Point2<f64>, Point2<f64>)) -> bool {
+    let len = (pb - pa).norm();
+    samples_between(g0, g1)
+        .all(|g| orient2d(&pa, &pb, &path.point_at(g)).abs() <= NEAR_EDGE_POINT * len * len)
+}
+
+/// Parameters strictly between `g0` and `g1` to test the path at: [`PASSAGE_SAMPLES`]
+/// evenly spaced, and every segment joint (a polyline's corner is where it strays
+/// furthest).
+fn samples_between(g0: f64, g1: f64) -> impl Iterator<Item = f64> {
+    let (lo, hi) = (g0.min(g1), g0.max(g1));
+    let joints = (lo.floor() as usize + 1..)
+        .map(|k| k as f64)
+        .take_while(move |&k| k < hi);
+    (1..PASSAGE_SAMPLES)
+        .map(move |i| lo + (hi - lo) * i as f64 / PASSAGE_SAMPLES as f64)
+        .chain(joints)
 }
 
 /// Drop a path's end inside a triangle (a tip) that lies a hair past the crossing before

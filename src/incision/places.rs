@@ -48,6 +48,14 @@ pub(super) type PathPoint = (usize, usize, f64);
 /// decides "on the triangle's boundary".
 pub(super) const ON_EDGE: f64 = 1e-9;
 
+/// A path point (a polyline corner, a subdivision or curvature point) closer than this
+/// fraction of its triangle's longest edge to one of the edges is on that edge (or
+/// dropped): the sliver it would make is one no triangulation resolves, and the path
+/// crosses that edge right beside it (an event of its own), so the chords past it move
+/// by no more than that. A path that crosses an edge and comes back across it straying
+/// no further than this from it runs along the edge there.
+pub(super) const NEAR_EDGE_POINT: f64 = 1e-7;
+
 /// Two events of one path closer than this in its global parameter are one passage (a
 /// vertex every edge around it reports).
 pub(super) const SAME_PARAMETER: f64 = 1e-9;

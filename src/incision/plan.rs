@@ -8,17 +8,13 @@ use nalgebra::Point2;
 use smallvec::SmallVec;
 
 use super::bounds::{ChordBound, chord_deviation, hull_deviation, max_curvature_param, subdivide};
-use super::places::{Events, ON_EDGE, Place, ROUNDING, SAME_PARAMETER, boundary_place, xy};
+use super::places::{
+    Events, NEAR_EDGE_POINT, ON_EDGE, Place, ROUNDING, SAME_PARAMETER, boundary_place, xy,
+};
 use crate::curve::CutPath;
 use crate::geometry::barycentric;
 use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 use crate::{Error, Result};
-
-/// A path point (a polyline corner, a subdivision or curvature point) closer than this
-/// fraction of its triangle's longest edge to one of the edges is dropped: the sliver it
-/// would make is one no triangulation resolves, and the path crosses that edge right
-/// beside it (an event of its own), so the chords past it move by no more than that.
-const NEAR_EDGE_POINT: f64 = 1e-7;
 
 /// A path point on a triangle's boundary closer than this fraction of its longest edge
 /// to the crossing it sits next to is that crossing, to rounding (a corner a hair before
@@ -106,8 +102,9 @@ struct Planner<'a> {
     edge_keys: FxHashMap<(EdgeId, u64), usize>,
     /// Plan point of each path crossing, once placed.
     cross_points: FxHashMap<usize, usize>,
-    /// Plan points where a path only touches an edge (a polyline corner on it): a later
-    /// crossing of that edge within the merge reach is the same point.
+    /// Plan points on an edge made from a path's inside rather than from an event (a
+    /// polyline corner on the edge, a point where paths cross on it): a later crossing
+    /// of that edge within the merge reach is the same point.
     touch_points: Vec<usize>,
     /// The chordal tolerance, which bounds the merge reach.
     tol: f64,
@@ -467,10 +464,12 @@ pub(super) fn plan(
                         let i = match p.edge_point_near(place, tol, false) {
                             Some(i) => i,
                             None => {
+                                // A later crossing event of the edge here is this point
+                                // too, whether a path only touches the edge here or two
+                                // paths cross on it (their crossing of the edge, found
+                                // by the edge's own test, lands an ulp away).
                                 let i = p.point(place, q);
-                                if cross.is_none() {
-                                    p.touch_points.push(i);
-                                }
+                                p.touch_points.push(i);
                                 i
                             }
                         };
