@@ -1,4 +1,4 @@
-//! Cut paths (METHOD.md §1): cubic and rational Bézier segments, circles and ellipses made
+//! Cut paths (docs/method.md §1): cubic and rational Bézier segments, circles and ellipses made
 //! of exact quadratic rational arcs, polylines, the [`CutPath`] joining them; evaluation,
 //! curvature, flattening; exact crossings with straight edges; screen-space clicks.
 //!

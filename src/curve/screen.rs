@@ -1,5 +1,5 @@
 //! Screen space: clicks in pixels become a cubic path in normalised device coordinates,
-//! and the deformed mesh is projected into the same space (METHOD.md §1, Figs. 3.2-3.3).
+//! and the deformed mesh is projected into the same space (docs/method.md §1, Figs. 3.2-3.3).
 
 use nalgebra::{Matrix4, Point2, Point3, Vector4};
 use serde::{Deserialize, Serialize};

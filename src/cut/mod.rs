@@ -1,4 +1,4 @@
-//! The cut, as a user makes it (METHOD.md §1-3, DESIGN.md's data flow): one pipeline that
+//! The cut, as a user makes it (docs/method.md §1-3, docs/architecture.md): one pipeline that
 //! runs the stages in order and times them — the incision (`crate::incision`: locate the
 //! path's crossings, plan and triangulate each crossed triangle by the conditional
 //! Delaunay triangulation, open the crack), then the bisection optimisation
@@ -40,7 +40,7 @@ pub struct CutOptions {
     /// path's point of largest curvature inside the triangle.
     pub curvature_points: bool,
     /// The bisection optimisation run after the crack opens, on the triangles the cut
-    /// changed (METHOD.md §3); `None` leaves the cut's triangles as they are.
+    /// changed (docs/method.md §3); `None` leaves the cut's triangles as they are.
     pub refine: Option<RefineOptions>,
 }
 

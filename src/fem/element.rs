@@ -1,5 +1,5 @@
 //! The linear triangle membrane in 3D (3 nodes x 3 DOF), plane stress, co-rotational
-//! (METHOD.md §4, thesis 2.16): each element's rotation is the rotation of the polar
+//! (docs/method.md §4, thesis 2.16): each element's rotation is the rotation of the polar
 //! decomposition of its in-plane deformation gradient; forces and stiffness are the linear
 //! ones in that rotated frame.
 //!

@@ -1,4 +1,4 @@
-//! Finite elements (METHOD.md §4): the validated material, the co-rotational linear
+//! Finite elements (docs/method.md §4): the validated material, the co-rotational linear
 //! triangle membrane, lumped mass, and the global assembly in a fixed block pattern that
 //! a cut's [`MeshDelta`](crate::MeshDelta) updates incrementally.
 //!

@@ -1,4 +1,4 @@
-//! The incision, the cut's first stage (METHOD.md §1-2, DESIGN.md's data flow): locate
+//! The incision, the cut's first stage (docs/method.md §1-2, docs/architecture.md): locate
 //! the path's crossings with the mesh, plan each crossed triangle's points and incision
 //! segments, re-triangulate each by the conditional Delaunay triangulation, and separate
 //! the two sides of the crack.

@@ -1,5 +1,5 @@
 //! Edge flips that restore the Delaunay property locally after a cut and after a
-//! refinement split (METHOD.md §3). A flip is never made across a crack, only where the
+//! refinement split (docs/method.md §3). A flip is never made across a crack, only where the
 //! two triangles form a strictly convex quadrilateral, and across two original elements
 //! only where all four corners lie in one plane z = const (a flat sheet: the flip keeps
 //! the rest surface; on a curved one it would not). Each new triangle keeps the origin of

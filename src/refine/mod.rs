@@ -1,4 +1,4 @@
-//! Bisection optimisation (ACDM, METHOD.md §3, thesis Algorithm 1): after a cut, every
+//! Bisection optimisation (ACDM, docs/method.md §3, thesis Algorithm 1): after a cut, every
 //! triangle with aspect ratio above `d` whose area ratio is above a floor is refined by
 //! longest-edge bisection, conformally (the neighbour across the split edge is split too),
 //! with local Delaunay flips before the first split and after each, until no such

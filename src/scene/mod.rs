@@ -1,7 +1,7 @@
 //! Scene files and run reports: the library side of the scene runner
 //! (`examples/scene.rs`), so the same contract is testable and fuzzable.
 //!
-//! [`Scene`] is the parsed, typed scene file (`../shared/SCENE-FORMAT.md`, documented in
+//! [`Scene`] is the parsed, typed scene file (documented in
 //! `docs/scene-format.md`); [`Scene::run`] builds and runs it and returns every output
 //! file in memory, so a failed run writes nothing; [`RunOutput::write_to`] puts them on
 //! disk. This module sits on top of the others and nothing below it imports it.

@@ -179,7 +179,7 @@ pub struct SolverSpec {
     pub tolerance: f64,
     /// Iteration cap of iterative solvers (default 2000).
     pub max_iterations: usize,
-    /// Optional matrix normalisation (METHOD.md §5; `covariance`, `preserve_solution` and
+    /// Optional matrix normalisation (docs/method.md §5; `covariance`, `preserve_solution` and
     /// `force` extend the contract).
     pub normalisation: NormalisationSettings,
 }

@@ -1,4 +1,4 @@
-//! Cuts drawn on screen through a camera (METHOD.md §1, thesis Figs. 3.2-3.3 and 3.6.4):
+//! Cuts drawn on screen through a camera (docs/method.md §1, thesis Figs. 3.2-3.3 and 3.6.4):
 //! the clicks make a cubic in normalised device coordinates; wherever it passes over the
 //! projected *deformed* sheet, the point under it is found on every layer (a ray through
 //! the pixel against each deformed triangle it crosses, so perspective is exact) and

@@ -1,4 +1,4 @@
-//! The implicit Euler step, linearised once (Baraff & Witkin 1998; METHOD.md §4 corrects
+//! The implicit Euler step, linearised once (Baraff & Witkin 1998; docs/method.md §4 corrects
 //! the thesis's (3.19)): `(M + h D + h² K) Δv = h (f(x0, v0) - h K v0)`, then
 //! `v1 = v0 + Δv`, `x1 = x0 + h v1`, with `D = α M + β K` and
 //! `f = f_elastic + M g + f_external - D v0`.

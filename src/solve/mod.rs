@@ -1,4 +1,4 @@
-//! Linear solvers for the implicit step (METHOD.md §5). Knows sparse matrices and vectors
+//! Linear solvers for the implicit step (docs/method.md §5). Knows sparse matrices and vectors
 //! only, never the mesh: Conjugate Gradient, Jacobi-preconditioned CG, symmetric
 //! Gauss–Seidel and a direct sparse Cholesky through faer, behind one [`LinearSolver`]
 //! trait. Every solve reports its iterations, residual and whether it converged.

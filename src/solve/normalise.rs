@@ -1,4 +1,4 @@
-//! Matrix normalisation (METHOD.md §5, thesis 3.21-3.27), dense and honest about it:
+//! Matrix normalisation (docs/method.md §5, thesis 3.21-3.27), dense and honest about it:
 //! each variant is what its name says, the thesis's literal LDLᵀ rebuild is offered under
 //! its own name beside the exact power, and none pretends that the normalised system has
 //! the physical solution (the caller measures the error against the direct solve).
