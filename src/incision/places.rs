@@ -78,11 +78,28 @@ const VERTEX_MERGE_OF_EDGE: f64 = 1e-3;
 /// every chord keeps (a chord is subdivided down to nine tenths of the tolerance).
 pub(super) const VERTEX_MERGE_OF_TOLERANCE: f64 = 0.05;
 
+/// ... but on an edge much shorter than the sheet's own (one an earlier cut or its
+/// refinement made), a crossing this near a vertex, as a fraction of the chordal
+/// tolerance, is taken as the vertex too: the triangle it would make is near-zero beside
+/// the sheet's elements, not just beside that edge (a cut through where an earlier one
+/// crossed, 2e-6 off that crack's chord on an edge 3e-4 long, cut out a triangle of 4e-9
+/// of the mean element: proptest). With the default tolerance (a twentieth of the mean
+/// edge) this is three quarters of a thousandth of the mean edge: below the edge
+/// fraction's reach on every edge of a grid sheet (its shortest, the legs, are 0.88 of
+/// the mean), so an uncut sheet's cuts are as without it.
+const VERTEX_MERGE_FLOOR_OF_TOLERANCE: f64 = 0.015;
+
+/// ... and never more than this fraction of the edge, so a short edge keeps its length.
+const VERTEX_MERGE_MAX_OF_EDGE: f64 = 0.1;
+
 /// How near a vertex, or an edge, a point of the crack may come before it is taken to
-/// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`] and
-/// [`VERTEX_MERGE_OF_TOLERANCE`]).
+/// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`],
+/// [`VERTEX_MERGE_OF_TOLERANCE`], [`VERTEX_MERGE_FLOOR_OF_TOLERANCE`] and
+/// [`VERTEX_MERGE_MAX_OF_EDGE`]).
 pub(super) fn merge_reach(len: f64, tol: f64) -> f64 {
-    (VERTEX_MERGE_OF_EDGE * len).min(VERTEX_MERGE_OF_TOLERANCE * tol)
+    (VERTEX_MERGE_OF_EDGE * len)
+        .max((VERTEX_MERGE_FLOOR_OF_TOLERANCE * tol).min(VERTEX_MERGE_MAX_OF_EDGE * len))
+        .min(VERTEX_MERGE_OF_TOLERANCE * tol)
 }
 
 /// The vertex or edge of triangle `t` that a point with these barycentric coordinates
