@@ -121,6 +121,18 @@ fn assert_sound_cut_in_one_call(n: usize, paths: &[CutPath], snap: bool, refine:
     assert_sound(&mesh, &before, &refs, report.pieces);
 }
 
+/// Cut `paths` one after the other on an n x n unit grid; every result must be sound.
+fn assert_sound_cuts_one_after_another(n: usize, paths: &[CutPath], snap: bool, refine: bool) {
+    let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let mut done: Vec<&CutPath> = Vec::new();
+    for path in paths {
+        let before = Before::of(&mesh);
+        let report = mesh.cut(path, &options(snap, refine)).expect("a valid cut");
+        done.push(path);
+        assert_sound(&mesh, &before, &done, report.pieces);
+    }
+}
+
 fn options(snap: bool, refine: bool) -> CutOptions {
     CutOptions {
         snap_fraction: if snap { 0.3 } else { 0.0 },
@@ -185,14 +197,7 @@ proptest! {
         refine in any::<bool>(),
     ) {
         let paths = fan_through(meeting_point(n, cell, at, nudge), &shapes);
-        let mut mesh = Mesh::grid(n, n, 1.0, 1.0).unwrap();
-        let mut done: Vec<&CutPath> = Vec::new();
-        for path in &paths {
-            let before = Before::of(&mesh);
-            let report = mesh.cut(path, &options(snap, refine)).expect("a valid cut");
-            done.push(path);
-            assert_sound(&mesh, &before, &done, report.pieces);
-        }
+        assert_sound_cuts_one_after_another(n, &paths, snap, refine);
     }
 
     /// A second and third cut through exactly a vertex of the first cut's crack.
@@ -319,6 +324,34 @@ fn two_cubics_crossing_exactly_on_an_edge_in_one_call_meet_there() {
     let report = mesh.cut_all(&paths, &options(false, false)).unwrap();
     let refs: Vec<&CutPath> = paths.iter().collect();
     assert_sound(&mesh, &before, &refs, report.pieces);
+}
+
+/// Found by the sequential property test: three cuts through a point of a diagonal 5%
+/// of it from a corner, snapping on. The second cut meets the first one's crack chord
+/// 2.4e-7 from the meeting point; the third, a polyline, has its corner exactly there,
+/// on the diagonal: kept as a crack vertex beside the second cut's, it made a triangle of
+/// 9e-9 of the mean area.
+#[test]
+fn a_polyline_corner_beside_where_two_earlier_cracks_meet_joins_them() {
+    let (n, at) = (
+        33,
+        Meeting::Edge {
+            side: 0,
+            s: 0.9496162659106441,
+        },
+    );
+    let shapes = [
+        (
+            5.57817976734893,
+            0.2020297724013354,
+            -0.333327926870073,
+            true,
+        ),
+        (3.6086691430241893, 0.12, 0.32313529146968734, true),
+        (0.0, 0.12, 0.4628711713668604, false),
+    ];
+    let paths = fan_through(meeting_point(n, (0.2, 0.2), at, Vector2::zeros()), &shapes);
+    assert_sound_cuts_one_after_another(n, &paths, true, false);
 }
 
 /// An edit that would make a flat triangle is refused, the mesh left as it was (the

@@ -407,12 +407,16 @@ pub(super) fn plan(
             for (g, cross) in inner {
                 let q = cross.map_or_else(|| path.point_at(g), |k| crosses[k].point);
                 // A branch point the chain's end was moved onto (it lay within the merge
-                // reach of that end's edge or vertex): the end is the branch point.
+                // reach of that end's edge or vertex): the end is the branch point. So is
+                // any other path point within that reach of an end (a polyline corner on
+                // a diagonal 2.4e-7 from where an earlier crack crosses it, a triangle of
+                // 1e-8 of the mean between: proptest), but for a loop closing inside this
+                // triangle, whose points all lie near its one end.
                 let merged = |i: usize| {
                     (p.plan.points[i].point - q).norm()
                         <= super::places::merge_reach(size_of(&corners), tol)
                 };
-                if cross.is_some() && (merged(ia) || merged(ib)) {
+                if (cross.is_some() || ia != ib) && (merged(ia) || merged(ib)) {
                     continue;
                 }
                 let mut bary = barycentric(&corners, &q);
