@@ -25,6 +25,8 @@ mod moving;
 mod obj;
 mod quality;
 mod snapshot;
+mod surface_point;
+mod surfaces;
 mod topology;
 mod validate;
 
@@ -35,6 +37,7 @@ pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
 pub use quality::{QualityReport, Stats};
 pub use snapshot::MeshData;
+pub use surface_point::SurfacePoint;
 
 use nalgebra::{Point2, Point3};
 
@@ -306,6 +309,19 @@ impl Mesh {
             .vertices
             .map(|v| self.positions[v.index()].xy());
         (p[0].inf(&p[1]).inf(&p[2]), p[0].sup(&p[1]).sup(&p[2]))
+    }
+
+    /// The first triangle whose rest shape, seen from +z, is clockwise or flat: none on a
+    /// flat sheet or height field whose every triangle faces up (exact orientation).
+    pub(crate) fn first_triangle_not_facing_up(&self) -> Option<TriangleId> {
+        (0..self.triangles.len())
+            .map(TriangleId::from_index)
+            .find(|&t| {
+                let p = self.triangles[t.index()]
+                    .vertices
+                    .map(|v| self.positions[v.index()].xy());
+                !(crate::geometry::orient2d(&p[0], &p[1], &p[2]) > 0.0)
+            })
     }
 
     /// Rest positions of a triangle's three corners.
