@@ -90,14 +90,18 @@ pub mod solve;
 #[cfg(feature = "mint")]
 pub use mint;
 
+pub use curve::Blade;
 pub use curve::Camera;
 pub use curve::CutPath;
 pub use cut::{CutOptions, CutReport, Cutter};
 pub use error::{Error, Result};
 pub use fem::{Damping, Material};
 pub use mesh::{
-    Defect, Edge, EdgeId, EdgeKind, Mesh, MeshDelta, OriginId, Triangle, TriangleId, VertexId,
+    Defect, Edge, EdgeId, EdgeKind, Mesh, MeshDelta, OriginId, SurfacePoint, Triangle, TriangleId,
+    VertexId,
 };
 pub use refine::{RefineOptions, RefineReport};
-pub use sim::{Energy, RenderBuffers, SimConfig, SimEvent, Simulation, Snapshot, StepReport};
+pub use sim::{
+    Energy, RenderBuffers, ScreenLayers, SimConfig, SimEvent, Simulation, Snapshot, StepReport,
+};
 pub use solve::{SolverKind, SolverSettings};

@@ -1,7 +1,7 @@
 //! Screen space: clicks in pixels become a cubic path in normalised device coordinates,
 //! and the deformed mesh is projected into the same space (docs/method.md §1, Figs. 3.2-3.3).
 
-use nalgebra::{Matrix4, Point2, Point3, Vector4};
+use nalgebra::{Matrix4, Point2, Point3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::path::CutPath;
@@ -85,5 +85,106 @@ impl Camera {
     /// Every point projected; `None` marks the points behind the camera.
     pub fn project_all(&self, points: &[Point3<f64>]) -> Vec<Option<Point3<f64>>> {
         points.iter().map(|p| self.project(p)).collect()
+    }
+}
+
+/// The plane one chord of a screen stroke sweeps through the camera (the preimage of the
+/// chord's line: the plane through the eye and the chord, as a knife tool takes it),
+/// bounded at the chord's two ends by the preimages of lines across the stroke there (at
+/// a joint, across the bisector of the two chords, so neighbouring wedges share it).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Wedge {
+    origin: Point3<f64>,
+    normal: Vector3<f64>,
+    /// Half-spaces `n · (x - o) >= 0` the chord's part of the plane lies in.
+    bounds: [(Point3<f64>, Vector3<f64>); 2],
+}
+
+impl Wedge {
+    /// Signed distance from the wedge's plane.
+    pub(crate) fn signed_distance(&self, x: &Point3<f64>) -> f64 {
+        self.normal.dot(&(x - self.origin))
+    }
+
+    /// The part of the segment from `a` to `b` between the wedge's two bounds.
+    pub(crate) fn clip(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<(f64, f64)> {
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (o, n) in &self.bounds {
+            let (ga, gb) = (n.dot(&(a - o)), n.dot(&(b - o)));
+            match (ga >= 0.0, gb >= 0.0) {
+                (true, true) => {}
+                (false, false) => return None,
+                (true, false) => t1 = t1.min(ga / (ga - gb)),
+                (false, true) => t0 = t0.max(ga / (ga - gb)),
+            }
+        }
+        (t0 < t1).then_some((t0, t1))
+    }
+}
+
+impl Camera {
+    /// The world point at normalised device coordinates `q` and depth `z` (-1 near,
+    /// 1 far), or `None` when the matrix cannot be inverted there.
+    fn unproject(inverse: &Matrix4<f64>, q: Point2<f64>, z: f64) -> Option<Point3<f64>> {
+        let h = inverse * Vector4::new(q.x, q.y, z, 1.0);
+        let p = Point3::new(h.x / h.w, h.y / h.w, h.z / h.w);
+        (h.w != 0.0 && p.iter().all(|c| c.is_finite())).then_some(p)
+    }
+
+    /// The wedges of a stroke given by its corners in normalised device coordinates,
+    /// one per chord of non-zero length.
+    pub(crate) fn stroke_wedges(&self, corners: &[Point2<f64>]) -> Result<Vec<Wedge>> {
+        let inverse = self
+            .view_projection
+            .try_inverse()
+            .ok_or_else(|| Error::field("view_projection", "must be invertible to cast rays"))?;
+        let degenerate = || Error::field("view_projection", "maps the stroke to no plane");
+        let mut c: Vec<Point2<f64>> = Vec::with_capacity(corners.len());
+        for &p in corners {
+            if c.last().is_none_or(|l| (p - l).norm() > 0.0) {
+                c.push(p);
+            }
+        }
+        let direction = |k: usize| (c[k + 1] - c[k]).normalize();
+        // The line across the stroke at corner k: across the bisector of its chords.
+        let across = |k: usize| {
+            let along = match (k.checked_sub(1), k + 1 < c.len()) {
+                (Some(j), true) => {
+                    let b = direction(j) + direction(k);
+                    if b.norm() > 1e-9 { b } else { direction(k) }
+                }
+                (Some(j), false) => direction(j),
+                (None, _) => direction(k),
+            };
+            nalgebra::Vector2::new(-along.y, along.x)
+        };
+        let bound = |k: usize, inside: Point3<f64>| -> Result<(Point3<f64>, Vector3<f64>)> {
+            let near = Camera::unproject(&inverse, c[k], -1.0).ok_or_else(degenerate)?;
+            let far = Camera::unproject(&inverse, c[k], 1.0).ok_or_else(degenerate)?;
+            let side =
+                Camera::unproject(&inverse, c[k] + across(k), -1.0).ok_or_else(degenerate)?;
+            let n = (far - near).cross(&(side - near));
+            let n = if n.dot(&(inside - near)) < 0.0 { -n } else { n };
+            Ok((near, n))
+        };
+        let mut wedges = Vec::with_capacity(c.len().saturating_sub(1));
+        for k in 0..c.len().saturating_sub(1) {
+            let n0 = Camera::unproject(&inverse, c[k], -1.0).ok_or_else(degenerate)?;
+            let f0 = Camera::unproject(&inverse, c[k], 1.0).ok_or_else(degenerate)?;
+            let n1 = Camera::unproject(&inverse, c[k + 1], -1.0).ok_or_else(degenerate)?;
+            let normal = (f0 - n0).cross(&(n1 - n0));
+            let length = normal.norm();
+            if !(length > 0.0 && length.is_finite()) {
+                return Err(degenerate());
+            }
+            let middle = Camera::unproject(&inverse, nalgebra::center(&c[k], &c[k + 1]), -1.0)
+                .ok_or_else(degenerate)?;
+            wedges.push(Wedge {
+                origin: n0,
+                normal: normal / length,
+                bounds: [bound(k, middle)?, bound(k + 1, middle)?],
+            });
+        }
+        Ok(wedges)
     }
 }

@@ -4,10 +4,10 @@
 use std::time::Instant;
 
 use super::{CutOptions, CutReport};
-use crate::Result;
 use crate::curve::CutPath;
 use crate::incision::{self, CutterState};
 use crate::mesh::{Mesh, VertexId};
+use crate::{Error, Result};
 
 /// Cuts a mesh, keeping beside it what makes the next cut cost what its path crosses and
 /// not the size of the mesh: the broad phase over the triangles and the piece count (as
@@ -30,7 +30,7 @@ use crate::mesh::{Mesh, VertexId};
 /// ```
 #[derive(Clone, Debug, Default)]
 pub struct Cutter {
-    state: CutterState,
+    pub(super) state: CutterState,
 }
 
 impl Cutter {
@@ -105,6 +105,17 @@ impl Cutter {
         fixed.sort_unstable();
         fixed.dedup();
         self.state.sync_with(mesh);
+        if let Err(t) = self.state.height_field(mesh) {
+            return Err(Error::field(
+                "path",
+                format!(
+                    "a material-space (rest x, y) path cuts only a mesh whose rest shape is \
+                     one-to-one over the xy-plane, and triangle {t} faces away from +z or \
+                     stands on edge (a closed, rolled or folded surface): cut it with a \
+                     blade, a screen stroke or a surface polyline"
+                ),
+            ));
+        }
         let result = self.run(mesh, paths, options, &fixed);
         match &result {
             Ok(report) => self.state.absorb(mesh, &report.delta),

@@ -10,6 +10,7 @@
 
 mod cutter;
 mod report;
+mod surface;
 
 pub use cutter::Cutter;
 pub use report::{CutPhaseTimes, CutReport};

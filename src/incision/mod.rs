@@ -9,6 +9,7 @@
 //! in a [`crate::mesh::MeshDelta`].
 
 mod apply;
+mod blade;
 mod bounds;
 mod broad_phase;
 mod euler;
@@ -22,10 +23,12 @@ mod report;
 mod separate;
 mod snap;
 mod state;
+mod surface;
 
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
 pub(crate) use state::CutterState;
+pub(crate) use surface::{Piece, polyline_pieces};
 
 use std::time::Instant;
 
@@ -125,6 +128,92 @@ pub(crate) fn incise(
         }
     };
     let triangulated = start.elapsed();
+    let mut report = open_crack(
+        mesh,
+        state,
+        paths,
+        &plan,
+        applied,
+        &snapped,
+        start,
+        [located, triangulated],
+    );
+    report.tolerance = tolerance;
+    Ok(report)
+}
+
+/// The straight pieces of a blade's crossing with `mesh` in vertex positions `x` (the
+/// rest positions, or the current ones of a simulation), and their largest distance
+/// from its plane.
+pub(crate) fn blade_pieces(
+    mesh: &Mesh,
+    x: &[nalgebra::Point3<f64>],
+    blade: &crate::curve::Blade,
+) -> (Vec<Piece>, f64) {
+    blade::pieces(mesh, x, blade)
+}
+
+/// The straight pieces of a screen stroke's crossing with `mesh` in positions `x` (every
+/// chord's wedge through the camera), and their largest distance from the wedges' planes.
+pub(crate) fn stroke_pieces(
+    mesh: &Mesh,
+    x: &[nalgebra::Point3<f64>],
+    wedges: &[crate::curve::Wedge],
+) -> (Vec<Piece>, f64) {
+    blade::stroke_pieces(mesh, x, wedges)
+}
+
+/// The middle of a piece in positions `x`.
+pub(crate) fn piece_midpoint(
+    mesh: &Mesh,
+    x: &[nalgebra::Point3<f64>],
+    piece: &Piece,
+) -> nalgebra::Point3<f64> {
+    blade::midpoint(mesh, x, piece)
+}
+
+/// Cut `mesh` along straight pieces between surface points (a surface cut: a blade's
+/// crossing, a surface polyline) and open the crack; on error the mesh is as it was.
+/// `deviation` is the crack's distance from the cut in the source's own space, `since`
+/// when the source began (its locate time is the incision's).
+pub(crate) fn incise_surface(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    pieces: &[Piece],
+    deviation: f64,
+    since: Instant,
+) -> Result<Incised> {
+    let located = since.elapsed();
+    let plan = surface::plan(mesh, pieces);
+    let applied = apply::apply(mesh, &plan, &[], false)?;
+    let triangulated = since.elapsed();
+    let mut report = open_crack(
+        mesh,
+        state,
+        &[],
+        &plan,
+        applied,
+        &[],
+        since,
+        [located, triangulated],
+    );
+    report.max_deviation = deviation;
+    Ok(report)
+}
+
+/// The incision's last stages, once the crossed triangles are replaced: open the crack,
+/// count the pieces, report, and restore the conditional Delaunay property.
+#[allow(clippy::too_many_arguments)]
+fn open_crack(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    paths: &[CutPath],
+    plan: &plan::Plan,
+    applied: apply::Applied,
+    snapped: &[snap::Snapped],
+    start: Instant,
+    [located, triangulated]: [std::time::Duration; 2],
+) -> Incised {
     // The piece labels must cover the new triangles before the crack opens, to be
     // updated by it (a replacement neither joins pieces nor splits them).
     state.pieces.label_appended(mesh);
@@ -134,13 +223,12 @@ pub(crate) fn incise(
     let mut report = report::build(
         mesh,
         paths,
-        &plan,
+        plan,
         applied,
         splits,
-        &snapped,
+        snapped,
         [located, triangulated, separated],
     );
-    report.tolerance = tolerance;
     report.pieces = state.pieces.count(mesh);
     // The conditional Delaunay property inside each original element (3.6): every
     // edge there that is not the crack is locally Delaunay. Snapping moved vertices
@@ -158,5 +246,5 @@ pub(crate) fn incise(
     // The flips finish the conditional Delaunay triangulation: their time is the
     // triangulation's (it was counted in no phase, nor in the total).
     report.time_ms[1] += flips_started.elapsed().as_secs_f64() * 1e3;
-    Ok(report)
+    report
 }

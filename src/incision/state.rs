@@ -15,6 +15,10 @@ pub(crate) struct CutterState {
     /// Built on first use.
     grid: Option<Box<BroadPhase>>,
     pub(crate) pieces: PieceTracker,
+    /// Whether the rest shape is one-to-one over the xy-plane (`None`: not judged yet),
+    /// or the first triangle that faces away from +z there. Every edit a cutter makes
+    /// keeps it: a child tiles its parent in the parent's plane, turning its way.
+    height_field: Option<std::result::Result<(), crate::mesh::TriangleId>>,
     /// The [`Mesh::revision`] the grid and the pieces describe; `None` before the first
     /// use and after a cut that failed part-way.
     revision: Option<u64>,
@@ -38,6 +42,7 @@ impl CutterState {
         if self.revision != Some(mesh.revision()) {
             self.grid = None;
             self.pieces.forget();
+            self.height_field = None;
             self.revision = Some(mesh.revision());
         }
     }
@@ -84,8 +89,25 @@ impl CutterState {
         self.revision = Some(mesh.revision());
     }
 
+    /// Whether material space (the rest (x, y)) can cut `mesh`: `Err` names the first
+    /// triangle whose rest shape faces away from +z or stands on edge over the xy-plane
+    /// (a closed, rolled or folded surface), where a path in (x, y) would meet several
+    /// layers or none. Judged once per state.
+    pub(crate) fn height_field(
+        &mut self,
+        mesh: &Mesh,
+    ) -> std::result::Result<(), crate::mesh::TriangleId> {
+        *self
+            .height_field
+            .get_or_insert_with(|| match mesh.first_triangle_not_facing_up() {
+                Some(t) => Err(t),
+                None => Ok(()),
+            })
+    }
+
     /// Forget everything (after a cut that failed part-way, the next starts afresh).
     pub(crate) fn forget(&mut self) {
+        self.height_field = None;
         self.grid = None;
         self.pieces.forget();
         self.revision = None;

@@ -1,0 +1,204 @@
+//! Surface cuts through the pipeline: a blade (a plane or a disc) crossing the surface in
+//! given positions, or the user's own surface polylines; then the refinement, as for a
+//! material-space cut.
+
+use std::time::Instant;
+
+use nalgebra::Point3;
+
+use super::{CutOptions, CutReport, Cutter};
+use crate::curve::Blade;
+use crate::incision::{self, Piece};
+use crate::mesh::{Mesh, SurfacePoint, VertexId};
+use crate::{Error, Result};
+
+/// Where a cut crosses the surface, as straight pieces between surface points, before
+/// the mesh is cut along them (its source may still drop some: hidden layers).
+pub(crate) struct SurfaceCrossing {
+    pieces: Vec<Piece>,
+    since: Instant,
+}
+
+impl SurfaceCrossing {
+    /// Keep only the pieces whose middle, in positions `x`, `keep` accepts.
+    pub(crate) fn retain_middles(
+        &mut self,
+        mesh: &Mesh,
+        x: &[Point3<f64>],
+        keep: impl Fn(Point3<f64>) -> bool,
+    ) {
+        self.pieces
+            .retain(|p| keep(incision::piece_midpoint(mesh, x, p)));
+    }
+}
+
+impl Cutter {
+    /// Cut `mesh` where its rest surface crosses `blade` (every layer the plane or disc
+    /// crosses); see [`Mesh::cut_blade`].
+    pub fn cut_blade(
+        &mut self,
+        mesh: &mut Mesh,
+        blade: &Blade,
+        options: &CutOptions,
+    ) -> Result<CutReport> {
+        let rest = mesh.positions().to_vec();
+        self.cut_blade_in(mesh, &rest, blade, options, &[])
+    }
+
+    /// [`Cutter::cut_blade`] with the surface in positions `x` (one per vertex: a
+    /// deformed shape of the mesh), each crossing carried to the rest shape by its edge
+    /// parameter; the vertices in `fixed` are never moved in rest space.
+    pub(crate) fn cut_blade_in(
+        &mut self,
+        mesh: &mut Mesh,
+        x: &[Point3<f64>],
+        blade: &Blade,
+        options: &CutOptions,
+        fixed: &[VertexId],
+    ) -> Result<CutReport> {
+        if x.len() != mesh.vertex_count() {
+            return Err(Error::field(
+                "positions",
+                format!("{} positions for {} vertices", x.len(), mesh.vertex_count()),
+            ));
+        }
+        let since = Instant::now();
+        let (pieces, deviation) = incision::blade_pieces(mesh, x, blade);
+        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since)
+    }
+
+    /// A screen stroke's crossing with `mesh` in positions `x` (every wedge's pieces),
+    /// to be filtered and then cut by [`Cutter::cut_crossing`]; an error when the positions
+    /// are not one per vertex.
+    pub(crate) fn stroke_crossing(
+        &self,
+        mesh: &Mesh,
+        x: &[Point3<f64>],
+        wedges: &[crate::curve::Wedge],
+    ) -> Result<SurfaceCrossing> {
+        if x.len() != mesh.vertex_count() {
+            return Err(Error::field(
+                "positions",
+                format!("{} positions for {} vertices", x.len(), mesh.vertex_count()),
+            ));
+        }
+        let since = Instant::now();
+        let (pieces, _) = incision::stroke_pieces(mesh, x, wedges);
+        Ok(SurfaceCrossing { pieces, since })
+    }
+
+    /// Cut `mesh` along a crossing found by [`Cutter::stroke_crossing`]; `deviation` is
+    /// the source's own measure of the crack's distance from what was asked.
+    pub(crate) fn cut_crossing(
+        &mut self,
+        mesh: &mut Mesh,
+        crossing: SurfaceCrossing,
+        deviation: f64,
+        options: &CutOptions,
+        fixed: &[VertexId],
+    ) -> Result<CutReport> {
+        self.cut_pieces(
+            mesh,
+            &crossing.pieces,
+            deviation,
+            options,
+            fixed,
+            crossing.since,
+        )
+    }
+
+    /// Whether `mesh`'s rest shape is one-to-one over the xy-plane, so material-space
+    /// paths can cut it.
+    pub(crate) fn cuts_in_material_space(&mut self, mesh: &Mesh) -> bool {
+        self.state.sync_with(mesh);
+        self.state.height_field(mesh).is_ok()
+    }
+
+    /// Cut `mesh` along surface polylines: straight pieces between consecutive points,
+    /// each pair in one triangle (or on one edge); see [`Mesh::cut_surface`].
+    pub fn cut_surface(
+        &mut self,
+        mesh: &mut Mesh,
+        polylines: &[Vec<SurfacePoint>],
+        options: &CutOptions,
+    ) -> Result<CutReport> {
+        let since = Instant::now();
+        let pieces = incision::polyline_pieces(mesh, polylines)?;
+        self.cut_pieces(mesh, &pieces, 0.0, options, &[], since)
+    }
+
+    /// The stages of a surface cut: the incision of the pieces, then the refinement.
+    fn cut_pieces(
+        &mut self,
+        mesh: &mut Mesh,
+        pieces: &[Piece],
+        deviation: f64,
+        options: &CutOptions,
+        fixed: &[VertexId],
+        since: Instant,
+    ) -> Result<CutReport> {
+        options.validate()?;
+        let mut fixed = fixed.to_vec();
+        fixed.sort_unstable();
+        fixed.dedup();
+        self.state.sync_with(mesh);
+        let incised = incision::incise_surface(mesh, &mut self.state, pieces, deviation, since);
+        let incised = match incised {
+            Ok(done) => done,
+            Err(e) => {
+                self.state.forget();
+                return Err(e);
+            }
+        };
+        let mut report = CutReport::from_incision(incised);
+        if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
+            // A surface cut's crack edges stay whole: their path is the chord itself.
+            let refined =
+                mesh.refine_with(&report.delta.changed_triangles, refine, None, &fixed)?;
+            report.absorb_refinement(mesh, refined);
+        }
+        report.time_ms.total = since.elapsed().as_secs_f64() * 1e3;
+        self.state.absorb(mesh, &report.delta);
+        Ok(report)
+    }
+}
+
+impl Mesh {
+    /// Cut the mesh where its rest surface crosses `blade`: every layer a plane crosses,
+    /// or the part a disc reaches (a partial cut where the disc ends inside the surface).
+    /// Each crossed triangle is re-triangulated in its own rest frame and the crack
+    /// opened, so a plane through a closed surface cuts it in two. A blade that misses
+    /// the surface changes nothing. On error the mesh is left exactly as it was.
+    ///
+    /// A crossing nearer a vertex than a thousandth of its shortest edge passes through
+    /// the vertex; the report's `max_deviation` is the crack's largest distance from the
+    /// plane. The path-only options (`chordal_tolerance`, `snap_fraction`,
+    /// `curvature_points`) do not apply.
+    ///
+    /// ```
+    /// use incise::{Blade, CutOptions, Mesh};
+    /// use nalgebra::{Point3, Vector3};
+    ///
+    /// let mut sphere = Mesh::icosphere(1.0, 2)?;
+    /// let equator = Blade::plane(Point3::new(0.0, 0.0, 0.1), Vector3::z())?;
+    /// let report = sphere.cut_blade(&equator, &CutOptions::default())?;
+    /// assert_eq!(report.pieces, 2);
+    /// # Ok::<(), incise::Error>(())
+    /// ```
+    pub fn cut_blade(&mut self, blade: &Blade, options: &CutOptions) -> Result<CutReport> {
+        Cutter::new().cut_blade(self, blade, options)
+    }
+
+    /// Cut the mesh along surface polylines: each consecutive pair of points joined by a
+    /// straight piece inside the one triangle (or along the one edge) holding both, the
+    /// crack opened along them; a polyline whose last point is its first cuts a loop.
+    /// A pair in no common triangle is refused, naming it. On error the mesh is left
+    /// exactly as it was.
+    pub fn cut_surface(
+        &mut self,
+        polylines: &[Vec<SurfacePoint>],
+        options: &CutOptions,
+    ) -> Result<CutReport> {
+        Cutter::new().cut_surface(self, polylines, options)
+    }
+}
