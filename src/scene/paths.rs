@@ -47,8 +47,11 @@ impl SegmentSpec {
 pub enum ResolvedCut {
     /// A path in the sheet's material coordinates.
     Material(CutPath),
-    /// A path in normalised device coordinates, seen through a camera.
-    Screen(Camera, CutPath),
+    /// A path in normalised device coordinates, seen through a camera, and the layers
+    /// it cuts.
+    Screen(Camera, CutPath, crate::sim::ScreenLayers),
+    /// A plane or disc in world coordinates.
+    Blade(crate::curve::Blade),
 }
 
 impl CutSpec {
@@ -80,7 +83,25 @@ impl CutSpec {
                     .ok_or_else(|| Error::field("clicks", "a screen-space cut needs four"))?;
                 let camera = Camera::from_column_major(&vp, viewport)?;
                 let path = camera.clicks_to_path(clicks)?;
-                Ok(ResolvedCut::Screen(camera, path))
+                Ok(ResolvedCut::Screen(
+                    camera,
+                    path,
+                    self.layers.unwrap_or_default(),
+                ))
+            }
+            Space::Plane => {
+                let point = self
+                    .point
+                    .ok_or_else(|| Error::field("point", "a plane cut needs one"))?;
+                let normal = self
+                    .normal
+                    .ok_or_else(|| Error::field("normal", "a plane cut needs one"))?;
+                let (point, normal) = (point.into(), nalgebra::Vector3::from(normal));
+                let blade = match self.radius {
+                    Some(r) => crate::curve::Blade::disc(point, normal, r)?,
+                    None => crate::curve::Blade::plane(point, normal)?,
+                };
+                Ok(ResolvedCut::Blade(blade))
             }
         }
     }

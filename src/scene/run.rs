@@ -79,11 +79,13 @@ impl Scene {
                 last_cut_step = Some(k);
                 let r = match resolved {
                     ResolvedCut::Material(path) => sim.cut(&path),
-                    ResolvedCut::Screen(camera, _) => sim.cut_screen(
+                    ResolvedCut::Screen(camera, _, layers) => sim.cut_screen_layers(
                         &camera.view_projection,
                         camera.viewport,
                         spec.clicks.as_deref().unwrap_or(&[]),
+                        layers,
                     ),
+                    ResolvedCut::Blade(blade) => sim.cut_blade(&blade),
                 }
                 .map_err(|e| Error::field(&field, e.to_string()))?;
                 cut_now.push(cut_entries.len());

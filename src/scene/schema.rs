@@ -109,6 +109,8 @@ pub enum Space {
     Material,
     /// Pixels through a camera.
     Screen,
+    /// A plane, or a disc on it, in world (current) coordinates.
+    Plane,
 }
 
 /// One segment of a cut path.
@@ -167,6 +169,18 @@ pub struct CutSpec {
     /// Four clicks in pixels, origin top-left, y down (screen space).
     #[serde(default)]
     pub clicks: Option<Vec<[f64; 2]>>,
+    /// Which layers under the stroke are cut (screen space; default every layer).
+    #[serde(default)]
+    pub layers: Option<crate::sim::ScreenLayers>,
+    /// A point of the plane (plane space), world coordinates.
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    /// The plane's normal (plane space; any non-zero length).
+    #[serde(default)]
+    pub normal: Option<[f64; 3]>,
+    /// The blade's radius around `point` (plane space; omitted: the whole plane).
+    #[serde(default)]
+    pub radius: Option<f64>,
 }
 
 /// Linear solver settings.

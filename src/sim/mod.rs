@@ -13,6 +13,7 @@ mod step;
 
 pub use buffers::RenderBuffers;
 pub use config::SimConfig;
+pub use screen_cut::ScreenLayers;
 pub use snapshot::{SNAPSHOT_FORMAT, Snapshot};
 pub use step::{Energy, StepReport};
 

@@ -12,6 +12,7 @@
 //! the sampling's chordal error of the exact point.
 
 use nalgebra::{Matrix3, Matrix4, Point2, Point3, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
 
 use super::Simulation;
 use crate::curve::{Camera, CutPath, Segment};
@@ -314,8 +315,16 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
 /// Douglas–Peucker: the fewest of `points` (first and last kept) such that every point
 /// dropped lies within `tolerance` of the polyline kept.
 fn simplify(points: &[Point2<f64>], tolerance: f64) -> Vec<Point2<f64>> {
+    simplified(points, tolerance)
+        .into_iter()
+        .map(|i| points[i])
+        .collect()
+}
+
+/// [`simplify`], as the indices of the points kept.
+fn simplified(points: &[Point2<f64>], tolerance: f64) -> Vec<usize> {
     if points.len() <= 2 || !(tolerance > 0.0) {
-        return points.to_vec();
+        return (0..points.len()).collect();
     }
     let mut keep = vec![false; points.len()];
     keep[0] = true;
@@ -343,23 +352,91 @@ fn simplify(points: &[Point2<f64>], tolerance: f64) -> Vec<Point2<f64>> {
             stack.push((worst.1, b));
         }
     }
-    points
-        .iter()
-        .zip(keep)
-        .filter_map(|(p, k)| k.then_some(*p))
-        .collect()
+    (0..points.len()).filter(|&i| keep[i]).collect()
+}
+
+/// Which layers of the surface under a screen stroke are cut.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScreenLayers {
+    /// Every layer under the stroke (cut-through: both sides of a closed surface, every
+    /// ply of a fold).
+    #[default]
+    All,
+    /// Only the surface nearest the camera along each piece of the stroke.
+    Nearest,
+}
+
+/// A piece of the stroke's crossing belongs to the nearest layer when no surface lies
+/// nearer the camera along the ray through its middle by more than this fraction of the
+/// near-to-far depth range.
+const NEAREST_DEPTH_SLACK: f64 = 1e-7;
+
+/// A stroke's chords stay within this many pixels of the clicked curve.
+const STROKE_CHORD_PIXELS: f64 = 0.25;
+
+impl Projection<'_> {
+    /// Whether no triangle lies nearer the camera than `x` along the ray through it.
+    fn is_nearest(&self, camera: &Camera, x: &Point3<f64>) -> bool {
+        let Some(q) = camera.project(x).map(|p| p.xy()) else {
+            return false;
+        };
+        let Some((o, d)) = self.ray(&q) else {
+            return false;
+        };
+        let own = (x - o).dot(&d) / d.norm_squared();
+        let (i, j) = self.cell_of(&q);
+        !self.cells[j * self.dims[0] + i]
+            .iter()
+            .filter(|&&t| self.covers(t, &q))
+            .filter_map(|&t| self.ray_parameter(t, o, d))
+            .any(|s| s < own - NEAREST_DEPTH_SLACK)
+    }
+
+    /// Where the ray `o + s d` meets the plane of deformed triangle `t`, as `s`.
+    fn ray_parameter(&self, t: TriangleId, o: Point3<f64>, d: Vector3<f64>) -> Option<f64> {
+        let v = self.mesh.triangle(t)?.vertices;
+        let x = v.map(|v| self.x[v.index()]);
+        let m = Matrix3::from_columns(&[d, -(x[1] - x[0]), -(x[2] - x[0])]);
+        let s = m.try_inverse()? * (x[0] - o);
+        s[0].is_finite().then_some(s[0])
+    }
 }
 
 impl Simulation {
     /// Cut along a path drawn on screen: four clicks in pixels (origin top-left, y down)
     /// are a cubic's control points; `view_projection` (world to clip, column-major like
     /// OpenGL) and `viewport` (pixels) are the camera the user looks through. Every layer
-    /// of the *deformed* sheet under the path is cut (a fold is cut through).
+    /// of the *deformed* surface under the path is cut (a fold, or both sides of a closed
+    /// surface, are cut through); see [`Simulation::cut_screen_layers`].
     pub fn cut_screen(
         &mut self,
         view_projection: &Matrix4<f64>,
         viewport: [f64; 2],
         clicks: &[[f64; 2]],
+    ) -> Result<CutReport> {
+        self.cut_screen_layers(view_projection, viewport, clicks, ScreenLayers::All)
+    }
+
+    /// [`Simulation::cut_screen`], cutting every layer under the stroke or only the
+    /// nearest.
+    ///
+    /// On a mesh whose rest shape is one-to-one over the xy-plane (a flat sheet, a height
+    /// field), cutting every layer, the point under the stroke is found on each layer by
+    /// a ray through the deformed triangles and mapped to material space, and each layer
+    /// is cut as a material-space polyline (snapped, like any material-space cut). On any
+    /// other surface, or for the nearest layer, the stroke is flattened into chords
+    /// within a quarter pixel of the curve and each chord's plane through the eye,
+    /// bounded at the chord's ends, is crossed with the deformed surface exactly (the
+    /// edge parameter in 3D, so perspective is exact), and the same parameters are
+    /// applied to the rest shape; the report's `max_deviation` is then the chords'
+    /// distance from the curve, in pixels.
+    pub fn cut_screen_layers(
+        &mut self,
+        view_projection: &Matrix4<f64>,
+        viewport: [f64; 2],
+        clicks: &[[f64; 2]],
+        layers: ScreenLayers,
     ) -> Result<CutReport> {
         let camera = Camera::new(*view_projection, viewport)?;
         let path = camera.clicks_to_path(clicks)?;
@@ -367,7 +444,46 @@ impl Simulation {
             return Err(Error::field("clicks", "make no path"));
         };
         let projection = Projection::new(&self.mesh, &self.positions, &camera)?;
-        let paths = layers(&projection, segment);
-        self.cut_all(&paths)
+        if layers == ScreenLayers::All && self.cutter.cuts_in_material_space(&self.mesh) {
+            let paths = self::layers(&projection, segment);
+            return self.cut_all(&paths);
+        }
+        let samples = ((segment.arc_length() / projection.mean_size()) * SAMPLES_PER_EDGE)
+            .clamp(256.0, 200_000.0) as usize;
+        let points: Vec<Point2<f64>> = (0..=samples)
+            .map(|k| segment.point(k as f64 / samples as f64))
+            .collect();
+        let pixel = 2.0 / viewport[0].max(viewport[1]);
+        let kept = simplified(&points, STROKE_CHORD_PIXELS * pixel);
+        let deviation = chord_deviation(&points, &kept) / pixel;
+        let corners: Vec<Point2<f64>> = kept.iter().map(|&i| points[i]).collect();
+        let wedges = camera.stroke_wedges(&corners)?;
+        let mut crossing = self
+            .cutter
+            .stroke_crossing(&self.mesh, &self.positions, &wedges)?;
+        if layers == ScreenLayers::Nearest {
+            crossing.retain_middles(&self.mesh, &self.positions, |x| {
+                projection.is_nearest(&camera, &x)
+            });
+        }
+        drop(projection);
+        let pieces_before = self.cutter.piece_count(&self.mesh);
+        let fixed = self.fixed_in_rest_space();
+        let report = self.cutter.cut_crossing(
+            &mut self.mesh,
+            crossing,
+            deviation,
+            &self.config.cut,
+            &fixed,
+        )?;
+        self.take_in_cut(report, pieces_before)
     }
+}
+
+/// The largest distance of a sample from the chord between the kept samples around it.
+fn chord_deviation(points: &[Point2<f64>], kept: &[usize]) -> f64 {
+    kept.windows(2)
+        .flat_map(|w| (w[0]..=w[1]).map(move |i| (w[0], w[1], i)))
+        .map(|(a, b, i)| crate::geometry::segment_distance(&points[a], &points[b], &points[i]))
+        .fold(0.0, f64::max)
 }

@@ -8,10 +8,10 @@ use nalgebra::{Point3, Vector3};
 
 use super::{SimEvent, Simulation};
 use crate::Result;
-use crate::curve::CutPath;
+use crate::curve::{Blade, CutPath};
 use crate::cut::CutReport;
-use crate::mesh::VertexId;
 use crate::mesh::{MeshDelta, MovedVertex, VertexSource};
+use crate::mesh::{SurfacePoint, VertexId};
 
 impl Simulation {
     /// Cut along `path` in material coordinates (the rest (x, y)); see [`crate::Mesh::cut`].
@@ -23,25 +23,65 @@ impl Simulation {
     /// Cut along several paths at once (see [`crate::Mesh::cut_all`]).
     pub fn cut_all(&mut self, paths: &[CutPath]) -> Result<CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);
-        // Pinned vertices stay where the user put them: snapping and smoothing may not
-        // move them in rest space (that would carry them through the deformation). One
-        // exception: a pin on the outline between two pinned outline neighbours (a sheet
-        // hung from a rod) may slide along the outline, as snapping slides outline
-        // vertices: carried through the deformation it lands between its two pinned
-        // neighbours, on the pinned line. Keeping it fixed would leave a sliver beside it
-        // (a screen cut through the pinned top edge of a folded sheet: aspect ratio 12.7
-        // against 1.7).
-        let fixed: Vec<VertexId> = (0..self.pinned.len())
+        let fixed = self.fixed_in_rest_space();
+        let report =
+            self.cutter
+                .cut_all_keeping(&mut self.mesh, paths, &self.config.cut, &fixed)?;
+        self.take_in_cut(report, pieces_before)
+    }
+
+    /// Cut where the *current* (deformed) surface crosses `blade`, in world space: every
+    /// layer a plane crosses, or the part a disc reaches. Each crossing's edge parameter,
+    /// found in the current positions, is applied to the rest positions, so the crack
+    /// lies on the blade in the world and the cut vertices start unstrained. See
+    /// [`crate::Mesh::cut_blade`]; a refused cut leaves the simulation as it was.
+    pub fn cut_blade(&mut self, blade: &Blade) -> Result<CutReport> {
+        let pieces_before = self.cutter.piece_count(&self.mesh);
+        let fixed = self.fixed_in_rest_space();
+        let report = self.cutter.cut_blade_in(
+            &mut self.mesh,
+            &self.positions,
+            blade,
+            &self.config.cut,
+            &fixed,
+        )?;
+        self.take_in_cut(report, pieces_before)
+    }
+
+    /// Cut along surface polylines (see [`crate::Mesh::cut_surface`]).
+    pub fn cut_surface(&mut self, polylines: &[Vec<SurfacePoint>]) -> Result<CutReport> {
+        let pieces_before = self.cutter.piece_count(&self.mesh);
+        let report = self
+            .cutter
+            .cut_surface(&mut self.mesh, polylines, &self.config.cut)?;
+        self.take_in_cut(report, pieces_before)
+    }
+
+    /// The vertices a cut may not move in rest space: the pinned ones, whose place the
+    /// user set. One exception: a pin on the outline between two pinned outline
+    /// neighbours (a sheet hung from a rod) may slide along the outline, as snapping
+    /// slides outline vertices: carried through the deformation it lands between its
+    /// two pinned neighbours, on the pinned line. Keeping it fixed would leave a sliver
+    /// beside it (a screen cut through the pinned top edge of a folded sheet: aspect
+    /// ratio 12.7 against 1.7).
+    pub(super) fn fixed_in_rest_space(&self) -> Vec<VertexId> {
+        (0..self.pinned.len())
             .filter(|&v| self.pinned[v])
             .map(|v| VertexId(v as u32))
             .filter(|&v| {
                 let rod = self.mesh.outline_neighbours(v);
                 !(rod.len() == 2 && rod.iter().all(|w| self.pinned[w.index()]))
             })
-            .collect();
-        let mut report =
-            self.cutter
-                .cut_all_keeping(&mut self.mesh, paths, &self.config.cut, &fixed)?;
+            .collect()
+    }
+
+    /// After the mesh was cut: the new vertices' state, the incremental assembly, the
+    /// render buffers and the events.
+    pub(super) fn take_in_cut(
+        &mut self,
+        mut report: CutReport,
+        pieces_before: usize,
+    ) -> Result<CutReport> {
         if !report.changed {
             return Ok(report);
         }
