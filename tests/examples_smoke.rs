@@ -85,6 +85,18 @@ fn every_scenario_example_runs() {
 }
 
 #[test]
+fn the_sphere_is_cut_through_the_camera() {
+    let out = scratch("sphere");
+    let printed = example_output(
+        "sphere_screen_cut",
+        &["--steps", "2", "--out", out.to_str().unwrap()],
+    );
+    assert!(printed.contains("2 pieces"), "{printed}");
+    assert!(out.join("sphere_screen_cut-after.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn the_refinement_pictures_are_written() {
     let out = scratch("refinement");
     run_example("refinement_pictures", &["--out", out.to_str().unwrap()]);

@@ -244,6 +244,37 @@ fn cut_paths_are_validated_by_field() {
 }
 
 #[test]
+fn a_plane_cut_in_a_scene_cuts_every_layer_it_crosses_and_a_blade_bounded_by_its_radius() {
+    let scene = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 20, "ny": 20, "width": 1.0, "height": 1.0}}, "steps": 2,
+            "cuts": [{"at_step": 1, "space": "plane", "point": [0.5, 0.0, 0.0], "normal": [1.0, 0.1, 0.0]},
+                     {"at_step": 2, "space": "plane", "point": [0.25, 0.5, 0.0], "normal": [0.0, 1.0, 0.0], "radius": 0.1}]}"#,
+    )
+    .unwrap();
+    let out = scene.run(Path::new(".")).unwrap();
+    let r = &out.report;
+    assert_eq!(r.cuts.len(), 2);
+    assert_eq!(
+        r.components, 2,
+        "the plane halves the sheet; the blade only slits it"
+    );
+    assert!(r.conformal);
+    assert!(r.cuts[1].crossed_triangles > 0);
+    let missing = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 4, "ny": 4, "width": 1.0, "height": 1.0}},
+            "cuts": [{"at_step": 0, "space": "plane", "point": [0.5, 0.0, 0.0], "normal": [0.0, 0.0, 0.0]}]}"#,
+    )
+    .unwrap()
+    .run(Path::new("."))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        missing.contains("cuts[0]") && missing.contains("normal"),
+        "{missing}"
+    );
+}
+
+#[test]
 fn material_cuts_run_and_are_reported() {
     let scene = Scene::from_json_str(
         r#"{"mesh": {"grid": {"nx": 50, "ny": 50, "width": 1.0, "height": 1.0}},

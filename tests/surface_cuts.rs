@@ -1,0 +1,426 @@
+//! Cuts on any surface: closed, curved and folded meshes cut by planes, bounded blades,
+//! screen strokes through a camera and surface polylines. The invariants hold as on a
+//! flat sheet: an oriented 2-manifold, no flat triangle, the rest area kept, the crack on
+//! the cut, and the pieces those an independent flood counts.
+
+mod common;
+
+use incise::{
+    Blade, CutOptions, CutPath, Material, Mesh, ScreenLayers, SimConfig, Simulation, SurfacePoint,
+    TriangleId, VertexId,
+};
+use nalgebra::{Isometry3, Matrix4, Perspective3, Point2, Point3, Vector3};
+use proptest::prelude::*;
+
+/// A sphere with a random radial bump: a closed surface that is no sphere.
+fn blob(subdivisions: usize, bumps: [f64; 3]) -> Mesh {
+    let sphere = Mesh::icosphere(1.0, subdivisions).unwrap();
+    let positions: Vec<[f64; 3]> = sphere
+        .positions()
+        .iter()
+        .map(|p| {
+            let r = 1.0
+                + 0.25 * (bumps[0] * p.x * 3.0).sin() * (bumps[1] * p.y * 2.0).cos()
+                + 0.1 * bumps[2] * p.z;
+            [p.x * r, p.y * r, p.z * r]
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = sphere
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    Mesh::from_indexed(&positions, &triangles).unwrap()
+}
+
+/// A sheet rolled around the y axis through more than a turn: rest layers overlap.
+fn rolled(n: usize, turn: f64) -> Mesh {
+    let grid = Mesh::grid(n, 5, 1.0, 0.4).unwrap();
+    let positions: Vec<[f64; 3]> = grid
+        .positions()
+        .iter()
+        .map(|p| {
+            let a = turn * std::f64::consts::TAU * p.x;
+            let r = 0.2 + 0.05 * p.x;
+            [r * a.sin(), p.y, r * (1.0 - a.cos())]
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    Mesh::from_indexed(&positions, &triangles).unwrap()
+}
+
+fn surface() -> impl Strategy<Value = Mesh> {
+    prop_oneof![
+        (0.3f64..3.0, 1usize..=3).prop_map(|(r, k)| Mesh::icosphere(r, k).unwrap()),
+        (0.15f64..0.6, 8usize..28, 5usize..14)
+            .prop_map(|(minor, a, b)| Mesh::torus(1.0, minor, a, b).unwrap()),
+        (0.2f64..1.0, 0.5f64..3.0, 6usize..24, 2usize..10)
+            .prop_map(|(r, l, a, k)| Mesh::tube(r, l, a, k).unwrap()),
+        (1usize..=2, prop::array::uniform3(-2.0f64..2.0)).prop_map(|(k, b)| blob(k, b)),
+        (12usize..30, 1.05f64..1.6).prop_map(|(n, t)| rolled(n, t)),
+    ]
+}
+
+/// Bounding box centre and diagonal of the rest shape.
+fn extent(mesh: &Mesh) -> (Point3<f64>, f64) {
+    let p = mesh.positions();
+    let lo = p.iter().fold(p[0], |a, b| a.inf(b));
+    let hi = p.iter().fold(p[0], |a, b| a.sup(b));
+    (nalgebra::center(&lo, &hi), (hi - lo).norm())
+}
+
+/// Pieces of the surface after a plane cut, counted on the uncut mesh: the triangles
+/// reaching each side of the plane, flooded across the edges that reach that side.
+fn pieces_by_flood(mesh: &Mesh, blade: &Blade) -> usize {
+    let side: Vec<f64> = mesh
+        .positions()
+        .iter()
+        .map(|p| blade.signed_distance(p))
+        .collect();
+    let mut count = 0;
+    for sign in [1.0, -1.0] {
+        let reaches = |v: VertexId| side[v.index()] * sign > 0.0;
+        let mut seen = vec![false; mesh.triangle_count()];
+        for start in 0..mesh.triangle_count() {
+            let t0 = TriangleId(start as u32);
+            if seen[start]
+                || !mesh
+                    .triangle(t0)
+                    .unwrap()
+                    .vertices
+                    .iter()
+                    .any(|&v| reaches(v))
+            {
+                continue;
+            }
+            count += 1;
+            seen[start] = true;
+            let mut stack = vec![t0];
+            while let Some(t) = stack.pop() {
+                let tri = *mesh.triangle(t).unwrap();
+                for k in 0..3 {
+                    let e = mesh.edge(tri.edges[k]).unwrap();
+                    if !e.vertices.iter().any(|&v| reaches(v)) {
+                        continue;
+                    }
+                    if let Some(n) = e.other_triangle(t)
+                        && !seen[n.index()]
+                    {
+                        seen[n.index()] = true;
+                        stack.push(n);
+                    }
+                }
+            }
+        }
+    }
+    count
+}
+
+/// Conformal, every directed edge used once (an oriented 2-manifold), no flat triangle.
+fn assert_oriented_manifold(mesh: &Mesh) {
+    mesh.check_conformity().unwrap();
+    let mut directed = std::collections::HashSet::new();
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        for k in 0..3 {
+            let d = (tri.vertices[k], tri.vertices[(k + 1) % 3]);
+            assert!(
+                directed.insert(d),
+                "edge {d:?} runs one way twice (triangle {t})"
+            );
+        }
+        let area = mesh.area(TriangleId(t as u32)).unwrap();
+        assert!(area > 0.0, "triangle {t} is flat");
+    }
+}
+
+/// The rest positions of the vertices on cracks.
+fn crack_points(mesh: &Mesh) -> Vec<Point3<f64>> {
+    mesh.edges()
+        .iter()
+        .filter(|e| e.is_crack())
+        .flat_map(|e| e.vertices.map(|v| mesh.positions()[v.index()]))
+        .collect()
+}
+
+fn random_blade(centre: Point3<f64>, size: f64, offset: [f64; 3], normal: [f64; 3]) -> Blade {
+    let point = centre + Vector3::from(offset) * size * 0.3;
+    Blade::plane(point, Vector3::from(normal)).unwrap()
+}
+
+proptest! {
+    #![proptest_config(common::config(96))]
+
+    /// A plane through a random surface: every invariant, and the pieces an independent
+    /// flood of the uncut mesh counts.
+    #[test]
+    fn a_plane_cuts_any_surface_soundly(
+        mesh in surface(),
+        offset in prop::array::uniform3(-1.0f64..1.0),
+        normal in prop::array::uniform3(-1.0f64..1.0),
+        refine in any::<bool>(),
+    ) {
+        prop_assume!(Vector3::from(normal).norm() > 0.1);
+        let (centre, size) = extent(&mesh);
+        let blade = random_blade(centre, size, offset, normal);
+        // Vertices within a thousandth of an edge of the plane pass the crack through them
+        // (by design): the flood below judges sides exactly, so keep every vertex clear.
+        let p = mesh.positions();
+        let longest = mesh
+            .edges()
+            .iter()
+            .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
+            .fold(0.0, f64::max);
+        let clear = p.iter().all(|x| blade.signed_distance(x).abs() > 2e-3 * longest);
+        prop_assume!(clear);
+        let expected = pieces_by_flood(&mesh, &blade);
+        let mut cut = mesh.clone();
+        let area = mesh.rest_area();
+        let options = CutOptions { refine: refine.then(Default::default), ..CutOptions::default() };
+        let report = cut.cut_blade(&blade, &options).unwrap();
+        assert_oriented_manifold(&cut);
+        prop_assert!(((cut.rest_area() - area) / area).abs() <= 1e-12);
+        prop_assert_eq!(report.pieces, expected);
+        prop_assert_eq!(cut.piece_count(), expected);
+        for p in crack_points(&cut) {
+            prop_assert!(blade.signed_distance(&p).abs() <= 1e-12 * size, "{p} off the plane");
+        }
+        prop_assert!(report.max_deviation <= 1e-12 * size);
+    }
+
+    /// A disc blade cuts only what it reaches: the crack lies on the plane, inside the disc.
+    #[test]
+    fn a_bounded_blade_cuts_only_within_its_disc(
+        mesh in surface(),
+        offset in prop::array::uniform3(-1.0f64..1.0),
+        normal in prop::array::uniform3(-1.0f64..1.0),
+        radius in 0.05f64..0.6,
+    ) {
+        prop_assume!(Vector3::from(normal).norm() > 0.1);
+        let (centre, size) = extent(&mesh);
+        let plane = random_blade(centre, size, offset, normal);
+        let disc = Blade::disc(plane.point(), plane.normal(), radius * size).unwrap();
+        let mut cut = mesh.clone();
+        let area = mesh.rest_area();
+        cut.cut_blade(&disc, &CutOptions::default()).unwrap();
+        assert_oriented_manifold(&cut);
+        prop_assert!(((cut.rest_area() - area) / area).abs() <= 1e-12);
+        for p in crack_points(&cut) {
+            // A crossing within a thousandth of an edge of a vertex is that vertex.
+            prop_assert!(disc.signed_distance(&p).abs() <= 1e-3 * size, "{p} off the plane");
+            prop_assert!((p - disc.point()).norm() <= radius * size * (1.0 + 1e-9) + 1e-3 * size);
+        }
+    }
+}
+
+#[test]
+fn a_plane_through_vertices_and_along_edges_cuts_a_tube_in_two() {
+    // The plane z = 1 holds a whole ring of the tube's vertices and edges.
+    let mut tube = Mesh::tube(0.5, 2.0, 16, 5).unwrap();
+    let blade = Blade::plane(Point3::new(0.0, 0.0, 1.0), Vector3::z()).unwrap();
+    let report = tube.cut_blade(&blade, &CutOptions::default()).unwrap();
+    assert_eq!(report.pieces, 2);
+    assert_eq!(report.crack_edges, 16);
+    assert_oriented_manifold(&tube);
+}
+
+#[test]
+fn a_blade_that_misses_changes_nothing() {
+    let mut sphere = Mesh::icosphere(1.0, 2).unwrap();
+    let before = sphere.to_obj();
+    let far = Blade::plane(Point3::new(0.0, 0.0, 5.0), Vector3::z()).unwrap();
+    let report = sphere.cut_blade(&far, &CutOptions::default()).unwrap();
+    assert!(!report.changed);
+    assert_eq!(sphere.to_obj(), before);
+}
+
+#[test]
+fn a_material_space_cut_of_a_closed_surface_is_refused_naming_the_path() {
+    let mut sphere = Mesh::icosphere(1.0, 2).unwrap();
+    let before = sphere.to_obj();
+    let circle = CutPath::circle(Point2::new(0.0, 0.0), 0.5).unwrap();
+    let err = sphere
+        .cut(&circle, &CutOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("path:") && err.contains("one-to-one"),
+        "{err}"
+    );
+    assert_eq!(sphere.to_obj(), before);
+    // A rest shape rolled over itself is refused too; a flat sheet is not.
+    let mut roll = rolled(20, 1.3);
+    assert!(roll.cut(&circle, &CutOptions::default()).is_err());
+    let mut sheet = Mesh::grid(10, 10, 1.0, 1.0).unwrap();
+    assert!(sheet.cut(&circle, &CutOptions::default()).is_ok());
+}
+
+#[test]
+fn a_surface_polyline_cuts_along_its_points_and_refuses_a_jump() {
+    let mut sphere = Mesh::icosphere(1.0, 2).unwrap();
+    // A slit through the middles of two neighbouring triangles across their shared edge.
+    let t = TriangleId(0);
+    let tri = *sphere.triangle(t).unwrap();
+    let edge = sphere.edge(tri.edges[0]).unwrap();
+    let n = edge.other_triangle(t).unwrap();
+    let third = [1.0 / 3.0; 3];
+    let line = vec![
+        SurfacePoint::Face {
+            triangle: t,
+            bary: third,
+        },
+        SurfacePoint::Edge {
+            from: tri.vertices[0],
+            to: tri.vertices[1],
+            t: 0.5,
+        },
+        SurfacePoint::Face {
+            triangle: n,
+            bary: third,
+        },
+    ];
+    let report = sphere.cut_surface(&[line], &CutOptions::default()).unwrap();
+    assert_eq!(report.pieces, 1);
+    assert_eq!(report.crack_edges, 2);
+    assert_oriented_manifold(&sphere);
+    let far = vec![
+        SurfacePoint::Face {
+            triangle: TriangleId(0),
+            bary: third,
+        },
+        SurfacePoint::Face {
+            triangle: TriangleId(70),
+            bary: third,
+        },
+    ];
+    let before = sphere.to_obj();
+    let err = sphere
+        .cut_surface(&[far], &CutOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("polylines[0][0..2]"), "{err}");
+    assert_eq!(sphere.to_obj(), before);
+}
+
+/// A perspective camera on the y axis looking at the origin, 800 x 800 pixels.
+fn side_camera() -> Matrix4<f64> {
+    Perspective3::new(1.0, 0.8, 0.1, 100.0).to_homogeneous()
+        * Isometry3::look_at_rh(
+            &Point3::new(0.0, -4.0, 0.0),
+            &Point3::origin(),
+            &Vector3::z(),
+        )
+        .to_homogeneous()
+}
+
+#[test]
+fn a_screen_stroke_across_a_sphere_cuts_both_sides_or_the_nearest_only() {
+    let clicks = [
+        [50.0, 300.0],
+        [250.0, 300.0],
+        [550.0, 300.0],
+        [750.0, 300.0],
+    ];
+    let sphere = Mesh::icosphere(1.0, 3).unwrap();
+    let mut through =
+        Simulation::new(sphere.clone(), Material::default(), SimConfig::default()).unwrap();
+    let report = through
+        .cut_screen_layers(&side_camera(), [800.0, 800.0], &clicks, ScreenLayers::All)
+        .unwrap();
+    assert_eq!(report.pieces, 2, "the cap comes off");
+    assert!(report.max_deviation <= 0.25, "{} px", report.max_deviation);
+    // Every crack vertex lies on the plane through the eye and the stroke's row: the
+    // row 300 of 800 is a quarter of the way up the view's half-height.
+    let eye = Point3::new(0.0, -4.0, 0.0);
+    let slope = (0.4f64).tan() * 0.25;
+    for p in crack_points(through.mesh()) {
+        let expected = eye.z + slope * (p.y - eye.y);
+        assert!((p.z - expected).abs() < 1e-9, "{p} off the stroke's plane");
+    }
+    assert!(crack_points(through.mesh()).iter().any(|p| p.y > 0.5));
+    let mut nearest = Simulation::new(sphere, Material::default(), SimConfig::default()).unwrap();
+    let report = nearest
+        .cut_screen_layers(
+            &side_camera(),
+            [800.0, 800.0],
+            &clicks,
+            ScreenLayers::Nearest,
+        )
+        .unwrap();
+    assert_eq!(report.pieces, 1);
+    assert!(report.crack_edges > 0);
+    assert!(
+        crack_points(nearest.mesh()).iter().all(|p| p.y < 0.0),
+        "the back is cut"
+    );
+}
+
+#[test]
+fn a_closed_sphere_at_rest_feels_no_force() {
+    let config = SimConfig {
+        gravity: Vector3::zeros(),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(
+        Mesh::icosphere(1.0, 2).unwrap(),
+        Material::default(),
+        config,
+    )
+    .unwrap();
+    for _ in 0..10 {
+        sim.step(0.01).unwrap();
+    }
+    let fastest = sim
+        .velocities()
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max);
+    assert!(fastest < 1e-10, "{fastest}");
+}
+
+#[test]
+fn a_hanging_sphere_cut_mid_run_stays_finite_and_its_lower_part_falls() {
+    let mesh = Mesh::icosphere(0.5, 3).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    let top: Vec<VertexId> = (0..sim.mesh().vertex_count())
+        .map(|v| VertexId(v as u32))
+        .filter(|v| sim.positions()[v.index()].z > 0.45)
+        .collect();
+    sim.set_pinned(&top, true).unwrap();
+    for _ in 0..20 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let blade = Blade::plane(Point3::new(0.0, 0.0, 0.05), Vector3::z()).unwrap();
+    let report = sim.cut_blade(&blade).unwrap();
+    assert_eq!(report.pieces, 2);
+    // The crack lies on the blade in the world: the crossings were found in the current
+    // positions.
+    let mesh = sim.mesh();
+    for e in mesh.edges().iter().filter(|e| e.is_crack()) {
+        for v in e.vertices {
+            let d = blade.signed_distance(&sim.positions()[v.index()]);
+            assert!(d.abs() < 1e-3 * 0.1, "vertex {v} is {d:e} off the blade");
+        }
+    }
+    let lower_z = |sim: &Simulation| {
+        sim.positions()
+            .iter()
+            .map(|p| p.z)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let before = lower_z(&sim);
+    for _ in 0..30 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let energy = sim.energy();
+    assert!(energy.total().is_finite());
+    assert!(
+        sim.positions()
+            .iter()
+            .all(|p| p.iter().all(|c| c.is_finite()))
+    );
+    assert!(lower_z(&sim) < before - 0.05, "the cut-off part falls");
+}
