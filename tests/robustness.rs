@@ -343,13 +343,14 @@ fn a_tip_a_hair_from_an_edge_is_placed_on_it() {
 }
 
 #[test]
-fn an_obj_with_a_vertex_no_face_uses_is_refused_naming_it() {
+fn an_obj_without_faces_is_refused_and_an_unused_vertex_dropped() {
     // Found by the obj fuzz target: "v 0 0 0" alone parsed into a mesh that failed its own
-    // conformity check.
+    // conformity check. A file of no faces is no surface; an unused vertex is dropped.
     let err = Mesh::from_obj_str("v 0 0 0\n").unwrap_err();
-    assert!(err.to_string().contains("vertex 0"), "{err}");
-    let err = Mesh::from_obj_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 0\nf 1 2 3\n").unwrap_err();
-    assert!(err.to_string().contains("vertex 3"), "{err}");
+    assert!(err.to_string().contains("no face"), "{err}");
+    let (mesh, input) =
+        Mesh::read_obj_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 0\nf 1 2 3\n").unwrap();
+    assert_eq!((mesh.vertex_count(), input.dropped_vertices), (3, 1));
     // A T-junction: vertex 3 lies inside the edge of the first triangle it does not end.
     let t = Mesh::from_indexed(
         &[

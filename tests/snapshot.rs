@@ -50,7 +50,7 @@ fn save_load_and_step_reproduces_the_run_bit_for_bit() {
             incise::mesh::MeshData::from(original.mesh()),
         );
         assert!(a.positions == b.positions, "positions");
-        assert!(a.uvs == b.uvs, "uvs");
+        assert!(a.corner_uvs == b.corner_uvs, "corner_uvs");
         assert!(a.triangles == b.triangles, "triangles");
         assert!(a.edges == b.edges, "edges");
         assert!(a.stars == b.stars, "stars");

@@ -148,7 +148,7 @@ pub fn deformed(
         })
     };
     let light = Vector3::new(0.3, 0.4, 1.0).normalize();
-    let uvs = mesh.uvs();
+    let uvs = mesh.corner_uvs();
     let mut order: Vec<(f64, usize)> = Vec::new();
     for (t, tri) in mesh.triangles().iter().enumerate() {
         let depth: Option<f64> = tri
@@ -170,10 +170,9 @@ pub fn deformed(
             .try_normalize(1e-300)
             .map_or(0.5, |n| 0.35 + 0.65 * n.dot(&light).abs());
         let checker = uvs.is_none_or(|uv| {
-            let c = tri
-                .vertices
+            let c = uv[t]
                 .iter()
-                .fold(nalgebra::Vector2::zeros(), |s, v| s + uv[v.index()].coords)
+                .fold(nalgebra::Vector2::<f64>::zeros(), |s, p| s + p.coords)
                 / 3.0;
             ((c.x * 8.0).floor() as i64 + (c.y * 8.0).floor() as i64) % 2 == 0
         });

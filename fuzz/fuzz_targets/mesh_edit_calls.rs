@@ -109,9 +109,8 @@ fn call(mesh: &mut Mesh, r: &mut Reader<'_>) -> Option<(Result<(), incise::Error
             };
             let c = mesh.corners(t)?;
             let at = Point3::from(c[0].coords * (1.0 - u - w) + c[1].coords * u + c[2].coords * w);
-            let uv = mesh.uvs().map(|_| Point2::new(0.0, 0.0));
             let before = mesh.clone();
-            let v = match mesh.add_vertex(at, uv) {
+            let v = match mesh.add_vertex(at) {
                 Ok(v) => v,
                 Err(e) => return Some((Err(e), Promise::Conformal)),
             };

@@ -163,8 +163,8 @@ pub(super) fn apply(
             &mut all,
         )?);
     }
-    // Create the new vertices: rest position and texture coordinate interpolated from
-    // the element they lie in.
+    // Create the new vertices: rest position interpolated from the element they lie in
+    // (their texture coordinates are each child's, interpolated in its parent).
     let vertices_before = mesh.vertex_count();
     let triangles_before = mesh.triangle_count();
     let mut vertex_of = Vec::with_capacity(places.list.len());
@@ -176,21 +176,14 @@ pub(super) fn apply(
                 let [a, b] = mesh.edge_row(edge).vertices;
                 sources.push(VertexSource::OnEdge { a, b, s });
                 let pos = mesh.pos(a) + (mesh.pos(b) - mesh.pos(a)) * s;
-                let uv = mesh
-                    .uvs()
-                    .map(|u| u[a.index()] + (u[b.index()] - u[a.index()]) * s);
-                mesh.add_vertex(pos, uv)
+                mesh.add_vertex(pos)
             }
             Place::Inside { triangle, bary } => {
                 let v = mesh.tri(triangle).vertices;
                 sources.push(VertexSource::Inside { corners: v, bary });
                 let p = v.map(|x| mesh.pos(x).coords);
                 let pos = Point3::from(p[0] * bary[0] + p[1] * bary[1] + p[2] * bary[2]);
-                let uv = mesh.uvs().map(|u| {
-                    let q = v.map(|x| u[x.index()].coords);
-                    Point2::from(q[0] * bary[0] + q[1] * bary[1] + q[2] * bary[2])
-                });
-                mesh.add_vertex(pos, uv)
+                mesh.add_vertex(pos)
             }
         };
         match made {

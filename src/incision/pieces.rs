@@ -677,10 +677,7 @@ mod tests {
             .unwrap();
         let (u, v, w) = (corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]);
         let mid = nalgebra::center(&mesh.positions()[u.index()], &mesh.positions()[v.index()]);
-        let uv = mesh
-            .uvs()
-            .map(|uvs| nalgebra::center(&uvs[u.index()], &uvs[v.index()]));
-        let m = mesh.add_vertex(mid, uv).unwrap();
+        let m = mesh.add_vertex(mid).unwrap();
         // Counted before the edit, by Euler's formula; the cutter notices the edit.
         mesh.replace_triangles(&[(t, vec![[u, m, w], [m, v, w]])])
             .unwrap();

@@ -258,7 +258,7 @@ fn move_if_harmless(
     let was = Snapped {
         vertex: v,
         position: mesh.pos(v),
-        uv: mesh.uvs().map(|u| u[v.index()]),
+        uv: mesh.vertex_uv(v),
         corners,
         bary,
         on_path,

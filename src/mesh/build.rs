@@ -8,6 +8,20 @@ use nalgebra::{Point2, Point3};
 use super::{Mesh, OriginId, TriangleId, VertexId};
 use crate::{Error, Result};
 
+/// A texture coordinate must be finite.
+fn check_uv(vertex: usize, uv: &[f64; 2]) -> Result<()> {
+    for (axis, value) in ["u", "v"].into_iter().zip(uv) {
+        if !value.is_finite() {
+            return Err(Error::NonFiniteCoordinate {
+                vertex,
+                axis,
+                value: *value,
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Mesh {
     /// Build a mesh from rest positions and counter-clockwise vertex triples.
     ///
@@ -34,12 +48,48 @@ impl Mesh {
                 ),
             ));
         }
-        Self::build(positions, Some(uvs), triangles)
+        for (vertex, uv) in uvs.iter().enumerate() {
+            check_uv(vertex, uv)?;
+        }
+        // Each corner takes its vertex's coordinate; an index out of range is the
+        // build's to report.
+        let corners: Vec<[[f64; 2]; 3]> = triangles
+            .iter()
+            .map(|t| t.map(|v| uvs.get(v as usize).copied().unwrap_or([0.0; 2])))
+            .collect();
+        Self::build(positions, Some(&corners), triangles)
+    }
+
+    /// As [`Mesh::from_indexed`], with texture coordinates per triangle corner (in each
+    /// triangle's vertex order): a vertex may have different coordinates in different
+    /// triangles, a UV seam, as a textured asset has.
+    pub fn from_indexed_with_corner_uvs(
+        positions: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        corner_uvs: &[[[f64; 2]; 3]],
+    ) -> Result<Mesh> {
+        if corner_uvs.len() != triangles.len() {
+            return Err(Error::field(
+                "corner_uvs",
+                format!(
+                    "{} corner triples for {} triangles",
+                    corner_uvs.len(),
+                    triangles.len()
+                ),
+            ));
+        }
+        for (t, corners) in corner_uvs.iter().enumerate() {
+            for uv in corners {
+                check_uv(t, uv)
+                    .map_err(|_| Error::field(format!("corner_uvs[{t}]"), "must be finite"))?;
+            }
+        }
+        Self::build(positions, Some(corner_uvs), triangles)
     }
 
     fn build(
         positions: &[[f64; 3]],
-        uvs: Option<&[[f64; 2]]>,
+        uvs: Option<&[[[f64; 2]; 3]]>,
         triangles: &[[u32; 3]],
     ) -> Result<Mesh> {
         if positions.len() >= (u32::MAX - 1) as usize || triangles.len() >= (u32::MAX - 1) as usize
@@ -64,19 +114,6 @@ impl Mesh {
                         format!("vertex {vertex}"),
                         format!("coordinate {axis} = {value:e} is beyond ±{bound:e}"),
                     ));
-                }
-            }
-        }
-        if let Some(uvs) = uvs {
-            for (vertex, uv) in uvs.iter().enumerate() {
-                for (axis, value) in ["u", "v"].into_iter().zip(uv) {
-                    if !value.is_finite() {
-                        return Err(Error::NonFiniteCoordinate {
-                            vertex,
-                            axis,
-                            value: *value,
-                        });
-                    }
                 }
             }
         }
@@ -147,7 +184,7 @@ impl Mesh {
         }
         let mut mesh = Mesh {
             positions: points,
-            uvs: uvs.map(|u| u.iter().map(|uv| Point2::from(*uv)).collect()),
+            corner_uvs: uvs.map(|u| u.iter().map(|c| c.map(Point2::from)).collect()),
             triangles: Vec::with_capacity(triangles.len()),
             edges: Vec::with_capacity(triangles.len() * 3 / 2 + 8),
             stars: vec![super::Star::new(); positions.len()],

@@ -101,7 +101,7 @@ proptest! {
     fn rejects_a_third_triangle_on_an_edge(mut mesh in edited_mesh(), pick in any::<u32>()) {
         let Some(e) = interior_edge(&mesh, pick) else { return Ok(()) };
         let [a, b] = mesh.edges[e].vertices;
-        let far = mesh.add_vertex(Point3::new(-50.0, -50.0, 1.0), Some(nalgebra::Point2::origin())).unwrap();
+        let far = mesh.add_vertex(Point3::new(-50.0, -50.0, 1.0)).unwrap();
         let mut extra = mesh.triangles[0];
         extra.vertices = [a, b, far];
         mesh.triangles.push(extra);
@@ -116,7 +116,7 @@ proptest! {
         let i = (0..3).find(|&i| mesh.edge_between(v[i], v[(i + 1) % 3]) == Some(super::EdgeId(e as u32))).unwrap();
         let (a, b, c) = (v[i], v[(i + 1) % 3], v[(i + 2) % 3]);
         let p = mesh.position(a).unwrap() + (mesh.position(b).unwrap() - mesh.position(a).unwrap()) * s;
-        let m = mesh.add_vertex(p, Some(nalgebra::Point2::origin())).unwrap();
+        let m = mesh.add_vertex(p).unwrap();
         // Split only one side of the edge: the neighbour keeps the whole edge.
         mesh.replace_triangles(&[(t, vec![[a, m, c], [m, b, c]])]).unwrap();
         prop_assert_eq!(defect(&mesh), Defect::HangingNode { vertex: m.0, a: a.min(b).0, b: a.max(b).0 });
@@ -124,7 +124,7 @@ proptest! {
 
     #[test]
     fn rejects_an_isolated_vertex(mut mesh in edited_mesh()) {
-        let v = mesh.add_vertex(Point3::new(0.5, 0.5, 3.0), Some(nalgebra::Point2::origin())).unwrap();
+        let v = mesh.add_vertex(Point3::new(0.5, 0.5, 3.0)).unwrap();
         prop_assert_eq!(defect(&mesh), Defect::IsolatedVertex { vertex: v.0 });
     }
 

@@ -11,16 +11,17 @@ use crate::{Error, Result};
 /// to rounding; 1e-9 leaves room for that and nothing else.
 const ON_SEGMENT_TOLERANCE: f64 = 1e-9;
 
+/// A child corner whose barycentric coordinate in its parent is within this of zero lies
+/// on the parent's edge, for its texture coordinate: the edge points a cut and a bisection
+/// make sit there to rounding.
+const ON_EDGE_UV: f64 = 1e-9;
+
 impl Mesh {
-    /// Append an isolated vertex, to be used by a following [`Mesh::replace_triangles`].
-    ///
-    /// `uv` must be given exactly when the mesh has texture coordinates. An isolated vertex
-    /// fails the conformity check until a triangle uses it.
-    pub fn add_vertex(
-        &mut self,
-        position: Point3<f64>,
-        uv: Option<Point2<f64>>,
-    ) -> Result<VertexId> {
+    /// Append an isolated vertex, to be used by a following [`Mesh::replace_triangles`]
+    /// (its texture coordinates, if the mesh has them, are interpolated there in each
+    /// triangle that uses it). An isolated vertex fails the conformity check until a
+    /// triangle uses it.
+    pub fn add_vertex(&mut self, position: Point3<f64>) -> Result<VertexId> {
         let index = self.positions.len();
         for (axis, value) in ["x", "y", "z"].into_iter().zip(position.iter()) {
             if !value.is_finite() {
@@ -31,32 +32,6 @@ impl Mesh {
                 });
             }
         }
-        match (&self.uvs, uv) {
-            (Some(_), Some(uv)) => {
-                for (axis, value) in ["u", "v"].into_iter().zip(uv.iter()) {
-                    if !value.is_finite() {
-                        return Err(Error::NonFiniteCoordinate {
-                            vertex: index,
-                            axis,
-                            value: *value,
-                        });
-                    }
-                }
-            }
-            (None, None) => {}
-            (Some(_), None) => {
-                return Err(Error::edit(
-                    format!("vertex {index}"),
-                    "the mesh has texture coordinates: a new vertex needs one",
-                ));
-            }
-            (None, Some(_)) => {
-                return Err(Error::edit(
-                    format!("vertex {index}"),
-                    "the mesh has no texture coordinates",
-                ));
-            }
-        }
         if index >= (u32::MAX - 1) as usize {
             return Err(Error::edit(
                 format!("vertex {index}"),
@@ -65,9 +40,6 @@ impl Mesh {
         }
         self.revise();
         self.positions.push(position);
-        if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
-            uvs.push(uv);
-        }
         self.stars.push(super::Star::new());
         self.seams.push(VertexId::from_index(index));
         Ok(VertexId::from_index(index))
@@ -110,6 +82,21 @@ impl Mesh {
         replacements: &[(TriangleId, C)],
     ) -> Result<()> {
         self.validate_replacements(replacements)?;
+        // Each child's texture coordinates, interpolated in its parent's own (each side
+        // of a UV seam keeps its coordinates), before the parents' rows are overwritten.
+        let child_uvs: Vec<smallvec::SmallVec<[[Point2<f64>; 3]; 8]>> = match &self.corner_uvs {
+            None => Vec::new(),
+            Some(_) => replacements
+                .iter()
+                .map(|(t, children)| {
+                    children
+                        .as_ref()
+                        .iter()
+                        .map(|c| c.map(|w| self.uv_in_parent(*t, w)))
+                        .collect()
+                })
+                .collect(),
+        };
         let parent_cracks: Vec<Vec<(Point3<f64>, Point3<f64>)>> = replacements
             .iter()
             .map(|(t, _)| self.crack_segments(*t))
@@ -117,7 +104,7 @@ impl Mesh {
         for (t, _) in replacements {
             self.detach(*t);
         }
-        for ((t, children), cracks) in replacements.iter().zip(&parent_cracks) {
+        for (r, ((t, children), cracks)) in replacements.iter().zip(&parent_cracks).enumerate() {
             let origin = self.triangles[t.index()].origin;
             let positions = &self.positions;
             let hint = |a: VertexId, b: VertexId| {
@@ -153,6 +140,8 @@ impl Mesh {
                     })
                 };
                 self.attach(slot, *child, origin, &lookup);
+                let uv = child_uvs.get(r).map(|c| c[k]);
+                self.store_corner_uvs(slot, uv);
             }
         }
         Ok(())
@@ -176,10 +165,6 @@ impl Mesh {
         let [p, q] = edge.vertices;
         let position =
             self.positions[p.index()] + (self.positions[q.index()] - self.positions[p.index()]) * s;
-        let uv = self
-            .uvs
-            .as_ref()
-            .map(|uvs| uvs[p.index()] + (uvs[q.index()] - uvs[p.index()]) * s);
         let mut split = vec![e];
         if edge.crack {
             split.extend(self.crack_twins(e));
@@ -187,7 +172,7 @@ impl Mesh {
         let before = self.positions.len();
         let mut mids = Vec::with_capacity(split.len());
         for _ in &split {
-            match self.add_vertex(position, uv) {
+            match self.add_vertex(position) {
                 Ok(m) => mids.push(m),
                 Err(err) => {
                     self.truncate_isolated_vertices(before);
@@ -282,8 +267,7 @@ impl Mesh {
             ));
         }
         let position = self.positions[v.index()];
-        let uv = self.uvs.as_ref().map(|uvs| uvs[v.index()]);
-        let copy = self.add_vertex(position, uv)?;
+        let copy = self.add_vertex(position)?;
         self.link_seam(v, copy);
         // In place: the moved triangles keep their ids, their shape (the copy sits where
         // `v` is, so their boxes stay) and every edge away from `v`. Of
@@ -344,9 +328,39 @@ impl Mesh {
         self.positions.truncate(len);
         self.stars.truncate(len);
         self.seams.truncate(len);
-        if let Some(uvs) = &mut self.uvs {
-            uvs.truncate(len);
+    }
+
+    /// The texture coordinate at vertex `w` (a corner of triangle `t`, or a point on it)
+    /// interpolated from `t`'s corners, by `w`'s barycentric coordinates in `t`'s plane.
+    /// A point on an edge of `t` is interpolated along that edge alone, from its end with
+    /// the smaller id: the triangle across the edge then computes the same coordinate bit
+    /// for bit, so an edge that is no seam does not become one by rounding.
+    fn uv_in_parent(&self, t: TriangleId, w: VertexId) -> Point2<f64> {
+        let tri = &self.triangles[t.index()];
+        let uvs = self
+            .corner_uvs
+            .as_ref()
+            .expect("called with texture coordinates")[t.index()];
+        if let Some(k) = tri.vertices.iter().position(|&c| c == w) {
+            return uvs[k];
         }
+        let p = tri.vertices.map(|v| self.positions[v.index()]);
+        let x = self.positions[w.index()];
+        let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+        let area = |a: &Point3<f64>, b: &Point3<f64>| (a - x).cross(&(b - x)).dot(&n);
+        let total = n.norm_squared();
+        let b = [area(&p[1], &p[2]), area(&p[2], &p[0]), area(&p[0], &p[1])].map(|a| a / total);
+        if let Some(k) = (0..3).find(|&k| b[k].abs() <= ON_EDGE_UV) {
+            // On the edge opposite corner k: from corner i to corner j, i the smaller id.
+            let (mut i, mut j) = ((k + 1) % 3, (k + 2) % 3);
+            if tri.vertices[j] < tri.vertices[i] {
+                std::mem::swap(&mut i, &mut j);
+            }
+            let d = p[j] - p[i];
+            let s = (x - p[i]).dot(&d) / d.norm_squared();
+            return uvs[i] + (uvs[j] - uvs[i]) * s;
+        }
+        Point2::from(uvs[0].coords * b[0] + uvs[1].coords * b[1] + uvs[2].coords * b[2])
     }
 
     /// The rest-space segments of a triangle's crack edges.

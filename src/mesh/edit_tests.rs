@@ -19,10 +19,9 @@ fn inserting_on_an_interior_edge_bisects_both_triangles() {
     let m = mesh.insert_vertex_on_edge(e, 0.25).unwrap();
     assert_eq!((mesh.vertex_count(), mesh.triangle_count()), (v + 1, t + 2));
     assert_eq!(mesh.position(m).unwrap(), Point3::new(0.125, 0.125, 0.0));
-    assert_eq!(
-        mesh.uvs().unwrap()[m.index()],
-        nalgebra::Point2::new(0.125, 0.125)
-    );
+    for &t in mesh.triangles_around(m) {
+        assert_eq!(mesh.uv_at(t, m), Some(nalgebra::Point2::new(0.125, 0.125)));
+    }
     assert_eq!(mesh.triangles_around(m).len(), 4);
     assert!((mesh.rest_area() - 1.0).abs() < 1e-15);
     mesh.check_conformity().unwrap();
@@ -118,12 +117,8 @@ fn refused_edits_leave_the_mesh_unchanged() {
     );
     assert!(mesh.replace_triangles(&[(TriangleId(0), vec![])]).is_err());
     assert!(
-        mesh.add_vertex(Point3::new(f64::INFINITY, 0.0, 0.0), None)
+        mesh.add_vertex(Point3::new(f64::INFINITY, 0.0, 0.0))
             .is_err()
-    );
-    assert!(
-        mesh.add_vertex(Point3::new(0.0, 0.0, 0.0), None).is_err(),
-        "grid has uvs"
     );
     assert_eq!(mesh, before);
 }
@@ -136,12 +131,7 @@ fn index_replacement_reuses_the_parent_slot() {
         + mesh.position(b).unwrap().coords
         + mesh.position(c).unwrap().coords)
         / 3.0;
-    let uv = mesh.uvs().map(|u| {
-        nalgebra::Point2::from(
-            (u[a.index()].coords + u[b.index()].coords + u[c.index()].coords) / 3.0,
-        )
-    });
-    let m = mesh.add_vertex(Point3::from(centroid), uv).unwrap();
+    let m = mesh.add_vertex(Point3::from(centroid)).unwrap();
     let ids = mesh
         .replace_triangles(&[(TriangleId(3), vec![[a, b, m], [b, c, m], [c, a, m]])])
         .unwrap();

@@ -18,7 +18,9 @@ impl Mesh {
     /// the two triangles (same slots) when it flipped.
     pub(crate) fn flip_if_not_delaunay(&mut self, e: EdgeId) -> Option<[TriangleId; 2]> {
         let edge = *self.edges.get(e.index())?;
-        if edge.crack {
+        // Never across a crack, nor across a UV seam (the flipped edge would join two
+        // charts of the texture).
+        if edge.crack || self.is_uv_seam(e) {
             return None;
         }
         let (t1, t2) = edge.triangles();
@@ -66,10 +68,22 @@ impl Mesh {
             })
             .collect();
         let hint = move |x: VertexId, y: VertexId| outer.contains(&(x.min(y), x.max(y)));
+        // Not a seam: each of the four corners has one coordinate in both triangles.
+        let uv = |v: VertexId| {
+            self.uv_at(t1, v)
+                .or_else(|| self.uv_at(t2, v))
+                .unwrap_or_else(Point2::origin)
+        };
+        let uvs = self
+            .corner_uvs
+            .is_some()
+            .then(|| ([c, a, d].map(uv), [d, b, c].map(uv)));
         self.detach(t1);
         self.detach(t2);
         self.attach(t1, [c, a, d], r1.origin, &hint);
         self.attach(t2, [d, b, c], r2.origin, &hint);
+        self.store_corner_uvs(t1, uvs.map(|u| u.0));
+        self.store_corner_uvs(t2, uvs.map(|u| u.1));
         Some([t1, t2])
     }
 }

@@ -35,6 +35,7 @@ pub use adjacency::Components;
 pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
 pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
+pub use obj::ObjInput;
 pub use quality::{QualityReport, Stats};
 pub use snapshot::MeshData;
 pub use surface_point::SurfacePoint;
@@ -126,7 +127,9 @@ type Star = smallvec::SmallVec<[TriangleId; 8]>;
 #[derive(Clone)]
 pub struct Mesh {
     positions: Vec<Point3<f64>>,
-    uvs: Option<Vec<Point2<f64>>>,
+    /// Texture coordinates per triangle corner (in the triangle's vertex order), all or
+    /// none: a vertex on a UV seam has different ones in the triangles on either side.
+    corner_uvs: Option<Vec<[Point2<f64>; 3]>>,
     triangles: Vec<Triangle>,
     edges: Vec<Edge>,
     stars: Vec<Star>,
@@ -155,7 +158,7 @@ impl std::fmt::Debug for Mesh {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Mesh")
             .field("positions", &self.positions)
-            .field("uvs", &self.uvs)
+            .field("corner_uvs", &self.corner_uvs)
             .field("triangles", &self.triangles)
             .field("edges", &self.edges)
             .field("stars", &self.stars)
@@ -168,7 +171,7 @@ impl std::fmt::Debug for Mesh {
 impl PartialEq for Mesh {
     fn eq(&self, other: &Mesh) -> bool {
         self.positions == other.positions
-            && self.uvs == other.uvs
+            && self.corner_uvs == other.corner_uvs
             && self.triangles == other.triangles
             && self.edges == other.edges
             && self.stars == other.stars
@@ -203,9 +206,67 @@ impl Mesh {
         self.positions[v.index()]
     }
 
-    /// Texture coordinates, one per vertex, if the mesh has them.
-    pub fn uvs(&self) -> Option<&[Point2<f64>]> {
-        self.uvs.as_deref()
+    /// Texture coordinates per triangle corner, indexed by [`TriangleId`] (corner `k` is
+    /// the triangle's vertex `k`), if the mesh has them. A vertex on a UV seam has
+    /// different coordinates in the triangles on either side; cuts and refinement
+    /// interpolate each triangle's own.
+    pub fn corner_uvs(&self) -> Option<&[[Point2<f64>; 3]]> {
+        self.corner_uvs.as_deref()
+    }
+
+    /// Whether the mesh carries texture coordinates.
+    pub fn has_uvs(&self) -> bool {
+        self.corner_uvs.is_some()
+    }
+
+    /// The texture coordinate of vertex `v` in triangle `t` (which must use it).
+    pub fn uv_at(&self, t: TriangleId, v: VertexId) -> Option<Point2<f64>> {
+        let uvs = self.corner_uvs.as_ref()?.get(t.index())?;
+        let k = self.triangles[t.index()]
+            .vertices
+            .iter()
+            .position(|&w| w == v)?;
+        Some(uvs[k])
+    }
+
+    /// Edges whose two triangles give either end different texture coordinates: the
+    /// UV seams (0 without texture coordinates).
+    pub fn seam_edge_count(&self) -> usize {
+        (0..self.edges.len())
+            .filter(|&e| self.is_uv_seam(EdgeId::from_index(e)))
+            .count()
+    }
+
+    /// Whether edge `e` is a UV seam: its two triangles disagree on an end's coordinate.
+    pub(crate) fn is_uv_seam(&self, e: EdgeId) -> bool {
+        let edge = &self.edges[e.index()];
+        let (a, Some(b)) = edge.triangles() else {
+            return false;
+        };
+        edge.vertices
+            .iter()
+            .any(|&v| self.uv_at(a, v) != self.uv_at(b, v))
+    }
+
+    /// Whether the texture coordinates of vertex `v` differ between its triangles.
+    pub(crate) fn is_on_uv_seam(&self, v: VertexId) -> bool {
+        let star = &self.stars[v.index()];
+        let Some(&first) = star.first() else {
+            return false;
+        };
+        let uv = self.uv_at(first, v);
+        star.iter().any(|&t| self.uv_at(t, v) != uv)
+    }
+
+    /// Set the texture coordinates of slot `t` (appending when `t` is the next slot).
+    pub(crate) fn store_corner_uvs(&mut self, t: TriangleId, uv: Option<[Point2<f64>; 3]>) {
+        if let (Some(table), Some(uv)) = (&mut self.corner_uvs, uv) {
+            if t.index() == table.len() {
+                table.push(uv);
+            } else {
+                table[t.index()] = uv;
+            }
+        }
     }
 
     /// The triangle table.
@@ -245,9 +306,9 @@ impl Mesh {
         self.positions
             .try_reserve(vertices)
             .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
-        if let Some(uvs) = &mut self.uvs {
-            uvs.try_reserve(vertices)
-                .map_err(|_| Error::cannot_reserve("vertices", vertices))?;
+        if let Some(uvs) = &mut self.corner_uvs {
+            uvs.try_reserve(triangles)
+                .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
         }
         self.stars
             .try_reserve(vertices)

@@ -8,6 +8,11 @@ use super::{Mesh, TriangleId, VertexId};
 use crate::geometry::{opposite_signs, orient2d};
 use crate::{Error, Result};
 
+/// Two texture coordinates of one material point (the copies on either side of a
+/// crack, each interpolated on its own side) closer than this, relative to their size,
+/// are one to rounding.
+const SAME_UV: f64 = 1e-9;
+
 impl Mesh {
     /// Move vertex `v` to the material point `to` (rest x, y) inside its star. Its rest x
     /// and y become exactly `to`; z and the texture coordinate are interpolated from the
@@ -38,6 +43,12 @@ impl Mesh {
             return Err(Error::edit(
                 item(),
                 "has seam copies: both sides would have to move",
+            ));
+        }
+        if self.is_on_uv_seam(v) {
+            return Err(Error::edit(
+                item(),
+                "lies on a UV seam: its texture coordinates differ between its triangles",
             ));
         }
         // Copied whole: an element-by-element clone took about 100 of a move's 3,700
@@ -101,10 +112,7 @@ impl Mesh {
         let mut position = combine3(corners.map(|w| self.positions[w.index()]));
         position.x = to.x;
         position.y = to.y;
-        let uv = self.uvs.as_ref().map(|u| {
-            let q = corners.map(|w| u[w.index()].coords);
-            Point2::from(q[0] * b[0] + q[1] * b[1] + q[2] * b[2])
-        });
+        let uv = self.uv_interpolated(t, &b);
         // No star triangle may fold over.
         for &s in &star {
             let c = self.triangles[s.index()].vertices.map(|w| {
@@ -189,8 +197,8 @@ impl Mesh {
         out
     }
 
-    /// Set a vertex's rest position and texture coordinate (also how a snap of a cut that
-    /// then failed is undone).
+    /// Set a vertex's rest position and the texture coordinate of every corner it is (also
+    /// how a snap of a cut that then failed is undone): for a vertex on no UV seam.
     pub(crate) fn restore_vertex(
         &mut self,
         v: VertexId,
@@ -199,9 +207,28 @@ impl Mesh {
     ) {
         self.revise();
         self.positions[v.index()] = position;
-        if let (Some(uvs), Some(uv)) = (&mut self.uvs, uv) {
-            uvs[v.index()] = uv;
+        if let (Some(uvs), Some(uv)) = (&mut self.corner_uvs, uv) {
+            for &t in &self.stars[v.index()] {
+                let tri = &self.triangles[t.index()];
+                if let Some(k) = tri.vertices.iter().position(|&w| w == v) {
+                    uvs[t.index()][k] = uv;
+                }
+            }
         }
+    }
+
+    /// The texture coordinate of vertex `v` in its first triangle (the same in all of
+    /// them off a UV seam).
+    pub(crate) fn vertex_uv(&self, v: VertexId) -> Option<Point2<f64>> {
+        self.uv_at(*self.stars[v.index()].first()?, v)
+    }
+
+    /// The texture coordinate at barycentric coordinates `b` of triangle `t`.
+    pub(crate) fn uv_interpolated(&self, t: TriangleId, b: &[f64; 3]) -> Option<Point2<f64>> {
+        let u = self.corner_uvs.as_ref()?[t.index()];
+        Some(Point2::from(
+            u[0].coords * b[0] + u[1].coords * b[1] + u[2].coords * b[2],
+        ))
     }
 }
 
@@ -325,6 +352,20 @@ impl Mesh {
         let Some((t, b)) = holder else {
             return false;
         };
+        // One texture coordinate for every copy: none may lie on a UV seam, and all must
+        // agree but for rounding (each side interpolated its own; a crack along a seam
+        // would have to keep both).
+        let first = copies.first().and_then(|&v| self.vertex_uv(v));
+        let agrees = |uv: Option<Point2<f64>>| match (uv, first) {
+            (Some(a), Some(b)) => (a - b).norm() <= SAME_UV * (1.0 + b.coords.norm()),
+            (a, b) => a == b,
+        };
+        if copies
+            .iter()
+            .any(|&v| self.is_on_uv_seam(v) || !agrees(self.vertex_uv(v)))
+        {
+            return false;
+        }
         for &v in copies {
             for &s in &self.stars[v.index()] {
                 let c = self.triangles[s.index()].vertices.map(|w| {
@@ -344,10 +385,7 @@ impl Mesh {
         let mut position = Point3::from(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]);
         position.x = q.x;
         position.y = q.y;
-        let uv = self.uvs.as_ref().map(|u| {
-            let w = corners.map(|w| u[w.index()].coords);
-            Point2::from(w[0] * b[0] + w[1] * b[1] + w[2] * b[2])
-        });
+        let uv = self.uv_interpolated(t, &b);
         for &v in copies {
             self.restore_vertex(v, position, uv);
         }

@@ -1,4 +1,4 @@
-//! Wavefront OBJ import and export: positions, texture coordinates, triangles.
+//! Wavefront OBJ import and export: positions, texture coordinates per corner, triangles.
 //!
 //! Export writes every number with Rust's shortest round-trip formatting and import parses
 //! with correct rounding, so export followed by import is exact. Import takes `v`, `vt`
@@ -12,18 +12,43 @@ use nalgebra::Point3;
 use super::Mesh;
 use crate::{Error, Result};
 
+/// What an OBJ document held, as read, before any cut.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ObjInput {
+    /// Vertices kept (those some face uses).
+    pub vertices: usize,
+    /// Triangles, after polygons were split into triangles.
+    pub triangles: usize,
+    /// Vertices no face uses, dropped.
+    pub dropped_vertices: usize,
+    /// Closed loops of boundary edges (the rims of holes and open borders).
+    pub boundary_loops: usize,
+    /// Edges whose two triangles give an end different texture coordinates.
+    pub seam_edges: usize,
+}
+
 impl Mesh {
-    /// Parse an OBJ document. A malformed line is an [`Error::Obj`] with its line number.
-    ///
-    /// incise stores one texture coordinate per vertex: a vertex given two different
-    /// texture coordinates by different faces (a UV seam) is refused, naming the line.
-    /// If any face uses texture coordinates, every face must.
+    /// Parse an OBJ document (see [`Mesh::read_obj_str`], which also says what was read).
     pub fn from_obj_str(text: &str) -> Result<Mesh> {
+        Mesh::read_obj_str(text).map(|(mesh, _)| mesh)
+    }
+
+    /// Parse an OBJ document, with what it held. A malformed line is an [`Error::Obj`]
+    /// with its line number.
+    ///
+    /// Any oriented triangle or polygon surface is taken: flat, curved, closed, with holes,
+    /// with UV seams (texture coordinates are kept per triangle corner, so a vertex may
+    /// have several). Polygons are split into triangles as fans from their first corner;
+    /// vertices no face uses are dropped and counted. Refused, naming the line, edge or
+    /// vertex: an edge shared by more than two faces, two faces winding an edge the same
+    /// way, a flat face, a vertex where two fans of faces meet at a point only (a bowtie),
+    /// faces of which only some have texture coordinates, or a file with no face.
+    pub fn read_obj_str(text: &str) -> Result<(Mesh, ObjInput)> {
         let mut positions: Vec<[f64; 3]> = Vec::new();
         let mut texcoords: Vec<[f64; 2]> = Vec::new();
         let mut triangles: Vec<[u32; 3]> = Vec::new();
+        let mut corner_texcoords: Vec<[usize; 3]> = Vec::new();
         let mut face_lines: Vec<usize> = Vec::new();
-        let mut vertex_uv: Vec<Option<usize>> = Vec::new();
         let mut any_uv = None::<bool>;
         for (k, raw) in text.lines().enumerate() {
             let line = k + 1;
@@ -41,7 +66,6 @@ impl Mesh {
                         )));
                     }
                     positions.push([nums[0], nums[1], nums[2]]);
-                    vertex_uv.push(None);
                 }
                 "vt" => {
                     let nums = parse_numbers(words, line)?;
@@ -55,6 +79,7 @@ impl Mesh {
                 }
                 "f" => {
                     let mut corners = Vec::new();
+                    let mut corner_vt = Vec::new();
                     for word in words {
                         let mut parts = word.split('/');
                         let v =
@@ -74,19 +99,8 @@ impl Mesh {
                             }
                             _ => {}
                         }
-                        if let Some(vt) = vt {
-                            match vertex_uv[v] {
-                                None => vertex_uv[v] = Some(vt),
-                                Some(prev) if texcoords[prev] != texcoords[vt] => {
-                                    return Err(err(format!(
-                                        "vertex {} has two texture coordinates (a UV seam), which incise does not store",
-                                        v + 1
-                                    )));
-                                }
-                                _ => {}
-                            }
-                        }
                         corners.push(v as u32);
+                        corner_vt.push(vt.unwrap_or(0));
                     }
                     if corners.len() < 3 {
                         return Err(err(format!(
@@ -96,6 +110,7 @@ impl Mesh {
                     }
                     for i in 1..corners.len() - 1 {
                         triangles.push([corners[0], corners[i], corners[i + 1]]);
+                        corner_texcoords.push([corner_vt[0], corner_vt[i], corner_vt[i + 1]]);
                         face_lines.push(line);
                     }
                 }
@@ -103,6 +118,31 @@ impl Mesh {
                 other => return Err(err(format!("unknown statement '{other}'"))),
             }
         }
+        if triangles.is_empty() {
+            return Err(Error::Obj {
+                line: 0,
+                reason: "the file has no face".into(),
+            });
+        }
+        // Vertices no face uses are dropped; the others keep their order.
+        let mut new_index = vec![u32::MAX; positions.len()];
+        for t in &triangles {
+            for &v in t {
+                new_index[v as usize] = 0;
+            }
+        }
+        let mut kept = Vec::with_capacity(positions.len());
+        for (v, slot) in new_index.iter_mut().enumerate() {
+            if *slot == 0 {
+                *slot = kept.len() as u32;
+                kept.push(positions[v]);
+            }
+        }
+        let dropped_vertices = positions.len() - kept.len();
+        let triangles: Vec<[u32; 3]> = triangles
+            .iter()
+            .map(|t| t.map(|v| new_index[v as usize]))
+            .collect();
         let name_line = |e: Error| match e {
             Error::VertexIndexOutOfRange { triangle, .. }
             | Error::RepeatedVertex { triangle, .. }
@@ -120,36 +160,47 @@ impl Mesh {
             },
             other => other,
         };
-        if any_uv == Some(true) {
-            let mut uvs = Vec::with_capacity(positions.len());
-            for (v, uv) in vertex_uv.iter().enumerate() {
-                match uv {
-                    Some(i) => uvs.push(texcoords[*i]),
-                    None => {
-                        return Err(Error::Obj {
-                            line: 0,
-                            reason: format!(
-                                "vertex {} is used by no face, so it has no texture coordinate",
-                                v + 1
-                            ),
-                        });
-                    }
-                }
-            }
-            Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles).map_err(name_line)
+        let mesh = if any_uv == Some(true) {
+            let corners: Vec<[[f64; 2]; 3]> = corner_texcoords
+                .iter()
+                .map(|c| c.map(|i| texcoords[i]))
+                .collect();
+            Mesh::from_indexed_with_corner_uvs(&kept, &triangles, &corners).map_err(name_line)?
         } else {
-            Mesh::from_indexed(&positions, &triangles).map_err(name_line)
+            Mesh::from_indexed(&kept, &triangles).map_err(name_line)?
+        };
+        if let Some(v) = mesh.first_bowtie() {
+            return Err(Error::Obj {
+                line: 0,
+                reason: format!(
+                    "vertex {} (after dropping unused ones) joins two fans of faces at a point only (a bowtie)",
+                    v.0 + 1
+                ),
+            });
         }
+        let input = ObjInput {
+            vertices: mesh.vertex_count(),
+            triangles: mesh.triangle_count(),
+            dropped_vertices,
+            boundary_loops: mesh.boundary_loop_count(),
+            seam_edges: mesh.seam_edge_count(),
+        };
+        Ok((mesh, input))
     }
 
     /// Read an OBJ file.
     pub fn from_obj_file(path: impl AsRef<std::path::Path>) -> Result<Mesh> {
+        Mesh::read_obj_file(path).map(|(mesh, _)| mesh)
+    }
+
+    /// Read an OBJ file, with what it held (see [`Mesh::read_obj_str`]).
+    pub fn read_obj_file(path: impl AsRef<std::path::Path>) -> Result<(Mesh, ObjInput)> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        Mesh::from_obj_str(&text)
+        Mesh::read_obj_str(&text)
     }
 
     /// The mesh as OBJ text, in rest coordinates.
@@ -179,17 +230,31 @@ impl Mesh {
         for p in positions {
             let _ = writeln!(out, "v {} {} {}", p.x, p.y, p.z);
         }
-        if let Some(uvs) = &self.uvs {
-            for uv in uvs {
-                let _ = writeln!(out, "vt {} {}", uv.x, uv.y);
+        // Texture coordinates per corner: each distinct one written once, in first use.
+        let mut texcoord_of: rustc_hash::FxHashMap<[u64; 2], usize> = Default::default();
+        let mut corner_texcoords: Vec<[usize; 3]> = Vec::new();
+        if let Some(uvs) = &self.corner_uvs {
+            for corners in uvs {
+                corner_texcoords.push(corners.map(|uv| {
+                    let next = texcoord_of.len() + 1;
+                    *texcoord_of
+                        .entry([uv.x.to_bits(), uv.y.to_bits()])
+                        .or_insert_with(|| {
+                            let _ = writeln!(out, "vt {} {}", uv.x, uv.y);
+                            next
+                        })
+                }));
             }
         }
-        for tri in &self.triangles {
+        for (t, tri) in self.triangles.iter().enumerate() {
             let [a, b, c] = tri.vertices.map(|v| v.0 + 1);
-            if self.uvs.is_some() {
-                let _ = writeln!(out, "f {a}/{a} {b}/{b} {c}/{c}");
-            } else {
-                let _ = writeln!(out, "f {a} {b} {c}");
+            match corner_texcoords.get(t) {
+                Some([ta, tb, tc]) => {
+                    let _ = writeln!(out, "f {a}/{ta} {b}/{tb} {c}/{tc}");
+                }
+                None => {
+                    let _ = writeln!(out, "f {a} {b} {c}");
+                }
             }
         }
         out

@@ -15,8 +15,8 @@ use crate::{Error, Result};
 pub struct MeshData {
     /// Rest positions.
     pub positions: Vec<[f64; 3]>,
-    /// Texture coordinates, one per vertex, if the mesh has them.
-    pub uvs: Option<Vec<[f64; 2]>>,
+    /// Texture coordinates per triangle corner, if the mesh has them.
+    pub corner_uvs: Option<Vec<[[f64; 2]; 3]>>,
     /// Triangles: vertices, edges, origin.
     pub triangles: Vec<([u32; 3], [u32; 3], u32)>,
     /// Edges: sorted vertices, triangle slots (`u32::MAX` for none), crack flag.
@@ -33,10 +33,10 @@ impl From<&Mesh> for MeshData {
     fn from(m: &Mesh) -> MeshData {
         MeshData {
             positions: m.positions.iter().map(|p| [p.x, p.y, p.z]).collect(),
-            uvs: m
-                .uvs
+            corner_uvs: m
+                .corner_uvs
                 .as_ref()
-                .map(|uv| uv.iter().map(|p| [p.x, p.y]).collect()),
+                .map(|uv| uv.iter().map(|c| c.map(|p| [p.x, p.y])).collect()),
             triangles: m
                 .triangles
                 .iter()
@@ -71,9 +71,9 @@ impl TryFrom<MeshData> for Mesh {
         d.check_ranges()?;
         let mesh = Mesh {
             positions: d.positions.iter().map(|p| Point3::from(*p)).collect(),
-            uvs: d
-                .uvs
-                .map(|uv| uv.iter().map(|p| Point2::from(*p)).collect()),
+            corner_uvs: d
+                .corner_uvs
+                .map(|uv| uv.iter().map(|c| c.map(Point2::from)).collect()),
             triangles: d
                 .triangles
                 .iter()
@@ -122,12 +122,18 @@ impl MeshData {
                 return bad(format!("positions[{v}]"), "must be finite");
             }
         }
-        if let Some(uv) = &self.uvs {
-            if uv.len() != nv {
-                return bad("uvs".into(), "needs one texture coordinate per vertex");
+        if let Some(uv) = &self.corner_uvs {
+            if uv.len() != self.triangles.len() {
+                return bad(
+                    "corner_uvs".into(),
+                    "needs three texture coordinates per triangle",
+                );
             }
-            if let Some(v) = uv.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-                return bad(format!("uvs[{v}]"), "must be finite");
+            if let Some(t) = uv
+                .iter()
+                .position(|c| c.iter().flatten().any(|x| !x.is_finite()))
+            {
+                return bad(format!("corner_uvs[{t}]"), "must be finite");
             }
         }
         for (t, (v, e, o)) in self.triangles.iter().enumerate() {

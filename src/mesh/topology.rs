@@ -142,3 +142,74 @@ impl Mesh {
         self.edges[e.index()].crack = crack;
     }
 }
+
+impl Mesh {
+    /// The fans of triangles around vertex `v`: its star split where no edge at `v` joins
+    /// two of its triangles. One for every vertex of a surface; two or more at a bowtie
+    /// (or at a crack vertex before its sides are given copies).
+    pub(crate) fn fan_count(&self, v: VertexId) -> usize {
+        let star = &self.stars[v.index()];
+        let mut root: smallvec::SmallVec<[usize; 12]> = (0..star.len()).collect();
+        fn find(root: &mut [usize], mut i: usize) -> usize {
+            while root[i] != i {
+                root[i] = root[root[i]];
+                i = root[i];
+            }
+            i
+        }
+        for (i, &t) in star.iter().enumerate() {
+            for &e in &self.triangles[t.index()].edges {
+                let edge = &self.edges[e.index()];
+                if !edge.vertices.contains(&v) {
+                    continue;
+                }
+                if let Some(n) = edge.other_triangle(t)
+                    && let Some(j) = star.iter().position(|&s| s == n)
+                {
+                    let (a, b) = (find(&mut root, i), find(&mut root, j));
+                    root[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        (0..star.len()).filter(|&i| find(&mut root, i) == i).count()
+    }
+
+    /// The first vertex where two fans of triangles meet at a point only.
+    pub(crate) fn first_bowtie(&self) -> Option<VertexId> {
+        (0..self.positions.len())
+            .map(VertexId::from_index)
+            .find(|&v| self.fan_count(v) > 1)
+    }
+
+    /// Closed loops of boundary edges (edges with one triangle: the outline, the rims of
+    /// holes, the two sides of every opened crack).
+    pub fn boundary_loop_count(&self) -> usize {
+        let mut next: Vec<Vec<VertexId>> = vec![Vec::new(); self.positions.len()];
+        for e in &self.edges {
+            if e.triangles().1.is_none() {
+                let [a, b] = e.vertices;
+                next[a.index()].push(b);
+                next[b.index()].push(a);
+            }
+        }
+        let mut seen = vec![false; self.positions.len()];
+        let mut loops = 0;
+        for start in 0..self.positions.len() {
+            if seen[start] || next[start].is_empty() {
+                continue;
+            }
+            loops += 1;
+            let mut stack = vec![start];
+            seen[start] = true;
+            while let Some(v) = stack.pop() {
+                for w in &next[v] {
+                    if !seen[w.index()] {
+                        seen[w.index()] = true;
+                        stack.push(w.index());
+                    }
+                }
+            }
+        }
+        loops
+    }
+}

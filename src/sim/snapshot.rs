@@ -13,7 +13,7 @@ use crate::mesh::Mesh;
 use crate::{Error, Result};
 
 /// The format version this crate writes.
-pub const SNAPSHOT_FORMAT: u32 = 1;
+pub const SNAPSHOT_FORMAT: u32 = 2;
 
 /// Everything a [`Simulation`] is, in serialisable form.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
