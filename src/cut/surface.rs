@@ -7,7 +7,7 @@ use std::time::Instant;
 use nalgebra::Point3;
 
 use super::{CutOptions, CutReport, Cutter};
-use crate::curve::Blade;
+use crate::curve::{Blade, CutPath};
 use crate::incision::{self, Piece};
 use crate::mesh::{Mesh, SurfacePoint, VertexId};
 use crate::{Error, Result};
@@ -107,6 +107,44 @@ impl Cutter {
         )
     }
 
+    /// Cut `mesh` along paths in texture space; see [`Mesh::cut_uv`].
+    pub fn cut_uv(
+        &mut self,
+        mesh: &mut Mesh,
+        paths: &[CutPath],
+        options: &CutOptions,
+    ) -> Result<CutReport> {
+        self.cut_uv_keeping(mesh, paths, options, &[])
+    }
+
+    /// [`Cutter::cut_uv`], never moving the vertices in `fixed`.
+    pub(crate) fn cut_uv_keeping(
+        &mut self,
+        mesh: &mut Mesh,
+        paths: &[CutPath],
+        options: &CutOptions,
+        fixed: &[VertexId],
+    ) -> Result<CutReport> {
+        let Some(uvs) = mesh.corner_uvs() else {
+            return Err(Error::field(
+                "path",
+                "a texture-space path needs a mesh with texture coordinates",
+            ));
+        };
+        options.validate()?;
+        let since = Instant::now();
+        // 5% of the mean texture-space edge, as material space takes 5% of the mean edge.
+        let tolerance = options.chordal_tolerance.unwrap_or_else(|| {
+            let sum: f64 = uvs
+                .iter()
+                .map(|c| (c[1] - c[0]).norm() + (c[2] - c[1]).norm() + (c[0] - c[2]).norm())
+                .sum();
+            UV_TOLERANCE_OF_EDGE * sum / (3.0 * uvs.len().max(1) as f64)
+        });
+        let (pieces, deviation) = incision::uv_pieces(mesh, paths, tolerance);
+        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since)
+    }
+
     /// Whether `mesh`'s rest shape is one-to-one over the xy-plane, so material-space
     /// paths can cut it.
     pub(crate) fn cuts_in_material_space(&mut self, mesh: &Mesh) -> bool {
@@ -163,7 +201,22 @@ impl Cutter {
     }
 }
 
+/// A texture-space path's default chordal tolerance, as a fraction of the mean edge in
+/// texture space (material space's default is the same fraction of the mean edge).
+const UV_TOLERANCE_OF_EDGE: f64 = 0.05;
+
 impl Mesh {
+    /// Cut the mesh along paths drawn in texture space (a decal's outline, a pattern
+    /// piece on a garment's UV layout): where each triangle's texture coordinates place
+    /// the path, exact crossings with its edges as in material space, the stretch inside
+    /// it as chords within the chordal tolerance (texture units; by default 5% of the
+    /// mean texture-space edge). Each side of a UV seam crosses its own coordinates, so a
+    /// path stops where it leaves a chart. Refused on a mesh without texture coordinates;
+    /// on error the mesh is left exactly as it was.
+    pub fn cut_uv(&mut self, paths: &[CutPath], options: &CutOptions) -> Result<CutReport> {
+        Cutter::new().cut_uv(self, paths, options)
+    }
+
     /// Cut the mesh where its rest surface crosses `blade`: every layer a plane crosses,
     /// or the part a disc reaches (a partial cut where the disc ends inside the surface).
     /// Each crossed triangle is re-triangulated in its own rest frame and the crack

@@ -24,6 +24,7 @@ mod separate;
 mod snap;
 mod state;
 mod surface;
+mod uv_path;
 
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
@@ -161,6 +162,19 @@ pub(crate) fn stroke_pieces(
     wedges: &[crate::curve::Wedge],
 ) -> (Vec<Piece>, f64) {
     blade::stroke_pieces(mesh, x, wedges)
+}
+
+/// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`
+/// (texture units), and their largest distance from the paths.
+pub(crate) fn uv_pieces(mesh: &Mesh, paths: &[CutPath], tolerance: f64) -> (Vec<Piece>, f64) {
+    let mut all = Vec::new();
+    let mut deviation = 0.0f64;
+    for path in paths {
+        let (found, d) = uv_path::pieces(mesh, path, tolerance);
+        all.extend(found);
+        deviation = deviation.max(d);
+    }
+    (all, deviation)
 }
 
 /// The middle of a piece in positions `x`.

@@ -62,7 +62,7 @@ fn triangles_of(mesh: &Mesh, p: Place) -> Vec<TriangleId> {
 }
 
 /// The edge both places lie on, if any.
-fn shared_edge(mesh: &Mesh, a: Place, b: Place) -> Option<EdgeId> {
+pub(super) fn shared_edge(mesh: &Mesh, a: Place, b: Place) -> Option<EdgeId> {
     let on = |p: Place, e: EdgeId| match p {
         Place::Vertex(v) => mesh.edge_row(e).vertices.contains(&v),
         Place::Edge { edge, .. } => edge == e,

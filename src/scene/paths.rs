@@ -52,13 +52,15 @@ pub enum ResolvedCut {
     Screen(Camera, CutPath, crate::sim::ScreenLayers),
     /// A plane or disc in world coordinates.
     Blade(crate::curve::Blade),
+    /// A path in texture coordinates.
+    Uv(CutPath),
 }
 
 impl CutSpec {
     /// The validated path of this cut; an error names the field inside the entry.
     pub fn resolve(&self) -> Result<ResolvedCut> {
         match self.space {
-            Space::Material => {
+            Space::Material | Space::Uv => {
                 if self.path.is_empty() {
                     return Err(Error::field("path", "a material-space cut needs a path"));
                 }
@@ -68,7 +70,12 @@ impl CutSpec {
                     .enumerate()
                     .map(|(i, s)| s.to_piece().map_err(|e| e.within(&format!("path[{i}]"))))
                     .collect::<Result<Vec<_>>>()?;
-                Ok(ResolvedCut::Material(CutPath::from_pieces(&pieces)?))
+                let path = CutPath::from_pieces(&pieces)?;
+                Ok(if self.space == Space::Uv {
+                    ResolvedCut::Uv(path)
+                } else {
+                    ResolvedCut::Material(path)
+                })
             }
             Space::Screen => {
                 let vp = self.view_projection.ok_or_else(|| {

@@ -216,6 +216,9 @@ pub struct Report {
     pub condition_number: ConditionReport,
     /// Energies at the end of the run.
     pub energy: Option<EnergyReport>,
+    /// What an OBJ mesh held as read, before any cut (absent for a generated mesh).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub input: Option<crate::mesh::ObjInput>,
 }
 
 impl Report {
@@ -243,6 +246,7 @@ impl Report {
             steps: StepsReport::default(),
             condition_number: ConditionReport::default(),
             energy: None,
+            input: None,
         }
     }
 }

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use super::report::{ConditionReport, CutEntry, EnergyReport, Report, StepsReport};
 use super::schema::{MeshSpec, PinSpec, Scene, Side};
 use crate::cut::CutOptions;
-use crate::mesh::{Mesh, VertexId};
+use crate::mesh::{Mesh, ObjInput, VertexId};
 use crate::sim::{SimConfig, Simulation};
 use crate::solve::{CONDITION_ESTIMATE_LIMIT, estimate_condition};
 use crate::{Error, Result};
@@ -47,7 +47,7 @@ impl Scene {
     /// Validate and run the scene; `base` is the folder relative mesh paths start from.
     pub fn run(&self, base: &Path) -> Result<RunOutput> {
         self.validate()?;
-        let mesh = self.build_mesh(base)?;
+        let (mesh, input) = self.build_mesh(base)?;
         let pinned = self.pinned_vertices(&mesh)?;
         let config = SimConfig {
             gravity: Vector3::from(self.gravity),
@@ -86,6 +86,7 @@ impl Scene {
                         layers,
                     ),
                     ResolvedCut::Blade(blade) => sim.cut_blade(&blade),
+                    ResolvedCut::Uv(path) => sim.cut_uv(std::slice::from_ref(&path)),
                 }
                 .map_err(|e| Error::field(&field, e.to_string()))?;
                 cut_now.push(cut_entries.len());
@@ -108,6 +109,7 @@ impl Scene {
         let condition_final = self.condition_number(&mut sim)?;
         let energy = sim.energy();
         let mut report = Report::of_mesh(sim.mesh(), pinned.len());
+        report.input = input;
         report.cuts = cut_entries;
         report.steps = StepsReport::measured(
             &step_times,
@@ -186,24 +188,30 @@ impl Scene {
         ))
     }
 
-    fn build_mesh(&self, base: &Path) -> Result<Mesh> {
+    fn build_mesh(&self, base: &Path) -> Result<(Mesh, Option<ObjInput>)> {
         match &self.mesh {
             MeshSpec::Grid {
                 nx,
                 ny,
                 width,
                 height,
-            } => Mesh::grid(*nx, *ny, *width, *height).map_err(|e| e.within("mesh")),
-            MeshSpec::Disc { radius, rings } => {
-                Mesh::disc(*radius, *rings).map_err(|e| e.within("mesh"))
-            }
-            MeshSpec::Obj(file) => Mesh::from_obj_file(base.join(file)).map_err(|e| match e {
-                Error::Obj { line, reason } => {
-                    Error::field("mesh.obj", format!("{file} line {line}: {reason}"))
-                }
-                Error::Io { message, .. } => Error::field("mesh.obj", format!("{file}: {message}")),
-                other => Error::field("mesh.obj", format!("{file}: {other}")),
-            }),
+            } => Mesh::grid(*nx, *ny, *width, *height)
+                .map(|m| (m, None))
+                .map_err(|e| e.within("mesh")),
+            MeshSpec::Disc { radius, rings } => Mesh::disc(*radius, *rings)
+                .map(|m| (m, None))
+                .map_err(|e| e.within("mesh")),
+            MeshSpec::Obj(file) => Mesh::read_obj_file(base.join(file))
+                .map(|(m, input)| (m, Some(input)))
+                .map_err(|e| match e {
+                    Error::Obj { line, reason } => {
+                        Error::field("mesh.obj", format!("{file} line {line}: {reason}"))
+                    }
+                    Error::Io { message, .. } => {
+                        Error::field("mesh.obj", format!("{file}: {message}"))
+                    }
+                    other => Error::field("mesh.obj", format!("{file}: {other}")),
+                }),
         }
     }
 

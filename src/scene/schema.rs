@@ -111,6 +111,8 @@ pub enum Space {
     Screen,
     /// A plane, or a disc on it, in world (current) coordinates.
     Plane,
+    /// Texture coordinates (the mesh must carry them).
+    Uv,
 }
 
 /// One segment of a cut path.

@@ -48,6 +48,16 @@ impl Simulation {
         self.take_in_cut(report, pieces_before)
     }
 
+    /// Cut along paths in texture space (see [`crate::Mesh::cut_uv`]).
+    pub fn cut_uv(&mut self, paths: &[CutPath]) -> Result<CutReport> {
+        let pieces_before = self.cutter.piece_count(&self.mesh);
+        let fixed = self.fixed_in_rest_space();
+        let report = self
+            .cutter
+            .cut_uv_keeping(&mut self.mesh, paths, &self.config.cut, &fixed)?;
+        self.take_in_cut(report, pieces_before)
+    }
+
     /// Cut along surface polylines (see [`crate::Mesh::cut_surface`]).
     pub fn cut_surface(&mut self, polylines: &[Vec<SurfacePoint>]) -> Result<CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);

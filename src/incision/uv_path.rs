@@ -1,0 +1,193 @@
+//! A path in texture space (docs/method.md §1): each triangle's texture coordinates map it
+//! linearly onto its rest shape, so a crossing of the path with a triangle's edge in UV
+//! space is found exactly as in material space (the path's crossings with a straight
+//! edge) and its edge parameter is the rest shape's too. Between two consecutive meetings
+//! with a triangle's boundary the path runs inside that triangle: its stretch there is
+//! cut as chords within the chordal tolerance of it, their corners inside the triangle
+//! by their barycentric coordinates. Each side of a UV seam crosses its own coordinates,
+//! so a path that leaves a chart stops at the seam.
+
+use nalgebra::Point2;
+
+use super::places::{Place, boundary_place};
+use super::surface::{Piece, Within};
+use crate::curve::{CrossingKind, CutPath};
+use crate::geometry::barycentric;
+use crate::mesh::{Mesh, TriangleId};
+
+/// A stretch whose middle lies this far outside a triangle (in its barycentric
+/// coordinates) does not run through it.
+const INSIDE_SLACK: f64 = 1e-12;
+
+/// Samples per chord when measuring how far the crack strays from the path.
+const DEVIATION_SAMPLES: usize = 8;
+
+/// One meeting of the path with a triangle's boundary (or the path's end inside it).
+#[derive(Copy, Clone, Debug)]
+struct Meeting {
+    g: f64,
+    place: Place,
+}
+
+/// The straight pieces of `path` (in texture space) on `mesh`, chords within `tolerance`
+/// (texture units), and the largest distance of a chord from the path.
+pub(crate) fn pieces(mesh: &Mesh, path: &CutPath, tolerance: f64) -> (Vec<Piece>, f64) {
+    let Some(uvs) = mesh.corner_uvs() else {
+        return (Vec::new(), 0.0);
+    };
+    let n = path.segments().len() as f64;
+    let bounds = path.bounding_box();
+    let mut found = Vec::new();
+    let mut deviation = 0.0f64;
+    for (i, tri) in mesh.triangles().iter().enumerate() {
+        let t = TriangleId::from_index(i);
+        let c = uvs[i];
+        let (lo, hi) = (c[0].inf(&c[1]).inf(&c[2]), c[0].sup(&c[1]).sup(&c[2]));
+        if hi.x < bounds.min.x || lo.x > bounds.max.x || hi.y < bounds.min.y || lo.y > bounds.max.y
+        {
+            continue;
+        }
+        if crate::geometry::orient2d(&c[0], &c[1], &c[2]) <= 0.0 {
+            // A triangle flat or mirrored in texture space maps no stretch of path.
+            continue;
+        }
+        let mut meetings: Vec<Meeting> = Vec::new();
+        for k in 0..3 {
+            let e = tri.edges[k];
+            let [v0, v1] = mesh.edge_row(e).vertices;
+            // In the edge's own order, so the triangle across it (on the same chart)
+            // finds the same parameter bit for bit.
+            let (Some(a), Some(b)) = (mesh.uv_at(t, v0), mesh.uv_at(t, v1)) else {
+                continue;
+            };
+            for x in path.crossings(&a, &b) {
+                // Across the edge, or through one of its ends (which the path may only
+                // touch on this edge while crossing the triangle).
+                let through_end = x.crossing.at_end.is_some();
+                if x.crossing.kind != CrossingKind::Transversal
+                    && !(through_end && x.crossing.kind == CrossingKind::Touch)
+                {
+                    continue;
+                }
+                let place = match x.crossing.at_end {
+                    Some(0) => Place::Vertex(v0),
+                    Some(_) => Place::Vertex(v1),
+                    None => Place::Edge {
+                        edge: e,
+                        s: x.crossing.s,
+                    },
+                };
+                meetings.push(Meeting {
+                    g: x.at.segment as f64 + x.at.t,
+                    place,
+                });
+            }
+        }
+        if !path.is_closed() {
+            for (g, q) in [(0.0, path.start()), (n, path.end())] {
+                let bary = barycentric(&c, &q);
+                if bary.iter().all(|&b| b >= 0.0) {
+                    let place = boundary_place(mesh, t, &bary)
+                        .unwrap_or(Place::Inside { triangle: t, bary });
+                    meetings.push(Meeting { g, place });
+                }
+            }
+        }
+        if meetings.is_empty() {
+            if path.is_closed() {
+                // A loop wholly inside this triangle.
+                let q = path.start();
+                let bary = barycentric(&c, &q);
+                if bary.iter().all(|&b| b > 0.0) {
+                    let start = Meeting {
+                        g: 0.0,
+                        place: Place::Inside { triangle: t, bary },
+                    };
+                    let end = Meeting { g: n, ..start };
+                    deviation = deviation.max(stretch(
+                        mesh, t, &c, path, start, end, tolerance, &mut found,
+                    ));
+                }
+            }
+            continue;
+        }
+        meetings.sort_by(|x, y| x.g.total_cmp(&y.g));
+        let count = meetings.len();
+        let pairs = if path.is_closed() { count } else { count - 1 };
+        for k in 0..pairs {
+            let from = meetings[k];
+            let mut to = meetings[(k + 1) % count];
+            if k + 1 == count {
+                to.g += n; // the closing stretch of a loop wraps past its start
+            }
+            if to.g <= from.g {
+                continue;
+            }
+            let middle = path.point_at(0.5 * (from.g + to.g));
+            if barycentric(&c, &middle).iter().any(|&b| b < -INSIDE_SLACK) {
+                continue;
+            }
+            deviation = deviation.max(stretch(mesh, t, &c, path, from, to, tolerance, &mut found));
+        }
+    }
+    (found, deviation)
+}
+
+/// Cut the stretch of path from `from` to `to` inside triangle `t` (texture corners
+/// `c`) as chords within `tolerance`; the largest distance of a chord from the path.
+#[allow(clippy::too_many_arguments)]
+fn stretch(
+    mesh: &Mesh,
+    t: TriangleId,
+    c: &[Point2<f64>; 3],
+    path: &CutPath,
+    from: Meeting,
+    to: Meeting,
+    tolerance: f64,
+    out: &mut Vec<Piece>,
+) -> f64 {
+    // Split the stretch in halves until each chord stays within the tolerance.
+    let mut corners: Vec<(f64, Place)> = vec![(from.g, from.place), (to.g, to.place)];
+    let mut k = 0;
+    while k + 1 < corners.len() && corners.len() < 4_096 {
+        let (g0, g1) = (corners[k].0, corners[k + 1].0);
+        let (a, b) = (path.point_at(g0), path.point_at(g1));
+        let worst = (1..DEVIATION_SAMPLES)
+            .map(|i| {
+                let g = g0 + (g1 - g0) * i as f64 / DEVIATION_SAMPLES as f64;
+                crate::geometry::segment_distance(&a, &b, &path.point_at(g))
+            })
+            .fold(0.0, f64::max);
+        // A loop inside one triangle needs corners even where its chord is a point.
+        let closed_on_itself = from.place == to.place && corners.len() == 2;
+        if worst > tolerance || closed_on_itself {
+            let gm = 0.5 * (g0 + g1);
+            let bary = barycentric(c, &path.point_at(gm));
+            if bary.iter().all(|&x| x > super::places::NEAR_EDGE_POINT) {
+                corners.insert(k + 1, (gm, Place::Inside { triangle: t, bary }));
+                continue;
+            }
+        }
+        k += 1;
+    }
+    let mut worst = 0.0f64;
+    for w in corners.windows(2) {
+        let (g0, g1) = (w[0].0, w[1].0);
+        let (a, b) = (path.point_at(g0), path.point_at(g1));
+        for i in 1..DEVIATION_SAMPLES {
+            let g = g0 + (g1 - g0) * i as f64 / DEVIATION_SAMPLES as f64;
+            worst = worst.max(crate::geometry::segment_distance(&a, &b, &path.point_at(g)));
+        }
+        if w[0].1 != w[1].1 {
+            // Both ends on one edge of the triangle: the cut runs along that edge.
+            let within = super::surface::shared_edge(mesh, w[0].1, w[1].1)
+                .map_or(Within::Triangle(t), Within::Edge);
+            out.push(Piece {
+                from: w[0].1,
+                to: w[1].1,
+                within,
+            });
+        }
+    }
+    worst
+}

@@ -1,0 +1,143 @@
+//! Textured models: texture coordinates per triangle corner kept through cuts and
+//! refinement, UV seams kept on both sides, and cuts drawn in texture space.
+
+mod common;
+
+use incise::{Blade, CutOptions, CutPath, Mesh, TriangleId};
+use nalgebra::{Point2, Point3, Vector3};
+
+/// A 6 x 6 sheet of unit squares whose right half (x >= 3) has its own texture chart:
+/// chart 0 maps (x, y) to (x / 6, y / 6), chart 1 to (10 + x / 6, y / 6). The edges
+/// along x = 3 are a seam.
+fn two_charts() -> Mesh {
+    let grid = Mesh::grid(7, 7, 6.0, 6.0).unwrap();
+    let positions: Vec<[f64; 3]> = grid.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    let corner_uvs: Vec<[[f64; 2]; 3]> = triangles
+        .iter()
+        .map(|t| {
+            let right = t.iter().all(|&v| positions[v as usize][0] >= 3.0);
+            t.map(|v| chart_uv(right, positions[v as usize]))
+        })
+        .collect();
+    Mesh::from_indexed_with_corner_uvs(&positions, &triangles, &corner_uvs).unwrap()
+}
+
+fn chart_uv(right: bool, p: [f64; 3]) -> [f64; 2] {
+    [if right { 10.0 } else { 0.0 } + p[0] / 6.0, p[1] / 6.0]
+}
+
+/// Every corner's texture coordinate is its chart's map of its rest position: the texture
+/// is continuous on each side of the seam and nowhere smeared across it.
+fn assert_charts_kept(mesh: &Mesh) {
+    let uvs = mesh.corner_uvs().unwrap();
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        let right = uvs[t][0].x >= 5.0;
+        for (k, v) in tri.vertices.iter().enumerate() {
+            let p = mesh.positions()[v.index()];
+            let expected = chart_uv(right, [p.x, p.y, p.z]);
+            let got = uvs[t][k];
+            assert!(
+                (got.x - expected[0]).abs() < 1e-12 && (got.y - expected[1]).abs() < 1e-12,
+                "triangle {t} corner {k}: {got} for {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_cut_across_a_seam_keeps_both_sides_texture() {
+    let mut mesh = two_charts();
+    assert_eq!(mesh.seam_edge_count(), 6);
+    let blade = Blade::plane(Point3::new(0.0, 2.5, 0.0), Vector3::new(0.1, 1.0, 0.0)).unwrap();
+    let report = mesh.cut_blade(&blade, &CutOptions::default()).unwrap();
+    assert_eq!(report.pieces, 2);
+    mesh.check_conformity().unwrap();
+    assert_charts_kept(&mesh);
+    // The seam edge the crack crossed is split on both sides: more seam edges, not fewer.
+    assert!(mesh.seam_edge_count() >= 6, "{}", mesh.seam_edge_count());
+}
+
+#[test]
+fn a_texture_space_circle_punches_a_sheet_like_the_same_circle_in_material_space() {
+    // A grid's texture coordinates are its (x, y) over its size: the circle of radius
+    // 0.2 in UV is the circle of radius 0.2 in material space on the unit sheet.
+    let mut by_uv = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let circle = CutPath::circle(Point2::new(0.5, 0.5), 0.2).unwrap();
+    let area = by_uv.rest_area();
+    let report = by_uv
+        .cut_uv(std::slice::from_ref(&circle), &CutOptions::default())
+        .unwrap();
+    assert_eq!(report.pieces, 2);
+    by_uv.check_conformity().unwrap();
+    assert!((by_uv.rest_area() - area).abs() < 1e-12);
+    let tolerance = 0.05 / 19.0 * 1.2;
+    assert!(
+        report.max_deviation <= tolerance,
+        "{}",
+        report.max_deviation
+    );
+    // Every crack vertex lies on the circle within the chordal tolerance.
+    for e in by_uv.edges().iter().filter(|e| e.is_crack()) {
+        for v in e.vertices {
+            let p = by_uv.positions()[v.index()];
+            let r = (Point2::new(p.x, p.y) - Point2::new(0.5, 0.5)).norm();
+            assert!((r - 0.2).abs() <= tolerance, "vertex {v} at radius {r}");
+        }
+    }
+    let mut by_material = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let material = by_material.cut(&circle, &CutOptions::default()).unwrap();
+    assert_eq!(material.pieces, report.pieces);
+}
+
+#[test]
+fn a_texture_space_path_stops_where_it_leaves_its_chart() {
+    let mut mesh = two_charts();
+    // From x = 1.2 (u = 0.2) to u = 0.9, beyond chart 0 (which ends at u = 0.5, x = 3).
+    let line = CutPath::polyline(&[Point2::new(0.2, 0.41), Point2::new(0.9, 0.43)]).unwrap();
+    let report = mesh.cut_uv(&[line], &CutOptions::default()).unwrap();
+    assert!(report.changed);
+    assert_eq!(report.pieces, 1);
+    mesh.check_conformity().unwrap();
+    assert_charts_kept(&mesh);
+    let reach = mesh
+        .edges()
+        .iter()
+        .filter(|e| e.is_crack())
+        .flat_map(|e| e.vertices)
+        .map(|v| mesh.positions()[v.index()].x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        (reach - 3.0).abs() < 1e-9,
+        "the crack reaches x = {reach}, not the seam"
+    );
+}
+
+#[test]
+fn refinement_and_flips_keep_the_charts() {
+    let mut mesh = two_charts();
+    let slit = CutPath::polyline(&[Point2::new(0.5, 3.3), Point2::new(5.5, 3.7)]).unwrap();
+    mesh.cut(&slit, &CutOptions::default()).unwrap();
+    mesh.check_conformity().unwrap();
+    assert_charts_kept(&mesh);
+    let t = TriangleId(0);
+    assert!(
+        mesh.uv_at(t, mesh.triangle(t).unwrap().vertices[0])
+            .is_some()
+    );
+}
+
+#[test]
+fn a_texture_space_path_on_a_mesh_without_texture_coordinates_is_refused() {
+    let mut sphere = Mesh::icosphere(1.0, 1).unwrap();
+    let line = CutPath::polyline(&[Point2::new(0.1, 0.1), Point2::new(0.9, 0.9)]).unwrap();
+    let err = sphere
+        .cut_uv(&[line], &CutOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("path:") && err.contains("texture"), "{err}");
+}
