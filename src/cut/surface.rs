@@ -67,14 +67,15 @@ impl Cutter {
         self.cut_pieces(mesh, &pieces, deviation, options, fixed, since)
     }
 
-    /// A screen stroke's crossing with `mesh` in positions `x` (every wedge's pieces),
-    /// to be filtered and then cut by [`Cutter::cut_crossing`]; an error when the positions
-    /// are not one per vertex.
+    /// A screen stroke's crossing with `mesh` in positions `x` (every wedge's pieces,
+    /// among the triangles `candidates` names for each wedge), to be filtered and then
+    /// cut by [`Cutter::cut_crossing`]; an error when the positions are not one per vertex.
     pub(crate) fn stroke_crossing(
         &self,
         mesh: &Mesh,
         x: &[Point3<f64>],
         wedges: &[crate::curve::Wedge],
+        candidates: &dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
     ) -> Result<SurfaceCrossing> {
         if x.len() != mesh.vertex_count() {
             return Err(Error::field(
@@ -83,7 +84,7 @@ impl Cutter {
             ));
         }
         let since = Instant::now();
-        let (pieces, _) = incision::stroke_pieces(mesh, x, wedges);
+        let (pieces, _) = incision::stroke_pieces(mesh, x, wedges, candidates);
         Ok(SurfaceCrossing { pieces, since })
     }
 

@@ -11,7 +11,7 @@ use nalgebra::Point3;
 use super::places::{NEAR_EDGE_POINT, Place};
 use super::surface::{Piece, Within, bary_in};
 use crate::curve::Blade;
-use crate::mesh::{Mesh, TriangleId};
+use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// A vertex nearer the plane than this fraction of its shortest edge is on it: a
 /// crossing that close to a vertex would stand beside it on the crack and make a
@@ -140,30 +140,53 @@ pub(crate) fn join_pieces(mesh: &Mesh, pieces: &mut Vec<Piece>) {
 }
 
 /// The cut's crossing with the surface of `mesh` in positions `x`: the straight pieces
-/// and their largest distance from the plane (the crack's deviation).
-pub(crate) fn pieces(mesh: &Mesh, x: &[Point3<f64>], blade: &dyn Cutting) -> (Vec<Piece>, f64) {
-    let n = mesh.vertex_count();
-    let distance: Vec<f64> = x[..n].iter().map(|p| blade.signed_distance(p)).collect();
-    // Each vertex's shortest edge, to judge "on the plane" by the vertex's own scale.
-    let mut shortest = vec![f64::INFINITY; n];
-    for e in mesh.edges() {
-        let [a, b] = e.vertices.map(|v| v.index());
-        let len = (x[b] - x[a]).norm();
-        shortest[a] = shortest[a].min(len);
-        shortest[b] = shortest[b].min(len);
+/// and their largest distance from the plane (the crack's deviation). Only the
+/// `candidates` are looked at when given (the triangles a stroke's chord passes over),
+/// every triangle otherwise.
+pub(crate) fn pieces(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    blade: &dyn Cutting,
+    candidates: Option<&[TriangleId]>,
+) -> (Vec<Piece>, f64) {
+    let all: Vec<TriangleId>;
+    let candidates = match candidates {
+        Some(c) => c,
+        None => {
+            all = (0..mesh.triangle_count()).map(TriangleId::from_index).collect();
+            &all
+        }
+    };
+    // Each vertex of a candidate: its signed distance and side (0 on the plane: nearer
+    // than a fraction of its shortest edge, judged by the vertex's own scale).
+    let classify = |v: VertexId| -> (f64, i8) {
+        let d = blade.signed_distance(&x[v.index()]);
+        let shortest = mesh
+            .triangles_around(v)
+            .iter()
+            .flat_map(|&s| mesh.tri(s).vertices)
+            .filter(|&w| w != v)
+            .map(|w| (x[w.index()] - x[v.index()]).norm())
+            .fold(f64::INFINITY, f64::min);
+        let side = if d.abs() <= ON_PLANE_OF_EDGE * shortest {
+            0
+        } else if d > 0.0 {
+            1
+        } else {
+            -1
+        };
+        (d, side)
+    };
+    let mut sides: rustc_hash::FxHashMap<u32, (f64, i8)> = Default::default();
+    sides.reserve(2 * candidates.len());
+    for &t in candidates {
+        for v in mesh.tri(t).vertices {
+            sides.entry(v.0).or_insert_with(|| classify(v));
+        }
     }
-    let side: Vec<i8> = (0..n)
-        .map(|v| {
-            let d = distance[v];
-            if d.abs() <= ON_PLANE_OF_EDGE * shortest[v] {
-                0
-            } else if d > 0.0 {
-                1
-            } else {
-                -1
-            }
-        })
-        .collect();
+    // A vertex outside the candidates (across an edge on the plane) is judged alike.
+    let side_of = |v: VertexId| -> i8 { sides.get(&v.0).map_or_else(|| classify(v).1, |s| s.1) };
+    let distance = |v: usize| sides.get(&(v as u32)).map_or(0.0, |s| s.0);
     let place_at = |p: Place| -> Point3<f64> {
         match p {
             Place::Vertex(v) => x[v.index()],
@@ -182,13 +205,13 @@ pub(crate) fn pieces(mesh: &Mesh, x: &[Point3<f64>], blade: &dyn Cutting) -> (Ve
         let [a, b] = mesh.edge_row(e).vertices.map(|v| v.index());
         Place::Edge {
             edge: e,
-            s: distance[a] / (distance[a] - distance[b]),
+            s: distance(a) / (distance(a) - distance(b)),
         }
     };
     let mut found = Vec::new();
-    for (i, tri) in mesh.triangles().iter().enumerate() {
-        let t = TriangleId::from_index(i);
-        let s = tri.vertices.map(|v| side[v.index()]);
+    for &t in candidates {
+        let tri = mesh.tri(t);
+        let s = tri.vertices.map(side_of);
         let zeros: Vec<usize> = (0..3).filter(|&k| s[k] == 0).collect();
         let straddles = s.contains(&1) && s.contains(&-1);
         let piece = match (zeros.len(), straddles) {
@@ -225,7 +248,7 @@ pub(crate) fn pieces(mesh: &Mesh, x: &[Point3<f64>], blade: &dyn Cutting) -> (Ve
                         .copied()
                 });
                 match other {
-                    Some(w) if s[third] == 1 && side[w.index()] == -1 => Some((
+                    Some(w) if s[third] == 1 && side_of(w) == -1 => Some((
                         Place::Vertex(tri.vertices[k]),
                         Place::Vertex(tri.vertices[(k + 1) % 3]),
                         Within::Edge(e),
@@ -300,11 +323,12 @@ pub(crate) fn stroke_pieces(
     mesh: &Mesh,
     x: &[Point3<f64>],
     wedges: &[crate::curve::Wedge],
+    candidates: &dyn Fn(usize) -> Vec<TriangleId>,
 ) -> (Vec<Piece>, f64) {
     let mut all = Vec::new();
     let mut deviation = 0.0f64;
-    for w in wedges {
-        let (found, d) = pieces(mesh, x, w);
+    for (k, w) in wedges.iter().enumerate() {
+        let (found, d) = pieces(mesh, x, w, Some(&candidates(k)));
         all.extend(found);
         deviation = deviation.max(d);
     }

@@ -151,17 +151,19 @@ pub(crate) fn blade_pieces(
     x: &[nalgebra::Point3<f64>],
     blade: &crate::curve::Blade,
 ) -> (Vec<Piece>, f64) {
-    blade::pieces(mesh, x, blade)
+    blade::pieces(mesh, x, blade, None)
 }
 
 /// The straight pieces of a screen stroke's crossing with `mesh` in positions `x` (every
-/// chord's wedge through the camera), and their largest distance from the wedges' planes.
+/// chord's wedge through the camera, looking only at the triangles `candidates` gives
+/// for it), and their largest distance from the wedges' planes.
 pub(crate) fn stroke_pieces(
     mesh: &Mesh,
     x: &[nalgebra::Point3<f64>],
     wedges: &[crate::curve::Wedge],
+    candidates: &dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
 ) -> (Vec<Piece>, f64) {
-    blade::stroke_pieces(mesh, x, wedges)
+    blade::stroke_pieces(mesh, x, wedges, candidates)
 }
 
 /// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`

@@ -52,7 +52,15 @@ struct Projection<'a> {
 }
 
 impl<'a> Projection<'a> {
-    fn new(mesh: &'a Mesh, x: &'a [Point3<f64>], camera: &Camera) -> Result<Projection<'a>> {
+    /// The projection of the triangles whose projected box meets `within` (normalised
+    /// device coordinates: the stroke's box), binned in a grid over them. Only what lies
+    /// under the stroke is ever looked up, so a large model bins a few triangles, not all.
+    fn new(
+        mesh: &'a Mesh,
+        x: &'a [Point3<f64>],
+        camera: &Camera,
+        within: (Point2<f64>, Point2<f64>),
+    ) -> Result<Projection<'a>> {
         let inverse = camera
             .view_projection
             .try_inverse()
@@ -61,14 +69,20 @@ impl<'a> Projection<'a> {
             .iter()
             .map(|p| camera.project(p).map(|q| q.xy()))
             .collect();
-        let boxes: Vec<Option<(Point2<f64>, Point2<f64>)>> = mesh
+        // Only the triangles under the stroke's box, with their boxes.
+        let boxes: Vec<(TriangleId, (Point2<f64>, Point2<f64>))> = mesh
             .triangles()
             .iter()
-            .map(|t| {
-                let c: Option<Vec<Point2<f64>>> =
-                    t.vertices.iter().map(|v| ndc[v.index()]).collect();
-                let c = c?;
-                Some((c[0].inf(&c[1]).inf(&c[2]), c[0].sup(&c[1]).sup(&c[2])))
+            .enumerate()
+            .filter_map(|(t, tri)| {
+                let [a, b, c] = tri.vertices.map(|v| ndc[v.index()]);
+                let (a, b, c) = (a?, b?, c?);
+                let (lo, hi) = (a.inf(&b).inf(&c), a.sup(&b).sup(&c));
+                let meets = lo.x <= within.1.x
+                    && lo.y <= within.1.y
+                    && hi.x >= within.0.x
+                    && hi.y >= within.0.y;
+                meets.then_some((TriangleId(t as u32), (lo, hi)))
             })
             .collect();
         let (mut lo, mut hi) = (
@@ -77,7 +91,7 @@ impl<'a> Projection<'a> {
         );
         let mut edge_sum = 0.0;
         let mut count = 0usize;
-        for (a, b) in boxes.iter().flatten() {
+        for (_, (a, b)) in &boxes {
             lo = lo.inf(a);
             hi = hi.sup(b);
             edge_sum += (b - a).max();
@@ -89,7 +103,13 @@ impl<'a> Projection<'a> {
             1.0
         };
         let extent = if count > 0 { (hi - lo).max() } else { 1.0 };
-        let cell = (2.0 * mean).max(extent / 512.0).max(f64::MIN_POSITIVE);
+        // Cells of about two triangles a side, at most 512 a side and no more cells than
+        // twice the triangles binned.
+        let cells_wide = (2.0 * count as f64).sqrt().max(1.0);
+        let cell = (2.0 * mean)
+            .max(extent / 512.0)
+            .max(extent / cells_wide)
+            .max(f64::MIN_POSITIVE);
         let dims = if count > 0 {
             [
                 (((hi.x - lo.x) / cell) as usize + 1).min(512),
@@ -108,14 +128,12 @@ impl<'a> Projection<'a> {
             dims,
             cells: vec![Vec::new(); dims[0] * dims[1]],
         };
-        for (t, b) in boxes.iter().enumerate() {
-            if let Some((a, b)) = b {
-                let (i0, j0) = p.cell_of(a);
-                let (i1, j1) = p.cell_of(b);
-                for j in j0..=j1 {
-                    for i in i0..=i1 {
-                        p.cells[j * dims[0] + i].push(TriangleId(t as u32));
-                    }
+        for (t, (a, b)) in &boxes {
+            let (i0, j0) = p.cell_of(a);
+            let (i1, j1) = p.cell_of(b);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    p.cells[j * dims[0] + i].push(*t);
                 }
             }
         }
@@ -372,10 +390,42 @@ pub enum ScreenLayers {
 /// near-to-far depth range.
 const NEAREST_DEPTH_SLACK: f64 = 1e-7;
 
+/// The box of the triangles a screen stroke looks at is the stroke's control box widened
+/// by this fraction of its diagonal (the stroke lies inside its control polygon's hull).
+const STROKE_BOX_MARGIN: f64 = 0.01;
+
 /// A stroke's chords stay within this many pixels of the clicked curve.
 const STROKE_CHORD_PIXELS: f64 = 0.25;
 
 impl Projection<'_> {
+    /// The triangles whose projection may meet the segment from `a` to `b` (normalised
+    /// device coordinates): those listed in the grid cells its box covers, once each, in
+    /// id order. Triangles behind the camera are in no cell.
+    fn triangles_over(&self, a: &Point2<f64>, b: &Point2<f64>) -> Vec<TriangleId> {
+        let (lo, hi) = (a.inf(b), a.sup(b));
+        let beyond = |p: &Point2<f64>, q: &Point2<f64>| {
+            p.x > q.x + self.cell || p.y > q.y + self.cell
+        };
+        let far = Point2::new(
+            self.lo.x + self.dims[0] as f64 * self.cell,
+            self.lo.y + self.dims[1] as f64 * self.cell,
+        );
+        if beyond(&self.lo, &hi) || beyond(&lo, &far) {
+            return Vec::new();
+        }
+        let (i0, j0) = self.cell_of(&lo);
+        let (i1, j1) = self.cell_of(&hi);
+        let mut out = Vec::new();
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                out.extend_from_slice(&self.cells[j * self.dims[0] + i]);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// Whether no triangle lies nearer the camera than `x` along the ray through it.
     fn is_nearest(&self, camera: &Camera, x: &Point3<f64>) -> bool {
         let Some(q) = camera.project(x).map(|p| p.xy()) else {
@@ -443,7 +493,14 @@ impl Simulation {
         let Some(segment) = path.segments().first() else {
             return Err(Error::field("clicks", "make no path"));
         };
-        let projection = Projection::new(&self.mesh, &self.positions, &camera)?;
+        // The stroke's box, a little wider: a sample's ray is cast only under it.
+        let bounds = segment.bounding_box();
+        let margin = STROKE_BOX_MARGIN * (bounds.max - bounds.min).norm().max(f64::MIN_POSITIVE);
+        let within = (
+            bounds.min - nalgebra::Vector2::repeat(margin),
+            bounds.max + nalgebra::Vector2::repeat(margin),
+        );
+        let projection = Projection::new(&self.mesh, &self.positions, &camera, within)?;
         if layers == ScreenLayers::All && self.cutter.cuts_in_material_space(&self.mesh) {
             let paths = self::layers(&projection, segment);
             return self.cut_all(&paths);
@@ -456,11 +513,16 @@ impl Simulation {
         let pixel = 2.0 / viewport[0].max(viewport[1]);
         let kept = simplified(&points, STROKE_CHORD_PIXELS * pixel);
         let deviation = chord_deviation(&points, &kept) / pixel;
-        let corners: Vec<Point2<f64>> = kept.iter().map(|&i| points[i]).collect();
+        let mut corners: Vec<Point2<f64>> = kept.iter().map(|&i| points[i]).collect();
+        // Wedge k stands on the chord from corner k to corner k + 1 (a repeated corner
+        // would make no wedge).
+        corners.dedup();
         let wedges = camera.stroke_wedges(&corners)?;
         let mut crossing = self
             .cutter
-            .stroke_crossing(&self.mesh, &self.positions, &wedges)?;
+            .stroke_crossing(&self.mesh, &self.positions, &wedges, &|k| {
+                projection.triangles_over(&corners[k], &corners[k + 1])
+            })?;
         if layers == ScreenLayers::Nearest {
             crossing.retain_middles(&self.mesh, &self.positions, |x| {
                 projection.is_nearest(&camera, &x)
