@@ -97,6 +97,13 @@ fn the_sphere_is_cut_through_the_camera() {
 }
 
 #[test]
+fn the_surface_speed_report_runs_in_smoke_mode() {
+    let printed = example_output("surface_speed", &["--small", "--reps", "1"]);
+    assert!(printed.contains("sphere / flat blade"), "{printed}");
+    assert!(printed.contains("large / small"), "{printed}");
+}
+
+#[test]
 fn the_refinement_pictures_are_written() {
     let out = scratch("refinement");
     run_example("refinement_pictures", &["--out", out.to_str().unwrap()]);
