@@ -98,8 +98,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("|---|---|---|---|---|---|");
     let camera: Matrix4<f64> = Perspective3::new(1.0, 0.8, 0.1, 100.0).to_homogeneous()
-        * Isometry3::look_at_rh(&Point3::new(0.0, -4.0, 2.0), &Point3::origin(), &Vector3::z())
-            .to_homogeneous();
+        * Isometry3::look_at_rh(
+            &Point3::new(0.0, -4.0, 2.0),
+            &Point3::origin(),
+            &Vector3::z(),
+        )
+        .to_homogeneous();
     let large = if small { (200, 100) } else { (500, 200) };
     let mut medians = Vec::new();
     for (around, across) in [(100usize, 25usize), large] {

@@ -97,6 +97,18 @@ fn the_sphere_is_cut_through_the_camera() {
 }
 
 #[test]
+fn the_sleeve_is_cut_off_across_its_seam() {
+    let out = scratch("sleeve");
+    let printed = example_output(
+        "sleeve_blade",
+        &["--steps", "2", "--out", out.to_str().unwrap()],
+    );
+    assert!(printed.contains("2 pieces"), "{printed}");
+    assert!(out.join("sleeve_blade-after.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn the_surface_speed_report_runs_in_smoke_mode() {
     let printed = example_output("surface_speed", &["--small", "--reps", "1"]);
     assert!(printed.contains("sphere / flat blade"), "{printed}");

@@ -424,3 +424,66 @@ fn a_hanging_sphere_cut_mid_run_stays_finite_and_its_lower_part_falls() {
     );
     assert!(lower_z(&sim) < before - 0.05, "the cut-off part falls");
 }
+
+/// Distance in pixels from `q` to the cubic through `clicks` (dense samples).
+fn pixels_from_stroke(clicks: &[[f64; 2]; 4], q: [f64; 2]) -> f64 {
+    let p = |t: f64| {
+        let u = 1.0 - t;
+        let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
+        [0, 1].map(|k| (0..4).map(|i| w[i] * clicks[i][k]).sum::<f64>())
+    };
+    (0..=4000)
+        .map(|i| {
+            let a = p(i as f64 / 4000.0);
+            ((a[0] - q[0]).powi(2) + (a[1] - q[1]).powi(2)).sqrt()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+proptest! {
+    #![proptest_config(common::config(48))]
+
+    /// A stroke of four random clicks through a camera looking at a random closed or
+    /// curved surface from a random side: the mesh stays an oriented manifold with its
+    /// area, and every crack vertex projects onto the stroke (within its chords' quarter
+    /// pixel, and the merge of a crossing a hair from a vertex).
+    #[test]
+    fn a_screen_stroke_cuts_any_surface_along_the_stroke(
+        mesh in prop_oneof![
+            (1usize..=2).prop_map(|k| Mesh::icosphere(1.0, k).unwrap()),
+            (0.25f64..0.5, 10usize..20, 6usize..10)
+                .prop_map(|(minor, a, b)| Mesh::torus(1.0, minor, a, b).unwrap()),
+            (1usize..=2, prop::array::uniform3(-2.0f64..2.0)).prop_map(|(k, b)| blob(k, b)),
+            (12usize..24, 1.05f64..1.5).prop_map(|(n, t)| rolled(n, t)),
+        ],
+        eye in prop::array::uniform3(-1.0f64..1.0),
+        clicks in prop::array::uniform4(prop::array::uniform2(150.0f64..650.0)),
+        nearest in any::<bool>(),
+    ) {
+        let eye = Vector3::from(eye);
+        prop_assume!(eye.norm() > 0.2);
+        let (centre, size) = extent(&mesh);
+        let eye = centre + eye.normalize() * 2.5 * size;
+        let up = if eye.x.abs() + eye.y.abs() > 1e-3 { Vector3::z() } else { Vector3::x() };
+        let camera = Perspective3::new(1.0, 0.9, 0.01 * size, 20.0 * size).to_homogeneous()
+            * Isometry3::look_at_rh(&eye, &centre, &up).to_homogeneous();
+        let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+        let area = sim.mesh().rest_area();
+        let layers = if nearest { ScreenLayers::Nearest } else { ScreenLayers::All };
+        let report = sim.cut_screen_layers(&camera, [800.0, 800.0], &clicks, layers).unwrap();
+        let mesh = sim.mesh();
+        assert_oriented_manifold(mesh);
+        prop_assert!(((mesh.rest_area() - area) / area).abs() <= 1e-12);
+        prop_assert!(report.max_deviation <= 0.25);
+        let camera = incise::Camera::new(camera, [800.0, 800.0]).unwrap();
+        for e in mesh.edges().iter().filter(|e| e.is_crack()) {
+            for v in e.vertices {
+                let x = sim.positions()[v.index()];
+                let ndc = camera.project(&x).unwrap();
+                let px = [(ndc.x + 1.0) * 400.0, (1.0 - ndc.y) * 400.0];
+                let d = pixels_from_stroke(&clicks, px);
+                prop_assert!(d <= 1.0, "crack vertex {v} is {d} px from the stroke");
+            }
+        }
+    }
+}

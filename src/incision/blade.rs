@@ -153,7 +153,9 @@ pub(crate) fn pieces(
     let candidates = match candidates {
         Some(c) => c,
         None => {
-            all = (0..mesh.triangle_count()).map(TriangleId::from_index).collect();
+            all = (0..mesh.triangle_count())
+                .map(TriangleId::from_index)
+                .collect();
             &all
         }
     };

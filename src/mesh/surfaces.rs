@@ -155,7 +155,9 @@ impl Mesh {
 
     /// An open tube (a sleeve) of the given radius around the z axis from z = 0 to
     /// `length`: `around` vertices on each ring, `rings` rings (at least 2), outward
-    /// normals.
+    /// normals. Texture coordinates per corner: u the angle over a turn, v the height over
+    /// the length, with a UV seam along angle 0 (u is 0 on one side of it and 1 on the
+    /// other), as a game asset's sleeve has.
     pub fn tube(radius: f64, length: f64, around: usize, rings: usize) -> Result<Mesh> {
         positive("tube.radius", radius)?;
         positive("tube.length", length)?;
@@ -170,15 +172,20 @@ impl Mesh {
             }
         }
         let id = |i: usize, j: usize| (j * around + i % around) as u32;
+        // Column i + 1 of the last column is u = 1, not the first column's 0.
+        let uv = |i: usize, j: usize| [i as f64 / around as f64, j as f64 / (rings - 1) as f64];
         let mut triangles = Vec::with_capacity(2 * around * (rings - 1));
+        let mut corner_uvs = Vec::with_capacity(2 * around * (rings - 1));
         for j in 0..rings - 1 {
             for i in 0..around {
                 let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
                 triangles.push([a, b, c]);
+                corner_uvs.push([uv(i, j), uv(i + 1, j), uv(i + 1, j + 1)]);
                 triangles.push([a, c, d]);
+                corner_uvs.push([uv(i, j), uv(i + 1, j + 1), uv(i, j + 1)]);
             }
         }
-        Mesh::from_indexed(&positions, &triangles)
+        Mesh::from_indexed_with_corner_uvs(&positions, &triangles, &corner_uvs)
     }
 }
 
@@ -223,6 +230,11 @@ mod tests {
             .filter(|e| e.triangles().1.is_none())
             .count();
         assert_eq!(boundary, 32);
+        assert_eq!(
+            tube.seam_edge_count(),
+            4,
+            "one seam edge between each pair of rings"
+        );
         // Outward: the first triangle's normal points away from the axis.
         let p = tube.triangles()[0].vertices.map(|v| tube.pos(v));
         let n = (p[1] - p[0]).cross(&(p[2] - p[0]));

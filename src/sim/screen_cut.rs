@@ -403,9 +403,8 @@ impl Projection<'_> {
     /// id order. Triangles behind the camera are in no cell.
     fn triangles_over(&self, a: &Point2<f64>, b: &Point2<f64>) -> Vec<TriangleId> {
         let (lo, hi) = (a.inf(b), a.sup(b));
-        let beyond = |p: &Point2<f64>, q: &Point2<f64>| {
-            p.x > q.x + self.cell || p.y > q.y + self.cell
-        };
+        let beyond =
+            |p: &Point2<f64>, q: &Point2<f64>| p.x > q.x + self.cell || p.y > q.y + self.cell;
         let far = Point2::new(
             self.lo.x + self.dims[0] as f64 * self.cell,
             self.lo.y + self.dims[1] as f64 * self.cell,
@@ -518,11 +517,11 @@ impl Simulation {
         // would make no wedge).
         corners.dedup();
         let wedges = camera.stroke_wedges(&corners)?;
-        let mut crossing = self
-            .cutter
-            .stroke_crossing(&self.mesh, &self.positions, &wedges, &|k| {
-                projection.triangles_over(&corners[k], &corners[k + 1])
-            })?;
+        let mut crossing =
+            self.cutter
+                .stroke_crossing(&self.mesh, &self.positions, &wedges, &|k| {
+                    projection.triangles_over(&corners[k], &corners[k + 1])
+                })?;
         if layers == ScreenLayers::Nearest {
             crossing.retain_middles(&self.mesh, &self.positions, |x| {
                 projection.is_nearest(&camera, &x)
