@@ -6,7 +6,7 @@
 //!
 //! `cargo run --release --example sleeve_blade [-- --out DIR] [--steps N]`; writes
 //! `sleeve_blade-before.png` (the moment of the cut) and `sleeve_blade-after.png` (`N`
-//! steps later, 40 by default).
+//! steps later, 14 by default).
 
 #[allow(dead_code)]
 #[path = "support/picture.rs"]
