@@ -15,6 +15,9 @@ use std::time::Instant;
 use incise::{Blade, CutOptions, CutPath, Cutter, Material, Mesh, SimConfig, Simulation};
 use nalgebra::{Isometry3, Matrix4, Perspective3, Point2, Point3, Vector3};
 
+/// One way of cutting a mesh with a prepared cutter.
+type CutFn<'a> = dyn Fn(&mut Cutter, &mut Mesh) -> incise::Result<incise::CutReport> + 'a;
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -24,7 +27,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn cut_median(
     mesh: &Mesh,
     reps: usize,
-    cut: &dyn Fn(&mut Cutter, &mut Mesh) -> incise::Result<incise::CutReport>,
+    cut: &CutFn,
 ) -> Result<(f64, usize), Box<dyn std::error::Error>> {
     let mut prepared = Cutter::new();
     prepared.prepare(mesh);
@@ -59,7 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let flat_blade = Blade::plane(Point3::new(0.41, 0.5, 0.0), slant)?;
     let line = CutPath::polyline(&[Point2::new(0.55, -0.05), Point2::new(0.2, 1.05)])?;
     let sphere_blade = Blade::plane(Point3::new(0.0, 0.0, 0.03), Vector3::new(0.2, 0.1, 1.0))?;
-    let rows: [(&str, &Mesh, Box<dyn Fn(&mut Cutter, &mut Mesh) -> _>); 3] = [
+    let rows: [(&str, &Mesh, Box<CutFn>); 3] = [
         (
             "blade across the flat 50 x 50 sheet",
             &sheet,

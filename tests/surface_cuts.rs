@@ -359,17 +359,52 @@ fn a_screen_stroke_across_a_sphere_cuts_both_sides_or_the_nearest_only() {
 }
 
 #[test]
-fn a_closed_sphere_at_rest_feels_no_force() {
+fn a_closed_sphere_at_rest_feels_no_force_with_or_without_bending() {
     let config = SimConfig {
         gravity: Vector3::zeros(),
         ..SimConfig::default()
     };
-    let mut sim = Simulation::new(
-        Mesh::icosphere(1.0, 2).unwrap(),
-        Material::default(),
-        config,
-    )
-    .unwrap();
+    for bending in [0.0, 1e-3] {
+        let material = Material {
+            bending,
+            ..Material::default()
+        };
+        let mut sim = Simulation::new(Mesh::icosphere(1.0, 2).unwrap(), material, config).unwrap();
+        assert_eq!(sim.assembly().bending_stencils() > 0, bending > 0.0);
+        assert!(sim.energy().elastic.abs() < 1e-12, "{:?}", sim.energy());
+        for _ in 0..10 {
+            sim.step(0.01).unwrap();
+        }
+        let fastest = sim
+            .velocities()
+            .iter()
+            .map(|v| v.norm())
+            .fold(0.0, f64::max);
+        assert!(fastest < 1e-10, "bending {bending}: {fastest}");
+    }
+}
+
+#[test]
+fn a_sphere_curved_at_rest_turned_rigidly_feels_no_bending_force() {
+    // Its rest curvature turns with it (co-rotated): a rigid turn of a curved surface
+    // stores no energy and makes no force.
+    let config = SimConfig {
+        gravity: Vector3::zeros(),
+        ..SimConfig::default()
+    };
+    let material = Material {
+        bending: 1e-2,
+        ..Material::default()
+    };
+    let sim = Simulation::new(Mesh::icosphere(1.0, 2).unwrap(), material, config).unwrap();
+    let turn = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), 0.6)
+        * nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 0.4);
+    let mut s = sim.snapshot();
+    for p in &mut s.positions {
+        *p = (turn * Point3::from(*p)).coords.into();
+    }
+    let mut sim = Simulation::from_snapshot(s).unwrap();
+    assert!(sim.energy().elastic.abs() < 1e-9, "{:?}", sim.energy());
     for _ in 0..10 {
         sim.step(0.01).unwrap();
     }
@@ -378,7 +413,7 @@ fn a_closed_sphere_at_rest_feels_no_force() {
         .iter()
         .map(|v| v.norm())
         .fold(0.0, f64::max);
-    assert!(fastest < 1e-10, "{fastest}");
+    assert!(fastest < 1e-8, "{fastest}");
 }
 
 #[test]

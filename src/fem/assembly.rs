@@ -238,8 +238,19 @@ impl Assembly {
                     .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
             }
         }
-        for (st, slots) in self.bending.values() {
+        for (&(first, _), (st, slots)) in &self.bending {
             let v = st.vertices;
+            if let Some(rest) = &st.rest_bend {
+                // The rest curvature, carried by the first triangle's rotation.
+                let q = self.elements[first as usize].rotations[new];
+                let bend = rest_bend_now(&q, rest);
+                let mut now = Vector3::zeros();
+                for (i, &w) in st.weights.iter().enumerate() {
+                    self.forces[v[i] as usize] += bend * w;
+                    now += x[v[i] as usize].coords * w;
+                }
+                self.energy += 0.5 * rest.dot(rest) * st.scale - bend.dot(&now);
+            }
             for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
                 let q = st.hessian[m];
                 self.stiffness
@@ -517,16 +528,27 @@ impl Assembly {
                 .coords
         };
         self.bending
-            .values()
-            .map(|(st, _)| {
-                STENCIL_PAIRS
-                    .iter()
-                    .zip(&st.hessian)
-                    .map(|(&(i, j), &q)| {
-                        let d = q * at(st.vertices[i]).dot(&at(st.vertices[j]));
-                        if i == j { 0.5 * d } else { d }
-                    })
-                    .sum::<f64>()
+            .iter()
+            .map(|(&(first, _), (st, _))| {
+                let rest_term = st.rest_bend.as_ref().map_or(0.0, |rest| {
+                    let e = &self.elements[first as usize];
+                    let current = e.vertices.map(|v| Point3::from(at(v)));
+                    let q = e.rest.rotation(&current, &e.rotations[self.committed]);
+                    let bend = rest_bend_now(&q, rest);
+                    let now = (0..4).fold(Vector3::zeros(), |s, i| {
+                        s + at(st.vertices[i]) * st.weights[i]
+                    });
+                    0.5 * rest.dot(rest) * st.scale - bend.dot(&now)
+                });
+                rest_term
+                    + STENCIL_PAIRS
+                        .iter()
+                        .zip(&st.hessian)
+                        .map(|(&(i, j), &q)| {
+                            let d = q * at(st.vertices[i]).dot(&at(st.vertices[j]));
+                            if i == j { 0.5 * d } else { d }
+                        })
+                        .sum::<f64>()
             })
             .sum()
     }
@@ -639,4 +661,11 @@ impl Assembly {
     pub fn rotations(&self) -> impl Iterator<Item = &Matrix3x2<f64>> {
         self.elements.iter().map(|e| &e.rotations[self.committed])
     }
+}
+
+/// A stencil's rest curvature vector now: its rest-frame coordinates on the first
+/// triangle's current frame (the element's two in-plane axes and their normal).
+fn rest_bend_now(q: &Matrix3x2<f64>, rest: &Vector3<f64>) -> Vector3<f64> {
+    let (a, b) = (q.column(0).into_owned(), q.column(1).into_owned());
+    a * rest.x + b * rest.y + a.cross(&b) * rest.z
 }

@@ -1,7 +1,8 @@
 //! Quadratic bending (Bergou, Wardetzky, Harmon, Zorin & Grinspun 2006, "A quadratic
 //! bending model for inextensible surfaces"): over each pair of triangles sharing an
 //! interior edge, a constant 4 x 4 Hessian built from the rest cotangents. For a flat rest
-//! sheet and isometric deformation the energy `½ k xᵀ Q x` is exact to first order, and Q
+//! sheet and isometric deformation the energy `½ k xᵀ Q x` is exact to first order; a
+//! pair bent at rest keeps its rest curvature, co-rotated (see [`Stencil`]). Q
 //! never changes, so it is assembled once per stencil and a cut only rebuilds the
 //! stencils around the triangles it changed. A crack edge has one triangle: no stencil
 //! ever spans a crack. Built only when the material's bending stiffness is positive.
@@ -27,13 +28,31 @@ pub const STENCIL_PAIRS: [(usize, usize); 10] = [
 /// One bending stencil: the shared edge's ends (x0, x1) and the two opposite vertices
 /// (x2, x3), with the Hessian's distinct entries in [`STENCIL_PAIRS`] order (stiffness
 /// included).
+///
+/// The energy is `½ s |Σ K_i x_i - R b̄|²` with `s = k · 3 / (A0 + A1)`: `Σ K_i x_i` is
+/// the stencil's discrete curvature vector, zero on a flat pair, and `b̄` its value in the
+/// rest shape, carried by the rotation `R` of the stencil's first triangle from rest to
+/// now (co-rotated, as the membrane is), so a surface curved at rest is at rest in its
+/// rest shape and in any rigid motion of it. A flat rest pair has no `b̄` and costs
+/// nothing more than the quadratic model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stencil {
     /// `[x0, x1, x2, x3]`.
     pub vertices: [u32; 4],
-    /// `k · 3 / (A0 + A1) · K_i K_j`.
+    /// `s K_i K_j`.
     pub hessian: [f64; 10],
+    /// `s K_i`, for the rest curvature's force.
+    pub weights: [f64; 4],
+    /// `s`.
+    pub scale: f64,
+    /// `b̄` in the rest frame of the first triangle (its first edge, the in-plane
+    /// perpendicular, the normal), `None` for a flat rest pair.
+    pub rest_bend: Option<Vector3<f64>>,
 }
+
+/// A rest curvature vector this small, against the stencil's size times its weights, is
+/// a flat pair's rounding.
+const FLAT_REST_BEND: f64 = 1e-12;
 
 fn cot(a: Vector3<f64>, b: Vector3<f64>) -> f64 {
     let s = a.cross(&b).norm();
@@ -66,8 +85,25 @@ pub fn stencil(mesh: &Mesh, t0: TriangleId, t1: TriangleId, stiffness: f64) -> O
         return None;
     }
     let scale = stiffness * 3.0 / areas;
+    let bend = (0..4).fold(Vector3::zeros(), |b, i| b + p[i].coords * k[i]);
+    let size = e0.norm().max(e1.norm()).max(e2.norm());
+    let weight: f64 = k.iter().map(|x| x.abs()).sum();
+    // The first triangle's rest frame, as its membrane element takes it: its first edge,
+    // the in-plane perpendicular, the normal.
+    let c = a
+        .map(|v| mesh.position(v))
+        .map(|q| q.unwrap_or(Point3::origin()));
+    let (d1, d2) = (c[1] - c[0], c[2] - c[0]);
+    let normal = d1.cross(&d2).try_normalize(0.0)?;
+    let u = d1.normalize();
+    let w = normal.cross(&u);
+    let rest_bend = (bend.norm() > FLAT_REST_BEND * size * weight)
+        .then(|| Vector3::new(u.dot(&bend), w.dot(&bend), normal.dot(&bend)));
     Some(Stencil {
         vertices: ids.map(|v| v.0),
         hessian: STENCIL_PAIRS.map(|(i, j)| scale * k[i] * k[j]),
+        weights: k.map(|x| scale * x),
+        scale,
+        rest_bend,
     })
 }

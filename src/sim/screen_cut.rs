@@ -29,6 +29,9 @@ const EDGE_CLEARANCE: f64 = 0.05;
 /// edge and far above the rounding of a unit sheet's coordinates.
 const SAME_POINT: f64 = 1e-12;
 
+/// A box in normalised device coordinates: its lower and upper corners.
+type NdcBox = (Point2<f64>, Point2<f64>);
+
 /// A hit of the screen path on one triangle of one layer.
 #[derive(Copy, Clone, Debug)]
 struct Hit {
@@ -59,7 +62,7 @@ impl<'a> Projection<'a> {
         mesh: &'a Mesh,
         x: &'a [Point3<f64>],
         camera: &Camera,
-        within: (Point2<f64>, Point2<f64>),
+        within: NdcBox,
     ) -> Result<Projection<'a>> {
         let inverse = camera
             .view_projection
@@ -70,7 +73,7 @@ impl<'a> Projection<'a> {
             .map(|p| camera.project(p).map(|q| q.xy()))
             .collect();
         // Only the triangles under the stroke's box, with their boxes.
-        let boxes: Vec<(TriangleId, (Point2<f64>, Point2<f64>))> = mesh
+        let boxes: Vec<(TriangleId, NdcBox)> = mesh
             .triangles()
             .iter()
             .enumerate()
