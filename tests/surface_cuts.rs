@@ -259,7 +259,7 @@ fn a_material_space_cut_of_a_closed_surface_is_refused_naming_the_path() {
 }
 
 #[test]
-fn a_surface_polyline_cuts_along_its_points_and_refuses_a_jump() {
+fn a_surface_polyline_cuts_along_its_points_and_walks_between_points_apart() {
     let mut sphere = Mesh::icosphere(1.0, 2).unwrap();
     // A slit through the middles of two neighbouring triangles across their shared edge.
     let t = TriangleId(0);
@@ -286,6 +286,7 @@ fn a_surface_polyline_cuts_along_its_points_and_refuses_a_jump() {
     assert_eq!(report.pieces, 1);
     assert_eq!(report.crack_edges, 2);
     assert_oriented_manifold(&sphere);
+    // Points apart are joined by a walk along the surface.
     let far = vec![
         SurfacePoint::Face {
             triangle: TriangleId(0),
@@ -296,9 +297,56 @@ fn a_surface_polyline_cuts_along_its_points_and_refuses_a_jump() {
             bary: third,
         },
     ];
+    let before_area = sphere.rest_area();
+    let report = sphere.cut_surface(&[far], &CutOptions::default()).unwrap();
+    assert_eq!(report.pieces, 1, "a slit");
+    assert!(report.crack_edges > 2);
+    assert_oriented_manifold(&sphere);
+    assert!((sphere.rest_area() - before_area).abs() < 1e-12);
+}
+
+#[test]
+fn a_closed_surface_polyline_of_three_points_walks_around_a_sphere_and_cuts_it_in_two() {
+    let mut sphere = Mesh::icosphere(1.0, 3).unwrap();
+    // The triangle under each of three points on a tilted great circle.
+    let find = |target: Vector3<f64>| {
+        let t = (0..sphere.triangle_count())
+            .map(|t| TriangleId(t as u32))
+            .max_by(|&a, &b| {
+                let c = |t: TriangleId| {
+                    let p = sphere.corners(t).unwrap();
+                    ((p[0].coords + p[1].coords + p[2].coords) / 3.0)
+                        .normalize()
+                        .dot(&target)
+                };
+                c(a).total_cmp(&c(b))
+            })
+            .unwrap();
+        SurfacePoint::Face {
+            triangle: t,
+            bary: [1.0 / 3.0; 3],
+        }
+    };
+    let ring: Vec<SurfacePoint> = [0.0f64, 2.1, 4.2, 0.0]
+        .iter()
+        .map(|a| find(Vector3::new(a.cos(), a.sin(), 0.3 * a.cos()).normalize()))
+        .collect();
+    let report = sphere.cut_surface(&[ring], &CutOptions::default()).unwrap();
+    assert_eq!(report.pieces, 2);
+    assert_oriented_manifold(&sphere);
+    // A walk between the two halves finds no way.
+    let halves = sphere.components();
+    let on = |piece: u32| {
+        let t = halves.of_triangle.iter().position(|&c| c == piece).unwrap();
+        SurfacePoint::Face {
+            triangle: TriangleId(t as u32),
+            bary: [1.0 / 3.0; 3],
+        }
+    };
+    let apart = vec![on(0), on(1)];
     let before = sphere.to_obj();
     let err = sphere
-        .cut_surface(&[far], &CutOptions::default())
+        .cut_surface(&[apart], &CutOptions::default())
         .unwrap_err()
         .to_string();
     assert!(err.contains("polylines[0][0..2]"), "{err}");

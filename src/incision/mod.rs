@@ -25,6 +25,7 @@ mod snap;
 mod state;
 mod surface;
 mod uv_path;
+mod walk;
 
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;

@@ -76,8 +76,9 @@ pub(super) fn shared_edge(mesh: &Mesh, a: Place, b: Place) -> Option<EdgeId> {
     candidate.filter(|&e| on(a, e) && on(b, e))
 }
 
-/// The pieces of a user's surface polylines: consecutive points must lie in one triangle
-/// (or on one edge); a polyline that closes on itself (last point the first) cuts a loop.
+/// The pieces of a user's surface polylines: consecutive points of one triangle (or one
+/// edge) are joined by a straight piece, points apart by a walk along the surface in the
+/// plane of the step; a polyline that closes on itself (last point the first) cuts a loop.
 pub(crate) fn polyline_pieces(mesh: &Mesh, polylines: &[Vec<SurfacePoint>]) -> Result<Vec<Piece>> {
     let mut pieces = Vec::new();
     for (i, line) in polylines.iter().enumerate() {
@@ -103,11 +104,17 @@ pub(crate) fn polyline_pieces(mesh: &Mesh, polylines: &[Vec<SurfacePoint>]) -> R
                     match triangles_of(mesh, a).into_iter().find(|t| tb.contains(t)) {
                         Some(t) => Within::Triangle(t),
                         None => {
-                            return Err(Error::field(
-                                format!("polylines[{i}][{k}..{}]", k + 2),
-                                "the two points share no triangle: a straight piece of a \
-                                 surface polyline runs inside one triangle",
-                            ));
+                            // Points apart: walk along the surface in the step's plane.
+                            let walked = super::walk::walk(mesh, a, b).ok_or_else(|| {
+                                Error::field(
+                                    format!("polylines[{i}][{k}..{}]", k + 2),
+                                    "no walk along the surface joins the two points in the \
+                                     plane through them that holds the surface's normal \
+                                     (they lie on different pieces)",
+                                )
+                            })?;
+                            pieces.extend(walked);
+                            continue;
                         }
                     }
                 }

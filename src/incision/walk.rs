@@ -1,0 +1,186 @@
+//! A walk along the surface between two surface points that share no triangle (a step of
+//! a surface polyline): the plane through both points that holds the surface's mean
+//! normal there (the plane "of the step") is crossed with the rest surface as a blade
+//! is, and the walk follows that crossing from the first point to the second, the
+//! shorter way where it closes on itself (around a sphere, a tube).
+
+use nalgebra::{Point3, Vector3};
+use rustc_hash::FxHashMap;
+
+use super::blade::{Cutting, pieces as crossing};
+use super::places::Place;
+use super::surface::{Piece, Within, bary_in};
+use crate::mesh::{Mesh, TriangleId};
+
+/// The plane of a step, unbounded.
+struct StepPlane {
+    point: Point3<f64>,
+    normal: Vector3<f64>,
+}
+
+impl Cutting for StepPlane {
+    fn signed_distance(&self, x: &Point3<f64>) -> f64 {
+        self.normal.dot(&(x - self.point))
+    }
+    fn clip(&self, _: &Point3<f64>, _: &Point3<f64>) -> Option<(f64, f64)> {
+        Some((0.0, 1.0))
+    }
+}
+
+/// A place's rest position.
+fn position(mesh: &Mesh, p: Place) -> Point3<f64> {
+    let x = mesh.positions();
+    match p {
+        Place::Vertex(v) => x[v.index()],
+        Place::Edge { edge, s } => {
+            let [a, b] = mesh.edge_row(edge).vertices.map(|v| x[v.index()]);
+            a + (b - a) * s
+        }
+        Place::Inside { triangle, bary } => {
+            let c = mesh.tri(triangle).vertices.map(|v| x[v.index()].coords);
+            Point3::from(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2])
+        }
+    }
+}
+
+/// The triangles a place lies in.
+fn triangles_at(mesh: &Mesh, p: Place) -> Vec<TriangleId> {
+    match p {
+        Place::Vertex(v) => mesh.triangles_around(v).to_vec(),
+        Place::Edge { edge, .. } => {
+            let (a, b) = mesh.edge_row(edge).triangles();
+            std::iter::once(a).chain(b).collect()
+        }
+        Place::Inside { triangle, .. } => vec![triangle],
+    }
+}
+
+/// Places keyed by their bits.
+fn key(p: &Place) -> (u8, u32, [u64; 3]) {
+    match p {
+        Place::Vertex(v) => (0, v.0, [0; 3]),
+        Place::Edge { edge, s } => (1, edge.0, [s.to_bits(), 0, 0]),
+        Place::Inside { triangle, bary } => (2, triangle.0, bary.map(f64::to_bits)),
+    }
+}
+
+/// The pieces of the walk from `a` to `b` along the surface, or `None` when the plane of
+/// the step does not join them on the surface (they lie on different pieces, or the
+/// surface is folded onto the step's line so that no plane is defined).
+pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
+    let (pa, pb) = (position(mesh, a), position(mesh, b));
+    let normal_of = |p: Place| {
+        triangles_at(mesh, p)
+            .iter()
+            .fold(Vector3::zeros(), |n, &t| {
+                let c = mesh.tri(t).vertices.map(|v| mesh.positions()[v.index()]);
+                n + (c[1] - c[0]).cross(&(c[2] - c[0])).normalize()
+            })
+    };
+    let mean = (normal_of(a) + normal_of(b)).try_normalize(0.0)?;
+    let normal = (pb - pa).cross(&mean).try_normalize(0.0)?;
+    let plane = StepPlane { point: pa, normal };
+    let (mut found, _) = crossing(mesh, mesh.positions(), &plane, None);
+    // The walk's own ends join the crossing: an inside end splits the piece of its
+    // triangle; an end on an edge or at a vertex takes the place of the crossing there.
+    for end in [a, b] {
+        join_end(mesh, &mut found, end);
+    }
+    // The shortest chain of pieces from `a` to `b` (Dijkstra over the pieces' ends,
+    // lengths in rest space).
+    let mut nodes: FxHashMap<(u8, u32, [u64; 3]), usize> = FxHashMap::default();
+    let mut places: Vec<Place> = Vec::new();
+    let mut node = |p: Place, places: &mut Vec<Place>| {
+        *nodes.entry(key(&p)).or_insert_with(|| {
+            places.push(p);
+            places.len() - 1
+        })
+    };
+    let mut adjacent: Vec<Vec<(usize, usize)>> = Vec::new();
+    for (k, piece) in found.iter().enumerate() {
+        let (i, j) = (node(piece.from, &mut places), node(piece.to, &mut places));
+        adjacent.resize(places.len(), Vec::new());
+        adjacent[i].push((j, k));
+        adjacent[j].push((i, k));
+    }
+    let (start, goal) = (node(a, &mut places), node(b, &mut places));
+    adjacent.resize(places.len(), Vec::new());
+    let length = |k: usize| (position(mesh, found[k].to) - position(mesh, found[k].from)).norm();
+    let mut best = vec![f64::INFINITY; places.len()];
+    let mut via: Vec<Option<(usize, usize)>> = vec![None; places.len()];
+    best[start] = 0.0;
+    // Distances are non-negative and finite: their bits order as the numbers do.
+    let mut queue = std::collections::BinaryHeap::new();
+    queue.push(std::cmp::Reverse((0u64, start)));
+    while let Some(std::cmp::Reverse((bits, u))) = queue.pop() {
+        let d = f64::from_bits(bits);
+        if d > best[u] {
+            continue;
+        }
+        if u == goal {
+            break;
+        }
+        for &(w, k) in &adjacent[u] {
+            let next = d + length(k);
+            if next < best[w] {
+                best[w] = next;
+                via[w] = Some((u, k));
+                queue.push(std::cmp::Reverse((next.to_bits(), w)));
+            }
+        }
+    }
+    if !best[goal].is_finite() {
+        return None;
+    }
+    let mut chain = Vec::new();
+    let mut at = goal;
+    while let Some((from, k)) = via[at] {
+        chain.push(Piece {
+            from: places[from],
+            to: places[at],
+            within: found[k].within,
+        });
+        at = from;
+    }
+    chain.reverse();
+    Some(chain)
+}
+
+/// Make `end` (a point of the step's plane) an end of the crossing's pieces.
+fn join_end(mesh: &Mesh, pieces: &mut Vec<Piece>, end: Place) {
+    match end {
+        Place::Inside { triangle, bary } => {
+            // Split the piece of its triangle at it.
+            let Some(k) = pieces
+                .iter()
+                .position(|p| p.within == Within::Triangle(triangle))
+            else {
+                return;
+            };
+            let piece = pieces[k];
+            if bary_in(mesh, triangle, piece.from).is_none() || bary.iter().any(|&c| c <= 0.0) {
+                return;
+            }
+            pieces[k].to = end;
+            pieces.push(Piece {
+                from: end,
+                to: piece.to,
+                within: piece.within,
+            });
+        }
+        Place::Edge { edge, s } => {
+            // The crossing of that edge is this point, to rounding.
+            for p in pieces.iter_mut() {
+                for q in [&mut p.from, &mut p.to] {
+                    if let Place::Edge { edge: e, s: t } = *q
+                        && e == edge
+                        && (t - s).abs() < 1e-9
+                    {
+                        *q = end;
+                    }
+                }
+            }
+        }
+        Place::Vertex(_) => {}
+    }
+}
