@@ -7,6 +7,7 @@ use std::time::Instant;
 use nalgebra::Point3;
 
 use super::{CutOptions, CutReport, Cutter};
+use crate::refine::RefineOptions;
 use crate::curve::{Blade, CutPath};
 use crate::incision::{self, Piece};
 use crate::mesh::{Mesh, SurfacePoint, VertexId};
@@ -64,7 +65,7 @@ impl Cutter {
         }
         let since = Instant::now();
         let (pieces, deviation) = incision::blade_pieces(mesh, x, blade);
-        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since)
+        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since, true)
     }
 
     /// A screen stroke's crossing with `mesh` in positions `x` (every wedge's pieces,
@@ -105,6 +106,7 @@ impl Cutter {
             options,
             fixed,
             crossing.since,
+            true,
         )
     }
 
@@ -143,7 +145,7 @@ impl Cutter {
             UV_TOLERANCE_OF_EDGE * sum / (3.0 * uvs.len().max(1) as f64)
         });
         let (pieces, deviation) = incision::uv_pieces(mesh, paths, tolerance);
-        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since)
+        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since, false)
     }
 
     /// Whether `mesh`'s rest shape is one-to-one over the xy-plane, so material-space
@@ -163,10 +165,14 @@ impl Cutter {
     ) -> Result<CutReport> {
         let since = Instant::now();
         let pieces = incision::polyline_pieces(mesh, polylines)?;
-        self.cut_pieces(mesh, &pieces, 0.0, options, &[], since)
+        self.cut_pieces(mesh, &pieces, 0.0, options, &[], since, true)
     }
 
     /// The stages of a surface cut: the incision of the pieces, then the refinement.
+    /// With `on_the_cut`, every piece lies on the cut itself (a blade's or a stroke's
+    /// plane, a polyline's own straight piece): the refinement then splits crack edges at
+    /// their midpoints, which lie on the cut too.
+    #[allow(clippy::too_many_arguments)]
     fn cut_pieces(
         &mut self,
         mesh: &mut Mesh,
@@ -175,6 +181,7 @@ impl Cutter {
         options: &CutOptions,
         fixed: &[VertexId],
         since: Instant,
+        on_the_cut: bool,
     ) -> Result<CutReport> {
         options.validate()?;
         let mut fixed = fixed.to_vec();
@@ -191,9 +198,12 @@ impl Cutter {
         };
         let mut report = CutReport::from_incision(incised);
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
-            // A surface cut's crack edges stay whole: their path is the chord itself.
+            let refine = RefineOptions {
+                split_crack_edges: refine.split_crack_edges || on_the_cut,
+                ..*refine
+            };
             let refined =
-                mesh.refine_with(&report.delta.changed_triangles, refine, None, &fixed)?;
+                mesh.refine_with(&report.delta.changed_triangles, &refine, None, &fixed)?;
             report.absorb_refinement(mesh, refined);
         }
         report.time_ms.total = since.elapsed().as_secs_f64() * 1e3;
