@@ -7,10 +7,10 @@ use std::time::Instant;
 use nalgebra::Point3;
 
 use super::{CutOptions, CutReport, Cutter};
-use crate::refine::RefineOptions;
 use crate::curve::{Blade, CutPath};
 use crate::incision::{self, Piece};
 use crate::mesh::{Mesh, SurfacePoint, VertexId};
+use crate::refine::RefineOptions;
 use crate::{Error, Result};
 
 /// Where a cut crosses the surface, as straight pieces between surface points, before

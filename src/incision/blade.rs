@@ -93,15 +93,8 @@ pub(crate) fn join_pieces(mesh: &Mesh, pieces: &mut Vec<Piece>) {
         (Place::Edge { edge, .. }, Place::Vertex(v)) => mesh.edge_row(*edge).vertices.contains(v),
         _ => false,
     };
-    // Places keyed by their bits (an inside point's coordinates, an edge's parameter).
-    let key = |p: &Place| -> (u8, u32, [u64; 3]) {
-        match p {
-            Place::Vertex(v) => (0, v.0, [0; 3]),
-            Place::Edge { edge, s } => (1, edge.0, [s.to_bits(), 0, 0]),
-            Place::Inside { triangle, bary } => (2, triangle.0, bary.map(f64::to_bits)),
-        }
-    };
-    let mut becomes: rustc_hash::FxHashMap<(u8, u32, [u64; 3]), Place> = Default::default();
+    let key = super::places::place_key;
+    let mut becomes: rustc_hash::FxHashMap<super::places::PlaceKey, Place> = Default::default();
     let mut triangles: Vec<&TriangleId> = by_triangle.keys().collect();
     triangles.sort_unstable();
     for t in triangles {
@@ -189,19 +182,7 @@ pub(crate) fn pieces(
     // A vertex outside the candidates (across an edge on the plane) is judged alike.
     let side_of = |v: VertexId| -> i8 { sides.get(&v.0).map_or_else(|| classify(v).1, |s| s.1) };
     let distance = |v: usize| sides.get(&(v as u32)).map_or(0.0, |s| s.0);
-    let place_at = |p: Place| -> Point3<f64> {
-        match p {
-            Place::Vertex(v) => x[v.index()],
-            Place::Edge { edge, s } => {
-                let [a, b] = mesh.edge_row(edge).vertices.map(|v| x[v.index()]);
-                a + (b - a) * s
-            }
-            Place::Inside { triangle, bary } => {
-                let c = mesh.tri(triangle).vertices.map(|v| x[v.index()].coords);
-                Point3::from(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2])
-            }
-        }
-    };
+    let place_at = |p: Place| position_in(mesh, x, p);
     let crossing = |t: TriangleId, k: usize| -> Place {
         let e = mesh.tri(t).edges[k];
         let [a, b] = mesh.edge_row(e).vertices.map(|v| v.index());
@@ -340,7 +321,15 @@ pub(crate) fn stroke_pieces(
 
 /// The middle of a piece in positions `x`.
 pub(crate) fn midpoint(mesh: &Mesh, x: &[Point3<f64>], piece: &Piece) -> Point3<f64> {
-    let at = |p: Place| match p {
+    nalgebra::center(
+        &position_in(mesh, x, piece.from),
+        &position_in(mesh, x, piece.to),
+    )
+}
+
+/// Where a place is for vertex positions `x` (rest or current).
+pub(crate) fn position_in(mesh: &Mesh, x: &[Point3<f64>], p: Place) -> Point3<f64> {
+    match p {
         Place::Vertex(v) => x[v.index()],
         Place::Edge { edge, s } => {
             let [a, b] = mesh.edge_row(edge).vertices.map(|v| x[v.index()]);
@@ -350,6 +339,5 @@ pub(crate) fn midpoint(mesh: &Mesh, x: &[Point3<f64>], piece: &Piece) -> Point3<
             let c = mesh.tri(triangle).vertices.map(|v| x[v.index()].coords);
             Point3::from(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2])
         }
-    };
-    nalgebra::center(&at(piece.from), &at(piece.to))
+    }
 }

@@ -18,6 +18,7 @@ mod locate;
 mod pieces;
 mod places;
 mod plan;
+mod polyline;
 mod project;
 mod report;
 mod separate;
@@ -27,10 +28,11 @@ mod surface;
 mod uv_path;
 mod walk;
 
+pub(crate) use polyline::polyline_pieces;
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
 pub(crate) use state::CutterState;
-pub(crate) use surface::{Piece, polyline_pieces};
+pub(crate) use surface::Piece;
 
 use std::time::Instant;
 

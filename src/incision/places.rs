@@ -124,3 +124,15 @@ pub(super) fn boundary_place(mesh: &Mesh, t: TriangleId, bary: &[f64; 3]) -> Opt
     };
     (s > 0.0 && s < 1.0).then_some(Place::Edge { edge, s })
 }
+
+/// A place as a key of exact equality (by its coordinates' bits), for maps of places.
+pub(super) type PlaceKey = (u8, u32, [u64; 3]);
+
+/// The key of a place.
+pub(super) fn place_key(p: &Place) -> PlaceKey {
+    match p {
+        Place::Vertex(v) => (0, v.0, [0; 3]),
+        Place::Edge { edge, s } => (1, edge.0, [s.to_bits(), 0, 0]),
+        Place::Inside { triangle, bary } => (2, triangle.0, bary.map(f64::to_bits)),
+    }
+}

@@ -8,8 +8,7 @@ use rustc_hash::FxHashMap;
 
 use super::places::{Place, xy};
 use super::plan::{Plan, PlanPoint};
-use crate::mesh::{EdgeId, Mesh, SurfacePoint, TriangleId, VertexId};
-use crate::{Error, Result};
+use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
 
 /// What a straight piece of a surface cut runs through.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -28,29 +27,8 @@ pub(crate) struct Piece {
     pub(super) within: Within,
 }
 
-/// A user's surface point as a place of the incision: an edge point by its edge's own
-/// orientation, a point on a triangle's boundary as that vertex or edge point.
-pub(crate) fn place_of(mesh: &Mesh, p: &SurfacePoint) -> Place {
-    match *p {
-        SurfacePoint::Vertex(v) => Place::Vertex(v),
-        SurfacePoint::Edge { from, to, t } => {
-            let edge = mesh.edge_between(from, to).expect("validated");
-            let s = if mesh.edge_row(edge).vertices[0] == from {
-                t
-            } else {
-                1.0 - t
-            };
-            Place::Edge { edge, s }
-        }
-        SurfacePoint::Face { triangle, bary } => {
-            super::places::boundary_place(mesh, triangle, &bary)
-                .unwrap_or(Place::Inside { triangle, bary })
-        }
-    }
-}
-
 /// The triangles a place lies in (a vertex's star, an edge's one or two, the triangle).
-fn triangles_of(mesh: &Mesh, p: Place) -> Vec<TriangleId> {
+pub(super) fn triangles_of(mesh: &Mesh, p: Place) -> Vec<TriangleId> {
     match p {
         Place::Vertex(v) => mesh.triangles_around(v).to_vec(),
         Place::Edge { edge, .. } => {
@@ -74,59 +52,6 @@ pub(super) fn shared_edge(mesh: &Mesh, a: Place, b: Place) -> Option<EdgeId> {
         _ => None,
     };
     candidate.filter(|&e| on(a, e) && on(b, e))
-}
-
-/// The pieces of a user's surface polylines: consecutive points of one triangle (or one
-/// edge) are joined by a straight piece, points apart by a walk along the surface in the
-/// plane of the step; a polyline that closes on itself (last point the first) cuts a loop.
-pub(crate) fn polyline_pieces(mesh: &Mesh, polylines: &[Vec<SurfacePoint>]) -> Result<Vec<Piece>> {
-    let mut pieces = Vec::new();
-    for (i, line) in polylines.iter().enumerate() {
-        if line.len() < 2 {
-            return Err(Error::field(
-                format!("polylines[{i}]"),
-                format!("needs at least two points, got {}", line.len()),
-            ));
-        }
-        for (k, p) in line.iter().enumerate() {
-            p.validate(mesh, &format!("polylines[{i}][{k}]"))?;
-        }
-        let places: Vec<Place> = line.iter().map(|p| place_of(mesh, p)).collect();
-        for k in 0..places.len() - 1 {
-            let (a, b) = (places[k], places[k + 1]);
-            if a == b {
-                continue;
-            }
-            let within = match shared_edge(mesh, a, b) {
-                Some(e) => Within::Edge(e),
-                None => {
-                    let tb = triangles_of(mesh, b);
-                    match triangles_of(mesh, a).into_iter().find(|t| tb.contains(t)) {
-                        Some(t) => Within::Triangle(t),
-                        None => {
-                            // Points apart: walk along the surface in the step's plane.
-                            let walked = super::walk::walk(mesh, a, b).ok_or_else(|| {
-                                Error::field(
-                                    format!("polylines[{i}][{k}..{}]", k + 2),
-                                    "no walk along the surface joins the two points in the \
-                                     plane through them that holds the surface's normal \
-                                     (they lie on different pieces)",
-                                )
-                            })?;
-                            pieces.extend(walked);
-                            continue;
-                        }
-                    }
-                }
-            };
-            pieces.push(Piece {
-                from: a,
-                to: b,
-                within,
-            });
-        }
-    }
-    Ok(pieces)
 }
 
 /// Plan points, each place once.

@@ -10,7 +10,7 @@ use rustc_hash::FxHashMap;
 use super::blade::{Cutting, pieces as crossing};
 use super::places::Place;
 use super::surface::{Piece, Within, bary_in};
-use crate::mesh::{Mesh, TriangleId};
+use crate::mesh::Mesh;
 
 /// The plane of a step, unbounded.
 struct StepPlane {
@@ -29,39 +29,7 @@ impl Cutting for StepPlane {
 
 /// A place's rest position.
 fn position(mesh: &Mesh, p: Place) -> Point3<f64> {
-    let x = mesh.positions();
-    match p {
-        Place::Vertex(v) => x[v.index()],
-        Place::Edge { edge, s } => {
-            let [a, b] = mesh.edge_row(edge).vertices.map(|v| x[v.index()]);
-            a + (b - a) * s
-        }
-        Place::Inside { triangle, bary } => {
-            let c = mesh.tri(triangle).vertices.map(|v| x[v.index()].coords);
-            Point3::from(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2])
-        }
-    }
-}
-
-/// The triangles a place lies in.
-fn triangles_at(mesh: &Mesh, p: Place) -> Vec<TriangleId> {
-    match p {
-        Place::Vertex(v) => mesh.triangles_around(v).to_vec(),
-        Place::Edge { edge, .. } => {
-            let (a, b) = mesh.edge_row(edge).triangles();
-            std::iter::once(a).chain(b).collect()
-        }
-        Place::Inside { triangle, .. } => vec![triangle],
-    }
-}
-
-/// Places keyed by their bits.
-fn key(p: &Place) -> (u8, u32, [u64; 3]) {
-    match p {
-        Place::Vertex(v) => (0, v.0, [0; 3]),
-        Place::Edge { edge, s } => (1, edge.0, [s.to_bits(), 0, 0]),
-        Place::Inside { triangle, bary } => (2, triangle.0, bary.map(f64::to_bits)),
-    }
+    super::blade::position_in(mesh, mesh.positions(), p)
 }
 
 /// The pieces of the walk from `a` to `b` along the surface, or `None` when the plane of
@@ -70,7 +38,7 @@ fn key(p: &Place) -> (u8, u32, [u64; 3]) {
 pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
     let (pa, pb) = (position(mesh, a), position(mesh, b));
     let normal_of = |p: Place| {
-        triangles_at(mesh, p)
+        super::surface::triangles_of(mesh, p)
             .iter()
             .fold(Vector3::zeros(), |n, &t| {
                 let c = mesh.tri(t).vertices.map(|v| mesh.positions()[v.index()]);
@@ -88,13 +56,15 @@ pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
     }
     // The shortest chain of pieces from `a` to `b` (Dijkstra over the pieces' ends,
     // lengths in rest space).
-    let mut nodes: FxHashMap<(u8, u32, [u64; 3]), usize> = FxHashMap::default();
+    let mut nodes: FxHashMap<super::places::PlaceKey, usize> = FxHashMap::default();
     let mut places: Vec<Place> = Vec::new();
     let mut node = |p: Place, places: &mut Vec<Place>| {
-        *nodes.entry(key(&p)).or_insert_with(|| {
-            places.push(p);
-            places.len() - 1
-        })
+        *nodes
+            .entry(super::places::place_key(&p))
+            .or_insert_with(|| {
+                places.push(p);
+                places.len() - 1
+            })
     };
     let mut adjacent: Vec<Vec<(usize, usize)>> = Vec::new();
     for (k, piece) in found.iter().enumerate() {

@@ -1,8 +1,9 @@
 //! Edge flips that restore the Delaunay property locally after a cut and after a
 //! refinement split (docs/method.md §3). A flip is never made across a crack, only where the
 //! two triangles form a strictly convex quadrilateral, and across two original elements
-//! only where all four corners lie in one plane z = const (a flat sheet: the flip keeps
-//! the rest surface; on a curved one it would not). Each new triangle keeps the origin of
+//! only where both lie in one plane (to a sine of 1e-12: a flat region of any surface,
+//! in any orientation, where the flip keeps the rest surface; on a curved one it would
+//! not). Each new triangle keeps the origin of
 //! the slot it fills, so its area ratio still compares it with an element of about its
 //! neighbourhood's size.
 
@@ -41,7 +42,7 @@ impl Mesh {
             return None;
         }
         let corners = [a, b, c, d].map(|v| self.positions[v.index()]);
-        if r1.origin != r2.origin && corners.iter().any(|x| x.z != corners[0].z) {
+        if r1.origin != r2.origin && !coplanar(&corners) {
             return None;
         }
         let [pa, pb, pc, pd] = plane_coords(corners);
@@ -86,6 +87,21 @@ impl Mesh {
         self.store_corner_uvs(t2, uvs.map(|u| u.1));
         Some([t1, t2])
     }
+}
+
+/// Two triangles whose normals' angle has a sine below this lie in one plane for a flip
+/// across two original elements: the flip then changes the rest surface's area by about
+/// the square of it, far below rounding.
+const COPLANAR_SINE: f64 = 1e-12;
+
+/// Whether triangles `(a, b, c)` and `(b, a, d)` (`corners` in that order) lie in one
+/// plane, facing the same way, within [`COPLANAR_SINE`]. On a flat sheet in z = const both
+/// normals are exactly along z.
+fn coplanar(corners: &[Point3<f64>; 4]) -> bool {
+    let [a, b, c, d] = corners;
+    let n1 = (b - a).cross(&(c - a));
+    let n2 = (a - b).cross(&(d - b));
+    n1.dot(&n2) > 0.0 && n1.cross(&n2).norm() <= COPLANAR_SINE * n1.norm() * n2.norm()
 }
 
 /// Which interior edges Lawson's flips start from.

@@ -8,7 +8,7 @@ use crate::{Error, Result};
 /// Largest vertex count a generator builds (ids stay well inside `u32`).
 const MAX_GENERATED_VERTICES: usize = 50_000_000;
 
-fn check_size(field: &str, value: f64) -> Result<()> {
+pub(super) fn check_size(field: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {

@@ -7,6 +7,7 @@ use std::f64::consts::TAU;
 use rustc_hash::FxHashMap;
 
 use super::Mesh;
+use super::generate::check_size as positive;
 use crate::{Error, Result};
 
 /// Most subdivisions of an icosphere: 20·4^8 = 1,310,720 triangles.
@@ -14,17 +15,6 @@ const MAX_ICOSPHERE_SUBDIVISIONS: usize = 8;
 
 /// Most vertices around or along a torus or tube.
 const MAX_RING_COUNT: usize = 4_096;
-
-fn positive(field: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::field(
-            field,
-            format!("must be positive and finite, got {value}"),
-        ))
-    }
-}
 
 fn ring_count(field: &str, value: usize, least: usize) -> Result<()> {
     if (least..=MAX_RING_COUNT).contains(&value) {

@@ -31,8 +31,8 @@ pub struct RefineOptions {
     /// Restore the Delaunay property by edge flips, never across a crack: first over the
     /// edges of the handed-in triangles (the cut triangulates each crossed triangle on
     /// its own, so edges between them may be far from Delaunay), then around each new
-    /// vertex. Across two original elements only on a flat sheet (all four corners at one
-    /// z), where a flip keeps the rest surface.
+    /// vertex. Across two original elements only where both triangles lie in one plane
+    /// (a flat sheet or a flat region of a surface), where a flip keeps the rest surface.
     pub delaunay_flips: bool,
     /// Bisect crack edges too (the thesis: "cut edges stay cut edges", split on both
     /// sides). The new crack vertex then lies on the crack's chord, within the chordal
