@@ -414,3 +414,42 @@ fn a_screen_cut_in_a_scene_cuts_the_deformed_sheet() {
         "the stroke across the middle splits the sheet"
     );
 }
+
+#[test]
+fn an_obj_model_with_a_seam_is_read_reported_and_cut_in_texture_space_and_by_a_plane() {
+    let dir = fresh_dir("scene-sleeve");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A textured sleeve with one unused vertex appended.
+    let mut text = incise::Mesh::tube(0.2, 1.0, 24, 9).unwrap().to_obj();
+    text.push_str("v 9 9 9\n");
+    std::fs::write(dir.join("sleeve.obj"), text).unwrap();
+    let scene = Scene::from_json_str(
+        r#"{"mesh": {"obj": "sleeve.obj"}, "gravity": [0, 0, 0], "steps": 1,
+            "cuts": [{"at_step": 0, "space": "uv", "path": [{"polyline": [[0.2, 0.3], [0.6, 0.35]]}]},
+                     {"at_step": 1, "space": "plane", "point": [0, 0, 0.7], "normal": [0, 0.2, 1]}]}"#,
+    )
+    .unwrap();
+    let out = scene.run(&dir).unwrap();
+    let r = &out.report;
+    let input = r.input.expect("an OBJ mesh reports what it held");
+    assert_eq!(input.vertices, 24 * 9);
+    assert_eq!(input.dropped_vertices, 1);
+    assert_eq!(input.boundary_loops, 2, "the sleeve's two rims");
+    assert_eq!(input.seam_edges, 8);
+    assert_eq!(r.cuts.len(), 2);
+    assert!(r.cuts[0].crossed_triangles > 0, "the texture-space slit");
+    assert_eq!(r.components, 2, "the plane cuts the sleeve in two");
+    assert!(r.conformal);
+    let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
+    assert_eq!(json["input"]["seam_edges"], 8);
+    // A material-space path on the sleeve is refused, naming the cut.
+    let refused = Scene::from_json_str(
+        r#"{"mesh": {"obj": "sleeve.obj"},
+            "cuts": [{"at_step": 0, "path": [{"polyline": [[0.0, 0.0], [0.1, 0.1]]}]}]}"#,
+    )
+    .unwrap()
+    .run(&dir)
+    .unwrap_err()
+    .to_string();
+    assert!(refused.starts_with("cuts[0]") && refused.contains("one-to-one"), "{refused}");
+}
