@@ -451,5 +451,8 @@ fn an_obj_model_with_a_seam_is_read_reported_and_cut_in_texture_space_and_by_a_p
     .run(&dir)
     .unwrap_err()
     .to_string();
-    assert!(refused.starts_with("cuts[0]") && refused.contains("one-to-one"), "{refused}");
+    assert!(
+        refused.starts_with("cuts[0]") && refused.contains("one-to-one"),
+        "{refused}"
+    );
 }

@@ -62,7 +62,26 @@ fn surface() -> impl Strategy<Value = Mesh> {
             .prop_map(|(r, l, a, k)| Mesh::tube(r, l, a, k).unwrap()),
         (1usize..=2, prop::array::uniform3(-2.0f64..2.0)).prop_map(|(k, b)| blob(k, b)),
         (12usize..30, 1.05f64..1.6).prop_map(|(n, t)| rolled(n, t)),
+        (4usize..16, prop::array::uniform3(-1.0f64..1.0)).prop_map(|(n, axis)| tilted(n, axis)),
     ]
+}
+
+/// A flat sheet turned about a random axis: flat stars in no plane z = const, where a
+/// blade's crossing near a vertex slides the vertex onto the blade.
+fn tilted(n: usize, axis: [f64; 3]) -> Mesh {
+    let grid = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let turn = nalgebra::Rotation3::new(Vector3::from(axis));
+    let positions: Vec<[f64; 3]> = grid
+        .positions()
+        .iter()
+        .map(|p| (turn * p).coords.into())
+        .collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    Mesh::from_indexed(&positions, &triangles).unwrap()
 }
 
 /// Bounding box centre and diagonal of the rest shape.

@@ -8,10 +8,15 @@ use nalgebra::Point3;
 
 use super::{CutOptions, CutReport, Cutter};
 use crate::curve::{Blade, CutPath};
-use crate::incision::{self, Piece};
+use crate::incision::{self, CutterState, Incised, Piece};
 use crate::mesh::{Mesh, SurfacePoint, VertexId};
 use crate::refine::RefineOptions;
 use crate::{Error, Result};
+
+/// A surface cut's incision stage: the mesh, the cutter's state beside it, the sorted
+/// vertices it may not move.
+type IncisionStage<'a> =
+    dyn FnMut(&mut Mesh, &mut CutterState, &[VertexId]) -> Result<Incised> + 'a;
 
 /// Where a cut crosses the surface, as straight pieces between surface points, before
 /// the mesh is cut along them (its source may still drop some: hidden layers).
@@ -64,8 +69,10 @@ impl Cutter {
             ));
         }
         let since = Instant::now();
-        let (pieces, deviation) = incision::blade_pieces(mesh, x, blade);
-        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since, true)
+        let snap = options.snap_fraction;
+        self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
+            incision::incise_blade(m, state, x, blade, snap, fixed, since)
+        })
     }
 
     /// A screen stroke's crossing with `mesh` in positions `x` (every wedge's pieces,
@@ -183,13 +190,33 @@ impl Cutter {
         since: Instant,
         on_the_cut: bool,
     ) -> Result<CutReport> {
+        self.run_surface_cut(
+            mesh,
+            options,
+            fixed,
+            since,
+            on_the_cut,
+            &mut |m, state, _| incision::incise_surface(m, state, pieces, deviation, since),
+        )
+    }
+
+    /// A surface cut's pipeline around its incision (`incise`, handed the mesh, the
+    /// cutter's state and the sorted fixed vertices): the refinement, the state's update.
+    fn run_surface_cut(
+        &mut self,
+        mesh: &mut Mesh,
+        options: &CutOptions,
+        fixed: &[VertexId],
+        since: Instant,
+        on_the_cut: bool,
+        incise: &mut IncisionStage,
+    ) -> Result<CutReport> {
         options.validate()?;
         let mut fixed = fixed.to_vec();
         fixed.sort_unstable();
         fixed.dedup();
         self.state.sync_with(mesh);
-        let incised = incision::incise_surface(mesh, &mut self.state, pieces, deviation, since);
-        let incised = match incised {
+        let incised = match incise(mesh, &mut self.state, &fixed) {
             Ok(done) => done,
             Err(e) => {
                 self.state.forget();

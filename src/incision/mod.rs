@@ -10,6 +10,7 @@
 
 mod apply;
 mod blade;
+mod blade_snap;
 mod bounds;
 mod broad_phase;
 mod euler;
@@ -146,15 +147,30 @@ pub(crate) fn incise(
     Ok(report)
 }
 
-/// The straight pieces of a blade's crossing with `mesh` in vertex positions `x` (the
-/// rest positions, or the current ones of a simulation), and their largest distance
-/// from its plane.
-pub(crate) fn blade_pieces(
-    mesh: &Mesh,
+/// Cut `mesh` where its surface in positions `x` crosses `blade`: vertices of flat stars
+/// that a crossing passes within `snap_fraction` of an edge from slide onto the blade
+/// first (never those in `fixed`, sorted), then the crossing is cut; on error the mesh
+/// is as it was.
+pub(crate) fn incise_blade(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
     x: &[nalgebra::Point3<f64>],
     blade: &crate::curve::Blade,
-) -> (Vec<Piece>, f64) {
-    blade::pieces(mesh, x, blade, None)
+    snap_fraction: f64,
+    fixed: &[VertexId],
+    since: Instant,
+) -> Result<Incised> {
+    let (pieces, deviation, snapped) =
+        blade_snap::snap_and_cross(mesh, x, blade, snap_fraction, fixed);
+    match incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped) {
+        Ok(done) => Ok(done),
+        Err(e) => {
+            for m in snapped.iter().rev() {
+                mesh.restore_vertex(m.vertex, m.position, m.uv);
+            }
+            Err(e)
+        }
+    }
 }
 
 /// The straight pieces of a screen stroke's crossing with `mesh` in positions `x` (every
@@ -202,6 +218,18 @@ pub(crate) fn incise_surface(
     deviation: f64,
     since: Instant,
 ) -> Result<Incised> {
+    incise_snapped_surface(mesh, state, pieces, deviation, since, &[])
+}
+
+/// [`incise_surface`] after the vertices in `snapped` were moved onto the cut.
+fn incise_snapped_surface(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    pieces: &[Piece],
+    deviation: f64,
+    since: Instant,
+    snapped: &[snap::Snapped],
+) -> Result<Incised> {
     let located = since.elapsed();
     let plan = surface::plan(mesh, pieces);
     let applied = apply::apply(mesh, &plan, &[], false)?;
@@ -212,7 +240,7 @@ pub(crate) fn incise_surface(
         &[],
         &plan,
         applied,
-        &[],
+        snapped,
         since,
         [located, triangulated],
     );
