@@ -589,3 +589,28 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_stroke_that_misses_the_model_changes_nothing_and_a_degenerate_camera_is_refused() {
+    let sphere = Mesh::icosphere(1.0, 2).unwrap();
+    let mut sim = Simulation::new(sphere, Material::default(), SimConfig::default()).unwrap();
+    let before = sim.mesh().to_obj();
+    // Across the top corner of the view, far from the sphere in the middle.
+    let clicks = [[5.0, 5.0], [40.0, 8.0], [80.0, 6.0], [120.0, 9.0]];
+    let report = sim
+        .cut_screen_layers(&side_camera(), [800.0, 800.0], &clicks, ScreenLayers::All)
+        .unwrap();
+    assert!(!report.changed);
+    assert_eq!(sim.mesh().to_obj(), before);
+    let flat = Matrix4::zeros();
+    let err = sim
+        .cut_screen_layers(&flat, [800.0, 800.0], &clicks, ScreenLayers::Nearest)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("view_projection"), "{err}");
+    let err = Blade::plane(Point3::new(0.0, f64::INFINITY, 0.0), Vector3::z())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("point[1]"), "{err}");
+    assert_eq!(sim.mesh().to_obj(), before);
+}
