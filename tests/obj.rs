@@ -193,3 +193,17 @@ fn unused_vertices_are_dropped_and_counted_and_a_bowtie_is_refused() {
     let err = Mesh::from_obj_str(bowtie).unwrap_err().to_string();
     assert!(err.contains("vertex 1") && err.contains("bowtie"), "{err}");
 }
+
+#[test]
+fn a_concave_polygon_face_is_split_into_triangles_inside_it() {
+    // An L-shaped hexagon: fanned from its first corner it would cover outside itself.
+    let text = "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 3 4 5 6 1 2\n";
+    let mesh = Mesh::from_obj_str(text).unwrap();
+    assert_eq!(mesh.triangle_count(), 4);
+    assert!(
+        (mesh.rest_area() - 3.0).abs() < 1e-12,
+        "{}",
+        mesh.rest_area()
+    );
+    mesh.check_conformity().unwrap();
+}

@@ -1,10 +1,11 @@
 //! Geometric primitives shared by the curve, cut and Delaunay stages: exact orientation
 //! and in-circle predicates (Shewchuk's adaptive arithmetic, through the `robust` crate),
-//! barycentric coordinates and distances.
+//! barycentric coordinates and distances, and the ear clipping of a polygon in 3D.
 //!
 //! Owns no mesh state; imports nothing from the rest of the crate.
 
 mod measures;
+mod polygon;
 mod predicates;
 
 /// The largest coordinate magnitude a mesh or a cut path may have. Geometry squares
@@ -14,6 +15,7 @@ mod predicates;
 pub const MAX_COORDINATE: f64 = 1e12;
 
 pub(crate) use measures::{barycentric, segment_distance};
+pub(crate) use polygon::ear_clip;
 pub use predicates::{
     Orientation, clearly_incircle, incircle, opposite_signs, orient2d, orientation,
 };

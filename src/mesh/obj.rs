@@ -38,7 +38,8 @@ impl Mesh {
     ///
     /// Any oriented triangle or polygon surface is taken: flat, curved, closed, with holes,
     /// with UV seams (texture coordinates are kept per triangle corner, so a vertex may
-    /// have several). Polygons are split into triangles as fans from their first corner;
+    /// have several). Polygons are split into triangles by ear clipping in their own plane
+    /// (concave ones too; one that is not simple is fanned from its first corner);
     /// vertices no face uses are dropped and counted. Refused, naming the line, edge or
     /// vertex: an edge shared by more than two faces, two faces winding an edge the same
     /// way, a flat face, a vertex where two fans of faces meet at a point only (a bowtie),
@@ -108,9 +109,19 @@ impl Mesh {
                             corners.len()
                         )));
                     }
-                    for i in 1..corners.len() - 1 {
-                        triangles.push([corners[0], corners[i], corners[i + 1]]);
-                        corner_texcoords.push([corner_vt[0], corner_vt[i], corner_vt[i + 1]]);
+                    // A triangle as it is; a polygon clipped ear by ear in its own
+                    // plane (a concave one too), or fanned if it is not simple.
+                    let points: Vec<nalgebra::Point3<f64>> = corners
+                        .iter()
+                        .map(|&v| nalgebra::Point3::from(positions[v as usize]))
+                        .collect();
+                    let split = (corners.len() > 3)
+                        .then(|| crate::geometry::ear_clip(&points))
+                        .flatten()
+                        .unwrap_or_else(|| (1..corners.len() - 1).map(|i| [0, i, i + 1]).collect());
+                    for [a, b, c] in split {
+                        triangles.push([corners[a], corners[b], corners[c]]);
+                        corner_texcoords.push([corner_vt[a], corner_vt[b], corner_vt[c]]);
                         face_lines.push(line);
                     }
                 }
