@@ -5,23 +5,16 @@
 //! `cargo run --release --example quickstart [-- --out DIR] [--steps N]`
 //! (default `./incise-out`, 120 steps of 1/60 s).
 
+#[path = "support/cli.rs"]
+mod cli;
 #[path = "support/picture.rs"]
 mod picture;
-
-use std::path::PathBuf;
 
 use incise::{CutPath, Damping, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Matrix4, Point2, Point3, Vector3};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let value = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-    };
-    let out = value("--out").map_or_else(|| PathBuf::from("incise-out"), PathBuf::from);
-    let steps: usize = value("--steps").map_or(Ok(120), |s| s.parse())?;
+    let (out, steps) = cli::out_and_steps(120)?;
 
     let n = 50;
     let sheet = Mesh::grid(n, n, 1.0, 1.0)?;

@@ -8,24 +8,17 @@
 //! `sleeve_blade-before.png` (the moment of the cut) and `sleeve_blade-after.png` (`N`
 //! steps later, 14 by default).
 
+#[path = "support/cli.rs"]
+mod cli;
 #[allow(dead_code)]
 #[path = "support/picture.rs"]
 mod picture;
-
-use std::path::PathBuf;
 
 use incise::{Blade, Damping, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Point3, Vector3};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let value = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-    };
-    let out = value("--out").map_or_else(|| PathBuf::from("incise-out"), PathBuf::from);
-    let steps: usize = value("--steps").map_or(Ok(14), |s| s.parse())?;
+    let (out, steps) = cli::out_and_steps(14)?;
     std::fs::create_dir_all(&out)?;
 
     // A sleeve 0.6 m long, 0.15 m in radius, its seam facing the camera.

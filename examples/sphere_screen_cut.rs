@@ -6,24 +6,17 @@
 //! `sphere_screen_cut-before.png` and `sphere_screen_cut-after.png` (the deformed sphere
 //! through the same camera, just after the cut and `N` steps later, 15 by default).
 
+#[path = "support/cli.rs"]
+mod cli;
 #[allow(dead_code)]
 #[path = "support/picture.rs"]
 mod picture;
-
-use std::path::PathBuf;
 
 use incise::{Material, Mesh, ScreenLayers, SimConfig, Simulation, VertexId};
 use nalgebra::{Point3, Vector3};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let value = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-    };
-    let out = value("--out").map_or_else(|| PathBuf::from("incise-out"), PathBuf::from);
-    let steps: usize = value("--steps").map_or(Ok(15), |s| s.parse())?;
+    let (out, steps) = cli::out_and_steps(15)?;
     std::fs::create_dir_all(&out)?;
 
     let sphere = Mesh::icosphere(0.5, 4)?;
