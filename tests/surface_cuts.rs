@@ -614,3 +614,45 @@ fn a_stroke_that_misses_the_model_changes_nothing_and_a_degenerate_camera_is_ref
     assert!(err.contains("point[1]"), "{err}");
     assert_eq!(sim.mesh().to_obj(), before);
 }
+
+#[test]
+fn a_flat_sheet_is_cut_alike_in_any_orientation() {
+    // Snapping, flips and smoothing work in the sheet's own plane, wherever it faces: the
+    // same blade across the sheet, turned with it, gives the same cut.
+    let grid = Mesh::grid(30, 30, 1.0, 1.0).unwrap();
+    let turn = nalgebra::Rotation3::new(Vector3::new(0.4, -0.3, 0.2));
+    let positions: Vec<[f64; 3]> = grid
+        .positions()
+        .iter()
+        .map(|p| (turn * p).coords.into())
+        .collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    let mut tilted = Mesh::from_indexed(&positions, &triangles).unwrap();
+    let mut flat = grid;
+    let (point, normal) = (Point3::new(0.43, 0.3, 0.0), Vector3::new(1.0, 0.37, 0.0));
+    let a = flat
+        .cut_blade(
+            &Blade::plane(point, normal).unwrap(),
+            &CutOptions::default(),
+        )
+        .unwrap();
+    let b = tilted
+        .cut_blade(
+            &Blade::plane(turn * point, turn * normal).unwrap(),
+            &CutOptions::default(),
+        )
+        .unwrap();
+    assert!(a.snapped_vertices > 0);
+    assert_eq!(
+        (a.crossed_triangles, a.snapped_vertices, a.new_triangles),
+        (b.crossed_triangles, b.snapped_vertices, b.new_triangles)
+    );
+    let (qa, qb) = (a.refine.unwrap(), b.refine.unwrap());
+    assert_eq!(qa.moved_vertices.len(), qb.moved_vertices.len());
+    assert!((qa.after.aspect_ratio.mean - qb.after.aspect_ratio.mean).abs() < 1e-9);
+    assert!((qa.after.aspect_ratio.max - qb.after.aspect_ratio.max).abs() < 1e-9);
+}

@@ -409,6 +409,104 @@ fn smallest_angle(c: [Point3<f64>; 3]) -> f64 {
 }
 
 impl Mesh {
+    /// Whether the triangles around `v` lie in one plane, facing one way (to a sine of
+    /// [`FLAT_STAR_SINE`]).
+    pub(crate) fn star_is_flat(&self, v: VertexId) -> bool {
+        let star = &self.stars[v.index()];
+        let normal = |s: TriangleId| {
+            let c = self.triangles[s.index()]
+                .vertices
+                .map(|u| self.positions[u.index()]);
+            (c[1] - c[0]).cross(&(c[2] - c[0]))
+        };
+        let Some(&first) = star.first() else {
+            return false;
+        };
+        let first = normal(first);
+        star.iter().all(|&s| {
+            let n = normal(s);
+            n.dot(&first) > 0.0
+                && n.cross(&first).norm() <= FLAT_STAR_SINE * n.norm() * first.norm()
+        })
+    }
+
+    /// Move vertex `v` to `to`, a point of its flat star's plane inside the star (the
+    /// smoothing of a flat region in any orientation): the surface and its area stay,
+    /// the texture coordinate is interpolated where `to` lies. Returns the corners and
+    /// barycentric coordinates of `to` in the star triangle holding it before the move.
+    /// Refused, changing nothing: a vertex on the boundary or a crack, with seam copies
+    /// or on a UV seam, a star that is not flat, a point outside the star, or a fold.
+    pub(crate) fn move_vertex_in_flat_star(
+        &mut self,
+        v: VertexId,
+        to: Point3<f64>,
+    ) -> Result<([VertexId; 3], [f64; 3])> {
+        let item = || format!("vertex {v}");
+        if !to.iter().all(|c| c.is_finite()) {
+            return Err(Error::edit(item(), "target is not finite"));
+        }
+        if self.seams[v.index()] != v || self.is_on_boundary(v) || self.is_on_uv_seam(v) {
+            return Err(Error::edit(
+                item(),
+                "lies on the boundary, a crack or a UV seam",
+            ));
+        }
+        if !self.star_is_flat(v) {
+            return Err(Error::edit(item(), "its star is not flat"));
+        }
+        let star: smallvec::SmallVec<[TriangleId; 12]> =
+            smallvec::SmallVec::from_slice(&self.stars[v.index()]);
+        let cracked = star.iter().any(|&s| {
+            self.triangles[s.index()].edges.iter().any(|&f| {
+                let edge = &self.edges[f.index()];
+                edge.crack && edge.vertices.contains(&v)
+            })
+        });
+        if cracked {
+            return Err(Error::edit(item(), "lies on a crack"));
+        }
+        let corners_of = |s: TriangleId, moved: bool| {
+            self.triangles[s.index()].vertices.map(|u| {
+                if moved && u == v {
+                    to
+                } else {
+                    self.positions[u.index()]
+                }
+            })
+        };
+        // The star triangle holding `to`, by barycentric coordinates in its plane.
+        let mut holder = None;
+        for &s in &star {
+            let c = corners_of(s, false);
+            let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
+            let area = |a: &Point3<f64>, b: &Point3<f64>| (a - to).cross(&(b - to)).dot(&n);
+            let total = n.norm_squared();
+            let b = [area(&c[1], &c[2]), area(&c[2], &c[0]), area(&c[0], &c[1])].map(|x| x / total);
+            if b.iter().all(|&x| x >= 0.0) {
+                holder = Some((s, b));
+                break;
+            }
+        }
+        let Some((t, b)) = holder else {
+            return Err(Error::edit(item(), "target lies outside its star"));
+        };
+        for &s in &star {
+            let (before, after) = (corners_of(s, false), corners_of(s, true));
+            let n0 = (before[1] - before[0]).cross(&(before[2] - before[0]));
+            let n1 = (after[1] - after[0]).cross(&(after[2] - after[0]));
+            if !(n0.dot(&n1) > 0.0) || self.is_flat_corners(after) {
+                return Err(Error::edit(
+                    item(),
+                    format!("moving it would fold triangle {s}"),
+                ));
+            }
+        }
+        let corners = self.triangles[t.index()].vertices;
+        let uv = self.uv_interpolated(t, &b);
+        self.restore_vertex(v, to, uv);
+        Ok((corners, b))
+    }
+
     /// Slide vertex `v` the fraction `t` of the way along its edge to `w`, inside its
     /// star, when the star is flat (its triangles in one plane, in any orientation): the
     /// surface and its area stay as they were, and the texture coordinates follow the
@@ -455,12 +553,7 @@ impl Mesh {
             (c[1] - c[0]).cross(&(c[2] - c[0]))
         };
         let first = normal(star[0], None);
-        let flat = star.iter().all(|&s| {
-            let n = normal(s, None);
-            n.dot(&first) > 0.0
-                && n.cross(&first).norm() <= FLAT_STAR_SINE * n.norm() * first.norm()
-        });
-        if !flat {
+        if !self.star_is_flat(v) {
             return Err(Error::edit(item(), "its star is not flat"));
         }
         let from = self.positions[v.index()];

@@ -10,10 +10,11 @@
 //! ill-shaped above the area floor, so every ill-shaped triangle left is one bisection
 //! left (below the floor, or blocked by a crack), as the report says. Crack vertices, outline vertices, vertices with
 //! seam copies, vertices the caller fixes (a simulation's pins) and vertices of a curved
-//! rest surface stay where they are: the crack stays on its path, the outline, the rest
+//! rest surface stay where they are (a flat star in any orientation is smoothed in its
+//! plane): the crack stays on its path, the outline, the rest
 //! surface and the total area are unchanged.
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::{Point2, Point3, Vector2, Vector3};
 
 use super::RefineOptions;
 use crate::mesh::MovedVertex;
@@ -77,11 +78,19 @@ pub(super) fn smooth(
             // (which read the star's edges and corners) only for the rest.
             if !(worst_squared_ratio(mesh, v) > LEAVE_AT_OR_BELOW * LEAVE_AT_OR_BELOW)
                 || mesh.is_on_outline(v)
-                || !flat_star(mesh, v)
             {
                 continue;
             }
-            star_shapes(mesh, v, mesh.pos(v).xy(), &mut now_shapes);
+            let Some(chart) = Chart::of(mesh, v) else {
+                continue;
+            };
+            star_shapes(
+                mesh,
+                v,
+                chart.to_plane(mesh.pos(v)),
+                &chart,
+                &mut now_shapes,
+            );
             // A star with a triangle at or below the area floor is left, as refinement
             // leaves such triangles: smoothing among them reshaped the micro-geometry a
             // fuzzed cut had left at the sheet's corner (triangles 1e-4 of an element),
@@ -104,11 +113,11 @@ pub(super) fn smooth(
             if link.is_empty() {
                 continue;
             }
-            let sum = link
-                .iter()
-                .fold(Vector2::zeros(), |s, &w| s + mesh.pos(w).xy().coords);
+            let sum = link.iter().fold(Vector2::zeros(), |s, &w| {
+                s + chart.to_plane(mesh.pos(w)).coords
+            });
             let target = Point2::from(sum / link.len() as f64);
-            star_shapes(mesh, v, target, &mut moved_shapes);
+            star_shapes(mesh, v, target, &chart, &mut moved_shapes);
             let ill = |s: &Shape| {
                 s.aspect_ratio > options.max_aspect_ratio && s.area_ratio > options.min_area_ratio
             };
@@ -132,7 +141,11 @@ pub(super) fn smooth(
                 continue;
             }
             // The mesh refuses a crack vertex, a vertex with seam copies and a fold.
-            if let Ok((corners, bary)) = mesh.move_vertex_in_star(v, target) {
+            let moved = match chart {
+                Chart::Xy => mesh.move_vertex_in_star(v, target),
+                Chart::Plane { .. } => mesh.move_vertex_in_flat_star(v, chart.to_space(target)),
+            };
+            if let Ok((corners, bary)) = moved {
                 done.moved.push(MovedVertex {
                     id: v,
                     corners,
@@ -160,6 +173,57 @@ pub(super) fn smooth(
     done
 }
 
+/// The plane coordinates a flat star is smoothed in: the rest (x, y) when the star lies
+/// in one plane z = const (the vertex then moves in x and y exactly), or an orthonormal
+/// frame of the star's plane (a flat region in any orientation).
+#[derive(Copy, Clone)]
+enum Chart {
+    Xy,
+    Plane {
+        origin: Point3<f64>,
+        u: Vector3<f64>,
+        w: Vector3<f64>,
+    },
+}
+
+impl Chart {
+    /// The chart of `v`'s star, if the star is flat.
+    fn of(mesh: &Mesh, v: VertexId) -> Option<Chart> {
+        if flat_star(mesh, v) {
+            return Some(Chart::Xy);
+        }
+        if !mesh.star_is_flat(v) {
+            return None;
+        }
+        let first = *mesh.triangles_around(v).first()?;
+        let c = mesh.tri(first).vertices.map(|w| mesh.pos(w));
+        let normal = (c[1] - c[0]).cross(&(c[2] - c[0])).try_normalize(0.0)?;
+        let u = (c[1] - c[0]).try_normalize(0.0)?;
+        Some(Chart::Plane {
+            origin: mesh.pos(v),
+            u,
+            w: normal.cross(&u),
+        })
+    }
+
+    fn to_plane(self, p: Point3<f64>) -> Point2<f64> {
+        match self {
+            Chart::Xy => p.xy(),
+            Chart::Plane { origin, u, w } => {
+                let d = p - origin;
+                Point2::new(d.dot(&u), d.dot(&w))
+            }
+        }
+    }
+
+    fn to_space(self, q: Point2<f64>) -> Point3<f64> {
+        match self {
+            Chart::Xy => Point3::new(q.x, q.y, 0.0),
+            Chart::Plane { origin, u, w } => origin + u * q.x + w * q.y,
+        }
+    }
+}
+
 /// Whether every vertex of `v`'s star has `v`'s rest z: moving `v` in (x, y) then keeps
 /// the rest surface exactly.
 fn flat_star(mesh: &Mesh, v: VertexId) -> bool {
@@ -174,7 +238,7 @@ fn worst_squared_ratio(mesh: &Mesh, v: VertexId) -> f64 {
     mesh.triangles_around(v)
         .iter()
         .map(|&t| {
-            let c = mesh.tri(t).vertices.map(|w| mesh.pos(w).xy());
+            let c = mesh.tri(t).vertices.map(|w| mesh.pos(w));
             let l = [
                 (c[1] - c[0]).norm_squared(),
                 (c[2] - c[1]).norm_squared(),
@@ -199,15 +263,19 @@ struct Shape {
     min_angle_sine: f64,
 }
 
-/// The shapes of `v`'s star triangles, in star order, with `v` at `at` (the star is flat:
-/// the plane area is the area).
-fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, out: &mut Vec<Shape>) {
+/// The shapes of `v`'s star triangles, in star order, with `v` at `at` (plane
+/// coordinates of `chart`: the star is flat, so the plane area is the area).
+fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, chart: &Chart, out: &mut Vec<Shape>) {
     out.clear();
     out.extend(mesh.triangles_around(v).iter().map(|&t| {
         let row = mesh.tri(t);
-        let c = row
-            .vertices
-            .map(|w| if w == v { at } else { mesh.pos(w).xy() });
+        let c = row.vertices.map(|w| {
+            if w == v {
+                at
+            } else {
+                chart.to_plane(mesh.pos(w))
+            }
+        });
         let lengths = [
             (c[1] - c[0]).norm(),
             (c[2] - c[1]).norm(),
@@ -244,7 +312,7 @@ fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, out: &mut Vec<Shape>) 
 #[cfg(test)]
 fn worst_in_star(mesh: &Mesh, v: VertexId, at: Point2<f64>) -> f64 {
     let mut shapes = Vec::new();
-    star_shapes(mesh, v, at, &mut shapes);
+    star_shapes(mesh, v, at, &Chart::Xy, &mut shapes);
     shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max)
 }
 
