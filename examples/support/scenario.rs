@@ -2,11 +2,11 @@
 //! second, print a line and write `NAME-rest.png`, `NAME-deformed.png` and OBJs into the
 //! output folder (default `./incise-out`; `--out DIR`, `--steps N`).
 
-use std::path::PathBuf;
-
 use incise::{CutPath, Damping, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Point2, Point3, Vector3};
 
+#[path = "cli.rs"]
+mod cli;
 #[path = "picture.rs"]
 mod picture;
 
@@ -32,14 +32,7 @@ pub fn run(
     folded: bool,
     cuts: Vec<Cut>,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let value = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-    };
-    let out = value("--out").map_or_else(|| PathBuf::from("incise-out"), PathBuf::from);
-    let steps: usize = value("--steps").map_or(Ok(60), |s| s.parse())?;
+    let (out, steps) = cli::out_and_steps(60)?;
     let material = Material {
         damping: Damping {
             mass: 0.3,

@@ -409,6 +409,16 @@ fn smallest_angle(c: [Point3<f64>; 3]) -> f64 {
 }
 
 impl Mesh {
+    /// Whether an edge at `v` is a crack edge (opened or not).
+    fn has_crack_edge_at(&self, v: VertexId) -> bool {
+        self.stars[v.index()].iter().any(|&s| {
+            self.triangles[s.index()].edges.iter().any(|&f| {
+                let edge = &self.edges[f.index()];
+                edge.crack && edge.vertices.contains(&v)
+            })
+        })
+    }
+
     /// Whether the triangles around `v` lie in one plane, facing one way (to a sine of
     /// [`FLAT_STAR_SINE`]).
     pub(crate) fn star_is_flat(&self, v: VertexId) -> bool {
@@ -456,13 +466,7 @@ impl Mesh {
         }
         let star: smallvec::SmallVec<[TriangleId; 12]> =
             smallvec::SmallVec::from_slice(&self.stars[v.index()]);
-        let cracked = star.iter().any(|&s| {
-            self.triangles[s.index()].edges.iter().any(|&f| {
-                let edge = &self.edges[f.index()];
-                edge.crack && edge.vertices.contains(&v)
-            })
-        });
-        if cracked {
+        if self.has_crack_edge_at(v) {
             return Err(Error::edit(item(), "lies on a crack"));
         }
         let corners_of = |s: TriangleId, moved: bool| {
@@ -536,13 +540,7 @@ impl Mesh {
         }
         let star: smallvec::SmallVec<[TriangleId; 12]> =
             smallvec::SmallVec::from_slice(&self.stars[v.index()]);
-        let crack_at_v = star.iter().any(|&s| {
-            self.triangles[s.index()].edges.iter().any(|&f| {
-                let edge = &self.edges[f.index()];
-                edge.crack && edge.vertices.contains(&v)
-            })
-        });
-        if crack_at_v {
+        if self.has_crack_edge_at(v) {
             return Err(Error::edit(item(), "lies on a crack"));
         }
         let normal = |s: TriangleId, moved: Option<Point3<f64>>| {
