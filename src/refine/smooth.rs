@@ -142,7 +142,7 @@ pub(super) fn smooth(
             }
             // The mesh refuses a crack vertex, a vertex with seam copies and a fold.
             let moved = match chart {
-                Chart::Xy => mesh.move_vertex_in_star(v, target),
+                Chart::Xy { .. } => mesh.move_vertex_in_star(v, target),
                 Chart::Plane { .. } => mesh.move_vertex_in_flat_star(v, chart.to_space(target)),
             };
             if let Ok((corners, bary)) = moved {
@@ -178,7 +178,9 @@ pub(super) fn smooth(
 /// frame of the star's plane (a flat region in any orientation).
 #[derive(Copy, Clone)]
 enum Chart {
-    Xy,
+    /// The rest (x, y) of a star in the plane z = `z`.
+    Xy { z: f64 },
+    /// An orthonormal frame of the star's plane.
     Plane {
         origin: Point3<f64>,
         u: Vector3<f64>,
@@ -190,7 +192,7 @@ impl Chart {
     /// The chart of `v`'s star, if the star is flat.
     fn of(mesh: &Mesh, v: VertexId) -> Option<Chart> {
         if flat_star(mesh, v) {
-            return Some(Chart::Xy);
+            return Some(Chart::Xy { z: mesh.pos(v).z });
         }
         if !mesh.star_is_flat(v) {
             return None;
@@ -208,7 +210,7 @@ impl Chart {
 
     fn to_plane(self, p: Point3<f64>) -> Point2<f64> {
         match self {
-            Chart::Xy => p.xy(),
+            Chart::Xy { .. } => p.xy(),
             Chart::Plane { origin, u, w } => {
                 let d = p - origin;
                 Point2::new(d.dot(&u), d.dot(&w))
@@ -218,7 +220,7 @@ impl Chart {
 
     fn to_space(self, q: Point2<f64>) -> Point3<f64> {
         match self {
-            Chart::Xy => Point3::new(q.x, q.y, 0.0),
+            Chart::Xy { z } => Point3::new(q.x, q.y, z),
             Chart::Plane { origin, u, w } => origin + u * q.x + w * q.y,
         }
     }
@@ -312,7 +314,7 @@ fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, chart: &Chart, out: &m
 #[cfg(test)]
 fn worst_in_star(mesh: &Mesh, v: VertexId, at: Point2<f64>) -> f64 {
     let mut shapes = Vec::new();
-    star_shapes(mesh, v, at, &Chart::Xy, &mut shapes);
+    star_shapes(mesh, v, at, &Chart::Xy { z: mesh.pos(v).z }, &mut shapes);
     shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max)
 }
 
