@@ -656,3 +656,38 @@ fn a_flat_sheet_is_cut_alike_in_any_orientation() {
     assert!((qa.after.aspect_ratio.mean - qb.after.aspect_ratio.mean).abs() < 1e-9);
     assert!((qa.after.aspect_ratio.max - qb.after.aspect_ratio.max).abs() < 1e-9);
 }
+
+#[test]
+fn a_surface_cut_in_a_simulation_never_moves_a_pinned_vertex() {
+    // Every vertex pinned: neither snapping nor the refinement's smoothing may move one
+    // in rest space, whatever the source.
+    let sheet = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(sheet, Material::default(), SimConfig::default()).unwrap();
+    let all: Vec<VertexId> = (0..sim.mesh().vertex_count() as u32)
+        .map(VertexId)
+        .collect();
+    sim.set_pinned(&all, true).unwrap();
+    let before: Vec<Point3<f64>> = sim.mesh().positions().to_vec();
+    // A walk whose crack the refinement smooths beside on an unpinned sheet.
+    let far = vec![
+        SurfacePoint::Face {
+            triangle: TriangleId(0),
+            bary: [0.2, 0.5, 0.3],
+        },
+        SurfacePoint::Face {
+            triangle: TriangleId(150),
+            bary: [0.6, 0.2, 0.2],
+        },
+    ];
+    let mut free = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let smoothed = free
+        .cut_surface(std::slice::from_ref(&far), &CutOptions::default())
+        .unwrap();
+    assert!(!smoothed.refine.unwrap().moved_vertices.is_empty());
+    sim.cut_surface(&[far]).unwrap();
+    let blade = Blade::plane(Point3::new(0.52, 0.0, 0.0), Vector3::new(1.0, 0.3, 0.0)).unwrap();
+    sim.cut_blade(&blade).unwrap();
+    for (v, p) in before.iter().enumerate() {
+        assert_eq!(sim.mesh().positions()[v], *p, "pinned vertex {v} moved");
+    }
+}

@@ -62,12 +62,7 @@ impl Cutter {
         options: &CutOptions,
         fixed: &[VertexId],
     ) -> Result<CutReport> {
-        if x.len() != mesh.vertex_count() {
-            return Err(Error::field(
-                "positions",
-                format!("{} positions for {} vertices", x.len(), mesh.vertex_count()),
-            ));
-        }
+        check_positions(mesh, x)?;
         let since = Instant::now();
         let snap = options.snap_fraction;
         self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
@@ -85,12 +80,7 @@ impl Cutter {
         wedges: &[crate::curve::Wedge],
         candidates: &dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
     ) -> Result<SurfaceCrossing> {
-        if x.len() != mesh.vertex_count() {
-            return Err(Error::field(
-                "positions",
-                format!("{} positions for {} vertices", x.len(), mesh.vertex_count()),
-            ));
-        }
+        check_positions(mesh, x)?;
         let since = Instant::now();
         let (pieces, _) = incision::stroke_pieces(mesh, x, wedges, candidates);
         Ok(SurfaceCrossing { pieces, since })
@@ -162,17 +152,30 @@ impl Cutter {
         self.state.height_field(mesh).is_ok()
     }
 
-    /// Cut `mesh` along surface polylines: straight pieces between consecutive points,
-    /// each pair in one triangle (or on one edge); see [`Mesh::cut_surface`].
+    /// Cut `mesh` along surface polylines: straight pieces between consecutive points of
+    /// one triangle (or one edge), a walk along the surface between points apart; see
+    /// [`Mesh::cut_surface`].
     pub fn cut_surface(
         &mut self,
         mesh: &mut Mesh,
         polylines: &[Vec<SurfacePoint>],
         options: &CutOptions,
     ) -> Result<CutReport> {
+        self.cut_surface_keeping(mesh, polylines, options, &[])
+    }
+
+    /// [`Cutter::cut_surface`], never moving the vertices in `fixed` (the refinement's
+    /// smoothing leaves them).
+    pub(crate) fn cut_surface_keeping(
+        &mut self,
+        mesh: &mut Mesh,
+        polylines: &[Vec<SurfacePoint>],
+        options: &CutOptions,
+        fixed: &[VertexId],
+    ) -> Result<CutReport> {
         let since = Instant::now();
         let pieces = incision::polyline_pieces(mesh, polylines)?;
-        self.cut_pieces(mesh, &pieces, 0.0, options, &[], since, true)
+        self.cut_pieces(mesh, &pieces, 0.0, options, fixed, since, true)
     }
 
     /// The stages of a surface cut: the incision of the pieces, then the refinement.
@@ -236,6 +239,18 @@ impl Cutter {
         report.time_ms.total = since.elapsed().as_secs_f64() * 1e3;
         self.state.absorb(mesh, &report.delta);
         Ok(report)
+    }
+}
+
+/// Positions to cross the surface in must be one per vertex.
+fn check_positions(mesh: &Mesh, x: &[Point3<f64>]) -> Result<()> {
+    if x.len() == mesh.vertex_count() {
+        Ok(())
+    } else {
+        Err(Error::field(
+            "positions",
+            format!("{} positions for {} vertices", x.len(), mesh.vertex_count()),
+        ))
     }
 }
 

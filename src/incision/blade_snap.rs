@@ -40,7 +40,11 @@ pub(super) fn snap_and_cross(
             } else {
                 continue;
             };
-            if fixed.binary_search(&v).is_ok() || snapped.iter().any(|m| m.vertex == v) {
+            // Not twice, and not along an edge whose other end already moved onto the
+            // blade (the edge's fraction was found before that move).
+            if fixed.binary_search(&v).is_ok()
+                || snapped.iter().any(|m| m.vertex == v || m.vertex == w)
+            {
                 continue;
             }
             let positions = if moved_x.is_empty() { x } else { &moved_x[..] };

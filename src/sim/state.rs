@@ -61,9 +61,10 @@ impl Simulation {
     /// Cut along surface polylines (see [`crate::Mesh::cut_surface`]).
     pub fn cut_surface(&mut self, polylines: &[Vec<SurfacePoint>]) -> Result<CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);
-        let report = self
-            .cutter
-            .cut_surface(&mut self.mesh, polylines, &self.config.cut)?;
+        let fixed = self.fixed_in_rest_space();
+        let report =
+            self.cutter
+                .cut_surface_keeping(&mut self.mesh, polylines, &self.config.cut, &fixed)?;
         self.take_in_cut(report, pieces_before)
     }
 
