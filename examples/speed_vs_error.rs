@@ -6,6 +6,8 @@
 //! `-- --quick --out DIR` is the smoke mode CI runs (small sheets, few steps, written to
 //! DIR instead of docs/).
 
+#[path = "support/lagged_factor.rs"]
+mod lagged_factor;
 #[path = "support/plot.rs"]
 mod plot;
 
@@ -231,6 +233,15 @@ fn main() -> Fallible<()> {
          optimisation, condition numbers 1.4e5-1.4e6, CG 68-194 ms per solve.\n"
     )?;
 
+    let sweep_steps = if quick { 1 } else { 4 };
+    eprintln!("[{:.0} s] tolerance sweep", started.elapsed().as_secs_f64());
+    let sweep = tolerance_sweep(&mut md, n, sweep_steps)?;
+    eprintln!(
+        "[{:.0} s] an earlier step's factor",
+        started.elapsed().as_secs_f64()
+    );
+    earlier_factor(&mut md, n, if quick { 4 } else { 12 })?;
+
     // Normalisation: dense, so on a smaller sheet.
     let mut base = pinned_sheet(small)?;
     let curvy = &patterns()?[1].1;
@@ -376,6 +387,8 @@ fn main() -> Fallible<()> {
         )?;
     }
     let picture = out.join("images").join("speed-vs-error.png");
+    let sweep_picture = out.join("images").join("tolerance-sweep.png");
+    let (sweep_xs, sweep_ys) = plot::scatter(&sweep_picture, &sweep)?;
     let (xs, ys) = plot::scatter(&picture, &series)?;
     writeln!(
         md,
@@ -385,6 +398,15 @@ fn main() -> Fallible<()> {
          Gauss–Seidel, purple SGS-PCG (one point per cut pattern); brown the normalised \
          solves on the small sheet.",
         xs.0, xs.1, ys.0, ys.1
+    )?;
+    writeln!(
+        md,
+        "\n\n![time per step against relative error over the tolerance sweep](images/tolerance-sweep.png)\n\n\
+         The tolerance sweep, log-log: time per step from 1e{} to 1e{} ms (x), relative error \
+         from 1e{} to 1e{} (y; exact solves at 1e-17). Orange CG, green Jacobi-PCG, red \
+         Gauss–Seidel, purple SGS-PCG, one point per tolerance and sheet (before and after \
+         the cut); blue the direct solve.",
+        sweep_xs.0, sweep_xs.1, sweep_ys.0, sweep_ys.1
     )?;
     let md = md.replace(
         "{TOTAL}",
@@ -397,5 +419,146 @@ fn main() -> Fallible<()> {
         picture.display(),
         started.elapsed().as_secs_f64()
     );
+    Ok(())
+}
+
+const SWEEP_TOLERANCES: [f64; 5] = [1e-2, 1e-4, 1e-6, 1e-8, 1e-10];
+
+/// Every solver at every tolerance of the sweep on the sheet before and after the curvy
+/// cut: the table into `md`, the points for the plot returned (one series per solver).
+fn tolerance_sweep(md: &mut String, n: usize, steps: usize) -> Fallible<Vec<plot::Series>> {
+    writeln!(
+        md,
+        "## Tolerance sweep\n\nEach iterative solver stopped at relative residuals from \
+         1e-2 to 1e-10 (2,000 iterations at most), {steps} step(s) from the same state, on the \
+         {n} x {n} sheet before the cut and after the curvy one. *Error* as above: the \
+         largest over the steps against the direct solve.\n"
+    )?;
+    let mut before = pinned_sheet(n)?;
+    let mut after = pinned_sheet(n)?;
+    after.cut_all(&patterns()?[1].1)?;
+    let colours = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+    ];
+    let mut series: Vec<plot::Series> = colours
+        .iter()
+        .map(|&rgb| plot::Series {
+            rgb,
+            points: Vec::new(),
+        })
+        .collect();
+    writeln!(
+        md,
+        "| solver | tolerance | before: step ms | iterations | error | after: step ms | iterations | error |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|")?;
+    for (k, (label, kind)) in SOLVERS.iter().enumerate() {
+        let tolerances: &[f64] = if *kind == SolverKind::Direct {
+            &[1e-8]
+        } else {
+            &SWEEP_TOLERANCES
+        };
+        for &tolerance in tolerances {
+            let settings = SolverSettings {
+                kind: *kind,
+                tolerance,
+                ..SolverSettings::default()
+            };
+            let mut cells = Vec::new();
+            for sim in [&mut before, &mut after] {
+                let row = run(sim, settings, steps, label.to_string())?;
+                series[k].points.push((row.step_ms, row.error.max(1e-17)));
+                cells.push(format!(
+                    "{:.2} | {} | {:.2e}{}",
+                    row.step_ms,
+                    row.iterations,
+                    row.error,
+                    if row.converged {
+                        ""
+                    } else {
+                        " (not converged)"
+                    }
+                ));
+            }
+            let tolerance = if *kind == SolverKind::Direct {
+                "exact".to_string()
+            } else {
+                format!("{tolerance:.0e}")
+            };
+            writeln!(
+                md,
+                "| {label} | {tolerance} | {} | {} |",
+                cells[0], cells[1]
+            )?;
+        }
+    }
+    writeln!(md)?;
+    Ok(series)
+}
+
+/// The lagged-factor study (support/lagged_factor.rs) on the sheet before the cut.
+fn earlier_factor(md: &mut String, n: usize, steps: usize) -> Fallible<()> {
+    const TARGET: f64 = 1e-6;
+    const CAP: usize = 12;
+    let mut sim = pinned_sheet(n)?;
+    let study = lagged_factor::study(&mut sim, steps, &[1, 2, 3, 5, 8], TARGET, CAP)?;
+    writeln!(
+        md,
+        "## An earlier step's factor as the preconditioner\n\n\
+         The frame-budget issue's suggested method: CG preconditioned by the Cholesky factor \
+         of the matrix `lag` steps before, as it is or warped by per-vertex rotations since \
+         then, warm-started from the previous step's velocity change, stopped as soon as its \
+         true error to the direct solve is at most {TARGET:.0e} (an oracle: no stopping rule \
+         can stop sooner). {steps} consecutive steps of the {n} x {n} sheet before the cut; \
+         medians; \"> {CAP}\" when {CAP} iterations did not reach it.\n"
+    )?;
+    writeln!(
+        md,
+        "| lag (steps) | iterations, factor as it is | iterations, warped | warped solve ms |"
+    )?;
+    writeln!(md, "|---|---|---|---|")?;
+    let shown = |count: Option<usize>| count.map_or(format!("> {CAP}"), |c| c.to_string());
+    for row in &study.rows {
+        writeln!(
+            md,
+            "| {} | {} | {} | {:.2} |",
+            row.lag,
+            shown(row.plain),
+            shown(row.warped),
+            row.warped_ms
+        )?;
+    }
+    let best = study
+        .rows
+        .iter()
+        .map(|r| r.warped_ms)
+        .fold(f64::INFINITY, f64::min);
+    writeln!(
+        md,
+        "\nThe parts, measured in the same run: a step with the direct solver {:.2} ms, of \
+         which the element pass and fill {:.2} ms; a numeric factorisation {:.2} ms; one \
+         solve with a kept factor (both triangular solves) {:.2} ms; one product with the \
+         matrix {:.3} ms. Even with the factor refreshed for free on another core, a step \
+         would cost the element pass plus the best warped solve, {:.2} ms: {:.2} of the \
+         direct step, which {} the aim of 1/4. A membrane's stiffness is large in its \
+         plane and nearly nil across it, so a rotation the factor has not seen turns stiff \
+         directions into soft ones, and the mismatch grows with the ratio of the two.\n",
+        study.direct_step_ms,
+        study.element_pass_ms,
+        study.factorise_ms,
+        study.triangular_ms,
+        study.multiply_ms,
+        study.element_pass_ms + best,
+        (study.element_pass_ms + best) / study.direct_step_ms,
+        if (study.element_pass_ms + best) / study.direct_step_ms <= 0.25 {
+            "meets"
+        } else {
+            "misses"
+        }
+    )?;
     Ok(())
 }

@@ -60,7 +60,13 @@ fn the_speed_against_error_report_runs_in_smoke_mode() {
     );
     let report = std::fs::read_to_string(out.join("speed-vs-error.md")).unwrap();
     assert!(report.contains("| direct |"), "{report}");
+    assert!(report.contains("## Tolerance sweep"), "{report}");
+    assert!(
+        report.contains("| 1 | "),
+        "the lagged-factor rows: {report}"
+    );
     assert!(out.join("images").join("speed-vs-error.png").exists());
+    assert!(out.join("images").join("tolerance-sweep.png").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -155,6 +155,10 @@ struct Factorisation {
     permuted: Vec<f64>,
     /// faer's working memory, with the request it was allocated for.
     scratch: (MemBuffer, StackReq),
+    /// The right-hand side in the factor's order, solved in place.
+    rhs: Vec<f64>,
+    /// Whether `factor` holds the factor of the last matrix factorised.
+    factored: bool,
 }
 
 /// Sparse LLᵀ: a kept [`CholeskySymbolic`] and a numeric factorisation every solve.
@@ -218,9 +222,9 @@ impl DirectCholesky {
                 request,
             )),
         };
-        let (mut factor, mut permuted, kept_scratch) = match self.kept.take() {
-            Some(k) => (k.factor, k.permuted, Some(k.scratch)),
-            None => (Vec::new(), Vec::new(), None),
+        let (mut factor, mut permuted, rhs, kept_scratch) = match self.kept.take() {
+            Some(k) => (k.factor, k.permuted, k.rhs, Some(k.scratch)),
+            None => (Vec::new(), Vec::new(), Vec::new(), None),
         };
         // Fresh memory exactly when none was kept or it was too small.
         let scratch = fresh
@@ -236,8 +240,119 @@ impl DirectCholesky {
             factor,
             permuted,
             scratch,
+            rhs,
+            factored: false,
         });
         self.analyses += 1;
+        Ok(())
+    }
+
+    /// Factorise `a` numerically (analysing its pattern first when it is new), keeping
+    /// the factor for [`DirectCholesky::solve_factored`] until the next factorisation.
+    /// Refused when `a` is not positive definite; the factor is then not usable until a
+    /// factorisation succeeds.
+    pub fn factorise(&mut self, a: &SymmetricCsc) -> Result<()> {
+        self.prepare(a)?;
+        let Some(k) = self.kept.as_mut() else {
+            return Err(Error::field("system", "no symbolic analysis"));
+        };
+        k.factored = false;
+        let not_definite = |e: &dyn std::fmt::Debug| {
+            Error::numerical(
+                "system",
+                format!("the system matrix is not positive definite: {e:?}"),
+            )
+        };
+        let par = Par::Seq;
+        let stack = MemStack::new(&mut k.scratch.0);
+        match &k.symbolic.symbolic {
+            Symbolic::Unknowns { symbolic, pattern } => {
+                let matrix = SparseColMatRef::new(pattern.as_ref(), a.values());
+                symbolic
+                    .factorize_numeric_llt::<f64>(
+                        &mut k.factor,
+                        matrix,
+                        Side::Upper,
+                        Default::default(),
+                        par,
+                        stack,
+                        Default::default(),
+                    )
+                    .map_err(|e| not_definite(&e))?;
+            }
+            Symbolic::Blocked(analysis) => {
+                let permuted = &mut k.permuted;
+                permuted.clear();
+                permuted.extend(analysis.gather.iter().map(|&g| a.values()[g]));
+                let matrix = SparseColMatRef::new(analysis.lower.as_ref(), permuted);
+                factorize_supernodal_numeric_llt::<usize, f64>(
+                    &mut k.factor,
+                    matrix,
+                    Default::default(),
+                    &analysis.symbolic,
+                    par,
+                    stack,
+                    Default::default(),
+                )
+                .map_err(|e| not_definite(&e))?;
+            }
+        }
+        k.factored = true;
+        Ok(())
+    }
+
+    /// Whether a factor is kept (the last factorisation succeeded), and of which order.
+    pub fn factored_order(&self) -> Option<usize> {
+        self.kept
+            .as_ref()
+            .filter(|k| k.factored)
+            .map(|k| k.symbolic.pattern.order())
+    }
+
+    /// `x = L⁻ᵀ L⁻¹ b` with the kept factor `L Lᵀ` of the last factorised matrix.
+    /// Refused when no factor is kept or the lengths differ from its order.
+    pub fn solve_factored(&mut self, b: &[f64], x: &mut [f64]) -> Result<()> {
+        let Some(k) = self.kept.as_mut().filter(|k| k.factored) else {
+            return Err(Error::field("system", "no factor kept to solve with"));
+        };
+        let n = k.symbolic.pattern.order();
+        if b.len() != n || x.len() != n {
+            return Err(Error::field(
+                "b",
+                format!(
+                    "factor of order {n} with right-hand side of {} and result of {}",
+                    b.len(),
+                    x.len()
+                ),
+            ));
+        }
+        let par = Par::Seq;
+        let stack = MemStack::new(&mut k.scratch.0);
+        let rhs = &mut k.rhs;
+        match &k.symbolic.symbolic {
+            Symbolic::Unknowns { symbolic, .. } => {
+                resized(rhs, n, 0.0);
+                rhs.copy_from_slice(b);
+                let column = faer::MatMut::from_column_major_slice_mut(rhs, n, 1);
+                LltRef::new(symbolic, &k.factor).solve_in_place_with_conj(
+                    Conj::No,
+                    column,
+                    par,
+                    stack,
+                );
+                x.copy_from_slice(rhs);
+            }
+            Symbolic::Blocked(analysis) => {
+                rhs.clear();
+                rhs.extend(analysis.forward.iter().map(|&i| b[i]));
+                let column = faer::MatMut::from_column_major_slice_mut(rhs, n, 1);
+                SupernodalLltRef::<usize, f64>::new(&analysis.symbolic, &k.factor)
+                    .solve_in_place_with_conj(Conj::No, column, par, stack);
+                for (xi, &j) in x.iter_mut().zip(&analysis.inverse) {
+                    *xi = rhs[j];
+                }
+            }
+        }
         Ok(())
     }
 
@@ -268,67 +383,8 @@ impl LinearSolver for DirectCholesky {
                 converged: true,
             });
         }
-        self.prepare(a)?;
-        let Some(k) = self.kept.as_mut() else {
-            return Err(Error::field("system", "no symbolic analysis"));
-        };
-        let not_definite = |e: &dyn std::fmt::Debug| {
-            Error::numerical(
-                "system",
-                format!("the system matrix is not positive definite: {e:?}"),
-            )
-        };
-        let par = Par::Seq;
-        let stack = MemStack::new(&mut k.scratch.0);
-        let n = a.n();
-        match &k.symbolic.symbolic {
-            Symbolic::Unknowns { symbolic, pattern } => {
-                let matrix = SparseColMatRef::new(pattern.as_ref(), a.values());
-                symbolic
-                    .factorize_numeric_llt::<f64>(
-                        &mut k.factor,
-                        matrix,
-                        Side::Upper,
-                        Default::default(),
-                        par,
-                        stack,
-                        Default::default(),
-                    )
-                    .map_err(|e| not_definite(&e))?;
-                let mut rhs = faer::Mat::from_fn(n, 1, |i, _| b[i]);
-                LltRef::new(symbolic, &k.factor).solve_in_place_with_conj(
-                    Conj::No,
-                    rhs.as_mut(),
-                    par,
-                    stack,
-                );
-                for (i, xi) in x.iter_mut().enumerate() {
-                    *xi = rhs[(i, 0)];
-                }
-            }
-            Symbolic::Blocked(analysis) => {
-                let permuted = &mut k.permuted;
-                permuted.clear();
-                permuted.extend(analysis.gather.iter().map(|&g| a.values()[g]));
-                let matrix = SparseColMatRef::new(analysis.lower.as_ref(), permuted);
-                factorize_supernodal_numeric_llt::<usize, f64>(
-                    &mut k.factor,
-                    matrix,
-                    Default::default(),
-                    &analysis.symbolic,
-                    par,
-                    stack,
-                    Default::default(),
-                )
-                .map_err(|e| not_definite(&e))?;
-                let mut rhs = faer::Mat::from_fn(n, 1, |i, _| b[analysis.forward[i]]);
-                SupernodalLltRef::<usize, f64>::new(&analysis.symbolic, &k.factor)
-                    .solve_in_place_with_conj(Conj::No, rhs.as_mut(), par, stack);
-                for (xi, &j) in x.iter_mut().zip(&analysis.inverse) {
-                    *xi = rhs[(j, 0)];
-                }
-            }
-        }
+        self.factorise(a)?;
+        self.solve_factored(b, x)?;
         let residual = relative_residual(a, b, x);
         Ok(SolveStats {
             iterations: 0,
@@ -339,5 +395,53 @@ impl LinearSolver for DirectCholesky {
 
     fn name(&self) -> &'static str {
         "direct"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 x 3 symmetric positive definite matrix (not made of vertex blocks).
+    fn small() -> SymmetricCsc {
+        SymmetricCsc::from_triplets(
+            3,
+            &[
+                (0, 0, 4.0),
+                (1, 1, 3.0),
+                (2, 2, 2.0),
+                (0, 1, 1.0),
+                (1, 0, 1.0),
+                (1, 2, 0.5),
+                (2, 1, 0.5),
+            ],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_kept_factor_solves_the_matrix_it_was_made_of() {
+        let a = small();
+        let mut solver = DirectCholesky::default();
+        let (b, mut x) = (vec![1.0, -2.0, 0.5], vec![0.0; 3]);
+        assert!(solver.solve_factored(&b, &mut x).is_err(), "no factor yet");
+        solver.factorise(&a).unwrap();
+        assert_eq!(solver.factored_order(), Some(3));
+        solver.solve_factored(&b, &mut x).unwrap();
+        assert!(relative_residual(&a, &b, &x) < 1e-14);
+        let mut short = vec![0.0; 2];
+        assert!(solver.solve_factored(&b, &mut short).is_err());
+    }
+
+    #[test]
+    fn a_failed_factorisation_keeps_no_factor_to_solve_with() {
+        let mut solver = DirectCholesky::default();
+        solver.factorise(&small()).unwrap();
+        let indefinite =
+            SymmetricCsc::from_triplets(3, &[(0, 0, 1.0), (1, 1, -1.0), (2, 2, 1.0)]).unwrap();
+        assert!(solver.factorise(&indefinite).is_err());
+        assert_eq!(solver.factored_order(), None);
+        let mut x = vec![0.0; 3];
+        assert!(solver.solve_factored(&[1.0; 3], &mut x).is_err());
     }
 }
