@@ -39,9 +39,71 @@ pub(crate) fn emptied<T>(table: &mut Vec<T>, len: usize) {
     }
 }
 
+/// A set of indices below a bound, kept between uses: inserting and asking cost O(1), and
+/// clearing costs the members only, so a cut that touches a few hundred of a model's
+/// vertices never pays for the model's size (a fresh table of flags would, to allocate
+/// and zero it).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Marks {
+    flags: Vec<bool>,
+    members: Vec<usize>,
+}
+
+impl Marks {
+    /// Empty the set, for indices below `bound` (the flags grow when it does).
+    pub(crate) fn reset(&mut self, bound: usize) {
+        for &i in &self.members {
+            self.flags[i] = false;
+        }
+        self.members.clear();
+        if self.flags.len() < bound {
+            self.flags.resize(bound, false);
+        }
+    }
+
+    /// Make the set hold indices below `bound` without growing, keeping its members; an
+    /// `Err` when the memory cannot be had (the set is unchanged then).
+    pub(crate) fn try_reserve(
+        &mut self,
+        bound: usize,
+    ) -> std::result::Result<(), std::collections::TryReserveError> {
+        let more = bound.saturating_sub(self.flags.len());
+        self.flags.try_reserve_exact(more)?;
+        self.flags.resize(self.flags.len().max(bound), false);
+        Ok(())
+    }
+
+    /// Add `i` (below the last reset's bound); whether it was new.
+    pub(crate) fn insert(&mut self, i: usize) -> bool {
+        if self.flags[i] {
+            return false;
+        }
+        self.flags[i] = true;
+        self.members.push(i);
+        true
+    }
+
+    /// Whether `i` is in the set (false for any index past the bound).
+    pub(crate) fn contains(&self, i: usize) -> bool {
+        self.flags.get(i).copied().unwrap_or(false)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn marks_clear_their_members_only_and_answer_past_the_bound() {
+        let mut marks = Marks::default();
+        marks.reset(10);
+        assert!(marks.insert(3) && marks.insert(7) && !marks.insert(3));
+        assert!(marks.contains(3) && marks.contains(7) && !marks.contains(4));
+        assert!(!marks.contains(1_000));
+        marks.reset(20);
+        assert!(!marks.contains(3) && !marks.contains(7));
+        assert!(marks.insert(19) && marks.contains(19));
+    }
 
     #[test]
     fn a_refilled_table_keeps_its_memory_when_it_fits() {

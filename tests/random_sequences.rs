@@ -29,6 +29,7 @@ proptest! {
                     prop_assert!((sim.mesh().rest_area() - area).abs() <= 1e-12 * area);
                     prop_assert_eq!(report.pieces, sim.mesh().components().count);
                     prop_assert_eq!(sim.positions().len(), sim.mesh().vertex_count());
+                    prop_assert!(common::render_buffers_are_fresh(&sim), "render buffers after the cut");
                 }
                 Err(_) => prop_assert!(sim.snapshot() == before, "a refused cut changed the state"),
             }

@@ -498,6 +498,7 @@ fn a_hanging_sphere_cut_mid_run_stays_finite_and_its_lower_part_falls() {
     let blade = Blade::plane(Point3::new(0.0, 0.0, 0.05), Vector3::z()).unwrap();
     let report = sim.cut_blade(&blade).unwrap();
     assert_eq!(report.pieces, 2);
+    assert!(common::render_buffers_are_fresh(&sim));
     // The crack lies on the blade in the world: the crossings were found in the current
     // positions.
     let mesh = sim.mesh();

@@ -141,3 +141,28 @@ fn a_texture_space_path_on_a_mesh_without_texture_coordinates_is_refused() {
         .to_string();
     assert!(err.starts_with("path:") && err.contains("texture"), "{err}");
 }
+
+#[test]
+fn render_buffers_of_a_seamed_model_after_cuts_equal_a_fresh_build() {
+    let mut sim = incise::Simulation::new(
+        two_charts(),
+        incise::Material::default(),
+        incise::SimConfig::default(),
+    )
+    .unwrap();
+    sim.step(1.0 / 60.0).unwrap();
+    // A model with a seam has vertices drawn twice: its buffers are rebuilt after each
+    // cut, away from the seam and across it.
+    let left = CutPath::polyline(&[Point2::new(-0.5, 4.3), Point2::new(2.0, 4.6)]).unwrap();
+    sim.cut(&left).unwrap();
+    assert!(common::render_buffers_are_fresh(&sim));
+    sim.step(1.0 / 60.0).unwrap();
+    let across = Blade::plane(Point3::new(0.0, 2.5, 0.0), Vector3::new(0.1, 1.0, 0.0)).unwrap();
+    assert_eq!(sim.cut_blade(&across).unwrap().pieces, 2);
+    assert!(common::render_buffers_are_fresh(&sim));
+    let buffers = sim.render_buffers();
+    assert!(
+        buffers.source_vertices.len() > sim.mesh().vertex_count(),
+        "the seam drawn twice"
+    );
+}

@@ -45,7 +45,8 @@ impl Cutter {
         Cutter::default()
     }
 
-    /// Build the broad phase and count the pieces of `mesh` now instead of in the first
+    /// Build the broad phase, count the pieces of `mesh` and judge whether its rest shape
+    /// is a height field (which material-space cuts need) now instead of in the first
     /// cut, so the first cut in a frame costs no more than the others.
     pub fn prepare(&mut self, mesh: &Mesh) {
         self.state.prepare(mesh);

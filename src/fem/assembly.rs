@@ -13,10 +13,21 @@ use super::blocks::SymmetricBlocks;
 use super::element::{CORNER_PAIRS as PAIRS, RestElement};
 use crate::mesh::MeshDelta;
 use crate::mesh::{Mesh, TriangleId, VertexId};
+use crate::reuse::Marks;
 use crate::solve::SymmetricCsc;
 use crate::{Error, Result};
 
 fn check_positions(mesh: &Mesh, x: &[Point3<f64>]) -> Result<()> {
+    check_positions_of(mesh, x, 0..x.len())
+}
+
+/// [`check_positions`] with the finiteness of `vertices` only (the length in full): a cut
+/// reads the positions of the vertices it changed, and no other.
+fn check_positions_of(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    vertices: impl IntoIterator<Item = usize>,
+) -> Result<()> {
     if x.len() != mesh.vertex_count() {
         return Err(Error::field(
             "positions",
@@ -27,10 +38,10 @@ fn check_positions(mesh: &Mesh, x: &[Point3<f64>]) -> Result<()> {
             ),
         ));
     }
-    if let Some((v, axis, value)) = x.iter().enumerate().find_map(|(v, p)| {
+    if let Some((v, axis, value)) = vertices.into_iter().find_map(|v| {
         ["x", "y", "z"]
             .into_iter()
-            .zip(p.iter())
+            .zip(x[v].iter())
             .find(|(_, c)| !c.is_finite())
             .map(|(a, c)| (v, a, *c))
     }) {
@@ -75,6 +86,17 @@ pub struct Assembly {
     /// fails after its refresh leaves the rotations (part of the state: the fallback of
     /// collapsed elements) as they were, at no copying cost.
     committed: usize,
+    /// The re-summing's sets of touched vertices, re-summed block slots and user
+    /// elements, kept between cuts (their clearing costs what the cut touched).
+    scratch: ResumScratch,
+}
+
+/// See [`Assembly::resum_blocks_around`].
+#[derive(Clone, Debug, Default)]
+struct ResumScratch {
+    touched: Marks,
+    resummed: Marks,
+    users: Marks,
 }
 
 impl Assembly {
@@ -93,6 +115,7 @@ impl Assembly {
             pattern_version: 0,
             bending: BTreeMap::new(),
             committed: 0,
+            scratch: ResumScratch::default(),
         };
         for t in 0..mesh.triangle_count() {
             let slot = a.make_element(mesh, TriangleId(t as u32), x);
@@ -320,15 +343,34 @@ impl Assembly {
         // corners' own blocks).
         self.stiffness
             .reserve(triangles.saturating_mul(3))
+            .map_err(|_| Error::cannot_reserve("triangles", triangles))?;
+        // The re-summing's sets sized now, not by the first cut.
+        let vertex_bound = self.mass.len().saturating_add(vertices);
+        let slot_bound = self
+            .stiffness
+            .slot_count()
+            .saturating_add(triangles.saturating_mul(3));
+        let element_bound = self.elements.len().saturating_add(triangles);
+        self.scratch
+            .touched
+            .try_reserve(vertex_bound)
+            .and_then(|_| self.scratch.resummed.try_reserve(slot_bound))
+            .and_then(|_| self.scratch.users.try_reserve(element_bound))
             .map_err(|_| Error::cannot_reserve("triangles", triangles))
     }
 
     /// Take a cut's changes in: remove the contributions of rewritten triangle slots, add
     /// those of the slots' new triangles and of appended ones, extend the mass for new
-    /// vertices. `x` holds current positions for every vertex of the new mesh. Elastic
+    /// vertices. `x` holds current positions for every vertex of the new mesh (finite where a
+    /// changed triangle reads them). Elastic
     /// forces are not recomputed (the next [`Assembly::refresh`] does it).
     pub fn apply_delta(&mut self, mesh: &Mesh, delta: &MeshDelta, x: &[Point3<f64>]) -> Result<()> {
-        check_positions(mesh, x)?;
+        // The changed triangles' corners are the positions this reads.
+        let read = delta.changed_triangles.iter().flat_map(|t| {
+            mesh.triangle(*t)
+                .map_or([usize::MAX; 3], |tri| tri.vertices.map(|v| v.index()))
+        });
+        check_positions_of(mesh, x, read.filter(|&v| v < x.len()))?;
         if mesh.triangle_count() < self.elements.len() {
             return Err(Error::field(
                 "delta",
@@ -408,11 +450,25 @@ impl Assembly {
     /// of a block at vertex `a` holds `a`, so it lies in `a`'s star: the stars of the
     /// touched vertices hold every user of every block re-summed.
     fn resum_blocks_around(&mut self, mesh: &Mesh, touched: &[u32]) {
-        // Flags, not searches: a cut touches a few hundred vertices, whose stars hold
-        // about a thousand elements and several thousand blocks.
-        let mut is_touched = vec![false; self.mass.len()];
+        // Sets kept between cuts, not fresh flags: a cut touches a few hundred vertices,
+        // whose stars hold about a thousand elements and several thousand blocks, of a
+        // model that may have millions.
+        let Assembly {
+            elements,
+            stiffness,
+            bending,
+            scratch,
+            mass,
+            ..
+        } = self;
+        let ResumScratch {
+            touched: is_touched,
+            resummed,
+            users: is_user,
+        } = scratch;
+        is_touched.reset(mass.len());
         for &v in touched {
-            is_touched[v as usize] = true;
+            is_touched.insert(v as usize);
         }
         let mut users: Vec<TriangleId> = touched
             .iter()
@@ -420,61 +476,61 @@ impl Assembly {
             .collect();
         users.sort_unstable();
         users.dedup();
-        let mut resummed = vec![false; self.stiffness.slot_count()];
+        resummed.reset(stiffness.slot_count());
         for &t in &users {
-            let e = &self.elements[t.index()];
+            let e = &elements[t.index()];
             for (k, &(i, j)) in PAIRS.iter().enumerate() {
                 let slot = e.slots[k] as usize;
-                if (is_touched[e.vertices[i] as usize] || is_touched[e.vertices[j] as usize])
-                    && !resummed[slot]
+                if (is_touched.contains(e.vertices[i] as usize)
+                    || is_touched.contains(e.vertices[j] as usize))
+                    && resummed.insert(slot)
                 {
-                    resummed[slot] = true;
-                    self.stiffness.set(e.slots[k], &Matrix3::zeros());
+                    stiffness.set(e.slots[k], &Matrix3::zeros());
                 }
             }
         }
         for &t in &users {
-            let e = &self.elements[t.index()];
+            let e = &elements[t.index()];
             for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                if resummed[e.slots[k] as usize] {
-                    self.stiffness
-                        .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+                if resummed.contains(e.slots[k] as usize) {
+                    stiffness.add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
                 }
             }
         }
-        if self.bending.is_empty() {
+        if bending.is_empty() {
             return;
         }
-        let mut is_user = vec![false; self.elements.len()];
+        is_user.reset(elements.len());
         for &t in &users {
-            is_user[t.index()] = true;
+            is_user.insert(t.index());
         }
         // A block at a touched vertex that only stencils use now (two opposite vertices
         // of a stencil, whose shared element the cut replaced) kept that element's part:
         // it is summed afresh too (a hunt of tests/incremental_assembly.rs, seed 32, found
         // one 40.5 off in 4,773). Every stencil using a block at a touched vertex has a
         // user triangle, the one holding that vertex.
-        for (&(a, b), (st, stencil_slots)) in &self.bending {
-            if !is_user[a as usize] && !is_user[b as usize] {
+        for (&(a, b), (st, stencil_slots)) in bending.iter() {
+            if !is_user.contains(a as usize) && !is_user.contains(b as usize) {
                 continue;
             }
             let v = st.vertices;
             for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
                 let slot = stencil_slots[m] as usize;
-                if (is_touched[v[i] as usize] || is_touched[v[j] as usize]) && !resummed[slot] {
-                    resummed[slot] = true;
-                    self.stiffness.set(stencil_slots[m], &Matrix3::zeros());
+                if (is_touched.contains(v[i] as usize) || is_touched.contains(v[j] as usize))
+                    && resummed.insert(slot)
+                {
+                    stiffness.set(stencil_slots[m], &Matrix3::zeros());
                 }
             }
         }
-        for (&(a, b), (st, stencil_slots)) in &self.bending {
-            if !is_user[a as usize] && !is_user[b as usize] {
+        for (&(a, b), (st, stencil_slots)) in bending.iter() {
+            if !is_user.contains(a as usize) && !is_user.contains(b as usize) {
                 continue;
             }
             let v = st.vertices;
             for (m, &(i, j)) in STENCIL_PAIRS.iter().enumerate() {
-                if resummed[stencil_slots[m] as usize] {
-                    self.stiffness.add(
+                if resummed.contains(stencil_slots[m] as usize) {
+                    stiffness.add(
                         stencil_slots[m],
                         v[i],
                         v[j],

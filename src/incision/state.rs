@@ -62,11 +62,14 @@ impl CutterState {
         self.grid.as_deref()
     }
 
-    /// Build the broad phase and count the pieces of `mesh` now.
+    /// Build the broad phase, count the pieces and judge whether material space can cut
+    /// `mesh`, now: each looks at the whole mesh once, which a cut would pay otherwise.
     pub(crate) fn prepare(&mut self, mesh: &Mesh) {
         self.sync_with(mesh);
         self.grid(mesh);
         self.pieces.labels(mesh);
+        // Judged and kept; a refusal is reported by the cut that asks.
+        let _ = self.height_field(mesh);
     }
 
     /// Room for this many more vertices and triangles in the state's tables.

@@ -9,7 +9,7 @@
 use nalgebra::{Point3, Vector3};
 use rustc_hash::FxHashMap;
 
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, MeshDelta, TriangleId, VertexId};
 
 /// Vertex and index buffers ready for upload.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -48,9 +48,127 @@ impl RenderBuffers {
         for &v in &self.source_vertices {
             let (p, n) = (x[v as usize], normals[v as usize]);
             self.positions.push([p.x as f32, p.y as f32, p.z as f32]);
-            let n = n.try_normalize(1e-300).unwrap_or_else(Vector3::zeros);
+            let n = unit_or_zero(n);
             self.normals.push([n.x as f32, n.y as f32, n.z as f32]);
         }
+    }
+
+    /// Follow a cut that `delta` records at the cost of what it changed, not the model's
+    /// size: rewrite the changed triangles' indices, append the new ones and the new
+    /// vertices, and recompute the position, normal and texture coordinate of each vertex
+    /// a changed triangle held before or holds now (the only vertices whose star or
+    /// place the cut changed). The result equals a fresh [`RenderBuffers::update`] to the
+    /// bit: each normal is summed over its star in triangle order, as the fresh pass adds
+    /// them. Where a vertex of the cut is drawn more than once (a UV seam), or the
+    /// buffers were not in step with the mesh before the cut, they are rebuilt whole.
+    pub fn take_in_cut(&mut self, mesh: &Mesh, x: &[Point3<f64>], delta: &MeshDelta) {
+        let mut changed = delta.changed_triangles.clone();
+        changed.sort_unstable();
+        changed.dedup();
+        let appended_in_order = changed
+            .iter()
+            .filter(|t| t.index() >= delta.triangles_before)
+            .map(|t| t.index())
+            .eq(delta.triangles_before..mesh.triangle_count());
+        // No render vertex beyond the mesh's own: nothing drawn twice before the cut.
+        let in_step = self.indices.len() == 3 * delta.triangles_before
+            && self.source_vertices.len() == delta.vertices_before
+            && self.positions.len() == delta.vertices_before
+            && self.uvs.len()
+                == if mesh.has_uvs() {
+                    delta.vertices_before
+                } else {
+                    0
+                }
+            && x.len() == mesh.vertex_count()
+            && changed.iter().all(|t| t.index() < mesh.triangle_count());
+        if !(in_step && appended_in_order) {
+            self.update(mesh, x, true);
+            return;
+        }
+        let mut affected: Vec<u32> = Vec::with_capacity(6 * changed.len());
+        for &t in &changed {
+            affected.extend_from_slice(
+                self.indices
+                    .get(3 * t.index()..3 * t.index() + 3)
+                    .unwrap_or(&[]),
+            );
+            affected.extend(mesh.triangles()[t.index()].vertices.map(|v| v.0));
+        }
+        affected.extend(delta.vertices_before as u32..mesh.vertex_count() as u32);
+        affected.sort_unstable();
+        affected.dedup();
+        // Each affected vertex's one texture coordinate, or a rebuild for a seam.
+        let mut uvs: Vec<[f32; 2]> = Vec::new();
+        let mut star: Vec<TriangleId> = Vec::new();
+        if let Some(corner_uvs) = mesh.corner_uvs() {
+            for &v in &affected {
+                let mut own: Option<[u64; 2]> = None;
+                for &t in mesh.triangles_around(VertexId(v)) {
+                    let tri = &mesh.triangles()[t.index()];
+                    for (w, uv) in tri.vertices.iter().zip(&corner_uvs[t.index()]) {
+                        let key = [uv.x.to_bits(), uv.y.to_bits()];
+                        if w.0 == v && *own.get_or_insert(key) != key {
+                            self.update(mesh, x, true);
+                            return;
+                        }
+                    }
+                }
+                let uv = own.map_or([0.0; 2], |k| {
+                    [f64::from_bits(k[0]) as f32, f64::from_bits(k[1]) as f32]
+                });
+                uvs.push(uv);
+            }
+        }
+        for &t in &changed {
+            let row = mesh.triangles()[t.index()].vertices.map(|v| v.0);
+            let i = 3 * t.index();
+            if i < self.indices.len() {
+                self.indices[i..i + 3].copy_from_slice(&row);
+            } else {
+                self.indices.extend_from_slice(&row);
+            }
+        }
+        let n = mesh.vertex_count();
+        self.source_vertices
+            .extend(delta.vertices_before as u32..n as u32);
+        self.positions.resize(n, [0.0; 3]);
+        self.normals.resize(n, [0.0; 3]);
+        if !uvs.is_empty() {
+            self.uvs.resize(n, [0.0; 2]);
+        }
+        for (k, &v) in affected.iter().enumerate() {
+            star.clear();
+            star.extend_from_slice(mesh.triangles_around(VertexId(v)));
+            star.sort_unstable();
+            let normal = star.iter().fold(Vector3::zeros(), |sum, &t| {
+                let [a, b, c] = mesh.triangles()[t.index()].vertices.map(|w| w.index());
+                sum + (x[b] - x[a]).cross(&(x[c] - x[a]))
+            });
+            let (p, n) = (x[v as usize], unit_or_zero(normal));
+            self.positions[v as usize] = [p.x as f32, p.y as f32, p.z as f32];
+            self.normals[v as usize] = [n.x as f32, n.y as f32, n.z as f32];
+            if let Some(uv) = uvs.get(k) {
+                self.uvs[v as usize] = *uv;
+            }
+        }
+    }
+
+    /// Room for this many more vertices and triangles, so that taking a cut in does not
+    /// reallocate the buffers inside a frame.
+    pub(crate) fn reserve(&mut self, vertices: usize, triangles: usize) -> crate::Result<()> {
+        let refused = |_| crate::Error::cannot_reserve("vertices", vertices);
+        self.positions.try_reserve(vertices).map_err(refused)?;
+        self.normals.try_reserve(vertices).map_err(refused)?;
+        self.source_vertices
+            .try_reserve(vertices)
+            .map_err(refused)?;
+        if !self.uvs.is_empty() {
+            self.uvs.try_reserve(vertices).map_err(refused)?;
+        }
+        self.indices
+            .try_reserve(triangles.saturating_mul(3))
+            .map_err(|_| crate::Error::cannot_reserve("triangles", triangles))
     }
 
     /// The render vertices (one per mesh vertex and texture coordinate) and the indices.
@@ -90,4 +208,9 @@ impl RenderBuffers {
             }
         }
     }
+}
+
+/// A summed vertex normal made unit, or zero where the star has collapsed.
+fn unit_or_zero(n: Vector3<f64>) -> Vector3<f64> {
+    n.try_normalize(1e-300).unwrap_or_else(Vector3::zeros)
 }

@@ -53,6 +53,9 @@ pub struct Simulation {
     positions: Vec<Point3<f64>>,
     velocities: Vec<Vector3<f64>>,
     pinned: Vec<bool>,
+    /// The pinned vertices in id order, listed on first use after the pins changed (so a
+    /// cut does not look through every vertex for them); `None` until then.
+    pinned_ids: Option<Vec<u32>>,
     pins_version: u64,
     external: Vec<Vector3<f64>>,
     assembly: Assembly,
@@ -91,6 +94,7 @@ impl Simulation {
             positions,
             velocities: vec![Vector3::zeros(); n],
             pinned: vec![false; n],
+            pinned_ids: None,
             pins_version: 0,
             external: vec![Vector3::zeros(); n],
             assembly,
@@ -166,6 +170,7 @@ impl Simulation {
     /// out of memory); the simulation's state is unchanged either way.
     pub fn prepare_for_cutting(&mut self, vertices: usize, triangles: usize) -> Result<()> {
         self.cutter.prepare(&self.mesh);
+        self.pinned_ids();
         self.mesh.reserve(vertices, triangles)?;
         self.cutter.reserve(&self.mesh, vertices, triangles)?;
         self.assembly.reserve(vertices, triangles)?;
@@ -174,7 +179,8 @@ impl Simulation {
             v.try_reserve(vertices).map_err(refused)?;
         }
         self.positions.try_reserve(vertices).map_err(refused)?;
-        self.pinned.try_reserve(vertices).map_err(refused)
+        self.pinned.try_reserve(vertices).map_err(refused)?;
+        self.buffers.reserve(vertices, triangles)
     }
 
     /// Take the events collected since the last call.
@@ -185,6 +191,16 @@ impl Simulation {
     /// Connected components, each its own body.
     pub fn piece_count(&mut self) -> usize {
         self.cutter.piece_count(&self.mesh)
+    }
+
+    /// The pinned vertices in id order (listed now if the pins changed since).
+    fn pinned_ids(&mut self) -> &[u32] {
+        let pinned = &self.pinned;
+        self.pinned_ids.get_or_insert_with(|| {
+            (0..pinned.len() as u32)
+                .filter(|&v| pinned[v as usize])
+                .collect()
+        })
     }
 
     fn check_vertex(&self, v: VertexId) -> Result<()> {
@@ -222,6 +238,7 @@ impl Simulation {
             }
         }
         self.pins_version += 1;
+        self.pinned_ids = None;
         Ok(())
     }
 

@@ -152,6 +152,7 @@ impl Simulation {
             positions,
             velocities,
             pinned: s.pinned,
+            pinned_ids: None,
             pins_version: 0,
             external,
             assembly,

@@ -75,10 +75,11 @@ impl Simulation {
     /// two pinned neighbours, on the pinned line. Keeping it fixed would leave a sliver
     /// beside it (a screen cut through the pinned top edge of a folded sheet: aspect
     /// ratio 12.7 against 1.7).
-    pub(super) fn fixed_in_rest_space(&self) -> Vec<VertexId> {
-        (0..self.pinned.len())
-            .filter(|&v| self.pinned[v])
-            .map(|v| VertexId(v as u32))
+    pub(super) fn fixed_in_rest_space(&mut self) -> Vec<VertexId> {
+        self.pinned_ids();
+        let ids = self.pinned_ids.as_deref().unwrap_or_default();
+        ids.iter()
+            .map(|&v| VertexId(v))
             .filter(|&v| {
                 let rod = self.mesh.outline_neighbours(v);
                 !(rod.len() == 2 && rod.iter().all(|w| self.pinned[w.index()]))
@@ -103,7 +104,8 @@ impl Simulation {
         self.warm_start.clear();
         self.last_rhs.clear();
         self.topology_version += 1;
-        self.buffers.update(&self.mesh, &self.positions, true);
+        self.buffers
+            .take_in_cut(&self.mesh, &self.positions, &report.delta);
         report.time_ms.assemble = start.elapsed().as_secs_f64() * 1e3;
         report.time_ms.total += report.time_ms.assemble;
         self.events.push(SimEvent::TopologyChanged {
@@ -174,6 +176,10 @@ impl Simulation {
             self.positions.push(x);
             self.velocities.push(v);
             self.pinned.push(pinned);
+            if pinned && let Some(ids) = self.pinned_ids.as_mut() {
+                // Ids grow: the list stays in order.
+                ids.push(k as u32);
+            }
             self.external.push(Vector3::zeros());
         }
         // Smoothed vertices moved after every new vertex was made.

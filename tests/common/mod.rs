@@ -36,3 +36,11 @@ pub fn unpersisted(cases: u32, seed: u64) -> Config {
         ..seeded(cases, seed)
     }
 }
+
+/// Whether the simulation's render buffers, kept up to date cut by cut, equal buffers
+/// built afresh from its mesh and positions.
+pub fn render_buffers_are_fresh(sim: &incise::Simulation) -> bool {
+    let mut fresh = incise::RenderBuffers::default();
+    fresh.update(sim.mesh(), sim.positions(), true);
+    *sim.render_buffers() == fresh
+}
