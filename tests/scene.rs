@@ -155,6 +155,14 @@ fn every_contract_field_parses() {
     let scene = Scene::from_json_str(json).unwrap();
     assert_eq!(scene.cuts.len(), 3);
     assert_eq!(scene.steps, 60);
+    // The library's default method, asked for by name.
+    let by_name = json.replace(
+        r#""kind": "direct", "tolerance""#,
+        r#""kind": "default", "tolerance""#,
+    );
+    assert_ne!(by_name, json);
+    let scene = Scene::from_json_str(&by_name).unwrap();
+    assert_eq!(scene.solver.kind, incise::SolverKind::Default);
 }
 
 fn scene_binary() -> Command {

@@ -78,6 +78,10 @@ pub enum SolverKind {
     GaussSeidelPcg,
     /// Sparse Cholesky (faer), symbolic analysis kept while the pattern is fixed.
     Direct,
+    /// The library's default method: the fastest measured at the default tolerance on
+    /// the thesis's sheet, which is the direct solve (docs/speed-vs-error.md sweeps every
+    /// solver's tolerance; no iterative one reaches 1e-6 in a direct solve's time).
+    Default,
 }
 
 /// Solver settings.
@@ -166,7 +170,7 @@ impl SolverSettings {
                 self.tolerance,
                 self.max_iterations,
             )),
-            SolverKind::Direct => Box::new(DirectCholesky::default()),
+            SolverKind::Direct | SolverKind::Default => Box::new(DirectCholesky::default()),
         }
     }
 }
