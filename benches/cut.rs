@@ -10,6 +10,11 @@
 //! straight-ish, curvy and flower-like patterns and a disc, each intersecting about 150
 //! triangles of either sheet, without refinement.
 
+// The patterns are shared with examples/thesis_tables.rs, which uses the rest.
+#[allow(dead_code)]
+#[path = "../examples/support/thesis_patterns.rs"]
+mod thesis_patterns;
+
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -19,6 +24,7 @@ use incise::cut::{CutOptions, Cutter};
 use incise::refine::RefineOptions;
 use incise::{CutReport, Mesh};
 use nalgebra::Point2;
+use thesis_patterns::thesis_patterns;
 
 /// A gently curved cubic across the middle of the sheet, `span` long, centred on (0.5, 0.5).
 fn path(span: f64) -> CutPath {
@@ -233,35 +239,6 @@ fn refinement(c: &mut Criterion) {
         }
     }
     group.finish();
-}
-
-/// The thesis's patterns (Fig. 5.1: straight-ish, curvy, flower-like) and a disc, each
-/// intersecting about 150 triangles of the uncut 50 x 50 sheet (Table 5.1's 151 +- 3),
-/// drawn in a window `span` wide centred on (0.5, 0.5). On the 300 x 300 sheet the window
-/// is 49/299 wide: the same number of grid cells as the 50 x 50 sheet's 49, centred on a
-/// cell's middle as there, so each path meets the same triangles in the same way (the
-/// same cut, not just the same length).
-fn thesis_patterns(span: f64) -> Vec<(&'static str, CutPath)> {
-    let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span);
-    let flower: Vec<Point2<f64>> = (0..=72)
-        .map(|k| {
-            let a = k as f64 / 72.0 * std::f64::consts::TAU;
-            let r = 0.14 + 0.042 * (6.0 * a).cos();
-            p(0.5 + r * a.cos(), 0.5 + r * a.sin())
-        })
-        .collect();
-    vec![
-        (
-            "straight-ish",
-            CutPath::polyline(&[p(-0.02, 0.77), p(1.02, 0.23)]).unwrap(),
-        ),
-        (
-            "curvy",
-            CutPath::cubic(p(-0.02, 0.5), p(0.3, 1.25), p(0.7, -0.25), p(1.02, 0.5)).unwrap(),
-        ),
-        ("flower-like", CutPath::polyline(&flower).unwrap()),
-        ("disc", CutPath::circle(p(0.5, 0.5), 0.22 * span).unwrap()),
-    ]
 }
 
 /// The thesis's patterns without refinement (the phases), named with the

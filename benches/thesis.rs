@@ -4,9 +4,14 @@
 //! frames per second for the same three moments; docs/performance.md sets them beside
 //! these.
 
+// The patterns are shared with examples/thesis_tables.rs, which uses the rest.
+#[allow(dead_code)]
+#[path = "../examples/support/thesis_patterns.rs"]
+mod thesis_patterns;
+
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use incise::{CutPath, Material, Mesh, SimConfig, Simulation, VertexId};
-use nalgebra::Point2;
+use incise::{Material, Mesh, SimConfig, Simulation, VertexId};
+use thesis_patterns::small_sheet_scenes;
 
 const DT: f64 = 1.0 / 60.0;
 
@@ -24,28 +29,9 @@ fn hanging() -> Simulation {
     sim
 }
 
-fn p(x: f64, y: f64) -> Point2<f64> {
-    Point2::new(x, y)
-}
-
-/// Each scene: its name, the cuts made before the timed one, and the timed one.
-fn scenes() -> Vec<(&'static str, Vec<CutPath>, CutPath)> {
-    let across = CutPath::cubic(p(-0.1, 0.45), p(0.3, 0.7), p(0.6, 0.3), p(1.1, 0.55)).unwrap();
-    let down = CutPath::cubic(p(0.45, -0.1), p(0.3, 0.3), p(0.7, 0.6), p(0.55, 1.1)).unwrap();
-    vec![
-        ("single cut", vec![], across.clone()),
-        ("intersecting cuts", vec![across], down),
-        (
-            "punch",
-            vec![],
-            CutPath::circle(p(0.5, 0.45), 0.25).unwrap(),
-        ),
-    ]
-}
-
 fn frames(c: &mut Criterion) {
     let mut group = c.benchmark_group("thesis scenes, 15x15 sheet");
-    for (name, earlier, cut) in scenes() {
+    for (name, earlier, cut) in small_sheet_scenes() {
         let mut before = hanging();
         for path in &earlier {
             before.cut(path).unwrap();

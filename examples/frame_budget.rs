@@ -180,7 +180,7 @@ fn main() -> Fallible<()> {
 
     // The spiral.
     let spiral_sheet = hanging(big, 10)?.snapshot();
-    let (frame, cut, crossed) = frame_with(&spiral_sheet, &[spiral(6.0)?], rounds.min(5))?;
+    let (frame, cut, crossed) = frame_with(&spiral_sheet, &[spiral(14.0)?], rounds.min(5))?;
     println!(
         "| a spiral crossing {crossed} triangles of the {big} x {big} sheet, with its step, within {FRAME_MS:.1} ms | {frame:.2} ms (cut {cut:.2} ms) | {} |",
         verdict(frame <= FRAME_MS)

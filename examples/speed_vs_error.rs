@@ -8,6 +8,8 @@
 
 #[path = "support/lagged_factor.rs"]
 mod lagged_factor;
+// Its line plots serve the thesis tables.
+#[allow(dead_code)]
 #[path = "support/plot.rs"]
 mod plot;
 

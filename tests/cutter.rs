@@ -132,3 +132,40 @@ fn a_cloned_mesh_and_cutter_go_on_apart() {
     let b = alone.cut(&slit, &options);
     assert_eq!(outcome(a, &mesh), outcome(b, &alone));
 }
+
+#[test]
+fn a_curvature_point_brings_the_crack_nearer_the_path_under_either_rule() {
+    // A cubic that turns sharply inside a few triangles of a coarse sheet, with a loose
+    // chordal tolerance so the subdivision leaves room for the curvature rule.
+    let sheet = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
+    let path = CutPath::cubic(
+        Point2::new(-0.02, 0.3),
+        Point2::new(1.2, 0.6),
+        Point2::new(-0.2, 0.6),
+        Point2::new(1.02, 0.3),
+    )
+    .unwrap();
+    let cut = |curvature_points: bool, thesis_curvature_rule: bool| {
+        let mut mesh = sheet.clone();
+        let options = CutOptions {
+            curvature_points,
+            thesis_curvature_rule,
+            chordal_tolerance: Some(0.5),
+            refine: None,
+            ..CutOptions::default()
+        };
+        let report = mesh.cut(&path, &options).unwrap();
+        mesh.check_conformity().unwrap();
+        assert!((mesh.rest_area() - 1.0).abs() < 1e-12);
+        report
+    };
+    let none = cut(false, false);
+    let crate_rule = cut(true, false);
+    let thesis_rule = cut(true, true);
+    assert!(crate_rule.new_vertices > none.new_vertices, "the crate's rule adds here");
+    assert!(crate_rule.max_deviation < none.max_deviation);
+    // The thesis's rule compares the chord with the segment between the crossed edges'
+    // midpoints, never shorter than the shortest half-edge: it adds no more points here.
+    assert!(thesis_rule.new_vertices <= crate_rule.new_vertices);
+    assert!(thesis_rule.max_deviation <= none.max_deviation);
+}

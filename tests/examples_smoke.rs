@@ -71,6 +71,28 @@ fn the_speed_against_error_report_runs_in_smoke_mode() {
 }
 
 #[test]
+fn the_thesis_tables_are_written_in_smoke_mode() {
+    let out = scratch("thesis");
+    run_example("thesis_tables", &["--quick", "--out", out.to_str().unwrap()]);
+    let report = std::fs::read_to_string(out.join("thesis-comparison.md")).unwrap();
+    for section in [
+        "## Table 5.1",
+        "## Table 5.2",
+        "## The curvature-point rule",
+        "## §5.2",
+        "## Table 5.3",
+        "## Table 5.4",
+        "## Figs. 5.16-5.19",
+    ] {
+        assert!(report.contains(section), "{section} missing: {report}");
+    }
+    for picture in ["thesis-punches.png", "thesis-kirigami.png"] {
+        assert!(out.join("images").join(picture).exists(), "{picture}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn every_scenario_example_runs() {
     let out = scratch("scenarios");
     for name in [
@@ -112,6 +134,13 @@ fn the_sleeve_is_cut_off_across_its_seam() {
     assert!(printed.contains("2 pieces"), "{printed}");
     assert!(out.join("sleeve_blade-after.png").exists());
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_frame_budget_report_runs_in_smoke_mode() {
+    let printed = example_output("frame_budget", &["--small"]);
+    assert!(printed.contains("| a frame with a"), "{printed}");
+    assert!(printed.contains("per vertex"), "{printed}");
 }
 
 #[test]

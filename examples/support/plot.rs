@@ -104,3 +104,97 @@ pub fn scatter(path: &std::path::Path, series: &[Series]) -> Result<(Decades, De
     pixmap.save_png(path).map_err(|e| e.to_string())?;
     Ok((xs, ys))
 }
+
+/// The range an axis spans on a linear plot: 0 to the largest value rounded up to 1, 2 or
+/// 5 times a power of ten.
+pub fn linear_range(values: impl Iterator<Item = f64>) -> f64 {
+    let top = values.filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+    if !(top > 0.0) {
+        return 1.0;
+    }
+    let decade = 10f64.powf(top.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * decade)
+        .find(|&r| r >= top)
+        .unwrap_or(10.0 * decade)
+}
+
+/// Render the series as lines with points on linear axes from 0 (ten grid lines each
+/// way) to a PNG at `path`; returns the axes' tops (x, y), for the caption.
+pub fn lines(path: &std::path::Path, series: &[Series]) -> Result<(f64, f64), String> {
+    let (w, h) = (800u32, 560u32);
+    let margin = 60.0f32;
+    let mut pixmap = Pixmap::new(w, h).ok_or("pixmap")?;
+    pixmap.fill(Color::WHITE);
+    let x_top = linear_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let y_top = linear_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let to_px = |x: f64, y: f64| {
+        (
+            margin + (x / x_top) as f32 * (w as f32 - 2.0 * margin),
+            h as f32 - margin - (y / y_top) as f32 * (h as f32 - 2.0 * margin),
+        )
+    };
+    let mut black = Paint::default();
+    black.set_color_rgba8(0, 0, 0, 255);
+    let mut grey = Paint::default();
+    grey.set_color_rgba8(200, 200, 200, 255);
+    let thin = Stroke {
+        width: 1.0,
+        ..Stroke::default()
+    };
+    for k in 0..=10 {
+        let f = k as f64 / 10.0;
+        let mut pb = PathBuilder::new();
+        let (px, _) = to_px(f * x_top, 0.0);
+        pb.move_to(px, margin);
+        pb.line_to(px, h as f32 - margin + 6.0);
+        let (_, py) = to_px(0.0, f * y_top);
+        pb.move_to(margin - 6.0, py);
+        pb.line_to(w as f32 - margin, py);
+        if let Some(p) = pb.finish() {
+            pixmap.stroke_path(&p, &grey, &thin, Transform::identity(), None);
+        }
+    }
+    let mut axes = PathBuilder::new();
+    axes.move_to(margin, margin);
+    axes.line_to(margin, h as f32 - margin);
+    axes.line_to(w as f32 - margin, h as f32 - margin);
+    if let Some(p) = axes.finish() {
+        let bold = Stroke {
+            width: 2.0,
+            ..Stroke::default()
+        };
+        pixmap.stroke_path(&p, &black, &bold, Transform::identity(), None);
+    }
+    for s in series {
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(s.rgb[0], s.rgb[1], s.rgb[2], 230);
+        paint.anti_alias = true;
+        let mut line = PathBuilder::new();
+        for (k, &(x, y)) in s.points.iter().enumerate() {
+            let (px, py) = to_px(x, y);
+            if k == 0 {
+                line.move_to(px, py);
+            } else {
+                line.line_to(px, py);
+            }
+        }
+        if let Some(p) = line.finish() {
+            let stroke = Stroke {
+                width: 2.5,
+                ..Stroke::default()
+            };
+            pixmap.stroke_path(&p, &paint, &stroke, Transform::identity(), None);
+        }
+        for &(x, y) in &s.points {
+            let (px, py) = to_px(x, y);
+            if let Some(c) = PathBuilder::from_circle(px, py, 5.0) {
+                pixmap.fill_path(&c, &paint, FillRule::Winding, Transform::identity(), None);
+                pixmap.stroke_path(&c, &black, &thin, Transform::identity(), None);
+            }
+        }
+    }
+    pixmap.save_png(path).map_err(|e| e.to_string())?;
+    Ok((x_top, y_top))
+}

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::Result;
 use crate::curve::CutPath;
-use crate::incision::Incision;
+use crate::incision::{CurvatureRule, Incision};
 use crate::mesh::Mesh;
 use crate::refine::RefineOptions;
 
@@ -40,6 +40,13 @@ pub struct CutOptions {
     /// crossings is longer than the segment between the crossed edges' midpoints, add the
     /// path's point of largest curvature inside the triangle.
     pub curvature_points: bool,
+    /// With `curvature_points`, apply the thesis's rule as it states it: the chord
+    /// against the segment between the midpoints of the two edges it crosses, whether or
+    /// not the chordal subdivision added points in the triangle. Off by default: the
+    /// crate then compares the chord with the triangle's shortest half-edge and adds the
+    /// point only where the subdivision added none (docs/method.md; the two are measured
+    /// side by side in docs/thesis-comparison.md).
+    pub thesis_curvature_rule: bool,
     /// The bisection optimisation run after the crack opens, on the triangles the cut
     /// changed (docs/method.md §3); `None` leaves the cut's triangles as they are.
     pub refine: Option<RefineOptions>,
@@ -51,6 +58,7 @@ impl Default for CutOptions {
             chordal_tolerance: None,
             snap_fraction: 0.3,
             curvature_points: true,
+            thesis_curvature_rule: false,
             refine: Some(RefineOptions::default()),
         }
     }
@@ -77,7 +85,11 @@ impl CutOptions {
         Incision {
             chordal_tolerance: self.chordal_tolerance,
             snap_fraction: self.snap_fraction,
-            curvature_points: self.curvature_points,
+            curvature_rule: match (self.curvature_points, self.thesis_curvature_rule) {
+                (false, _) => CurvatureRule::Off,
+                (true, false) => CurvatureRule::AfterSubdivision,
+                (true, true) => CurvatureRule::Thesis,
+            },
         }
     }
 }

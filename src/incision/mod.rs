@@ -46,7 +46,21 @@ use crate::mesh::{FlipScope, Mesh, VertexId};
 pub(crate) struct Incision {
     pub chordal_tolerance: Option<f64>,
     pub snap_fraction: f64,
-    pub curvature_points: bool,
+    pub curvature_rule: CurvatureRule,
+}
+
+/// When the planner adds the path's point of largest curvature inside a crossed
+/// triangle (thesis 3.1.2), besides the points the chordal subdivision adds.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) enum CurvatureRule {
+    /// Never.
+    Off,
+    /// The crate's reading: where the subdivision added no point and the chord between
+    /// the two crossings is longer than the triangle's shortest half-edge.
+    AfterSubdivision,
+    /// The thesis's rule as it states it: where the chord is longer than the segment
+    /// between the midpoints of the two crossed edges, whatever the subdivision added.
+    Thesis,
 }
 
 /// Cut `mesh` along `paths`, leaving the vertices in `fixed` (sorted) where they are, and
@@ -106,7 +120,7 @@ pub(crate) fn incise(
         &events,
         &crosses,
         tolerance,
-        options.curvature_points,
+        options.curvature_rule,
     )
     .and_then(|plan| {
         apply::apply(mesh, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))

@@ -7,6 +7,7 @@ use rustc_hash::FxHashMap;
 use nalgebra::Point2;
 use smallvec::SmallVec;
 
+use super::CurvatureRule;
 use super::bounds::{ChordBound, chord_deviation, hull_deviation, max_curvature_param, subdivide};
 use super::places::{
     Events, NEAR_EDGE_POINT, ON_EDGE, Place, ROUNDING, SAME_PARAMETER, boundary_place, xy,
@@ -267,7 +268,7 @@ pub(super) fn plan(
     events: &Events,
     crosses: &[super::intersect::PathCross],
     tol: f64,
-    curvature_rule: bool,
+    curvature_rule: CurvatureRule,
 ) -> Result<Plan> {
     // Sized from the events up front: every event makes a point, most on an edge, and
     // a chord or two; growing these tables rehashed and copied them several times a cut.
@@ -380,15 +381,24 @@ pub(super) fn plan(
                 None => choice.triangle,
             };
             let corners = mesh.tri(t).vertices.map(|v| xy(mesh, v));
-            let (inner, whole) = interior_params(
-                &marks,
-                path,
-                ga,
-                gb,
-                tol,
-                curvature_rule && is_crossing_pair(evs[choice.a].place, evs[choice.b].place),
-                &corners,
-            );
+            let rule = match (evs[choice.a].place, evs[choice.b].place) {
+                (Place::Edge { edge: ea, .. }, Place::Edge { edge: eb, .. }) => {
+                    let midpoint = |e: EdgeId| {
+                        let [a, b] = mesh.edge_row(e).vertices;
+                        nalgebra::center(&xy(mesh, a), &xy(mesh, b))
+                    };
+                    match curvature_rule {
+                        CurvatureRule::Off => None,
+                        CurvatureRule::AfterSubdivision => Some((CurvatureRule::AfterSubdivision, 0.0)),
+                        CurvatureRule::Thesis => Some((
+                            CurvatureRule::Thesis,
+                            (midpoint(eb) - midpoint(ea)).norm(),
+                        )),
+                    }
+                }
+                _ => None,
+            };
+            let (inner, whole) = interior_params(&marks, path, ga, gb, tol, rule, &corners);
             // A loop closing on itself inside one triangle (a circle smaller than it)
             // keeps all its points: pruned, it could collapse to nothing.
             let inner = if ia == ib {
@@ -586,10 +596,6 @@ fn size_of(corners: &[Point2<f64>; 3]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn is_crossing_pair(a: Place, b: Place) -> bool {
-    matches!((a, b), (Place::Edge { .. }, Place::Edge { .. }))
-}
-
 /// Distance from the point with barycentric coordinates `bary` to the nearest edge of the
 /// triangle: `bary_i` times the height over the edge opposite corner i.
 fn edge_distance(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> f64 {
@@ -617,7 +623,7 @@ fn interior_params(
     ga: f64,
     gb: f64,
     tol: f64,
-    curvature_rule: bool,
+    curvature_rule: Option<(CurvatureRule, f64)>,
     corners: &[Point2<f64>; 3],
 ) -> (Params, Option<ChordBound>) {
     let mut breaks: Params = smallvec::smallvec![(ga, None)];
@@ -671,18 +677,31 @@ fn interior_params(
         out.push(w[1]);
     }
     out.pop();
-    if curvature_rule && out.is_empty() {
-        let (pa, pb) = (path.point_at(ga), path.point_at(gb));
-        // The thesis compares the crossing chord with the segment between the crossed
-        // edges' midpoints; any two edge midpoints of a triangle are half an edge apart.
-        let half_edges =
-            [0, 1, 2].map(|i| 0.5 * (corners[(i + 1) % 3] - corners[(i + 2) % 3]).norm());
-        let mids_apart = half_edges.iter().copied().fold(f64::INFINITY, f64::min);
-        if (pb - pa).norm() > mids_apart
-            && let Some(g) = max_curvature_param(path, ga, gb)
-        {
-            out.push((g, None));
+    let chord = (path.point_at(gb) - path.point_at(ga)).norm();
+    match curvature_rule {
+        Some((CurvatureRule::AfterSubdivision, _)) if out.is_empty() => {
+            // The thesis compares the crossing chord with the segment between the
+            // crossed edges' midpoints; any two edge midpoints of a triangle are half an
+            // edge apart, so this compares with the shortest half-edge, whichever edges
+            // the path crossed.
+            let half_edges =
+                [0, 1, 2].map(|i| 0.5 * (corners[(i + 1) % 3] - corners[(i + 2) % 3]).norm());
+            let mids_apart = half_edges.iter().copied().fold(f64::INFINITY, f64::min);
+            if chord > mids_apart
+                && let Some(g) = max_curvature_param(path, ga, gb)
+            {
+                out.push((g, None));
+            }
         }
+        Some((CurvatureRule::Thesis, mids_apart)) if chord > mids_apart => {
+            if let Some(g) = max_curvature_param(path, ga, gb)
+                && out.iter().all(|&(h, _)| h != g)
+            {
+                out.push((g, None));
+                out.sort_by(|x, y| x.0.total_cmp(&y.0));
+            }
+        }
+        _ => {}
     }
     // With no point inside, the stretch from `ga` to `gb` is one chord: the bound its
     // subdivision found is that chord's.

@@ -198,7 +198,15 @@ mod tests {
             }
         }
         locate::settle(mesh, paths, &mut events, tolerance);
-        plan::plan(mesh, paths, &events, &crosses, tolerance, true).ok()
+        plan::plan(
+            mesh,
+            paths,
+            &events,
+            &crosses,
+            tolerance,
+            crate::incision::CurvatureRule::AfterSubdivision,
+        )
+        .ok()
     }
 
     proptest! {
