@@ -25,8 +25,8 @@ use incise::solve::{NormalisationKind, NormalisationSettings, SymmetricCsc, esti
 use incise::{CutOptions, CutPath};
 use nalgebra::{Point2, Vector2};
 use thesis_measure::{
-    CG_TOLERANCE, DT, Fallible, Random, cg_solve, condition, copy, hanging, mean_sd, median,
-    ms, new_element_quality, pm,
+    CG_TOLERANCE, DT, Fallible, Random, cg_solve, condition, copy, hanging, mean_sd, median, ms,
+    new_element_quality, pm,
 };
 use thesis_patterns::{small_sheet_scenes, thesis_patterns_at};
 
@@ -388,7 +388,15 @@ fn punches(md: &mut String, sizes: &Sizes, out: &std::path::Path) -> Fallible<()
         "| aspect-ratio target | aspect ratio | area ratio | triangles added | cut ms | condition number | CG ms |"
     )?;
     writeln!(md, "|---|---|---|---|---|---|---|")?;
-    let targets = [None, Some(2.0), Some(2.5), Some(3.0), Some(3.5), Some(4.0), Some(5.0)];
+    let targets = [
+        None,
+        Some(2.0),
+        Some(2.5),
+        Some(3.0),
+        Some(3.5),
+        Some(4.0),
+        Some(5.0),
+    ];
     let mut added_points = Vec::new();
     let mut time_points = Vec::new();
     for target in targets {

@@ -102,6 +102,7 @@ pub use mesh::{
 };
 pub use refine::{RefineOptions, RefineReport};
 pub use sim::{
-    Energy, RenderBuffers, ScreenLayers, SimConfig, SimEvent, Simulation, Snapshot, StepReport,
+    CutHandle, CutSpace, Energy, RenderBuffers, ScreenLayers, SimConfig, SimEvent, Simulation,
+    Snapshot, StepReport,
 };
 pub use solve::{SolverKind, SolverSettings};

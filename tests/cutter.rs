@@ -162,7 +162,10 @@ fn a_curvature_point_brings_the_crack_nearer_the_path_under_either_rule() {
     let none = cut(false, false);
     let crate_rule = cut(true, false);
     let thesis_rule = cut(true, true);
-    assert!(crate_rule.new_vertices > none.new_vertices, "the crate's rule adds here");
+    assert!(
+        crate_rule.new_vertices > none.new_vertices,
+        "the crate's rule adds here"
+    );
     assert!(crate_rule.max_deviation < none.max_deviation);
     // The thesis's rule compares the chord with the segment between the crossed edges'
     // midpoints, never shorter than the shortest half-edge: it adds no more points here.

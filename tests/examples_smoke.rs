@@ -73,7 +73,10 @@ fn the_speed_against_error_report_runs_in_smoke_mode() {
 #[test]
 fn the_thesis_tables_are_written_in_smoke_mode() {
     let out = scratch("thesis");
-    run_example("thesis_tables", &["--quick", "--out", out.to_str().unwrap()]);
+    run_example(
+        "thesis_tables",
+        &["--quick", "--out", out.to_str().unwrap()],
+    );
     let report = std::fs::read_to_string(out.join("thesis-comparison.md")).unwrap();
     for section in [
         "## Table 5.1",

@@ -109,7 +109,7 @@ pub fn scatter(path: &std::path::Path, series: &[Series]) -> Result<(Decades, De
 /// 5 times a power of ten.
 pub fn linear_range(values: impl Iterator<Item = f64>) -> f64 {
     let top = values.filter(|v| v.is_finite()).fold(0.0f64, f64::max);
-    if !(top > 0.0) {
+    if top.is_nan() || top <= 0.0 {
         return 1.0;
     }
     let decade = 10f64.powf(top.log10().floor());

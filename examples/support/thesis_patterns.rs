@@ -17,9 +17,7 @@ pub fn thesis_patterns(span: f64) -> Vec<(&'static str, CutPath)> {
 /// [`thesis_patterns`] moved by `offset` (material units): the thesis cut each pattern
 /// ten times at random places.
 pub fn thesis_patterns_at(span: f64, offset: Vector2<f64>) -> Vec<(&'static str, CutPath)> {
-    let p = |x: f64, y: f64| {
-        Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span) + offset
-    };
+    let p = |x: f64, y: f64| Point2::new(0.5 + (x - 0.5) * span, 0.5 + (y - 0.5) * span) + offset;
     let flower: Vec<Point2<f64>> = (0..=72)
         .map(|k| {
             let a = k as f64 / 72.0 * std::f64::consts::TAU;

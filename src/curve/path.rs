@@ -371,6 +371,51 @@ impl CutPath {
             .map(|s| s.point(at.t.clamp(0.0, 1.0)))
     }
 
+    /// The stretch of the path from `from` to `to` (`from` before `to` along the path),
+    /// as a path of its own: each segment's piece by de Casteljau's split, so the stretch
+    /// lies on this path to the rounding of the split; with `start`, it begins exactly
+    /// there (the end of the stretch before it, so that consecutive stretches join
+    /// exactly). Refused when a parameter is out of range or the stretch is a single
+    /// point.
+    pub fn between(
+        &self,
+        from: PathParam,
+        to: PathParam,
+        start: Option<Point2<f64>>,
+    ) -> Result<CutPath> {
+        let n = self.segments.len();
+        let valid = |p: &PathParam| p.segment < n && (0.0..=1.0).contains(&p.t);
+        if !valid(&from) {
+            return Err(Error::field("from", "not a parameter of the path"));
+        }
+        if !valid(&to) {
+            return Err(Error::field("to", "not a parameter of the path"));
+        }
+        if !(from < to) {
+            return Err(Error::field("to", "must come after `from` along the path"));
+        }
+        let mut pieces = Vec::new();
+        for k in from.segment..=to.segment {
+            let t0 = if k == from.segment { from.t } else { 0.0 };
+            let t1 = if k == to.segment { to.t } else { 1.0 };
+            if t1 > t0 {
+                let (points, weights, count) = self.segments[k].piece(t0, t1);
+                // A piece too short to be a segment (its control points one to the
+                // rounding) adds nothing; the next piece starts where it would have.
+                if let Ok(piece) = Segment::rational(&points[..count], &weights[..count]) {
+                    pieces.push(piece);
+                }
+            }
+        }
+        if pieces.is_empty() {
+            return Err(Error::field("to", "the stretch is a single point"));
+        }
+        if let (Some(first), Some(p)) = (pieces.first_mut(), start) {
+            *first = first.with_start(p);
+        }
+        CutPath::new(pieces)
+    }
+
     /// Start of the path.
     pub fn start(&self) -> Point2<f64> {
         self.segments[0].start()

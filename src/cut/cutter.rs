@@ -126,6 +126,17 @@ impl Cutter {
         result
     }
 
+    /// The last point where `path` crosses an edge of `mesh` before its end, found by the
+    /// cut's own crossing search (see `crate::incision::last_edge_crossing`).
+    pub(crate) fn last_edge_crossing(
+        &mut self,
+        mesh: &Mesh,
+        path: &CutPath,
+    ) -> Option<nalgebra::Point2<f64>> {
+        self.state.sync_with(mesh);
+        crate::incision::last_edge_crossing(mesh, &mut self.state, path)
+    }
+
     /// The stages in order: the incision, then the refinement of what it changed.
     fn run(
         &mut self,

@@ -37,6 +37,8 @@ pub(crate) use surface::Piece;
 
 use std::time::Instant;
 
+use nalgebra::Point2;
+
 use crate::Result;
 use crate::curve::CutPath;
 use crate::mesh::{FlipScope, Mesh, VertexId};
@@ -61,6 +63,39 @@ pub(crate) enum CurvatureRule {
     /// The thesis's rule as it states it: where the chord is longer than the segment
     /// between the midpoints of the two crossed edges, whatever the subdivision added.
     Thesis,
+}
+
+/// The last place along `path` (material space) where it crosses an edge of `mesh`
+/// strictly between its ends, as the cut would find it; `None` when it crosses none. A
+/// progressive cut ends each stretch there, on an edge, as a cut made at once has a
+/// vertex at every crossing, rather than a hair inside a triangle beside one.
+pub(crate) fn last_edge_crossing(
+    mesh: &Mesh,
+    state: &mut CutterState,
+    path: &CutPath,
+) -> Option<Point2<f64>> {
+    let crossings = locate::Crossings::find(mesh, state.grid(mesh), std::slice::from_ref(path));
+    let end = crate::curve::PathParam {
+        segment: path.segments().len() - 1,
+        t: 1.0,
+    };
+    crossings
+        .list
+        .iter()
+        .map(|(_, _, c)| c.at)
+        .filter(|at| {
+            // Neither end: a stretch from a crack's tip on an edge crosses that edge at
+            // its start.
+            let apart = |p: Point2<f64>, q: Point2<f64>| {
+                (p - q).norm() > places::ROUNDING * (1.0 + p.coords.norm())
+            };
+            *at < end
+                && path
+                    .point(*at)
+                    .is_some_and(|p| apart(p, path.end()) && apart(p, path.start()))
+        })
+        .max_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal))
+        .and_then(|at| path.point(at))
 }
 
 /// Cut `mesh` along `paths`, leaving the vertices in `fixed` (sorted) where they are, and

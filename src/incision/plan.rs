@@ -389,11 +389,12 @@ pub(super) fn plan(
                     };
                     match curvature_rule {
                         CurvatureRule::Off => None,
-                        CurvatureRule::AfterSubdivision => Some((CurvatureRule::AfterSubdivision, 0.0)),
-                        CurvatureRule::Thesis => Some((
-                            CurvatureRule::Thesis,
-                            (midpoint(eb) - midpoint(ea)).norm(),
-                        )),
+                        CurvatureRule::AfterSubdivision => {
+                            Some((CurvatureRule::AfterSubdivision, 0.0))
+                        }
+                        CurvatureRule::Thesis => {
+                            Some((CurvatureRule::Thesis, (midpoint(eb) - midpoint(ea)).norm()))
+                        }
                     }
                 }
                 _ => None,

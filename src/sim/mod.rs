@@ -6,6 +6,7 @@
 
 mod buffers;
 mod config;
+mod progressive;
 mod screen_cut;
 mod snapshot;
 mod state;
@@ -13,6 +14,7 @@ mod step;
 
 pub use buffers::RenderBuffers;
 pub use config::SimConfig;
+pub use progressive::{CutHandle, CutSpace};
 pub use screen_cut::ScreenLayers;
 pub use snapshot::{SNAPSHOT_FORMAT, Snapshot};
 pub use step::{Energy, StepReport};
@@ -67,6 +69,9 @@ pub struct Simulation {
     buffers: RenderBuffers,
     topology_version: u64,
     events: Vec<SimEvent>,
+    /// Progressive cuts in progress (not carried by a snapshot), and the next handle.
+    progressive: Vec<progressive::Progressive>,
+    next_cut_handle: u32,
     time: f64,
     steps: u64,
 }
@@ -104,6 +109,8 @@ impl Simulation {
             buffers,
             topology_version: 0,
             events: Vec::new(),
+            progressive: Vec::new(),
+            next_cut_handle: 0,
             time: 0.0,
             steps: 0,
         })

@@ -162,6 +162,8 @@ impl Simulation {
             buffers,
             topology_version: s.topology_version,
             events: Vec::new(),
+            progressive: Vec::new(),
+            next_cut_handle: 0,
             time: s.time,
             steps: s.steps,
         })

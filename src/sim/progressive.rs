@@ -1,0 +1,357 @@
+//! Progressive cuts: a blade dragged over frames. The path is cut a stretch at a time,
+//! each stretch starting exactly where the crack's tip is, so the crack grows through the
+//! mesh as one crack; the sheet stays one piece until the crack reaches a border or
+//! closes a loop (every moment is a partial cut). Each stretch is an ordinary cut of the
+//! path's piece ([`CutPath::between`]), so it is as exact as a cut made at once and costs
+//! what the stretch crosses.
+//!
+//! The tip is where the last stretch's crack ended, which is not always the stretch's end
+//! point: a cut drops a path point a hair from an edge or a crossing (it would leave a
+//! sliver no bisection mends) and ends its crack at that crossing instead. The next
+//! stretch therefore starts at the tip's own place on the path, found again after each
+//! stretch, and the crack stays on the path throughout.
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use super::Simulation;
+use crate::curve::{CutPath, PathParam};
+use crate::cut::CutReport;
+use crate::mesh::{TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// A progressive cut in progress, from [`Simulation::begin_cut`] until
+/// [`Simulation::end_cut`].
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct CutHandle(u32);
+
+/// Where a progressive cut's path is drawn.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CutSpace {
+    /// The rest (x, y): flat sheets and height fields ([`Simulation::cut_all`]).
+    Material,
+    /// Texture coordinates ([`Simulation::cut_uv`]).
+    Uv,
+}
+
+/// One progressive cut's state.
+#[derive(Clone, Debug)]
+pub(super) struct Progressive {
+    handle: u32,
+    space: CutSpace,
+    path: CutPath,
+    /// The path parameter the crack's tip has reached: the next stretch starts here.
+    tip: PathParam,
+    /// The tip's exact point, where the next stretch starts (a crack vertex's place
+    /// once the crack has begun, so consecutive stretches join exactly).
+    tip_point: Point2<f64>,
+    /// Where the crack began, once it has: its parameter and its crack vertex's place.
+    /// A closed path's last stretch runs on past the path's start to here, so the loop
+    /// closes on the crack's first vertex even where the first stretch's start was too
+    /// near an edge to be kept (the crack then began at that edge's crossing).
+    tail: Option<(PathParam, Point2<f64>)>,
+}
+
+/// A stretch shorter than this in the path's parameter (segment index plus parameter)
+/// is a point: nothing to cut.
+const STRETCH_ROUNDING: f64 = 1e-12;
+
+/// A crack vertex this near the path, relative to the path's size, is on it: a cut
+/// merges a crossing into a vertex closer than a small fraction of the chordal tolerance.
+const ON_PATH: f64 = 1e-3;
+
+/// Samples of a stretch searched for the tip's parameter before the search narrows.
+const TIP_SAMPLES: usize = 64;
+
+/// Narrowings by a third of the bracket around the nearest sample: (2/3)^100 of 2/64 of
+/// the stretch is below a double's resolution. The tip lies on the path, so the distance
+/// is V-shaped about it and the search converges to the last bit.
+const TIP_REFINEMENTS: usize = 100;
+
+impl Simulation {
+    /// Start a progressive cut along `path` in `space`; nothing is cut yet. The path's
+    /// stretches are cut by [`Simulation::extend_cut`] (to a parameter along it) and
+    /// [`Simulation::extend_cut_along`] (appending to it, as a drag grows), and the rest
+    /// by [`Simulation::end_cut`]. Refused (naming `space`) for texture space on a mesh
+    /// without texture coordinates; other refusals come with the first stretch, as they
+    /// would for a cut made at once.
+    pub fn begin_cut(&mut self, space: CutSpace, path: CutPath) -> Result<CutHandle> {
+        if space == CutSpace::Uv && !self.mesh.has_uvs() {
+            return Err(Error::field("space", "the mesh has no texture coordinates"));
+        }
+        let handle = self.next_cut_handle;
+        self.next_cut_handle = self.next_cut_handle.wrapping_add(1);
+        let tip_point = path.start();
+        self.progressive.push(Progressive {
+            handle,
+            space,
+            path,
+            tip: PathParam { segment: 0, t: 0.0 },
+            tip_point,
+            tail: None,
+        });
+        Ok(CutHandle(handle))
+    }
+
+    /// Cut the stretch of `handle`'s path from the crack's tip toward `to`. In material
+    /// space the stretch stops at the last edge the path crosses before `to` (the crack
+    /// trails the blade by less than a triangle, and its tip lies on an edge, as a cut
+    /// made at once has a vertex at every crossing); nothing is cut while `to` is still
+    /// in the tip's triangle. Refused (naming `handle` or `to`) for a cut not in
+    /// progress or a parameter out of range or not past the tip; a refused stretch
+    /// leaves the simulation and the cut as they were.
+    pub fn extend_cut(&mut self, handle: CutHandle, to: PathParam) -> Result<CutReport> {
+        let k = self.progressive_index(handle)?;
+        let cut = &self.progressive[k];
+        let n = cut.path.segments().len();
+        if !(to.segment < n && (0.0..=1.0).contains(&to.t)) {
+            return Err(Error::field(
+                "to",
+                format!("not a parameter of the cut's path ({n} segments, t in [0, 1])"),
+            ));
+        }
+        if !(to > cut.tip) {
+            return Err(Error::field(
+                "to",
+                format!(
+                    "must lie past the crack's tip (segment {}, t {})",
+                    cut.tip.segment, cut.tip.t
+                ),
+            ));
+        }
+        let end = PathParam {
+            segment: n - 1,
+            t: 1.0,
+        };
+        let unchanged = |sim: &mut Simulation| CutReport {
+            pieces: sim.piece_count(),
+            ..CutReport::default()
+        };
+        // A stretch of no length along the path is nothing to cut (yet).
+        let span = |a: PathParam, b: PathParam| (b.segment as f64 + b.t) - (a.segment as f64 + a.t);
+        if span(cut.tip, to) <= STRETCH_ROUNDING {
+            return Ok(unchanged(self));
+        }
+        // In material space a stretch short of the path's end stops at its last edge
+        // crossing, on an edge, where a cut made at once has a vertex too; the rest of
+        // the way waits for the next stretch. With no crossing left before `to`, nothing
+        // is cut yet.
+        let to = if cut.space == CutSpace::Material && to < end {
+            let ahead = cut.stretch_to(to)?;
+            let (from, path) = (cut.tip, cut.path.clone());
+            match self.cutter.last_edge_crossing(&self.mesh, &ahead) {
+                Some(q) => nearest_parameter(&path, from, to, &q),
+                None => return Ok(unchanged(self)),
+            }
+        } else {
+            to
+        };
+        let cut = &self.progressive[k];
+        if span(cut.tip, to) <= STRETCH_ROUNDING {
+            return Ok(unchanged(self));
+        }
+        let stretch = cut.stretch_to(to)?;
+        let (space, from, began) = (cut.space, cut.tip, cut.tail.is_some());
+        let report = match space {
+            CutSpace::Material => self.cut_all(std::slice::from_ref(&stretch))?,
+            CutSpace::Uv => self.cut_uv(std::slice::from_ref(&stretch))?,
+        };
+        if report.changed {
+            let on_path = self.crack_vertices_on_path(k, &report, from, to);
+            let cut = &mut self.progressive[k];
+            if !began {
+                cut.tail = on_path.first().copied();
+            }
+            if let Some(&(tip, tip_point)) = on_path.last() {
+                cut.tip = tip;
+                cut.tip_point = tip_point;
+            }
+        }
+        Ok(report)
+    }
+
+    /// Append `more` to `handle`'s path (it must start where the path ends, to the join
+    /// tolerance of [`CutPath::new`]) and cut from the tip to its end: a drag that grows
+    /// frame by frame. Refused, the path as it was, naming `more` when it does not join.
+    pub fn extend_cut_along(&mut self, handle: CutHandle, more: &CutPath) -> Result<CutReport> {
+        let k = self.progressive_index(handle)?;
+        let old = self.progressive[k].path.clone();
+        let joined: Vec<_> = old
+            .segments()
+            .iter()
+            .chain(more.segments())
+            .copied()
+            .collect();
+        let path = CutPath::new(joined).map_err(|e| e.within("more"))?;
+        let end = PathParam {
+            segment: path.segments().len() - 1,
+            t: 1.0,
+        };
+        self.progressive[k].path = path;
+        let cut = self.extend_cut(handle, end);
+        if cut.is_err() {
+            self.progressive[k].path = old;
+        }
+        cut
+    }
+
+    /// Cut the rest of `handle`'s path (nothing when the tip is at its end) and finish
+    /// the cut: the handle is no longer in progress. Refused like
+    /// [`Simulation::extend_cut`]; a refused end keeps the cut in progress.
+    pub fn end_cut(&mut self, handle: CutHandle) -> Result<CutReport> {
+        let k = self.progressive_index(handle)?;
+        let cut = &self.progressive[k];
+        let end = PathParam {
+            segment: cut.path.segments().len() - 1,
+            t: 1.0,
+        };
+        let report = if cut.tip < end {
+            self.extend_cut(handle, end)?
+        } else {
+            CutReport {
+                pieces: self.piece_count(),
+                ..CutReport::default()
+            }
+        };
+        self.progressive.remove(k);
+        Ok(report)
+    }
+
+    /// The progressive cuts in progress.
+    pub fn cuts_in_progress(&self) -> Vec<CutHandle> {
+        self.progressive
+            .iter()
+            .map(|c| CutHandle(c.handle))
+            .collect()
+    }
+
+    fn progressive_index(&self, handle: CutHandle) -> Result<usize> {
+        self.progressive
+            .iter()
+            .position(|c| c.handle == handle.0)
+            .ok_or_else(|| {
+                Error::field(
+                    "handle",
+                    format!("no progressive cut {} is in progress", handle.0),
+                )
+            })
+    }
+
+    /// The crack vertices of the triangles the stretch `report` records changed that lie
+    /// on the path between `from` and `to` (within [`ON_PATH`] of its size: a crossing
+    /// merged into a vertex beside the path counts), each with its parameter, in order
+    /// along the path: the first is where the crack began, the last its tip.
+    fn crack_vertices_on_path(
+        &self,
+        k: usize,
+        report: &CutReport,
+        from: PathParam,
+        to: PathParam,
+    ) -> Vec<(PathParam, Point2<f64>)> {
+        let cut = &self.progressive[k];
+        let mesh = &self.mesh;
+        let place = |t: TriangleId, v: VertexId| -> Option<Point2<f64>> {
+            match cut.space {
+                CutSpace::Material => mesh.position(v).map(|p| p.xy()),
+                CutSpace::Uv => mesh.uv_at(t, v),
+            }
+        };
+        let size = cut.path.bounding_box();
+        let reach = ON_PATH * (size.max - size.min).norm();
+        let mut seen: Vec<VertexId> = Vec::new();
+        let mut found: Vec<(PathParam, Point2<f64>)> = Vec::new();
+        for &t in &report.delta.changed_triangles {
+            let Some(triangle) = mesh.triangle(t) else {
+                continue;
+            };
+            for &e in &triangle.edges {
+                let Some(edge) = mesh.edge(e).filter(|edge| edge.is_crack()) else {
+                    continue;
+                };
+                for v in edge.vertices {
+                    if seen.contains(&v) {
+                        continue;
+                    }
+                    seen.push(v);
+                    let Some(p) = place(t, v) else { continue };
+                    let g = nearest_parameter(&cut.path, from, to, &p);
+                    if cut.path.point(g).is_some_and(|q| (q - p).norm() <= reach) {
+                        found.push((g, p));
+                    }
+                }
+            }
+        }
+        found.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+        found
+    }
+}
+
+impl Progressive {
+    /// The stretch from the tip to `to`, starting exactly at the tip. On a closed path,
+    /// the last stretch (to its end) runs on from the path's start to the crack's first
+    /// vertex and ends exactly there, closing the loop.
+    fn stretch_to(&self, to: PathParam) -> Result<CutPath> {
+        // From the path's own point at the tip, not the tip vertex's place: where the
+        // crack passed through a vertex a hair off the path (a cut merges a crossing that
+        // near a vertex into it), the stretch still runs on the path, and the cut merges
+        // its start into that vertex by the same rule.
+        let stretch = self.path.between(self.tip, to, None)?;
+        let n = self.path.segments().len();
+        let end = PathParam {
+            segment: n - 1,
+            t: 1.0,
+        };
+        let Some((tail, tail_point)) = self.tail.filter(|_| self.path.is_closed() && to == end)
+        else {
+            return Ok(stretch);
+        };
+        let start = PathParam { segment: 0, t: 0.0 };
+        let mut segments = stretch.segments().to_vec();
+        // A tail at the start itself, or a hair past it, adds no stretch of its own.
+        if let Ok(rest) = self.path.between(start, tail, Some(stretch.end())) {
+            segments.extend_from_slice(rest.segments());
+        }
+        if let Some(last) = segments.last_mut() {
+            *last = last.with_end(tail_point);
+        }
+        CutPath::new(segments)
+    }
+}
+
+/// The parameter between `from` and `to` of the path's point nearest `q`: the nearest of
+/// [`TIP_SAMPLES`] samples, then its bracket narrowed by thirds toward the nearer side.
+fn nearest_parameter(path: &CutPath, from: PathParam, to: PathParam, q: &Point2<f64>) -> PathParam {
+    let global = |p: PathParam| p.segment as f64 + p.t;
+    let (a, b) = (global(from), global(to));
+    let n = path.segments().len();
+    let at = |g: f64| {
+        let segment = (g as usize).min(n - 1);
+        PathParam {
+            segment,
+            t: (g - segment as f64).clamp(0.0, 1.0),
+        }
+    };
+    let distance = |g: f64| path.point(at(g)).map_or(f64::INFINITY, |p| (p - q).norm());
+    let step = (b - a) / TIP_SAMPLES as f64;
+    let nearest = (0..=TIP_SAMPLES)
+        .map(|i| a + step * i as f64)
+        .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
+        .unwrap_or(b);
+    let (mut lo, mut hi) = ((nearest - step).max(a), (nearest + step).min(b));
+    for _ in 0..TIP_REFINEMENTS {
+        let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if distance(m1) < distance(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    let g = 0.5 * (lo + hi);
+    // The tip at the stretch's end exactly when it is there (no drift by the search).
+    if distance(b) <= distance(g) {
+        to
+    } else {
+        at(g)
+    }
+}

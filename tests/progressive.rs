@@ -1,0 +1,296 @@
+//! Progressive cuts: a path cut a stretch at a time ends as the same cut made at once
+//! (the same pieces, the crack on the path), the assembly after every stretch equals a
+//! fresh one, and bad handles and parameters are refused with the simulation unchanged.
+
+mod common;
+
+use common::invariants::{Before, assert_cut_invariants, dense_distance_to_path, distance_to_path};
+use common::strategies::path_over;
+use incise::curve::PathParam;
+use incise::fem::Assembly;
+use incise::{CutPath, CutSpace, Material, Mesh, SimConfig, Simulation, VertexId};
+use nalgebra::Point2;
+use proptest::prelude::*;
+
+const DT: f64 = 1.0 / 60.0;
+
+fn hanging(n: usize, size: f64) -> Simulation {
+    hanging_with(n, size, SimConfig::default())
+}
+
+fn hanging_with(n: usize, size: f64, config: SimConfig) -> Simulation {
+    let mesh = Mesh::grid(n, n, size, size).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
+    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
+    sim.set_pinned(&top, true).unwrap();
+    sim.step(DT).unwrap();
+    sim
+}
+
+/// The parameter a fraction `f` of the way along `path` (by segment and parameter).
+fn fraction_of(path: &CutPath, f: f64) -> PathParam {
+    let n = path.segments().len();
+    let g = f * n as f64;
+    let segment = (g as usize).min(n - 1);
+    PathParam {
+        segment,
+        t: (g - segment as f64).clamp(0.0, 1.0),
+    }
+}
+
+/// The largest difference between the simulation's stiffness, refreshed at its
+/// positions, and a fresh assembly's, relative to the largest entry.
+fn assembly_difference(sim: &Simulation) -> f64 {
+    let mut kept = sim.assembly().clone();
+    kept.refresh(sim.positions()).unwrap();
+    let fresh = Assembly::new(sim.mesh(), sim.material(), sim.positions()).unwrap();
+    let (a, b) = (kept.stiffness_matrix(), fresh.stiffness_matrix());
+    let dense = |m: &incise::solve::SymmetricCsc| {
+        let mut d = std::collections::BTreeMap::new();
+        for c in 0..m.n() {
+            for k in m.col_ptr()[c]..m.col_ptr()[c + 1] {
+                d.insert((m.rows()[k], c), m.values()[k]);
+            }
+        }
+        d
+    };
+    let (da, db) = (dense(&a), dense(&b));
+    let scale = db.values().fold(0.0f64, |s, v| s.max(v.abs()));
+    let keys: std::collections::BTreeSet<_> = da.keys().chain(db.keys()).collect();
+    let worst = keys
+        .into_iter()
+        .map(|k| (da.get(k).unwrap_or(&0.0) - db.get(k).unwrap_or(&0.0)).abs())
+        .fold(0.0, f64::max);
+    worst / scale
+}
+
+/// Every crack vertex of the simulation's mesh lies on `path` within `tolerance` of the
+/// sheet's size (the dense search confirms any the quick one puts off it).
+fn crack_on_path(sim: &Simulation, path: &CutPath, tolerance: f64) -> Result<(), String> {
+    let mesh = sim.mesh();
+    for e in mesh.edges().iter().filter(|e| e.is_crack()) {
+        for v in e.vertices {
+            let q = mesh.positions()[v.index()].xy();
+            if distance_to_path(path, q) > tolerance && dense_distance_to_path(path, q) > tolerance
+            {
+                return Err(format!("crack vertex {v} at {q} is off the path"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether the path crosses itself: two chords of its flattening (within 1e-4) that are
+/// not neighbours intersect.
+fn crosses_itself(path: &CutPath) -> bool {
+    let points: Vec<Point2<f64>> = path.flatten(1e-4).into_iter().map(|(_, p)| p).collect();
+    let orient = |a: Point2<f64>, b: Point2<f64>, c: Point2<f64>| (b - a).perp(&(c - a));
+    let chords: Vec<_> = points.windows(2).map(|w| (w[0], w[1])).collect();
+    let n = chords.len();
+    (0..n).any(|i| {
+        (i + 2..n).any(|j| {
+            // A closed path's last chord meets its first at the start.
+            if path.is_closed() && i == 0 && j == n - 1 {
+                return false;
+            }
+            let ((a, b), (c, d)) = (chords[i], chords[j]);
+            orient(a, b, c) * orient(a, b, d) <= 0.0 && orient(c, d, a) * orient(c, d, b) <= 0.0
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(common::config(64))]
+
+    #[test]
+    fn a_path_cut_in_stretches_ends_as_the_same_cut_made_at_once(
+        n in 4usize..14,
+        path in path_over((1.0, 1.0)),
+        stretches in 1usize..9,
+        snapping in any::<bool>(),
+    ) {
+        let mut config = SimConfig::default();
+        if !snapping {
+            config.cut.snap_fraction = 0.0;
+        }
+        let start = hanging_with(n, 1.0, config);
+        let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+        let Ok(whole) = at_once.cut(&path) else {
+            // A path the cutter refuses at once (a degenerate self-touching one) is not
+            // this test's subject.
+            return Ok(());
+        };
+        let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+        let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+        let mut refused = 0;
+        for k in 1..stretches {
+            let to = fraction_of(&path, k as f64 / stretches as f64);
+            if to.segment == 0 && to.t == 0.0 {
+                continue;
+            }
+            let before = Before::of(sim.mesh());
+            let state = sim.snapshot();
+            if let Err(e) = sim.extend_cut(handle, to) {
+                // A stretch the cutter refuses (its start at the tip beside a corner of a
+                // freehand path too close to resolve) changes nothing; the next one
+                // takes the refused part in.
+                prop_assert!(sim.snapshot() == state, "a refused stretch changed the state: {e}");
+                refused += 1;
+                continue;
+            }
+            // Every stretch passes a cut's checks: conformal, area kept, every crack
+            // vertex it made on the path to 1e-12 (one that was there before, as an
+            // earlier stretch's refinement may have left beside the path, within the
+            // merge reach a cut made at once allows).
+            assert_cut_invariants(sim.mesh(), &before, &[&path]);
+            let d = assembly_difference(&sim);
+            prop_assert!(d <= 1e-12, "incremental assembly {d:e} off a fresh one");
+            sim.step(DT).unwrap();
+        }
+        let before = Before::of(sim.mesh());
+        let state = sim.snapshot();
+        let last = match sim.end_cut(handle) {
+            Ok(last) => last,
+            Err(e) => {
+                prop_assert!(sim.snapshot() == state, "a refused end changed the state: {e}");
+                return Ok(());
+            }
+        };
+
+        assert_cut_invariants(sim.mesh(), &before, &[&path]);
+        prop_assert!(sim.cuts_in_progress().is_empty());
+        prop_assert_eq!(last.pieces, sim.mesh().components().count);
+        // A path that crosses itself can close a loop smaller than a triangle, which a cut
+        // made at once leaves attached on a coarse sheet (the loop's inside is not split
+        // off) while the stretch that closes it cuts it out: the pieces are compared for
+        // paths that do not cross themselves. Node snapping decides by the vertices
+        // near the path, and an open tip is one a cut made at once never has: a path
+        // grazing a corner may snap its vertex onto the path at once (no piece) and cut
+        // it off in stretches. The pieces are compared without snapping.
+        if !crosses_itself(&path) && !snapping && refused == 0 {
+            prop_assert_eq!(last.pieces, whole.pieces, "pieces at the end");
+        }
+    }
+}
+
+#[test]
+fn an_open_tip_keeps_the_sheet_in_one_piece_until_the_crack_reaches_the_border() {
+    let mut sim = hanging(20, 1.0);
+    let path = CutPath::cubic(
+        Point2::new(-0.05, 0.4),
+        Point2::new(0.3, 0.9),
+        Point2::new(0.7, 0.1),
+        Point2::new(1.05, 0.6),
+    )
+    .unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    for k in 1..10 {
+        let report = sim
+            .extend_cut(
+                handle,
+                PathParam {
+                    segment: 0,
+                    t: k as f64 / 10.0,
+                },
+            )
+            .unwrap();
+        assert_eq!(report.pieces, 1, "stretch {k}: a partial cut");
+        sim.step(DT).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    crack_on_path(&sim, &path, 1e-12).unwrap();
+}
+
+#[test]
+fn a_drag_grows_the_crack_segment_by_segment() {
+    let mut sim = hanging(16, 1.0);
+    let points: Vec<Point2<f64>> = (0..=12)
+        .map(|k| {
+            let x = -0.05 + 1.1 * k as f64 / 12.0;
+            Point2::new(x, 0.5 + 0.15 * (6.0 * x).sin())
+        })
+        .collect();
+    let first = CutPath::polyline(&points[..2]).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, first).unwrap();
+    sim.extend_cut(handle, PathParam { segment: 0, t: 1.0 })
+        .unwrap();
+    for w in points[1..].windows(2) {
+        let more = CutPath::polyline(w).unwrap();
+        sim.extend_cut_along(handle, &more).unwrap();
+        sim.step(DT).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    crack_on_path(&sim, &CutPath::polyline(&points).unwrap(), 1e-12).unwrap();
+}
+
+#[test]
+fn bad_handles_and_parameters_are_refused_and_change_nothing() {
+    let mut sim = hanging(10, 1.0);
+    let path = CutPath::polyline(&[Point2::new(-0.1, 0.45), Point2::new(1.1, 0.55)]).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path).unwrap();
+    sim.extend_cut(handle, PathParam { segment: 0, t: 0.5 })
+        .unwrap();
+    let before = sim.snapshot();
+    let refusals = [
+        (
+            "to",
+            sim.extend_cut(
+                handle,
+                PathParam {
+                    segment: 0,
+                    t: 0.25,
+                },
+            ),
+        ),
+        (
+            "to",
+            sim.extend_cut(handle, PathParam { segment: 3, t: 0.5 }),
+        ),
+        (
+            "to",
+            sim.extend_cut(
+                handle,
+                PathParam {
+                    segment: 0,
+                    t: f64::NAN,
+                },
+            ),
+        ),
+        (
+            "to",
+            sim.extend_cut(handle, PathParam { segment: 0, t: 1.5 }),
+        ),
+    ];
+    for (field, refused) in refusals {
+        let e = refused.unwrap_err().to_string();
+        assert!(e.starts_with(field), "{e}");
+    }
+    let apart = CutPath::polyline(&[Point2::new(0.0, 0.9), Point2::new(0.5, 0.9)]).unwrap();
+    let e = sim
+        .extend_cut_along(handle, &apart)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("more"), "{e}");
+    assert!(
+        sim.snapshot() == before,
+        "a refused stretch changed the simulation"
+    );
+    sim.end_cut(handle).unwrap();
+    for refused in [
+        sim.extend_cut(handle, PathParam { segment: 0, t: 1.0 }),
+        sim.end_cut(handle),
+    ] {
+        let e = refused.unwrap_err().to_string();
+        assert!(e.starts_with("handle"), "an ended cut: {e}");
+    }
+    // Texture space on a mesh without texture coordinates.
+    let bare = Mesh::from_indexed(
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        &[[0, 1, 2]],
+    )
+    .unwrap();
+    let mut plain = Simulation::new(bare, Material::default(), SimConfig::default()).unwrap();
+    let line = CutPath::polyline(&[Point2::new(0.0, 0.2), Point2::new(0.5, 0.2)]).unwrap();
+    let e = plain.begin_cut(CutSpace::Uv, line).unwrap_err().to_string();
+    assert!(e.starts_with("space"), "{e}");
+}
