@@ -464,3 +464,44 @@ fn an_obj_model_with_a_seam_is_read_reported_and_cut_in_texture_space_and_by_a_p
         "{refused}"
     );
 }
+
+#[test]
+fn a_progressive_cut_runs_over_its_frames_and_reports_each_extension() {
+    let scene = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 20, "ny": 20, "width": 1.0, "height": 1.0}},
+            "pins": [{"edge": "top"}], "steps": 12,
+            "cuts": [{"at_step": 2, "frames": 6,
+                      "path": [{"cubic": [[-0.1, 0.45], [0.4, 0.8], [0.6, 0.2], [1.1, 0.55]]}]}]}"#,
+    )
+    .unwrap();
+    let out = scene.run(Path::new(".")).unwrap();
+    let r = &out.report;
+    assert_eq!(r.cuts.len(), 1);
+    let cut = &r.cuts[0];
+    let extensions = cut.extensions.as_ref().expect("a progressive cut lists its extensions");
+    assert_eq!(extensions.len(), 6);
+    assert!(extensions.iter().all(|e| e.next_step_ms.is_some()));
+    let sum: f64 = extensions.iter().map(|e| e.time_ms).sum();
+    assert!((cut.time_ms.total - sum).abs() < 1e-9);
+    assert_eq!(cut.pieces, 2);
+    assert_eq!(r.components, 2);
+    assert!(r.conformal);
+    let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
+    assert_eq!(json["cuts"][0]["extensions"].as_array().map(Vec::len), Some(6));
+    // Refused: no frames, frames past the scene's end, and a screen cut over frames.
+    let refused = |cut: &str| {
+        let json = format!(
+            r#"{{"mesh": {{"grid": {{"nx": 8, "ny": 8, "width": 1.0, "height": 1.0}}}}, "steps": 4, "cuts": [{cut}]}}"#
+        );
+        Scene::from_json_str(&json)
+            .and_then(|s| s.run(Path::new(".")))
+            .unwrap_err()
+            .to_string()
+    };
+    let line = r#""path": [{"polyline": [[-0.1, 0.5], [1.1, 0.5]]}]"#;
+    assert!(refused(&format!(r#"{{"frames": 0, {line}}}"#)).contains("cuts[0].frames"));
+    assert!(refused(&format!(r#"{{"at_step": 2, "frames": 4, {line}}}"#)).contains("cuts[0].frames"));
+    let screen = r#"{"frames": 3, "space": "screen", "view_projection": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+                    "viewport": [800, 600], "clicks": [[100, 300], [300, 100], [500, 500], [700, 300]]}"#;
+    assert!(refused(screen).contains("cuts[0].frames"));
+}

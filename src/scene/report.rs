@@ -127,7 +127,7 @@ pub struct ConditionReport {
 }
 
 /// Phase times of one cut, milliseconds; `null` for phases this version does not run.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CutTimes {
     /// Broad phase and crossings.
     pub locate: f64,
@@ -160,8 +160,56 @@ pub struct CutEntry {
     pub max_deviation: f64,
     /// Phase times.
     pub time_ms: CutTimes,
-    /// The step right after the cut (`null` when no step follows it).
+    /// The step right after the cut (`null` when no step follows it; after a
+    /// progressive cut's last extension).
     pub next_step_ms: Option<f64>,
+    /// A progressive cut's extensions, in order (absent for a cut made at once).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extensions: Option<Vec<ExtensionEntry>>,
+}
+
+/// One extension of a progressive cut.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ExtensionEntry {
+    /// The extension's cut, ms (locate to assembly).
+    pub time_ms: f64,
+    /// The step right after it (`null` when no step follows it).
+    pub next_step_ms: Option<f64>,
+}
+
+impl CutEntry {
+    /// The entry of a progressive cut before its first extension.
+    pub fn progressive(at_step: usize) -> CutEntry {
+        CutEntry {
+            at_step,
+            crossed_triangles: 0,
+            new_triangles: 0,
+            new_vertices: 0,
+            pieces: 0,
+            max_deviation: 0.0,
+            time_ms: CutTimes::default(),
+            next_step_ms: None,
+            extensions: Some(Vec::new()),
+        }
+    }
+
+    /// Take in a progressive cut's next extension: counts summed, the pieces and the
+    /// phase times of the latest, the total the sum of the extensions'.
+    pub fn extend(&mut self, r: &crate::cut::CutReport) {
+        let mut next = CutEntry::from_report(self.at_step, r);
+        next.crossed_triangles += self.crossed_triangles;
+        next.new_triangles += self.new_triangles;
+        next.new_vertices += self.new_vertices;
+        next.max_deviation = next.max_deviation.max(self.max_deviation);
+        let mut extensions = self.extensions.take().unwrap_or_default();
+        extensions.push(ExtensionEntry {
+            time_ms: r.time_ms.total,
+            next_step_ms: None,
+        });
+        next.time_ms.total = extensions.iter().map(|e| e.time_ms).sum();
+        next.extensions = Some(extensions);
+        *self = next;
+    }
 }
 
 impl CutEntry {
@@ -183,6 +231,7 @@ impl CutEntry {
                 total: r.time_ms.total,
             },
             next_step_ms: None,
+            extensions: None,
         }
     }
 }

@@ -6,7 +6,7 @@ use super::paths::ResolvedCut;
 use nalgebra::Vector3;
 
 use super::report::{ConditionReport, CutEntry, EnergyReport, Report, StepsReport};
-use super::schema::{MeshSpec, PinSpec, Scene, Side};
+use super::schema::{CutSpec, MeshSpec, PinSpec, Scene, Side};
 use crate::cut::CutOptions;
 use crate::mesh::{Mesh, ObjInput, VertexId};
 use crate::sim::{SimConfig, Simulation};
@@ -44,6 +44,49 @@ impl Scene {
         scene.run(path.parent().unwrap_or(Path::new(".")))
     }
 
+    /// The extension of progressive cut `spec` due at step `k` (its first begins it, its
+    /// last ends it): the path up to the fraction of its parameter the step has reached.
+    fn extend_progressive(
+        &self,
+        sim: &mut Simulation,
+        spec: &CutSpec,
+        resolved: ResolvedCut,
+        handle: &mut Option<crate::sim::CutHandle>,
+        k: usize,
+    ) -> Result<crate::cut::CutReport> {
+        let (space, path) = match resolved {
+            ResolvedCut::Material(path) => (crate::sim::CutSpace::Material, path),
+            ResolvedCut::Uv(path) => (crate::sim::CutSpace::Uv, path),
+            _ => {
+                return Err(Error::NotSupported {
+                    field: "frames".into(),
+                    reason: "progressive cuts are drawn in material or texture space".into(),
+                });
+            }
+        };
+        let frames = spec.frame_count();
+        let done = k + 1 - spec.at_step;
+        let h = match *handle {
+            Some(h) => h,
+            None => {
+                let h = sim.begin_cut(space, path.clone())?;
+                *handle = Some(h);
+                h
+            }
+        };
+        if done >= frames {
+            return sim.end_cut(h);
+        }
+        let n = path.segments().len();
+        let g = n as f64 * done as f64 / frames as f64;
+        let segment = (g as usize).min(n - 1);
+        let to = crate::curve::PathParam {
+            segment,
+            t: (g - segment as f64).clamp(0.0, 1.0),
+        };
+        sim.extend_cut(h, to)
+    }
+
     /// Validate and run the scene; `base` is the folder relative mesh paths start from.
     pub fn run(&self, base: &Path) -> Result<RunOutput> {
         self.validate()?;
@@ -67,9 +110,13 @@ impl Scene {
         let mut first_cut_step = None;
         let mut last_cut_step = None;
         let mut condition_before = None;
+        // The entry and the progressive cut of each scene cut, once begun.
+        let mut entry_of: Vec<Option<usize>> = vec![None; self.cuts.len()];
+        let mut handles: Vec<Option<crate::sim::CutHandle>> = vec![None; self.cuts.len()];
         for k in 0..=self.steps {
             let mut cut_now = Vec::new();
-            for (i, spec) in self.cuts.iter().enumerate().filter(|(_, c)| c.at_step == k) {
+            let active = |c: &CutSpec| c.at_step <= k && k < c.at_step + c.frame_count();
+            for (i, spec) in self.cuts.iter().enumerate().filter(|(_, c)| active(c)) {
                 let field = format!("cuts[{i}]");
                 let resolved = spec.resolve().map_err(|e| e.within(&field))?;
                 if first_cut_step.is_none() {
@@ -77,6 +124,18 @@ impl Scene {
                     first_cut_step = Some(k);
                 }
                 last_cut_step = Some(k);
+                if spec.frame_count() > 1 {
+                    let r = self
+                        .extend_progressive(&mut sim, spec, resolved, &mut handles[i], k)
+                        .map_err(|e| Error::field(&field, e.to_string()))?;
+                    let at = *entry_of[i].get_or_insert_with(|| {
+                        cut_entries.push(CutEntry::progressive(spec.at_step));
+                        cut_entries.len() - 1
+                    });
+                    cut_entries[at].extend(&r);
+                    cut_now.push(at);
+                    continue;
+                }
                 let r = match resolved {
                     ResolvedCut::Material(path) => sim.cut(&path),
                     ResolvedCut::Screen(camera, _, layers) => sim.cut_screen_layers(
@@ -101,7 +160,12 @@ impl Scene {
             step_times.push(r.time_ms);
             iterations.push(r.solve.iterations);
             for i in cut_now {
-                cut_entries[i].next_step_ms = Some(r.time_ms);
+                // A progressive cut's entry ends with the step after its last extension.
+                let entry = &mut cut_entries[i];
+                entry.next_step_ms = Some(r.time_ms);
+                if let Some(extension) = entry.extensions.as_mut().and_then(|e| e.last_mut()) {
+                    extension.next_step_ms = Some(r.time_ms);
+                }
             }
         }
         // The last solve's error first: the condition estimate rebuilds the system.

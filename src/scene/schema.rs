@@ -183,6 +183,18 @@ pub struct CutSpec {
     /// The blade's radius around `point` (plane space; omitted: the whole plane).
     #[serde(default)]
     pub radius: Option<f64>,
+    /// A progressive cut: the path applied in this many equal extensions (of its
+    /// parameter), one after each of the next steps, the first at `at_step` (default 1:
+    /// the whole path at once). Material and texture space.
+    #[serde(default)]
+    pub frames: Option<usize>,
+}
+
+impl CutSpec {
+    /// The extensions the cut is applied in (1 unless it is progressive).
+    pub fn frame_count(&self) -> usize {
+        self.frames.unwrap_or(1)
+    }
 }
 
 /// Linear solver settings.
@@ -318,6 +330,28 @@ impl Scene {
                     format!("cuts[{i}].at_step"),
                     format!(
                         "is {} but the scene runs only {} steps",
+                        cut.at_step, self.steps
+                    ),
+                ));
+            }
+            let frames = cut.frame_count();
+            if frames == 0 {
+                return Err(Error::field(
+                    format!("cuts[{i}].frames"),
+                    "must be at least 1",
+                ));
+            }
+            if frames > 1 && !matches!(cut.space, Space::Material | Space::Uv) {
+                return Err(Error::NotSupported {
+                    field: format!("cuts[{i}].frames"),
+                    reason: "progressive cuts are drawn in material or texture space".into(),
+                });
+            }
+            if cut.at_step + frames - 1 > self.steps {
+                return Err(Error::field(
+                    format!("cuts[{i}].frames"),
+                    format!(
+                        "{frames} extensions from step {} run past the scene's {} steps",
                         cut.at_step, self.steps
                     ),
                 ));
