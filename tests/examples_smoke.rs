@@ -140,6 +140,18 @@ fn the_sleeve_is_cut_off_across_its_seam() {
 }
 
 #[test]
+fn the_progressive_cut_separates_the_sheet_over_its_frames() {
+    let out = scratch("progressive");
+    let printed = example_output(
+        "progressive_cut",
+        &["--steps", "2", "--out", out.to_str().unwrap()],
+    );
+    assert!(printed.contains("2 pieces"), "{printed}");
+    assert!(out.join("progressive_cut-half.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn the_frame_budget_report_runs_in_smoke_mode() {
     let printed = example_output("frame_budget", &["--small"]);
     assert!(printed.contains("| a frame with a"), "{printed}");

@@ -62,12 +62,14 @@ const STRETCH_ROUNDING: f64 = 1e-12;
 const ON_PATH: f64 = 1e-3;
 
 /// Samples of a stretch searched for the tip's parameter before the search narrows.
-const TIP_SAMPLES: usize = 64;
+const TIP_SAMPLES: usize = 32;
 
-/// Narrowings by a third of the bracket around the nearest sample: (2/3)^100 of 2/64 of
-/// the stretch is below a double's resolution. The tip lies on the path, so the distance
-/// is V-shaped about it and the search converges to the last bit.
-const TIP_REFINEMENTS: usize = 100;
+/// Newton steps (bisections where a step would leave the bracket) from the nearest
+/// sample: the tip lies on the path, where Newton converges quadratically, so a few do.
+const TIP_REFINEMENTS: usize = 40;
+
+/// A Newton step smaller than this, relative to the parameter, has converged.
+const TIP_PARAMETER_ROUNDING: f64 = 1e-15;
 
 impl Simulation {
     /// Start a progressive cut along `path` in `space`; nothing is cut yet. The path's
@@ -320,7 +322,7 @@ impl Progressive {
 }
 
 /// The parameter between `from` and `to` of the path's point nearest `q`: the nearest of
-/// [`TIP_SAMPLES`] samples, then its bracket narrowed by thirds toward the nearer side.
+/// [`TIP_SAMPLES`] samples, then Newton's method within its bracket.
 fn nearest_parameter(path: &CutPath, from: PathParam, to: PathParam, q: &Point2<f64>) -> PathParam {
     let global = |p: PathParam| p.segment as f64 + p.t;
     let (a, b) = (global(from), global(to));
@@ -338,16 +340,36 @@ fn nearest_parameter(path: &CutPath, from: PathParam, to: PathParam, q: &Point2<
         .map(|i| a + step * i as f64)
         .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
         .unwrap_or(b);
+    // Newton's method on d/dg |B(g) - q|² / 2 = (B - q)·B' from the nearest sample, kept
+    // inside its bracket (a step that leaves it bisects instead).
     let (mut lo, mut hi) = ((nearest - step).max(a), (nearest + step).min(b));
+    let mut g = nearest;
     for _ in 0..TIP_REFINEMENTS {
-        let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
-        if distance(m1) < distance(m2) {
-            hi = m2;
+        let p = at(g);
+        let Some(segment) = path.segments().get(p.segment) else {
+            break;
+        };
+        let (point, d1, d2) = segment.derivatives(p.t);
+        let offset = point - q;
+        let slope = offset.dot(&d1);
+        let curvature = d1.norm_squared() + offset.dot(&d2);
+        if slope > 0.0 {
+            hi = g;
         } else {
-            lo = m1;
+            lo = g;
         }
+        let newton = g - slope / curvature;
+        let next = if curvature > 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (next - g).abs() <= TIP_PARAMETER_ROUNDING * (1.0 + g.abs()) {
+            g = next;
+            break;
+        }
+        g = next;
     }
-    let g = 0.5 * (lo + hi);
     // The tip at the stretch's end exactly when it is there (no drift by the search).
     if distance(b) <= distance(g) {
         to
