@@ -152,6 +152,15 @@ fn the_progressive_cut_separates_the_sheet_over_its_frames() {
 }
 
 #[test]
+fn the_notched_sheet_tears_in_two() {
+    let out = scratch("tear");
+    let printed = example_output("tear", &["--out", out.to_str().unwrap()]);
+    assert!(printed.contains("2 pieces"), "{printed}");
+    assert!(out.join("tear-deformed.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn the_frame_budget_report_runs_in_smoke_mode() {
     let printed = example_output("frame_budget", &["--small"]);
     assert!(printed.contains("| a frame with a"), "{printed}");

@@ -478,7 +478,10 @@ fn a_progressive_cut_runs_over_its_frames_and_reports_each_extension() {
     let r = &out.report;
     assert_eq!(r.cuts.len(), 1);
     let cut = &r.cuts[0];
-    let extensions = cut.extensions.as_ref().expect("a progressive cut lists its extensions");
+    let extensions = cut
+        .extensions
+        .as_ref()
+        .expect("a progressive cut lists its extensions");
     assert_eq!(extensions.len(), 6);
     assert!(extensions.iter().all(|e| e.next_step_ms.is_some()));
     let sum: f64 = extensions.iter().map(|e| e.time_ms).sum();
@@ -487,7 +490,10 @@ fn a_progressive_cut_runs_over_its_frames_and_reports_each_extension() {
     assert_eq!(r.components, 2);
     assert!(r.conformal);
     let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
-    assert_eq!(json["cuts"][0]["extensions"].as_array().map(Vec::len), Some(6));
+    assert_eq!(
+        json["cuts"][0]["extensions"].as_array().map(Vec::len),
+        Some(6)
+    );
     // Refused: no frames, frames past the scene's end, and a screen cut over frames.
     let refused = |cut: &str| {
         let json = format!(
@@ -500,8 +506,35 @@ fn a_progressive_cut_runs_over_its_frames_and_reports_each_extension() {
     };
     let line = r#""path": [{"polyline": [[-0.1, 0.5], [1.1, 0.5]]}]"#;
     assert!(refused(&format!(r#"{{"frames": 0, {line}}}"#)).contains("cuts[0].frames"));
-    assert!(refused(&format!(r#"{{"at_step": 2, "frames": 4, {line}}}"#)).contains("cuts[0].frames"));
+    assert!(
+        refused(&format!(r#"{{"at_step": 2, "frames": 4, {line}}}"#)).contains("cuts[0].frames")
+    );
     let screen = r#"{"frames": 3, "space": "screen", "view_projection": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
                     "viewport": [800, 600], "clicks": [[100, 300], [300, 100], [500, 500], [700, 300]]}"#;
     assert!(refused(screen).contains("cuts[0].frames"));
+}
+
+#[test]
+fn a_material_strength_turns_the_events_list_on() {
+    let run = |material: &str| {
+        let scene = Scene::from_json_str(&format!(
+            r#"{{"mesh": {{"grid": {{"nx": 8, "ny": 8, "width": 1.0, "height": 1.0}}}},
+                "material": {{{material}}}, "pins": [{{"edge": "top"}}], "steps": 3}}"#
+        ))
+        .unwrap();
+        let out = scene.run(Path::new(".")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&out.files[0].1).unwrap();
+        json["events"].clone()
+    };
+    // Hanging by its top edge, the sheet stays far below a megapascal.
+    assert_eq!(run(r#""strength": 1.0e6"#), serde_json::json!([]));
+    assert_eq!(run(r#""young": 1.0e5"#), serde_json::Value::Null);
+    let bad = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 4, "ny": 4, "width": 1.0, "height": 1.0}},
+            "material": {"strength": -5.0}}"#,
+    )
+    .and_then(|s| s.run(Path::new(".")))
+    .unwrap_err()
+    .to_string();
+    assert!(bad.contains("material.strength"), "{bad}");
 }

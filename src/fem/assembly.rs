@@ -713,6 +713,53 @@ impl Assembly {
         Ok(())
     }
 
+    /// The largest principal stress of element `t` at positions `x` (one per vertex)
+    /// with the committed rotation, Pa (the membrane's force per length over the
+    /// thickness), and that stress's direction in the element's rest plane as a unit
+    /// vector of the rest space; `None` for a slot or positions out of range.
+    pub fn principal_stress(
+        &self,
+        mesh: &Mesh,
+        t: TriangleId,
+        x: &[Point3<f64>],
+    ) -> Option<(f64, Vector3<f64>)> {
+        let e = self.elements.get(t.index())?;
+        let current = [0, 1, 2].map(|k| x.get(e.vertices[k] as usize).copied());
+        let current = [current[0]?, current[1]?, current[2]?];
+        let (stress, direction) = e
+            .rest
+            .principal_stress(&current, &e.rotations[self.committed]);
+        // The rest plane's frame, as the element's rest corners were laid out in it.
+        let frame = RestElement::rest_rotation(&mesh.corners(t)?);
+        Some((stress / self.material.thickness, frame * direction))
+    }
+
+    /// The most stressed element at positions `x`, with its [`Assembly::principal_stress`];
+    /// `None` for an empty assembly or positions of the wrong count. Ties go to the
+    /// lower slot.
+    pub fn most_stressed(
+        &self,
+        mesh: &Mesh,
+        x: &[Point3<f64>],
+    ) -> Option<(TriangleId, f64, Vector3<f64>)> {
+        if x.len() != self.mass.len() {
+            return None;
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for (t, e) in self.elements.iter().enumerate() {
+            let current = e.vertices.map(|v| x[v as usize]);
+            let (stress, _) = e
+                .rest
+                .principal_stress(&current, &e.rotations[self.committed]);
+            if stress.is_finite() && best.is_none_or(|(_, s)| stress > s) {
+                best = Some((t, stress));
+            }
+        }
+        let t = TriangleId::from_index(best?.0);
+        let (stress, direction) = self.principal_stress(mesh, t, x)?;
+        Some((t, stress, direction))
+    }
+
     /// The element rotations, per triangle slot (for tests and diagnostics).
     pub fn rotations(&self) -> impl Iterator<Item = &Matrix3x2<f64>> {
         self.elements.iter().map(|e| &e.rotations[self.committed])

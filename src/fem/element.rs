@@ -248,6 +248,37 @@ impl RestElement {
         (forces, energy)
     }
 
+    /// The largest principal stress at current corners `x` with rotation `q`, in force
+    /// per length (the stress times the thickness), and its direction in the rest plane
+    /// (unit; either sign).
+    pub fn principal_stress(
+        &self,
+        x: &[Point3<f64>; 3],
+        q: &Matrix3x2<f64>,
+    ) -> (f64, Vector2<f64>) {
+        let qt = q.transpose();
+        let u1: Vector2<f64> = qt * (x[1] - x[0]) - self.rest[1].coords;
+        let u2: Vector2<f64> = qt * (x[2] - x[0]) - self.rest[2].coords;
+        let strain = strain_block(&self.gradients[1]) * u1 + strain_block(&self.gradients[2]) * u2;
+        let stress = self.elasticity * strain;
+        let (a, b, d) = (stress[0], stress[2], stress[1]);
+        // The larger eigenvalue of [[a, b], [b, d]] and its eigenvector.
+        let mean = 0.5 * (a + d);
+        let radius = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+        let largest = mean + radius;
+        let direction = if b.abs() > 0.0 {
+            Vector2::new(largest - d, b)
+        } else if a >= d {
+            Vector2::x()
+        } else {
+            Vector2::y()
+        };
+        (
+            largest,
+            direction.try_normalize(0.0).unwrap_or_else(Vector2::x),
+        )
+    }
+
     /// The rotation of an element at rest in the z = 0 plane (or of its rest plane).
     pub fn rest_rotation(corners: &[Point3<f64>; 3]) -> Matrix3x2<f64> {
         let e1 = (corners[1] - corners[0]).normalize();

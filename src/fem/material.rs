@@ -39,6 +39,10 @@ pub struct Material {
     pub bending: f64,
     /// Rayleigh damping.
     pub damping: Damping,
+    /// The largest principal stress the sheet bears, Pa: where a step leaves an element
+    /// above it, the sheet tears there (`Simulation::step`). `None` (the default): the
+    /// sheet never tears, and no stress is computed.
+    pub strength: Option<f64>,
 }
 
 impl Default for Material {
@@ -52,6 +56,7 @@ impl Default for Material {
             thickness: 0.001,
             bending: 0.0,
             damping: Damping::default(),
+            strength: None,
         }
     }
 }
@@ -96,6 +101,9 @@ impl Material {
         non_negative("bending", self.bending)?;
         non_negative("damping.mass", self.damping.mass)?;
         non_negative("damping.stiffness", self.damping.stiffness)?;
+        if let Some(strength) = self.strength {
+            positive("strength", strength, "Pa")?;
+        }
         Ok(())
     }
 
@@ -121,6 +129,7 @@ impl Material {
                 mass: 0.1,
                 stiffness: 1e-4,
             },
+            strength: None,
         }
     }
 
@@ -139,6 +148,7 @@ impl Material {
                 mass: 1.0,
                 stiffness: 1e-3,
             },
+            strength: None,
         }
     }
 
@@ -154,6 +164,7 @@ impl Material {
             thickness: 1.0e-3,
             bending: 0.0,
             damping: Damping::default(),
+            strength: None,
         }
     }
 

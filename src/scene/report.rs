@@ -268,6 +268,19 @@ pub struct Report {
     /// What an OBJ mesh held as read, before any cut (absent for a generated mesh).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub input: Option<crate::mesh::ObjInput>,
+    /// What happened during the run when the material tears (`material.strength`): each
+    /// tear and each change of the piece count, with the step after which it happened.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub events: Option<Vec<EventEntry>>,
+}
+
+/// One event of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EventEntry {
+    /// The step after which it happened (0-based).
+    pub step: usize,
+    /// `"tear"` (the sheet tore) or `"pieces"` (the piece count changed).
+    pub kind: String,
 }
 
 impl Report {
@@ -296,6 +309,7 @@ impl Report {
             condition_number: ConditionReport::default(),
             energy: None,
             input: None,
+            events: None,
         }
     }
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 use super::paths::ResolvedCut;
 use nalgebra::Vector3;
 
-use super::report::{ConditionReport, CutEntry, EnergyReport, Report, StepsReport};
+use super::report::{ConditionReport, CutEntry, EnergyReport, EventEntry, Report, StepsReport};
 use super::schema::{CutSpec, MeshSpec, PinSpec, Scene, Side};
 use crate::cut::CutOptions;
 use crate::mesh::{Mesh, ObjInput, VertexId};
@@ -107,6 +107,8 @@ impl Scene {
         let mut cut_entries: Vec<CutEntry> = Vec::with_capacity(self.cuts.len());
         let mut step_times = Vec::with_capacity(self.steps);
         let mut iterations = Vec::with_capacity(self.steps);
+        // Events are reported when the material tears (the cuts' own are in their entries).
+        let mut events: Option<Vec<EventEntry>> = self.material.strength.map(|_| Vec::new());
         let mut first_cut_step = None;
         let mut last_cut_step = None;
         let mut condition_before = None;
@@ -157,6 +159,19 @@ impl Scene {
             let r = sim
                 .step(self.dt)
                 .map_err(|e| Error::field(format!("steps[{k}]"), e.to_string()))?;
+            if let Some(events) = events.as_mut() {
+                for event in sim.poll_events() {
+                    let kind = match event {
+                        crate::sim::SimEvent::Tore { .. } => "tear",
+                        crate::sim::SimEvent::PiecesChanged { .. } => "pieces",
+                        crate::sim::SimEvent::TopologyChanged { .. } => continue,
+                    };
+                    events.push(EventEntry {
+                        step: k,
+                        kind: kind.to_string(),
+                    });
+                }
+            }
             step_times.push(r.time_ms);
             iterations.push(r.solve.iterations);
             for i in cut_now {
@@ -175,6 +190,7 @@ impl Scene {
         let mut report = Report::of_mesh(sim.mesh(), pinned.len());
         report.input = input;
         report.cuts = cut_entries;
+        report.events = events;
         report.steps = StepsReport::measured(
             &step_times,
             &iterations,

@@ -11,6 +11,7 @@ mod screen_cut;
 mod snapshot;
 mod state;
 mod step;
+mod tearing;
 
 pub use buffers::RenderBuffers;
 pub use config::SimConfig;
@@ -29,12 +30,23 @@ use crate::{Error, Result};
 
 /// Something a game loop may want to react to, collected until
 /// [`Simulation::poll_events`] takes them.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, PartialEq)]
 pub enum SimEvent {
     /// A cut changed the mesh: index buffers and vertex counts changed.
     TopologyChanged {
         /// The new [`Simulation::topology_version`].
         version: u64,
+    },
+    /// The sheet tore where a step left it above its material's strength.
+    Tore {
+        /// The torn (most stressed) triangle, before the tear.
+        triangle: crate::mesh::TriangleId,
+        /// Its largest principal stress, Pa.
+        stress: f64,
+        /// Pieces before the tear.
+        pieces_before: usize,
+        /// Pieces after it.
+        pieces_after: usize,
     },
     /// A cut changed the number of pieces (connected components, each its own body).
     PiecesChanged {

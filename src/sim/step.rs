@@ -121,6 +121,7 @@ impl Simulation {
         self.time += h;
         self.steps += 1;
         self.buffers.update(&self.mesh, &self.positions, false);
+        self.tear_if_overstressed();
         Ok(StepReport {
             solve: stats,
             time_ms: start.elapsed().as_secs_f64() * 1e3,

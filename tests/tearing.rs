@@ -1,0 +1,146 @@
+//! Tearing: a notched sheet pulled apart tears from its notch into two pieces, the same
+//! sheet without the notch holds, tearing is deterministic and the energy stays finite,
+//! and a strength out of range is refused by name.
+
+use incise::{CutPath, Damping, Material, Mesh, SimConfig, SimEvent, Simulation, VertexId};
+use nalgebra::{Point2, Vector3};
+
+const DT: f64 = 1.0 / 60.0;
+const N: usize = 21;
+/// The notch's tip: a slit up from the bottom border to here.
+const NOTCH_TIP: [f64; 2] = [0.5, 0.3];
+/// Below the uniform stress the pull reaches in the run, above the notch's.
+const STRENGTH: f64 = 3.0e4;
+
+/// The 1 m sheet held by its left and right columns, weightless, optionally notched.
+fn sheet(notched: bool, strength: Option<f64>) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
+    let material = Material {
+        damping: Damping {
+            mass: 2.0,
+            stiffness: 0.0,
+        },
+        strength,
+        ..Material::default()
+    };
+    let config = SimConfig {
+        gravity: Vector3::zeros(),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(Mesh::grid(N, N, 1.0, 1.0).unwrap(), material, config).unwrap();
+    let left: Vec<VertexId> = (0..N).map(|j| VertexId((j * N) as u32)).collect();
+    let right: Vec<VertexId> = (0..N).map(|j| VertexId((j * N + N - 1) as u32)).collect();
+    sim.set_pinned(&left, true).unwrap();
+    sim.set_pinned(&right, true).unwrap();
+    sim.prepare_for_cutting(5_000, 10_000).unwrap();
+    if notched {
+        let notch = CutPath::polyline(&[
+            Point2::new(NOTCH_TIP[0], -0.05),
+            Point2::new(NOTCH_TIP[0], NOTCH_TIP[1]),
+        ])
+        .unwrap();
+        sim.cut(&notch).unwrap();
+    }
+    (sim, left, right)
+}
+
+/// Pull the two columns apart at 0.1 m/s each for `steps` steps; the events seen.
+fn pull(
+    sim: &mut Simulation,
+    left: &[VertexId],
+    right: &[VertexId],
+    steps: usize,
+) -> Vec<SimEvent> {
+    let mut events = Vec::new();
+    let shift = Vector3::x() * 0.1 * DT;
+    for _ in 0..steps {
+        for &v in left {
+            let x = sim.positions()[v.index()];
+            sim.move_pinned(v, x - shift).unwrap();
+        }
+        for &v in right {
+            let x = sim.positions()[v.index()];
+            sim.move_pinned(v, x + shift).unwrap();
+        }
+        sim.step(DT).unwrap();
+        assert!(sim.energy().total().is_finite(), "the energy stays finite");
+        events.extend(sim.poll_events());
+    }
+    events
+}
+
+#[test]
+fn a_notched_sheet_pulled_apart_tears_from_the_notch_into_two_pieces() {
+    let (mut sim, left, right) = sheet(true, Some(STRENGTH));
+    let events = pull(&mut sim, &left, &right, 50);
+    let tears: Vec<_> = events
+        .iter()
+        .filter_map(|e| match e {
+            SimEvent::Tore {
+                stress,
+                pieces_after,
+                ..
+            } => Some((*stress, *pieces_after)),
+            _ => None,
+        })
+        .collect();
+    assert!(!tears.is_empty(), "the sheet tore");
+    assert!(tears.iter().all(|(stress, _)| *stress > STRENGTH));
+    assert_eq!(sim.piece_count(), 2, "two halves");
+    assert_eq!(tears.last().map(|t| t.1), Some(2));
+    // It tore from the notch: the crack runs on up from the notch's tip to the top.
+    let mesh = sim.mesh();
+    let crack_above = |y: f64| {
+        mesh.edges().iter().filter(|e| e.is_crack()).any(|e| {
+            e.vertices.iter().all(|v| {
+                let p = mesh.positions()[v.index()];
+                p.y > y && (p.x - NOTCH_TIP[0]).abs() < 0.25
+            })
+        })
+    };
+    assert!(crack_above(NOTCH_TIP[1]) && crack_above(0.9));
+    mesh.check_conformity().unwrap();
+    assert!((mesh.rest_area() - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn the_same_sheet_without_a_notch_holds_below_its_strength() {
+    let (mut sim, left, right) = sheet(false, Some(STRENGTH));
+    let events = pull(&mut sim, &left, &right, 50);
+    assert!(!events.iter().any(|e| matches!(e, SimEvent::Tore { .. })));
+    assert_eq!(sim.piece_count(), 1);
+    // Without a strength, even the notched sheet never tears.
+    let (mut sim, left, right) = sheet(true, None);
+    pull(&mut sim, &left, &right, 50);
+    assert_eq!(sim.piece_count(), 1);
+}
+
+#[test]
+fn tearing_is_deterministic() {
+    let run = || {
+        let (mut sim, left, right) = sheet(true, Some(STRENGTH));
+        pull(&mut sim, &left, &right, 40);
+        sim.snapshot()
+    };
+    assert!(
+        run() == run(),
+        "the same inputs, the same state bit for bit"
+    );
+}
+
+#[test]
+fn a_strength_out_of_range_is_refused_by_name() {
+    for strength in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let material = Material {
+            strength: Some(strength),
+            ..Material::default()
+        };
+        let e = Simulation::new(
+            Mesh::grid(3, 3, 1.0, 1.0).unwrap(),
+            material,
+            SimConfig::default(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("material.strength"), "{e}");
+    }
+}
