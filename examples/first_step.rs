@@ -13,9 +13,13 @@
 //!
 //! `cargo run --release --example first_step [-- --rounds N]`
 
+#[allow(dead_code)]
+#[path = "support/sheets.rs"]
+mod sheets;
+
 use std::time::Instant;
 
-use incise::{CutPath, Material, Mesh, SimConfig, Simulation, Snapshot, VertexId};
+use incise::{CutPath, Simulation, Snapshot};
 use nalgebra::Point2;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -102,17 +106,7 @@ fn median(values: &mut [f64]) -> f64 {
 
 /// The bench's sheet: pinned along its top edge, ten steps into its fall.
 fn fallen_sheet(n: usize) -> incise::Result<Simulation> {
-    let mut sim = Simulation::new(
-        Mesh::grid(n, n, 1.0, 1.0)?,
-        Material::default(),
-        SimConfig::default(),
-    )?;
-    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
-    sim.set_pinned(&top, true)?;
-    for _ in 0..10 {
-        sim.step(1.0 / 60.0)?;
-    }
-    Ok(sim)
+    sheets::hanging(n, 10, 0)
 }
 
 /// The bench's cut: a cubic across the whole sheet.

@@ -9,9 +9,13 @@
 //! `cargo run --release --example frame_budget [-- --rounds N] [--small]` (`--small`:
 //! smaller sheets and fewer rounds, for a quick run; not the report's sizes).
 
+#[allow(dead_code)]
+#[path = "support/sheets.rs"]
+mod sheets;
+
 use std::time::Instant;
 
-use incise::{CutPath, Material, Mesh, SimConfig, Simulation, Snapshot, VertexId};
+use incise::{CutPath, Simulation, Snapshot};
 use nalgebra::Point2;
 
 type Fallible<T> = Result<T, Box<dyn std::error::Error>>;
@@ -33,21 +37,9 @@ fn p(x: f64, y: f64) -> Point2<f64> {
     Point2::new(x, y)
 }
 
-/// An `n` x `n` unit sheet pinned along its top edge, `fallen` steps into its fall,
-/// prepared for cuts.
+/// The hanging sheet with room for the cuts.
 fn hanging(n: usize, fallen: usize) -> Fallible<Simulation> {
-    let mut sim = Simulation::new(
-        Mesh::grid(n, n, 1.0, 1.0)?,
-        Material::default(),
-        SimConfig::default(),
-    )?;
-    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
-    sim.set_pinned(&top, true)?;
-    sim.prepare_for_cutting(20_000, 40_000)?;
-    for _ in 0..fallen {
-        sim.step(DT)?;
-    }
-    Ok(sim)
+    Ok(sheets::hanging(n, fallen, 20_000)?)
 }
 
 /// The step bench's cubic across the sheet (about 150 triangles of the 50 x 50 sheet
@@ -65,19 +57,6 @@ fn the_cubic(scale: f64) -> Fallible<CutPath> {
         q(0.65, 0.36),
         q(1.0, 0.53),
     )?)
-}
-
-/// The kirigami example's twenty staggered slits.
-fn slits() -> Fallible<Vec<CutPath>> {
-    let mut slits = Vec::new();
-    for row in 0..4 {
-        for col in 0..5 {
-            let y = 0.2 + 0.15 * row as f64;
-            let x = 0.04 + 0.19 * col as f64 + if row % 2 == 1 { 0.095 } else { 0.0 };
-            slits.push(CutPath::polyline(&[p(x, y), p(x + 0.14, y)])?);
-        }
-    }
-    Ok(slits)
 }
 
 /// An Archimedean spiral of `turns` turns about the sheet's centre, out to radius 0.45.
@@ -159,7 +138,7 @@ fn main() -> Fallible<()> {
     let mut sim = hanging(n, 10)?;
     sim.step(DT)?;
     let mut worst: f64 = 0.0;
-    for slit in slits()? {
+    for slit in sheets::kirigami_slits()? {
         let start = Instant::now();
         sim.cut(&slit)?;
         sim.step(DT)?;

@@ -14,11 +14,14 @@ mod cli;
 #[allow(dead_code)]
 #[path = "support/picture.rs"]
 mod picture;
+#[allow(dead_code)]
+#[path = "support/sheets.rs"]
+mod sheets;
 
 use std::time::Instant;
 
 use incise::curve::PathParam;
-use incise::{CutPath, CutSpace, Material, Mesh, SimConfig, Simulation, VertexId};
+use incise::{CutPath, CutSpace, Simulation};
 use nalgebra::{Point2, Point3, Vector3};
 
 const DT: f64 = 1.0 / 60.0;
@@ -33,18 +36,7 @@ fn median(mut values: Vec<f64>) -> f64 {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (out, steps) = cli::out_and_steps(15)?;
     std::fs::create_dir_all(&out)?;
-    let n = 50;
-    let mut sim = Simulation::new(
-        Mesh::grid(n, n, 1.0, 1.0)?,
-        Material::default(),
-        SimConfig::default(),
-    )?;
-    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
-    sim.set_pinned(&top, true)?;
-    sim.prepare_for_cutting(4_000, 8_000)?;
-    for _ in 0..10 {
-        sim.step(DT)?;
-    }
+    let sim = sheets::hanging(50, 10, 4_000)?;
     let state = sim.snapshot();
     let path = CutPath::cubic(
         Point2::new(-0.02, 0.47),

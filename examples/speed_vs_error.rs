@@ -8,6 +8,9 @@
 
 #[path = "support/lagged_factor.rs"]
 mod lagged_factor;
+#[allow(dead_code)]
+#[path = "support/sheets.rs"]
+mod sheets;
 // Its line plots serve the thesis tables.
 #[allow(dead_code)]
 #[path = "support/plot.rs"]
@@ -130,18 +133,6 @@ fn condition(sim: &mut Simulation) -> Fallible<f64> {
     Ok(estimate_condition(a, 400)?.condition_number)
 }
 
-fn machine() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into())
-}
-
 fn main() -> Fallible<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let quick = args.iter().any(|a| a == "--quick");
@@ -166,7 +157,7 @@ fn main() -> Fallible<()> {
         } else {
             ""
         },
-        machine(),
+        sheets::machine(),
         std::thread::available_parallelism().map_or(1, |n| n.get()),
     )?;
     writeln!(

@@ -10,6 +10,9 @@
 #[allow(dead_code)]
 #[path = "support/plot.rs"]
 mod plot;
+#[allow(dead_code)]
+#[path = "support/sheets.rs"]
+mod sheets;
 #[path = "support/thesis_measure.rs"]
 mod thesis_measure;
 #[allow(dead_code)]
@@ -91,7 +94,7 @@ fn main() -> Fallible<()> {
         } else {
             ""
         },
-        thesis_measure::machine(),
+        sheets::machine(),
         std::thread::available_parallelism().map_or(1, |n| n.get()),
     )?;
     let section = |name: &str| eprintln!("[{:.0} s] {name}", started.elapsed().as_secs_f64());
@@ -656,17 +659,7 @@ fn kirigami(md: &mut String, sizes: &Sizes, out: &std::path::Path) -> Fallible<(
     let n = sizes.sheet;
     let mut sim = hanging(n)?;
     sim.step(DT)?;
-    let mut slits = Vec::new();
-    for row in 0..4 {
-        for col in 0..5 {
-            let y = 0.2 + 0.15 * row as f64;
-            let x = 0.04 + 0.19 * col as f64 + if row % 2 == 1 { 0.095 } else { 0.0 };
-            slits.push(CutPath::polyline(&[
-                Point2::new(x, y),
-                Point2::new(x + 0.14, y),
-            ])?);
-        }
-    }
+    let slits = sheets::kirigami_slits()?;
     writeln!(
         md,
         "## Figs. 5.16-5.19: the kirigami, cut by cut\n\n\

@@ -70,22 +70,7 @@ pub fn scatter(path: &std::path::Path, series: &[Series]) -> Result<(Decades, De
             pixmap.stroke_path(&p, &grey, &thin, Transform::identity(), None);
         }
     }
-    let mut axes = PathBuilder::new();
-    axes.move_to(margin, margin);
-    axes.line_to(margin, h as f32 - margin);
-    axes.line_to(w as f32 - margin, h as f32 - margin);
-    if let Some(p) = axes.finish() {
-        pixmap.stroke_path(
-            &p,
-            &black,
-            &Stroke {
-                width: 2.0,
-                ..Stroke::default()
-            },
-            Transform::identity(),
-            None,
-        );
-    }
+    draw_axes(&mut pixmap, margin);
     for s in series {
         let mut paint = Paint::default();
         paint.set_color_rgba8(s.rgb[0], s.rgb[1], s.rgb[2], 230);
@@ -95,10 +80,7 @@ pub fn scatter(path: &std::path::Path, series: &[Series]) -> Result<(Decades, De
                 continue;
             }
             let (px, py) = to_px(x, y);
-            if let Some(c) = PathBuilder::from_circle(px, py, 6.0) {
-                pixmap.fill_path(&c, &paint, FillRule::Winding, Transform::identity(), None);
-                pixmap.stroke_path(&c, &black, &thin, Transform::identity(), None);
-            }
+            draw_marker(&mut pixmap, (px, py), 6.0, &paint);
         }
     }
     pixmap.save_png(path).map_err(|e| e.to_string())?;
@@ -156,17 +138,7 @@ pub fn lines(path: &std::path::Path, series: &[Series]) -> Result<(f64, f64), St
             pixmap.stroke_path(&p, &grey, &thin, Transform::identity(), None);
         }
     }
-    let mut axes = PathBuilder::new();
-    axes.move_to(margin, margin);
-    axes.line_to(margin, h as f32 - margin);
-    axes.line_to(w as f32 - margin, h as f32 - margin);
-    if let Some(p) = axes.finish() {
-        let bold = Stroke {
-            width: 2.0,
-            ..Stroke::default()
-        };
-        pixmap.stroke_path(&p, &black, &bold, Transform::identity(), None);
-    }
+    draw_axes(&mut pixmap, margin);
     for s in series {
         let mut paint = Paint::default();
         paint.set_color_rgba8(s.rgb[0], s.rgb[1], s.rgb[2], 230);
@@ -189,12 +161,41 @@ pub fn lines(path: &std::path::Path, series: &[Series]) -> Result<(f64, f64), St
         }
         for &(x, y) in &s.points {
             let (px, py) = to_px(x, y);
-            if let Some(c) = PathBuilder::from_circle(px, py, 5.0) {
-                pixmap.fill_path(&c, &paint, FillRule::Winding, Transform::identity(), None);
-                pixmap.stroke_path(&c, &black, &thin, Transform::identity(), None);
-            }
+            draw_marker(&mut pixmap, (px, py), 5.0, &paint);
         }
     }
     pixmap.save_png(path).map_err(|e| e.to_string())?;
     Ok((x_top, y_top))
+}
+
+/// The two axes, bold black lines along the left and bottom margins.
+fn draw_axes(pixmap: &mut Pixmap, margin: f32) {
+    let (w, h) = (pixmap.width() as f32, pixmap.height() as f32);
+    let mut black = Paint::default();
+    black.set_color_rgba8(0, 0, 0, 255);
+    let mut axes = PathBuilder::new();
+    axes.move_to(margin, margin);
+    axes.line_to(margin, h - margin);
+    axes.line_to(w - margin, h - margin);
+    if let Some(p) = axes.finish() {
+        let bold = Stroke {
+            width: 2.0,
+            ..Stroke::default()
+        };
+        pixmap.stroke_path(&p, &black, &bold, Transform::identity(), None);
+    }
+}
+
+/// A point: a disc of `paint` with a thin black rim.
+fn draw_marker(pixmap: &mut Pixmap, (x, y): (f32, f32), radius: f32, paint: &Paint) {
+    let mut black = Paint::default();
+    black.set_color_rgba8(0, 0, 0, 255);
+    let thin = Stroke {
+        width: 1.0,
+        ..Stroke::default()
+    };
+    if let Some(c) = PathBuilder::from_circle(x, y, radius) {
+        pixmap.fill_path(&c, paint, FillRule::Winding, Transform::identity(), None);
+        pixmap.stroke_path(&c, &black, &thin, Transform::identity(), None);
+    }
 }

@@ -6,9 +6,7 @@
 use std::time::Instant;
 
 use incise::solve::estimate_condition;
-use incise::{
-    CutReport, Material, Mesh, SimConfig, Simulation, SolverKind, SolverSettings, VertexId,
-};
+use incise::{CutReport, Mesh, Simulation, SolverKind, SolverSettings};
 
 pub type Fallible<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -75,16 +73,7 @@ pub fn ms(start: Instant) -> f64 {
 /// An `n` x `n` unit sheet pinned along its top edge, ten steps into its fall (the
 /// thesis's sheets hang and move when they are cut), prepared for cuts.
 pub fn hanging(n: usize) -> Fallible<Simulation> {
-    let mut sim = Simulation::new(
-        Mesh::grid(n, n, 1.0, 1.0)?,
-        Material::default(),
-        SimConfig::default(),
-    )?;
-    let top: Vec<VertexId> = (0..n).map(|i| VertexId((n * (n - 1) + i) as u32)).collect();
-    sim.set_pinned(&top, true)?;
-    for _ in 0..10 {
-        sim.step(DT)?;
-    }
+    let mut sim = super::sheets::hanging(n, 10, 0)?;
     sim.prepare_for_cutting(20_000, 40_000)?;
     Ok(sim)
 }
@@ -128,17 +117,4 @@ pub fn cg_solve(sim: &Simulation) -> Fallible<(usize, f64)> {
     let mut cg = Simulation::from_snapshot(snapshot)?;
     let report = cg.step(DT)?;
     Ok((report.solve.iterations, report.solve_ms))
-}
-
-/// The machine, for the document's header.
-pub fn machine() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into())
 }
