@@ -8,6 +8,9 @@
 
 // Both support files serve other examples and benches too.
 #[allow(dead_code)]
+#[path = "support/picture.rs"]
+mod picture;
+#[allow(dead_code)]
 #[path = "support/plot.rs"]
 mod plot;
 #[allow(dead_code)]
@@ -100,7 +103,7 @@ fn main() -> Fallible<()> {
     let section = |name: &str| eprintln!("[{:.0} s] {name}", started.elapsed().as_secs_f64());
 
     section("Tables 5.1 and 5.2");
-    patterns_tables(&mut md, &sizes)?;
+    patterns_tables(&mut md, &sizes, &out)?;
     section("the curvature-point rule");
     curvature_rules(&mut md, &sizes)?;
     section("§5.2 punches");
@@ -184,7 +187,7 @@ fn measure_cut(
     Ok(())
 }
 
-fn patterns_tables(md: &mut String, sizes: &Sizes) -> Fallible<()> {
+fn patterns_tables(md: &mut String, sizes: &Sizes, out: &std::path::Path) -> Fallible<()> {
     let n = sizes.sheet;
     let base = hanging(n)?;
     let mut random = Random::new(51);
@@ -216,6 +219,26 @@ fn patterns_tables(md: &mut String, sizes: &Sizes) -> Fallible<()> {
          triangles of the uncut sheet the path crosses.\n",
         sizes.placements
     )?;
+    // Fig. 5.1: each pattern at its place, cut with the defaults.
+    let mut pictures = Vec::new();
+    for (k, (_, path)) in thesis_patterns_at(1.0, Vector2::zeros())
+        .into_iter()
+        .enumerate()
+    {
+        let mut mesh = base.mesh().clone();
+        mesh.cut(&path, &CutOptions::default())?;
+        let name = format!("thesis-pattern-{}.png", k + 1);
+        picture::rest_mesh(&mesh, &out.join("images").join(&name), 300)?;
+        pictures.push(name);
+    }
+    writeln!(md, "| {} |", names.join(" | "))?;
+    writeln!(md, "|{}", "---|".repeat(names.len()))?;
+    let cells: Vec<String> = pictures
+        .iter()
+        .zip(&names)
+        .map(|(file, name)| format!("![{name}](images/{file})"))
+        .collect();
+    writeln!(md, "| {} |\n", cells.join(" | "))?;
     writeln!(md, "| pattern | intersected (ours) | the thesis |")?;
     writeln!(md, "|---|---|---|")?;
     for (k, name) in names.iter().enumerate() {

@@ -89,7 +89,11 @@ fn the_thesis_tables_are_written_in_smoke_mode() {
     ] {
         assert!(report.contains(section), "{section} missing: {report}");
     }
-    for picture in ["thesis-punches.png", "thesis-kirigami.png"] {
+    for picture in [
+        "thesis-punches.png",
+        "thesis-kirigami.png",
+        "thesis-pattern-1.png",
+    ] {
         assert!(out.join("images").join(picture).exists(), "{picture}");
     }
     let _ = std::fs::remove_dir_all(&out);

@@ -199,6 +199,16 @@ fn an_open_tip_keeps_the_sheet_in_one_piece_until_the_crack_reaches_the_border()
     }
     assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
     crack_on_path(&sim, &path, 1e-12).unwrap();
+    let events = sim.poll_events();
+    let grew = events
+        .iter()
+        .filter(|e| matches!(e, incise::SimEvent::CrackGrew { handle: h } if *h == handle))
+        .count();
+    assert!(grew >= 5, "each stretch that cut says so: {grew}");
+    assert!(events.contains(&incise::SimEvent::PiecesChanged {
+        before: 1,
+        after: 2
+    }));
 }
 
 #[test]

@@ -164,7 +164,8 @@ impl Scene {
                     let kind = match event {
                         crate::sim::SimEvent::Tore { .. } => "tear",
                         crate::sim::SimEvent::PiecesChanged { .. } => "pieces",
-                        crate::sim::SimEvent::TopologyChanged { .. } => continue,
+                        crate::sim::SimEvent::TopologyChanged { .. }
+                        | crate::sim::SimEvent::CrackGrew { .. } => continue,
                     };
                     events.push(EventEntry {
                         step: k,

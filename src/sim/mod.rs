@@ -37,6 +37,11 @@ pub enum SimEvent {
         /// The new [`Simulation::topology_version`].
         version: u64,
     },
+    /// A progressive cut's crack grew by a stretch (`Simulation::extend_cut`).
+    CrackGrew {
+        /// The progressive cut.
+        handle: CutHandle,
+    },
     /// The sheet tore where a step left it above its material's strength.
     Tore {
         /// The torn (most stressed) triangle, before the tear.

@@ -14,7 +14,7 @@
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
-use super::Simulation;
+use super::{SimEvent, Simulation};
 use crate::curve::{CutPath, PathParam};
 use crate::cut::CutReport;
 use crate::mesh::{TriangleId, VertexId};
@@ -160,6 +160,7 @@ impl Simulation {
             CutSpace::Uv => self.cut_uv(std::slice::from_ref(&stretch))?,
         };
         if report.changed {
+            self.events.push(SimEvent::CrackGrew { handle });
             let on_path = self.crack_vertices_on_path(k, &report, from, to);
             let cut = &mut self.progressive[k];
             if !began {
