@@ -208,7 +208,9 @@ fn patterns_tables(md: &mut String, sizes: &Sizes, out: &std::path::Path) -> Fal
             measure_cut(&base, &path, CutOptions::default(), &mut ours[k])?;
         }
     }
-    let thesis_intersected = ["151 ± 3", "152 ± 6", "151 ± 4", "152 ± 2"];
+    // The thesis's figures of the same pattern, in our order: its (a) straight-ish, (b)
+    // curvy, (d) flower-like, and (c), read as our disc.
+    let thesis_intersected = ["151 ± 3 (a)", "152 ± 6 (b)", "152 ± 2 (d)", "151 ± 4 (c)"];
     writeln!(
         md,
         "## Table 5.1 and Fig. 5.1: the four patterns\n\n\
@@ -267,10 +269,10 @@ fn patterns_tables(md: &mut String, sizes: &Sizes, out: &std::path::Path) -> Fal
     )?;
     writeln!(md, "|---|---|---|---|---|---|---|---|")?;
     let thesis_rows = [
-        "4.26 ± 1.16 | 0.16 ± 0.17 | (1.37 ± 0.18) × 10⁵ | — | 68.21 | 1000 / 13.39 FPS",
-        "4.64 ± 1.38 | 0.37 ± 0.23 | (5.08 ± 0.70) × 10⁵ | — | 74.27 | 1000 / 12.48 FPS",
-        "14.08 ± 7.12 | 0.06 ± 0.04 | (5.65 ± 0.38) × 10⁵ | — | 114.04 | 1000 / 8.30 FPS",
-        "14.90 ± 6.44 | 0.33 ± 0.26 | (1.42 ± 0.32) × 10⁶ | — | 193.50 | 1000 / 4.99 FPS",
+        "(a) | 4.26 ± 1.16 | 0.16 ± 0.17 | (1.37 ± 0.18) × 10⁵ | — | 68.21 | 1000 / 13.39 FPS",
+        "(b) | 4.64 ± 1.38 | 0.37 ± 0.23 | (5.08 ± 0.70) × 10⁵ | — | 74.27 | 1000 / 12.48 FPS",
+        "(d) | 14.90 ± 6.44 | 0.33 ± 0.26 | (1.42 ± 0.32) × 10⁶ | — | 193.50 | 1000 / 4.99 FPS",
+        "(c) | 14.08 ± 7.12 | 0.06 ± 0.04 | (5.65 ± 0.38) × 10⁵ | — | 114.04 | 1000 / 8.30 FPS",
     ];
     for (k, name) in names.iter().enumerate() {
         for (label, run) in [("without", &plain[k]), ("ours", &ours[k])] {
@@ -285,12 +287,13 @@ fn patterns_tables(md: &mut String, sizes: &Sizes, out: &std::path::Path) -> Fal
                 median(run.frame_ms.clone()),
             )?;
         }
-        writeln!(md, "| {name} | the thesis | {} |", thesis_rows[k])?;
+        writeln!(md, "| {name} | the thesis {} |", thesis_rows[k])?;
     }
     writeln!(
         md,
-        "\nThe thesis's rows are its Table 5.2 in its order (a)-(d); its frame column is its \
-         lowest frames per second during the cut. Its condition numbers are of its global \
+        "\nEach pattern's thesis row is its Table 5.2's row of the same pattern, lettered as \
+         its Fig. 5.1 letters it ((c) read as our disc); its frame column is its lowest \
+         frames per second during the cut. Its condition numbers are of its global \
          stiffness matrix; ours of the matrix a step solves, `M + h D + h² K`.\n"
     )?;
     Ok(())
