@@ -538,3 +538,36 @@ fn a_material_strength_turns_the_events_list_on() {
     .to_string();
     assert!(bad.contains("material.strength"), "{bad}");
 }
+
+#[test]
+fn moving_pin_groups_pull_a_notched_sheet_apart_until_it_tears() {
+    let scene = Scene::from_json_str(
+        r#"{"mesh": {"grid": {"nx": 21, "ny": 21, "width": 1.0, "height": 1.0}},
+            "material": {"strength": 3.0e4, "damping": {"mass": 2.0, "stiffness": 0.0}},
+            "gravity": [0.0, 0.0, 0.0], "steps": 50,
+            "pins": [{"edge": "left", "velocity": [-0.1, 0.0, 0.0]},
+                     {"edge": "right", "velocity": [0.1, 0.0, 0.0]}],
+            "cuts": [{"at_step": 0, "path": [{"polyline": [[0.5, -0.05], [0.5, 0.3]]}]}]}"#,
+    )
+    .unwrap();
+    let out = scene.run(Path::new(".")).unwrap();
+    let r = &out.report;
+    assert_eq!(r.components, 2, "torn in two");
+    assert!(r.conformal);
+    let events = r.events.as_ref().expect("tearing is on");
+    assert!(events.iter().any(|e| e.kind == "tear"));
+    assert!(events.iter().any(|e| e.kind == "pieces"));
+    // A group names one of `edge` and `vertices`.
+    for pins in [
+        r#"[{"edge": "top", "vertices": [0]}]"#,
+        r#"[{"velocity": [1, 0, 0]}]"#,
+    ] {
+        let e = Scene::from_json_str(&format!(
+            r#"{{"mesh": {{"grid": {{"nx": 4, "ny": 4, "width": 1.0, "height": 1.0}}}}, "pins": {pins}}}"#
+        ))
+        .and_then(|s| s.run(Path::new(".")))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("pins[0]"), "{e}");
+    }
+}

@@ -6,7 +6,7 @@ use super::paths::ResolvedCut;
 use nalgebra::Vector3;
 
 use super::report::{ConditionReport, CutEntry, EnergyReport, EventEntry, Report, StepsReport};
-use super::schema::{CutSpec, MeshSpec, PinSpec, Scene, Side};
+use super::schema::{CutSpec, MeshSpec, Scene, Side};
 use crate::cut::CutOptions;
 use crate::mesh::{Mesh, ObjInput, VertexId};
 use crate::sim::{SimConfig, Simulation};
@@ -92,6 +92,19 @@ impl Scene {
         self.validate()?;
         let (mesh, input) = self.build_mesh(base)?;
         let pinned = self.pinned_vertices(&mesh)?;
+        let mut moving: Vec<MovingGroup> = self
+            .pin_groups(&mesh)?
+            .into_iter()
+            .zip(&self.pins)
+            .enumerate()
+            .filter_map(|(pin, (vertices, spec))| {
+                spec.velocity.map(|v| MovingGroup {
+                    pin,
+                    vertices,
+                    velocity: Vector3::from(v),
+                })
+            })
+            .collect();
         let config = SimConfig {
             gravity: Vector3::from(self.gravity),
             solver: self.solver.settings(),
@@ -135,6 +148,9 @@ impl Scene {
                         cut_entries.len() - 1
                     });
                     cut_entries[at].extend(&r);
+                    for group in &mut moving {
+                        group.follow(&r.delta);
+                    }
                     cut_now.push(at);
                     continue;
                 }
@@ -150,15 +166,29 @@ impl Scene {
                     ResolvedCut::Uv(path) => sim.cut_uv(std::slice::from_ref(&path)),
                 }
                 .map_err(|e| Error::field(&field, e.to_string()))?;
+                for group in &mut moving {
+                    group.follow(&r.delta);
+                }
                 cut_now.push(cut_entries.len());
                 cut_entries.push(CutEntry::from_report(spec.at_step, &r));
             }
             if k == self.steps {
                 break;
             }
+            for group in &moving {
+                group.drag(&mut sim, self.dt).map_err(|e| {
+                    Error::field(format!("pins[{}].velocity", group.pin), e.to_string())
+                })?;
+            }
             let r = sim
                 .step(self.dt)
                 .map_err(|e| Error::field(format!("steps[{k}]"), e.to_string()))?;
+            // A step that tore the sheet made vertices too.
+            if let Some(delta) = sim.take_tear_delta() {
+                for group in &mut moving {
+                    group.follow(&delta);
+                }
+            }
             if let Some(events) = events.as_mut() {
                 for event in sim.poll_events() {
                     let kind = match event {
@@ -299,6 +329,14 @@ impl Scene {
     /// The vertices a scene's pins name: a side of the sheet is the vertices within
     /// [`PIN_SIDE_TOLERANCE`] of the sheet's extent of that side's line.
     fn pinned_vertices(&self, mesh: &Mesh) -> Result<Vec<VertexId>> {
+        let mut out: Vec<VertexId> = self.pin_groups(mesh)?.into_iter().flatten().collect();
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
+    }
+
+    /// Each pin group's vertices, in the order of `pins`.
+    fn pin_groups(&self, mesh: &Mesh) -> Result<Vec<Vec<VertexId>>> {
         let p = mesh.positions();
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for q in p {
@@ -309,41 +347,77 @@ impl Scene {
         }
         let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
         let tol = PIN_SIDE_TOLERANCE * extent;
-        let mut out = Vec::new();
+        let mut groups = Vec::new();
         for (i, pin) in self.pins.iter().enumerate() {
-            match pin {
-                PinSpec::Edge(side) => {
-                    let (axis, target) = match side {
-                        Side::Top => (1, hi[1]),
-                        Side::Bottom => (1, lo[1]),
-                        Side::Left => (0, lo[0]),
-                        Side::Right => (0, hi[0]),
-                    };
-                    out.extend(
-                        (0..p.len())
-                            .filter(|&v| (p[v][axis] - target).abs() <= tol)
-                            .map(VertexId::from_index),
-                    );
+            let mut out = Vec::new();
+            if let Some(side) = pin.edge {
+                let (axis, target) = match side {
+                    Side::Top => (1, hi[1]),
+                    Side::Bottom => (1, lo[1]),
+                    Side::Left => (0, lo[0]),
+                    Side::Right => (0, hi[0]),
+                };
+                out.extend(
+                    (0..p.len())
+                        .filter(|&v| (p[v][axis] - target).abs() <= tol)
+                        .map(VertexId::from_index),
+                );
+            }
+            for (k, &id) in pin.vertices.iter().flatten().enumerate() {
+                if id >= mesh.vertex_count() as u64 {
+                    return Err(Error::field(
+                        format!("pins[{i}].vertices[{k}]"),
+                        format!(
+                            "vertex {id} does not exist (the mesh has {})",
+                            mesh.vertex_count()
+                        ),
+                    ));
                 }
-                PinSpec::Vertices(ids) => {
-                    for (k, &id) in ids.iter().enumerate() {
-                        if id >= mesh.vertex_count() as u64 {
-                            return Err(Error::field(
-                                format!("pins[{i}].vertices[{k}]"),
-                                format!(
-                                    "vertex {id} does not exist (the mesh has {})",
-                                    mesh.vertex_count()
-                                ),
-                            ));
-                        }
-                        out.push(VertexId(id as u32));
-                    }
-                }
+                out.push(VertexId(id as u32));
+            }
+            out.sort_unstable();
+            out.dedup();
+            groups.push(out);
+        }
+        Ok(groups)
+    }
+}
+
+/// A pin group dragged at a velocity, with the vertices that belong to it now (a cut
+/// that splits one of them, or makes a vertex between two of them, adds the new one).
+struct MovingGroup {
+    /// Its index in `pins`.
+    pin: usize,
+    vertices: Vec<VertexId>,
+    velocity: Vector3<f64>,
+}
+
+impl MovingGroup {
+    /// Take in the vertices `delta` made from the group's own: copies split from one, and
+    /// crossings between two (which the simulation pins too).
+    fn follow(&mut self, delta: &crate::mesh::MeshDelta) {
+        use crate::mesh::VertexSource;
+        for nv in &delta.new_vertices {
+            let inside = |v: &VertexId| self.vertices.binary_search(v).is_ok();
+            let joins = match nv.source {
+                VertexSource::SplitFrom { from } => inside(&from),
+                VertexSource::OnEdge { a, b, .. } => inside(&a) && inside(&b),
+                VertexSource::Inside { .. } => false,
+            };
+            if joins {
+                let at = self.vertices.binary_search(&nv.id).unwrap_or_else(|e| e);
+                self.vertices.insert(at, nv.id);
             }
         }
-        out.sort_unstable();
-        out.dedup();
-        Ok(out)
+    }
+
+    /// Move the group by its velocity over `dt`.
+    fn drag(&self, sim: &mut Simulation, dt: f64) -> Result<()> {
+        for &v in &self.vertices {
+            let x = sim.positions()[v.index()];
+            sim.move_pinned(v, x + self.velocity * dt)?;
+        }
+        Ok(())
     }
 }
 

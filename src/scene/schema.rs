@@ -90,14 +90,21 @@ pub enum Side {
     Right,
 }
 
-/// A set of pinned vertices.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum PinSpec {
+/// A set of pinned vertices: one side of the sheet (`{"edge": "top"}`) or vertices by
+/// id (`{"vertices": [ids]}`), optionally dragged at a velocity from step 0.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinSpec {
     /// The vertices on one side of the sheet's bounding box.
-    Edge(Side),
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<Side>,
     /// Vertices by id.
-    Vertices(Vec<u64>),
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<u64>>,
+    /// The group's velocity, m/s, from step 0: each step moves its vertices by
+    /// `velocity * dt` before the step (grabbing, pulling a sheet apart). Omitted: fixed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 3]>,
 }
 
 /// The space a cut is drawn in.
@@ -320,6 +327,23 @@ impl Scene {
                 "dt",
                 format!("must be positive and finite, got {}", self.dt),
             ));
+        }
+        for (i, pin) in self.pins.iter().enumerate() {
+            if pin.edge.is_some() == pin.vertices.is_some() {
+                return Err(Error::field(
+                    format!("pins[{i}]"),
+                    "needs exactly one of `edge` and `vertices`",
+                ));
+            }
+            if let Some(k) = pin
+                .velocity
+                .and_then(|v| v.iter().position(|c| !c.is_finite()))
+            {
+                return Err(Error::field(
+                    format!("pins[{i}].velocity[{k}]"),
+                    "must be finite",
+                ));
+            }
         }
         self.validate_solver().map_err(|e| e.within("solver"))?;
         self.validate_refine().map_err(|e| e.within("refine"))?;

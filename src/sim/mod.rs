@@ -89,6 +89,8 @@ pub struct Simulation {
     /// Progressive cuts in progress (not carried by a snapshot), and the next handle.
     progressive: Vec<progressive::Progressive>,
     next_cut_handle: u32,
+    /// The last step's tear, until the scene runner takes it.
+    tear_delta: Option<crate::mesh::MeshDelta>,
     time: f64,
     steps: u64,
 }
@@ -128,6 +130,7 @@ impl Simulation {
             events: Vec::new(),
             progressive: Vec::new(),
             next_cut_handle: 0,
+            tear_delta: None,
             time: 0.0,
             steps: 0,
         })

@@ -164,6 +164,7 @@ impl Simulation {
             events: Vec::new(),
             progressive: Vec::new(),
             next_cut_handle: 0,
+            tear_delta: None,
             time: s.time,
             steps: s.steps,
         })

@@ -27,6 +27,7 @@ impl Simulation {
     /// After a step: tear the most stressed element when it is above the material's
     /// strength (nothing to do without one).
     pub(super) fn tear_if_overstressed(&mut self) {
+        self.tear_delta = None;
         let Some(strength) = self.assembly.material().strength else {
             return;
         };
@@ -103,6 +104,7 @@ impl Simulation {
         if let Ok(report) = self.cut(&path)
             && report.changed
         {
+            self.tear_delta = Some(report.delta.clone());
             self.events.push(SimEvent::Tore {
                 triangle: t,
                 stress,
@@ -128,6 +130,12 @@ impl Simulation {
             .into_iter()
             .filter_map(|v| self.behind_crack_end(v).map(|p| (v, p)))
             .collect()
+    }
+
+    /// The change record of the last step's tear, taken (`None` when it did not tear):
+    /// the scene runner follows its moving pin groups through it.
+    pub(crate) fn take_tear_delta(&mut self) -> Option<crate::mesh::MeshDelta> {
+        self.tear_delta.take()
     }
 
     /// When `v` ends a crack, the place behind it: its crack edges (a crack's two sides,
