@@ -142,3 +142,38 @@ fn a_screen_path_that_misses_the_sheet_changes_nothing_and_bad_cameras_are_refus
     assert_eq!(sim.mesh().vertex_count(), 25);
     let _ = Point3::<f64>::origin();
 }
+
+#[test]
+fn a_stroke_through_the_camera_cuts_progressively_and_a_fold_is_refused() {
+    let mesh = Mesh::grid(21, 21, 1.0, 1.0).unwrap();
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    let (vp, viewport) = top_camera();
+    let clicks = [
+        pixel(-0.1, 0.43),
+        pixel(0.3, 0.47),
+        pixel(0.7, 0.41),
+        pixel(1.1, 0.45),
+    ];
+    let handle = sim.begin_screen_cut(&vp, viewport, &clicks).unwrap();
+    // The blade moves along the path under the stroke over twenty frames.
+    let segments = sim.cut_path(handle).unwrap().segments().len();
+    for k in 1..20 {
+        let g = segments as f64 * k as f64 / 20.0;
+        let segment = (g as usize).min(segments - 1);
+        let to = incise::curve::PathParam {
+            segment,
+            t: g - segment as f64,
+        };
+        let report = sim.extend_cut(handle, to).unwrap();
+        assert_eq!(report.pieces, 1, "frame {k}: an open tip until the end");
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    // Through a fold the stroke passes over two layers: refused, naming the clicks.
+    let mut folded = folded();
+    let e = folded
+        .begin_screen_cut(&vp, viewport, &clicks)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("clicks"), "{e}");
+}

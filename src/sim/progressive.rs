@@ -221,6 +221,15 @@ impl Simulation {
         Ok(report)
     }
 
+    /// The path of progressive cut `handle` (`None` when it is not in progress): for a
+    /// cut begun through the camera, the material-space path under the stroke.
+    pub fn cut_path(&self, handle: CutHandle) -> Option<&CutPath> {
+        self.progressive
+            .iter()
+            .find(|c| c.handle == handle.0)
+            .map(|c| &c.path)
+    }
+
     /// The progressive cuts in progress.
     pub fn cuts_in_progress(&self) -> Vec<CutHandle> {
         self.progressive

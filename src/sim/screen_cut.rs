@@ -470,6 +470,54 @@ impl Simulation {
         self.cut_screen_layers(view_projection, viewport, clicks, ScreenLayers::All)
     }
 
+    /// Start a progressive cut along a stroke drawn on screen (four clicks, as
+    /// [`Simulation::cut_screen`] takes them) through the camera: the stroke is carried
+    /// onto the deformed sheet now, as the material-space path under it, and its
+    /// stretches are cut by [`Simulation::extend_cut`] as the blade moves (a scalpel
+    /// drawn over frames). A flat sheet or height field, one layer under the stroke: a
+    /// mesh no material-space path cuts, or a stroke over several layers or none, is
+    /// refused naming `clicks` (cut it at once with [`Simulation::cut_screen`]).
+    pub fn begin_screen_cut(
+        &mut self,
+        view_projection: &Matrix4<f64>,
+        viewport: [f64; 2],
+        clicks: &[[f64; 2]],
+    ) -> Result<super::CutHandle> {
+        let camera = Camera::new(*view_projection, viewport)?;
+        let path = camera.clicks_to_path(clicks)?;
+        let Some(segment) = path.segments().first() else {
+            return Err(Error::field("clicks", "make no path"));
+        };
+        if !self.cutter.cuts_in_material_space(&self.mesh) {
+            return Err(Error::NotSupported {
+                field: "clicks".into(),
+                reason: "a progressive cut through the camera runs on a flat sheet or a \
+                         height field"
+                    .into(),
+            });
+        }
+        let bounds = segment.bounding_box();
+        let margin = STROKE_BOX_MARGIN * (bounds.max - bounds.min).norm().max(f64::MIN_POSITIVE);
+        let within = (
+            bounds.min - nalgebra::Vector2::repeat(margin),
+            bounds.max + nalgebra::Vector2::repeat(margin),
+        );
+        let projection = Projection::new(&self.mesh, &self.positions, &camera, within)?;
+        let mut paths = self::layers(&projection, segment);
+        drop(projection);
+        if paths.len() != 1 {
+            return Err(Error::field(
+                "clicks",
+                format!(
+                    "the stroke passes over {} layers of the sheet; a progressive cut follows one",
+                    paths.len()
+                ),
+            ));
+        }
+        let path = paths.remove(0);
+        self.begin_cut(super::CutSpace::Material, path)
+    }
+
     /// [`Simulation::cut_screen`], cutting every layer under the stroke or only the
     /// nearest.
     ///

@@ -132,9 +132,10 @@ impl Simulation {
             .collect()
     }
 
-    /// The change record of the last step's tear, taken (`None` when it did not tear):
-    /// the scene runner follows its moving pin groups through it.
-    pub(crate) fn take_tear_delta(&mut self) -> Option<crate::mesh::MeshDelta> {
+    /// The change record of the tear the last step made, taken (`None` when it did not
+    /// tear): whoever follows vertices by id (a grabbed handle, a moving pin group, a
+    /// renderer's own tables) takes it in as it would a cut's `CutReport::delta`.
+    pub fn take_tear_delta(&mut self) -> Option<crate::mesh::MeshDelta> {
         self.tear_delta.take()
     }
 
