@@ -314,7 +314,7 @@ fn curvature_rules(md: &mut String, sizes: &Sizes) -> Fallible<()> {
          subdivision (chords within 5% of the mean edge of the path) added none; \
          `CutOptions::thesis_curvature_rule` applies the thesis's rule as stated. Each \
          pattern cut once at its place on the {n} x {n} sheet, and a turn sharper than a \
-         triangle on a coarse sheet with the chordal tolerance loosened (the last rows), \
+         triangle on two coarse sheets with the chordal tolerance loosened (the last rows), \
          node snapping on, no refinement: crack vertices made, the largest distance from the crack to the path \
          (the report's `max_deviation`, in material units; the sheet's edge is {:.4}), and \
          the aspect ratio of the triangles written.\n",
@@ -330,25 +330,33 @@ fn curvature_rules(md: &mut String, sizes: &Sizes) -> Fallible<()> {
         ("the crate's", true, false),
         ("the thesis's", true, true),
     ];
-    // Beside the four patterns, a turn sharper than a triangle on a coarse 12 x 12 sheet
-    // with the chordal tolerance loosened to half the sheet, where the subdivision leaves
-    // the rule room to act.
+    // Beside the four patterns, a turn sharper than a triangle on coarse sheets with the
+    // chordal tolerance loosened, where the subdivision leaves the rules room to act.
     let tight = CutPath::cubic(
         Point2::new(-0.02, 0.3),
         Point2::new(1.2, 0.6),
         Point2::new(-0.2, 0.6),
         Point2::new(1.02, 0.3),
     )?;
-    let coarse = incise::Mesh::grid(12, 12, 1.0, 1.0)?;
+    // On the 12 x 12 sheet the subdivision adds no point and the crate's rule acts; on
+    // the 10 x 10 one with a tighter tolerance it does, and only the thesis's acts.
     let cases = thesis_patterns_at(1.0, Vector2::zeros())
         .into_iter()
         .map(|(name, path)| (name, path, sheet.clone(), None))
-        .chain(std::iter::once((
-            "tight turn, 12 x 12, tolerance 0.5",
-            tight,
-            coarse,
-            Some(0.5),
-        )));
+        .chain([
+            (
+                "tight turn, 12 x 12, tolerance 0.5",
+                tight.clone(),
+                incise::Mesh::grid(12, 12, 1.0, 1.0)?,
+                Some(0.5),
+            ),
+            (
+                "tight turn, 10 x 10, tolerance 0.05",
+                tight,
+                incise::Mesh::grid(10, 10, 1.0, 1.0)?,
+                Some(0.05),
+            ),
+        ]);
     for (name, path, sheet, tolerance) in cases {
         for (label, curvature_points, thesis) in rules {
             let options = CutOptions {

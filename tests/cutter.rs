@@ -137,7 +137,6 @@ fn a_cloned_mesh_and_cutter_go_on_apart() {
 fn a_curvature_point_brings_the_crack_nearer_the_path_under_either_rule() {
     // A cubic that turns sharply inside a few triangles of a coarse sheet, with a loose
     // chordal tolerance so the subdivision leaves room for the curvature rule.
-    let sheet = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
     let path = CutPath::cubic(
         Point2::new(-0.02, 0.3),
         Point2::new(1.2, 0.6),
@@ -145,20 +144,27 @@ fn a_curvature_point_brings_the_crack_nearer_the_path_under_either_rule() {
         Point2::new(1.02, 0.3),
     )
     .unwrap();
-    let cut = |curvature_points: bool, thesis_curvature_rule: bool| {
-        let mut mesh = sheet.clone();
-        let options = CutOptions {
-            curvature_points,
-            thesis_curvature_rule,
-            chordal_tolerance: Some(0.5),
-            refine: None,
-            ..CutOptions::default()
-        };
-        let report = mesh.cut(&path, &options).unwrap();
-        mesh.check_conformity().unwrap();
-        assert!((mesh.rest_area() - 1.0).abs() < 1e-12);
-        report
+    let cutter = |n: usize, tolerance: f64| {
+        let sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let path = path.clone();
+        move |curvature_points: bool, thesis_curvature_rule: bool| {
+            let mut mesh = sheet.clone();
+            let options = CutOptions {
+                curvature_points,
+                thesis_curvature_rule,
+                chordal_tolerance: Some(tolerance),
+                refine: None,
+                ..CutOptions::default()
+            };
+            let report = mesh.cut(&path, &options).unwrap();
+            mesh.check_conformity().unwrap();
+            assert!((mesh.rest_area() - 1.0).abs() < 1e-12);
+            report
+        }
     };
+    // Where the subdivision added no point, the crate's rule adds one; the thesis's,
+    // against the longer segment between the crossed edges' midpoints, does not.
+    let cut = cutter(12, 0.5);
     let none = cut(false, false);
     let crate_rule = cut(true, false);
     let thesis_rule = cut(true, true);
@@ -167,8 +173,17 @@ fn a_curvature_point_brings_the_crack_nearer_the_path_under_either_rule() {
         "the crate's rule adds here"
     );
     assert!(crate_rule.max_deviation < none.max_deviation);
-    // The thesis's rule compares the chord with the segment between the crossed edges'
-    // midpoints, never shorter than the shortest half-edge: it adds no more points here.
     assert!(thesis_rule.new_vertices <= crate_rule.new_vertices);
     assert!(thesis_rule.max_deviation <= none.max_deviation);
+    // Where the subdivision did add points, only the thesis's rule adds its own.
+    let cut = cutter(10, 0.05);
+    let none = cut(false, false);
+    let crate_rule = cut(true, false);
+    let thesis_rule = cut(true, true);
+    assert_eq!(crate_rule.new_vertices, none.new_vertices);
+    assert!(
+        thesis_rule.new_vertices > none.new_vertices,
+        "the thesis's rule adds here"
+    );
+    assert!(thesis_rule.max_deviation < none.max_deviation);
 }

@@ -166,3 +166,22 @@ fn render_buffers_of_a_seamed_model_after_cuts_equal_a_fresh_build() {
         "the seam drawn twice"
     );
 }
+
+#[test]
+fn render_buffers_handed_a_foreign_delta_rebuild_rather_than_panic() {
+    let big = Mesh::grid(6, 6, 1.0, 1.0).unwrap();
+    let small = Mesh::grid(3, 3, 1.0, 1.0).unwrap();
+    let mut buffers = incise::RenderBuffers::default();
+    buffers.update(&big, big.positions(), true);
+    // A delta of the big mesh handed in with the small one.
+    let delta = incise::MeshDelta {
+        changed_triangles: vec![TriangleId(0)],
+        triangles_before: big.triangle_count(),
+        vertices_before: big.vertex_count(),
+        ..Default::default()
+    };
+    buffers.take_in_cut(&small, small.positions(), &delta);
+    let mut fresh = incise::RenderBuffers::default();
+    fresh.update(&small, small.positions(), true);
+    assert_eq!(buffers, fresh);
+}

@@ -71,7 +71,9 @@ impl RenderBuffers {
             .map(|t| t.index())
             .eq(delta.triangles_before..mesh.triangle_count());
         // No render vertex beyond the mesh's own: nothing drawn twice before the cut.
-        let in_step = self.indices.len() == 3 * delta.triangles_before
+        let in_step = delta.triangles_before <= mesh.triangle_count()
+            && delta.vertices_before <= mesh.vertex_count()
+            && self.indices.len() == 3 * delta.triangles_before
             && self.source_vertices.len() == delta.vertices_before
             && self.positions.len() == delta.vertices_before
             && self.uvs.len()

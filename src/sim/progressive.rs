@@ -141,11 +141,11 @@ impl Simulation {
         // is cut yet.
         let to = if cut.space == CutSpace::Material && to < end {
             let ahead = cut.stretch_to(to)?;
-            let (from, path) = (cut.tip, cut.path.clone());
-            match self.cutter.last_edge_crossing(&self.mesh, &ahead) {
-                Some(q) => nearest_parameter(&path, from, to, &q),
-                None => return Ok(unchanged(self)),
-            }
+            let Some(q) = self.cutter.last_edge_crossing(&self.mesh, &ahead) else {
+                return Ok(unchanged(self));
+            };
+            let cut = &self.progressive[k];
+            nearest_parameter(&cut.path, cut.tip, to, &q)
         } else {
             to
         };

@@ -496,13 +496,8 @@ impl Simulation {
                     .into(),
             });
         }
-        let bounds = segment.bounding_box();
-        let margin = STROKE_BOX_MARGIN * (bounds.max - bounds.min).norm().max(f64::MIN_POSITIVE);
-        let within = (
-            bounds.min - nalgebra::Vector2::repeat(margin),
-            bounds.max + nalgebra::Vector2::repeat(margin),
-        );
-        let projection = Projection::new(&self.mesh, &self.positions, &camera, within)?;
+        let projection =
+            Projection::new(&self.mesh, &self.positions, &camera, stroke_box(segment))?;
         let mut paths = self::layers(&projection, segment);
         drop(projection);
         if paths.len() != 1 {
@@ -543,14 +538,8 @@ impl Simulation {
         let Some(segment) = path.segments().first() else {
             return Err(Error::field("clicks", "make no path"));
         };
-        // The stroke's box, a little wider: a sample's ray is cast only under it.
-        let bounds = segment.bounding_box();
-        let margin = STROKE_BOX_MARGIN * (bounds.max - bounds.min).norm().max(f64::MIN_POSITIVE);
-        let within = (
-            bounds.min - nalgebra::Vector2::repeat(margin),
-            bounds.max + nalgebra::Vector2::repeat(margin),
-        );
-        let projection = Projection::new(&self.mesh, &self.positions, &camera, within)?;
+        let projection =
+            Projection::new(&self.mesh, &self.positions, &camera, stroke_box(segment))?;
         if layers == ScreenLayers::All && self.cutter.cuts_in_material_space(&self.mesh) {
             let paths = self::layers(&projection, segment);
             return self.cut_all(&paths);
@@ -590,6 +579,16 @@ impl Simulation {
         )?;
         self.take_in_cut(report, pieces_before)
     }
+}
+
+/// The stroke's box, a little wider: a sample's ray is cast only under it.
+fn stroke_box(segment: &Segment) -> (Point2<f64>, Point2<f64>) {
+    let bounds = segment.bounding_box();
+    let margin = STROKE_BOX_MARGIN * (bounds.max - bounds.min).norm().max(f64::MIN_POSITIVE);
+    (
+        bounds.min - nalgebra::Vector2::repeat(margin),
+        bounds.max + nalgebra::Vector2::repeat(margin),
+    )
 }
 
 /// The largest distance of a sample from the chord between the kept samples around it.
