@@ -102,7 +102,7 @@ pub use mesh::{
 };
 pub use refine::{RefineOptions, RefineReport};
 pub use sim::{
-    CutHandle, CutSpace, Energy, RenderBuffers, ScreenLayers, SimConfig, SimEvent, Simulation,
-    Snapshot, StepReport,
+    CutHandle, CutSpace, Energy, RayHit, RenderBuffers, ScreenLayers, SimConfig, SimEvent,
+    Simulation, Snapshot, StepReport,
 };
 pub use solve::{SolverKind, SolverSettings};

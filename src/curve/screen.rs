@@ -82,6 +82,23 @@ impl Camera {
         (ndc.x.is_finite() && ndc.y.is_finite() && ndc.z.is_finite()).then_some(ndc)
     }
 
+    /// The ray under `pixel` (origin top-left, y down): its point on the near plane and its
+    /// unit direction toward the far plane, for picking. Refused, naming `pixel` or
+    /// `view_projection`, for a non-finite pixel or a matrix that cannot be inverted
+    /// there.
+    pub fn ray(&self, pixel: [f64; 2]) -> Result<(Point3<f64>, Vector3<f64>)> {
+        if !(pixel[0].is_finite() && pixel[1].is_finite()) {
+            return Err(Error::field("pixel", "must be finite"));
+        }
+        let singular = || Error::field("view_projection", "must be invertible to cast rays");
+        let inverse = self.view_projection.try_inverse().ok_or_else(singular)?;
+        let q = self.pixel_to_ndc(pixel);
+        let near = Camera::unproject(&inverse, q, -1.0).ok_or_else(singular)?;
+        let far = Camera::unproject(&inverse, q, 1.0).ok_or_else(singular)?;
+        let direction = (far - near).try_normalize(0.0).ok_or_else(singular)?;
+        Ok((near, direction))
+    }
+
     /// Every point projected; `None` marks the points behind the camera.
     pub fn project_all(&self, points: &[Point3<f64>]) -> Vec<Option<Point3<f64>>> {
         points.iter().map(|p| self.project(p)).collect()

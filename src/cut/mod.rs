@@ -65,7 +65,7 @@ impl Default for CutOptions {
 }
 
 impl CutOptions {
-    fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         if let Some(t) = self.chordal_tolerance
             && !(t.is_finite() && t > 0.0)
         {

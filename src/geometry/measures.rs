@@ -1,6 +1,7 @@
-//! Barycentric coordinates and distances in the plane.
+//! Barycentric coordinates and distances in the plane, and a ray against a triangle's
+//! plane in space.
 
-use nalgebra::Point2;
+use nalgebra::{Matrix3, Point2, Point3, Vector3};
 
 use super::orient2d;
 
@@ -23,4 +24,50 @@ pub(crate) fn segment_distance(a: &Point2<f64>, b: &Point2<f64>, q: &Point2<f64>
         ((q - a).dot(&d) / len2).clamp(0.0, 1.0)
     };
     (a + d * t - q).norm()
+}
+
+/// Where the ray `origin + s direction` meets the plane of the triangle `corners`: the ray
+/// parameter `s` and the meeting point's barycentric coordinates in the triangle (some
+/// negative where the point lies off it), or `None` for a ray parallel to the plane, a
+/// degenerate triangle or a non-finite result. The point is `origin + s direction` and
+/// equally `Σ b_i corners[i]`, so the same coordinates carry it to the triangle's rest
+/// corners or texture coordinates.
+pub fn ray_plane_barycentric(
+    origin: &Point3<f64>,
+    direction: &Vector3<f64>,
+    corners: &[Point3<f64>; 3],
+) -> Option<(f64, [f64; 3])> {
+    // origin + s d = c0 + b1 (c1 - c0) + b2 (c2 - c0), solved for (s, b1, b2).
+    let m = Matrix3::from_columns(&[*direction, corners[0] - corners[1], corners[0] - corners[2]]);
+    let x = m.try_inverse()? * (corners[0] - origin);
+    let (s, b1, b2) = (x[0], x[1], x[2]);
+    (s.is_finite() && b1.is_finite() && b2.is_finite()).then_some((s, [1.0 - b1 - b2, b1, b2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ray_meets_the_plane_at_the_point_its_barycentrics_name() {
+        let corners = [
+            Point3::new(0.0, 0.0, 1.0),
+            Point3::new(2.0, 0.0, 1.0),
+            Point3::new(0.0, 2.0, 1.5),
+        ];
+        let origin = Point3::new(0.3, 0.4, 5.0);
+        let direction = Vector3::new(0.1, -0.05, -1.0);
+        let (s, b) = ray_plane_barycentric(&origin, &direction, &corners).unwrap();
+        let on_ray = origin + direction * s;
+        let on_plane = Point3::from(
+            corners[0].coords * b[0] + corners[1].coords * b[1] + corners[2].coords * b[2],
+        );
+        assert!((on_ray - on_plane).norm() < 1e-12);
+        assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        // Off the triangle the coordinates say so; parallel to it there is no point.
+        let (_, outside) =
+            ray_plane_barycentric(&Point3::new(5.0, 5.0, 5.0), &-Vector3::z(), &corners).unwrap();
+        assert!(outside.iter().any(|&c| c < 0.0));
+        assert!(ray_plane_barycentric(&origin, &Vector3::x(), &[corners[0]; 3]).is_none());
+    }
 }

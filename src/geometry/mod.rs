@@ -1,6 +1,6 @@
 //! Geometric primitives shared by the curve, cut and Delaunay stages: exact orientation
 //! and in-circle predicates (Shewchuk's adaptive arithmetic, through the `robust` crate),
-//! barycentric coordinates and distances, and the ear clipping of a polygon in 3D.
+//! barycentric coordinates and distances, a ray against a triangle's plane, and the ear clipping of a polygon in 3D.
 //!
 //! Owns no mesh state; imports nothing from the rest of the crate.
 
@@ -14,6 +14,7 @@ mod predicates;
 /// micrometres to kilometres room to spare and keeps every product finite.
 pub const MAX_COORDINATE: f64 = 1e12;
 
+pub use measures::ray_plane_barycentric;
 pub(crate) use measures::{barycentric, segment_distance};
 pub(crate) use polygon::ear_clip;
 pub use predicates::{

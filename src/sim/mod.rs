@@ -6,8 +6,10 @@
 
 mod buffers;
 mod config;
+mod pick;
 mod progressive;
 mod screen_cut;
+mod settings;
 mod snapshot;
 mod state;
 mod step;
@@ -15,6 +17,7 @@ mod tearing;
 
 pub use buffers::RenderBuffers;
 pub use config::SimConfig;
+pub use pick::RayHit;
 pub use progressive::{CutHandle, CutSpace};
 pub use screen_cut::ScreenLayers;
 pub use snapshot::{SNAPSHOT_FORMAT, Snapshot};

@@ -11,7 +11,7 @@
 //! make a sliver the cut has to resolve, while the chord past it crosses the edge within
 //! the sampling's chordal error of the exact point.
 
-use nalgebra::{Matrix3, Matrix4, Point2, Point3, Vector3, Vector4};
+use nalgebra::{Matrix4, Point2, Point3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::Simulation;
@@ -199,14 +199,11 @@ impl<'a> Projection<'a> {
         let (o, d) = self.ray(q)?;
         let v = self.mesh.triangle(t)?.vertices;
         let x = v.map(|v| self.x[v.index()]);
-        let (e1, e2) = (x[1] - x[0], x[2] - x[0]);
-        let m = Matrix3::from_columns(&[d, -e1, -e2]);
-        let s = m.try_inverse()? * (x[0] - o);
-        let (u, w) = (s[1], s[2]);
+        let (_, b) = crate::geometry::ray_plane_barycentric(&o, &d, &x)?;
         let rest = self.mesh.corners(t)?;
-        let p = rest[0].coords * (1.0 - u - w) + rest[1].coords * u + rest[2].coords * w;
+        let p = rest[0].coords * b[0] + rest[1].coords * b[1] + rest[2].coords * b[2];
         let p = Point2::new(p.x, p.y);
-        let clearance = (1.0 - u - w).min(u).min(w);
+        let clearance = b[0].min(b[1]).min(b[2]);
         (p.x.is_finite() && p.y.is_finite()).then_some((p, clearance))
     }
 
@@ -449,9 +446,7 @@ impl Projection<'_> {
     fn ray_parameter(&self, t: TriangleId, o: Point3<f64>, d: Vector3<f64>) -> Option<f64> {
         let v = self.mesh.triangle(t)?.vertices;
         let x = v.map(|v| self.x[v.index()]);
-        let m = Matrix3::from_columns(&[d, -(x[1] - x[0]), -(x[2] - x[0])]);
-        let s = m.try_inverse()? * (x[0] - o);
-        s[0].is_finite().then_some(s[0])
+        crate::geometry::ray_plane_barycentric(&o, &d, &x).map(|(s, _)| s)
     }
 }
 

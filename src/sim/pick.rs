@@ -1,0 +1,79 @@
+//! Picking: the nearest point of the deformed surface on a ray, as a mouse pick or a
+//! game's raycast needs it (to grab a vertex, to start a drag on the sheet).
+
+use nalgebra::{Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::Simulation;
+use crate::mesh::{TriangleId, VertexId};
+use crate::{Error, Result};
+
+/// Where a ray meets the deformed surface ([`Simulation::raycast`]).
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RayHit {
+    /// The triangle hit.
+    pub triangle: TriangleId,
+    /// The hit's barycentric coordinates in it, in the order of its vertices.
+    pub barycentric: [f64; 3],
+    /// Distance from the ray's origin, in world units.
+    pub distance: f64,
+    /// The hit point on the deformed surface.
+    pub point: Point3<f64>,
+    /// The same barycentric coordinates in the rest triangle: the material point hit.
+    pub rest: Point3<f64>,
+    /// The triangle's vertex nearest the hit (largest coordinate): the one a grab takes.
+    pub nearest_vertex: VertexId,
+}
+
+/// A hit this far outside a triangle, in barycentric terms, still counts as on it, so a
+/// ray through a shared edge or vertex is not lost between the triangles around it.
+const ON_TRIANGLE_SLACK: f64 = 1e-12;
+
+impl Simulation {
+    /// The first point of the current (deformed) surface on the ray from `origin` along
+    /// `direction` (any non-zero length), either side of a triangle facing the ray, or
+    /// `None` when the ray misses. [`crate::Camera::ray`] gives a pixel's ray. Costs one
+    /// test per triangle. Refused, naming `origin` or `direction`, for a non-finite
+    /// origin or a zero or non-finite direction.
+    pub fn raycast(
+        &self,
+        origin: &Point3<f64>,
+        direction: &Vector3<f64>,
+    ) -> Result<Option<RayHit>> {
+        if origin.iter().any(|c| !c.is_finite()) {
+            return Err(Error::field("origin", "must be finite"));
+        }
+        let length = direction.norm();
+        if !(length.is_finite() && length > 0.0) {
+            return Err(Error::field("direction", "must be finite and non-zero"));
+        }
+        let mut best: Option<(f64, usize, [f64; 3])> = None;
+        for (t, triangle) in self.mesh.triangles().iter().enumerate() {
+            let x = triangle.vertices.map(|v| self.positions[v.index()]);
+            let Some((s, b)) = crate::geometry::ray_plane_barycentric(origin, direction, &x) else {
+                continue;
+            };
+            let on = s >= 0.0 && b.iter().all(|&c| c >= -ON_TRIANGLE_SLACK);
+            if on && best.is_none_or(|(nearest, _, _)| s < nearest) {
+                best = Some((s, t, b));
+            }
+        }
+        let Some((s, t, b)) = best else {
+            return Ok(None);
+        };
+        let triangle = &self.mesh.triangles()[t];
+        let at = |points: &[Point3<f64>]| {
+            let c = triangle.vertices.map(|v| points[v.index()].coords);
+            Point3::from(c[0] * b[0] + c[1] * b[1] + c[2] * b[2])
+        };
+        let corner = (0..3).fold(0, |k, i| if b[i] > b[k] { i } else { k });
+        Ok(Some(RayHit {
+            triangle: TriangleId(t as u32),
+            barycentric: b,
+            distance: s * length,
+            point: at(&self.positions),
+            rest: at(self.mesh.positions()),
+            nearest_vertex: triangle.vertices[corner],
+        }))
+    }
+}
