@@ -127,3 +127,11 @@ fn the_solver_and_the_cut_options_change_while_it_runs() {
     assert!(err.to_string().contains("cut.chordal_tolerance"), "{err}");
     assert_eq!(sim.config().cut, unrefined);
 }
+
+#[test]
+fn a_flat_sheet_takes_material_paths_and_a_sphere_does_not() {
+    assert!(sheet(6).cuts_in_material_space());
+    let sphere = Mesh::icosphere(0.5, 2).unwrap();
+    let mut sim = Simulation::new(sphere, Material::default(), SimConfig::default()).unwrap();
+    assert!(!sim.cuts_in_material_space());
+}

@@ -221,6 +221,14 @@ impl Simulation {
         Ok(report)
     }
 
+    /// Whether the rest shape is one-to-one over the xy-plane (a flat sheet or a height
+    /// field), so material-space paths cut it: at once ([`Simulation::cut`]), progressively
+    /// ([`Simulation::begin_cut`] in [`CutSpace::Material`]) and through the camera
+    /// ([`Simulation::begin_screen_cut`]). Judged once per topology and kept.
+    pub fn cuts_in_material_space(&mut self) -> bool {
+        self.cutter.cuts_in_material_space(&self.mesh)
+    }
+
     /// The path of progressive cut `handle` (`None` when it is not in progress): for a
     /// cut begun through the camera, the material-space path under the stroke.
     pub fn cut_path(&self, handle: CutHandle) -> Option<&CutPath> {
