@@ -2,8 +2,8 @@
 //! simulation runs.
 
 use incise::{
-    Camera, CutOptions, CutPath, Material, Mesh, RefineOptions, SimConfig, Simulation,
-    SolverKind, SolverSettings, VertexId,
+    Camera, CutOptions, CutPath, Material, Mesh, RefineOptions, SimConfig, Simulation, SolverKind,
+    SolverSettings, VertexId,
 };
 use nalgebra::{Matrix4, Point2, Point3, Vector3};
 
@@ -30,7 +30,10 @@ fn a_pixels_ray_hits_the_material_point_under_it() {
     let camera = top_camera();
     // World (0.33, 0.71) is pixel (264, 232).
     let (origin, direction) = camera.ray([264.0, 232.0]).unwrap();
-    let hit = sim.raycast(&origin, &direction).unwrap().expect("the sheet is under it");
+    let hit = sim
+        .raycast(&origin, &direction)
+        .unwrap()
+        .expect("the sheet is under it");
     assert!((hit.point - Point3::new(0.33, 0.71, 0.0)).norm() < 1e-12);
     // At rest the deformed and the rest point coincide.
     assert!((hit.rest - hit.point).norm() < 1e-12);
@@ -69,7 +72,10 @@ fn the_hit_follows_the_deformed_sheet_and_maps_back_to_rest() {
         .zip(hit.barycentric)
         .fold(Vector3::zeros(), |s, (c, b)| s + c.coords * b);
     assert!((on - hit.point.coords).norm() < 1e-12);
-    assert!(hit.rest.z.abs() < 1e-15, "the rest point is on the flat sheet");
+    assert!(
+        hit.rest.z.abs() < 1e-15,
+        "the rest point is on the flat sheet"
+    );
 }
 
 #[test]
@@ -79,7 +85,9 @@ fn bad_rays_and_pixels_are_refused_by_name() {
         .raycast(&Point3::new(f64::NAN, 0.0, 0.0), &Vector3::z())
         .unwrap_err();
     assert!(err.to_string().contains("origin"), "{err}");
-    let err = sim.raycast(&Point3::origin(), &Vector3::zeros()).unwrap_err();
+    let err = sim
+        .raycast(&Point3::origin(), &Vector3::zeros())
+        .unwrap_err();
     assert!(err.to_string().contains("direction"), "{err}");
     let err = top_camera().ray([f64::INFINITY, 0.0]).unwrap_err();
     assert!(err.to_string().contains("pixel"), "{err}");
@@ -108,7 +116,11 @@ fn the_solver_and_the_cut_options_change_while_it_runs() {
     };
     let err = sim.set_solver(bad).unwrap_err();
     assert!(err.to_string().contains("solver.tolerance"), "{err}");
-    assert_eq!(sim.config().solver, cg, "a refused solver leaves the old one");
+    assert_eq!(
+        sim.config().solver,
+        cg,
+        "a refused solver leaves the old one"
+    );
 
     let unrefined = CutOptions {
         refine: None,

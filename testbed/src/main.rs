@@ -10,8 +10,15 @@
 //!     [--state FILE.json] [--screenshot FILE.png]
 //! ```
 //!
+//! `--frames N` stops after N frames, in the window too (a timing run), and the
+//! summary printed at the end gives the last second's median frame, step and draw times.
+//!
 //! Exit status: 0 when it ran, 1 when a scene, a model or a file failed (the message
 //! says which and why), 2 for a bad command line or no display to open a window on.
+
+// `!(x > 0.0)` is deliberate, as in the library: it refuses NaN with the out-of-range
+// values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod app;
 mod camera;
@@ -82,14 +89,19 @@ fn options() -> Result<Options, String> {
                 let parsed = v
                     .split_once('x')
                     .and_then(|(w, h)| Some([w.parse().ok()?, h.parse().ok()?]))
-                    .filter(|[w, h]: &[usize; 2]| (64..=8192).contains(w) && (64..=8192).contains(h));
+                    .filter(|[w, h]: &[usize; 2]| {
+                        (64..=8192).contains(w) && (64..=8192).contains(h)
+                    });
                 o.size = parsed.ok_or(format!("--size '{v}': expected WxH, 64 to 8192 each"))?;
             }
             "--script" => o.script = Some(PathBuf::from(value()?)),
             "--headless" => o.headless = true,
             "--frames" => {
                 let v = value()?;
-                o.frames = Some(v.parse().map_err(|_| format!("--frames '{v}': not a count"))?);
+                o.frames = Some(
+                    v.parse()
+                        .map_err(|_| format!("--frames '{v}': not a count"))?,
+                );
             }
             "--state" => o.state = Some(PathBuf::from(value()?)),
             "--screenshot" => o.screenshot = PathBuf::from(value()?),
@@ -156,7 +168,7 @@ fn main() -> ExitCode {
         println!("{}", summary(&runner.app));
         return ExitCode::SUCCESS;
     }
-    match window::run(&mut runner) {
+    match window::run(&mut runner, o.frames) {
         Ok(()) => {
             println!("{}", summary(&runner.app));
             ExitCode::SUCCESS
@@ -175,14 +187,23 @@ fn main() -> ExitCode {
     }
 }
 
-/// One line on what the run did, for the terminal.
+/// What the run did and the last second's median times, for the terminal.
 fn summary(app: &App) -> String {
+    let s = &app.stats;
     format!(
-        "{} frames, {} cuts, {} pieces, {} vertices, {} triangles",
-        app.stats.frames,
-        app.stats.cuts,
-        app.stats.pieces,
+        "{} frames, {} cuts, {} pieces, {} vertices, {} triangles\n\
+         last {} frames' medians: frame {:.1} ms, work {:.1} ms (step {:.1} ms, draw {:.1} ms); \
+         worst frame {:.1} ms",
+        s.frames,
+        s.cuts,
+        s.pieces,
         app.sim.mesh().vertex_count(),
-        app.sim.mesh().triangle_count()
+        app.sim.mesh().triangle_count(),
+        s.frame_ms.len(),
+        s.frame_ms.median(),
+        s.work_ms.median(),
+        s.step_ms.median(),
+        s.draw_ms.median(),
+        s.frame_ms.max()
     )
 }

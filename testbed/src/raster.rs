@@ -84,8 +84,7 @@ impl Frame {
         let max_y = v.iter().map(|p| p.y).fold(f32::MIN, f32::max);
         let min_x = v.iter().map(|p| p.x).fold(f32::MAX, f32::min);
         let max_x = v.iter().map(|p| p.x).fold(f32::MIN, f32::max);
-        if max_x < 0.0 || max_y < 0.0 || min_x >= self.width as f32 || min_y >= self.height as f32
-        {
+        if max_x < 0.0 || max_y < 0.0 || min_x >= self.width as f32 || min_y >= self.height as f32 {
             return;
         }
         let rows = (min_y - 0.5).ceil().max(0.0) as usize
@@ -227,7 +226,12 @@ mod tests {
     use super::*;
 
     fn at(x: f32, y: f32, z: f32) -> ScreenVertex {
-        ScreenVertex { x, y, z, inv_w: 1.0 }
+        ScreenVertex {
+            x,
+            y,
+            z,
+            inv_w: 1.0,
+        }
     }
 
     #[test]

@@ -47,7 +47,11 @@ pub fn draw(app: &App, frame: &mut Frame) {
     let mesh = app.sim.mesh();
     let light = Vector3::new(0.3, -0.6, 0.75).normalize();
     for (t, corners) in buffers.indices.chunks_exact(3).enumerate() {
-        let k = [corners[0] as usize, corners[1] as usize, corners[2] as usize];
+        let k = [
+            corners[0] as usize,
+            corners[1] as usize,
+            corners[2] as usize,
+        ];
         let (Some(a), Some(b), Some(c)) = (screen[k[0]], screen[k[1]], screen[k[2]]) else {
             continue;
         };

@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
-use incise::{CutOptions, CutPath, Material, Mesh, SimConfig, Simulation, SolverSettings, VertexId};
+use incise::{
+    CutOptions, CutPath, Material, Mesh, SimConfig, Simulation, SolverSettings, VertexId,
+};
 use nalgebra::{Point2, Point3};
 
 use crate::camera::Orbit;

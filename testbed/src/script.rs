@@ -80,7 +80,10 @@ fn parse_line(line: &str, actions: &mut Vec<(u64, Action)>) -> Result<(), String
     let numbers = |from: usize, count: usize| -> Result<Vec<f64>, String> {
         let got: Vec<f64> = words[from..]
             .iter()
-            .map(|w| w.parse::<f64>().map_err(|_| format!("'{w}' is not a number")))
+            .map(|w| {
+                w.parse::<f64>()
+                    .map_err(|_| format!("'{w}' is not a number"))
+            })
             .collect::<Result<_, _>>()?;
         if got.len() != count || got.iter().any(|x| !x.is_finite()) {
             return Err(format!("expects {count} finite numbers"));

@@ -39,8 +39,33 @@ pub fn write(app: &App, path: &Path) -> std::io::Result<()> {
         })),
         "message": s.message,
         "size": app.size,
+        "screen_box": screen_box(app),
     });
     let temporary = path.with_extension("tmp");
     std::fs::write(&temporary, serde_json::to_vec_pretty(&state)?)?;
     std::fs::rename(&temporary, path)
+}
+
+/// The pixels the deformed mesh covers, `[x0, y0, x1, y1]`, so a test can aim at it
+/// (`None` when none of it is in front of the camera).
+fn screen_box(app: &App) -> Option<[f64; 4]> {
+    let camera = app.camera();
+    let ndc = camera.project_all(app.sim.positions());
+    let pixels = ndc.iter().flatten().map(|q| {
+        [
+            (q.x + 1.0) * 0.5 * camera.viewport[0],
+            (1.0 - q.y) * 0.5 * camera.viewport[1],
+        ]
+    });
+    pixels.fold(None, |b: Option<[f64; 4]>, p| {
+        Some(match b {
+            None => [p[0], p[1], p[0], p[1]],
+            Some(b) => [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ],
+        })
+    })
 }

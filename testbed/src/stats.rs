@@ -30,6 +30,11 @@ impl Recent {
         sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
     }
 
+    /// How many timings the window holds.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
     /// The largest value of the window (0 when empty).
     pub fn max(&self) -> f64 {
         self.values.iter().copied().fold(0.0, f64::max)

@@ -29,7 +29,11 @@ pub fn block(frame: &mut Frame, x: usize, y: usize, lines: &[String]) {
 /// Write one line of text (ASCII; anything else shows as `?`).
 pub fn write(frame: &mut Frame, x: usize, y: usize, text: &str, color: u32) {
     for (i, c) in text.chars().enumerate() {
-        let code = if c.is_ascii() { c as usize } else { '?' as usize };
+        let code = if c.is_ascii() {
+            c as usize
+        } else {
+            '?' as usize
+        };
         for (row, bits) in BASIC_LEGACY[code].iter().enumerate() {
             for col in 0..GLYPH {
                 if bits & (1 << col) != 0 {

@@ -4,9 +4,7 @@
 //! pulls it.
 
 use incise::curve::PathParam;
-use incise::{
-    Camera, CutHandle, CutPath, CutReport, CutSpace, Simulation, SurfacePoint, VertexId,
-};
+use incise::{Camera, CutHandle, CutPath, CutReport, CutSpace, Simulation, SurfacePoint, VertexId};
 use nalgebra::{Point2, Point3, Vector3};
 
 /// A drag sample nearer the last one than this, in material units, adds nothing: the
@@ -29,7 +27,8 @@ pub struct Plane {
 impl Plane {
     fn material(&self, origin: &Point3<f64>, direction: &Vector3<f64>) -> Option<Point2<f64>> {
         let (_, b) = incise::geometry::ray_plane_barycentric(origin, direction, &self.deformed)?;
-        let p = self.rest[0].coords * b[0] + self.rest[1].coords * b[1] + self.rest[2].coords * b[2];
+        let p =
+            self.rest[0].coords * b[0] + self.rest[1].coords * b[1] + self.rest[2].coords * b[2];
         Some(Point2::new(p.x, p.y))
     }
 }

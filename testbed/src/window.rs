@@ -18,8 +18,9 @@ pub enum WindowError {
     Frame(String),
 }
 
-/// Run `runner` in a window until it is closed or asked to quit.
-pub fn run(runner: &mut Runner) -> Result<(), WindowError> {
+/// Run `runner` in a window until it is closed, asked to quit, or has drawn `limit`
+/// frames.
+pub fn run(runner: &mut Runner, limit: Option<u64>) -> Result<(), WindowError> {
     let [width, height] = runner.app.size;
     let mut window = Window::new(
         "incise testbed",
@@ -34,7 +35,8 @@ pub fn run(runner: &mut Runner) -> Result<(), WindowError> {
     window.set_target_fps(TARGET_FPS);
     let mut held = [false; 3];
     let mut mouse: Option<[f64; 2]> = None;
-    while window.is_open() && !runner.app.quit {
+    let limit = limit.unwrap_or(u64::MAX);
+    while window.is_open() && !runner.app.quit && runner.app.stats.frames < limit {
         let (w, h) = window.get_size();
         if w > 0 && h > 0 {
             runner.app.size = [w, h];
