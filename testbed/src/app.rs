@@ -203,16 +203,27 @@ impl App {
                 if let Some(drag) = self.drag.take() {
                     let camera = self.camera();
                     match drag.end(&mut self.sim, &camera, at) {
-                        Ok(Some(report)) => {
-                            self.stats.cuts += 1;
-                            self.stats.message = format!(
-                                "drag cut: {} pieces ({} triangles in its last stretch)",
-                                report.pieces, report.crossed_triangles
-                            );
-                            self.stats.cut_made(report);
+                        Ok(last) => {
+                            if let Some(stretch) = last {
+                                self.stats.stretch_made(stretch);
+                            }
+                            match self.stats.drag_ended() {
+                                Some(total) => {
+                                    self.stats.cuts += 1;
+                                    self.stats.message = format!(
+                                        "drag cut: {} triangles crossed, {} pieces, {:.2} ms in all",
+                                        total.crossed_triangles, total.pieces, total.time_ms.total
+                                    );
+                                }
+                                None => {
+                                    self.stats.message = "the stroke cut nothing".into();
+                                }
+                            }
                         }
-                        Ok(None) => self.stats.message = "the stroke missed the sheet".into(),
-                        Err(e) => self.stats.message = format!("drag cut refused: {e}"),
+                        Err(e) => {
+                            self.stats.drag_ended();
+                            self.stats.message = format!("drag cut refused: {e}");
+                        }
                     }
                 } else if press.is_some_and(|p| p.button == Button::Left) {
                     self.click(at);
@@ -255,9 +266,10 @@ impl App {
 
     fn take_stretch(&mut self, grown: incise::Result<Option<incise::CutReport>>) {
         match grown {
-            Ok(Some(report)) => self.stats.cut_made(report),
+            Ok(Some(report)) => self.stats.stretch_made(report),
             Ok(None) => {}
             Err(e) => {
+                self.stats.drag_ended();
                 self.stats.message = format!("drag cut refused: {e}");
                 if let Some(DragCut::Progressive {
                     handle: Some(h), ..

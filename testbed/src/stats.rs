@@ -56,6 +56,8 @@ pub struct Stats {
     pub step: Option<StepReport>,
     /// The last cut (or stretch of a progressive cut) that changed the mesh.
     pub cut: Option<CutReport>,
+    /// The drag cut in progress: its stretches so far, summed.
+    pub drag: Option<CutReport>,
     /// Cuts made (a progressive cut counts once, when it ends).
     pub cuts: usize,
     /// The last step's relative error to the exact (direct) solve of its system, for
@@ -81,5 +83,35 @@ impl Stats {
         if report.changed {
             self.cut = Some(report);
         }
+    }
+
+    /// Take one stretch of a drag cut in: the figures show the drag's stretches summed
+    /// (triangles crossed and made, each phase's time), the whole cut so far.
+    pub fn stretch_made(&mut self, stretch: CutReport) {
+        if !stretch.changed {
+            return;
+        }
+        let total = self.drag.get_or_insert_with(CutReport::default);
+        total.changed = true;
+        total.crossed_triangles += stretch.crossed_triangles;
+        total.new_triangles += stretch.new_triangles;
+        total.new_vertices += stretch.new_vertices;
+        total.crack_edges += stretch.crack_edges;
+        total.snapped_vertices += stretch.snapped_vertices;
+        total.max_deviation = total.max_deviation.max(stretch.max_deviation);
+        total.pieces = stretch.pieces;
+        let (t, s) = (&mut total.time_ms, &stretch.time_ms);
+        t.locate += s.locate;
+        t.triangulate += s.triangulate;
+        t.separate += s.separate;
+        t.refine += s.refine;
+        t.assemble += s.assemble;
+        t.total += s.total;
+        self.cut = Some(total.clone());
+    }
+
+    /// The drag cut ended: its summed report.
+    pub fn drag_ended(&mut self) -> Option<CutReport> {
+        self.drag.take()
     }
 }

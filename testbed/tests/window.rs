@@ -202,8 +202,24 @@ fn clicks_and_a_drag_cut_the_sheet_in_a_window() {
         "the sheet fills part of the window: {b:?}"
     );
 
-    // A drag from beside the sheet to its middle, a third of the way down: a partial cut
-    // that grows as the mouse moves (the sheet stays one piece).
+    // Four clicks across the whole sheet, two thirds of the way down: a Bézier cut
+    // through the camera that takes the bottom off.
+    let y = b[1] + 0.7 * height;
+    for (k, dy) in [0.0, -30.0, 30.0, 0.0].iter().enumerate() {
+        let x = b[0] - 40.0 + (width + 80.0) * k as f64 / 3.0;
+        display.click(&window, x, y + dy, "1");
+    }
+    let clicked = wait_for("the four-click cut", || {
+        state(&state_path).filter(|s| number(s, "cuts") >= 1.0)
+    });
+    assert_eq!(clicked["pieces"], 2, "the bottom is cut off: {clicked}");
+    assert_eq!(clicked["last_cut"]["pieces"], 2);
+    assert_eq!(clicked["clicks"], 0);
+    assert_eq!(clicked["conformal"], true);
+    let clicked_cracks = number(&clicked, "crack_edges");
+
+    // A drag from beside the sheet to its middle, a third of the way down (above the
+    // falling bottom): a partial cut that grows as the mouse moves (no new piece).
     let y = b[1] + 0.3 * height;
     display.drag(
         &window,
@@ -213,28 +229,15 @@ fn clicks_and_a_drag_cut_the_sheet_in_a_window() {
         30,
     );
     let dragged = wait_for("the drag cut", || {
-        state(&state_path).filter(|s| number(s, "cuts") >= 1.0)
-    });
-    assert_eq!(dragged["pieces"], 1, "a partial cut: {dragged}");
-    assert_eq!(dragged["cuts_in_progress"], 0);
-    assert_eq!(dragged["conformal"], true);
-    let dragged_cracks = number(&dragged, "crack_edges");
-    assert!(dragged_cracks > 10.0, "the drag opened a crack: {dragged}");
-
-    // Four clicks across the whole sheet, lower down: a Bézier cut through the camera
-    // that takes the bottom off.
-    let y = b[1] + 0.7 * height;
-    for (k, dy) in [0.0, -30.0, 30.0, 0.0].iter().enumerate() {
-        let x = b[0] - 40.0 + (width + 80.0) * k as f64 / 3.0;
-        display.click(&window, x, y + dy, "1");
-    }
-    let clicked = wait_for("the four-click cut", || {
         state(&state_path).filter(|s| number(s, "cuts") >= 2.0)
     });
-    assert_eq!(clicked["pieces"], 2, "the bottom is cut off: {clicked}");
-    assert_eq!(clicked["last_cut"]["pieces"], 2);
-    assert!(number(&clicked, "crack_edges") > dragged_cracks);
-    assert_eq!(clicked["clicks"], 0);
+    assert_eq!(dragged["pieces"], 2, "a partial cut: {dragged}");
+    assert_eq!(dragged["cuts_in_progress"], 0);
+    assert_eq!(dragged["conformal"], true);
+    assert!(
+        number(&dragged, "crack_edges") > clicked_cracks + 10.0,
+        "the drag opened a crack: {dragged}"
+    );
 
     // A right-drag grabs the sheet near its top and pulls; letting go lets go.
     let top = [b[0] + 0.5 * width, b[1] + 0.15 * height];
