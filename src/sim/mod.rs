@@ -6,6 +6,7 @@
 
 mod buffers;
 mod config;
+mod drag_cut;
 mod pick;
 mod progressive;
 mod screen_cut;
@@ -91,6 +92,9 @@ pub struct Simulation {
     events: Vec<SimEvent>,
     /// Progressive cuts in progress (not carried by a snapshot), and the next handle.
     progressive: Vec<progressive::Progressive>,
+    /// Cuts dragged on screen in progress (their progressive cuts, once begun, are in
+    /// `progressive` under the same handle).
+    drags: Vec<drag_cut::Drag>,
     next_cut_handle: u32,
     /// The last step's tear, until the scene runner takes it.
     tear_delta: Option<crate::mesh::MeshDelta>,
@@ -132,6 +136,7 @@ impl Simulation {
             topology_version: 0,
             events: Vec::new(),
             progressive: Vec::new(),
+            drags: Vec::new(),
             next_cut_handle: 0,
             tear_delta: None,
             time: 0.0,

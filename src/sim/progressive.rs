@@ -23,7 +23,7 @@ use crate::{Error, Result};
 /// A progressive cut in progress, from [`Simulation::begin_cut`] until
 /// [`Simulation::end_cut`].
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct CutHandle(u32);
+pub struct CutHandle(pub(super) u32);
 
 /// Where a progressive cut's path is drawn.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -82,18 +82,34 @@ impl Simulation {
         if space == CutSpace::Uv && !self.mesh.has_uvs() {
             return Err(Error::field("space", "the mesh has no texture coordinates"));
         }
-        let handle = self.next_cut_handle;
+        let handle = self.allocate_cut_handle();
+        self.begin_cut_as(handle, space, path);
+        Ok(handle)
+    }
+
+    /// A handle no cut in progress has.
+    pub(super) fn allocate_cut_handle(&mut self) -> CutHandle {
+        let handle = CutHandle(self.next_cut_handle);
         self.next_cut_handle = self.next_cut_handle.wrapping_add(1);
+        handle
+    }
+
+    /// Start progressive cut `handle` along `path` (checked by the caller).
+    pub(super) fn begin_cut_as(&mut self, handle: CutHandle, space: CutSpace, path: CutPath) {
         let tip_point = path.start();
         self.progressive.push(Progressive {
-            handle,
+            handle: handle.0,
             space,
             path,
             tip: PathParam { segment: 0, t: 0.0 },
             tip_point,
             tail: None,
         });
-        Ok(CutHandle(handle))
+    }
+
+    /// Drop progressive cut `handle` without cutting more.
+    pub(super) fn forget_progressive(&mut self, handle: CutHandle) {
+        self.progressive.retain(|c| c.handle != handle.0);
     }
 
     /// Cut the stretch of `handle`'s path from the crack's tip toward `to`. In material
@@ -203,6 +219,14 @@ impl Simulation {
     /// the cut: the handle is no longer in progress. Refused like
     /// [`Simulation::extend_cut`]; a refused end keeps the cut in progress.
     pub fn end_cut(&mut self, handle: CutHandle) -> Result<CutReport> {
+        // A drag whose blade never moved on the sheet has nothing to finish.
+        if self.unbegun_drags().any(|h| h == handle) {
+            self.forget_drag(handle);
+            return Ok(CutReport {
+                pieces: self.piece_count(),
+                ..CutReport::default()
+            });
+        }
         let k = self.progressive_index(handle)?;
         let cut = &self.progressive[k];
         let end = PathParam {
@@ -218,6 +242,7 @@ impl Simulation {
             }
         };
         self.progressive.remove(k);
+        self.forget_drag(handle);
         Ok(report)
     }
 
@@ -238,12 +263,17 @@ impl Simulation {
             .map(|c| &c.path)
     }
 
-    /// The progressive cuts in progress.
+    /// The progressive cuts in progress (a cut dragged on screen among them from
+    /// [`Simulation::begin_drag_cut`] on).
     pub fn cuts_in_progress(&self) -> Vec<CutHandle> {
-        self.progressive
+        let mut handles: Vec<CutHandle> = self
+            .progressive
             .iter()
             .map(|c| CutHandle(c.handle))
-            .collect()
+            .chain(self.unbegun_drags())
+            .collect();
+        handles.sort_by_key(|h| h.0);
+        handles
     }
 
     fn progressive_index(&self, handle: CutHandle) -> Result<usize> {

@@ -163,6 +163,7 @@ impl Simulation {
             topology_version: s.topology_version,
             events: Vec::new(),
             progressive: Vec::new(),
+            drags: Vec::new(),
             next_cut_handle: 0,
             tear_delta: None,
             time: s.time,

@@ -174,10 +174,18 @@ impl App {
             Button::Left if far => {
                 press.dragging = true;
                 self.clicks.clear();
-                let mut drag = DragCut::begin(&mut self.sim, &camera, press.at);
-                let grown = drag.extend(&mut self.sim, &camera, to);
-                self.drag = Some(drag);
-                self.take_stretch(grown);
+                match DragCut::begin(&mut self.sim, &camera, press.at) {
+                    Ok(mut drag) => {
+                        let grown = drag.extend(&mut self.sim, &camera, to);
+                        self.drag = Some(drag);
+                        self.take_stretch(grown);
+                    }
+                    Err(e) => {
+                        self.stats.message = format!("drag cut refused: {e}");
+                        self.press = None;
+                        return;
+                    }
+                }
             }
             Button::Middle => self.orbit.turn(
                 -(to[0] - press.last[0]) * TURN_PER_PIXEL,
@@ -192,7 +200,10 @@ impl App {
             Button::Left => {}
         }
         press.last = to;
-        self.press = Some(press);
+        // A refused drag let go of the press; otherwise it goes on.
+        if self.press.is_some() {
+            self.press = Some(press);
+        }
     }
 
     fn released(&mut self, button: Button, at: [f64; 2]) {
@@ -201,8 +212,7 @@ impl App {
         match button {
             Button::Left => {
                 if let Some(drag) = self.drag.take() {
-                    let camera = self.camera();
-                    match drag.end(&mut self.sim, &camera, at) {
+                    match drag.end(&mut self.sim) {
                         Ok(last) => {
                             if let Some(stretch) = last {
                                 self.stats.stretch_made(stretch);
@@ -271,11 +281,8 @@ impl App {
             Err(e) => {
                 self.stats.drag_ended();
                 self.stats.message = format!("drag cut refused: {e}");
-                if let Some(DragCut::Progressive {
-                    handle: Some(h), ..
-                }) = self.drag.take()
-                {
-                    let _ = self.sim.end_cut(h);
+                if let Some(drag) = self.drag.take() {
+                    drag.abandon(&mut self.sim);
                 }
                 self.press = None;
             }

@@ -1,53 +1,23 @@
 //! What the mouse does to the sheet: a drag cuts (progressively on a flat sheet or a
-//! height field, the crack following the blade frame by frame; along the surface under
-//! the stroke, at release, on any other surface), and a right-drag grabs a vertex and
-//! pulls it.
+//! height field, the crack following the blade frame by frame across the moving sheet;
+//! along the surface under the stroke, at release, on any other surface), and a
+//! right-drag grabs a vertex and pulls it.
 
-use incise::curve::PathParam;
-use incise::{Camera, CutHandle, CutPath, CutReport, CutSpace, Simulation, SurfacePoint, VertexId};
-use nalgebra::{Point2, Point3, Vector3};
-
-/// A drag sample nearer the last one than this, in material units, adds nothing: the
-/// crack grows by stretches of at least a fifth of the thesis's sheet's edge.
-const MIN_STRETCH: f64 = 0.004;
+use incise::{Camera, CutHandle, CutReport, Simulation, SurfacePoint, VertexId};
+use nalgebra::Point3;
 
 /// Fastest a grabbed vertex follows the mouse, m/s: a jerk of the mouse must not fling
 /// the sheet through itself in one step.
 const MAX_GRAB_SPEED: f64 = 3.0;
 
-/// A triangle's plane, deformed and at rest, that carries a ray off the sheet to a
-/// material point (extrapolating the triangle's affine map), so a stroke that starts or
-/// ends beside the sheet cuts in from or out through its border.
-#[derive(Copy, Clone, Debug)]
-pub struct Plane {
-    deformed: [Point3<f64>; 3],
-    rest: [Point3<f64>; 3],
-}
-
-impl Plane {
-    fn material(&self, origin: &Point3<f64>, direction: &Vector3<f64>) -> Option<Point2<f64>> {
-        let (_, b) = incise::geometry::ray_plane_barycentric(origin, direction, &self.deformed)?;
-        let p =
-            self.rest[0].coords * b[0] + self.rest[1].coords * b[1] + self.rest[2].coords * b[2];
-        Some(Point2::new(p.x, p.y))
-    }
-}
-
 /// A cut being dragged.
 #[derive(Clone, Debug)]
 pub enum DragCut {
-    /// On a sheet material-space paths cut: a progressive cut, one stretch per sample.
+    /// On a sheet material-space paths cut: the library's cut dragged on screen
+    /// ([`Simulation::begin_drag_cut`]), the crack following each move.
     Progressive {
-        /// The cut, once the stroke has reached the sheet and moved.
-        handle: Option<CutHandle>,
-        /// The stroke's first pixel, until it is carried onto the sheet.
-        first_pixel: [f64; 2],
-        /// The stroke's start in material space, once known.
-        start: Option<Point2<f64>>,
-        /// The path's end so far.
-        last: Option<Point2<f64>>,
-        /// The plane of the last triangle hit.
-        plane: Option<Plane>,
+        /// The cut.
+        handle: CutHandle,
         /// The stroke on screen, for drawing it.
         pixels: Vec<[f64; 2]>,
     },
@@ -64,27 +34,25 @@ pub enum DragCut {
 
 impl DragCut {
     /// Start a drag at `pixel`.
-    pub fn begin(sim: &mut Simulation, camera: &Camera, pixel: [f64; 2]) -> DragCut {
-        let mut drag = if sim.cuts_in_material_space() {
-            DragCut::Progressive {
-                handle: None,
-                first_pixel: pixel,
-                start: None,
-                last: None,
-                plane: None,
-                pixels: Vec::new(),
-            }
-        } else {
-            DragCut::AlongSurface {
-                points: Vec::new(),
-                version: sim.topology_version(),
-                pixels: Vec::new(),
-            }
+    pub fn begin(
+        sim: &mut Simulation,
+        camera: &Camera,
+        pixel: [f64; 2],
+    ) -> incise::Result<DragCut> {
+        if sim.cuts_in_material_space() {
+            let handle = sim.begin_drag_cut(&camera.view_projection, camera.viewport, pixel)?;
+            return Ok(DragCut::Progressive {
+                handle,
+                pixels: vec![pixel],
+            });
+        }
+        let mut drag = DragCut::AlongSurface {
+            points: Vec::new(),
+            version: sim.topology_version(),
+            pixels: Vec::new(),
         };
-        // The first sample cuts nothing (a stretch needs two points); any error shows
-        // with the next.
-        let _ = drag.extend(sim, camera, pixel);
-        drag
+        drag.extend(sim, camera, pixel)?;
+        Ok(drag)
     }
 
     /// The stroke on screen so far.
@@ -101,16 +69,21 @@ impl DragCut {
         camera: &Camera,
         pixel: [f64; 2],
     ) -> incise::Result<Option<CutReport>> {
-        let (origin, direction) = camera.ray(pixel)?;
-        let hit = sim.raycast(&origin, &direction)?;
         match self {
+            DragCut::Progressive { handle, pixels } => {
+                pixels.push(pixel);
+                let report =
+                    sim.drag_cut_to(*handle, &camera.view_projection, camera.viewport, pixel)?;
+                Ok(Some(report))
+            }
             DragCut::AlongSurface {
                 points,
                 version,
                 pixels,
             } => {
                 pixels.push(pixel);
-                if let Some(hit) = hit
+                let (origin, direction) = camera.ray(pixel)?;
+                if let Some(hit) = sim.raycast(&origin, &direction)?
                     && *version == sim.topology_version()
                 {
                     points.push(SurfacePoint::Face {
@@ -120,87 +93,30 @@ impl DragCut {
                 }
                 Ok(None)
             }
-            DragCut::Progressive {
-                handle,
-                first_pixel,
-                start,
-                last,
-                plane,
-                pixels,
-            } => {
-                pixels.push(pixel);
-                if let Some(hit) = hit {
-                    let t = sim.mesh().triangles()[hit.triangle.index()].vertices;
-                    *plane = Some(Plane {
-                        deformed: t.map(|v| sim.positions()[v.index()]),
-                        rest: t.map(|v| sim.mesh().positions()[v.index()]),
-                    });
-                }
-                let Some(on_plane) = *plane else {
-                    return Ok(None); // Not on the sheet yet.
-                };
-                let Some(here) = hit
-                    .map(|h| Point2::new(h.rest.x, h.rest.y))
-                    .or_else(|| on_plane.material(&origin, &direction))
-                else {
-                    return Ok(None);
-                };
-                let from = match *start {
-                    Some(s) => s,
-                    None => {
-                        let (o, d) = camera.ray(*first_pixel)?;
-                        let s = on_plane.material(&o, &d).unwrap_or(here);
-                        *start = Some(s);
-                        s
-                    }
-                };
-                let tail = last.unwrap_or(from);
-                if (here - tail).norm() < MIN_STRETCH {
-                    return Ok(None);
-                }
-                let piece = CutPath::polyline(&[tail, here])?;
-                let report = match *handle {
-                    None => {
-                        let h = sim.begin_cut(CutSpace::Material, piece)?;
-                        *handle = Some(h);
-                        sim.extend_cut(h, PathParam { segment: 0, t: 1.0 })
-                    }
-                    Some(h) => sim.extend_cut_along(h, &piece),
-                };
-                // The path grew even where the stretch waits for the next edge.
-                *last = Some(here);
-                report.map(Some)
-            }
         }
     }
 
-    /// The stroke ended at `pixel`: finish the cut.
-    pub fn end(
-        mut self,
-        sim: &mut Simulation,
-        camera: &Camera,
-        pixel: [f64; 2],
-    ) -> incise::Result<Option<CutReport>> {
-        let grown = self.extend(sim, camera, pixel);
+    /// The stroke ended (its last move already taken in by [`DragCut::extend`]): finish
+    /// the cut. The report is the end's own stretch (none left for a progressive cut
+    /// whose blade stopped at its last move) or the whole cut along the surface.
+    pub fn end(self, sim: &mut Simulation) -> incise::Result<Option<CutReport>> {
         match self {
-            DragCut::Progressive { handle, .. } => {
-                let Some(h) = handle else {
-                    grown?;
-                    return Ok(None);
-                };
-                let ended = sim.end_cut(h);
-                grown?;
-                ended.map(Some)
-            }
+            DragCut::Progressive { handle, .. } => sim.end_cut(handle).map(Some),
             DragCut::AlongSurface {
                 points, version, ..
             } => {
-                grown?;
                 if points.len() < 2 || version != sim.topology_version() {
                     return Ok(None);
                 }
                 sim.cut_surface(&[points]).map(Some)
             }
+        }
+    }
+
+    /// Give up the drag (after a refused move): the crack made so far stays.
+    pub fn abandon(self, sim: &mut Simulation) {
+        if let DragCut::Progressive { handle, .. } = self {
+            let _ = sim.end_cut(handle);
         }
     }
 }
