@@ -156,6 +156,16 @@ fn the_progressive_cut_separates_the_sheet_over_its_frames() {
 }
 
 #[test]
+fn the_scalpel_drawn_through_the_camera_cuts_the_sheet_in_two() {
+    let out = scratch("scalpel");
+    let printed = example_output("scalpel", &["--steps", "2", "--out", out.to_str().unwrap()]);
+    assert!(printed.contains("2 pieces"), "{printed}");
+    assert!(out.join("scalpel-half.png").exists());
+    assert!(out.join("scalpel-after.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn the_notched_sheet_tears_in_two() {
     let out = scratch("tear");
     let printed = example_output("tear", &["--out", out.to_str().unwrap()]);

@@ -135,6 +135,19 @@ pub fn deformed(
     path: &std::path::Path,
     size: [u32; 2],
 ) -> Result<(), String> {
+    deformed_with_stroke(mesh, positions, view_projection, path, size, &[])
+}
+
+/// [`deformed`], with a stroke drawn over it (pixels, origin top-left): the blade's way
+/// across the screen.
+pub fn deformed_with_stroke(
+    mesh: &Mesh,
+    positions: &[Point3<f64>],
+    view_projection: &Matrix4<f64>,
+    path: &std::path::Path,
+    size: [u32; 2],
+    stroke: &[[f64; 2]],
+) -> Result<(), String> {
     let mut pixmap = Pixmap::new(size[0], size[1]).ok_or("pixmap")?;
     pixmap.fill(Color::from_rgba8(245, 245, 245, 255));
     let project = |p: &Point3<f64>| {
@@ -214,6 +227,24 @@ pub fn deformed(
                 None,
             );
         }
+    }
+    let mut pb = PathBuilder::new();
+    for (k, p) in stroke.iter().enumerate() {
+        if k == 0 {
+            pb.move_to(p[0] as f32, p[1] as f32);
+        } else {
+            pb.line_to(p[0] as f32, p[1] as f32);
+        }
+    }
+    if let Some(p) = pb.finish() {
+        let mut blue = Paint::default();
+        blue.set_color_rgba8(20, 110, 220, 255);
+        blue.anti_alias = true;
+        let line = Stroke {
+            width: 2.5,
+            ..Stroke::default()
+        };
+        pixmap.stroke_path(&p, &blue, &line, Transform::identity(), None);
     }
     pixmap.save_png(path).map_err(|e| e.to_string())
 }
