@@ -214,3 +214,36 @@ fn bad_drags_are_refused_by_name_and_change_nothing() {
     let err = sim.end_cut(h).unwrap_err();
     assert!(err.to_string().contains("handle"), "{err}");
 }
+
+#[test]
+fn a_blade_moving_in_world_space_cuts_where_its_ray_meets_the_sheet() {
+    let mut sim = flat(12);
+    // A scalpel held above the sheet, its edge slanted down into it, drawn across.
+    let down = Vector3::new(0.2, 0.0, -1.0);
+    let above = |x: f64| Point3::new(x, 0.37, 0.5);
+    let h = sim.begin_ray_cut(&above(-0.3), &down).unwrap();
+    for k in 1..=10 {
+        let x = -0.3 + 1.4 * k as f64 / 10.0;
+        sim.ray_cut_to(h, &above(x), &down).unwrap();
+    }
+    assert_eq!(sim.end_cut(h).unwrap().pieces, 2);
+    for e in sim
+        .mesh()
+        .edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+    {
+        for v in e.vertices {
+            let p = sim.mesh().positions()[v.index()];
+            assert!((p.y - 0.37).abs() < 1e-12, "on the blade's line: {p}");
+        }
+    }
+    let err = sim
+        .begin_ray_cut(&above(0.0), &Vector3::zeros())
+        .unwrap_err();
+    assert!(err.to_string().contains("direction"), "{err}");
+    let err = sim
+        .begin_ray_cut(&Point3::new(f64::NAN, 0.0, 0.0), &down)
+        .unwrap_err();
+    assert!(err.to_string().contains("origin"), "{err}");
+}

@@ -1,7 +1,7 @@
-//! A cut dragged on screen: the blade goes down at a pixel and moves frame by frame,
-//! each new pixel carried onto the sheet as it is *now* (deformed, moving, seen through
-//! the camera of that frame), and the crack follows it as a progressive cut in material
-//! space. A stroke that starts or ends beside the sheet cuts in from, or out through, its
+//! A cut dragged on screen, or by a blade moving in world space: the blade goes down at
+//! a pixel (or a ray) and moves frame by frame, each new pixel carried onto the sheet as
+//! it is *now* (deformed, moving, seen through the camera of that frame), and the crack
+//! follows it as a progressive cut in material space. A stroke that starts or ends beside the sheet cuts in from, or out through, its
 //! border: a ray that misses is carried by the plane of the last triangle hit (that
 //! triangle's affine map extrapolated), as the blade's path continues past the edge.
 
@@ -67,30 +67,8 @@ impl Simulation {
         viewport: [f64; 2],
         pixel: [f64; 2],
     ) -> Result<CutHandle> {
-        let camera = Camera::new(*view_projection, viewport)?;
-        let ray = camera.ray(pixel)?;
-        if !self.cuts_in_material_space() {
-            return Err(Error::NotSupported {
-                field: "pixel".into(),
-                reason: "a cut dragged on screen runs on a flat sheet or a height field".into(),
-            });
-        }
-        let handle = self.allocate_cut_handle();
-        let mut drag = Drag {
-            handle,
-            first_ray: ray,
-            start: None,
-            last: None,
-            plane: None,
-            begun: false,
-            size: self.sheet_size(),
-        };
-        if let Some(hit) = self.raycast(&ray.0, &ray.1)? {
-            drag.start = Some(Point2::new(hit.rest.x, hit.rest.y));
-            drag.plane = Some(self.plane_of(hit.triangle));
-        }
-        self.drags.push(drag);
-        Ok(handle)
+        let (origin, direction) = Camera::new(*view_projection, viewport)?.ray(pixel)?;
+        self.begin_ray_cut_named(origin, direction, "pixel")
     }
 
     /// The blade of drag cut `handle` moved to `pixel`, seen through this frame's camera:
@@ -106,10 +84,70 @@ impl Simulation {
         viewport: [f64; 2],
         pixel: [f64; 2],
     ) -> Result<CutReport> {
-        let k = self.drag_index(handle)?;
-        let camera = Camera::new(*view_projection, viewport)?;
-        let (origin, direction) = camera.ray(pixel)?;
+        self.drag_index(handle)?;
+        let (origin, direction) = Camera::new(*view_projection, viewport)?.ray(pixel)?;
+        self.ray_cut_to(handle, &origin, &direction)
+    }
+
+    /// Start a cut by a blade moving in world space, given as a ray: a scalpel's edge
+    /// pointing into the sheet, a controller's pointer. Where the ray first meets the
+    /// current surface is where the blade is; [`Simulation::ray_cut_to`] moves it and
+    /// [`Simulation::end_cut`] finishes it, as for [`Simulation::begin_drag_cut`] (which
+    /// is this with a pixel's ray). Refused, naming `origin` or `direction`, for a
+    /// non-finite origin or a zero direction, and on a mesh material-space paths do not
+    /// cut.
+    pub fn begin_ray_cut(
+        &mut self,
+        origin: &Point3<f64>,
+        direction: &Vector3<f64>,
+    ) -> Result<CutHandle> {
+        self.begin_ray_cut_named(*origin, *direction, "origin")
+    }
+
+    fn begin_ray_cut_named(
+        &mut self,
+        origin: Point3<f64>,
+        direction: Vector3<f64>,
+        field: &str,
+    ) -> Result<CutHandle> {
         let hit = self.raycast(&origin, &direction)?;
+        if !self.cuts_in_material_space() {
+            return Err(Error::NotSupported {
+                field: field.into(),
+                reason: "a dragged cut runs on a flat sheet or a height field".into(),
+            });
+        }
+        let handle = self.allocate_cut_handle();
+        let mut drag = Drag {
+            handle,
+            first_ray: (origin, direction),
+            start: None,
+            last: None,
+            plane: None,
+            begun: false,
+            size: self.sheet_size(),
+        };
+        if let Some(hit) = hit {
+            drag.start = Some(Point2::new(hit.rest.x, hit.rest.y));
+            drag.plane = Some(self.plane_of(hit.triangle));
+        }
+        self.drags.push(drag);
+        Ok(handle)
+    }
+
+    /// The blade of cut `handle` (begun by [`Simulation::begin_ray_cut`] or
+    /// [`Simulation::begin_drag_cut`]) moved to the ray from `origin` along `direction`:
+    /// where it meets the sheet now (or, off the sheet, the plane of the last triangle
+    /// it met) the crack grows toward. Refused, naming `handle`, `origin` or
+    /// `direction`, with the simulation and the cut as they were.
+    pub fn ray_cut_to(
+        &mut self,
+        handle: CutHandle,
+        origin: &Point3<f64>,
+        direction: &Vector3<f64>,
+    ) -> Result<CutReport> {
+        let k = self.drag_index(handle)?;
+        let hit = self.raycast(origin, direction)?;
         let unchanged = |sim: &mut Simulation| CutReport {
             pieces: sim.piece_count(),
             ..CutReport::default()
@@ -123,7 +161,7 @@ impl Simulation {
         };
         let here = match hit {
             Some(hit) => Point2::new(hit.rest.x, hit.rest.y),
-            None => match plane.material(&origin, &direction) {
+            None => match plane.material(origin, direction) {
                 Some(p) => p,
                 None => return Ok(unchanged(self)), // Along the plane: no point.
             },
@@ -135,11 +173,11 @@ impl Simulation {
         });
         let start = start.unwrap_or(here);
         let tail = drag.last.unwrap_or(start);
-        let size = drag.size;
-        let report = if (here - tail).norm() <= STILL_BLADE * size {
+        let moved = (here - tail).norm() > STILL_BLADE * drag.size;
+        let report = if !moved {
             unchanged(self)
         } else {
-            let piece = CutPath::polyline(&[tail, here]).map_err(|e| e.within("pixel"))?;
+            let piece = CutPath::polyline(&[tail, here]).map_err(|e| e.within("direction"))?;
             if drag.begun {
                 self.extend_cut_along(handle, &piece)?
             } else {
@@ -156,7 +194,7 @@ impl Simulation {
         let drag = &mut self.drags[k];
         drag.plane = Some(plane);
         drag.start = Some(start);
-        if (here - tail).norm() > STILL_BLADE * size {
+        if moved {
             drag.last = Some(here);
             drag.begun = true;
         }
