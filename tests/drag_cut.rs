@@ -182,13 +182,6 @@ fn a_drag_into_the_sheet_is_a_partial_cut_and_a_miss_cuts_nothing() {
 #[test]
 fn bad_drags_are_refused_by_name_and_change_nothing() {
     let (vp, viewport) = top();
-    let sphere = Mesh::icosphere(0.5, 2).unwrap();
-    let mut ball = Simulation::new(sphere, Material::default(), SimConfig::default()).unwrap();
-    let err = ball
-        .begin_drag_cut(&vp, viewport, [400.0, 400.0])
-        .unwrap_err();
-    assert!(err.to_string().contains("pixel"), "{err}");
-
     let mut sim = flat(8);
     let err = sim
         .begin_drag_cut(&vp, viewport, [f64::NAN, 1.0])
@@ -246,4 +239,67 @@ fn a_blade_moving_in_world_space_cuts_where_its_ray_meets_the_sheet() {
         .begin_ray_cut(&Point3::new(f64::NAN, 0.0, 0.0), &down)
         .unwrap_err();
     assert!(err.to_string().contains("origin"), "{err}");
+}
+
+#[test]
+fn a_drag_across_a_sphere_slits_its_near_side_along_the_stroke() {
+    let sphere = Mesh::icosphere(0.5, 3).unwrap();
+    let mut sim = Simulation::new(sphere, Material::default(), SimConfig::default()).unwrap();
+    let area = sim.mesh().rest_area();
+    // Looking at the sphere from -y, level with z = 0.1: the stroke's plane through the
+    // eye is z = 0.1.
+    let eye = Point3::new(0.0, -3.0, 0.1);
+    let vp = Matrix4::new_perspective(1.0, 0.6, 0.05, 50.0)
+        * Matrix4::look_at_rh(&eye, &Point3::new(0.0, 0.0, 0.1), &Vector3::z());
+    let viewport = [800.0, 800.0];
+    let h = sim.begin_drag_cut(&vp, viewport, [100.0, 400.0]).unwrap();
+    let mut grew = 0;
+    for k in 1..=40 {
+        let x = 100.0 + 600.0 * k as f64 / 40.0;
+        let r = sim.drag_cut_to(h, &vp, viewport, [x, 400.0]).unwrap();
+        grew += r.changed as usize;
+        assert!(sim.mesh().is_conformal(), "conformal after move {k}");
+    }
+    assert!(grew > 10, "the crack grew move by move: {grew}");
+    let ended = sim.end_cut(h).unwrap();
+    assert_eq!(ended.pieces, 1, "a slit in the near side");
+    assert!(sim.cuts_in_progress().is_empty());
+    assert!(((sim.mesh().rest_area() - area) / area).abs() < 1e-12);
+    let crack: Vec<Point3<f64>> = sim
+        .mesh()
+        .edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+        .flat_map(|e| e.vertices)
+        .map(|v| sim.mesh().positions()[v.index()])
+        .collect();
+    assert!(crack.len() > 40);
+    assert!(crack.iter().all(|p| p.y < 0.0), "only the near side");
+    assert!(
+        crack.iter().all(|p| (p.z - 0.1).abs() < 0.03),
+        "along the stroke's plane"
+    );
+    // One crack: its edges form one closed loop (the two lips meeting at both tips).
+    let edges: Vec<[VertexId; 2]> = sim
+        .mesh()
+        .edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+        .map(|e| e.vertices)
+        .collect();
+    let mut reached = vec![edges[0][0]];
+    let mut grown = true;
+    while grown {
+        grown = false;
+        for e in &edges {
+            for (a, b) in [(e[0], e[1]), (e[1], e[0])] {
+                if reached.contains(&a) && !reached.contains(&b) {
+                    reached.push(b);
+                    grown = true;
+                }
+            }
+        }
+    }
+    let all: std::collections::BTreeSet<u32> = edges.iter().flatten().map(|v| v.0).collect();
+    assert_eq!(reached.len(), all.len(), "the crack is one chain");
 }

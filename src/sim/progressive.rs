@@ -219,8 +219,9 @@ impl Simulation {
     /// the cut: the handle is no longer in progress. Refused like
     /// [`Simulation::extend_cut`]; a refused end keeps the cut in progress.
     pub fn end_cut(&mut self, handle: CutHandle) -> Result<CutReport> {
-        // A drag whose blade never moved on the sheet has nothing to finish.
-        if self.unbegun_drags().any(|h| h == handle) {
+        // A drag with no progressive cut of its own (on a surface, where each move cut
+        // its stretch, or never on the sheet) has nothing left to cut.
+        if self.drags_outside_progressive().any(|h| h == handle) {
             self.forget_drag(handle);
             return Ok(CutReport {
                 pieces: self.piece_count(),
@@ -270,7 +271,7 @@ impl Simulation {
             .progressive
             .iter()
             .map(|c| CutHandle(c.handle))
-            .chain(self.unbegun_drags())
+            .chain(self.drags_outside_progressive())
             .collect();
         handles.sort_by_key(|h| h.0);
         handles

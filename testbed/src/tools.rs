@@ -1,35 +1,22 @@
-//! What the mouse does to the sheet: a drag cuts (progressively on a flat sheet or a
-//! height field, the crack following the blade frame by frame across the moving sheet;
-//! along the surface under the stroke, at release, on any other surface), and a
-//! right-drag grabs a vertex and pulls it.
+//! What the mouse does to the sheet: a drag cuts, the crack following the blade frame by
+//! frame across the moving surface, and a right-drag grabs a vertex and pulls it.
 
-use incise::{Camera, CutHandle, CutReport, Simulation, SurfacePoint, VertexId};
+use incise::{Camera, CutHandle, CutReport, Simulation, VertexId};
 use nalgebra::Point3;
 
 /// Fastest a grabbed vertex follows the mouse, m/s: a jerk of the mouse must not fling
 /// the sheet through itself in one step.
 const MAX_GRAB_SPEED: f64 = 3.0;
 
-/// A cut being dragged.
+/// A cut being dragged: the library's cut dragged on screen
+/// ([`Simulation::begin_drag_cut`]), the crack following each move of the mouse (in
+/// material space on a sheet, along the surface on any other model).
 #[derive(Clone, Debug)]
-pub enum DragCut {
-    /// On a sheet material-space paths cut: the library's cut dragged on screen
-    /// ([`Simulation::begin_drag_cut`]), the crack following each move.
-    Progressive {
-        /// The cut.
-        handle: CutHandle,
-        /// The stroke on screen, for drawing it.
-        pixels: Vec<[f64; 2]>,
-    },
-    /// On any other surface: the points hit, cut along the surface at release.
-    AlongSurface {
-        /// Surface points under the stroke.
-        points: Vec<SurfacePoint>,
-        /// The topology they refer to.
-        version: u64,
-        /// The stroke on screen.
-        pixels: Vec<[f64; 2]>,
-    },
+pub struct DragCut {
+    /// The cut.
+    handle: CutHandle,
+    /// The stroke on screen, for drawing it.
+    pixels: Vec<[f64; 2]>,
 }
 
 impl DragCut {
@@ -39,85 +26,40 @@ impl DragCut {
         camera: &Camera,
         pixel: [f64; 2],
     ) -> incise::Result<DragCut> {
-        if sim.cuts_in_material_space() {
-            let handle = sim.begin_drag_cut(&camera.view_projection, camera.viewport, pixel)?;
-            return Ok(DragCut::Progressive {
-                handle,
-                pixels: vec![pixel],
-            });
-        }
-        let mut drag = DragCut::AlongSurface {
-            points: Vec::new(),
-            version: sim.topology_version(),
-            pixels: Vec::new(),
-        };
-        drag.extend(sim, camera, pixel)?;
-        Ok(drag)
+        let handle = sim.begin_drag_cut(&camera.view_projection, camera.viewport, pixel)?;
+        Ok(DragCut {
+            handle,
+            pixels: vec![pixel],
+        })
     }
 
     /// The stroke on screen so far.
     pub fn pixels(&self) -> &[[f64; 2]] {
-        match self {
-            DragCut::Progressive { pixels, .. } | DragCut::AlongSurface { pixels, .. } => pixels,
-        }
+        &self.pixels
     }
 
-    /// The stroke reached `pixel`: grow the crack (progressive) or note the point.
+    /// The stroke reached `pixel`: the crack grows toward it.
     pub fn extend(
         &mut self,
         sim: &mut Simulation,
         camera: &Camera,
         pixel: [f64; 2],
     ) -> incise::Result<Option<CutReport>> {
-        match self {
-            DragCut::Progressive { handle, pixels } => {
-                pixels.push(pixel);
-                let report =
-                    sim.drag_cut_to(*handle, &camera.view_projection, camera.viewport, pixel)?;
-                Ok(Some(report))
-            }
-            DragCut::AlongSurface {
-                points,
-                version,
-                pixels,
-            } => {
-                pixels.push(pixel);
-                let (origin, direction) = camera.ray(pixel)?;
-                if let Some(hit) = sim.raycast(&origin, &direction)?
-                    && *version == sim.topology_version()
-                {
-                    points.push(SurfacePoint::Face {
-                        triangle: hit.triangle,
-                        bary: hit.barycentric.map(|b| b.max(0.0)),
-                    });
-                }
-                Ok(None)
-            }
-        }
+        self.pixels.push(pixel);
+        sim.drag_cut_to(self.handle, &camera.view_projection, camera.viewport, pixel)
+            .map(Some)
     }
 
     /// The stroke ended (its last move already taken in by [`DragCut::extend`]): finish
-    /// the cut. The report is the end's own stretch (none left for a progressive cut
-    /// whose blade stopped at its last move) or the whole cut along the surface.
+    /// the cut. The report is the end's own stretch (none left when the blade stopped at
+    /// its last move).
     pub fn end(self, sim: &mut Simulation) -> incise::Result<Option<CutReport>> {
-        match self {
-            DragCut::Progressive { handle, .. } => sim.end_cut(handle).map(Some),
-            DragCut::AlongSurface {
-                points, version, ..
-            } => {
-                if points.len() < 2 || version != sim.topology_version() {
-                    return Ok(None);
-                }
-                sim.cut_surface(&[points]).map(Some)
-            }
-        }
+        sim.end_cut(self.handle).map(Some)
     }
 
     /// Give up the drag (after a refused move): the crack made so far stays.
     pub fn abandon(self, sim: &mut Simulation) {
-        if let DragCut::Progressive { handle, .. } = self {
-            let _ = sim.end_cut(handle);
-        }
+        let _ = sim.end_cut(self.handle);
     }
 }
 
