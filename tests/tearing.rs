@@ -1,6 +1,7 @@
 //! Tearing: a notched sheet pulled apart tears from its notch into two pieces, the same
 //! sheet without the notch holds, tearing is deterministic and the energy stays finite,
-//! and a strength out of range is refused by name.
+//! and a strength out of range is refused by name; a notched tube (a surface no
+//! material-space path cuts) pulled by its rims tears round into two pieces.
 
 use incise::{CutPath, Damping, Material, Mesh, SimConfig, SimEvent, Simulation, VertexId};
 use nalgebra::{Point2, Vector3};
@@ -143,4 +144,89 @@ fn a_strength_out_of_range_is_refused_by_name() {
         .to_string();
         assert!(e.contains("material.strength"), "{e}");
     }
+}
+
+/// A tube held by its two rims and pulled apart along its axis, weightless, optionally
+/// notched a quarter of the way round at mid-height (a cut in texture space).
+fn pulled_tube(notched: bool, steps: usize) -> (Simulation, Vec<SimEvent>) {
+    let material = Material {
+        damping: Damping {
+            mass: 2.0,
+            stiffness: 0.0,
+        },
+        strength: Some(STRENGTH),
+        ..Material::default()
+    };
+    let config = SimConfig {
+        gravity: Vector3::zeros(),
+        ..SimConfig::default()
+    };
+    let tube = Mesh::tube(0.2, 1.0, 24, 21).unwrap();
+    let mut sim = Simulation::new(tube, material, config).unwrap();
+    assert!(!sim.cuts_in_material_space(), "a surface, not a sheet");
+    let rim = |top: bool| -> Vec<VertexId> {
+        (0..sim.mesh().vertex_count())
+            .filter(|&v| {
+                let z = sim.positions()[v].z;
+                if top { z > 1.0 - 1e-9 } else { z < 1e-9 }
+            })
+            .map(|v| VertexId(v as u32))
+            .collect()
+    };
+    let (top, bottom) = (rim(true), rim(false));
+    sim.set_pinned(&top, true).unwrap();
+    sim.set_pinned(&bottom, true).unwrap();
+    if notched {
+        let notch = CutPath::polyline(&[Point2::new(0.1, 0.5), Point2::new(0.35, 0.5)]).unwrap();
+        sim.cut_uv(&[notch]).unwrap();
+    }
+    let shift = Vector3::z() * 0.1 * DT;
+    let mut events = Vec::new();
+    for _ in 0..steps {
+        for &v in &top {
+            let x = sim.positions()[v.index()];
+            sim.move_pinned(v, x + shift).unwrap();
+        }
+        for &v in &bottom {
+            let x = sim.positions()[v.index()];
+            sim.move_pinned(v, x - shift).unwrap();
+        }
+        sim.step(DT).unwrap();
+        assert!(sim.energy().total().is_finite(), "the energy stays finite");
+        assert!(sim.mesh().is_conformal());
+        events.extend(sim.poll_events());
+    }
+    (sim, events)
+}
+
+#[test]
+fn a_notched_tube_pulled_apart_tears_round_into_two_pieces() {
+    let (mut sim, events) = pulled_tube(true, 80);
+    let tears = events
+        .iter()
+        .filter(|e| matches!(e, SimEvent::Tore { .. }))
+        .count();
+    assert!(tears > 3, "the tear grows over steps: {tears}");
+    assert_eq!(sim.piece_count(), 2, "the tube comes apart");
+    assert!(events.iter().any(|e| matches!(
+        e,
+        SimEvent::Tore {
+            pieces_after: 2,
+            ..
+        }
+    )));
+    // Every tear runs near the notch's height, round the tube.
+    for e in sim.mesh().edges().iter().filter(|e| e.is_crack()) {
+        for v in e.vertices {
+            let z = sim.mesh().positions()[v.index()].z;
+            assert!((z - 0.5).abs() < 0.25, "crack vertex {v} at height {z}");
+        }
+    }
+    // The same tube without the notch holds.
+    let (mut plain, events) = pulled_tube(false, 80);
+    assert!(!events.iter().any(|e| matches!(e, SimEvent::Tore { .. })));
+    assert_eq!(plain.piece_count(), 1);
+    // And tearing a surface is deterministic, bit for bit.
+    let (again, _) = pulled_tube(true, 80);
+    assert_eq!(again.snapshot(), sim.snapshot());
 }

@@ -44,9 +44,65 @@ pub fn ray_plane_barycentric(
     (s.is_finite() && b1.is_finite() && b2.is_finite()).then_some((s, [1.0 - b1 - b2, b1, b2]))
 }
 
+/// The barycentric coordinates (each in [0, 1]) of the point of triangle `c` nearest
+/// `p`, in space: inside the triangle's projection the foot of the perpendicular, else the
+/// nearest point of the nearest edge. A degenerate triangle gives its nearest edge point.
+pub fn nearest_on_triangle(p: &Point3<f64>, c: &[Point3<f64>; 3]) -> [f64; 3] {
+    let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
+    let area2 = n.norm_squared();
+    if area2 > 0.0 {
+        // Barycentric coordinates of the projection onto the plane.
+        // The offset along the normal drops out of each triple product.
+        let b1 = (c[2] - p).cross(&(c[0] - p)).dot(&n) / area2;
+        let b2 = (c[0] - p).cross(&(c[1] - p)).dot(&n) / area2;
+        let b = [1.0 - b1 - b2, b1, b2];
+        if b.iter().all(|&x| x >= 0.0) {
+            return b;
+        }
+    }
+    // Outside: the nearest point of the three edges.
+    let mut best = ([1.0, 0.0, 0.0], f64::INFINITY);
+    for i in 0..3 {
+        let (a, z) = (c[i], c[(i + 1) % 3]);
+        let d = z - a;
+        let len2 = d.norm_squared();
+        let t = if len2 > 0.0 {
+            ((p - a).dot(&d) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let distance = (a + d * t - p).norm_squared();
+        if distance < best.1 {
+            let mut b = [0.0; 3];
+            b[i] = 1.0 - t;
+            b[(i + 1) % 3] = t;
+            best = (b, distance);
+        }
+    }
+    best.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_nearest_point_of_a_triangle_is_the_foot_inside_and_an_edge_point_outside() {
+        let c = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+        ];
+        let at = |b: [f64; 3]| {
+            Point3::from(c[0].coords * b[0] + c[1].coords * b[1] + c[2].coords * b[2])
+        };
+        let inside = nearest_on_triangle(&Point3::new(0.2, 0.3, 0.7), &c);
+        assert!((at(inside) - Point3::new(0.2, 0.3, 0.0)).norm() < 1e-15);
+        let beyond = nearest_on_triangle(&Point3::new(1.0, 1.0, -0.4), &c);
+        assert!((at(beyond) - Point3::new(0.5, 0.5, 0.0)).norm() < 1e-15);
+        let corner = nearest_on_triangle(&Point3::new(-1.0, -2.0, 0.3), &c);
+        assert_eq!(corner, [1.0, 0.0, 0.0]);
+    }
 
     #[test]
     fn a_ray_meets_the_plane_at_the_point_its_barycentrics_name() {

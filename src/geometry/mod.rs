@@ -14,8 +14,8 @@ mod predicates;
 /// micrometres to kilometres room to spare and keeps every product finite.
 pub const MAX_COORDINATE: f64 = 1e12;
 
-pub use measures::ray_plane_barycentric;
 pub(crate) use measures::{barycentric, segment_distance};
+pub use measures::{nearest_on_triangle, ray_plane_barycentric};
 pub(crate) use polygon::ear_clip;
 pub use predicates::{
     Orientation, clearly_incircle, incircle, opposite_signs, orient2d, orientation,

@@ -7,18 +7,25 @@
 //! One tear a step at most, so a tear grows at a bounded rate; pieces separate when a tear
 //! reaches a border or another crack. Off (and free) unless the material has a strength.
 //!
-//! The tear is a material-space cut: it tears sheets and height fields (a surface no
-//! material-space path can cut does not tear, and says so in no event).
+//! On a sheet or height field the tear is a material-space cut; on any other surface
+//! (a tube, a sphere, a garment) a cut along the surface in the torn element's rest
+//! plane, from the crack's end or the surface point nearest the tear's start to the one
+//! nearest its end.
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::{Point3, Vector3};
 
 use super::{SimEvent, Simulation};
 use crate::curve::CutPath;
-use crate::mesh::VertexId;
+use crate::mesh::{SurfacePoint, VertexId};
 
 /// A tear's length per step, in the torn element's longest edges: long enough to leave
 /// the element, short enough that a tear grows over several frames.
 const TEAR_LENGTH_IN_EDGES: f64 = 3.0;
+
+/// Crack vertices a tear that meets a crack tries to end on: the copies of the nearest
+/// point or two (a crack's point has one vertex per side, and only the one on the tear's
+/// side is reached without crossing the crack).
+const CRACK_END_CANDIDATES: usize = 4;
 
 /// Two crack vertices this close, relative to `1 + |p|`, are copies of one point.
 const SAME_PLACE: f64 = 1e-12;
@@ -60,11 +67,19 @@ impl Simulation {
         let Some(corners) = self.mesh.corners(t) else {
             return;
         };
-        let Some(triangle) = self.mesh.triangle(t) else {
+        let Some(vertices) = self.mesh.triangle(t).map(|triangle| triangle.vertices) else {
             return;
         };
-        // The tear runs across the stress's direction, in material (x, y).
-        let across = Vector2::new(-direction.y, direction.x);
+        let material = self.cuts_in_material_space();
+        // The tear runs across the stress's direction: on a sheet or height field in
+        // material (x, y), as a material-space cut; on any other surface in the torn
+        // element's rest plane, as a cut along the surface.
+        let normal = (corners[1] - corners[0]).cross(&(corners[2] - corners[0]));
+        let across = if material {
+            Vector3::new(-direction.y, direction.x, 0.0)
+        } else {
+            normal.cross(&direction)
+        };
         let Some(across) = across.try_normalize(1e-12) else {
             return;
         };
@@ -73,16 +88,15 @@ impl Simulation {
             .into_iter()
             .fold(0.0, f64::max);
         let length = TEAR_LENGTH_IN_EDGES * longest;
-        let centroid = Point2::from(
-            (corners[0].coords.xy() + corners[1].coords.xy() + corners[2].coords.xy()) / 3.0,
-        );
+        let centroid =
+            Point3::from((corners[0].coords + corners[1].coords + corners[2].coords) / 3.0);
         // From a crack's end in this element, on away from the crack: the notch grows.
-        let tip = triangle.vertices.into_iter().find_map(|v| {
+        let tip = vertices.into_iter().find_map(|v| {
             let (_, behind) = ends.iter().find(|(w, _)| *w == v)?;
-            Some((self.mesh.position(v)?.xy(), *behind))
+            Some((v, self.mesh.position(v)?, *behind))
         });
         let (from, to) = match tip {
-            Some((p, behind)) => {
+            Some((_, p, behind)) => {
                 let onward = if (p - behind).dot(&across) >= 0.0 {
                     across
                 } else {
@@ -95,13 +109,18 @@ impl Simulation {
                 centroid + across * (0.5 * length),
             ),
         };
-        let Ok(path) = CutPath::polyline(&[from, to]) else {
-            return;
-        };
         let pieces_before = self.piece_count();
-        // A tear the cutter refuses (a surface no material-space path cuts, or a tear
-        // too close to an earlier crack to triangulate) changes nothing.
-        if let Ok(report) = self.cut(&path)
+        // A tear the cutter refuses (a tear too close to an earlier crack to
+        // triangulate) changes nothing.
+        let torn = if material {
+            let Ok(path) = CutPath::polyline(&[from.xy(), to.xy()]) else {
+                return;
+            };
+            self.cut(&path)
+        } else {
+            self.tear_along_surface(t, tip.map(|(v, p, _)| (v, p)), &from, &to, length)
+        };
+        if let Ok(report) = torn
             && report.changed
         {
             self.tear_delta = Some(report.delta.clone());
@@ -114,9 +133,137 @@ impl Simulation {
         }
     }
 
+    /// A tear along the surface of element `t`: from the crack's end (`tip`, a vertex at
+    /// its place) or the surface point nearest `from` through the element's centre, to
+    /// the surface point nearest `to`. An end that lies across another crack (a tear
+    /// around a tube meeting its notch, a ligament left between two cracks) ends on that
+    /// crack instead, at its vertex toward the end nearest it, so the cracks join and the
+    /// piece comes off.
+    fn tear_along_surface(
+        &mut self,
+        t: crate::mesh::TriangleId,
+        tip: Option<(VertexId, Point3<f64>)>,
+        from: &Point3<f64>,
+        to: &Point3<f64>,
+        length: f64,
+    ) -> crate::Result<crate::cut::CutReport> {
+        let centre = SurfacePoint::Face {
+            triangle: t,
+            bary: [1.0 / 3.0; 3],
+        };
+        let (start, middle) = match tip {
+            Some((v, _)) => (SurfacePoint::Vertex(v), None),
+            None => (self.nearest_surface_point(from), Some(centre)),
+        };
+        let end = self.nearest_surface_point(to);
+        let polyline = |a: SurfacePoint, b: SurfacePoint| -> Vec<SurfacePoint> {
+            std::iter::once(a)
+                .chain(middle)
+                .chain(std::iter::once(b))
+                .collect()
+        };
+        let first = self.cut_surface(&[polyline(start, end)]);
+        if first.is_ok() {
+            return first;
+        }
+        // From where the tear starts (the tip, or the element's centre both ways). A
+        // point of a crack has a vertex on each side: the one the tear reaches without
+        // crossing the crack is the one whose cut succeeds.
+        let origin = match tip {
+            Some((_, p)) => p,
+            None => self.rest_centroid(t),
+        };
+        let own = tip.map(|(v, _)| v);
+        let ends = self.crack_vertices_toward(&origin, to, length, own);
+        let starts = match tip {
+            Some(_) => Vec::new(),
+            None => self.crack_vertices_toward(&origin, from, length, None),
+        };
+        let ends: Vec<SurfacePoint> = ends
+            .into_iter()
+            .map(SurfacePoint::Vertex)
+            .chain([end])
+            .collect();
+        let starts: Vec<SurfacePoint> = starts
+            .into_iter()
+            .map(SurfacePoint::Vertex)
+            .chain([start])
+            .collect();
+        for &b in &ends {
+            for &a in &starts {
+                if (a, b) == (start, end) {
+                    continue; // The first try.
+                }
+                if let Ok(report) = self.cut_surface(&[polyline(a, b)]) {
+                    return Ok(report);
+                }
+            }
+        }
+        first
+    }
+
+    fn rest_centroid(&self, t: crate::mesh::TriangleId) -> Point3<f64> {
+        let c = self.mesh.corners(t).unwrap_or([Point3::origin(); 3]);
+        Point3::from((c[0].coords + c[1].coords + c[2].coords) / 3.0)
+    }
+
+    /// The crack vertices ahead of `p` (toward `to`) and within `reach` of it, other
+    /// than the tip `own` and its neighbours: the [`CRACK_END_CANDIDATES`] nearest `to`,
+    /// nearest first.
+    fn crack_vertices_toward(
+        &self,
+        p: &Point3<f64>,
+        to: &Point3<f64>,
+        reach: f64,
+        own: Option<VertexId>,
+    ) -> Vec<VertexId> {
+        let onward = to - p;
+        let neighbours: Vec<VertexId> = own
+            .into_iter()
+            .flat_map(|v| self.mesh.triangles_around(v).to_vec())
+            .filter_map(|t| self.mesh.triangle(t))
+            .flat_map(|t| t.vertices)
+            .collect();
+        let mut found: Vec<(f64, VertexId)> = self
+            .mesh
+            .edges()
+            .iter()
+            .filter(|e| e.is_crack())
+            .flat_map(|e| e.vertices)
+            .filter(|w| Some(*w) != own && !neighbours.contains(w))
+            .filter_map(|w| {
+                let q = self.mesh.positions()[w.index()];
+                ((q - p).dot(&onward) > 0.0 && (q - p).norm() <= reach)
+                    .then(|| ((q - to).norm(), w))
+            })
+            .collect();
+        found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        found.dedup_by_key(|f| f.1);
+        found.truncate(CRACK_END_CANDIDATES);
+        found.into_iter().map(|(_, w)| w).collect()
+    }
+
+    /// The rest surface's point nearest `q` (every triangle looked at: a tear is rare).
+    fn nearest_surface_point(&self, q: &Point3<f64>) -> SurfacePoint {
+        let mut best = (f64::INFINITY, 0, [1.0, 0.0, 0.0]);
+        for (t, triangle) in self.mesh.triangles().iter().enumerate() {
+            let c = triangle.vertices.map(|v| self.mesh.positions()[v.index()]);
+            let b = crate::geometry::nearest_on_triangle(q, &c);
+            let p = c[0].coords * b[0] + c[1].coords * b[1] + c[2].coords * b[2];
+            let d = (p - q.coords).norm_squared();
+            if d < best.0 {
+                best = (d, t, b);
+            }
+        }
+        SurfacePoint::Face {
+            triangle: crate::mesh::TriangleId(best.1 as u32),
+            bary: best.2,
+        }
+    }
+
     /// The vertices that end a crack, in id order, each with the place of the crack
     /// vertex behind it (where the crack comes from).
-    fn crack_ends(&self) -> Vec<(VertexId, Point2<f64>)> {
+    fn crack_ends(&self) -> Vec<(VertexId, Point3<f64>)> {
         let mut vertices: Vec<VertexId> = self
             .mesh
             .edges()
@@ -143,9 +290,9 @@ impl Simulation {
     /// each its own edge) all lead to one place, the previous crack vertex's copies. A
     /// vertex further along a crack has been split, and each copy's crack edges lead both
     /// ways.
-    fn behind_crack_end(&self, v: VertexId) -> Option<Point2<f64>> {
+    fn behind_crack_end(&self, v: VertexId) -> Option<Point3<f64>> {
         let mesh = &self.mesh;
-        let mut others: Vec<Point2<f64>> = Vec::new();
+        let mut others: Vec<Point3<f64>> = Vec::new();
         for &t in mesh.triangles_around(v) {
             let Some(triangle) = mesh.triangle(t) else {
                 continue;
@@ -158,7 +305,7 @@ impl Simulation {
                     && edge.vertices.contains(&v)
                     && let Some(p) = mesh.position(w)
                 {
-                    others.push(p.xy());
+                    others.push(p);
                 }
             }
         }
