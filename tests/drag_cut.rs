@@ -4,17 +4,9 @@
 use incise::{Camera, CutPath, EdgeKind, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Matrix4, Point2, Point3, Vector3};
 
-/// Orthographic camera looking down -z at the square [0, 1]² (world), 800 x 800 pixels.
-fn top() -> (Matrix4<f64>, [f64; 2]) {
-    #[rustfmt::skip]
-    let m = Matrix4::new(
-        2.0, 0.0, 0.0, -1.0,
-        0.0, 2.0, 0.0, -1.0,
-        0.0, 0.0, -1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-    );
-    (m, [800.0, 800.0])
-}
+mod common;
+
+use common::top_camera as top;
 
 fn pixel(x: f64, y: f64) -> [f64; 2] {
     [x * 800.0, (1.0 - y) * 800.0]
@@ -58,6 +50,17 @@ fn seen(sim: &Simulation, vp: &Matrix4<f64>, x: f64, y: f64) -> [f64; 2] {
         + at(i + 1, j + 1) * s * t;
     let q = camera.project(&Point3::from(p)).unwrap();
     [(q.x + 1.0) * 400.0, (1.0 - q.y) * 400.0]
+}
+
+/// The rest places of the crack's vertices (each once per crack edge it ends).
+fn crack_points(sim: &Simulation) -> Vec<Point3<f64>> {
+    sim.mesh()
+        .edges()
+        .iter()
+        .filter(|e| e.kind() == EdgeKind::Crack)
+        .flat_map(|e| e.vertices)
+        .map(|v| sim.mesh().positions()[v.index()])
+        .collect()
 }
 
 fn crack_edges(sim: &Simulation) -> usize {
@@ -135,14 +138,7 @@ fn a_drag_on_the_moving_sheet_follows_it_and_cuts_it_in_two() {
     let report = sim.end_cut(h).unwrap();
     assert_eq!(report.pieces, 2, "the lower half is cut off");
     // The crack runs near y = 0.5 in the rest sheet, all the way across.
-    let cracks: Vec<Point3<f64>> = sim
-        .mesh()
-        .edges()
-        .iter()
-        .filter(|e| e.kind() == EdgeKind::Crack)
-        .flat_map(|e| e.vertices)
-        .map(|v| sim.mesh().positions()[v.index()])
-        .collect();
+    let cracks = crack_points(&sim);
     assert!(
         cracks.iter().all(|p| (p.y - 0.5).abs() < 0.08),
         "near the stroke"
@@ -265,14 +261,7 @@ fn a_drag_across_a_sphere_slits_its_near_side_along_the_stroke() {
     assert_eq!(ended.pieces, 1, "a slit in the near side");
     assert!(sim.cuts_in_progress().is_empty());
     assert!(((sim.mesh().rest_area() - area) / area).abs() < 1e-12);
-    let crack: Vec<Point3<f64>> = sim
-        .mesh()
-        .edges()
-        .iter()
-        .filter(|e| e.kind() == EdgeKind::Crack)
-        .flat_map(|e| e.vertices)
-        .map(|v| sim.mesh().positions()[v.index()])
-        .collect();
+    let crack = crack_points(&sim);
     assert!(crack.len() > 40);
     assert!(crack.iter().all(|p| p.y < 0.0), "only the near side");
     assert!(

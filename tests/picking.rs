@@ -7,16 +7,12 @@ use incise::{
 };
 use nalgebra::{Matrix4, Point2, Point3, Vector3};
 
-/// Orthographic camera looking down -z at the square [0, 1]² (world), 800 x 800 pixels.
+mod common;
+
+/// The top camera as a `Camera`.
 fn top_camera() -> Camera {
-    #[rustfmt::skip]
-    let m = Matrix4::new(
-        2.0, 0.0, 0.0, -1.0,
-        0.0, 2.0, 0.0, -1.0,
-        0.0, 0.0, -1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-    );
-    Camera::new(m, [800.0, 800.0]).unwrap()
+    let (m, viewport) = common::top_camera();
+    Camera::new(m, viewport).unwrap()
 }
 
 fn sheet(n: usize) -> Simulation {

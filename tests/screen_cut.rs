@@ -5,18 +5,9 @@ use incise::sim::Snapshot;
 use incise::{EdgeKind, Material, Mesh, SimConfig, Simulation};
 use nalgebra::{Matrix4, Point3};
 
-/// Orthographic camera looking down -z at the square [0, 1]² (world), 800 x 800 pixels.
-fn top_camera() -> (Matrix4<f64>, [f64; 2]) {
-    // x in [0, 1] -> [-1, 1]; y likewise; z in [-1, 1] -> [1, -1] (looking down -z).
-    #[rustfmt::skip]
-    let m = Matrix4::new(
-        2.0, 0.0, 0.0, -1.0,
-        0.0, 2.0, 0.0, -1.0,
-        0.0, 0.0, -1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-    );
-    (m, [800.0, 800.0])
-}
+mod common;
+
+use common::top_camera;
 
 fn pixel(x: f64, y: f64) -> [f64; 2] {
     // World (x, y) on the z = 0 plane to pixels: origin top-left, y down.

@@ -3,12 +3,15 @@
 
 use std::path::PathBuf;
 
-use incise::{
-    CutOptions, CutPath, Material, Mesh, SimConfig, Simulation, SolverSettings, VertexId,
-};
-use nalgebra::{Point2, Point3};
+use incise::{CutOptions, Material, Mesh, SimConfig, Simulation, SolverSettings, VertexId};
+use nalgebra::Point3;
 
 use crate::camera::Orbit;
+
+// The kirigami's slits, as the library's examples cut them.
+#[allow(dead_code)]
+#[path = "../../examples/support/sheets.rs"]
+mod sheets;
 
 /// One step of simulated time per drawn frame, s.
 pub const FRAME_DT: f64 = 1.0 / 60.0;
@@ -119,7 +122,7 @@ pub fn build(kind: &SceneKind, solver: SolverSettings, cut: CutOptions) -> incis
     let pins = hanging_points(&sim, kind);
     sim.set_pinned(&pins, true)?;
     if *kind == SceneKind::Kirigami {
-        sim.cut_all(&kirigami_slits()?)?;
+        sim.cut_all(&sheets::kirigami_slits()?)?;
     }
     sim.prepare_for_cutting(CUT_ROOM, 2 * CUT_ROOM)?;
     for _ in 0..settle {
@@ -149,20 +152,4 @@ fn bounds(points: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
         (Point3::from([f64::MAX; 3]), Point3::from([f64::MIN; 3])),
         |(lo, hi), p| (lo.inf(p), hi.sup(p)),
     )
-}
-
-/// Twenty staggered slits across the unit sheet, four rows of five.
-fn kirigami_slits() -> incise::Result<Vec<CutPath>> {
-    let mut slits = Vec::new();
-    for row in 0..4 {
-        for col in 0..5 {
-            let y = 0.2 + 0.15 * row as f64;
-            let x = 0.04 + 0.19 * col as f64 + if row % 2 == 1 { 0.095 } else { 0.0 };
-            slits.push(CutPath::polyline(&[
-                Point2::new(x, y),
-                Point2::new(x + 0.14, y),
-            ])?);
-        }
-    }
-    Ok(slits)
 }

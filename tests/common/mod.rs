@@ -5,6 +5,7 @@
 pub mod invariants;
 pub mod strategies;
 
+use nalgebra::Matrix4;
 use proptest::test_runner::{Config, RngSeed};
 
 /// The property tests' configuration: at least `cases` cases, and a fixed seed unless
@@ -43,4 +44,18 @@ pub fn render_buffers_are_fresh(sim: &incise::Simulation) -> bool {
     let mut fresh = incise::RenderBuffers::default();
     fresh.update(sim.mesh(), sim.positions(), true);
     *sim.render_buffers() == fresh
+}
+
+/// An orthographic camera looking down -z at the square [0, 1]² of the world (the rest
+/// sheet), for an 800 x 800 viewport: x in [0, 1] to [-1, 1], y likewise, z in [-1, 1]
+/// to [1, -1].
+pub fn top_camera() -> (Matrix4<f64>, [f64; 2]) {
+    #[rustfmt::skip]
+    let m = Matrix4::new(
+        2.0, 0.0, 0.0, -1.0,
+        0.0, 2.0, 0.0, -1.0,
+        0.0, 0.0, -1.0, 0.0,
+        0.0, 0.0, 0.0, 1.0,
+    );
+    (m, [800.0, 800.0])
 }
