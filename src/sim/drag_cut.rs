@@ -71,7 +71,7 @@ enum DragMode {
     Surface {
         /// Where the crack is: a vertex once it has begun, the first point hit before.
         tip: Option<SurfacePoint>,
-        /// The topology `tip` refers to.
+        /// The topology a `tip` inside a triangle refers to.
         version: u64,
     },
 }
@@ -105,7 +105,8 @@ impl Simulation {
     /// stretch of [`Simulation::extend_cut_along`], trailing the blade to the last edge
     /// it crossed). Nothing is cut while the stroke has not reached the sheet. Refused,
     /// naming `handle`, `pixel` or the camera, with the simulation and the cut as they
-    /// were.
+    /// were. Finding the point under the blade costs one ray test per triangle
+    /// ([`Simulation::raycast`]).
     pub fn drag_cut_to(
         &mut self,
         handle: CutHandle,
@@ -257,7 +258,12 @@ impl Simulation {
         let DragMode::Surface { tip, version } = self.drags[k].mode.clone() else {
             unreachable!("called for surface drags");
         };
-        let Some(from) = tip.filter(|_| version == self.topology_version) else {
+        // A vertex keeps its id through cuts; a point in a triangle only while the
+        // topology stays.
+        let still_valid = |p: &SurfacePoint| {
+            matches!(p, SurfacePoint::Vertex(_)) || version == self.topology_version
+        };
+        let Some(from) = tip.filter(still_valid) else {
             // The first point on the surface (or the first since the mesh changed
             // under a point not yet cut from).
             self.drags[k].mode = DragMode::Surface {
