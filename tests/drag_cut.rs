@@ -6,7 +6,9 @@ use nalgebra::{Matrix4, Point2, Point3, Vector3};
 
 mod common;
 
+use common::invariants::assembly_difference;
 use common::top_camera as top;
+use proptest::prelude::*;
 
 fn pixel(x: f64, y: f64) -> [f64; 2] {
     [x * 800.0, (1.0 - y) * 800.0]
@@ -291,4 +293,86 @@ fn a_drag_across_a_sphere_slits_its_near_side_along_the_stroke() {
     }
     let all: std::collections::BTreeSet<u32> = edges.iter().flatten().map(|v| v.0).collect();
     assert_eq!(reached.len(), all.len(), "the crack is one chain");
+}
+
+/// A surface for the random drags: a hanging sheet, a sphere or a tube.
+fn surface(kind: u8, n: usize) -> Simulation {
+    let mesh = match kind {
+        0 => Mesh::grid(n, n, 1.0, 1.0).unwrap(),
+        1 => Mesh::icosphere(0.45, 2 + n % 2).unwrap(),
+        _ => Mesh::tube(0.3, 1.0, 8 + 2 * n, n).unwrap(),
+    };
+    let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+    let top = sim
+        .mesh()
+        .positions()
+        .iter()
+        .map(|p| if kind == 0 { p.y } else { p.z })
+        .fold(f64::MIN, f64::max);
+    let pins: Vec<VertexId> = (0..sim.mesh().vertex_count())
+        .filter(|&v| {
+            let p = sim.mesh().positions()[v];
+            (if kind == 0 { p.y } else { p.z }) > top - 1e-9
+        })
+        .map(|v| VertexId(v as u32))
+        .collect();
+    sim.set_pinned(&pins, true).unwrap();
+    sim.step(1.0 / 60.0).unwrap();
+    sim
+}
+
+proptest! {
+    #![proptest_config(common::config(48))]
+
+    /// Random drags across random sheets, spheres and tubes, with steps between the
+    /// moves: after every move the mesh is conformal, keeps its rest area, counts its
+    /// pieces right and its incremental assembly equals a fresh one; a refused move
+    /// changes nothing.
+    #[test]
+    fn random_drags_keep_the_surface_sound(
+        kind in 0u8..3,
+        n in 4usize..10,
+        pixels in prop::collection::vec((100.0f64..700.0, 100.0f64..700.0), 2..10),
+        steps in prop::collection::vec(0usize..3, 10),
+    ) {
+        let mut sim = surface(kind, n);
+        let area = sim.mesh().rest_area();
+        // Looking at the surface's middle from the front and above, so that it fills
+        // most of the view and most strokes cross it.
+        let (lo, hi) = sim.positions().iter().fold(
+            (Point3::from([f64::MAX; 3]), Point3::from([f64::MIN; 3])),
+            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+        );
+        let centre = nalgebra::center(&lo, &hi);
+        let vp = Matrix4::new_perspective(1.0, 0.9, 0.05, 50.0)
+            * Matrix4::look_at_rh(
+                &(centre + Vector3::new(0.2, -1.2, 0.9)),
+                &centre,
+                &Vector3::z(),
+            );
+        let viewport = [800.0, 800.0];
+        let h = sim.begin_drag_cut(&vp, viewport, [pixels[0].0, pixels[0].1]).unwrap();
+        for (k, &(x, y)) in pixels.iter().enumerate().skip(1) {
+            for _ in 0..steps[k] {
+                sim.step(1.0 / 60.0).unwrap();
+            }
+            let state = sim.snapshot();
+            match sim.drag_cut_to(h, &vp, viewport, [x, y]) {
+                Ok(_) => {
+                    prop_assert!(sim.mesh().is_conformal(), "conformal after move {}", k);
+                    let kept = sim.mesh().rest_area();
+                    prop_assert!(((kept - area) / area).abs() < 1e-12, "area {} -> {}", area, kept);
+                    prop_assert_eq!(sim.piece_count(), sim.mesh().components().count);
+                    let d = assembly_difference(&sim);
+                    prop_assert!(d <= 1e-12, "incremental assembly {:e} off a fresh one", d);
+                }
+                Err(e) => {
+                    prop_assert!(sim.snapshot() == state, "a refused move changed the state: {}", e);
+                }
+            }
+        }
+        sim.end_cut(h).unwrap();
+        prop_assert!(sim.cuts_in_progress().is_empty());
+        prop_assert!(sim.mesh().is_conformal());
+    }
 }

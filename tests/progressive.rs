@@ -4,10 +4,11 @@
 
 mod common;
 
-use common::invariants::{Before, assert_cut_invariants, dense_distance_to_path, distance_to_path};
+use common::invariants::{
+    Before, assembly_difference, assert_cut_invariants, dense_distance_to_path, distance_to_path,
+};
 use common::strategies::path_over;
 use incise::curve::PathParam;
-use incise::fem::Assembly;
 use incise::{CutPath, CutSpace, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::Point2;
 use proptest::prelude::*;
@@ -36,32 +37,6 @@ fn fraction_of(path: &CutPath, f: f64) -> PathParam {
         segment,
         t: (g - segment as f64).clamp(0.0, 1.0),
     }
-}
-
-/// The largest difference between the simulation's stiffness, refreshed at its
-/// positions, and a fresh assembly's, relative to the largest entry.
-fn assembly_difference(sim: &Simulation) -> f64 {
-    let mut kept = sim.assembly().clone();
-    kept.refresh(sim.positions()).unwrap();
-    let fresh = Assembly::new(sim.mesh(), sim.material(), sim.positions()).unwrap();
-    let (a, b) = (kept.stiffness_matrix(), fresh.stiffness_matrix());
-    let dense = |m: &incise::solve::SymmetricCsc| {
-        let mut d = std::collections::BTreeMap::new();
-        for c in 0..m.n() {
-            for k in m.col_ptr()[c]..m.col_ptr()[c + 1] {
-                d.insert((m.rows()[k], c), m.values()[k]);
-            }
-        }
-        d
-    };
-    let (da, db) = (dense(&a), dense(&b));
-    let scale = db.values().fold(0.0f64, |s, v| s.max(v.abs()));
-    let keys: std::collections::BTreeSet<_> = da.keys().chain(db.keys()).collect();
-    let worst = keys
-        .into_iter()
-        .map(|k| (da.get(k).unwrap_or(&0.0) - db.get(k).unwrap_or(&0.0)).abs())
-        .fold(0.0, f64::max);
-    worst / scale
 }
 
 /// Every crack vertex of the simulation's mesh lies on `path` within `tolerance` of the

@@ -1,7 +1,8 @@
 //! Checks every cut must pass, shared by the scenario and property tests.
 
 use incise::curve::CutPath;
-use incise::{EdgeKind, Mesh, TriangleId};
+use incise::fem::Assembly;
+use incise::{EdgeKind, Mesh, Simulation, TriangleId};
 use nalgebra::Point2;
 
 /// Distance from `q` to the path: dense sampling, then around every local minimum a
@@ -242,4 +243,30 @@ pub fn conditional_delaunay_violations(mesh: &Mesh) -> Vec<(usize, f64)> {
         }
     }
     out
+}
+
+/// The largest difference between the simulation's stiffness, refreshed at its
+/// positions, and a fresh assembly's, relative to the largest entry.
+pub fn assembly_difference(sim: &Simulation) -> f64 {
+    let mut kept = sim.assembly().clone();
+    kept.refresh(sim.positions()).unwrap();
+    let fresh = Assembly::new(sim.mesh(), sim.material(), sim.positions()).unwrap();
+    let (a, b) = (kept.stiffness_matrix(), fresh.stiffness_matrix());
+    let dense = |m: &incise::solve::SymmetricCsc| {
+        let mut d = std::collections::BTreeMap::new();
+        for c in 0..m.n() {
+            for k in m.col_ptr()[c]..m.col_ptr()[c + 1] {
+                d.insert((m.rows()[k], c), m.values()[k]);
+            }
+        }
+        d
+    };
+    let (da, db) = (dense(&a), dense(&b));
+    let scale = db.values().fold(0.0f64, |s, v| s.max(v.abs()));
+    let keys: std::collections::BTreeSet<_> = da.keys().chain(db.keys()).collect();
+    let worst = keys
+        .into_iter()
+        .map(|k| (da.get(k).unwrap_or(&0.0) - db.get(k).unwrap_or(&0.0)).abs())
+        .fold(0.0, f64::max);
+    worst / scale
 }
