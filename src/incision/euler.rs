@@ -157,6 +157,88 @@ fn trace_loops(
     Some(loops)
 }
 
+/// Whether the crack on `vertices` (every crack edge the cut made joins two of them) is
+/// a forest that meets the boundary, or a crack edge leading off `vertices`, at one
+/// vertex at most. Then opening it cuts no piece off: a surface cut along a tree that
+/// meets its boundary at most once stays connected (the tree's neighbourhood is a disc,
+/// or a half-disc on the boundary, and a connected surface less a disc is connected), so
+/// the pieces stay as they are and no loop need be traced. This is a crack's common
+/// case: a stretch of a progressive cut from its tip, a slit, a partial cut from the
+/// border; tracing their loops went round the sheet's whole outline and the crack
+/// behind the tip for every stretch (17% of a 60-stretch cut's instructions).
+/// Looks at the crack's vertices' stars only. `mark` is the flood scratch (all
+/// `u32::MAX` between uses), left so.
+pub(crate) fn opens_without_cutting_off(
+    mesh: &Mesh,
+    vertices: &[VertexId],
+    mark: &mut Vec<u32>,
+) -> bool {
+    mark.resize(mesh.vertex_count(), u32::MAX);
+    // Each distinct vertex marked with its place in `members`.
+    let mut members: Vec<VertexId> = Vec::with_capacity(vertices.len());
+    for &v in vertices {
+        if mark[v.index()] == u32::MAX {
+            mark[v.index()] = members.len() as u32;
+            members.push(v);
+        }
+    }
+    let answer = forest_touching_once(mesh, &members, mark);
+    for v in members {
+        mark[v.index()] = u32::MAX;
+    }
+    answer
+}
+
+fn forest_touching_once(mesh: &Mesh, members: &[VertexId], mark: &[u32]) -> bool {
+    // Union-find over the members: a crack edge joining two already joined is a cycle.
+    let mut parent: Vec<u32> = (0..members.len() as u32).collect();
+    fn root(parent: &mut [u32], mut i: u32) -> u32 {
+        while parent[i as usize] != i {
+            let up = parent[parent[i as usize] as usize];
+            parent[i as usize] = up;
+            i = up;
+        }
+        i
+    }
+    let mut touching = 0;
+    for (i, &v) in members.iter().enumerate() {
+        let mut neighbours: SmallVec<[VertexId; 8]> = SmallVec::new();
+        let boundary = boundary_at_seeing(mesh, v, |edge| {
+            if edge.is_crack() {
+                let [a, b] = edge.vertices;
+                let w = if a == v { b } else { a };
+                if !neighbours.contains(&w) {
+                    neighbours.push(w);
+                }
+            }
+        });
+        let mut touches = match boundary {
+            BoundaryAt::Inside => false,
+            BoundaryAt::Two(_) => true,
+            BoundaryAt::Other => return false,
+        };
+        for w in neighbours {
+            let j = mark[w.index()];
+            if j == u32::MAX {
+                touches = true; // A crack edge off the cut: an older crack.
+            } else if j as usize > i {
+                let (ri, rj) = (root(&mut parent, i as u32), root(&mut parent, j));
+                if ri == rj {
+                    return false; // A cycle: a loop may cut a piece out.
+                }
+                parent[ri as usize] = rj;
+            }
+        }
+        if touches {
+            touching += 1;
+            if touching > 1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 /// Trace the loop through `start` if it is on one and mark its vertices (or mark
 /// `start` alone, inside its piece): one loop found, or none.
 fn trace_loop_from(

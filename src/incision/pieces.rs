@@ -53,6 +53,9 @@ pub(crate) struct BeforeSplit {
     through: Vec<VertexId>,
     /// The boundary loops through them.
     loops: usize,
+    /// Whether the crack is one that cannot cut a piece off
+    /// ([`euler::opens_without_cutting_off`]): nothing was traced, nothing changes.
+    keeps_pieces: bool,
 }
 
 /// Vertices each flood takes per round.
@@ -183,6 +186,15 @@ impl PieceTracker {
         if !self.pieces.as_ref().is_some_and(|p| p.counted) {
             return None;
         }
+        if euler::opens_without_cutting_off(mesh, crack_vertices, &mut self.claims) {
+            return Some(BeforeSplit {
+                vertices: mesh.vertex_count(),
+                edges: mesh.edge_count(),
+                through: Vec::new(),
+                loops: 0,
+                keeps_pieces: true,
+            });
+        }
         // Every crack edge this cut made joins two of its vertices; an older one that
         // never opened (a slit between tips) may end elsewhere.
         let mut ends = Vec::new();
@@ -195,6 +207,7 @@ impl PieceTracker {
             edges: mesh.edge_count(),
             through,
             loops,
+            keeps_pieces: false,
         })
     }
 
@@ -211,6 +224,9 @@ impl PieceTracker {
         before: BeforeSplit,
         copies: &[VertexId],
     ) {
+        if before.keeps_pieces {
+            return;
+        }
         let mut through = before.through;
         through.extend_from_slice(copies);
         let change = euler::boundary_loops_through(mesh, &through, None, &mut self.claims)
