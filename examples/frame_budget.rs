@@ -128,6 +128,23 @@ fn main() -> Fallible<()> {
     let step = plain_step(&sheet, rounds)?;
     let (frame, cut, crossed) = frame_with(&sheet, &[the_cubic(1.0)?], rounds)?;
     println!("| a {n} x {n} step with the direct solver | {step:.2} ms | (the reference) |");
+
+    // The element pass shared with a second core, against one, steps alternating.
+    let threads = |count: usize| {
+        let mut state = sheet.clone();
+        state.config.element_threads = count;
+        state
+    };
+    let (mut one, mut two) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        one.push(plain_step(&threads(1), 1)?);
+        two.push(plain_step(&threads(2), 1)?);
+    }
+    let (one, two) = (median(one), median(two));
+    println!(
+        "| the element pass shared with a second core (`element_threads: 2`): a step against one core's | {two:.2} ms against {one:.2} ms: {:.3}x | (measured) |",
+        two / one
+    );
     println!(
         "| a frame with a {crossed}-triangle cut (the cut and its step) at most 1/2 of a plain step | {frame:.2} ms (cut {cut:.2} ms): {:.2} of it | {} |",
         frame / step,

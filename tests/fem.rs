@@ -578,3 +578,51 @@ fn a_cut_of_an_affinely_deformed_sheet_places_every_new_vertex_by_the_same_map()
     }
     assert!(splits > 0, "no refinement split was tested");
 }
+
+#[test]
+fn an_element_pass_shared_among_threads_steps_the_same_to_the_bit() {
+    use incise::{CutPath, SimConfig, Simulation, VertexId};
+    let run = |threads: usize| {
+        let config = SimConfig {
+            element_threads: threads,
+            ..SimConfig::default()
+        };
+        let mesh = incise::Mesh::grid(40, 40, 1.0, 1.0).unwrap();
+        let mut sim = Simulation::new(mesh, incise::Material::default(), config).unwrap();
+        let top: Vec<VertexId> = (1560..1600).map(VertexId).collect();
+        sim.set_pinned(&top, true).unwrap();
+        for k in 0..12 {
+            sim.step(1.0 / 60.0).unwrap();
+            if k == 5 {
+                let path = CutPath::polyline(&[
+                    nalgebra::Point2::new(-0.1, 0.4),
+                    nalgebra::Point2::new(1.1, 0.55),
+                ])
+                .unwrap();
+                sim.cut(&path).unwrap();
+            }
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+        let x: Vec<f64> = sim
+            .positions()
+            .iter()
+            .flat_map(|p| p.coords.iter().copied())
+            .collect();
+        let u: Vec<f64> = sim
+            .velocities()
+            .iter()
+            .flat_map(|v| v.iter().copied())
+            .collect();
+        (bits(&x), bits(&u))
+    };
+    let one = run(1);
+    assert!(run(2) == one, "two threads step as one does, to the bit");
+    assert!(run(3) == one, "three threads step as one does, to the bit");
+    let err = SimConfig {
+        element_threads: 0,
+        ..SimConfig::default()
+    }
+    .validate()
+    .unwrap_err();
+    assert!(err.to_string().contains("element_threads"), "{err}");
+}

@@ -89,6 +89,9 @@ pub struct Assembly {
     /// The re-summing's sets of touched vertices, re-summed block slots and user
     /// elements, kept between cuts (their clearing costs what the cut touched).
     scratch: ResumScratch,
+    /// Each element's forces and energy, when its work is shared among threads
+    /// ([`Assembly::refresh_trial_on`]); kept between steps.
+    element_forces: Vec<([Vector3<f64>; 3], f64)>,
 }
 
 /// See [`Assembly::resum_blocks_around`].
@@ -98,6 +101,13 @@ struct ResumScratch {
     resummed: Marks,
     users: Marks,
 }
+
+/// The most threads an element pass is shared among.
+pub const MAX_ELEMENT_THREADS: usize = 64;
+
+/// Fewer elements a thread than this, and the pass stays on one: starting and joining a
+/// thread costs about what a few hundred elements' work does.
+const MIN_ELEMENTS_PER_THREAD: usize = 512;
 
 impl Assembly {
     /// Assemble `mesh` (rest state from its positions) at current positions `x`, one per
@@ -116,6 +126,7 @@ impl Assembly {
             bending: BTreeMap::new(),
             committed: 0,
             scratch: ResumScratch::default(),
+            element_forces: Vec::new(),
         };
         for t in 0..mesh.triangle_count() {
             let slot = a.make_element(mesh, TriangleId(t as u32), x);
@@ -241,24 +252,38 @@ impl Assembly {
     /// gives the same trial, so the next step is the same as if the failed one had not
     /// been tried. Refused like [`Assembly::refresh`].
     pub fn refresh_trial(&mut self, x: &[Point3<f64>]) -> Result<()> {
+        self.refresh_trial_on(x, 1)
+    }
+
+    /// [`Assembly::refresh_trial`] with the elements' own work (each one's rotation,
+    /// forces and stiffness blocks, independent of the others) shared among `threads`
+    /// threads, this one among them; the sums into the global forces and matrix stay on
+    /// this thread in element order, so the result is the same to the bit for any count.
+    /// One thread (or 0) is `refresh_trial` itself, with no thread started.
+    pub fn refresh_trial_on(&mut self, x: &[Point3<f64>], threads: usize) -> Result<()> {
         self.check_current(x)?;
         self.stiffness.zero_values();
         self.forces.fill(Vector3::zeros());
         self.energy = 0.0;
         let (old, new) = (self.committed, 1 - self.committed);
-        for e in &mut self.elements {
-            let current = e.vertices.map(|v| x[v as usize]);
-            e.rotations[new] = e.rest.rotation(&current, &e.rotations[old]);
-            let (forces, energy) = e
-                .rest
-                .evaluate_into(&current, e.rotations[new], &mut e.added);
-            self.energy += energy;
-            for (i, f) in forces.iter().enumerate() {
-                self.forces[e.vertices[i] as usize] += f;
-            }
-            for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                self.stiffness
-                    .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+        let threads = threads.clamp(1, MAX_ELEMENT_THREADS);
+        if threads > 1 && self.elements.len() >= MIN_ELEMENTS_PER_THREAD * threads {
+            self.evaluate_shared(x, old, new, threads);
+        } else {
+            for e in &mut self.elements {
+                let current = e.vertices.map(|v| x[v as usize]);
+                e.rotations[new] = e.rest.rotation(&current, &e.rotations[old]);
+                let (forces, energy) =
+                    e.rest
+                        .evaluate_into(&current, e.rotations[new], &mut e.added);
+                self.energy += energy;
+                for (i, f) in forces.iter().enumerate() {
+                    self.forces[e.vertices[i] as usize] += f;
+                }
+                for (k, &(i, j)) in PAIRS.iter().enumerate() {
+                    self.stiffness
+                        .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+                }
             }
         }
         for (&(first, _), (st, slots)) in &self.bending {
@@ -290,6 +315,45 @@ impl Assembly {
             }
         }
         Ok(())
+    }
+
+    /// The elements' work of [`Assembly::refresh_trial_on`] on `threads` threads, then
+    /// the sums on this one, in element order.
+    fn evaluate_shared(&mut self, x: &[Point3<f64>], old: usize, new: usize, threads: usize) {
+        let mut own = std::mem::take(&mut self.element_forces);
+        own.clear();
+        own.resize(self.elements.len(), ([Vector3::zeros(); 3], 0.0));
+        let chunk = self.elements.len().div_ceil(threads);
+        let work = |elements: &mut [ElementSlot], out: &mut [([Vector3<f64>; 3], f64)]| {
+            for (e, out) in elements.iter_mut().zip(out) {
+                let current = e.vertices.map(|v| x[v as usize]);
+                e.rotations[new] = e.rest.rotation(&current, &e.rotations[old]);
+                *out = e
+                    .rest
+                    .evaluate_into(&current, e.rotations[new], &mut e.added);
+            }
+        };
+        std::thread::scope(|scope| {
+            let mut parts = self.elements.chunks_mut(chunk).zip(own.chunks_mut(chunk));
+            let mine = parts.next();
+            for (elements, out) in parts {
+                scope.spawn(move || work(elements, out));
+            }
+            if let Some((elements, out)) = mine {
+                work(elements, out);
+            }
+        });
+        for (e, (forces, energy)) in self.elements.iter().zip(&own) {
+            self.energy += energy;
+            for (i, f) in forces.iter().enumerate() {
+                self.forces[e.vertices[i] as usize] += f;
+            }
+            for (k, &(i, j)) in PAIRS.iter().enumerate() {
+                self.stiffness
+                    .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+            }
+        }
+        self.element_forces = own;
     }
 
     /// The check [`Assembly::refresh_trial`] makes of the positions before it writes

@@ -12,7 +12,7 @@ mod element;
 mod material;
 mod system;
 
-pub use assembly::Assembly;
+pub use assembly::{Assembly, MAX_ELEMENT_THREADS};
 pub use material::{Damping, Material};
 // The element, bending-stencil and block-matrix modules stay inside the crate: a user
 // reaches the physics through `Assembly` (matrices, forces, energy) and `Simulation`.

@@ -113,6 +113,7 @@ impl Scene {
                 ..CutOptions::default()
             },
             ground: None,
+            ..SimConfig::default()
         };
         let mut sim = Simulation::new(mesh, self.material, config)?;
         sim.set_pinned(&pinned, true)

@@ -20,6 +20,11 @@ pub struct SimConfig {
     /// A ground plane z = this value, only when a scene names one: vertices below it are
     /// put back on it and lose their downward velocity.
     pub ground: Option<f64>,
+    /// Threads a step's element pass (each element's rotation, forces and stiffness) is
+    /// shared among, the caller's among them (default 1: the step stays on the caller's
+    /// thread). The result is the same to the bit for any count; docs/performance.md
+    /// says what a second core gives.
+    pub element_threads: usize,
 }
 
 impl Default for SimConfig {
@@ -29,6 +34,7 @@ impl Default for SimConfig {
             solver: SolverSettings::default(),
             cut: CutOptions::default(),
             ground: None,
+            element_threads: 1,
         }
     }
 }
@@ -40,6 +46,13 @@ impl SimConfig {
             return Err(Error::field(format!("gravity[{i}]"), "must be finite"));
         }
         self.solver.validate().map_err(|e| e.within("solver"))?;
+        let most = crate::fem::MAX_ELEMENT_THREADS;
+        if !(1..=most).contains(&self.element_threads) {
+            return Err(Error::field(
+                "element_threads",
+                format!("must be 1 to {most}, got {}", self.element_threads),
+            ));
+        }
         if let Some(g) = self.ground
             && !g.is_finite()
         {

@@ -173,6 +173,7 @@ impl Simulation {
             velocities,
             external,
             gravity: config.gravity,
+            element_threads: config.element_threads,
         };
         let built = if background {
             prepared_beside(solver.as_mut(), &system.matrix, || {
@@ -269,6 +270,7 @@ struct StepState<'a> {
     velocities: &'a [Vector3<f64>],
     external: &'a [Vector3<f64>],
     gravity: Vector3<f64>,
+    element_threads: usize,
 }
 
 /// The element pass at the current positions (a trial: `step` commits it once it has
@@ -282,7 +284,7 @@ fn refresh_and_fill(
     h: f64,
 ) -> Result<Vec<f64>> {
     assembly
-        .refresh_trial(state.positions)
+        .refresh_trial_on(state.positions, state.element_threads)
         .map_err(|e| e.within("step"))?;
     let damping = assembly.material().damping;
     let (alpha, beta) = (damping.mass, damping.stiffness);
