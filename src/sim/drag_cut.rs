@@ -101,9 +101,11 @@ impl Simulation {
     }
 
     /// The blade of drag cut `handle` moved to `pixel`, seen through this frame's camera:
-    /// the pixel is carried onto the sheet as it is now and the crack grows toward it (a
-    /// stretch of [`Simulation::extend_cut_along`], trailing the blade to the last edge
-    /// it crossed). Nothing is cut while the stroke has not reached the sheet. Refused,
+    /// the pixel is carried onto the surface as it is now and the crack grows toward it
+    /// (on a sheet a stretch of [`Simulation::extend_cut_along`], trailing the blade to
+    /// the last edge it crossed; on any other surface a cut along it from the crack's
+    /// tip to the point under the blade). Nothing is cut while the stroke has not
+    /// reached the surface. Refused,
     /// naming `handle`, `pixel` or the camera, with the simulation and the cut as they
     /// were. Finding the point under the blade costs one ray test per triangle
     /// ([`Simulation::raycast`]).

@@ -31,7 +31,7 @@ const ON_TRIANGLE_SLACK: f64 = 1e-12;
 
 impl Simulation {
     /// The first point of the current (deformed) surface on the ray from `origin` along
-    /// `direction` (any non-zero length), either side of a triangle facing the ray, or
+    /// `direction` (any non-zero length), a triangle hit from either side, or
     /// `None` when the ray misses. [`crate::Camera::ray`] gives a pixel's ray. Costs one
     /// test per triangle. Refused, naming `origin` or `direction`, for a non-finite
     /// origin or a zero or non-finite direction.
