@@ -102,6 +102,22 @@ struct ResumScratch {
     users: Marks,
 }
 
+/// Add element `e`'s forces, energy and stiffness blocks (its `added`) into the sums.
+fn sum_element(
+    (forces, stiffness, total): (&mut [Vector3<f64>], &mut SymmetricBlocks, &mut f64),
+    e: &ElementSlot,
+    element_forces: &[Vector3<f64>; 3],
+    energy: f64,
+) {
+    *total += energy;
+    for (i, f) in element_forces.iter().enumerate() {
+        forces[e.vertices[i] as usize] += f;
+    }
+    for (k, &(i, j)) in PAIRS.iter().enumerate() {
+        stiffness.add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
+    }
+}
+
 /// The most threads an element pass is shared among.
 pub const MAX_ELEMENT_THREADS: usize = 64;
 
@@ -276,14 +292,8 @@ impl Assembly {
                 let (forces, energy) =
                     e.rest
                         .evaluate_into(&current, e.rotations[new], &mut e.added);
-                self.energy += energy;
-                for (i, f) in forces.iter().enumerate() {
-                    self.forces[e.vertices[i] as usize] += f;
-                }
-                for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                    self.stiffness
-                        .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
-                }
+                let sums = (&mut self.forces[..], &mut self.stiffness, &mut self.energy);
+                sum_element(sums, e, &forces, energy);
             }
         }
         for (&(first, _), (st, slots)) in &self.bending {
@@ -344,14 +354,8 @@ impl Assembly {
             }
         });
         for (e, (forces, energy)) in self.elements.iter().zip(&own) {
-            self.energy += energy;
-            for (i, f) in forces.iter().enumerate() {
-                self.forces[e.vertices[i] as usize] += f;
-            }
-            for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                self.stiffness
-                    .add(e.slots[k], e.vertices[i], e.vertices[j], &e.added[k]);
-            }
+            let sums = (&mut self.forces[..], &mut self.stiffness, &mut self.energy);
+            sum_element(sums, e, forces, *energy);
         }
         self.element_forces = own;
     }
