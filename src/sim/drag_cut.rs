@@ -170,23 +170,22 @@ impl Simulation {
     ) -> Result<CutReport> {
         let k = self.drag_index(handle)?;
         let hit = self.raycast(origin, direction)?;
-        if matches!(self.drags[k].mode, DragMode::Surface { .. }) {
-            return self.surface_drag_to(k, hit);
-        }
         let unchanged = |sim: &mut Simulation| CutReport {
             pieces: sim.piece_count(),
             ..CutReport::default()
         };
-        let DragMode::Material {
-            first_ray,
-            start,
-            last,
-            plane,
-            begun,
-            size,
-        } = self.drags[k].mode.clone()
-        else {
-            unreachable!("a surface drag returned above");
+        let (first_ray, start, last, plane, begun, size) = match self.drags[k].mode.clone() {
+            DragMode::Surface { tip, version } => {
+                return self.surface_drag_to(k, hit, tip, version);
+            }
+            DragMode::Material {
+                first_ray,
+                start,
+                last,
+                plane,
+                begun,
+                size,
+            } => (first_ray, start, last, plane, begun, size),
         };
         let plane = match hit {
             Some(hit) => self.plane_of(hit.triangle),
@@ -242,10 +241,17 @@ impl Simulation {
         Ok(report)
     }
 
-    /// A surface drag's move to `hit`: cut along the surface from the tip to it, and the
-    /// crack vertex made there is the new tip. A move off the surface, or too short to
+    /// A surface drag's move to `hit`: cut along the surface from the `tip` (in the
+    /// topology `version` when inside a triangle) to it, and the crack vertex made there
+    /// is the new tip. A move off the surface, or too short to
     /// cut without a sliver, waits.
-    fn surface_drag_to(&mut self, k: usize, hit: Option<super::RayHit>) -> Result<CutReport> {
+    fn surface_drag_to(
+        &mut self,
+        k: usize,
+        hit: Option<super::RayHit>,
+        tip: Option<SurfacePoint>,
+        version: u64,
+    ) -> Result<CutReport> {
         let unchanged = |sim: &mut Simulation| CutReport {
             pieces: sim.piece_count(),
             ..CutReport::default()
@@ -256,9 +262,6 @@ impl Simulation {
         let here = SurfacePoint::Face {
             triangle: hit.triangle,
             bary: clamped(hit.barycentric),
-        };
-        let DragMode::Surface { tip, version } = self.drags[k].mode.clone() else {
-            unreachable!("called for surface drags");
         };
         // A vertex keeps its id through cuts; a point in a triangle only while the
         // topology stays.
