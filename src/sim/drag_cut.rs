@@ -43,6 +43,9 @@ impl Plane {
 pub(super) struct Drag {
     handle: CutHandle,
     mode: DragMode,
+    /// The vertex nearest where the blade last met the surface: the next move looks
+    /// around it first ([`Simulation::raycast_near`]).
+    near: Option<crate::mesh::VertexId>,
 }
 
 /// How a dragged cut grows.
@@ -107,8 +110,9 @@ impl Simulation {
     /// tip to the point under the blade). Nothing is cut while the stroke has not
     /// reached the surface. Refused,
     /// naming `handle`, `pixel` or the camera, with the simulation and the cut as they
-    /// were. Finding the point under the blade costs one ray test per triangle
-    /// ([`Simulation::raycast`]).
+    /// were. The point under the blade is looked for first around the last one (the
+    /// blade keeps to the layer it cuts; a move costs the patch there), and over the
+    /// whole surface when the blade has left it ([`Simulation::raycast`]).
     pub fn drag_cut_to(
         &mut self,
         handle: CutHandle,
@@ -153,7 +157,11 @@ impl Simulation {
             }
         };
         let handle = self.allocate_cut_handle();
-        self.drags.push(Drag { handle, mode });
+        self.drags.push(Drag {
+            handle,
+            mode,
+            near: hit.map(|h| h.nearest_vertex),
+        });
         Ok(handle)
     }
 
@@ -169,7 +177,10 @@ impl Simulation {
         direction: &Vector3<f64>,
     ) -> Result<CutReport> {
         let k = self.drag_index(handle)?;
-        let hit = self.raycast(origin, direction)?;
+        let hit = self.raycast_near(origin, direction, self.drags[k].near)?;
+        if let Some(hit) = hit {
+            self.drags[k].near = Some(hit.nearest_vertex);
+        }
         let unchanged = |sim: &mut Simulation| CutReport {
             pieces: sim.piece_count(),
             ..CutReport::default()
