@@ -178,9 +178,26 @@ impl Simulation {
     ) -> Result<CutReport> {
         let k = self.drag_index(handle)?;
         let hit = self.raycast_near(origin, direction, self.drags[k].near)?;
-        if let Some(hit) = hit {
+        let moved = self.move_blade(k, hit, origin, direction);
+        // Only a move that was taken moves the search's centre: a refused one leaves the
+        // drag as it was.
+        if moved.is_ok()
+            && let Some(hit) = hit
+        {
             self.drags[k].near = Some(hit.nearest_vertex);
         }
+        moved
+    }
+
+    /// Drag `k`'s blade moved to `hit` (the ray from `origin` along `direction`).
+    fn move_blade(
+        &mut self,
+        k: usize,
+        hit: Option<super::RayHit>,
+        origin: &Point3<f64>,
+        direction: &Vector3<f64>,
+    ) -> Result<CutReport> {
+        let handle = self.drags[k].handle;
         let unchanged = |sim: &mut Simulation| CutReport {
             pieces: sim.piece_count(),
             ..CutReport::default()
