@@ -10,6 +10,7 @@ mod drag_cut;
 mod pick;
 mod progressive;
 mod screen_cut;
+mod screen_projection;
 mod settings;
 mod snapshot;
 mod state;

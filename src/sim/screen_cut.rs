@@ -11,13 +11,14 @@
 //! make a sliver the cut has to resolve, while the chord past it crosses the edge within
 //! the sampling's chordal error of the exact point.
 
-use nalgebra::{Matrix4, Point2, Point3, Vector3, Vector4};
+use nalgebra::{Matrix4, Point2};
 use serde::{Deserialize, Serialize};
 
 use super::Simulation;
+use super::screen_projection::Projection;
 use crate::curve::{Camera, CutPath, Segment};
 use crate::cut::CutReport;
-use crate::mesh::{Mesh, TriangleId};
+use crate::mesh::TriangleId;
 use crate::{Error, Result};
 
 /// Samples per projected mean edge length along the path (at least 256 in all).
@@ -28,214 +29,6 @@ const EDGE_CLEARANCE: f64 = 0.05;
 /// triangles share gives the point twice, to rounding): material units, far below any
 /// edge and far above the rounding of a unit sheet's coordinates.
 const SAME_POINT: f64 = 1e-12;
-
-/// A box in normalised device coordinates: its lower and upper corners.
-type NdcBox = (Point2<f64>, Point2<f64>);
-
-/// A hit of the screen path on one triangle of one layer.
-#[derive(Copy, Clone, Debug)]
-struct Hit {
-    triangle: TriangleId,
-    material: Point2<f64>,
-    /// Smallest barycentric coordinate in the triangle.
-    clearance: f64,
-}
-
-/// The projected sheet and the rays through it.
-struct Projection<'a> {
-    mesh: &'a Mesh,
-    x: &'a [Point3<f64>],
-    ndc: Vec<Option<Point2<f64>>>,
-    inverse: Matrix4<f64>,
-    /// Uniform grid over the projected triangles' boxes.
-    lo: Point2<f64>,
-    cell: f64,
-    dims: [usize; 2],
-    cells: Vec<Vec<TriangleId>>,
-}
-
-impl<'a> Projection<'a> {
-    /// The projection of the triangles whose projected box meets `within` (normalised
-    /// device coordinates: the stroke's box), binned in a grid over them. Only what lies
-    /// under the stroke is ever looked up, so a large model bins a few triangles, not all.
-    fn new(
-        mesh: &'a Mesh,
-        x: &'a [Point3<f64>],
-        camera: &Camera,
-        within: NdcBox,
-    ) -> Result<Projection<'a>> {
-        let inverse = camera
-            .view_projection
-            .try_inverse()
-            .ok_or_else(|| Error::field("view_projection", "must be invertible to cast rays"))?;
-        let ndc: Vec<Option<Point2<f64>>> = x
-            .iter()
-            .map(|p| camera.project(p).map(|q| q.xy()))
-            .collect();
-        // Only the triangles under the stroke's box, with their boxes.
-        let boxes: Vec<(TriangleId, NdcBox)> = mesh
-            .triangles()
-            .iter()
-            .enumerate()
-            .filter_map(|(t, tri)| {
-                let [a, b, c] = tri.vertices.map(|v| ndc[v.index()]);
-                let (a, b, c) = (a?, b?, c?);
-                let (lo, hi) = (a.inf(&b).inf(&c), a.sup(&b).sup(&c));
-                let meets = lo.x <= within.1.x
-                    && lo.y <= within.1.y
-                    && hi.x >= within.0.x
-                    && hi.y >= within.0.y;
-                meets.then_some((TriangleId(t as u32), (lo, hi)))
-            })
-            .collect();
-        let (mut lo, mut hi) = (
-            Point2::new(f64::MAX, f64::MAX),
-            Point2::new(f64::MIN, f64::MIN),
-        );
-        let mut edge_sum = 0.0;
-        let mut count = 0usize;
-        for (_, (a, b)) in &boxes {
-            lo = lo.inf(a);
-            hi = hi.sup(b);
-            edge_sum += (b - a).max();
-            count += 1;
-        }
-        let mean = if count > 0 {
-            edge_sum / count as f64
-        } else {
-            1.0
-        };
-        let extent = if count > 0 { (hi - lo).max() } else { 1.0 };
-        // Cells of about two triangles a side, at most 512 a side and no more cells than
-        // twice the triangles binned.
-        let cells_wide = (2.0 * count as f64).sqrt().max(1.0);
-        let cell = (2.0 * mean)
-            .max(extent / 512.0)
-            .max(extent / cells_wide)
-            .max(f64::MIN_POSITIVE);
-        let dims = if count > 0 {
-            [
-                (((hi.x - lo.x) / cell) as usize + 1).min(512),
-                (((hi.y - lo.y) / cell) as usize + 1).min(512),
-            ]
-        } else {
-            [1, 1]
-        };
-        let mut p = Projection {
-            mesh,
-            x,
-            ndc,
-            inverse,
-            lo,
-            cell,
-            dims,
-            cells: vec![Vec::new(); dims[0] * dims[1]],
-        };
-        for (t, (a, b)) in &boxes {
-            let (i0, j0) = p.cell_of(a);
-            let (i1, j1) = p.cell_of(b);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    p.cells[j * dims[0] + i].push(*t);
-                }
-            }
-        }
-        Ok(p)
-    }
-
-    /// Mean projected triangle size, for the sampling density.
-    fn mean_size(&self) -> f64 {
-        self.cell / 2.0
-    }
-
-    fn cell_of(&self, q: &Point2<f64>) -> (usize, usize) {
-        let f =
-            |v: f64, o: f64, n: usize| (((v - o) / self.cell).floor().max(0.0) as usize).min(n - 1);
-        (
-            f(q.x, self.lo.x, self.dims[0]),
-            f(q.y, self.lo.y, self.dims[1]),
-        )
-    }
-
-    /// Whether NDC point `q` lies in the projection of `t` (either facing).
-    fn covers(&self, t: TriangleId, q: &Point2<f64>) -> bool {
-        let v = self.mesh.triangle(t).map(|t| t.vertices);
-        let Some(v) = v else { return false };
-        let c: Option<Vec<Point2<f64>>> = v.iter().map(|v| self.ndc[v.index()]).collect();
-        let Some(c) = c else { return false };
-        let area = |a: &Point2<f64>, b: &Point2<f64>, p: &Point2<f64>| {
-            (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
-        };
-        let (a0, a1, a2) = (
-            area(&c[1], &c[2], q),
-            area(&c[2], &c[0], q),
-            area(&c[0], &c[1], q),
-        );
-        (a0 >= 0.0 && a1 >= 0.0 && a2 >= 0.0) || (a0 <= 0.0 && a1 <= 0.0 && a2 <= 0.0)
-    }
-
-    /// The world ray through NDC point `q`.
-    fn ray(&self, q: &Point2<f64>) -> Option<(Point3<f64>, Vector3<f64>)> {
-        let at = |z: f64| {
-            let h = self.inverse * Vector4::new(q.x, q.y, z, 1.0);
-            (h.w != 0.0).then(|| Point3::new(h.x / h.w, h.y / h.w, h.z / h.w))
-        };
-        let (a, b) = (at(-1.0)?, at(1.0)?);
-        let d = b - a;
-        (d.norm_squared() > 0.0 && d.iter().all(|c| c.is_finite())).then_some((a, d))
-    }
-
-    /// Where the ray through `q` meets the plane of deformed triangle `t`, as material
-    /// coordinates (barycentric in the deformed triangle, applied to the rest one).
-    fn material_point(&self, t: TriangleId, q: &Point2<f64>) -> Option<Point2<f64>> {
-        self.material_point_with_clearance(t, q).map(|(p, _)| p)
-    }
-
-    fn material_point_with_clearance(
-        &self,
-        t: TriangleId,
-        q: &Point2<f64>,
-    ) -> Option<(Point2<f64>, f64)> {
-        let (o, d) = self.ray(q)?;
-        let v = self.mesh.triangle(t)?.vertices;
-        let x = v.map(|v| self.x[v.index()]);
-        let (_, b) = crate::geometry::ray_plane_barycentric(&o, &d, &x)?;
-        let rest = self.mesh.corners(t)?;
-        let p = rest[0].coords * b[0] + rest[1].coords * b[1] + rest[2].coords * b[2];
-        let p = Point2::new(p.x, p.y);
-        let clearance = b[0].min(b[1]).min(b[2]);
-        (p.x.is_finite() && p.y.is_finite()).then_some((p, clearance))
-    }
-
-    fn hits(&self, q: &Point2<f64>) -> Vec<Hit> {
-        if !(q.x >= self.lo.x - self.cell && q.y >= self.lo.y - self.cell) {
-            return Vec::new();
-        }
-        let (i, j) = self.cell_of(q);
-        self.cells[j * self.dims[0] + i]
-            .iter()
-            .filter(|&&t| self.covers(t, q))
-            .filter_map(|&t| {
-                self.material_point_with_clearance(t, q)
-                    .map(|(material, clearance)| Hit {
-                        triangle: t,
-                        material,
-                        clearance,
-                    })
-            })
-            .collect()
-    }
-
-    fn adjacent(&self, a: TriangleId, b: TriangleId) -> bool {
-        if a == b {
-            return true;
-        }
-        match (self.mesh.triangle(a), self.mesh.triangle(b)) {
-            (Some(x), Some(y)) => x.vertices.iter().any(|v| y.vertices.contains(v)),
-            _ => false,
-        }
-    }
-}
 
 /// One layer's material polyline under construction.
 struct Layer {
@@ -322,7 +115,7 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
     // The samples are dense for accuracy; a polyline corner is a cut vertex, so keep only
     // the corners needed to stay within 1% of an edge of the samples
     // (Douglas–Peucker), far inside the cut's chordal tolerance (5% of an edge).
-    let keep = 0.01 * projection.mesh.mean_edge_length();
+    let keep = 0.01 * projection.mesh().mean_edge_length();
     done.into_iter()
         .map(|p| simplify(&p, keep))
         .filter(|p| p.len() >= 2)
@@ -385,70 +178,12 @@ pub enum ScreenLayers {
     Nearest,
 }
 
-/// A piece of the stroke's crossing belongs to the nearest layer when no surface lies
-/// nearer the camera along the ray through its middle by more than this fraction of the
-/// near-to-far depth range.
-const NEAREST_DEPTH_SLACK: f64 = 1e-7;
-
 /// The box of the triangles a screen stroke looks at is the stroke's control box widened
 /// by this fraction of its diagonal (the stroke lies inside its control polygon's hull).
 const STROKE_BOX_MARGIN: f64 = 0.01;
 
 /// A stroke's chords stay within this many pixels of the clicked curve.
 const STROKE_CHORD_PIXELS: f64 = 0.25;
-
-impl Projection<'_> {
-    /// The triangles whose projection may meet the segment from `a` to `b` (normalised
-    /// device coordinates): those listed in the grid cells its box covers, once each, in
-    /// id order. Triangles behind the camera are in no cell.
-    fn triangles_over(&self, a: &Point2<f64>, b: &Point2<f64>) -> Vec<TriangleId> {
-        let (lo, hi) = (a.inf(b), a.sup(b));
-        let beyond =
-            |p: &Point2<f64>, q: &Point2<f64>| p.x > q.x + self.cell || p.y > q.y + self.cell;
-        let far = Point2::new(
-            self.lo.x + self.dims[0] as f64 * self.cell,
-            self.lo.y + self.dims[1] as f64 * self.cell,
-        );
-        if beyond(&self.lo, &hi) || beyond(&lo, &far) {
-            return Vec::new();
-        }
-        let (i0, j0) = self.cell_of(&lo);
-        let (i1, j1) = self.cell_of(&hi);
-        let mut out = Vec::new();
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                out.extend_from_slice(&self.cells[j * self.dims[0] + i]);
-            }
-        }
-        out.sort_unstable();
-        out.dedup();
-        out
-    }
-
-    /// Whether no triangle lies nearer the camera than `x` along the ray through it.
-    fn is_nearest(&self, camera: &Camera, x: &Point3<f64>) -> bool {
-        let Some(q) = camera.project(x).map(|p| p.xy()) else {
-            return false;
-        };
-        let Some((o, d)) = self.ray(&q) else {
-            return false;
-        };
-        let own = (x - o).dot(&d) / d.norm_squared();
-        let (i, j) = self.cell_of(&q);
-        !self.cells[j * self.dims[0] + i]
-            .iter()
-            .filter(|&&t| self.covers(t, &q))
-            .filter_map(|&t| self.ray_parameter(t, o, d))
-            .any(|s| s < own - NEAREST_DEPTH_SLACK)
-    }
-
-    /// Where the ray `o + s d` meets the plane of deformed triangle `t`, as `s`.
-    fn ray_parameter(&self, t: TriangleId, o: Point3<f64>, d: Vector3<f64>) -> Option<f64> {
-        let v = self.mesh.triangle(t)?.vertices;
-        let x = v.map(|v| self.x[v.index()]);
-        crate::geometry::ray_plane_barycentric(&o, &d, &x).map(|(s, _)| s)
-    }
-}
 
 impl Simulation {
     /// Cut along a path drawn on screen: four clicks in pixels (origin top-left, y down)
