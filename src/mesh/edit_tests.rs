@@ -145,3 +145,30 @@ fn index_replacement_reuses_the_parent_slot() {
     assert!((ratio - 1.0).abs() < 1e-12);
     mesh.check_conformity().unwrap();
 }
+
+/// A triangle a few tenths of a micrometre across, half a unit from the origin (as
+/// refinement makes beside a vertex of a sphere), knows its area only to its
+/// coordinates' rounding: bisecting it is no tiling error.
+#[test]
+fn bisecting_a_tiny_triangle_far_from_the_origin_is_accepted() {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for _ in 0..200 {
+        let centre = Point3::new(0.3 + next(), 0.2 + next(), 0.4 + next());
+        let mut corner = || centre + nalgebra::Vector3::new(next(), next(), next()) * 6e-7;
+        let (a, b, c, d) = (corner(), corner(), corner(), corner());
+        let positions: Vec<[f64; 3]> = [a, b, c, d].iter().map(|p| p.coords.into()).collect();
+        // Two triangles on edge a-b, wound alike about their (folded) normals.
+        let Ok(mut mesh) = Mesh::from_indexed(&positions, &[[0, 1, 2], [1, 0, 3]]) else {
+            continue;
+        };
+        let e = mesh.edge_between(VertexId(0), VertexId(1)).unwrap();
+        mesh.insert_vertex_on_edge(e, 0.5).unwrap();
+        mesh.check_conformity().unwrap();
+    }
+}

@@ -18,6 +18,13 @@ use crate::{Error, Result};
 /// Relative tolerance for children tiling their parent's area.
 const TILING_TOLERANCE: f64 = 1e-9;
 
+/// Rounding allowed in each child's doubled area, in units of [`rounding_scale`]: its
+/// edge vectors are differences of coordinates, each rounded to the coordinates' size,
+/// so a small triangle far from the origin, or a sliver, knows its area to far fewer
+/// digits than its own size suggests (a triangle 3e-7 across on a sphere of radius 0.5,
+/// made by refinement beside a vertex, missed the relative tolerance by rounding alone).
+const TILING_ROUNDING: f64 = 64.0 * f64::EPSILON;
+
 /// Child `name`'s edge from `a` to `b` as one sortable word: the pair of its ends,
 /// smaller first, in the high half (so the entries of one edge sort together), whether it
 /// runs from the larger end to the smaller, and the child. One integer compares faster
@@ -66,6 +73,7 @@ impl Mesh {
         let parent_normal = self.normal_vector(self.corners_of(t));
         let parent_area = parent_normal.norm();
         let mut area_sum = 0.0;
+        let mut rounding = TILING_ROUNDING * rounding_scale(&self.corners_of(t));
         for (k, child) in children.iter().enumerate() {
             let item = || format!("triangle {t} child {k}");
             for &v in child {
@@ -86,8 +94,9 @@ impl Mesh {
                 return Err(Error::edit(item(), "would be flat (no height to speak of)"));
             }
             area_sum += n.norm();
+            rounding += TILING_ROUNDING * rounding_scale(&corners);
         }
-        if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area) {
+        if !((area_sum - parent_area).abs() <= TILING_TOLERANCE * parent_area + rounding) {
             return Err(Error::edit(
                 format!("triangle {t}"),
                 format!(
@@ -211,4 +220,15 @@ impl Mesh {
         }
         Ok(())
     }
+}
+
+/// The size of the rounding in a triangle's doubled area: its longest edge times that
+/// edge plus its farthest corner's distance from the origin.
+fn rounding_scale(c: &[nalgebra::Point3<f64>; 3]) -> f64 {
+    let longest = [(c[1] - c[0]), (c[2] - c[1]), (c[0] - c[2])]
+        .iter()
+        .map(|e| e.norm())
+        .fold(0.0, f64::max);
+    let farthest = c.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+    longest * (longest + farthest)
 }
