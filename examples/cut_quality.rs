@@ -7,6 +7,9 @@
 //! (the region; the rest of the sheet keeps its grid quality, aspect ratio 1.41).
 //! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 //!
+//! A last table cuts a sphere, a torus and a tube by planes with curved stars snapped
+//! onto the blade and without (`CutOptions::snap_curved_stars`).
+//!
 //! Three more tables cut every scenario of tests/cut_scenarios.rs with the default options,
 //! with the refinement threshold d at 2.5 instead of 3, and with the area floor at 1%
 //! instead of the thesis's 3%, and report the quality of the triangles each scenario's
@@ -16,10 +19,11 @@
 mod cut_scenarios;
 
 use incise::Mesh;
+use incise::curve::Blade;
 use incise::curve::CutPath;
 use incise::cut::{CutOptions, CutPhaseTimes, Cutter};
 use incise::refine::RefineOptions;
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector3};
 
 fn median(times: &[CutPhaseTimes], f: impl Fn(&CutPhaseTimes) -> f64) -> f64 {
     let mut v: Vec<f64> = times.iter().map(f).collect();
@@ -98,7 +102,78 @@ fn main() -> Result<(), incise::Error> {
             );
         }
     }
-    scenarios()
+    scenarios()?;
+    curved_surfaces(if runs < 30 { 4 } else { 40 })
+}
+
+/// Blades across curved surfaces, with curved stars snapped onto the blade or left: the
+/// worst aspect ratio of each cut's changed triangles (median and worst over `planes`
+/// planes through the middle), their p95, the new triangles per crossed one and the
+/// largest change of the rest area.
+fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
+    println!();
+    println!(
+        "| blade across | curved stars snapped | worst AR, median of cuts | worst AR, worst cut | AR p95, median | cuts with a triangle above 3 | new triangles per crossed, median | largest rest-area change (relative) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let surfaces = [
+        (
+            "sphere (icosphere, 5,120 triangles)",
+            Mesh::icosphere(0.5, 4)?,
+        ),
+        ("torus (60 x 24)", Mesh::torus(0.4, 0.15, 60, 24)?),
+        ("open tube (40 x 40)", Mesh::tube(0.2, 1.0, 40, 40)?),
+    ];
+    for (name, mesh) in &surfaces {
+        let p = mesh.positions();
+        let lo = p.iter().fold(p[0], |a, b| a.inf(b));
+        let hi = p.iter().fold(p[0], |a, b| a.sup(b));
+        let (centre, size) = (nalgebra::center(&lo, &hi), (hi - lo).norm());
+        for snap_curved_stars in [false, true] {
+            let options = CutOptions {
+                snap_curved_stars,
+                ..CutOptions::default()
+            };
+            let mut state = 12345u64;
+            let mut next = move || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            };
+            let (mut worst, mut p95, mut added) = (Vec::new(), Vec::new(), Vec::new());
+            let mut area_change: f64 = 0.0;
+            for _ in 0..planes {
+                let point = centre + Vector3::new(next(), next(), next()) * 0.1 * size;
+                let blade = Blade::plane(point, Vector3::new(next(), next(), next()))?;
+                let mut cut = mesh.clone();
+                let report = cut.cut_blade(&blade, &options)?;
+                if let Some(r) = &report.refine {
+                    worst.push(r.after.aspect_ratio.max);
+                    p95.push(r.after.aspect_ratio.p95);
+                }
+                added.push(report.new_triangles as f64 / report.crossed_triangles.max(1) as f64);
+                area_change = area_change
+                    .max(((cut.rest_area() - mesh.rest_area()) / mesh.rest_area()).abs());
+            }
+            let above = worst.iter().filter(|&&w| w > 3.0).count();
+            let median = |mut v: Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v[v.len() / 2]
+            };
+            let worst_cut = worst.iter().copied().fold(0.0, f64::max);
+            println!(
+                "| {name} | {} | {:.2} | {:.2} | {:.2} | {above} of {planes} | {:.2} | {:.1e} |",
+                if snap_curved_stars { "yes" } else { "no" },
+                median(worst),
+                worst_cut,
+                median(p95),
+                median(added),
+                area_change,
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Quality of each scenario's cut triangles with the default options.

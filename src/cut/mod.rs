@@ -36,6 +36,16 @@ pub struct CutOptions {
     /// end moves that (interior) vertex onto the path instead of making a sliver; 0 turns
     /// it off. See docs/method.md for the measured effect.
     pub snap_fraction: f64,
+    /// Let node snapping move a vertex whose star is curved (a vertex of a curved
+    /// surface, not of a flat region) along its crossed edge onto a blade's plane, as it
+    /// moves a flat star's: the crack then keeps the flat sheet's element quality beside
+    /// such vertices (a crossing a hundredth of an edge from one makes a sliver
+    /// otherwise), at the price of the surface near each moved vertex: the vertex stays
+    /// on the surface, but its star's other triangles turn and the rest area changes
+    /// (docs/method.md §1 measures both). Off by default: a curved star never moves and
+    /// the rest area stays exact. Blades only (`Mesh::cut_blade`, `Simulation::cut_blade`
+    /// and every cut made with a [`crate::curve::Blade`]).
+    pub snap_curved_stars: bool,
     /// The thesis's curvature-point rule (3.1.2): where the chord between a triangle's two
     /// crossings is longer than the segment between the crossed edges' midpoints, add the
     /// path's point of largest curvature inside the triangle.
@@ -57,6 +67,7 @@ impl Default for CutOptions {
         CutOptions {
             chordal_tolerance: None,
             snap_fraction: 0.3,
+            snap_curved_stars: false,
             curvature_points: true,
             thesis_curvature_rule: false,
             refine: Some(RefineOptions::default()),

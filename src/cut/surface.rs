@@ -64,7 +64,10 @@ impl Cutter {
     ) -> Result<CutReport> {
         check_positions(mesh, x)?;
         let since = Instant::now();
-        let snap = options.snap_fraction;
+        let snap = incision::BladeSnap {
+            fraction: options.snap_fraction,
+            curved_stars: options.snap_curved_stars,
+        };
         self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
             incision::incise_blade(m, state, x, blade, snap, fixed, since)
         })

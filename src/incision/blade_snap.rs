@@ -1,8 +1,10 @@
 //! Node snapping for a blade (docs/method.md §1): a crossing within a fraction of its edge
 //! from a vertex whose star is flat slides that vertex along the edge onto the blade, in
 //! the rest shape and in the positions the cut is made in alike (the same edge parameter
-//! in both), so no sliver is left beside it; a curved star never moves (it would change
-//! the surface). The crossing is then found again with the vertex on the blade.
+//! in both), so no sliver is left beside it. A curved star moves only when the cut's
+//! options allow it ([`BladeSnap::curved_stars`]): the move keeps the vertex on the
+//! surface but changes the surface and its area near it. The crossing is then found
+//! again with the vertex on the blade.
 
 use nalgebra::Point3;
 
@@ -13,15 +15,25 @@ use super::surface::Piece;
 use crate::curve::Blade;
 use crate::mesh::{Mesh, VertexId};
 
+/// Which vertices a blade's crossing may move onto it.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct BladeSnap {
+    /// A crossing this fraction of its edge or nearer an end moves that end; 0: none.
+    pub fraction: f64,
+    /// Whether a vertex whose star is curved may move (`CutOptions::snap_curved_stars`).
+    pub curved_stars: bool,
+}
+
 /// Snap, then cross: the pieces, their distance from the plane, and the vertices moved.
 pub(super) fn snap_and_cross(
     mesh: &mut Mesh,
     x: &[Point3<f64>],
     blade: &Blade,
-    snap_fraction: f64,
+    snap: BladeSnap,
     fixed: &[VertexId],
 ) -> (Vec<Piece>, f64, Vec<Snapped>) {
     let (found, deviation) = pieces(mesh, x, blade, None);
+    let snap_fraction = snap.fraction;
     if !(snap_fraction > 0.0) {
         return (found, deviation, Vec::new());
     }
@@ -48,12 +60,25 @@ pub(super) fn snap_and_cross(
                 continue;
             }
             let positions = if moved_x.is_empty() { x } else { &moved_x[..] };
+            let on_blade = |u: VertexId| {
+                snapped.iter().any(|m| m.vertex == u)
+                    || blade.signed_distance(&positions[u.index()]) == 0.0
+            };
+            if lays_a_triangle_on_the_blade(mesh, v, &on_blade) {
+                continue;
+            }
+            if snap.curved_stars
+                && !mesh.star_is_flat(v)
+                && could_change_the_pieces(mesh, positions, blade, v, snap_fraction, &on_blade)
+            {
+                continue;
+            }
             let target = positions[v.index()] + (positions[w.index()] - positions[v.index()]) * t;
             if folds_in(mesh, positions, v, target) {
                 continue;
             }
             let (position, uv) = (mesh.positions()[v.index()], mesh.vertex_uv(v));
-            if let Ok((corners, bary)) = mesh.slide_vertex_along_edge(v, w, t) {
+            if let Ok((corners, bary)) = mesh.slide_vertex_along_edge(v, w, t, snap.curved_stars) {
                 if moved_x.is_empty() {
                     moved_x = x.to_vec();
                 }
@@ -74,6 +99,64 @@ pub(super) fn snap_and_cross(
     }
     let (found, deviation) = pieces(mesh, &moved_x, blade, None);
     (found, deviation, snapped)
+}
+
+/// Whether moving `v` onto the blade would lay a star triangle in the blade's plane (its
+/// two other corners are on the blade already): no crossing runs through such a
+/// triangle, and the crack could not go round it.
+fn lays_a_triangle_on_the_blade(
+    mesh: &Mesh,
+    v: VertexId,
+    on_blade: &dyn Fn(VertexId) -> bool,
+) -> bool {
+    mesh.triangles_around(v).iter().any(|&t| {
+        mesh.tri(t)
+            .vertices
+            .iter()
+            .filter(|&&u| u != v)
+            .all(|&u| on_blade(u))
+    })
+}
+
+/// Whether moving curved-star vertex `v` onto the blade could change the pieces the cut
+/// makes. It could unless the neighbours on its side (not counting those already moved
+/// onto the blade, `on_blade`) form one run around it, so the part of the surface on
+/// its side keeps its connections without `v`, and one of them is out of snapping's
+/// reach (no crossing on its edges within `fraction` of it), so stays there whatever
+/// else moves. Moving every vertex of a cap, or of a ridge narrower than the reach, onto
+/// the plane would leave the plane touching the surface where the cut was to cut a
+/// piece off; moving a saddle's vertex would part what only it joined.
+fn could_change_the_pieces(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    blade: &Blade,
+    v: VertexId,
+    fraction: f64,
+    on_blade: &dyn Fn(VertexId) -> bool,
+) -> bool {
+    let distance = |u: VertexId| blade.signed_distance(&x[u.index()]);
+    let side = distance(v);
+    let on_its_side = |u: VertexId| !on_blade(u) && distance(u) * side > 0.0;
+    // The link of v as directed edges, each star triangle's two other corners in order.
+    let link = |u: VertexId| {
+        mesh.triangles_around(u).iter().map(move |&t| {
+            let c = mesh.tri(t).vertices;
+            let k = c.iter().position(|&w| w == u).unwrap_or(0);
+            (c[(k + 1) % 3], c[(k + 2) % 3])
+        })
+    };
+    let runs = link(v)
+        .filter(|&(a, b)| !on_its_side(a) && on_its_side(b))
+        .count();
+    let out_of_reach = |u: VertexId| {
+        let d = distance(u);
+        link(u).all(|(w, _)| {
+            let e = distance(w);
+            // A crossing on edge u-w lies the fraction d / (d - e) of the way from u.
+            e * d > 0.0 || d / (d - e) >= fraction
+        })
+    };
+    runs != 1 || !link(v).any(|(u, _)| on_its_side(u) && out_of_reach(u))
 }
 
 /// Whether moving vertex `v` to `target` in positions `x` would turn a triangle of its

@@ -29,6 +29,7 @@ mod surface;
 mod uv_path;
 mod walk;
 
+pub(crate) use blade_snap::BladeSnap;
 pub(crate) use polyline::polyline_pieces;
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
@@ -196,21 +197,20 @@ pub(crate) fn incise(
     Ok(report)
 }
 
-/// Cut `mesh` where its surface in positions `x` crosses `blade`: vertices of flat stars
-/// that a crossing passes within `snap_fraction` of an edge from slide onto the blade
-/// first (never those in `fixed`, sorted), then the crossing is cut; on error the mesh
-/// is as it was.
+/// Cut `mesh` where its surface in positions `x` crosses `blade`: vertices that a
+/// crossing passes within `snap.fraction` of an edge from slide onto the blade first
+/// (those of flat stars, and of curved ones if `snap` allows; never those in `fixed`,
+/// sorted), then the crossing is cut; on error the mesh is as it was.
 pub(crate) fn incise_blade(
     mesh: &mut Mesh,
     state: &mut CutterState,
     x: &[nalgebra::Point3<f64>],
     blade: &crate::curve::Blade,
-    snap_fraction: f64,
+    snap: BladeSnap,
     fixed: &[VertexId],
     since: Instant,
 ) -> Result<Incised> {
-    let (pieces, deviation, snapped) =
-        blade_snap::snap_and_cross(mesh, x, blade, snap_fraction, fixed);
+    let (pieces, deviation, snapped) = blade_snap::snap_and_cross(mesh, x, blade, snap, fixed);
     match incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped) {
         Ok(done) => Ok(done),
         Err(e) => {

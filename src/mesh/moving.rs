@@ -512,18 +512,22 @@ impl Mesh {
     }
 
     /// Slide vertex `v` the fraction `t` of the way along its edge to `w`, inside its
-    /// star, when the star is flat (its triangles in one plane, in any orientation): the
-    /// surface and its area stay as they were, and the texture coordinates follow the
-    /// edge. Returns the corners and barycentric coordinates of the new position in a
-    /// star triangle before the move (what a simulation carries the move by). Refused,
-    /// changing nothing: a vertex on the boundary or a crack, with seam copies or on a UV
-    /// seam, a curved star, or a move that would fold a star triangle or make its
-    /// smallest angle less than half of what the star's was (at most ten degrees).
+    /// star. When the star is flat (its triangles in one plane, in any orientation) the
+    /// surface and its area stay as they were; a curved star is slid only when
+    /// `allow_curved_star` says so, and then the new position lies on the surface (on the
+    /// edge) but the star's other triangles turn about their far edges, so the surface
+    /// and its area change near `v`. The texture coordinates follow the edge. Returns the
+    /// corners and barycentric coordinates of the new position in a star triangle before
+    /// the move (what a simulation carries the move by). Refused, changing nothing: a
+    /// vertex on the boundary or a crack, with seam copies or on a UV seam, a curved star
+    /// not allowed, or a move that would fold a star triangle or make its smallest angle
+    /// less than half of what the star's was (at most ten degrees).
     pub(crate) fn slide_vertex_along_edge(
         &mut self,
         v: VertexId,
         w: VertexId,
         t: f64,
+        allow_curved_star: bool,
     ) -> Result<([VertexId; 3], [f64; 3])> {
         let item = || format!("vertex {v}");
         let e = self
@@ -550,10 +554,11 @@ impl Mesh {
             });
             (c[1] - c[0]).cross(&(c[2] - c[0]))
         };
-        let first = normal(star[0], None);
-        if !self.star_is_flat(v) {
+        let curved = !self.star_is_flat(v);
+        if curved && !allow_curved_star {
             return Err(Error::edit(item(), "its star is not flat"));
         }
+        let first = normal(star[0], None);
         let from = self.positions[v.index()];
         let to = from + (self.positions[w.index()] - from) * t;
         let corners_of = |s: TriangleId, moved: Option<Point3<f64>>| {
@@ -568,7 +573,9 @@ impl Mesh {
             .fold(f64::INFINITY, f64::min);
         for &s in &star {
             let n = normal(s, Some(to));
-            if !(n.dot(&first) > 0.0) || self.is_flat_corners(corners_of(s, Some(to))) {
+            // A curved star's triangles face their own ways: each keeps its own facing.
+            let facing = if curved { normal(s, None) } else { first };
+            if !(n.dot(&facing) > 0.0) || self.is_flat_corners(corners_of(s, Some(to))) {
                 return Err(Error::edit(
                     item(),
                     format!("sliding would fold triangle {s}"),

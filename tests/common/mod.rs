@@ -4,6 +4,7 @@
 
 pub mod invariants;
 pub mod strategies;
+pub mod surfaces;
 
 use nalgebra::Matrix4;
 use proptest::test_runner::{Config, RngSeed};

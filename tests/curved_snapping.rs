@@ -1,0 +1,153 @@
+//! Snapping the vertices of curved stars onto a blade (`CutOptions::snap_curved_stars`):
+//! the cut stays sound on any surface and its crack on the plane, the rest area moves by
+//! no more than the moved stars allow, and the crack beside vertices of curved surfaces
+//! keeps the flat sheet's element quality where, without it, slivers are left.
+
+mod common;
+
+use common::invariants::assembly_difference;
+use common::surfaces::{
+    assert_oriented_manifold, crack_points, extent, pieces_by_flood, random_blade, surface,
+};
+use incise::{Blade, CutOptions, Material, Mesh, SimConfig, Simulation, VertexId};
+use nalgebra::{Point3, Vector3};
+use proptest::prelude::*;
+
+fn snapping_curved_stars() -> CutOptions {
+    CutOptions {
+        snap_curved_stars: true,
+        ..CutOptions::default()
+    }
+}
+
+/// A blade's worst aspect ratio over the triangles its cut (and refinement) changed.
+fn worst_aspect_ratio(mesh: &Mesh, blade: &Blade, options: &CutOptions) -> f64 {
+    let mut cut = mesh.clone();
+    let report = cut.cut_blade(blade, options).unwrap();
+    report.refine.unwrap().after.aspect_ratio.max
+}
+
+/// Planes through the middle of a surface, from a fixed sequence.
+fn planes(centre: Point3<f64>, size: f64, count: usize) -> Vec<Blade> {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    (0..count)
+        .map(|_| {
+            let offset = Vector3::new(next(), next(), next()) * 0.1 * size;
+            let normal = Vector3::new(next(), next(), next());
+            Blade::plane(centre + offset, normal).unwrap()
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(common::config(96))]
+
+    /// A plane through a random surface with curved stars snapped: an oriented manifold,
+    /// the pieces an independent flood counts, the crack on the plane, and the rest area
+    /// changed by no more than the moves can: a vertex slid a distance `d` changes each
+    /// star triangle's area by at most `d` times half its far edge.
+    #[test]
+    fn snapping_curved_stars_cuts_any_surface_soundly(
+        mesh in surface(),
+        offset in prop::array::uniform3(-1.0f64..1.0),
+        normal in prop::array::uniform3(-1.0f64..1.0),
+    ) {
+        prop_assume!(Vector3::from(normal).norm() > 0.1);
+        let (centre, size) = extent(&mesh);
+        let blade = random_blade(centre, size, offset, normal);
+        // Vertices within a thousandth of an edge of the plane pass the crack through them;
+        // the flood judges sides exactly, so keep every vertex clear.
+        let p = mesh.positions();
+        let longest = mesh
+            .edges()
+            .iter()
+            .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
+            .fold(0.0, f64::max);
+        prop_assume!(p.iter().all(|x| blade.signed_distance(x).abs() > 2e-3 * longest));
+        let expected = pieces_by_flood(&mesh, &blade);
+        let mut cut = mesh.clone();
+        let report = cut.cut_blade(&blade, &snapping_curved_stars()).unwrap();
+        assert_oriented_manifold(&cut);
+        prop_assert_eq!(report.pieces, expected);
+        prop_assert_eq!(cut.piece_count(), expected);
+        for p in crack_points(&cut) {
+            prop_assert!(blade.signed_distance(&p).abs() <= 1e-12 * size, "{p} off the plane");
+        }
+        let valence = (0..mesh.vertex_count())
+            .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
+            .max()
+            .unwrap_or(0);
+        let slide = CutOptions::default().snap_fraction * longest;
+        let bound = report.snapped_vertices as f64 * valence as f64 * 0.5 * slide * longest;
+        let change = (cut.rest_area() - mesh.rest_area()).abs();
+        prop_assert!(change <= bound + 1e-12 * mesh.rest_area(), "area change {change:e}, bound {bound:e}");
+    }
+}
+
+#[test]
+fn snapped_curved_stars_keep_the_flat_sheets_quality_beside_vertices_of_a_sphere_and_a_torus() {
+    for mesh in [
+        Mesh::icosphere(0.5, 4).unwrap(),
+        Mesh::torus(0.4, 0.15, 60, 24).unwrap(),
+    ] {
+        let (centre, size) = extent(&mesh);
+        let (mut snapped, mut exact) = (Vec::new(), Vec::new());
+        for blade in planes(centre, size, 16) {
+            snapped.push(worst_aspect_ratio(&mesh, &blade, &snapping_curved_stars()));
+            exact.push(worst_aspect_ratio(&mesh, &blade, &CutOptions::default()));
+        }
+        // The refinement's threshold, d = 3, holds in every cut.
+        let worst = snapped.iter().copied().fold(0.0, f64::max);
+        assert!(worst <= 3.0 + 1e-9, "worst aspect ratio {worst}");
+        // Without it, a crossing a hair from a vertex that may not move leaves a sliver.
+        exact.sort_by(f64::total_cmp);
+        assert!(exact[exact.len() / 2] > 10.0, "median worst {exact:?}");
+    }
+}
+
+#[test]
+fn a_blade_with_curved_stars_snapped_keeps_a_simulations_assembly_equal_to_a_fresh_one() {
+    let mesh = Mesh::icosphere(0.5, 3).unwrap();
+    let config = SimConfig {
+        cut: snapping_curved_stars(),
+        ..SimConfig::default()
+    };
+    // Bending on: a moved vertex changes its stencils' rest curvature too.
+    let material = Material {
+        bending: 1e-4,
+        ..Material::default()
+    };
+    let mut sim = Simulation::new(mesh, material, config).unwrap();
+    let top: Vec<VertexId> = (0..sim.mesh().vertex_count())
+        .map(|v| VertexId(v as u32))
+        .filter(|v| sim.positions()[v.index()].z > 0.45)
+        .collect();
+    sim.set_pinned(&top, true).unwrap();
+    for _ in 0..10 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let pinned_before: Vec<Point3<f64>> = top.iter().map(|v| sim.positions()[v.index()]).collect();
+    let blade = Blade::plane(Point3::new(0.01, -0.02, 0.07), Vector3::new(0.1, 0.2, 1.0)).unwrap();
+    let report = sim.cut_blade(&blade).unwrap();
+    assert!(report.snapped_vertices > 0, "the blade moves some vertices");
+    assert_eq!(report.pieces, 2);
+    assert!(assembly_difference(&sim) <= 1e-9);
+    assert!(common::render_buffers_are_fresh(&sim));
+    for (v, before) in top.iter().zip(&pinned_before) {
+        assert_eq!(
+            sim.positions()[v.index()],
+            *before,
+            "pinned vertex {v} moved"
+        );
+    }
+    for _ in 0..20 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    assert!(sim.energy().total().is_finite());
+}
