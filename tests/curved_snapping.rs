@@ -151,3 +151,19 @@ fn a_blade_with_curved_stars_snapped_keeps_a_simulations_assembly_equal_to_a_fre
     }
     assert!(sim.energy().total().is_finite());
 }
+
+#[test]
+fn a_snap_fraction_outside_its_range_is_refused_naming_it_and_the_mesh_is_unchanged() {
+    let sphere = Mesh::icosphere(0.5, 2).unwrap();
+    let blade = Blade::plane(Point3::origin(), Vector3::z()).unwrap();
+    for fraction in [-0.1, 0.5, 0.9, f64::NAN] {
+        let options = CutOptions {
+            snap_fraction: fraction,
+            ..snapping_curved_stars()
+        };
+        let mut cut = sphere.clone();
+        let e = cut.cut_blade(&blade, &options).unwrap_err();
+        assert!(e.to_string().starts_with("snap_fraction"), "{e}");
+        assert_eq!(cut, sphere);
+    }
+}

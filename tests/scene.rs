@@ -571,3 +571,41 @@ fn moving_pin_groups_pull_a_notched_sheet_apart_until_it_tears() {
         assert!(e.contains("pins[0]"), "{e}");
     }
 }
+
+#[test]
+fn a_scene_snaps_curved_stars_onto_a_plane_when_asked_and_names_a_bad_fraction() {
+    let dir = fresh_dir("scene-snap");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("sphere.obj"),
+        incise::Mesh::icosphere(0.5, 3).unwrap().to_obj(),
+    )
+    .unwrap();
+    let run = |snap: &str| {
+        let scene = Scene::from_json_str(&format!(
+            r#"{{"mesh": {{"obj": "sphere.obj"}}, "gravity": [0, 0, 0], "steps": 0, {snap}
+                "cuts": [{{"at_step": 0, "space": "plane", "point": [0.01, -0.02, 0.07],
+                          "normal": [0.1, 0.2, 1]}}]}}"#
+        ))
+        .unwrap();
+        scene.run(&dir).unwrap().report
+    };
+    let (exact, snapped) = (run(""), run(r#""snap": {"curved_stars": true},"#));
+    assert_eq!((exact.components, snapped.components), (2, 2));
+    assert!(exact.conformal && snapped.conformal);
+    // The sliver beside a vertex that stays is gone when curved stars move.
+    assert!(
+        snapped.aspect_ratio.max < exact.aspect_ratio.max,
+        "{} against {}",
+        snapped.aspect_ratio.max,
+        exact.aspect_ratio.max
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "snap": {{"fraction": 0.6}}}}"#)),
+        "snap.fraction"
+    );
+    assert_eq!(
+        field_of(&format!(r#"{{{GRID}, "snap": {{"curved": true}}}}"#)),
+        "snap.curved"
+    );
+}

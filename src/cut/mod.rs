@@ -34,7 +34,8 @@ pub struct CutOptions {
     pub chordal_tolerance: Option<f64>,
     /// Node snapping: a crossing closer than this fraction of its edge's length to one
     /// end moves that (interior) vertex onto the path instead of making a sliver; 0 turns
-    /// it off. See docs/method.md for the measured effect.
+    /// it off; in [0, 0.5) (a cut with another is refused, naming `snap_fraction`). See
+    /// docs/method.md for the measured effect.
     pub snap_fraction: f64,
     /// Let node snapping move a vertex whose star is curved (a vertex of a curved
     /// surface, not of a flat region) along its crossed edge onto a blade's plane, as it
@@ -83,6 +84,15 @@ impl CutOptions {
             return Err(crate::Error::field(
                 "chordal_tolerance",
                 format!("must be positive and finite, got {t}"),
+            ));
+        }
+        if !(self.snap_fraction >= 0.0 && self.snap_fraction < 0.5) {
+            return Err(crate::Error::field(
+                "snap_fraction",
+                format!(
+                    "must lie in [0, 0.5) (a crossing nearer one end than the other), got {}",
+                    self.snap_fraction
+                ),
             ));
         }
         if let Some(r) = &self.refine {

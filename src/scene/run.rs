@@ -7,7 +7,6 @@ use nalgebra::Vector3;
 
 use super::report::{ConditionReport, CutEntry, EnergyReport, EventEntry, Report, StepsReport};
 use super::schema::{CutSpec, MeshSpec, Scene, Side};
-use crate::cut::CutOptions;
 use crate::mesh::{Mesh, ObjInput, VertexId};
 use crate::sim::{SimConfig, Simulation};
 use crate::solve::{CONDITION_ESTIMATE_LIMIT, estimate_condition};
@@ -108,10 +107,7 @@ impl Scene {
         let config = SimConfig {
             gravity: Vector3::from(self.gravity),
             solver: self.solver.settings(),
-            cut: CutOptions {
-                refine: self.refine.options(),
-                ..CutOptions::default()
-            },
+            cut: self.cut_options(),
             ground: None,
             ..SimConfig::default()
         };

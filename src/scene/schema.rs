@@ -34,6 +34,9 @@ pub struct Scene {
     /// Bisection refinement after cuts.
     #[serde(default)]
     pub refine: RefineSpec,
+    /// Node snapping (an extension of the contract).
+    #[serde(default)]
+    pub snap: SnapSpec,
     /// Cuts, applied at given steps.
     #[serde(default)]
     pub cuts: Vec<CutSpec>,
@@ -281,6 +284,28 @@ impl Default for RefineSpec {
     }
 }
 
+/// Node snapping: how near a vertex a crossing moves it onto the cut.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SnapSpec {
+    /// A crossing this fraction of its edge from a vertex or nearer moves the vertex onto
+    /// the cut (default 0.3; 0 turns snapping off; below 0.5).
+    pub fraction: f64,
+    /// Whether a blade may also move the vertices of curved stars (default false:
+    /// [`crate::cut::CutOptions::snap_curved_stars`]).
+    pub curved_stars: bool,
+}
+
+impl Default for SnapSpec {
+    fn default() -> Self {
+        let cut = crate::cut::CutOptions::default();
+        SnapSpec {
+            fraction: cut.snap_fraction,
+            curved_stars: cut.snap_curved_stars,
+        }
+    }
+}
+
 /// Which matrices to dump.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -347,6 +372,13 @@ impl Scene {
         }
         self.validate_solver().map_err(|e| e.within("solver"))?;
         self.validate_refine().map_err(|e| e.within("refine"))?;
+        self.cut_options().validate().map_err(|e| match e {
+            // The cut's `snap_fraction` is the scene's `snap.fraction`.
+            Error::InvalidField { field, reason } if field == "snap_fraction" => {
+                Error::field("snap.fraction", reason)
+            }
+            other => other,
+        })?;
         for (i, cut) in self.cuts.iter().enumerate() {
             cut.resolve().map_err(|e| e.within(&format!("cuts[{i}]")))?;
             if cut.at_step > self.steps {
@@ -382,6 +414,16 @@ impl Scene {
             }
         }
         Ok(())
+    }
+
+    /// The cutter's options the scene asks for.
+    pub fn cut_options(&self) -> crate::cut::CutOptions {
+        crate::cut::CutOptions {
+            refine: self.refine.options(),
+            snap_fraction: self.snap.fraction,
+            snap_curved_stars: self.snap.curved_stars,
+            ..crate::cut::CutOptions::default()
+        }
     }
 
     fn validate_solver(&self) -> Result<()> {
