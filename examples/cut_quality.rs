@@ -18,11 +18,11 @@
 #[path = "support/cut_scenarios.rs"]
 mod cut_scenarios;
 
-use incise::Mesh;
 use incise::curve::Blade;
 use incise::curve::CutPath;
 use incise::cut::{CutOptions, CutPhaseTimes, Cutter};
 use incise::refine::RefineOptions;
+use incise::{Material, Mesh, SimConfig, Simulation};
 use nalgebra::{Point2, Vector3};
 
 fn median(times: &[CutPhaseTimes], f: impl Fn(&CutPhaseTimes) -> f64) -> f64 {
@@ -157,23 +157,79 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
                     .max(((cut.rest_area() - mesh.rest_area()) / mesh.rest_area()).abs());
             }
             let above = worst.iter().filter(|&&w| w > 3.0).count();
-            let median = |mut v: Vec<f64>| {
-                v.sort_by(f64::total_cmp);
-                v[v.len() / 2]
-            };
             let worst_cut = worst.iter().copied().fold(0.0, f64::max);
             println!(
                 "| {name} | {} | {:.2} | {:.2} | {:.2} | {above} of {planes} | {:.2} | {:.1e} |",
                 if snap_curved_stars { "yes" } else { "no" },
-                median(worst),
+                median_of(worst),
                 worst_cut,
-                median(p95),
-                median(added),
+                median_of(p95),
+                median_of(added),
                 area_change,
             );
         }
     }
+    screen_strokes(if planes < 40 { 2 } else { 16 })
+}
+
+/// Strokes across a sphere seen from the side through a camera (cutting both layers),
+/// with curved stars snapped or left: a row each, as in [`curved_surfaces`].
+fn screen_strokes(strokes: usize) -> Result<(), incise::Error> {
+    let camera = nalgebra::Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
+        * nalgebra::Isometry3::look_at_rh(
+            &nalgebra::Point3::new(2.5, 0.3, 0.4),
+            &nalgebra::Point3::origin(),
+            &Vector3::z(),
+        )
+        .to_homogeneous();
+    let sphere = Mesh::icosphere(0.5, 4)?;
+    for snap_curved_stars in [false, true] {
+        let config = SimConfig {
+            cut: CutOptions {
+                snap_curved_stars,
+                ..CutOptions::default()
+            },
+            ..SimConfig::default()
+        };
+        let (mut worst, mut p95, mut added) = (Vec::new(), Vec::new(), Vec::new());
+        let mut area_change: f64 = 0.0;
+        for k in 0..strokes {
+            let y = 250.0 + 20.0 * k as f64;
+            let clicks = [
+                [150.0, y],
+                [350.0, y + 30.0],
+                [450.0, y - 25.0],
+                [650.0, y + 10.0],
+            ];
+            let mut sim = Simulation::new(sphere.clone(), Material::default(), config)?;
+            let report = sim.cut_screen(&camera, [800.0, 800.0], &clicks)?;
+            if let Some(r) = &report.refine {
+                worst.push(r.after.aspect_ratio.max);
+                p95.push(r.after.aspect_ratio.p95);
+            }
+            added.push(report.new_triangles as f64 / report.crossed_triangles.max(1) as f64);
+            area_change = area_change
+                .max(((sim.mesh().rest_area() - sphere.rest_area()) / sphere.rest_area()).abs());
+        }
+        let above = worst.iter().filter(|&&w| w > 3.0).count();
+        let worst_cut = worst.iter().copied().fold(0.0, f64::max);
+        println!(
+            "| screen strokes across the sphere, both layers | {} | {:.2} | {:.2} | {:.2} | {above} of {strokes} | {:.2} | {:.1e} |",
+            if snap_curved_stars { "yes" } else { "no" },
+            median_of(worst),
+            worst_cut,
+            median_of(p95),
+            median_of(added),
+            area_change,
+        );
+    }
     Ok(())
+}
+
+/// The middle value (upper median) of `v`.
+fn median_of(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// Quality of each scenario's cut triangles with the default options.

@@ -6,8 +6,8 @@
 mod common;
 
 use common::surfaces::{
-    assert_oriented_manifold, blob, crack_points, extent, pieces_by_flood, random_blade, rolled,
-    surface,
+    assert_oriented_manifold, blob, crack_points, extent, pieces_by_flood, pixels_from_stroke,
+    random_blade, rolled, surface,
 };
 
 use incise::{
@@ -373,21 +373,6 @@ fn a_hanging_sphere_cut_mid_run_stays_finite_and_its_lower_part_falls() {
             .all(|p| p.iter().all(|c| c.is_finite()))
     );
     assert!(lower_z(&sim) < before - 0.05, "the cut-off part falls");
-}
-
-/// Distance in pixels from `q` to the cubic through `clicks` (dense samples).
-fn pixels_from_stroke(clicks: &[[f64; 2]; 4], q: [f64; 2]) -> f64 {
-    let p = |t: f64| {
-        let u = 1.0 - t;
-        let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
-        [0, 1].map(|k| (0..4).map(|i| w[i] * clicks[i][k]).sum::<f64>())
-    };
-    (0..=4000)
-        .map(|i| {
-            let a = p(i as f64 / 4000.0);
-            ((a[0] - q[0]).powi(2) + (a[1] - q[1]).powi(2)).sqrt()
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 proptest! {

@@ -123,6 +123,11 @@ impl Wedge {
         self.normal.dot(&(x - self.origin))
     }
 
+    /// Whether `x` lies between the wedge's two bounds (on the chord's part of space).
+    pub(crate) fn spans(&self, x: &Point3<f64>) -> bool {
+        self.bounds.iter().all(|(o, n)| n.dot(&(x - o)) >= 0.0)
+    }
+
     /// The part of the segment from `a` to `b` between the wedge's two bounds.
     pub(crate) fn clip(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<(f64, f64)> {
         let (mut t0, mut t1) = (0.0f64, 1.0f64);

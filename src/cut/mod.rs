@@ -44,8 +44,9 @@ pub struct CutOptions {
     /// otherwise), at the price of the surface near each moved vertex: the vertex stays
     /// on the surface, but its star's other triangles turn and the rest area changes
     /// (docs/method.md §1 measures both). Off by default: a curved star never moves and
-    /// the rest area stays exact. Blades only (`Mesh::cut_blade`, `Simulation::cut_blade`
-    /// and every cut made with a [`crate::curve::Blade`]).
+    /// the rest area stays exact. Blades and screen strokes (`Mesh::cut_blade`,
+    /// `Simulation::cut_blade`, `Simulation::cut_screen` on a surface that is not a
+    /// height field, and every cut made with a [`crate::curve::Blade`]).
     pub snap_curved_stars: bool,
     /// The thesis's curvature-point rule (3.1.2): where the chord between a triangle's two
     /// crossings is longer than the segment between the crossed edges' midpoints, add the

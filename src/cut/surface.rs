@@ -18,26 +18,6 @@ use crate::{Error, Result};
 type IncisionStage<'a> =
     dyn FnMut(&mut Mesh, &mut CutterState, &[VertexId]) -> Result<Incised> + 'a;
 
-/// Where a cut crosses the surface, as straight pieces between surface points, before
-/// the mesh is cut along them (its source may still drop some: hidden layers).
-pub(crate) struct SurfaceCrossing {
-    pieces: Vec<Piece>,
-    since: Instant,
-}
-
-impl SurfaceCrossing {
-    /// Keep only the pieces whose middle, in positions `x`, `keep` accepts.
-    pub(crate) fn retain_middles(
-        &mut self,
-        mesh: &Mesh,
-        x: &[Point3<f64>],
-        keep: impl Fn(Point3<f64>) -> bool,
-    ) {
-        self.pieces
-            .retain(|p| keep(incision::piece_midpoint(mesh, x, p)));
-    }
-}
-
 impl Cutter {
     /// Cut `mesh` where its rest surface crosses `blade` (every layer the plane or disc
     /// crosses); see [`Mesh::cut_blade`].
@@ -64,7 +44,7 @@ impl Cutter {
     ) -> Result<CutReport> {
         check_positions(mesh, x)?;
         let since = Instant::now();
-        let snap = incision::BladeSnap {
+        let snap = incision::PlaneSnap {
             fraction: options.snap_fraction,
             curved_stars: options.snap_curved_stars,
         };
@@ -73,41 +53,26 @@ impl Cutter {
         })
     }
 
-    /// A screen stroke's crossing with `mesh` in positions `x` (every wedge's pieces,
-    /// among the triangles `candidates` names for each wedge), to be filtered and then
-    /// cut by [`Cutter::cut_crossing`]; an error when the positions are not one per vertex.
-    pub(crate) fn stroke_crossing(
-        &self,
-        mesh: &Mesh,
-        x: &[Point3<f64>],
-        wedges: &[crate::curve::Wedge],
-        candidates: &dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
-    ) -> Result<SurfaceCrossing> {
-        check_positions(mesh, x)?;
-        let since = Instant::now();
-        let (pieces, _) = incision::stroke_pieces(mesh, x, wedges, candidates);
-        Ok(SurfaceCrossing { pieces, since })
-    }
-
-    /// Cut `mesh` along a crossing found by [`Cutter::stroke_crossing`]; `deviation` is
-    /// the source's own measure of the crack's distance from what was asked.
-    pub(crate) fn cut_crossing(
+    /// Cut `mesh` where its surface in positions `x` crosses a screen stroke (every
+    /// chord's wedge through the camera; see [`incision::Stroke`]), snapping as a blade
+    /// does; the vertices in `fixed` are never moved in rest space.
+    pub(crate) fn cut_stroke_in(
         &mut self,
         mesh: &mut Mesh,
-        crossing: SurfaceCrossing,
-        deviation: f64,
+        x: &[Point3<f64>],
+        stroke: &incision::Stroke,
         options: &CutOptions,
         fixed: &[VertexId],
     ) -> Result<CutReport> {
-        self.cut_pieces(
-            mesh,
-            &crossing.pieces,
-            deviation,
-            options,
-            fixed,
-            crossing.since,
-            true,
-        )
+        check_positions(mesh, x)?;
+        let since = Instant::now();
+        let snap = incision::PlaneSnap {
+            fraction: options.snap_fraction,
+            curved_stars: options.snap_curved_stars,
+        };
+        self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
+            incision::incise_stroke(m, state, x, stroke, snap, fixed, since)
+        })
     }
 
     /// Cut `mesh` along paths in texture space; see [`Mesh::cut_uv`].

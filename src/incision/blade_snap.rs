@@ -1,23 +1,23 @@
-//! Node snapping for a blade (docs/method.md §1): a crossing within a fraction of its edge
-//! from a vertex whose star is flat slides that vertex along the edge onto the blade, in
-//! the rest shape and in the positions the cut is made in alike (the same edge parameter
-//! in both), so no sliver is left beside it. A curved star moves only when the cut's
-//! options allow it ([`BladeSnap::curved_stars`]): the move keeps the vertex on the
-//! surface but changes the surface and its area near it. The crossing is then found
-//! again with the vertex on the blade.
+//! Node snapping for a blade or a screen stroke's planes (docs/method.md §1): a crossing
+//! within a fraction of its edge from a vertex whose star is flat slides that vertex
+//! along the edge onto the plane, in the rest shape and in the positions the cut is made
+//! in alike (the same edge parameter in both), so no sliver is left beside it. A curved
+//! star moves only when the cut's options allow it ([`PlaneSnap::curved_stars`]): the
+//! move keeps the vertex on the surface but changes the surface and its area near it.
+//! The crossing is then found again with the vertex on the plane.
 
 use nalgebra::Point3;
 
-use super::blade::pieces;
+use super::blade::{Cutting, pieces};
 use super::places::Place;
 use super::snap::Snapped;
 use super::surface::Piece;
 use crate::curve::Blade;
 use crate::mesh::{Mesh, VertexId};
 
-/// Which vertices a blade's crossing may move onto it.
+/// Which vertices a crossing of a blade or of a stroke's planes may move onto them.
 #[derive(Copy, Clone, Debug)]
-pub(crate) struct BladeSnap {
+pub(crate) struct PlaneSnap {
     /// A crossing this fraction of its edge or nearer an end moves that end; 0: none.
     pub fraction: f64,
     /// Whether a vertex whose star is curved may move (`CutOptions::snap_curved_stars`).
@@ -29,10 +29,40 @@ pub(super) fn snap_and_cross(
     mesh: &mut Mesh,
     x: &[Point3<f64>],
     blade: &Blade,
-    snap: BladeSnap,
+    snap: PlaneSnap,
     fixed: &[VertexId],
 ) -> (Vec<Piece>, f64, Vec<Snapped>) {
-    let (found, deviation) = pieces(mesh, x, blade, None);
+    snap_and_cross_by(
+        mesh,
+        x,
+        snap,
+        fixed,
+        &|mesh, x, _| pieces(mesh, x, blade, None),
+        &|_| Some(blade),
+    )
+}
+
+/// What a crossing is found by, in some positions, for [`snap_and_cross_by`]: given the
+/// vertices moved onto the cut so far (their stars may now be crossed), the pieces and
+/// their largest distance from the cut.
+pub(super) type Crossing<'a> = &'a dyn Fn(&Mesh, &[Point3<f64>], &[VertexId]) -> (Vec<Piece>, f64);
+
+/// Which plane a vertex moves onto, from its star's corners and the crossing point last.
+pub(super) type PlaneFor<'a, 'p> = &'a dyn Fn(&[Point3<f64>]) -> Option<&'p dyn Cutting>;
+
+/// [`snap_and_cross`] for any cut made of planes: `cross` finds the crossing, and
+/// `plane_for` names the plane a vertex would move onto (and whose sides the guards
+/// judge), given its star's corners in the positions cut in and the crossing point
+/// last, or `None` when no plane holds the crossing (the vertex then stays).
+pub(super) fn snap_and_cross_by<'p>(
+    mesh: &mut Mesh,
+    x: &[Point3<f64>],
+    snap: PlaneSnap,
+    fixed: &[VertexId],
+    cross: Crossing,
+    plane_for: PlaneFor<'_, 'p>,
+) -> (Vec<Piece>, f64, Vec<Snapped>) {
+    let (found, deviation) = cross(mesh, x, &[]);
     let snap_fraction = snap.fraction;
     if !(snap_fraction > 0.0) {
         return (found, deviation, Vec::new());
@@ -60,6 +90,17 @@ pub(super) fn snap_and_cross(
                 continue;
             }
             let positions = if moved_x.is_empty() { x } else { &moved_x[..] };
+            let target = positions[v.index()] + (positions[w.index()] - positions[v.index()]) * t;
+            let star: Vec<Point3<f64>> = mesh
+                .triangles_around(v)
+                .iter()
+                .flat_map(|&s| mesh.tri(s).vertices)
+                .map(|u| positions[u.index()])
+                .chain([target])
+                .collect();
+            let Some(blade) = plane_for(&star) else {
+                continue;
+            };
             let on_blade = |u: VertexId| {
                 snapped.iter().any(|m| m.vertex == u)
                     || blade.signed_distance(&positions[u.index()]) == 0.0
@@ -73,7 +114,6 @@ pub(super) fn snap_and_cross(
             {
                 continue;
             }
-            let target = positions[v.index()] + (positions[w.index()] - positions[v.index()]) * t;
             if folds_in(mesh, positions, v, target) {
                 continue;
             }
@@ -97,7 +137,8 @@ pub(super) fn snap_and_cross(
     if snapped.is_empty() {
         return (found, deviation, snapped);
     }
-    let (found, deviation) = pieces(mesh, &moved_x, blade, None);
+    let moved: Vec<VertexId> = snapped.iter().map(|m| m.vertex).collect();
+    let (found, deviation) = cross(mesh, &moved_x, &moved);
     (found, deviation, snapped)
 }
 
@@ -129,7 +170,7 @@ fn lays_a_triangle_on_the_blade(
 fn could_change_the_pieces(
     mesh: &Mesh,
     x: &[Point3<f64>],
-    blade: &Blade,
+    blade: &dyn Cutting,
     v: VertexId,
     fraction: f64,
     on_blade: &dyn Fn(VertexId) -> bool,

@@ -29,7 +29,7 @@ mod surface;
 mod uv_path;
 mod walk;
 
-pub(crate) use blade_snap::BladeSnap;
+pub(crate) use blade_snap::PlaneSnap;
 pub(crate) use polyline::polyline_pieces;
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
@@ -206,7 +206,7 @@ pub(crate) fn incise_blade(
     state: &mut CutterState,
     x: &[nalgebra::Point3<f64>],
     blade: &crate::curve::Blade,
-    snap: BladeSnap,
+    snap: PlaneSnap,
     fixed: &[VertexId],
     since: Instant,
 ) -> Result<Incised> {
@@ -222,16 +222,67 @@ pub(crate) fn incise_blade(
     }
 }
 
-/// The straight pieces of a screen stroke's crossing with `mesh` in positions `x` (every
-/// chord's wedge through the camera, looking only at the triangles `candidates` gives
-/// for it), and their largest distance from the wedges' planes.
-pub(crate) fn stroke_pieces(
-    mesh: &Mesh,
+/// A screen stroke to cut: every chord's wedge through the camera, the triangles each
+/// wedge looks at, which pieces of the crossing to keep (by their middle, in the
+/// positions cut in: the nearest layer), and the stroke's own deviation from its chords.
+pub(crate) struct Stroke<'a> {
+    pub wedges: &'a [crate::curve::Wedge],
+    pub candidates: &'a dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
+    pub keep: &'a dyn Fn(nalgebra::Point3<f64>) -> bool,
+    pub deviation: f64,
+}
+
+/// Cut `mesh` where its surface in positions `x` crosses `stroke`'s wedges: vertices a
+/// crossing passes near slide onto the wedge's plane first, as for a blade
+/// ([`incise_blade`]; the triangles around a moved vertex are looked at again), then the
+/// pieces kept are cut; on error the mesh is as it was.
+pub(crate) fn incise_stroke(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
     x: &[nalgebra::Point3<f64>],
-    wedges: &[crate::curve::Wedge],
-    candidates: &dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
-) -> (Vec<Piece>, f64) {
-    blade::stroke_pieces(mesh, x, wedges, candidates)
+    stroke: &Stroke,
+    snap: PlaneSnap,
+    fixed: &[VertexId],
+    since: Instant,
+) -> Result<Incised> {
+    let cross = |m: &Mesh, x: &[nalgebra::Point3<f64>], moved: &[VertexId]| {
+        let around: Vec<crate::mesh::TriangleId> = moved
+            .iter()
+            .flat_map(|&v| m.triangles_around(v).iter().copied())
+            .collect();
+        let candidates = |k: usize| {
+            let mut c = (stroke.candidates)(k);
+            if !around.is_empty() {
+                c.extend(&around);
+                c.sort_unstable();
+                c.dedup();
+            }
+            c
+        };
+        let (mut found, deviation) = blade::stroke_pieces(m, x, stroke.wedges, &candidates);
+        found.retain(|p| (stroke.keep)(blade::midpoint(m, x, p)));
+        (found, deviation)
+    };
+    // A vertex moves onto the plane of the chord whose part of space holds the crossing
+    // (the last of the star's points handed over).
+    let plane_for = |star: &[nalgebra::Point3<f64>]| -> Option<&dyn blade::Cutting> {
+        stroke
+            .wedges
+            .iter()
+            .find(|w| star.last().is_some_and(|p| w.spans(p)))
+            .map(|w| w as &dyn blade::Cutting)
+    };
+    let (pieces, _, snapped) =
+        blade_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &plane_for);
+    match incise_snapped_surface(mesh, state, &pieces, stroke.deviation, since, &snapped) {
+        Ok(done) => Ok(done),
+        Err(e) => {
+            for m in snapped.iter().rev() {
+                mesh.restore_vertex(m.vertex, m.position, m.uv);
+            }
+            Err(e)
+        }
+    }
 }
 
 /// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`
@@ -245,15 +296,6 @@ pub(crate) fn uv_pieces(mesh: &Mesh, paths: &[CutPath], tolerance: f64) -> (Vec<
         deviation = deviation.max(d);
     }
     (all, deviation)
-}
-
-/// The middle of a piece in positions `x`.
-pub(crate) fn piece_midpoint(
-    mesh: &Mesh,
-    x: &[nalgebra::Point3<f64>],
-    piece: &Piece,
-) -> nalgebra::Point3<f64> {
-    blade::midpoint(mesh, x, piece)
 }
 
 /// Cut `mesh` along straight pieces between surface points (a surface cut: a blade's

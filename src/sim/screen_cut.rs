@@ -11,14 +11,15 @@
 //! make a sliver the cut has to resolve, while the chord past it crosses the edge within
 //! the sampling's chordal error of the exact point.
 
-use nalgebra::{Matrix4, Point2};
+use nalgebra::{Matrix4, Point2, Point3};
 use serde::{Deserialize, Serialize};
 
 use super::Simulation;
 use super::screen_projection::Projection;
 use crate::curve::{Camera, CutPath, Segment};
 use crate::cut::CutReport;
-use crate::mesh::TriangleId;
+use crate::incision::Stroke;
+use crate::mesh::{Mesh, TriangleId};
 use crate::{Error, Result};
 
 /// Samples per projected mean edge length along the path (at least 256 in all).
@@ -44,7 +45,7 @@ fn push_distinct(points: &mut Vec<Point2<f64>>, p: Point2<f64>) {
 }
 
 /// The material-space polylines of every layer the NDC segment passes over.
-fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
+fn layers(projection: &Projection, mesh: &Mesh, path: &Segment) -> Vec<CutPath> {
     let length = path.arc_length();
     let samples =
         ((length / projection.mean_size()) * SAMPLES_PER_EDGE).clamp(256.0, 200_000.0) as usize;
@@ -53,7 +54,7 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
     for k in 0..=samples {
         let t = k as f64 / samples as f64;
         let q = path.point(t);
-        let hits = projection.hits(&q);
+        let hits = projection.hits(mesh, &q);
         for layer in &mut open {
             layer.alive = false;
         }
@@ -62,13 +63,13 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
             // hits are one layer, continued once.
             if open
                 .iter()
-                .any(|l| l.alive && projection.adjacent(l.last, hit.triangle))
+                .any(|l| l.alive && Projection::adjacent(mesh, l.last, hit.triangle))
             {
                 continue;
             }
             let continuing = open
                 .iter()
-                .position(|l| !l.alive && projection.adjacent(l.last, hit.triangle));
+                .position(|l| !l.alive && Projection::adjacent(mesh, l.last, hit.triangle));
             match continuing {
                 Some(i) => {
                     let layer = &mut open[i];
@@ -84,6 +85,7 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
                     let mut points = Vec::new();
                     if k > 0
                         && let Some(p) = projection.material_point(
+                            mesh,
                             hit.triangle,
                             &path.point((k - 1) as f64 / samples as f64),
                         )
@@ -104,7 +106,7 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
         // Layers the path left: end one sample on, in the last triangle's plane.
         let (alive, left): (Vec<Layer>, Vec<Layer>) = open.drain(..).partition(|l| l.alive);
         for mut l in left {
-            if let Some(p) = projection.material_point(l.last, &q) {
+            if let Some(p) = projection.material_point(mesh, l.last, &q) {
                 push_distinct(&mut l.points, p);
             }
             done.push(l.points);
@@ -115,7 +117,7 @@ fn layers(projection: &Projection, path: &Segment) -> Vec<CutPath> {
     // The samples are dense for accuracy; a polyline corner is a cut vertex, so keep only
     // the corners needed to stay within 1% of an edge of the samples
     // (Douglas–Peucker), far inside the cut's chordal tolerance (5% of an edge).
-    let keep = 0.01 * projection.mesh().mean_edge_length();
+    let keep = 0.01 * mesh.mean_edge_length();
     done.into_iter()
         .map(|p| simplify(&p, keep))
         .filter(|p| p.len() >= 2)
@@ -228,7 +230,7 @@ impl Simulation {
         }
         let projection =
             Projection::new(&self.mesh, &self.positions, &camera, stroke_box(segment))?;
-        let mut paths = self::layers(&projection, segment);
+        let mut paths = self::layers(&projection, &self.mesh, segment);
         drop(projection);
         if paths.len() != 1 {
             return Err(Error::field(
@@ -271,7 +273,7 @@ impl Simulation {
         let projection =
             Projection::new(&self.mesh, &self.positions, &camera, stroke_box(segment))?;
         if layers == ScreenLayers::All && self.cutter.cuts_in_material_space(&self.mesh) {
-            let paths = self::layers(&projection, segment);
+            let paths = self::layers(&projection, &self.mesh, segment);
             return self.cut_all(&paths);
         }
         let samples = ((segment.arc_length() / projection.mean_size()) * SAMPLES_PER_EDGE)
@@ -287,23 +289,21 @@ impl Simulation {
         // would make no wedge).
         corners.dedup();
         let wedges = camera.stroke_wedges(&corners)?;
-        let mut crossing =
-            self.cutter
-                .stroke_crossing(&self.mesh, &self.positions, &wedges, &|k| {
-                    projection.triangles_over(&corners[k], &corners[k + 1])
-                })?;
-        if layers == ScreenLayers::Nearest {
-            crossing.retain_middles(&self.mesh, &self.positions, |x| {
-                projection.is_nearest(&camera, &x)
-            });
-        }
-        drop(projection);
+        let candidates = |k: usize| projection.triangles_over(&corners[k], &corners[k + 1]);
+        let keep =
+            |x: Point3<f64>| layers == ScreenLayers::All || projection.is_nearest(&camera, &x);
+        let stroke = Stroke {
+            wedges: &wedges,
+            candidates: &candidates,
+            keep: &keep,
+            deviation,
+        };
         let pieces_before = self.cutter.piece_count(&self.mesh);
         let fixed = self.fixed_in_rest_space();
-        let report = self.cutter.cut_crossing(
+        let report = self.cutter.cut_stroke_in(
             &mut self.mesh,
-            crossing,
-            deviation,
+            &self.positions,
+            &stroke,
             &self.config.cut,
             &fixed,
         )?;

@@ -74,22 +74,24 @@ fn triangles_under(mesh: &Mesh, x: &[Point3<f64>], camera: &Camera, codes: &[u8]
             under.push(Binned {
                 triangle: TriangleId(t as u32),
                 corners: [a.xy(), b.xy(), c.xy()],
+                world: tri.vertices.map(|v| x[v.index()]),
             });
         }
     }
     under
 }
 
-/// A triangle under the stroke's box, with its projected corners.
+/// A triangle under the stroke's box, with its projected corners and the positions they
+/// were projected from.
 struct Binned {
     triangle: TriangleId,
     corners: [Point2<f64>; 3],
+    world: [Point3<f64>; 3],
 }
 
-/// The projected surface under a stroke and the rays through it.
-pub(super) struct Projection<'a> {
-    mesh: &'a Mesh,
-    x: &'a [Point3<f64>],
+/// The projected surface under a stroke and the rays through it: owned, so the surface
+/// can be cut while the stroke still asks what lies under it.
+pub(super) struct Projection {
     inverse: Matrix4<f64>,
     /// The triangles under the box, in id order.
     binned: Vec<Binned>,
@@ -101,16 +103,16 @@ pub(super) struct Projection<'a> {
     cells: Vec<Vec<u32>>,
 }
 
-impl<'a> Projection<'a> {
+impl Projection {
     /// The projection of the triangles whose projected box meets `within` (normalised
     /// device coordinates: the stroke's box), binned in a grid over them. Only what lies
     /// under the stroke is ever looked up, so a large model bins a few triangles, not all.
     pub(super) fn new(
-        mesh: &'a Mesh,
-        x: &'a [Point3<f64>],
+        mesh: &Mesh,
+        x: &[Point3<f64>],
         camera: &Camera,
         within: NdcBox,
-    ) -> Result<Projection<'a>> {
+    ) -> Result<Projection> {
         let inverse = camera
             .view_projection
             .try_inverse()
@@ -151,8 +153,6 @@ impl<'a> Projection<'a> {
             [1, 1]
         };
         let mut p = Projection {
-            mesh,
-            x,
             inverse,
             binned,
             lo,
@@ -171,11 +171,6 @@ impl<'a> Projection<'a> {
             }
         }
         Ok(p)
-    }
-
-    /// The surface projected.
-    pub(super) fn mesh(&self) -> &Mesh {
-        self.mesh
     }
 
     /// Mean projected triangle size, for the sampling density.
@@ -215,33 +210,47 @@ impl<'a> Projection<'a> {
 
     /// Where the ray through `q` meets the plane of deformed triangle `t`, as material
     /// coordinates (barycentric in the deformed triangle, applied to the rest one).
-    pub(super) fn material_point(&self, t: TriangleId, q: &Point2<f64>) -> Option<Point2<f64>> {
-        self.material_point_with_clearance(t, q).map(|(p, _)| p)
+    /// `t` is a binned triangle of `mesh`, the surface projected.
+    pub(super) fn material_point(
+        &self,
+        mesh: &Mesh,
+        t: TriangleId,
+        q: &Point2<f64>,
+    ) -> Option<Point2<f64>> {
+        self.material_point_with_clearance(mesh, t, q)
+            .map(|(p, _)| p)
     }
 
-    pub(super) fn material_point_with_clearance(
+    fn material_point_with_clearance(
         &self,
+        mesh: &Mesh,
         t: TriangleId,
         q: &Point2<f64>,
     ) -> Option<(Point2<f64>, f64)> {
         let (o, d) = self.ray(q)?;
-        let v = self.mesh.triangle(t)?.vertices;
-        let x = v.map(|v| self.x[v.index()]);
+        let x = self.binned_world(t)?;
         let (_, b) = crate::geometry::ray_plane_barycentric(&o, &d, &x)?;
-        let rest = self.mesh.corners(t)?;
+        let rest = mesh.corners(t)?;
         let p = rest[0].coords * b[0] + rest[1].coords * b[1] + rest[2].coords * b[2];
         let p = Point2::new(p.x, p.y);
         let clearance = b[0].min(b[1]).min(b[2]);
         (p.x.is_finite() && p.y.is_finite()).then_some((p, clearance))
     }
 
-    pub(super) fn hits(&self, q: &Point2<f64>) -> Vec<Hit> {
+    /// The corners' positions of binned triangle `t`.
+    fn binned_world(&self, t: TriangleId) -> Option<[Point3<f64>; 3]> {
+        let k = self.binned.binary_search_by_key(&t, |b| b.triangle).ok()?;
+        Some(self.binned[k].world)
+    }
+
+    /// The hits of the ray through `q` on the binned triangles of `mesh`.
+    pub(super) fn hits(&self, mesh: &Mesh, q: &Point2<f64>) -> Vec<Hit> {
         if !(q.x >= self.lo.x - self.cell && q.y >= self.lo.y - self.cell) {
             return Vec::new();
         }
         self.covering(q)
             .filter_map(|t| {
-                self.material_point_with_clearance(t, q)
+                self.material_point_with_clearance(mesh, t, q)
                     .map(|(material, clearance)| Hit {
                         triangle: t,
                         material,
@@ -251,11 +260,12 @@ impl<'a> Projection<'a> {
             .collect()
     }
 
-    pub(super) fn adjacent(&self, a: TriangleId, b: TriangleId) -> bool {
+    /// Whether triangles `a` and `b` of `mesh` share a vertex (or are one).
+    pub(super) fn adjacent(mesh: &Mesh, a: TriangleId, b: TriangleId) -> bool {
         if a == b {
             return true;
         }
-        match (self.mesh.triangle(a), self.mesh.triangle(b)) {
+        match (mesh.triangle(a), mesh.triangle(b)) {
             (Some(x), Some(y)) => x.vertices.iter().any(|v| y.vertices.contains(v)),
             _ => false,
         }
@@ -267,7 +277,7 @@ impl<'a> Projection<'a> {
 /// near-to-far depth range.
 const NEAREST_DEPTH_SLACK: f64 = 1e-7;
 
-impl Projection<'_> {
+impl Projection {
     /// The triangles whose projection may meet the segment from `a` to `b` (normalised
     /// device coordinates): those listed in the grid cells its box covers, once each, in
     /// id order. Triangles behind the camera are in no cell.
@@ -315,8 +325,7 @@ impl Projection<'_> {
 
     /// Where the ray `o + s d` meets the plane of deformed triangle `t`, as `s`.
     fn ray_parameter(&self, t: TriangleId, o: Point3<f64>, d: Vector3<f64>) -> Option<f64> {
-        let v = self.mesh.triangle(t)?.vertices;
-        let x = v.map(|v| self.x[v.index()]);
+        let x = self.binned_world(t)?;
         crate::geometry::ray_plane_barycentric(&o, &d, &x).map(|(s, _)| s)
     }
 }

@@ -161,3 +161,18 @@ pub fn random_blade(centre: Point3<f64>, size: f64, offset: [f64; 3], normal: [f
     let point = centre + Vector3::from(offset) * size * 0.3;
     Blade::plane(point, Vector3::from(normal)).unwrap()
 }
+
+/// Distance in pixels from `q` to the cubic through `clicks` (dense samples).
+pub fn pixels_from_stroke(clicks: &[[f64; 2]; 4], q: [f64; 2]) -> f64 {
+    let p = |t: f64| {
+        let u = 1.0 - t;
+        let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
+        [0, 1].map(|k| (0..4).map(|i| w[i] * clicks[i][k]).sum::<f64>())
+    };
+    (0..=4000)
+        .map(|i| {
+            let a = p(i as f64 / 4000.0);
+            ((a[0] - q[0]).powi(2) + (a[1] - q[1]).powi(2)).sqrt()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
