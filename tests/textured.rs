@@ -185,3 +185,88 @@ fn render_buffers_handed_a_foreign_delta_rebuild_rather_than_panic() {
     fresh.update(&small, small.positions(), true);
     assert_eq!(buffers, fresh);
 }
+
+/// The worst aspect ratio among the triangles a cut changed.
+fn worst_changed(mesh: &Mesh, report: &incise::CutReport) -> f64 {
+    mesh.quality_of(&report.delta.changed_triangles)
+        .aspect_ratio
+        .max
+}
+
+#[test]
+fn a_texture_space_path_snaps_vertices_whose_texture_is_one_affine_map_and_keeps_it() {
+    // A line passing near grid vertices: on the grid the texture is (x, y), one affine
+    // map over every star, so a vertex slides onto the path in both and the texture is
+    // kept to the bit of the map.
+    let line = CutPath::polyline(&[Point2::new(0.02, 0.313), Point2::new(0.98, 0.4)]).unwrap();
+    let unrefined = |snap_fraction| CutOptions {
+        snap_fraction,
+        refine: None,
+        ..CutOptions::default()
+    };
+    let mut snapped = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let area = snapped.rest_area();
+    let report = snapped
+        .cut_uv(std::slice::from_ref(&line), &unrefined(0.3))
+        .unwrap();
+    assert!(report.snapped_vertices > 0);
+    snapped.check_conformity().unwrap();
+    assert!((snapped.rest_area() - area).abs() < 1e-12);
+    for (t, tri) in snapped.triangles().iter().enumerate() {
+        for v in tri.vertices {
+            let uv = snapped.uv_at(incise::TriangleId(t as u32), v).unwrap();
+            let p = snapped.positions()[v.index()];
+            assert!((uv - Point2::new(p.x, p.y)).norm() < 1e-12, "vertex {v}");
+        }
+    }
+    // Every crack vertex lies on the line.
+    let (a, b) = (Point2::new(0.02, 0.313), Point2::new(0.98, 0.4));
+    let off_line = |p: Point2<f64>| ((b - a).perp(&(p - a)) / (b - a).norm()).abs();
+    for e in snapped.edges().iter().filter(|e| e.is_crack()) {
+        for v in e.vertices {
+            let p = snapped.positions()[v.index()];
+            assert!(off_line(Point2::new(p.x, p.y)) < 1e-12, "crack vertex {v}");
+        }
+    }
+    let mut plain = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let without = plain.cut_uv(&[line], &unrefined(0.0)).unwrap();
+    assert!(
+        worst_changed(&snapped, &report) < worst_changed(&plain, &without),
+        "{} against {}",
+        worst_changed(&snapped, &report),
+        worst_changed(&plain, &without)
+    );
+}
+
+#[test]
+fn a_vertex_whose_texture_is_not_one_affine_map_of_its_star_stays() {
+    // The grid with one vertex's texture coordinate nudged: its star's texture is no
+    // longer one affine map, so moving the vertex would change the texture.
+    let grid = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
+    let positions: Vec<[f64; 3]> = grid.positions().iter().map(|p| p.coords.into()).collect();
+    let nudged = 20 * 6 + 7; // (7, 6): x = 7/19, y = 6/19 = 0.3158
+    let uvs: Vec<[f64; 2]> = grid
+        .positions()
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            if i == nudged {
+                [p.x + 0.004, p.y - 0.003]
+            } else {
+                [p.x, p.y]
+            }
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    let mut mesh = Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles).unwrap();
+    let before = mesh.positions()[nudged];
+    // Through the nudged vertex's texture neighbourhood, a hair from it.
+    let line = CutPath::polyline(&[Point2::new(0.02, 0.3138), Point2::new(0.98, 0.3138)]).unwrap();
+    mesh.cut_uv(&[line], &CutOptions::default()).unwrap();
+    mesh.check_conformity().unwrap();
+    assert_eq!(mesh.positions()[nudged], before);
+}

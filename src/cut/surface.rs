@@ -109,8 +109,17 @@ impl Cutter {
                 .sum();
             UV_TOLERANCE_OF_EDGE * sum / (3.0 * uvs.len().max(1) as f64)
         });
-        let (pieces, deviation) = incision::uv_pieces(mesh, paths, tolerance);
-        self.cut_pieces(mesh, &pieces, deviation, options, fixed, since, false)
+        let snap = options.snap_fraction;
+        self.run_surface_cut(
+            mesh,
+            options,
+            fixed,
+            since,
+            false,
+            &mut |m, state, fixed| {
+                incision::incise_uv(m, state, paths, tolerance, snap, fixed, since)
+            },
+        )
     }
 
     /// Whether `mesh`'s rest shape is one-to-one over the xy-plane, so material-space

@@ -38,7 +38,7 @@ pub(super) fn snap_and_cross(
         snap,
         fixed,
         &|mesh, x, _| pieces(mesh, x, blade, None),
-        &|_| Some(blade),
+        &|mesh, x, v, _, moved| plane_admits(mesh, x, v, moved, blade, snap),
     )
 }
 
@@ -47,20 +47,21 @@ pub(super) fn snap_and_cross(
 /// their largest distance from the cut.
 pub(super) type Crossing<'a> = &'a dyn Fn(&Mesh, &[Point3<f64>], &[VertexId]) -> (Vec<Piece>, f64);
 
-/// Which plane a vertex moves onto, from its star's corners and the crossing point last.
-pub(super) type PlaneFor<'a, 'p> = &'a dyn Fn(&[Point3<f64>]) -> Option<&'p dyn Cutting>;
+/// Whether a cut's source lets vertex `v` move to `target` (a crossing on one of its
+/// edges), given the positions cut in and which vertices have moved onto the cut so far.
+pub(super) type Admits<'a> =
+    &'a dyn Fn(&Mesh, &[Point3<f64>], VertexId, Point3<f64>, &dyn Fn(VertexId) -> bool) -> bool;
 
-/// [`snap_and_cross`] for any cut made of planes: `cross` finds the crossing, and
-/// `plane_for` names the plane a vertex would move onto (and whose sides the guards
-/// judge), given its star's corners in the positions cut in and the crossing point
-/// last, or `None` when no plane holds the crossing (the vertex then stays).
-pub(super) fn snap_and_cross_by<'p>(
+/// [`snap_and_cross`] for any cut: `cross` finds the crossing, and `admits` says which
+/// of the vertices near it may move onto it (besides the checks every move passes: not
+/// fixed, not twice, no fold); the moves slide along the crossed edges.
+pub(super) fn snap_and_cross_by(
     mesh: &mut Mesh,
     x: &[Point3<f64>],
     snap: PlaneSnap,
     fixed: &[VertexId],
     cross: Crossing,
-    plane_for: PlaneFor<'_, 'p>,
+    admits: Admits,
 ) -> (Vec<Piece>, f64, Vec<Snapped>) {
     let (found, deviation) = cross(mesh, x, &[]);
     let snap_fraction = snap.fraction;
@@ -91,27 +92,8 @@ pub(super) fn snap_and_cross_by<'p>(
             }
             let positions = if moved_x.is_empty() { x } else { &moved_x[..] };
             let target = positions[v.index()] + (positions[w.index()] - positions[v.index()]) * t;
-            let star: Vec<Point3<f64>> = mesh
-                .triangles_around(v)
-                .iter()
-                .flat_map(|&s| mesh.tri(s).vertices)
-                .map(|u| positions[u.index()])
-                .chain([target])
-                .collect();
-            let Some(blade) = plane_for(&star) else {
-                continue;
-            };
-            let on_blade = |u: VertexId| {
-                snapped.iter().any(|m| m.vertex == u)
-                    || blade.signed_distance(&positions[u.index()]) == 0.0
-            };
-            if lays_a_triangle_on_the_blade(mesh, v, &on_blade) {
-                continue;
-            }
-            if snap.curved_stars
-                && !mesh.star_is_flat(v)
-                && could_change_the_pieces(mesh, positions, blade, v, snap_fraction, &on_blade)
-            {
+            let moved = |u: VertexId| snapped.iter().any(|m| m.vertex == u);
+            if !admits(mesh, positions, v, target, &moved) {
                 continue;
             }
             if folds_in(mesh, positions, v, target) {
@@ -140,6 +122,25 @@ pub(super) fn snap_and_cross_by<'p>(
     let moved: Vec<VertexId> = snapped.iter().map(|m| m.vertex).collect();
     let (found, deviation) = cross(mesh, &moved_x, &moved);
     (found, deviation, snapped)
+}
+
+/// Whether a plane (a blade's, a stroke chord's) lets `v` move onto it: no star triangle
+/// comes to lie in the plane, and a curved star (when `snap` lets curved stars move at
+/// all) keeps the pieces the cut makes.
+pub(super) fn plane_admits(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    v: VertexId,
+    moved: &dyn Fn(VertexId) -> bool,
+    plane: &dyn Cutting,
+    snap: PlaneSnap,
+) -> bool {
+    let on_plane = |u: VertexId| moved(u) || plane.signed_distance(&x[u.index()]) == 0.0;
+    if lays_a_triangle_on_the_blade(mesh, v, &on_plane) {
+        return false;
+    }
+    let curved = snap.curved_stars && !mesh.star_is_flat(v);
+    !curved || !could_change_the_pieces(mesh, x, plane, v, snap.fraction, &on_plane)
 }
 
 /// Whether moving `v` onto the blade would lay a star triangle in the blade's plane (its

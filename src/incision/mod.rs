@@ -211,15 +211,7 @@ pub(crate) fn incise_blade(
     since: Instant,
 ) -> Result<Incised> {
     let (pieces, deviation, snapped) = blade_snap::snap_and_cross(mesh, x, blade, snap, fixed);
-    match incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped) {
-        Ok(done) => Ok(done),
-        Err(e) => {
-            for m in snapped.iter().rev() {
-                mesh.restore_vertex(m.vertex, m.position, m.uv);
-            }
-            Err(e)
-        }
-    }
+    incise_snapped_or_restore(mesh, state, &pieces, deviation, since, &snapped)
 }
 
 /// A screen stroke to cut: every chord's wedge through the camera, the triangles each
@@ -263,26 +255,51 @@ pub(crate) fn incise_stroke(
         found.retain(|p| (stroke.keep)(blade::midpoint(m, x, p)));
         (found, deviation)
     };
-    // A vertex moves onto the plane of the chord whose part of space holds the crossing
-    // (the last of the star's points handed over).
-    let plane_for = |star: &[nalgebra::Point3<f64>]| -> Option<&dyn blade::Cutting> {
+    // A vertex moves onto the plane of the chord whose part of space holds the crossing.
+    let admits = |m: &Mesh,
+                  x: &[nalgebra::Point3<f64>],
+                  v: VertexId,
+                  target: nalgebra::Point3<f64>,
+                  moved: &dyn Fn(VertexId) -> bool| {
         stroke
             .wedges
             .iter()
-            .find(|w| star.last().is_some_and(|p| w.spans(p)))
-            .map(|w| w as &dyn blade::Cutting)
+            .find(|w| w.spans(&target))
+            .is_some_and(|w| blade_snap::plane_admits(m, x, v, moved, w, snap))
     };
-    let (pieces, _, snapped) =
-        blade_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &plane_for);
-    match incise_snapped_surface(mesh, state, &pieces, stroke.deviation, since, &snapped) {
-        Ok(done) => Ok(done),
-        Err(e) => {
-            for m in snapped.iter().rev() {
-                mesh.restore_vertex(m.vertex, m.position, m.uv);
-            }
-            Err(e)
-        }
-    }
+    let (pieces, _, snapped) = blade_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits);
+    incise_snapped_or_restore(mesh, state, &pieces, stroke.deviation, since, &snapped)
+}
+
+/// Cut `mesh` along texture-space `paths` (chords within `tolerance`, texture units):
+/// a vertex a crossing passes within `snap_fraction` of an edge from slides along it onto
+/// the path first, in its rest position and its texture coordinates alike, when its star
+/// is flat and its texture is one affine map of it (so neither the surface nor its
+/// texture changes); never those in `fixed`, sorted. On error the mesh is as it was.
+pub(crate) fn incise_uv(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    paths: &[CutPath],
+    tolerance: f64,
+    snap_fraction: f64,
+    fixed: &[VertexId],
+    since: Instant,
+) -> Result<Incised> {
+    let rest = mesh.positions().to_vec();
+    let cross =
+        |m: &Mesh, _: &[nalgebra::Point3<f64>], _: &[VertexId]| uv_pieces(m, paths, tolerance);
+    let admits = |m: &Mesh,
+                  _: &[nalgebra::Point3<f64>],
+                  v: VertexId,
+                  _: nalgebra::Point3<f64>,
+                  _: &dyn Fn(VertexId) -> bool| m.uv_is_affine_over_star(v);
+    let snap = PlaneSnap {
+        fraction: snap_fraction,
+        curved_stars: false,
+    };
+    let (pieces, deviation, snapped) =
+        blade_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits);
+    incise_snapped_or_restore(mesh, state, &pieces, deviation, since, &snapped)
 }
 
 /// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`
@@ -310,6 +327,23 @@ pub(crate) fn incise_surface(
     since: Instant,
 ) -> Result<Incised> {
     incise_snapped_surface(mesh, state, pieces, deviation, since, &[])
+}
+
+/// [`incise_snapped_surface`], or on error the vertices in `snapped` put back where they
+/// were, so the mesh is as it was before the snapping too.
+fn incise_snapped_or_restore(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    pieces: &[Piece],
+    deviation: f64,
+    since: Instant,
+    snapped: &[snap::Snapped],
+) -> Result<Incised> {
+    incise_snapped_surface(mesh, state, pieces, deviation, since, snapped).inspect_err(|_| {
+        for m in snapped.iter().rev() {
+            mesh.restore_vertex(m.vertex, m.position, m.uv);
+        }
+    })
 }
 
 /// [`incise_surface`] after the vertices in `snapped` were moved onto the cut.
