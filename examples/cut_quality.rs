@@ -141,32 +141,15 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
                 state ^= state << 17;
                 (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
             };
-            let (mut worst, mut p95, mut added) = (Vec::new(), Vec::new(), Vec::new());
-            let mut area_change: f64 = 0.0;
+            let mut tally = Tally::default();
             for _ in 0..planes {
                 let point = centre + Vector3::new(next(), next(), next()) * 0.1 * size;
                 let blade = Blade::plane(point, Vector3::new(next(), next(), next()))?;
                 let mut cut = mesh.clone();
                 let report = cut.cut_blade(&blade, &options)?;
-                if let Some(r) = &report.refine {
-                    worst.push(r.after.aspect_ratio.max);
-                    p95.push(r.after.aspect_ratio.p95);
-                }
-                added.push(report.new_triangles as f64 / report.crossed_triangles.max(1) as f64);
-                area_change = area_change
-                    .max(((cut.rest_area() - mesh.rest_area()) / mesh.rest_area()).abs());
+                tally.add(&report, mesh.rest_area(), cut.rest_area());
             }
-            let above = worst.iter().filter(|&&w| w > 3.0).count();
-            let worst_cut = worst.iter().copied().fold(0.0, f64::max);
-            println!(
-                "| {name} | {} | {:.2} | {:.2} | {:.2} | {above} of {planes} | {:.2} | {:.1e} |",
-                if snap_curved_stars { "yes" } else { "no" },
-                median_of(worst),
-                worst_cut,
-                median_of(p95),
-                median_of(added),
-                area_change,
-            );
+            tally.print(name, snap_curved_stars);
         }
     }
     screen_strokes(if planes < 40 { 2 } else { 16 })
@@ -191,8 +174,7 @@ fn screen_strokes(strokes: usize) -> Result<(), incise::Error> {
             },
             ..SimConfig::default()
         };
-        let (mut worst, mut p95, mut added) = (Vec::new(), Vec::new(), Vec::new());
-        let mut area_change: f64 = 0.0;
+        let mut tally = Tally::default();
         for k in 0..strokes {
             let y = 250.0 + 20.0 * k as f64;
             let clicks = [
@@ -203,27 +185,52 @@ fn screen_strokes(strokes: usize) -> Result<(), incise::Error> {
             ];
             let mut sim = Simulation::new(sphere.clone(), Material::default(), config)?;
             let report = sim.cut_screen(&camera, [800.0, 800.0], &clicks)?;
-            if let Some(r) = &report.refine {
-                worst.push(r.after.aspect_ratio.max);
-                p95.push(r.after.aspect_ratio.p95);
-            }
-            added.push(report.new_triangles as f64 / report.crossed_triangles.max(1) as f64);
-            area_change = area_change
-                .max(((sim.mesh().rest_area() - sphere.rest_area()) / sphere.rest_area()).abs());
+            tally.add(&report, sphere.rest_area(), sim.mesh().rest_area());
         }
-        let above = worst.iter().filter(|&&w| w > 3.0).count();
-        let worst_cut = worst.iter().copied().fold(0.0, f64::max);
-        println!(
-            "| screen strokes across the sphere, both layers | {} | {:.2} | {:.2} | {:.2} | {above} of {strokes} | {:.2} | {:.1e} |",
-            if snap_curved_stars { "yes" } else { "no" },
-            median_of(worst),
-            worst_cut,
-            median_of(p95),
-            median_of(added),
-            area_change,
+        tally.print(
+            "screen strokes across the sphere, both layers",
+            snap_curved_stars,
         );
     }
     Ok(())
+}
+
+/// A row of the curved surfaces' table, gathered over its cuts.
+#[derive(Default)]
+struct Tally {
+    worst: Vec<f64>,
+    p95: Vec<f64>,
+    added: Vec<f64>,
+    area_change: f64,
+}
+
+impl Tally {
+    fn add(&mut self, report: &incise::CutReport, area_before: f64, area_after: f64) {
+        if let Some(r) = &report.refine {
+            self.worst.push(r.after.aspect_ratio.max);
+            self.p95.push(r.after.aspect_ratio.p95);
+        }
+        self.added
+            .push(report.new_triangles as f64 / report.crossed_triangles.max(1) as f64);
+        self.area_change = self
+            .area_change
+            .max(((area_after - area_before) / area_before).abs());
+    }
+
+    fn print(self, name: &str, snapped: bool) {
+        let cuts = self.added.len();
+        let above = self.worst.iter().filter(|&&w| w > 3.0).count();
+        let worst_cut = self.worst.iter().copied().fold(0.0, f64::max);
+        println!(
+            "| {name} | {} | {:.2} | {:.2} | {:.2} | {above} of {cuts} | {:.2} | {:.1e} |",
+            if snapped { "yes" } else { "no" },
+            median_of(self.worst),
+            worst_cut,
+            median_of(self.p95),
+            median_of(self.added),
+            self.area_change,
+        );
+    }
 }
 
 /// The middle value (upper median) of `v`.

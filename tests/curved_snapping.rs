@@ -7,11 +7,11 @@ mod common;
 
 use common::invariants::assembly_difference;
 use common::surfaces::{
-    assert_oriented_manifold, blob, crack_points, extent, pieces_by_flood, pixels_from_stroke,
-    random_blade, surface,
+    assert_oriented_manifold, crack_points, extent, largest_area_change_a_snap_makes, longest_edge,
+    pieces_by_flood, random_blade, surface,
 };
-use incise::{Blade, CutOptions, Material, Mesh, ScreenLayers, SimConfig, Simulation, VertexId};
-use nalgebra::{Isometry3, Perspective3, Point3, Vector3};
+use incise::{Blade, CutOptions, Material, Mesh, SimConfig, Simulation, VertexId};
+use nalgebra::{Point3, Vector3};
 use proptest::prelude::*;
 
 fn snapping_curved_stars() -> CutOptions {
@@ -75,9 +75,7 @@ proptest! {
         for p in crack_points(&cut) {
             prop_assert!(blade.signed_distance(&p).abs() <= 1e-12 * size, "{p} off the plane");
         }
-        let valence = largest_valence(&mesh);
-        let slide = CutOptions::default().snap_fraction * longest;
-        let bound = report.snapped_vertices as f64 * valence as f64 * 0.5 * slide * longest;
+        let bound = report.snapped_vertices as f64 * largest_area_change_a_snap_makes(&mesh);
         let change = (cut.rest_area() - mesh.rest_area()).abs();
         prop_assert!(change <= bound + 1e-12 * mesh.rest_area(), "area change {change:e}, bound {bound:e}");
     }
@@ -159,68 +157,4 @@ fn a_snap_fraction_outside_its_range_is_refused_naming_it_and_the_mesh_is_unchan
         assert!(e.to_string().starts_with("snap_fraction"), "{e}");
         assert_eq!(cut, sphere);
     }
-}
-
-proptest! {
-    #![proptest_config(common::config(48))]
-
-    /// A stroke through a camera across a random curved surface with curved stars
-    /// snapped: an oriented manifold, every crack vertex on the stroke, the area changed
-    /// by no more than the moves can.
-    #[test]
-    fn snapping_curved_stars_under_a_screen_stroke_keeps_the_crack_on_the_stroke(
-        mesh in prop_oneof![
-            (1usize..=2).prop_map(|k| Mesh::icosphere(1.0, k).unwrap()),
-            (0.25f64..0.5, 10usize..20, 6usize..10)
-                .prop_map(|(minor, a, b)| Mesh::torus(1.0, minor, a, b).unwrap()),
-            (1usize..=2, prop::array::uniform3(-2.0f64..2.0)).prop_map(|(k, b)| blob(k, b)),
-        ],
-        eye in prop::array::uniform3(-1.0f64..1.0),
-        clicks in prop::array::uniform4(prop::array::uniform2(150.0f64..650.0)),
-        nearest in any::<bool>(),
-    ) {
-        let eye = Vector3::from(eye);
-        prop_assume!(eye.norm() > 0.2);
-        let (centre, size) = extent(&mesh);
-        let eye = centre + eye.normalize() * 2.5 * size;
-        let up = if eye.x.abs() + eye.y.abs() > 1e-3 { Vector3::z() } else { Vector3::x() };
-        let camera = Perspective3::new(1.0, 0.9, 0.01 * size, 20.0 * size).to_homogeneous()
-            * Isometry3::look_at_rh(&eye, &centre, &up).to_homogeneous();
-        let longest = longest_edge(&mesh);
-        let valence = largest_valence(&mesh);
-        let config = SimConfig { cut: snapping_curved_stars(), ..SimConfig::default() };
-        let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
-        let area = sim.mesh().rest_area();
-        let layers = if nearest { ScreenLayers::Nearest } else { ScreenLayers::All };
-        let report = sim.cut_screen_layers(&camera, [800.0, 800.0], &clicks, layers).unwrap();
-        let mesh = sim.mesh();
-        assert_oriented_manifold(mesh);
-        let bound = report.snapped_vertices as f64 * valence as f64 * 0.5
-            * CutOptions::default().snap_fraction * longest * longest;
-        prop_assert!((mesh.rest_area() - area).abs() <= bound + 1e-12 * area);
-        let camera = incise::Camera::new(camera, [800.0, 800.0]).unwrap();
-        for e in mesh.edges().iter().filter(|e| e.is_crack()) {
-            for v in e.vertices {
-                let ndc = camera.project(&sim.positions()[v.index()]).unwrap();
-                let px = [(ndc.x + 1.0) * 400.0, (1.0 - ndc.y) * 400.0];
-                let d = pixels_from_stroke(&clicks, px);
-                prop_assert!(d <= 1.0, "crack vertex {v} is {d} px from the stroke");
-            }
-        }
-    }
-}
-
-fn longest_edge(mesh: &Mesh) -> f64 {
-    let p = mesh.positions();
-    mesh.edges()
-        .iter()
-        .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
-        .fold(0.0, f64::max)
-}
-
-fn largest_valence(mesh: &Mesh) -> usize {
-    (0..mesh.vertex_count())
-        .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
-        .max()
-        .unwrap_or(0)
 }

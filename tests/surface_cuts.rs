@@ -6,8 +6,8 @@
 mod common;
 
 use common::surfaces::{
-    assert_oriented_manifold, blob, crack_points, extent, pieces_by_flood, pixels_from_stroke,
-    random_blade, rolled, surface,
+    assert_oriented_manifold, blob, crack_points, extent, largest_area_change_a_snap_makes,
+    pieces_by_flood, pixels_from_stroke, random_blade, rolled, surface, tilted,
 };
 
 use incise::{
@@ -380,8 +380,9 @@ proptest! {
 
     /// A stroke of four random clicks through a camera looking at a random closed or
     /// curved surface from a random side: the mesh stays an oriented manifold with its
-    /// area, and every crack vertex projects onto the stroke (within its chords' quarter
-    /// pixel, and the merge of a crossing a hair from a vertex).
+    /// area (changed, with curved stars snapped, by no more than the moves can), and
+    /// every crack vertex projects onto the stroke (within its chords' quarter pixel,
+    /// and the merge of a crossing a hair from a vertex).
     #[test]
     fn a_screen_stroke_cuts_any_surface_along_the_stroke(
         mesh in prop_oneof![
@@ -394,6 +395,7 @@ proptest! {
         eye in prop::array::uniform3(-1.0f64..1.0),
         clicks in prop::array::uniform4(prop::array::uniform2(150.0f64..650.0)),
         nearest in any::<bool>(),
+        snap_curved_stars in any::<bool>(),
     ) {
         let eye = Vector3::from(eye);
         prop_assume!(eye.norm() > 0.2);
@@ -402,13 +404,17 @@ proptest! {
         let up = if eye.x.abs() + eye.y.abs() > 1e-3 { Vector3::z() } else { Vector3::x() };
         let camera = Perspective3::new(1.0, 0.9, 0.01 * size, 20.0 * size).to_homogeneous()
             * Isometry3::look_at_rh(&eye, &centre, &up).to_homogeneous();
-        let mut sim = Simulation::new(mesh, Material::default(), SimConfig::default()).unwrap();
+        let slide_bound = largest_area_change_a_snap_makes(&mesh);
+        let cut = CutOptions { snap_curved_stars, ..CutOptions::default() };
+        let config = SimConfig { cut, ..SimConfig::default() };
+        let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
         let area = sim.mesh().rest_area();
         let layers = if nearest { ScreenLayers::Nearest } else { ScreenLayers::All };
         let report = sim.cut_screen_layers(&camera, [800.0, 800.0], &clicks, layers).unwrap();
         let mesh = sim.mesh();
         assert_oriented_manifold(mesh);
-        prop_assert!(((mesh.rest_area() - area) / area).abs() <= 1e-12);
+        let moves = if snap_curved_stars { report.snapped_vertices as f64 } else { 0.0 };
+        prop_assert!((mesh.rest_area() - area).abs() <= moves * slide_bound + 1e-12 * area);
         prop_assert!(report.max_deviation <= 0.25);
         let camera = incise::Camera::new(camera, [800.0, 800.0]).unwrap();
         for e in mesh.edges().iter().filter(|e| e.is_crack()) {
@@ -452,20 +458,10 @@ fn a_stroke_that_misses_the_model_changes_nothing_and_a_degenerate_camera_is_ref
 fn a_flat_sheet_is_cut_alike_in_any_orientation() {
     // Snapping, flips and smoothing work in the sheet's own plane, wherever it faces: the
     // same blade across the sheet, turned with it, gives the same cut.
-    let grid = Mesh::grid(30, 30, 1.0, 1.0).unwrap();
-    let turn = nalgebra::Rotation3::new(Vector3::new(0.4, -0.3, 0.2));
-    let positions: Vec<[f64; 3]> = grid
-        .positions()
-        .iter()
-        .map(|p| (turn * p).coords.into())
-        .collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
-    let mut tilted = Mesh::from_indexed(&positions, &triangles).unwrap();
-    let mut flat = grid;
+    let axis = [0.4, -0.3, 0.2];
+    let turn = nalgebra::Rotation3::new(Vector3::from(axis));
+    let mut tilted = tilted(30, axis);
+    let mut flat = Mesh::grid(30, 30, 1.0, 1.0).unwrap();
     let (point, normal) = (Point3::new(0.43, 0.3, 0.0), Vector3::new(1.0, 0.37, 0.0));
     let a = flat
         .cut_blade(

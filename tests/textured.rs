@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::surfaces::triangle_indices;
+
 use incise::{Blade, CutOptions, CutPath, Mesh, TriangleId};
 use nalgebra::{Point2, Point3, Vector3};
 
@@ -12,11 +14,7 @@ use nalgebra::{Point2, Point3, Vector3};
 fn two_charts() -> Mesh {
     let grid = Mesh::grid(7, 7, 6.0, 6.0).unwrap();
     let positions: Vec<[f64; 3]> = grid.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
+    let triangles = triangle_indices(&grid);
     let corner_uvs: Vec<[[f64; 2]; 3]> = triangles
         .iter()
         .map(|t| {
@@ -257,11 +255,7 @@ fn a_vertex_whose_texture_is_not_one_affine_map_of_its_star_stays() {
             }
         })
         .collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
+    let triangles = triangle_indices(&grid);
     let mut mesh = Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles).unwrap();
     let before = mesh.positions()[nudged];
     // Through the nudged vertex's texture neighbourhood, a hair from it.

@@ -102,6 +102,14 @@ impl CutOptions {
         Ok(())
     }
 
+    /// The snapping a blade's or a stroke's planes take from the options.
+    pub(crate) fn plane_snap(&self) -> crate::incision::PlaneSnap {
+        crate::incision::PlaneSnap {
+            fraction: self.snap_fraction,
+            curved_stars: self.snap_curved_stars,
+        }
+    }
+
     /// The incision stage's share of the options.
     fn incision(&self) -> Incision {
         Incision {

@@ -44,10 +44,7 @@ impl Cutter {
     ) -> Result<CutReport> {
         check_positions(mesh, x)?;
         let since = Instant::now();
-        let snap = incision::PlaneSnap {
-            fraction: options.snap_fraction,
-            curved_stars: options.snap_curved_stars,
-        };
+        let snap = options.plane_snap();
         self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
             incision::incise_blade(m, state, x, blade, snap, fixed, since)
         })
@@ -66,10 +63,7 @@ impl Cutter {
     ) -> Result<CutReport> {
         check_positions(mesh, x)?;
         let since = Instant::now();
-        let snap = incision::PlaneSnap {
-            fraction: options.snap_fraction,
-            curved_stars: options.snap_curved_stars,
-        };
+        let snap = options.plane_snap();
         self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
             incision::incise_stroke(m, state, x, stroke, snap, fixed, since)
         })

@@ -211,7 +211,7 @@ pub(crate) fn incise_blade(
     since: Instant,
 ) -> Result<Incised> {
     let (pieces, deviation, snapped) = blade_snap::snap_and_cross(mesh, x, blade, snap, fixed);
-    incise_snapped_or_restore(mesh, state, &pieces, deviation, since, &snapped)
+    incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
 }
 
 /// A screen stroke to cut: every chord's wedge through the camera, the triangles each
@@ -268,7 +268,7 @@ pub(crate) fn incise_stroke(
             .is_some_and(|w| blade_snap::plane_admits(m, x, v, moved, w, snap))
     };
     let (pieces, _, snapped) = blade_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits);
-    incise_snapped_or_restore(mesh, state, &pieces, stroke.deviation, since, &snapped)
+    incise_snapped_surface(mesh, state, &pieces, stroke.deviation, since, &snapped)
 }
 
 /// Cut `mesh` along texture-space `paths` (chords within `tolerance`, texture units):
@@ -299,7 +299,7 @@ pub(crate) fn incise_uv(
     };
     let (pieces, deviation, snapped) =
         blade_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits);
-    incise_snapped_or_restore(mesh, state, &pieces, deviation, since, &snapped)
+    incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
 }
 
 /// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`
@@ -329,24 +329,8 @@ pub(crate) fn incise_surface(
     incise_snapped_surface(mesh, state, pieces, deviation, since, &[])
 }
 
-/// [`incise_snapped_surface`], or on error the vertices in `snapped` put back where they
-/// were, so the mesh is as it was before the snapping too.
-fn incise_snapped_or_restore(
-    mesh: &mut Mesh,
-    state: &mut CutterState,
-    pieces: &[Piece],
-    deviation: f64,
-    since: Instant,
-    snapped: &[snap::Snapped],
-) -> Result<Incised> {
-    incise_snapped_surface(mesh, state, pieces, deviation, since, snapped).inspect_err(|_| {
-        for m in snapped.iter().rev() {
-            mesh.restore_vertex(m.vertex, m.position, m.uv);
-        }
-    })
-}
-
-/// [`incise_surface`] after the vertices in `snapped` were moved onto the cut.
+/// [`incise_surface`] after the vertices in `snapped` were moved onto the cut; on error
+/// they are put back where they were, so the mesh is as it was before the snapping too.
 fn incise_snapped_surface(
     mesh: &mut Mesh,
     state: &mut CutterState,
@@ -357,7 +341,11 @@ fn incise_snapped_surface(
 ) -> Result<Incised> {
     let located = since.elapsed();
     let plan = surface::plan(mesh, pieces);
-    let applied = apply::apply(mesh, &plan, &[], false)?;
+    let applied = apply::apply(mesh, &plan, &[], false).inspect_err(|_| {
+        for m in snapped.iter().rev() {
+            mesh.restore_vertex(m.vertex, m.position, m.uv);
+        }
+    })?;
     let triangulated = since.elapsed();
     let mut report = open_crack(
         mesh,

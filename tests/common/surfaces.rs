@@ -17,11 +17,7 @@ pub fn blob(subdivisions: usize, bumps: [f64; 3]) -> Mesh {
             [p.x * r, p.y * r, p.z * r]
         })
         .collect();
-    let triangles: Vec<[u32; 3]> = sphere
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
+    let triangles = triangle_indices(&sphere);
     Mesh::from_indexed(&positions, &triangles).unwrap()
 }
 
@@ -37,11 +33,7 @@ pub fn rolled(n: usize, turn: f64) -> Mesh {
             [r * a.sin(), p.y, r * (1.0 - a.cos())]
         })
         .collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
+    let triangles = triangle_indices(&grid);
     Mesh::from_indexed(&positions, &triangles).unwrap()
 }
 
@@ -68,11 +60,7 @@ pub fn tilted(n: usize, axis: [f64; 3]) -> Mesh {
         .iter()
         .map(|p| (turn * p).coords.into())
         .collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
+    let triangles = triangle_indices(&grid);
     Mesh::from_indexed(&positions, &triangles).unwrap()
 }
 
@@ -175,4 +163,33 @@ pub fn pixels_from_stroke(clicks: &[[f64; 2]; 4], q: [f64; 2]) -> f64 {
             ((a[0] - q[0]).powi(2) + (a[1] - q[1]).powi(2)).sqrt()
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The longest edge of `mesh`'s rest shape.
+pub fn longest_edge(mesh: &Mesh) -> f64 {
+    let p = mesh.positions();
+    mesh.edges()
+        .iter()
+        .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
+        .fold(0.0, f64::max)
+}
+
+/// The most a snap can change the rest area of `mesh`: a vertex slid at most the snap
+/// fraction of its longest edge changes each of its star's triangles by at most that
+/// distance times half the triangle's far edge.
+pub fn largest_area_change_a_snap_makes(mesh: &Mesh) -> f64 {
+    let valence = (0..mesh.vertex_count())
+        .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
+        .max()
+        .unwrap_or(0);
+    let longest = longest_edge(mesh);
+    valence as f64 * 0.5 * incise::CutOptions::default().snap_fraction * longest * longest
+}
+
+/// `mesh`'s triangles as index triples.
+pub fn triangle_indices(mesh: &Mesh) -> Vec<[u32; 3]> {
+    mesh.triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect()
 }
