@@ -10,7 +10,6 @@
 
 mod apply;
 mod blade;
-mod blade_snap;
 mod bounds;
 mod broad_phase;
 mod euler;
@@ -26,15 +25,16 @@ mod separate;
 mod snap;
 mod state;
 mod surface;
+mod surface_snap;
 mod uv_path;
 mod walk;
 
-pub(crate) use blade_snap::PlaneSnap;
 pub(crate) use polyline::polyline_pieces;
 pub(crate) use project::Projector;
 pub(crate) use report::Incised;
 pub(crate) use state::CutterState;
 pub(crate) use surface::Piece;
+pub(crate) use surface_snap::PlaneSnap;
 
 use std::time::Instant;
 
@@ -210,7 +210,7 @@ pub(crate) fn incise_blade(
     fixed: &[VertexId],
     since: Instant,
 ) -> Result<Incised> {
-    let (pieces, deviation, snapped) = blade_snap::snap_and_cross(mesh, x, blade, snap, fixed);
+    let (pieces, deviation, snapped) = surface_snap::snap_and_cross(mesh, x, blade, snap, fixed);
     incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
 }
 
@@ -265,9 +265,10 @@ pub(crate) fn incise_stroke(
             .wedges
             .iter()
             .find(|w| w.spans(&target))
-            .is_some_and(|w| blade_snap::plane_admits(m, x, v, moved, w, snap))
+            .is_some_and(|w| surface_snap::plane_admits(m, x, v, moved, w, snap))
     };
-    let (pieces, _, snapped) = blade_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits);
+    let (pieces, _, snapped) =
+        surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits);
     incise_snapped_surface(mesh, state, &pieces, stroke.deviation, since, &snapped)
 }
 
@@ -298,7 +299,7 @@ pub(crate) fn incise_uv(
         curved_stars: false,
     };
     let (pieces, deviation, snapped) =
-        blade_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits);
+        surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits);
     incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
 }
 

@@ -1,10 +1,12 @@
-//! Node snapping for a blade or a screen stroke's planes (docs/method.md §1): a crossing
-//! within a fraction of its edge from a vertex whose star is flat slides that vertex
-//! along the edge onto the plane, in the rest shape and in the positions the cut is made
-//! in alike (the same edge parameter in both), so no sliver is left beside it. A curved
-//! star moves only when the cut's options allow it ([`PlaneSnap::curved_stars`]): the
-//! move keeps the vertex on the surface but changes the surface and its area near it.
-//! The crossing is then found again with the vertex on the plane.
+//! Node snapping for surface cuts (docs/method.md §1): a crossing within a fraction of
+//! its edge from a vertex slides that vertex along the edge onto the cut, in the rest
+//! shape and in the positions the cut is made in alike (the same edge parameter in both,
+//! and in the texture coordinates), so no sliver is left beside it; the crossing is then
+//! found again. Each source says which vertices may move: a blade's or a stroke chord's
+//! plane takes flat stars, and curved ones when the cut's options allow it
+//! ([`PlaneSnap::curved_stars`]: the vertex stays on the surface, but the surface and its
+//! area change near it); a texture-space path takes flat stars whose texture is one
+//! affine map of them.
 
 use nalgebra::Point3;
 
@@ -15,7 +17,8 @@ use super::surface::Piece;
 use crate::curve::Blade;
 use crate::mesh::{Mesh, VertexId};
 
-/// Which vertices a crossing of a blade or of a stroke's planes may move onto them.
+/// How far a crossing reaches for a vertex to move onto the cut, and whether a curved
+/// star's vertex may move onto a plane.
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct PlaneSnap {
     /// A crossing this fraction of its edge or nearer an end moves that end; 0: none.
