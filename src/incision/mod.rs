@@ -286,6 +286,11 @@ pub(crate) fn incise_uv(
     fixed: &[VertexId],
     since: Instant,
 ) -> Result<Incised> {
+    let (found, deviation) = uv_pieces(mesh, paths, tolerance);
+    if !surface_snap::reaches_a_vertex(&found, snap_fraction) {
+        // Nothing to snap: no copy of the positions, no second crossing.
+        return incise_snapped_surface(mesh, state, &found, deviation, since, &[]);
+    }
     let rest = mesh.positions().to_vec();
     let cross =
         |m: &Mesh, _: &[nalgebra::Point3<f64>], _: &[VertexId]| uv_pieces(m, paths, tolerance);

@@ -127,6 +127,15 @@ pub(super) fn snap_and_cross_by(
     (found, deviation, snapped)
 }
 
+/// Whether a piece of `found` ends on an edge within `fraction` of one of its ends: a
+/// vertex snapping could move.
+pub(super) fn reaches_a_vertex(found: &[Piece], fraction: f64) -> bool {
+    found
+        .iter()
+        .flat_map(|p| [p.from, p.to])
+        .any(|end| matches!(end, Place::Edge { s, .. } if s < fraction || s > 1.0 - fraction))
+}
+
 /// Whether a plane (a blade's, a stroke chord's) lets `v` move onto it: no star triangle
 /// comes to lie in the plane, and a curved star (when `snap` lets curved stars move at
 /// all) keeps the pieces the cut makes.
