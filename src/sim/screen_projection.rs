@@ -2,11 +2,11 @@
 //! projected through the camera and binned in a grid, and the rays through them.
 //!
 //! A stroke touches a few triangles of a large model, but which ones depends on where
-//! every vertex is now (the surface moves every step), so the positions are projected
-//! once per stroke. That pass is kept to what the question needs: each vertex gets the
-//! sides of the stroke's box it lies beyond (Cohen–Sutherland outcodes, a byte a vertex),
-//! a triangle is dropped when its three vertices lie beyond one side, and only the
-//! triangles left get their corners and a place in the grid.
+//! every vertex is now (the surface moves every step), so every position is compared with
+//! the stroke's box once per stroke. That pass is kept to what the question needs: each
+//! vertex gets the sides of the box it lies beyond (Cohen–Sutherland outcodes, a byte a
+//! vertex), a triangle is dropped when its three vertices lie beyond one side, and only
+//! the triangles left get their corners and a place in the grid.
 
 use nalgebra::{Matrix4, Point2, Point3, Vector3, Vector4};
 
@@ -20,7 +20,9 @@ pub(super) type NdcBox = (Point2<f64>, Point2<f64>);
 /// A hit of the screen path on one triangle of one layer.
 #[derive(Copy, Clone, Debug)]
 pub(super) struct Hit {
+    /// The triangle hit.
     pub triangle: TriangleId,
+    /// Where, in material coordinates.
     pub material: Point2<f64>,
     /// Smallest barycentric coordinate in the triangle.
     pub clearance: f64,
@@ -37,9 +39,9 @@ const UNSEEN: u8 = 16;
 
 /// Each vertex's outcode against `within` (normalised device coordinates).
 ///
-/// Compared in clip space (x < lo w for w > 0 is x / w < lo), branch-free: no division
-/// a vertex, and the pass over every vertex vectorises. Rounding at the box's sides
-/// only moves a triangle there in or out, and the box is wider than the stroke.
+/// Compared in clip space (x < lo w for w > 0 is x / w < lo), without a division or a
+/// branch a vertex. Rounding at the box's sides only moves a triangle there in or out,
+/// and the box is wider than the stroke.
 fn outcodes(camera: &Camera, x: &[Point3<f64>], within: &NdcBox) -> Vec<u8> {
     let m = &camera.view_projection;
     let row = |r: usize| [m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]];
