@@ -113,16 +113,22 @@ fn main() -> Result<(), incise::Error> {
 fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
     println!();
     println!(
-        "| blade across | curved stars snapped | worst AR, median of cuts | worst AR, worst cut | AR p95, median | cuts with a triangle above 3 | new triangles per crossed, median | largest rest-area change (relative) |"
+        "| cut | curved stars snapped | worst AR, median of cuts | worst AR, worst cut | AR p95, median | cuts with a triangle above 3 | new triangles per crossed, median | largest rest-area change (relative) |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     let surfaces = [
         (
-            "sphere (icosphere, 5,120 triangles)",
+            "blade across a sphere (icosphere, 5,120 triangles)",
             Mesh::icosphere(0.5, 4)?,
         ),
-        ("torus (60 x 24)", Mesh::torus(0.4, 0.15, 60, 24)?),
-        ("open tube (40 x 40)", Mesh::tube(0.2, 1.0, 40, 40)?),
+        (
+            "blade across a torus (60 x 24)",
+            Mesh::torus(0.4, 0.15, 60, 24)?,
+        ),
+        (
+            "blade across an open tube (40 x 40)",
+            Mesh::tube(0.2, 1.0, 40, 40)?,
+        ),
     ];
     for (name, mesh) in &surfaces {
         let p = mesh.positions();
