@@ -118,6 +118,14 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
     println!("|---|---|---|---|---|---|---|---|");
     let surfaces = [
         (
+            "blade across the flat 50 x 50 sheet",
+            Mesh::grid(50, 50, 1.0, 1.0)?,
+        ),
+        (
+            "blade across the 50 x 50 sheet turned in space",
+            tilted(50)?,
+        ),
+        (
             "blade across a sphere (icosphere, 5,120 triangles)",
             Mesh::icosphere(0.5, 4)?,
         ),
@@ -159,6 +167,24 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
         }
     }
     screen_strokes(if planes < 40 { 2 } else { 16 })
+}
+
+/// The flat unit `n` x `n` sheet turned about a slanted axis: flat, in no coordinate
+/// plane.
+fn tilted(n: usize) -> Result<Mesh, incise::Error> {
+    let grid = Mesh::grid(n, n, 1.0, 1.0)?;
+    let turn = nalgebra::Rotation3::new(Vector3::new(0.4, -0.7, 0.3));
+    let positions: Vec<[f64; 3]> = grid
+        .positions()
+        .iter()
+        .map(|p| (turn * p).coords.into())
+        .collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    Mesh::from_indexed(&positions, &triangles)
 }
 
 /// Strokes across a sphere seen from the side through a camera (cutting both layers),

@@ -8,7 +8,7 @@ mod common;
 use common::invariants::assembly_difference;
 use common::surfaces::{
     assert_oriented_manifold, crack_points, extent, largest_area_change_a_snap_makes, longest_edge,
-    pieces_by_flood, random_blade, surface,
+    pieces_by_flood, random_blade, surface, tilted,
 };
 use incise::{Blade, CutOptions, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Point3, Vector3};
@@ -99,6 +99,75 @@ fn snapped_curved_stars_keep_the_flat_sheets_quality_beside_vertices_of_a_sphere
         // Without it, a crossing a hair from a vertex that may not move leaves a sliver.
         exact.sort_by(f64::total_cmp);
         assert!(exact[exact.len() / 2] > 10.0, "median worst {exact:?}");
+    }
+}
+
+/// The unit sheet's outline vertices after a cut: each on one of its four sides.
+fn on_the_unit_squares_sides(mesh: &Mesh) -> bool {
+    mesh.positions().iter().all(|p| {
+        let inside = p.x > 0.0 && p.x < 1.0 && p.y > 0.0 && p.y < 1.0;
+        let on_side = (p.x == 0.0 || p.x == 1.0 || p.y == 0.0 || p.y == 1.0)
+            && (0.0..=1.0).contains(&p.x)
+            && (0.0..=1.0).contains(&p.y);
+        inside || on_side
+    })
+}
+
+#[test]
+fn blades_across_a_flat_sheet_slide_its_outline_vertices_along_the_outline_and_leave_no_sliver() {
+    let mesh = Mesh::grid(50, 50, 1.0, 1.0).unwrap();
+    let (centre, size) = extent(&mesh);
+    for options in [CutOptions::default(), snapping_curved_stars()] {
+        for blade in planes(centre, size, 16) {
+            let mut cut = mesh.clone();
+            let report = cut.cut_blade(&blade, &options).unwrap();
+            let worst = report.refine.unwrap().after.aspect_ratio.max;
+            // The refinement's threshold, d = 3, holds beside the outline too: a border
+            // vertex a crossing passes near slides along the border onto the plane.
+            assert!(worst <= 3.0 + 1e-9, "worst aspect ratio {worst}");
+            assert!(on_the_unit_squares_sides(&cut), "a vertex left the outline");
+            let change = (cut.rest_area() - mesh.rest_area()).abs() / mesh.rest_area();
+            assert!(change < 1e-12, "area change {change:e}");
+            for p in crack_points(&cut) {
+                assert!(
+                    blade.signed_distance(&p).abs() <= 1e-12 * size,
+                    "{p} off the plane"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_blade_a_hair_from_a_vertex_moves_the_vertex_onto_it_on_flat_sheets_in_any_orientation() {
+    // A crossing this near a vertex merges into it; the vertex then slides onto the
+    // plane (its star is flat), so the crack lies on the plane, not a hair beside it.
+    for mesh in [
+        Mesh::grid(10, 10, 1.0, 1.0).unwrap(),
+        tilted(10, [0.4, -0.7, 0.3]),
+    ] {
+        let (_, size) = extent(&mesh);
+        let h = longest_edge(&mesh);
+        // Vertex 44 lies inside the sheet; the plane passes 1e-6 of an edge from it.
+        let v = mesh.positions()[44];
+        let (e1, e2) = (mesh.positions()[45] - v, mesh.positions()[54] - v);
+        // A slope that meets no other vertex of the sheet, the normal in its plane.
+        let along = e1 + e2 * 0.37;
+        let normal = e1.cross(&e2).cross(&along);
+        let blade = Blade::plane(v + normal.normalize() * (1e-6 * h), normal).unwrap();
+        let mut cut = mesh.clone();
+        let report = cut.cut_blade(&blade, &CutOptions::default()).unwrap();
+        assert!(report.snapped_vertices >= 1);
+        assert!(blade.signed_distance(&cut.positions()[44]).abs() <= 1e-12 * size);
+        for p in crack_points(&cut) {
+            assert!(
+                blade.signed_distance(&p).abs() <= 1e-12 * size,
+                "{p} off the plane"
+            );
+        }
+        let change = (cut.rest_area() - mesh.rest_area()).abs() / mesh.rest_area();
+        assert!(change < 1e-12, "area change {change:e}");
+        assert_oriented_manifold(&cut);
     }
 }
 

@@ -267,8 +267,16 @@ pub(crate) fn incise_stroke(
             .find(|w| w.spans(&target))
             .is_some_and(|w| surface_snap::plane_admits(m, x, v, moved, w, snap))
     };
+    let offset = |x: &[nalgebra::Point3<f64>], v: VertexId| {
+        let p = x[v.index()];
+        stroke
+            .wedges
+            .iter()
+            .find(|w| w.spans(&p))
+            .map(|w| w.signed_distance(&p))
+    };
     let (pieces, _, snapped) =
-        surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits);
+        surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits, &offset);
     incise_snapped_surface(mesh, state, &pieces, stroke.deviation, since, &snapped)
 }
 
@@ -304,7 +312,7 @@ pub(crate) fn incise_uv(
         curved_stars: false,
     };
     let (pieces, deviation, snapped) =
-        surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits);
+        surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits, &|_, _| None);
     incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
 }
 

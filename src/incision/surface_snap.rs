@@ -42,6 +42,7 @@ pub(super) fn snap_and_cross(
         fixed,
         &|mesh, x, _| pieces(mesh, x, blade, None),
         &|mesh, x, v, _, moved| plane_admits(mesh, x, v, moved, blade, snap),
+        &|x, v| Some(blade.signed_distance(&x[v.index()])),
     )
 }
 
@@ -55,9 +56,17 @@ pub(super) type Crossing<'a> = &'a dyn Fn(&Mesh, &[Point3<f64>], &[VertexId]) ->
 pub(super) type Admits<'a> =
     &'a dyn Fn(&Mesh, &[Point3<f64>], VertexId, Point3<f64>, &dyn Fn(VertexId) -> bool) -> bool;
 
+/// A vertex's signed distance from the cut in some positions, where the cut has one (a
+/// plane's); `None` where it has none (a texture-space path), so a vertex the crossing
+/// merged into stays where it is.
+pub(super) type Offset<'a> = &'a dyn Fn(&[Point3<f64>], VertexId) -> Option<f64>;
+
 /// [`snap_and_cross`] for any cut: `cross` finds the crossing, and `admits` says which
 /// of the vertices near it may move onto it (besides the checks every move passes: not
-/// fixed, not twice, no fold); the moves slide along the crossed edges.
+/// fixed, not twice, no fold); the moves slide along the crossed edges. A vertex the
+/// crossing passes through without lying on the cut (nearer it than a thousandth of its
+/// shortest edge, `offset` away) slides along its edge to the nearest crossing beyond
+/// it, onto the cut, by the same rules.
 pub(super) fn snap_and_cross_by(
     mesh: &mut Mesh,
     x: &[Point3<f64>],
@@ -65,6 +74,7 @@ pub(super) fn snap_and_cross_by(
     fixed: &[VertexId],
     cross: Crossing,
     admits: Admits,
+    offset: Offset,
 ) -> (Vec<Piece>, f64, Vec<Snapped>) {
     let (found, deviation) = cross(mesh, x, &[]);
     let snap_fraction = snap.fraction;
@@ -75,15 +85,9 @@ pub(super) fn snap_and_cross_by(
     let mut snapped: Vec<Snapped> = Vec::new();
     for piece in &found {
         for end in [piece.from, piece.to] {
-            let Place::Edge { edge, s } = end else {
-                continue;
-            };
-            let [a, b] = mesh.edge_row(edge).vertices;
-            let (v, w, t) = if s < snap_fraction {
-                (a, b, s)
-            } else if s > 1.0 - snap_fraction {
-                (b, a, 1.0 - s)
-            } else {
+            let positions = if moved_x.is_empty() { x } else { &moved_x[..] };
+            let Some((v, w, t)) = slide_onto_the_cut(mesh, positions, end, snap_fraction, offset)
+            else {
                 continue;
             };
             // Not twice, and not along an edge whose other end already moved onto the
@@ -93,7 +97,6 @@ pub(super) fn snap_and_cross_by(
             {
                 continue;
             }
-            let positions = if moved_x.is_empty() { x } else { &moved_x[..] };
             let target = positions[v.index()] + (positions[w.index()] - positions[v.index()]) * t;
             let moved = |u: VertexId| snapped.iter().any(|m| m.vertex == u);
             if !admits(mesh, positions, v, target, &moved) {
@@ -127,6 +130,48 @@ pub(super) fn snap_and_cross_by(
     (found, deviation, snapped)
 }
 
+/// The slide that would put piece end `end` on a vertex on the cut: `(v, w, t)`, vertex
+/// `v` the fraction `t` of the way to `w`. An end on an edge within `fraction` of a
+/// vertex moves that vertex along the edge; an end at a vertex off the cut (the
+/// crossing merged into it) moves it along the edge to the neighbour beyond the cut
+/// whose crossing is nearest, when that crossing lies within `fraction`.
+fn slide_onto_the_cut(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    end: Place,
+    fraction: f64,
+    offset: Offset,
+) -> Option<(VertexId, VertexId, f64)> {
+    match end {
+        Place::Edge { edge, s } => {
+            let [a, b] = mesh.edge_row(edge).vertices;
+            if s < fraction {
+                Some((a, b, s))
+            } else if s > 1.0 - fraction {
+                Some((b, a, 1.0 - s))
+            } else {
+                None
+            }
+        }
+        Place::Vertex(v) => {
+            let d = offset(x, v).filter(|&d| d != 0.0)?;
+            mesh.triangles_around(v)
+                .iter()
+                .flat_map(|&t| mesh.tri(t).vertices)
+                .filter(|&w| w != v)
+                .filter_map(|w| {
+                    let e = offset(x, w)?;
+                    // Beyond the cut: the edge crosses it the fraction d / (d - e) along.
+                    (e * d < 0.0).then(|| (w, d / (d - e)))
+                })
+                .filter(|&(_, t)| t < fraction)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(w, t)| (v, w, t))
+        }
+        _ => None,
+    }
+}
+
 /// Whether a piece of `found` ends on an edge within `fraction` of one of its ends: a
 /// vertex snapping could move.
 pub(super) fn reaches_a_vertex(found: &[Piece], fraction: f64) -> bool {
@@ -151,8 +196,11 @@ pub(super) fn plane_admits(
     if lays_a_triangle_on_the_blade(mesh, v, &on_plane) {
         return false;
     }
-    let curved = snap.curved_stars && !mesh.star_is_flat(v);
-    !curved || !could_change_the_pieces(mesh, x, plane, v, snap.fraction, &on_plane)
+    // An outline vertex moves along a bent outline only when curved stars may, and
+    // then, as a curved star's, it could cut off less than the cut was to (a cap of a
+    // disc's rim); a plane cannot cross both edges of a straight outline.
+    let bends = snap.curved_stars && (!mesh.star_is_flat(v) || mesh.outline_bends_at(v));
+    !bends || !could_change_the_pieces(mesh, x, plane, v, snap.fraction, &on_plane)
 }
 
 /// Whether moving `v` onto the blade would lay a star triangle in the blade's plane (its
@@ -174,7 +222,8 @@ fn lays_a_triangle_on_the_blade(
 
 /// Whether moving curved-star vertex `v` onto the blade could change the pieces the cut
 /// makes. It could unless the neighbours on its side (not counting those already moved
-/// onto the blade, `on_blade`) form one run around it, so the part of the surface on
+/// onto the blade, `on_blade`) form one run around it (along its open fan, for a vertex
+/// of the outline), so the part of the surface on
 /// its side keeps its connections without `v`, and one of them is out of snapping's
 /// reach (no crossing on its edges within `fraction` of it), so stays there whatever
 /// else moves. Moving every vertex of a cap, or of a ridge narrower than the reach, onto
@@ -199,9 +248,14 @@ fn could_change_the_pieces(
             (c[(k + 1) % 3], c[(k + 2) % 3])
         })
     };
-    let runs = link(v)
+    // A run starts where the link enters its side; on the outline the link is open,
+    // and a run may start at its first vertex (one that follows no other).
+    let entered = link(v)
         .filter(|&(a, b)| !on_its_side(a) && on_its_side(b))
         .count();
+    let opens_on_its_side = link(v).any(|(a, _)| on_its_side(a) && !link(v).any(|(_, b)| b == a));
+    let runs = entered + usize::from(opens_on_its_side);
+
     let out_of_reach = |u: VertexId| {
         let d = distance(u);
         link(u).all(|(w, _)| {

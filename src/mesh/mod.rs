@@ -24,6 +24,7 @@ mod ids;
 mod moving;
 mod obj;
 mod quality;
+mod slide;
 mod snapshot;
 mod surface_point;
 mod surfaces;

@@ -396,25 +396,15 @@ impl Mesh {
 /// A star whose triangles' normals meet at an angle with a sine below this is flat: a
 /// vertex may slide inside it without changing the surface (its area changes by about
 /// the square of it).
-const FLAT_STAR_SINE: f64 = 1e-12;
+pub(super) const FLAT_STAR_SINE: f64 = 1e-12;
 
 /// A star's texture coordinates are one affine map of its positions when none strays
 /// from the map by more than this fraction of the star's texture extent.
 const AFFINE_UV_TOLERANCE: f64 = 1e-9;
 
-/// The smallest angle of a triangle with these corners, in radians.
-fn smallest_angle(c: [Point3<f64>; 3]) -> f64 {
-    (0..3)
-        .map(|i| {
-            let (u, w) = (c[(i + 1) % 3] - c[i], c[(i + 2) % 3] - c[i]);
-            u.cross(&w).norm().atan2(u.dot(&w))
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 impl Mesh {
     /// Whether an edge at `v` is a crack edge (opened or not).
-    fn has_crack_edge_at(&self, v: VertexId) -> bool {
+    pub(super) fn has_crack_edge_at(&self, v: VertexId) -> bool {
         self.stars[v.index()].iter().any(|&s| {
             self.triangles[s.index()].edges.iter().any(|&f| {
                 let edge = &self.edges[f.index()];
@@ -568,98 +558,5 @@ impl Mesh {
         let uv = self.uv_interpolated(t, &b);
         self.restore_vertex(v, to, uv);
         Ok((corners, b))
-    }
-
-    /// Slide vertex `v` the fraction `t` of the way along its edge to `w`, inside its
-    /// star. When the star is flat (its triangles in one plane, in any orientation) the
-    /// surface and its area stay as they were; a curved star is slid only when
-    /// `allow_curved_star` says so, and then the new position lies on the surface (on the
-    /// edge) but the star's other triangles turn about their far edges, so the surface
-    /// and its area change near `v`. The texture coordinates follow the edge. Returns the
-    /// corners and barycentric coordinates of the new position in a star triangle before
-    /// the move (what a simulation carries the move by). Refused, changing nothing: a
-    /// vertex on the boundary or a crack, with seam copies or on a UV seam, a curved star
-    /// not allowed, or a move that would fold a star triangle or make its smallest angle
-    /// less than half of what the star's was (at most ten degrees).
-    pub(crate) fn slide_vertex_along_edge(
-        &mut self,
-        v: VertexId,
-        w: VertexId,
-        t: f64,
-        allow_curved_star: bool,
-    ) -> Result<([VertexId; 3], [f64; 3])> {
-        let item = || format!("vertex {v}");
-        let e = self
-            .edge_between(v, w)
-            .ok_or_else(|| Error::edit(item(), format!("has no edge to vertex {w}")))?;
-        if !(t > 0.0 && t < 1.0) {
-            return Err(Error::edit(item(), "the slide must stay inside the edge"));
-        }
-        if self.seams[v.index()] != v || self.is_on_boundary(v) || self.is_on_uv_seam(v) {
-            return Err(Error::edit(
-                item(),
-                "lies on the boundary, a crack or a UV seam",
-            ));
-        }
-        let star: smallvec::SmallVec<[TriangleId; 12]> =
-            smallvec::SmallVec::from_slice(&self.stars[v.index()]);
-        if self.has_crack_edge_at(v) {
-            return Err(Error::edit(item(), "lies on a crack"));
-        }
-        let normal = |s: TriangleId, moved: Option<Point3<f64>>| {
-            let c = self.triangles[s.index()].vertices.map(|u| match moved {
-                Some(p) if u == v => p,
-                _ => self.positions[u.index()],
-            });
-            (c[1] - c[0]).cross(&(c[2] - c[0]))
-        };
-        let curved = !self.star_is_flat(v);
-        if curved && !allow_curved_star {
-            return Err(Error::edit(item(), "its star is not flat"));
-        }
-        let first = normal(star[0], None);
-        let from = self.positions[v.index()];
-        let to = from + (self.positions[w.index()] - from) * t;
-        let corners_of = |s: TriangleId, moved: Option<Point3<f64>>| {
-            self.triangles[s.index()].vertices.map(|u| match moved {
-                Some(p) if u == v => p,
-                _ => self.positions[u.index()],
-            })
-        };
-        let before = star
-            .iter()
-            .map(|&s| smallest_angle(corners_of(s, None)))
-            .fold(f64::INFINITY, f64::min);
-        for &s in &star {
-            let n = normal(s, Some(to));
-            // A curved star's triangles face their own ways: each keeps its own facing.
-            let facing = if curved { normal(s, None) } else { first };
-            if !(n.dot(&facing) > 0.0) || self.is_flat_corners(corners_of(s, Some(to))) {
-                return Err(Error::edit(
-                    item(),
-                    format!("sliding would fold triangle {s}"),
-                ));
-            }
-            if smallest_angle(corners_of(s, Some(to))) < 0.5 * before.min(10f64.to_radians()) {
-                return Err(Error::edit(
-                    item(),
-                    format!("sliding would thin triangle {s}"),
-                ));
-            }
-        }
-        // A star triangle holding the edge, and the new position's coordinates in it.
-        let (holder, _) = self.edges[e.index()].triangles();
-        let corners = self.triangles[holder.index()].vertices;
-        let mut bary = [0.0; 3];
-        for (k, &c) in corners.iter().enumerate() {
-            if c == v {
-                bary[k] = 1.0 - t;
-            } else if c == w {
-                bary[k] = t;
-            }
-        }
-        let uv = self.uv_interpolated(holder, &bary);
-        self.restore_vertex(v, to, uv);
-        Ok((corners, bary))
     }
 }
