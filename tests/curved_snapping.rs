@@ -11,7 +11,7 @@ use common::surfaces::{
     pieces_by_flood, random_blade, surface, tilted,
 };
 use incise::{Blade, CutOptions, Material, Mesh, SimConfig, Simulation, VertexId};
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Isometry3, Perspective3, Point3, Vector3};
 use proptest::prelude::*;
 
 fn snapping_curved_stars() -> CutOptions {
@@ -168,6 +168,45 @@ fn a_blade_a_hair_from_a_vertex_moves_the_vertex_onto_it_on_flat_sheets_in_any_o
         let change = (cut.rest_area() - mesh.rest_area()).abs() / mesh.rest_area();
         assert!(change < 1e-12, "area change {change:e}");
         assert_oriented_manifold(&cut);
+    }
+}
+
+#[test]
+fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_there() {
+    // A stroke's chords meet where the ray through their shared corner meets the
+    // surface; corners clear of the edges there, and curved stars snapped onto the
+    // chords' planes, leave the stroke's worst triangle a few times the threshold at
+    // most (a corner a hair from an edge made slivers of aspect ratio 90-480).
+    let camera = Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
+        * Isometry3::look_at_rh(
+            &Point3::new(2.5, 0.3, 0.4),
+            &Point3::origin(),
+            &Vector3::z(),
+        )
+        .to_homogeneous();
+    let sphere = Mesh::icosphere(0.5, 4).unwrap();
+    let config = SimConfig {
+        cut: snapping_curved_stars(),
+        ..SimConfig::default()
+    };
+    for k in 0..4 {
+        let y = 250.0 + 80.0 * k as f64;
+        let clicks = [
+            [150.0, y],
+            [350.0, y + 30.0],
+            [450.0, y - 25.0],
+            [650.0, y + 10.0],
+        ];
+        let mut sim = Simulation::new(sphere.clone(), Material::default(), config).unwrap();
+        let report = sim.cut_screen(&camera, [800.0, 800.0], &clicks).unwrap();
+        assert!(
+            report.max_deviation <= 0.25,
+            "chords {} px off",
+            report.max_deviation
+        );
+        let worst = report.refine.unwrap().after.aspect_ratio.max;
+        assert!(worst < 10.0, "stroke {k}: worst aspect ratio {worst}");
+        assert_oriented_manifold(sim.mesh());
     }
 }
 

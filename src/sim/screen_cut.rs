@@ -10,6 +10,11 @@
 //! those close to an edge of their triangle: a polyline corner a hair from an edge would
 //! make a sliver the cut has to resolve, while the chord past it crosses the edge within
 //! the sampling's chordal error of the exact point.
+//!
+//! On a surface that is not a height field the stroke is flattened into chords instead,
+//! each crossed as a plane through the eye; their corners are kept off the triangles'
+//! edges likewise, on every layer under them, since the crack bends where a corner's ray
+//! meets the surface.
 
 use nalgebra::{Matrix4, Point2, Point3};
 use serde::{Deserialize, Serialize};
@@ -24,8 +29,27 @@ use crate::{Error, Result};
 
 /// Samples per projected mean edge length along the path (at least 256 in all).
 const SAMPLES_PER_EDGE: f64 = 6.0;
+/// Samples per projected mean edge length along a stroke flattened into chords: enough
+/// that a triangle the stroke crosses holds a few well inside it, where a corner may go
+/// ([`simplified_clear_of_edges`]).
+const STROKE_SAMPLES_PER_EDGE: f64 = 24.0;
 /// Samples whose smallest barycentric coordinate is below this are not polyline corners.
 const EDGE_CLEARANCE: f64 = 0.05;
+/// A stroke's corner bends the crack where its ray meets the surface: inside a triangle
+/// at least this barycentric fraction from each of its edges on every layer, the bend
+/// leaves triangles that bisection can mend ([`is_clear_for_a_joint`]).
+const JOINT_EDGE_CLEARANCE: f64 = 0.12;
+
+/// A corner moves at most this many mean edge lengths along the stroke to be clear of
+/// the edges ([`simplified_clear_of_edges`]); beyond, it stays where it was.
+const JOINT_REACH_EDGES: f64 = 4.0;
+
+/// Whether barycentric coordinates `b` place a stroke's corner where its bend leaves no
+/// sliver: [`JOINT_EDGE_CLEARANCE`] from each edge.
+fn is_clear_for_a_joint(b: &[f64; 3]) -> bool {
+    b.iter().all(|&c| c >= JOINT_EDGE_CLEARANCE)
+}
+
 /// Consecutive material points closer than this are one (a ray hitting the edge two
 /// triangles share gives the point twice, to rounding): material units, far below any
 /// edge and far above the rounding of a unit sheet's coordinates.
@@ -136,6 +160,22 @@ fn simplify(points: &[Point2<f64>], tolerance: f64) -> Vec<Point2<f64>> {
 
 /// [`simplify`], as the indices of the points kept.
 fn simplified(points: &[Point2<f64>], tolerance: f64) -> Vec<usize> {
+    simplified_clear_of_edges(points, tolerance, &|_| true, 0)
+}
+
+/// [`simplified`], preferring corners well inside the mesh's triangles: where the point
+/// that would become a corner is not `clear` (see [`is_clear_for_a_joint`]), the nearest
+/// point within `reach` samples of it that is becomes the corner instead (the split goes
+/// on until every point lies within `tolerance`, so the chords stay as close). A
+/// stroke's chords meet where the ray through their shared corner meets the surface: a
+/// corner a hair from an edge would bend the crack beside the edge, in a sliver that no
+/// bisection or vertex move mends.
+fn simplified_clear_of_edges(
+    points: &[Point2<f64>],
+    tolerance: f64,
+    clear: &dyn Fn(usize) -> bool,
+    reach: usize,
+) -> Vec<usize> {
     if points.len() <= 2 || !(tolerance > 0.0) {
         return (0..points.len()).collect();
     }
@@ -143,6 +183,7 @@ fn simplified(points: &[Point2<f64>], tolerance: f64) -> Vec<usize> {
     keep[0] = true;
     keep[points.len() - 1] = true;
     let mut stack = vec![(0, points.len() - 1)];
+    let mut judged: Vec<Option<bool>> = vec![None; points.len()];
     while let Some((a, b)) = stack.pop() {
         let (pa, pb) = (points[a], points[b]);
         let d = pb - pa;
@@ -160,9 +201,22 @@ fn simplified(points: &[Point2<f64>], tolerance: f64) -> Vec<usize> {
             }
         }
         if worst.0 > tolerance {
-            keep[worst.1] = true;
-            stack.push((a, worst.1));
-            stack.push((worst.1, b));
+            let w = worst.1;
+            // Each point judged once: a judgement casts a ray through every layer.
+            let mut is_clear = |i: usize| *judged[i].get_or_insert_with(|| clear(i));
+            let corner = if is_clear(w) {
+                w
+            } else {
+                (1..=reach)
+                    .flat_map(|d| [w.checked_sub(d), Some(w + d)])
+                    .flatten()
+                    .filter(|&i| i > a && i < b)
+                    .find(|&i| is_clear(i))
+                    .unwrap_or(w)
+            };
+            keep[corner] = true;
+            stack.push((a, corner));
+            stack.push((corner, b));
         }
     }
     (0..points.len()).filter(|&i| keep[i]).collect()
@@ -276,13 +330,26 @@ impl Simulation {
             let paths = self::layers(&projection, &self.mesh, segment);
             return self.cut_all(&paths);
         }
-        let samples = ((segment.arc_length() / projection.mean_size()) * SAMPLES_PER_EDGE)
+        let samples = ((segment.arc_length() / projection.mean_size()) * STROKE_SAMPLES_PER_EDGE)
             .clamp(256.0, 200_000.0) as usize;
         let points: Vec<Point2<f64>> = (0..=samples)
             .map(|k| segment.point(k as f64 / samples as f64))
             .collect();
         let pixel = 2.0 / viewport[0].max(viewport[1]);
-        let kept = simplified(&points, STROKE_CHORD_PIXELS * pixel);
+        // A corner clear of edges and vertices on every layer under it (with none, the
+        // stroke is off the mesh there, and any corner will do).
+        let clear = |i: usize| {
+            projection
+                .hits(&self.mesh, &points[i])
+                .iter()
+                .all(|h| is_clear_for_a_joint(&h.bary))
+        };
+        let kept = simplified_clear_of_edges(
+            &points,
+            STROKE_CHORD_PIXELS * pixel,
+            &clear,
+            (JOINT_REACH_EDGES * STROKE_SAMPLES_PER_EDGE) as usize,
+        );
         let deviation = chord_deviation(&points, &kept) / pixel;
         let mut corners: Vec<Point2<f64>> = kept.iter().map(|&i| points[i]).collect();
         // Wedge k stands on the chord from corner k to corner k + 1 (a repeated corner
@@ -327,4 +394,33 @@ fn chord_deviation(points: &[Point2<f64>], kept: &[usize]) -> f64 {
         .flat_map(|w| (w[0]..=w[1]).map(move |i| (w[0], w[1], i)))
         .map(|(a, b, i)| crate::geometry::segment_distance(&points[a], &points[b], &points[i]))
         .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_move_to_clear_points_and_the_chords_stay_within_the_tolerance() {
+        // A quarter circle, densely sampled; every point whose index is a multiple of
+        // five "lies near an edge".
+        let points: Vec<Point2<f64>> = (0..=400)
+            .map(|k| {
+                let a = std::f64::consts::FRAC_PI_2 * k as f64 / 400.0;
+                Point2::new(a.cos(), a.sin())
+            })
+            .collect();
+        let tolerance = 1e-3;
+        let clear = |i: usize| i % 5 != 0;
+        let plain = simplified(&points, tolerance);
+        let kept = simplified_clear_of_edges(&points, tolerance, &clear, 3);
+        assert!(plain[1..plain.len() - 1].iter().any(|&i| !clear(i)));
+        for &i in &kept[1..kept.len() - 1] {
+            assert!(clear(i), "corner {i} is not clear");
+        }
+        assert!(chord_deviation(&points, &kept) <= tolerance);
+        // With nowhere clear within reach, the corner stays where the split put it.
+        let nowhere = simplified_clear_of_edges(&points, tolerance, &|_| false, 3);
+        assert_eq!(nowhere, plain);
+    }
 }

@@ -26,6 +26,8 @@ pub(super) struct Hit {
     pub material: Point2<f64>,
     /// Smallest barycentric coordinate in the triangle.
     pub clearance: f64,
+    /// The barycentric coordinates in the triangle.
+    pub bary: [f64; 3],
 }
 
 /// A vertex's outcode: it lies left of, right of, below or above the box looked under
@@ -219,24 +221,22 @@ impl Projection {
         t: TriangleId,
         q: &Point2<f64>,
     ) -> Option<Point2<f64>> {
-        self.material_point_with_clearance(mesh, t, q)
-            .map(|(p, _)| p)
+        self.material_point_and_bary(mesh, t, q).map(|(p, _)| p)
     }
 
-    fn material_point_with_clearance(
+    fn material_point_and_bary(
         &self,
         mesh: &Mesh,
         t: TriangleId,
         q: &Point2<f64>,
-    ) -> Option<(Point2<f64>, f64)> {
+    ) -> Option<(Point2<f64>, [f64; 3])> {
         let (o, d) = self.ray(q)?;
         let x = self.binned_world(t)?;
         let (_, b) = crate::geometry::ray_plane_barycentric(&o, &d, &x)?;
         let rest = mesh.corners(t)?;
         let p = rest[0].coords * b[0] + rest[1].coords * b[1] + rest[2].coords * b[2];
         let p = Point2::new(p.x, p.y);
-        let clearance = b[0].min(b[1]).min(b[2]);
-        (p.x.is_finite() && p.y.is_finite()).then_some((p, clearance))
+        (p.x.is_finite() && p.y.is_finite()).then_some((p, b))
     }
 
     /// The corners' positions of binned triangle `t`.
@@ -252,11 +252,12 @@ impl Projection {
         }
         self.covering(q)
             .filter_map(|t| {
-                self.material_point_with_clearance(mesh, t, q)
-                    .map(|(material, clearance)| Hit {
+                self.material_point_and_bary(mesh, t, q)
+                    .map(|(material, bary)| Hit {
                         triangle: t,
                         material,
-                        clearance,
+                        clearance: bary[0].min(bary[1]).min(bary[2]),
+                        bary,
                     })
             })
             .collect()
