@@ -211,6 +211,40 @@ fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_t
 }
 
 #[test]
+fn a_stroke_whose_snapped_crossing_cannot_be_cut_is_cut_unsnapped() {
+    // On this coarse sphere the stroke's snapped crossing makes a triangle that would
+    // turn over in rest space; snapping is an improvement, never a condition, so the
+    // cut is made without it instead of being refused.
+    let mesh = Mesh::icosphere(1.0, 1).unwrap();
+    let (centre, size) = extent(&mesh);
+    let eye = Vector3::new(-0.238_868_272, -0.266_764_131, -0.373_733_865);
+    let eye = centre + eye.normalize() * 2.5 * size;
+    let camera = Perspective3::new(1.0, 0.9, 0.01 * size, 20.0 * size).to_homogeneous()
+        * Isometry3::look_at_rh(&eye, &centre, &Vector3::z()).to_homogeneous();
+    let clicks = [
+        [511.809_590_330_921_3, 317.005_804_011_110_85],
+        [268.536_608_038_419_84, 273.258_138_533_026_2],
+        [469.833_209_116_099_45, 498.267_259_709_509_77],
+        [649.484_999_984_466_5, 518.855_018_172_909_4],
+    ];
+    let config = SimConfig {
+        cut: snapping_curved_stars(),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
+    let report = sim
+        .cut_screen_layers(
+            &camera,
+            [800.0, 800.0],
+            &clicks,
+            incise::ScreenLayers::Nearest,
+        )
+        .unwrap();
+    assert!(report.changed);
+    assert_oriented_manifold(sim.mesh());
+}
+
+#[test]
 fn a_blade_with_curved_stars_snapped_keeps_a_simulations_assembly_equal_to_a_fresh_one() {
     let mesh = Mesh::icosphere(0.5, 3).unwrap();
     let config = SimConfig {

@@ -7,7 +7,7 @@ mod common;
 
 use common::surfaces::{
     assert_oriented_manifold, blob, crack_points, extent, largest_area_change_a_snap_makes,
-    pieces_by_flood, pixels_from_stroke, random_blade, rolled, surface, tilted,
+    longest_edge, pieces_by_flood, pixels_from_stroke, random_blade, rolled, surface, tilted,
 };
 
 use incise::{
@@ -55,6 +55,68 @@ proptest! {
             prop_assert!(blade.signed_distance(&p).abs() <= 1e-12 * size, "{p} off the plane");
         }
         prop_assert!(report.max_deviation <= 1e-12 * size);
+    }
+
+    /// A walk between two random points of a random surface, snapping the vertices it
+    /// passes near onto its plane (curved stars too, or not): an oriented 2-manifold, the
+    /// crack on the step's plane, the rest area kept (or changed no more than the moves
+    /// can), and a refused walk (points on pieces no plane joins) changing nothing.
+    #[test]
+    fn a_surface_polyline_cuts_any_surface_soundly_with_snapping(
+        mesh in surface(),
+        from in (0usize..100_000, prop::array::uniform3(0.05f64..1.0)),
+        to in (0usize..100_000, prop::array::uniform3(0.05f64..1.0)),
+        snap_curved_stars in any::<bool>(),
+    ) {
+        let point = |(t, b): (usize, [f64; 3])| {
+            let sum = b[0] + b[1] + b[2];
+            SurfacePoint::Face {
+                triangle: TriangleId((t % mesh.triangle_count()) as u32),
+                bary: [b[0] / sum, b[1] / sum, b[2] / sum],
+            }
+        };
+        let line = vec![point(from), point(to)];
+        let ends: Vec<Point3<f64>> =
+            line.iter().map(|p| p.position(&mesh, mesh.positions()).unwrap()).collect();
+        prop_assume!((ends[1] - ends[0]).norm() > 1e-3);
+        // The step's plane: through both points, holding the mean of their triangles'
+        // normals.
+        let normal_at = |p: &SurfacePoint| match *p {
+            SurfacePoint::Face { triangle, .. } => {
+                let c = mesh.corners(triangle).unwrap();
+                (c[1] - c[0]).cross(&(c[2] - c[0])).normalize()
+            }
+            _ => unreachable!(),
+        };
+        let mean = normal_at(&line[0]) + normal_at(&line[1]);
+        let Some(normal) = (ends[1] - ends[0]).cross(&mean).try_normalize(1e-9) else {
+            return Ok(());
+        };
+        let options = CutOptions { snap_curved_stars, ..CutOptions::default() };
+        let mut cut = mesh.clone();
+        let Ok(report) = cut.cut_surface(std::slice::from_ref(&line), &options) else {
+            prop_assert_eq!(cut.to_obj(), mesh.to_obj());
+            return Ok(());
+        };
+        assert_oriented_manifold(&cut);
+        // A crossing lies on the plane; an old vertex the walk passes through lies within
+        // the merge's thousandth of an edge of it (snapping moves it onto the plane where
+        // it may move: not a curved star's without the option), and so does the middle
+        // of a crack edge at it, which the refinement may split there.
+        let merge = 1e-3 * longest_edge(&mesh);
+        for e in cut.edges().iter().filter(|e| e.is_crack()) {
+            for v in e.vertices {
+                let off = normal.dot(&(cut.positions()[v.index()] - ends[0])).abs();
+                prop_assert!(off <= merge, "crack vertex {v} off the step's plane by {off:e}");
+            }
+        }
+        let change = (cut.rest_area() - mesh.rest_area()).abs();
+        let bound = if snap_curved_stars {
+            report.snapped_vertices as f64 * largest_area_change_a_snap_makes(&mesh)
+        } else {
+            0.0
+        };
+        prop_assert!(change <= bound + 1e-12 * mesh.rest_area(), "area change {change:e}");
     }
 
     /// A disc blade cuts only what it reaches: the crack lies on the plane, inside the disc.
@@ -169,6 +231,81 @@ fn a_surface_polyline_cuts_along_its_points_and_walks_between_points_apart() {
     assert!(report.crack_edges > 2);
     assert_oriented_manifold(&sphere);
     assert!((sphere.rest_area() - before_area).abs() < 1e-12);
+}
+
+/// The point of the flat unit grid `grid` (vertex ids as `Mesh::grid`'s) at material
+/// (x, y), as a point on the triangle holding it.
+fn on_grid(grid: &Mesh, x: f64, y: f64) -> SurfacePoint {
+    let q = Point2::new(x, y);
+    (0..grid.triangle_count())
+        .map(|t| TriangleId(t as u32))
+        .find_map(|t| {
+            let c = grid.corners(t).unwrap().map(|p| p.xy());
+            let area = |a: Point2<f64>, b: Point2<f64>, c: Point2<f64>| (b - a).perp(&(c - a));
+            let whole = area(c[0], c[1], c[2]);
+            let bary = [
+                area(q, c[1], c[2]) / whole,
+                area(c[0], q, c[2]) / whole,
+                area(c[0], c[1], q) / whole,
+            ];
+            bary.iter()
+                .all(|&b| b > 0.0)
+                .then_some(SurfacePoint::Face { triangle: t, bary })
+        })
+        .unwrap()
+}
+
+#[test]
+fn a_walk_passing_a_hair_from_vertices_snaps_them_onto_its_plane_and_leaves_no_sliver() {
+    let n = 10;
+    let flat = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    // From (0.03, 0.31) to (0.97, y), passing 2% of an edge above vertex (4/9, 3/9).
+    let (a, v) = (
+        Point2::new(0.03, 0.31),
+        Point2::new(4.0 / 9.0, 3.0 / 9.0 + 0.02 / 9.0),
+    );
+    let y = a.y + (v.y - a.y) / (v.x - a.x) * (0.97 - a.x);
+    let line = vec![on_grid(&flat, a.x, a.y), on_grid(&flat, 0.97, y)];
+    for mesh in [flat.clone(), tilted(n, [0.4, -0.7, 0.3])] {
+        let ends = line
+            .iter()
+            .map(|p| p.position(&mesh, mesh.positions()).unwrap());
+        let ends: Vec<Point3<f64>> = ends.collect();
+        let mut cut = mesh.clone();
+        let report = cut
+            .cut_surface(std::slice::from_ref(&line), &CutOptions::default())
+            .unwrap();
+        assert!(report.snapped_vertices >= 1);
+        let worst = report.refine.unwrap().after.aspect_ratio.max;
+        assert!(worst <= 3.0 + 1e-9, "worst aspect ratio {worst}");
+        // The crack lies on the walk: the sheet's line between the two points.
+        let along = (ends[1] - ends[0]).normalize();
+        for p in crack_points(&cut) {
+            let off = (p - ends[0]) - along * (p - ends[0]).dot(&along);
+            assert!(off.norm() <= 1e-12, "{p} off the walk by {:e}", off.norm());
+        }
+        assert!((cut.rest_area() - mesh.rest_area()).abs() <= 1e-12 * mesh.rest_area());
+        // The crack ends at the user's points, which snapping did not move.
+        for end in &ends {
+            let nearest = cut
+                .positions()
+                .iter()
+                .map(|p| (p - end).norm())
+                .fold(1.0, f64::min);
+            assert!(nearest <= 1e-12, "no vertex at the point {end}");
+        }
+        assert_oriented_manifold(&cut);
+        // Without snapping, the vertex stays and a sliver beside it.
+        let mut unsnapped = mesh.clone();
+        let options = CutOptions {
+            snap_fraction: 0.0,
+            ..CutOptions::default()
+        };
+        let report = unsnapped
+            .cut_surface(std::slice::from_ref(&line), &options)
+            .unwrap();
+        assert!(report.refine.unwrap().after.aspect_ratio.max > 10.0);
+    }
 }
 
 #[test]

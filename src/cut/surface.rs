@@ -8,7 +8,7 @@ use nalgebra::Point3;
 
 use super::{CutOptions, CutReport, Cutter};
 use crate::curve::{Blade, CutPath};
-use crate::incision::{self, CutterState, Incised, Piece};
+use crate::incision::{self, CutterState, Incised};
 use crate::mesh::{Mesh, SurfacePoint, VertexId};
 use crate::refine::RefineOptions;
 use crate::{Error, Result};
@@ -145,33 +145,10 @@ impl Cutter {
         fixed: &[VertexId],
     ) -> Result<CutReport> {
         let since = Instant::now();
-        let pieces = incision::polyline_pieces(mesh, polylines)?;
-        self.cut_pieces(mesh, &pieces, 0.0, options, fixed, since, true)
-    }
-
-    /// The stages of a surface cut: the incision of the pieces, then the refinement.
-    /// With `on_the_cut`, every piece lies on the cut itself (a blade's or a stroke's
-    /// plane, a polyline's own straight piece): the refinement then splits crack edges at
-    /// their midpoints, which lie on the cut too.
-    #[allow(clippy::too_many_arguments)]
-    fn cut_pieces(
-        &mut self,
-        mesh: &mut Mesh,
-        pieces: &[Piece],
-        deviation: f64,
-        options: &CutOptions,
-        fixed: &[VertexId],
-        since: Instant,
-        on_the_cut: bool,
-    ) -> Result<CutReport> {
-        self.run_surface_cut(
-            mesh,
-            options,
-            fixed,
-            since,
-            on_the_cut,
-            &mut |m, state, _| incision::incise_surface(m, state, pieces, deviation, since),
-        )
+        let snap = options.plane_snap();
+        self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
+            incision::incise_polylines(m, state, polylines, snap, fixed, since)
+        })
     }
 
     /// A surface cut's pipeline around its incision (`incise`, handed the mesh, the

@@ -211,7 +211,9 @@ pub(crate) fn incise_blade(
     since: Instant,
 ) -> Result<Incised> {
     let (pieces, deviation, snapped) = surface_snap::snap_and_cross(mesh, x, blade, snap, fixed);
-    incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
+    incise_snapped_else_unsnapped(mesh, state, &pieces, deviation, since, &snapped, &|m| {
+        blade::pieces(m, x, blade, None)
+    })
 }
 
 /// A screen stroke to cut: every chord's wedge through the camera, the triangles each
@@ -277,7 +279,15 @@ pub(crate) fn incise_stroke(
     };
     let (pieces, _, snapped) =
         surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits, &offset);
-    incise_snapped_surface(mesh, state, &pieces, stroke.deviation, since, &snapped)
+    incise_snapped_else_unsnapped(
+        mesh,
+        state,
+        &pieces,
+        stroke.deviation,
+        since,
+        &snapped,
+        &|m| (cross(m, x, &[]).0, stroke.deviation),
+    )
 }
 
 /// Cut `mesh` along texture-space `paths` (chords within `tolerance`, texture units):
@@ -313,7 +323,9 @@ pub(crate) fn incise_uv(
     };
     let (pieces, deviation, snapped) =
         surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits, &|_, _| None);
-    incise_snapped_surface(mesh, state, &pieces, deviation, since, &snapped)
+    incise_snapped_else_unsnapped(mesh, state, &pieces, deviation, since, &snapped, &|m| {
+        uv_pieces(m, paths, tolerance)
+    })
 }
 
 /// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`
@@ -329,22 +341,100 @@ pub(crate) fn uv_pieces(mesh: &Mesh, paths: &[CutPath], tolerance: f64) -> (Vec<
     (all, deviation)
 }
 
-/// Cut `mesh` along straight pieces between surface points (a surface cut: a blade's
-/// crossing, a surface polyline) and open the crack; on error the mesh is as it was.
-/// `deviation` is the crack's distance from the cut in the source's own space, `since`
-/// when the source began (its locate time is the incision's).
-pub(crate) fn incise_surface(
+/// Cut `mesh` along a user's surface polylines ([`polyline_pieces`]): vertices a walk's
+/// crossing passes near slide onto the step's plane first, as for a blade
+/// ([`incise_blade`]), but never a corner of a triangle holding one of the user's points
+/// (those points are given on their triangles) nor one in `fixed`, sorted. Where the
+/// walks cannot be found again after the moves, the moves are undone and the polylines
+/// cut as they were. On error the mesh is as it was.
+pub(crate) fn incise_polylines(
+    mesh: &mut Mesh,
+    state: &mut CutterState,
+    polylines: &[Vec<crate::mesh::SurfacePoint>],
+    snap: PlaneSnap,
+    fixed: &[VertexId],
+    since: Instant,
+) -> Result<Incised> {
+    use blade::Cutting as _;
+    let pieces = polyline_pieces(mesh, polylines)?;
+    let (planes, anchors) = polyline::walked_planes_and_anchors(mesh, polylines);
+    if planes.is_empty() || !(snap.fraction > 0.0) {
+        return incise_snapped_surface(mesh, state, &pieces, 0.0, since, &[]);
+    }
+    let mut kept: Vec<VertexId> = fixed.iter().chain(&anchors).copied().collect();
+    kept.sort_unstable();
+    kept.dedup();
+    // A walk's piece lies on its step's plane, so the plane nearest a crossing (or a
+    // vertex the crossing merged into) is that piece's.
+    let plane_at = |p: &nalgebra::Point3<f64>| {
+        planes.iter().min_by(|a, b| {
+            a.signed_distance(p)
+                .abs()
+                .total_cmp(&b.signed_distance(p).abs())
+        })
+    };
+    let lost = std::cell::Cell::new(false);
+    let cross = |m: &Mesh, _: &[nalgebra::Point3<f64>], _: &[VertexId]| {
+        polyline_pieces(m, polylines).map_or_else(
+            |_| {
+                lost.set(true);
+                (Vec::new(), 0.0)
+            },
+            |found| (found, 0.0),
+        )
+    };
+    let admits = |m: &Mesh,
+                  x: &[nalgebra::Point3<f64>],
+                  v: VertexId,
+                  target: nalgebra::Point3<f64>,
+                  moved: &dyn Fn(VertexId) -> bool| {
+        plane_at(&target)
+            .is_some_and(|plane| surface_snap::plane_admits(m, x, v, moved, plane, snap))
+    };
+    let offset = |x: &[nalgebra::Point3<f64>], v: VertexId| {
+        plane_at(&x[v.index()]).map(|plane| plane.signed_distance(&x[v.index()]))
+    };
+    let rest = mesh.positions().to_vec();
+    let (moved_pieces, _, snapped) =
+        surface_snap::snap_and_cross_by(mesh, &rest, snap, &kept, &cross, &admits, &offset);
+    if lost.get() {
+        for m in snapped.iter().rev() {
+            mesh.restore_vertex(m.vertex, m.position, m.uv);
+        }
+        return incise_snapped_surface(mesh, state, &pieces, 0.0, since, &[]);
+    }
+    incise_snapped_else_unsnapped(mesh, state, &moved_pieces, 0.0, since, &snapped, &|_| {
+        (pieces.clone(), 0.0)
+    })
+}
+
+/// [`incise_snapped_surface`]; where the snapped pieces cannot be cut, the moves are
+/// undone and the pieces `unsnapped` finds on the mesh as it was are cut instead
+/// (snapping is an improvement, never a condition, as for a material-space cut).
+#[allow(clippy::too_many_arguments)]
+fn incise_snapped_else_unsnapped(
     mesh: &mut Mesh,
     state: &mut CutterState,
     pieces: &[Piece],
     deviation: f64,
     since: Instant,
+    snapped: &[snap::Snapped],
+    unsnapped: &dyn Fn(&Mesh) -> (Vec<Piece>, f64),
 ) -> Result<Incised> {
-    incise_snapped_surface(mesh, state, pieces, deviation, since, &[])
+    match incise_snapped_surface(mesh, state, pieces, deviation, since, snapped) {
+        Err(_) if !snapped.is_empty() => {
+            let (pieces, deviation) = unsnapped(mesh);
+            incise_snapped_surface(mesh, state, &pieces, deviation, since, &[])
+        }
+        done => done,
+    }
 }
 
-/// [`incise_surface`] after the vertices in `snapped` were moved onto the cut; on error
-/// they are put back where they were, so the mesh is as it was before the snapping too.
+/// Cut `mesh` along straight pieces between surface points (a surface cut's pieces, after
+/// the vertices in `snapped` were moved onto the cut) and open the crack; on error the
+/// moved vertices are put back where they were, so the mesh is as it was before the
+/// snapping too. `deviation` is the crack's distance from the cut in the source's own
+/// space, `since` when the source began (its locate time is the incision's).
 fn incise_snapped_surface(
     mesh: &mut Mesh,
     state: &mut CutterState,

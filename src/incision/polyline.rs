@@ -28,6 +28,38 @@ pub(crate) fn place_of(mesh: &Mesh, p: &SurfacePoint) -> Place {
     }
 }
 
+/// What snapping must know of a user's surface polylines: the planes of the steps that
+/// walk along the surface, and the vertices that may not move (the corners of every
+/// triangle holding one of the user's points, which are given on those triangles and
+/// whose normals set the steps' planes). The polylines are valid (their pieces found).
+pub(crate) fn walked_planes_and_anchors(
+    mesh: &Mesh,
+    polylines: &[Vec<SurfacePoint>],
+) -> (Vec<super::walk::StepPlane>, Vec<crate::mesh::VertexId>) {
+    let (mut planes, mut anchors) = (Vec::new(), Vec::new());
+    for line in polylines {
+        let places: Vec<Place> = line.iter().map(|p| place_of(mesh, p)).collect();
+        for p in &places {
+            for t in triangles_of(mesh, *p) {
+                anchors.extend(mesh.tri(t).vertices);
+            }
+        }
+        for step in places.windows(2) {
+            let (a, b) = (step[0], step[1]);
+            let tb = triangles_of(mesh, b);
+            let apart = a != b
+                && shared_edge(mesh, a, b).is_none()
+                && !triangles_of(mesh, a).iter().any(|t| tb.contains(t));
+            if apart && let Some(plane) = super::walk::step_plane(mesh, a, b) {
+                planes.push(plane);
+            }
+        }
+    }
+    anchors.sort_unstable();
+    anchors.dedup();
+    (planes, anchors)
+}
+
 /// The pieces of a user's surface polylines: consecutive points of one triangle (or one
 /// edge) are joined by a straight piece, points apart by a walk along the surface in the
 /// plane of the step; a polyline that closes on itself (last point the first) cuts a loop.

@@ -13,7 +13,8 @@ use super::surface::{Piece, Within, bary_in};
 use crate::mesh::Mesh;
 
 /// The plane of a step, unbounded.
-struct StepPlane {
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct StepPlane {
     point: Point3<f64>,
     normal: Vector3<f64>,
 }
@@ -36,18 +37,7 @@ fn position(mesh: &Mesh, p: Place) -> Point3<f64> {
 /// the step does not join them on the surface (they lie on different pieces, or the
 /// surface is folded onto the step's line so that no plane is defined).
 pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
-    let (pa, pb) = (position(mesh, a), position(mesh, b));
-    let normal_of = |p: Place| {
-        super::surface::triangles_of(mesh, p)
-            .iter()
-            .fold(Vector3::zeros(), |n, &t| {
-                let c = mesh.tri(t).vertices.map(|v| mesh.positions()[v.index()]);
-                n + (c[1] - c[0]).cross(&(c[2] - c[0])).normalize()
-            })
-    };
-    let mean = (normal_of(a) + normal_of(b)).try_normalize(0.0)?;
-    let normal = (pb - pa).cross(&mean).try_normalize(0.0)?;
-    let plane = StepPlane { point: pa, normal };
+    let plane = step_plane(mesh, a, b)?;
     let (mut found, _) = crossing(mesh, mesh.positions(), &plane, None);
     // The walk's own ends join the crossing: an inside end splits the piece of its
     // triangle; an end on an edge or at a vertex takes the place of the crossing there.
@@ -114,6 +104,24 @@ pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
     }
     chain.reverse();
     Some(chain)
+}
+
+/// The plane of the step from `a` to `b`: through both, holding the mean of the
+/// surface's normals at them (of the triangles holding each), so it stands across the
+/// surface; `None` where the surface is folded onto the step's line.
+pub(crate) fn step_plane(mesh: &Mesh, a: Place, b: Place) -> Option<StepPlane> {
+    let (pa, pb) = (position(mesh, a), position(mesh, b));
+    let normal_of = |p: Place| {
+        super::surface::triangles_of(mesh, p)
+            .iter()
+            .fold(Vector3::zeros(), |n, &t| {
+                let c = mesh.tri(t).vertices.map(|v| mesh.positions()[v.index()]);
+                n + (c[1] - c[0]).cross(&(c[2] - c[0])).normalize()
+            })
+    };
+    let mean = (normal_of(a) + normal_of(b)).try_normalize(0.0)?;
+    let normal = (pb - pa).cross(&mean).try_normalize(0.0)?;
+    Some(StepPlane { point: pa, normal })
 }
 
 /// Make `end` (a point of the step's plane) an end of the crossing's pieces.

@@ -60,11 +60,21 @@ impl Simulation {
 
     /// Cut along surface polylines (see [`crate::Mesh::cut_surface`]).
     pub fn cut_surface(&mut self, polylines: &[Vec<SurfacePoint>]) -> Result<CutReport> {
+        let options = self.config.cut;
+        self.cut_surface_with(polylines, &options)
+    }
+
+    /// [`Simulation::cut_surface`] with these options rather than the configured ones.
+    pub(super) fn cut_surface_with(
+        &mut self,
+        polylines: &[Vec<SurfacePoint>],
+        options: &crate::cut::CutOptions,
+    ) -> Result<CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);
         let fixed = self.fixed_in_rest_space();
-        let report =
-            self.cutter
-                .cut_surface_keeping(&mut self.mesh, polylines, &self.config.cut, &fixed)?;
+        let report = self
+            .cutter
+            .cut_surface_keeping(&mut self.mesh, polylines, options, &fixed)?;
         self.take_in_cut(report, pieces_before)
     }
 

@@ -162,7 +162,13 @@ impl Simulation {
                 .chain(std::iter::once(b))
                 .collect()
         };
-        let first = self.cut_surface(&[polyline(start, end)]);
+        // A tear runs where the stress takes it, and moving vertices of the loaded
+        // sheet onto its path would change the rest shape under load: no snapping.
+        let unsnapped = crate::cut::CutOptions {
+            snap_fraction: 0.0,
+            ..self.config.cut
+        };
+        let first = self.cut_surface_with(&[polyline(start, end)], &unsnapped);
         if first.is_ok() {
             return first;
         }
@@ -194,7 +200,7 @@ impl Simulation {
                 if (a, b) == (start, end) {
                     continue; // The first try.
                 }
-                if let Ok(report) = self.cut_surface(&[polyline(a, b)]) {
+                if let Ok(report) = self.cut_surface_with(&[polyline(a, b)], &unsnapped) {
                     return Ok(report);
                 }
             }
