@@ -149,6 +149,47 @@ proptest! {
 }
 
 #[test]
+fn a_path_turning_a_hair_past_the_tip_keeps_the_crack_whole() {
+    // A closed triangle of a path whose corner lies 2e-4 past a crossing, in stretches:
+    // the stretch from that crossing turns at the corner and crosses back over an edge
+    // of the tip's fan at once. The crack runs on through the tip, and the triangle is
+    // cut out as it is by the same path cut at once.
+    let mut config = SimConfig::default();
+    config.cut.snap_fraction = 0.0;
+    let start = hanging_with(7, 1.0, config);
+    let a = Point2::new(0.534_321_039_421_902_6, -0.112_208_176_330_666_7);
+    let b = Point2::new(0.833_399_299_211_175_1, 0.831_743_838_464_579_7);
+    let c = Point2::new(0.921_198_852_565_984_9, 0.557_028_134_317_555_4);
+    let path = CutPath::polyline(&[a, b, c, a]).unwrap();
+    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let whole = at_once.cut(&path).unwrap();
+    assert_eq!(whole.pieces, 2);
+    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    for k in 1..7 {
+        sim.extend_cut(handle, fraction_of(&path, k as f64 / 7.0))
+            .unwrap();
+        sim.step(DT).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    assert_eq!(sim.mesh().components().count, 2);
+    // The turn is part of the passage through the tip, as it is at once: no crack edge
+    // a hair long beside it (the turn's crossing, 2.8e-4 from the tip, would have made
+    // one; a twentieth of this sheet's chordal tolerance is 4.7e-4).
+    let mesh = sim.mesh();
+    let shortest = mesh
+        .edges()
+        .iter()
+        .filter(|e| e.is_crack())
+        .map(|e| {
+            (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()])
+                .norm()
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(shortest > 5e-4, "a crack edge {shortest:e} long");
+}
+
+#[test]
 fn an_open_tip_keeps_the_sheet_in_one_piece_until_the_crack_reaches_the_border() {
     let mut sim = hanging(20, 1.0);
     let path = CutPath::cubic(

@@ -7,7 +7,7 @@ use smallvec::SmallVec;
 use super::broad_phase::BroadPhase;
 use super::places::{
     Event, Events, NEAR_EDGE_POINT, ON_EDGE, PathPoint, Place, SAME_PARAMETER,
-    VERTEX_MERGE_OF_TOLERANCE, merge_reach, xy,
+    VERTEX_MERGE_OF_TOLERANCE, beside_passage_reach, merge_reach, xy,
 };
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::barycentric;
@@ -276,6 +276,7 @@ fn sort_along(list: &mut Vec<Event>) {
 /// stubs are dropped.
 pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
     merge_near_vertices(mesh, paths, events, tol);
+    merge_crossings_beside_passages(mesh, paths, events, tol);
     merge_close_crossings(mesh, paths, events, tol);
     drop_tip_stubs(mesh, paths, events, tol);
 }
@@ -392,6 +393,56 @@ fn merge_near_vertices(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol:
     }
 }
 
+/// A path's crossing of an edge at vertex `v`, next along the path to its passage
+/// through `v` (a crossing merged into it, or a crack's tip a progressive cut's stretch
+/// starts at), is part of that passage where the path between them stays within
+/// [`beside_passage_reach`] of `v`: it becomes `v`. Else the piece between the two would run
+/// along that edge, which no triangle holds, and the crack would part there (a stretch
+/// starting at a tip, its path turning a hair away to cross back over an edge of the
+/// tip's fan, left a gap of 3e-4 at the tip: proptest).
+fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+    for (list, path) in events.iter_mut().zip(paths) {
+        let mut merged_any = false;
+        for k in 1..list.len() {
+            for (at, beside) in [(k - 1, k), (k, k - 1)] {
+                let Place::Vertex(v) = list[at].place else {
+                    continue;
+                };
+                let Place::Edge { edge, .. } = list[beside].place else {
+                    continue;
+                };
+                let point = list[at].point;
+                let [a, b] = mesh.edge_row(edge).vertices;
+                let reach = beside_passage_reach((xy(mesh, b) - xy(mesh, a)).norm(), tol);
+                if (a == v || b == v)
+                    && (list[beside].point - point).norm() <= reach
+                    && stays_near(path, list[at].g, list[beside].g, point, reach)
+                {
+                    list[beside].place = Place::Vertex(v);
+                    list[beside].point = point;
+                    // The passage takes the crossing's parameter: the piece on from it (or
+                    // into it) is then judged by where the path runs beyond the turn, not
+                    // inside it (its middle would lie across the crossed edge).
+                    let g = list[beside].g;
+                    let mut i = at;
+                    while list[i].place == Place::Vertex(v) || list[i].point == point {
+                        list[i].g = g;
+                        match (at < beside, i.checked_sub(1)) {
+                            (true, Some(j)) => i = j,
+                            (false, _) if i + 1 < list.len() => i += 1,
+                            _ => break,
+                        }
+                    }
+                    merged_any = true;
+                }
+            }
+        }
+        if merged_any {
+            merge_repeated_places(list, path, tol);
+        }
+    }
+}
+
 /// How far, as a fraction of the chordal tolerance, the path may stray between two events
 /// merged onto one point for them to be one passage (four times the largest merge reach:
 /// the path between two crossings a hair from a vertex stays that close to it).
@@ -445,6 +496,13 @@ fn one_passage(path: &CutPath, g0: f64, g1: f64, point: Point2<f64>, tol: f64) -
         let g = g0 + (g1 - g0) * i as f64 / PASSAGE_SAMPLES as f64;
         (path.point_at(g) - point).norm() <= PASSAGE_REACH * tol
     })
+}
+
+/// Whether the path between parameters `g0` and `g1` stays within `reach` of `point`
+/// (at [`PASSAGE_SAMPLES`] points and every segment joint between: a polyline's corner
+/// is where it strays furthest).
+fn stays_near(path: &CutPath, g0: f64, g1: f64, point: Point2<f64>, reach: f64) -> bool {
+    samples_between(g0, g1).all(|g| (path.point_at(g) - point).norm() <= reach)
 }
 
 /// Whether the path between parameters `g0` and `g1` runs along the edge from `pa` to

@@ -92,6 +92,15 @@ const VERTEX_MERGE_FLOOR_OF_TOLERANCE: f64 = 0.015;
 /// ... and never more than this fraction of the edge, so a short edge keeps its length.
 const VERTEX_MERGE_MAX_OF_EDGE: f64 = 0.1;
 
+/// How near a vertex the path's turn may take it beside a passage through that vertex,
+/// for a crossing of an edge of length `len` there to be part of the passage: at most
+/// [`VERTEX_MERGE_MAX_OF_EDGE`] of the edge and [`VERTEX_MERGE_OF_TOLERANCE`] of the
+/// chordal tolerance (the crack then cuts that corner of the path inside the margin
+/// every chord keeps).
+pub(super) fn beside_passage_reach(len: f64, tol: f64) -> f64 {
+    (VERTEX_MERGE_MAX_OF_EDGE * len).min(VERTEX_MERGE_OF_TOLERANCE * tol)
+}
+
 /// How near a vertex, or an edge, a point of the crack may come before it is taken to
 /// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`],
 /// [`VERTEX_MERGE_OF_TOLERANCE`], [`VERTEX_MERGE_FLOOR_OF_TOLERANCE`] and

@@ -370,59 +370,80 @@ impl Progressive {
     }
 }
 
-/// The parameter between `from` and `to` of the path's point nearest `q`: the nearest of
-/// [`TIP_SAMPLES`] samples, then Newton's method within its bracket.
+/// The parameter between `from` and `to` of the path's point nearest `q`: on each
+/// segment between them, the nearest of [`TIP_SAMPLES`] samples, then Newton's method
+/// within its bracket; the nearest of the segments' answers. Segment by segment, because
+/// at a corner of the path the distance has a kink: a search across it could settle on
+/// the far segment's own nearest point, a hair from `q`, while the near one passes
+/// through `q` (a tip found just past a corner 2e-4 from it started the next stretch
+/// off the crack: proptest).
 fn nearest_parameter(path: &CutPath, from: PathParam, to: PathParam, q: &Point2<f64>) -> PathParam {
     let global = |p: PathParam| p.segment as f64 + p.t;
     let (a, b) = (global(from), global(to));
-    let n = path.segments().len();
-    let at = |g: f64| {
-        let segment = (g as usize).min(n - 1);
-        PathParam {
-            segment,
-            t: (g - segment as f64).clamp(0.0, 1.0),
+    let distance = |p: PathParam| path.point(p).map_or(f64::INFINITY, |x| (x - q).norm());
+    let last = to.segment.min(path.segments().len().saturating_sub(1));
+    let mut best = (distance(to), to);
+    for segment in from.segment..=last {
+        let (lo, hi) = ((a - segment as f64).max(0.0), (b - segment as f64).min(1.0));
+        if !(lo <= hi) {
+            continue;
         }
+        let t = nearest_on_segment(path, segment, lo, hi, q);
+        let p = PathParam { segment, t };
+        let d = distance(p);
+        // The tip at the stretch's end exactly when it is there (no drift by the search).
+        if d < best.0 {
+            best = (d, p);
+        }
+    }
+    best.1
+}
+
+/// The parameter in `[lo, hi]` of segment `segment`'s point nearest `q`: the nearest of
+/// [`TIP_SAMPLES`] samples, then Newton's method on d/dt |B(t) - q|² / 2 = (B - q)·B'
+/// within its bracket (a step that leaves it bisects instead).
+fn nearest_on_segment(path: &CutPath, segment: usize, lo: f64, hi: f64, q: &Point2<f64>) -> f64 {
+    let Some(s) = path.segments().get(segment) else {
+        return lo;
     };
-    let distance = |g: f64| path.point(at(g)).map_or(f64::INFINITY, |p| (p - q).norm());
-    let step = (b - a) / TIP_SAMPLES as f64;
-    let nearest = (0..=TIP_SAMPLES)
-        .map(|i| a + step * i as f64)
-        .min_by(|x, y| distance(*x).total_cmp(&distance(*y)))
-        .unwrap_or(b);
-    // Newton's method on d/dg |B(g) - q|² / 2 = (B - q)·B' from the nearest sample, kept
-    // inside its bracket (a step that leaves it bisects instead).
-    let (mut lo, mut hi) = ((nearest - step).max(a), (nearest + step).min(b));
-    let mut g = nearest;
+    let distance = |t: f64| (s.point(t) - q).norm();
+    let step = (hi - lo) / TIP_SAMPLES as f64;
+    let (nearest, _) = (0..=TIP_SAMPLES)
+        .map(|i| {
+            let t = lo + step * i as f64;
+            (t, distance(t))
+        })
+        .fold(
+            (lo, f64::INFINITY),
+            |best, x| if x.1 < best.1 { x } else { best },
+        );
+    let (mut low, mut high) = ((nearest - step).max(lo), (nearest + step).min(hi));
+    let mut t = nearest;
     for _ in 0..TIP_REFINEMENTS {
-        let p = at(g);
-        let Some(segment) = path.segments().get(p.segment) else {
-            break;
-        };
-        let (point, d1, d2) = segment.derivatives(p.t);
+        let (point, d1, d2) = s.derivatives(t);
         let offset = point - q;
         let slope = offset.dot(&d1);
         let curvature = d1.norm_squared() + offset.dot(&d2);
         if slope > 0.0 {
-            hi = g;
+            high = t;
         } else {
-            lo = g;
+            low = t;
         }
-        let newton = g - slope / curvature;
-        let next = if curvature > 0.0 && newton > lo && newton < hi {
+        let newton = t - slope / curvature;
+        let next = if curvature > 0.0 && newton > low && newton < high {
             newton
         } else {
-            0.5 * (lo + hi)
+            0.5 * (low + high)
         };
-        if (next - g).abs() <= TIP_PARAMETER_ROUNDING * (1.0 + g.abs()) {
-            g = next;
+        let converged = (next - t).abs() <= TIP_PARAMETER_ROUNDING * (1.0 + t.abs());
+        t = next;
+        if converged {
             break;
         }
-        g = next;
     }
-    // The tip at the stretch's end exactly when it is there (no drift by the search).
-    if distance(b) <= distance(g) {
-        to
+    if distance(t) <= distance(nearest) {
+        t
     } else {
-        at(g)
+        nearest
     }
 }
