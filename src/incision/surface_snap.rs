@@ -2,11 +2,12 @@
 //! its edge from a vertex slides that vertex along the edge onto the cut, in the rest
 //! shape and in the positions the cut is made in alike (the same edge parameter in both,
 //! and in the texture coordinates), so no sliver is left beside it; the crossing is then
-//! found again. Each source says which vertices may move: a blade's or a stroke chord's
-//! plane takes flat stars, and curved ones when the cut's options allow it
-//! ([`PlaneSnap::curved_stars`]: the vertex stays on the surface, but the surface and its
-//! area change near it); a texture-space path takes flat stars whose texture is one
-//! affine map of them.
+//! found again. Each source says which vertices may move: a blade's, a stroke chord's or
+//! a surface polyline's step's plane takes flat stars, and curved ones when the cut's
+//! options allow it ([`PlaneSnap::curved_stars`]: the vertex stays on the surface, but
+//! the surface and its area change near it); a texture-space path takes flat stars whose
+//! texture is one affine map of them. An outline vertex slides along the outline only
+//! (`Mesh::slide_vertex_along_edge`).
 
 use nalgebra::Point3;
 
@@ -223,8 +224,8 @@ fn lays_a_triangle_on_the_blade(
 /// Whether moving curved-star vertex `v` onto the blade could change the pieces the cut
 /// makes. It could unless the neighbours on its side (not counting those already moved
 /// onto the blade, `on_blade`) form one run around it (along its open fan, for a vertex
-/// of the outline), so the part of the surface on
-/// its side keeps its connections without `v`, and one of them is out of snapping's
+/// of the outline), so the part of the surface on its side keeps its connections
+/// without `v`, and one of them is out of snapping's
 /// reach (no crossing on its edges within `fraction` of it), so stays there whatever
 /// else moves. Moving every vertex of a cap, or of a ridge narrower than the reach, onto
 /// the plane would leave the plane touching the surface where the cut was to cut a

@@ -1,6 +1,6 @@
 //! Sliding a vertex along one of its edges onto a surface cut (the node snapping of
-//! blades, screen strokes and texture-space paths): the vertex stays on the surface,
-//! and on the outline when it lies there.
+//! blades, screen strokes, surface polylines and texture-space paths): the vertex stays
+//! on the surface, and on the outline when it lies there.
 
 use nalgebra::Point3;
 
