@@ -336,8 +336,8 @@ impl Simulation {
             .map(|k| segment.point(k as f64 / samples as f64))
             .collect();
         let pixel = 2.0 / viewport[0].max(viewport[1]);
-        // A corner clear of edges and vertices on every layer under it (with none, the
-        // stroke is off the mesh there, and any corner will do).
+        // A corner clear of the edges (so of the vertices too) on every layer under it
+        // (with no layer there the stroke is off the mesh, and any corner will do).
         let clear = |i: usize| {
             projection
                 .hits(&self.mesh, &points[i])
