@@ -190,6 +190,28 @@ fn a_path_turning_a_hair_past_the_tip_keeps_the_crack_whole() {
 }
 
 #[test]
+fn a_circle_grazing_the_outline_cuts_off_its_cap_at_once_and_in_stretches() {
+    // A circle reaching 0.0015 across the left border of a 4 x 4 sheet (0.45% of an
+    // edge, within the chordal tolerance of the border edge): cut at once, its one chord
+    // in the border triangle used to run along the border edge and cut nothing, while in
+    // two stretches the stretch's end inside the cap kept a vertex there and cut the cap
+    // off. Both cut it off now, the crack on the circle.
+    let mut config = SimConfig::default();
+    config.cut.snap_fraction = 0.0;
+    let start = hanging_with(4, 1.0, config);
+    let centre = Point2::new(-0.130_902_216_816_587_06, 0.520_376_621_604_852_3);
+    let path = CutPath::circle(centre, 0.0015 - centre.x).unwrap();
+    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+    assert_eq!(at_once.cut(&path).unwrap().pieces, 2);
+    crack_on_path(&at_once, &path, 1e-12).unwrap();
+    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    sim.extend_cut(handle, fraction_of(&path, 0.5)).unwrap();
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    crack_on_path(&sim, &path, 1e-12).unwrap();
+}
+
+#[test]
 fn an_open_tip_keeps_the_sheet_in_one_piece_until_the_crack_reaches_the_border() {
     let mut sim = hanging(20, 1.0);
     let path = CutPath::cubic(

@@ -402,6 +402,16 @@ pub(super) fn plan(
             let (inner, whole) = interior_params(&marks, path, ga, gb, tol, rule, &corners);
             // A loop closing on itself inside one triangle (a circle smaller than it)
             // keeps all its points: pruned, it could collapse to nothing.
+            // A chain from a border edge back to the same border edge (a path grazing
+            // the outline) bounds a cap the path cuts off, however thin, as does a
+            // closed path meeting the mesh at two points of one edge: either keeps a
+            // point inside (below).
+            let on_one_border_edge = match (evs[choice.a].place, evs[choice.b].place) {
+                (Place::Edge { edge: ea, .. }, Place::Edge { edge: eb, .. }) => {
+                    ea == eb && mesh.edge_row(ea).triangles().1.is_none()
+                }
+                _ => false,
+            };
             let inner = if ia == ib {
                 inner
             } else {
@@ -411,7 +421,7 @@ pub(super) fn plan(
                     [(ga, p.plan.points[ia].point), (gb, p.plan.points[ib].point)],
                     &corners,
                     tol,
-                    path.is_closed() && groups.len() == 2,
+                    on_one_border_edge || (path.is_closed() && groups.len() == 2),
                 )
             };
             let mut chain: SmallVec<[(usize, f64); 8]> = smallvec::smallvec![(ia, ga)];
@@ -609,6 +619,26 @@ fn edge_distance(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Samples of a chain searched for its point farthest from the edge its ends lie on.
+const CAP_SAMPLES: usize = 16;
+
+/// The parameter between `ga` and `gb` (exclusive) of the sampled path point farthest
+/// inside the triangle from its edge opposite corner `i`, if any lies inside at all.
+fn farthest_from_edge(
+    path: &CutPath,
+    ga: f64,
+    gb: f64,
+    corners: &[Point2<f64>; 3],
+    i: usize,
+) -> Option<f64> {
+    (1..CAP_SAMPLES)
+        .map(|k| ga + (gb - ga) * k as f64 / CAP_SAMPLES as f64)
+        .map(|g| (g, barycentric(corners, &path.point_at(g))[i]))
+        .filter(|&(_, b)| b > ON_EDGE)
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(g, _)| g)
+}
+
 /// Path parameters of the points inside one triangle's chain, each with the path
 /// crossing it is, if any: on the stack, since every crossed triangle makes a few.
 type Params = SmallVec<[(f64, Option<usize>); 8]>;
@@ -768,19 +798,30 @@ const JOINT_DEVIATION: f64 = 0.9;
 /// make slivers, and polyline corners the chain does not need, where the chain without
 /// them still follows the path within the chordal tolerance. The crack stays on the path
 /// at every vertex it keeps; only its chords change, within the same tolerance as every
-/// curved cut's.
+/// curved cut's. A chain that `bounds_a_cap` (its ends on one edge, the path between
+/// cutting off the cap beside it) keeps one point inside, added if it had none.
 fn prune_sliver_points(
     path: &CutPath,
     inner: Params,
     ends: [(f64, Point2<f64>); 2],
     corners: &[Point2<f64>; 3],
     tol: f64,
-    two_point_loop: bool,
+    bounds_a_cap: bool,
 ) -> Params {
+    let on_edge = |p: &Point2<f64>| barycentric(corners, p).map(|b| b.abs() <= ON_EDGE);
+    let (on_a, on_b) = (on_edge(&ends[0].1), on_edge(&ends[1].1));
+    let shared_edge = (0..3).find(|&i| on_a[i] && on_b[i]);
+    let one_edge = bounds_a_cap && shared_edge.is_some();
     // Most crossed triangles have no inner point: nothing to prune (gathering the chain
     // anyway was 2.4% of a punch's instructions, callgrind).
     if inner.is_empty() {
-        return inner;
+        return match shared_edge {
+            Some(i) if one_edge => farthest_from_edge(path, ends[0].0, ends[1].0, corners, i)
+                .into_iter()
+                .map(|g| (g, None))
+                .collect(),
+            _ => inner,
+        };
     }
     let shortest = (0..3)
         .map(|i| (corners[(i + 1) % 3] - corners[i]).norm())
@@ -795,12 +836,11 @@ fn prune_sliver_points(
     // A closed path meeting the mesh at two points only, both on one edge of this
     // triangle (a circle a hair across a grid diagonal): pruned to its one chord, each
     // half would run along that edge, the two halves would coincide and the disc would
-    // collapse to nothing (no piece cut out: proptest). Such a chain keeps a point
-    // inside. (An open path's chain along an edge is a crack along part of it, which
-    // is fine: a point kept there would make a sliver instead.)
-    let on_edge = |p: &Point2<f64>| barycentric(corners, p).map(|b| b.abs() <= ON_EDGE);
-    let (on_a, on_b) = (on_edge(&ends[0].1), on_edge(&ends[1].1));
-    let one_edge = two_point_loop && (0..3).any(|i| on_a[i] && on_b[i]);
+    // collapse to nothing (no piece cut out: proptest). A path grazing the outline is
+    // the same: its chord along the border edge cuts nothing off, where the same path
+    // cut in stretches, a stretch ending inside the cap, does. Such a chain keeps a
+    // point inside. (An open path's chain along an inner edge is a crack along part of
+    // it, which is fine: a point kept there would make a sliver instead.)
     let mut k = 1;
     while k + 1 < points.len() {
         if one_edge && points.len() == 3 {
