@@ -374,7 +374,11 @@ pub(crate) fn incise_polylines(
         })
     };
     let lost = std::cell::Cell::new(false);
-    let cross = |m: &Mesh, _: &[nalgebra::Point3<f64>], _: &[VertexId]| {
+    let cross = |m: &Mesh, _: &[nalgebra::Point3<f64>], moved: &[VertexId]| {
+        // Before any move the walks are the ones already found.
+        if moved.is_empty() {
+            return (pieces.clone(), 0.0);
+        }
         polyline_pieces(m, polylines).map_or_else(
             |_| {
                 lost.set(true);
