@@ -74,6 +74,56 @@ fn crosses_itself(path: &CutPath) -> bool {
     })
 }
 
+/// Whether two parts of the path inside the unit sheet pass within `gap` of each other
+/// while more than ten gaps apart along it (a spike, a corner turning back almost onto
+/// itself, or a near touch): samples at most a quarter gap apart along the flattening,
+/// bucketed by a grid of `gap` cells.
+fn nearly_touches_itself(path: &CutPath, gap: f64) -> bool {
+    let inside =
+        |p: &Point2<f64>| (-gap..=1.0 + gap).contains(&p.x) && (-gap..=1.0 + gap).contains(&p.y);
+    let flat: Vec<Point2<f64>> = path.flatten(1e-4).into_iter().map(|(_, p)| p).collect();
+    // (arc length, point) of every sample inside the sheet.
+    let mut samples: Vec<(f64, Point2<f64>)> = Vec::new();
+    let mut arc = 0.0;
+    for w in flat.windows(2) {
+        let length = (w[1] - w[0]).norm();
+        let pieces = (4.0 * length / gap).ceil().max(1.0) as usize;
+        for k in 0..pieces {
+            let f = k as f64 / pieces as f64;
+            let p = w[0] + (w[1] - w[0]) * f;
+            if inside(&p) {
+                samples.push((arc + length * f, p));
+            }
+        }
+        arc += length;
+    }
+    let cell = |p: &Point2<f64>| ((p.x / gap).floor() as i64, (p.y / gap).floor() as i64);
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, (_, p)) in samples.iter().enumerate() {
+        grid.entry(cell(p)).or_default().push(k);
+    }
+    samples.iter().any(|(a, p)| {
+        let (cx, cy) = cell(p);
+        (cx - 1..=cx + 1).any(|x| {
+            (cy - 1..=cy + 1).any(|y| {
+                grid.get(&(x, y)).is_some_and(|ks| {
+                    ks.iter().any(|&k| {
+                        let (b, q) = samples[k];
+                        let along = (b - a).abs();
+                        // A closed path's start and end are one point.
+                        let along = if path.is_closed() {
+                            along.min(arc - along)
+                        } else {
+                            along
+                        };
+                        (q - p).norm() < gap && along > 10.0 * gap
+                    })
+                })
+            })
+        })
+    })
+}
+
 proptest! {
     #![proptest_config(common::config(64))]
 
@@ -138,11 +188,22 @@ proptest! {
         // A path that crosses itself can close a loop smaller than a triangle, which a cut
         // made at once leaves attached on a coarse sheet (the loop's inside is not split
         // off) while the stretch that closes it cuts it out: the pieces are compared for
-        // paths that do not cross themselves. Node snapping decides by the vertices
-        // near the path, and an open tip is one a cut made at once never has: a path
-        // grazing a corner may snap its vertex onto the path at once (no piece) and cut
-        // it off in stretches. The pieces are compared without snapping.
-        if !crosses_itself(&path) && !snapping && refused == 0 {
+        // paths that do not cross themselves. Nor do they agree for a path whose parts
+        // pass within a few thousandths of an edge of each other (a spike, a corner
+        // turning back almost onto itself): whether the two crossings of an edge there
+        // are one depends on that edge's length, which the refinement after each
+        // stretch changes (a spike 1.7e-4 wide at the border merged on the sheet's edge
+        // of 0.25 and cut off a sliver on the refined edge of 0.0625: proptest). Node
+        // snapping decides by the vertices near the path, and an open tip is one a cut
+        // made at once never has: a path grazing a corner may snap its vertex onto the
+        // path at once (no piece) and cut it off in stretches. The pieces are compared
+        // without snapping.
+        let edge = 1.0 / (n - 1) as f64;
+        if !crosses_itself(&path)
+            && !nearly_touches_itself(&path, 4e-3 * edge)
+            && !snapping
+            && refused == 0
+        {
             prop_assert_eq!(last.pieces, whole.pieces, "pieces at the end");
         }
     }
@@ -341,4 +402,39 @@ fn bad_handles_and_parameters_are_refused_and_change_nothing() {
     let line = CutPath::polyline(&[Point2::new(0.0, 0.2), Point2::new(0.5, 0.2)]).unwrap();
     let e = plain.begin_cut(CutSpace::Uv, line).unwrap_err().to_string();
     assert!(e.starts_with("space"), "{e}");
+}
+
+#[test]
+fn a_stretch_from_a_tip_a_hair_before_a_corner_continues_the_crack() {
+    // A closed polygon on the 10 x 10 sheet whose corner dips 0.033 into the top row, in
+    // six stretches: the third ends at its crossing 4.3e-5 before the corner, and the
+    // fourth starts at that tip, runs on to the corner inside one triangle of the tip's
+    // fan and turns back across an edge of it beside the tip. That crossing is part of
+    // the stretch's start; the piece on from it used to be judged by a point inside the
+    // turn, in the wrong triangle, and was lost: the crack had a gap and the cap under
+    // the corner stayed on. It is cut off as by the same path cut at once.
+    let corners = [
+        Point2::new(0.982_885_277_853_733_9, 0.524_069_073_664_946_9),
+        Point2::new(0.811_811_113_137_304, -0.057_892_383_708_775_77),
+        Point2::new(-0.016_607_358_848_559_756, 1.157_077_778_257_036_3),
+        Point2::new(0.160_234_781_363_617_5, 0.966_913_770_521_143_7),
+        Point2::new(0.366_599_797_885_382, 1.145_474_123_538_997_6),
+        Point2::new(0.701_759_951_629_664_6, 0.796_264_170_895_197_9),
+        Point2::new(0.982_885_277_853_733_9, 0.524_069_073_664_946_9),
+    ];
+    let path = CutPath::polyline(&corners).unwrap();
+    let mut config = SimConfig::default();
+    config.cut.snap_fraction = 0.0;
+    let start = hanging_with(10, 1.0, config);
+    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+    assert_eq!(at_once.cut(&path).unwrap().pieces, 4);
+    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    for k in 1..6 {
+        sim.extend_cut(handle, fraction_of(&path, k as f64 / 6.0))
+            .unwrap();
+        sim.step(DT).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 4);
+    assert_eq!(sim.mesh().components().count, 4);
 }

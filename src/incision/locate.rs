@@ -469,8 +469,19 @@ fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
         {
             end += 1;
         }
-        let g = list[k].g;
-        for ev in &mut list[k + 1..end] {
+        // A run at an open path's start has no piece into it: it takes its last
+        // parameter, so the piece on from it is judged by where the path runs beyond the
+        // run, not inside it (a stretch starting at a crack's tip ran a hair into one
+        // triangle of the tip's fan and turned back across an edge of it beside the tip;
+        // the middle of the piece on lay in the wrong triangle and the piece was lost,
+        // leaving a gap in the crack: proptest).
+        let starts_the_path = k == 0 && !path.is_closed() && list[0].g == 0.0;
+        let g = if starts_the_path {
+            list[end - 1].g
+        } else {
+            list[k].g
+        };
+        for ev in &mut list[k..end] {
             ev.g = g;
         }
         k = end;
