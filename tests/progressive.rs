@@ -438,3 +438,30 @@ fn a_stretch_from_a_tip_a_hair_before_a_corner_continues_the_crack() {
     assert_eq!(sim.end_cut(handle).unwrap().pieces, 4);
     assert_eq!(sim.mesh().components().count, 4);
 }
+
+#[test]
+fn a_stretch_starts_at_its_tip_where_the_crack_merged_into_a_vertex_beside_the_path() {
+    // A circle on the 13 x 13 sheet passing 1e-4 beside a grid vertex, in six stretches:
+    // the second ends with its crossing there merged into the vertex, and the next
+    // stretch, starting on the circle beside it, used to miss that vertex (the
+    // refinement between had shortened the edges there, and the merge reach with them):
+    // the crack had a gap of 1e-4 and the cap stayed on. The stretch now starts at the
+    // tip vertex itself.
+    let centre = Point2::new(0.733_415_309_898_082_2, 0.151_660_442_398_077_83);
+    let path = CutPath::circle(centre, 1.112_771_136_140_441 - centre.x).unwrap();
+    let mut config = SimConfig::default();
+    config.cut.snap_fraction = 0.0;
+    let start = hanging_with(13, 1.0, config);
+    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+    assert_eq!(at_once.cut(&path).unwrap().pieces, 2);
+    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    for k in 1..6 {
+        sim.extend_cut(handle, fraction_of(&path, k as f64 / 6.0))
+            .unwrap();
+        sim.step(DT).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    assert_eq!(sim.mesh().components().count, 2);
+    crack_on_path(&sim, &path, 1e-3).unwrap();
+}

@@ -9,13 +9,14 @@
 //! point: a cut drops a path point a hair from an edge or a crossing (it would leave a
 //! sliver no bisection mends) and ends its crack at that crossing instead. The next
 //! stretch therefore starts at the tip's own place on the path, found again after each
-//! stretch, and the crack stays on the path throughout.
+//! stretch (led in from the tip vertex where a crossing merged into a vertex a hair
+//! off the path), and the crack stays on the path throughout.
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
 use super::{SimEvent, Simulation};
-use crate::curve::{CutPath, PathParam};
+use crate::curve::{CutPath, PathParam, Segment};
 use crate::cut::CutReport;
 use crate::mesh::{TriangleId, VertexId};
 use crate::{Error, Result};
@@ -343,11 +344,27 @@ impl Progressive {
     /// the last stretch (to its end) runs on from the path's start to the crack's first
     /// vertex and ends exactly there, closing the loop.
     fn stretch_to(&self, to: PathParam) -> Result<CutPath> {
-        // From the path's own point at the tip, not the tip vertex's place: where the
-        // crack passed through a vertex a hair off the path (a cut merges a crossing that
-        // near a vertex into it), the stretch still runs on the path, and the cut merges
-        // its start into that vertex by the same rule.
-        let stretch = self.path.between(self.tip, to, None)?;
+        // On the path from the tip's own point on it, led in from the tip vertex's place
+        // where the two differ: where the crack passed through a vertex a hair off the
+        // path (a cut merges a crossing that near a vertex into it), the stretch runs on
+        // the path and still starts at that vertex. Left to merge its start into the
+        // vertex by the merge rule, it could miss it: the refinement after the last
+        // stretch shortens the edges there, and the merge reach with them (a stretch
+        // began 1e-4 beside its tip and the circle's crack had a gap: proptest).
+        let on_path = self.path.between(self.tip, to, None)?;
+        let mut segments = Vec::with_capacity(on_path.segments().len() + 1);
+        if self.tail.is_some()
+            && self.tip_point != on_path.start()
+            && let Ok(lead_in) = Segment::line(self.tip_point, on_path.start())
+        {
+            segments.push(lead_in);
+        }
+        segments.extend_from_slice(on_path.segments());
+        let stretch = if segments.len() > on_path.segments().len() {
+            CutPath::new(segments.clone())?
+        } else {
+            on_path
+        };
         let n = self.path.segments().len();
         let end = PathParam {
             segment: n - 1,
@@ -358,7 +375,6 @@ impl Progressive {
             return Ok(stretch);
         };
         let start = PathParam { segment: 0, t: 0.0 };
-        let mut segments = stretch.segments().to_vec();
         // A tail at the start itself, or a hair past it, adds no stretch of its own.
         if let Ok(rest) = self.path.between(start, tail, Some(stretch.end())) {
             segments.extend_from_slice(rest.segments());
