@@ -2,7 +2,8 @@
 //! frames, the crack following the blade a stretch a frame while the sheet moves, and the
 //! same cut made at once from the same state beside it. Prints the speed aims' figures
 //! (the whole progressive cut against the cut at once, the dearest frame's extension
-//! against the whole, a step after an extension against a plain step) and writes
+//! against the whole, a step after an extension against a plain step; and the same
+//! extensions back to back, which shows what the steps between cost them) and writes
 //! pictures of the rest mesh with the crack part-way and at the end, and of the sheet
 //! falling apart.
 //!
@@ -61,10 +62,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (at_once, plain) = (median(at_once), median(plain));
 
     // The progressive cut: a stretch, then a step, every frame.
+    let state_for_back_to_back = state.clone();
     let mut sim = Simulation::from_snapshot(state)?;
     sim.prepare_for_cutting(4_000, 8_000)?;
     sim.step(DT)?;
-    let handle = sim.begin_cut(CutSpace::Material, path)?;
+    let handle = sim.begin_cut(CutSpace::Material, path.clone())?;
     let (mut extensions, mut steps_after) = (Vec::new(), Vec::new());
     let mut pieces = 1;
     for frame in 1..=FRAMES {
@@ -106,12 +108,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         [600, 600],
     )?;
 
+    // The same 60 extensions back to back, no step between: what the steps' eviction of
+    // the cutter's data from the caches costs the extensions.
+    let mut back_to_back = Vec::new();
+    for _ in 0..3 {
+        let mut copy = Simulation::from_snapshot(state_for_back_to_back.clone())?;
+        copy.prepare_for_cutting(4_000, 8_000)?;
+        copy.step(DT)?;
+        let handle = copy.begin_cut(CutSpace::Material, path.clone())?;
+        let start = Instant::now();
+        for frame in 1..=FRAMES {
+            if frame == FRAMES {
+                copy.end_cut(handle)?;
+            } else {
+                let t = frame as f64 / FRAMES as f64;
+                copy.extend_cut(handle, PathParam { segment: 0, t })?;
+            }
+        }
+        back_to_back.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    let back_to_back = median(back_to_back);
+
     let whole: f64 = extensions.iter().sum();
     let dearest = extensions.iter().copied().fold(0.0, f64::max);
     println!("50 x 50 sheet, a cubic across it drawn over {FRAMES} frames: {pieces} pieces");
     println!(
         "the progressive cut in all {whole:.2} ms, the same cut at once {at_once:.2} ms: {:.2}x (aim: at most 1.3x)",
         whole / at_once
+    );
+    println!(
+        "the same 60 extensions back to back, no step between: {back_to_back:.2} ms, {:.2}x the cut at once (the steps between cost the extensions {:.2}x)",
+        back_to_back / at_once,
+        whole / back_to_back
     );
     println!(
         "the dearest frame's extension {dearest:.2} ms: {:.2} of the whole (aim: at most 1/10)",

@@ -465,3 +465,50 @@ fn a_stretch_starts_at_its_tip_where_the_crack_merged_into_a_vertex_beside_the_p
     assert_eq!(sim.mesh().components().count, 2);
     crack_on_path(&sim, &path, 1e-3).unwrap();
 }
+
+#[test]
+fn a_stretch_after_the_crack_left_the_sheet_beside_an_outline_vertex_cuts_nothing_off() {
+    // A freehand stroke on the 7 x 7 sheet leaving it through the bottom border 7.4e-4
+    // beside a vertex there, in five stretches: the second's crack reaches the border
+    // through that vertex (its crossing of an edge there, 9.8e-5 away, merged into it),
+    // and the third, starting where the path passes the vertex, runs on along the border
+    // to where the path leaves. Led in from the outline vertex, it cut off the sliver
+    // between; the sheet stays one piece, as it does cut at once.
+    let points = [
+        (0.878_784_992_775_835_8, 0.113_485_475_414_672_88),
+        (0.881_041_031_239_775, 0.069_198_148_177_023_29),
+        (0.854_929_197_986_918_7, 0.033_356_423_503_390_985),
+        (0.813_969_385_381_721_8, 0.016_363_754_061_758_65),
+        (0.771_684_649_513_226, 0.003_004_930_163_788_530_8),
+        (0.727_732_688_067_607_4, -0.002_884_224_995_339_506_5),
+        (0.684_076_022_933_925_1, -0.010_665_783_503_181_15),
+        (0.653_544_330_164_044, -0.042_825_895_443_456_205),
+        (0.610_990_556_217_762_1, -0.055_301_206_515_095_784),
+        (0.568_533_823_332_612_3, -0.068_102_882_035_295_02),
+        (0.524_610_751_823_516_4, -0.062_001_992_541_763_834),
+        (0.480_266_852_738_089_33, -0.061_726_897_454_750_83),
+        (0.437_736_856_639_665_6, -0.074_283_031_225_681_03),
+        (0.409_726_576_624_877_9, -0.108_661_531_438_730_11),
+        (0.380_697_422_578_385_57, -0.142_184_139_910_483_18),
+        (0.348_344_858_185_913_15, -0.172_511_827_600_716_95),
+        (0.337_470_479_822_662_43, -0.215_502_581_939_508_2),
+        (0.326_152_149_442_821_17, -0.258_378_594_590_152_33),
+        (0.314_728_277_823_297_8, -0.301_226_607_620_234_4),
+    ]
+    .map(|(x, y)| Point2::new(x, y));
+    let path = CutPath::polyline(&points).unwrap();
+    let mut config = SimConfig::default();
+    config.cut.snap_fraction = 0.0;
+    let start = hanging_with(7, 1.0, config);
+    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+    assert_eq!(at_once.cut(&path).unwrap().pieces, 1);
+    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    for k in 1..5 {
+        sim.extend_cut(handle, fraction_of(&path, k as f64 / 5.0))
+            .unwrap();
+        sim.step(DT).unwrap();
+    }
+    assert_eq!(sim.end_cut(handle).unwrap().pieces, 1);
+    assert_eq!(sim.mesh().components().count, 1);
+}

@@ -9,8 +9,8 @@
 //! point: a cut drops a path point a hair from an edge or a crossing (it would leave a
 //! sliver no bisection mends) and ends its crack at that crossing instead. The next
 //! stretch therefore starts at the tip's own place on the path, found again after each
-//! stretch (led in from the tip vertex where a crossing merged into a vertex a hair
-//! off the path), and the crack stays on the path throughout.
+//! stretch (led in from the tip vertex where a crossing merged into a vertex inside the
+//! sheet a hair off the path), and the crack stays on the path throughout.
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
@@ -47,6 +47,9 @@ pub(super) struct Progressive {
     /// The tip's exact point, where the next stretch starts (a crack vertex's place
     /// once the crack has begun, so consecutive stretches join exactly).
     tip_point: Point2<f64>,
+    /// Whether the tip is a crack vertex inside the sheet (not on its outline), from
+    /// which the next stretch is led in where it lies a hair off the path.
+    tip_inside: bool,
     /// Where the crack began, once it has: its parameter and its crack vertex's place.
     /// A closed path's last stretch runs on past the path's start to here, so the loop
     /// closes on the crack's first vertex even where the first stretch's start was too
@@ -104,6 +107,7 @@ impl Simulation {
             path,
             tip: PathParam { segment: 0, t: 0.0 },
             tip_point,
+            tip_inside: false,
             tail: None,
         });
     }
@@ -179,13 +183,17 @@ impl Simulation {
         if report.changed {
             self.events.push(SimEvent::CrackGrew { handle });
             let on_path = self.crack_vertices_on_path(k, &report, from, to);
+            let tip_inside = on_path
+                .last()
+                .is_some_and(|&(_, _, v)| self.mesh.outline_neighbours(v).is_empty());
             let cut = &mut self.progressive[k];
             if !began {
-                cut.tail = on_path.first().copied();
+                cut.tail = on_path.first().map(|&(g, p, _)| (g, p));
             }
-            if let Some(&(tip, tip_point)) = on_path.last() {
+            if let Some(&(tip, tip_point, _)) = on_path.last() {
                 cut.tip = tip;
                 cut.tip_point = tip_point;
+                cut.tip_inside = tip_inside;
             }
         }
         Ok(report)
@@ -292,15 +300,15 @@ impl Simulation {
 
     /// The crack vertices of the triangles the stretch `report` records changed that lie
     /// on the path between `from` and `to` (within [`ON_PATH`] of its size: a crossing
-    /// merged into a vertex beside the path counts), each with its parameter, in order
-    /// along the path: the first is where the crack began, the last its tip.
+    /// merged into a vertex beside the path counts), each with its parameter and place,
+    /// in order along the path: the first is where the crack began, the last its tip.
     fn crack_vertices_on_path(
         &self,
         k: usize,
         report: &CutReport,
         from: PathParam,
         to: PathParam,
-    ) -> Vec<(PathParam, Point2<f64>)> {
+    ) -> Vec<(PathParam, Point2<f64>, VertexId)> {
         let cut = &self.progressive[k];
         let mesh = &self.mesh;
         let place = |t: TriangleId, v: VertexId| -> Option<Point2<f64>> {
@@ -312,7 +320,7 @@ impl Simulation {
         let size = cut.path.bounding_box();
         let reach = ON_PATH * (size.max - size.min).norm();
         let mut seen: Vec<VertexId> = Vec::new();
-        let mut found: Vec<(PathParam, Point2<f64>)> = Vec::new();
+        let mut found: Vec<(PathParam, Point2<f64>, VertexId)> = Vec::new();
         for &t in &report.delta.changed_triangles {
             let Some(triangle) = mesh.triangle(t) else {
                 continue;
@@ -329,7 +337,7 @@ impl Simulation {
                     let Some(p) = place(t, v) else { continue };
                     let g = nearest_parameter(&cut.path, from, to, &p);
                     if cut.path.point(g).is_some_and(|q| (q - p).norm() <= reach) {
-                        found.push((g, p));
+                        found.push((g, p, v));
                     }
                 }
             }
@@ -345,15 +353,19 @@ impl Progressive {
     /// vertex and ends exactly there, closing the loop.
     fn stretch_to(&self, to: PathParam) -> Result<CutPath> {
         // On the path from the tip's own point on it, led in from the tip vertex's place
-        // where the two differ: where the crack passed through a vertex a hair off the
-        // path (a cut merges a crossing that near a vertex into it), the stretch runs on
-        // the path and still starts at that vertex. Left to merge its start into the
-        // vertex by the merge rule, it could miss it: the refinement after the last
-        // stretch shortens the edges there, and the merge reach with them (a stretch
-        // began 1e-4 beside its tip and the circle's crack had a gap: proptest).
+        // where the two differ: where the crack passed through a vertex inside the sheet
+        // a hair off the path (a cut merges a crossing that near a vertex into it), the
+        // stretch runs on the path and still starts at that vertex. Left to merge its
+        // start into the vertex by the merge rule, it could miss it: the refinement after
+        // the last stretch shortens the edges there, and the merge reach with them (a
+        // stretch began 1e-4 beside its tip and the circle's crack had a gap: proptest).
+        // A tip on the outline is where the crack left the sheet, and the path runs on
+        // outside or along the outline from there: led in, a path leaving a hair beside
+        // an outline vertex cut a sliver off between the lead-in and the outline.
         let on_path = self.path.between(self.tip, to, None)?;
         let mut segments = Vec::with_capacity(on_path.segments().len() + 1);
         if self.tail.is_some()
+            && self.tip_inside
             && self.tip_point != on_path.start()
             && let Ok(lead_in) = Segment::line(self.tip_point, on_path.start())
         {
