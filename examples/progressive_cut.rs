@@ -2,8 +2,9 @@
 //! frames, the crack following the blade a stretch a frame while the sheet moves, and the
 //! same cut made at once from the same state beside it. Prints the speed aims' figures
 //! (the whole progressive cut against the cut at once, the dearest frame's extension
-//! against the whole, a step after an extension against a plain step; and the same
-//! extensions back to back, which shows what the steps between cost them) and writes
+//! against the whole, a step after an extension against a plain step, also side by side
+//! with the plain step right after it; and the same extensions back to back, which shows
+//! what the steps between cost them) and writes
 //! pictures of the rest mesh with the crack part-way and at the end, and of the sheet
 //! falling apart.
 //!
@@ -129,6 +130,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let back_to_back = median(back_to_back);
 
+    // Each step after an extension against the plain step right after it, side by side
+    // (the machine's speed drifts between the runs above): the same progressive cut with
+    // a second step every frame.
+    let (mut paired, mut paired_parts) = (Vec::new(), Vec::new());
+    let mut copy = Simulation::from_snapshot(state_for_back_to_back.clone())?;
+    copy.prepare_for_cutting(4_000, 8_000)?;
+    copy.step(DT)?;
+    let handle = copy.begin_cut(CutSpace::Material, path.clone())?;
+    for frame in 1..=FRAMES {
+        let report = if frame == FRAMES {
+            copy.end_cut(handle)?
+        } else {
+            let t = frame as f64 / FRAMES as f64;
+            copy.extend_cut(handle, PathParam { segment: 0, t })?
+        };
+        let start = Instant::now();
+        let after = copy.step(DT)?;
+        let after_ms = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        let plain = copy.step(DT)?;
+        let plain_ms = start.elapsed().as_secs_f64();
+        if report.changed {
+            paired.push(after_ms / plain_ms);
+            paired_parts.push((
+                after.assemble_ms / plain.assemble_ms,
+                after.solve_ms / plain.solve_ms,
+            ));
+        }
+    }
+    let paired_count = paired.len();
+    let paired = median(paired);
+    let build_ratio = median(paired_parts.iter().map(|p| p.0).collect());
+    let solve_ratio = median(paired_parts.iter().map(|p| p.1).collect());
+
     let whole: f64 = extensions.iter().sum();
     let dearest = extensions.iter().copied().fold(0.0, f64::max);
     println!("50 x 50 sheet, a cubic across it drawn over {FRAMES} frames: {pieces} pieces");
@@ -150,6 +185,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         median(steps_after.clone()),
         steps_after.len(),
         median(steps_after.clone()) / plain
+    );
+    println!(
+        "  side by side, each against the plain step right after it: {paired:.2}x (median of {paired_count} pairs; building the system {build_ratio:.2}x, the solve {solve_ratio:.2}x)"
     );
     println!("wrote {}", out.display());
     Ok(())
