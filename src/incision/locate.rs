@@ -474,8 +474,10 @@ fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
         // run, not inside it (a stretch starting at a crack's tip ran a hair into one
         // triangle of the tip's fan and turned back across an edge of it beside the tip;
         // the middle of the piece on lay in the wrong triangle and the piece was lost,
-        // leaving a gap in the crack: proptest).
-        let starts_the_path = k == 0 && !path.is_closed() && list[0].g == 0.0;
+        // leaving a gap in the crack: proptest). A run whose events are one parameter
+        // (to SAME_PARAMETER) keeps the start's exact 0, which marks the path's end.
+        let starts_the_path =
+            k == 0 && !path.is_closed() && list[0].g == 0.0 && list[end - 1].g > SAME_PARAMETER;
         let g = if starts_the_path {
             list[end - 1].g
         } else {

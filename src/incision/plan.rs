@@ -400,8 +400,6 @@ pub(super) fn plan(
                 _ => None,
             };
             let (inner, whole) = interior_params(&marks, path, ga, gb, tol, rule, &corners);
-            // A loop closing on itself inside one triangle (a circle smaller than it)
-            // keeps all its points: pruned, it could collapse to nothing.
             // A chain from a border edge back to the same border edge (a path grazing
             // the outline) bounds a cap the path cuts off, however thin, as does a
             // closed path meeting the mesh at two points of one edge: either keeps a
@@ -412,6 +410,8 @@ pub(super) fn plan(
                 }
                 _ => false,
             };
+            // A loop closing on itself inside one triangle (a circle smaller than it)
+            // keeps all its points: pruned, it could collapse to nothing.
             let inner = if ia == ib {
                 inner
             } else {
