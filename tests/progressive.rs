@@ -39,6 +39,30 @@ fn fraction_of(path: &CutPath, f: f64) -> PathParam {
     }
 }
 
+/// `path` cut on the hanging `n` x `n` sheet with node snapping off, at once and in
+/// `stretches` equal stretches by parameter (a step after each): the pieces at once, the
+/// pieces the end of the stretched cut reports, and the stretched simulation.
+fn at_once_and_in_stretches(
+    n: usize,
+    path: &CutPath,
+    stretches: usize,
+) -> (usize, usize, Simulation) {
+    let mut config = SimConfig::default();
+    config.cut.snap_fraction = 0.0;
+    let start = hanging_with(n, 1.0, config);
+    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let whole = at_once.cut(path).unwrap().pieces;
+    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
+    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
+    for k in 1..stretches {
+        sim.extend_cut(handle, fraction_of(path, k as f64 / stretches as f64))
+            .unwrap();
+        sim.step(DT).unwrap();
+    }
+    let last = sim.end_cut(handle).unwrap().pieces;
+    (whole, last, sim)
+}
+
 /// Every crack vertex of the simulation's mesh lies on `path` within `tolerance` of the
 /// sheet's size (the dense search confirms any the quick one puts off it).
 fn crack_on_path(sim: &Simulation, path: &CutPath, tolerance: f64) -> Result<(), String> {
@@ -215,24 +239,12 @@ fn a_path_turning_a_hair_past_the_tip_keeps_the_crack_whole() {
     // the stretch from that crossing turns at the corner and crosses back over an edge
     // of the tip's fan at once. The crack runs on through the tip, and the triangle is
     // cut out as it is by the same path cut at once.
-    let mut config = SimConfig::default();
-    config.cut.snap_fraction = 0.0;
-    let start = hanging_with(7, 1.0, config);
     let a = Point2::new(0.534_321_039_421_902_6, -0.112_208_176_330_666_7);
     let b = Point2::new(0.833_399_299_211_175_1, 0.831_743_838_464_579_7);
     let c = Point2::new(0.921_198_852_565_984_9, 0.557_028_134_317_555_4);
     let path = CutPath::polyline(&[a, b, c, a]).unwrap();
-    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
-    let whole = at_once.cut(&path).unwrap();
-    assert_eq!(whole.pieces, 2);
-    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
-    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
-    for k in 1..7 {
-        sim.extend_cut(handle, fraction_of(&path, k as f64 / 7.0))
-            .unwrap();
-        sim.step(DT).unwrap();
-    }
-    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    let (whole, last, sim) = at_once_and_in_stretches(7, &path, 7);
+    assert_eq!((whole, last), (2, 2));
     assert_eq!(sim.mesh().components().count, 2);
     // The turn is part of the passage through the tip, as it is at once: no crack edge
     // a hair long beside it (the turn's crossing, 2.8e-4 from the tip, would have made
@@ -423,19 +435,8 @@ fn a_stretch_from_a_tip_a_hair_before_a_corner_continues_the_crack() {
         Point2::new(0.982_885_277_853_733_9, 0.524_069_073_664_946_9),
     ];
     let path = CutPath::polyline(&corners).unwrap();
-    let mut config = SimConfig::default();
-    config.cut.snap_fraction = 0.0;
-    let start = hanging_with(10, 1.0, config);
-    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
-    assert_eq!(at_once.cut(&path).unwrap().pieces, 4);
-    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
-    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
-    for k in 1..6 {
-        sim.extend_cut(handle, fraction_of(&path, k as f64 / 6.0))
-            .unwrap();
-        sim.step(DT).unwrap();
-    }
-    assert_eq!(sim.end_cut(handle).unwrap().pieces, 4);
+    let (whole, last, sim) = at_once_and_in_stretches(10, &path, 6);
+    assert_eq!((whole, last), (4, 4));
     assert_eq!(sim.mesh().components().count, 4);
 }
 
@@ -449,19 +450,8 @@ fn a_stretch_starts_at_its_tip_where_the_crack_merged_into_a_vertex_beside_the_p
     // tip vertex itself.
     let centre = Point2::new(0.733_415_309_898_082_2, 0.151_660_442_398_077_83);
     let path = CutPath::circle(centre, 1.112_771_136_140_441 - centre.x).unwrap();
-    let mut config = SimConfig::default();
-    config.cut.snap_fraction = 0.0;
-    let start = hanging_with(13, 1.0, config);
-    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
-    assert_eq!(at_once.cut(&path).unwrap().pieces, 2);
-    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
-    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
-    for k in 1..6 {
-        sim.extend_cut(handle, fraction_of(&path, k as f64 / 6.0))
-            .unwrap();
-        sim.step(DT).unwrap();
-    }
-    assert_eq!(sim.end_cut(handle).unwrap().pieces, 2);
+    let (whole, last, sim) = at_once_and_in_stretches(13, &path, 6);
+    assert_eq!((whole, last), (2, 2));
     assert_eq!(sim.mesh().components().count, 2);
     crack_on_path(&sim, &path, 1e-3).unwrap();
 }
@@ -497,18 +487,7 @@ fn a_stretch_after_the_crack_left_the_sheet_beside_an_outline_vertex_cuts_nothin
     ]
     .map(|(x, y)| Point2::new(x, y));
     let path = CutPath::polyline(&points).unwrap();
-    let mut config = SimConfig::default();
-    config.cut.snap_fraction = 0.0;
-    let start = hanging_with(7, 1.0, config);
-    let mut at_once = Simulation::from_snapshot(start.snapshot()).unwrap();
-    assert_eq!(at_once.cut(&path).unwrap().pieces, 1);
-    let mut sim = Simulation::from_snapshot(start.snapshot()).unwrap();
-    let handle = sim.begin_cut(CutSpace::Material, path.clone()).unwrap();
-    for k in 1..5 {
-        sim.extend_cut(handle, fraction_of(&path, k as f64 / 5.0))
-            .unwrap();
-        sim.step(DT).unwrap();
-    }
-    assert_eq!(sim.end_cut(handle).unwrap().pieces, 1);
+    let (whole, last, sim) = at_once_and_in_stretches(7, &path, 5);
+    assert_eq!((whole, last), (1, 1));
     assert_eq!(sim.mesh().components().count, 1);
 }
