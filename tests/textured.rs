@@ -5,7 +5,7 @@ mod common;
 
 use common::surfaces::triangle_indices;
 
-use incise::{Blade, CutOptions, CutPath, Mesh, TriangleId};
+use incise::{Blade, CutOptions, CutPath, Mesh, TriangleId, VertexId};
 use nalgebra::{Point2, Point3, Vector3};
 
 /// A 6 x 6 sheet of unit squares whose right half (x >= 3) has its own texture chart:
@@ -263,4 +263,72 @@ fn a_vertex_whose_texture_is_not_one_affine_map_of_its_star_stays() {
     mesh.cut_uv(&[line], &CutOptions::default()).unwrap();
     mesh.check_conformity().unwrap();
     assert_eq!(mesh.positions()[nudged], before);
+}
+
+/// Across every edge two triangles share, the edge spans the same texture vector in both:
+/// the texture is continuous there up to a translation (none off a seam; a tube's seam
+/// is one turn of u).
+fn assert_texture_continuous_up_to_translation(mesh: &Mesh) {
+    let uvs = mesh.corner_uvs().unwrap();
+    let span = |t: TriangleId, a: VertexId, b: VertexId| {
+        let tri = mesh.triangles()[t.index()];
+        let at = |v: VertexId| uvs[t.index()][tri.vertices.iter().position(|&w| w == v).unwrap()];
+        at(b) - at(a)
+    };
+    for edge in mesh.edges() {
+        let (t1, Some(t2)) = edge.triangles() else {
+            continue;
+        };
+        let [a, b] = edge.vertices;
+        let (d1, d2) = (span(t1, a, b), span(t2, a, b));
+        assert!((d1 - d2).norm() < 1e-12, "edge {a}-{b}: {d1} against {d2}");
+    }
+}
+
+#[test]
+fn a_snapped_blade_moves_vertices_on_a_wrap_around_seam_and_keeps_both_sides_texture() {
+    // A plane 0.004 above a ring of the textured tube (its seam along angle 0, u 0 on one
+    // side and 1 on the other; rings 1/12 apart), curved stars snapped: the ring's
+    // vertices move onto the plane, the seam's among them, each side's texture moving
+    // with it.
+    let mesh = Mesh::tube(0.2, 1.0, 24, 13).unwrap();
+    let uvs = mesh.corner_uvs().unwrap();
+    // The seam's vertex on the middle ring: its corners' u are 0 and 1.
+    let seam_vertex = (0..mesh.vertex_count() as u32)
+        .map(VertexId)
+        .find(|&v| {
+            let p = mesh.positions()[v.index()];
+            let us: Vec<f64> = mesh
+                .triangles()
+                .iter()
+                .enumerate()
+                .flat_map(|(t, tri)| {
+                    tri.vertices
+                        .iter()
+                        .position(|&w| w == v)
+                        .map(|k| uvs[t][k].x)
+                })
+                .collect();
+            (p.z - 0.5).abs() < 1e-12 && us.contains(&0.0) && us.contains(&1.0)
+        })
+        .unwrap();
+    let blade = Blade::plane(Point3::new(0.0, 0.0, 0.504), Vector3::new(0.0, 0.02, 1.0)).unwrap();
+    let options = CutOptions {
+        snap_curved_stars: true,
+        ..CutOptions::default()
+    };
+    let mut cut = mesh.clone();
+    let report = cut.cut_blade(&blade, &options).unwrap();
+    assert_eq!(report.pieces, 2);
+    cut.check_conformity().unwrap();
+    assert!(
+        report
+            .delta
+            .moved_vertices
+            .iter()
+            .any(|m| m.id == seam_vertex),
+        "the seam's vertex {seam_vertex} moved onto the plane"
+    );
+    assert!((blade.signed_distance(&cut.positions()[seam_vertex.index()])).abs() < 1e-12);
+    assert_texture_continuous_up_to_translation(&cut);
 }

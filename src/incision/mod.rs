@@ -403,7 +403,7 @@ pub(crate) fn incise_polylines(
         surface_snap::snap_and_cross_by(mesh, &rest, snap, &kept, &cross, &admits, &offset);
     if lost.get() {
         for m in snapped.iter().rev() {
-            mesh.restore_vertex(m.vertex, m.position, m.uv);
+            mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
         }
         return incise_snapped_surface(mesh, state, &pieces, 0.0, since, &[]);
     }
@@ -451,7 +451,7 @@ fn incise_snapped_surface(
     let plan = surface::plan(mesh, pieces);
     let applied = apply::apply(mesh, &plan, &[], false).inspect_err(|_| {
         for m in snapped.iter().rev() {
-            mesh.restore_vertex(m.vertex, m.position, m.uv);
+            mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
         }
     })?;
     let triangulated = since.elapsed();

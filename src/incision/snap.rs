@@ -25,11 +25,13 @@ use crate::mesh::{Mesh, VertexId};
 
 /// A vertex moved by snapping, with where it was and where it went: barycentric
 /// coordinates over a triangle of its star before the move.
-#[derive(Copy, Clone, Debug)]
+#[derive(Clone, Debug)]
 pub(super) struct Snapped {
     pub vertex: VertexId,
     pub position: Point3<f64>,
-    pub uv: Option<Point2<f64>>,
+    /// Its texture coordinates before the move, a corner each (see
+    /// [`Mesh::vertex_texture`]).
+    pub uv: Option<crate::mesh::VertexTexture>,
     pub corners: [VertexId; 3],
     pub bary: [f64; 3],
     /// Where on a path the vertex went, when it went to a point strictly inside one of
@@ -258,7 +260,7 @@ fn move_if_harmless(
     let was = Snapped {
         vertex: v,
         position: mesh.pos(v),
-        uv: mesh.vertex_uv(v),
+        uv: mesh.vertex_texture(v),
         corners,
         bary,
         on_path,
@@ -339,7 +341,7 @@ fn star_min_angle(mesh: &Mesh, v: VertexId, to: Point2<f64>) -> (f64, f64) {
 pub(super) fn unsnap(mesh: &mut Mesh, grid: &mut BroadPhase, moved: &[Snapped]) {
     for m in moved.iter().rev() {
         let from = mesh.pos(m.vertex).xy();
-        mesh.restore_vertex(m.vertex, m.position, m.uv);
+        mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
         grid.follow_move(mesh, m.vertex, from);
     }
 }

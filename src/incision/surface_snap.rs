@@ -106,7 +106,7 @@ pub(super) fn snap_and_cross_by(
             if folds_in(mesh, positions, v, target) {
                 continue;
             }
-            let (position, uv) = (mesh.positions()[v.index()], mesh.vertex_uv(v));
+            let (position, uv) = (mesh.positions()[v.index()], mesh.vertex_texture(v));
             if let Ok((corners, bary)) = mesh.slide_vertex_along_edge(v, w, t, snap.curved_stars) {
                 if moved_x.is_empty() {
                     moved_x = x.to_vec();

@@ -36,6 +36,7 @@ pub use adjacency::Components;
 pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
 pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
+pub(crate) use moving::VertexTexture;
 pub use obj::ObjInput;
 pub use quality::{QualityReport, Stats};
 pub use snapshot::MeshData;

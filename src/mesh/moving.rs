@@ -8,6 +8,9 @@ use super::{Mesh, TriangleId, VertexId};
 use crate::geometry::{opposite_signs, orient2d};
 use crate::{Error, Result};
 
+/// A vertex's texture coordinates, one per corner in the order of its star.
+pub(crate) type VertexTexture = smallvec::SmallVec<[Point2<f64>; 8]>;
+
 /// Two texture coordinates of one material point (the copies on either side of a
 /// crack, each interpolated on its own side) closer than this, relative to their size,
 /// are one to rounding.
@@ -209,6 +212,36 @@ impl Mesh {
         self.positions[v.index()] = position;
         if let (Some(uvs), Some(uv)) = (&mut self.corner_uvs, uv) {
             for &t in &self.stars[v.index()] {
+                let tri = &self.triangles[t.index()];
+                if let Some(k) = tri.vertices.iter().position(|&w| w == v) {
+                    uvs[t.index()][k] = uv;
+                }
+            }
+        }
+    }
+
+    /// The texture coordinates of vertex `v`'s corners, in the order of its star (several
+    /// on a UV seam): what [`Mesh::restore_vertex_texture`] puts back.
+    pub(crate) fn vertex_texture(&self, v: VertexId) -> Option<VertexTexture> {
+        self.stars[v.index()]
+            .iter()
+            .map(|&t| self.uv_at(t, v))
+            .collect()
+    }
+
+    /// Set a vertex's rest position and the texture coordinates of its corners, in the
+    /// order of its star, as [`Mesh::vertex_texture`] read them (undoing a slide, on a UV
+    /// seam too).
+    pub(crate) fn restore_vertex_texture(
+        &mut self,
+        v: VertexId,
+        position: Point3<f64>,
+        texture: Option<&VertexTexture>,
+    ) {
+        self.revise();
+        self.positions[v.index()] = position;
+        if let (Some(uvs), Some(texture)) = (&mut self.corner_uvs, texture) {
+            for (&t, &uv) in self.stars[v.index()].iter().zip(texture) {
                 let tri = &self.triangles[t.index()];
                 if let Some(k) = tri.vertices.iter().position(|&w| w == v) {
                     uvs[t.index()][k] = uv;

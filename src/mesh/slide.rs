@@ -34,6 +34,10 @@ fn smallest_angle(c: [Point3<f64>; 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Two texture vectors of one edge this close, relative to the star's texture extent,
+/// are one: the charts either side of a UV seam are then translations of each other.
+const SEAM_TRANSLATION_ROUNDING: f64 = 1e-9;
+
 impl Mesh {
     /// Slide vertex `v` the fraction `t` of the way along its edge to `w`, inside its
     /// star. When the star is flat (its triangles in one plane, in any orientation) the
@@ -45,10 +49,13 @@ impl Mesh {
     /// flat star's sine) the outline stays as it was; where it bends by less than
     /// [`OUTLINE_SLIDE_MAX_TURN_DEGREES`] (a tube's rim), only when `allow_curved_star`
     /// says so, and the outline then changes near `v` as a curved star's surface does;
-    /// a corner never moves. The texture coordinates follow the edge. Returns the
-    /// corners and barycentric coordinates of the new position in a star triangle before
-    /// the move (what a simulation carries the move by). Refused, changing nothing: a
-    /// vertex on a crack, with seam copies or on a UV seam, an outline vertex off an
+    /// a corner never moves. The texture coordinates follow the edge; on a UV seam each
+    /// side's corners move by the same step, which keeps each side's texture where the
+    /// sides are translations of each other (a tube's or a sphere's wrap-around seam).
+    /// Returns the corners and barycentric coordinates of the new position in a star
+    /// triangle before the move (what a simulation carries the move by). Refused,
+    /// changing nothing: a vertex on a crack, with seam copies, on a UV seam whose sides
+    /// are not translations of each other, an outline vertex off an
     /// outline edge or at a corner, a curved star or bent outline not allowed, or a move
     /// that would fold a star triangle or make its smallest angle less than half of what
     /// the star's was (at most ten degrees).
@@ -66,8 +73,15 @@ impl Mesh {
         if !(t > 0.0 && t < 1.0) {
             return Err(Error::edit(item(), "the slide must stay inside the edge"));
         }
-        if self.seams[v.index()] != v || self.is_on_uv_seam(v) {
-            return Err(Error::edit(item(), "has seam copies or lies on a UV seam"));
+        if self.seams[v.index()] != v {
+            return Err(Error::edit(item(), "has seam copies"));
+        }
+        let on_seam = self.is_on_uv_seam(v);
+        if on_seam && !self.uv_sides_are_translates(v) {
+            return Err(Error::edit(
+                item(),
+                "lies on a UV seam whose sides are not translations of each other",
+            ));
         }
         if self.has_crack_edge_at(v) {
             return Err(Error::edit(item(), "lies on a crack"));
@@ -146,9 +160,50 @@ impl Mesh {
                 bary[k] = t;
             }
         }
-        let uv = self.uv_interpolated(holder, &bary);
-        self.restore_vertex(v, to, uv);
+        if on_seam {
+            // The step along the edge in the holder's texture, the same on every side.
+            let step = match (self.uv_at(holder, v), self.uv_at(holder, w)) {
+                (Some(a), Some(b)) => (b - a) * t,
+                _ => nalgebra::Vector2::zeros(),
+            };
+            let texture = self
+                .vertex_texture(v)
+                .map(|uvs| uvs.into_iter().map(|uv| uv + step).collect());
+            self.restore_vertex_texture(v, to, texture.as_ref());
+        } else {
+            let uv = self.uv_interpolated(holder, &bary);
+            self.restore_vertex(v, to, uv);
+        }
         Ok((corners, bary))
+    }
+
+    /// Whether the texture charts meeting at UV-seam vertex `v` are translations of each
+    /// other there: every edge at `v` held by two star triangles spans the same texture
+    /// vector in both (to [`SEAM_TRANSLATION_ROUNDING`] of the star's texture extent).
+    fn uv_sides_are_translates(&self, v: VertexId) -> bool {
+        let star = &self.stars[v.index()];
+        // (other end, its texture vector from v) of every edge at v, a row per triangle.
+        let mut spans: smallvec::SmallVec<[(VertexId, nalgebra::Vector2<f64>); 16]> =
+            smallvec::SmallVec::new();
+        for &t in star.iter() {
+            let (Some(at_v), tri) = (self.uv_at(t, v), &self.triangles[t.index()]) else {
+                return false;
+            };
+            for &u in tri.vertices.iter().filter(|&&u| u != v) {
+                let Some(at_u) = self.uv_at(t, u) else {
+                    return false;
+                };
+                spans.push((u, at_u - at_v));
+            }
+        }
+        let extent = spans.iter().map(|(_, d)| d.norm()).fold(0.0, f64::max);
+        let tolerance = SEAM_TRANSLATION_ROUNDING * extent;
+        spans.iter().enumerate().all(|(i, (u, d))| {
+            spans[i + 1..]
+                .iter()
+                .filter(|(w, _)| w == u)
+                .all(|(_, e)| (d - e).norm() <= tolerance)
+        })
     }
 
     /// How outline vertex `v` may slide toward `w`: along a straight or a gently bent
@@ -239,5 +294,60 @@ mod tests {
             (slid.positions()[4] - expected).norm() < 1e-15,
             "on the rim edge"
         );
+    }
+
+    #[test]
+    fn a_vertex_on_a_wrap_around_seam_slides_and_each_side_keeps_its_texture() {
+        // The tube's seam: vertex 16 (ring 1, first column) has texture u = 0 on one side
+        // and u = 1 on the other, the two charts a translation apart.
+        let mesh = Mesh::tube(0.2, 1.0, 16, 4).unwrap();
+        let v = VertexId(16);
+        assert!(mesh.is_on_uv_seam(v));
+        let before = mesh.vertex_texture(v).unwrap();
+        // Along its ring (an edge on one side of the seam) and up the seam (an edge on
+        // both sides).
+        for w in [VertexId(17), VertexId(32)] {
+            let mut slid = mesh.clone();
+            slid.slide_vertex_along_edge(v, w, 0.2, true).unwrap();
+            let (a, b) = (mesh.positions()[16], mesh.positions()[w.index()]);
+            assert!((slid.positions()[16] - (a + (b - a) * 0.2)).norm() < 1e-15);
+            let holder = *mesh
+                .triangles_around(v)
+                .iter()
+                .find(|&&t| mesh.tri(t).vertices.contains(&w))
+                .unwrap();
+            let step = (mesh.uv_at(holder, w).unwrap() - mesh.uv_at(holder, v).unwrap()) * 0.2;
+            let after = slid.vertex_texture(v).unwrap();
+            for (old, new) in before.iter().zip(&after) {
+                assert!((new - (old + step)).norm() < 1e-15, "{old} -> {new}");
+            }
+            assert!(slid.is_on_uv_seam(v), "still two sides");
+        }
+    }
+
+    #[test]
+    fn a_vertex_on_a_seam_whose_sides_are_not_translates_stays() {
+        // Two triangles sharing the edge 0-1, the second's texture mirrored: vertex 0's
+        // edge to 2 and to 3 span texture vectors no translation maps onto each other.
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.5, 1.0, 0.0],
+            [0.5, -1.0, 0.0],
+        ];
+        let triangles = [[0, 1, 2], [1, 0, 3]];
+        let uvs = [
+            [[0.0, 0.0], [1.0, 0.0], [0.5, 1.0]],
+            [[1.0, 1.0], [2.0, 1.0], [1.5, 2.0]],
+        ];
+        let mesh = Mesh::from_indexed_with_corner_uvs(&positions, &triangles, &uvs).unwrap();
+        assert!(mesh.is_on_uv_seam(VertexId(0)));
+        let mut refused = mesh.clone();
+        let error = refused
+            .slide_vertex_along_edge(VertexId(0), VertexId(1), 0.2, true)
+            .unwrap_err();
+        assert!(error.to_string().contains("vertex 0"), "{error}");
+        assert!(error.to_string().contains("translations"), "{error}");
+        assert!(same(&refused, &mesh));
     }
 }
