@@ -331,4 +331,19 @@ fn a_snapped_blade_moves_vertices_on_a_wrap_around_seam_and_keeps_both_sides_tex
     );
     assert!((blade.signed_distance(&cut.positions()[seam_vertex.index()])).abs() < 1e-12);
     assert_texture_continuous_up_to_translation(&cut);
+    // The same cut in a running simulation: its render buffers take the moved seam in.
+    let config = incise::SimConfig {
+        cut: options,
+        ..incise::SimConfig::default()
+    };
+    let mut sim = incise::Simulation::new(mesh, incise::Material::default(), config).unwrap();
+    sim.step(1.0 / 60.0).unwrap();
+    assert_eq!(sim.cut_blade(&blade).unwrap().pieces, 2);
+    assert!(common::render_buffers_are_fresh(&sim));
+    sim.step(1.0 / 60.0).unwrap();
+    assert!(
+        sim.positions()
+            .iter()
+            .all(|p| p.coords.iter().all(|c| c.is_finite()))
+    );
 }
