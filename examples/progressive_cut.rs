@@ -23,7 +23,7 @@ mod sheets;
 use std::time::Instant;
 
 use incise::curve::PathParam;
-use incise::{CutPath, CutSpace, Simulation};
+use incise::{CutHandle, CutPath, CutReport, CutSpace, Simulation};
 use nalgebra::{Point2, Point3, Vector3};
 
 const DT: f64 = 1.0 / 60.0;
@@ -33,6 +33,17 @@ const FRAMES: usize = 60;
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
     values[values.len() / 2]
+}
+
+/// Frame `frame`'s extension of progressive cut `handle`: the blade a fraction
+/// `frame / FRAMES` along the path, the last frame ending the cut.
+fn extension(sim: &mut Simulation, handle: CutHandle, frame: usize) -> incise::Result<CutReport> {
+    if frame == FRAMES {
+        sim.end_cut(handle)
+    } else {
+        let t = frame as f64 / FRAMES as f64;
+        sim.extend_cut(handle, PathParam { segment: 0, t })
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -73,12 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for frame in 1..=FRAMES {
         // The whole call, the progressive cut's own bookkeeping with the stretch's cut.
         let start = Instant::now();
-        let report = if frame == FRAMES {
-            sim.end_cut(handle)?
-        } else {
-            let t = frame as f64 / FRAMES as f64;
-            sim.extend_cut(handle, PathParam { segment: 0, t })?
-        };
+        let report = extension(&mut sim, handle, frame)?;
         extensions.push(start.elapsed().as_secs_f64() * 1e3);
         pieces = report.pieces;
         let start = Instant::now();
@@ -119,12 +125,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let handle = copy.begin_cut(CutSpace::Material, path.clone())?;
         let start = Instant::now();
         for frame in 1..=FRAMES {
-            if frame == FRAMES {
-                copy.end_cut(handle)?;
-            } else {
-                let t = frame as f64 / FRAMES as f64;
-                copy.extend_cut(handle, PathParam { segment: 0, t })?;
-            }
+            extension(&mut copy, handle, frame)?;
         }
         back_to_back.push(start.elapsed().as_secs_f64() * 1e3);
     }
@@ -139,12 +140,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     copy.step(DT)?;
     let handle = copy.begin_cut(CutSpace::Material, path.clone())?;
     for frame in 1..=FRAMES {
-        let report = if frame == FRAMES {
-            copy.end_cut(handle)?
-        } else {
-            let t = frame as f64 / FRAMES as f64;
-            copy.extend_cut(handle, PathParam { segment: 0, t })?
-        };
+        let report = extension(&mut copy, handle, frame)?;
         let start = Instant::now();
         let after = copy.step(DT)?;
         let after_ms = start.elapsed().as_secs_f64();
