@@ -65,6 +65,11 @@ const STRETCH_ROUNDING: f64 = 1e-12;
 /// merges a crossing into a vertex closer than a small fraction of the chordal tolerance.
 const ON_PATH: f64 = 1e-3;
 
+/// A tip vertex nearer its point on the path than this, relative to the path's size, is
+/// on the path to rounding (a crossing's vertex, as most tips are): the stretch starts at
+/// the path's point with no lead-in, whose piece would be a rounding error long.
+const LEAD_IN_ROUNDING: f64 = 1e-12;
+
 /// Samples of a stretch searched for the tip's parameter before the search narrows.
 const TIP_SAMPLES: usize = 32;
 
@@ -364,9 +369,11 @@ impl Progressive {
         // an outline vertex cut a sliver off between the lead-in and the outline.
         let on_path = self.path.between(self.tip, to, None)?;
         let mut segments = Vec::with_capacity(on_path.segments().len() + 1);
+        let size = self.path.bounding_box();
+        let rounding = LEAD_IN_ROUNDING * (1.0 + (size.max - size.min).norm());
         if self.tail.is_some()
             && self.tip_inside
-            && self.tip_point != on_path.start()
+            && (self.tip_point - on_path.start()).norm() > rounding
             && let Ok(lead_in) = Segment::line(self.tip_point, on_path.start())
         {
             segments.push(lead_in);
