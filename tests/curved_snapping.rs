@@ -174,9 +174,11 @@ fn a_blade_a_hair_from_a_vertex_moves_the_vertex_onto_it_on_flat_sheets_in_any_o
 #[test]
 fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_there() {
     // A stroke's chords meet where the ray through their shared corner meets the
-    // surface; corners clear of the edges there, and curved stars snapped onto the
-    // chords' planes, leave the stroke's worst triangle a few times the threshold at
-    // most (a corner a hair from an edge made slivers of aspect ratio 90-480).
+    // surface; corners clear of the edges there, curved stars snapped onto the chords'
+    // planes, and a joint left a hair beside an edge (or beside the straight line
+    // between its neighbours on the crack) taken off, leave the flat sheet's aim: no
+    // triangle above aspect ratio 3 (a corner a hair from an edge made slivers of 90-480;
+    // a joint beside an edge whose two ends had snapped, slivers of 4-7).
     let camera = Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
         * Isometry3::look_at_rh(
             &Point3::new(2.5, 0.3, 0.4),
@@ -205,7 +207,7 @@ fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_t
             report.max_deviation
         );
         let worst = report.refine.unwrap().after.aspect_ratio.max;
-        assert!(worst < 10.0, "stroke {k}: worst aspect ratio {worst}");
+        assert!(worst <= 3.0, "stroke {k}: worst aspect ratio {worst}");
         assert_oriented_manifold(sim.mesh());
     }
 }

@@ -518,7 +518,7 @@ proptest! {
     /// A stroke of four random clicks through a camera looking at a random closed or
     /// curved surface from a random side: the mesh stays an oriented manifold with its
     /// area (changed, with curved stars snapped, by no more than the moves can), and
-    /// every crack vertex projects onto the stroke (within its chords' quarter pixel,
+    /// every crack vertex projects onto the stroke (within the crack's quarter pixel,
     /// and the merge of a crossing a hair from a vertex).
     #[test]
     fn a_screen_stroke_cuts_any_surface_along_the_stroke(

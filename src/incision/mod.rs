@@ -24,6 +24,7 @@ mod report;
 mod separate;
 mod snap;
 mod state;
+mod stroke_joints;
 mod surface;
 mod surface_snap;
 mod uv_path;
@@ -218,18 +219,24 @@ pub(crate) fn incise_blade(
 
 /// A screen stroke to cut: every chord's wedge through the camera, the triangles each
 /// wedge looks at, which pieces of the crossing to keep (by their middle, in the
-/// positions cut in: the nearest layer), and the stroke's own deviation from its chords.
+/// positions cut in: the nearest layer), the chords' deviation from the stroke and the
+/// crack's largest allowed one (in pixels), and where a point of those positions is on
+/// the screen (in pixels).
 pub(crate) struct Stroke<'a> {
     pub wedges: &'a [crate::curve::Wedge],
     pub candidates: &'a dyn Fn(usize) -> Vec<crate::mesh::TriangleId>,
     pub keep: &'a dyn Fn(nalgebra::Point3<f64>) -> bool,
     pub deviation: f64,
+    pub tolerance: f64,
+    pub to_pixels: &'a dyn Fn(&nalgebra::Point3<f64>) -> Option<nalgebra::Point2<f64>>,
 }
 
 /// Cut `mesh` where its surface in positions `x` crosses `stroke`'s wedges: vertices a
 /// crossing passes near slide onto the wedge's plane first, as for a blade
 /// ([`incise_blade`]; the triangles around a moved vertex are looked at again), then the
-/// pieces kept are cut; on error the mesh is as it was.
+/// pieces kept are cut, a joint of two chords that the straight line between its
+/// neighbours on the crack passes within the stroke's tolerance (what the chords leave
+/// of it) taken off ([`stroke_joints`]); on error the mesh is as it was.
 pub(crate) fn incise_stroke(
     mesh: &mut Mesh,
     state: &mut CutterState,
@@ -277,17 +284,22 @@ pub(crate) fn incise_stroke(
             .find(|w| w.spans(&p))
             .map(|w| w.signed_distance(&p))
     };
+    let straightened = |m: &Mesh, mut pieces: Vec<Piece>| {
+        let beside = stroke_joints::straighten_joints_beside_edges(
+            m,
+            x,
+            &mut pieces,
+            (stroke.tolerance - stroke.deviation).max(0.0),
+            stroke.to_pixels,
+        );
+        (pieces, stroke.deviation + beside)
+    };
     let (pieces, _, snapped) =
         surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits, &offset);
-    incise_snapped_else_unsnapped(
-        mesh,
-        state,
-        &pieces,
-        stroke.deviation,
-        since,
-        &snapped,
-        &|m| (cross(m, x, &[]).0, stroke.deviation),
-    )
+    let (pieces, deviation) = straightened(mesh, pieces);
+    incise_snapped_else_unsnapped(mesh, state, &pieces, deviation, since, &snapped, &|m| {
+        straightened(m, cross(m, x, &[]).0)
+    })
 }
 
 /// Cut `mesh` along texture-space `paths` (chords within `tolerance`, texture units):

@@ -14,7 +14,8 @@
 //! On a surface that is not a height field the stroke is flattened into chords instead,
 //! each crossed as a plane through the eye; their corners are kept off the triangles'
 //! edges likewise, on every layer under them, since the crack bends where a corner's ray
-//! meets the surface.
+//! meets the surface (and a bend that snapping brings back beside an edge is taken off
+//! the crack by the incision).
 
 use nalgebra::{Matrix4, Point2, Point3};
 use serde::{Deserialize, Serialize};
@@ -238,8 +239,11 @@ pub enum ScreenLayers {
 /// by this fraction of its diagonal (the stroke lies inside its control polygon's hull).
 const STROKE_BOX_MARGIN: f64 = 0.01;
 
-/// A stroke's chords stay within this many pixels of the clicked curve.
-const STROKE_CHORD_PIXELS: f64 = 0.25;
+/// A stroke's crack stays within this many pixels of the clicked curve.
+const STROKE_CRACK_PIXELS: f64 = 0.25;
+/// Of which the chords take this many; the crack may leave them by the rest where it
+/// takes a chords' joint off ([`Stroke::tolerance`]).
+const STROKE_CHORD_PIXELS: f64 = 0.125;
 
 impl Simulation {
     /// Cut along a path drawn on screen: four clicks in pixels (origin top-left, y down)
@@ -307,11 +311,12 @@ impl Simulation {
     /// a ray through the deformed triangles and mapped to material space, and each layer
     /// is cut as a material-space polyline (snapped, like any material-space cut). On any
     /// other surface, or for the nearest layer, the stroke is flattened into chords
-    /// within a quarter pixel of the curve and each chord's plane through the eye,
+    /// within an eighth of a pixel of the curve and each chord's plane through the eye,
     /// bounded at the chord's ends, is crossed with the deformed surface exactly (the
     /// edge parameter in 3D, so perspective is exact), and the same parameters are
-    /// applied to the rest shape; the report's `max_deviation` is then the chords'
-    /// distance from the curve, in pixels.
+    /// applied to the rest shape; where two chords' joint is left a hair beside an edge,
+    /// the crack runs straight past it instead. The report's `max_deviation` is then a
+    /// bound on the crack's distance from the curve, in pixels: at most a quarter.
     pub fn cut_screen_layers(
         &mut self,
         view_projection: &Matrix4<f64>,
@@ -359,11 +364,14 @@ impl Simulation {
         let candidates = |k: usize| projection.triangles_over(&corners[k], &corners[k + 1]);
         let keep =
             |x: Point3<f64>| layers == ScreenLayers::All || projection.is_nearest(&camera, &x);
+        let to_pixels = |x: &Point3<f64>| camera.project(x).map(|q| Point2::new(q.x, q.y) / pixel);
         let stroke = Stroke {
             wedges: &wedges,
             candidates: &candidates,
             keep: &keep,
             deviation,
+            tolerance: STROKE_CRACK_PIXELS,
+            to_pixels: &to_pixels,
         };
         let pieces_before = self.cutter.piece_count(&self.mesh);
         let fixed = self.fixed_in_rest_space();
