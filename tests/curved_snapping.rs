@@ -82,10 +82,12 @@ proptest! {
 }
 
 #[test]
-fn snapped_curved_stars_keep_the_flat_sheets_quality_beside_vertices_of_a_sphere_and_a_torus() {
+fn snapped_curved_stars_keep_the_flat_sheets_quality_beside_vertices_of_a_sphere_a_torus_and_a_tube()
+ {
     for mesh in [
         Mesh::icosphere(0.5, 4).unwrap(),
         Mesh::torus(0.4, 0.15, 60, 24).unwrap(),
+        Mesh::tube(0.2, 1.0, 40, 40).unwrap(),
     ] {
         let (centre, size) = extent(&mesh);
         let (mut snapped, mut exact) = (Vec::new(), Vec::new());
@@ -100,6 +102,44 @@ fn snapped_curved_stars_keep_the_flat_sheets_quality_beside_vertices_of_a_sphere
         exact.sort_by(f64::total_cmp);
         assert!(exact[exact.len() / 2] > 10.0, "median worst {exact:?}");
     }
+}
+
+#[test]
+fn a_plane_a_hair_from_a_tubes_rim_vertex_moves_it_along_the_rim() {
+    // The plane runs nearly along the tube's axis and passes 2.4e-4 from a vertex of the
+    // top rim: the vertex's only neighbour on its side is the last of its open fan,
+    // which the guard once never looked at, so the vertex stayed and left a sliver of
+    // aspect ratio 118.
+    let tube = Mesh::tube(0.2, 1.0, 40, 40).unwrap();
+    let blade = Blade::plane(
+        Point3::new(
+            0.051_702_965_361_923_744,
+            0.093_918_598_671_773_75,
+            0.496_177_761_631_952,
+        ),
+        Vector3::new(
+            0.245_328_863_041_415_4,
+            0.273_233_722_894_133_7,
+            -0.015_961_800_759_744_18,
+        ),
+    )
+    .unwrap();
+    let rim_vertex = tube
+        .positions()
+        .iter()
+        .position(|p| p.z == 1.0 && blade.signed_distance(p).abs() < 1e-3)
+        .unwrap();
+    let mut cut = tube.clone();
+    let report = cut.cut_blade(&blade, &snapping_curved_stars()).unwrap();
+    let worst = report.refine.unwrap().after.aspect_ratio.max;
+    assert!(worst <= 3.0, "worst aspect ratio {worst}");
+    let moved = cut.positions()[rim_vertex];
+    assert!(
+        blade.signed_distance(&moved).abs() <= 1e-12,
+        "{moved} off the plane"
+    );
+    assert_eq!(moved.z, 1.0, "along the rim");
+    assert_oriented_manifold(&cut);
 }
 
 /// The unit sheet's outline vertices after a cut: each on one of its four sides.

@@ -265,7 +265,11 @@ fn could_change_the_pieces(
             e * d > 0.0 || d / (d - e) >= fraction
         })
     };
-    runs != 1 || !link(v).any(|(u, _)| on_its_side(u) && out_of_reach(u))
+    // Every vertex of the link, the last of an open fan's too (it starts no link edge).
+    runs != 1
+        || !link(v)
+            .flat_map(|(a, b)| [a, b])
+            .any(|u| on_its_side(u) && out_of_reach(u))
 }
 
 /// Whether moving vertex `v` to `target` in positions `x` would turn a triangle of its
