@@ -7,8 +7,9 @@
 //! (the region; the rest of the sheet keeps its grid quality, aspect ratio 1.41).
 //! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 //!
-//! A last table cuts a sphere, a torus and a tube by planes with curved stars snapped
-//! onto the blade and without (`CutOptions::snap_curved_stars`).
+//! A last table cuts a sphere, a torus and a tube by planes, and by strokes through a
+//! camera, with curved stars snapped onto the cut and without
+//! (`CutOptions::snap_curved_stars`).
 //!
 //! Three more tables cut every scenario of tests/cut_scenarios.rs with the default options,
 //! with the refinement threshold d at 2.5 instead of 3, and with the area floor at 1%
@@ -187,42 +188,63 @@ fn tilted(n: usize) -> Result<Mesh, incise::Error> {
     Mesh::from_indexed(&positions, &triangles)
 }
 
-/// Strokes across a sphere seen from the side through a camera (cutting both layers),
+/// Strokes across a sphere, a torus and a tube seen from the side through a camera
+/// (cutting every layer under them), spread over each surface's height on the screen,
 /// with curved stars snapped or left: a row each, as in [`curved_surfaces`].
 fn screen_strokes(strokes: usize) -> Result<(), incise::Error> {
-    let camera = nalgebra::Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
-        * nalgebra::Isometry3::look_at_rh(
-            &nalgebra::Point3::new(2.5, 0.3, 0.4),
-            &nalgebra::Point3::origin(),
-            &Vector3::z(),
-        )
-        .to_homogeneous();
-    let sphere = Mesh::icosphere(0.5, 4)?;
-    for snap_curved_stars in [false, true] {
-        let config = SimConfig {
-            cut: CutOptions {
-                snap_curved_stars,
-                ..CutOptions::default()
-            },
-            ..SimConfig::default()
-        };
-        let mut tally = Tally::default();
-        for k in 0..strokes {
-            let y = 250.0 + 20.0 * k as f64;
-            let clicks = [
-                [150.0, y],
-                [350.0, y + 30.0],
-                [450.0, y - 25.0],
-                [650.0, y + 10.0],
-            ];
-            let mut sim = Simulation::new(sphere.clone(), Material::default(), config)?;
-            let report = sim.cut_screen(&camera, [800.0, 800.0], &clicks)?;
-            tally.add(&report, sphere.rest_area(), sim.mesh().rest_area());
+    let surfaces = [
+        ("sphere", Mesh::icosphere(0.5, 4)?),
+        ("torus", Mesh::torus(0.4, 0.15, 60, 24)?),
+        ("tube", Mesh::tube(0.2, 1.0, 40, 40)?),
+    ];
+    let viewport = [800.0, 800.0];
+    for (name, mesh) in &surfaces {
+        let p = mesh.positions();
+        let lo = p.iter().fold(p[0], |a, b| a.inf(b));
+        let hi = p.iter().fold(p[0], |a, b| a.sup(b));
+        let (centre, size) = (nalgebra::center(&lo, &hi), (hi - lo).norm());
+        let eye = centre + Vector3::new(2.5, 0.3, 0.4) * (size / 1.8);
+        let view_projection = nalgebra::Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
+            * nalgebra::Isometry3::look_at_rh(&eye, &centre, &Vector3::z()).to_homogeneous();
+        // The surface's extent on the screen, in pixels (y down).
+        let camera = incise::Camera::new(view_projection, viewport)?;
+        let (mut top, mut bottom, mut left, mut right) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for q in camera.project_all(p).into_iter().flatten() {
+            let (x, y) = (
+                (q.x + 1.0) * 0.5 * viewport[0],
+                (1.0 - q.y) * 0.5 * viewport[1],
+            );
+            (top, bottom) = (top.min(y), bottom.max(y));
+            (left, right) = (left.min(x), right.max(x));
         }
-        tally.print(
-            "screen strokes across the sphere, both layers",
-            snap_curved_stars,
-        );
+        for snap_curved_stars in [false, true] {
+            let config = SimConfig {
+                cut: CutOptions {
+                    snap_curved_stars,
+                    ..CutOptions::default()
+                },
+                ..SimConfig::default()
+            };
+            let mut tally = Tally::default();
+            for k in 0..strokes {
+                let y = top + (bottom - top) * (k as f64 + 0.5) / strokes as f64;
+                let (x0, x1) = (left - 40.0, right + 40.0);
+                let w = x1 - x0;
+                let clicks = [
+                    [x0, y],
+                    [x0 + 0.4 * w, y + 0.06 * w],
+                    [x0 + 0.6 * w, y - 0.05 * w],
+                    [x1, y + 0.02 * w],
+                ];
+                let mut sim = Simulation::new(mesh.clone(), Material::default(), config)?;
+                let report = sim.cut_screen(&view_projection, viewport, &clicks)?;
+                tally.add(&report, mesh.rest_area(), sim.mesh().rest_area());
+            }
+            tally.print(
+                &format!("screen strokes across the {name}, every layer"),
+                snap_curved_stars,
+            );
+        }
     }
     Ok(())
 }

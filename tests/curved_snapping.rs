@@ -253,6 +253,38 @@ fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_t
 }
 
 #[test]
+fn a_stroke_across_a_torus_whose_joint_lies_beside_an_edge_in_a_chords_plane_stays_whole() {
+    // One chord's piece runs along an edge taken to lie in its plane (within a thousandth
+    // of an edge), the next chord's starts inside the triangle beside it: the two ends at
+    // the joint lay 0.0021 apart (barycentric), were not joined, and the crack's two tips
+    // there left slivers of aspect ratio 420.
+    let camera = Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
+        * Isometry3::look_at_rh(
+            &Point3::new(2.5, 0.3, 0.4),
+            &Point3::origin(),
+            &Vector3::z(),
+        )
+        .to_homogeneous();
+    let torus = Mesh::torus(0.4, 0.15, 60, 24).unwrap();
+    let config = SimConfig {
+        cut: snapping_curved_stars(),
+        ..SimConfig::default()
+    };
+    let clicks = [
+        [150.0, 370.0],
+        [350.0, 400.0],
+        [450.0, 345.0],
+        [650.0, 380.0],
+    ];
+    let mut sim = Simulation::new(torus, Material::default(), config).unwrap();
+    let report = sim.cut_screen(&camera, [800.0, 800.0], &clicks).unwrap();
+    assert!(report.max_deviation <= 0.25);
+    let worst = report.refine.unwrap().after.aspect_ratio.max;
+    assert!(worst <= 3.0, "worst aspect ratio {worst}");
+    assert_oriented_manifold(sim.mesh());
+}
+
+#[test]
 fn a_stroke_whose_snapped_crossing_cannot_be_cut_is_cut_unsnapped() {
     // On this coarse sphere the stroke's snapped crossing makes a triangle that would
     // turn over in rest space; snapping is an improvement, never a condition, so the

@@ -53,8 +53,12 @@ impl Cutting for crate::curve::Wedge {
 /// Where two cuts' pieces meet inside a triangle (the joint of two chords of a stroke,
 /// each clipped there by its own plane), their ends closer than this in barycentric
 /// coordinates are one point: the two clips differ by rounding, or one was taken as its
-/// piece's end ([`CLIP_MERGE`]).
-const JOINT_MERGE: f64 = 2.0 * CLIP_MERGE;
+/// piece's end ([`CLIP_MERGE`]), or one runs along an edge taken to lie in its plane,
+/// which may stand [`ON_PLANE_OF_EDGE`] of an edge off it, a few times that in
+/// barycentric coordinates (a triangle's heights are fractions of its edges). At the
+/// bare clip merge, a joint beside such an edge on a torus left the crack two tips
+/// 0.0021 apart there, and slivers of aspect ratio 420.
+const JOINT_MERGE: f64 = 2.0 * CLIP_MERGE + 4.0 * ON_PLANE_OF_EDGE;
 
 /// Join the ends of pieces that meet (the joint of two chords of a stroke, where each
 /// chord's wedge clips the surface by its own planes): two ends within [`JOINT_MERGE`] of

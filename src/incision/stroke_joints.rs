@@ -4,23 +4,27 @@
 //! planes, one on each side of a joint, the crack runs from one end to the joint and on
 //! to the other end, a hair beside the edge: the triangle between the bend and the edge
 //! is a sliver whose two shorter sides are crack edges, and no bisection mends it (its
-//! short sides stay). Seen through the camera the edge lies within a fraction of a pixel
-//! of the two chords, so the crack takes the edge instead, and the report's deviation
-//! grows by that distance.
+//! short sides stay). A vertex snapped beside a joint, or a crossing a hair from a
+//! vertex the crack passes through, leaves a short crack edge likewise. Seen through the
+//! camera the straight line past such a point lies within a fraction of a pixel of the
+//! chords, so the crack takes it instead, and the report's deviation grows by that
+//! distance.
 
 use nalgebra::{Point2, Point3};
 use rustc_hash::FxHashMap;
 
 use super::blade::position_in;
 use super::places::{Place, PlaceKey, place_key};
-use super::surface::{Piece, Within, shared_edge};
-use crate::mesh::Mesh;
+use super::surface::{Piece, Within, bary_in, shared_edge};
+use crate::mesh::{Mesh, TriangleId};
 
-/// Replace every joint inside a triangle whose two pieces end on one inner edge of it,
-/// within `pixels` of that edge as `to_pixels` (points in positions `x` to the screen)
-/// sees it, by the piece along the edge. Returns the largest such distance, in pixels
-/// (zero when nothing moved): a bound on how much farther from the chords the crack now
-/// runs.
+/// Take off every point of the crack between exactly two pieces, inside a triangle or on
+/// an edge (a chords' joint, or a crossing), whose two neighbours on the crack lie in one
+/// triangle, where `to_pixels` (points in positions `x` to the screen) sees the straight
+/// line between them pass within `pixels` of it: the two pieces become one, along the
+/// edge the neighbours lie on or straight across their triangle. Returns the largest
+/// such distance, in pixels (zero when nothing moved): a bound on how much farther from
+/// the chords the crack now runs.
 pub(crate) fn straighten_joints_beside_edges(
     mesh: &Mesh,
     x: &[Point3<f64>],
@@ -31,7 +35,7 @@ pub(crate) fn straighten_joints_beside_edges(
     let mut at: FxHashMap<PlaceKey, Vec<usize>> = FxHashMap::default();
     for (i, piece) in pieces.iter().enumerate() {
         for end in [piece.from, piece.to] {
-            if matches!(end, Place::Inside { .. }) {
+            if !matches!(end, Place::Vertex(_)) {
                 at.entry(place_key(&end)).or_default().push(i);
             }
         }
@@ -46,16 +50,13 @@ pub(crate) fn straighten_joints_beside_edges(
     // In a fixed order, so the pieces come out the same on every run.
     joints.sort_unstable_by_key(|j| j.0);
     let mut gone = vec![false; pieces.len()];
-    let mut along = Vec::new();
+    let mut straight = Vec::new();
     let mut farthest = 0.0f64;
     for (key, [i, k]) in joints {
         if gone[i] || gone[k] {
             continue;
         }
         let (p, q) = (pieces[i], pieces[k]);
-        let (Within::Triangle(t), Within::Triangle(u)) = (p.within, q.within) else {
-            continue;
-        };
         let other_end = |piece: Piece| {
             if place_key(&piece.from) == key {
                 (piece.to, piece.from)
@@ -64,19 +65,11 @@ pub(crate) fn straighten_joints_beside_edges(
             }
         };
         let ((a, joint), (b, _)) = (other_end(p), other_end(q));
-        let Place::Inside { triangle, .. } = joint else {
-            continue;
-        };
-        if t != triangle || u != triangle || a == b {
+        if a == b {
             continue;
         }
-        // Along an edge when both neighbours lie on one, else straight across the triangle.
-        let within = match shared_edge(mesh, a, b) {
-            // Along a border edge the crack would open nothing, where the joint's pieces
-            // cut off what lies between them and the border.
-            Some(edge) if mesh.edge_row(edge).triangles().1.is_none() => continue,
-            Some(edge) => Within::Edge(edge),
-            None => Within::Triangle(triangle),
+        let Some(within) = straight_between(mesh, a, b, [p.within, q.within]) else {
+            continue;
         };
         let screen = |place: Place| to_pixels(&position_in(mesh, x, place));
         let (Some(sa), Some(sb), Some(sj)) = (screen(a), screen(b), screen(joint)) else {
@@ -87,14 +80,14 @@ pub(crate) fn straighten_joints_beside_edges(
             gone[i] = true;
             gone[k] = true;
             farthest = farthest.max(distance);
-            along.push(Piece {
+            straight.push(Piece {
                 from: a,
                 to: b,
                 within,
             });
         }
     }
-    if along.is_empty() {
+    if straight.is_empty() {
         return 0.0;
     }
     let mut index = 0;
@@ -102,8 +95,33 @@ pub(crate) fn straighten_joints_beside_edges(
         index += 1;
         !gone[index - 1]
     });
-    pieces.extend(along);
+    pieces.extend(straight);
     farthest
+}
+
+/// What a straight piece from `a` to `b` would run through: the edge both lie on (never
+/// a border edge, along which the crack would open nothing where the two pieces cut off
+/// what lies between them and the border), or a triangle of the two pieces' that holds
+/// both; `None` when there is neither.
+fn straight_between(mesh: &Mesh, a: Place, b: Place, pieces: [Within; 2]) -> Option<Within> {
+    if let Some(edge) = shared_edge(mesh, a, b) {
+        return (mesh.edge_row(edge).triangles().1.is_some()).then_some(Within::Edge(edge));
+    }
+    let mut triangles: Vec<TriangleId> = Vec::with_capacity(4);
+    for within in pieces {
+        match within {
+            Within::Triangle(t) => triangles.push(t),
+            Within::Edge(e) => {
+                let (s, t) = mesh.edge_row(e).triangles();
+                triangles.extend(std::iter::once(s).chain(t));
+            }
+        }
+    }
+    triangles.sort_unstable();
+    triangles
+        .into_iter()
+        .find(|&t| bary_in(mesh, t, a).is_some() && bary_in(mesh, t, b).is_some())
+        .map(Within::Triangle)
 }
 
 /// Distance from `p` to the segment from `a` to `b`.
@@ -203,6 +221,50 @@ mod tests {
         assert_eq!(pieces.len(), 1);
         assert_eq!((pieces[0].from, pieces[0].to), (a, b));
         assert_eq!(pieces[0].within, Within::Triangle(TriangleId(0)));
+    }
+
+    #[test]
+    fn a_crossing_a_hair_from_the_vertex_the_crack_goes_on_to_is_taken_off() {
+        let (mesh, x) = square();
+        let diagonal = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
+        let bottom = mesh.edge_between(VertexId(0), VertexId(1)).unwrap();
+        // From the middle of the bottom edge across the lower triangle to the diagonal a
+        // hair before corner 2, then along the diagonal to it: the crack runs straight
+        // from the bottom edge to corner 2 instead, inside the lower triangle.
+        let a = Place::Edge {
+            edge: bottom,
+            s: 0.5,
+        };
+        let near_two = Place::Edge {
+            edge: diagonal,
+            s: if mesh.edge_row(diagonal).vertices[0] == VertexId(0) {
+                1.0 - 1e-5
+            } else {
+                1e-5
+            },
+        };
+        let corner = Place::Vertex(VertexId(2));
+        let mut pieces = vec![
+            Piece {
+                from: a,
+                to: near_two,
+                within: Within::Triangle(TriangleId(0)),
+            },
+            Piece {
+                from: near_two,
+                to: corner,
+                within: Within::Edge(diagonal),
+            },
+        ];
+        straighten_joints_beside_edges(&mesh, &x, &mut pieces, 0.1, &to_pixels);
+        assert_eq!(
+            pieces,
+            vec![Piece {
+                from: a,
+                to: corner,
+                within: Within::Triangle(TriangleId(0)),
+            }]
+        );
     }
 
     #[test]
