@@ -284,15 +284,20 @@ pub(crate) fn incise_stroke(
             .find(|w| w.spans(&p))
             .map(|w| w.signed_distance(&p))
     };
+    // Each step spends what the ones before leave of the tolerance, so their sum bounds
+    // the crack's distance from the stroke.
     let straightened = |m: &Mesh, mut pieces: Vec<Piece>| {
+        let left = (stroke.tolerance - stroke.deviation).max(0.0);
+        let joined =
+            stroke_joints::join_tips_beside_each_other(m, x, &mut pieces, left, stroke.to_pixels);
         let beside = stroke_joints::straighten_joints_beside_edges(
             m,
             x,
             &mut pieces,
-            (stroke.tolerance - stroke.deviation).max(0.0),
+            (left - joined).max(0.0),
             stroke.to_pixels,
         );
-        (pieces, stroke.deviation + beside)
+        (pieces, stroke.deviation + joined + beside)
     };
     let (pieces, _, snapped) =
         surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits, &offset);

@@ -8,7 +8,9 @@
 //! vertex the crack passes through, leaves a short crack edge likewise. Seen through the
 //! camera the straight line past such a point lies within a fraction of a pixel of the
 //! chords, so the crack takes it instead, and the report's deviation grows by that
-//! distance.
+//! distance. Where a chords' corner ray grazes a triangle seen nearly edge on, the two
+//! chords' ends at the joint stand apart, two tips a fraction of a pixel apart on the
+//! screen: they are joined first.
 
 use nalgebra::{Point2, Point3};
 use rustc_hash::FxHashMap;
@@ -97,6 +99,96 @@ pub(crate) fn straighten_joints_beside_edges(
     });
     pieces.extend(straight);
     farthest
+}
+
+/// Join the crack's tips that lie in one triangle within `pixels` of each other on the
+/// screen: where a chords' corner ray grazes the surface (a triangle seen nearly edge on)
+/// the two chords' clips of it, one point in exact arithmetic, can stand apart by more
+/// than the barycentric joint merge, and the crack would keep a gap there between two
+/// tips. The one with the smaller key moves onto the other. Returns the largest distance
+/// joined, in pixels (zero when none): a bound on how much farther from the chords the
+/// crack now runs.
+pub(crate) fn join_tips_beside_each_other(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    pieces: &mut Vec<Piece>,
+    pixels: f64,
+    to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
+) -> f64 {
+    // Each end's place, the pieces at it, and what the last of them runs through.
+    let mut ends: FxHashMap<PlaceKey, (Place, usize, Within)> = FxHashMap::default();
+    for piece in pieces.iter() {
+        for end in [piece.from, piece.to] {
+            let entry = ends
+                .entry(place_key(&end))
+                .or_insert((end, 0, piece.within));
+            entry.1 += 1;
+        }
+    }
+    let mut tips: Vec<(PlaceKey, Place, Within)> = ends
+        .into_iter()
+        .filter(|(_, (end, n, _))| *n == 1 && !matches!(end, Place::Vertex(_)))
+        .map(|(key, (end, _, within))| (key, end, within))
+        .collect();
+    tips.sort_unstable_by_key(|t| t.0);
+    let screen = |place: Place| to_pixels(&position_in(mesh, x, place));
+    let mut becomes: FxHashMap<PlaceKey, Place> = FxHashMap::default();
+    let mut farthest = 0.0f64;
+    for (i, &(key, tip, within)) in tips.iter().enumerate() {
+        if becomes.contains_key(&key) {
+            continue;
+        }
+        let Some(at) = screen(tip) else {
+            continue;
+        };
+        // The tip that moves must land where its piece runs: in its triangle, or on its
+        // edge.
+        let nearest = tips[i + 1..]
+            .iter()
+            .filter(|(other, _, _)| !becomes.contains_key(other))
+            .filter_map(|&(other_key, other, other_within)| {
+                let d = (screen(other)? - at).norm();
+                let joined = if lies_in(mesh, other, within) {
+                    Some((key, other))
+                } else if lies_in(mesh, tip, other_within) {
+                    Some((other_key, tip))
+                } else {
+                    None
+                };
+                joined.filter(|_| d <= pixels).map(|j| (j, other_key, d))
+            })
+            .min_by(|a, b| a.2.total_cmp(&b.2));
+        if let Some(((moved, onto), other_key, d)) = nearest {
+            becomes.insert(moved, onto);
+            // Neither joins a third.
+            becomes.insert(if moved == key { other_key } else { key }, onto);
+            farthest = farthest.max(d);
+        }
+    }
+    if farthest == 0.0 {
+        return 0.0;
+    }
+    for piece in pieces.iter_mut() {
+        for end in [&mut piece.from, &mut piece.to] {
+            if let Some(&to) = becomes.get(&place_key(end)) {
+                *end = to;
+            }
+        }
+    }
+    pieces.retain(|p| p.from != p.to);
+    farthest
+}
+
+/// Whether `place` lies where a piece running through `within` may end.
+fn lies_in(mesh: &Mesh, place: Place, within: Within) -> bool {
+    match within {
+        Within::Triangle(t) => bary_in(mesh, t, place).is_some(),
+        Within::Edge(e) => match place {
+            Place::Vertex(v) => mesh.edge_row(e).vertices.contains(&v),
+            Place::Edge { edge, .. } => edge == e,
+            Place::Inside { .. } => false,
+        },
+    }
 }
 
 /// What a straight piece from `a` to `b` would run through: the edge both lie on (never
@@ -265,6 +357,33 @@ mod tests {
                 within: Within::Triangle(TriangleId(0)),
             }]
         );
+    }
+
+    #[test]
+    fn two_tips_a_hair_apart_in_one_triangle_are_joined_and_tips_far_apart_stay() {
+        let (mesh, x) = square();
+        let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(2)));
+        let first = inside_lower(&mesh, 0.6, 0.3);
+        let second = inside_lower(&mesh, 0.6 + 1e-4, 0.3);
+        let piece = |from, to| Piece {
+            from,
+            to,
+            within: Within::Triangle(TriangleId(0)),
+        };
+        // A gap of 1e-4 (0.01 pixels) between the two chords' ends.
+        let mut pieces = vec![piece(a, first), piece(second, b)];
+        let joined = join_tips_beside_each_other(&mesh, &x, &mut pieces, 0.1, &to_pixels);
+        assert!((joined - 1e-2).abs() < 1e-9, "joined {joined}");
+        assert_eq!(pieces[0].to, pieces[1].from, "one point");
+        // A gap of 0.1 (10 pixels) is a gap.
+        let far = inside_lower(&mesh, 0.7, 0.3);
+        let mut pieces = vec![piece(a, first), piece(far, b)];
+        let before = pieces.clone();
+        assert_eq!(
+            join_tips_beside_each_other(&mesh, &x, &mut pieces, 0.1, &to_pixels),
+            0.0
+        );
+        assert_eq!(pieces, before);
     }
 
     #[test]
