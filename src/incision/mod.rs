@@ -234,9 +234,10 @@ pub(crate) struct Stroke<'a> {
 /// Cut `mesh` where its surface in positions `x` crosses `stroke`'s wedges: vertices a
 /// crossing passes near slide onto the wedge's plane first, as for a blade
 /// ([`incise_blade`]; the triangles around a moved vertex are looked at again), then the
-/// pieces kept are cut, a joint of two chords that the straight line between its
-/// neighbours on the crack passes within the stroke's tolerance (what the chords leave
-/// of it) taken off ([`stroke_joints`]); on error the mesh is as it was.
+/// pieces kept are cut, within the stroke's tolerance (what the chords leave of it) two
+/// tips beside each other joined and a point that the straight line between its
+/// neighbours on the crack passes taken off ([`stroke_joints`]); on error the mesh is as
+/// it was.
 pub(crate) fn incise_stroke(
     mesh: &mut Mesh,
     state: &mut CutterState,
@@ -284,20 +285,16 @@ pub(crate) fn incise_stroke(
             .find(|w| w.spans(&p))
             .map(|w| w.signed_distance(&p))
     };
-    // Each step spends what the ones before leave of the tolerance, so their sum bounds
-    // the crack's distance from the stroke.
+    // What the chords leave of the tolerance, spent at each place by the join there and
+    // then the straightening, so the crack stays within the tolerance everywhere.
     let straightened = |m: &Mesh, mut pieces: Vec<Piece>| {
         let left = (stroke.tolerance - stroke.deviation).max(0.0);
-        let joined =
+        let spent =
             stroke_joints::join_tips_beside_each_other(m, x, &mut pieces, left, stroke.to_pixels);
-        let beside = stroke_joints::straighten_joints_beside_edges(
-            m,
-            x,
-            &mut pieces,
-            (left - joined).max(0.0),
-            stroke.to_pixels,
-        );
-        (pieces, stroke.deviation + joined + beside)
+        let joined = spent.values().fold(0.0f64, |m, &d| m.max(d));
+        let beside =
+            stroke_joints::straighten_past_points(m, x, &mut pieces, left, spent, stroke.to_pixels);
+        (pieces, stroke.deviation + joined.max(beside))
     };
     let (pieces, _, snapped) =
         surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits, &offset);

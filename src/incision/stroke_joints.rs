@@ -20,18 +20,49 @@ use super::places::{Place, PlaceKey, place_key};
 use super::surface::{Piece, Within, bary_in, shared_edge};
 use crate::mesh::{Mesh, TriangleId};
 
+/// How far, in pixels, the crack at a place already stands from the chords beyond their
+/// own deviation (a tip joined onto it).
+pub(crate) type Spent = FxHashMap<PlaceKey, f64>;
+
 /// Take off every point of the crack between exactly two pieces, inside a triangle or on
 /// an edge (a chords' joint, or a crossing), whose two neighbours on the crack lie in one
 /// triangle, where `to_pixels` (points in positions `x` to the screen) sees the straight
 /// line between them pass within `pixels` of it: the two pieces become one, along the
-/// edge the neighbours lie on or straight across their triangle. Returns the largest
-/// such distance, in pixels (zero when nothing moved): a bound on how much farther from
-/// the chords the crack now runs.
-pub(crate) fn straighten_joints_beside_edges(
+/// edge the neighbours lie on or straight across their triangle. Passes repeat until
+/// none takes a point off (a run of short chords beside an edge goes point by point).
+/// What the crack at the three points has `spent` already (their distance from the
+/// chords: a tip's join, an earlier pass's piece) counts toward `pixels`, and a new
+/// piece's ends take on what it spent. Returns the largest distance so spent, in pixels
+/// (zero when nothing moved): a bound on how much farther from the chords the new pieces
+/// run.
+pub(crate) fn straighten_past_points(
     mesh: &Mesh,
     x: &[Point3<f64>],
     pieces: &mut Vec<Piece>,
     pixels: f64,
+    mut spent: Spent,
+    to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
+) -> f64 {
+    let mut farthest = 0.0f64;
+    // Each pass takes off at least one point, so there are fewer passes than pieces.
+    for _ in 0..pieces.len() {
+        let moved = straighten_once(mesh, x, pieces, pixels, &mut spent, to_pixels);
+        if moved == 0.0 {
+            break;
+        }
+        farthest = farthest.max(moved);
+    }
+    farthest
+}
+
+/// One pass of [`straighten_past_points`]: each piece takes part in one straightening
+/// at most. Returns the largest distance spent (zero when nothing moved).
+fn straighten_once(
+    mesh: &Mesh,
+    x: &[Point3<f64>],
+    pieces: &mut Vec<Piece>,
+    pixels: f64,
+    spent: &mut Spent,
     to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
 ) -> f64 {
     let mut at: FxHashMap<PlaceKey, Vec<usize>> = FxHashMap::default();
@@ -77,11 +108,19 @@ pub(crate) fn straighten_joints_beside_edges(
         let (Some(sa), Some(sb), Some(sj)) = (screen(a), screen(b), screen(joint)) else {
             continue;
         };
-        let distance = distance_to_segment(sj, sa, sb);
+        let already = [a, joint, b]
+            .iter()
+            .filter_map(|p| spent.get(&place_key(p)))
+            .fold(0.0f64, |m, &d| m.max(d));
+        let distance = already + distance_to_segment(sj, sa, sb);
         if distance <= pixels {
             gone[i] = true;
             gone[k] = true;
             farthest = farthest.max(distance);
+            for end in [a, b] {
+                let at = spent.entry(place_key(&end)).or_insert(0.0);
+                *at = at.max(distance);
+            }
             straight.push(Piece {
                 from: a,
                 to: b,
@@ -98,24 +137,27 @@ pub(crate) fn straighten_joints_beside_edges(
         !gone[index - 1]
     });
     pieces.extend(straight);
-    farthest
+    // A straightening that spent nothing still moved the crack (onto an exact line).
+    farthest.max(f64::MIN_POSITIVE)
 }
 
 /// Join the crack's tips that lie in one triangle within `pixels` of each other on the
 /// screen: where a chords' corner ray grazes the surface (a triangle seen nearly edge on)
 /// the two chords' clips of it, one point in exact arithmetic, can stand apart by more
 /// than the barycentric joint merge, and the crack would keep a gap there between two
-/// tips. The one with the smaller key moves onto the other. Returns the largest distance
-/// joined, in pixels (zero when none): a bound on how much farther from the chords the
-/// crack now runs.
+/// tips. A tip moves onto the nearest other one that lies where its piece runs (or that
+/// one onto it), in the order of their keys. Returns, for each place a tip moved onto,
+/// how far it moved, in pixels: a bound on how much farther from the chords the crack
+/// runs there.
 pub(crate) fn join_tips_beside_each_other(
     mesh: &Mesh,
     x: &[Point3<f64>],
     pieces: &mut Vec<Piece>,
     pixels: f64,
     to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
-) -> f64 {
-    // Each end's place, the pieces at it, and what the last of them runs through.
+) -> Spent {
+    // Each end's place, how many pieces end there, and what the first runs through (a
+    // tip's only piece).
     let mut ends: FxHashMap<PlaceKey, (Place, usize, Within)> = FxHashMap::default();
     for piece in pieces.iter() {
         for end in [piece.from, piece.to] {
@@ -133,7 +175,7 @@ pub(crate) fn join_tips_beside_each_other(
     tips.sort_unstable_by_key(|t| t.0);
     let screen = |place: Place| to_pixels(&position_in(mesh, x, place));
     let mut becomes: FxHashMap<PlaceKey, Place> = FxHashMap::default();
-    let mut farthest = 0.0f64;
+    let mut spent = Spent::default();
     for (i, &(key, tip, within)) in tips.iter().enumerate() {
         if becomes.contains_key(&key) {
             continue;
@@ -162,11 +204,12 @@ pub(crate) fn join_tips_beside_each_other(
             becomes.insert(moved, onto);
             // Neither joins a third.
             becomes.insert(if moved == key { other_key } else { key }, onto);
-            farthest = farthest.max(d);
+            let at = spent.entry(place_key(&onto)).or_insert(0.0);
+            *at = at.max(d);
         }
     }
-    if farthest == 0.0 {
-        return 0.0;
+    if becomes.is_empty() {
+        return spent;
     }
     for piece in pieces.iter_mut() {
         for end in [&mut piece.from, &mut piece.to] {
@@ -176,7 +219,7 @@ pub(crate) fn join_tips_beside_each_other(
         }
     }
     pieces.retain(|p| p.from != p.to);
-    farthest
+    spent
 }
 
 /// Whether `place` lies where a piece running through `within` may end.
@@ -283,7 +326,8 @@ mod tests {
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(2)));
         // 1e-4 below the diagonal: 0.007 pixels from it.
         let mut pieces = bent(a, inside_lower(&mesh, 0.5, 0.5 - 1e-4), b);
-        let moved = straighten_joints_beside_edges(&mesh, &x, &mut pieces, 0.1, &to_pixels);
+        let moved =
+            straighten_past_points(&mesh, &x, &mut pieces, 0.1, Spent::default(), &to_pixels);
         assert!((moved - 1e-2 / 2f64.sqrt()).abs() < 1e-9, "moved {moved}");
         let diagonal = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
         assert_eq!(
@@ -309,7 +353,7 @@ mod tests {
         );
         // Beside the line from (1, 0) to (0.5, 0.5), 0.05 pixels off.
         let mut pieces = bent(a, inside_lower(&mesh, 0.75, 0.25 + 5e-4), b);
-        straighten_joints_beside_edges(&mesh, &x, &mut pieces, 0.1, &to_pixels);
+        straighten_past_points(&mesh, &x, &mut pieces, 0.1, Spent::default(), &to_pixels);
         assert_eq!(pieces.len(), 1);
         assert_eq!((pieces[0].from, pieces[0].to), (a, b));
         assert_eq!(pieces[0].within, Within::Triangle(TriangleId(0)));
@@ -348,7 +392,7 @@ mod tests {
                 within: Within::Edge(diagonal),
             },
         ];
-        straighten_joints_beside_edges(&mesh, &x, &mut pieces, 0.1, &to_pixels);
+        straighten_past_points(&mesh, &x, &mut pieces, 0.1, Spent::default(), &to_pixels);
         assert_eq!(
             pieces,
             vec![Piece {
@@ -373,16 +417,17 @@ mod tests {
         // A gap of 1e-4 (0.01 pixels) between the two chords' ends.
         let mut pieces = vec![piece(a, first), piece(second, b)];
         let joined = join_tips_beside_each_other(&mesh, &x, &mut pieces, 0.1, &to_pixels);
-        assert!((joined - 1e-2).abs() < 1e-9, "joined {joined}");
+        let joined: Vec<f64> = joined.into_values().collect();
+        assert!(
+            joined.len() == 1 && (joined[0] - 1e-2).abs() < 1e-9,
+            "joined {joined:?}"
+        );
         assert_eq!(pieces[0].to, pieces[1].from, "one point");
         // A gap of 0.1 (10 pixels) is a gap.
         let far = inside_lower(&mesh, 0.7, 0.3);
         let mut pieces = vec![piece(a, first), piece(far, b)];
         let before = pieces.clone();
-        assert_eq!(
-            join_tips_beside_each_other(&mesh, &x, &mut pieces, 0.1, &to_pixels),
-            0.0
-        );
+        assert!(join_tips_beside_each_other(&mesh, &x, &mut pieces, 0.1, &to_pixels).is_empty());
         assert_eq!(pieces, before);
     }
 
@@ -393,7 +438,7 @@ mod tests {
         let mut bend = bent(a, inside_lower(&mesh, 0.7, 0.2), b);
         let before = bend.clone();
         assert_eq!(
-            straighten_joints_beside_edges(&mesh, &x, &mut bend, 0.1, &to_pixels),
+            straighten_past_points(&mesh, &x, &mut bend, 0.1, Spent::default(), &to_pixels),
             0.0
         );
         assert_eq!(bend, before);
@@ -401,7 +446,7 @@ mod tests {
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(1)));
         let mut grazing = bent(a, inside_lower(&mesh, 0.5, 1e-4), b);
         let before = grazing.clone();
-        straighten_joints_beside_edges(&mesh, &x, &mut grazing, 0.1, &to_pixels);
+        straighten_past_points(&mesh, &x, &mut grazing, 0.1, Spent::default(), &to_pixels);
         assert_eq!(grazing, before);
     }
 }
