@@ -211,6 +211,17 @@ fn a_blade_a_hair_from_a_vertex_moves_the_vertex_onto_it_on_flat_sheets_in_any_o
     }
 }
 
+/// A camera looking at the origin from the side, a little above.
+fn from_the_side() -> nalgebra::Matrix4<f64> {
+    Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
+        * Isometry3::look_at_rh(
+            &Point3::new(2.5, 0.3, 0.4),
+            &Point3::origin(),
+            &Vector3::z(),
+        )
+        .to_homogeneous()
+}
+
 #[test]
 fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_there() {
     // A stroke's chords meet where the ray through their shared corner meets the
@@ -219,13 +230,7 @@ fn curved_screen_strokes_bend_their_crack_inside_triangles_and_leave_no_sliver_t
     // between its neighbours on the crack) taken off, leave the flat sheet's aim: no
     // triangle above aspect ratio 3 (a corner a hair from an edge made slivers of 90-480;
     // a joint beside an edge whose two ends had snapped, slivers of 4-7).
-    let camera = Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
-        * Isometry3::look_at_rh(
-            &Point3::new(2.5, 0.3, 0.4),
-            &Point3::origin(),
-            &Vector3::z(),
-        )
-        .to_homogeneous();
+    let camera = from_the_side();
     let sphere = Mesh::icosphere(0.5, 4).unwrap();
     let config = SimConfig {
         cut: snapping_curved_stars(),
@@ -258,13 +263,7 @@ fn a_stroke_across_a_torus_whose_joint_lies_beside_an_edge_in_a_chords_plane_sta
     // of an edge), the next chord's starts inside the triangle beside it: the two ends at
     // the joint lay 0.0021 apart (barycentric), were not joined, and the crack's two tips
     // there left slivers of aspect ratio 420.
-    let camera = Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
-        * Isometry3::look_at_rh(
-            &Point3::new(2.5, 0.3, 0.4),
-            &Point3::origin(),
-            &Vector3::z(),
-        )
-        .to_homogeneous();
+    let camera = from_the_side();
     let torus = Mesh::torus(0.4, 0.15, 60, 24).unwrap();
     let config = SimConfig {
         cut: snapping_curved_stars(),

@@ -18,6 +18,7 @@ use rustc_hash::FxHashMap;
 use super::blade::position_in;
 use super::places::{Place, PlaceKey, place_key};
 use super::surface::{Piece, Within, bary_in, shared_edge};
+use crate::geometry::segment_distance;
 use crate::mesh::{Mesh, TriangleId};
 
 /// How far, in pixels, the crack at a place already stands from the chords beyond their
@@ -112,7 +113,7 @@ fn straighten_once(
             .iter()
             .filter_map(|p| spent.get(&place_key(p)))
             .fold(0.0f64, |m, &d| m.max(d));
-        let distance = already + distance_to_segment(sj, sa, sb);
+        let distance = already + segment_distance(&sa, &sb, &sj);
         if distance <= pixels {
             gone[i] = true;
             gone[k] = true;
@@ -257,18 +258,6 @@ fn straight_between(mesh: &Mesh, a: Place, b: Place, pieces: [Within; 2]) -> Opt
         .into_iter()
         .find(|&t| bary_in(mesh, t, a).is_some() && bary_in(mesh, t, b).is_some())
         .map(Within::Triangle)
-}
-
-/// Distance from `p` to the segment from `a` to `b`.
-fn distance_to_segment(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
-    let ab = b - a;
-    let length_squared = ab.norm_squared();
-    let t = if length_squared > 0.0 {
-        ((p - a).dot(&ab) / length_squared).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p - (a + ab * t)).norm()
 }
 
 #[cfg(test)]
