@@ -93,6 +93,30 @@ fn a_texture_space_circle_punches_a_sheet_like_the_same_circle_in_material_space
 }
 
 #[test]
+fn a_texture_space_circle_touching_an_edge_leaves_no_two_crack_vertices_a_hair_apart() {
+    // The tube's texture columns lie at u = k / 40: a circle reaching exactly to one
+    // (at its leftmost point, and at its start, its rightmost) dips across the column's
+    // edge and back by rounding, 5e-9 along it; the two crossings made two crack vertices
+    // that far apart, a triangle of aspect ratio 3e6.
+    let tube = Mesh::tube(0.2, 1.0, 40, 40).unwrap();
+    let spacing = 1.0 / 40.0;
+    for (centre, radius) in [((0.3, 0.35), 0.1), ((0.55, 0.55), 0.15)] {
+        let circle = CutPath::circle(Point2::new(centre.0, centre.1), radius).unwrap();
+        let mut cut = tube.clone();
+        let report = cut.cut_uv(&[circle], &CutOptions::default()).unwrap();
+        assert_eq!(report.pieces, 2);
+        cut.check_conformity().unwrap();
+        let shortest = (0..cut.triangles().len())
+            .flat_map(|t| cut.edge_lengths(TriangleId(t as u32)).unwrap())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            shortest > 1e-4 * spacing,
+            "circle at {centre:?}: an edge {shortest:e} long"
+        );
+    }
+}
+
+#[test]
 fn a_texture_space_path_stops_where_it_leaves_its_chart() {
     let mut mesh = two_charts();
     // From x = 1.2 (u = 0.2) to u = 0.9, beyond chart 0 (which ends at u = 0.5, x = 3).
@@ -346,4 +370,37 @@ fn a_snapped_blade_moves_vertices_on_a_wrap_around_seam_and_keeps_both_sides_tex
             .iter()
             .all(|p| p.coords.iter().all(|c| c.is_finite()))
     );
+}
+
+proptest::proptest! {
+    #![proptest_config(common::config(48))]
+
+    /// A random circle in texture space on the textured tube (its chart the unit square,
+    /// its stars curved) or on a flat grid (its texture its own x, y): the cut punches a
+    /// disc (two pieces) out of a mesh that stays conforming, an oriented manifold with
+    /// its area (the tube's curved stars never move; a flat star's snap keeps the area),
+    /// and its texture continuous across every inner edge up to the seam's translation.
+    #[test]
+    fn a_texture_space_circle_punches_a_disc_out_of_a_curved_or_flat_mesh(
+        on_the_tube in proptest::bool::ANY,
+        centre in proptest::array::uniform2(0.3f64..0.7),
+        radius in 0.01f64..0.2,
+        snap_curved_stars in proptest::bool::ANY,
+    ) {
+        let mesh = if on_the_tube {
+            Mesh::tube(0.2, 1.0, 24, 16).unwrap()
+        } else {
+            Mesh::grid(16, 16, 1.0, 1.0).unwrap()
+        };
+        let circle = CutPath::circle(Point2::new(centre[0], centre[1]), radius).unwrap();
+        let options = CutOptions { snap_curved_stars, ..CutOptions::default() };
+        let mut cut = mesh.clone();
+        let report = cut.cut_uv(&[circle], &options).unwrap();
+        proptest::prop_assert_eq!(report.pieces, 2);
+        cut.check_conformity().unwrap();
+        common::surfaces::assert_oriented_manifold(&cut);
+        let change = (cut.rest_area() - mesh.rest_area()).abs() / mesh.rest_area();
+        proptest::prop_assert!(change < 1e-12, "area change {:e}", change);
+        assert_texture_continuous_up_to_translation(&cut);
+    }
 }

@@ -9,7 +9,7 @@
 
 use nalgebra::Point2;
 
-use super::places::{Place, boundary_place};
+use super::places::{NEAR_EDGE_POINT, Place, boundary_place};
 use super::surface::{Piece, Within};
 use crate::curve::{CrossingKind, CutPath};
 use crate::geometry::barycentric;
@@ -112,6 +112,7 @@ pub(crate) fn pieces(mesh: &Mesh, path: &CutPath, tolerance: f64) -> (Vec<Piece>
             continue;
         }
         meetings.sort_by(|x, y| x.g.total_cmp(&y.g));
+        merge_dips(mesh, t, path, &mut meetings);
         let count = meetings.len();
         let pairs = if path.is_closed() { count } else { count - 1 };
         for k in 0..pairs {
@@ -131,6 +132,53 @@ pub(crate) fn pieces(mesh: &Mesh, path: &CutPath, tolerance: f64) -> (Vec<Piece>
         }
     }
     (found, deviation)
+}
+
+/// Two crossings of one edge this near each other (a fraction of the edge) around a
+/// stretch of path that strays no further from the edge than [`NEAR_EDGE_POINT`] of it
+/// are one point: the path dips a hair across the edge and back (touching it, to
+/// rounding), and two crack vertices that close would leave a sliver between them.
+const DIP_OF_EDGE: f64 = 1e-3;
+
+/// Merge each dip of the path across an edge of triangle `t` into one point (the first
+/// crossing's), so the path only touches the edge there: consecutive meetings (in path
+/// order) on one edge within [`DIP_OF_EDGE`] of each other whose stretch between stays
+/// within [`NEAR_EDGE_POINT`] of the edge. The triangle across the edge sees the same two
+/// crossings, bit for bit, and merges them the same way.
+fn merge_dips(mesh: &Mesh, t: TriangleId, path: &CutPath, meetings: &mut [Meeting]) {
+    let count = meetings.len();
+    let n = path.segments().len() as f64;
+    // A loop's last meeting and its first are consecutive too (a circle starts at its
+    // rightmost point, where it may touch an edge).
+    let pairs = if path.is_closed() && count > 1 {
+        count
+    } else {
+        count.saturating_sub(1)
+    };
+    for k in 0..pairs {
+        let next = (k + 1) % count;
+        let (first, mut second) = (meetings[k], meetings[next]);
+        if next == 0 {
+            second.g += n;
+        }
+        let (Place::Edge { edge, s: s0 }, Place::Edge { edge: other, s: s1 }) =
+            (first.place, second.place)
+        else {
+            continue;
+        };
+        if edge != other || (s1 - s0).abs() > DIP_OF_EDGE {
+            continue;
+        }
+        let [v0, v1] = mesh.edge_row(edge).vertices;
+        let (Some(a), Some(b)) = (mesh.uv_at(t, v0), mesh.uv_at(t, v1)) else {
+            continue;
+        };
+        let middle = path.point_at(0.5 * (first.g + second.g));
+        let length = (b - a).norm();
+        if crate::geometry::segment_distance(&a, &b, &middle) <= NEAR_EDGE_POINT * length {
+            meetings[next].place = first.place;
+        }
+    }
 }
 
 /// Cut the stretch of path from `from` to `to` inside triangle `t` (texture corners

@@ -11,9 +11,9 @@ use crate::{Error, Result};
 /// to rounding; 1e-9 leaves room for that and nothing else.
 const ON_SEGMENT_TOLERANCE: f64 = 1e-9;
 
-/// A child corner whose barycentric coordinate in its parent is within this of zero lies
-/// on the parent's edge, for its texture coordinate: the edge points a cut and a bisection
-/// make sit there to rounding.
+/// A child corner within this fraction of a parent's edge length from that edge (and
+/// along it) lies on it, for its texture coordinate: the edge points a cut and a
+/// bisection make sit there to rounding.
 const ON_EDGE_UV: f64 = 1e-9;
 
 impl Mesh {
@@ -346,20 +346,33 @@ impl Mesh {
         }
         let p = tri.vertices.map(|v| self.positions[v.index()]);
         let x = self.positions[w.index()];
+        // On an edge: the nearest of the three within ON_EDGE_UV of its length, measured
+        // along and across the edge itself. A barycentric coordinate would not do on a
+        // sliver, whose tiny area makes it inexact: a bisection's midpoint took a
+        // coordinate 7e-8 off its other side's there, a crack in the texture.
+        let on_edge = (0..3)
+            .filter_map(|k| {
+                // The edge opposite corner k: from corner i to corner j, i the smaller id,
+                // so the triangle across the edge finds the same parameter.
+                let (mut i, mut j) = ((k + 1) % 3, (k + 2) % 3);
+                if tri.vertices[j] < tri.vertices[i] {
+                    std::mem::swap(&mut i, &mut j);
+                }
+                let d = p[j] - p[i];
+                let length2 = d.norm_squared();
+                let s = (x - p[i]).dot(&d) / length2;
+                let across2 = (x - (p[i] + d * s)).norm_squared() / length2;
+                let along = (-ON_EDGE_UV..=1.0 + ON_EDGE_UV).contains(&s);
+                (along && across2 <= ON_EDGE_UV * ON_EDGE_UV).then_some((across2, i, j, s))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((_, i, j, s)) = on_edge {
+            return uvs[i] + (uvs[j] - uvs[i]) * s;
+        }
         let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
         let area = |a: &Point3<f64>, b: &Point3<f64>| (a - x).cross(&(b - x)).dot(&n);
         let total = n.norm_squared();
         let b = [area(&p[1], &p[2]), area(&p[2], &p[0]), area(&p[0], &p[1])].map(|a| a / total);
-        if let Some(k) = (0..3).find(|&k| b[k].abs() <= ON_EDGE_UV) {
-            // On the edge opposite corner k: from corner i to corner j, i the smaller id.
-            let (mut i, mut j) = ((k + 1) % 3, (k + 2) % 3);
-            if tri.vertices[j] < tri.vertices[i] {
-                std::mem::swap(&mut i, &mut j);
-            }
-            let d = p[j] - p[i];
-            let s = (x - p[i]).dot(&d) / d.norm_squared();
-            return uvs[i] + (uvs[j] - uvs[i]) * s;
-        }
         Point2::from(uvs[0].coords * b[0] + uvs[1].coords * b[1] + uvs[2].coords * b[2])
     }
 
