@@ -173,7 +173,8 @@ fn merge_dips(mesh: &Mesh, t: TriangleId, path: &CutPath, meetings: &mut [Meetin
         let (Some(a), Some(b)) = (mesh.uv_at(t, v0), mesh.uv_at(t, v1)) else {
             continue;
         };
-        let middle = path.point_at(0.5 * (first.g + second.g));
+        let halfway = 0.5 * (first.g + second.g);
+        let middle = path.point_at(if halfway > n { halfway - n } else { halfway });
         let length = (b - a).norm();
         if crate::geometry::segment_distance(&a, &b, &middle) <= NEAR_EDGE_POINT * length {
             meetings[next].place = first.place;
