@@ -47,17 +47,17 @@ pub(crate) fn straighten_past_points(
     let mut farthest = 0.0f64;
     // Each pass takes off at least one point, so there are fewer passes than pieces.
     for _ in 0..pieces.len() {
-        let moved = straighten_once(mesh, x, pieces, pixels, &mut spent, to_pixels);
-        if moved == 0.0 {
+        let Some(spent_here) = straighten_once(mesh, x, pieces, pixels, &mut spent, to_pixels)
+        else {
             break;
-        }
-        farthest = farthest.max(moved);
+        };
+        farthest = farthest.max(spent_here);
     }
     farthest
 }
 
 /// One pass of [`straighten_past_points`]: each piece takes part in one straightening
-/// at most. Returns the largest distance spent (zero when nothing moved).
+/// at most. Returns the largest distance spent, or `None` when nothing moved.
 fn straighten_once(
     mesh: &Mesh,
     x: &[Point3<f64>],
@@ -65,7 +65,7 @@ fn straighten_once(
     pixels: f64,
     spent: &mut Spent,
     to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
-) -> f64 {
+) -> Option<f64> {
     let mut at: FxHashMap<PlaceKey, Vec<usize>> = FxHashMap::default();
     for (i, piece) in pieces.iter().enumerate() {
         for end in [piece.from, piece.to] {
@@ -130,7 +130,7 @@ fn straighten_once(
         }
     }
     if straight.is_empty() {
-        return 0.0;
+        return None;
     }
     let mut index = 0;
     pieces.retain(|_| {
@@ -138,8 +138,7 @@ fn straighten_once(
         !gone[index - 1]
     });
     pieces.extend(straight);
-    // A straightening that spent nothing still moved the crack (onto an exact line).
-    farthest.max(f64::MIN_POSITIVE)
+    Some(farthest)
 }
 
 /// Join the crack's tips that lie in one triangle within `pixels` of each other on the
