@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::surfaces::triangle_indices;
+use common::surfaces::{largest_area_change_a_snap_makes, triangle_indices};
 
 use incise::{Blade, CutOptions, CutPath, Mesh, TriangleId, VertexId};
 use nalgebra::{Point2, Point3, Vector3};
@@ -376,10 +376,12 @@ proptest::proptest! {
     #![proptest_config(common::config(48))]
 
     /// A random circle in texture space on the textured tube (its chart the unit square,
-    /// its stars curved) or on a flat grid (its texture its own x, y): the cut punches a
-    /// disc (two pieces) out of a mesh that stays conforming, an oriented manifold with
-    /// its area (the tube's curved stars never move; a flat star's snap keeps the area),
-    /// and its texture continuous across every inner edge up to the seam's translation.
+    /// its stars curved) or on a flat grid (its texture its own x, y), with curved stars
+    /// snapped or left: the cut punches a disc (two pieces) out of a mesh that stays
+    /// conforming, an oriented manifold with its area (a flat star's snap and a crack
+    /// edge's split on the path keep it; a curved star's snap moves it by at most what a
+    /// slide along an edge can), every crack vertex on the circle in texture space, and
+    /// its texture continuous across every inner edge up to the seam's translation.
     #[test]
     fn a_texture_space_circle_punches_a_disc_out_of_a_curved_or_flat_mesh(
         on_the_tube in proptest::bool::ANY,
@@ -399,8 +401,28 @@ proptest::proptest! {
         proptest::prop_assert_eq!(report.pieces, 2);
         cut.check_conformity().unwrap();
         common::surfaces::assert_oriented_manifold(&cut);
-        let change = (cut.rest_area() - mesh.rest_area()).abs() / mesh.rest_area();
-        proptest::prop_assert!(change < 1e-12, "area change {:e}", change);
+        let change = (cut.rest_area() - mesh.rest_area()).abs();
+        let bound = if on_the_tube && snap_curved_stars {
+            report.snapped_vertices as f64 * largest_area_change_a_snap_makes(&mesh)
+        } else {
+            0.0
+        };
+        proptest::prop_assert!(
+            change <= bound + 1e-12 * mesh.rest_area(),
+            "area change {:e}, bound {:e}", change, bound
+        );
+        for (t, triangle) in cut.triangles().iter().enumerate() {
+            for &e in &triangle.edges {
+                if !cut.edge(e).unwrap().is_crack() {
+                    continue;
+                }
+                for v in cut.edge(e).unwrap().vertices {
+                    let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
+                    let off = ((uv - Point2::new(centre[0], centre[1])).norm() - radius).abs();
+                    proptest::prop_assert!(off <= 1e-12, "crack vertex {} {:e} off the circle", v, off);
+                }
+            }
+        }
         assert_texture_continuous_up_to_translation(&cut);
     }
 }

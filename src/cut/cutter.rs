@@ -151,11 +151,15 @@ impl Cutter {
         let mut report = CutReport::from_incision(incised);
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
             let projector = incision::Projector::new(paths, tolerance);
-            let crack_point = |a, b| projector.between(a, b);
+            let between = |a, b| projector.between(a, b);
+            let crack_point = crate::refine::CrackPoint {
+                chart: crate::mesh::Chart::Material,
+                between: &between,
+            };
             let refined = mesh.refine_with(
                 &report.delta.changed_triangles,
                 refine,
-                Some(&crack_point),
+                Some(crack_point),
                 fixed,
             )?;
             report.absorb_refinement(mesh, refined);

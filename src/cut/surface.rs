@@ -9,14 +9,29 @@ use nalgebra::Point3;
 use super::{CutOptions, CutReport, Cutter};
 use crate::curve::{Blade, CutPath};
 use crate::incision::{self, CutterState, Incised};
-use crate::mesh::{Mesh, SurfacePoint, VertexId};
-use crate::refine::RefineOptions;
+use crate::mesh::{Chart, Mesh, SurfacePoint, VertexId};
+use crate::refine::{CrackPoint, RefineOptions};
 use crate::{Error, Result};
 
 /// A surface cut's incision stage: the mesh, the cutter's state beside it, the sorted
 /// vertices it may not move.
 type IncisionStage<'a> =
     dyn FnMut(&mut Mesh, &mut CutterState, &[VertexId]) -> Result<Incised> + 'a;
+
+/// Where the refinement splits a surface cut's crack edge, so the new crack vertex lies
+/// on the cut too.
+#[derive(Copy, Clone)]
+enum CrackSplits<'a> {
+    /// At its midpoint: both ends lie on one plane of the cut (a blade's, a stroke
+    /// chord's, a polyline step's), and so does the midpoint.
+    AtMidpoints,
+    /// On the texture-space path between its ends there (chordal `tolerance`, texture
+    /// units), where the crack edge runs inside one flat, affinely textured region.
+    OnTexturePaths {
+        paths: &'a [CutPath],
+        tolerance: f64,
+    },
+}
 
 impl Cutter {
     /// Cut `mesh` where its rest surface crosses `blade` (every layer the plane or disc
@@ -45,9 +60,14 @@ impl Cutter {
         check_positions(mesh, x)?;
         let since = Instant::now();
         let snap = options.plane_snap();
-        self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
-            incision::incise_blade(m, state, x, blade, snap, fixed, since)
-        })
+        self.run_surface_cut(
+            mesh,
+            options,
+            fixed,
+            since,
+            CrackSplits::AtMidpoints,
+            &mut |m, state, fixed| incision::incise_blade(m, state, x, blade, snap, fixed, since),
+        )
     }
 
     /// Cut `mesh` where its surface in positions `x` crosses a screen stroke (every
@@ -64,9 +84,14 @@ impl Cutter {
         check_positions(mesh, x)?;
         let since = Instant::now();
         let snap = options.plane_snap();
-        self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
-            incision::incise_stroke(m, state, x, stroke, snap, fixed, since)
-        })
+        self.run_surface_cut(
+            mesh,
+            options,
+            fixed,
+            since,
+            CrackSplits::AtMidpoints,
+            &mut |m, state, fixed| incision::incise_stroke(m, state, x, stroke, snap, fixed, since),
+        )
     }
 
     /// Cut `mesh` along paths in texture space; see [`Mesh::cut_uv`].
@@ -103,13 +128,13 @@ impl Cutter {
                 .sum();
             UV_TOLERANCE_OF_EDGE * sum / (3.0 * uvs.len().max(1) as f64)
         });
-        let snap = options.snap_fraction;
+        let snap = options.plane_snap();
         self.run_surface_cut(
             mesh,
             options,
             fixed,
             since,
-            false,
+            CrackSplits::OnTexturePaths { paths, tolerance },
             &mut |m, state, fixed| {
                 incision::incise_uv(m, state, paths, tolerance, snap, fixed, since)
             },
@@ -146,9 +171,16 @@ impl Cutter {
     ) -> Result<CutReport> {
         let since = Instant::now();
         let snap = options.plane_snap();
-        self.run_surface_cut(mesh, options, fixed, since, true, &mut |m, state, fixed| {
-            incision::incise_polylines(m, state, polylines, snap, fixed, since)
-        })
+        self.run_surface_cut(
+            mesh,
+            options,
+            fixed,
+            since,
+            CrackSplits::AtMidpoints,
+            &mut |m, state, fixed| {
+                incision::incise_polylines(m, state, polylines, snap, fixed, since)
+            },
+        )
     }
 
     /// A surface cut's pipeline around its incision (`incise`, handed the mesh, the
@@ -159,7 +191,7 @@ impl Cutter {
         options: &CutOptions,
         fixed: &[VertexId],
         since: Instant,
-        on_the_cut: bool,
+        crack_splits: CrackSplits,
         incise: &mut IncisionStage,
     ) -> Result<CutReport> {
         options.validate()?;
@@ -176,12 +208,28 @@ impl Cutter {
         };
         let mut report = CutReport::from_incision(incised);
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
+            let at_midpoints = matches!(crack_splits, CrackSplits::AtMidpoints);
             let refine = RefineOptions {
-                split_crack_edges: refine.split_crack_edges || on_the_cut,
+                split_crack_edges: refine.split_crack_edges || at_midpoints,
                 ..*refine
             };
-            let refined =
-                mesh.refine_with(&report.delta.changed_triangles, &refine, None, &fixed)?;
+            let projector = match crack_splits {
+                CrackSplits::OnTexturePaths { paths, tolerance } => {
+                    Some(incision::Projector::new(paths, tolerance))
+                }
+                CrackSplits::AtMidpoints => None,
+            };
+            let between = |a, b| projector.as_ref().and_then(|p| p.between(a, b));
+            let crack_point = projector.as_ref().map(|_| CrackPoint {
+                chart: Chart::Texture,
+                between: &between,
+            });
+            let refined = mesh.refine_with(
+                &report.delta.changed_triangles,
+                &refine,
+                crack_point,
+                &fixed,
+            )?;
             report.absorb_refinement(mesh, refined);
         }
         report.time_ms.total = since.elapsed().as_secs_f64() * 1e3;

@@ -14,6 +14,7 @@ mod bounds;
 mod broad_phase;
 mod euler;
 mod intersect;
+mod joints;
 mod locate;
 mod pieces;
 mod places;
@@ -24,7 +25,6 @@ mod report;
 mod separate;
 mod snap;
 mod state;
-mod stroke_joints;
 mod surface;
 mod surface_snap;
 mod uv_path;
@@ -44,6 +44,7 @@ use nalgebra::Point2;
 use crate::Result;
 use crate::curve::CutPath;
 use crate::mesh::{FlipScope, Mesh, VertexId};
+use places::Place;
 
 /// The incision's share of the cut's options (`crate::cut::CutOptions`).
 #[derive(Copy, Clone, Debug)]
@@ -236,7 +237,7 @@ pub(crate) struct Stroke<'a> {
 /// ([`incise_blade`]; the triangles around a moved vertex are looked at again), then the
 /// pieces kept are cut, within the stroke's tolerance (what the chords leave of it) two
 /// tips beside each other joined and a point that the straight line between its
-/// neighbours on the crack passes taken off ([`stroke_joints`]); on error the mesh is as
+/// neighbours on the crack passes taken off ([`joints`]); on error the mesh is as
 /// it was.
 pub(crate) fn incise_stroke(
     mesh: &mut Mesh,
@@ -289,11 +290,10 @@ pub(crate) fn incise_stroke(
     // then the straightening, so the crack stays within the tolerance everywhere.
     let straightened = |m: &Mesh, mut pieces: Vec<Piece>| {
         let left = (stroke.tolerance - stroke.deviation).max(0.0);
-        let spent =
-            stroke_joints::join_tips_beside_each_other(m, x, &mut pieces, left, stroke.to_pixels);
+        let spent = joints::join_tips_beside_each_other(m, x, &mut pieces, left, stroke.to_pixels);
         let joined = spent.values().fold(0.0f64, |m, &d| m.max(d));
-        let beside =
-            stroke_joints::straighten_past_points(m, x, &mut pieces, left, spent, stroke.to_pixels);
+        let on_screen = |place: Place, _| (stroke.to_pixels)(&blade::position_in(m, x, place));
+        let beside = joints::straighten_past_points(m, &mut pieces, left, spent, &on_screen);
         (pieces, stroke.deviation + joined.max(beside))
     };
     let (pieces, _, snapped) =
@@ -305,46 +305,73 @@ pub(crate) fn incise_stroke(
 }
 
 /// Cut `mesh` along texture-space `paths` (chords within `tolerance`, texture units):
-/// a vertex a crossing passes within `snap_fraction` of an edge from slides along it onto
+/// a vertex a crossing passes within `snap.fraction` of an edge from slides along it onto
 /// the path first, in its rest position and its texture coordinates alike, when its star
 /// is flat and its texture is one affine map of it (so neither the surface nor its
-/// texture changes); never those in `fixed`, sorted. On error the mesh is as it was.
+/// texture changes), or when its star is curved and `snap` lets curved stars move (the
+/// vertex stays on the surface and on the path in texture space; the surface near it
+/// changes, and no star triangle's texture folds); never those in `fixed`, sorted. On
+/// error the mesh is as it was.
 pub(crate) fn incise_uv(
     mesh: &mut Mesh,
     state: &mut CutterState,
     paths: &[CutPath],
     tolerance: f64,
-    snap_fraction: f64,
+    snap: PlaneSnap,
     fixed: &[VertexId],
     since: Instant,
 ) -> Result<Incised> {
-    let (found, deviation) = uv_pieces(mesh, paths, tolerance);
-    if !surface_snap::reaches_a_vertex(&found, snap_fraction) {
+    // A point of the crack that the straight line between its neighbours passes within
+    // what its two chords leave of the tolerance is taken off ([`joints`]): each place
+    // starts with its chords' distance from the path spent.
+    let straightened = |m: &Mesh, (chords, deviation): (Vec<(Piece, f64)>, f64)| {
+        let mut spent = joints::Spent::default();
+        for (piece, d) in &chords {
+            for end in [piece.from, piece.to] {
+                let at = spent.entry(places::place_key(&end)).or_insert(0.0);
+                *at = at.max(*d);
+            }
+        }
+        let mut pieces: Vec<Piece> = chords.into_iter().map(|(p, _)| p).collect();
+        let in_texture = |place: Place, t| uv_path::place_uv(m, place, t);
+        let beside = joints::straighten_past_points(m, &mut pieces, tolerance, spent, &in_texture);
+        (pieces, deviation.max(beside))
+    };
+    let (found, deviation) = uv_chords(mesh, paths, tolerance);
+    if !surface_snap::reaches_a_vertex(found.iter().map(|(p, _)| p), snap.fraction) {
         // Nothing to snap: no copy of the positions, no second crossing.
+        let (found, deviation) = straightened(mesh, (found, deviation));
         return incise_snapped_surface(mesh, state, &found, deviation, since, &[]);
     }
     let rest = mesh.positions().to_vec();
-    let cross =
-        |m: &Mesh, _: &[nalgebra::Point3<f64>], _: &[VertexId]| uv_pieces(m, paths, tolerance);
+    // The chords of the crossing last found, which snapping hands back as its pieces.
+    let last = std::cell::RefCell::new(Vec::new());
+    let cross = |m: &Mesh, _: &[nalgebra::Point3<f64>], _: &[VertexId]| {
+        let (chords, deviation) = uv_chords(m, paths, tolerance);
+        let pieces = chords.iter().map(|(p, _)| *p).collect();
+        *last.borrow_mut() = chords;
+        (pieces, deviation)
+    };
     let admits = |m: &Mesh,
                   _: &[nalgebra::Point3<f64>],
                   v: VertexId,
                   _: nalgebra::Point3<f64>,
-                  _: &dyn Fn(VertexId) -> bool| m.uv_is_affine_over_star(v);
-    let snap = PlaneSnap {
-        fraction: snap_fraction,
-        curved_stars: false,
+                  _: &dyn Fn(VertexId) -> bool| {
+        m.uv_is_affine_over_star(v)
+            || (snap.curved_stars && (!m.star_is_flat(v) || m.outline_bends_at(v)))
     };
-    let (pieces, deviation, snapped) =
+    let (_, deviation, snapped) =
         surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits, &|_, _| None);
+    let (pieces, deviation) = straightened(mesh, (last.take(), deviation));
     incise_snapped_else_unsnapped(mesh, state, &pieces, deviation, since, &snapped, &|m| {
-        uv_pieces(m, paths, tolerance)
+        straightened(m, uv_chords(m, paths, tolerance))
     })
 }
 
 /// The straight pieces of texture-space paths on `mesh`, chords within `tolerance`
-/// (texture units), and their largest distance from the paths.
-pub(crate) fn uv_pieces(mesh: &Mesh, paths: &[CutPath], tolerance: f64) -> (Vec<Piece>, f64) {
+/// (texture units), each with its largest distance from its path, and the largest
+/// distance of any chord from the paths.
+fn uv_chords(mesh: &Mesh, paths: &[CutPath], tolerance: f64) -> (Vec<(Piece, f64)>, f64) {
     let mut all = Vec::new();
     let mut deviation = 0.0f64;
     for path in paths {

@@ -175,9 +175,12 @@ fn slide_onto_the_cut(
 
 /// Whether a piece of `found` ends on an edge within `fraction` of one of its ends: a
 /// vertex snapping could move.
-pub(super) fn reaches_a_vertex(found: &[Piece], fraction: f64) -> bool {
+pub(super) fn reaches_a_vertex<'a>(
+    found: impl IntoIterator<Item = &'a Piece>,
+    fraction: f64,
+) -> bool {
     found
-        .iter()
+        .into_iter()
         .flat_map(|p| [p.from, p.to])
         .any(|end| matches!(end, Place::Edge { s, .. } if s < fraction || s > 1.0 - fraction))
 }

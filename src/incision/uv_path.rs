@@ -22,6 +22,23 @@ const INSIDE_SLACK: f64 = 1e-12;
 /// Samples per chord when measuring how far the crack strays from the path.
 const DEVIATION_SAMPLES: usize = 8;
 
+/// The texture coordinate of `place` seen in triangle `t`, which holds it (a vertex or an
+/// edge of `t`, or a point inside it); `None` when `t` does not, or without texture
+/// coordinates.
+pub(super) fn place_uv(mesh: &Mesh, place: Place, t: TriangleId) -> Option<Point2<f64>> {
+    match place {
+        Place::Vertex(v) => mesh.uv_at(t, v),
+        Place::Edge { edge, s } => {
+            let [a, b] = mesh.edge_row(edge).vertices;
+            let (ua, ub) = (mesh.uv_at(t, a)?, mesh.uv_at(t, b)?);
+            Some(ua + (ub - ua) * s)
+        }
+        Place::Inside { triangle, bary } => (triangle == t)
+            .then(|| mesh.uv_interpolated(t, &bary))
+            .flatten(),
+    }
+}
+
 /// One meeting of the path with a triangle's boundary (or the path's end inside it).
 #[derive(Copy, Clone, Debug)]
 struct Meeting {
@@ -30,8 +47,10 @@ struct Meeting {
 }
 
 /// The straight pieces of `path` (in texture space) on `mesh`, chords within `tolerance`
-/// (texture units), and the largest distance of a chord from the path.
-pub(crate) fn pieces(mesh: &Mesh, path: &CutPath, tolerance: f64) -> (Vec<Piece>, f64) {
+/// (texture units), each with its largest distance from the path, and the largest
+/// distance of any chord from the path (one that makes no piece counted: a dip that
+/// comes back to where it left).
+pub(crate) fn pieces(mesh: &Mesh, path: &CutPath, tolerance: f64) -> (Vec<(Piece, f64)>, f64) {
     let Some(uvs) = mesh.corner_uvs() else {
         return (Vec::new(), 0.0);
     };
@@ -183,7 +202,8 @@ fn merge_dips(mesh: &Mesh, t: TriangleId, path: &CutPath, meetings: &mut [Meetin
 }
 
 /// Cut the stretch of path from `from` to `to` inside triangle `t` (texture corners
-/// `c`) as chords within `tolerance`; the largest distance of a chord from the path.
+/// `c`) as chords within `tolerance`, each with its largest distance from the path;
+/// returns the largest of those distances.
 #[allow(clippy::too_many_arguments)]
 fn stretch(
     mesh: &Mesh,
@@ -193,7 +213,7 @@ fn stretch(
     from: Meeting,
     to: Meeting,
     tolerance: f64,
-    out: &mut Vec<Piece>,
+    out: &mut Vec<(Piece, f64)>,
 ) -> f64 {
     // Split the stretch in halves until each chord stays within the tolerance.
     let mut corners: Vec<(f64, Place)> = vec![(from.g, from.place), (to.g, to.place)];
@@ -219,24 +239,28 @@ fn stretch(
         }
         k += 1;
     }
-    let mut worst = 0.0f64;
+    let mut farthest = 0.0f64;
     for w in corners.windows(2) {
         let (g0, g1) = (w[0].0, w[1].0);
         let (a, b) = (path.point_at(g0), path.point_at(g1));
-        for i in 1..DEVIATION_SAMPLES {
-            let g = g0 + (g1 - g0) * i as f64 / DEVIATION_SAMPLES as f64;
-            worst = worst.max(crate::geometry::segment_distance(&a, &b, &path.point_at(g)));
-        }
+        let worst = (1..DEVIATION_SAMPLES)
+            .map(|i| {
+                let g = g0 + (g1 - g0) * i as f64 / DEVIATION_SAMPLES as f64;
+                crate::geometry::segment_distance(&a, &b, &path.point_at(g))
+            })
+            .fold(0.0f64, f64::max);
+        farthest = farthest.max(worst);
         if w[0].1 != w[1].1 {
             // Both ends on one edge of the triangle: the cut runs along that edge.
             let within = super::surface::shared_edge(mesh, w[0].1, w[1].1)
                 .map_or(Within::Triangle(t), Within::Edge);
-            out.push(Piece {
+            let piece = Piece {
                 from: w[0].1,
                 to: w[1].1,
                 within,
-            });
+            };
+            out.push((piece, worst));
         }
     }
-    worst
+    farthest
 }

@@ -16,6 +16,7 @@ mod access;
 mod adjacency;
 mod build;
 mod check;
+mod crack_split;
 mod delta;
 mod edit;
 mod flip;
@@ -33,6 +34,7 @@ mod validate;
 
 pub use crate::error::Defect;
 pub use adjacency::Components;
+pub(crate) use crack_split::Chart;
 pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
 pub(crate) use flip::FlipScope;
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};

@@ -5,7 +5,7 @@
 use nalgebra::{Point2, Point3};
 
 use super::{Mesh, TriangleId, VertexId};
-use crate::geometry::{opposite_signs, orient2d};
+use crate::geometry::orient2d;
 use crate::{Error, Result};
 
 /// A vertex's texture coordinates, one per corner in the order of its star.
@@ -14,7 +14,7 @@ pub(crate) type VertexTexture = smallvec::SmallVec<[Point2<f64>; 8]>;
 /// Two texture coordinates of one material point (the copies on either side of a
 /// crack, each interpolated on its own side) closer than this, relative to their size,
 /// are one to rounding.
-const SAME_UV: f64 = 1e-9;
+pub(super) const SAME_UV: f64 = 1e-9;
 
 impl Mesh {
     /// Move vertex `v` to the material point `to` (rest x, y) inside its star. Its rest x
@@ -262,167 +262,6 @@ impl Mesh {
         Some(Point2::from(
             u[0].coords * b[0] + u[1].coords * b[1] + u[2].coords * b[2],
         ))
-    }
-}
-
-impl Mesh {
-    /// Whether bisecting crack edge `e` and its twins at material point `q` (instead of
-    /// at the midpoint) leaves every child counter-clockwise with positive area.
-    pub(crate) fn crack_split_is_valid(&self, e: super::EdgeId, q: Point2<f64>) -> bool {
-        let Some(edge) = self.edges.get(e.index()) else {
-            return false;
-        };
-        if !(edge.crack && q.x.is_finite() && q.y.is_finite()) {
-            return false;
-        }
-        let mut split = vec![e];
-        split.extend(self.crack_twins(e));
-        // The point leaves the chord: one side of the crack gains the sliver between them
-        // and the other loses it, so the area is kept only with exactly one triangle on
-        // each side (a crack edge with a side missing, along the sheet's outline, would
-        // lose or gain it outright: fuzz).
-        let sides: Vec<TriangleId> = split
-            .iter()
-            .flat_map(|f| {
-                let (first, second) = self.edges[f.index()].triangles();
-                std::iter::once(first).chain(second)
-            })
-            .collect();
-        let [a0, b0] = self.edges[e.index()]
-            .vertices
-            .map(|w| self.positions[w.index()].xy());
-        let side_of = |t: TriangleId| {
-            let apex = self.triangles[t.index()]
-                .vertices
-                .iter()
-                .map(|w| self.positions[w.index()].xy())
-                .find(|p| *p != a0 && *p != b0);
-            apex.map_or(0.0, |p| orient2d(&a0, &b0, &p))
-        };
-        let &[one, other] = sides.as_slice() else {
-            return false;
-        };
-        if !opposite_signs(side_of(one), side_of(other)) {
-            return false;
-        }
-        for f in split {
-            let [a0, b0] = self.edges[f.index()].vertices;
-            let (first, second) = self.edges[f.index()].triangles();
-            for t in std::iter::once(first).chain(second) {
-                let v = self.triangles[t.index()].vertices;
-                let Some(i) = (0..3).find(|&i| {
-                    let (a, b) = (v[i], v[(i + 1) % 3]);
-                    (a == a0 && b == b0) || (a == b0 && b == a0)
-                }) else {
-                    return false;
-                };
-                let [x, y, o] =
-                    [v[i], v[(i + 1) % 3], v[(i + 2) % 3]].map(|w| self.positions[w.index()].xy());
-                if !(orient2d(&x, &q, &o) > 0.0 && orient2d(&q, &y, &o) > 0.0) {
-                    return false;
-                }
-                // And of an area the conformity check can see (flat: z plays no part).
-                let lift = |p: Point2<f64>| Point3::new(p.x, p.y, 0.0);
-                if self.is_flat_corners([x, q, o].map(lift))
-                    || self.is_flat_corners([q, y, o].map(lift))
-                {
-                    return false;
-                }
-            }
-        }
-        true
-    }
-
-    /// The triangle on either side of edge `e` (or of its twins across a crack) that holds
-    /// material point `q`, as its corners and `q`'s barycentric coordinates.
-    pub(crate) fn locate_on_edge_sides(
-        &self,
-        e: super::EdgeId,
-        q: Point2<f64>,
-    ) -> Option<([VertexId; 3], [f64; 3])> {
-        let mut edges = vec![e];
-        edges.extend(self.crack_twins(e));
-        edges.into_iter().find_map(|f| {
-            let (first, second) = self.edges.get(f.index())?.triangles();
-            std::iter::once(first).chain(second).find_map(|t| {
-                let corners = self.triangles[t.index()].vertices;
-                let c = corners.map(|w| self.positions[w.index()].xy());
-                let o = [
-                    orient2d(&c[1], &c[2], &q),
-                    orient2d(&c[2], &c[0], &q),
-                    orient2d(&c[0], &c[1], &q),
-                ];
-                let total = orient2d(&c[0], &c[1], &c[2]);
-                (o.iter().all(|&x| x >= 0.0) && total > 0.0)
-                    .then(|| (corners, o.map(|x| x / total)))
-            })
-        })
-    }
-
-    /// Move every copy in `copies` (one material point on both sides of a crack) to
-    /// material point `q`: x and y exactly, z and the texture coordinate from the star
-    /// triangle (of any copy) holding `q`. False, changing nothing, when no star triangle
-    /// holds it or a star triangle would fold.
-    pub(crate) fn move_seam_to(&mut self, copies: &[VertexId], q: Point2<f64>) -> bool {
-        let mut holder = None;
-        'search: for &v in copies {
-            for &t in &self.stars[v.index()] {
-                let c = self.triangles[t.index()]
-                    .vertices
-                    .map(|w| self.positions[w.index()].xy());
-                let o = [
-                    orient2d(&c[1], &c[2], &q),
-                    orient2d(&c[2], &c[0], &q),
-                    orient2d(&c[0], &c[1], &q),
-                ];
-                if o.iter().all(|&x| x >= 0.0) {
-                    let total = orient2d(&c[0], &c[1], &c[2]);
-                    holder = Some((t, [o[0] / total, o[1] / total, o[2] / total]));
-                    break 'search;
-                }
-            }
-        }
-        let Some((t, b)) = holder else {
-            return false;
-        };
-        // One texture coordinate for every copy: none may lie on a UV seam, and all must
-        // agree but for rounding (each side interpolated its own; a crack along a seam
-        // would have to keep both).
-        let first = copies.first().and_then(|&v| self.vertex_uv(v));
-        let agrees = |uv: Option<Point2<f64>>| match (uv, first) {
-            (Some(a), Some(b)) => (a - b).norm() <= SAME_UV * (1.0 + b.coords.norm()),
-            (a, b) => a == b,
-        };
-        if copies
-            .iter()
-            .any(|&v| self.is_on_uv_seam(v) || !agrees(self.vertex_uv(v)))
-        {
-            return false;
-        }
-        for &v in copies {
-            for &s in &self.stars[v.index()] {
-                let c = self.triangles[s.index()].vertices.map(|w| {
-                    if copies.contains(&w) {
-                        q
-                    } else {
-                        self.positions[w.index()].xy()
-                    }
-                });
-                if !(orient2d(&c[0], &c[1], &c[2]) > 0.0) {
-                    return false;
-                }
-            }
-        }
-        let corners = self.triangles[t.index()].vertices;
-        let p = corners.map(|w| self.positions[w.index()].coords);
-        let mut position = Point3::from(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]);
-        position.x = q.x;
-        position.y = q.y;
-        let uv = self.uv_interpolated(t, &b);
-        for &v in copies {
-            self.restore_vertex(v, position, uv);
-        }
-        true
     }
 }
 

@@ -6,6 +6,7 @@ use nalgebra::Point3;
 
 use super::moving::FLAT_STAR_SINE;
 use super::{Mesh, TriangleId, VertexId};
+use crate::geometry::orient2d;
 use crate::{Error, Result};
 
 /// An outline vertex whose outline turns by less than this many degrees there (a
@@ -151,6 +152,20 @@ impl Mesh {
         }
         // A star triangle holding the edge, and the new position's coordinates in it.
         let (holder, _) = self.edges[e.index()].triangles();
+        // The step along the edge in the holder's texture, the same on every side.
+        let step = match (self.uv_at(holder, v), self.uv_at(holder, w)) {
+            (Some(a), Some(b)) => (b - a) * t,
+            _ => nalgebra::Vector2::zeros(),
+        };
+        // A curved star's texture is not one map of its positions, so the rest-shape
+        // checks above do not keep it unfolded: each star triangle keeps its texture's
+        // turning (a flat star with one affine texture passes whenever the shape does).
+        if let Some(s) = self.texture_folded_by(v, &star, step) {
+            return Err(Error::edit(
+                item(),
+                format!("sliding would fold triangle {s}'s texture"),
+            ));
+        }
         let corners = self.triangles[holder.index()].vertices;
         let mut bary = [0.0; 3];
         for (k, &c) in corners.iter().enumerate() {
@@ -161,11 +176,6 @@ impl Mesh {
             }
         }
         if on_seam {
-            // The step along the edge in the holder's texture, the same on every side.
-            let step = match (self.uv_at(holder, v), self.uv_at(holder, w)) {
-                (Some(a), Some(b)) => (b - a) * t,
-                _ => nalgebra::Vector2::zeros(),
-            };
             let texture = self
                 .vertex_texture(v)
                 .map(|uvs| uvs.into_iter().map(|uv| uv + step).collect());
@@ -175,6 +185,32 @@ impl Mesh {
             self.restore_vertex(v, to, uv);
         }
         Ok((corners, bary))
+    }
+
+    /// The first triangle of `star` (around `v`) whose texture would fold, turn the other
+    /// way or become flat if `v`'s texture coordinate in every triangle moved by `step`;
+    /// `None` without texture coordinates or when none would (robust orientation).
+    fn texture_folded_by(
+        &self,
+        v: VertexId,
+        star: &[TriangleId],
+        step: nalgebra::Vector2<f64>,
+    ) -> Option<TriangleId> {
+        let uvs = self.corner_uvs.as_ref()?;
+        star.iter().copied().find(|&s| {
+            let before = uvs[s.index()];
+            let corners = self.triangles[s.index()].vertices;
+            let after: [nalgebra::Point2<f64>; 3] = std::array::from_fn(|k| {
+                if corners[k] == v {
+                    before[k] + step
+                } else {
+                    before[k]
+                }
+            });
+            let turn = |c: &[nalgebra::Point2<f64>; 3]| orient2d(&c[0], &c[1], &c[2]);
+            let (was, is) = (turn(&before), turn(&after));
+            is == 0.0 || (is > 0.0) != (was > 0.0)
+        })
     }
 
     /// Whether the texture charts meeting at UV-seam vertex `v` are translations of each

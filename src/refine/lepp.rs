@@ -9,7 +9,7 @@
 use nalgebra::Point2;
 
 use super::{RefineLimits, RefineOptions, RefinedVertex};
-use crate::mesh::{EdgeId, Mesh, TriangleId, VertexId};
+use crate::mesh::{Chart, EdgeId, Mesh, TriangleId, VertexId};
 
 /// Bound on one propagation path: longest edges strictly grow along it, so it cannot
 /// revisit a triangle; this only guards against pathological ties.
@@ -23,9 +23,14 @@ pub(super) struct Outcome {
     pub new_vertices: Vec<RefinedVertex>,
 }
 
-/// Where on its path a crack edge between two material points should be split, if the
-/// caller knows the path (the cut does).
-pub(crate) type CrackPoint<'a> = &'a dyn Fn(Point2<f64>, Point2<f64>) -> Option<Point2<f64>>;
+/// Where on its path a crack edge should be split, if the caller knows the path (the cut
+/// does): the chart the path was drawn in, and the path point between two of its points
+/// (a crack edge's ends there).
+#[derive(Copy, Clone)]
+pub(crate) struct CrackPoint<'a> {
+    pub chart: Chart,
+    pub between: &'a dyn Fn(Point2<f64>, Point2<f64>) -> Option<Point2<f64>>,
+}
 
 struct Refiner<'a> {
     mesh: &'a mut Mesh,
@@ -129,11 +134,12 @@ impl Refiner<'_> {
                 }
                 // On the path between the ends, if the cut knows the path and the
                 // children stay counter-clockwise; otherwise the crack edge stays whole.
-                let [a, b] = ends.map(|v| self.mesh.position(v).map(|p| p.xy()));
-                let q = (self.crack_point?)(a?, b?)?;
+                let crack = self.crack_point?;
+                let [a, b] = self.mesh.chart_edge_ends(crack.chart, e, ends)?;
+                let q = (crack.between)(a, b)?;
                 return self
                     .mesh
-                    .crack_split_is_valid(e, q)
+                    .crack_split_is_valid(e, q, crack.chart)
                     .then_some((ends, Some(q)));
             }
             match self.mesh.neighbour_across(current, e) {
@@ -173,7 +179,8 @@ impl Refiner<'_> {
         let vertices_before = self.mesh.vertex_count();
         // Where the path point lies in the mesh before the split, for whoever must place
         // the new vertex in a deformed sheet (the chord's midpoint would be wrong).
-        let on_path_at = on_path.and_then(|q| self.mesh.locate_on_edge_sides(e, q));
+        let chart = self.crack_point.map_or(Chart::Material, |c| c.chart);
+        let on_path_at = on_path.and_then(|q| self.mesh.locate_on_edge_sides(e, q, chart));
         let Ok(mid) = self.mesh.insert_vertex_on_edge(e, 0.5) else {
             return false;
         };
@@ -182,7 +189,7 @@ impl Refiner<'_> {
             let copies: Vec<VertexId> = (vertices_before..self.mesh.vertex_count())
                 .map(|i| VertexId(i as u32))
                 .collect();
-            if !self.mesh.move_seam_to(&copies, q) {
+            if !self.mesh.move_seam_to(&copies, q, chart) {
                 return false;
             }
         }

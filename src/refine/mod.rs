@@ -9,6 +9,8 @@
 //! returned so the caller can extend its [`crate::MeshDelta`].
 
 mod lepp;
+
+pub(crate) use lepp::CrackPoint;
 mod smooth;
 
 use std::time::Instant;
@@ -179,7 +181,7 @@ impl Mesh {
         &mut self,
         triangles: &[TriangleId],
         options: &RefineOptions,
-        crack_point: Option<lepp::CrackPoint>,
+        crack_point: Option<CrackPoint>,
         fixed: &[VertexId],
     ) -> Result<RefineReport> {
         options.validate()?;

@@ -1,16 +1,22 @@
-//! A screen stroke's joints beside an edge (docs/method.md §1). Two chords of a stroke
-//! meet where the ray through their shared corner meets the surface, and the crack bends
-//! there. Where snapping has moved the two ends of a triangle's edge onto the chords'
-//! planes, one on each side of a joint, the crack runs from one end to the joint and on
-//! to the other end, a hair beside the edge: the triangle between the bend and the edge
-//! is a sliver whose two shorter sides are crack edges, and no bisection mends it (its
-//! short sides stay). A vertex snapped beside a joint, or a crossing a hair from a
-//! vertex the crack passes through, leaves a short crack edge likewise. Seen through the
-//! camera the straight line past such a point lies within a fraction of a pixel of the
-//! chords, so the crack takes it instead, and the report's deviation grows by that
-//! distance. Where a chords' corner ray grazes a triangle seen nearly edge on, the two
-//! chords' ends at the joint stand apart, two tips a fraction of a pixel apart on the
-//! screen: they are joined first.
+//! The crack's joints (docs/method.md §1): points of the crack between two pieces that
+//! the cut's own tolerance lets it run straight past, and a screen stroke's tips beside
+//! each other.
+//!
+//! Two chords of a stroke meet where the ray through their shared corner meets the
+//! surface, and the crack bends there. Where snapping has moved the two ends of a
+//! triangle's edge onto the chords' planes, one on each side of a joint, the crack runs
+//! from one end to the joint and on to the other end, a hair beside the edge: the
+//! triangle between the bend and the edge is a sliver whose two shorter sides are crack
+//! edges, and no bisection mends it (its short sides stay). A vertex snapped beside a
+//! joint, or a crossing a hair from a vertex the crack passes through, leaves a short
+//! crack edge likewise; so does a texture-space path that passes through a snapped vertex
+//! nearly along one of its edges and crosses that edge again a few hundredths along it.
+//! Measured where the cut's tolerance is (through the camera, in texture space) the
+//! straight line past such a point lies within what the chords leave of the tolerance,
+//! so the crack takes it instead, and the report's deviation grows by that distance.
+//! Where a chords' corner ray grazes a triangle seen nearly edge on, the two chords' ends
+//! at the joint stand apart, two tips a fraction of a pixel apart on the screen: they are
+//! joined first.
 
 use nalgebra::{Point2, Point3};
 use rustc_hash::FxHashMap;
@@ -21,34 +27,37 @@ use super::surface::{Piece, Within, bary_in, shared_edge};
 use crate::geometry::segment_distance;
 use crate::mesh::{Mesh, TriangleId};
 
-/// How far, in pixels, the crack at a place already stands from the chords beyond their
-/// own deviation (a tip joined onto it).
+/// How far the crack at a place already stands from the chords beyond their own
+/// deviation (a tip joined onto it, an earlier straightening), where the cut's tolerance
+/// is measured.
 pub(crate) type Spent = FxHashMap<PlaceKey, f64>;
+
+/// Where a place of the crack lies in the plane the cut's tolerance is measured in (the
+/// screen, in pixels; texture space), seen in a triangle that holds it (texture
+/// coordinates differ across a seam); `None` where it cannot be seen (behind the camera).
+pub(crate) type Measure<'a> = &'a dyn Fn(Place, TriangleId) -> Option<Point2<f64>>;
 
 /// Take off every point of the crack between exactly two pieces, inside a triangle or on
 /// an edge (a chords' joint, or a crossing), whose two neighbours on the crack lie in one
-/// triangle, where `to_pixels` (points in positions `x` to the screen) sees the straight
-/// line between them pass within `pixels` of it: the two pieces become one, along the
-/// edge the neighbours lie on or straight across their triangle. Passes repeat until
-/// none takes a point off (a run of short chords beside an edge goes point by point).
-/// What the crack at the three points has `spent` already (their distance from the
-/// chords: a tip's join, an earlier pass's piece) counts toward `pixels`, and a new
-/// piece's ends take on what it spent. Returns the largest distance so spent, in pixels
-/// (zero when nothing moved): a bound on how much farther from the chords the new pieces
-/// run.
+/// triangle, where `measure` sees the straight line between them pass within `budget` of
+/// it: the two pieces become one, along the edge the neighbours lie on or straight across
+/// their triangle. Passes repeat until none takes a point off (a run of short chords
+/// beside an edge goes point by point). What the crack at the three points has `spent`
+/// already (their distance from the chords: a tip's join, an earlier pass's piece) counts
+/// toward `budget`, and a new piece's ends take on what it spent. Returns the largest
+/// distance so spent (zero when nothing moved): a bound on how much farther from the
+/// chords the new pieces run.
 pub(crate) fn straighten_past_points(
     mesh: &Mesh,
-    x: &[Point3<f64>],
     pieces: &mut Vec<Piece>,
-    pixels: f64,
+    budget: f64,
     mut spent: Spent,
-    to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
+    measure: Measure,
 ) -> f64 {
     let mut farthest = 0.0f64;
     // Each pass takes off at least one point, so there are fewer passes than pieces.
     for _ in 0..pieces.len() {
-        let Some(spent_here) = straighten_once(mesh, x, pieces, pixels, &mut spent, to_pixels)
-        else {
+        let Some(spent_here) = straighten_once(mesh, pieces, budget, &mut spent, measure) else {
             break;
         };
         farthest = farthest.max(spent_here);
@@ -60,11 +69,10 @@ pub(crate) fn straighten_past_points(
 /// at most. Returns the largest distance spent, or `None` when nothing moved.
 fn straighten_once(
     mesh: &Mesh,
-    x: &[Point3<f64>],
     pieces: &mut Vec<Piece>,
-    pixels: f64,
+    budget: f64,
     spent: &mut Spent,
-    to_pixels: &dyn Fn(&Point3<f64>) -> Option<Point2<f64>>,
+    measure: Measure,
 ) -> Option<f64> {
     let mut at: FxHashMap<PlaceKey, Vec<usize>> = FxHashMap::default();
     for (i, piece) in pieces.iter().enumerate() {
@@ -105,8 +113,14 @@ fn straighten_once(
         let Some(within) = straight_between(mesh, a, b, [p.within, q.within]) else {
             continue;
         };
-        let screen = |place: Place| to_pixels(&position_in(mesh, x, place));
-        let (Some(sa), Some(sb), Some(sj)) = (screen(a), screen(b), screen(joint)) else {
+        // The new piece's ends seen in its triangle, the joint in its first piece's.
+        let (seen_from, joint_seen_from) =
+            (a_triangle_of(mesh, within), a_triangle_of(mesh, p.within));
+        let (Some(sa), Some(sb), Some(sj)) = (
+            measure(a, seen_from),
+            measure(b, seen_from),
+            measure(joint, joint_seen_from),
+        ) else {
             continue;
         };
         let already = [a, joint, b]
@@ -114,7 +128,7 @@ fn straighten_once(
             .filter_map(|p| spent.get(&place_key(p)))
             .fold(0.0f64, |m, &d| m.max(d));
         let distance = already + segment_distance(&sa, &sb, &sj);
-        if distance <= pixels {
+        if distance <= budget {
             gone[i] = true;
             gone[k] = true;
             farthest = farthest.max(distance);
@@ -222,6 +236,14 @@ pub(crate) fn join_tips_beside_each_other(
     spent
 }
 
+/// A triangle a piece running through `within` lies in: its own, or its edge's first.
+fn a_triangle_of(mesh: &Mesh, within: Within) -> TriangleId {
+    match within {
+        Within::Triangle(t) => t,
+        Within::Edge(e) => mesh.edge_row(e).triangles().0,
+    }
+}
+
 /// Whether `place` lies where a piece running through `within` may end.
 fn lies_in(mesh: &Mesh, place: Place, within: Within) -> bool {
     match within {
@@ -282,6 +304,14 @@ mod tests {
         Some(Point2::new(p.x, p.y) * 100.0)
     }
 
+    /// Where a place in positions `x` lies on the screen, in pixels.
+    fn on_screen<'a>(
+        mesh: &'a Mesh,
+        x: &'a [Point3<f64>],
+    ) -> impl Fn(Place, TriangleId) -> Option<Point2<f64>> + 'a {
+        move |place, _| to_pixels(&position_in(mesh, x, place))
+    }
+
     /// The place of point (x, y) in the lower triangle (0, 1, 2).
     fn inside_lower(mesh: &Mesh, x: f64, y: f64) -> Place {
         let t = TriangleId(0);
@@ -314,8 +344,13 @@ mod tests {
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(2)));
         // 1e-4 below the diagonal: 0.007 pixels from it.
         let mut pieces = bent(a, inside_lower(&mesh, 0.5, 0.5 - 1e-4), b);
-        let moved =
-            straighten_past_points(&mesh, &x, &mut pieces, 0.1, Spent::default(), &to_pixels);
+        let moved = straighten_past_points(
+            &mesh,
+            &mut pieces,
+            0.1,
+            Spent::default(),
+            &on_screen(&mesh, &x),
+        );
         assert!((moved - 1e-2 / 2f64.sqrt()).abs() < 1e-9, "moved {moved}");
         let diagonal = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
         assert_eq!(
@@ -341,7 +376,13 @@ mod tests {
         );
         // Beside the line from (1, 0) to (0.5, 0.5), 0.05 pixels off.
         let mut pieces = bent(a, inside_lower(&mesh, 0.75, 0.25 + 5e-4), b);
-        straighten_past_points(&mesh, &x, &mut pieces, 0.1, Spent::default(), &to_pixels);
+        straighten_past_points(
+            &mesh,
+            &mut pieces,
+            0.1,
+            Spent::default(),
+            &on_screen(&mesh, &x),
+        );
         assert_eq!(pieces.len(), 1);
         assert_eq!((pieces[0].from, pieces[0].to), (a, b));
         assert_eq!(pieces[0].within, Within::Triangle(TriangleId(0)));
@@ -380,7 +421,13 @@ mod tests {
                 within: Within::Edge(diagonal),
             },
         ];
-        straighten_past_points(&mesh, &x, &mut pieces, 0.1, Spent::default(), &to_pixels);
+        straighten_past_points(
+            &mesh,
+            &mut pieces,
+            0.1,
+            Spent::default(),
+            &on_screen(&mesh, &x),
+        );
         assert_eq!(
             pieces,
             vec![Piece {
@@ -426,7 +473,13 @@ mod tests {
         let mut bend = bent(a, inside_lower(&mesh, 0.7, 0.2), b);
         let before = bend.clone();
         assert_eq!(
-            straighten_past_points(&mesh, &x, &mut bend, 0.1, Spent::default(), &to_pixels),
+            straighten_past_points(
+                &mesh,
+                &mut bend,
+                0.1,
+                Spent::default(),
+                &on_screen(&mesh, &x)
+            ),
             0.0
         );
         assert_eq!(bend, before);
@@ -434,7 +487,13 @@ mod tests {
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(1)));
         let mut grazing = bent(a, inside_lower(&mesh, 0.5, 1e-4), b);
         let before = grazing.clone();
-        straighten_past_points(&mesh, &x, &mut grazing, 0.1, Spent::default(), &to_pixels);
+        straighten_past_points(
+            &mesh,
+            &mut grazing,
+            0.1,
+            Spent::default(),
+            &on_screen(&mesh, &x),
+        );
         assert_eq!(grazing, before);
     }
 }
