@@ -8,8 +8,8 @@
 //! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 //!
 //! A last table cuts a sphere, a torus and a tube by planes, and by strokes through a
-//! camera, with curved stars snapped onto the cut and without
-//! (`CutOptions::snap_curved_stars`).
+//! camera, and the textured tube and a flat grid by circles in texture space, with curved
+//! stars snapped onto the cut and without (`CutOptions::snap_curved_stars`).
 //!
 //! Three more tables cut every scenario of tests/cut_scenarios.rs with the default options,
 //! with the refinement threshold d at 2.5 instead of 3, and with the area floor at 1%
@@ -167,7 +167,8 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
             tally.print(name, snap_curved_stars);
         }
     }
-    screen_strokes(if planes < 40 { 2 } else { 16 })
+    screen_strokes(if planes < 40 { 2 } else { 16 })?;
+    texture_circles(if planes < 40 { 2 } else { 16 })
 }
 
 /// The flat unit `n` x `n` sheet turned about a slanted axis: flat, in no coordinate
@@ -242,6 +243,39 @@ fn screen_strokes(strokes: usize) -> Result<(), incise::Error> {
             }
             tally.print(
                 &format!("screen strokes across the {name}, every layer"),
+                snap_curved_stars,
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Circles drawn in texture space on the textured tube (its texture the unit square
+/// around and along it) and on a flat grid (its texture its own x, y), spread over the
+/// middle of the texture with radii from a twentieth to three twentieths of it, with
+/// curved stars snapped or left: a row each, as in [`curved_surfaces`].
+fn texture_circles(circles: usize) -> Result<(), incise::Error> {
+    let surfaces = [
+        ("the textured tube (40 x 40)", Mesh::tube(0.2, 1.0, 40, 40)?),
+        ("the flat 40 x 40 grid", Mesh::grid(40, 40, 1.0, 1.0)?),
+    ];
+    for (name, mesh) in &surfaces {
+        for snap_curved_stars in [false, true] {
+            let options = CutOptions {
+                snap_curved_stars,
+                ..CutOptions::default()
+            };
+            let mut tally = Tally::default();
+            for k in 0..circles {
+                let turn = k as f64 * 0.7;
+                let centre = Point2::new(0.5 + 0.15 * turn.cos(), 0.5 + 0.15 * turn.sin());
+                let radius = 0.05 + 0.1 * ((k * 7) % 16) as f64 / 16.0;
+                let mut cut = mesh.clone();
+                let report = cut.cut_uv(&[CutPath::circle(centre, radius)?], &options)?;
+                tally.add(&report, mesh.rest_area(), cut.rest_area());
+            }
+            tally.print(
+                &format!("texture-space circles on {name}"),
                 snap_curved_stars,
             );
         }

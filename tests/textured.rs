@@ -117,6 +117,47 @@ fn a_texture_space_circle_touching_an_edge_leaves_no_two_crack_vertices_a_hair_a
 }
 
 #[test]
+fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_sheets_quality() {
+    // Every star of the tube is curved: only `snap_curved_stars` lets its vertices slide
+    // onto a texture-space path, and the crack edges then split on the path where they
+    // run inside one original triangle. Among these circles, one passes through a vertex
+    // it moved nearly along that vertex's diagonal edge and crossed the edge again a
+    // thirtieth along it (aspect ratio 17.8 before that move was undone) and one a
+    // twentieth along (7.3).
+    let tube = Mesh::tube(0.2, 1.0, 40, 40).unwrap();
+    let options = CutOptions {
+        snap_curved_stars: true,
+        ..CutOptions::default()
+    };
+    for k in 0..16 {
+        let turn = k as f64 * 0.7;
+        let centre = Point2::new(0.5 + 0.15 * turn.cos(), 0.5 + 0.15 * turn.sin());
+        let radius = 0.05 + 0.1 * ((k * 7) % 16) as f64 / 16.0;
+        let mut cut = tube.clone();
+        let report = cut
+            .cut_uv(&[CutPath::circle(centre, radius).unwrap()], &options)
+            .unwrap();
+        assert_eq!(report.pieces, 2, "circle {k}");
+        cut.check_conformity().unwrap();
+        let worst = worst_changed(&cut, &report);
+        assert!(worst <= 3.0, "circle {k}: aspect ratio {worst}");
+        for (t, triangle) in cut.triangles().iter().enumerate() {
+            for &e in triangle
+                .edges
+                .iter()
+                .filter(|&&e| cut.edge(e).unwrap().is_crack())
+            {
+                for v in cut.edge(e).unwrap().vertices {
+                    let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
+                    let off = ((uv - centre).norm() - radius).abs();
+                    assert!(off <= 1e-12, "circle {k}: crack vertex {v} {off:e} off it");
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn a_texture_space_path_stops_where_it_leaves_its_chart() {
     let mut mesh = two_charts();
     // From x = 1.2 (u = 0.2) to u = 0.9, beyond chart 0 (which ends at u = 0.5, x = 3).

@@ -38,15 +38,17 @@ pub struct CutOptions {
     /// docs/method.md for the measured effect.
     pub snap_fraction: f64,
     /// Let node snapping move a vertex whose star is curved (a vertex of a curved
-    /// surface, not of a flat region) along its crossed edge onto a blade's plane, as it
-    /// moves a flat star's: the crack then keeps the flat sheet's element quality beside
-    /// such vertices (a crossing a hundredth of an edge from one makes a sliver
-    /// otherwise), at the price of the surface near each moved vertex: the vertex stays
-    /// on the surface, but its star's other triangles turn and the rest area changes
-    /// (docs/method.md §1 measures both). Off by default: a curved star never moves and
-    /// the rest area stays exact. Blades and screen strokes (`Mesh::cut_blade`,
-    /// `Simulation::cut_blade`, `Simulation::cut_screen` on a surface that is not a
-    /// height field, and every cut made with a [`crate::curve::Blade`]).
+    /// surface, not of a flat region) along its crossed edge onto the cut (a blade's
+    /// plane, a stroke chord's, a texture-space path), as it moves a flat star's: the
+    /// crack then keeps the flat sheet's element quality beside such vertices (a
+    /// crossing a hundredth of an edge from one makes a sliver otherwise), at the price
+    /// of the surface near each moved vertex: the vertex stays on the surface, but its
+    /// star's other triangles turn and the rest area changes (docs/method.md §1 measures
+    /// both); no star triangle's texture folds. Off by default: a curved star never
+    /// moves and the rest area stays exact. Blades, screen strokes and texture-space
+    /// paths (`Mesh::cut_blade`, `Simulation::cut_blade`, `Simulation::cut_screen` on a
+    /// surface that is not a height field, every cut made with a
+    /// [`crate::curve::Blade`], and `Mesh::cut_uv`, `Simulation::cut_uv`).
     pub snap_curved_stars: bool,
     /// The thesis's curvature-point rule (3.1.2): where the chord between a triangle's two
     /// crossings is longer than the segment between the crossed edges' midpoints, add the

@@ -360,8 +360,11 @@ pub(crate) fn incise_uv(
         m.uv_is_affine_over_star(v)
             || (snap.curved_stars && (!m.star_is_flat(v) || m.outline_bends_at(v)))
     };
-    let (_, deviation, snapped) =
+    let (found, mut deviation, mut snapped) =
         surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits, &|_, _| None);
+    if surface_snap::undo_moves_recrossed_nearer(mesh, &mut snapped, &found) {
+        deviation = cross(mesh, &rest, &[]).1;
+    }
     let (pieces, deviation) = straightened(mesh, (last.take(), deviation));
     incise_snapped_else_unsnapped(mesh, state, &pieces, deviation, since, &snapped, &|m| {
         straightened(m, uv_chords(m, paths, tolerance))

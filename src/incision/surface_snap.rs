@@ -131,6 +131,59 @@ pub(super) fn snap_and_cross_by(
     (found, deviation, snapped)
 }
 
+/// Undo the move of every vertex in `snapped` that the crack `found` passes through and
+/// also crosses one of its own edges nearer than the crossing it moved for (a fraction
+/// `t` of its edge: the barycentric weight its move gave the edge's other end): the path
+/// runs on along that edge (a texture-space curve tangent to it there), and the short
+/// crack edge between the two would stay, the vertex being unable to move twice.
+/// Returns whether any move was undone (the crossing must then be found again).
+pub(super) fn undo_moves_recrossed_nearer(
+    mesh: &mut Mesh,
+    snapped: &mut Vec<Snapped>,
+    found: &[Piece],
+) -> bool {
+    let moved_for = |m: &Snapped| {
+        let k = m.corners.iter().position(|&c| c == m.vertex).unwrap_or(0);
+        1.0 - m.bary[k]
+    };
+    let before = snapped.len();
+    let mut kept = Vec::with_capacity(before);
+    // Newest first, as the moves are undone in reverse.
+    for m in std::mem::take(snapped).into_iter().rev() {
+        let nearer =
+            nearest_crossing_beside(mesh, found, m.vertex).is_some_and(|f| f < moved_for(&m));
+        if nearer {
+            mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
+        } else {
+            kept.push(m);
+        }
+    }
+    kept.reverse();
+    *snapped = kept;
+    snapped.len() < before
+}
+
+/// Where the crack `found`, passing through vertex `v`, crosses one of `v`'s edges
+/// nearest `v`, as a fraction of that edge from `v`; `None` when it does not pass
+/// through `v` or crosses none of its edges.
+fn nearest_crossing_beside(mesh: &Mesh, found: &[Piece], v: VertexId) -> Option<f64> {
+    let ends = || found.iter().flat_map(|p| [p.from, p.to]);
+    if !ends().any(|end| end == Place::Vertex(v)) {
+        return None;
+    }
+    ends()
+        .filter_map(|end| match end {
+            Place::Edge { edge, s } => {
+                let [a, b] = mesh.edge_row(edge).vertices;
+                (a == v)
+                    .then_some(s)
+                    .or_else(|| (b == v).then_some(1.0 - s))
+            }
+            _ => None,
+        })
+        .min_by(f64::total_cmp)
+}
+
 /// The slide that would put piece end `end` on a vertex on the cut: `(v, w, t)`, vertex
 /// `v` the fraction `t` of the way to `w`. An end on an edge within `fraction` of a
 /// vertex moves that vertex along the edge; an end at a vertex off the cut (the

@@ -288,3 +288,67 @@ impl Mesh {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::CutPath;
+    use crate::cut::CutOptions;
+
+    /// A strip of four triangles on each side of a ridge along the x axis from 0 to 2,
+    /// its wings `drop` below the ridge at y = +-1, textured by its (x, y); cut along the
+    /// ridge in texture space.
+    fn ridge_cut_along(drop: f64) -> Mesh {
+        let mut positions = Vec::new();
+        for y in [-1.0, 0.0, 1.0] {
+            for x in [0.0, 1.0, 2.0] {
+                positions.push([x, y, if y == 0.0 { 0.0 } else { -drop }]);
+            }
+        }
+        let uvs: Vec<[f64; 2]> = positions.iter().map(|p| [p[0], p[1]]).collect();
+        let id = |i: u32, j: u32| j * 3 + i;
+        let mut triangles = Vec::new();
+        for j in 0..2 {
+            for i in 0..2 {
+                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let mut mesh = Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles).unwrap();
+        let ridge = CutPath::polyline(&[Point2::new(-0.5, 0.0), Point2::new(2.5, 0.0)]).unwrap();
+        let options = CutOptions {
+            refine: None,
+            ..CutOptions::default()
+        };
+        let report = mesh.cut_uv(&[ridge], &options).unwrap();
+        assert_eq!(report.pieces, 2);
+        mesh
+    }
+
+    #[test]
+    fn a_crack_edge_splits_off_its_chord_in_texture_space_only_where_its_sides_are_one_plane() {
+        for (drop, valid) in [(0.0, true), (0.5, false)] {
+            let mesh = ridge_cut_along(drop);
+            let e = (0..mesh.edges().len())
+                .map(|i| EdgeId(i as u32))
+                .find(|&e| {
+                    let edge = mesh.edge(e).unwrap();
+                    let [a, b] = edge.vertices.map(|v| mesh.positions()[v.index()]);
+                    edge.is_crack() && a.x.min(b.x) == 0.0 && a.x.max(b.x) == 1.0
+                })
+                .unwrap();
+            // A hair off the chord, as a curved path's point between the ends would be.
+            let q = Point2::new(0.5, 1e-3);
+            assert_eq!(
+                mesh.crack_split_is_valid(e, q, Chart::Texture),
+                valid,
+                "wings {drop} below the ridge"
+            );
+            // On the chord both sides agree however they bend.
+            assert!(
+                mesh.crack_split_is_valid(e, Point2::new(0.5, 0.0), Chart::Texture),
+                "wings {drop} below the ridge, on the chord"
+            );
+        }
+    }
+}

@@ -386,4 +386,34 @@ mod tests {
         assert!(error.to_string().contains("translations"), "{error}");
         assert!(same(&refused, &mesh));
     }
+
+    #[test]
+    fn a_texture_step_past_the_stars_link_folds_a_triangle_and_a_short_one_none() {
+        // The 3 x 3 grid's middle vertex 4, its texture (0.5, 0.5) in the unit square:
+        // its star's texture reaches half a unit each way.
+        let mesh = Mesh::grid(3, 3, 1.0, 1.0).unwrap();
+        let v = VertexId(4);
+        let star = mesh.triangles_around(v).to_vec();
+        let step = |x: f64, y: f64| nalgebra::Vector2::new(x, y);
+        assert_eq!(mesh.texture_folded_by(v, &star, step(0.2, 0.1)), None);
+        let past = mesh.texture_folded_by(v, &star, step(0.7, 0.0));
+        assert!(past.is_some_and(|t| star.contains(&t)), "{past:?}");
+        // Onto the link (its right neighbour's texture): that triangle would be flat.
+        assert!(mesh.texture_folded_by(v, &star, step(0.5, 0.0)).is_some());
+        // No texture, no fold.
+        let bare = Mesh::from_indexed(
+            &mesh
+                .positions()
+                .iter()
+                .map(|p| p.coords.into())
+                .collect::<Vec<[f64; 3]>>(),
+            &mesh
+                .triangles()
+                .iter()
+                .map(|t| t.vertices.map(|u| u.0))
+                .collect::<Vec<_>>(),
+        )
+        .unwrap();
+        assert_eq!(bare.texture_folded_by(v, &star, step(0.7, 0.0)), None);
+    }
 }

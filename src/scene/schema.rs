@@ -291,7 +291,8 @@ pub struct SnapSpec {
     /// A crossing this fraction of its edge from a vertex or nearer moves the vertex onto
     /// the cut (default 0.3; 0 turns snapping off; below 0.5).
     pub fraction: f64,
-    /// Whether a blade may also move the vertices of curved stars (default false:
+    /// Whether a blade, a stroke or a texture-space path may also move the vertices of
+    /// curved stars (default false:
     /// [`crate::cut::CutOptions::snap_curved_stars`]).
     pub curved_stars: bool,
 }
