@@ -7,7 +7,7 @@ mod common;
 
 use common::invariants::assembly_difference;
 use common::surfaces::{
-    assert_oriented_manifold, crack_points, extent, largest_area_change_a_snap_makes, longest_edge,
+    assert_oriented_manifold, crack_points, extent, largest_area_change_of, longest_edge,
     pieces_by_flood, random_blade, surface, tilted,
 };
 use incise::{Blade, CutOptions, Material, Mesh, SimConfig, Simulation, VertexId};
@@ -51,8 +51,9 @@ proptest! {
 
     /// A plane through a random surface with curved stars snapped: an oriented manifold,
     /// the pieces an independent flood counts, the crack on the plane, and the rest area
-    /// changed by no more than the moves can: a vertex slid a distance `d` changes each
-    /// star triangle's area by at most `d` times half its far edge.
+    /// changed by no more than the moves and flips can: a vertex slid a distance `d`
+    /// changes each star triangle's area by at most `d` times half its far edge, a flip
+    /// across a bend by at most what removing its cap can.
     #[test]
     fn snapping_curved_stars_cuts_any_surface_soundly(
         mesh in surface(),
@@ -75,7 +76,7 @@ proptest! {
         for p in crack_points(&cut) {
             prop_assert!(blade.signed_distance(&p).abs() <= 1e-12 * size, "{p} off the plane");
         }
-        let bound = report.snapped_vertices as f64 * largest_area_change_a_snap_makes(&mesh);
+        let bound = largest_area_change_of(&mesh, &report);
         let change = (cut.rest_area() - mesh.rest_area()).abs();
         prop_assert!(change <= bound + 1e-12 * mesh.rest_area(), "area change {change:e}, bound {bound:e}");
     }

@@ -6,8 +6,8 @@
 mod common;
 
 use common::surfaces::{
-    assert_oriented_manifold, blob, crack_points, extent, largest_area_change_a_snap_makes,
-    longest_edge, pieces_by_flood, pixels_from_stroke, random_blade, rolled, surface, tilted,
+    assert_oriented_manifold, blob, crack_points, extent, largest_area_change_of, longest_edge,
+    pieces_by_flood, pixels_from_stroke, random_blade, rolled, surface, tilted,
 };
 
 use incise::{
@@ -112,7 +112,7 @@ proptest! {
         }
         let change = (cut.rest_area() - mesh.rest_area()).abs();
         let bound = if snap_curved_stars {
-            report.snapped_vertices as f64 * largest_area_change_a_snap_makes(&mesh)
+            largest_area_change_of(&mesh, &report)
         } else {
             0.0
         };
@@ -541,7 +541,7 @@ proptest! {
         let up = if eye.x.abs() + eye.y.abs() > 1e-3 { Vector3::z() } else { Vector3::x() };
         let camera = Perspective3::new(1.0, 0.9, 0.01 * size, 20.0 * size).to_homogeneous()
             * Isometry3::look_at_rh(&eye, &centre, &up).to_homogeneous();
-        let slide_bound = largest_area_change_a_snap_makes(&mesh);
+        let before = mesh.clone();
         let cut = CutOptions { snap_curved_stars, ..CutOptions::default() };
         let config = SimConfig { cut, ..SimConfig::default() };
         let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
@@ -550,8 +550,8 @@ proptest! {
         let report = sim.cut_screen_layers(&camera, [800.0, 800.0], &clicks, layers).unwrap();
         let mesh = sim.mesh();
         assert_oriented_manifold(mesh);
-        let moves = if snap_curved_stars { report.snapped_vertices as f64 } else { 0.0 };
-        prop_assert!((mesh.rest_area() - area).abs() <= moves * slide_bound + 1e-12 * area);
+        let moves = if snap_curved_stars { largest_area_change_of(&before, &report) } else { 0.0 };
+        prop_assert!((mesh.rest_area() - area).abs() <= moves + 1e-12 * area);
         prop_assert!(report.max_deviation <= 0.25);
         let camera = incise::Camera::new(camera, [800.0, 800.0]).unwrap();
         for e in mesh.edges().iter().filter(|e| e.is_crack()) {

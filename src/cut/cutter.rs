@@ -161,6 +161,7 @@ impl Cutter {
                 refine,
                 Some(crack_point),
                 fixed,
+                0.0,
             )?;
             report.absorb_refinement(mesh, refined);
         }

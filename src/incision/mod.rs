@@ -548,7 +548,11 @@ fn open_crack(
     // piece of an element on its own, so Lawson's flips restore it, never across the
     // crack or an element's own edges.
     let flips_started = Instant::now();
-    let flipped = mesh.lawson_flips(&report.delta.changed_triangles, FlipScope::WithinElements);
+    let flipped = mesh.lawson_flips(
+        &report.delta.changed_triangles,
+        FlipScope::WithinElements,
+        0.0,
+    );
     if !flipped.is_empty() {
         let changed = &mut report.delta.changed_triangles;
         changed.extend(flipped.iter().flatten());

@@ -3,7 +3,10 @@
 //! two triangles form a strictly convex quadrilateral, and across two original elements
 //! only where both lie in one plane (to a sine of 1e-12: a flat region of any surface,
 //! in any orientation, where the flip keeps the rest surface; on a curved one it would
-//! not). Each new triangle keeps the origin of
+//! not), unless the caller lets a flip move the surface by a small fraction of the edge
+//! (a cut that already lets snapping change the surface near the crack: a cap, a
+//! triangle whose apex lies a hair from its long edge, is then flipped away across a
+//! bend, which moves the surface by about the apex's height). Each new triangle keeps the origin of
 //! the slot it fills, so its area ratio still compares it with an element of about its
 //! neighbourhood's size.
 
@@ -16,8 +19,11 @@ impl Mesh {
     /// Flip interior edge `e` if the vertex across it lies clearly inside the
     /// circumcircle of the triangle on this side (rest space; a near-tie is no reason to
     /// flip, see [`clearly_incircle`]; the convexity that makes the flip valid is exact). Returns
-    /// the two triangles (same slots) when it flipped.
-    pub(crate) fn flip_if_not_delaunay(&mut self, e: EdgeId) -> Option<[TriangleId; 2]> {
+    /// the two triangles (same slots) when it flipped. Across two original elements that
+    /// do not lie in one plane, only when one is a cap whose apex lies within `bend`
+    /// times the edge's length of it ([`bend_of_flip`]; 0: never), judged in the plane
+    /// that fits both triangles.
+    pub(crate) fn flip_if_not_delaunay(&mut self, e: EdgeId, bend: f64) -> Option<[TriangleId; 2]> {
         let edge = *self.edges.get(e.index())?;
         // Never across a crack, nor across a UV seam (the flipped edge would join two
         // charts of the texture).
@@ -42,10 +48,15 @@ impl Mesh {
             return None;
         }
         let corners = [a, b, c, d].map(|v| self.positions[v.index()]);
-        if r1.origin != r2.origin && !coplanar(&corners) {
+        let flat = r1.origin == r2.origin || coplanar(&corners);
+        if !flat && !(bend_of_flip(&corners) <= bend) {
             return None;
         }
-        let [pa, pb, pc, pd] = plane_coords(corners);
+        let [pa, pb, pc, pd] = if flat {
+            plane_coords(corners)
+        } else {
+            fitted_plane_coords(corners)
+        };
         if !clearly_incircle(&pa, &pb, &pc, &pd)
             || orient2d(&pc, &pa, &pd) <= 0.0
             || orient2d(&pd, &pb, &pc) <= 0.0
@@ -104,6 +115,30 @@ fn coplanar(corners: &[Point3<f64>; 4]) -> bool {
     n1.dot(&n2) > 0.0 && n1.cross(&n2).norm() <= COPLANAR_SINE * n1.norm() * n2.norm()
 }
 
+/// How far flipping the diagonal of quadrilateral `corners` (triangles `(a, b, c)` and
+/// `(b, a, d)`) can move the surface when one of the two is a cap (its apex a hair from
+/// the diagonal), relative to the diagonal's length: the lower apex's height. The new
+/// triangles then lie within that height of the other triangle split at the apex's foot,
+/// so the surface moves by no more, and the area by at most one and a half times that
+/// height times the diagonal, however sharp the bend.
+fn bend_of_flip(corners: &[Point3<f64>; 4]) -> f64 {
+    let [a, b, c, d] = corners;
+    let length = (b - a).norm();
+    let height = |apex: &Point3<f64>| (b - a).cross(&(apex - a)).norm() / length;
+    height(c).min(height(d)) / length
+}
+
+/// Coordinates of four rest points that do not lie in one plane, in the plane through
+/// the diagonal `a`-`b` facing the two triangles' summed normal (each weighted by its
+/// area, so a cap's barely defined plane counts for nothing).
+fn fitted_plane_coords(p: [Point3<f64>; 4]) -> [Point2<f64>; 4] {
+    let [a, b, c, d] = p;
+    let normal = (b - a).cross(&(c - a)) + (a - b).cross(&(d - b));
+    let u = (b - a).normalize();
+    let w = normal.cross(&u).normalize();
+    p.map(|x| Point2::new((x - a).dot(&u), (x - a).dot(&w)))
+}
+
 /// Which interior edges Lawson's flips start from.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub(crate) enum FlipScope {
@@ -122,11 +157,13 @@ impl Mesh {
     /// candidates. Only an edge of a triangle in `region` is flipped, which keeps the
     /// flips near the cut on a mesh that is not Delaunay elsewhere: between elements the
     /// region is the handed-in set, within elements it grows by each flipped pair (the
-    /// elements bound it). Returns each flipped pair.
+    /// elements bound it). `bend`: as for [`Mesh::flip_if_not_delaunay`]. Returns each
+    /// flipped pair.
     pub(crate) fn lawson_flips(
         &mut self,
         region: &[TriangleId],
         scope: FlipScope,
+        bend: f64,
     ) -> Vec<[TriangleId; 2]> {
         let mut region: Vec<TriangleId> = region.to_vec();
         region.sort_unstable();
@@ -170,7 +207,7 @@ impl Mesh {
             if !(in_region(t1) || t2.is_some_and(in_region)) {
                 continue;
             }
-            if let Some(pair) = self.flip_if_not_delaunay(e) {
+            if let Some(pair) = self.flip_if_not_delaunay(e, bend) {
                 // Inside elements a flipped triangle joins the region, so the edges it
                 // now has are flipped in turn (an element's triangles outside the cut's
                 // region are one flip away from it; the element bounds the flips).
@@ -227,7 +264,7 @@ mod tests {
     fn a_flat_pair_of_elements_flips_across_their_shared_edge() {
         let (mut mesh, e) = thin_pair(0.0);
         let area = mesh.rest_area();
-        assert!(mesh.flip_if_not_delaunay(e).is_some());
+        assert!(mesh.flip_if_not_delaunay(e, 0.0).is_some());
         assert!(mesh.edge_between(VertexId(2), VertexId(3)).is_some());
         assert!(mesh.is_conformal());
         assert!((mesh.rest_area() - area).abs() <= 1e-15);
@@ -240,7 +277,37 @@ mod tests {
     fn elements_not_in_one_plane_are_never_flipped_across() {
         // Flipping would change the rest surface.
         let (mut mesh, e) = thin_pair(0.05);
-        assert!(mesh.flip_if_not_delaunay(e).is_none());
+        assert!(mesh.flip_if_not_delaunay(e, 0.0).is_none());
+        // Neither is a cap, so no bend allowance lets them flip either.
+        assert!(mesh.flip_if_not_delaunay(e, 1e-2).is_none());
+    }
+
+    #[test]
+    fn a_cap_across_a_bend_flips_only_when_the_caller_allows_its_height() {
+        // Triangle (0, 1, 2) is a cap, its apex 1e-3 above the diagonal; the other
+        // triangle is bent 30 degrees down from its plane.
+        let drop = 0.5 * 30f64.to_radians().tan();
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.5, 1e-3, 0.0],
+            [0.5, -0.5, -drop],
+        ];
+        let mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [1, 0, 3]]).unwrap();
+        let e = mesh.edge_between(VertexId(0), VertexId(1)).unwrap();
+        let mut kept = mesh.clone();
+        assert!(kept.flip_if_not_delaunay(e, 0.0).is_none());
+        assert!(
+            kept.flip_if_not_delaunay(e, 5e-4).is_none(),
+            "higher than allowed"
+        );
+        let mut flipped = mesh.clone();
+        assert!(flipped.flip_if_not_delaunay(e, 1e-2).is_some());
+        assert!(flipped.edge_between(VertexId(2), VertexId(3)).is_some());
+        assert!(flipped.is_conformal());
+        // The area changes by at most one and a half times the height times the edge.
+        let change = (flipped.rest_area() - mesh.rest_area()).abs();
+        assert!(change <= 1.5 * 1e-3 * 1.0, "area change {change:e}");
     }
 
     #[test]
@@ -256,6 +323,6 @@ mod tests {
         assert!(crate::geometry::incircle(&p(0), &p(1), &p(2), &p(3)) > 0.0);
         let mut mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 2, 3]]).unwrap();
         let e = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
-        assert!(mesh.flip_if_not_delaunay(e).is_none());
+        assert!(mesh.flip_if_not_delaunay(e, 0.0).is_none());
     }
 }

@@ -36,6 +36,9 @@ struct Refiner<'a> {
     mesh: &'a mut Mesh,
     options: &'a RefineOptions,
     crack_point: Option<CrackPoint<'a>>,
+    /// How far a flip across a bend may move the surface, relative to the edge
+    /// ([`Mesh::flip_if_not_delaunay`]).
+    bend: f64,
     outcome: Outcome,
     work: Vec<TriangleId>,
     budget: usize,
@@ -46,12 +49,14 @@ pub(super) fn refine(
     seeds: &[TriangleId],
     options: &RefineOptions,
     crack_point: Option<CrackPoint>,
+    bend: f64,
 ) -> Outcome {
     let budget = (options.max_splits_per_triangle.saturating_mul(seeds.len())).max(64);
     let mut r = Refiner {
         mesh,
         options,
         crack_point,
+        bend,
         outcome: Outcome {
             splits: 0,
             flips: 0,
@@ -227,7 +232,7 @@ impl Refiner<'_> {
             if flips > 64 {
                 break;
             }
-            if let Some(pair) = self.mesh.flip_if_not_delaunay(e) {
+            if let Some(pair) = self.mesh.flip_if_not_delaunay(e, self.bend) {
                 flips += 1;
                 self.outcome.changed.extend(pair);
                 // The two new triangles both hold m; their edges opposite m are new
@@ -248,9 +253,9 @@ impl Refiner<'_> {
     /// flips stay within one ring of the cut even on a mesh that is not Delaunay.
     /// Flipped triangles join the work list: a neighbour's slot may now hold a bad one.
     fn flip_seeds(&mut self, seeds: &[TriangleId]) {
-        let flipped = self
-            .mesh
-            .lawson_flips(seeds, crate::mesh::FlipScope::BetweenElements);
+        let flipped =
+            self.mesh
+                .lawson_flips(seeds, crate::mesh::FlipScope::BetweenElements, self.bend);
         for pair in &flipped {
             self.outcome.changed.extend(pair);
             self.work.extend(pair);

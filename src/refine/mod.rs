@@ -170,19 +170,22 @@ impl Mesh {
         triangles: &[TriangleId],
         options: &RefineOptions,
     ) -> Result<RefineReport> {
-        self.refine_with(triangles, options, None, &[])
+        self.refine_with(triangles, options, None, &[], 0.0)
     }
 
-    /// As [`Mesh::refine`]; `crack_point` says where on its path a crack edge between two
-    /// material points is to be split (the cut knows its paths), so crack edges are split
-    /// on the path instead of being left whole. Smoothing never moves the vertices in
-    /// `fixed` (sorted).
+    /// As [`Mesh::refine`]; `crack_point` says where on its path a crack edge is to be
+    /// split (the cut knows its paths), so crack edges are split on the path instead of
+    /// being left whole. Smoothing never moves the vertices in `fixed` (sorted). A flip
+    /// across two original elements that do not lie in one plane is made where it moves
+    /// the surface by at most `bend` times the flipped edge (0: never; a cut that lets
+    /// snapping change the surface passes more).
     pub(crate) fn refine_with(
         &mut self,
         triangles: &[TriangleId],
         options: &RefineOptions,
         crack_point: Option<CrackPoint>,
         fixed: &[VertexId],
+        bend: f64,
     ) -> Result<RefineReport> {
         options.validate()?;
         if let Some(t) = triangles
@@ -198,7 +201,7 @@ impl Mesh {
         let start = Instant::now();
         let before = self.quality_of(triangles);
         let triangles_before = self.triangle_count();
-        let mut outcome = lepp::refine(self, triangles, options, crack_point);
+        let mut outcome = lepp::refine(self, triangles, options, crack_point, bend);
         let mut region: Vec<TriangleId> = triangles.to_vec();
         region.extend((triangles_before..self.triangle_count()).map(TriangleId::from_index));
         region.sort_unstable();

@@ -186,6 +186,22 @@ pub fn largest_area_change_a_snap_makes(mesh: &Mesh) -> f64 {
     valence as f64 * 0.5 * incise::CutOptions::default().snap_fraction * longest * longest
 }
 
+/// The most a flip across a bend can change the rest area of `mesh`, which a cut that
+/// snaps curved stars makes to remove a cap (a triangle whose apex lies within a
+/// hundredth of its long edge of it): one and a half times that height times the edge.
+pub fn largest_area_change_a_flip_makes(mesh: &Mesh) -> f64 {
+    let longest = longest_edge(mesh);
+    1.5 * 1e-2 * longest * longest
+}
+
+/// The most the moves and flips `report` counts can change the rest area of `mesh` when
+/// curved stars snap (every flip counted, those within a plane too).
+pub fn largest_area_change_of(mesh: &Mesh, report: &incise::CutReport) -> f64 {
+    let flips = report.refine.as_ref().map_or(0, |r| r.flips);
+    report.snapped_vertices as f64 * largest_area_change_a_snap_makes(mesh)
+        + flips as f64 * largest_area_change_a_flip_makes(mesh)
+}
+
 /// `mesh`'s triangles as index triples.
 pub fn triangle_indices(mesh: &Mesh) -> Vec<[u32; 3]> {
     mesh.triangles()
