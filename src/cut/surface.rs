@@ -66,14 +66,9 @@ impl Cutter {
         check_positions(mesh, x)?;
         let since = Instant::now();
         let snap = options.plane_snap();
-        self.run_surface_cut(
-            mesh,
-            options,
-            fixed,
-            since,
-            CrackSplits::AtMidpoints,
-            &mut |m, state, fixed| incision::incise_blade(m, state, x, blade, snap, fixed, since),
-        )
+        self.run_plane_cut(mesh, options, fixed, since, &mut |m, state, fixed| {
+            incision::incise_blade(m, state, x, blade, snap, fixed, since)
+        })
     }
 
     /// Cut `mesh` where its surface in positions `x` crosses a screen stroke (every
@@ -90,14 +85,9 @@ impl Cutter {
         check_positions(mesh, x)?;
         let since = Instant::now();
         let snap = options.plane_snap();
-        self.run_surface_cut(
-            mesh,
-            options,
-            fixed,
-            since,
-            CrackSplits::AtMidpoints,
-            &mut |m, state, fixed| incision::incise_stroke(m, state, x, stroke, snap, fixed, since),
-        )
+        self.run_plane_cut(mesh, options, fixed, since, &mut |m, state, fixed| {
+            incision::incise_stroke(m, state, x, stroke, snap, fixed, since)
+        })
     }
 
     /// Cut `mesh` along paths in texture space; see [`Mesh::cut_uv`].
@@ -177,15 +167,29 @@ impl Cutter {
     ) -> Result<CutReport> {
         let since = Instant::now();
         let snap = options.plane_snap();
+        self.run_plane_cut(mesh, options, fixed, since, &mut |m, state, fixed| {
+            incision::incise_polylines(m, state, polylines, snap, fixed, since)
+        })
+    }
+
+    /// [`Cutter::run_surface_cut`] for a cut by planes (a blade's, a stroke's chords', a
+    /// polyline's steps): its crack edges split at their midpoints, which lie on the
+    /// plane of their ends.
+    fn run_plane_cut(
+        &mut self,
+        mesh: &mut Mesh,
+        options: &CutOptions,
+        fixed: &[VertexId],
+        since: Instant,
+        incise: &mut IncisionStage,
+    ) -> Result<CutReport> {
         self.run_surface_cut(
             mesh,
             options,
             fixed,
             since,
             CrackSplits::AtMidpoints,
-            &mut |m, state, fixed| {
-                incision::incise_polylines(m, state, polylines, snap, fixed, since)
-            },
+            incise,
         )
     }
 

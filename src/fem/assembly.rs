@@ -1,7 +1,7 @@
 //! Global assembly of the membrane: the element table (one per triangle slot), the lumped
 //! mass and the stiffness blocks in a fixed pattern, refreshed every step (co-rotation
 //! changes values, not the pattern) and updated incrementally by a cut's
-//! [`MeshDelta`](crate::MeshDelta) (thesis 3.20: `K' = K0 - Σ old + Σ G_i K_i G_iᵀ`).
+//! [`crate::MeshDelta`] (thesis 3.20: `K' = K0 - Σ old + Σ G_i K_i G_iᵀ`).
 
 use std::collections::BTreeMap;
 

@@ -209,8 +209,9 @@ impl RestElement {
         }
     }
 
-    /// [`RestElement::evaluate`] writing the stiffness blocks into `blocks` (the element
-    /// pass keeps them there, with no copy); returns the forces and the energy.
+    /// The forces, stiffness blocks and energy at current corners `x` with rotation `q`,
+    /// the blocks written into `blocks` (the element pass keeps them there, with no
+    /// copy); returns the forces and the energy.
     pub fn evaluate_into(
         &self,
         x: &[Point3<f64>; 3],

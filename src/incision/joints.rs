@@ -312,6 +312,11 @@ mod tests {
         move |place, _| to_pixels(&position_in(mesh, x, place))
     }
 
+    /// [`straighten_past_points`] within a tenth of a pixel, nothing spent yet.
+    fn straighten(mesh: &Mesh, x: &[Point3<f64>], pieces: &mut Vec<Piece>) -> f64 {
+        straighten_past_points(mesh, pieces, 0.1, Spent::default(), &on_screen(mesh, x))
+    }
+
     /// The place of point (x, y) in the lower triangle (0, 1, 2).
     fn inside_lower(mesh: &Mesh, x: f64, y: f64) -> Place {
         let t = TriangleId(0);
@@ -344,13 +349,7 @@ mod tests {
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(2)));
         // 1e-4 below the diagonal: 0.007 pixels from it.
         let mut pieces = bent(a, inside_lower(&mesh, 0.5, 0.5 - 1e-4), b);
-        let moved = straighten_past_points(
-            &mesh,
-            &mut pieces,
-            0.1,
-            Spent::default(),
-            &on_screen(&mesh, &x),
-        );
+        let moved = straighten(&mesh, &x, &mut pieces);
         assert!((moved - 1e-2 / 2f64.sqrt()).abs() < 1e-9, "moved {moved}");
         let diagonal = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
         assert_eq!(
@@ -376,13 +375,7 @@ mod tests {
         );
         // Beside the line from (1, 0) to (0.5, 0.5), 0.05 pixels off.
         let mut pieces = bent(a, inside_lower(&mesh, 0.75, 0.25 + 5e-4), b);
-        straighten_past_points(
-            &mesh,
-            &mut pieces,
-            0.1,
-            Spent::default(),
-            &on_screen(&mesh, &x),
-        );
+        straighten(&mesh, &x, &mut pieces);
         assert_eq!(pieces.len(), 1);
         assert_eq!((pieces[0].from, pieces[0].to), (a, b));
         assert_eq!(pieces[0].within, Within::Triangle(TriangleId(0)));
@@ -421,13 +414,7 @@ mod tests {
                 within: Within::Edge(diagonal),
             },
         ];
-        straighten_past_points(
-            &mesh,
-            &mut pieces,
-            0.1,
-            Spent::default(),
-            &on_screen(&mesh, &x),
-        );
+        straighten(&mesh, &x, &mut pieces);
         assert_eq!(
             pieces,
             vec![Piece {
@@ -472,28 +459,13 @@ mod tests {
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(2)));
         let mut bend = bent(a, inside_lower(&mesh, 0.7, 0.2), b);
         let before = bend.clone();
-        assert_eq!(
-            straighten_past_points(
-                &mesh,
-                &mut bend,
-                0.1,
-                Spent::default(),
-                &on_screen(&mesh, &x)
-            ),
-            0.0
-        );
+        assert_eq!(straighten(&mesh, &x, &mut bend), 0.0);
         assert_eq!(bend, before);
         // Along the bottom edge, a border: the bend cuts off what lies below it.
         let (a, b) = (Place::Vertex(VertexId(0)), Place::Vertex(VertexId(1)));
         let mut grazing = bent(a, inside_lower(&mesh, 0.5, 1e-4), b);
         let before = grazing.clone();
-        straighten_past_points(
-            &mesh,
-            &mut grazing,
-            0.1,
-            Spent::default(),
-            &on_screen(&mesh, &x),
-        );
+        straighten(&mesh, &x, &mut grazing);
         assert_eq!(grazing, before);
     }
 }

@@ -360,7 +360,7 @@ fn merge_close_crossings(mesh: &Mesh, paths: &[CutPath], events: &mut Events, to
     }
 }
 
-/// Where a path crosses an edge a hair from one of its ends (see [`VERTEX_MERGE_OF_EDGE`]),
+/// Where a path crosses an edge a hair from one of its ends (within [`super::places::merge_reach`]),
 /// let it pass through that end: the crossing becomes a vertex event. The crossings it
 /// made of every edge around that vertex become one passage, at the first one's path
 /// parameter, each copy of the vertex (the sides of an earlier crack) once.
