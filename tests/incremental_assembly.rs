@@ -175,6 +175,46 @@ fn a_simulation_s_matrices_after_cuts_equal_a_fresh_assembly_at_its_positions() 
     );
 }
 
+#[test]
+fn a_hanging_tube_s_matrices_after_a_texture_space_cut_with_curved_stars_snapped_equal_a_fresh_assembly()
+ {
+    // The tube's stars are all curved: the cut slides vertices along their edges in rest
+    // space and in the moving sleeve alike, and splits crack edges on the circle.
+    let mesh = Mesh::tube(0.2, 1.0, 24, 16).unwrap();
+    let top: Vec<_> = (0..24).map(|i| incise::VertexId(15 * 24 + i)).collect();
+    let config = SimConfig {
+        cut: CutOptions {
+            snap_curved_stars: true,
+            ..CutOptions::default()
+        },
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
+    sim.set_pinned(&top, true).unwrap();
+    for _ in 0..10 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    let circle = CutPath::circle(Point2::new(0.45, 0.4), 0.13).unwrap();
+    let report = sim.cut_uv(&[circle]).unwrap();
+    assert!(report.snapped_vertices > 0, "a curved star moved");
+    assert_eq!(report.pieces, 2);
+    let fresh = Assembly::new(sim.mesh(), sim.material(), sim.positions()).unwrap();
+    let mut kept = sim.assembly().clone();
+    kept.refresh(sim.positions()).unwrap();
+    let (dr, sr) = max_difference(&kept.stiffness_matrix(), &fresh.stiffness_matrix());
+    assert!(dr <= 1e-12 * sr, "{dr:e} of {sr:e}");
+    let (dm, sm) = max_difference(&sim.assembly().mass_matrix(), &fresh.mass_matrix());
+    assert!(dm <= 1e-12 * sm, "{dm:e} of {sm:e}");
+    for _ in 0..5 {
+        sim.step(1.0 / 60.0).unwrap();
+    }
+    assert!(
+        sim.positions()
+            .iter()
+            .all(|p| p.iter().all(|c| c.is_finite()))
+    );
+}
+
 /// A rational quadratic quarter arc through three points (a circle's or an ellipse's).
 fn quarter(p: [(f64, f64); 3]) -> incise::curve::Segment {
     let p = p.map(|(x, y)| Point2::new(x, y));
