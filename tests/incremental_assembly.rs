@@ -176,10 +176,10 @@ fn a_simulation_s_matrices_after_cuts_equal_a_fresh_assembly_at_its_positions() 
 }
 
 #[test]
-fn a_hanging_tube_s_matrices_after_a_texture_space_cut_with_curved_stars_snapped_equal_a_fresh_assembly()
- {
-    // The tube's stars are all curved: the cut slides vertices along their edges in rest
-    // space and in the moving sleeve alike, and splits crack edges on the circle.
+fn a_hanging_tube_s_matrices_after_cuts_with_curved_stars_snapped_equal_a_fresh_assembly() {
+    // The tube's stars are all curved: the cuts slide vertices along their edges in rest
+    // space and in the moving sleeve alike, the texture-space one splits crack edges on
+    // its circle.
     let mesh = Mesh::tube(0.2, 1.0, 24, 16).unwrap();
     let top: Vec<_> = (0..24).map(|i| incise::VertexId(15 * 24 + i)).collect();
     let config = SimConfig {
@@ -198,6 +198,16 @@ fn a_hanging_tube_s_matrices_after_a_texture_space_cut_with_curved_stars_snapped
     let report = sim.cut_uv(&[circle]).unwrap();
     assert!(report.snapped_vertices > 0, "a curved star moved");
     assert_eq!(report.pieces, 2);
+    // And a blade across the sleeve's deformed shape, whose refinement may bend the
+    // surface (caps flipped across a bend, curved stars smoothed).
+    let centre = sim.positions()[5 * 24].coords + sim.positions()[5 * 24 + 12].coords;
+    let blade = incise::Blade::plane(
+        Point3::from(centre * 0.5),
+        nalgebra::Vector3::new(0.1, 0.2, 1.0),
+    )
+    .unwrap();
+    let across = sim.cut_blade(&blade).unwrap();
+    assert!(across.changed);
     let fresh = Assembly::new(sim.mesh(), sim.material(), sim.positions()).unwrap();
     let mut kept = sim.assembly().clone();
     kept.refresh(sim.positions()).unwrap();

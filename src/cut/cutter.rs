@@ -161,7 +161,7 @@ impl Cutter {
                 refine,
                 Some(crack_point),
                 fixed,
-                0.0,
+                false,
             )?;
             report.absorb_refinement(mesh, refined);
         }

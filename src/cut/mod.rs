@@ -46,8 +46,9 @@ pub struct CutOptions {
     /// star's other triangles turn and the rest area changes (docs/method.md §1 measures
     /// both); no star triangle's texture folds. The refinement of a plane's cut then
     /// also flips a cap (a triangle whose apex lies within a hundredth of its long edge)
-    /// away across a bend, which moves the surface by no more than its height. Off by
-    /// default: a curved star never moves and the rest area stays exact. Blades, screen strokes and texture-space
+    /// away across a bend, which moves the surface by no more than its height, and
+    /// smooths curved stars within the surface. Off by default: a curved star never
+    /// moves and the rest area stays exact. Blades, screen strokes and texture-space
     /// paths (`Mesh::cut_blade`, `Simulation::cut_blade`, `Simulation::cut_screen` on a
     /// surface that is not a height field, every cut made with a
     /// [`crate::curve::Blade`], and `Mesh::cut_uv`, `Simulation::cut_uv`).

@@ -18,12 +18,6 @@ use crate::{Error, Result};
 type IncisionStage<'a> =
     dyn FnMut(&mut Mesh, &mut CutterState, &[VertexId]) -> Result<Incised> + 'a;
 
-/// With `CutOptions::snap_curved_stars`, a flip across two original elements that do
-/// not lie in one plane may move the surface by this fraction of the flipped edge: a
-/// cap's height, a small part of what a snapped vertex's slide moves it (measured in
-/// docs/method.md §1).
-const BEND_OF_FLIP: f64 = 1e-2;
-
 /// Where the refinement splits a surface cut's crack edge, so the new crack vertex lies
 /// on the cut too.
 #[derive(Copy, Clone)]
@@ -234,21 +228,18 @@ impl Cutter {
                 chart: Chart::Texture,
                 between: &between,
             });
-            // Where snapping may change the surface, flips may too, a little: a cap
-            // beside the crack (a chords' joint a hair from an edge across a bend) is
-            // flipped away. Not in texture space, whose crack edges split on the path
-            // only where their sides are one plane, which such a flip breaks.
-            let bend = if options.snap_curved_stars && at_midpoints {
-                BEND_OF_FLIP
-            } else {
-                0.0
-            };
+            // Where snapping may change the surface, the refinement may too, a little:
+            // a cap beside the crack (a chords' joint a hair from an edge across a bend)
+            // is flipped away, and curved stars are smoothed. Not in texture space,
+            // whose crack edges split on the path only where their sides are one plane,
+            // which such a flip breaks.
+            let bends = options.snap_curved_stars && at_midpoints;
             let refined = mesh.refine_with(
                 &report.delta.changed_triangles,
                 &refine,
                 crack_point,
                 &fixed,
-                bend,
+                bends,
             )?;
             report.absorb_refinement(mesh, refined);
         }

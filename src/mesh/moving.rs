@@ -431,4 +431,76 @@ impl Mesh {
         self.restore_vertex(v, to, uv);
         Ok((corners, b))
     }
+
+    /// Move vertex `v` of a curved star to the point with barycentric coordinates `b` in
+    /// its star triangle `t`: on the surface, but the star's other triangles turn about
+    /// their far edges, so the surface and its area change near `v` (the smoothing of a
+    /// cut that lets snapping change the surface). The texture coordinate follows from
+    /// `t`. Returns `t`'s corners and `b`. Refused, changing nothing: a vertex on the
+    /// boundary, a crack or a UV seam, with seam copies, `t` not around `v`, `b` not
+    /// inside `t`, or a move that would fold or flatten a star triangle or fold its
+    /// texture.
+    pub(crate) fn move_vertex_on_curved_star(
+        &mut self,
+        v: VertexId,
+        t: TriangleId,
+        b: [f64; 3],
+    ) -> Result<([VertexId; 3], [f64; 3])> {
+        let item = || format!("vertex {v}");
+        if self.seams[v.index()] != v
+            || self.is_on_boundary(v)
+            || self.is_on_uv_seam(v)
+            || self.has_crack_edge_at(v)
+        {
+            return Err(Error::edit(
+                item(),
+                "lies on the boundary, a crack or a UV seam",
+            ));
+        }
+        let star: smallvec::SmallVec<[TriangleId; 12]> =
+            smallvec::SmallVec::from_slice(&self.stars[v.index()]);
+        if !star.contains(&t) {
+            return Err(Error::edit(
+                item(),
+                format!("triangle {t} is not around it"),
+            ));
+        }
+        if !b.iter().all(|&x| x >= 0.0 && x <= 1.0) {
+            return Err(Error::edit(item(), "the point lies outside the triangle"));
+        }
+        let corners = self.triangles[t.index()].vertices;
+        let p = corners.map(|u| self.positions[u.index()].coords);
+        let to = Point3::from(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]);
+        let corners_of = |s: TriangleId, moved: bool| {
+            self.triangles[s.index()].vertices.map(|u| {
+                if moved && u == v {
+                    to
+                } else {
+                    self.positions[u.index()]
+                }
+            })
+        };
+        for &s in &star {
+            let (before, after) = (corners_of(s, false), corners_of(s, true));
+            let n0 = (before[1] - before[0]).cross(&(before[2] - before[0]));
+            let n1 = (after[1] - after[0]).cross(&(after[2] - after[0]));
+            if !(n0.dot(&n1) > 0.0) || self.is_flat_corners(after) {
+                return Err(Error::edit(
+                    item(),
+                    format!("moving it would fold triangle {s}"),
+                ));
+            }
+        }
+        let uv = self.uv_interpolated(t, &b);
+        if let (Some(new), Some(old)) = (uv, self.vertex_uv(v)) {
+            if let Some(s) = self.texture_folded_by(v, &star, new - old) {
+                return Err(Error::edit(
+                    item(),
+                    format!("moving it would fold triangle {s}'s texture"),
+                ));
+            }
+        }
+        self.restore_vertex(v, to, uv);
+        Ok((corners, b))
+    }
 }

@@ -190,7 +190,7 @@ impl Mesh {
     /// The first triangle of `star` (around `v`) whose texture would fold, turn the other
     /// way or become flat if `v`'s texture coordinate in every triangle moved by `step`;
     /// `None` without texture coordinates or when none would (robust orientation).
-    fn texture_folded_by(
+    pub(super) fn texture_folded_by(
         &self,
         v: VertexId,
         star: &[TriangleId],

@@ -11,6 +11,12 @@
 mod lepp;
 
 pub(crate) use lepp::CrackPoint;
+
+/// Where the surface may bend near the crack, a flip across two original elements that
+/// do not lie in one plane may move it by this fraction of the flipped edge: a cap's
+/// height, a small part of what a snapped vertex's slide moves it (measured in
+/// docs/method.md §1).
+const BEND_OF_FLIP: f64 = 1e-2;
 mod smooth;
 
 use std::time::Instant;
@@ -170,22 +176,23 @@ impl Mesh {
         triangles: &[TriangleId],
         options: &RefineOptions,
     ) -> Result<RefineReport> {
-        self.refine_with(triangles, options, None, &[], 0.0)
+        self.refine_with(triangles, options, None, &[], false)
     }
 
     /// As [`Mesh::refine`]; `crack_point` says where on its path a crack edge is to be
     /// split (the cut knows its paths), so crack edges are split on the path instead of
-    /// being left whole. Smoothing never moves the vertices in `fixed` (sorted). A flip
-    /// across two original elements that do not lie in one plane is made where it moves
-    /// the surface by at most `bend` times the flipped edge (0: never; a cut that lets
-    /// snapping change the surface passes more).
+    /// being left whole. Smoothing never moves the vertices in `fixed` (sorted). With
+    /// `bends` (a cut that lets snapping change the surface near the crack) the surface
+    /// may change a little there: a cap is flipped away across two original elements
+    /// that do not lie in one plane ([`BEND_OF_FLIP`]), and smoothing moves the vertices
+    /// of curved stars within their stars.
     pub(crate) fn refine_with(
         &mut self,
         triangles: &[TriangleId],
         options: &RefineOptions,
         crack_point: Option<CrackPoint>,
         fixed: &[VertexId],
-        bend: f64,
+        bends: bool,
     ) -> Result<RefineReport> {
         options.validate()?;
         if let Some(t) = triangles
@@ -201,12 +208,13 @@ impl Mesh {
         let start = Instant::now();
         let before = self.quality_of(triangles);
         let triangles_before = self.triangle_count();
+        let bend = if bends { BEND_OF_FLIP } else { 0.0 };
         let mut outcome = lepp::refine(self, triangles, options, crack_point, bend);
         let mut region: Vec<TriangleId> = triangles.to_vec();
         region.extend((triangles_before..self.triangle_count()).map(TriangleId::from_index));
         region.sort_unstable();
         region.dedup();
-        let smoothed = smooth::smooth(self, &region, options, fixed);
+        let smoothed = smooth::smooth(self, &region, options, fixed, bends);
         outcome.changed.extend_from_slice(&smoothed.changed);
         outcome.changed.sort_unstable();
         outcome.changed.dedup();

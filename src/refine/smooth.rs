@@ -8,13 +8,17 @@
 //! Only moves that make the star's worst triangle strictly better are kept, so the worst
 //! aspect ratio of the region never rises; and only moves that make no triangle newly
 //! ill-shaped above the area floor, so every ill-shaped triangle left is one bisection
-//! left (below the floor, or blocked by a crack), as the report says. Crack vertices, outline vertices, vertices with
-//! seam copies, vertices the caller fixes (a simulation's pins) and vertices of a curved
-//! rest surface stay where they are (a flat star in any orientation is smoothed in its
-//! plane): the crack stays on its path, the outline, the rest
-//! surface and the total area are unchanged.
+//! left (below the floor, or blocked by a crack), as the report says. Crack vertices,
+//! outline vertices, vertices with seam copies and vertices the caller fixes (a
+//! simulation's pins) stay where they are, and so do vertices of a curved rest surface
+//! unless the caller lets the surface bend near the crack (a flat star in any
+//! orientation is smoothed in its plane; a curved one, when it may, in its star unfolded
+//! around it): the crack stays on its path and the outline as it was; the rest surface
+//! and the total area too, but for the curved stars' moves.
 
 use nalgebra::{Point2, Point3, Vector2, Vector3};
+
+use crate::geometry::orient2d;
 
 use super::RefineOptions;
 use crate::mesh::MovedVertex;
@@ -41,11 +45,14 @@ pub(super) struct Smoothed {
 
 /// Sweep `options.smoothing_sweeps` times over the vertices of `region` in id order,
 /// moving each free one to its neighbours' centroid where that helps. `fixed` is sorted.
+/// With `bends`, a vertex of a curved star moves too, within its star unfolded (the
+/// surface near it then changes).
 pub(super) fn smooth(
     mesh: &mut Mesh,
     region: &[TriangleId],
     options: &RefineOptions,
     fixed: &[VertexId],
+    bends: bool,
 ) -> Smoothed {
     let sweeps = options.smoothing_sweeps;
     let mut done = Smoothed {
@@ -81,16 +88,10 @@ pub(super) fn smooth(
             {
                 continue;
             }
-            let Some(chart) = Chart::of(mesh, v) else {
+            let Some(chart) = Chart::of(mesh, v, bends) else {
                 continue;
             };
-            star_shapes(
-                mesh,
-                v,
-                chart.to_plane(mesh.pos(v)),
-                &chart,
-                &mut now_shapes,
-            );
+            star_shapes(mesh, v, mesh.pos(v), &mut now_shapes);
             // A star with a triangle at or below the area floor is left, as refinement
             // leaves such triangles: smoothing among them reshaped the micro-geometry a
             // fuzzed cut had left at the sheet's corner (triangles 1e-4 of an element),
@@ -113,11 +114,10 @@ pub(super) fn smooth(
             if link.is_empty() {
                 continue;
             }
-            let sum = link.iter().fold(Vector2::zeros(), |s, &w| {
-                s + chart.to_plane(mesh.pos(w)).coords
-            });
-            let target = Point2::from(sum / link.len() as f64);
-            star_shapes(mesh, v, target, &chart, &mut moved_shapes);
+            let Some(target) = chart.centroid_of_link(mesh, v, &link) else {
+                continue;
+            };
+            star_shapes(mesh, v, target.position(), &mut moved_shapes);
             let ill = |s: &Shape| {
                 s.aspect_ratio > options.max_aspect_ratio && s.area_ratio > options.min_area_ratio
             };
@@ -141,9 +141,12 @@ pub(super) fn smooth(
                 continue;
             }
             // The mesh refuses a crack vertex, a vertex with seam copies and a fold.
-            let moved = match chart {
-                Chart::Xy { .. } => mesh.move_vertex_in_star(v, target),
-                Chart::Plane { .. } => mesh.move_vertex_in_flat_star(v, chart.to_space(target)),
+            let moved = match target {
+                Target::Xy(at, _) => mesh.move_vertex_in_star(v, at),
+                Target::Plane(at) => mesh.move_vertex_in_flat_star(v, at),
+                Target::Curved { triangle, bary, .. } => {
+                    mesh.move_vertex_on_curved_star(v, triangle, bary)
+                }
             };
             if let Ok((corners, bary)) = moved {
                 done.moved.push(MovedVertex {
@@ -173,9 +176,11 @@ pub(super) fn smooth(
     done
 }
 
-/// The plane coordinates a flat star is smoothed in: the rest (x, y) when the star lies
-/// in one plane z = const (the vertex then moves in x and y exactly), or an orthonormal
-/// frame of the star's plane (a flat region in any orientation).
+/// Where a star is smoothed: the rest (x, y) when the star lies in one plane z = const
+/// (the vertex then moves in x and y exactly), an orthonormal frame of the star's plane
+/// (a flat region in any orientation), or, when the cut lets the surface change near the
+/// crack, a curved star unfolded into the plane around its vertex (each corner at its
+/// distance from the vertex, the angles at the vertex scaled to a full turn).
 #[derive(Copy, Clone)]
 enum Chart {
     /// The rest (x, y) of a star in the plane z = `z`.
@@ -186,16 +191,43 @@ enum Chart {
         u: Vector3<f64>,
         w: Vector3<f64>,
     },
+    /// A curved star, unfolded.
+    Unfolded,
+}
+
+/// Where smoothing would move a vertex, and how the mesh makes that move.
+#[derive(Copy, Clone)]
+enum Target {
+    /// To rest (x, y) `.0` in a star in the plane z = const, at rest position `.1`.
+    Xy(Point2<f64>, Point3<f64>),
+    /// To a rest position in the plane of a flat star.
+    Plane(Point3<f64>),
+    /// To the point with barycentric coordinates `bary` in star triangle `triangle`, at
+    /// rest position `position`.
+    Curved {
+        triangle: TriangleId,
+        bary: [f64; 3],
+        position: Point3<f64>,
+    },
+}
+
+impl Target {
+    fn position(self) -> Point3<f64> {
+        match self {
+            Target::Xy(_, p) | Target::Plane(p) | Target::Curved { position: p, .. } => p,
+        }
+    }
 }
 
 impl Chart {
-    /// The chart of `v`'s star, if the star is flat.
-    fn of(mesh: &Mesh, v: VertexId) -> Option<Chart> {
+    /// The chart of `v`'s star: a flat star's plane, or (when the surface may bend)
+    /// a curved star unfolded.
+    fn of(mesh: &Mesh, v: VertexId, bends: bool) -> Option<Chart> {
         if flat_star(mesh, v) {
             return Some(Chart::Xy { z: mesh.pos(v).z });
         }
         if !mesh.star_is_flat(v) {
-            return None;
+            return bends.then_some(Chart::Unfolded);
         }
         let first = *mesh.triangles_around(v).first()?;
         let c = mesh.tri(first).vertices.map(|w| mesh.pos(w));
@@ -208,22 +240,121 @@ impl Chart {
         })
     }
 
-    fn to_plane(self, p: Point3<f64>) -> Point2<f64> {
+    /// The centroid of `v`'s `link` (its neighbours) in the chart, as a move of `v`;
+    /// `None` where a curved star does not unfold (an open or pinched fan) or the
+    /// centroid lies in none of its triangles.
+    fn centroid_of_link(self, mesh: &Mesh, v: VertexId, link: &[VertexId]) -> Option<Target> {
+        let in_plane = |origin: Point3<f64>, u: Vector3<f64>, w: Vector3<f64>, p: Point3<f64>| {
+            let d = p - origin;
+            Point2::new(d.dot(&u), d.dot(&w))
+        };
         match self {
-            Chart::Xy { .. } => p.xy(),
-            Chart::Plane { origin, u, w } => {
-                let d = p - origin;
-                Point2::new(d.dot(&u), d.dot(&w))
+            Chart::Xy { z } => {
+                let sum = link
+                    .iter()
+                    .fold(Vector2::zeros(), |s, &w| s + mesh.pos(w).xy().coords);
+                let at = Point2::from(sum / link.len() as f64);
+                Some(Target::Xy(at, Point3::new(at.x, at.y, z)))
             }
+            Chart::Plane { origin, u, w } => {
+                let sum = link.iter().fold(Vector2::zeros(), |s, &x| {
+                    s + in_plane(origin, u, w, mesh.pos(x)).coords
+                });
+                let at = sum / link.len() as f64;
+                Some(Target::Plane(origin + u * at.x + w * at.y))
+            }
+            Chart::Unfolded => unfolded_centroid(mesh, v),
         }
     }
+}
 
-    fn to_space(self, q: Point2<f64>) -> Point3<f64> {
-        match self {
-            Chart::Xy { z } => Point3::new(q.x, q.y, z),
-            Chart::Plane { origin, u, w } => origin + u * q.x + w * q.y,
-        }
+/// The centroid of curved-star vertex `v`'s neighbours in its star unfolded around it,
+/// as a point of the star triangle holding it.
+fn unfolded_centroid(mesh: &Mesh, v: VertexId) -> Option<Target> {
+    let star = mesh.triangles_around(v);
+    let x = mesh.pos(v);
+    // Each star triangle as (triangle, the corner after v, the corner after that).
+    let fan: Vec<(TriangleId, VertexId, VertexId)> = star
+        .iter()
+        .map(|&t| {
+            let c = mesh.tri(t).vertices;
+            let k = c.iter().position(|&w| w == v).unwrap_or(0);
+            (t, c[(k + 1) % 3], c[(k + 2) % 3])
+        })
+        .collect();
+    // In turning order round v: each triangle's second corner is the next one's first.
+    let mut order = Vec::with_capacity(fan.len());
+    let mut at = fan.first()?.1;
+    for _ in 0..fan.len() {
+        let &next = fan.iter().find(|f| f.1 == at)?;
+        order.push(next);
+        at = next.2;
     }
+    if at != fan[0].1 || {
+        let mut seen: Vec<TriangleId> = order.iter().map(|f| f.0).collect();
+        seen.sort_unstable();
+        seen.dedup();
+        seen.len() != fan.len()
+    } {
+        return None;
+    }
+    let angle = |a: VertexId, b: VertexId| {
+        let (p, q) = (mesh.pos(a) - x, mesh.pos(b) - x);
+        p.cross(&q).norm().atan2(p.dot(&q))
+    };
+    let turn: f64 = order.iter().map(|&(_, a, b)| angle(a, b)).sum();
+    if !(turn > 0.0) {
+        return None;
+    }
+    let scale = std::f64::consts::TAU / turn;
+    // Each neighbour's place in the plane: its distance from v, at its scaled angle.
+    let mut places: Vec<(VertexId, Point2<f64>)> = Vec::with_capacity(order.len());
+    let mut heading = 0.0f64;
+    for &(_, a, b) in &order {
+        let r = (mesh.pos(a) - x).norm();
+        places.push((a, Point2::new(r * heading.cos(), r * heading.sin())));
+        heading += scale * angle(a, b);
+    }
+    let place = |w: VertexId| places.iter().find(|p| p.0 == w).map(|p| p.1);
+    let sum = places
+        .iter()
+        .fold(Vector2::zeros(), |s, (_, p)| s + p.coords);
+    let centroid = Point2::from(sum / places.len() as f64);
+    let origin = Point2::origin();
+    order.iter().find_map(|&(t, a, b)| {
+        let (pa, pb) = (place(a)?, place(b)?);
+        let total = orient2d(&origin, &pa, &pb);
+        if !(total > 0.0) {
+            return None;
+        }
+        let weights = [
+            orient2d(&centroid, &pa, &pb) / total,
+            orient2d(&origin, &centroid, &pb) / total,
+            orient2d(&origin, &pa, &centroid) / total,
+        ];
+        if !weights.iter().all(|&w| w >= 0.0) {
+            return None;
+        }
+        // In the triangle's own corner order.
+        let corners = mesh.tri(t).vertices;
+        let mut bary = [0.0; 3];
+        for (k, &c) in corners.iter().enumerate() {
+            bary[k] = if c == v {
+                weights[0]
+            } else if c == a {
+                weights[1]
+            } else {
+                weights[2]
+            };
+        }
+        let p = corners.map(|c| mesh.pos(c).coords);
+        let position = Point3::from(p[0] * bary[0] + p[1] * bary[1] + p[2] * bary[2]);
+        Some(Target::Curved {
+            triangle: t,
+            bary,
+            position,
+        })
+    })
 }
 
 /// Whether every vertex of `v`'s star has `v`'s rest z: moving `v` in (x, y) then keeps
@@ -265,19 +396,12 @@ struct Shape {
     min_angle_sine: f64,
 }
 
-/// The shapes of `v`'s star triangles, in star order, with `v` at `at` (plane
-/// coordinates of `chart`: the star is flat, so the plane area is the area).
-fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, chart: &Chart, out: &mut Vec<Shape>) {
+/// The shapes of `v`'s star triangles, in star order, with `v` at rest position `at`.
+fn star_shapes(mesh: &Mesh, v: VertexId, at: Point3<f64>, out: &mut Vec<Shape>) {
     out.clear();
     out.extend(mesh.triangles_around(v).iter().map(|&t| {
         let row = mesh.tri(t);
-        let c = row.vertices.map(|w| {
-            if w == v {
-                at
-            } else {
-                chart.to_plane(mesh.pos(w))
-            }
-        });
+        let c = row.vertices.map(|w| if w == v { at } else { mesh.pos(w) });
         let lengths = [
             (c[1] - c[0]).norm(),
             (c[2] - c[1]).norm(),
@@ -285,7 +409,7 @@ fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, chart: &Chart, out: &m
         ];
         let longest = lengths.iter().copied().fold(0.0, f64::max);
         let shortest = lengths.iter().copied().fold(f64::INFINITY, f64::min);
-        let twice_area = (c[1] - c[0]).perp(&(c[2] - c[0])).abs();
+        let twice_area = (c[1] - c[0]).cross(&(c[2] - c[0])).norm();
         let area = 0.5 * twice_area;
         // The angle opposite the shortest edge is the smallest (the law of sines); at
         // corner k, between the edges to the two other corners.
@@ -314,7 +438,7 @@ fn star_shapes(mesh: &Mesh, v: VertexId, at: Point2<f64>, chart: &Chart, out: &m
 #[cfg(test)]
 fn worst_in_star(mesh: &Mesh, v: VertexId, at: Point2<f64>) -> f64 {
     let mut shapes = Vec::new();
-    star_shapes(mesh, v, at, &Chart::Xy { z: mesh.pos(v).z }, &mut shapes);
+    star_shapes(mesh, v, Point3::new(at.x, at.y, mesh.pos(v).z), &mut shapes);
     shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max)
 }
 
@@ -332,7 +456,7 @@ mod tests {
         let worst = worst_in_star(&mesh, centre, mesh.pos(centre).xy());
         let region = mesh.triangles_around(centre).to_vec();
         let area = mesh.rest_area();
-        let done = smooth(&mut mesh, &region, &RefineOptions::default(), &[]);
+        let done = smooth(&mut mesh, &region, &RefineOptions::default(), &[], false);
         assert!(done.moved.iter().any(|m| m.id == centre));
         assert!(worst_in_star(&mesh, centre, mesh.pos(centre).xy()) < worst);
         assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
@@ -343,8 +467,47 @@ mod tests {
             .move_vertex_within_star(centre, Point2::new(0.6, 0.55))
             .unwrap();
         let before = pinned.pos(centre);
-        let done = smooth(&mut pinned, &region, &RefineOptions::default(), &[centre]);
+        let done = smooth(
+            &mut pinned,
+            &region,
+            &RefineOptions::default(),
+            &[centre],
+            false,
+        );
         assert!(done.moved.iter().all(|m| m.id != centre));
         assert_eq!(pinned.pos(centre), before);
+    }
+
+    #[test]
+    fn a_curved_star_s_vertex_moves_within_its_star_only_where_the_surface_may_bend() {
+        // A vertex in the middle of a tube, slid along an edge: its curved star gets
+        // worse, and only smoothing that may bend the surface moves it back.
+        let mut mesh = Mesh::tube(0.2, 1.0, 12, 6).unwrap();
+        let v = VertexId(2 * 12 + 5);
+        let w = mesh
+            .triangles_around(v)
+            .iter()
+            .flat_map(|&t| mesh.tri(t).vertices)
+            .find(|&u| u != v)
+            .unwrap();
+        mesh.slide_vertex_along_edge(v, w, 0.35, true).unwrap();
+        let region = mesh.triangles_around(v).to_vec();
+        let worst = |m: &Mesh| {
+            m.triangles_around(v)
+                .iter()
+                .map(|&t| m.aspect_ratio_of(t))
+                .fold(0.0, f64::max)
+        };
+        let before = worst(&mesh);
+        let mut kept = mesh.clone();
+        let done = smooth(&mut kept, &region, &RefineOptions::default(), &[], false);
+        assert!(done.moved.is_empty());
+        let done = smooth(&mut mesh, &region, &RefineOptions::default(), &[], true);
+        assert!(done.moved.iter().any(|m| m.id == v));
+        assert!(worst(&mesh) < before, "{} -> {}", before, worst(&mesh));
+        assert!(mesh.check_conformity().is_ok());
+        // On the surface: inside the star triangle the move names, by its coordinates.
+        let m = done.moved.iter().find(|m| m.id == v).unwrap();
+        assert!(m.bary.iter().all(|&b| (0.0..=1.0).contains(&b)));
     }
 }

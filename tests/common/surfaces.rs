@@ -194,12 +194,29 @@ pub fn largest_area_change_a_flip_makes(mesh: &Mesh) -> f64 {
     1.5 * 1e-2 * longest * longest
 }
 
-/// The most the moves and flips `report` counts can change the rest area of `mesh` when
-/// curved stars snap (every flip counted, those within a plane too).
+/// The most smoothing a vertex of a curved star can change the rest area of `mesh`: it
+/// moves within its star, at most the longest edge, which changes each star triangle's
+/// area by at most that distance times half its far edge.
+pub fn largest_area_change_a_smoothing_makes(mesh: &Mesh) -> f64 {
+    let valence = (0..mesh.vertex_count())
+        .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
+        .max()
+        .unwrap_or(0);
+    let longest = longest_edge(mesh);
+    valence as f64 * 0.5 * longest * longest
+}
+
+/// The most the moves, flips and smoothing `report` counts can change the rest area of
+/// `mesh` when curved stars snap (every flip and smoothing move counted, those within a
+/// plane too).
 pub fn largest_area_change_of(mesh: &Mesh, report: &incise::CutReport) -> f64 {
-    let flips = report.refine.as_ref().map_or(0, |r| r.flips);
+    let (flips, smoothed) = report
+        .refine
+        .as_ref()
+        .map_or((0, 0), |r| (r.flips, r.moved_vertices.len()));
     report.snapped_vertices as f64 * largest_area_change_a_snap_makes(mesh)
         + flips as f64 * largest_area_change_a_flip_makes(mesh)
+        + smoothed as f64 * largest_area_change_a_smoothing_makes(mesh)
 }
 
 /// `mesh`'s triangles as index triples.
