@@ -390,19 +390,12 @@ impl Mesh {
         if self.has_crack_edge_at(v) {
             return Err(Error::edit(item(), "lies on a crack"));
         }
-        let corners_of = |s: TriangleId, moved: bool| {
-            self.triangles[s.index()].vertices.map(|u| {
-                if moved && u == v {
-                    to
-                } else {
-                    self.positions[u.index()]
-                }
-            })
-        };
         // The star triangle holding `to`, by barycentric coordinates in its plane.
         let mut holder = None;
         for &s in &star {
-            let c = corners_of(s, false);
+            let c = self.triangles[s.index()]
+                .vertices
+                .map(|u| self.positions[u.index()]);
             let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
             let area = |a: &Point3<f64>, b: &Point3<f64>| (a - to).cross(&(b - to)).dot(&n);
             let total = n.norm_squared();
@@ -415,21 +408,41 @@ impl Mesh {
         let Some((t, b)) = holder else {
             return Err(Error::edit(item(), "target lies outside its star"));
         };
-        for &s in &star {
-            let (before, after) = (corners_of(s, false), corners_of(s, true));
-            let n0 = (before[1] - before[0]).cross(&(before[2] - before[0]));
-            let n1 = (after[1] - after[0]).cross(&(after[2] - after[0]));
-            if !(n0.dot(&n1) > 0.0) || self.is_flat_corners(after) {
-                return Err(Error::edit(
-                    item(),
-                    format!("moving it would fold triangle {s}"),
-                ));
-            }
+        if let Some(s) = self.folded_by_moving(v, &star, to) {
+            return Err(Error::edit(
+                item(),
+                format!("moving it would fold triangle {s}"),
+            ));
         }
         let corners = self.triangles[t.index()].vertices;
         let uv = self.uv_interpolated(t, &b);
         self.restore_vertex(v, to, uv);
         Ok((corners, b))
+    }
+
+    /// The first triangle of `star` (around `v`) that moving `v` to `to` would turn over
+    /// (its normal against the one it has) or make flat.
+    fn folded_by_moving(
+        &self,
+        v: VertexId,
+        star: &[TriangleId],
+        to: Point3<f64>,
+    ) -> Option<TriangleId> {
+        star.iter().copied().find(|&s| {
+            let before = self.triangles[s.index()]
+                .vertices
+                .map(|u| self.positions[u.index()]);
+            let after = self.triangles[s.index()].vertices.map(|u| {
+                if u == v {
+                    to
+                } else {
+                    self.positions[u.index()]
+                }
+            });
+            let n0 = (before[1] - before[0]).cross(&(before[2] - before[0]));
+            let n1 = (after[1] - after[0]).cross(&(after[2] - after[0]));
+            !(n0.dot(&n1) > 0.0) || self.is_flat_corners(after)
+        })
     }
 
     /// Move vertex `v` of a curved star to the point with barycentric coordinates `b` in
@@ -465,31 +478,17 @@ impl Mesh {
                 format!("triangle {t} is not around it"),
             ));
         }
-        if !b.iter().all(|&x| x >= 0.0 && x <= 1.0) {
+        if !b.iter().all(|x| (0.0..=1.0).contains(x)) {
             return Err(Error::edit(item(), "the point lies outside the triangle"));
         }
         let corners = self.triangles[t.index()].vertices;
         let p = corners.map(|u| self.positions[u.index()].coords);
         let to = Point3::from(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]);
-        let corners_of = |s: TriangleId, moved: bool| {
-            self.triangles[s.index()].vertices.map(|u| {
-                if moved && u == v {
-                    to
-                } else {
-                    self.positions[u.index()]
-                }
-            })
-        };
-        for &s in &star {
-            let (before, after) = (corners_of(s, false), corners_of(s, true));
-            let n0 = (before[1] - before[0]).cross(&(before[2] - before[0]));
-            let n1 = (after[1] - after[0]).cross(&(after[2] - after[0]));
-            if !(n0.dot(&n1) > 0.0) || self.is_flat_corners(after) {
-                return Err(Error::edit(
-                    item(),
-                    format!("moving it would fold triangle {s}"),
-                ));
-            }
+        if let Some(s) = self.folded_by_moving(v, &star, to) {
+            return Err(Error::edit(
+                item(),
+                format!("moving it would fold triangle {s}"),
+            ));
         }
         let uv = self.uv_interpolated(t, &b);
         if let (Some(new), Some(old)) = (uv, self.vertex_uv(v)) {

@@ -178,12 +178,20 @@ pub fn longest_edge(mesh: &Mesh) -> f64 {
 /// fraction of its longest edge changes each of its star's triangles by at most that
 /// distance times half the triangle's far edge.
 pub fn largest_area_change_a_snap_makes(mesh: &Mesh) -> f64 {
-    let valence = (0..mesh.vertex_count())
+    let longest = longest_edge(mesh);
+    largest_valence(mesh) as f64
+        * 0.5
+        * incise::CutOptions::default().snap_fraction
+        * longest
+        * longest
+}
+
+/// The most triangles around one vertex of `mesh`.
+fn largest_valence(mesh: &Mesh) -> usize {
+    (0..mesh.vertex_count())
         .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
         .max()
-        .unwrap_or(0);
-    let longest = longest_edge(mesh);
-    valence as f64 * 0.5 * incise::CutOptions::default().snap_fraction * longest * longest
+        .unwrap_or(0)
 }
 
 /// The most a flip across a bend can change the rest area of `mesh`, which a cut that
@@ -198,12 +206,8 @@ pub fn largest_area_change_a_flip_makes(mesh: &Mesh) -> f64 {
 /// moves within its star, at most the longest edge, which changes each star triangle's
 /// area by at most that distance times half its far edge.
 pub fn largest_area_change_a_smoothing_makes(mesh: &Mesh) -> f64 {
-    let valence = (0..mesh.vertex_count())
-        .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
-        .max()
-        .unwrap_or(0);
     let longest = longest_edge(mesh);
-    valence as f64 * 0.5 * longest * longest
+    largest_valence(mesh) as f64 * 0.5 * longest * longest
 }
 
 /// The most the moves, flips and smoothing `report` counts can change the rest area of
