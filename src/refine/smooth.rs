@@ -18,9 +18,8 @@
 
 use nalgebra::{Point2, Point3, Vector2, Vector3};
 
-use crate::geometry::orient2d;
-
 use super::RefineOptions;
+use crate::geometry::orient2d;
 use crate::mesh::MovedVertex;
 use crate::mesh::{Mesh, TriangleId, VertexId};
 
