@@ -188,8 +188,15 @@ fn clicks_and_a_drag_cut_the_sheet_in_a_window() {
             .to_string();
         (!id.is_empty()).then_some(id)
     });
-    let opened = wait_for("frames drawn", || {
+    wait_for("frames drawn", || {
         state(&state_path).filter(|s| number(s, "frame") >= 10.0)
+    });
+    // The sheet swings down as it falls, and on a loaded machine the clicks below take
+    // long enough for it to swing out from under them (a cut that crossed nothing):
+    // paused, it stays where its screen box says while the cuts are drawn.
+    display.key(&window, "space");
+    let opened = wait_for("the pause", || {
+        state(&state_path).filter(|s| s["paused"] == true)
     });
     assert_eq!(opened["pieces"], 1);
     let b = opened["screen_box"]
@@ -218,8 +225,8 @@ fn clicks_and_a_drag_cut_the_sheet_in_a_window() {
     assert_eq!(clicked["conformal"], true);
     let clicked_cracks = number(&clicked, "crack_edges");
 
-    // A drag from beside the sheet to its middle, a third of the way down (above the
-    // falling bottom): a partial cut that grows as the mouse moves (no new piece).
+    // A drag from beside the sheet to its middle, a third of the way down: a partial
+    // cut that grows as the mouse moves (no new piece).
     let y = b[1] + 0.3 * height;
     display.drag(
         &window,
@@ -239,7 +246,12 @@ fn clicks_and_a_drag_cut_the_sheet_in_a_window() {
         "the drag opened a crack: {dragged}"
     );
 
-    // A right-drag grabs the sheet near its top and pulls; letting go lets go.
+    // Running again: a right-drag grabs the sheet near its top and pulls; letting go
+    // lets go.
+    display.key(&window, "space");
+    wait_for("the sheet to run again", || {
+        state(&state_path).filter(|s| s["paused"] == false)
+    });
     let top = [b[0] + 0.5 * width, b[1] + 0.15 * height];
     display.xdotool(&["mousemove", "--window", &window, &px(top[0]), &px(top[1])]);
     sleep(Duration::from_millis(120));
