@@ -120,10 +120,9 @@ fn a_texture_space_circle_touching_an_edge_leaves_no_two_crack_vertices_a_hair_a
 fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_sheets_quality() {
     // Every star of the tube is curved: only `snap_curved_stars` lets its vertices slide
     // onto a texture-space path, and the crack edges then split on the path where they
-    // run inside one original triangle. Among these circles, one passes through a vertex
-    // it moved nearly along that vertex's diagonal edge and crossed the edge again a
-    // thirtieth along it (aspect ratio 17.8 before that move was undone) and one a
-    // twentieth along (7.3).
+    // run inside one original triangle. One of these circles (the sixth) passes through
+    // a vertex it moved nearly along that vertex's diagonal edge and crosses the edge
+    // again a thirtieth along it: aspect ratio 17.8 unless that move is undone.
     let tube = Mesh::tube(0.2, 1.0, 40, 40).unwrap();
     let options = CutOptions {
         snap_curved_stars: true,

@@ -146,13 +146,34 @@ pub(super) fn undo_moves_recrossed_nearer(
         let k = m.corners.iter().position(|&c| c == m.vertex).unwrap_or(0);
         1.0 - m.bary[k]
     };
+    // In one pass over the crack: the vertices it passes through, and for each end of a
+    // crossed edge the crossing's nearest fraction from it.
+    let mut through: rustc_hash::FxHashSet<VertexId> = Default::default();
+    let mut nearest: rustc_hash::FxHashMap<VertexId, f64> = Default::default();
+    for end in found.iter().flat_map(|p| [p.from, p.to]) {
+        match end {
+            Place::Vertex(v) => {
+                through.insert(v);
+            }
+            Place::Edge { edge, s } => {
+                let [a, b] = mesh.edge_row(edge).vertices;
+                for (v, f) in [(a, s), (b, 1.0 - s)] {
+                    let at = nearest.entry(v).or_insert(f);
+                    *at = at.min(f);
+                }
+            }
+            Place::Inside { .. } => {}
+        }
+    }
     let before = snapped.len();
     let mut kept = Vec::with_capacity(before);
     // Newest first, as the moves are undone in reverse.
     for m in std::mem::take(snapped).into_iter().rev() {
-        let nearer =
-            nearest_crossing_beside(mesh, found, m.vertex).is_some_and(|f| f < moved_for(&m));
-        if nearer {
+        let recrossed = nearest
+            .get(&m.vertex)
+            .copied()
+            .filter(|_| through.contains(&m.vertex));
+        if recrossed.is_some_and(|f| f < moved_for(&m)) {
             mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
         } else {
             kept.push(m);
@@ -161,27 +182,6 @@ pub(super) fn undo_moves_recrossed_nearer(
     kept.reverse();
     *snapped = kept;
     snapped.len() < before
-}
-
-/// Where the crack `found`, passing through vertex `v`, crosses one of `v`'s edges
-/// nearest `v`, as a fraction of that edge from `v`; `None` when it does not pass
-/// through `v` or crosses none of its edges.
-fn nearest_crossing_beside(mesh: &Mesh, found: &[Piece], v: VertexId) -> Option<f64> {
-    let ends = || found.iter().flat_map(|p| [p.from, p.to]);
-    if !ends().any(|end| end == Place::Vertex(v)) {
-        return None;
-    }
-    ends()
-        .filter_map(|end| match end {
-            Place::Edge { edge, s } => {
-                let [a, b] = mesh.edge_row(edge).vertices;
-                (a == v)
-                    .then_some(s)
-                    .or_else(|| (b == v).then_some(1.0 - s))
-            }
-            _ => None,
-        })
-        .min_by(f64::total_cmp)
 }
 
 /// The slide that would put piece end `end` on a vertex on the cut: `(v, w, t)`, vertex
