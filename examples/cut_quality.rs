@@ -8,8 +8,9 @@
 //! `-- --quick` is the smoke mode the tests run (3 cuts a row instead of 30).
 //!
 //! A last table cuts a sphere, a torus and a tube by planes, and by strokes through a
-//! camera, and the textured tube and a flat grid by circles in texture space, with curved
-//! stars snapped onto the cut and without (`CutOptions::snap_curved_stars`).
+//! camera, and the textured tube and a flat grid (its texture plain or distorted) by
+//! circles in texture space, with curved stars snapped onto the cut and without
+//! (`CutOptions::snap_curved_stars`).
 //!
 //! Three more tables cut every scenario of tests/cut_scenarios.rs with the default options,
 //! with the refinement threshold d at 2.5 instead of 3, and with the area floor at 1%
@@ -251,13 +252,15 @@ fn screen_strokes(strokes: usize) -> Result<(), incise::Error> {
 }
 
 /// Circles drawn in texture space on the textured tube (its texture the unit square
-/// around and along it) and on a flat grid (its texture its own x, y), spread over the
-/// middle of the texture with radii from a twentieth to three twentieths of it, with
-/// curved stars snapped or left: a row each, as in [`curved_surfaces`].
+/// around and along it) and on a flat grid (its texture its own x, y, or a smooth
+/// distortion of them), spread over the middle of the texture with radii from a
+/// twentieth to three twentieths of it, with curved stars snapped or left: a row each,
+/// as in [`curved_surfaces`].
 fn texture_circles(circles: usize) -> Result<(), incise::Error> {
     let surfaces = [
         ("the textured tube (40 x 40)", Mesh::tube(0.2, 1.0, 40, 40)?),
         ("the flat 40 x 40 grid", Mesh::grid(40, 40, 1.0, 1.0)?),
+        ("the flat grid, texture distorted", distorted_grid(40)?),
     ];
     for (name, mesh) in &surfaces {
         for snap_curved_stars in [false, true] {
@@ -281,6 +284,24 @@ fn texture_circles(circles: usize) -> Result<(), incise::Error> {
         }
     }
     Ok(())
+}
+
+/// A flat n x n grid over the unit square textured by (x + 0.3 x y, y + 0.2 x²): one
+/// affine map inside each triangle, none over any vertex's star.
+fn distorted_grid(n: usize) -> Result<Mesh, incise::Error> {
+    let grid = Mesh::grid(n, n, 1.0, 1.0)?;
+    let positions: Vec<[f64; 3]> = grid.positions().iter().map(|p| p.coords.into()).collect();
+    let uvs: Vec<[f64; 2]> = grid
+        .positions()
+        .iter()
+        .map(|p| [p.x + 0.3 * p.x * p.y, p.y + 0.2 * p.x * p.x])
+        .collect();
+    let triangles: Vec<[u32; 3]> = grid
+        .triangles()
+        .iter()
+        .map(|t| t.vertices.map(|v| v.0))
+        .collect();
+    Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles)
 }
 
 /// A row of the curved surfaces' table, gathered over its cuts.

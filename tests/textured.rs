@@ -25,6 +25,20 @@ fn two_charts() -> Mesh {
     Mesh::from_indexed_with_corner_uvs(&positions, &triangles, &corner_uvs).unwrap()
 }
 
+/// A flat n x n grid over the unit square whose texture is a smooth distortion of it,
+/// (x + 0.3 x y, y + 0.2 x²): one affine map inside each triangle, a different one in
+/// each (no star's texture is one affine map of it).
+fn distorted_grid(n: usize) -> Mesh {
+    let grid = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+    let positions: Vec<[f64; 3]> = grid.positions().iter().map(|p| p.coords.into()).collect();
+    let uvs: Vec<[f64; 2]> = grid
+        .positions()
+        .iter()
+        .map(|p| [p.x + 0.3 * p.x * p.y, p.y + 0.2 * p.x * p.x])
+        .collect();
+    Mesh::from_indexed_with_uvs(&positions, &uvs, &triangle_indices(&grid)).unwrap()
+}
+
 fn chart_uv(right: bool, p: [f64; 3]) -> [f64; 2] {
     [if right { 10.0 } else { 0.0 } + p[0] / 6.0, p[1] / 6.0]
 }
@@ -154,6 +168,51 @@ fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_she
             }
         }
     }
+}
+
+#[test]
+fn texture_space_circles_on_a_distorted_texture_leave_no_sliver_and_keep_the_area() {
+    // A flat sheet whose texture is no one affine map over any star: its vertices slide
+    // onto the circles in position and texture alike (the surface stays, the texture in
+    // a moved vertex's star is interpolated anew), so no sliver is left beside them. One
+    // circle of the sixteen passes through a vertex nearly along a diagonal and crosses
+    // it a tenth of the way along (aspect ratio 3.82); the rest stay at or below 3.
+    let sheet = distorted_grid(40);
+    let mut worst_of_each = Vec::new();
+    for k in 0..16 {
+        let turn = k as f64 * 0.7;
+        let centre = Point2::new(0.5 + 0.15 * turn.cos(), 0.5 + 0.15 * turn.sin());
+        let radius = 0.05 + 0.1 * ((k * 7) % 16) as f64 / 16.0;
+        let mut cut = sheet.clone();
+        let report = cut
+            .cut_uv(
+                &[CutPath::circle(centre, radius).unwrap()],
+                &CutOptions::default(),
+            )
+            .unwrap();
+        assert_eq!(report.pieces, 2, "circle {k}");
+        assert!(report.snapped_vertices > 0, "circle {k}");
+        cut.check_conformity().unwrap();
+        assert!((cut.rest_area() - sheet.rest_area()).abs() <= 1e-12 * sheet.rest_area());
+        let worst = worst_changed(&cut, &report);
+        assert!(worst <= 4.0, "circle {k}: aspect ratio {worst}");
+        worst_of_each.push(worst);
+        for (t, triangle) in cut.triangles().iter().enumerate() {
+            for &e in triangle
+                .edges
+                .iter()
+                .filter(|&&e| cut.edge(e).unwrap().is_crack())
+            {
+                for v in cut.edge(e).unwrap().vertices {
+                    let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
+                    let off = ((uv - centre).norm() - radius).abs();
+                    assert!(off <= 1e-12, "circle {k}: crack vertex {v} {off:e} off it");
+                }
+            }
+        }
+    }
+    let above = worst_of_each.iter().filter(|&&w| w > 3.0).count();
+    assert!(above <= 1, "{worst_of_each:?}");
 }
 
 #[test]
@@ -301,9 +360,11 @@ fn a_texture_space_path_snaps_vertices_whose_texture_is_one_affine_map_and_keeps
 }
 
 #[test]
-fn a_vertex_whose_texture_is_not_one_affine_map_of_its_star_stays() {
+fn a_vertex_whose_texture_is_not_one_affine_map_of_its_star_slides_in_both() {
     // The grid with one vertex's texture coordinate nudged: its star's texture is no
-    // longer one affine map, so moving the vertex would change the texture.
+    // longer one affine map, but the star is flat, so the vertex slides along its edge
+    // in position and texture alike (the texture inside the star is interpolated anew,
+    // as smoothing does) and the sheet keeps its area.
     let grid = Mesh::grid(20, 20, 1.0, 1.0).unwrap();
     let positions: Vec<[f64; 3]> = grid.positions().iter().map(|p| p.coords.into()).collect();
     let nudged = 20 * 6 + 7; // (7, 6): x = 7/19, y = 6/19 = 0.3158
@@ -321,12 +382,24 @@ fn a_vertex_whose_texture_is_not_one_affine_map_of_its_star_stays() {
         .collect();
     let triangles = triangle_indices(&grid);
     let mut mesh = Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles).unwrap();
-    let before = mesh.positions()[nudged];
+    let (before, area) = (mesh.positions()[nudged], mesh.rest_area());
     // Through the nudged vertex's texture neighbourhood, a hair from it.
     let line = CutPath::polyline(&[Point2::new(0.02, 0.3138), Point2::new(0.98, 0.3138)]).unwrap();
-    mesh.cut_uv(&[line], &CutOptions::default()).unwrap();
+    let unrefined = CutOptions {
+        refine: None,
+        ..CutOptions::default()
+    };
+    let report = mesh.cut_uv(&[line], &unrefined).unwrap();
     mesh.check_conformity().unwrap();
-    assert_eq!(mesh.positions()[nudged], before);
+    assert!(report.snapped_vertices > 0);
+    let after = mesh.positions()[nudged];
+    assert!(after != before && after.z == 0.0, "{before} -> {after}");
+    assert!((mesh.rest_area() - area).abs() < 1e-12 * area);
+    let v = VertexId(nudged as u32);
+    for &t in mesh.triangles_around(v).iter() {
+        let uv = mesh.uv_at(t, v).unwrap();
+        assert!((uv.y - 0.3138).abs() < 1e-12, "texture {uv} off the line");
+    }
 }
 
 /// Across every edge two triangles share, the edge spans the same texture vector in both:
@@ -416,7 +489,8 @@ proptest::proptest! {
     #![proptest_config(common::config(48))]
 
     /// A random circle in texture space on the textured tube (its chart the unit square,
-    /// its stars curved) or on a flat grid (its texture its own x, y), with curved stars
+    /// its stars curved) or on a flat grid (its texture its own x, y, or a distortion of
+    /// them), with curved stars
     /// snapped or left: the cut punches a disc (two pieces) out of a mesh that stays
     /// conforming, an oriented manifold with its area (a flat star's snap and a crack
     /// edge's split on the path keep it; a curved star's snap moves it by at most what a
@@ -424,15 +498,16 @@ proptest::proptest! {
     /// its texture continuous across every inner edge up to the seam's translation.
     #[test]
     fn a_texture_space_circle_punches_a_disc_out_of_a_curved_or_flat_mesh(
-        on_the_tube in proptest::bool::ANY,
+        surface in 0..3usize,
         centre in proptest::array::uniform2(0.3f64..0.7),
         radius in 0.01f64..0.2,
         snap_curved_stars in proptest::bool::ANY,
     ) {
-        let mesh = if on_the_tube {
-            Mesh::tube(0.2, 1.0, 24, 16).unwrap()
-        } else {
-            Mesh::grid(16, 16, 1.0, 1.0).unwrap()
+        let on_the_tube = surface == 0;
+        let mesh = match surface {
+            0 => Mesh::tube(0.2, 1.0, 24, 16).unwrap(),
+            1 => Mesh::grid(16, 16, 1.0, 1.0).unwrap(),
+            _ => distorted_grid(16),
         };
         let circle = CutPath::circle(Point2::new(centre[0], centre[1]), radius).unwrap();
         let options = CutOptions { snap_curved_stars, ..CutOptions::default() };

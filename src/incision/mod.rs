@@ -307,11 +307,12 @@ pub(crate) fn incise_stroke(
 /// Cut `mesh` along texture-space `paths` (chords within `tolerance`, texture units):
 /// a vertex a crossing passes within `snap.fraction` of an edge from slides along it onto
 /// the path first, in its rest position and its texture coordinates alike, when its star
-/// is flat and its texture is one affine map of it (so neither the surface nor its
-/// texture changes), or when its star is curved and `snap` lets curved stars move (the
-/// vertex stays on the surface and on the path in texture space; the surface near it
-/// changes, and no star triangle's texture folds); never those in `fixed`, sorted. On
-/// error the mesh is as it was.
+/// is flat (the surface and its area stay; a texture that is not one affine map of the
+/// star is interpolated anew inside it, as smoothing's moves interpolate it), or when its
+/// star is curved and `snap` lets curved stars move (the vertex stays on the surface and
+/// on the path in texture space; the surface near it changes); no star triangle's
+/// texture folds, and never those in `fixed`, sorted, move. On error the mesh is as it
+/// was.
 pub(crate) fn incise_uv(
     mesh: &mut Mesh,
     state: &mut CutterState,
@@ -357,8 +358,7 @@ pub(crate) fn incise_uv(
                   v: VertexId,
                   _: nalgebra::Point3<f64>,
                   _: &dyn Fn(VertexId) -> bool| {
-        m.uv_is_affine_over_star(v)
-            || (snap.curved_stars && (!m.star_is_flat(v) || m.outline_bends_at(v)))
+        (m.star_is_flat(v) && !m.outline_bends_at(v)) || snap.curved_stars
     };
     let (found, mut deviation, mut snapped) =
         surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits, &|_, _| None);

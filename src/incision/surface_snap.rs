@@ -5,8 +5,9 @@
 //! found again. Each source says which vertices may move: a blade's, a stroke chord's or
 //! a surface polyline's step's plane takes flat stars, and curved ones when the cut's
 //! options allow it ([`PlaneSnap::curved_stars`]: the vertex stays on the surface, but
-//! the surface and its area change near it); a texture-space path takes flat stars whose
-//! texture is one affine map of them. An outline vertex slides along the outline only
+//! the surface and its area change near it); a texture-space path takes flat stars (a
+//! texture that is not one affine map of the star is interpolated anew inside it), and
+//! curved ones as a plane does. An outline vertex slides along the outline only
 //! (`Mesh::slide_vertex_along_edge`).
 
 use nalgebra::Point3;

@@ -270,10 +270,6 @@ impl Mesh {
 /// the square of it).
 pub(super) const FLAT_STAR_SINE: f64 = 1e-12;
 
-/// A star's texture coordinates are one affine map of its positions when none strays
-/// from the map by more than this fraction of the star's texture extent.
-const AFFINE_UV_TOLERANCE: f64 = 1e-9;
-
 impl Mesh {
     /// Whether an edge at `v` is a crack edge (opened or not).
     pub(super) fn has_crack_edge_at(&self, v: VertexId) -> bool {
@@ -304,61 +300,6 @@ impl Mesh {
             n.dot(&first) > 0.0
                 && n.cross(&first).norm() <= FLAT_STAR_SINE * n.norm() * first.norm()
         })
-    }
-
-    /// Whether `v`'s star is flat and its texture coordinates are one affine map of its
-    /// rest positions over the whole star (to [`AFFINE_UV_TOLERANCE`] of the star's
-    /// texture extent): sliding `v` along an edge in both then keeps the surface and its
-    /// texture as they were. False without texture coordinates.
-    pub(crate) fn uv_is_affine_over_star(&self, v: VertexId) -> bool {
-        if !self.star_is_flat(v) {
-            return false;
-        }
-        let star = &self.stars[v.index()];
-        let Some(&first) = star.first() else {
-            return false;
-        };
-        let Some(origin_uv) = self.uv_at(first, v) else {
-            return false;
-        };
-        let x0 = self.positions[v.index()];
-        // The first triangle's own frame: its edges from v span the map.
-        let row = self.triangles[first.index()].vertices;
-        let k = row.iter().position(|&u| u == v).unwrap_or(0);
-        let (a, b) = (row[(k + 1) % 3], row[(k + 2) % 3]);
-        let (da, db) = (
-            self.positions[a.index()] - x0,
-            self.positions[b.index()] - x0,
-        );
-        let e1 = da.normalize();
-        let e2 = da.cross(&db).cross(&da).normalize();
-        let local = |p: Point3<f64>| Point2::new((p - x0).dot(&e1), (p - x0).dot(&e2));
-        let (pa, pb) = (
-            local(self.positions[a.index()]),
-            local(self.positions[b.index()]),
-        );
-        let (Some(ua), Some(ub)) = (self.uv_at(first, a), self.uv_at(first, b)) else {
-            return false;
-        };
-        // uv(p) = origin_uv + M p, M from the two edges: M [pa pb] = [ua - o, ub - o].
-        let frame = nalgebra::Matrix2::from_columns(&[pa.coords, pb.coords]);
-        let Some(inverse) = frame.try_inverse() else {
-            return false;
-        };
-        let map = nalgebra::Matrix2::from_columns(&[ua - origin_uv, ub - origin_uv]) * inverse;
-        let mut extent = 0.0f64;
-        let mut worst = 0.0f64;
-        for &s in star {
-            for u in self.triangles[s.index()].vertices {
-                let Some(uv) = self.uv_at(s, u) else {
-                    return false;
-                };
-                let expected = origin_uv + map * local(self.positions[u.index()]).coords;
-                worst = worst.max((uv - expected).norm());
-                extent = extent.max((uv - origin_uv).norm());
-            }
-        }
-        worst <= AFFINE_UV_TOLERANCE * extent
     }
 
     /// Move vertex `v` to `to`, a point of its flat star's plane inside the star (the
