@@ -415,3 +415,30 @@ fn three_polylines_cornering_beside_a_diagonal_cut_in_one_call_meet_at_one_verte
     let x = meeting_point(n, (0.2, 0.2), Meeting::Edge { side: 0, s: 0.5 }, nudge);
     assert_sound_cut_in_one_call(n, &fan_through(x, &shapes), false, false);
 }
+
+/// Three cuts through a point of a cell's left side on the 10 x 10 sheet, snapping and
+/// refinement off (a proptest case). The first left a narrow wedge at a grid vertex
+/// (two edges from it 0.36 degrees apart); the second crossed both a millionth of an
+/// edge apart, each 1.07e-3 of its edge from the vertex, just beyond the merge reach:
+/// the corner between them and the vertex was a triangle of 9e-9 of the mean area. The
+/// two crossings pass through the vertex instead.
+#[test]
+fn two_crossings_a_hair_apart_beside_a_vertex_pass_through_it() {
+    let n = 10;
+    let at = Meeting::Edge {
+        side: 2,
+        s: 0.752_487_993_812_140_3,
+    };
+    let x = meeting_point(n, (0.303_434_532_774_384_37, 0.2), at, Vector2::zeros());
+    let shapes = [
+        (2.924_334_044_136_440_3, 0.12, 0.0, false),
+        (
+            4.408_614_773_369_644,
+            0.330_501_496_848_870_2,
+            -0.470_890_974_898_066_3,
+            true,
+        ),
+        (0.0, 0.12, 0.0, false),
+    ];
+    assert_sound_cuts_one_after_another(n, &fan_through(x, &shapes), false, false);
+}

@@ -491,3 +491,24 @@ fn a_stretch_after_the_crack_left_the_sheet_beside_an_outline_vertex_cuts_nothin
     assert_eq!((whole, last), (1, 1));
     assert_eq!(sim.mesh().components().count, 1);
 }
+
+#[test]
+fn a_closed_path_leaving_the_sheet_beside_an_outline_vertex_cuts_as_at_once() {
+    // A triangle over the 8 x 8 sheet's bottom-left corner, in seven stretches (a
+    // proptest case): its first side leaves the sheet through the left border 3.7e-5
+    // beside a vertex there, so the crack reaches the border through that vertex, whose
+    // nearest point on the path lies a hair before the crossing, inside. Started there,
+    // the next stretch cut a stub back out to the border, and a later one a triangle of
+    // three crack edges off beside the vertex: three pieces where the cut made at once
+    // makes two.
+    let (a, b, c) = (
+        Point2::new(0.506_068_517_846_192_3, 0.785_850_543_226_874_4),
+        Point2::new(-0.129_182_074_645_286_5, 0.516_639_845_195_485_9),
+        Point2::new(0.0, 0.0),
+    );
+    let path = CutPath::polyline(&[a, b, c, a]).unwrap();
+    let (whole, last, sim) = at_once_and_in_stretches(8, &path, 7);
+    assert_eq!((whole, last), (2, 2));
+    assert_eq!(sim.mesh().components().count, 2);
+    crack_on_path(&sim, &path, 1e-3).unwrap();
+}

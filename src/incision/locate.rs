@@ -276,6 +276,7 @@ fn sort_along(list: &mut Vec<Event>) {
 /// stubs are dropped.
 pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
     merge_near_vertices(mesh, paths, events, tol);
+    merge_corner_pairs(mesh, paths, events, tol);
     merge_crossings_beside_passages(mesh, paths, events, tol);
     merge_close_crossings(mesh, paths, events, tol);
     drop_tip_stubs(mesh, paths, events, tol);
@@ -390,6 +391,49 @@ fn merge_near_vertices(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol:
             continue;
         }
         merge_repeated_places(list, path, tol);
+    }
+}
+
+/// Two crossings of a path one after the other, on two edges that meet at a vertex `v`,
+/// closer to each other than [`merge_reach`] (one point to the cutter) and both within
+/// [`beside_passage_reach`] of `v`, the path between them too: the path passes through
+/// `v` instead. Each crossing alone lies just beyond the merge reach of `v`, but the
+/// corner of the triangle between them and `v` would be a near-zero triangle (two
+/// crossings 1e-6 apart, 1.07e-3 of their edges from the vertex where an earlier cut
+/// had left a narrow wedge: 9e-9 of the mean element, proptest). The crack then passes
+/// `v` within the reach, inside the margin every chord keeps.
+fn merge_corner_pairs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+    for (list, path) in events.iter_mut().zip(paths) {
+        let mut merged_any = false;
+        for k in 1..list.len() {
+            let (Place::Edge { edge: e0, .. }, Place::Edge { edge: e1, .. }) =
+                (list[k - 1].place, list[k].place)
+            else {
+                continue;
+            };
+            let ([a0, b0], [a1, b1]) = (mesh.edge_row(e0).vertices, mesh.edge_row(e1).vertices);
+            let Some(v) = [a0, b0].into_iter().find(|&u| u == a1 || u == b1) else {
+                continue;
+            };
+            let length = |a, b| (xy(mesh, b) - xy(mesh, a)).norm();
+            let shorter = length(a0, b0).min(length(a1, b1));
+            let (p0, p1, pv) = (list[k - 1].point, list[k].point, xy(mesh, v));
+            let reach = beside_passage_reach(shorter, tol);
+            if e0 != e1
+                && (p1 - p0).norm() < merge_reach(shorter, tol)
+                && (p0 - pv).norm() <= reach
+                && (p1 - pv).norm() <= reach
+                && stays_near(path, list[k - 1].g, list[k].g, pv, reach)
+            {
+                for ev in &mut list[k - 1..=k] {
+                    (ev.place, ev.point) = (Place::Vertex(v), pv);
+                }
+                merged_any = true;
+            }
+        }
+        if merged_any {
+            merge_repeated_places(list, path, tol);
+        }
     }
 }
 

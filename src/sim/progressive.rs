@@ -196,7 +196,14 @@ impl Simulation {
                 cut.tail = on_path.first().map(|&(g, p, _)| (g, p));
             }
             if let Some(&(tip, tip_point, _)) = on_path.last() {
-                cut.tip = tip;
+                // A crack that left the sheet through an outline vertex a hair beside the
+                // path (its crossing there merged into the vertex) has its last vertex
+                // nearest the path a hair before that crossing, inside the sheet: a
+                // stretch from there cut a stub back out to the outline, and the next a
+                // triangle of three crack edges off beside the vertex (proptest). The
+                // crack is through the sheet there: the next stretch starts at the
+                // crossing this one ended at.
+                cut.tip = if !tip_inside && to > tip { to } else { tip };
                 cut.tip_point = tip_point;
                 cut.tip_inside = tip_inside;
             }
