@@ -403,10 +403,33 @@ pub(super) fn plan(
             // A chain from a border edge back to the same border edge (a path grazing
             // the outline) bounds a cap the path cuts off, however thin, as does a
             // closed path meeting the mesh at two points of one edge: either keeps a
-            // point inside (below).
+            // point inside (below). So does a chain from the path's own start or end at
+            // an end of a border edge back to that edge, straying from it (a progressive
+            // cut's stretch starting where the last one came back in across the outline,
+            // a vertex there: pruned, the cap a cut made at once cuts off stayed on). A
+            // chain from a vertex the path passes (a crack vertex of an earlier cut along
+            // the same path, whose sides are border edges now) is no cap: it follows
+            // that crack's chord.
+            let border = |e: EdgeId| mesh.edge_row(e).triangles().1.is_none();
+            let last_g = path.segments().len() as f64;
+            let path_end = |g: f64| g == 0.0 || g == last_g;
+            let strays_from = |e: EdgeId| {
+                let [a, b] = mesh.edge_row(e).vertices.map(|v| xy(mesh, v));
+                let len = (b - a).norm();
+                (1..16).any(|i| {
+                    let q = path.point_at(ga + (gb - ga) * i as f64 / 16.0);
+                    crate::geometry::orient2d(&a, &b, &q).abs() > NEAR_EDGE_POINT * len * len
+                })
+            };
             let on_one_border_edge = match (evs[choice.a].place, evs[choice.b].place) {
                 (Place::Edge { edge: ea, .. }, Place::Edge { edge: eb, .. }) => {
-                    ea == eb && mesh.edge_row(ea).triangles().1.is_none()
+                    ea == eb && border(ea)
+                }
+                (Place::Vertex(v), Place::Edge { edge, .. }) if path_end(evs[choice.a].g) => {
+                    border(edge) && mesh.edge_row(edge).vertices.contains(&v) && strays_from(edge)
+                }
+                (Place::Edge { edge, .. }, Place::Vertex(v)) if path_end(evs[choice.b].g) => {
+                    border(edge) && mesh.edge_row(edge).vertices.contains(&v) && strays_from(edge)
                 }
                 _ => false,
             };
