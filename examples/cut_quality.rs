@@ -182,12 +182,7 @@ fn tilted(n: usize) -> Result<Mesh, incise::Error> {
         .iter()
         .map(|p| (turn * p).coords.into())
         .collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
-        .iter()
-        .map(|t| t.vertices.map(|v| v.0))
-        .collect();
-    Mesh::from_indexed(&positions, &triangles)
+    Mesh::from_indexed(&positions, &triangle_indices(&grid))
 }
 
 /// Strokes across a sphere, a torus and a tube seen from the side through a camera
@@ -296,12 +291,15 @@ fn distorted_grid(n: usize) -> Result<Mesh, incise::Error> {
         .iter()
         .map(|p| [p.x + 0.3 * p.x * p.y, p.y + 0.2 * p.x * p.x])
         .collect();
-    let triangles: Vec<[u32; 3]> = grid
-        .triangles()
+    Mesh::from_indexed_with_uvs(&positions, &uvs, &triangle_indices(&grid))
+}
+
+/// A mesh's triangles as vertex indices, as `Mesh::from_indexed` takes them.
+fn triangle_indices(mesh: &Mesh) -> Vec<[u32; 3]> {
+    mesh.triangles()
         .iter()
         .map(|t| t.vertices.map(|v| v.0))
-        .collect();
-    Mesh::from_indexed_with_uvs(&positions, &uvs, &triangles)
+        .collect()
 }
 
 /// A row of the curved surfaces' table, gathered over its cuts.

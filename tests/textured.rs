@@ -154,19 +154,7 @@ fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_she
         cut.check_conformity().unwrap();
         let worst = worst_changed(&cut, &report);
         assert!(worst <= 3.0, "circle {k}: aspect ratio {worst}");
-        for (t, triangle) in cut.triangles().iter().enumerate() {
-            for &e in triangle
-                .edges
-                .iter()
-                .filter(|&&e| cut.edge(e).unwrap().is_crack())
-            {
-                for v in cut.edge(e).unwrap().vertices {
-                    let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
-                    let off = ((uv - centre).norm() - radius).abs();
-                    assert!(off <= 1e-12, "circle {k}: crack vertex {v} {off:e} off it");
-                }
-            }
-        }
+        assert_crack_on_circle(&cut, centre, radius, k);
     }
 }
 
@@ -197,19 +185,7 @@ fn texture_space_circles_on_a_distorted_texture_leave_no_sliver_and_keep_the_are
         let worst = worst_changed(&cut, &report);
         assert!(worst <= 4.0, "circle {k}: aspect ratio {worst}");
         worst_of_each.push(worst);
-        for (t, triangle) in cut.triangles().iter().enumerate() {
-            for &e in triangle
-                .edges
-                .iter()
-                .filter(|&&e| cut.edge(e).unwrap().is_crack())
-            {
-                for v in cut.edge(e).unwrap().vertices {
-                    let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
-                    let off = ((uv - centre).norm() - radius).abs();
-                    assert!(off <= 1e-12, "circle {k}: crack vertex {v} {off:e} off it");
-                }
-            }
-        }
+        assert_crack_on_circle(&cut, centre, radius, k);
     }
     let above = worst_of_each.iter().filter(|&&w| w > 3.0).count();
     assert!(above <= 1, "{worst_of_each:?}");
@@ -308,6 +284,24 @@ fn render_buffers_handed_a_foreign_delta_rebuild_rather_than_panic() {
 }
 
 /// The worst aspect ratio among the triangles a cut changed.
+/// Every crack vertex of `cut` lies on the texture-space circle (circle `k` of a row) to
+/// 1e-12, in each triangle's own texture coordinates.
+fn assert_crack_on_circle(cut: &Mesh, centre: Point2<f64>, radius: f64, k: usize) {
+    for (t, triangle) in cut.triangles().iter().enumerate() {
+        for &e in triangle
+            .edges
+            .iter()
+            .filter(|&&e| cut.edge(e).unwrap().is_crack())
+        {
+            for v in cut.edge(e).unwrap().vertices {
+                let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
+                let off = ((uv - centre).norm() - radius).abs();
+                assert!(off <= 1e-12, "circle {k}: crack vertex {v} {off:e} off it");
+            }
+        }
+    }
+}
+
 fn worst_changed(mesh: &Mesh, report: &incise::CutReport) -> f64 {
     mesh.quality_of(&report.delta.changed_triangles)
         .aspect_ratio
