@@ -572,3 +572,22 @@ fn a_stretch_from_where_the_last_left_the_sheet_cuts_the_cap_it_dips_into() {
     assert_eq!((whole, last), (5, 5));
     assert_eq!(sim.mesh().components().count, 5);
 }
+
+#[test]
+fn a_stretch_ending_on_the_border_cuts_the_corner_cap_as_at_once() {
+    // A triangle over the 4 x 4 sheet whose second side clips its bottom-right corner
+    // (in 1e-3 of the corner on the right border, out 1.3e-2 from it on the bottom), in
+    // two stretches (a proptest case). The first ends at its last edge crossing, the
+    // bottom border's, found again on the path 9e-19 inside the sheet: taken for a tip
+    // a hair past the crossing before, it was dropped as a stub and the corner stayed
+    // on (three pieces where the cut made at once makes four).
+    let (a, b, c) = (
+        Point2::new(0.0, 0.801_456_661_948_350_7),
+        Point2::new(1.035_001_255_047_374, 0.003_751_537_049_416_508),
+        Point2::new(0.383_454_260_674_728_2, -0.047_210_178_897_646_81),
+    );
+    let path = CutPath::polyline(&[a, b, c, a]).unwrap();
+    let (whole, last, sim) = at_once_and_in_stretches(4, &path, 2);
+    assert_eq!((whole, last), (4, 4));
+    assert_eq!(sim.mesh().components().count, 4);
+}

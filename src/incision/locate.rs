@@ -596,6 +596,26 @@ fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64)
         if path.is_closed() {
             continue;
         }
+        // An end on its triangle's boundary to rounding is that edge or vertex, not a
+        // tip: a progressive stretch ends at its last edge crossing, found again on the
+        // path 9e-19 off the edge, and dropped as a stub it left uncut the corner cap a
+        // cut made at once cuts off (proptest).
+        let mut on_boundary = false;
+        for i in [0, list.len().saturating_sub(1)] {
+            if let Some(ev) = list.get_mut(i)
+                && let Place::Inside { triangle, bary } = ev.place
+                && let Some(place) = super::places::boundary_place(mesh, triangle, &bary)
+            {
+                ev.place = place;
+                if let Place::Vertex(v) = place {
+                    ev.point = xy(mesh, v);
+                }
+                on_boundary = true;
+            }
+        }
+        if on_boundary {
+            merge_repeated_places(list, path, tol);
+        }
         let last_g = path.segments().len() as f64;
         let stub = |tip: &Event, next: &Event| {
             let Place::Inside { triangle, .. } = tip.place else {
