@@ -598,8 +598,8 @@ fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64)
         }
         // An end on its triangle's boundary to rounding is that edge or vertex, not a
         // tip: a progressive stretch ends at its last edge crossing, found again on the
-        // path 9e-19 off the edge, and dropped as a stub it left uncut the corner cap a
-        // cut made at once cuts off (proptest).
+        // path 9e-19 off the edge; dropped as a stub, it left on the corner cap a cut
+        // made at once cuts off (proptest).
         let mut on_boundary = false;
         for i in [0, list.len().saturating_sub(1)] {
             if let Some(ev) = list.get_mut(i)

@@ -416,8 +416,8 @@ pub(super) fn plan(
             let strays_from = |e: EdgeId| {
                 let [a, b] = mesh.edge_row(e).vertices.map(|v| xy(mesh, v));
                 let len = (b - a).norm();
-                (1..16).any(|i| {
-                    let q = path.point_at(ga + (gb - ga) * i as f64 / 16.0);
+                (1..CAP_SAMPLES).any(|i| {
+                    let q = path.point_at(ga + (gb - ga) * i as f64 / CAP_SAMPLES as f64);
                     crate::geometry::orient2d(&a, &b, &q).abs() > NEAR_EDGE_POINT * len * len
                 })
             };
@@ -642,7 +642,8 @@ fn edge_distance(corners: &[Point2<f64>; 3], bary: &[f64; 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Samples of a chain searched for its point farthest from the edge its ends lie on.
+/// Samples of a chain searched for its point farthest from the edge its ends lie on (or
+/// for any point off that edge).
 const CAP_SAMPLES: usize = 16;
 
 /// The parameter between `ga` and `gb` (exclusive) of the sampled path point farthest
