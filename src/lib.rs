@@ -84,6 +84,7 @@ mod reuse;
 pub mod scene;
 pub mod sim;
 pub mod solve;
+mod sort;
 
 /// The `mint` crate, re-exported with the `mint` feature: every nalgebra point, vector and
 /// matrix at this crate's interface converts to and from its mint twin with `.into()`.

@@ -139,7 +139,7 @@ pub(super) fn apply(
         touched.push(a);
         touched.extend(b);
     }
-    radsort::sort_by_key(&mut touched, |t| t.0);
+    crate::sort::sort_by_whole_key(&mut touched, |t| t.0);
     touched.dedup();
     // Room for the corners the retriangulations name: a band of triangles has about
     // half as many vertices as triangles, and its outline more (growing this index and
@@ -274,7 +274,7 @@ pub(super) fn apply(
             crack_vertices.push(b);
         }
     }
-    radsort::sort_by_key(&mut crack_vertices, |v| v.0);
+    crate::sort::sort_by_whole_key(&mut crack_vertices, |v| v.0);
     crack_vertices.dedup();
     let sources = vertex_of
         .iter()

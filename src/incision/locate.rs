@@ -73,7 +73,7 @@ impl Crossings {
                 }
             }
         }
-        radsort::sort(&mut keys);
+        crate::sort::sort_by_whole_key(&mut keys, |&k| k);
         keys.dedup();
         let at: Vec<(EdgeId, VertexId, Option<PathPoint>)> = keys
             .iter()
@@ -718,7 +718,7 @@ fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<Edg
         under.extend(grid.cells_in(b.min, b.max).map(|c| (c, i as u32)));
     }
     // Each (cell, box) once: the same order as sorting the pairs.
-    radsort::sort_by_key(&mut under, |&(c, i)| ((c as u64) << 32) | u64::from(i));
+    crate::sort::sort_by_whole_key(&mut under, |&(c, i)| ((c as u64) << 32) | u64::from(i));
     let mut over: SmallVec<[Aabb; 16]> = SmallVec::new();
     for run in under.chunk_by(|x, y| x.0 == y.0) {
         over.clear();
@@ -753,7 +753,7 @@ fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<Edg
             }
         }
     }
-    radsort::sort_by_key(&mut edges, |e| e.0);
+    crate::sort::sort_by_whole_key(&mut edges, |e| e.0);
     edges.dedup();
     edges
 }

@@ -556,7 +556,7 @@ fn open_crack(
     if !flipped.is_empty() {
         let changed = &mut report.delta.changed_triangles;
         changed.extend(flipped.iter().flatten());
-        radsort::sort_by_key(changed, |t| t.0);
+        crate::sort::sort_by_whole_key(changed, |t| t.0);
         changed.dedup();
     }
     // The flips finish the conditional Delaunay triangulation: their time is the

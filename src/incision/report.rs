@@ -59,7 +59,7 @@ pub(super) fn build(
     for m in snapped {
         changed.extend(mesh.triangles_around(m.vertex).iter().filter(older));
     }
-    radsort::sort_by_key(&mut changed, |t| t.0);
+    crate::sort::sort_by_whole_key(&mut changed, |t| t.0);
     changed.dedup();
     changed.extend((before..mesh.triangle_count()).map(|i| TriangleId(i as u32)));
     let mut new_vertices = applied.sources;
