@@ -3,6 +3,7 @@
 //! refinement's smoothing; which vertex moves where is theirs to choose.
 
 use nalgebra::{Point2, Point3};
+use smallvec::SmallVec;
 
 use super::{Mesh, TriangleId, VertexId};
 use crate::geometry::orient2d;
@@ -183,18 +184,22 @@ impl Mesh {
     }
 
     /// The other ends of the outline edges (one triangle, not a crack) at `v`: none for
-    /// an interior vertex, two for a vertex on a simple stretch of the outline.
-    pub(crate) fn outline_neighbours(&self, v: VertexId) -> Vec<VertexId> {
-        let mut out: Vec<VertexId> = self.stars[v.index()]
-            .iter()
-            .flat_map(|&t| self.triangles[t.index()].edges)
-            .map(|e| &self.edges[e.index()])
-            .filter(|edge| {
-                edge.vertices.contains(&v) && edge.triangles().1.is_none() && !edge.crack
-            })
-            .flat_map(|edge| edge.vertices)
-            .filter(|&w| w != v)
-            .collect();
+    /// an interior vertex, two for a vertex on a simple stretch of the outline. Inline,
+    /// not allocated: every cut asks it of each pinned vertex (a sheet's whole pinned
+    /// edge), and the allocations were most of a short progressive stretch's asking.
+    pub(crate) fn outline_neighbours(&self, v: VertexId) -> SmallVec<[VertexId; 4]> {
+        let mut out: SmallVec<[VertexId; 4]> = SmallVec::new();
+        // Pushed, not collected (SmallVec's `extend` from the chained iterator cost more
+        // than the scan).
+        for &t in &self.stars[v.index()] {
+            for &e in &self.triangles[t.index()].edges {
+                let edge = &self.edges[e.index()];
+                let [a, b] = edge.vertices;
+                if edge.triangles().1.is_none() && !edge.crack && (a == v || b == v) {
+                    out.push(if a == v { b } else { a });
+                }
+            }
+        }
         out.sort_unstable();
         out.dedup();
         out
