@@ -171,7 +171,7 @@ impl Simulation {
                 return Ok(unchanged(self));
             };
             let cut = &self.progressive[k];
-            nearest_parameter(&cut.path, cut.tip, to, &q)
+            NearestOnPath::new(&cut.path, cut.tip, to).nearest(&q)
         } else {
             to
         };
@@ -331,6 +331,7 @@ impl Simulation {
         };
         let size = cut.path.bounding_box();
         let reach = ON_PATH * (size.max - size.min).norm();
+        let nearest = NearestOnPath::new(&cut.path, from, to);
         let mut seen: Vec<VertexId> = Vec::new();
         let mut found: Vec<(PathParam, Point2<f64>, VertexId)> = Vec::new();
         for &t in &report.delta.changed_triangles {
@@ -347,7 +348,7 @@ impl Simulation {
                     }
                     seen.push(v);
                     let Some(p) = place(t, v) else { continue };
-                    let g = nearest_parameter(&cut.path, from, to, &p);
+                    let g = nearest.nearest(&p);
                     if cut.path.point(g).is_some_and(|q| (q - p).norm() <= reach) {
                         found.push((g, p, v));
                     }
@@ -412,53 +413,86 @@ impl Progressive {
     }
 }
 
-/// The parameter between `from` and `to` of the path's point nearest `q`: on each
-/// segment between them, the nearest of [`TIP_SAMPLES`] samples, then Newton's method
-/// within its bracket; the nearest of the segments' answers. Segment by segment, because
-/// at a corner of the path the distance has a kink: a search across it could settle on
-/// the far segment's own nearest point, a hair from `q`, while the near one passes
-/// through `q` (a tip found just past a corner 2e-4 from it started the next stretch
-/// off the crack: proptest).
-fn nearest_parameter(path: &CutPath, from: PathParam, to: PathParam, q: &Point2<f64>) -> PathParam {
-    let global = |p: PathParam| p.segment as f64 + p.t;
-    let (a, b) = (global(from), global(to));
-    let distance = |p: PathParam| path.point(p).map_or(f64::INFINITY, |x| (x - q).norm());
-    let last = to.segment.min(path.segments().len().saturating_sub(1));
-    let mut best = (distance(to), to);
-    for segment in from.segment..=last {
-        let (lo, hi) = ((a - segment as f64).max(0.0), (b - segment as f64).min(1.0));
-        if !(lo <= hi) {
-            continue;
-        }
-        let t = nearest_on_segment(path, segment, lo, hi, q);
-        let p = PathParam { segment, t };
-        let d = distance(p);
-        // The tip at the stretch's end exactly when it is there (no drift by the search).
-        if d < best.0 {
-            best = (d, p);
-        }
-    }
-    best.1
+/// The path between two parameters sampled once for many searches of the nearest point
+/// (a stretch's crack vertices each search it: sampling the path afresh for each was
+/// most of the search's cost).
+struct NearestOnPath<'a> {
+    path: &'a CutPath,
+    to: PathParam,
+    /// Each segment between the two parameters: its index, its parameter range, and its
+    /// [`TIP_SAMPLES`] + 1 evenly spaced samples with their points.
+    spans: Vec<(usize, f64, f64, Vec<(f64, Point2<f64>)>)>,
 }
 
-/// The parameter in `[lo, hi]` of segment `segment`'s point nearest `q`: the nearest of
-/// [`TIP_SAMPLES`] samples, then Newton's method on d/dt |B(t) - q|² / 2 = (B - q)·B'
-/// within its bracket (a step that leaves it bisects instead).
-fn nearest_on_segment(path: &CutPath, segment: usize, lo: f64, hi: f64, q: &Point2<f64>) -> f64 {
-    let Some(s) = path.segments().get(segment) else {
-        return lo;
-    };
+impl<'a> NearestOnPath<'a> {
+    fn new(path: &'a CutPath, from: PathParam, to: PathParam) -> Self {
+        let global = |p: PathParam| p.segment as f64 + p.t;
+        let (a, b) = (global(from), global(to));
+        let last = to.segment.min(path.segments().len().saturating_sub(1));
+        let spans = (from.segment..=last)
+            .filter_map(|segment| {
+                let (lo, hi) = ((a - segment as f64).max(0.0), (b - segment as f64).min(1.0));
+                let s = path.segments().get(segment).filter(|_| lo <= hi)?;
+                let step = (hi - lo) / TIP_SAMPLES as f64;
+                let samples = (0..=TIP_SAMPLES)
+                    .map(|i| {
+                        let t = lo + step * i as f64;
+                        (t, s.point(t))
+                    })
+                    .collect();
+                Some((segment, lo, hi, samples))
+            })
+            .collect();
+        NearestOnPath { path, to, spans }
+    }
+
+    /// The parameter between the two of the path's point nearest `q`: on each segment
+    /// between them, the nearest sample, then Newton's method within its bracket; the
+    /// nearest of the segments' answers. Segment by segment, because at a corner of the
+    /// path the distance has a kink: a search across it could settle on the far
+    /// segment's own nearest point, a hair from `q`, while the near one passes through
+    /// `q` (a tip found just past a corner 2e-4 from it started the next stretch off the
+    /// crack: proptest).
+    fn nearest(&self, q: &Point2<f64>) -> PathParam {
+        let distance = |p: PathParam| self.path.point(p).map_or(f64::INFINITY, |x| (x - q).norm());
+        let mut best = (distance(self.to), self.to);
+        for (segment, lo, hi, samples) in &self.spans {
+            let t = nearest_on_segment(&self.path.segments()[*segment], *lo, *hi, samples, q);
+            let p = PathParam {
+                segment: *segment,
+                t,
+            };
+            let d = distance(p);
+            // The tip at the stretch's end exactly when it is there (no drift by the search).
+            if d < best.0 {
+                best = (d, p);
+            }
+        }
+        best.1
+    }
+}
+
+/// The parameter in `[lo, hi]` of segment `s`'s point nearest `q`: the nearest of its
+/// `samples` (evenly spaced over the range), then Newton's method on
+/// d/dt |B(t) - q|² / 2 = (B - q)·B' within its bracket (a step that leaves it bisects
+/// instead).
+fn nearest_on_segment(
+    s: &Segment,
+    lo: f64,
+    hi: f64,
+    samples: &[(f64, Point2<f64>)],
+    q: &Point2<f64>,
+) -> f64 {
     let distance = |t: f64| (s.point(t) - q).norm();
     let step = (hi - lo) / TIP_SAMPLES as f64;
-    let (nearest, _) = (0..=TIP_SAMPLES)
-        .map(|i| {
-            let t = lo + step * i as f64;
-            (t, distance(t))
-        })
-        .fold(
-            (lo, f64::INFINITY),
-            |best, x| if x.1 < best.1 { x } else { best },
-        );
+    let (nearest, nearest_distance) =
+        samples
+            .iter()
+            .map(|&(t, p)| (t, (p - q).norm()))
+            .fold(
+                (lo, f64::INFINITY),
+                |best, x| if x.1 < best.1 { x } else { best },
+            );
     let (mut low, mut high) = ((nearest - step).max(lo), (nearest + step).min(hi));
     let mut t = nearest;
     for _ in 0..TIP_REFINEMENTS {
@@ -483,7 +517,7 @@ fn nearest_on_segment(path: &CutPath, segment: usize, lo: f64, hi: f64, q: &Poin
             break;
         }
     }
-    if distance(t) <= distance(nearest) {
+    if distance(t) <= nearest_distance {
         t
     } else {
         nearest
