@@ -1,5 +1,7 @@
 //! A cut path: segments joined end to start, open or closed.
 
+use std::sync::OnceLock;
+
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -72,17 +74,24 @@ impl Piece {
 /// A cut path: segments joined end to start.
 ///
 /// Deserialising validates like [`CutPath::new`] (joins, at least one segment).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(try_from = "CutPathData", into = "CutPathData")]
 pub struct CutPath {
     segments: Vec<Segment>,
     closed: bool,
-    /// Per segment, its cull boxes (see `cull_boxes`): a cheap, conservative
-    /// cull before the exact crossing test.
-    boxes: Vec<Vec<Aabb>>,
+    /// Per segment, its cull: a cheap, conservative test before the exact crossing
+    /// test.
+    culls: Vec<SegmentCull>,
     /// The segments' whole boxes in a hierarchy: an edge is tested against the
     /// segments near it only, not against every segment of a long polyline.
     tree: SegmentTree,
+}
+
+/// Two paths are equal when their segments are (the cull is made from them).
+impl PartialEq for CutPath {
+    fn eq(&self, other: &CutPath) -> bool {
+        self.segments == other.segments
+    }
 }
 
 /// The serialised form of a [`CutPath`]: its segments.
@@ -114,61 +123,100 @@ impl From<CutPath> for CutPathData {
 /// only edges the curve really passes.
 const CULL_PIECES: usize = 8;
 
-/// The cull boxes of a segment: for a curve, its whole box, then the `CULL_PIECES` coarse
-/// boxes over [k/8, (k+1)/8], then their fine boxes over [k/64, (k+1)/64]; a line has one.
-/// The whole box first: most edges near a path of several curves (a circle's four arcs)
-/// lie near one of them, and one test each rules out the others.
-fn cull_boxes(s: &Segment) -> Vec<Aabb> {
-    if s.degree() == 1 {
-        return vec![s.bounding_box()];
-    }
-    let piece_box = |t0: f64, t1: f64| {
-        let (points, count) = s.piece_points(t0, t1);
-        let mut b = Aabb::of(&points[..count]);
-        // Pad by the rounding of the subdivision, so the cull never drops a crossing.
-        let pad = CULL_PAD * (b.max - b.min).norm().max(b.max.coords.norm());
-        b.min -= nalgebra::Vector2::new(pad, pad);
-        b.max += nalgebra::Vector2::new(pad, pad);
-        b
-    };
-    let n = CULL_PIECES as f64;
-    let mut boxes = vec![s.bounding_box()];
-    boxes.extend((0..CULL_PIECES).map(|k| piece_box(k as f64 / n, (k + 1) as f64 / n)));
-    boxes.extend(
-        (0..CULL_PIECES * CULL_PIECES)
-            .map(|k| piece_box(k as f64 / (n * n), (k + 1) as f64 / (n * n))),
-    );
-    boxes
+/// A curve whose whole box is at most this many times an edge's box across is tested
+/// against that edge by its whole box alone: its pieces' boxes would rule out few such
+/// edges, and making them (73 subdivisions) cost more than the exact tests they spare
+/// on a short stretch of a progressive cut (a tenth of its instructions, callgrind).
+const WHOLE_BOX_EDGES: f64 = 4.0;
+
+/// A segment's crossing cull: its whole box (padded for rounding), and for a curve its
+/// pieces' boxes, each level made the first time a test needs it (a short curve never
+/// needs the fine one).
+#[derive(Clone, Debug)]
+struct SegmentCull {
+    whole: Aabb,
+    /// For a curve: the `CULL_PIECES` coarse boxes over [k/8, (k+1)/8].
+    coarse: OnceLock<Vec<Aabb>>,
+    /// For a curve: the fine boxes over [k/64, (k+1)/64], the coarse piece k's from
+    /// `k * CULL_PIECES` on.
+    fine: OnceLock<Vec<Aabb>>,
 }
 
-/// How many cull boxes a curve has: its whole box, the coarse ones and the fine ones.
-const CURVE_BOXES: usize = 1 + CULL_PIECES * (CULL_PIECES + 1);
+impl SegmentCull {
+    fn new(s: &Segment) -> SegmentCull {
+        SegmentCull {
+            whole: s.bounding_box(),
+            coarse: OnceLock::new(),
+            fine: OnceLock::new(),
+        }
+    }
 
-/// The finest cull boxes of a segment: the fine boxes of a curve, the one box of a line.
-fn finest(boxes: &[Aabb]) -> &[Aabb] {
-    if boxes.len() == CURVE_BOXES {
-        &boxes[1 + CULL_PIECES..]
-    } else {
-        boxes
+    /// The coarse boxes of curve `s` (this cull's segment).
+    fn coarse(&self, s: &Segment) -> &[Aabb] {
+        self.coarse.get_or_init(|| piece_boxes_of(s, CULL_PIECES))
+    }
+
+    /// The fine boxes of curve `s` (this cull's segment).
+    fn fine(&self, s: &Segment) -> &[Aabb] {
+        self.fine
+            .get_or_init(|| piece_boxes_of(s, CULL_PIECES * CULL_PIECES))
+    }
+
+    /// Whether `edge` overlaps a piece of segment `s` (this cull's): the whole box
+    /// first, then for a curve large beside the edge the coarse boxes, then the fine
+    /// boxes of each coarse piece it overlaps.
+    fn lets_through(&self, s: &Segment, edge: &Aabb) -> bool {
+        if !self.whole.overlaps(edge) {
+            return false;
+        }
+        if s.degree() == 1 || diagonal(&self.whole) <= WHOLE_BOX_EDGES * diagonal(edge) {
+            return true;
+        }
+        let (coarse, fine) = (self.coarse(s), self.fine(s));
+        coarse.iter().enumerate().any(|(k, b)| {
+            b.overlaps(edge)
+                && fine[k * CULL_PIECES..(k + 1) * CULL_PIECES]
+                    .iter()
+                    .any(|f| f.overlaps(edge))
+        })
+    }
+
+    /// Boxes that hold segment `s`'s pieces (this cull's), each at most `across` across
+    /// where the coarse or the whole box is, else the fine ones: the whole box of a line
+    /// or a short curve, a curve's coarse or fine boxes.
+    fn boxes_within(&self, s: &Segment, across: f64) -> &[Aabb] {
+        if s.degree() == 1 || diagonal(&self.whole) <= across {
+            return std::slice::from_ref(&self.whole);
+        }
+        let coarse = self.coarse(s);
+        if coarse.iter().all(|b| diagonal(b) <= across) {
+            coarse
+        } else {
+            self.fine(s)
+        }
     }
 }
 
-/// Whether `edge` overlaps a piece of the segment these cull boxes describe (the whole
-/// box first, then the coarse boxes, then the fine boxes of each coarse piece it overlaps).
-fn overlaps_a_piece(boxes: &[Aabb], edge: &Aabb) -> bool {
-    if boxes.len() != CURVE_BOXES {
-        return boxes.iter().any(|b| b.overlaps(edge));
-    }
-    if !boxes[0].overlaps(edge) {
-        return false;
-    }
-    let (coarse, fine) = boxes[1..].split_at(CULL_PIECES);
-    coarse.iter().enumerate().any(|(k, b)| {
-        b.overlaps(edge)
-            && fine[k * CULL_PIECES..(k + 1) * CULL_PIECES]
-                .iter()
-                .any(|f| f.overlaps(edge))
-    })
+/// A box's diagonal.
+fn diagonal(b: &Aabb) -> f64 {
+    (b.max - b.min).norm()
+}
+
+/// The boxes of a curve's `count` pieces over [k/count, (k+1)/count], each padded by the
+/// rounding of the subdivision that made it.
+fn piece_boxes_of(s: &Segment, count: usize) -> Vec<Aabb> {
+    let n = count as f64;
+    (0..count)
+        .map(|k| {
+            let (points, used) = s.piece_points(k as f64 / n, (k + 1) as f64 / n);
+            let mut b = Aabb::of(&points[..used]);
+            // Pad by the rounding of the subdivision, so the cull never drops a crossing.
+            let pad = CULL_PAD * (b.max - b.min).norm().max(b.max.coords.norm());
+            b.min -= nalgebra::Vector2::new(pad, pad);
+            b.max += nalgebra::Vector2::new(pad, pad);
+            b
+        })
+        .collect()
 }
 
 impl CutPath {
@@ -213,14 +261,14 @@ impl CutPath {
             let n = segments.len() - 1;
             segments[n] = segments[n].with_end(first);
         }
-        let boxes: Vec<Vec<Aabb>> = segments.iter().map(cull_boxes).collect();
-        // A segment's first cull box holds everything of it the cull lets through.
-        let whole: Vec<Aabb> = boxes.iter().map(|b| b[0]).collect();
+        let culls: Vec<SegmentCull> = segments.iter().map(SegmentCull::new).collect();
+        // A segment's whole box holds everything of it the cull lets through.
+        let whole: Vec<Aabb> = culls.iter().map(|c| c.whole).collect();
         let tree = SegmentTree::new(&whole);
         Ok(CutPath {
             segments,
             closed,
-            boxes,
+            culls,
             tree,
         })
     }
@@ -465,11 +513,15 @@ impl CutPath {
         out
     }
 
-    /// Boxes that hold segment `i`'s pieces, each its 1/64th of a curve (the crossing
-    /// cull's fine boxes, padded for rounding) or the whole of a line: an edge that
-    /// meets the segment overlaps one of them.
-    pub(crate) fn piece_boxes(&self, i: usize) -> &[Aabb] {
-        self.boxes.get(i).map_or(&[], |b| finest(b))
+    /// Boxes that hold segment `i`'s pieces (the crossing cull's, padded for rounding),
+    /// each at most `across` across where that is not finer than a 1/64th of a curve:
+    /// the whole box of a line or of a curve that small, else a curve's 1/8ths or
+    /// 1/64ths. An edge that meets the segment overlaps one of them.
+    pub(crate) fn piece_boxes(&self, i: usize, across: f64) -> &[Aabb] {
+        match (self.culls.get(i), self.segments.get(i)) {
+            (Some(cull), Some(s)) => cull.boxes_within(s, across),
+            _ => &[],
+        }
     }
 
     /// As [`CutPath::crossings`], appending to `out` and using `buf` as scratch: the cut
@@ -502,10 +554,10 @@ impl CutPath {
         // reported in).
         let near = self.tree.near(&edge_box);
         let first = near.start;
-        let candidates = self.segments[near.clone()].iter().zip(&self.boxes[near]);
-        for (k, (seg, boxes)) in candidates.enumerate() {
+        let candidates = self.segments[near.clone()].iter().zip(&self.culls[near]);
+        for (k, (seg, cull)) in candidates.enumerate() {
             let i = first + k;
-            if !overlaps_a_piece(boxes, &edge_box) {
+            if !cull.lets_through(seg, &edge_box) {
                 continue;
             }
             buf.clear();

@@ -673,11 +673,14 @@ fn along_segment(
 /// The edges that may meet the paths: the edges whose boxes overlap a box holding a
 /// piece of a path — for a straight segment a box per quarter of the broad phase's
 /// length scale (a quarter cell on a compact sheet) along it, for a curve the crossing
-/// cull's fine boxes (each holds its 1/64th of the segment, so no crossing is missed) —
-/// found through the grid cells under those boxes. Testing the triangles'
+/// cull's boxes of its pieces, the coarsest within that quarter or else the finest (each
+/// holds its piece of the segment, so no crossing is missed; a short curve's whole box,
+/// as a progressive cut's stretch has) — found through the grid cells under those boxes. Testing the triangles'
 /// and edges' own boxes, not just taking every edge in those cells, leaves a quarter of
 /// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
 fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<EdgeId> {
+    // The boxes' size, as a fraction of the length scale.
+    const QUARTER: f64 = 0.25;
     let scale = grid.length_scale();
     let pad = nalgebra::Vector2::new(1.0, 1.0) * (ON_EDGE * scale);
     let mut boxes: Vec<Aabb> = Vec::new();
@@ -690,7 +693,7 @@ fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<Edg
                     continue;
                 };
                 let (p, q) = (p0 + (q0 - p0) * u0, p0 + (q0 - p0) * u1);
-                let steps = ((q - p).norm() / (0.25 * scale)).ceil().clamp(1.0, 1e6) as usize;
+                let steps = ((q - p).norm() / (QUARTER * scale)).ceil().clamp(1.0, 1e6) as usize;
                 boxes.extend((0..steps).map(|k| {
                     let (a, b) = (
                         p + (q - p) * (k as f64 / steps as f64),
@@ -702,7 +705,7 @@ fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<Edg
                     }
                 }));
             } else {
-                boxes.extend(path.piece_boxes(i).iter().map(|b| Aabb {
+                boxes.extend(path.piece_boxes(i, QUARTER * scale).iter().map(|b| Aabb {
                     min: b.min - pad,
                     max: b.max + pad,
                 }));
