@@ -121,3 +121,45 @@ fn an_outline_vertex_snaps_onto_the_crossing_after_its_neighbour_slid() {
     assert_cut_invariants(&mesh, &before, &[&path]);
     assert_eq!(report.pieces, 2);
 }
+
+/// A closed triangle whose corner is a spike 0.03 degrees wide, its two sides passing a
+/// vertex a hair apart on the way out and on the way back (hunt finding, shrunk): the
+/// crossings beside the way back became that vertex and took its parameter, and with it
+/// the way out's passage through the same vertex, so the two were one passage and the
+/// spike beyond (0.43 long) was never cut.
+#[test]
+fn a_spike_passing_one_vertex_out_and_back_is_cut_to_its_tip() {
+    let (w, h) = (3.616479121003613, 4.1063742256395095);
+    let mut mesh = Mesh::grid(16, 4, w, h).unwrap();
+    let p = Point2::new;
+    let slit = CutPath::polyline(&[
+        p(3.5794231170255992, 0.0),
+        p(1.445844592490351, 3.4952865971393816),
+    ])
+    .unwrap();
+    let (a, b, c) = (
+        p(3.7889080076406265, 2.3874941955640607),
+        p(3.4061863959873135, 2.53137773799675),
+        p(0.6392491845478123, 3.5549354273973828),
+    );
+    let triangle = CutPath::polyline(&[a, b, c, a]).unwrap();
+    let tol = 0.01 * w.min(h);
+    let options = CutOptions {
+        chordal_tolerance: Some(tol),
+        ..CutOptions::default()
+    };
+    let before = Before::of(&mesh);
+    mesh.cut(&slit, &options).unwrap();
+    let report = mesh.cut(&triangle, &options).unwrap();
+    assert_cut_invariants(&mesh, &before, &[&slit, &triangle]);
+    assert_eq!(report.pieces, mesh.components().count);
+    for s in triangle.segments() {
+        for k in 0..=64 {
+            let q = s.point(k as f64 / 64.0);
+            if q.x > tol && q.y > tol && q.x < w - tol && q.y < h - tol {
+                let d = distance_to_crack(&mesh, q);
+                assert!(d <= tol, "path point {q:?} is {d} from the crack");
+            }
+        }
+    }
+}

@@ -467,9 +467,15 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                     // The passage takes the crossing's parameter: the piece on from it (or
                     // into it) is then judged by where the path runs beyond the turn, not
                     // inside it (its middle would lie across the crossed edge).
-                    let g = list[beside].g;
+                    // Only this passage's events: an earlier passage through `v` (a path
+                    // running out along a spike and back past `v` within a hair of it)
+                    // keeps its own parameter, or the two would be taken for one and the
+                    // spike lost (proptest).
+                    let (g, g_at) = (list[beside].g, list[at].g);
                     let mut i = at;
-                    while list[i].place == Place::Vertex(v) || list[i].point == point {
+                    while (list[i].place == Place::Vertex(v) || list[i].point == point)
+                        && (i == at || stays_near(path, list[i].g, g_at, point, reach))
+                    {
                         list[i].g = g;
                         match (at < beside, i.checked_sub(1)) {
                             (true, Some(j)) => i = j,
