@@ -574,6 +574,24 @@ fn a_stretch_from_where_the_last_left_the_sheet_cuts_the_cap_it_dips_into() {
 }
 
 #[test]
+fn a_stretch_back_in_a_hair_past_its_crossing_starts_where_the_crack_left() {
+    // A circle over the 10 x 10 sheet poking out of its left and top borders, in seven
+    // stretches (a proptest case). The fourth leaves the sheet on the left and ends at
+    // its last edge crossing, 1.3e-4 back in past the border: the way back in, a stub,
+    // is dropped, so its crack ends where it left. The next stretch started at that
+    // crossing inside, and the way in was never cut: the disc stayed on (two pieces
+    // against three at once). It starts where the crack left the sheet.
+    let path = CutPath::circle(
+        Point2::new(0.3467621204667099, 0.6762665334603685),
+        0.3670511181692194,
+    )
+    .unwrap();
+    let (whole, last, sim) = at_once_and_in_stretches(10, &path, 7);
+    assert_eq!((whole, last), (3, 3));
+    assert_eq!(sim.mesh().components().count, 3);
+}
+
+#[test]
 fn a_stretch_ending_on_the_border_cuts_the_corner_cap_as_at_once() {
     // A triangle over the 4 x 4 sheet whose second side clips its bottom-right corner
     // (in 1e-3 of the corner on the right border, out 1.3e-2 from it on the bottom), in

@@ -127,12 +127,13 @@ impl Cutter {
     }
 
     /// The last point where `path` crosses an edge of `mesh` before its end, found by the
-    /// cut's own crossing search (see `crate::incision::last_edge_crossing`).
+    /// cut's own crossing search, and whether it is on the outline (see
+    /// `crate::incision::last_edge_crossing`).
     pub(crate) fn last_edge_crossing(
         &mut self,
         mesh: &Mesh,
         path: &CutPath,
-    ) -> Option<nalgebra::Point2<f64>> {
+    ) -> Option<(nalgebra::Point2<f64>, bool)> {
         self.state.sync_with(mesh);
         crate::incision::last_edge_crossing(mesh, &mut self.state, path)
     }

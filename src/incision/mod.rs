@@ -69,36 +69,45 @@ pub(crate) enum CurvatureRule {
 }
 
 /// The last place along `path` (material space) where it crosses an edge of `mesh`
-/// strictly between its ends, as the cut would find it; `None` when it crosses none. A
-/// progressive cut ends each stretch there, on an edge, as a cut made at once has a
-/// vertex at every crossing, rather than a hair inside a triangle beside one.
+/// strictly between its ends, as the cut would find it, and whether it lies on the
+/// outline (on an edge of one triangle, or at a vertex on the boundary); `None` when it
+/// crosses none. A progressive cut ends each stretch there, on an edge, as a cut made at
+/// once has a vertex at every crossing, rather than a hair inside a triangle beside one.
 pub(crate) fn last_edge_crossing(
     mesh: &Mesh,
     state: &mut CutterState,
     path: &CutPath,
-) -> Option<Point2<f64>> {
+) -> Option<(Point2<f64>, bool)> {
     let crossings = locate::Crossings::find(mesh, state.grid(mesh), std::slice::from_ref(path));
     let end = crate::curve::PathParam {
         segment: path.segments().len() - 1,
         t: 1.0,
     };
-    crossings
+    let (e, _, c) = crossings
         .list
         .iter()
-        .map(|(_, _, c)| c.at)
-        .filter(|at| {
+        .filter(|(_, _, c)| {
             // Neither end: a stretch from a crack's tip on an edge crosses that edge at
             // its start.
             let apart = |p: Point2<f64>, q: Point2<f64>| {
                 (p - q).norm() > places::ROUNDING * (1.0 + p.coords.norm())
             };
-            *at < end
+            c.at < end
                 && path
-                    .point(*at)
+                    .point(c.at)
                     .is_some_and(|p| apart(p, path.end()) && apart(p, path.start()))
         })
-        .max_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal))
-        .and_then(|at| path.point(at))
+        .max_by(|a, b| {
+            a.2.at
+                .partial_cmp(&b.2.at)
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })?;
+    let edge = mesh.edge_row(*e);
+    let on_outline = edge.triangles().1.is_none()
+        || c.crossing
+            .at_end
+            .is_some_and(|k| mesh.is_on_boundary(edge.vertices[usize::from(k)]));
+    Some((path.point(c.at)?, on_outline))
 }
 
 /// Cut `mesh` along `paths`, leaving the vertices in `fixed` (sorted) where they are, and

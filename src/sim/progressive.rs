@@ -165,15 +165,20 @@ impl Simulation {
         // crossing, on an edge, where a cut made at once has a vertex too; the rest of
         // the way waits for the next stretch. With no crossing left before `to`, nothing
         // is cut yet.
-        let to = if cut.space == CutSpace::Material && to < end {
+        // Whether the stretch ends on the outline: where it runs to the blade (no
+        // crossing to stop at), the blade's point is taken as on it.
+        let (to, to_on_outline) = if cut.space == CutSpace::Material && to < end {
             let ahead = cut.stretch_to(to)?;
-            let Some(q) = self.cutter.last_edge_crossing(&self.mesh, &ahead) else {
+            let Some((q, on_outline)) = self.cutter.last_edge_crossing(&self.mesh, &ahead) else {
                 return Ok(unchanged(self));
             };
             let cut = &self.progressive[k];
-            NearestOnPath::new(&cut.path, cut.tip, to).nearest(&q)
+            (
+                NearestOnPath::new(&cut.path, cut.tip, to).nearest(&q),
+                on_outline,
+            )
         } else {
-            to
+            (to, true)
         };
         let cut = &self.progressive[k];
         if span(cut.tip, to) <= STRETCH_ROUNDING {
@@ -202,8 +207,16 @@ impl Simulation {
                 // stretch from there cut a stub back out to the outline, and the next a
                 // triangle of three crack edges off beside the vertex (proptest). The
                 // crack is through the sheet there: the next stretch starts at the
-                // crossing this one ended at.
-                cut.tip = if !tip_inside && to > tip { to } else { tip };
+                // crossing this one ended at, where that is on the outline. A stretch
+                // that left the sheet and came back in, its end a hair past the crossing
+                // back in (a stub, dropped), ended its crack where it left: the next
+                // starts there, or the way back in is never cut (a circle poking out of
+                // the sheet kept its disc on: proptest).
+                cut.tip = if !tip_inside && to > tip && to_on_outline {
+                    to
+                } else {
+                    tip
+                };
                 cut.tip_point = tip_point;
                 cut.tip_inside = tip_inside;
             }
