@@ -74,7 +74,7 @@ impl Piece {
 /// A cut path: segments joined end to start.
 ///
 /// Deserialising validates like [`CutPath::new`] (joins, at least one segment).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 #[serde(try_from = "CutPathData", into = "CutPathData")]
 pub struct CutPath {
     segments: Vec<Segment>,
@@ -85,6 +85,16 @@ pub struct CutPath {
     /// The segments' whole boxes in a hierarchy: an edge is tested against the
     /// segments near it only, not against every segment of a long polyline.
     tree: SegmentTree,
+}
+
+/// A path shows its segments and whether it is closed (the cull is made from them).
+impl std::fmt::Debug for CutPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CutPath")
+            .field("segments", &self.segments)
+            .field("closed", &self.closed)
+            .finish_non_exhaustive()
+    }
 }
 
 /// Two paths are equal when their segments are (the cull is made from them).
@@ -132,7 +142,7 @@ const WHOLE_BOX_EDGES: f64 = 4.0;
 /// A segment's crossing cull: its whole box (padded for rounding), and for a curve its
 /// pieces' boxes, each level made the first time a test needs it (a short curve never
 /// needs the fine one).
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 struct SegmentCull {
     whole: Aabb,
     /// For a curve: the `CULL_PIECES` coarse boxes over [k/8, (k+1)/8].
