@@ -442,3 +442,23 @@ fn two_crossings_a_hair_apart_beside_a_vertex_pass_through_it() {
     ];
     assert_sound_cuts_one_after_another(n, &fan_through(x, &shapes), false, false);
 }
+
+/// A polyline whose corner lies 9e-5 left of and 3.7e-5 below a vertex of the 17 x 17
+/// sheet, snapping and refinement off (hunt finding, shrunk): the cut passes through the
+/// vertex (the crossing beside it merged), and the corner, outside the triangle whose
+/// chain ends at that vertex, was moved onto that triangle's edge: a crack vertex 2.8e-5
+/// off the path.
+#[test]
+fn a_corner_just_past_a_vertex_the_cut_passes_leaves_no_vertex_off_the_path() {
+    let a = cut_through(
+        Point2::new(0.49990866040727294, 0.37496313907742257),
+        5.591894257253903,
+        0.12,
+        0.42702722372919427,
+        false,
+    );
+    let mut mesh = Mesh::grid(17, 17, 1.0, 1.0).unwrap();
+    let before = Before::of(&mesh);
+    let report = mesh.cut(&a, &options(false, false)).expect("a valid cut");
+    assert_sound(&mesh, &before, &[&a], report.pieces);
+}

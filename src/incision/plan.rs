@@ -474,11 +474,14 @@ pub(super) fn plan(
                 // touches the edge there, it is a point of the edge (a polyline whose
                 // corner lies 6e-13 inside a cell's diagonal where two other paths cross
                 // it, dropped, left its chord crossing theirs a hair beside the meeting
-                // point: proptest).
+                // point: proptest). Within that distance on either side: a point further
+                // outside (a polyline corner 3.7e-5 past the edge, beyond the vertex its
+                // chain ends at, merged a hair from it) is no point of this triangle, and
+                // moved onto the edge it made a crack vertex off the path (proptest).
                 let size = (corners[1] - corners[0])
                     .norm()
                     .max((corners[2] - corners[1]).norm());
-                if edge_distance(&corners, &bary) < NEAR_EDGE_POINT * size
+                if edge_distance(&corners, &bary).abs() < NEAR_EDGE_POINT * size
                     && boundary_place(mesh, t, &bary).is_none()
                 {
                     bary = onto_nearest_edge(&corners, &bary);
