@@ -139,9 +139,9 @@ const CULL_PIECES: usize = 8;
 /// on a short stretch of a progressive cut (a tenth of its instructions, callgrind).
 const WHOLE_BOX_EDGES: f64 = 4.0;
 
-/// A segment's crossing cull: its whole box (padded for rounding), and for a curve its
-/// pieces' boxes, each level made the first time a test needs it (a short curve never
-/// needs the fine one).
+/// A segment's crossing cull: its whole box (its control polygon's, which holds it), and
+/// for a curve its pieces' boxes, each level made the first time a test needs it (a
+/// short curve never needs the fine one).
 #[derive(Clone)]
 struct SegmentCull {
     whole: Aabb,

@@ -680,10 +680,11 @@ fn along_segment(
 /// piece of a path — for a straight segment a box per quarter of the broad phase's
 /// length scale (a quarter cell on a compact sheet) along it, for a curve the crossing
 /// cull's boxes of its pieces, the coarsest within that quarter or else the finest (each
-/// holds its piece of the segment, so no crossing is missed; a short curve's whole box,
-/// as a progressive cut's stretch has) — found through the grid cells under those boxes. Testing the triangles'
-/// and edges' own boxes, not just taking every edge in those cells, leaves a quarter of
-/// the edges for the exact test (1,788 edges for the punch of the 50 x 50 sheet before).
+/// holds its piece of the segment, so no crossing is missed; a short curve, as a
+/// progressive cut's stretch is, has its whole box) — found through the grid cells under
+/// those boxes. Testing the triangles' and edges' own boxes, not just taking every edge
+/// in those cells, leaves a quarter of the edges for the exact test (1,788 edges for the
+/// punch of the 50 x 50 sheet before).
 fn candidate_edges(mesh: &Mesh, grid: &BroadPhase, paths: &[CutPath]) -> Vec<EdgeId> {
     // The boxes' size, as a fraction of the length scale.
     const QUARTER: f64 = 0.25;
