@@ -36,15 +36,8 @@ proptest! {
                     // as running along it: a path poking 3e-4 into the sheet, a tenth of
                     // the tolerance, ends in a stub the cutter drops (the sliver it would
                     // make no refinement mends), which leaves nothing to cut (proptest).
-                    for s in path.segments() {
-                        for k in 0..=64 {
-                            let q = s.point(k as f64 / 64.0);
-                            let margin = tol;
-                            if q.x > margin && q.y > margin && q.x < size.x - margin && q.y < size.y - margin {
-                                let d = distance_to_crack(&mesh, q);
-                                prop_assert!(d <= tol * 1.0001 + 1e-12, "path point {:?} is {} from the crack", q, d);
-                            }
-                        }
+                    if let Some((q, d)) = uncovered_point(&mesh, path, tol, size) {
+                        prop_assert!(false, "path point {:?} is {} from the crack", q, d);
                     }
                 }
                 Err(e) => {
@@ -70,6 +63,23 @@ proptest! {
             prop_assert!(d <= 1e-12);
         }
     }
+}
+
+/// A point of `path` (65 samples a segment) more than the chordal tolerance `tol` inside
+/// the sheet `[0, size.x] x [0, size.y]` that lies further than `tol` from every crack
+/// edge, with that distance; `None` when the crack covers the path.
+fn uncovered_point(
+    mesh: &Mesh,
+    path: &CutPath,
+    tol: f64,
+    size: Point2<f64>,
+) -> Option<(Point2<f64>, f64)> {
+    path.segments()
+        .iter()
+        .flat_map(|s| (0..=64).map(move |k| s.point(k as f64 / 64.0)))
+        .filter(|q| q.x > tol && q.y > tol && q.x < size.x - tol && q.y < size.y - tol)
+        .map(|q| (q, distance_to_crack(mesh, q)))
+        .find(|&(_, d)| d > tol * 1.0001 + 1e-12)
 }
 
 /// An outline vertex snaps onto the point where the path leaves the sheet even when the
@@ -153,13 +163,9 @@ fn a_spike_passing_one_vertex_out_and_back_is_cut_to_its_tip() {
     let report = mesh.cut(&triangle, &options).unwrap();
     assert_cut_invariants(&mesh, &before, &[&slit, &triangle]);
     assert_eq!(report.pieces, mesh.components().count);
-    for s in triangle.segments() {
-        for k in 0..=64 {
-            let q = s.point(k as f64 / 64.0);
-            if q.x > tol && q.y > tol && q.x < w - tol && q.y < h - tol {
-                let d = distance_to_crack(&mesh, q);
-                assert!(d <= tol, "path point {q:?} is {d} from the crack");
-            }
-        }
-    }
+    let uncovered = uncovered_point(&mesh, &triangle, tol, Point2::new(w, h));
+    assert!(
+        uncovered.is_none(),
+        "path point and its distance to the crack: {uncovered:?}"
+    );
 }
