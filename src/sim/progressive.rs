@@ -432,9 +432,17 @@ impl Progressive {
 struct NearestOnPath<'a> {
     path: &'a CutPath,
     to: PathParam,
-    /// Each segment between the two parameters: its index, its parameter range, and its
-    /// [`TIP_SAMPLES`] + 1 evenly spaced samples with their points.
-    spans: Vec<(usize, f64, f64, Vec<(f64, Point2<f64>)>)>,
+    /// Each segment between the two parameters.
+    spans: Vec<SampledSpan>,
+}
+
+/// A segment's range between a search's two parameters, sampled.
+struct SampledSpan {
+    segment: usize,
+    lo: f64,
+    hi: f64,
+    /// [`TIP_SAMPLES`] + 1 evenly spaced parameters over `[lo, hi]` with their points.
+    samples: Vec<(f64, Point2<f64>)>,
 }
 
 impl<'a> NearestOnPath<'a> {
@@ -453,7 +461,12 @@ impl<'a> NearestOnPath<'a> {
                         (t, s.point(t))
                     })
                     .collect();
-                Some((segment, lo, hi, samples))
+                Some(SampledSpan {
+                    segment,
+                    lo,
+                    hi,
+                    samples,
+                })
             })
             .collect();
         NearestOnPath { path, to, spans }
@@ -469,10 +482,11 @@ impl<'a> NearestOnPath<'a> {
     fn nearest(&self, q: &Point2<f64>) -> PathParam {
         let distance = |p: PathParam| self.path.point(p).map_or(f64::INFINITY, |x| (x - q).norm());
         let mut best = (distance(self.to), self.to);
-        for (segment, lo, hi, samples) in &self.spans {
-            let t = nearest_on_segment(&self.path.segments()[*segment], *lo, *hi, samples, q);
+        for span in &self.spans {
+            let s = &self.path.segments()[span.segment];
+            let t = nearest_on_segment(s, span.lo, span.hi, &span.samples, q);
             let p = PathParam {
-                segment: *segment,
+                segment: span.segment,
                 t,
             };
             let d = distance(p);
