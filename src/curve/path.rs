@@ -523,10 +523,11 @@ impl CutPath {
         out
     }
 
-    /// Boxes that hold segment `i`'s pieces (the crossing cull's, padded for rounding),
-    /// each at most `across` across where that is not finer than a 1/64th of a curve:
-    /// the whole box of a line or of a curve that small, else a curve's 1/8ths or
-    /// 1/64ths. An edge that meets the segment overlaps one of them.
+    /// Boxes that hold segment `i`'s pieces (the crossing cull's: a piece's box padded
+    /// for rounding, the whole box its control polygon's), each at most `across` across
+    /// where that is not finer than a 1/64th of a curve: the whole box of a line or of a
+    /// curve that small, else a curve's 1/8ths or 1/64ths. An edge that meets the
+    /// segment overlaps one of them.
     pub(crate) fn piece_boxes(&self, i: usize, across: f64) -> &[Aabb] {
         match (self.culls.get(i), self.segments.get(i)) {
             (Some(cull), Some(s)) => cull.boxes_within(s, across),
