@@ -609,3 +609,25 @@ fn a_stretch_ending_on_the_border_cuts_the_corner_cap_as_at_once() {
     assert_eq!((whole, last), (4, 4));
     assert_eq!(sim.mesh().components().count, 4);
 }
+
+#[test]
+fn a_stretch_along_an_inner_edge_from_a_crack_vertex_beside_the_path_opens_it() {
+    // A closed quadrilateral over the 9 x 9 sheet in four stretches (a proptest case).
+    // An earlier stretch's refinement left a vertex 6.6e-5 beside the path, which the
+    // crack passes through; the last stretch runs from it along an inner edge, crossing
+    // it 3.6e-4 further on. Between the two the path bulges 3e-5 off the edge, inside one
+    // of its triangles: a chord there between two points of that triangle's edge lies
+    // along the edge and cut nothing, the quadrilateral stayed on (one piece against two
+    // at once). The piece is cut along the edge.
+    let corners = [
+        Point2::new(0.512515860960528, 0.7450135548334571),
+        Point2::new(0.31944243434799574, 0.685984983037099),
+        Point2::new(0.09378540035327945, 1.1186784220284012),
+        Point2::new(0.403925487385016, 0.7745073281989956),
+    ];
+    let path =
+        CutPath::polyline(&[corners[0], corners[1], corners[2], corners[3], corners[0]]).unwrap();
+    let (whole, last, sim) = at_once_and_in_stretches(9, &path, 4);
+    assert_eq!((whole, last), (2, 2));
+    assert_eq!(sim.mesh().components().count, 2);
+}

@@ -205,6 +205,7 @@ impl Planner<'_> {
         mid: Point2<f64>,
     ) -> Option<Choice> {
         let mut best: Option<(Choice, f64)> = None;
+        let mut beside_edge: Option<Choice> = None;
         for &a in group_a {
             for &b in group_b {
                 let (pa, pb) = (evs[a].place, evs[b].place);
@@ -215,6 +216,18 @@ impl Planner<'_> {
                     let along = (mid - u).dot(&d) / d.norm_squared();
                     if off <= ON_EDGE * d.norm() && (0.0..=1.0).contains(&along) {
                         return Some(Choice {
+                            a,
+                            b,
+                            triangle: TriangleId(0),
+                            along: Some(e),
+                        });
+                    }
+                    let inner = self.mesh.edge_row(e).triangles().1.is_some();
+                    if inner
+                        && off <= super::places::beside_passage_reach(d.norm(), self.tol)
+                        && (0.0..=1.0).contains(&along)
+                    {
+                        beside_edge = Some(Choice {
                             a,
                             b,
                             triangle: TriangleId(0),
@@ -242,8 +255,41 @@ impl Planner<'_> {
             }
         }
         // Below zero the piece's middle lies outside every shared triangle: outside the
-        // sheet, or across a hole.
-        best.filter(|(_, score)| *score >= -ON_EDGE).map(|(c, _)| c)
+        // sheet, or across a hole; or in a third triangle round a vertex the piece ends
+        // at beside the path, the piece running from that vertex a hair beside an inner
+        // edge of it to where it crosses the edge (a progressive stretch back to a crack
+        // vertex an earlier stretch's refinement left 6.6e-5 off the path, the edge
+        // crossed 3.6e-4 from it: the piece was dropped and the loop stayed shut,
+        // proptest). Within the reach of such a passage the piece runs along that edge.
+        best.filter(|(_, score)| *score >= -ON_EDGE)
+            .map(|(c, _)| c)
+            .or(beside_edge)
+    }
+
+    /// Cut the piece of path `j` between two plan points (with their parameters) along
+    /// edge `e`, which both lie on. A slit from tip to tip along one edge (a short path
+    /// whose ends are at, or were snapped onto, two points of an edge inside the sheet,
+    /// `slit`) needs a vertex between its tips to open, as inside one triangle: the
+    /// middle of the stretch, on the path to rounding (the path runs along the edge). It
+    /// splits the edge's two triangles.
+    fn cut_along(&mut self, e: EdgeId, a: (usize, f64), b: (usize, f64), j: usize, slit: bool) {
+        let mut chain: SmallVec<[(usize, f64); 3]> = smallvec::smallvec![a, b];
+        let [v0, v1] = self.mesh.edge_row(e).vertices;
+        let s_of = |i: usize| match self.plan.points[i].place {
+            Place::Vertex(v) if v == v0 => 0.0,
+            Place::Edge { s, .. } => s,
+            _ => 1.0,
+        };
+        if a.0 != b.0 && slit {
+            let s = 0.5 * (s_of(a.0) + s_of(b.0));
+            let (u, v) = (xy(self.mesh, v0), xy(self.mesh, v1));
+            let middle = self.point(Place::Edge { edge: e, s }, u + (v - u) * s);
+            chain.insert(1, (middle, 0.5 * (a.1 + b.1)));
+        }
+        for w in chain.windows(2) {
+            self.plan.along.push((e, w[0].0, w[1].0));
+            self.plan.chords.push(Chord::between(w[0], w[1], j));
+        }
     }
 
     /// The mesh edge both places lie on, if any.
@@ -354,28 +400,13 @@ pub(super) fn plan(
             let (ia, ib) = (ids[choice.a], ids[choice.b]);
             let t = match choice.along {
                 Some(e) => {
-                    let mut chain = vec![(ia, ga), (ib, gb)];
-                    // A slit from tip to tip along one edge (a short path whose ends are
-                    // at, or were snapped onto, two points of an edge inside the sheet)
-                    // needs a vertex between its tips to open, as inside one triangle
-                    // below: the middle of the stretch, on the path to rounding (the path
-                    // runs along the edge). It splits the edge's two triangles.
-                    let [v0, v1] = mesh.edge_row(e).vertices;
-                    let s_of = |i: usize| match p.plan.points[i].place {
-                        Place::Vertex(v) if v == v0 => 0.0,
-                        Place::Edge { s, .. } => s,
-                        _ => 1.0,
-                    };
-                    if ia != ib && whole_crack && tip(&p, ia) && tip(&p, ib) {
-                        let s = 0.5 * (s_of(ia) + s_of(ib));
-                        let (u, v) = (xy(mesh, v0), xy(mesh, v1));
-                        let middle = p.point(Place::Edge { edge: e, s }, u + (v - u) * s);
-                        chain.insert(1, (middle, 0.5 * (ga + gb)));
-                    }
-                    for w in chain.windows(2) {
-                        p.plan.along.push((e, w[0].0, w[1].0));
-                        p.plan.chords.push(Chord::between(w[0], w[1], j));
-                    }
+                    p.cut_along(
+                        e,
+                        (ia, ga),
+                        (ib, gb),
+                        j,
+                        whole_crack && tip(&p, ia) && tip(&p, ib),
+                    );
                     continue;
                 }
                 None => choice.triangle,
