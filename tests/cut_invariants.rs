@@ -169,3 +169,46 @@ fn a_spike_passing_one_vertex_out_and_back_is_cut_to_its_tip() {
         "path point and its distance to the crack: {uncovered:?}"
     );
 }
+
+/// A freehand polyline whose corners the plan drops beside one long crack edge (a snapped
+/// vertex at one end, a corner kept 0.4 further on), within 0.7 of the chordal tolerance
+/// of them all (proptest, shrunk): the refinement split that edge at the path point
+/// nearest its midpoint, between two dropped corners, and the new chord passed one of
+/// them 1.06 tolerances away. A split keeps both new chords as near the path as the edge
+/// was (a corner between serves where the nearest point does not).
+#[test]
+fn a_crack_edge_split_on_a_polyline_stays_within_the_tolerance_of_its_corners() {
+    let (w, h) = (2.6000351432580255, 4.083906530299633);
+    let mut mesh = Mesh::grid(7, 20, w, h).unwrap();
+    let p = Point2::new;
+    let path = CutPath::polyline(&[
+        p(0.5830116405798115, 3.6751588254601004),
+        p(0.5483856975458749, 3.6713654826467903),
+        p(0.5166366080843727, 3.6856951964978846),
+        p(0.4822114909715925, 3.680379494055114),
+        p(0.4512853140748241, 3.6964081235423314),
+        p(0.4164579663470376, 3.697041551467637),
+        p(0.3888304030156877, 3.67582686021226),
+        p(0.35472659375487764, 3.66873633310978),
+        p(0.31989473500915333, 3.66844138056),
+        p(0.285062876263429, 3.66814642801022),
+        p(0.2516091922822082, 3.6778519114486334),
+        p(0.21679021097806386, 3.6768599832101194),
+        p(0.18197122967391954, 3.6758680549716054),
+        p(0.15222717195467528, 3.693996386695263),
+        p(0.11775375439399569, 3.6890035055254633),
+        p(0.0832803368333161, 3.6840106243556634),
+        p(0.04880691927263651, 3.6790177431858635),
+        p(0.014333501711956922, 3.6740248620160636),
+    ])
+    .unwrap();
+    let tol = 0.01 * w.min(h);
+    let options = CutOptions {
+        chordal_tolerance: Some(tol),
+        ..CutOptions::default()
+    };
+    let before = Before::of(&mesh);
+    mesh.cut(&path, &options).unwrap();
+    assert_cut_invariants(&mesh, &before, &[&path]);
+    assert_eq!(uncovered_point(&mesh, &path, tol, Point2::new(w, h)), None);
+}

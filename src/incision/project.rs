@@ -4,8 +4,16 @@
 
 use nalgebra::Point2;
 
-use super::places::{ON_EDGE, SAME_PARAMETER};
+use smallvec::SmallVec;
+
+use super::bounds::chord_deviation;
+use super::places::{ON_EDGE, ROUNDING, SAME_PARAMETER};
 use crate::curve::CutPath;
+
+/// At most this many polyline corners between a crack edge's ends, the nearest the
+/// chord's midpoint, are tried as its split point (a freehand stroke's crack edge may
+/// stand for dozens).
+const MAX_SPLIT_CORNERS: usize = 64;
 
 /// Path parameters near which each path passes, sampled once per cut.
 pub(crate) struct Projector<'a> {
@@ -112,11 +120,19 @@ impl<'a> Projector<'a> {
     }
 
     /// The path point between crack-edge ends `a` and `b`, when one path holds both and
-    /// that point is within the chordal tolerance of the chord's midpoint.
+    /// that point is within the chordal tolerance of the chord's midpoint, and the two
+    /// chords it makes of the crack edge stray from the path no further than the edge
+    /// does (to rounding): the point nearest the chord's midpoint, or else the polyline
+    /// corner between the ends nearest it that keeps them so. A split on the path so
+    /// brings the crack nearer the path, never further (a polyline's corners dropped
+    /// beside a long crack edge: its midpoint's path point, between two of them, left a
+    /// chord 1.06 tolerances from the corner beside it, which the plan's chord had passed
+    /// within 0.7: proptest).
     pub(crate) fn between(&self, a: Point2<f64>, b: Point2<f64>) -> Option<Point2<f64>> {
         let scale = (b - a).norm();
         let mid = Point2::from((a.coords + b.coords) * 0.5);
         (0..self.paths.len()).find_map(|j| {
+            let path = &self.paths[j];
             // Both ends on one segment: the parameter midway is the point between them.
             // On different segments (the plan dropped a polyline corner a hair from the
             // crack's chord), the path point between them nearest the chord's midpoint.
@@ -131,14 +147,39 @@ impl<'a> Projector<'a> {
                 .iter()
                 .flat_map(|&ga| pb.iter().map(move |&gb| (ga, gb)))
                 .min_by(|x, y| (x.0 - x.1).abs().total_cmp(&(y.0 - y.1).abs()))?;
+            let (lo, hi, at_lo, at_hi) = if ga <= gb {
+                (ga, gb, a, b)
+            } else {
+                (gb, ga, b, a)
+            };
             let one_segment = ga.floor() == gb.floor() || ga.fract() == 0.0 || gb.fract() == 0.0;
             let g = if one_segment && (ga - gb).abs() <= 1.0 {
                 0.5 * (ga + gb)
             } else {
-                self.nearest_between(j, &mid, ga.min(gb), ga.max(gb))
+                self.nearest_between(j, &mid, lo, hi)
             };
-            let q = self.paths[j].point_at(g);
-            ((q - mid).norm() <= self.tolerance).then_some(q)
+            let allowed = chord_deviation(path, lo, hi, &at_lo, &at_hi)
+                + ROUNDING * (1.0 + at_lo.coords.amax().max(at_hi.coords.amax()));
+            let keeps = |g: f64| {
+                let q = path.point_at(g);
+                let straying = chord_deviation(path, lo, g, &at_lo, &q)
+                    .max(chord_deviation(path, g, hi, &q, &at_hi));
+                ((q - mid).norm() <= self.tolerance && straying <= allowed).then_some(q)
+            };
+            keeps(g).or_else(|| {
+                // The corners strictly between the ends, nearest the midpoint first.
+                let mut joints: SmallVec<[(f64, f64); 8]> = SmallVec::new();
+                let mut corner = lo.floor() + 1.0;
+                while corner < hi {
+                    joints.push((corner, (path.point_at(corner) - mid).norm()));
+                    corner += 1.0;
+                }
+                joints.sort_by(|x, y| x.1.total_cmp(&y.1));
+                joints
+                    .iter()
+                    .take(MAX_SPLIT_CORNERS)
+                    .find_map(|&(g, _)| keeps(g))
+            })
         })
     }
 }
