@@ -164,9 +164,9 @@ fn texture_space_circles_on_a_distorted_texture_leave_no_sliver_and_keep_the_are
     // onto the circles in position and texture alike (the surface stays, the texture in
     // a moved vertex's star is interpolated anew), so no sliver is left beside them. One
     // circle of the sixteen passes through a vertex nearly along a diagonal and crosses
-    // it a tenth of the way along (aspect ratio 3.82); the rest stay at or below 3.
+    // it a tenth of the way along: the short crack edge left triangles of aspect ratio
+    // 3.82 beside it until its far end slid along the circle.
     let sheet = distorted_grid(40);
-    let mut worst_of_each = Vec::new();
     for k in 0..16 {
         let turn = k as f64 * 0.7;
         let centre = Point2::new(0.5 + 0.15 * turn.cos(), 0.5 + 0.15 * turn.sin());
@@ -183,12 +183,9 @@ fn texture_space_circles_on_a_distorted_texture_leave_no_sliver_and_keep_the_are
         cut.check_conformity().unwrap();
         assert!((cut.rest_area() - sheet.rest_area()).abs() <= 1e-12 * sheet.rest_area());
         let worst = worst_changed(&cut, &report);
-        assert!(worst <= 4.0, "circle {k}: aspect ratio {worst}");
-        worst_of_each.push(worst);
+        assert!(worst <= 3.0, "circle {k}: aspect ratio {worst}");
         assert_crack_on_circle(&cut, centre, radius, k);
     }
-    let above = worst_of_each.iter().filter(|&&w| w > 3.0).count();
-    assert!(above <= 1, "{worst_of_each:?}");
 }
 
 #[test]

@@ -153,9 +153,11 @@ impl Cutter {
         if let Some(refine) = options.refine.as_ref().filter(|_| report.changed) {
             let projector = incision::Projector::new(paths, tolerance);
             let between = |a, b| projector.between(a, b);
+            let along = |a, p, b| projector.along_between(a, p, b);
             let crack_point = crate::refine::CrackPoint {
                 chart: crate::mesh::Chart::Material,
                 between: &between,
+                along: &along,
             };
             let refined = mesh.refine_with(
                 &report.delta.changed_triangles,

@@ -224,9 +224,16 @@ impl Cutter {
                 CrackSplits::AtMidpoints => None,
             };
             let between = |a, b| projector.as_ref().and_then(|p| p.between(a, b));
+            let along = |a, p, b| {
+                projector
+                    .as_ref()
+                    .map(|projector| projector.along_between(a, p, b))
+                    .unwrap_or_default()
+            };
             let crack_point = projector.as_ref().map(|_| CrackPoint {
                 chart: Chart::Texture,
                 between: &between,
+                along: &along,
             });
             // Where snapping may change the surface, the refinement may too, a little:
             // a cap beside the crack (a chords' joint a hair from an edge across a bend)

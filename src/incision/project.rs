@@ -15,6 +15,16 @@ use crate::curve::CutPath;
 /// stand for dozens).
 const MAX_SPLIT_CORNERS: usize = 64;
 
+/// How far along, from a crack vertex towards the path point midway between its crack
+/// neighbours, the points a slide tries lie: the whole way first (two crack edges of
+/// equal length along the path), then nearer.
+const SLIDE_FRACTIONS: [f64; 4] = [1.0, 0.75, 0.5, 0.25];
+
+/// A slid crack vertex's chords stay within this fraction of the chordal tolerance of
+/// the path: the margin the subdivision of a stretch keeps (its chords are within 0.9 of
+/// it).
+const SLIDE_DEVIATION_OF_TOLERANCE: f64 = 0.9;
+
 /// Path parameters near which each path passes, sampled once per cut.
 pub(crate) struct Projector<'a> {
     paths: &'a [CutPath],
@@ -181,5 +191,60 @@ impl<'a> Projector<'a> {
                     .find_map(|&(g, _)| keeps(g))
             })
         })
+    }
+
+    /// Points of the path to which crack vertex `p` between crack-edge ends `a` and `b`
+    /// may slide, nearest first: from `p` towards the path point midway between `a` and
+    /// `b` (by parameter), at [`SLIDE_FRACTIONS`] of the way, each kept only when both
+    /// chords to it, from `a` and to `b`, stay within the subdivision's margin of the
+    /// chordal tolerance of the path (so a polyline corner at `p` stays). The refinement
+    /// slides a crack vertex that a short crack edge leaves in a sliver (a path that
+    /// passes through a vertex and crosses one of its edges a tenth of the way along).
+    pub(crate) fn along_between(
+        &self,
+        a: Point2<f64>,
+        p: Point2<f64>,
+        b: Point2<f64>,
+    ) -> SmallVec<[Point2<f64>; 4]> {
+        let scale = (b - a).norm();
+        let mut out = SmallVec::new();
+        for j in 0..self.paths.len() {
+            let path = &self.paths[j];
+            let (pa, pp, pb) = (
+                self.parameters(j, &a, scale),
+                self.parameters(j, &p, scale),
+                self.parameters(j, &b, scale),
+            );
+            // The passes closest along the path with p's between a's and b's.
+            let Some((ga, gp, gb)) = pa
+                .iter()
+                .flat_map(|&ga| pb.iter().map(move |&gb| (ga, gb)))
+                .flat_map(|(ga, gb)| pp.iter().map(move |&gp| (ga, gp, gb)))
+                .filter(|&(ga, gp, gb)| (ga < gp && gp < gb) || (gb < gp && gp < ga))
+                .min_by(|x, y| (x.0 - x.2).abs().total_cmp(&(y.0 - y.2).abs()))
+            else {
+                continue;
+            };
+            let (lo, hi, at_lo, at_hi) = if ga < gb {
+                (ga, gb, a, b)
+            } else {
+                (gb, ga, b, a)
+            };
+            let middle = 0.5 * (lo + hi);
+            let margin = SLIDE_DEVIATION_OF_TOLERANCE * self.tolerance;
+            for fraction in SLIDE_FRACTIONS {
+                let g = gp + (middle - gp) * fraction;
+                let q = path.point_at(g);
+                let straying = chord_deviation(path, lo, g, &at_lo, &q)
+                    .max(chord_deviation(path, g, hi, &q, &at_hi));
+                if straying <= margin {
+                    out.push(q);
+                }
+            }
+            if !out.is_empty() {
+                break;
+            }
+        }
+        out
     }
 }

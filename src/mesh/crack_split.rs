@@ -1,12 +1,14 @@
-//! Splitting a crack edge on the cut's path rather than at its chord's midpoint: the
-//! refinement's bisection of a crack edge moves the new vertex (and its copies across the
-//! crack) onto the path, in the chart the path was drawn in (the rest x, y of a flat
-//! sheet or height field; the texture coordinates of any surface), so every crack vertex
-//! stays on the path. The point leaves the chord: one side of the crack gains the sliver
-//! between chord and path and the other loses it, which keeps the area only where both
-//! sides lie in one plane of the chart's map (always, for a flat sheet's material chart;
-//! for texture space, where the crack edge runs inside one original triangle, as a
-//! crossed triangle's re-triangulation makes it).
+//! Splitting a crack edge on the cut's path rather than at its chord's midpoint, and
+//! moving a crack vertex along it: the refinement's bisection of a crack edge moves the
+//! new vertex (and its copies across the crack) onto the path, and its slide of a crack
+//! vertex moves every copy to another point of the path, in the chart the path was drawn
+//! in (the rest x, y of a flat sheet or height field; the texture coordinates of any
+//! surface), so every crack vertex stays on the path. The point leaves the chord: one
+//! side of the crack gains the sliver between chord and path and the other loses it,
+//! which keeps the area only where both sides lie in one plane of the chart's map
+//! (always, for a flat sheet's material chart; for texture space, where the crack edge
+//! runs inside one original triangle, as a crossed triangle's re-triangulation makes it,
+//! or the whole star is flat).
 
 use nalgebra::{Point2, Point3};
 
@@ -218,6 +220,49 @@ impl Mesh {
         ];
         let total = orient2d(&c[0], &c[1], &c[2]);
         (o.iter().all(|&x| x >= 0.0) && total > 0.0).then(|| o.map(|x| x / total))
+    }
+
+    /// Where chart point `q` lies for each copy in `copies` (one material point on both
+    /// sides of a crack), seen in that copy's own star: the star triangle that holds it
+    /// best (the largest smallest barycentric coordinate, a hair below zero where `q` lies
+    /// just across the crack's chord on the other side) and its coordinates there. A
+    /// simulation carries each copy's move through its own side's deformation by them
+    /// (the two sides of an open crack have moved apart). In a flat star the chart's
+    /// coordinates are the rest shape's.
+    pub(crate) fn seam_move_records(
+        &self,
+        copies: &[VertexId],
+        q: Point2<f64>,
+        chart: Chart,
+    ) -> Option<Vec<super::MovedVertex>> {
+        copies
+            .iter()
+            .map(|&v| {
+                let mut best: Option<(TriangleId, [f64; 3], f64)> = None;
+                for &t in &self.stars[v.index()] {
+                    let c = self.chart_corners(chart, t)?;
+                    let total = orient2d(&c[0], &c[1], &c[2]);
+                    if !(total > 0.0) {
+                        return None;
+                    }
+                    let b = [
+                        orient2d(&c[1], &c[2], &q) / total,
+                        orient2d(&c[2], &c[0], &q) / total,
+                        orient2d(&c[0], &c[1], &q) / total,
+                    ];
+                    let score = b[0].min(b[1]).min(b[2]);
+                    if best.is_none_or(|(_, _, s)| score > s) {
+                        best = Some((t, b, score));
+                    }
+                }
+                let (t, bary, _) = best?;
+                Some(super::MovedVertex {
+                    id: v,
+                    corners: self.triangles[t.index()].vertices,
+                    bary,
+                })
+            })
+            .collect()
     }
 
     /// Move every copy in `copies` (one material point on both sides of a crack) to

@@ -276,8 +276,25 @@ impl Mesh {
 pub(super) const FLAT_STAR_SINE: f64 = 1e-12;
 
 impl Mesh {
+    /// The other ends of the crack edges (opened or not) at `v`, each once.
+    pub(crate) fn crack_ends_at(&self, v: VertexId) -> SmallVec<[VertexId; 4]> {
+        let mut out: SmallVec<[VertexId; 4]> = SmallVec::new();
+        for &t in &self.stars[v.index()] {
+            for &e in &self.triangles[t.index()].edges {
+                let edge = &self.edges[e.index()];
+                let [a, b] = edge.vertices;
+                if edge.crack && (a == v || b == v) {
+                    out.push(if a == v { b } else { a });
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// Whether an edge at `v` is a crack edge (opened or not).
-    pub(super) fn has_crack_edge_at(&self, v: VertexId) -> bool {
+    pub(crate) fn has_crack_edge_at(&self, v: VertexId) -> bool {
         self.stars[v.index()].iter().any(|&s| {
             self.triangles[s.index()].edges.iter().any(|&f| {
                 let edge = &self.edges[f.index()];
@@ -289,18 +306,25 @@ impl Mesh {
     /// Whether the triangles around `v` lie in one plane, facing one way (to a sine of
     /// [`FLAT_STAR_SINE`]).
     pub(crate) fn star_is_flat(&self, v: VertexId) -> bool {
-        let star = &self.stars[v.index()];
+        self.stars_are_flat(&[v])
+    }
+
+    /// Whether the triangles around every vertex of `vertices` (the copies of one
+    /// material point across a crack) lie in one plane, facing one way (to a sine of
+    /// [`FLAT_STAR_SINE`]).
+    pub(crate) fn stars_are_flat(&self, vertices: &[VertexId]) -> bool {
         let normal = |s: TriangleId| {
             let c = self.triangles[s.index()]
                 .vertices
                 .map(|u| self.positions[u.index()]);
             (c[1] - c[0]).cross(&(c[2] - c[0]))
         };
-        let Some(&first) = star.first() else {
+        let mut star = vertices.iter().flat_map(|v| &self.stars[v.index()]);
+        let Some(&first) = star.next() else {
             return false;
         };
         let first = normal(first);
-        star.iter().all(|&s| {
+        star.all(|&s| {
             let n = normal(s);
             n.dot(&first) > 0.0
                 && n.cross(&first).norm() <= FLAT_STAR_SINE * n.norm() * first.norm()

@@ -7,6 +7,7 @@
 //! split makes a worse triangle than the ones it replaces (Rivara's angle bound).
 
 use nalgebra::Point2;
+use smallvec::SmallVec;
 
 use super::{RefineLimits, RefineOptions, RefinedVertex};
 use crate::mesh::{Chart, EdgeId, Mesh, TriangleId, VertexId};
@@ -23,14 +24,22 @@ pub(super) struct Outcome {
     pub new_vertices: Vec<RefinedVertex>,
 }
 
-/// Where on its path a crack edge should be split, if the caller knows the path (the cut
-/// does): the chart the path was drawn in, and the path point between two of its points
-/// (a crack edge's ends there).
+/// Where on its path a crack edge should be split, or a crack vertex slid, if the caller
+/// knows the path (the cut does): the chart the path was drawn in, the path point between
+/// two of its points (a crack edge's ends there), and the points a crack vertex may slide
+/// to.
 #[derive(Copy, Clone)]
 pub(crate) struct CrackPoint<'a> {
     pub chart: Chart,
     pub between: &'a dyn Fn(Point2<f64>, Point2<f64>) -> Option<Point2<f64>>,
+    /// The path points a crack vertex (the second point) between two crack neighbours
+    /// (the first and third) may slide to, nearest first (see
+    /// `crate::incision::Projector::along_between`).
+    pub along: &'a dyn Fn(Point2<f64>, Point2<f64>, Point2<f64>) -> SlideTargets,
 }
+
+/// The path points a crack vertex may slide to, nearest first.
+pub(crate) type SlideTargets = SmallVec<[Point2<f64>; 4]>;
 
 struct Refiner<'a> {
     mesh: &'a mut Mesh,

@@ -8,6 +8,7 @@
 //! nothing of the cut except which triangles to start from, nor of FEM: what changed is
 //! returned so the caller can extend its [`crate::MeshDelta`].
 
+mod crack_slide;
 mod lepp;
 
 pub(crate) use lepp::CrackPoint;
@@ -52,8 +53,9 @@ pub struct RefineOptions {
     pub max_splits_per_triangle: usize,
     /// Sweeps of smoothing after the bisections (beyond the thesis): each free vertex of
     /// the refined region moves to its neighbours' centroid when that lowers its star's
-    /// worst aspect ratio. Crack, outline and fixed vertices stay; 0 turns it off; at most
-    /// [`MAX_SMOOTHING_SWEEPS`].
+    /// worst aspect ratio. Outline and fixed vertices stay; a crack vertex moves only
+    /// along its path, when the cut knows it, where a short crack edge leaves a sliver
+    /// (once, before the sweeps); 0 turns both off; at most [`MAX_SMOOTHING_SWEEPS`].
     pub smoothing_sweeps: usize,
 }
 
@@ -214,7 +216,16 @@ impl Mesh {
         region.extend((triangles_before..self.triangle_count()).map(TriangleId::from_index));
         region.sort_unstable();
         region.dedup();
+        // Crack vertices slide along the path first, so smoothing then sees the stars
+        // round them as they will stay.
+        let mut moved_vertices = Vec::new();
+        if let Some(crack) = crack_point {
+            let slid = crack_slide::slide_crack_vertices(self, &region, options, fixed, crack);
+            outcome.changed.extend_from_slice(&slid.changed);
+            moved_vertices = slid.moved;
+        }
         let smoothed = smooth::smooth(self, &region, options, fixed, bends);
+        moved_vertices.extend(smoothed.moved);
         outcome.changed.extend_from_slice(&smoothed.changed);
         outcome.changed.sort_unstable();
         outcome.changed.dedup();
@@ -237,7 +248,7 @@ impl Mesh {
             time_ms: start.elapsed().as_secs_f64() * 1e3,
             changed_triangles: outcome.changed,
             new_vertices: outcome.new_vertices,
-            moved_vertices: smoothed.moved,
+            moved_vertices,
         })
     }
 }

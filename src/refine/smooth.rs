@@ -26,7 +26,7 @@ use crate::mesh::{Mesh, TriangleId, VertexId};
 /// A move is kept when it lowers the star's worst aspect ratio by more than this
 /// fraction: below it, rounding would decide, and sweeps would shuffle vertices for
 /// nothing.
-const MIN_GAIN: f64 = 1e-6;
+pub(super) const MIN_GAIN: f64 = 1e-6;
 
 /// A star whose worst aspect ratio is at most this is left alone: the grid's own
 /// triangles are 1.41, and moving a vertex whose star is already this good buys nothing
@@ -71,7 +71,6 @@ pub(super) fn smooth(
     candidates.dedup();
     let mut link: Vec<VertexId> = Vec::new();
     let (mut now_shapes, mut moved_shapes) = (Vec::new(), Vec::new());
-    let worst = |shapes: &[Shape]| shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max);
     // A sweep after the first looks again only at the candidates a move of the last
     // sweep touched (the moved vertices and their neighbours): the others' stars are
     // as they were, and were left for a reason that still holds.
@@ -117,26 +116,7 @@ pub(super) fn smooth(
                 continue;
             };
             star_shapes(mesh, v, target.position(), &mut moved_shapes);
-            let ill = |s: &Shape| {
-                s.aspect_ratio > options.max_aspect_ratio && s.area_ratio > options.min_area_ratio
-            };
-            let newly_ill = now_shapes
-                .iter()
-                .zip(&moved_shapes)
-                .any(|(a, b)| ill(b) && !ill(a));
-            // The edge ratio alone cannot see a cap (three nearly collinear corners with
-            // edges 1, 1, 2 have ratio 2 and no area: a random-sequence test made one,
-            // with stiffness 1e28): the smallest angle may not shrink either.
-            let smallest = |shapes: &[Shape]| {
-                shapes
-                    .iter()
-                    .map(|s| s.min_angle_sine)
-                    .fold(f64::INFINITY, f64::min)
-            };
-            if newly_ill
-                || !(worst(&moved_shapes) < worst(&now_shapes) * (1.0 - MIN_GAIN))
-                || smallest(&moved_shapes) < smallest(&now_shapes)
-            {
+            if !improves(&now_shapes, &moved_shapes, options) {
                 continue;
             }
             // The mesh refuses a crack vertex, a vertex with seam copies and a fold.
@@ -173,6 +153,27 @@ pub(super) fn smooth(
     done.changed.sort_unstable();
     done.changed.dedup();
     done
+}
+
+/// Whether a star's triangles with its vertex moved (`moved`, in the order of `now`) are
+/// better than as they are: the worst aspect ratio lower by more than [`MIN_GAIN`], no
+/// triangle above the area floor newly ill-shaped, and the smallest angle no smaller.
+pub(super) fn improves(now: &[Shape], moved: &[Shape], options: &RefineOptions) -> bool {
+    let worst = |shapes: &[Shape]| shapes.iter().map(|s| s.aspect_ratio).fold(0.0, f64::max);
+    let ill = |s: &Shape| {
+        s.aspect_ratio > options.max_aspect_ratio && s.area_ratio > options.min_area_ratio
+    };
+    let newly_ill = now.iter().zip(moved).any(|(a, b)| ill(b) && !ill(a));
+    // The edge ratio alone cannot see a cap (three nearly collinear corners with edges
+    // 1, 1, 2 have ratio 2 and no area: a random-sequence test made one, with stiffness
+    // 1e28): the smallest angle may not shrink either.
+    let smallest = |shapes: &[Shape]| {
+        shapes
+            .iter()
+            .map(|s| s.min_angle_sine)
+            .fold(f64::INFINITY, f64::min)
+    };
+    !newly_ill && worst(moved) < worst(now) * (1.0 - MIN_GAIN) && smallest(moved) >= smallest(now)
 }
 
 /// Where a star is smoothed: the rest (x, y) when the star lies in one plane z = const
@@ -385,19 +386,24 @@ fn worst_squared_ratio(mesh: &Mesh, v: VertexId) -> f64 {
 }
 
 /// A star triangle's shape with the star's vertex placed somewhere.
-struct Shape {
+pub(super) struct Shape {
     /// Longest over shortest edge (3.10); infinite for a degenerate triangle.
-    aspect_ratio: f64,
+    pub aspect_ratio: f64,
     /// Area over the original element's.
-    area_ratio: f64,
+    pub area_ratio: f64,
     /// Sine of the smallest interior angle (at most 60 degrees, where the sine rises
     /// with the angle: it orders angles without an arctangent).
-    min_angle_sine: f64,
+    pub min_angle_sine: f64,
 }
 
 /// The shapes of `v`'s star triangles, in star order, with `v` at rest position `at`.
-fn star_shapes(mesh: &Mesh, v: VertexId, at: Point3<f64>, out: &mut Vec<Shape>) {
+pub(super) fn star_shapes(mesh: &Mesh, v: VertexId, at: Point3<f64>, out: &mut Vec<Shape>) {
     out.clear();
+    append_star_shapes(mesh, v, at, out);
+}
+
+/// [`star_shapes`] appended to `out`.
+pub(super) fn append_star_shapes(mesh: &Mesh, v: VertexId, at: Point3<f64>, out: &mut Vec<Shape>) {
     out.extend(mesh.triangles_around(v).iter().map(|&t| {
         let row = mesh.tri(t);
         let c = row.vertices.map(|w| if w == v { at } else { mesh.pos(w) });
