@@ -20,11 +20,6 @@ const MAX_SPLIT_CORNERS: usize = 64;
 /// equal length along the path), then nearer.
 const SLIDE_FRACTIONS: [f64; 4] = [1.0, 0.75, 0.5, 0.25];
 
-/// A slid crack vertex's chords stay within this fraction of the chordal tolerance of
-/// the path: the margin the subdivision of a stretch keeps (its chords are within 0.9 of
-/// it).
-const SLIDE_DEVIATION_OF_TOLERANCE: f64 = 0.9;
-
 /// Path parameters near which each path passes, sampled once per cut.
 pub(crate) struct Projector<'a> {
     paths: &'a [CutPath],
@@ -196,8 +191,9 @@ impl<'a> Projector<'a> {
     /// Points of the path to which crack vertex `p` between crack-edge ends `a` and `b`
     /// may slide, nearest first: from `p` towards the path point midway between `a` and
     /// `b` (by parameter), at [`SLIDE_FRACTIONS`] of the way, each kept only when both
-    /// chords to it, from `a` and to `b`, stay within the subdivision's margin of the
-    /// chordal tolerance of the path (so a polyline corner at `p` stays). The refinement
+    /// chords to it, from `a` and to `b`, stray from the path no further than the two
+    /// crack edges at `p` do (to rounding): the crack comes no further from the path
+    /// than the cut's report says, and a polyline corner at `p` stays. The refinement
     /// slides a crack vertex that a short crack edge leaves in a sliver (a path that
     /// passes through a vertex and crosses one of its edges a tenth of the way along).
     pub(crate) fn along_between(
@@ -231,13 +227,15 @@ impl<'a> Projector<'a> {
                 (gb, ga, b, a)
             };
             let middle = 0.5 * (lo + hi);
-            let margin = SLIDE_DEVIATION_OF_TOLERANCE * self.tolerance;
+            let allowed = chord_deviation(path, lo, gp, &at_lo, &p)
+                .max(chord_deviation(path, gp, hi, &p, &at_hi))
+                + ROUNDING * (1.0 + at_lo.coords.amax().max(at_hi.coords.amax()));
             for fraction in SLIDE_FRACTIONS {
                 let g = gp + (middle - gp) * fraction;
                 let q = path.point_at(g);
                 let straying = chord_deviation(path, lo, g, &at_lo, &q)
                     .max(chord_deviation(path, g, hi, &q, &at_hi));
-                if straying <= margin {
+                if straying <= allowed {
                     out.push(q);
                 }
             }

@@ -17,7 +17,7 @@ use nalgebra::Point2;
 
 use super::RefineOptions;
 use super::lepp::CrackPoint;
-use super::smooth::{Shape, Smoothed, append_star_shapes, improves};
+use super::smooth::{Shape, Smoothed, append_star_shapes, improves, worst_squared_ratio};
 use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// Slide the crack vertices of `region` along the path where that mends a sliver beside
@@ -44,7 +44,13 @@ pub(super) fn slide_crack_vertices(
         .iter()
         .filter(|t| t.index() < mesh.triangle_count())
         .flat_map(|&t| mesh.tri(t).vertices)
-        .filter(|&v| mesh.has_crack_edge_at(v))
+        // The cheap test first: a material point is tried when the star of one of its
+        // copies holds an ill-shaped triangle, and that copy is in the region too (the
+        // cut changed both sides of its crack).
+        .filter(|&v| {
+            worst_squared_ratio(mesh, v) > options.max_aspect_ratio * options.max_aspect_ratio
+                && mesh.has_crack_edge_at(v)
+        })
         .map(|v| representative(mesh, v))
         .collect();
     points.sort_unstable();

@@ -367,7 +367,7 @@ fn flat_star(mesh: &Mesh, v: VertexId) -> bool {
 }
 
 /// The square of the largest aspect ratio in `v`'s star as it is (no square roots).
-fn worst_squared_ratio(mesh: &Mesh, v: VertexId) -> f64 {
+pub(super) fn worst_squared_ratio(mesh: &Mesh, v: VertexId) -> f64 {
     mesh.triangles_around(v)
         .iter()
         .map(|&t| {
