@@ -28,6 +28,16 @@ use crate::mesh::{Mesh, TriangleId, VertexId};
 /// nothing.
 pub(super) const MIN_GAIN: f64 = 1e-6;
 
+/// Where the cut lets the surface bend near the crack, a star holding a triangle at or
+/// below this fraction of the refinement's area floor is left alone (the thesis's 3%
+/// floor makes it 0.3% of the original element); elsewhere one at or below the floor
+/// itself. Just below the floor lie the slivers bisection may not split and a move may
+/// mend (a blade across the torus left one of aspect ratio 5.49 beside a crack vertex,
+/// the star of its free corner holding triangles just below the floor), far below it the
+/// microscopic triangles a fuzzed cut leaves at a corner. Elsewhere the narrower rule
+/// stays: the wider one changed how a torn tube came apart (three pieces for two).
+const BENT_SMOOTHING_FLOOR_OF_AREA_FLOOR: f64 = 0.1;
+
 /// A star whose worst aspect ratio is at most this is left alone: the grid's own
 /// triangles are 1.41, and moving a vertex whose star is already this good buys nothing
 /// the refinement's aims measure (p95 2.5, max 3) while costing a move, a changed star
@@ -71,6 +81,11 @@ pub(super) fn smooth(
     candidates.dedup();
     let mut link: Vec<VertexId> = Vec::new();
     let (mut now_shapes, mut moved_shapes) = (Vec::new(), Vec::new());
+    let floor = if bends {
+        BENT_SMOOTHING_FLOOR_OF_AREA_FLOOR * options.min_area_ratio
+    } else {
+        options.min_area_ratio
+    };
     // A sweep after the first looks again only at the candidates a move of the last
     // sweep touched (the moved vertices and their neighbours): the others' stars are
     // as they were, and were left for a reason that still holds.
@@ -93,11 +108,11 @@ pub(super) fn smooth(
             // A star with a triangle at or below the area floor is left, as refinement
             // leaves such triangles: smoothing among them reshaped the micro-geometry a
             // fuzzed cut had left at the sheet's corner (triangles 1e-4 of an element),
-            // and a later cut there left a hanging node.
-            if now_shapes
-                .iter()
-                .any(|s| !(s.area_ratio > options.min_area_ratio))
-            {
+            // and a later cut there left a hanging node. Where the cut lets the surface
+            // bend near the crack, only a triangle far below the floor stops it: just
+            // below, where bisection stops, lie slivers beside crack vertices that a
+            // move mends.
+            if now_shapes.iter().any(|s| !(s.area_ratio > floor)) {
                 continue;
             }
             link.clear();
