@@ -374,3 +374,35 @@ fn a_snap_fraction_outside_its_range_is_refused_naming_it_and_the_mesh_is_unchan
         assert_eq!(cut, sphere);
     }
 }
+
+#[test]
+fn a_blade_across_the_torus_leaves_no_sliver_beside_a_crack_vertex_below_the_area_floor() {
+    // One of the forty planes of docs/method.md's table: bisection made a vertex a tenth
+    // of an edge off the plane beside a crack vertex, and the star of that vertex held
+    // triangles just below the area floor, so smoothing left it: aspect ratio 5.49.
+    let torus = Mesh::torus(0.4, 0.15, 60, 24).unwrap();
+    let blade = Blade::plane(
+        Point3::new(
+            0.057_691_046_722_817_66,
+            0.092_659_517_413_238,
+            -0.048_088_761_033_263_115,
+        ),
+        Vector3::new(
+            -0.177_011_026_395_615_94,
+            0.043_588_906_715_671_17,
+            0.529_426_852_384_047_1,
+        ),
+    )
+    .unwrap();
+    let mut cut = torus.clone();
+    let report = cut.cut_blade(&blade, &snapping_curved_stars()).unwrap();
+    let worst = report.refine.unwrap().after.aspect_ratio.max;
+    assert!(worst <= 3.0, "worst aspect ratio {worst}");
+    assert_oriented_manifold(&cut);
+    for p in crack_points(&cut) {
+        assert!(
+            blade.signed_distance(&p).abs() <= 1e-12,
+            "{p} off the plane"
+        );
+    }
+}
