@@ -188,6 +188,15 @@ impl Mesh {
     /// not allocated: every cut asks it of each pinned vertex (a sheet's whole pinned
     /// edge), and the allocations were most of a short progressive stretch's asking.
     pub(crate) fn outline_neighbours(&self, v: VertexId) -> SmallVec<[VertexId; 4]> {
+        self.edge_ends_at(v, |edge| edge.triangles().1.is_none() && !edge.crack)
+    }
+
+    /// The other ends of the edges at `v` that `keep` accepts, each once, sorted.
+    fn edge_ends_at(
+        &self,
+        v: VertexId,
+        keep: impl Fn(&super::Edge) -> bool,
+    ) -> SmallVec<[VertexId; 4]> {
         let mut out: SmallVec<[VertexId; 4]> = SmallVec::new();
         // Pushed, not collected (SmallVec's `extend` from the chained iterator cost more
         // than the scan).
@@ -195,7 +204,7 @@ impl Mesh {
             for &e in &self.triangles[t.index()].edges {
                 let edge = &self.edges[e.index()];
                 let [a, b] = edge.vertices;
-                if edge.triangles().1.is_none() && !edge.crack && (a == v || b == v) {
+                if (a == v || b == v) && keep(edge) {
                     out.push(if a == v { b } else { a });
                 }
             }
@@ -278,19 +287,7 @@ pub(super) const FLAT_STAR_SINE: f64 = 1e-12;
 impl Mesh {
     /// The other ends of the crack edges (opened or not) at `v`, each once.
     pub(crate) fn crack_ends_at(&self, v: VertexId) -> SmallVec<[VertexId; 4]> {
-        let mut out: SmallVec<[VertexId; 4]> = SmallVec::new();
-        for &t in &self.stars[v.index()] {
-            for &e in &self.triangles[t.index()].edges {
-                let edge = &self.edges[e.index()];
-                let [a, b] = edge.vertices;
-                if edge.crack && (a == v || b == v) {
-                    out.push(if a == v { b } else { a });
-                }
-            }
-        }
-        out.sort_unstable();
-        out.dedup();
-        out
+        self.edge_ends_at(v, |edge| edge.crack)
     }
 
     /// Whether an edge at `v` is a crack edge (opened or not).
