@@ -127,9 +127,10 @@ impl<'a> Projector<'a> {
     /// The path point between crack-edge ends `a` and `b`, when one path holds both and
     /// that point is within the chordal tolerance of the chord's midpoint, and the two
     /// chords it makes of the crack edge stray from the path no further than the edge
-    /// does (to rounding): the point nearest the chord's midpoint, or else the polyline
-    /// corner between the ends nearest it that keeps them so. A split on the path so
-    /// brings the crack nearer the path, never further (a polyline's corners dropped
+    /// does (to rounding): the parameter midway when both ends lie on one segment, else
+    /// the path point nearest the chord's midpoint, or failing that the polyline corner
+    /// between the ends nearest the midpoint that keeps the chords so. A split on the
+    /// path so brings the crack no further from the path (a polyline's corners dropped
     /// beside a long crack edge: its midpoint's path point, between two of them, left a
     /// chord 1.06 tolerances from the corner beside it, which the plan's chord had passed
     /// within 0.7: proptest).
