@@ -101,7 +101,7 @@ pub(super) fn build(
 }
 
 /// The crack's largest distance from the path: over every chord, at seventeen samples of
-/// its stretch of path. A chord whose bound is no more than the largest found so far
+/// its stretch of path and the polyline corners it passes ([`chord_straying`]). A chord whose bound is no more than the largest found so far
 /// cannot raise it: taken from the largest bound down, the samples stop there (the
 /// punch's report took a fifth less in a scratch harness). The result is the
 /// largest sample of all, whatever the bounds, so long as each bounds its chord's
@@ -137,12 +137,33 @@ fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
         }
         let c = &plan.chords[k];
         let (a, b) = ends(c);
-        worst = (0..=16)
-            .map(|i| {
-                let q = paths[c.path].point_at(c.g0 + (c.g1 - c.g0) * i as f64 / 16.0);
-                segment_distance(&a, &b, &q)
-            })
-            .fold(worst, f64::max);
+        worst = worst.max(chord_straying(&paths[c.path], c, &a, &b));
+    }
+    worst
+}
+
+/// How far chord `c` from `a` to `b` strays from its stretch of `path`: at seventeen
+/// samples of the stretch and at every polyline corner it passes (the plan drops the
+/// corners a freehand stroke's chord need not keep, and the farthest of them is where
+/// such a chord strays most; the samples alone put a proptest's crack 1.3% further from
+/// its path than reported). A chord with a bound spans no corner: the bounds are found
+/// for stretches on one segment.
+fn chord_straying(
+    path: &CutPath,
+    c: &super::plan::Chord,
+    a: &nalgebra::Point2<f64>,
+    b: &nalgebra::Point2<f64>,
+) -> f64 {
+    let at = |g: f64| segment_distance(a, b, &path.point_at(g));
+    let samples = (0..=16)
+        .map(|i| at(c.g0 + (c.g1 - c.g0) * i as f64 / 16.0))
+        .fold(0.0, f64::max);
+    let (lo, hi) = (c.g0.min(c.g1), c.g0.max(c.g1));
+    let mut worst = samples;
+    let mut corner = lo.floor() + 1.0;
+    while corner < hi {
+        worst = worst.max(at(corner));
+        corner += 1.0;
     }
     worst
 }
@@ -158,7 +179,7 @@ mod tests {
     use nalgebra::Point2;
     use proptest::prelude::*;
 
-    use super::{max_deviation, plan_point, segment_distance};
+    use super::{chord_straying, max_deviation, plan_point};
     use crate::curve::CutPath;
     use crate::incision::plan::Plan;
     use crate::incision::{intersect, locate, plan, snap};
@@ -170,12 +191,7 @@ mod tests {
             .iter()
             .map(|c| {
                 let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
-                (0..=16)
-                    .map(|i| {
-                        let g = c.g0 + (c.g1 - c.g0) * i as f64 / 16.0;
-                        segment_distance(&a, &b, &paths[c.path].point_at(g))
-                    })
-                    .fold(0.0, f64::max)
+                chord_straying(&paths[c.path], c, &a, &b)
             })
             .fold(0.0, f64::max)
     }
