@@ -190,10 +190,10 @@ impl<'a> Projector<'a> {
     }
 
     /// Points of the path to which crack vertex `p` between crack-edge ends `a` and `b`
-    /// may slide, nearest first: from `p` towards the path point midway between `a` and
-    /// `b` (by parameter), at [`SLIDE_FRACTIONS`] of the way, each kept only when both
-    /// chords to it, from `a` and to `b`, stray from the path no further than the two
-    /// crack edges at `p` do (to rounding): the crack comes no further from the path
+    /// may slide, the midway point first: from `p` towards the path point midway between
+    /// `a` and `b` (by parameter), at [`SLIDE_FRACTIONS`] of the way, each kept only when
+    /// both chords to it, from `a` and to `b`, stray from the path no further than the
+    /// two crack edges at `p` do (to rounding): the crack comes no further from the path
     /// than the cut's report says, and a polyline corner at `p` stays. The refinement
     /// slides a crack vertex that a short crack edge leaves in a sliver (a path that
     /// passes through a vertex and crosses one of its edges a tenth of the way along).

@@ -22,7 +22,7 @@ use crate::mesh::{Mesh, TriangleId, VertexId};
 
 /// Slide the crack vertices of `region` along the path where that mends a sliver beside
 /// a short crack edge; `fixed` (sorted) stays. Each material point is tried once, its
-/// candidates nearest first.
+/// candidates the midway point first.
 pub(super) fn slide_crack_vertices(
     mesh: &mut Mesh,
     region: &[TriangleId],

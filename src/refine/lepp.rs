@@ -33,12 +33,13 @@ pub(crate) struct CrackPoint<'a> {
     pub chart: Chart,
     pub between: &'a dyn Fn(Point2<f64>, Point2<f64>) -> Option<Point2<f64>>,
     /// The path points a crack vertex (the second point) between two crack neighbours
-    /// (the first and third) may slide to, nearest first (see
+    /// (the first and third) may slide to, the midway point first (see
     /// `crate::incision::Projector::along_between`).
     pub along: &'a dyn Fn(Point2<f64>, Point2<f64>, Point2<f64>) -> SlideTargets,
 }
 
-/// The path points a crack vertex may slide to, nearest first.
+/// The path points a crack vertex may slide to, the point midway between its crack
+/// neighbours first.
 pub(crate) type SlideTargets = SmallVec<[Point2<f64>; 4]>;
 
 struct Refiner<'a> {
