@@ -19,8 +19,7 @@ proptest! {
     #[test]
     fn random_cut_sequences_keep_every_invariant((mut mesh, paths) in sheet_and_cuts(3)) {
         let size = mesh.positions().iter().fold(Point2::new(0.0f64, 0.0), |m, p| Point2::new(m.x.max(p.x), m.y.max(p.y)));
-        let tol = 0.01 * size.x.min(size.y);
-        let options = CutOptions { chordal_tolerance: Some(tol), ..CutOptions::default() };
+        let (tol, options) = common::sheet_tolerance(size.x, size.y);
         let mut done: Vec<&CutPath> = Vec::new();
         for path in &paths {
             let before = mesh.clone();
@@ -122,11 +121,7 @@ fn an_outline_vertex_snaps_onto_the_crossing_after_its_neighbour_slid() {
     let (width, height) = (1.3690751630030151, 3.3800192121905654);
     let mut mesh = Mesh::grid(5, 5, width, height).unwrap();
     let before = Before::of(&mesh);
-    let tol = 0.01 * f64::min(width, height);
-    let options = CutOptions {
-        chordal_tolerance: Some(tol),
-        ..CutOptions::default()
-    };
+    let (_, options) = common::sheet_tolerance(width, height);
     let report = mesh.cut(&path, &options).unwrap();
     assert_cut_invariants(&mesh, &before, &[&path]);
     assert_eq!(report.pieces, 2);
@@ -153,11 +148,7 @@ fn a_spike_passing_one_vertex_out_and_back_is_cut_to_its_tip() {
         p(0.6392491845478123, 3.5549354273973828),
     );
     let triangle = CutPath::polyline(&[a, b, c, a]).unwrap();
-    let tol = 0.01 * w.min(h);
-    let options = CutOptions {
-        chordal_tolerance: Some(tol),
-        ..CutOptions::default()
-    };
+    let (tol, options) = common::sheet_tolerance(w, h);
     let before = Before::of(&mesh);
     mesh.cut(&slit, &options).unwrap();
     let report = mesh.cut(&triangle, &options).unwrap();
@@ -202,11 +193,7 @@ fn a_crack_edge_split_on_a_polyline_stays_within_the_tolerance_of_its_corners() 
         p(0.014333501711956922, 3.6740248620160636),
     ])
     .unwrap();
-    let tol = 0.01 * w.min(h);
-    let options = CutOptions {
-        chordal_tolerance: Some(tol),
-        ..CutOptions::default()
-    };
+    let (tol, options) = common::sheet_tolerance(w, h);
     let before = Before::of(&mesh);
     mesh.cut(&path, &options).unwrap();
     assert_cut_invariants(&mesh, &before, &[&path]);

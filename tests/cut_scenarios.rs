@@ -808,11 +808,7 @@ fn a_path_looping_back_to_end_beside_a_crossing_keeps_its_loop() {
         p(3.045724623108659, 0.25662726650863105),
     )
     .unwrap();
-    let tol = 0.01 * w.min(h);
-    let options = CutOptions {
-        chordal_tolerance: Some(tol),
-        ..CutOptions::default()
-    };
+    let (tol, options) = common::sheet_tolerance(w, h);
     let before = Before::of(&mesh);
     mesh.cut(&path, &options).unwrap();
     assert_cut_invariants(&mesh, &before, &[&path]);

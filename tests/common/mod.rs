@@ -6,6 +6,7 @@ pub mod invariants;
 pub mod strategies;
 pub mod surfaces;
 
+use incise::cut::CutOptions;
 use nalgebra::Matrix4;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -59,4 +60,15 @@ pub fn top_camera() -> (Matrix4<f64>, [f64; 2]) {
         0.0, 0.0, 0.0, 1.0,
     );
     (m, [800.0, 800.0])
+}
+
+/// The chordal tolerance the random cut sequences cut a `w` x `h` sheet with, a hundredth
+/// of its smaller side, and the options that set it.
+pub fn sheet_tolerance(w: f64, h: f64) -> (f64, CutOptions) {
+    let tol = 0.01 * w.min(h);
+    let options = CutOptions {
+        chordal_tolerance: Some(tol),
+        ..CutOptions::default()
+    };
+    (tol, options)
 }
