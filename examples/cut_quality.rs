@@ -10,7 +10,7 @@
 //! A last table cuts a sphere, a torus and a tube by planes, and by strokes through a
 //! camera, and the textured tube and a flat grid (its texture plain or distorted) by
 //! circles in texture space, with curved stars snapped onto the cut and without
-//! (`CutOptions::snap_curved_stars`).
+//! (`CutOptions::snap_curved_stars`), and the flat grid by circles grazing its sides.
 //!
 //! Three more tables cut every scenario of tests/cut_scenarios.rs with the default options,
 //! with the refinement threshold d at 2.5 instead of 3, and with the area floor at 1%
@@ -169,7 +169,8 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
         }
     }
     screen_strokes(if planes < 40 { 2 } else { 16 })?;
-    texture_circles(if planes < 40 { 2 } else { 16 })
+    texture_circles(if planes < 40 { 2 } else { 16 })?;
+    grazing_circles(if planes < 40 { 2 } else { 16 })
 }
 
 /// The flat unit `n` x `n` sheet turned about a slanted axis: flat, in no coordinate
@@ -277,6 +278,33 @@ fn texture_circles(circles: usize) -> Result<(), incise::Error> {
                 snap_curved_stars,
             );
         }
+    }
+    Ok(())
+}
+
+/// Circles about the middle of the flat 40 x 40 grid meeting its four sides at small
+/// angles, from half a degree to two: the flat sheet's case of a stroke grazing the
+/// tube's rim, the cut and the outline closing a wedge no triangle of the thesis's
+/// quality fills above the area floor. A row each, as in [`curved_surfaces`].
+fn grazing_circles(circles: usize) -> Result<(), incise::Error> {
+    let grid = Mesh::grid(40, 40, 1.0, 1.0)?;
+    for snap_curved_stars in [false, true] {
+        let options = CutOptions {
+            snap_curved_stars,
+            ..CutOptions::default()
+        };
+        let mut tally = Tally::default();
+        for k in 0..circles {
+            let angle = (0.5 + 1.5 * k as f64 / (circles - 1).max(1) as f64).to_radians();
+            let circle = CutPath::circle(Point2::new(0.5, 0.5), 0.5 / angle.cos())?;
+            let mut cut = grid.clone();
+            let report = cut.cut(&circle, &options)?;
+            tally.add(&report, grid.rest_area(), cut.rest_area());
+        }
+        tally.print(
+            "circles grazing the flat 40 x 40 grid's sides (0.5 to 2 degrees)",
+            snap_curved_stars,
+        );
     }
     Ok(())
 }

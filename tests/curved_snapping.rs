@@ -406,3 +406,113 @@ fn a_blade_across_the_torus_leaves_no_sliver_beside_a_crack_vertex_below_the_are
         );
     }
 }
+
+/// The camera of docs/method.md's stroke rows for `mesh`, and `count` strokes spread over
+/// its height on the screen (four clicks each, wider than the surface on both sides).
+fn strokes_across(mesh: &Mesh, count: usize) -> (nalgebra::Matrix4<f64>, Vec<[[f64; 2]; 4]>) {
+    let p = mesh.positions();
+    let lo = p.iter().fold(p[0], |a, b| a.inf(b));
+    let hi = p.iter().fold(p[0], |a, b| a.sup(b));
+    let (centre, size) = (nalgebra::center(&lo, &hi), (hi - lo).norm());
+    let eye = centre + Vector3::new(2.5, 0.3, 0.4) * (size / 1.8);
+    let view_projection = Perspective3::new(1.0, 0.9, 0.01, 20.0).to_homogeneous()
+        * Isometry3::look_at_rh(&eye, &centre, &Vector3::z()).to_homogeneous();
+    let camera = incise::Camera::new(view_projection, VIEWPORT).unwrap();
+    let (mut top, mut bottom, mut left, mut right) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for q in camera.project_all(p).into_iter().flatten() {
+        let (x, y) = (
+            (q.x + 1.0) * 0.5 * VIEWPORT[0],
+            (1.0 - q.y) * 0.5 * VIEWPORT[1],
+        );
+        (top, bottom) = (top.min(y), bottom.max(y));
+        (left, right) = (left.min(x), right.max(x));
+    }
+    let strokes = (0..count)
+        .map(|k| {
+            let y = top + (bottom - top) * (k as f64 + 0.5) / count as f64;
+            let (x0, x1) = (left - 40.0, right + 40.0);
+            let w = x1 - x0;
+            [
+                [x0, y],
+                [x0 + 0.4 * w, y + 0.06 * w],
+                [x0 + 0.6 * w, y - 0.05 * w],
+                [x1, y + 0.02 * w],
+            ]
+        })
+        .collect();
+    (view_projection, strokes)
+}
+
+const VIEWPORT: [f64; 2] = [800.0, 800.0];
+
+#[test]
+fn every_ill_shaped_triangle_a_stroke_leaves_on_a_curved_surface_is_one_the_report_accounts_for() {
+    // The flat sheet's standard (tests/cut_scenarios.rs): a triangle above d is left only
+    // where the report says why, below the area floor or on a crack edge refinement may
+    // not split. docs/method.md's stroke rows, every stroke across the torus and the tube.
+    for mesh in [
+        Mesh::torus(0.4, 0.15, 60, 24).unwrap(),
+        Mesh::tube(0.2, 1.0, 40, 40).unwrap(),
+    ] {
+        let (camera, strokes) = strokes_across(&mesh, 16);
+        for (k, clicks) in strokes.iter().enumerate() {
+            let config = SimConfig {
+                cut: snapping_curved_stars(),
+                ..SimConfig::default()
+            };
+            let mut sim = Simulation::new(mesh.clone(), Material::default(), config).unwrap();
+            let report = sim.cut_screen(&camera, VIEWPORT, clicks).unwrap();
+            let refined = report.refine.as_ref().unwrap();
+            let d = refined_options().max_aspect_ratio;
+            let ill_shaped = report
+                .delta
+                .changed_triangles
+                .iter()
+                .filter(|&&t| sim.mesh().aspect_ratio(t).unwrap() > d)
+                .count();
+            let limits = refined.limits;
+            assert_eq!(
+                ill_shaped,
+                limits.below_area_floor + limits.blocked_by_crack,
+                "stroke {k}: {limits:?}"
+            );
+            assert!(
+                !limits.budget_exhausted && !limits.edit_refused,
+                "stroke {k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn with_the_area_floor_at_one_percent_every_stroke_across_the_torus_meets_the_worst_aspect_ratio_aim()
+ {
+    // As on the flat sheet (the flower and the loop of tests/cut_scenarios.rs): the two
+    // strokes that leave a triangle above 3 leave it just below the thesis's 3% floor
+    // (a bisection vertex a twentieth of an edge beside a crack vertex), and a lower
+    // floor lets refinement mend it.
+    let torus = Mesh::torus(0.4, 0.15, 60, 24).unwrap();
+    let (camera, strokes) = strokes_across(&torus, 16);
+    let options = CutOptions {
+        refine: Some(incise::RefineOptions {
+            min_area_ratio: 0.01,
+            ..refined_options()
+        }),
+        ..snapping_curved_stars()
+    };
+    for (k, clicks) in strokes.iter().enumerate() {
+        let config = SimConfig {
+            cut: options,
+            ..SimConfig::default()
+        };
+        let mut sim = Simulation::new(torus.clone(), Material::default(), config).unwrap();
+        let report = sim.cut_screen(&camera, VIEWPORT, clicks).unwrap();
+        let worst = report.refine.unwrap().after.aspect_ratio.max;
+        assert!(worst <= 3.0, "stroke {k}: worst aspect ratio {worst}");
+        assert_oriented_manifold(sim.mesh());
+    }
+}
+
+fn refined_options() -> incise::RefineOptions {
+    snapping_curved_stars().refine.unwrap()
+}

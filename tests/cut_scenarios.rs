@@ -85,6 +85,20 @@ fn a_smooth_cut_right_through_makes_two_pieces() {
 }
 
 #[test]
+fn circles_grazing_the_sheets_sides_cut_off_its_corners_leaving_ill_shaped_triangles_only_below_the_area_floor()
+ {
+    // A cut meeting the outline at a small angle closes a strip with it thinner than an
+    // element; triangles of the thesis's quality there would lie below the area floor, so
+    // refinement leaves the strip's slivers and the report counts them (docs/method.md
+    // §1: a stroke grazing a tube's rim leaves the same). Half a degree to two.
+    for degrees in [0.5, 1.0, 1.5, 2.0] {
+        let mut mesh = Mesh::grid(40, 40, 1.0, 1.0).unwrap();
+        let circle = CutPath::circle(p(0.5, 0.5), 0.5 / f64::to_radians(degrees).cos()).unwrap();
+        assert_eq!(cut(&mut mesh, &circle), 5, "{degrees} degrees");
+    }
+}
+
+#[test]
 fn a_partial_cut_ending_inside_keeps_one_piece() {
     let mut mesh = sheet();
     let path = CutPath::cubic(p(-0.1, 0.45), p(0.2, 0.6), p(0.4, 0.3), p(0.55, 0.52)).unwrap();
