@@ -15,7 +15,8 @@ proptest! {
 
     /// After every cut of a random sequence: conformal, area kept, counter-clockwise,
     /// crack on the paths, the path inside the sheet covered by crack edges within the
-    /// chordal tolerance; a refused cut changes nothing.
+    /// reported deviation (itself within the chordal tolerance); a refused cut changes
+    /// nothing.
     #[test]
     fn random_cut_sequences_keep_every_invariant((mut mesh, paths) in sheet_and_cuts(3)) {
         let size = mesh.positions().iter().fold(Point2::new(0.0f64, 0.0), |m, p| Point2::new(m.x.max(p.x), m.y.max(p.y)));
@@ -31,12 +32,14 @@ proptest! {
                     prop_assert_eq!(report.pieces, mesh.components().count);
                     prop_assert!(report.max_deviation <= tol * 1.0001, "deviation {}", report.max_deviation);
                     // Coverage: path points more than the chordal tolerance inside the
-                    // sheet lie near a crack edge. Nearer the outline the path may be cut
-                    // as running along it: a path poking 3e-4 into the sheet, a tenth of
-                    // the tolerance, ends in a stub the cutter drops (the sliver it would
-                    // make no refinement mends), which leaves nothing to cut (proptest).
-                    if let Some((q, d)) = uncovered_point(&mesh, path, tol, size) {
-                        prop_assert!(false, "path point {:?} is {} from the crack", q, d);
+                    // sheet lie within the reported deviation of a crack edge. Nearer the
+                    // outline the path may be cut as running along it: a path poking
+                    // 3e-4 into the sheet, a tenth of the tolerance, ends in a stub the
+                    // cutter drops (the sliver it would make no refinement mends), which
+                    // leaves nothing to cut (proptest).
+                    let reach = report.max_deviation * (1.0 + DEVIATION_ACCURACY) + 1e-12;
+                    if let Some((q, d)) = uncovered_point(&mesh, path, tol, reach, size) {
+                        prop_assert!(false, "path point {:?} is {} from the crack, reported {}", q, d, report.max_deviation);
                     }
                 }
                 Err(e) => {
@@ -64,21 +67,26 @@ proptest! {
     }
 }
 
-/// A point of `path` (65 samples a segment) more than the chordal tolerance `tol` inside
-/// the sheet `[0, size.x] x [0, size.y]` that lies further than `tol` from every crack
+/// How closely the report's deviation finds the crack's largest distance from the path
+/// (`src/incision/report.rs` searches each chord's stretch to a thousandth).
+const DEVIATION_ACCURACY: f64 = 2e-3;
+
+/// A point of `path` (129 samples a segment) more than the chordal tolerance `tol` inside
+/// the sheet `[0, size.x] x [0, size.y]` that lies further than `reach` from every crack
 /// edge, with that distance; `None` when the crack covers the path.
 fn uncovered_point(
     mesh: &Mesh,
     path: &CutPath,
     tol: f64,
+    reach: f64,
     size: Point2<f64>,
 ) -> Option<(Point2<f64>, f64)> {
     path.segments()
         .iter()
-        .flat_map(|s| (0..=64).map(move |k| s.point(k as f64 / 64.0)))
+        .flat_map(|s| (0..=128).map(move |k| s.point(k as f64 / 128.0)))
         .filter(|q| q.x > tol && q.y > tol && q.x < size.x - tol && q.y < size.y - tol)
         .map(|q| (q, distance_to_crack(mesh, q)))
-        .find(|&(_, d)| d > tol * 1.0001 + 1e-12)
+        .find(|&(_, d)| d > reach)
 }
 
 /// An outline vertex snaps onto the point where the path leaves the sheet even when the
@@ -154,7 +162,9 @@ fn a_spike_passing_one_vertex_out_and_back_is_cut_to_its_tip() {
     let report = mesh.cut(&triangle, &options).unwrap();
     assert_cut_invariants(&mesh, &before, &[&slit, &triangle]);
     assert_eq!(report.pieces, mesh.components().count);
-    let uncovered = uncovered_point(&mesh, &triangle, tol, Point2::new(w, h));
+    let reach = report.max_deviation * (1.0 + DEVIATION_ACCURACY) + 1e-12;
+    assert!(report.max_deviation <= tol);
+    let uncovered = uncovered_point(&mesh, &triangle, tol, reach, Point2::new(w, h));
     assert!(
         uncovered.is_none(),
         "path point and its distance to the crack: {uncovered:?}"
@@ -195,7 +205,97 @@ fn a_crack_edge_split_on_a_polyline_stays_within_the_tolerance_of_its_corners() 
     .unwrap();
     let (tol, options) = common::sheet_tolerance(w, h);
     let before = Before::of(&mesh);
-    mesh.cut(&path, &options).unwrap();
+    let report = mesh.cut(&path, &options).unwrap();
     assert_cut_invariants(&mesh, &before, &[&path]);
-    assert_eq!(uncovered_point(&mesh, &path, tol, Point2::new(w, h)), None);
+    assert!(report.max_deviation <= tol);
+    let reach = report.max_deviation * (1.0 + DEVIATION_ACCURACY) + 1e-12;
+    assert_eq!(
+        uncovered_point(&mesh, &path, tol, reach, Point2::new(w, h)),
+        None
+    );
+}
+
+/// The report's deviation is at least the distance from the crack of the path point
+/// `q` (to rounding: the two measure it along different sums), and within the chordal
+/// tolerance of the sheet `w` x `h`.
+fn assert_deviation_counts(
+    mesh: &Mesh,
+    report: &incise::CutReport,
+    q: Point2<f64>,
+    w: f64,
+    h: f64,
+) {
+    let (tol, _) = common::sheet_tolerance(w, h);
+    let d = distance_to_crack(mesh, q);
+    assert!(d > 1e-4 * tol, "the point lies on the crack: {d}");
+    assert!(
+        report.max_deviation >= d * (1.0 - 1e-12) && report.max_deviation <= tol,
+        "point {q:?} {d} from the crack, reported {} (tolerance {tol})",
+        report.max_deviation
+    );
+}
+
+/// A cubic ending inside a triangle a hair past its last crossing: the cutter drops the
+/// stub (it would make a sliver), and the path's end lies that far from the crack's
+/// (proptest, shrunk: the report left it out, 4% short).
+#[test]
+fn a_tip_stub_the_cut_drops_counts_in_the_reported_deviation() {
+    let p = Point2::new;
+    let end = p(0.164_766_709_128_811_7, 1.757_406_772_918_982_8);
+    let path = CutPath::cubic(
+        p(0.166_023_025_210_914_64, 1.457_989_696_164_523_1),
+        p(0.119_841_688_574_933_48, 0.901_064_338_170_694_8),
+        p(-0.032_062_011_052_334_846, 2.059_276_611_496_474_5),
+        end,
+    )
+    .unwrap();
+    let (w, h) = (0.2, 2.221_300_176_494_431_3);
+    let mut mesh = Mesh::grid(3, 3, w, h).unwrap();
+    let (_, options) = common::sheet_tolerance(w, h);
+    let report = mesh.cut(&path, &options).unwrap();
+    assert_deviation_counts(&mesh, &report, end, w, h);
+}
+
+/// A closed polyline starting at a spike 8e-3 long, narrower than the merge reach where
+/// the path crosses itself at its base: the spike's chain collapses to the crossing and
+/// makes no crack edge, and its tip lies that far from the crack (proptest, shrunk: the
+/// report said 1e-15).
+#[test]
+fn a_spike_collapsed_to_where_the_path_crosses_itself_counts_in_the_reported_deviation() {
+    let p = Point2::new;
+    let tip = p(1.457_055_230_075_302, 2.025_634_311_294_972);
+    let path = CutPath::polyline(&[
+        tip,
+        p(1.463_318_687_564_754, 2.020_034_841_365_889_7),
+        p(0.0, 0.0),
+        p(3.814_542_080_523_487_8, -0.320_851_093_818_673_7),
+        tip,
+    ])
+    .unwrap();
+    let (w, h) = (4.678_385_002_965_758, 2.592_018_097_176_538_7);
+    let mut mesh = Mesh::grid(14, 7, w, h).unwrap();
+    let (_, options) = common::sheet_tolerance(w, h);
+    let report = mesh.cut(&path, &options).unwrap();
+    assert_deviation_counts(&mesh, &report, tip, w, h);
+}
+
+/// A cubic turning back sharply inside one chord's stretch: seventeen samples of the
+/// stretch missed its farthest point by 1.6% (proptest, shrunk); the search round them
+/// finds it.
+#[test]
+fn a_cubic_turning_sharply_within_a_chord_is_measured_at_its_farthest_point() {
+    let p = Point2::new;
+    let path = CutPath::cubic(
+        p(0.119_752_855_081_233_39, 0.828_507_270_047_957_1),
+        p(0.262_078_732_598_476_47, 2.958_167_056_285_213_4),
+        p(0.188_929_396_682_418_76, 3.061_407_958_676_428_5),
+        p(0.244_722_023_018_475_1, 0.032_023_250_268_202_914),
+    )
+    .unwrap();
+    let (w, h) = (0.330_254_736_071_723_8, 3.376_015_954_874_859);
+    let mut mesh = Mesh::grid(4, 12, w, h).unwrap();
+    let (_, options) = common::sheet_tolerance(w, h);
+    let report = mesh.cut(&path, &options).unwrap();
+    let farthest = p(0.213_145_671_770_111_46, 2.373_669_309_804_917_3);
+    assert_deviation_counts(&mesh, &report, farthest, w, h);
 }

@@ -40,7 +40,10 @@ pub struct CutReport {
     /// Connected components after the cut.
     pub pieces: usize,
     /// Largest distance in material space from the path to the crack edge that stands
-    /// for it.
+    /// for it: over each chord's stretch of path (found to a thousandth of it), and over
+    /// the stretches the crack does not follow within the chordal tolerance (a tip stub
+    /// dropped beside its last crossing, a spike collapsed to where the path crosses
+    /// itself).
     pub max_deviation: f64,
     /// Edges on the new incision.
     pub crack_edges: usize,

@@ -273,13 +273,14 @@ fn sort_along(list: &mut Vec<Event>) {
 
 /// The last touches to the events once no vertex moves any more: crossings a hair from a
 /// vertex become that vertex, crossings of one edge a hair apart become one, then tip
-/// stubs are dropped.
-pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+/// stubs are dropped. Returns how far the dropped stubs reach from the crack (0 when
+/// none was dropped): part of the crack's distance from the path.
+pub(super) fn settle(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) -> f64 {
     merge_near_vertices(mesh, paths, events, tol);
     merge_corner_pairs(mesh, paths, events, tol);
     merge_crossings_beside_passages(mesh, paths, events, tol);
     merge_close_crossings(mesh, paths, events, tol);
-    drop_tip_stubs(mesh, paths, events, tol);
+    drop_tip_stubs(mesh, paths, events, tol)
 }
 
 /// Two paths crossing the same edge a hair apart (they cross each other on it, or
@@ -596,8 +597,10 @@ fn samples_between(g0: f64, g1: f64) -> impl Iterator<Item = f64> {
 /// then ends at the crossing, on the path; the stub it leaves uncovered reaches less
 /// than the chordal tolerance from it (nine tenths of it, as for every chord), within
 /// which the crack covers the path anyway. Only where the path keeps at least two
-/// events, so a slit inside one or two triangles still opens.
-fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) {
+/// events, so a slit inside one or two triangles still opens. Returns the farthest a
+/// dropped stub reaches from its crossing (the report's deviation counts it).
+fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64) -> f64 {
+    let mut reach = 0.0f64;
     for (list, path) in events.iter_mut().zip(paths) {
         if path.is_closed() {
             continue;
@@ -623,12 +626,14 @@ fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64)
             merge_repeated_places(list, path, tol);
         }
         let last_g = path.segments().len() as f64;
+        // How far the stub from `tip` back to the crossing `next` reaches from the
+        // crossing, when it is one to drop.
         let stub = |tip: &Event, next: &Event| {
             let Place::Inside { triangle, .. } = tip.place else {
-                return false;
+                return None;
             };
             if matches!(next.place, Place::Inside { .. }) {
-                return false;
+                return None;
             }
             let c = mesh.tri(triangle).vertices.map(|v| xy(mesh, v));
             let shortest = (0..3)
@@ -646,16 +651,25 @@ fn drop_tip_stubs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: f64)
                 .chain(joints)
                 .map(|g| (path.point_at(g) - next.point).norm())
                 .fold(0.0, f64::max);
-            length < 0.25 * shortest && length < 0.9 * tol
+            (length < 0.25 * shortest && length < 0.9 * tol).then_some(length)
         };
-        if list.len() > 2 && list[0].g == 0.0 && stub(&list[0], &list[1]) {
+        if list.len() > 2
+            && list[0].g == 0.0
+            && let Some(length) = stub(&list[0], &list[1])
+        {
             list.remove(0);
+            reach = reach.max(length);
         }
         let n = list.len();
-        if n > 2 && list[n - 1].g == last_g && stub(&list[n - 1], &list[n - 2]) {
+        if n > 2
+            && list[n - 1].g == last_g
+            && let Some(length) = stub(&list[n - 1], &list[n - 2])
+        {
             list.pop();
+            reach = reach.max(length);
         }
     }
+    reach
 }
 
 /// Whether every control point of segment `segment` of path `j` lies within 1e-9 of the

@@ -159,7 +159,7 @@ pub(crate) fn incise(
             }
         };
     }
-    locate::settle(mesh, paths, &mut events, tolerance);
+    let stub_reach = locate::settle(mesh, paths, &mut events, tolerance);
     let located = start.elapsed();
     let applied = plan::plan(
         mesh,
@@ -169,6 +169,7 @@ pub(crate) fn incise(
         tolerance,
         options.curvature_rule,
     )
+    .map(|plan| plan::Plan { stub_reach, ..plan })
     .and_then(|plan| {
         apply::apply(mesh, &plan, paths, !snapped.is_empty()).map(|applied| (plan, applied))
     });

@@ -86,6 +86,14 @@ pub(super) struct Plan {
     pub chords: Vec<Chord>,
     /// Index into `chords` by (from, to).
     pub chord_of: FxHashMap<(usize, usize), usize>,
+    /// How far the path's tip stubs that were dropped before planning reach from the
+    /// crack's ends (0: none): the crack's distance from the path there.
+    pub stub_reach: f64,
+    /// Stretches of path whose chain collapsed to one plan point (`from == to`: a
+    /// polyline's spike beyond where the path crosses itself, its corners dropped within
+    /// the chordal tolerance). They make no crack edge, but the crack's distance from
+    /// the path there is the stretch's from that point.
+    pub collapsed: Vec<Chord>,
 }
 
 /// How a piece of path between two event groups is cut.
@@ -604,6 +612,8 @@ pub(super) fn plan(
                         bound: whole,
                         ..Chord::between(w[0], w[1], j)
                     });
+                } else if w[0].1 != w[1].1 {
+                    p.plan.collapsed.push(Chord::between(w[0], w[1], j));
                 }
             }
         }

@@ -101,7 +101,9 @@ pub(super) fn build(
 }
 
 /// The crack's largest distance from the path: over every chord, at seventeen samples of
-/// its stretch of path and the polyline corners it passes ([`chord_straying`]). A chord whose bound is no more than the largest found so far
+/// its stretch of path and the polyline corners it passes ([`chord_straying`]), over
+/// the stretches that collapsed to one point (`Plan::collapsed`), and over the tip stubs
+/// dropped before planning (`Plan::stub_reach`). A chord whose bound is no more than the largest found so far
 /// cannot raise it: taken from the largest bound down, the samples stop there (the
 /// punch's report took a fifth less in a scratch harness). The result is the
 /// largest sample of all, whatever the bounds, so long as each bounds its chord's
@@ -130,7 +132,10 @@ fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
         })
         .collect();
     order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-    let mut worst = 0.0f64;
+    let mut worst = plan.collapsed.iter().fold(plan.stub_reach, |w, c| {
+        let (a, b) = ends(c);
+        w.max(chord_straying(&paths[c.path], c, &a, &b))
+    });
     for (bound, k) in order {
         if bound <= worst {
             break;
@@ -142,12 +147,29 @@ fn max_deviation(plan: &Plan, paths: &[CutPath]) -> f64 {
     worst
 }
 
-/// How far chord `c` from `a` to `b` strays from its stretch of `path`: at seventeen
-/// samples of the stretch and at every polyline corner it passes (the plan drops the
-/// corners a freehand stroke's chord need not keep, and the farthest of them is where
-/// such a chord strays most; the samples alone put a proptest's crack 1.3% further from
-/// its path than reported). A chord with a bound spans no corner: the bounds are found
-/// for stretches on one segment.
+/// Samples a chord's stretch of path is measured at, between its ends.
+const STRAYING_SAMPLES: usize = 16;
+
+/// The farthest point of a chord's stretch is searched for until no piece of the stretch
+/// can lie further than this fraction beyond the farthest found.
+const STRAYING_ACCURACY: f64 = 1e-3;
+
+/// A bound within this much of the farthest distance found, relative to the chord's
+/// coordinates, is rounding: a straight stretch along its chord is not split.
+const STRAYING_ROUNDING: f64 = 1e-12;
+
+/// At most this many pieces a chord's stretch is split into by that search (a smooth
+/// stretch needs a few; the bound keeps a pathological one cheap).
+const STRAYING_SPLITS: usize = 64;
+
+/// How far chord `c` from `a` to `b` strays from its stretch of `path`: the farthest
+/// point of the stretch, to [`STRAYING_ACCURACY`]. Seventeen samples and every polyline
+/// corner the chord passes (the plan drops the corners a freehand stroke's chord need
+/// not keep, and the farthest of them is where such a chord strays most) start it; then
+/// each piece between them whose control points ([`hull_deviation`]) could lie further
+/// than the farthest found is halved and measured at its middle. The samples alone fell
+/// up to 1.6% short of the crack's distance from the path at a cubic's sharp turn (a
+/// proptest sampling the path 256 times a segment).
 fn chord_straying(
     path: &CutPath,
     c: &super::plan::Chord,
@@ -155,15 +177,41 @@ fn chord_straying(
     b: &nalgebra::Point2<f64>,
 ) -> f64 {
     let at = |g: f64| segment_distance(a, b, &path.point_at(g));
-    let samples = (0..=16)
-        .map(|i| at(c.g0 + (c.g1 - c.g0) * i as f64 / 16.0))
-        .fold(0.0, f64::max);
     let (lo, hi) = (c.g0.min(c.g1), c.g0.max(c.g1));
-    let mut worst = samples;
+    let mut marks: smallvec::SmallVec<[f64; 32]> = (0..=STRAYING_SAMPLES)
+        .map(|i| lo + (hi - lo) * i as f64 / STRAYING_SAMPLES as f64)
+        .collect();
     let mut corner = lo.floor() + 1.0;
     while corner < hi {
-        worst = worst.max(at(corner));
+        marks.push(corner);
         corner += 1.0;
+    }
+    marks.sort_unstable_by(f64::total_cmp);
+    let mut worst = marks.iter().map(|&g| at(g)).fold(0.0, f64::max);
+    // Each piece lies on one segment: the corners are among the marks.
+    let mut pieces: smallvec::SmallVec<[(f64, f64); 32]> = marks
+        .windows(2)
+        .filter(|w| w[1] > w[0])
+        .map(|w| (w[0], w[1]))
+        .collect();
+    // Rounding: a straight stretch's bound is a few ulps of its coordinates, not zero.
+    let rounding = STRAYING_ROUNDING * (a.coords.amax() + b.coords.amax() + (b - a).norm());
+    let mut splits = 0;
+    while let Some((x0, x1)) = pieces.pop() {
+        let Some(bound) = hull_deviation(path, x0, x1, a, b) else {
+            continue;
+        };
+        let middle = 0.5 * (x0 + x1);
+        if !(bound > worst * (1.0 + STRAYING_ACCURACY) + rounding)
+            || splits == STRAYING_SPLITS
+            || !(middle > x0 && middle < x1)
+        {
+            continue;
+        }
+        splits += 1;
+        worst = worst.max(at(middle));
+        pieces.push((x0, middle));
+        pieces.push((middle, x1));
     }
     worst
 }
@@ -193,7 +241,11 @@ mod tests {
                 let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
                 chord_straying(&paths[c.path], c, &a, &b)
             })
-            .fold(0.0, f64::max)
+            .chain(plan.collapsed.iter().map(|c| {
+                let (a, b) = (plan_point(plan, c.from), plan_point(plan, c.to));
+                chord_straying(&paths[c.path], c, &a, &b)
+            }))
+            .fold(plan.stub_reach, f64::max)
     }
 
     /// The plan of a cut as `Mesh::cut` makes it (snapped when `snap` is positive).
@@ -213,7 +265,7 @@ mod tests {
                 events = locate::events(mesh, &grid, paths, &crossings, &on_path).ok()?;
             }
         }
-        locate::settle(mesh, paths, &mut events, tolerance);
+        let stub_reach = locate::settle(mesh, paths, &mut events, tolerance);
         plan::plan(
             mesh,
             paths,
@@ -223,6 +275,7 @@ mod tests {
             crate::incision::CurvatureRule::AfterSubdivision,
         )
         .ok()
+        .map(|plan| Plan { stub_reach, ..plan })
     }
 
     proptest! {
