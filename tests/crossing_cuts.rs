@@ -119,6 +119,23 @@ fn assert_sound_cut_in_one_call(n: usize, paths: &[CutPath], snap: bool, refine:
         .expect("a valid cut");
     let refs: Vec<&CutPath> = paths.iter().collect();
     assert_sound(&mesh, &before, &refs, report.pieces);
+    assert_covered(&mesh, paths, &report);
+}
+
+/// Every point of `paths` more than the chordal tolerance inside the unit sheet lies
+/// within the report's deviation of the crack.
+fn assert_covered(mesh: &Mesh, paths: &[CutPath], report: &incise::CutReport) {
+    let (tol, _) = common::sheet_tolerance(1.0, 1.0);
+    let reach = report.max_deviation * (1.0 + common::invariants::DEVIATION_ACCURACY) + 1e-12;
+    for path in paths {
+        let uncovered =
+            common::invariants::uncovered_point(mesh, path, tol, reach, Point2::new(1.0, 1.0));
+        assert!(
+            uncovered.is_none(),
+            "path point and its distance from the crack: {uncovered:?}, reported {}",
+            report.max_deviation
+        );
+    }
 }
 
 /// Cut `paths` one after the other on an n x n unit grid; every result must be sound.
@@ -130,6 +147,7 @@ fn assert_sound_cuts_one_after_another(n: usize, paths: &[CutPath], snap: bool, 
         let report = mesh.cut(path, &options(snap, refine)).expect("a valid cut");
         done.push(path);
         assert_sound(&mesh, &before, &done, report.pieces);
+        assert_covered(&mesh, std::slice::from_ref(path), &report);
     }
 }
 
@@ -324,6 +342,7 @@ fn two_cubics_crossing_exactly_on_an_edge_in_one_call_meet_there() {
     let report = mesh.cut_all(&paths, &options(false, false)).unwrap();
     let refs: Vec<&CutPath> = paths.iter().collect();
     assert_sound(&mesh, &before, &refs, report.pieces);
+    assert_covered(&mesh, &paths, &report);
 }
 
 /// Found by the sequential property test: three cuts through a point of a diagonal 5%

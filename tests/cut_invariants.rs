@@ -2,7 +2,10 @@
 
 mod common;
 
-use common::invariants::{Before, assert_cut_invariants, distance_to_crack, distance_to_path};
+use common::invariants::{
+    Before, DEVIATION_ACCURACY, assert_cut_invariants, distance_to_crack, distance_to_path,
+    uncovered_point,
+};
 use common::strategies::sheet_and_cuts;
 use incise::curve::CutPath;
 use incise::cut::CutOptions;
@@ -65,28 +68,6 @@ proptest! {
             prop_assert!(d <= 1e-12);
         }
     }
-}
-
-/// How closely the report's deviation finds the crack's largest distance from the path
-/// (`src/incision/report.rs` searches each chord's stretch to a thousandth).
-const DEVIATION_ACCURACY: f64 = 2e-3;
-
-/// A point of `path` (129 samples a segment) more than the chordal tolerance `tol` inside
-/// the sheet `[0, size.x] x [0, size.y]` that lies further than `reach` from every crack
-/// edge, with that distance; `None` when the crack covers the path.
-fn uncovered_point(
-    mesh: &Mesh,
-    path: &CutPath,
-    tol: f64,
-    reach: f64,
-    size: Point2<f64>,
-) -> Option<(Point2<f64>, f64)> {
-    path.segments()
-        .iter()
-        .flat_map(|s| (0..=128).map(move |k| s.point(k as f64 / 128.0)))
-        .filter(|q| q.x > tol && q.y > tol && q.x < size.x - tol && q.y < size.y - tol)
-        .map(|q| (q, distance_to_crack(mesh, q)))
-        .find(|&(_, d)| d > reach)
 }
 
 /// An outline vertex snaps onto the point where the path leaves the sheet even when the

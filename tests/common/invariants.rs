@@ -197,6 +197,28 @@ pub fn distance_to_crack(mesh: &Mesh, q: Point2<f64>) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// How closely the report's deviation finds the crack's largest distance from the path
+/// (`src/incision/report.rs` searches each chord's stretch to a thousandth).
+pub const DEVIATION_ACCURACY: f64 = 2e-3;
+
+/// A point of `path` (129 samples a segment) more than the chordal tolerance `tol` inside
+/// the sheet `[0, size.x] x [0, size.y]` that lies further than `reach` from every crack
+/// edge, with that distance; `None` when the crack covers the path.
+pub fn uncovered_point(
+    mesh: &Mesh,
+    path: &CutPath,
+    tol: f64,
+    reach: f64,
+    size: Point2<f64>,
+) -> Option<(Point2<f64>, f64)> {
+    path.segments()
+        .iter()
+        .flat_map(|s| (0..=128).map(move |k| s.point(k as f64 / 128.0)))
+        .filter(|q| q.x > tol && q.y > tol && q.x < size.x - tol && q.y < size.y - tol)
+        .map(|q| (q, distance_to_crack(mesh, q)))
+        .find(|&(_, d)| d > reach)
+}
+
 /// How far inside a circumcircle, relative to the in-circle determinant's rounding
 /// scale, a vertex may lie before its edge counts as not locally Delaunay: far above
 /// rounding, far below the 1.5% of a real violation.
