@@ -476,8 +476,73 @@ fn a_snapped_blade_moves_vertices_on_a_wrap_around_seam_and_keeps_both_sides_tex
     );
 }
 
+/// A slit along the middle ring of a 24 x 23 tube's texture, from inside one ring edge
+/// to inside another: the start lies on an inner edge, and the two triangles beside it
+/// placed it an ulp apart (from their own barycentric coordinates), two points no
+/// triangulation resolves, so the cut was refused.
+#[test]
+fn a_texture_space_slit_along_a_ring_from_inside_an_edge_is_cut() {
+    for (around, rings) in [(24, 23), (28, 21), (24, 31)] {
+        let mut tube = Mesh::tube(0.2, 1.0, around, rings).unwrap();
+        let slit = CutPath::polyline(&[Point2::new(0.1, 0.5), Point2::new(0.3, 0.5)]).unwrap();
+        let report = tube.cut_uv(&[slit], &CutOptions::default()).unwrap();
+        assert_eq!(report.pieces, 1);
+        assert!(report.crack_edges > 0);
+        tube.check_conformity().unwrap();
+    }
+}
+
 proptest::proptest! {
     #![proptest_config(common::config(48))]
+
+    /// A straight texture-space slit along a ring or a column of the tube's texture grid
+    /// (along its edges, from and to anywhere on the line, ends inside edges or at
+    /// vertices): the cut is made, the tube stays one piece, conforming, an oriented
+    /// manifold with its area, and every crack vertex lies on the line in texture space.
+    /// Each path end on an inner edge is one point of it from either triangle (two an
+    /// ulp apart made the cut fail on a 24 x 23 tube).
+    #[test]
+    fn a_texture_space_slit_along_the_tubes_grid_lines_cuts_along_its_edges(
+        around in 12usize..32,
+        rings in 6usize..32,
+        along_a_ring in proptest::bool::ANY,
+        line in 0.0f64..1.0,
+        ends in (0.05f64..0.95, 0.05f64..0.95),
+    ) {
+        proptest::prop_assume!((ends.0 - ends.1).abs() > 0.05);
+        let mesh = Mesh::tube(0.2, 1.0, around, rings).unwrap();
+        // A ring or a column of vertices (not the seam at u = 0).
+        let (fixed, p) = if along_a_ring {
+            let j = ((line * (rings - 1) as f64) as usize).clamp(1, rings - 2);
+            let v = j as f64 / (rings - 1) as f64;
+            (v, [Point2::new(ends.0, v), Point2::new(ends.1, v)])
+        } else {
+            let i = ((line * around as f64) as usize).clamp(1, around - 1);
+            let u = i as f64 / around as f64;
+            (u, [Point2::new(u, ends.0), Point2::new(u, ends.1)])
+        };
+        let slit = CutPath::polyline(&p).unwrap();
+        let mut cut = mesh.clone();
+        let report = cut.cut_uv(&[slit], &CutOptions::default());
+        proptest::prop_assert!(report.is_ok(), "{:?}", report.err());
+        let report = report.unwrap();
+        proptest::prop_assert_eq!(report.pieces, 1);
+        proptest::prop_assert!(report.crack_edges > 0);
+        cut.check_conformity().unwrap();
+        common::surfaces::assert_oriented_manifold(&cut);
+        let change = (cut.rest_area() - mesh.rest_area()).abs();
+        proptest::prop_assert!(change <= 1e-12 * mesh.rest_area(), "area change {:e}", change);
+        for (t, triangle) in cut.triangles().iter().enumerate() {
+            for &e in triangle.edges.iter().filter(|&&e| cut.edge(e).unwrap().is_crack()) {
+                for v in cut.edge(e).unwrap().vertices {
+                    let uv = cut.uv_at(TriangleId(t as u32), v).unwrap();
+                    let off = if along_a_ring { uv.y - fixed } else { uv.x - fixed };
+                    proptest::prop_assert!(off.abs() <= 1e-12, "crack vertex {} {:e} off the line", v, off);
+                }
+            }
+        }
+        assert_texture_continuous_up_to_translation(&cut);
+    }
 
     /// A random circle in texture space on the textured tube (its chart the unit square,
     /// its stars curved) or on a flat grid (its texture its own x, y, or a distortion of

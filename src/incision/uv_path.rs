@@ -39,6 +39,24 @@ pub(super) fn place_uv(mesh: &Mesh, place: Place, t: TriangleId) -> Option<Point
     }
 }
 
+/// The parameter along `edge` (in its own order) of texture point `q` on it, from the
+/// edge's own texture coordinates: the same bits from either triangle of one chart.
+/// Taken from each triangle's barycentric coordinates instead, a path ending on an inner
+/// edge ended at two points an ulp apart there, which no triangulation resolves (a
+/// texture-space slit along a ring of a tube, from inside one of its edges, was refused).
+fn edge_parameter(
+    mesh: &Mesh,
+    t: TriangleId,
+    edge: crate::mesh::EdgeId,
+    q: &Point2<f64>,
+) -> Option<f64> {
+    let [v0, v1] = mesh.edge_row(edge).vertices;
+    let (a, b) = (mesh.uv_at(t, v0)?, mesh.uv_at(t, v1)?);
+    let d = b - a;
+    let s = (q - a).dot(&d) / d.norm_squared();
+    (s > 0.0 && s < 1.0).then_some(s)
+}
+
 /// One meeting of the path with a triangle's boundary (or the path's end inside it).
 #[derive(Copy, Clone, Debug)]
 struct Meeting {
@@ -106,8 +124,14 @@ pub(crate) fn pieces(mesh: &Mesh, path: &CutPath, tolerance: f64) -> (Vec<(Piece
             for (g, q) in [(0.0, path.start()), (n, path.end())] {
                 let bary = barycentric(&c, &q);
                 if bary.iter().all(|&b| b >= 0.0) {
-                    let place = boundary_place(mesh, t, &bary)
-                        .unwrap_or(Place::Inside { triangle: t, bary });
+                    let place = match boundary_place(mesh, t, &bary) {
+                        Some(Place::Edge { edge, s }) => Place::Edge {
+                            edge,
+                            s: edge_parameter(mesh, t, edge, &q).unwrap_or(s),
+                        },
+                        Some(place) => place,
+                        None => Place::Inside { triangle: t, bary },
+                    };
                     meetings.push(Meeting { g, place });
                 }
             }
