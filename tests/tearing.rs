@@ -15,6 +15,15 @@ const STRENGTH: f64 = 3.0e4;
 
 /// The 1 m sheet held by its left and right columns, weightless, optionally notched.
 fn sheet(notched: bool, strength: Option<f64>) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
+    sheet_of(N, notched.then_some(NOTCH_TIP), strength)
+}
+
+/// [`sheet`] with `n` vertices a side, notched up from the bottom border to `tip`.
+fn sheet_of(
+    n: usize,
+    tip: Option<[f64; 2]>,
+    strength: Option<f64>,
+) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
     let material = Material {
         damping: Damping {
             mass: 2.0,
@@ -27,18 +36,15 @@ fn sheet(notched: bool, strength: Option<f64>) -> (Simulation, Vec<VertexId>, Ve
         gravity: Vector3::zeros(),
         ..SimConfig::default()
     };
-    let mut sim = Simulation::new(Mesh::grid(N, N, 1.0, 1.0).unwrap(), material, config).unwrap();
-    let left: Vec<VertexId> = (0..N).map(|j| VertexId((j * N) as u32)).collect();
-    let right: Vec<VertexId> = (0..N).map(|j| VertexId((j * N + N - 1) as u32)).collect();
+    let mut sim = Simulation::new(Mesh::grid(n, n, 1.0, 1.0).unwrap(), material, config).unwrap();
+    let left: Vec<VertexId> = (0..n).map(|j| VertexId((j * n) as u32)).collect();
+    let right: Vec<VertexId> = (0..n).map(|j| VertexId((j * n + n - 1) as u32)).collect();
     sim.set_pinned(&left, true).unwrap();
     sim.set_pinned(&right, true).unwrap();
     sim.prepare_for_cutting(5_000, 10_000).unwrap();
-    if notched {
-        let notch = CutPath::polyline(&[
-            Point2::new(NOTCH_TIP[0], -0.05),
-            Point2::new(NOTCH_TIP[0], NOTCH_TIP[1]),
-        ])
-        .unwrap();
+    if let Some(tip) = tip {
+        let notch =
+            CutPath::polyline(&[Point2::new(tip[0], -0.05), Point2::new(tip[0], tip[1])]).unwrap();
         sim.cut(&notch).unwrap();
     }
     (sim, left, right)
@@ -149,6 +155,16 @@ fn a_strength_out_of_range_is_refused_by_name() {
 /// A tube held by its two rims and pulled apart along its axis, weightless, optionally
 /// notched a quarter of the way round at mid-height (a cut in texture space).
 fn pulled_tube(notched: bool, steps: usize) -> (Simulation, Vec<SimEvent>) {
+    pulled_tube_of(24, 21, notched.then_some(0.35), steps)
+}
+
+/// [`pulled_tube`] with `around` x `rings` vertices, notched from 0.1 round to `notch_end`.
+fn pulled_tube_of(
+    around: usize,
+    rings: usize,
+    notch_end: Option<f64>,
+    steps: usize,
+) -> (Simulation, Vec<SimEvent>) {
     let material = Material {
         damping: Damping {
             mass: 2.0,
@@ -161,7 +177,7 @@ fn pulled_tube(notched: bool, steps: usize) -> (Simulation, Vec<SimEvent>) {
         gravity: Vector3::zeros(),
         ..SimConfig::default()
     };
-    let tube = Mesh::tube(0.2, 1.0, 24, 21).unwrap();
+    let tube = Mesh::tube(0.2, 1.0, around, rings).unwrap();
     let mut sim = Simulation::new(tube, material, config).unwrap();
     assert!(!sim.cuts_in_material_space(), "a surface, not a sheet");
     let rim = |top: bool| -> Vec<VertexId> {
@@ -176,8 +192,8 @@ fn pulled_tube(notched: bool, steps: usize) -> (Simulation, Vec<SimEvent>) {
     let (top, bottom) = (rim(true), rim(false));
     sim.set_pinned(&top, true).unwrap();
     sim.set_pinned(&bottom, true).unwrap();
-    if notched {
-        let notch = CutPath::polyline(&[Point2::new(0.1, 0.5), Point2::new(0.35, 0.5)]).unwrap();
+    if let Some(end) = notch_end {
+        let notch = CutPath::polyline(&[Point2::new(0.1, 0.5), Point2::new(end, 0.5)]).unwrap();
         sim.cut_uv(&[notch]).unwrap();
     }
     let shift = Vector3::z() * 0.1 * DT;
@@ -229,4 +245,31 @@ fn a_notched_tube_pulled_apart_tears_round_into_two_pieces() {
     // And tearing a surface is deterministic, bit for bit.
     let (again, _) = pulled_tube(true, 80);
     assert_eq!(again.snapshot(), sim.snapshot());
+}
+
+/// Notches at other places and sheets of other sizes tear into two pieces too: a tear that
+/// would part off a fleck (an element inside the crack's bend torn across it, a crack's end
+/// closing on the crack it has just joined) is not made, and a material-space tear stops
+/// at the sheet's boundary, since past a crack's side it would cut the piece across it
+/// (three of sixteen such sheets ended in three pieces).
+#[test]
+fn notched_sheets_of_several_sizes_tear_into_two_pieces_wherever_the_notch_lies() {
+    for n in [17, 25, 31] {
+        for tip in [[0.5, 0.3], [0.43, 0.3], [0.52, 0.37]] {
+            let (mut sim, left, right) = sheet_of(n, Some(tip), Some(STRENGTH));
+            let events = pull(&mut sim, &left, &right, 50);
+            assert!(events.iter().any(|e| matches!(e, SimEvent::Tore { .. })));
+            assert_eq!(sim.piece_count(), 2, "{n} x {n}, notch to {tip:?}");
+        }
+    }
+}
+
+/// Tubes of other sizes, notched to other lengths, come apart in two as well (before a
+/// tear could part off a fleck, they ended in three pieces, or in up to fifteen).
+#[test]
+fn notched_tubes_of_several_sizes_tear_round_into_two_pieces() {
+    for (around, rings, end) in [(24, 21, 0.3), (24, 23, 0.35), (28, 21, 0.4), (32, 25, 0.4)] {
+        let (mut sim, _) = pulled_tube_of(around, rings, Some(end), 80);
+        assert_eq!(sim.piece_count(), 2, "{around} x {rings}, notch to {end}");
+    }
 }

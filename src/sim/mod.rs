@@ -15,6 +15,7 @@ mod settings;
 mod snapshot;
 mod state;
 mod step;
+mod tear_reach;
 mod tearing;
 
 pub use buffers::RenderBuffers;

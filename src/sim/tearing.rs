@@ -14,7 +14,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::{SimEvent, Simulation};
+use super::{SimEvent, Simulation, tear_reach};
 use crate::curve::CutPath;
 use crate::mesh::{SurfacePoint, VertexId};
 
@@ -26,6 +26,39 @@ const TEAR_LENGTH_IN_EDGES: f64 = 3.0;
 /// point or two (a crack's point has one vertex per side, and only the one on the tear's
 /// side is reached without crossing the crack).
 const CRACK_END_CANDIDATES: usize = 4;
+
+/// A tear's cut of a mesh by its cutter, never moving the vertices listed.
+type TearCut<'a> = dyn FnMut(
+        &mut crate::cut::Cutter,
+        &mut crate::mesh::Mesh,
+        &[VertexId],
+    ) -> crate::Result<crate::cut::CutReport>
+    + 'a;
+
+/// A piece smaller than this many of the mesh's original elements (their mean area) is a
+/// chip a tear may not part off: a square of a tear's own length, about what a tear that
+/// closes on a crack within one step's reach can cut out (the notched tubes' flecks were
+/// 2 to 5 elements; what a tear parts off by the load is a whole side).
+const CHIP_ELEMENTS: f64 = TEAR_LENGTH_IN_EDGES * TEAR_LENGTH_IN_EDGES;
+
+/// How many pieces of `mesh` are chips: their rest area under [`CHIP_ELEMENTS`] mean
+/// original elements.
+fn chips(mesh: &crate::mesh::Mesh) -> usize {
+    let components = mesh.components();
+    let mut areas = vec![0.0f64; components.count];
+    for (t, &c) in components.of_triangle.iter().enumerate() {
+        if let (Some(area), Some(a)) = (
+            mesh.area(crate::mesh::TriangleId(t as u32)),
+            areas.get_mut(c as usize),
+        ) {
+            *a += area;
+        }
+    }
+    let Some(mean) = mesh.mean_origin_area() else {
+        return 0;
+    };
+    areas.iter().filter(|&&a| a < CHIP_ELEMENTS * mean).count()
+}
 
 /// Two crack vertices this close, relative to `1 + |p|`, are copies of one point.
 const SAME_PLACE: f64 = 1e-12;
@@ -113,10 +146,33 @@ impl Simulation {
         // A tear the cutter refuses (a tear too close to an earlier crack to
         // triangulate) changes nothing.
         let torn = if material {
-            let Ok(path) = CutPath::polyline(&[from.xy(), to.xy()]) else {
+            // Only as far as the sheet reaches: past its outline or a crack's side the
+            // cut would cut the piece across the crack too (the sides share rest places).
+            let (from, to) = match tip {
+                Some((v, p, _)) => {
+                    let onward = (to - p).xy() / length;
+                    let ahead = tear_reach::triangle_ahead(&self.mesh, v, onward);
+                    let Some(ahead) = ahead else {
+                        return;
+                    };
+                    let s = tear_reach::reach_inside(&self.mesh, ahead, p.xy(), onward, length);
+                    (p.xy(), p.xy() + onward * s)
+                }
+                None => {
+                    let (c, half) = (centroid.xy(), 0.5 * length);
+                    let dir = across.xy().normalize();
+                    let back = tear_reach::reach_inside(&self.mesh, t, c, -dir, half);
+                    let on = tear_reach::reach_inside(&self.mesh, t, c, dir, half);
+                    (c - dir * back, c + dir * on)
+                }
+            };
+            let Ok(path) = CutPath::polyline(&[from, to]) else {
                 return;
             };
-            self.cut(&path)
+            let options = self.config.cut;
+            self.tear_cut(&mut |cutter, mesh, fixed| {
+                cutter.cut_all_keeping(mesh, std::slice::from_ref(&path), &options, fixed)
+            })
         } else {
             self.tear_along_surface(t, tip.map(|(v, p, _)| (v, p)), &from, &to, length)
         };
@@ -168,7 +224,12 @@ impl Simulation {
             snap_fraction: 0.0,
             ..self.config.cut
         };
-        let first = self.cut_surface_with(&[polyline(start, end)], &unsnapped);
+        let along = |sim: &mut Simulation, polyline: Vec<SurfacePoint>| {
+            sim.tear_cut(&mut |cutter, mesh, fixed| {
+                cutter.cut_surface_keeping(mesh, std::slice::from_ref(&polyline), &unsnapped, fixed)
+            })
+        };
+        let first = along(self, polyline(start, end));
         if first.is_ok() {
             return first;
         }
@@ -200,12 +261,35 @@ impl Simulation {
                 if (a, b) == (start, end) {
                     continue; // The first try.
                 }
-                if let Ok(report) = self.cut_surface_with(&[polyline(a, b)], &unsnapped) {
+                if let Ok(report) = along(self, polyline(a, b)) {
                     return Ok(report);
                 }
             }
         }
         first
+    }
+
+    /// A tear's cut, made by `cut` on copies of the mesh and the cutter and kept only if
+    /// it parts off no chip: a new piece smaller than [`CHIP_ELEMENTS`] of the mesh's
+    /// original elements (pieces that small cut before, a user's punch, stay allowed). Where a tear closes on a crack a hair from where it started
+    /// (a crack's end beside the crack it has just joined, an element inside a crack's
+    /// bend), the piece between is a fleck of the mesh's own size, not one the stress
+    /// parts off: 15 pieces where a notched tube came apart in two. Refused, nothing
+    /// changes.
+    fn tear_cut(&mut self, cut: &mut TearCut) -> crate::Result<crate::cut::CutReport> {
+        let pieces_before = self.cutter.piece_count(&self.mesh);
+        let fixed = self.fixed_in_rest_space();
+        let (mut mesh, mut cutter) = (self.mesh.clone(), self.cutter.clone());
+        let report = cut(&mut cutter, &mut mesh, &fixed)?;
+        if report.pieces > pieces_before && chips(&mesh) > chips(&self.mesh) {
+            return Err(crate::Error::edit(
+                "tear",
+                "would part off a chip smaller than the mesh's elements",
+            ));
+        }
+        self.mesh = mesh;
+        self.cutter = cutter;
+        self.take_in_cut(report, pieces_before)
     }
 
     fn rest_centroid(&self, t: crate::mesh::TriangleId) -> Point3<f64> {
