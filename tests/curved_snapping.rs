@@ -462,24 +462,9 @@ fn every_ill_shaped_triangle_a_stroke_leaves_on_a_curved_surface_is_one_the_repo
             };
             let mut sim = Simulation::new(mesh.clone(), Material::default(), config).unwrap();
             let report = sim.cut_screen(&camera, VIEWPORT, clicks).unwrap();
-            let refined = report.refine.as_ref().unwrap();
+            assert!(report.refine.is_some(), "stroke {k}");
             let d = refined_options().max_aspect_ratio;
-            let ill_shaped = report
-                .delta
-                .changed_triangles
-                .iter()
-                .filter(|&&t| sim.mesh().aspect_ratio(t).unwrap() > d)
-                .count();
-            let limits = refined.limits;
-            assert_eq!(
-                ill_shaped,
-                limits.below_area_floor + limits.blocked_by_crack,
-                "stroke {k}: {limits:?}"
-            );
-            assert!(
-                !limits.budget_exhausted && !limits.edit_refused,
-                "stroke {k}"
-            );
+            common::invariants::assert_ill_shaped_triangles_accounted_for(sim.mesh(), &report, d);
         }
     }
 }

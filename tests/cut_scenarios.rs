@@ -54,27 +54,10 @@ fn assert_refinement_accounts_for_every_ill_shaped_triangle(
     mesh: &Mesh,
     report: &incise::CutReport,
 ) {
-    let Some(refined) = &report.refine else {
-        assert!(!report.changed);
-        return;
-    };
-    let ill_shaped = report
-        .delta
-        .changed_triangles
-        .iter()
-        .filter(|&&t| mesh.aspect_ratio(t).unwrap() > 3.0)
-        .count();
-    let limits = refined.limits;
-    assert_eq!(
-        ill_shaped,
-        limits.below_area_floor + limits.blocked_by_crack,
-        "{limits:?}"
-    );
-    assert!(
-        !limits.budget_exhausted && !limits.edit_refused,
-        "{limits:?}"
-    );
-    assert!(refined.after.aspect_ratio.mean <= refined.before.aspect_ratio.mean + 1e-12);
+    common::invariants::assert_ill_shaped_triangles_accounted_for(mesh, report, 3.0);
+    if let Some(refined) = &report.refine {
+        assert!(refined.after.aspect_ratio.mean <= refined.before.aspect_ratio.mean + 1e-12);
+    }
 }
 
 #[test]

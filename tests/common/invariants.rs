@@ -219,6 +219,35 @@ pub fn uncovered_point(
         .find(|&(_, d)| d > reach)
 }
 
+/// Refinement leaves a changed triangle with aspect ratio above `d` only for a reason
+/// its report gives: below the area-ratio floor, or its longest-edge path ends on a crack
+/// edge refinement may not split; no budget ran out and no edit was refused.
+pub fn assert_ill_shaped_triangles_accounted_for(mesh: &Mesh, report: &incise::CutReport, d: f64) {
+    let Some(refined) = &report.refine else {
+        assert!(
+            !report.changed,
+            "a changed mesh without a refinement report"
+        );
+        return;
+    };
+    let ill_shaped = report
+        .delta
+        .changed_triangles
+        .iter()
+        .filter(|&&t| mesh.aspect_ratio(t).unwrap() > d)
+        .count();
+    let limits = refined.limits;
+    assert_eq!(
+        ill_shaped,
+        limits.below_area_floor + limits.blocked_by_crack,
+        "{limits:?}"
+    );
+    assert!(
+        !limits.budget_exhausted && !limits.edit_refused,
+        "{limits:?}"
+    );
+}
+
 /// How far inside a circumcircle, relative to the in-circle determinant's rounding
 /// scale, a vertex may lie before its edge counts as not locally Delaunay: far above
 /// rounding, far below the 1.5% of a real violation.
