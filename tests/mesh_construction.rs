@@ -221,3 +221,16 @@ fn a_boundary_vertex_slides_only_along_its_straight_piece_of_the_outline() {
         .unwrap();
     mesh.check_conformity().unwrap();
 }
+
+#[test]
+fn a_vertex_moved_a_hair_above_the_outline_is_refused_rather_than_left_flat() {
+    // Grid 6 x 6 on the unit square: vertex 10 is (0.8, 0.2), its star reaching down to
+    // the bottom edge. A target 7e-304 above that edge lies in the star and folds no
+    // triangle by exact orientation, yet leaves one flat where the conformity check
+    // measures it (a hunt of the public edits found it accepted).
+    let mut mesh = Mesh::grid(6, 6, 1.0, 1.0).unwrap();
+    let before = mesh.clone();
+    let to = nalgebra::Point2::new(0.607_142_857_142_857_2, 7.291_122_019_556_398e-304);
+    assert!(mesh.move_vertex_within_star(VertexId(10), to).is_err());
+    assert_eq!(mesh, before);
+}

@@ -25,7 +25,7 @@ impl Mesh {
     /// piece of the boundary (its two boundary neighbours and `to` exactly collinear with
     /// it), so the outline does not change. Refused, changing nothing: a crack vertex, a
     /// boundary vertex moved off its line, a vertex with seam copies, a point outside the
-    /// star, or a move that would fold a star triangle.
+    /// star, or a move that would fold a star triangle or make it flat.
     pub fn move_vertex_within_star(&mut self, v: VertexId, to: Point2<f64>) -> Result<()> {
         self.move_vertex_in_star(v, to).map(|_| ())
     }
@@ -117,7 +117,10 @@ impl Mesh {
         position.x = to.x;
         position.y = to.y;
         let uv = self.uv_interpolated(t, &b);
-        // No star triangle may fold over.
+        // No star triangle may fold over, nor become flat where the conformity check
+        // measures it: an exact orientation is positive for a triangle 7e-304 high (a
+        // vertex moved onto a hair above the outline, found by a hunt of the public
+        // edits), which every edit refuses to make.
         for &s in &star {
             let c = self.triangles[s.index()].vertices.map(|w| {
                 if w == v {
@@ -126,10 +129,17 @@ impl Mesh {
                     self.positions[w.index()].xy()
                 }
             });
-            if !(orient2d(&c[0], &c[1], &c[2]) > 0.0) {
+            let moved = self.triangles[s.index()].vertices.map(|w| {
+                if w == v {
+                    position
+                } else {
+                    self.positions[w.index()]
+                }
+            });
+            if !(orient2d(&c[0], &c[1], &c[2]) > 0.0) || self.is_flat_corners(moved) {
                 return Err(Error::edit(
                     item(),
-                    format!("moving it would fold triangle {s}"),
+                    format!("moving it would fold or flatten triangle {s}"),
                 ));
             }
         }
