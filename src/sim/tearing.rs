@@ -271,11 +271,11 @@ impl Simulation {
 
     /// A tear's cut, made by `cut` on copies of the mesh and the cutter and kept only if
     /// it parts off no chip: a new piece smaller than [`CHIP_ELEMENTS`] of the mesh's
-    /// original elements (pieces that small cut before, a user's punch, stay allowed). Where a tear closes on a crack a hair from where it started
-    /// (a crack's end beside the crack it has just joined, an element inside a crack's
-    /// bend), the piece between is a fleck of the mesh's own size, not one the stress
-    /// parts off: 15 pieces where a notched tube came apart in two. Refused, nothing
-    /// changes.
+    /// original elements (pieces that small cut before, a user's punch, stay allowed).
+    /// Where a tear closes on a crack a hair from where it started (a crack's end beside
+    /// the crack it has just joined, an element inside a crack's bend), the piece between
+    /// is a fleck of the mesh's own size, not one the stress parts off: 15 pieces where a
+    /// notched tube came apart in two. Refused, nothing changes.
     fn tear_cut(&mut self, cut: &mut TearCut) -> crate::Result<crate::cut::CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);
         let fixed = self.fixed_in_rest_space();
@@ -284,7 +284,9 @@ impl Simulation {
         if report.pieces > pieces_before && chips(&mesh) > chips(&self.mesh) {
             return Err(crate::Error::edit(
                 "tear",
-                "would part off a chip smaller than the mesh's elements",
+                format!(
+                    "would part off a piece smaller than {CHIP_ELEMENTS} of the mesh's elements"
+                ),
             ));
         }
         self.mesh = mesh;
