@@ -265,7 +265,8 @@ fn notched_sheets_of_several_sizes_tear_into_two_pieces_wherever_the_notch_lies(
 }
 
 /// Tubes of other sizes, notched to other lengths, come apart in two as well (before a
-/// tear could part off a fleck, they ended in three pieces, or in up to fifteen).
+/// tear was kept only if it parted off no fleck, the first ended in three pieces and the
+/// second in seven).
 #[test]
 fn notched_tubes_of_several_sizes_tear_round_into_two_pieces() {
     for (around, rings, end) in [(24, 21, 0.3), (24, 23, 0.35), (28, 21, 0.4), (32, 25, 0.4)] {
