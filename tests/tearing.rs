@@ -249,9 +249,8 @@ fn a_notched_tube_pulled_apart_tears_round_into_two_pieces() {
 
 /// Notches at other places and sheets of other sizes tear into two pieces too: a tear that
 /// would part off a fleck (an element inside the crack's bend torn across it, a crack's end
-/// closing on the crack it has just joined) is not made, and a material-space tear stops
-/// at the sheet's boundary, since past a crack's side it would cut the piece across it
-/// (three of sixteen such sheets ended in three pieces).
+/// closing on the crack it has just joined) is not made (before, three of these nine
+/// sheets ended in three pieces).
 #[test]
 fn notched_sheets_of_several_sizes_tear_into_two_pieces_wherever_the_notch_lies() {
     for n in [17, 25, 31] {

@@ -2,8 +2,7 @@
 //! a triangle, triangle by triangle across shared edges, until it meets the sheet's
 //! boundary (its outline or a crack's side) or has run its length. A material-space cut
 //! cuts every layer at a rest place, and the two sides of a crack share their rest
-//! places: a tear running past a crack's side would cut the piece across it too, and
-//! chip it off where the crack bends.
+//! places: a tear running past a crack's side would cut the piece across it too.
 
 use nalgebra::{Point2, Vector2};
 
@@ -81,4 +80,69 @@ pub(super) fn triangle_ahead(mesh: &Mesh, v: VertexId, dir: Vector2<f64>) -> Opt
             ad <= 0.0 && db <= 0.0
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Point2, Vector2};
+
+    use super::{reach_inside, triangle_ahead};
+    use crate::curve::CutPath;
+    use crate::cut::CutOptions;
+    use crate::mesh::{Mesh, TriangleId, VertexId};
+
+    /// The triangle of `mesh` whose rest (x, y) holds `q` strictly inside.
+    fn holding(mesh: &Mesh, q: Point2<f64>) -> TriangleId {
+        (0..mesh.triangle_count())
+            .map(TriangleId::from_index)
+            .find(|&t| {
+                let b = crate::geometry::barycentric(
+                    &mesh.tri(t).vertices.map(|v| mesh.pos(v).xy()),
+                    &q,
+                );
+                b.iter().all(|&x| x > 0.0)
+            })
+            .expect("a triangle holds the point")
+    }
+
+    #[test]
+    fn a_walk_stops_at_a_cracks_side_and_at_the_outline_and_otherwise_runs_its_length() {
+        // A unit sheet cut in two along x = 0.55 (a crack from border to border).
+        let mut mesh = Mesh::grid(6, 6, 1.0, 1.0).unwrap();
+        let cut = CutPath::polyline(&[Point2::new(0.55, -0.1), Point2::new(0.55, 1.1)]).unwrap();
+        let options = CutOptions {
+            snap_fraction: 0.0,
+            refine: None,
+            ..CutOptions::default()
+        };
+        assert_eq!(mesh.cut(&cut, &options).unwrap().pieces, 2);
+        let start = Point2::new(0.31, 0.47);
+        let t = holding(&mesh, start);
+        let east = Vector2::new(1.0, 0.0);
+        // Up to the crack, not across it into the other piece.
+        let to_crack = reach_inside(&mesh, t, start, east, 10.0);
+        assert!((to_crack - 0.24).abs() <= 1e-12, "{to_crack}");
+        // Up to the outline the other way.
+        let to_border = reach_inside(&mesh, t, start, -east, 10.0);
+        assert!((to_border - 0.31).abs() <= 1e-12, "{to_border}");
+        // A walk shorter than either runs its whole length.
+        assert_eq!(reach_inside(&mesh, t, start, east, 0.1), 0.1);
+        // Slanted, across several triangles to the crack.
+        let slant = Vector2::new(0.8, 0.6);
+        let d = reach_inside(&mesh, t, start, slant, 10.0);
+        assert!((d - 0.24 / 0.8).abs() <= 1e-12, "{d}");
+    }
+
+    #[test]
+    fn the_triangle_ahead_of_a_vertex_holds_the_direction_and_none_lies_outside() {
+        let mesh = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+        // Vertex 2 is (0.5, 0) on the bottom edge.
+        let v = VertexId(2);
+        let up = Vector2::new(0.1, 1.0);
+        let t = triangle_ahead(&mesh, v, up).expect("into the sheet");
+        let p = mesh.pos(v).xy() + up * 1e-3;
+        let b = crate::geometry::barycentric(&mesh.tri(t).vertices.map(|w| mesh.pos(w).xy()), &p);
+        assert!(b.iter().all(|&x| x >= 0.0), "{b:?}");
+        assert_eq!(triangle_ahead(&mesh, v, Vector2::new(0.0, -1.0)), None);
+    }
 }
