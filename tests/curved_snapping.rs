@@ -7,8 +7,8 @@ mod common;
 
 use common::invariants::assembly_difference;
 use common::surfaces::{
-    assert_oriented_manifold, crack_points, extent, largest_area_change_of, longest_edge,
-    pieces_by_flood, random_blade, surface, tilted,
+    assert_oriented_manifold, crack_points, extent, longest_edge, pieces_by_flood, random_blade,
+    surface, tilted,
 };
 use incise::{Blade, CutOptions, Material, Mesh, SimConfig, Simulation, VertexId};
 use nalgebra::{Isometry3, Perspective3, Point3, Vector3};
@@ -51,9 +51,7 @@ proptest! {
 
     /// A plane through a random surface with curved stars snapped: an oriented manifold,
     /// the pieces an independent flood counts, the crack on the plane, and the rest area
-    /// changed by no more than the moves and flips can: a vertex slid a distance `d`
-    /// changes each star triangle's area by at most `d` times half its far edge, a flip
-    /// across a bend by at most what removing its cap can.
+    /// kept to 1e-12, as a cut that moves no curved star keeps it.
     #[test]
     fn snapping_curved_stars_cuts_any_surface_soundly(
         mesh in surface(),
@@ -76,9 +74,9 @@ proptest! {
         for p in crack_points(&cut) {
             prop_assert!(blade.signed_distance(&p).abs() <= 1e-12 * size, "{p} off the plane");
         }
-        let bound = largest_area_change_of(&mesh, &report);
+        // Each moved star's area given back by its lift, each bent flip's by a corner's.
         let change = (cut.rest_area() - mesh.rest_area()).abs();
-        prop_assert!(change <= bound + 1e-12 * mesh.rest_area(), "area change {change:e}, bound {bound:e}");
+        prop_assert!(change <= 1e-12 * mesh.rest_area(), "area change {change:e}");
     }
 }
 
@@ -316,6 +314,69 @@ fn a_stroke_whose_snapped_crossing_cannot_be_cut_is_cut_unsnapped() {
         .unwrap();
     assert!(report.changed);
     assert_oriented_manifold(sim.mesh());
+}
+
+#[test]
+fn a_sphere_at_rest_cut_with_curved_stars_snapped_stays_at_rest_turned_or_not() {
+    // Each snapped or smoothed vertex of a curved star is lifted off its star to keep
+    // its area; the simulation carries the lift along the corners' normal where they
+    // are, so a sphere at rest, or turned rigidly, stores no energy after the cut.
+    let config = SimConfig {
+        gravity: Vector3::zeros(),
+        cut: snapping_curved_stars(),
+        ..SimConfig::default()
+    };
+    let turn = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), 0.6)
+        * nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 0.4);
+    for turned in [false, true] {
+        let sim = Simulation::new(
+            Mesh::icosphere(0.5, 3).unwrap(),
+            Material::default(),
+            config,
+        )
+        .unwrap();
+        let area = sim.mesh().rest_area();
+        let mut snapshot = sim.snapshot();
+        if turned {
+            for p in &mut snapshot.positions {
+                *p = (turn * Point3::from(*p)).coords.into();
+            }
+        }
+        let mut sim = Simulation::from_snapshot(snapshot).unwrap();
+        let at = Point3::new(0.01, -0.02, 0.07);
+        let normal = Vector3::new(0.1, 0.2, 1.0);
+        let blade = if turned {
+            Blade::plane(turn * at, turn * normal).unwrap()
+        } else {
+            Blade::plane(at, normal).unwrap()
+        };
+        let report = sim.cut_blade(&blade).unwrap();
+        let lifted = report
+            .delta
+            .moved_vertices
+            .iter()
+            .chain(&report.delta.smoothed_vertices)
+            .filter(|m| m.normal_offset != 0.0)
+            .count();
+        assert!(lifted > 0, "turned {turned}: the cut lifts some vertices");
+        assert_eq!(report.pieces, 2);
+        let change = (sim.mesh().rest_area() - area).abs() / area;
+        assert!(change < 1e-12, "turned {turned}: area change {change:e}");
+        let elastic = sim.energy().elastic;
+        assert!(
+            elastic.abs() < 1e-12,
+            "turned {turned}: elastic energy {elastic:e}"
+        );
+        for _ in 0..10 {
+            sim.step(0.01).unwrap();
+        }
+        let fastest = sim
+            .velocities()
+            .iter()
+            .map(|v| v.norm())
+            .fold(0.0, f64::max);
+        assert!(fastest < 1e-8, "turned {turned}: {fastest}");
+    }
 }
 
 #[test]

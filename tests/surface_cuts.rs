@@ -6,8 +6,8 @@
 mod common;
 
 use common::surfaces::{
-    assert_oriented_manifold, blob, crack_points, extent, largest_area_change_of, longest_edge,
-    pieces_by_flood, pixels_from_stroke, random_blade, rolled, surface, tilted,
+    assert_oriented_manifold, blob, crack_points, extent, longest_edge, pieces_by_flood,
+    pixels_from_stroke, random_blade, rolled, surface, tilted,
 };
 
 use incise::{
@@ -94,7 +94,7 @@ proptest! {
         };
         let options = CutOptions { snap_curved_stars, ..CutOptions::default() };
         let mut cut = mesh.clone();
-        let Ok(report) = cut.cut_surface(std::slice::from_ref(&line), &options) else {
+        let Ok(_) = cut.cut_surface(std::slice::from_ref(&line), &options) else {
             prop_assert_eq!(cut.to_obj(), mesh.to_obj());
             return Ok(());
         };
@@ -110,13 +110,9 @@ proptest! {
                 prop_assert!(off <= merge, "crack vertex {v} off the step's plane by {off:e}");
             }
         }
+        // Kept whether curved stars move or not (a moved one is lifted to keep it).
         let change = (cut.rest_area() - mesh.rest_area()).abs();
-        let bound = if snap_curved_stars {
-            largest_area_change_of(&mesh, &report)
-        } else {
-            0.0
-        };
-        prop_assert!(change <= bound + 1e-12 * mesh.rest_area(), "area change {change:e}");
+        prop_assert!(change <= 1e-12 * mesh.rest_area(), "area change {change:e}");
     }
 
     /// A disc blade cuts only what it reaches: the crack lies on the plane, inside the disc.
@@ -541,7 +537,6 @@ proptest! {
         let up = if eye.x.abs() + eye.y.abs() > 1e-3 { Vector3::z() } else { Vector3::x() };
         let camera = Perspective3::new(1.0, 0.9, 0.01 * size, 20.0 * size).to_homogeneous()
             * Isometry3::look_at_rh(&eye, &centre, &up).to_homogeneous();
-        let before = mesh.clone();
         let cut = CutOptions { snap_curved_stars, ..CutOptions::default() };
         let config = SimConfig { cut, ..SimConfig::default() };
         let mut sim = Simulation::new(mesh, Material::default(), config).unwrap();
@@ -550,8 +545,7 @@ proptest! {
         let report = sim.cut_screen_layers(&camera, [800.0, 800.0], &clicks, layers).unwrap();
         let mesh = sim.mesh();
         assert_oriented_manifold(mesh);
-        let moves = if snap_curved_stars { largest_area_change_of(&before, &report) } else { 0.0 };
-        prop_assert!((mesh.rest_area() - area).abs() <= moves + 1e-12 * area);
+        prop_assert!((mesh.rest_area() - area).abs() <= 1e-12 * area);
         prop_assert!(report.max_deviation <= 0.25);
         let camera = incise::Camera::new(camera, [800.0, 800.0]).unwrap();
         for e in mesh.edges().iter().filter(|e| e.is_crack()) {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::surfaces::{largest_area_change_a_snap_makes, triangle_indices};
+use common::surfaces::triangle_indices;
 
 use incise::{Blade, CutOptions, CutPath, Mesh, TriangleId, VertexId};
 use nalgebra::{Point2, Point3, Vector3};
@@ -131,7 +131,8 @@ fn a_texture_space_circle_touching_an_edge_leaves_no_two_crack_vertices_a_hair_a
 }
 
 #[test]
-fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_sheets_quality() {
+fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_sheets_quality_and_the_area()
+ {
     // Every star of the tube is curved: only `snap_curved_stars` lets its vertices slide
     // onto a texture-space path, and the crack edges then split on the path where they
     // run inside one original triangle. One of these circles (the sixth) passes through
@@ -155,6 +156,10 @@ fn texture_space_circles_on_the_tube_with_curved_stars_snapped_keep_the_flat_she
         let worst = worst_changed(&cut, &report);
         assert!(worst <= 3.0, "circle {k}: aspect ratio {worst}");
         assert_crack_on_circle(&cut, centre, radius, k);
+        // Each moved vertex is lifted along a star triangle's normal to keep its star's
+        // area, its texture coordinate on the circle.
+        let change = (cut.rest_area() - tube.rest_area()).abs() / tube.rest_area();
+        assert!(change < 1e-12, "circle {k}: area change {change:e}");
     }
 }
 
@@ -559,7 +564,6 @@ proptest::proptest! {
         radius in 0.01f64..0.2,
         snap_curved_stars in proptest::bool::ANY,
     ) {
-        let on_the_tube = surface == 0;
         let mesh = match surface {
             0 => Mesh::tube(0.2, 1.0, 24, 16).unwrap(),
             1 => Mesh::grid(16, 16, 1.0, 1.0).unwrap(),
@@ -572,16 +576,9 @@ proptest::proptest! {
         proptest::prop_assert_eq!(report.pieces, 2);
         cut.check_conformity().unwrap();
         common::surfaces::assert_oriented_manifold(&cut);
+        // Kept whether curved stars move or not (a moved one is lifted to keep it).
         let change = (cut.rest_area() - mesh.rest_area()).abs();
-        let bound = if on_the_tube && snap_curved_stars {
-            report.snapped_vertices as f64 * largest_area_change_a_snap_makes(&mesh)
-        } else {
-            0.0
-        };
-        proptest::prop_assert!(
-            change <= bound + 1e-12 * mesh.rest_area(),
-            "area change {:e}, bound {:e}", change, bound
-        );
+        proptest::prop_assert!(change <= 1e-12 * mesh.rest_area(), "area change {:e}", change);
         for (t, triangle) in cut.triangles().iter().enumerate() {
             for &e in &triangle.edges {
                 if !cut.edge(e).unwrap().is_crack() {

@@ -123,6 +123,11 @@ impl Wedge {
         self.normal.dot(&(x - self.origin))
     }
 
+    /// The normal of the wedge's plane.
+    pub(crate) fn normal(&self) -> Vector3<f64> {
+        self.normal
+    }
+
     /// Whether `x` lies between the wedge's two bounds (on the chord's part of space).
     pub(crate) fn spans(&self, x: &Point3<f64>) -> bool {
         self.bounds.iter().all(|(o, n)| n.dot(&(x - o)) >= 0.0)

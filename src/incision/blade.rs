@@ -28,6 +28,8 @@ const CLIP_MERGE: f64 = 1e-3;
 pub(crate) trait Cutting {
     /// Signed distance from the cutting plane.
     fn signed_distance(&self, x: &Point3<f64>) -> f64;
+    /// The cutting plane's normal (the gradient of the signed distance).
+    fn normal(&self) -> nalgebra::Vector3<f64>;
     /// The part `t0 <= t1` of the segment from `a` to `b` (on the plane) that is cut.
     fn clip(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<(f64, f64)>;
 }
@@ -35,6 +37,9 @@ pub(crate) trait Cutting {
 impl Cutting for Blade {
     fn signed_distance(&self, x: &Point3<f64>) -> f64 {
         Blade::signed_distance(self, x)
+    }
+    fn normal(&self) -> nalgebra::Vector3<f64> {
+        Blade::normal(self)
     }
     fn clip(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<(f64, f64)> {
         Blade::clip(self, a, b)
@@ -44,6 +49,9 @@ impl Cutting for Blade {
 impl Cutting for crate::curve::Wedge {
     fn signed_distance(&self, x: &Point3<f64>) -> f64 {
         crate::curve::Wedge::signed_distance(self, x)
+    }
+    fn normal(&self) -> nalgebra::Vector3<f64> {
+        crate::curve::Wedge::normal(self)
     }
     fn clip(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<(f64, f64)> {
         crate::curve::Wedge::clip(self, a, b)

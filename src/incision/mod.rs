@@ -306,8 +306,24 @@ pub(crate) fn incise_stroke(
         let beside = joints::straighten_past_points(m, &mut pieces, left, spent, &on_screen);
         (pieces, stroke.deviation + joined.max(beside))
     };
-    let (pieces, _, snapped) =
-        surface_snap::snap_and_cross_by(mesh, x, snap, fixed, &cross, &admits, &offset);
+    let (pieces, _, snapped) = surface_snap::snap_and_cross_by(
+        mesh,
+        x,
+        snap,
+        fixed,
+        surface_snap::CutBy {
+            cross: &cross,
+            admits: &admits,
+            offset: &offset,
+            normal: &|p| {
+                stroke
+                    .wedges
+                    .iter()
+                    .find(|w| w.spans(p))
+                    .map(|w| w.normal())
+            },
+        },
+    );
     let (pieces, deviation) = straightened(mesh, pieces);
     incise_snapped_else_unsnapped(mesh, state, &pieces, deviation, since, &snapped, &|m| {
         straightened(m, cross(m, x, &[]).0)
@@ -370,8 +386,18 @@ pub(crate) fn incise_uv(
                   _: &dyn Fn(VertexId) -> bool| {
         (m.star_is_flat(v) && !m.outline_bends_at(v)) || snap.curved_stars
     };
-    let (found, mut deviation, mut snapped) =
-        surface_snap::snap_and_cross_by(mesh, &rest, snap, fixed, &cross, &admits, &|_, _| None);
+    let (found, mut deviation, mut snapped) = surface_snap::snap_and_cross_by(
+        mesh,
+        &rest,
+        snap,
+        fixed,
+        surface_snap::CutBy {
+            cross: &cross,
+            admits: &admits,
+            offset: &|_, _| None,
+            normal: &|_| None,
+        },
+    );
     if surface_snap::undo_moves_recrossed_nearer(mesh, &mut snapped, &found) {
         deviation = cross(mesh, &rest, &[]).1;
     }
@@ -453,8 +479,18 @@ pub(crate) fn incise_polylines(
         plane_at(&x[v.index()]).map(|plane| plane.signed_distance(&x[v.index()]))
     };
     let rest = mesh.positions().to_vec();
-    let (moved_pieces, _, snapped) =
-        surface_snap::snap_and_cross_by(mesh, &rest, snap, &kept, &cross, &admits, &offset);
+    let (moved_pieces, _, snapped) = surface_snap::snap_and_cross_by(
+        mesh,
+        &rest,
+        snap,
+        &kept,
+        surface_snap::CutBy {
+            cross: &cross,
+            admits: &admits,
+            offset: &offset,
+            normal: &|p| plane_at(p).map(|plane| plane.normal()),
+        },
+    );
     if lost.get() {
         for m in snapped.iter().rev() {
             mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
@@ -558,10 +594,12 @@ fn open_crack(
     // piece of an element on its own, so Lawson's flips restore it, never across the
     // crack or an element's own edges.
     let flips_started = Instant::now();
+    // Within elements only, and across no bend (none is recorded).
     let flipped = mesh.lawson_flips(
         &report.delta.changed_triangles,
         FlipScope::WithinElements,
         0.0,
+        &mut Vec::new(),
     );
     if !flipped.is_empty() {
         let changed = &mut report.delta.changed_triangles;

@@ -93,6 +93,7 @@ pub(super) fn build(
                     id: m.vertex,
                     corners: m.corners,
                     bary: m.bary,
+                    normal_offset: m.normal_offset,
                 })
                 .collect(),
             smoothed_vertices: Vec::new(),

@@ -34,6 +34,8 @@ pub(super) struct Snapped {
     pub uv: Option<crate::mesh::VertexTexture>,
     pub corners: [VertexId; 3],
     pub bary: [f64; 3],
+    /// Its lift off the corners' triangle (`crate::mesh::MovedVertex::normal_offset`).
+    pub normal_offset: f64,
     /// Where on a path the vertex went, when it went to a point strictly inside one of
     /// its segments: (path, segment, parameter on the segment). The re-test of its edges
     /// knows that crossing beforehand.
@@ -263,6 +265,7 @@ fn move_if_harmless(
         uv: mesh.vertex_texture(v),
         corners,
         bary,
+        normal_offset: 0.0,
         on_path,
     };
     if mesh.move_vertex_within_star(v, target).is_ok() {

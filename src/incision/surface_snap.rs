@@ -10,14 +10,14 @@
 //! curved ones as a plane does. An outline vertex slides along the outline only
 //! (`Mesh::slide_vertex_along_edge`).
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use super::blade::{Cutting, pieces};
 use super::places::Place;
 use super::snap::Snapped;
 use super::surface::Piece;
 use crate::curve::Blade;
-use crate::mesh::{Mesh, VertexId};
+use crate::mesh::{Keep, Mesh, MovedVertex, VertexId};
 
 /// How far a crossing reaches for a vertex to move onto the cut, and whether a curved
 /// star's vertex may move onto a plane.
@@ -42,9 +42,12 @@ pub(super) fn snap_and_cross(
         x,
         snap,
         fixed,
-        &|mesh, x, _| pieces(mesh, x, blade, None),
-        &|mesh, x, v, _, moved| plane_admits(mesh, x, v, moved, blade, snap),
-        &|x, v| Some(blade.signed_distance(&x[v.index()])),
+        CutBy {
+            cross: &|mesh, x, _| pieces(mesh, x, blade, None),
+            admits: &|mesh, x, v, _, moved| plane_admits(mesh, x, v, moved, blade, snap),
+            offset: &|x, v| Some(blade.signed_distance(&x[v.index()])),
+            normal: &|_| Some(blade.normal()),
+        },
     )
 }
 
@@ -63,7 +66,21 @@ pub(super) type Admits<'a> =
 /// merged into stays where it is.
 pub(super) type Offset<'a> = &'a dyn Fn(&[Point3<f64>], VertexId) -> Option<f64>;
 
-/// [`snap_and_cross`] for any cut: `cross` finds the crossing, and `admits` says which
+/// The normal of the cut's plane at a crossing, where the cut is a plane there (a
+/// blade's, a stroke chord's, a polyline step's); `None` where it is none (a
+/// texture-space path). A curved star's move keeps its area by a lift within that plane.
+pub(super) type PlaneAt<'a> = &'a dyn Fn(&Point3<f64>) -> Option<Vector3<f64>>;
+
+/// What [`snap_and_cross_by`] knows of a cut: how it is crossed, which vertices it lets
+/// move, how far a vertex is from it, and its plane at a crossing.
+pub(super) struct CutBy<'a> {
+    pub cross: Crossing<'a>,
+    pub admits: Admits<'a>,
+    pub offset: Offset<'a>,
+    pub normal: PlaneAt<'a>,
+}
+
+/// [`snap_and_cross`] for any cut ([`CutBy`]): `cross` finds the crossing, and `admits` says which
 /// of the vertices near it may move onto it (besides the checks every move passes: not
 /// fixed, not twice, no fold); the moves slide along the crossed edges. A vertex the
 /// crossing passes through without lying on the cut (nearer it than a thousandth of its
@@ -74,10 +91,14 @@ pub(super) fn snap_and_cross_by(
     x: &[Point3<f64>],
     snap: PlaneSnap,
     fixed: &[VertexId],
-    cross: Crossing,
-    admits: Admits,
-    offset: Offset,
+    by: CutBy,
 ) -> (Vec<Piece>, f64, Vec<Snapped>) {
+    let CutBy {
+        cross,
+        admits,
+        offset,
+        normal,
+    } = by;
     let (found, deviation) = cross(mesh, x, &[]);
     let snap_fraction = snap.fraction;
     if !(snap_fraction > 0.0) {
@@ -108,17 +129,49 @@ pub(super) fn snap_and_cross_by(
                 continue;
             }
             let (position, uv) = (mesh.positions()[v.index()], mesh.vertex_texture(v));
-            if let Ok((corners, bary)) = mesh.slide_vertex_along_edge(v, w, t, snap.curved_stars) {
+            // A curved star's move keeps its area, lifted within the cut's plane (in the
+            // positions cut in) or, on a texture-space path, along the normal.
+            let keep = match normal(&target) {
+                Some(normal) => Keep::OnPlane {
+                    x: positions,
+                    normal,
+                },
+                None => Keep::AlongNormal,
+            };
+            let curved = snap.curved_stars.then_some(keep);
+            if let Ok(kept) = mesh.slide_vertex_along_edge(v, w, t, curved) {
+                let move_ = MovedVertex {
+                    id: v,
+                    corners: kept.corners,
+                    bary: kept.bary,
+                    normal_offset: kept.normal_offset,
+                };
+                // Where the positions cut in carry a lifted move; a move along the
+                // edge is exactly the crossing.
+                let along = kept.normal_offset == 0.0
+                    && kept.corners.iter().zip(kept.bary).all(|(&c, b)| {
+                        b == match c {
+                            c if c == v => 1.0 - t,
+                            c if c == w => t,
+                            _ => 0.0,
+                        }
+                    });
+                let at = if along {
+                    target
+                } else {
+                    move_.carried(positions).unwrap_or(target)
+                };
                 if moved_x.is_empty() {
                     moved_x = x.to_vec();
                 }
-                moved_x[v.index()] = target;
+                moved_x[v.index()] = at;
                 snapped.push(Snapped {
                     vertex: v,
                     position,
                     uv,
-                    corners,
-                    bary,
+                    corners: kept.corners,
+                    bary: kept.bary,
+                    normal_offset: kept.normal_offset,
                     on_path: None,
                 });
             }
@@ -136,8 +189,10 @@ pub(super) fn snap_and_cross_by(
 /// also crosses one of its own edges nearer than the crossing it moved for (a fraction
 /// `t` of its edge: the barycentric weight its move gave the edge's other end): the path
 /// runs on along that edge (a texture-space curve tangent to it there), and the short
-/// crack edge between the two would stay, the vertex being unable to move twice.
-/// Returns whether any move was undone (the crossing must then be found again).
+/// crack edge between the two would stay, the vertex being unable to move twice; and
+/// of every later move of a curved star beside an undone one (it kept its star's area
+/// with that neighbour moved). Returns whether any move was undone (the crossing must then be
+/// found again).
 pub(super) fn undo_moves_recrossed_nearer(
     mesh: &mut Mesh,
     snapped: &mut Vec<Snapped>,
@@ -167,14 +222,28 @@ pub(super) fn undo_moves_recrossed_nearer(
         }
     }
     let before = snapped.len();
-    let mut kept = Vec::with_capacity(before);
-    // Newest first, as the moves are undone in reverse.
-    for m in std::mem::take(snapped).into_iter().rev() {
-        let recrossed = nearest
+    let recrossed = |m: &Snapped| {
+        nearest
             .get(&m.vertex)
             .copied()
-            .filter(|_| through.contains(&m.vertex));
-        if recrossed.is_some_and(|f| f < moved_for(&m)) {
+            .filter(|_| through.contains(&m.vertex))
+            .is_some_and(|f| f < moved_for(m))
+    };
+    // A later curved star's move next to an undone one is undone too: it kept its
+    // star's area with its neighbours where they then were, and a neighbour's return
+    // would change it.
+    let mut undo: Vec<bool> = snapped.iter().map(recrossed).collect();
+    for j in 0..snapped.len() {
+        // A flat star's move keeps its area wherever its neighbours are.
+        if !undo[j] && !mesh.star_is_flat(snapped[j].vertex) {
+            let neighbours = mesh.vertex_neighbours(snapped[j].vertex);
+            undo[j] = (0..j).any(|i| undo[i] && neighbours.contains(&snapped[i].vertex));
+        }
+    }
+    let mut kept = Vec::with_capacity(before);
+    // Newest first, as the moves are undone in reverse.
+    for (m, undone) in std::mem::take(snapped).into_iter().zip(undo).rev() {
+        if undone {
             mesh.restore_vertex_texture(m.vertex, m.position, m.uv.as_ref());
         } else {
             kept.push(m);

@@ -23,6 +23,9 @@ impl Cutting for StepPlane {
     fn signed_distance(&self, x: &Point3<f64>) -> f64 {
         self.normal.dot(&(x - self.point))
     }
+    fn normal(&self) -> Vector3<f64> {
+        self.normal
+    }
     fn clip(&self, _: &Point3<f64>, _: &Point3<f64>) -> Option<(f64, f64)> {
         Some((0.0, 1.0))
     }

@@ -260,6 +260,7 @@ impl Mesh {
                     id: v,
                     corners: self.triangles[t.index()].vertices,
                     bary,
+                    normal_offset: 0.0,
                 })
             })
             .collect()

@@ -2,6 +2,7 @@
 //! needs (FEM updates its matrices from it, a simulation carries its state through it).
 //! The cut and the refinement produce it; the mesh knows nothing of either.
 
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 use super::{TriangleId, VertexId};
@@ -54,6 +55,26 @@ pub struct MovedVertex {
     pub corners: [VertexId; 3],
     /// Barycentric coordinates of the new rest position over `corners`.
     pub bary: [f64; 3],
+    /// How far the new rest position lies off the corners' triangle, along its unit
+    /// normal (in corner order): 0 for a move within the surface; a curved star's move
+    /// is lifted off it to keep the star's area (docs/method.md §1).
+    #[serde(default)]
+    pub normal_offset: f64,
+}
+
+impl MovedVertex {
+    /// Where the move puts the vertex in `positions` (the rest positions just before the
+    /// move, or a simulation's deformed ones): the point with the move's barycentric
+    /// coordinates over its corners there, lifted by its offset along their triangle's
+    /// unit normal there. `None` for a corner outside `positions`, or an offset on
+    /// corners whose triangle has no normal there.
+    pub fn carried(&self, positions: &[Point3<f64>]) -> Option<Point3<f64>> {
+        let c = self.corners.map(|u| positions.get(u.index()).copied());
+        let [Some(a), Some(b), Some(c)] = c else {
+            return None;
+        };
+        super::area_keeping::lifted([a, b, c], self.bary, self.normal_offset)
+    }
 }
 
 /// What changed in the mesh: enough for FEM to update its matrices incrementally.

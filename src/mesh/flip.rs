@@ -22,8 +22,14 @@ impl Mesh {
     /// the two triangles (same slots) when it flipped. Across two original elements that
     /// do not lie in one plane, only when one is a cap whose apex lies within `bend`
     /// times the edge's length of it ([`bend_of_flip`]; 0: never), judged in the plane
-    /// that fits both triangles.
-    pub(crate) fn flip_if_not_delaunay(&mut self, e: EdgeId, bend: f64) -> Option<[TriangleId; 2]> {
+    /// that fits both triangles; such a flip is added to `bent` with the rest area it
+    /// changed.
+    pub(crate) fn flip_if_not_delaunay(
+        &mut self,
+        e: EdgeId,
+        bend: f64,
+        bent: &mut Vec<BentFlip>,
+    ) -> Option<[TriangleId; 2]> {
         let edge = *self.edges.get(e.index())?;
         // Never across a crack, nor across a UV seam (the flipped edge would join two
         // charts of the texture).
@@ -48,7 +54,15 @@ impl Mesh {
             return None;
         }
         let corners = [a, b, c, d].map(|v| self.positions[v.index()]);
-        let flat = r1.origin == r2.origin || coplanar(&corners);
+        let area_change = flip_area_change(&corners);
+        // Two triangles of one original element lie in its plane, unless a curved
+        // star's move lifted a corner off it (area_keeping.rs): then the flip changes
+        // the area as one across a bend does.
+        let [pa, pb, pc, pd] = corners;
+        let within_rounding = area_change.abs()
+            <= FLAT_FLIP_AREA_ROUNDING
+                * (triangle_area([pa, pb, pc]) + triangle_area([pb, pa, pd]));
+        let flat = (r1.origin == r2.origin && within_rounding) || coplanar(&corners);
         if !flat && !(bend_of_flip(&corners) <= bend) {
             return None;
         }
@@ -90,6 +104,12 @@ impl Mesh {
             .corner_uvs
             .is_some()
             .then(|| ([c, a, d].map(uv), [d, b, c].map(uv)));
+        if !flat {
+            bent.push(BentFlip {
+                corners: [a, b, c, d],
+                area_change,
+            });
+        }
         self.detach(t1);
         self.detach(t2);
         self.attach(t1, [c, a, d], r1.origin, &hint);
@@ -98,6 +118,32 @@ impl Mesh {
         self.store_corner_uvs(t2, uvs.map(|u| u.1));
         Some([t1, t2])
     }
+}
+
+/// A flip across a bend: the four corners of its quadrilateral (the old diagonal's ends
+/// first) and the rest area it changed (new less old), which the refinement gives back.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(crate) struct BentFlip {
+    pub corners: [VertexId; 4],
+    pub area_change: f64,
+}
+
+/// A flip of two triangles of one original element changing the area by no more than
+/// this fraction of theirs changes it by rounding alone: they lie in the element's plane.
+const FLAT_FLIP_AREA_ROUNDING: f64 = 1e-14;
+
+/// The area of the triangle with corners `p`.
+fn triangle_area(p: [Point3<f64>; 3]) -> f64 {
+    0.5 * (p[1] - p[0]).cross(&(p[2] - p[0])).norm()
+}
+
+/// The rest area flipping the diagonal of quadrilateral `corners` (triangles `(a, b, c)`
+/// and `(b, a, d)` made `(c, a, d)` and `(d, b, c)`) changes, new less old.
+fn flip_area_change(corners: &[Point3<f64>; 4]) -> f64 {
+    let [a, b, c, d] = *corners;
+    triangle_area([c, a, d]) + triangle_area([d, b, c])
+        - triangle_area([a, b, c])
+        - triangle_area([b, a, d])
 }
 
 /// Two triangles whose normals' angle has a sine below this lie in one plane for a flip
@@ -157,13 +203,14 @@ impl Mesh {
     /// candidates. Only an edge of a triangle in `region` is flipped, which keeps the
     /// flips near the cut on a mesh that is not Delaunay elsewhere: between elements the
     /// region is the handed-in set, within elements it grows by each flipped pair (the
-    /// elements bound it). `bend`: as for [`Mesh::flip_if_not_delaunay`]. Returns each
-    /// flipped pair.
+    /// elements bound it). `bend`: as for [`Mesh::flip_if_not_delaunay`]; each flip across
+    /// a bend is added to `bent`. Returns each flipped pair.
     pub(crate) fn lawson_flips(
         &mut self,
         region: &[TriangleId],
         scope: FlipScope,
         bend: f64,
+        bent: &mut Vec<BentFlip>,
     ) -> Vec<[TriangleId; 2]> {
         let mut region: Vec<TriangleId> = region.to_vec();
         region.sort_unstable();
@@ -207,7 +254,7 @@ impl Mesh {
             if !(in_region(t1) || t2.is_some_and(in_region)) {
                 continue;
             }
-            if let Some(pair) = self.flip_if_not_delaunay(e, bend) {
+            if let Some(pair) = self.flip_if_not_delaunay(e, bend, bent) {
                 // Inside elements a flipped triangle joins the region, so the edges it
                 // now has are flipped in turn (an element's triangles outside the cut's
                 // region are one flip away from it; the element bounds the flips).
@@ -264,7 +311,7 @@ mod tests {
     fn a_flat_pair_of_elements_flips_across_their_shared_edge() {
         let (mut mesh, e) = thin_pair(0.0);
         let area = mesh.rest_area();
-        assert!(mesh.flip_if_not_delaunay(e, 0.0).is_some());
+        assert!(mesh.flip_if_not_delaunay(e, 0.0, &mut Vec::new()).is_some());
         assert!(mesh.edge_between(VertexId(2), VertexId(3)).is_some());
         assert!(mesh.is_conformal());
         assert!((mesh.rest_area() - area).abs() <= 1e-15);
@@ -277,9 +324,12 @@ mod tests {
     fn elements_not_in_one_plane_are_never_flipped_across() {
         // Flipping would change the rest surface.
         let (mut mesh, e) = thin_pair(0.05);
-        assert!(mesh.flip_if_not_delaunay(e, 0.0).is_none());
+        assert!(mesh.flip_if_not_delaunay(e, 0.0, &mut Vec::new()).is_none());
         // Neither is a cap, so no bend allowance lets them flip either.
-        assert!(mesh.flip_if_not_delaunay(e, 1e-2).is_none());
+        assert!(
+            mesh.flip_if_not_delaunay(e, 1e-2, &mut Vec::new())
+                .is_none()
+        );
     }
 
     #[test]
@@ -296,13 +346,18 @@ mod tests {
         let mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [1, 0, 3]]).unwrap();
         let e = mesh.edge_between(VertexId(0), VertexId(1)).unwrap();
         let mut kept = mesh.clone();
-        assert!(kept.flip_if_not_delaunay(e, 0.0).is_none());
+        assert!(kept.flip_if_not_delaunay(e, 0.0, &mut Vec::new()).is_none());
         assert!(
-            kept.flip_if_not_delaunay(e, 5e-4).is_none(),
+            kept.flip_if_not_delaunay(e, 5e-4, &mut Vec::new())
+                .is_none(),
             "higher than allowed"
         );
         let mut flipped = mesh.clone();
-        assert!(flipped.flip_if_not_delaunay(e, 1e-2).is_some());
+        assert!(
+            flipped
+                .flip_if_not_delaunay(e, 1e-2, &mut Vec::new())
+                .is_some()
+        );
         assert!(flipped.edge_between(VertexId(2), VertexId(3)).is_some());
         assert!(flipped.is_conformal());
         // The area changes by at most one and a half times the height times the edge.
@@ -323,6 +378,6 @@ mod tests {
         assert!(crate::geometry::incircle(&p(0), &p(1), &p(2), &p(3)) > 0.0);
         let mut mesh = Mesh::from_indexed(&positions, &[[0, 1, 2], [0, 2, 3]]).unwrap();
         let e = mesh.edge_between(VertexId(0), VertexId(2)).unwrap();
-        assert!(mesh.flip_if_not_delaunay(e, 0.0).is_none());
+        assert!(mesh.flip_if_not_delaunay(e, 0.0, &mut Vec::new()).is_none());
     }
 }

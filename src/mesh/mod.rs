@@ -14,6 +14,7 @@
 
 mod access;
 mod adjacency;
+mod area_keeping;
 mod build;
 mod check;
 mod crack_split;
@@ -34,9 +35,10 @@ mod validate;
 
 pub use crate::error::Defect;
 pub use adjacency::Components;
+pub(crate) use area_keeping::{Keep, KeptMove};
 pub(crate) use crack_split::Chart;
 pub use delta::{MeshDelta, MovedVertex, NewVertex, VertexSource};
-pub(crate) use flip::FlipScope;
+pub(crate) use flip::{BentFlip, FlipScope};
 pub use ids::{EdgeId, OriginId, TriangleId, VertexId};
 pub(crate) use moving::VertexTexture;
 pub use obj::ObjInput;

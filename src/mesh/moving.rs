@@ -5,7 +5,7 @@
 use nalgebra::{Point2, Point3};
 use smallvec::SmallVec;
 
-use super::{Mesh, TriangleId, VertexId};
+use super::{KeptMove, Mesh, TriangleId, VertexId};
 use crate::geometry::orient2d;
 use crate::{Error, Result};
 
@@ -422,24 +422,33 @@ impl Mesh {
         })
     }
 
-    /// Move vertex `v` of a curved star to the point with barycentric coordinates `b` in
-    /// its star triangle `t`: on the surface, but the star's other triangles turn about
-    /// their far edges, so the surface and its area change near `v` (the smoothing of a
-    /// cut that lets snapping change the surface). The texture coordinate follows from
-    /// `t`. Returns `t`'s corners and `b`. Refused, changing nothing: a vertex on the
-    /// boundary, a crack or a UV seam, with seam copies, `t` not around `v`, `b` not
-    /// inside `t`, or a move that would fold or flatten a star triangle or fold its
-    /// texture.
+    /// Move vertex `v` of a curved star by `kept` ([`Mesh::area_keeping_move`] over the
+    /// corners of its star triangle `t`): to a point of `t` lifted off it so the star
+    /// keeps its area, as the star's other triangles turn about their far edges (the
+    /// smoothing of a cut that lets snapping change the surface). The texture coordinate
+    /// follows from the point's coordinates in `t` (a lift alone, the point at `v`'s own
+    /// corner, keeps it, and may move a vertex on a UV seam). Returns `kept`. Refused,
+    /// changing nothing: a vertex on the boundary, a crack or (but for a lift alone) a UV
+    /// seam, with seam copies, `t`
+    /// not around `v` or not `kept`'s corners, coordinates that are not a point's, or a
+    /// move that would fold or flatten a star triangle or fold its texture.
     pub(crate) fn move_vertex_on_curved_star(
         &mut self,
         v: VertexId,
         t: TriangleId,
-        b: [f64; 3],
-    ) -> Result<([VertexId; 3], [f64; 3])> {
+        kept: KeptMove,
+    ) -> Result<KeptMove> {
         let item = || format!("vertex {v}");
+        // A lift alone (the point at `v`'s own corner) keeps every texture coordinate, so
+        // it may move a vertex on a UV seam.
+        let lift_alone = kept
+            .corners
+            .iter()
+            .zip(kept.bary)
+            .all(|(&c, b)| b == if c == v { 1.0 } else { 0.0 });
         if self.seams[v.index()] != v
             || self.is_on_boundary(v)
-            || self.is_on_uv_seam(v)
+            || (self.is_on_uv_seam(v) && !lift_alone)
             || self.has_crack_edge_at(v)
         {
             return Err(Error::edit(
@@ -449,23 +458,33 @@ impl Mesh {
         }
         let star: smallvec::SmallVec<[TriangleId; 12]> =
             smallvec::SmallVec::from_slice(&self.stars[v.index()]);
-        if !star.contains(&t) {
+        if !star.contains(&t) || self.triangles[t.index()].vertices != kept.corners {
             return Err(Error::edit(
                 item(),
-                format!("triangle {t} is not around it"),
+                format!("triangle {t} is not around it, or not the move's"),
             ));
         }
-        if !b.iter().all(|x| (0.0..=1.0).contains(x)) {
-            return Err(Error::edit(item(), "the point lies outside the triangle"));
+        // The lift may carry the point a little past `t`'s sides (its coordinates
+        // then extrapolate `t`'s map, as a simulation carries them): the fold test
+        // below is what bounds the move.
+        let b = kept.bary;
+        if !b.iter().all(|x| x.is_finite()) || !(b.iter().sum::<f64>() - 1.0).abs().lt(&1e-9) {
+            return Err(Error::edit(
+                item(),
+                "the move's coordinates are not a point",
+            ));
         }
-        let corners = self.triangles[t.index()].vertices;
-        let p = corners.map(|u| self.positions[u.index()].coords);
-        let to = Point3::from(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]);
+        let to = kept.position;
         if let Some(s) = self.folded_by_moving(v, &star, to) {
             return Err(Error::edit(
                 item(),
                 format!("moving it would fold triangle {s}"),
             ));
+        }
+        if lift_alone {
+            let texture = self.vertex_texture(v);
+            self.restore_vertex_texture(v, to, texture.as_ref());
+            return Ok(kept);
         }
         let uv = self.uv_interpolated(t, &b);
         if let (Some(new), Some(old)) = (uv, self.vertex_uv(v)) {
@@ -477,6 +496,6 @@ impl Mesh {
             }
         }
         self.restore_vertex(v, to, uv);
-        Ok((corners, b))
+        Ok(kept)
     }
 }

@@ -5,7 +5,7 @@
 use nalgebra::Point3;
 
 use super::moving::FLAT_STAR_SINE;
-use super::{Mesh, TriangleId, VertexId};
+use super::{Keep, KeptMove, Mesh, TriangleId, VertexId};
 use crate::geometry::orient2d;
 use crate::{Error, Result};
 
@@ -42,31 +42,34 @@ const SEAM_TRANSLATION_ROUNDING: f64 = 1e-9;
 impl Mesh {
     /// Slide vertex `v` the fraction `t` of the way along its edge to `w`, inside its
     /// star. When the star is flat (its triangles in one plane, in any orientation) the
-    /// surface and its area stay as they were; a curved star is slid only when
-    /// `allow_curved_star` says so, and then the new position lies on the surface (on the
-    /// edge) but the star's other triangles turn about their far edges, so the surface
-    /// and its area change near `v`. A vertex of the outline slides only along an outline
+    /// surface and its area stay as they were; a curved star is slid only when `curved`
+    /// says how (`None`: not at all), and then the star's other triangles turn about
+    /// their far edges, so the point on the edge is lifted off the star by the least
+    /// offset `curved` allows that keeps the star's area ([`Mesh::area_keeping_move`]),
+    /// within the star's bend. A vertex of the outline slides only along an outline
     /// edge: where the outline is straight (its two outline edges on one line, to the
     /// flat star's sine) the outline stays as it was; where it bends by less than
-    /// [`OUTLINE_SLIDE_MAX_TURN_DEGREES`] (a tube's rim), only when `allow_curved_star`
-    /// says so, and the outline then changes near `v` as a curved star's surface does;
-    /// a corner never moves. The texture coordinates follow the edge; on a UV seam each
-    /// side's corners move by the same step, which keeps each side's texture where the
-    /// sides are translations of each other (a tube's or a sphere's wrap-around seam).
-    /// Returns the corners and barycentric coordinates of the new position in a star
-    /// triangle before the move (what a simulation carries the move by). Refused,
-    /// changing nothing: a vertex on a crack, with seam copies, on a UV seam whose sides
-    /// are not translations of each other, an outline vertex off an
-    /// outline edge or at a corner, a curved star or bent outline not allowed, or a move
-    /// that would fold a star triangle or make its smallest angle less than half of what
-    /// the star's was (at most ten degrees).
+    /// [`OUTLINE_SLIDE_MAX_TURN_DEGREES`] (a tube's rim), only when `curved` says how,
+    /// and the outline then changes near `v` as a curved star's surface does, the area
+    /// kept the same way; a corner never moves. The texture coordinates follow the
+    /// point's coordinates in the star; on a UV seam each side's corners move by the
+    /// same step, which keeps each side's texture where the sides are translations of
+    /// each other (a tube's or a sphere's wrap-around seam). Returns the move: the new
+    /// position over a star triangle before the move (what a simulation carries it
+    /// by). Refused, changing nothing: a vertex on a crack, with seam copies, on a UV
+    /// seam whose sides are not translations of each other, an outline vertex off an
+    /// outline edge or at a corner, a curved star or bent outline not allowed or whose
+    /// area no lift within its bend keeps, or a move that would fold a star triangle or
+    /// make its smallest angle less than half of what the star's was (at most ten
+    /// degrees).
     pub(crate) fn slide_vertex_along_edge(
         &mut self,
         v: VertexId,
         w: VertexId,
         t: f64,
-        allow_curved_star: bool,
-    ) -> Result<([VertexId; 3], [f64; 3])> {
+        curved: Option<Keep>,
+    ) -> Result<KeptMove> {
+        let allow_curved_star = curved.is_some();
         let item = || format!("vertex {v}");
         let e = self
             .edge_between(v, w)
@@ -113,16 +116,46 @@ impl Mesh {
             });
             (c[1] - c[0]).cross(&(c[2] - c[0]))
         };
-        let curved = !self.star_is_flat(v);
-        if curved && !allow_curved_star {
+        let curved_star = !self.star_is_flat(v);
+        if curved_star && !allow_curved_star {
             return Err(Error::edit(item(), "its star is not flat"));
         }
         if outline == Outline::Bent && !allow_curved_star {
             return Err(Error::edit(item(), "the outline bends there"));
         }
         let first = normal(star[0], None);
+        // A star triangle holding the edge, and the new position's coordinates in it.
+        let (holder, _) = self.edges[e.index()].triangles();
+        let corners = self.triangles[holder.index()].vertices;
+        let mut bary = [0.0; 3];
+        for (k, &c) in corners.iter().enumerate() {
+            if c == v {
+                bary[k] = 1.0 - t;
+            } else if c == w {
+                bary[k] = t;
+            }
+        }
         let from = self.positions[v.index()];
-        let to = from + (self.positions[w.index()] - from) * t;
+        let along = KeptMove {
+            corners,
+            bary,
+            normal_offset: 0.0,
+            position: from + (self.positions[w.index()] - from) * t,
+        };
+        // A curved star (or a bent outline) keeps its area: the point on the edge is
+        // lifted off the star by the least that gives it back (area_keeping.rs).
+        let kept = match curved {
+            Some(keep) if curved_star || outline == Outline::Bent => self
+                .area_keeping_move(v, corners, bary, keep)
+                .ok_or_else(|| {
+                    Error::edit(
+                        item(),
+                        "no lift within its star's bend keeps the star's area there",
+                    )
+                })?,
+            _ => along,
+        };
+        let to = kept.position;
         let corners_of = |s: TriangleId, moved: Option<Point3<f64>>| {
             self.triangles[s.index()].vertices.map(|u| match moved {
                 Some(p) if u == v => p,
@@ -136,7 +169,7 @@ impl Mesh {
         for &s in &star {
             let n = normal(s, Some(to));
             // A curved star's triangles face their own ways: each keeps its own facing.
-            let facing = if curved { normal(s, None) } else { first };
+            let facing = if curved_star { normal(s, None) } else { first };
             if !(n.dot(&facing) > 0.0) || self.is_flat_corners(corners_of(s, Some(to))) {
                 return Err(Error::edit(
                     item(),
@@ -150,11 +183,13 @@ impl Mesh {
                 ));
             }
         }
-        // A star triangle holding the edge, and the new position's coordinates in it.
-        let (holder, _) = self.edges[e.index()].triangles();
-        // The step along the edge in the holder's texture, the same on every side.
-        let step = match (self.uv_at(holder, v), self.uv_at(holder, w)) {
-            (Some(a), Some(b)) => (b - a) * t,
+        // The step in the holder's texture to the new coordinates, the same on every
+        // side.
+        let step = match (
+            self.uv_at(holder, v),
+            self.uv_interpolated(holder, &kept.bary),
+        ) {
+            (Some(a), Some(b)) => b - a,
             _ => nalgebra::Vector2::zeros(),
         };
         // A curved star's texture is not one map of its positions, so the rest-shape
@@ -166,25 +201,16 @@ impl Mesh {
                 format!("sliding would fold triangle {s}'s texture"),
             ));
         }
-        let corners = self.triangles[holder.index()].vertices;
-        let mut bary = [0.0; 3];
-        for (k, &c) in corners.iter().enumerate() {
-            if c == v {
-                bary[k] = 1.0 - t;
-            } else if c == w {
-                bary[k] = t;
-            }
-        }
         if on_seam {
             let texture = self
                 .vertex_texture(v)
                 .map(|uvs| uvs.into_iter().map(|uv| uv + step).collect());
             self.restore_vertex_texture(v, to, texture.as_ref());
         } else {
-            let uv = self.uv_interpolated(holder, &bary);
+            let uv = self.uv_interpolated(holder, &kept.bary);
             self.restore_vertex(v, to, uv);
         }
-        Ok((corners, bary))
+        Ok(kept)
     }
 
     /// The first triangle of `star` (around `v`) whose texture would fold, turn the other
@@ -293,7 +319,7 @@ mod tests {
         let area = mesh.rest_area();
         // Vertex 1 lies on the bottom border, between 0 (a corner) and 2.
         let mut slid = mesh.clone();
-        slid.slide_vertex_along_edge(VertexId(1), VertexId(2), 0.2, false)
+        slid.slide_vertex_along_edge(VertexId(1), VertexId(2), 0.2, None)
             .unwrap();
         let p = slid.positions()[1];
         assert_eq!(p.y, 0.0, "the outline stays on its line");
@@ -303,7 +329,7 @@ mod tests {
         for (v, w) in [(1, 1 + n as u32), (0, 1)] {
             let mut refused = mesh.clone();
             let error = refused
-                .slide_vertex_along_edge(VertexId(v), VertexId(w), 0.2, true)
+                .slide_vertex_along_edge(VertexId(v), VertexId(w), 0.2, Some(Keep::Anywhere))
                 .unwrap_err();
             assert!(
                 error.to_string().contains(&format!("vertex {v}")),
@@ -320,15 +346,21 @@ mod tests {
         // Vertex 0 lies on the texture seam; 4 and 5 do not.
         let (v, w) = (VertexId(4), VertexId(5));
         let mut refused = mesh.clone();
-        assert!(refused.slide_vertex_along_edge(v, w, 0.1, false).is_err());
+        assert!(refused.slide_vertex_along_edge(v, w, 0.1, None).is_err());
         assert!(same(&refused, &mesh));
         let mut slid = mesh.clone();
-        slid.slide_vertex_along_edge(v, w, 0.1, true).unwrap();
+        slid.slide_vertex_along_edge(v, w, 0.1, Some(Keep::Anywhere))
+            .unwrap();
         let (a, b) = (mesh.positions()[4], mesh.positions()[5]);
         let expected = a + (b - a) * 0.1;
+        // Beside the rim edge, lifted by less than the rim's bend, keeping the area.
+        let bend = mesh.star_bend(v);
+        let off = (slid.positions()[4] - expected).norm();
+        assert!(off > 0.0 && off <= bend, "{off} against the bend {bend}");
+        let (before, after) = (mesh.rest_area(), slid.rest_area());
         assert!(
-            (slid.positions()[4] - expected).norm() < 1e-15,
-            "on the rim edge"
+            ((after - before) / before).abs() < 1e-14,
+            "{before} -> {after}"
         );
     }
 
@@ -343,10 +375,19 @@ mod tests {
         // Along its ring (an edge on one side of the seam) and up the seam (an edge on
         // both sides).
         for w in [VertexId(17), VertexId(32)] {
+            // Lifted along the normal alone, as on a texture-space path: the texture
+            // coordinates are the edge's.
             let mut slid = mesh.clone();
-            slid.slide_vertex_along_edge(v, w, 0.2, true).unwrap();
+            slid.slide_vertex_along_edge(v, w, 0.2, Some(Keep::AlongNormal))
+                .unwrap();
             let (a, b) = (mesh.positions()[16], mesh.positions()[w.index()]);
-            assert!((slid.positions()[16] - (a + (b - a) * 0.2)).norm() < 1e-15);
+            let off = (slid.positions()[16] - (a + (b - a) * 0.2)).norm();
+            assert!(off <= mesh.star_bend(v), "{off}");
+            let (area, slid_area) = (mesh.rest_area(), slid.rest_area());
+            assert!(
+                ((slid_area - area) / area).abs() < 1e-14,
+                "{area} -> {slid_area}"
+            );
             let holder = *mesh
                 .triangles_around(v)
                 .iter()
@@ -380,7 +421,7 @@ mod tests {
         assert!(mesh.is_on_uv_seam(VertexId(0)));
         let mut refused = mesh.clone();
         let error = refused
-            .slide_vertex_along_edge(VertexId(0), VertexId(1), 0.2, true)
+            .slide_vertex_along_edge(VertexId(0), VertexId(1), 0.2, Some(Keep::Anywhere))
             .unwrap_err();
         assert!(error.to_string().contains("vertex 0"), "{error}");
         assert!(error.to_string().contains("translations"), "{error}");

@@ -10,7 +10,7 @@ use nalgebra::Point2;
 use smallvec::SmallVec;
 
 use super::{RefineLimits, RefineOptions, RefinedVertex};
-use crate::mesh::{Chart, EdgeId, Mesh, TriangleId, VertexId};
+use crate::mesh::{BentFlip, Chart, EdgeId, Mesh, TriangleId, VertexId};
 
 /// Bound on one propagation path: longest edges strictly grow along it, so it cannot
 /// revisit a triangle; this only guards against pathological ties.
@@ -22,6 +22,8 @@ pub(super) struct Outcome {
     pub limits: RefineLimits,
     pub changed: Vec<TriangleId>,
     pub new_vertices: Vec<RefinedVertex>,
+    /// The flips made across a bend, in order, with the area each changed.
+    pub bent_flips: Vec<BentFlip>,
 }
 
 /// Where on its path a crack edge should be split, or a crack vertex slid, if the caller
@@ -73,6 +75,7 @@ pub(super) fn refine(
             limits: RefineLimits::default(),
             changed: Vec::new(),
             new_vertices: Vec::new(),
+            bent_flips: Vec::new(),
         },
         work: seeds.iter().rev().copied().collect(),
         budget,
@@ -242,7 +245,10 @@ impl Refiner<'_> {
             if flips > 64 {
                 break;
             }
-            if let Some(pair) = self.mesh.flip_if_not_delaunay(e, self.bend) {
+            if let Some(pair) =
+                self.mesh
+                    .flip_if_not_delaunay(e, self.bend, &mut self.outcome.bent_flips)
+            {
                 flips += 1;
                 self.outcome.changed.extend(pair);
                 // The two new triangles both hold m; their edges opposite m are new
@@ -263,9 +269,12 @@ impl Refiner<'_> {
     /// flips stay within one ring of the cut even on a mesh that is not Delaunay.
     /// Flipped triangles join the work list: a neighbour's slot may now hold a bad one.
     fn flip_seeds(&mut self, seeds: &[TriangleId]) {
-        let flipped =
-            self.mesh
-                .lawson_flips(seeds, crate::mesh::FlipScope::BetweenElements, self.bend);
+        let flipped = self.mesh.lawson_flips(
+            seeds,
+            crate::mesh::FlipScope::BetweenElements,
+            self.bend,
+            &mut self.outcome.bent_flips,
+        );
         for pair in &flipped {
             self.outcome.changed.extend(pair);
             self.work.extend(pair);

@@ -8,6 +8,7 @@
 //! nothing of the cut except which triangles to start from, nor of FEM: what changed is
 //! returned so the caller can extend its [`crate::MeshDelta`].
 
+mod bent_flips;
 mod crack_slide;
 mod lepp;
 
@@ -227,6 +228,10 @@ impl Mesh {
         let smoothed = smooth::smooth(self, &region, options, fixed, bends);
         moved_vertices.extend(smoothed.moved);
         outcome.changed.extend_from_slice(&smoothed.changed);
+        // Last, so the stars it measures are the ones that stay.
+        let given_back = bent_flips::give_back(self, &outcome.bent_flips, &region, options, fixed);
+        moved_vertices.extend(given_back.moved);
+        outcome.changed.extend_from_slice(&given_back.changed);
         outcome.changed.sort_unstable();
         outcome.changed.dedup();
         // Counted after smoothing, which may lift a triangle out of the list (it never

@@ -21,7 +21,7 @@ use nalgebra::{Point2, Point3, Vector2, Vector3};
 use super::RefineOptions;
 use crate::geometry::orient2d;
 use crate::mesh::MovedVertex;
-use crate::mesh::{Mesh, TriangleId, VertexId};
+use crate::mesh::{Keep, KeptMove, Mesh, TriangleId, VertexId};
 
 /// A move is kept when it lowers the star's worst aspect ratio by more than this
 /// fraction: below it, rounding would decide, and sweeps would shuffle vertices for
@@ -136,17 +136,18 @@ pub(super) fn smooth(
             }
             // The mesh refuses a crack vertex, a vertex with seam copies and a fold.
             let moved = match target {
-                Target::Xy(at, _) => mesh.move_vertex_in_star(v, at),
-                Target::Plane(at) => mesh.move_vertex_in_flat_star(v, at),
-                Target::Curved { triangle, bary, .. } => {
-                    mesh.move_vertex_on_curved_star(v, triangle, bary)
-                }
+                Target::Xy(at, _) => mesh.move_vertex_in_star(v, at).map(|m| (m, 0.0)),
+                Target::Plane(at) => mesh.move_vertex_in_flat_star(v, at).map(|m| (m, 0.0)),
+                Target::Curved { triangle, kept } => mesh
+                    .move_vertex_on_curved_star(v, triangle, kept)
+                    .map(|kept| ((kept.corners, kept.bary), kept.normal_offset)),
             };
-            if let Ok((corners, bary)) = moved {
+            if let Ok(((corners, bary), normal_offset)) = moved {
                 done.moved.push(MovedVertex {
                     id: v,
                     corners,
                     bary,
+                    normal_offset,
                 });
                 done.changed.extend_from_slice(mesh.triangles_around(v));
                 touched.push(v);
@@ -217,19 +218,18 @@ enum Target {
     Xy(Point2<f64>, Point3<f64>),
     /// To a rest position in the plane of a flat star.
     Plane(Point3<f64>),
-    /// To the point with barycentric coordinates `bary` in star triangle `triangle`, at
-    /// rest position `position`.
+    /// To a point of star triangle `triangle`, lifted off it to keep the star's area.
     Curved {
         triangle: TriangleId,
-        bary: [f64; 3],
-        position: Point3<f64>,
+        kept: KeptMove,
     },
 }
 
 impl Target {
     fn position(self) -> Point3<f64> {
         match self {
-            Target::Xy(_, p) | Target::Plane(p) | Target::Curved { position: p, .. } => p,
+            Target::Xy(_, p) | Target::Plane(p) => p,
+            Target::Curved { kept, .. } => kept.position,
         }
     }
 }
@@ -362,13 +362,9 @@ fn unfolded_centroid(mesh: &Mesh, v: VertexId) -> Option<Target> {
                 weights[2]
             };
         }
-        let p = corners.map(|c| mesh.pos(c).coords);
-        let position = Point3::from(p[0] * bary[0] + p[1] * bary[1] + p[2] * bary[2]);
-        Some(Target::Curved {
-            triangle: t,
-            bary,
-            position,
-        })
+        // Lifted off the star to keep its area (the move is judged where it ends).
+        let kept = mesh.area_keeping_move(v, corners, bary, Keep::Anywhere)?;
+        Some(Target::Curved { triangle: t, kept })
     })
 }
 
@@ -510,7 +506,8 @@ mod tests {
             .flat_map(|&t| mesh.tri(t).vertices)
             .find(|&u| u != v)
             .unwrap();
-        mesh.slide_vertex_along_edge(v, w, 0.35, true).unwrap();
+        mesh.slide_vertex_along_edge(v, w, 0.35, Some(crate::mesh::Keep::Anywhere))
+            .unwrap();
         let region = mesh.triangles_around(v).to_vec();
         let worst = |m: &Mesh| {
             m.triangles_around(v)

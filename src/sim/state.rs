@@ -199,7 +199,7 @@ impl Simulation {
 
     /// Carry rest-space moves through the deformation: each moved vertex takes the
     /// position and velocity interpolated by its barycentric coordinates over the
-    /// triangle it moved within, in the order the moves were made (a later move's corners
+    /// triangle it moved within (the position lifted by its normal offset), in the order the moves were made (a later move's corners
     /// may include an earlier one), as a new vertex inside a triangle does.
     fn carry_moves(&mut self, moves: &[MovedVertex]) {
         let n = self.positions.len();
@@ -207,13 +207,17 @@ impl Simulation {
             if m.id.index() >= n || m.corners.iter().any(|c| c.index() >= n) {
                 continue;
             }
-            let (mut x, mut v) = (Vector3::zeros(), Vector3::zeros());
+            let mut v = Vector3::zeros();
             for (c, w) in m.corners.iter().zip(m.bary) {
-                x += self.positions[c.index()].coords * w;
                 v += self.velocities[c.index()] * w;
             }
+            // A lifted move (a curved star's, keeping its area) is lifted along the
+            // corners' normal as they lie now.
+            let Some(x) = m.carried(&self.positions) else {
+                continue;
+            };
             if x.iter().chain(v.iter()).all(|c| c.is_finite()) {
-                self.positions[m.id.index()] = Point3::from(x);
+                self.positions[m.id.index()] = x;
                 self.velocities[m.id.index()] = v;
             }
         }

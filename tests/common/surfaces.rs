@@ -174,55 +174,6 @@ pub fn longest_edge(mesh: &Mesh) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The most a snap can change the rest area of `mesh`: a vertex slid at most the snap
-/// fraction of its longest edge changes each of its star's triangles by at most that
-/// distance times half the triangle's far edge.
-pub fn largest_area_change_a_snap_makes(mesh: &Mesh) -> f64 {
-    let longest = longest_edge(mesh);
-    largest_valence(mesh) as f64
-        * 0.5
-        * incise::CutOptions::default().snap_fraction
-        * longest
-        * longest
-}
-
-/// The most triangles around one vertex of `mesh`.
-fn largest_valence(mesh: &Mesh) -> usize {
-    (0..mesh.vertex_count())
-        .map(|v| mesh.triangles_around(VertexId(v as u32)).len())
-        .max()
-        .unwrap_or(0)
-}
-
-/// The most a flip across a bend can change the rest area of `mesh`, which a cut that
-/// snaps curved stars makes to remove a cap (a triangle whose apex lies within a
-/// hundredth of its long edge of it): one and a half times that height times the edge.
-pub fn largest_area_change_a_flip_makes(mesh: &Mesh) -> f64 {
-    let longest = longest_edge(mesh);
-    1.5 * 1e-2 * longest * longest
-}
-
-/// The most smoothing a vertex of a curved star can change the rest area of `mesh`: it
-/// moves within its star, at most the longest edge, which changes each star triangle's
-/// area by at most that distance times half its far edge.
-pub fn largest_area_change_a_smoothing_makes(mesh: &Mesh) -> f64 {
-    let longest = longest_edge(mesh);
-    largest_valence(mesh) as f64 * 0.5 * longest * longest
-}
-
-/// The most the moves, flips and smoothing `report` counts can change the rest area of
-/// `mesh` when curved stars snap (every flip and smoothing move counted, those within a
-/// plane too).
-pub fn largest_area_change_of(mesh: &Mesh, report: &incise::CutReport) -> f64 {
-    let (flips, smoothed) = report
-        .refine
-        .as_ref()
-        .map_or((0, 0), |r| (r.flips, r.moved_vertices.len()));
-    report.snapped_vertices as f64 * largest_area_change_a_snap_makes(mesh)
-        + flips as f64 * largest_area_change_a_flip_makes(mesh)
-        + smoothed as f64 * largest_area_change_a_smoothing_makes(mesh)
-}
-
 /// `mesh`'s triangles as index triples.
 pub fn triangle_indices(mesh: &Mesh) -> Vec<[u32; 3]> {
     mesh.triangles()
