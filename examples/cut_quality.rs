@@ -129,7 +129,7 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
         ),
         (
             "blade across a sphere (icosphere, 5,120 triangles)",
-            Mesh::icosphere(0.5, 4)?,
+            Mesh::icosphere(SPHERE_RADIUS, 4)?,
         ),
         (
             "blade across a torus (60 x 24)",
@@ -140,6 +140,9 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
             Mesh::tube(0.2, 1.0, 40, 40)?,
         ),
     ];
+    // The snapped vertices of the sphere's blades, each lifted off its star to keep its
+    // area: their distances from the sphere the mesh samples, on the star and lifted.
+    let mut lifts = Lifts::default();
     for (name, mesh) in &surfaces {
         let p = mesh.positions();
         let lo = p.iter().fold(p[0], |a, b| a.inf(b));
@@ -164,13 +167,18 @@ fn curved_surfaces(planes: usize) -> Result<(), incise::Error> {
                 let mut cut = mesh.clone();
                 let report = cut.cut_blade(&blade, &options)?;
                 tally.add(&report, mesh.rest_area(), cut.rest_area());
+                if snap_curved_stars && name.starts_with("blade across a sphere") {
+                    lifts.add(mesh, &report.delta.moved_vertices, SPHERE_RADIUS);
+                }
             }
             tally.print(name, snap_curved_stars);
         }
     }
     screen_strokes(if planes < 40 { 2 } else { 16 })?;
     texture_circles(if planes < 40 { 2 } else { 16 })?;
-    grazing_circles(if planes < 40 { 2 } else { 16 })
+    grazing_circles(if planes < 40 { 2 } else { 16 })?;
+    lifts.print();
+    Ok(())
 }
 
 /// The flat unit `n` x `n` sheet turned about a slanted axis: flat, in no coordinate
@@ -364,6 +372,63 @@ impl Tally {
             median_of(self.p95),
             median_of(self.added),
             self.area_change,
+        );
+    }
+}
+
+/// The radius of the sphere the curved-surface table cuts.
+const SPHERE_RADIUS: f64 = 0.5;
+
+/// Distances from the sphere of its snapped vertices, over the mean edge: where the point
+/// on the star alone would lie, and where the lift that keeps the star's area puts it.
+#[derive(Default)]
+struct Lifts {
+    on_star: Vec<f64>,
+    lifted: Vec<f64>,
+}
+
+impl Lifts {
+    /// The snaps `moves` made on `sphere` (centred at the origin), in order.
+    fn add(&mut self, sphere: &Mesh, moves: &[incise::mesh::MovedVertex], radius: f64) {
+        let edges = sphere.edges();
+        let mean_edge = edges
+            .iter()
+            .map(|e| {
+                let [a, b] = e.vertices.map(|v| sphere.positions()[v.index()]);
+                (b - a).norm()
+            })
+            .sum::<f64>()
+            / edges.len() as f64;
+        let mut positions = sphere.positions().to_vec();
+        for m in moves {
+            let flat = incise::mesh::MovedVertex {
+                normal_offset: 0.0,
+                ..*m
+            };
+            let (Some(on_star), Some(lifted)) = (flat.carried(&positions), m.carried(&positions))
+            else {
+                continue;
+            };
+            let off = |p: nalgebra::Point3<f64>| (p.coords.norm() - radius).abs() / mean_edge;
+            self.on_star.push(off(on_star));
+            self.lifted.push(off(lifted));
+            positions[m.id.index()] = lifted;
+        }
+    }
+
+    fn print(self) {
+        if self.lifted.is_empty() {
+            return;
+        }
+        let largest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        println!();
+        println!(
+            "Snapped vertices of the sphere's blades ({}), distance from the sphere over the mean edge: on the star median {:.1e}, largest {:.1e}; lifted to keep the star's area median {:.1e}, largest {:.1e}.",
+            self.lifted.len(),
+            median_of(self.on_star.clone()),
+            largest(&self.on_star),
+            median_of(self.lifted.clone()),
+            largest(&self.lifted),
         );
     }
 }

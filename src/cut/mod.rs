@@ -42,13 +42,17 @@ pub struct CutOptions {
     /// plane, a stroke chord's, a texture-space path), as it moves a flat star's: the
     /// crack then keeps the flat sheet's element quality beside such vertices (a
     /// crossing a hundredth of an edge from one makes a sliver otherwise), at the price
-    /// of the surface near each moved vertex: the vertex stays on the surface, but its
-    /// star's other triangles turn and the rest area changes (docs/method.md §1 measures
-    /// both); no star triangle's texture folds. The refinement of a plane's cut then
-    /// also flips a cap (a triangle whose apex lies within a hundredth of its long edge)
-    /// away across a bend, which moves the surface by no more than its height, and
-    /// smooths curved stars within the surface. Off by default: a curved star never
-    /// moves and the rest area stays exact. Blades, screen strokes and texture-space
+    /// of the surface near each moved vertex: its star's other triangles turn, which on
+    /// a curved star would change the rest area, so the vertex is lifted off its star
+    /// by the least offset that keeps the star's area, within the cut's plane (a
+    /// texture-space path's along a star triangle's normal), no further than the star
+    /// bends; the rest area stays to rounding (docs/method.md §1 measures the quality,
+    /// the area and the lifts); no star triangle's texture folds. The refinement of a
+    /// plane's cut then also flips a cap (a triangle whose apex lies within a hundredth
+    /// of its long edge) away across a bend, which moves the surface by no more than its
+    /// height, giving the area it changes back by lifting a vertex near it, and smooths
+    /// curved stars, lifted the same way. Off by default: a curved star never moves.
+    /// Blades, screen strokes and texture-space
     /// paths (`Mesh::cut_blade`, `Simulation::cut_blade`, `Simulation::cut_screen` on a
     /// surface that is not a height field, every cut made with a
     /// [`crate::curve::Blade`], and `Mesh::cut_uv`, `Simulation::cut_uv`).

@@ -335,8 +335,9 @@ pub(crate) fn incise_stroke(
 /// the path first, in its rest position and its texture coordinates alike, when its star
 /// is flat (the surface and its area stay; a texture that is not one affine map of the
 /// star is interpolated anew inside it, as smoothing's moves interpolate it), or when its
-/// star is curved and `snap` lets curved stars move (the vertex stays on the surface and
-/// on the path in texture space; the surface near it changes); no star triangle's
+/// star is curved and `snap` lets curved stars move (the vertex stays on the path in
+/// texture space, lifted off its star along a star triangle's normal to keep its star's
+/// area; the surface near it changes); no star triangle's
 /// texture folds, and never those in `fixed`, sorted, move. On error the mesh is as it
 /// was.
 pub(crate) fn incise_uv(

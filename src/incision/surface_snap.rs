@@ -4,10 +4,13 @@
 //! and in the texture coordinates), so no sliver is left beside it; the crossing is then
 //! found again. Each source says which vertices may move: a blade's, a stroke chord's or
 //! a surface polyline's step's plane takes flat stars, and curved ones when the cut's
-//! options allow it ([`PlaneSnap::curved_stars`]: the vertex stays on the surface, but
-//! the surface and its area change near it); a texture-space path takes flat stars (a
+//! options allow it ([`PlaneSnap::curved_stars`]: the star's triangles turn, and the
+//! vertex is lifted off its star within the plane to keep its area, `Keep::OnPlane`);
+//! a texture-space path takes flat stars (a
 //! texture that is not one affine map of the star is interpolated anew inside it), and
-//! curved ones as a plane does. An outline vertex slides along the outline only
+//! curved ones as a plane does, lifted along a star triangle's normal alone so its
+//! texture coordinate stays on the path (`Keep::AlongNormal`). An outline vertex slides
+//! along the outline only
 //! (`Mesh::slide_vertex_along_edge`).
 
 use nalgebra::{Point3, Vector3};

@@ -288,6 +288,25 @@ mod tests {
     }
 
     #[test]
+    fn every_point_of_a_spheres_star_but_its_vertex_makes_the_star_smaller() {
+        // The new star spans the same link inside the old one's convex hull: no move
+        // within a convex star keeps its area, which is why a kept move is lifted.
+        let mesh = Mesh::icosphere(1.0, 2).unwrap();
+        for i in 0..mesh.vertex_count() {
+            let v = VertexId(i as u32);
+            let area = mesh.star_area(v);
+            for &t in mesh.triangles_around(v) {
+                let c = mesh.tri(t).vertices.map(|u| mesh.pos(u));
+                for (a, b) in [(0.9, 0.05), (0.5, 0.25), (0.2, 0.7), (0.05, 0.05)] {
+                    let q = lifted(c, [a, b, 1.0 - a - b], 0.0).unwrap();
+                    let there = mesh.star_area_and_gradient(v, q).0;
+                    assert!(there < area, "vertex {v}, triangle {t}: {there} >= {area}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_move_within_a_spheres_star_is_lifted_to_keep_its_area_and_towards_the_sphere() {
         let mesh = Mesh::icosphere(1.0, 3).unwrap();
         let v = nearest(&mesh, Point3::new(0.3, 0.4, 0.8));

@@ -6,7 +6,11 @@
 //! not), unless the caller lets a flip move the surface by a small fraction of the edge
 //! (a cut that already lets snapping change the surface near the crack: a cap, a
 //! triangle whose apex lies a hair from its long edge, is then flipped away across a
-//! bend, which moves the surface by about the apex's height). Each new triangle keeps the origin of
+//! bend, which moves the surface by about the apex's height, and changes the area by up
+//! to one and a half times that height times the edge: the flip reports it, and the
+//! refinement gives it back). Two triangles of one element count as one plane unless a
+//! curved star's lifted vertex took them out of it (the flip would change the area).
+//! Each new triangle keeps the origin of
 //! the slot it fills, so its area ratio still compares it with an element of about its
 //! neighbourhood's size.
 
@@ -60,8 +64,7 @@ impl Mesh {
         // the area as one across a bend does.
         let [pa, pb, pc, pd] = corners;
         let within_rounding = area_change.abs()
-            <= FLAT_FLIP_AREA_ROUNDING
-                * (triangle_area([pa, pb, pc]) + triangle_area([pb, pa, pd]));
+            <= FLAT_FLIP_AREA_ROUNDING * ((pb - pa).norm_squared() + (pd - pc).norm_squared());
         let flat = (r1.origin == r2.origin && within_rounding) || coplanar(&corners);
         if !flat && !(bend_of_flip(&corners) <= bend) {
             return None;
@@ -129,7 +132,8 @@ pub(crate) struct BentFlip {
 }
 
 /// A flip of two triangles of one original element changing the area by no more than
-/// this fraction of theirs changes it by rounding alone: they lie in the element's plane.
+/// this fraction of its squared diagonals changes it by rounding alone (however thin the
+/// triangles): they lie in the element's plane.
 const FLAT_FLIP_AREA_ROUNDING: f64 = 1e-14;
 
 /// The area of the triangle with corners `p`.

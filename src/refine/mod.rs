@@ -16,8 +16,8 @@ pub(crate) use lepp::CrackPoint;
 
 /// Where the surface may bend near the crack, a flip across two original elements that
 /// do not lie in one plane may move it by this fraction of the flipped edge: a cap's
-/// height, a small part of what a snapped vertex's slide moves it (measured in
-/// docs/method.md §1).
+/// height, a small part of what a snapped vertex's slide moves it (docs/method.md §1);
+/// the area it changes is given back.
 const BEND_OF_FLIP: f64 = 1e-2;
 mod smooth;
 
@@ -188,7 +188,9 @@ impl Mesh {
     /// `bends` (a cut that lets snapping change the surface near the crack) the surface
     /// may change a little there: a cap is flipped away across two original elements
     /// that do not lie in one plane ([`BEND_OF_FLIP`]), and smoothing moves the vertices
-    /// of curved stars within their stars.
+    /// of curved stars within their stars; both keep the rest area (a moved vertex is
+    /// lifted to keep its star's, and the area a flip changed is given back by lifting
+    /// a vertex near it, src/refine/bent_flips.rs).
     pub(crate) fn refine_with(
         &mut self,
         triangles: &[TriangleId],

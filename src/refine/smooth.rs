@@ -13,8 +13,9 @@
 //! simulation's pins) stay where they are, and so do vertices of a curved rest surface
 //! unless the caller lets the surface bend near the crack (a flat star in any
 //! orientation is smoothed in its plane; a curved one, when it may, in its star unfolded
-//! around it): the crack stays on its path and the outline as it was; the rest surface
-//! and the total area too, but for the curved stars' moves.
+//! around it, lifted off the star to keep its area): the crack stays on its path and
+//! the outline as it was; the total area too, and the rest surface but for the curved
+//! stars' moves.
 
 use nalgebra::{Point2, Point3, Vector2, Vector3};
 
@@ -54,8 +55,8 @@ pub(super) struct Smoothed {
 
 /// Sweep `options.smoothing_sweeps` times over the vertices of `region` in id order,
 /// moving each free one to its neighbours' centroid where that helps. `fixed` is sorted.
-/// With `bends`, a vertex of a curved star moves too, within its star unfolded (the
-/// surface near it then changes).
+/// With `bends`, a vertex of a curved star moves too, within its star unfolded, lifted
+/// off it to keep its area (the surface near it then changes).
 pub(super) fn smooth(
     mesh: &mut Mesh,
     region: &[TriangleId],
