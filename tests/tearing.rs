@@ -264,11 +264,18 @@ fn notched_sheets_of_several_sizes_tear_into_two_pieces_wherever_the_notch_lies(
 }
 
 /// Tubes of other sizes, notched to other lengths, come apart in two as well (before a
-/// tear was kept only if it parted off no fleck, the first ended in three pieces and the
-/// second in seven).
+/// tear was kept only if it parted off no fleck, the second ended in three pieces and
+/// the third in seven; before two cracks' ends coalesced, the first ended in three: its
+/// crack came round a ring above the notch, and the band between was torn off).
 #[test]
 fn notched_tubes_of_several_sizes_tear_round_into_two_pieces() {
-    for (around, rings, end) in [(24, 21, 0.3), (24, 23, 0.35), (28, 21, 0.4), (32, 25, 0.4)] {
+    for (around, rings, end) in [
+        (20, 21, 0.3),
+        (24, 21, 0.3),
+        (24, 23, 0.35),
+        (28, 21, 0.4),
+        (32, 25, 0.4),
+    ] {
         let (mut sim, _) = pulled_tube_of(around, rings, Some(end), 80);
         assert_eq!(sim.piece_count(), 2, "{around} x {rings}, notch to {end}");
     }

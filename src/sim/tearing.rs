@@ -5,7 +5,9 @@
 //! direction, as a crack opens under tension. From an element at a crack's end the tear
 //! starts at that crack vertex, so a notch grows; elsewhere it is centred on the element.
 //! One tear a step at most, so a tear grows at a bounded rate; pieces separate when a tear
-//! reaches a border or another crack. Off (and free) unless the material has a strength.
+//! reaches a border or another crack, and on a surface a tear from a crack's end goes to
+//! another crack's end ahead within its reach (cracks coalesce). Off (and free) unless
+//! the material has a strength.
 //!
 //! On a sheet or height field the tear is a material-space cut; on any other surface
 //! (a tube, a sphere, a garment) a cut along the surface in the torn element's rest
@@ -59,6 +61,10 @@ fn chips(mesh: &crate::mesh::Mesh) -> usize {
     };
     areas.iter().filter(|&&a| a < CHIP_ELEMENTS * mean).count()
 }
+
+/// A crack's end within a tear's reach and within this angle of its direction is where
+/// the tear from another crack's end goes: two cracks' ends that near coalesce.
+const COALESCING_CONE_DEGREES: f64 = 60.0;
 
 /// Two crack vertices this close, relative to `1 + |p|`, are copies of one point.
 const SAME_PLACE: f64 = 1e-12;
@@ -229,6 +235,20 @@ impl Simulation {
                 cutter.cut_surface_keeping(mesh, std::slice::from_ref(&polyline), &unsnapped, fixed)
             })
         };
+        // Two cracks' ends meeting join (cracks coalesce): a crack's end ahead of the tip,
+        // within the tear's reach and its cone, is where the tear ends first. Running on
+        // beside it instead leaves a band between the two that a later tear parts off
+        // (a notched tube's crack, come round above its notch, cut a band of a third of
+        // the tube out between them).
+        if let Some((v, p)) = tip
+            && let Some(other) = self.crack_end_ahead(v, &p, to, length)
+            && let Ok(report) = along(
+                self,
+                polyline(SurfacePoint::Vertex(v), SurfacePoint::Vertex(other)),
+            )
+        {
+            return Ok(report);
+        }
         let first = along(self, polyline(start, end));
         if first.is_ok() {
             return first;
@@ -333,6 +353,38 @@ impl Simulation {
         found.dedup_by_key(|f| f.1);
         found.truncate(CRACK_END_CANDIDATES);
         found.into_iter().map(|(_, w)| w).collect()
+    }
+
+    /// The end of a crack (not the tip `own`, nor a vertex of its star) nearest `p`
+    /// within `reach` of it and within [`COALESCING_CONE_DEGREES`] of the direction from
+    /// `p` to `to`.
+    fn crack_end_ahead(
+        &self,
+        own: VertexId,
+        p: &Point3<f64>,
+        to: &Point3<f64>,
+        reach: f64,
+    ) -> Option<VertexId> {
+        let onward = (to - p).try_normalize(0.0)?;
+        let cone = COALESCING_CONE_DEGREES.to_radians().cos();
+        let star: Vec<VertexId> = self
+            .mesh
+            .triangles_around(own)
+            .iter()
+            .filter_map(|&t| self.mesh.triangle(t))
+            .flat_map(|t| t.vertices)
+            .collect();
+        self.crack_ends()
+            .into_iter()
+            .map(|(w, _)| w)
+            .filter(|w| !star.contains(w))
+            .filter_map(|w| {
+                let d = self.mesh.position(w)? - p;
+                let distance = d.norm();
+                (distance <= reach && d.dot(&onward) >= cone * distance).then_some((distance, w))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, w)| w)
     }
 
     /// The rest surface's point nearest `q` (every triangle looked at: a tear is rare).
