@@ -51,8 +51,10 @@ pub struct CutOptions {
     /// plane's cut then also flips a cap (a triangle whose apex lies within a hundredth
     /// of its long edge) away across a bend, which moves the surface by no more than its
     /// height, giving the area it changes back by lifting a vertex near it, and smooths
-    /// curved stars, lifted the same way. Off by default: a curved star never moves.
-    /// Blades, screen strokes and texture-space
+    /// curved stars, lifted the same way. Off by default, so the vertices of a model's
+    /// curved surface stay where its author put them (a scanned part's, a character's
+    /// skinned ones); a curved star's crack then keeps its slivers. Blades, screen
+    /// strokes and texture-space
     /// paths (`Mesh::cut_blade`, `Simulation::cut_blade`, `Simulation::cut_screen` on a
     /// surface that is not a height field, every cut made with a
     /// [`crate::curve::Blade`], and `Mesh::cut_uv`, `Simulation::cut_uv`).
