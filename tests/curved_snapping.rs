@@ -406,6 +406,21 @@ fn a_blade_with_curved_stars_snapped_keeps_a_simulations_assembly_equal_to_a_fre
     assert!(report.snapped_vertices > 0, "the blade moves some vertices");
     assert_eq!(report.pieces, 2);
     assert!(assembly_difference(&sim) <= 1e-9);
+    // The blade cut the hanging sphere where it hangs: each crack vertex lies on the
+    // plane there, the lifted ones too (their lifts carried within the plane).
+    let lifted = report
+        .delta
+        .moved_vertices
+        .iter()
+        .filter(|m| m.normal_offset != 0.0)
+        .count();
+    assert!(lifted > 0, "some snapped vertices are lifted");
+    for e in sim.mesh().edges().iter().filter(|e| e.is_crack()) {
+        for v in e.vertices {
+            let off = blade.signed_distance(&sim.positions()[v.index()]).abs();
+            assert!(off <= 1e-12, "crack vertex {v} {off:e} off the plane");
+        }
+    }
     assert!(common::render_buffers_are_fresh(&sim));
     for (v, before) in top.iter().zip(&pinned_before) {
         assert_eq!(
