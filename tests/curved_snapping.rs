@@ -367,14 +367,7 @@ fn a_sphere_at_rest_cut_with_curved_stars_snapped_stays_at_rest_turned_or_not() 
             elastic.abs() < 1e-12,
             "turned {turned}: elastic energy {elastic:e}"
         );
-        for _ in 0..10 {
-            sim.step(0.01).unwrap();
-        }
-        let fastest = sim
-            .velocities()
-            .iter()
-            .map(|v| v.norm())
-            .fold(0.0, f64::max);
+        let fastest = common::fastest_after_steps(&mut sim, 10, 0.01);
         assert!(fastest < 1e-8, "turned {turned}: {fastest}");
     }
 }

@@ -419,14 +419,7 @@ fn a_closed_sphere_at_rest_feels_no_force_with_or_without_bending() {
         let mut sim = Simulation::new(Mesh::icosphere(1.0, 2).unwrap(), material, config).unwrap();
         assert_eq!(sim.assembly().bending_stencils() > 0, bending > 0.0);
         assert!(sim.energy().elastic.abs() < 1e-12, "{:?}", sim.energy());
-        for _ in 0..10 {
-            sim.step(0.01).unwrap();
-        }
-        let fastest = sim
-            .velocities()
-            .iter()
-            .map(|v| v.norm())
-            .fold(0.0, f64::max);
+        let fastest = common::fastest_after_steps(&mut sim, 10, 0.01);
         assert!(fastest < 1e-10, "bending {bending}: {fastest}");
     }
 }
@@ -452,14 +445,7 @@ fn a_sphere_curved_at_rest_turned_rigidly_feels_no_bending_force() {
     }
     let mut sim = Simulation::from_snapshot(s).unwrap();
     assert!(sim.energy().elastic.abs() < 1e-9, "{:?}", sim.energy());
-    for _ in 0..10 {
-        sim.step(0.01).unwrap();
-    }
-    let fastest = sim
-        .velocities()
-        .iter()
-        .map(|v| v.norm())
-        .fold(0.0, f64::max);
+    let fastest = common::fastest_after_steps(&mut sim, 10, 0.01);
     assert!(fastest < 1e-8, "{fastest}");
 }
 

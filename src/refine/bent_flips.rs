@@ -51,6 +51,9 @@ pub(super) fn give_back(
     // The area still to restore (the flips' change, less what moves gave back).
     let mut left = 0.0;
     let settled = |left: f64| left.abs() <= LEFT_ROUNDING * total;
+    let mut give = |mesh: &mut Mesh, candidates: &[VertexId], left: &mut f64| {
+        give_back_by(mesh, candidates, left, total, (options, fixed), &mut done);
+    };
     for flip in flips {
         left += flip.area_change;
         if settled(left) {
@@ -64,15 +67,7 @@ pub(super) fn give_back(
                 candidates.extend(mesh.vertex_neighbours(v));
             }
         }
-        give_back_by(
-            mesh,
-            &candidates,
-            &mut left,
-            total,
-            options,
-            fixed,
-            &mut done,
-        );
+        give(mesh, &candidates, &mut left);
     }
     if !settled(left) {
         let candidates: Vec<VertexId> = region
@@ -80,15 +75,7 @@ pub(super) fn give_back(
             .filter(|t| t.index() < mesh.triangle_count())
             .flat_map(|&t| mesh.tri(t).vertices)
             .collect();
-        give_back_by(
-            mesh,
-            &candidates,
-            &mut left,
-            total,
-            options,
-            fixed,
-            &mut done,
-        );
+        give(mesh, &candidates, &mut left);
     }
     done.changed.sort_unstable();
     done.changed.dedup();
@@ -96,14 +83,14 @@ pub(super) fn give_back(
 }
 
 /// Move vertices of `candidates` (each at most once, in order) until `left` (the area
-/// still to restore) is settled against `total`, recording each move in `done`.
+/// still to restore) is settled against `total`, recording each move in `done`; the
+/// refinement's options and the vertices it may not move (sorted) say which may.
 fn give_back_by(
     mesh: &mut Mesh,
     candidates: &[VertexId],
     left: &mut f64,
     total: f64,
-    options: &RefineOptions,
-    fixed: &[VertexId],
+    (options, fixed): (&RefineOptions, &[VertexId]),
     done: &mut GivenBack,
 ) {
     let (mut now, mut moved) = (Vec::new(), Vec::new());

@@ -72,3 +72,15 @@ pub fn sheet_tolerance(w: f64, h: f64) -> (f64, CutOptions) {
     };
     (tol, options)
 }
+
+/// The fastest vertex of `sim` after `steps` steps of `dt`: a body at rest (or turned
+/// rigidly) feels no force and stays still.
+pub fn fastest_after_steps(sim: &mut incise::Simulation, steps: usize, dt: f64) -> f64 {
+    for _ in 0..steps {
+        sim.step(dt).unwrap();
+    }
+    sim.velocities()
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max)
+}
