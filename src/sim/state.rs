@@ -212,8 +212,15 @@ impl Simulation {
                 v += self.velocities[c.index()] * w;
             }
             // A lifted move (a curved star's, keeping its area) is lifted along the
-            // corners' normal as they lie now.
-            let Some(x) = m.carried(&self.positions) else {
+            // corners' normal as they lie now; corners folded flat here carry it unlifted.
+            let unlifted = MovedVertex {
+                normal_offset: 0.0,
+                ..*m
+            };
+            let Some(x) = m
+                .carried(&self.positions)
+                .or_else(|| unlifted.carried(&self.positions))
+            else {
                 continue;
             };
             if x.iter().chain(v.iter()).all(|c| c.is_finite()) {
