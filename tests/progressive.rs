@@ -611,6 +611,19 @@ fn a_stretch_ending_on_the_border_cuts_the_corner_cap_as_at_once() {
 }
 
 #[test]
+fn a_stretch_ending_at_its_border_crossing_ends_on_the_path() {
+    // A circle over the 10 x 10 sheet's top border in six stretches (a proptest case).
+    // The first ends at its last edge crossing, the top border's: the search for that
+    // crossing's parameter on the path, converged, bisected on away from it, and the
+    // stretch ended 1e-12 inside the sheet, a crack vertex 1.02e-12 off the path.
+    let centre = Point2::new(-0.124_765_152_384_236_06, 0.889_436_935_846_433_6);
+    let path = CutPath::circle(centre, 0.434_349_110_310_809_86 - centre.x).unwrap();
+    let (whole, last, sim) = at_once_and_in_stretches(10, &path, 6);
+    assert_eq!(whole, last);
+    crack_on_path(&sim, &path, 1e-12).unwrap();
+}
+
+#[test]
 fn a_stretch_along_an_inner_edge_from_a_crack_vertex_beside_the_path_opens_it() {
     // A closed quadrilateral over the 9 x 9 sheet in four stretches (a proptest case).
     // An earlier stretch's refinement left a vertex 6.6e-5 beside the path, which the

@@ -512,8 +512,13 @@ fn merge_repeated_places(list: &mut Vec<Event>, path: &CutPath, tol: f64) {
     let mut k = 0;
     while k < list.len() {
         let mut end = k + 1;
+        // One place: one point, or one vertex (a crossing merged into a vertex may keep
+        // its own point an ulp from the vertex's: a stretch from a crack's tip then
+        // started with two events at the tip's vertex, the run unmerged, and the piece
+        // on from it was lost, leaving a corner cap on: proptest).
+        let same_vertex = |a: &Event, b: &Event| matches!((a.place, b.place), (Place::Vertex(x), Place::Vertex(y)) if x == y);
         while end < list.len()
-            && list[end].point == list[k].point
+            && (list[end].point == list[k].point || same_vertex(&list[end], &list[k]))
             && !matches!(list[end].place, Place::Inside { .. })
             && !matches!(list[k].place, Place::Inside { .. })
             && one_passage(path, list[end - 1].g, list[end].g, list[k].point, tol)

@@ -533,6 +533,13 @@ fn nearest_on_segment(
             low = t;
         }
         let newton = t - slope / curvature;
+        // A Newton step below the rounding has converged at `t`: bisecting instead (the
+        // step stays at the bracket's end `t` has just become) walked away from the
+        // root, leaving a stretch's end 1e-12 short of the crossing it was to end at
+        // (proptest).
+        if curvature > 0.0 && (newton - t).abs() <= TIP_PARAMETER_ROUNDING * (1.0 + t.abs()) {
+            break;
+        }
         let next = if curvature > 0.0 && newton > low && newton < high {
             newton
         } else {
