@@ -289,6 +289,10 @@ impl Mesh {
     }
 }
 
+/// Barycentric coordinates summing to 1 within this are a point's (a kept move's lift
+/// shifts them by a few roundings).
+const BARY_SUM_ROUNDING: f64 = 1e-9;
+
 /// A star whose triangles' normals meet at an angle with a sine below this is flat: a
 /// vertex may slide inside it without changing the surface (its area changes by about
 /// the square of it).
@@ -468,7 +472,8 @@ impl Mesh {
         // then extrapolate `t`'s map, as a simulation carries them): the fold test
         // below is what bounds the move.
         let b = kept.bary;
-        if !b.iter().all(|x| x.is_finite()) || !(b.iter().sum::<f64>() - 1.0).abs().lt(&1e-9) {
+        let sum: f64 = b.iter().sum();
+        if !b.iter().all(|x| x.is_finite()) || !((sum - 1.0).abs() <= BARY_SUM_ROUNDING) {
             return Err(Error::edit(
                 item(),
                 "the move's coordinates are not a point",

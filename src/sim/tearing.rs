@@ -180,7 +180,8 @@ impl Simulation {
                 cutter.cut_all_keeping(mesh, std::slice::from_ref(&path), &options, fixed)
             })
         } else {
-            self.tear_along_surface(t, tip.map(|(v, p, _)| (v, p)), &from, &to, length)
+            let ends: Vec<VertexId> = ends.iter().map(|&(v, _)| v).collect();
+            self.tear_along_surface(t, tip.map(|(v, p, _)| (v, p)), (&from, &to), length, &ends)
         };
         if let Ok(report) = torn
             && report.changed
@@ -200,14 +201,15 @@ impl Simulation {
     /// the surface point nearest `to`. An end that lies across another crack (a tear
     /// around a tube meeting its notch, a ligament left between two cracks) ends on that
     /// crack instead, at its vertex toward the end nearest it, so the cracks join and the
-    /// piece comes off.
+    /// piece comes off. `ends`: the vertices that end a crack (the step's
+    /// `crack_ends`).
     fn tear_along_surface(
         &mut self,
         t: crate::mesh::TriangleId,
         tip: Option<(VertexId, Point3<f64>)>,
-        from: &Point3<f64>,
-        to: &Point3<f64>,
+        (from, to): (&Point3<f64>, &Point3<f64>),
         length: f64,
+        ends: &[VertexId],
     ) -> crate::Result<crate::cut::CutReport> {
         let centre = SurfacePoint::Face {
             triangle: t,
@@ -241,7 +243,7 @@ impl Simulation {
         // (a notched tube's crack, come round above its notch, cut a band of a third of
         // the tube out between them).
         if let Some((v, p)) = tip
-            && let Some(other) = self.crack_end_ahead(v, &p, to, length)
+            && let Some(other) = self.crack_end_ahead(ends, v, &p, (to, length))
             && let Ok(report) = along(
                 self,
                 polyline(SurfacePoint::Vertex(v), SurfacePoint::Vertex(other)),
@@ -355,15 +357,15 @@ impl Simulation {
         found.into_iter().map(|(_, w)| w).collect()
     }
 
-    /// The end of a crack (not the tip `own`, nor a vertex of its star) nearest `p`
-    /// within `reach` of it and within [`COALESCING_CONE_DEGREES`] of the direction from
+    /// Of the crack ends `ends`, the one (not the tip `own`, nor a vertex of its star)
+    /// nearest `p` within `reach` of it and within [`COALESCING_CONE_DEGREES`] of the direction from
     /// `p` to `to`.
     fn crack_end_ahead(
         &self,
+        ends: &[VertexId],
         own: VertexId,
         p: &Point3<f64>,
-        to: &Point3<f64>,
-        reach: f64,
+        (to, reach): (&Point3<f64>, f64),
     ) -> Option<VertexId> {
         let onward = (to - p).try_normalize(0.0)?;
         let cone = COALESCING_CONE_DEGREES.to_radians().cos();
@@ -374,9 +376,8 @@ impl Simulation {
             .filter_map(|&t| self.mesh.triangle(t))
             .flat_map(|t| t.vertices)
             .collect();
-        self.crack_ends()
-            .into_iter()
-            .map(|(w, _)| w)
+        ends.iter()
+            .copied()
             .filter(|w| !star.contains(w))
             .filter_map(|w| {
                 let d = self.mesh.position(w)? - p;
