@@ -50,6 +50,38 @@ fn sheet_of(
     (sim, left, right)
 }
 
+/// The rest length of the mesh's cracks (a crack edge has a twin on the other side).
+fn crack_length(sim: &Simulation) -> f64 {
+    let mesh = sim.mesh();
+    let length = |e: &incise::Edge| {
+        (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()]).norm()
+    };
+    0.5 * mesh
+        .edges()
+        .iter()
+        .filter(|e| e.is_crack())
+        .map(length)
+        .sum::<f64>()
+}
+
+/// The longest rest edge of the mesh.
+fn longest_edge(sim: &Simulation) -> f64 {
+    let mesh = sim.mesh();
+    mesh.edges()
+        .iter()
+        .map(|e| {
+            (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()])
+                .norm()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A step tears at most a bounded length: a tear is three of its element's longest
+/// edges long, and the crack it adds at most twice that (a walk along the surface is
+/// a little longer than its chord), so never more than six of the mesh's longest edges
+/// as it was before any tear.
+const MOST_TORN_A_STEP_IN_EDGES: f64 = 6.0;
+
 /// Pull the two columns apart at 0.1 m/s each for `steps` steps; the events seen.
 fn pull(
     sim: &mut Simulation,
@@ -59,7 +91,9 @@ fn pull(
 ) -> Vec<SimEvent> {
     let mut events = Vec::new();
     let shift = Vector3::x() * 0.1 * DT;
+    let edge = longest_edge(sim);
     for _ in 0..steps {
+        let crack = crack_length(sim);
         for &v in left {
             let x = sim.positions()[v.index()];
             sim.move_pinned(v, x - shift).unwrap();
@@ -70,6 +104,7 @@ fn pull(
         }
         sim.step(DT).unwrap();
         assert!(sim.energy().total().is_finite(), "the energy stays finite");
+        assert!(crack_length(sim) - crack <= MOST_TORN_A_STEP_IN_EDGES * edge);
         events.extend(sim.poll_events());
     }
     events
@@ -198,7 +233,9 @@ fn pulled_tube_of(
     }
     let shift = Vector3::z() * 0.1 * DT;
     let mut events = Vec::new();
+    let edge = longest_edge(&sim);
     for _ in 0..steps {
+        let crack = crack_length(&sim);
         for &v in &top {
             let x = sim.positions()[v.index()];
             sim.move_pinned(v, x + shift).unwrap();
@@ -210,6 +247,11 @@ fn pulled_tube_of(
         sim.step(DT).unwrap();
         assert!(sim.energy().total().is_finite(), "the energy stays finite");
         assert!(sim.mesh().is_conformal());
+        let torn = crack_length(&sim) - crack;
+        assert!(
+            torn <= MOST_TORN_A_STEP_IN_EDGES * edge,
+            "{around} x {rings}: a step tore {torn} m, the longest edge {edge} m"
+        );
         events.extend(sim.poll_events());
     }
     (sim, events)
@@ -271,6 +313,7 @@ fn notched_sheets_of_several_sizes_tear_into_two_pieces_wherever_the_notch_lies(
 fn notched_tubes_of_several_sizes_tear_round_into_two_pieces() {
     for (around, rings, end) in [
         (20, 21, 0.3),
+        (20, 21, 0.35),
         (24, 21, 0.3),
         (24, 23, 0.35),
         (28, 21, 0.4),

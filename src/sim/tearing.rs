@@ -4,10 +4,11 @@
 //! the strength, a straight tear of a bounded length crosses it perpendicular to that
 //! direction, as a crack opens under tension. From an element at a crack's end the tear
 //! starts at that crack vertex, so a notch grows; elsewhere it is centred on the element.
-//! One tear a step at most, so a tear grows at a bounded rate; pieces separate when a tear
-//! reaches a border or another crack, and on a surface a tear from a crack's end goes to
-//! another crack's end ahead within its reach (cracks coalesce). Off (and free) unless
-//! the material has a strength.
+//! One tear a step at most, adding at most twice a tear's length of crack (a walk along
+//! the surface that would go round the far side is refused), so a tear grows at a
+//! bounded rate; pieces separate when a tear reaches a border or another crack, and on a
+//! surface a tear from a crack's end goes to another crack's end ahead within its reach
+//! (cracks coalesce). Off (and free) unless the material has a strength.
 //!
 //! On a sheet or height field the tear is a material-space cut; on any other surface
 //! (a tube, a sphere, a garment) a cut along the surface in the torn element's rest
@@ -60,6 +61,28 @@ fn chips(mesh: &crate::mesh::Mesh) -> usize {
         return 0;
     };
     areas.iter().filter(|&&a| a < CHIP_ELEMENTS * mean).count()
+}
+
+/// A tear adds at most this many times its length of crack. Its points are within its
+/// length of each other, or of where it starts, and a walk along the surface between
+/// such points is little longer than their distance (a quarter of a tube's circle is
+/// 1.11 times its chord, half of it 1.57 times); a walk round the far side of a tube,
+/// because a crack blocks the near way, is many times longer, and no tear of a bounded
+/// length.
+const TEAR_WALK_SLACK: f64 = 2.0;
+
+/// The rest length of `mesh`'s cracks (each crack edge has a twin on the crack's other
+/// side: half the crack edges' sum).
+fn crack_length(mesh: &crate::mesh::Mesh) -> f64 {
+    0.5 * mesh
+        .edges()
+        .iter()
+        .filter(|e| e.is_crack())
+        .map(|e| {
+            (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()])
+                .norm()
+        })
+        .sum::<f64>()
 }
 
 /// A crack's end within a tear's reach and within this angle of its direction is where
@@ -176,7 +199,7 @@ impl Simulation {
                 return;
             };
             let options = self.config.cut;
-            self.tear_cut(&mut |cutter, mesh, fixed| {
+            self.tear_cut(length, &mut |cutter, mesh, fixed| {
                 cutter.cut_all_keeping(mesh, std::slice::from_ref(&path), &options, fixed)
             })
         } else {
@@ -233,7 +256,7 @@ impl Simulation {
             ..self.config.cut
         };
         let along = |sim: &mut Simulation, polyline: Vec<SurfacePoint>| {
-            sim.tear_cut(&mut |cutter, mesh, fixed| {
+            sim.tear_cut(length, &mut |cutter, mesh, fixed| {
                 cutter.cut_surface_keeping(mesh, std::slice::from_ref(&polyline), &unsnapped, fixed)
             })
         };
@@ -297,12 +320,23 @@ impl Simulation {
     /// Where a tear closes on a crack a hair from where it started (a crack's end beside
     /// the crack it has just joined, an element inside a crack's bend), the piece between
     /// is a fleck of the mesh's own size, not one the stress parts off: 15 pieces where a
-    /// notched tube came apart in two. Refused, nothing changes.
-    fn tear_cut(&mut self, cut: &mut TearCut) -> crate::Result<crate::cut::CutReport> {
+    /// notched tube came apart in two. Refused, nothing changes; so is a cut that adds
+    /// more crack than [`TEAR_WALK_SLACK`] times the tear's `length`.
+    fn tear_cut(&mut self, length: f64, cut: &mut TearCut) -> crate::Result<crate::cut::CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);
         let fixed = self.fixed_in_rest_space();
         let (mut mesh, mut cutter) = (self.mesh.clone(), self.cutter.clone());
         let report = cut(&mut cutter, &mut mesh, &fixed)?;
+        let grown = crack_length(&mesh) - crack_length(&self.mesh);
+        let most = TEAR_WALK_SLACK * length;
+        if !(grown <= most) {
+            return Err(crate::Error::edit(
+                "tear",
+                format!(
+                    "would add {grown} m of crack, more than {TEAR_WALK_SLACK} times its length"
+                ),
+            ));
+        }
         if report.pieces > pieces_before && chips(&mesh) > chips(&self.mesh) {
             return Err(crate::Error::edit(
                 "tear",
