@@ -352,6 +352,57 @@ fn a_closed_surface_polyline_of_three_points_walks_around_a_sphere_and_cuts_it_i
     assert_eq!(sphere.to_obj(), before);
 }
 
+#[test]
+fn a_walk_crosses_a_crack_on_its_way_rather_than_going_round_the_far_side() {
+    // A tube slit along its axis (in texture space), then a polyline across the slit:
+    // the near way between its points crosses the slit.
+    let mut tube = Mesh::tube(0.2, 1.0, 24, 21).unwrap();
+    let slit = CutPath::polyline(&[Point2::new(0.5, 0.3), Point2::new(0.5, 0.7)]).unwrap();
+    tube.cut_uv(&[slit], &CutOptions::default()).unwrap();
+    let crack_length = |mesh: &Mesh| {
+        let p = mesh.positions();
+        let edges = mesh.edges().iter().filter(|e| e.is_crack());
+        0.5 * edges
+            .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
+            .sum::<f64>()
+    };
+    let nearest = |mesh: &Mesh, angle: f64| {
+        let q = Point3::new(0.2 * angle.cos(), 0.2 * angle.sin(), 0.5);
+        let t = (0..mesh.triangle_count())
+            .map(|t| TriangleId(t as u32))
+            .min_by(|&a, &b| {
+                let d = |t: TriangleId| {
+                    let c = mesh.corners(t).unwrap();
+                    (Point3::from((c[0].coords + c[1].coords + c[2].coords) / 3.0) - q).norm()
+                };
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        SurfacePoint::Face {
+            triangle: t,
+            bary: [1.0 / 3.0; 3],
+        }
+    };
+    let turn = std::f64::consts::TAU;
+    let line = vec![nearest(&tube, 0.42 * turn), nearest(&tube, 0.58 * turn)];
+    let ends: Vec<Point3<f64>> = line
+        .iter()
+        .map(|p| p.position(&tube, tube.positions()).unwrap())
+        .collect();
+    let (before, area) = (crack_length(&tube), tube.rest_area());
+    let report = tube.cut_surface(&[line], &CutOptions::default()).unwrap();
+    assert_eq!(report.pieces, 1, "a cross of two slits");
+    assert_oriented_manifold(&tube);
+    assert!((tube.rest_area() - area).abs() < 1e-12);
+    // The new crack is the near arc (a little longer than its chord), not the far one.
+    let chord = (ends[1] - ends[0]).norm();
+    let grown = crack_length(&tube) - before;
+    assert!(
+        grown > chord && grown < 1.2 * chord,
+        "{grown} for a chord of {chord}"
+    );
+}
+
 /// A perspective camera on the y axis looking at the origin, 800 x 800 pixels.
 fn side_camera() -> Matrix4<f64> {
     Perspective3::new(1.0, 0.8, 0.1, 100.0).to_homogeneous()

@@ -147,22 +147,22 @@ impl Cutter {
         polylines: &[Vec<SurfacePoint>],
         options: &CutOptions,
     ) -> Result<CutReport> {
-        self.cut_surface_keeping(mesh, polylines, options, &[])
+        self.cut_surface_keeping(mesh, polylines, options, (&[], incision::Cracks::Crossed))
     }
 
     /// [`Cutter::cut_surface`], never moving the vertices in `fixed` (the refinement's
-    /// smoothing leaves them).
+    /// smoothing leaves them), its walks crossing cracks or not as `cracks` says.
     pub(crate) fn cut_surface_keeping(
         &mut self,
         mesh: &mut Mesh,
         polylines: &[Vec<SurfacePoint>],
         options: &CutOptions,
-        fixed: &[VertexId],
+        (fixed, cracks): (&[VertexId], incision::Cracks),
     ) -> Result<CutReport> {
         let since = Instant::now();
         let snap = options.plane_snap();
         self.run_plane_cut(mesh, options, fixed, since, &mut |m, state, fixed| {
-            incision::incise_polylines(m, state, polylines, snap, fixed, since)
+            incision::incise_polylines(m, state, polylines, (snap, cracks), fixed, since)
         })
     }
 
@@ -310,10 +310,12 @@ impl Mesh {
     }
 
     /// Cut the mesh along surface polylines: each consecutive pair of points joined by a
-    /// straight piece inside the one triangle (or along the one edge) holding both, the
-    /// crack opened along them; a polyline whose last point is its first cuts a loop.
-    /// A pair in no common triangle is refused, naming it. On error the mesh is left
-    /// exactly as it was.
+    /// straight piece inside the one triangle (or along the one edge) holding both, or,
+    /// for points apart, by a walk along the surface in the plane through them that
+    /// holds the surface's normal there (the shorter way round a closed surface, across
+    /// any crack on the way); the crack is opened along them, and a polyline whose last
+    /// point is its first cuts a loop. A pair on two pieces, or that no walk joins, is
+    /// refused, naming it. On error the mesh is left exactly as it was.
     pub fn cut_surface(
         &mut self,
         polylines: &[Vec<SurfacePoint>],

@@ -36,6 +36,7 @@ pub(crate) use report::Incised;
 pub(crate) use state::CutterState;
 pub(crate) use surface::Piece;
 pub(crate) use surface_snap::PlaneSnap;
+pub(crate) use walk::Cracks;
 
 use std::time::Instant;
 
@@ -432,12 +433,12 @@ pub(crate) fn incise_polylines(
     mesh: &mut Mesh,
     state: &mut CutterState,
     polylines: &[Vec<crate::mesh::SurfacePoint>],
-    snap: PlaneSnap,
+    (snap, cracks): (PlaneSnap, Cracks),
     fixed: &[VertexId],
     since: Instant,
 ) -> Result<Incised> {
     use blade::Cutting as _;
-    let pieces = polyline_pieces(mesh, polylines)?;
+    let pieces = polyline_pieces(mesh, polylines, cracks)?;
     let (planes, anchors) = polyline::walked_planes_and_anchors(mesh, polylines);
     if planes.is_empty() || !(snap.fraction > 0.0) {
         return incise_snapped_surface(mesh, state, &pieces, 0.0, since, &[]);
@@ -460,7 +461,7 @@ pub(crate) fn incise_polylines(
         if moved.is_empty() {
             return (pieces.clone(), 0.0);
         }
-        polyline_pieces(m, polylines).map_or_else(
+        polyline_pieces(m, polylines, cracks).map_or_else(
             |_| {
                 lost.set(true);
                 (Vec::new(), 0.0)

@@ -1,9 +1,10 @@
 //! A user's surface polylines as the straight pieces of a surface cut: consecutive points
 //! of one triangle (or one edge) joined directly, points apart by a walk along the
-//! surface (`walk.rs`).
+//! surface (`walk.rs`), across cracks or not as the caller says.
 
 use super::places::Place;
 use super::surface::{Piece, Within, shared_edge, triangles_of};
+use super::walk::Cracks;
 use crate::mesh::{Mesh, SurfacePoint};
 use crate::{Error, Result};
 
@@ -63,8 +64,16 @@ pub(crate) fn walked_planes_and_anchors(
 /// The pieces of a user's surface polylines: consecutive points of one triangle (or one
 /// edge) are joined by a straight piece, points apart by a walk along the surface in the
 /// plane of the step; a polyline that closes on itself (last point the first) cuts a loop.
-pub(crate) fn polyline_pieces(mesh: &Mesh, polylines: &[Vec<SurfacePoint>]) -> Result<Vec<Piece>> {
+pub(crate) fn polyline_pieces(
+    mesh: &Mesh,
+    polylines: &[Vec<SurfacePoint>],
+    cracks: Cracks,
+) -> Result<Vec<Piece>> {
     let mut pieces = Vec::new();
+    // The pieces of the mesh, found when a step first walks: a walk crosses any crack on
+    // its way, but its two points must lie on one piece (on two, the step asks for a cut
+    // from one body to another, which the world may have moved apart).
+    let mut components: Option<crate::mesh::Components> = None;
     for (i, line) in polylines.iter().enumerate() {
         if line.len() < 2 {
             return Err(Error::field(
@@ -89,14 +98,26 @@ pub(crate) fn polyline_pieces(mesh: &Mesh, polylines: &[Vec<SurfacePoint>]) -> R
                         Some(t) => Within::Triangle(t),
                         None => {
                             // Points apart: walk along the surface in the step's plane.
-                            let walked = super::walk::walk(mesh, a, b).ok_or_else(|| {
-                                Error::field(
-                                    format!("polylines[{i}][{k}..{}]", k + 2),
-                                    "no walk along the surface joins the two points in the \
-                                     plane through them that holds the surface's normal \
-                                     (they lie on different pieces)",
-                                )
-                            })?;
+                            let step = || format!("polylines[{i}][{k}..{}]", k + 2);
+                            let of = &components
+                                .get_or_insert_with(|| mesh.components())
+                                .of_triangle;
+                            let piece =
+                                |p: Place| triangles_of(mesh, p).first().map(|t| of[t.index()]);
+                            if piece(a) != piece(b) {
+                                return Err(Error::field(
+                                    step(),
+                                    "the two points lie on different pieces",
+                                ));
+                            }
+                            let walked =
+                                super::walk::walk(mesh, a, b, cracks).ok_or_else(|| {
+                                    Error::field(
+                                        step(),
+                                        "no walk along the surface joins the two points in the \
+                                     plane through them that holds the surface's normal",
+                                    )
+                                })?;
                             pieces.extend(walked);
                             continue;
                         }

@@ -2,7 +2,8 @@
 //! a surface polyline): the plane through both points that holds the surface's mean
 //! normal there (the plane "of the step") is crossed with the rest surface as a blade
 //! is, and the walk follows that crossing from the first point to the second, the
-//! shorter way where it closes on itself (around a sphere, a tube).
+//! shorter way where it closes on itself (around a sphere, a tube), across any crack
+//! the plane crosses on the way.
 
 use nalgebra::{Point3, Vector3};
 use rustc_hash::FxHashMap;
@@ -11,6 +12,16 @@ use super::blade::{Cutting, pieces as crossing};
 use super::places::Place;
 use super::surface::{Piece, Within, bary_in};
 use crate::mesh::Mesh;
+
+/// Whether a walk crosses the cracks the step's plane crosses on its way.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Cracks {
+    /// A user's cut: a path across a crack cuts on beyond it, as a material-space path
+    /// does.
+    Crossed,
+    /// A tear: a crack relieves the stress beyond it, so the walk stays on its side.
+    Block,
+}
 
 /// The plane of a step, unbounded.
 #[derive(Copy, Clone, Debug)]
@@ -36,10 +47,11 @@ fn position(mesh: &Mesh, p: Place) -> Point3<f64> {
     super::blade::position_in(mesh, mesh.positions(), p)
 }
 
-/// The pieces of the walk from `a` to `b` along the surface, or `None` when the plane of
-/// the step does not join them on the surface (they lie on different pieces, or the
-/// surface is folded onto the step's line so that no plane is defined).
-pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
+/// The pieces of the walk from `a` to `b` along the surface, crossing cracks as `cracks`
+/// says, or `None` when the plane of the step does not join them on the surface (they
+/// lie on different pieces, or the surface is folded onto the step's line so that no
+/// plane is defined).
+pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place, cracks: Cracks) -> Option<Vec<Piece>> {
     let plane = step_plane(mesh, a, b)?;
     let (mut found, _) = crossing(mesh, mesh.positions(), &plane, None);
     // The walk's own ends join the crossing: an inside end splits the piece of its
@@ -68,7 +80,15 @@ pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
     }
     let (start, goal) = (node(a, &mut places), node(b, &mut places));
     adjacent.resize(places.len(), Vec::new());
-    let length = |k: usize| (position(mesh, found[k].to) - position(mesh, found[k].from)).norm();
+    if cracks == Cracks::Crossed {
+        link_across_cracks(mesh, &places, &mut adjacent);
+    }
+    let length = |k: usize| {
+        if k == ACROSS_A_CRACK {
+            return 0.0;
+        }
+        (position(mesh, found[k].to) - position(mesh, found[k].from)).norm()
+    };
     let mut best = vec![f64::INFINITY; places.len()];
     let mut via: Vec<Option<(usize, usize)>> = vec![None; places.len()];
     best[start] = 0.0;
@@ -98,15 +118,47 @@ pub(crate) fn walk(mesh: &Mesh, a: Place, b: Place) -> Option<Vec<Piece>> {
     let mut chain = Vec::new();
     let mut at = goal;
     while let Some((from, k)) = via[at] {
-        chain.push(Piece {
-            from: places[from],
-            to: places[at],
-            within: found[k].within,
-        });
+        if k != ACROSS_A_CRACK {
+            chain.push(Piece {
+                from: places[from],
+                to: places[at],
+                within: found[k].within,
+            });
+        }
         at = from;
     }
     chain.reverse();
     Some(chain)
+}
+
+/// The piece index of a step from one side of a crack to the other: no piece, no length.
+const ACROSS_A_CRACK: usize = usize::MAX;
+
+/// Two places this close, relative to `1 + |p|`, are one place of the rest surface (a
+/// crack's two sides: copies of a vertex, or points of twin edges an ulp apart).
+const SAME_PLACE: f64 = 1e-12;
+
+/// Join the walk's places that are one place of the rest surface on two sides of a
+/// crack, so the walk crosses a crack as the step's plane does (a path in material space
+/// crosses cracks too). Without it, the only way from one side to the other runs round
+/// the far side of the surface (round a tube, slit across the step, the walk cut all of
+/// it but the step).
+fn link_across_cracks(mesh: &Mesh, places: &[Place], adjacent: &mut [Vec<(usize, usize)>]) {
+    let at: Vec<Point3<f64>> = places.iter().map(|&p| position(mesh, p)).collect();
+    let mut order: Vec<usize> = (0..places.len()).collect();
+    order.sort_by(|&i, &j| at[i].x.total_cmp(&at[j].x).then(i.cmp(&j)));
+    for (k, &i) in order.iter().enumerate() {
+        let near = SAME_PLACE * (1.0 + at[i].coords.norm());
+        for &j in order[k + 1..]
+            .iter()
+            .take_while(|&&j| at[j].x - at[i].x <= near)
+        {
+            if (at[j] - at[i]).norm() <= near {
+                adjacent[i].push((j, ACROSS_A_CRACK));
+                adjacent[j].push((i, ACROSS_A_CRACK));
+            }
+        }
+    }
 }
 
 /// The plane of the step from `a` to `b`: through both, holding the mean of the

@@ -72,9 +72,12 @@ impl Simulation {
     ) -> Result<CutReport> {
         let pieces_before = self.cutter.piece_count(&self.mesh);
         let fixed = self.fixed_in_rest_space();
-        let report = self
-            .cutter
-            .cut_surface_keeping(&mut self.mesh, polylines, options, &fixed)?;
+        let report = self.cutter.cut_surface_keeping(
+            &mut self.mesh,
+            polylines,
+            options,
+            (&fixed, crate::incision::Cracks::Crossed),
+        )?;
         self.take_in_cut(report, pieces_before)
     }
 

@@ -257,7 +257,14 @@ impl Simulation {
         };
         let along = |sim: &mut Simulation, polyline: Vec<SurfacePoint>| {
             sim.tear_cut(length, &mut |cutter, mesh, fixed| {
-                cutter.cut_surface_keeping(mesh, std::slice::from_ref(&polyline), &unsnapped, fixed)
+                // A crack relieves the stress beyond it: a tear's walk stops at one.
+                let keeping = (fixed, crate::incision::Cracks::Block);
+                cutter.cut_surface_keeping(
+                    mesh,
+                    std::slice::from_ref(&polyline),
+                    &unsnapped,
+                    keeping,
+                )
             })
         };
         // Two cracks' ends meeting join (cracks coalesce): a crack's end ahead of the tip,
