@@ -115,6 +115,111 @@ proptest! {
         prop_assert!(change <= 1e-12 * mesh.rest_area(), "area change {change:e}");
     }
 
+    /// A walk across an earlier cut: a plane cuts a random surface first, then a
+    /// polyline joins two random points of one piece. The walk crosses the first crack
+    /// as the step's plane does, so it is the walk the uncut surface has: as long, to the
+    /// merging of its crossings into the first cut's vertices, never round a far side.
+    #[test]
+    fn a_walk_across_an_earlier_cut_is_the_walk_of_the_uncut_surface(
+        mesh in surface(),
+        offset in prop::array::uniform3(-1.0f64..1.0),
+        normal in prop::array::uniform3(-1.0f64..1.0),
+        from in (0usize..100_000, prop::array::uniform3(0.05f64..1.0)),
+        to in (0usize..100_000, prop::array::uniform3(0.05f64..1.0)),
+    ) {
+        prop_assume!(Vector3::from(normal).norm() > 0.1);
+        let exact = CutOptions { snap_fraction: 0.0, refine: None, ..CutOptions::default() };
+        let point = |(t, b): (usize, [f64; 3])| {
+            let t = TriangleId((t % mesh.triangle_count()) as u32);
+            let c = mesh.corners(t).unwrap();
+            let sum = b[0] + b[1] + b[2];
+            Point3::from((c[0].coords * b[0] + c[1].coords * b[1] + c[2].coords * b[2]) / sum)
+        };
+        let ends = [point(from), point(to)];
+        prop_assume!((ends[1] - ends[0]).norm() > 1e-3);
+        let uncut_walk = |m: &Mesh| {
+            let line: Vec<SurfacePoint> = ends.iter().map(|q| on_surface(m, q)).collect();
+            let mut cut = m.clone();
+            cut.cut_surface(&[line], &exact).map(|_| crack_length(&cut) - crack_length(m))
+        };
+        let Ok(alone) = uncut_walk(&mesh) else {
+            return Ok(());
+        };
+        let (centre, size) = extent(&mesh);
+        let mut first = mesh.clone();
+        first.cut_blade(&random_blade(centre, size, offset, normal), &exact).unwrap();
+        let pieces = first.components();
+        let piece = |q: &Point3<f64>| match on_surface(&first, q) {
+            SurfacePoint::Face { triangle, .. } => pieces.of_triangle[triangle.index()],
+            _ => unreachable!(),
+        };
+        prop_assume!(piece(&ends[0]) == piece(&ends[1]));
+        let across = uncut_walk(&first);
+        prop_assert!(across.is_ok(), "{:?}", across);
+        let across = across.unwrap();
+        let merge = 1e-3 * longest_edge(&mesh);
+        prop_assert!(
+            (across - alone).abs() <= merge,
+            "the walk across the first cut {across}, on the uncut surface {alone}"
+        );
+    }
+
+    /// Random sequences of cuts of a random surface, with the default options (snapping,
+    /// refinement): planes, and surface polylines between random points of the mesh as
+    /// it is by then (so walks cross the cracks before them, close loops, end on them).
+    /// After each cut an oriented 2-manifold with its rest area; a refused cut leaves
+    /// the mesh as it was.
+    #[test]
+    fn random_sequences_of_surface_cuts_keep_the_surface_sound(
+        mesh in surface(),
+        cuts in prop::collection::vec(
+            (
+                any::<bool>(),
+                prop::array::uniform3(-1.0f64..1.0),
+                prop::array::uniform3(-1.0f64..1.0),
+                prop::collection::vec(
+                    (0usize..100_000, prop::array::uniform3(0.05f64..1.0)),
+                    2..4,
+                ),
+            ),
+            1..5,
+        ),
+    ) {
+        let (centre, size) = extent(&mesh);
+        let area = mesh.rest_area();
+        let mut cut = mesh.clone();
+        for (plane, offset, normal, points) in cuts {
+            let before = cut.clone();
+            let result = if plane {
+                if Vector3::from(normal).norm() < 0.1 {
+                    continue;
+                }
+                let blade = random_blade(centre, size, offset, normal);
+                cut.cut_blade(&blade, &CutOptions::default())
+            } else {
+                let line: Vec<SurfacePoint> = points
+                    .iter()
+                    .map(|&(t, b)| {
+                        let sum = b[0] + b[1] + b[2];
+                        SurfacePoint::Face {
+                            triangle: TriangleId((t % cut.triangle_count()) as u32),
+                            bary: b.map(|x| x / sum),
+                        }
+                    })
+                    .collect();
+                cut.cut_surface(&[line], &CutOptions::default())
+            };
+            match result {
+                Ok(_) => {
+                    assert_oriented_manifold(&cut);
+                    let change = (cut.rest_area() - area).abs();
+                    prop_assert!(change <= 1e-12 * area, "area change {change:e}");
+                }
+                Err(_) => prop_assert!(cut == before, "a refused cut changed the mesh"),
+            }
+        }
+    }
+
     /// A disc blade cuts only what it reaches: the crack lies on the plane, inside the disc.
     #[test]
     fn a_bounded_blade_cuts_only_within_its_disc(
@@ -227,6 +332,40 @@ fn a_surface_polyline_cuts_along_its_points_and_walks_between_points_apart() {
     assert!(report.crack_edges > 2);
     assert_oriented_manifold(&sphere);
     assert!((sphere.rest_area() - before_area).abs() < 1e-12);
+}
+
+/// The rest length of `mesh`'s cracks (each crack edge has a twin on the other side).
+fn crack_length(mesh: &Mesh) -> f64 {
+    let p = mesh.positions();
+    let edges = mesh.edges().iter().filter(|e| e.is_crack());
+    0.5 * edges
+        .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
+        .sum::<f64>()
+}
+
+/// The point `q` of `mesh`'s rest surface, on the triangle nearest it.
+fn on_surface(mesh: &Mesh, q: &Point3<f64>) -> SurfacePoint {
+    let (mut best, mut at) = (f64::INFINITY, SurfacePoint::Vertex(VertexId(0)));
+    for t in (0..mesh.triangle_count()).map(|t| TriangleId(t as u32)) {
+        let c = mesh.corners(t).unwrap();
+        let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
+        let area =
+            |a: &Point3<f64>, b: &Point3<f64>| (b - a).cross(&(q - a)).dot(&n) / n.norm_squared();
+        let bary = [area(&c[1], &c[2]), area(&c[2], &c[0]), area(&c[0], &c[1])];
+        let inside = bary.iter().all(|&b| b >= 0.0);
+        let off = (q - c[0]).dot(&n).abs() / n.norm();
+        if inside && off < best {
+            let sum = bary[0] + bary[1] + bary[2];
+            (best, at) = (
+                off,
+                SurfacePoint::Face {
+                    triangle: t,
+                    bary: bary.map(|b| b / sum),
+                },
+            );
+        }
+    }
+    at
 }
 
 /// The point of the flat unit grid `grid` (vertex ids as `Mesh::grid`'s) at material
@@ -401,6 +540,25 @@ fn a_walk_crosses_a_crack_on_its_way_rather_than_going_round_the_far_side() {
         grown > chord && grown < 1.2 * chord,
         "{grown} for a chord of {chord}"
     );
+}
+
+#[test]
+fn a_step_between_points_whose_normals_are_opposite_is_refused_naming_it() {
+    // Two points facing away from each other across a tube: the mean of their normals
+    // is nil, and the plane rounding would give it is no plane the step asks for.
+    let tube = Mesh::tube(0.2, 1.6, 16, 3).unwrap();
+    let facing = |x: f64, z: f64| on_surface(&tube, &Point3::new(x, 0.0, z));
+    let line = vec![facing(0.2, 1.1), facing(-0.2, 0.7)];
+    let mut cut = tube.clone();
+    let err = cut
+        .cut_surface(&[line], &CutOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("polylines[0][0..2]") && err.contains("opposite"),
+        "{err}"
+    );
+    assert_eq!(cut.to_obj(), tube.to_obj());
 }
 
 /// A perspective camera on the y axis looking at the origin, 800 x 800 pixels.

@@ -115,7 +115,9 @@ pub(crate) fn polyline_pieces(
                                     Error::field(
                                         step(),
                                         "no walk along the surface joins the two points in the \
-                                     plane through them that holds the surface's normal",
+                                     plane through them that holds the surface's normal \
+                                     (or the normals at them are opposite, and no such \
+                                     plane is defined)",
                                     )
                                 })?;
                             pieces.extend(walked);

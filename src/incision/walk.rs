@@ -161,9 +161,16 @@ fn link_across_cracks(mesh: &Mesh, places: &[Place], adjacent: &mut [Vec<(usize,
     }
 }
 
+/// The mean of the surface's normals at a step's two points shorter than this, relative
+/// to the sum of their lengths, holds no direction: the normals are opposite (points
+/// facing away from each other across a tube or a sphere), and the plane rounding would
+/// pick is no plane the step asks for.
+const OPPOSITE_NORMALS: f64 = 1e-6;
+
 /// The plane of the step from `a` to `b`: through both, holding the mean of the
 /// surface's normals at them (of the triangles holding each), so it stands across the
-/// surface; `None` where the surface is folded onto the step's line.
+/// surface; `None` where the surface is folded onto the step's line or its normals at
+/// the two points are opposite.
 pub(crate) fn step_plane(mesh: &Mesh, a: Place, b: Place) -> Option<StepPlane> {
     let (pa, pb) = (position(mesh, a), position(mesh, b));
     let normal_of = |p: Place| {
@@ -174,7 +181,12 @@ pub(crate) fn step_plane(mesh: &Mesh, a: Place, b: Place) -> Option<StepPlane> {
                 n + (c[1] - c[0]).cross(&(c[2] - c[0])).normalize()
             })
     };
-    let mean = (normal_of(a) + normal_of(b)).try_normalize(0.0)?;
+    let (at_a, at_b) = (normal_of(a), normal_of(b));
+    let sum = at_a + at_b;
+    if !(sum.norm() > OPPOSITE_NORMALS * (at_a.norm() + at_b.norm())) {
+        return None;
+    }
+    let mean = sum.try_normalize(0.0)?;
     let normal = (pb - pa).cross(&mean).try_normalize(0.0)?;
     Some(StepPlane { point: pa, normal })
 }
