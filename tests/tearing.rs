@@ -323,3 +323,73 @@ fn notched_tubes_of_several_sizes_tear_round_into_two_pieces() {
         assert_eq!(sim.piece_count(), 2, "{around} x {rings}, notch to {end}");
     }
 }
+
+/// The largest stretch (current over rest length) of an edge of `triangles`.
+fn most_stretched(sim: &Simulation, triangles: impl Iterator<Item = incise::TriangleId>) -> f64 {
+    let (mesh, x) = (sim.mesh(), sim.positions());
+    let mut most: f64 = 0.0;
+    for t in triangles {
+        let v = mesh.triangle(t).unwrap().vertices;
+        for i in 0..3 {
+            let (a, b) = (v[i].index(), v[(i + 1) % 3].index());
+            let rest = (mesh.positions()[a] - mesh.positions()[b]).norm();
+            most = most.max((x[a] - x[b]).norm() / rest);
+        }
+    }
+    most
+}
+
+#[test]
+fn a_sphere_pulled_by_its_poles_tears_in_two_each_tear_placing_its_vertices_on_their_own_side() {
+    // Tears on a closed surface split the edges of earlier, opened cracks; each side's
+    // new vertex must start in its own side's deformation. Placed on the other side, it
+    // left elements stretched six times as much as any had been.
+    for level in [2, 3] {
+        let material = Material {
+            damping: Damping {
+                mass: 2.0,
+                stiffness: 0.0,
+            },
+            strength: Some(STRENGTH),
+            ..Material::default()
+        };
+        let config = SimConfig {
+            gravity: Vector3::zeros(),
+            ..SimConfig::default()
+        };
+        let sphere = Mesh::icosphere(0.5, level).unwrap();
+        let mut sim = Simulation::new(sphere, material, config).unwrap();
+        let caps: Vec<VertexId> = (0..sim.mesh().vertex_count())
+            .filter(|&v| sim.positions()[v].z.abs() > 0.45)
+            .map(|v| VertexId(v as u32))
+            .collect();
+        sim.set_pinned(&caps, true).unwrap();
+        let mut tears = 0;
+        for _ in 0..200 {
+            // Every pinned vertex moves with its cap (a tear through a cap pins the
+            // vertices it makes between pinned ones).
+            for v in (0..sim.mesh().vertex_count()).map(|v| VertexId(v as u32)) {
+                if sim.is_pinned(v) {
+                    let up = sim.mesh().positions()[v.index()].z.signum();
+                    let x = sim.positions()[v.index()];
+                    sim.move_pinned(v, x + Vector3::z() * up * 0.1 * DT)
+                        .unwrap();
+                }
+            }
+            let all = (0..sim.mesh().triangle_count()).map(|t| incise::TriangleId(t as u32));
+            let before = most_stretched(&sim, all);
+            sim.step(DT).unwrap();
+            assert!(sim.energy().total().is_finite());
+            if let Some(delta) = sim.take_tear_delta() {
+                tears += 1;
+                let torn = most_stretched(&sim, delta.changed_triangles.iter().copied());
+                assert!(
+                    torn <= 2.0 * before,
+                    "level {level}: a tear's elements stretched {torn}, the most before {before}"
+                );
+            }
+        }
+        assert!(tears > 0);
+        assert_eq!(sim.piece_count(), 2, "level {level}");
+    }
+}

@@ -96,10 +96,11 @@ impl CutReport {
             .new_vertices
             .extend(refined.new_vertices.iter().map(|v| NewVertex {
                 id: v.id,
-                source: match (v.copy_of, v.on_path_at) {
-                    (Some(from), _) => VertexSource::SplitFrom { from },
-                    (None, Some((corners, bary))) => VertexSource::Inside { corners, bary },
-                    (None, None) => VertexSource::OnEdge {
+                // Each copy across a split crack edge by its own side (an open crack's
+                // sides have moved apart: a copy of the first would sit on the other).
+                source: match v.on_path_at {
+                    Some((corners, bary)) => VertexSource::Inside { corners, bary },
+                    None => VertexSource::OnEdge {
                         a: v.ends[0],
                         b: v.ends[1],
                         s: 0.5,

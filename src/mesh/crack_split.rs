@@ -21,6 +21,16 @@ use crate::geometry::{opposite_signs, orient2d};
 /// the area: measured in the rounding of a barycentric evaluation, far below any bend.
 const SAME_MAP_OF_EDGE: f64 = 1e-9;
 
+/// One side of an edge a split bisects ([`Mesh::split_sides`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(crate) struct SplitSide {
+    /// The side's edge, by its ends.
+    pub ends: [VertexId; 2],
+    /// For a split at a path point: the side's triangle's corners and the point's
+    /// barycentric coordinates over them, in rest space.
+    pub on_path_at: Option<([VertexId; 3], [f64; 3])>,
+}
+
 /// Where a cut's path was drawn: the chart a crack edge's split point is given in.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub(crate) enum Chart {
@@ -189,23 +199,50 @@ impl Mesh {
         true
     }
 
-    /// The triangle on either side of edge `e` (or of its twins across a crack) that holds
-    /// chart point `q`, as its corners and `q`'s barycentric coordinates.
-    pub(crate) fn locate_on_edge_sides(
+    /// The sides a split of edge `e` bisects: `e`, then on a crack edge its twins across
+    /// the crack, in the order [`Mesh::insert_vertex_on_edge`] makes their new vertices.
+    /// For a split at chart point `on_path`, each side also places the point in its own
+    /// triangle (a hair outside it where the point lies across that side's chord): the
+    /// two sides of an open crack have moved apart, so a simulation places each side's
+    /// new vertex in that side's deformation, never in the other's.
+    pub(crate) fn split_sides(
         &self,
         e: EdgeId,
-        q: Point2<f64>,
-        chart: Chart,
-    ) -> Option<([VertexId; 3], [f64; 3])> {
+        on_path: Option<(Point2<f64>, Chart)>,
+    ) -> Vec<SplitSide> {
         let mut edges = vec![e];
-        edges.extend(self.crack_twins(e));
-        edges.into_iter().find_map(|f| {
-            let (first, second) = self.edges.get(f.index())?.triangles();
-            std::iter::once(first).chain(second).find_map(|t| {
-                let corners = self.triangles[t.index()].vertices;
-                let b = self.holds(chart, t, q)?;
-                Some((corners, b))
+        if self.edges.get(e.index()).is_some_and(|edge| edge.crack) {
+            edges.extend(self.crack_twins(e));
+        }
+        edges
+            .into_iter()
+            .filter_map(|f| {
+                let edge = self.edges.get(f.index())?;
+                let on_path_at = on_path.and_then(|(q, chart)| {
+                    let t = edge.triangles().0;
+                    let corners = self.triangles.get(t.index())?.vertices;
+                    Some((corners, self.bary_in_chart(chart, t, q)?))
+                });
+                Some(SplitSide {
+                    ends: edge.vertices,
+                    on_path_at,
+                })
             })
+            .collect()
+    }
+
+    /// `q`'s barycentric coordinates over triangle `t`'s chart corners, inside it or not
+    /// (`None` for a triangle flat in the chart).
+    fn bary_in_chart(&self, chart: Chart, t: TriangleId, q: Point2<f64>) -> Option<[f64; 3]> {
+        let c = self.chart_corners(chart, t)?;
+        let total = orient2d(&c[0], &c[1], &c[2]);
+        (total != 0.0).then(|| {
+            [
+                orient2d(&c[1], &c[2], &q),
+                orient2d(&c[2], &c[0], &q),
+                orient2d(&c[0], &c[1], &q),
+            ]
+            .map(|x| x / total)
         })
     }
 

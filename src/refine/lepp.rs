@@ -195,10 +195,11 @@ impl Refiner<'_> {
             return false;
         };
         let vertices_before = self.mesh.vertex_count();
-        // Where the path point lies in the mesh before the split, for whoever must place
-        // the new vertex in a deformed sheet (the chord's midpoint would be wrong).
+        // Each side's edge, and where the path point lies on that side before the split,
+        // for whoever must place each side's new vertex in a deformed sheet (the chord's
+        // midpoint would be wrong, and so would the other side of an open crack).
         let chart = self.crack_point.map_or(Chart::Material, |c| c.chart);
-        let on_path_at = on_path.and_then(|q| self.mesh.locate_on_edge_sides(e, q, chart));
+        let sides = self.mesh.split_sides(e, on_path.map(|q| (q, chart)));
         let Ok(mid) = self.mesh.insert_vertex_on_edge(e, 0.5) else {
             return false;
         };
@@ -212,13 +213,15 @@ impl Refiner<'_> {
             }
         }
         self.outcome.splits += 1;
-        for id in vertices_before..self.mesh.vertex_count() {
+        // The split's k-th new vertex lies on its k-th side.
+        for (k, id) in (vertices_before..self.mesh.vertex_count()).enumerate() {
             let id = VertexId(id as u32);
+            let side = sides.get(k);
             self.outcome.new_vertices.push(RefinedVertex {
                 id,
-                ends,
+                ends: side.map_or(ends, |s| s.ends),
                 copy_of: (id != mid).then_some(mid),
-                on_path_at: on_path_at.filter(|_| id == mid),
+                on_path_at: side.and_then(|s| s.on_path_at),
             });
         }
         let copies: Vec<VertexId> = (vertices_before..self.mesh.vertex_count())

@@ -158,14 +158,16 @@ pub struct RefineReport {
 pub struct RefinedVertex {
     /// Its id.
     pub id: VertexId,
-    /// The ends of the edge it bisects (for a copy across a crack: the first copy's edge).
+    /// The ends of the edge it bisects (for a copy across a crack: its own side's twin
+    /// of the edge).
     pub ends: [VertexId; 2],
     /// The first copy when this vertex is the other side of a split crack edge.
     pub copy_of: Option<VertexId>,
-    /// For a crack edge split at its path point rather than its midpoint (the first copy
-    /// only): three vertices that existed before the split and the point's barycentric
-    /// coordinates over them, in rest space. A simulation places the new vertex in the
-    /// deformed sheet by these, not at the chord's midpoint, so it starts unstrained.
+    /// For a crack edge split at its path point rather than its midpoint: the corners of
+    /// its own side's triangle before the split and the point's barycentric coordinates
+    /// over them, in rest space. A simulation places the new vertex in the deformed sheet
+    /// by these, not at the chord's midpoint, so it starts unstrained; each copy in its
+    /// own side's deformation, as the sides of an open crack have moved apart.
     pub on_path_at: Option<([VertexId; 3], [f64; 3])>,
 }
 
