@@ -140,7 +140,7 @@ proptest! {
         let uncut_walk = |m: &Mesh| {
             let line: Vec<SurfacePoint> = ends.iter().map(|q| on_surface(m, q)).collect();
             let mut cut = m.clone();
-            cut.cut_surface(&[line], &exact).map(|_| crack_length(&cut) - crack_length(m))
+            cut.cut_surface(&[line], &exact).map(|_| cut.crack_length() - m.crack_length())
         };
         let Ok(alone) = uncut_walk(&mesh) else {
             return Ok(());
@@ -334,15 +334,6 @@ fn a_surface_polyline_cuts_along_its_points_and_walks_between_points_apart() {
     assert!((sphere.rest_area() - before_area).abs() < 1e-12);
 }
 
-/// The rest length of `mesh`'s cracks (each crack edge has a twin on the other side).
-fn crack_length(mesh: &Mesh) -> f64 {
-    let p = mesh.positions();
-    let edges = mesh.edges().iter().filter(|e| e.is_crack());
-    0.5 * edges
-        .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
-        .sum::<f64>()
-}
-
 /// The point `q` of `mesh`'s rest surface, on the triangle nearest it.
 fn on_surface(mesh: &Mesh, q: &Point3<f64>) -> SurfacePoint {
     let (mut best, mut at) = (f64::INFINITY, SurfacePoint::Vertex(VertexId(0)));
@@ -498,13 +489,6 @@ fn a_walk_crosses_a_crack_on_its_way_rather_than_going_round_the_far_side() {
     let mut tube = Mesh::tube(0.2, 1.0, 24, 21).unwrap();
     let slit = CutPath::polyline(&[Point2::new(0.5, 0.3), Point2::new(0.5, 0.7)]).unwrap();
     tube.cut_uv(&[slit], &CutOptions::default()).unwrap();
-    let crack_length = |mesh: &Mesh| {
-        let p = mesh.positions();
-        let edges = mesh.edges().iter().filter(|e| e.is_crack());
-        0.5 * edges
-            .map(|e| (p[e.vertices[1].index()] - p[e.vertices[0].index()]).norm())
-            .sum::<f64>()
-    };
     let nearest = |mesh: &Mesh, angle: f64| {
         let q = Point3::new(0.2 * angle.cos(), 0.2 * angle.sin(), 0.5);
         let t = (0..mesh.triangle_count())
@@ -528,14 +512,14 @@ fn a_walk_crosses_a_crack_on_its_way_rather_than_going_round_the_far_side() {
         .iter()
         .map(|p| p.position(&tube, tube.positions()).unwrap())
         .collect();
-    let (before, area) = (crack_length(&tube), tube.rest_area());
+    let (before, area) = (tube.crack_length(), tube.rest_area());
     let report = tube.cut_surface(&[line], &CutOptions::default()).unwrap();
     assert_eq!(report.pieces, 1, "a cross of two slits");
     assert_oriented_manifold(&tube);
     assert!((tube.rest_area() - area).abs() < 1e-12);
     // The new crack is the near arc (a little longer than its chord), not the far one.
     let chord = (ends[1] - ends[0]).norm();
-    let grown = crack_length(&tube) - before;
+    let grown = tube.crack_length() - before;
     assert!(
         grown > chord && grown < 1.2 * chord,
         "{grown} for a chord of {chord}"

@@ -3,6 +3,9 @@
 //! and a strength out of range is refused by name; a notched tube (a surface no
 //! material-space path cuts) pulled by its rims tears round into two pieces.
 
+mod common;
+
+use common::surfaces::longest_edge;
 use incise::{CutPath, Damping, Material, Mesh, SimConfig, SimEvent, Simulation, VertexId};
 use nalgebra::{Point2, Vector3};
 
@@ -13,17 +16,8 @@ const NOTCH_TIP: [f64; 2] = [0.5, 0.3];
 /// Below the uniform stress the pull reaches in the run, above the notch's.
 const STRENGTH: f64 = 3.0e4;
 
-/// The 1 m sheet held by its left and right columns, weightless, optionally notched.
-fn sheet(notched: bool, strength: Option<f64>) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
-    sheet_of(N, notched.then_some(NOTCH_TIP), strength)
-}
-
-/// [`sheet`] with `n` vertices a side, notched up from the bottom border to `tip`.
-fn sheet_of(
-    n: usize,
-    tip: Option<[f64; 2]>,
-    strength: Option<f64>,
-) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
+/// The pulled bodies' material (damped, of `strength`) and a weightless configuration.
+fn pulled(strength: Option<f64>) -> (Material, SimConfig) {
     let material = Material {
         damping: Damping {
             mass: 2.0,
@@ -36,6 +30,21 @@ fn sheet_of(
         gravity: Vector3::zeros(),
         ..SimConfig::default()
     };
+    (material, config)
+}
+
+/// The 1 m sheet held by its left and right columns, weightless, optionally notched.
+fn sheet(notched: bool, strength: Option<f64>) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
+    sheet_of(N, notched.then_some(NOTCH_TIP), strength)
+}
+
+/// [`sheet`] with `n` vertices a side, notched up from the bottom border to `tip`.
+fn sheet_of(
+    n: usize,
+    tip: Option<[f64; 2]>,
+    strength: Option<f64>,
+) -> (Simulation, Vec<VertexId>, Vec<VertexId>) {
+    let (material, config) = pulled(strength);
     let mut sim = Simulation::new(Mesh::grid(n, n, 1.0, 1.0).unwrap(), material, config).unwrap();
     let left: Vec<VertexId> = (0..n).map(|j| VertexId((j * n) as u32)).collect();
     let right: Vec<VertexId> = (0..n).map(|j| VertexId((j * n + n - 1) as u32)).collect();
@@ -48,32 +57,6 @@ fn sheet_of(
         sim.cut(&notch).unwrap();
     }
     (sim, left, right)
-}
-
-/// The rest length of the mesh's cracks (a crack edge has a twin on the other side).
-fn crack_length(sim: &Simulation) -> f64 {
-    let mesh = sim.mesh();
-    let length = |e: &incise::Edge| {
-        (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()]).norm()
-    };
-    0.5 * mesh
-        .edges()
-        .iter()
-        .filter(|e| e.is_crack())
-        .map(length)
-        .sum::<f64>()
-}
-
-/// The longest rest edge of the mesh.
-fn longest_edge(sim: &Simulation) -> f64 {
-    let mesh = sim.mesh();
-    mesh.edges()
-        .iter()
-        .map(|e| {
-            (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()])
-                .norm()
-        })
-        .fold(0.0, f64::max)
 }
 
 /// A step tears at most a bounded length: a tear is three of its element's longest
@@ -91,9 +74,9 @@ fn pull(
 ) -> Vec<SimEvent> {
     let mut events = Vec::new();
     let shift = Vector3::x() * 0.1 * DT;
-    let edge = longest_edge(sim);
+    let edge = longest_edge(sim.mesh());
     for _ in 0..steps {
-        let crack = crack_length(sim);
+        let crack = sim.mesh().crack_length();
         for &v in left {
             let x = sim.positions()[v.index()];
             sim.move_pinned(v, x - shift).unwrap();
@@ -104,7 +87,7 @@ fn pull(
         }
         sim.step(DT).unwrap();
         assert!(sim.energy().total().is_finite(), "the energy stays finite");
-        assert!(crack_length(sim) - crack <= MOST_TORN_A_STEP_IN_EDGES * edge);
+        assert!(sim.mesh().crack_length() - crack <= MOST_TORN_A_STEP_IN_EDGES * edge);
         events.extend(sim.poll_events());
     }
     events
@@ -200,18 +183,7 @@ fn pulled_tube_of(
     notch_end: Option<f64>,
     steps: usize,
 ) -> (Simulation, Vec<SimEvent>) {
-    let material = Material {
-        damping: Damping {
-            mass: 2.0,
-            stiffness: 0.0,
-        },
-        strength: Some(STRENGTH),
-        ..Material::default()
-    };
-    let config = SimConfig {
-        gravity: Vector3::zeros(),
-        ..SimConfig::default()
-    };
+    let (material, config) = pulled(Some(STRENGTH));
     let tube = Mesh::tube(0.2, 1.0, around, rings).unwrap();
     let mut sim = Simulation::new(tube, material, config).unwrap();
     assert!(!sim.cuts_in_material_space(), "a surface, not a sheet");
@@ -233,9 +205,9 @@ fn pulled_tube_of(
     }
     let shift = Vector3::z() * 0.1 * DT;
     let mut events = Vec::new();
-    let edge = longest_edge(&sim);
+    let edge = longest_edge(sim.mesh());
     for _ in 0..steps {
-        let crack = crack_length(&sim);
+        let crack = sim.mesh().crack_length();
         for &v in &top {
             let x = sim.positions()[v.index()];
             sim.move_pinned(v, x + shift).unwrap();
@@ -247,7 +219,7 @@ fn pulled_tube_of(
         sim.step(DT).unwrap();
         assert!(sim.energy().total().is_finite(), "the energy stays finite");
         assert!(sim.mesh().is_conformal());
-        let torn = crack_length(&sim) - crack;
+        let torn = sim.mesh().crack_length() - crack;
         assert!(
             torn <= MOST_TORN_A_STEP_IN_EDGES * edge,
             "{around} x {rings}: a step tore {torn} m, the longest edge {edge} m"
@@ -345,18 +317,7 @@ fn a_sphere_pulled_by_its_poles_tears_in_two_each_tear_placing_its_vertices_on_t
     // new vertex must start in its own side's deformation. Placed on the other side, it
     // left elements stretched six times as much as any had been.
     for level in [2, 3] {
-        let material = Material {
-            damping: Damping {
-                mass: 2.0,
-                stiffness: 0.0,
-            },
-            strength: Some(STRENGTH),
-            ..Material::default()
-        };
-        let config = SimConfig {
-            gravity: Vector3::zeros(),
-            ..SimConfig::default()
-        };
+        let (material, config) = pulled(Some(STRENGTH));
         let sphere = Mesh::icosphere(0.5, level).unwrap();
         let mut sim = Simulation::new(sphere, material, config).unwrap();
         let caps: Vec<VertexId> = (0..sim.mesh().vertex_count())

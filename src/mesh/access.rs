@@ -56,4 +56,30 @@ impl Mesh {
     pub fn origin_area(&self, origin: OriginId) -> Option<f64> {
         self.origin_areas.get(origin.index()).copied()
     }
+
+    /// The rest length of the mesh's cracks: half the crack edges' total, as each crack
+    /// edge has a twin on the crack's other side.
+    ///
+    /// ```
+    /// use incise::{CutOptions, CutPath, Mesh};
+    /// use nalgebra::Point2;
+    ///
+    /// let mut sheet = Mesh::grid(11, 11, 1.0, 1.0)?;
+    /// let slit = CutPath::polyline(&[Point2::new(0.25, 0.52), Point2::new(0.75, 0.52)])?;
+    /// sheet.cut(&slit, &CutOptions::default())?;
+    /// assert!((sheet.crack_length() - 0.5).abs() < 1e-12);
+    /// # Ok::<(), incise::Error>(())
+    /// ```
+    pub fn crack_length(&self) -> f64 {
+        let length = |e: &super::Edge| {
+            let [a, b] = e.vertices;
+            (self.positions[b.index()] - self.positions[a.index()]).norm()
+        };
+        0.5 * self
+            .edges
+            .iter()
+            .filter(|e| e.crack)
+            .map(length)
+            .sum::<f64>()
+    }
 }

@@ -71,20 +71,6 @@ fn chips(mesh: &crate::mesh::Mesh) -> usize {
 /// length.
 const TEAR_WALK_SLACK: f64 = 2.0;
 
-/// The rest length of `mesh`'s cracks (each crack edge has a twin on the crack's other
-/// side: half the crack edges' sum).
-fn crack_length(mesh: &crate::mesh::Mesh) -> f64 {
-    0.5 * mesh
-        .edges()
-        .iter()
-        .filter(|e| e.is_crack())
-        .map(|e| {
-            (mesh.positions()[e.vertices[1].index()] - mesh.positions()[e.vertices[0].index()])
-                .norm()
-        })
-        .sum::<f64>()
-}
-
 /// A crack's end within a tear's reach and within this angle of its direction is where
 /// the tear from another crack's end goes: two cracks' ends that near coalesce.
 const COALESCING_CONE_DEGREES: f64 = 60.0;
@@ -334,7 +320,7 @@ impl Simulation {
         let fixed = self.fixed_in_rest_space();
         let (mut mesh, mut cutter) = (self.mesh.clone(), self.cutter.clone());
         let report = cut(&mut cutter, &mut mesh, &fixed)?;
-        let grown = crack_length(&mesh) - crack_length(&self.mesh);
+        let grown = mesh.crack_length() - self.mesh.crack_length();
         let most = TEAR_WALK_SLACK * length;
         if !(grown <= most) {
             return Err(crate::Error::edit(
