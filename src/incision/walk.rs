@@ -20,7 +20,7 @@ pub(crate) enum Cracks {
     /// does.
     Crossed,
     /// A tear: a crack relieves the stress beyond it, so the walk stays on its side.
-    Block,
+    Blocking,
 }
 
 /// The plane of a step, unbounded.

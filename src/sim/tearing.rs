@@ -244,7 +244,7 @@ impl Simulation {
         let along = |sim: &mut Simulation, polyline: Vec<SurfacePoint>| {
             sim.tear_cut(length, &mut |cutter, mesh, fixed| {
                 // A crack relieves the stress beyond it: a tear's walk stops at one.
-                let keeping = (fixed, crate::incision::Cracks::Block);
+                let keeping = (fixed, crate::incision::Cracks::Blocking);
                 cutter.cut_surface_keeping(
                     mesh,
                     std::slice::from_ref(&polyline),
