@@ -1,7 +1,8 @@
 //! Tearing: a notched sheet pulled apart tears from its notch into two pieces, the same
 //! sheet without the notch holds, tearing is deterministic and the energy stays finite,
 //! and a strength out of range is refused by name; a notched tube (a surface no
-//! material-space path cuts) pulled by its rims tears round into two pieces.
+//! material-space path cuts) pulled by its rims tears round into two pieces, and a
+//! sphere pulled by its poles tears in two; every step tears a bounded length.
 
 mod common;
 
