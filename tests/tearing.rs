@@ -316,7 +316,7 @@ fn most_stretched(sim: &Simulation, triangles: impl Iterator<Item = incise::Tria
 fn a_sphere_pulled_by_its_poles_tears_in_two_each_tear_placing_its_vertices_on_their_own_side() {
     // Tears on a closed surface split the edges of earlier, opened cracks; each side's
     // new vertex must start in its own side's deformation. Placed on the other side, it
-    // left elements stretched six times as much as any had been.
+    // left elements stretched up to six times as much as any had been.
     for level in [2, 3] {
         let (material, config) = pulled(Some(STRENGTH));
         let sphere = Mesh::icosphere(0.5, level).unwrap();
