@@ -50,6 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (out, steps) = cli::out_and_steps(15)?;
     std::fs::create_dir_all(&out)?;
     let sim = sheets::hanging(50, 10, 4_000)?;
+    // Its copies load prepared for cutting, with the room `hanging` reserved.
     let state = sim.snapshot();
     let path = CutPath::cubic(
         Point2::new(-0.02, 0.47),
@@ -62,7 +63,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut at_once, mut plain) = (Vec::new(), Vec::new());
     for _ in 0..5 {
         let mut copy = Simulation::from_snapshot(state.clone())?;
-        copy.prepare_for_cutting(4_000, 8_000)?;
         copy.step(DT)?;
         let start = Instant::now();
         copy.step(DT)?;
@@ -76,7 +76,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The progressive cut: a stretch, then a step, every frame.
     let state_for_back_to_back = state.clone();
     let mut sim = Simulation::from_snapshot(state)?;
-    sim.prepare_for_cutting(4_000, 8_000)?;
     sim.step(DT)?;
     let handle = sim.begin_cut(CutSpace::Material, path.clone())?;
     let (mut extensions, mut steps_after) = (Vec::new(), Vec::new());
@@ -120,7 +119,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut back_to_back = Vec::new();
     for _ in 0..3 {
         let mut copy = Simulation::from_snapshot(state_for_back_to_back.clone())?;
-        copy.prepare_for_cutting(4_000, 8_000)?;
         copy.step(DT)?;
         let handle = copy.begin_cut(CutSpace::Material, path.clone())?;
         let start = Instant::now();
@@ -136,7 +134,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // a second step every frame.
     let (mut paired, mut paired_parts) = (Vec::new(), Vec::new());
     let mut copy = Simulation::from_snapshot(state_for_back_to_back.clone())?;
-    copy.prepare_for_cutting(4_000, 8_000)?;
     copy.step(DT)?;
     let handle = copy.begin_cut(CutSpace::Material, path.clone())?;
     for frame in 1..=FRAMES {

@@ -103,7 +103,7 @@ pub use mesh::{
 };
 pub use refine::{RefineOptions, RefineReport};
 pub use sim::{
-    CutHandle, CutSpace, Energy, RayHit, RenderBuffers, ScreenLayers, SimConfig, SimEvent,
-    Simulation, Snapshot, StepReport,
+    CutHandle, CutSpace, CuttingRoom, Energy, RayHit, RenderBuffers, ScreenLayers, SimConfig,
+    SimEvent, Simulation, Snapshot, StepReport,
 };
 pub use solve::{SolverKind, SolverSettings};

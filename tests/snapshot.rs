@@ -166,3 +166,60 @@ fn the_background_analysis_changes_no_bit() {
     };
     assert_eq!(run(true), run(false));
 }
+
+/// A simulation prepared for cutting saves the room it has left, and loads prepared with
+/// it: the copy's snapshot says the same, a cut uses the room alike in both, and a
+/// snapshot without the field (written before it was) loads unprepared.
+#[test]
+fn a_prepared_simulation_loads_prepared_with_the_room_it_had_left() {
+    let mut original = running(SolverKind::Direct);
+    assert_eq!(original.snapshot().cutting_room, None, "never prepared");
+    original.prepare_for_cutting(1_000, 2_000).unwrap();
+    let (vertices, triangles) = (
+        original.mesh().vertex_count(),
+        original.mesh().triangle_count(),
+    );
+    let slit = CutPath::polyline(&[Point2::new(0.2, 0.15), Point2::new(0.7, 0.2)]).unwrap();
+    original.cut(&slit).unwrap();
+    let added = (
+        original.mesh().vertex_count() - vertices,
+        original.mesh().triangle_count() - triangles,
+    );
+    assert!(added.0 > 0 && added.1 > 0, "the slit cut the sheet");
+    let saved = original.snapshot();
+    let room = saved.cutting_room.expect("prepared");
+    assert_eq!(
+        (room.vertices, room.triangles),
+        (1_000 - added.0, 2_000 - added.1)
+    );
+
+    let json = serde_json::to_string(&saved).unwrap();
+    let mut copy = Simulation::from_snapshot(serde_json::from_str(&json).unwrap()).unwrap();
+    assert!(copy.snapshot() == saved, "the copy has the same room");
+    let second = CutPath::polyline(&[Point2::new(0.2, 0.85), Point2::new(0.7, 0.8)]).unwrap();
+    original.cut(&second).unwrap();
+    copy.cut(&second).unwrap();
+    assert!(
+        copy.snapshot() == original.snapshot(),
+        "a cut uses the room alike"
+    );
+
+    let mut older: serde_json::Value = serde_json::from_str(&json).unwrap();
+    older.as_object_mut().unwrap().remove("cutting_room");
+    let older: Snapshot = serde_json::from_value(older).unwrap();
+    assert_eq!(older.cutting_room, None);
+    let loaded = Simulation::from_snapshot(older).unwrap();
+    assert_eq!(loaded.snapshot().cutting_room, None, "loads unprepared");
+}
+
+/// Room that cannot be had is refused naming the field, not a panic or an abort.
+#[test]
+fn room_that_cannot_be_had_is_refused_naming_the_field() {
+    let mut s = running(SolverKind::Direct).snapshot();
+    s.cutting_room = Some(incise::CuttingRoom {
+        vertices: usize::MAX,
+        triangles: 0,
+    });
+    let err = Simulation::from_snapshot(s).unwrap_err();
+    assert!(err.to_string().contains("cutting_room"), "{err}");
+}

@@ -23,7 +23,7 @@ pub use config::SimConfig;
 pub use pick::RayHit;
 pub use progressive::{CutHandle, CutSpace};
 pub use screen_cut::ScreenLayers;
-pub use snapshot::{SNAPSHOT_FORMAT, Snapshot};
+pub use snapshot::{CuttingRoom, SNAPSHOT_FORMAT, Snapshot};
 pub use step::{Energy, StepReport};
 
 use nalgebra::{Point3, Vector3};
@@ -100,6 +100,9 @@ pub struct Simulation {
     next_cut_handle: u32,
     /// The last step's tear, until the scene runner takes it.
     tear_delta: Option<crate::mesh::MeshDelta>,
+    /// The vertex and triangle counts [`Simulation::prepare_for_cutting`] reserved room
+    /// up to (`None` until it is called), so a snapshot can say how much room was left.
+    room_target: Option<(usize, usize)>,
     time: f64,
     steps: u64,
 }
@@ -141,6 +144,7 @@ impl Simulation {
             drags: Vec::new(),
             next_cut_handle: 0,
             tear_delta: None,
+            room_target: None,
             time: 0.0,
             steps: 0,
         })
@@ -200,8 +204,9 @@ impl Simulation {
     /// piece labels now ([`crate::Cutter::prepare`]) and reserve room for this many
     /// more vertices and triangles in the mesh, the matrices and the per-vertex state, so
     /// that no table is reallocated (and no block index rehashed) inside the frame of a
-    /// cut. Without it the first cut pays for both (the matrices' share measured about
-    /// 1.6 ms on the 50 x 50 sheet; docs/performance.md).
+    /// cut. Without it the first cut pays for both (docs/performance.md measures what that
+    /// costs). A snapshot records the room
+    /// left, and [`Simulation::from_snapshot`] prepares the copy alike.
     ///
     /// An `Err` naming the count when the room cannot be had (too large to address, or
     /// out of memory); the simulation's state is unchanged either way.
@@ -217,7 +222,16 @@ impl Simulation {
         }
         self.positions.try_reserve(vertices).map_err(refused)?;
         self.pinned.try_reserve(vertices).map_err(refused)?;
-        self.buffers.reserve(vertices, triangles)
+        self.buffers.reserve(vertices, triangles)?;
+        let target = (
+            self.mesh.vertex_count().saturating_add(vertices),
+            self.mesh.triangle_count().saturating_add(triangles),
+        );
+        self.room_target = Some(match self.room_target {
+            Some((v, t)) => (v.max(target.0), t.max(target.1)),
+            None => target,
+        });
+        Ok(())
     }
 
     /// Take the events collected since the last call.

@@ -49,6 +49,24 @@ pub struct Snapshot {
     pub steps: u64,
     /// Topology version.
     pub topology_version: u64,
+    /// The room for cuts left when saved, if the simulation had been prepared for
+    /// cutting ([`Simulation::prepare_for_cutting`]); loading prepares the copy with
+    /// it. Absent (`None`) for a simulation never prepared, and in snapshots written
+    /// before the field was.
+    #[serde(default)]
+    pub cutting_room: Option<CuttingRoom>,
+}
+
+/// How many more vertices and triangles cuts could add to a prepared simulation without
+/// growing a table (what [`Simulation::prepare_for_cutting`] reserved, less what cuts
+/// have used since).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CuttingRoom {
+    /// Vertices.
+    pub vertices: usize,
+    /// Triangles.
+    pub triangles: usize,
 }
 
 fn points(v: &[[f64; 3]], field: &str, n: usize) -> Result<Vec<[f64; 3]>> {
@@ -91,10 +109,17 @@ impl Simulation {
             time: self.time,
             steps: self.steps,
             topology_version: self.topology_version,
+            cutting_room: self.room_target.map(|(vertices, triangles)| CuttingRoom {
+                vertices: vertices.saturating_sub(self.mesh.vertex_count()),
+                triangles: triangles.saturating_sub(self.mesh.triangle_count()),
+            }),
         }
     }
 
-    /// A simulation from a snapshot, validated field by field.
+    /// A simulation from a snapshot, validated field by field. A snapshot of a
+    /// simulation prepared for cutting loads prepared, with the room it had left
+    /// ([`Snapshot::cutting_room`]), so its next cut costs what it would have in the
+    /// original.
     pub fn from_snapshot(s: Snapshot) -> Result<Simulation> {
         if s.format != SNAPSHOT_FORMAT {
             return Err(Error::field(
@@ -140,7 +165,8 @@ impl Simulation {
         )?;
         let mut buffers = RenderBuffers::default();
         buffers.update(&s.mesh, &positions, true);
-        Ok(Simulation {
+        let room = s.cutting_room;
+        let mut sim = Simulation {
             solver: s
                 .config
                 .solver
@@ -166,8 +192,14 @@ impl Simulation {
             drags: Vec::new(),
             next_cut_handle: 0,
             tear_delta: None,
+            room_target: None,
             time: s.time,
             steps: s.steps,
-        })
+        };
+        if let Some(room) = room {
+            sim.prepare_for_cutting(room.vertices, room.triangles)
+                .map_err(|e| e.within("cutting_room"))?;
+        }
+        Ok(sim)
     }
 }
