@@ -67,6 +67,45 @@ fn a_smooth_cut_right_through_makes_two_pieces() {
     assert_eq!(cut(&mut mesh, &path), 2);
 }
 
+/// A path coming in from outside through an outline vertex, dipping a hair into the
+/// sheet and leaving through the border edge beside that vertex, cuts off the thin cap
+/// between it and the edge (its two chain ends lie on one border edge, one of them at the
+/// edge's vertex). Before, the cap's inner point was pruned as a sliver-maker and the
+/// chain ran along the edge, cutting nothing, where the same path on a sheet without the
+/// vertex cut the cap off (a progressive cut whose stretch ended at the crossing, making
+/// the vertex, lost a piece so: proptest).
+#[test]
+fn a_path_in_through_an_outline_vertex_and_out_beside_it_cuts_off_the_cap_between() {
+    let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+    // The top edge's vertex at x = 1/3.
+    let v = mesh.position(VertexId(13)).unwrap();
+    assert_eq!(v.y, 1.0);
+    let dip = p(v.x - 0.005, 0.9973);
+    let out = p(v.x - 0.027, 1.0);
+    let path = CutPath::polyline(&[
+        p(v.x + 0.03, 1.05),
+        p(v.x, v.y),
+        dip,
+        p(2.0 * out.x - dip.x, 2.0 * out.y - dip.y),
+    ])
+    .unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+    // The cap: the triangle of the vertex, the dip and the exit, to rounding.
+    let cap = 0.5 * ((dip - p(v.x, v.y)).perp(&(out - p(v.x, v.y)))).abs();
+    let components = mesh.components();
+    let mut areas = vec![0.0; components.count];
+    for t in 0..mesh.triangle_count() {
+        let t = incise::TriangleId(t as u32);
+        let [a, b, c] = mesh.corners(t).unwrap();
+        areas[components.of_triangle[t.index()] as usize] += 0.5 * (b - a).cross(&(c - a)).norm();
+    }
+    let smallest = areas.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(
+        (smallest - cap).abs() <= 1e-12,
+        "cap {smallest:e}, expected {cap:e}"
+    );
+}
+
 #[test]
 fn circles_grazing_the_sheets_sides_cut_off_its_corners_leaving_ill_shaped_triangles_only_below_the_area_floor()
  {

@@ -445,10 +445,13 @@ pub(super) fn plan(
             // point inside (below). So does a chain from the path's own start or end at
             // an end of a border edge back to that edge, straying from it (a progressive
             // cut's stretch starting where the last one came back in across the outline,
-            // a vertex there: pruned, the cap a cut made at once cuts off stayed on). A
-            // chain from a vertex the path passes (a crack vertex of an earlier cut along
-            // the same path, whose sides are border edges now) is no cap: it follows
-            // that crack's chord.
+            // a vertex there: pruned, the cap a cut made at once cuts off stayed on), and
+            // a chain from a vertex the path passes back to an outline edge at that
+            // vertex: the path came in across the outline there (a vertex an earlier
+            // stretch made at its crossing: pruned, the cap stayed on, proptest). A
+            // chain from a vertex the path passes back to a crack's side (a crack vertex
+            // of an earlier cut along the same path, whose sides are border edges now)
+            // is no cap: it follows that crack's chord.
             let border = |e: EdgeId| mesh.edge_row(e).triangles().1.is_none();
             let last_g = path.segments().len() as f64;
             let path_end = |g: f64| g == 0.0 || g == last_g;
@@ -464,10 +467,14 @@ pub(super) fn plan(
                 (Place::Edge { edge: ea, .. }, Place::Edge { edge: eb, .. }) => {
                     ea == eb && border(ea)
                 }
-                (Place::Vertex(v), Place::Edge { edge, .. }) if path_end(evs[choice.a].g) => {
+                (Place::Vertex(v), Place::Edge { edge, .. })
+                    if path_end(evs[choice.a].g) || !mesh.edge_row(edge).is_crack() =>
+                {
                     border(edge) && mesh.edge_row(edge).vertices.contains(&v) && strays_from(edge)
                 }
-                (Place::Edge { edge, .. }, Place::Vertex(v)) if path_end(evs[choice.b].g) => {
+                (Place::Edge { edge, .. }, Place::Vertex(v))
+                    if path_end(evs[choice.b].g) || !mesh.edge_row(edge).is_crack() =>
+                {
                     border(edge) && mesh.edge_row(edge).vertices.contains(&v) && strays_from(edge)
                 }
                 _ => false,
