@@ -63,11 +63,9 @@ fn frames(c: &mut Criterion) {
 }
 
 /// A copy of a simulation through its snapshot (the type is not `Clone`: it owns a
-/// solver), prepared for cuts again since a snapshot carries no spare capacity.
+/// solver), which loads prepared for cuts with the room the original had left.
 fn copy(sim: &Simulation) -> Simulation {
-    let mut copy = Simulation::from_snapshot(sim.snapshot()).unwrap();
-    copy.prepare_for_cutting(1_000, 2_000).unwrap();
-    copy
+    Simulation::from_snapshot(sim.snapshot()).unwrap()
 }
 
 criterion_group!(benches, frames);

@@ -126,8 +126,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (mut cut, mut assemble, mut whole) = (Vec::new(), Vec::new(), Vec::new());
         let mut crossed = 0;
         for _ in 0..reps.min(if n > 50_000 { 7 } else { reps }) {
+            // Loads prepared for cuts, as `sim` is.
             let mut copy = Simulation::from_snapshot(sim.snapshot())?;
-            copy.prepare_for_cutting(20_000, 40_000)?;
             let start = Instant::now();
             let report = copy.cut_screen(&camera, [800.0, 800.0], &clicks)?;
             whole.push(start.elapsed().as_secs_f64() * 1e3);

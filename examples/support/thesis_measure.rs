@@ -78,11 +78,9 @@ pub fn hanging(n: usize) -> Fallible<Simulation> {
     Ok(sim)
 }
 
-/// A copy through the snapshot, prepared for cuts again.
+/// A copy through the snapshot (prepared for cuts as the original is).
 pub fn copy(sim: &Simulation) -> Fallible<Simulation> {
-    let mut copy = Simulation::from_snapshot(sim.snapshot())?;
-    copy.prepare_for_cutting(20_000, 40_000)?;
-    Ok(copy)
+    Ok(Simulation::from_snapshot(sim.snapshot())?)
 }
 
 /// Aspect ratios and area ratios of the triangles a cut wrote (its delta's changed
