@@ -9,7 +9,10 @@ use common::invariants::{
 };
 use common::strategies::path_over;
 use incise::curve::PathParam;
-use incise::{CutPath, CutSpace, Material, Mesh, SimConfig, Simulation, VertexId};
+use incise::cut::CutOptions;
+use incise::{
+    CutPath, CutSpace, EdgeId, EdgeKind, Material, Mesh, SimConfig, Simulation, VertexId,
+};
 use nalgebra::Point2;
 use proptest::prelude::*;
 
@@ -230,6 +233,51 @@ proptest! {
         {
             prop_assert_eq!(last.pieces, whole.pieces, "pieces at the end");
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(common::config(64))]
+
+    /// A vertex on the outline where the path crosses it, as a stretch ending at its last
+    /// crossing leaves one for the next, changes none of the pieces the whole path cuts
+    /// (node snapping off; paths that cross or nearly touch themselves excepted, as
+    /// above). A path in through such a vertex and out through the edge beside it left
+    /// the cap between them on (proptest).
+    #[test]
+    fn a_vertex_where_the_path_crosses_the_outline_changes_no_piece(
+        n in 3usize..10,
+        path in path_over((1.0, 1.0)),
+        pick in any::<prop::sample::Index>(),
+    ) {
+        let options = CutOptions { snap_fraction: 0.0, ..CutOptions::default() };
+        let sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let edge = 1.0 / (n - 1) as f64;
+        prop_assume!(!crosses_itself(&path) && !nearly_touches_itself(&path, 4e-3 * edge));
+        let crossings: Vec<(EdgeId, f64)> = sheet
+            .edges()
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.kind() == EdgeKind::Boundary)
+            .flat_map(|(i, e)| {
+                let [a, b] = e.vertices.map(|v| sheet.position(v).unwrap().xy());
+                path.crossings(&a, &b)
+                    .into_iter()
+                    .filter(|c| c.crossing.at_end.is_none() && (1e-3..1.0 - 1e-3).contains(&c.crossing.s))
+                    .map(move |c| (EdgeId(i as u32), c.crossing.s))
+            })
+            .collect();
+        prop_assume!(!crossings.is_empty());
+        let mut plain = sheet.clone();
+        let Ok(whole) = plain.cut(&path, &options) else {
+            return Ok(());
+        };
+        let (e, s) = crossings[pick.index(crossings.len())];
+        let mut with_vertex = sheet.clone();
+        with_vertex.insert_vertex_on_edge(e, s).unwrap();
+        let cut = with_vertex.cut(&path, &options);
+        prop_assert!(cut.is_ok(), "refused with the vertex: {:?}", cut.err());
+        prop_assert_eq!(cut.unwrap().pieces, whole.pieces);
     }
 }
 
