@@ -300,7 +300,8 @@ fn a_cut_sheet_runs_ten_thousand_steps_and_stays_finite() {
 #[test]
 fn preparing_for_cuts_changes_no_result() {
     // `prepare_for_cutting` only builds indices and reserves room: the cuts and steps
-    // after it are the same, bit for bit, as without it.
+    // after it are the same, bit for bit, as without it (the snapshot records the room
+    // left, and nothing else differs).
     let run = |prepare: bool| {
         let mesh = Mesh::grid(12, 12, 1.0, 1.0).unwrap();
         let pins = top_edge(&mesh);
@@ -322,7 +323,10 @@ fn preparing_for_cuts_changes_no_result() {
             reports.push(r);
             sim.step(1.0 / 60.0).unwrap();
         }
-        (reports, sim.snapshot())
+        let mut snapshot = sim.snapshot();
+        assert_eq!(snapshot.cutting_room.is_some(), prepare);
+        snapshot.cutting_room = None;
+        (reports, snapshot)
     };
     assert_eq!(run(true), run(false));
 }
