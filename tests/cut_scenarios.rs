@@ -106,6 +106,39 @@ fn a_path_in_through_an_outline_vertex_and_out_beside_it_cuts_off_the_cap_betwee
     );
 }
 
+/// A path in across the border that runs on a hair inside it, past a border vertex, and
+/// ends inside is a slit: one piece. It passes within the merge reach of the vertex, but
+/// taking it through the vertex would touch the outline where the path does not and cut
+/// off the sliver between (a stroke 3e-4 inside the border: proptest).
+#[test]
+fn a_path_a_hair_inside_the_border_past_a_border_vertex_cuts_no_piece_off() {
+    for offset in [1.5e-4, 3e-4] {
+        let mut mesh = Mesh::grid(5, 5, 1.0, 1.0).unwrap();
+        let path = CutPath::polyline(&[
+            p(-0.1, 0.95),
+            p(offset, 0.8),
+            p(offset, 0.5),
+            p(offset, 0.3),
+        ])
+        .unwrap();
+        assert_eq!(cut(&mut mesh, &path), 1, "offset {offset}");
+        // The crack meets the outline only where the path crosses it.
+        for e in mesh
+            .edges()
+            .iter()
+            .filter(|e| e.kind() == incise::EdgeKind::Crack)
+        {
+            for v in e.vertices {
+                let q = mesh.position(v).unwrap();
+                assert!(
+                    q.x > 0.0 || q.y > 0.79,
+                    "offset {offset}: crack vertex {v:?} at {q:?} on the border"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn circles_grazing_the_sheets_sides_cut_off_its_corners_leaving_ill_shaped_triangles_only_below_the_area_floor()
  {

@@ -7,7 +7,7 @@ use smallvec::SmallVec;
 use super::broad_phase::BroadPhase;
 use super::places::{
     Event, Events, NEAR_EDGE_POINT, ON_EDGE, PathPoint, Place, SAME_PARAMETER,
-    VERTEX_MERGE_OF_TOLERANCE, beside_passage_reach, merge_reach, xy,
+    VERTEX_MERGE_OF_TOLERANCE, beside_passage_reach, merge_reach, reach_into_vertex, xy,
 };
 use crate::curve::{Aabb, CrossingKind, CutPath};
 use crate::geometry::barycentric;
@@ -377,9 +377,9 @@ fn merge_near_vertices(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol:
             let (pa, pb) = (xy(mesh, a), xy(mesh, b));
             let len = (pb - pa).norm();
             let reach = merge_reach(len, tol);
-            let (v, p) = if s * len < reach {
+            let (v, p) = if s * len < reach_into_vertex(mesh, edge, a, len, reach) {
                 (a, pa)
-            } else if (1.0 - s) * len < reach {
+            } else if (1.0 - s) * len < reach_into_vertex(mesh, edge, b, len, reach) {
                 (b, pb)
             } else {
                 continue;
@@ -419,7 +419,11 @@ fn merge_corner_pairs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: 
             let length = |a, b| (xy(mesh, b) - xy(mesh, a)).norm();
             let shorter = length(a0, b0).min(length(a1, b1));
             let (p0, p1, pv) = (list[k - 1].point, list[k].point, xy(mesh, v));
+            // Into an outline vertex only as far as a crossing of an edge inside the sheet
+            // may merge, unless one of the two crosses the outline.
             let reach = beside_passage_reach(shorter, tol);
+            let reach = reach_into_vertex(mesh, e0, v, shorter, reach)
+                .max(reach_into_vertex(mesh, e1, v, shorter, reach));
             if e0 != e1
                 && (p1 - p0).norm() < merge_reach(shorter, tol)
                 && (p0 - pv).norm() <= reach

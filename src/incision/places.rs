@@ -101,6 +101,34 @@ pub(super) fn beside_passage_reach(len: f64, tol: f64) -> f64 {
     (VERTEX_MERGE_MAX_OF_EDGE * len).min(VERTEX_MERGE_OF_TOLERANCE * tol)
 }
 
+/// How near an outline vertex a crossing of an edge inside the sheet may come before the
+/// path is taken to pass through that vertex, as a fraction of the edge: the crack would
+/// touch the outline there, which the path does not, and cut off a piece (or reach the
+/// border) where the path stays inside (a stroke running 3e-4 inside the border, a
+/// thirtieth of the chordal tolerance, was taken through a border vertex beside it and
+/// cut a sliver off: proptest). A merge for the triangle's shape is no reason to change
+/// the pieces; within this the two places are one to the geometry's own precision.
+const OUTLINE_VERTEX_MERGE_OF_EDGE: f64 = NEAR_EDGE_POINT;
+
+/// The reach of [`merge_reach`] (or another merge's `reach`) for a crossing of `edge`, of
+/// length `len`, to be taken as its end `v`: unchanged, except for an outline vertex
+/// from an edge inside the sheet ([`OUTLINE_VERTEX_MERGE_OF_EDGE`]). A crossing of an
+/// outline edge merges as before: the path reaches the outline there anyway.
+pub(super) fn reach_into_vertex(
+    mesh: &Mesh,
+    edge: EdgeId,
+    v: VertexId,
+    len: f64,
+    reach: f64,
+) -> f64 {
+    let inside = mesh.edge_row(edge).triangles().1.is_some();
+    if inside && mesh.is_on_outline(v) {
+        reach.min(OUTLINE_VERTEX_MERGE_OF_EDGE * len)
+    } else {
+        reach
+    }
+}
+
 /// How near a vertex, or an edge, a point of the crack may come before it is taken to
 /// be on it, for an edge of length `len` (see [`VERTEX_MERGE_OF_EDGE`],
 /// [`VERTEX_MERGE_OF_TOLERANCE`], [`VERTEX_MERGE_FLOOR_OF_TOLERANCE`] and
