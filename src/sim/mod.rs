@@ -204,9 +204,8 @@ impl Simulation {
     /// piece labels now ([`crate::Cutter::prepare`]) and reserve room for this many
     /// more vertices and triangles in the mesh, the matrices and the per-vertex state, so
     /// that no table is reallocated (and no block index rehashed) inside the frame of a
-    /// cut. Without it the first cut pays for both (docs/performance.md measures what that
-    /// costs). A snapshot records the room
-    /// left, and [`Simulation::from_snapshot`] prepares the copy alike.
+    /// cut. Without it the first cut pays for both. A snapshot records the room left, and
+    /// [`Simulation::from_snapshot`] prepares the copy alike.
     ///
     /// An `Err` naming the count when the room cannot be had (too large to address, or
     /// out of memory); the simulation's state is unchanged either way.
