@@ -392,15 +392,31 @@ impl Progressive {
         let mut segments = Vec::with_capacity(on_path.segments().len() + 1);
         let size = self.path.bounding_box();
         let rounding = LEAD_IN_ROUNDING * (1.0 + (size.max - size.min).norm());
+        let off_tip = (self.tip_point - on_path.start()).norm();
         if self.tail.is_some()
             && self.tip_inside
-            && (self.tip_point - on_path.start()).norm() > rounding
+            && off_tip > rounding
             && let Ok(lead_in) = Segment::line(self.tip_point, on_path.start())
         {
             segments.push(lead_in);
         }
         segments.extend_from_slice(on_path.segments());
-        let stretch = if segments.len() > on_path.segments().len() {
+        // A path point a rounding error from the tip vertex is the vertex: the stretch
+        // starts exactly there. The path's own point on an outline tip lay 1e-17 inside
+        // the sheet; the cutter took it for a start inside the triangle beside the
+        // vertex, and the stretch's first piece, which left the sheet there and came back
+        // in beside the vertex, was lost (no piece cut off where the cut at once cut
+        // one: proptest).
+        let mut rebuilt = segments.len() > on_path.segments().len();
+        if self.tail.is_some()
+            && off_tip > 0.0
+            && off_tip <= rounding
+            && let Some(first) = segments.first_mut()
+        {
+            *first = first.with_start(self.tip_point);
+            rebuilt = true;
+        }
+        let stretch = if rebuilt {
             CutPath::new(segments.clone())?
         } else {
             on_path
