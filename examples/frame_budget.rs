@@ -123,10 +123,20 @@ fn main() -> Fallible<()> {
     let (n, big, large) = if small { (20, 30, 60) } else { (50, 100, 300) };
     println!("| aim | measured | holds? |\n|---|---|---|");
 
-    // A plain step and a frame with the ~150-triangle cut.
+    // A plain step and a frame with the ~150-triangle cut, alternating (the machine's
+    // speed drifts over the minutes this report takes: each ratio below is of figures
+    // measured side by side).
     let sheet = hanging(n, 10)?.snapshot();
-    let step = plain_step(&sheet, rounds)?;
-    let (frame, cut, crossed) = frame_with(&sheet, &[the_cubic(1.0)?], rounds)?;
+    let cubic = [the_cubic(1.0)?];
+    let (mut steps, mut frames, mut cuts, mut crossed) = (Vec::new(), Vec::new(), Vec::new(), 0);
+    for _ in 0..rounds {
+        steps.push(plain_step(&sheet, 1)?);
+        let (frame, cut, count) = frame_with(&sheet, &cubic, 1)?;
+        frames.push(frame);
+        cuts.push(cut);
+        crossed = count;
+    }
+    let (step, frame, cut) = (median(steps), median(frames), median(cuts));
     println!("| a {n} x {n} step with the direct solver | {step:.2} ms | (the reference) |");
 
     // The element pass shared with a second core, against one, steps alternating.
@@ -146,7 +156,7 @@ fn main() -> Fallible<()> {
         two / one
     );
     println!(
-        "| a frame with a {crossed}-triangle cut (the cut and its step) at most 1/2 of a plain step | {frame:.2} ms (cut {cut:.2} ms): {:.2} of it | {} |",
+        "| a frame with a {crossed}-triangle cut (the cut and its step) at most 1/2 of a plain step (alternating) | {frame:.2} ms (cut {cut:.2} ms): {:.2} of it | {} |",
         frame / step,
         verdict(frame <= 0.5 * step)
     );
@@ -166,12 +176,18 @@ fn main() -> Fallible<()> {
         verdict(worst <= FRAME_MS)
     );
 
-    // Steps after the twenty cuts against steps before.
-    let after = plain_step(&sim.snapshot(), rounds)?;
+    // Steps after the twenty cuts against steps before, alternating.
+    let cut_sheet = sim.snapshot();
+    let (mut before, mut after) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        before.push(plain_step(&sheet, 1)?);
+        after.push(plain_step(&cut_sheet, 1)?);
+    }
+    let (before, after) = (median(before), median(after));
     println!(
-        "| steps after twenty cuts within 1.3x of steps before | {after:.2} ms: {:.2}x | {} |",
-        after / step,
-        verdict(after <= 1.3 * step)
+        "| steps after twenty cuts within 1.3x of steps before (alternating) | {after:.2} ms against {before:.2} ms: {:.2}x | {} |",
+        after / before,
+        verdict(after <= 1.3 * before)
     );
 
     // The spiral.
@@ -203,12 +219,19 @@ fn main() -> Fallible<()> {
         verdict(fresh_large <= 1.5 * fresh_small)
     );
 
-    // A step's cost per vertex, large against small.
-    let large_step = plain_step(&hanging(large, 3)?.snapshot(), rounds.min(3))?;
+    // A step's cost per vertex, large against small, alternating (the machine's speed
+    // drifts over the minutes the rows above take).
+    let large_sheet = hanging(large, 3)?.snapshot();
+    let (mut small_steps, mut large_steps) = (Vec::new(), Vec::new());
+    for _ in 0..rounds.min(3) {
+        small_steps.push(plain_step(&sheet, 3)?);
+        large_steps.push(plain_step(&large_sheet, 1)?);
+    }
+    let (small_step, large_step) = (median(small_steps), median(large_steps));
     let per_vertex = |ms: f64, side: usize| ms / (side * side) as f64;
-    let ratio = per_vertex(large_step, large) / per_vertex(step, n);
+    let ratio = per_vertex(large_step, large) / per_vertex(small_step, n);
     println!(
-        "| a step per vertex on {large} x {large} within 2x of {n} x {n}'s | {large_step:.1} ms a step: {ratio:.2}x per vertex | {} |",
+        "| a step per vertex on {large} x {large} within 2x of {n} x {n}'s (alternating) | {large_step:.1} ms a step against {small_step:.2} ms: {ratio:.2}x per vertex | {} |",
         verdict(ratio <= 2.0)
     );
     Ok(())
