@@ -70,10 +70,10 @@ fn a_smooth_cut_right_through_makes_two_pieces() {
 /// A path coming in from outside through an outline vertex, dipping a hair into the
 /// sheet and leaving through the border edge beside that vertex, cuts off the thin cap
 /// between it and the edge (its two chain ends lie on one border edge, one of them at the
-/// edge's vertex). Before, the cap's inner point was pruned as a sliver-maker and the
-/// chain ran along the edge, cutting nothing, where the same path on a sheet without the
-/// vertex cut the cap off (a progressive cut whose stretch ended at the crossing, making
-/// the vertex, lost a piece so: proptest).
+/// edge's vertex). Pruned as a sliver-maker, the cap's inner point would leave the chain
+/// along the edge, cutting nothing, where the same path on a sheet without the vertex
+/// cuts the cap off (a progressive cut whose stretch ended at the crossing, making the
+/// vertex, lost a piece so: proptest).
 #[test]
 fn a_path_in_through_an_outline_vertex_and_out_beside_it_cuts_off_the_cap_between() {
     let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();

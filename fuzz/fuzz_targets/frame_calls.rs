@@ -12,27 +12,17 @@ use incise::{
     CutHandle, CutPath, CutSpace, Material, Mesh, SimConfig, Simulation, SurfacePoint, TriangleId,
     VertexId,
 };
-use nalgebra::{Point2, Point3, Vector3};
+use nalgebra::{Point3, Vector3};
 
 #[allow(dead_code)]
 #[path = "reader.rs"]
 mod reader;
 use reader::Reader;
 
-/// A point of the sheet's plane.
-fn point(r: &mut Reader<'_>) -> Option<Point2<f64>> {
-    Some(Point2::new(r.num()?, r.num()?))
-}
-
-/// A 3D point or vector.
-fn vector(r: &mut Reader<'_>) -> Option<Vector3<f64>> {
-    Some(Vector3::new(r.num()?, r.num()?, r.num()?))
-}
-
 /// A polyline of two to four points.
 fn polyline(r: &mut Reader<'_>) -> Option<Option<CutPath>> {
     let k = 2 + r.byte()? as usize % 3;
-    let points: Option<Vec<_>> = (0..k).map(|_| point(r)).collect();
+    let points: Option<Vec<_>> = (0..k).map(|_| r.point()).collect();
     Some(CutPath::polyline(&points?).ok())
 }
 
@@ -111,9 +101,9 @@ fn call(
             // More path from the end of the cut's own (so it joins), or from anywhere.
             let start = match (r.byte()? % 2, sim.cut_path(h)) {
                 (0, Some(path)) => path.end(),
-                _ => point(r)?,
+                _ => r.point()?,
             };
-            let Ok(more) = CutPath::polyline(&[start, point(r)?]) else {
+            let Ok(more) = CutPath::polyline(&[start, r.point()?]) else {
                 return Some(Ok(()));
             };
             sim.extend_cut_along(h, &more).map(|_| ())
@@ -126,7 +116,7 @@ fn call(
         }
         5 => {
             // A ray down onto the sheet (or the tube) from above the point.
-            let (p, tilt) = (point(r)?, vector(r)?);
+            let (p, tilt) = (r.point()?, r.vector()?);
             let origin = Point3::new(p.x, p.y, 2.0);
             let direction = Vector3::new(0.0, 0.0, -1.0) + 0.2 * tilt;
             match sim.cuts_in_progress().last().copied() {
@@ -144,7 +134,7 @@ fn call(
             sim.cut_surface(&[points?]).map(|_| ())
         }
         7 => {
-            let (p, n) = (vector(r)?, vector(r)?);
+            let (p, n) = (r.vector()?, r.vector()?);
             let blade = if r.byte()? % 2 == 0 {
                 Blade::plane(Point3::from(p), n)
             } else {
@@ -157,11 +147,11 @@ fn call(
         }
         8 => {
             let v = VertexId(r.id(sim.mesh().vertex_count())?);
-            sim.move_pinned(v, Point3::from(vector(r)? * 2.0))
+            sim.move_pinned(v, Point3::from(r.vector()? * 2.0))
         }
         9 => {
             let v = VertexId(r.id(sim.mesh().vertex_count())?);
-            sim.set_force(v, vector(r)? * 50.0)
+            sim.set_force(v, r.vector()? * 50.0)
         }
         10 => {
             let options = CutOptions {

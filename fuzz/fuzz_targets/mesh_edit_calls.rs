@@ -7,6 +7,8 @@ use incise::refine::RefineOptions;
 use incise::{CutPath, EdgeId, Mesh, TriangleId, VertexId};
 use nalgebra::{Point2, Point3};
 
+// It reads no 3D vectors.
+#[allow(dead_code)]
 #[path = "reader.rs"]
 mod reader;
 use reader::Reader;
@@ -59,7 +61,7 @@ fn call(mesh: &mut Mesh, r: &mut Reader<'_>) -> Option<(Result<(), incise::Error
         }
         2 => {
             let v = VertexId(r.id(nv)?);
-            let to = Point2::new(r.num()?, r.num()?);
+            let to = r.point()?;
             (mesh.move_vertex_within_star(v, to), Promise::Conformal)
         }
         3 => {
@@ -82,9 +84,7 @@ fn call(mesh: &mut Mesh, r: &mut Reader<'_>) -> Option<(Result<(), incise::Error
         }
         4 => {
             let k = 2 + r.byte()? as usize % 3;
-            let points: Vec<Point2<f64>> = (0..k)
-                .map(|_| Some(Point2::new(r.num()?, r.num()?)))
-                .collect::<Option<_>>()?;
+            let points: Vec<Point2<f64>> = (0..k).map(|_| r.point()).collect::<Option<_>>()?;
             let snap = r.byte()?;
             let options = CutOptions {
                 snap_fraction: [0.0, 0.3, 0.45][snap as usize % 3],

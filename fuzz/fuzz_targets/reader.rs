@@ -2,6 +2,8 @@
 //! call decoders of the `simulation` and `mesh_edits` targets (and, through them, by the
 //! replay tests).
 
+use nalgebra::{Point2, Vector3};
+
 /// The input still to read.
 pub struct Reader<'a> {
     data: &'a [u8],
@@ -30,6 +32,16 @@ impl<'a> Reader<'a> {
         let bytes: [u8; 8] = self.data.get(..8)?.try_into().ok()?;
         self.data = &self.data[8..];
         Some(f64::from_le_bytes(bytes))
+    }
+
+    /// A point of the sheet's plane: two numbers.
+    pub fn point(&mut self) -> Option<Point2<f64>> {
+        Some(Point2::new(self.num()?, self.num()?))
+    }
+
+    /// A 3D vector: three numbers.
+    pub fn vector(&mut self) -> Option<Vector3<f64>> {
+        Some(Vector3::new(self.num()?, self.num()?, self.num()?))
     }
 
     /// An id, mostly within `count`, sometimes just past it or far out.

@@ -4,23 +4,13 @@
 
 use incise::solve::SolverKind;
 use incise::{CutPath, Material, Mesh, SimConfig, Simulation, VertexId};
-use nalgebra::{Matrix4, Point2, Point3, Vector3};
+use nalgebra::{Matrix4, Point3};
 
 // It reads no ids: vertex ids here come from one byte each (`vertex`).
 #[allow(dead_code)]
 #[path = "reader.rs"]
 mod reader;
 use reader::Reader;
-
-/// A point of the sheet's plane.
-fn point(r: &mut Reader<'_>) -> Option<Point2<f64>> {
-    Some(Point2::new(r.num()?, r.num()?))
-}
-
-/// A 3D vector.
-fn vector(r: &mut Reader<'_>) -> Option<Vector3<f64>> {
-    Some(Vector3::new(r.num()?, r.num()?, r.num()?))
-}
 
 /// A vertex id, mostly in range of a small sheet, sometimes far out of it.
 fn vertex(r: &mut Reader<'_>) -> Option<VertexId> {
@@ -49,14 +39,14 @@ fn call(sim: &mut Simulation, r: &mut Reader<'_>) -> Option<Result<(), incise::E
         }
         1 => {
             let k = 2 + r.byte()? as usize % 4;
-            let points: Option<Vec<_>> = (0..k).map(|_| point(r)).collect();
+            let points: Option<Vec<_>> = (0..k).map(|_| r.point()).collect();
             match CutPath::polyline(&points?) {
                 Ok(path) => sim.cut(&path).map(|_| ()),
                 Err(_) => return Some(Ok(())),
             }
         }
         2 => {
-            let (a, b, c, d) = (point(r)?, point(r)?, point(r)?, point(r)?);
+            let (a, b, c, d) = (r.point()?, r.point()?, r.point()?, r.point()?);
             match CutPath::cubic(a, b, c, d) {
                 Ok(path) => sim.cut(&path).map(|_| ()),
                 Err(_) => return Some(Ok(())),
@@ -91,12 +81,12 @@ fn call(sim: &mut Simulation, r: &mut Reader<'_>) -> Option<Result<(), incise::E
         }
         5 => {
             let v = vertex(r)?;
-            let f = vector(r)?;
+            let f = r.vector()?;
             sim.set_force(v, f * 10.0)
         }
         6 => {
             let v = vertex(r)?;
-            let p = vector(r)?;
+            let p = r.vector()?;
             sim.move_pinned(v, Point3::from(p))
         }
         7 => {

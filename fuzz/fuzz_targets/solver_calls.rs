@@ -11,6 +11,8 @@ use incise::solve::{
     SparsityPattern, SymmetricCsc, estimate_condition, normalise,
 };
 
+// It reads no points or vectors of the sheet (its vectors are the solvers').
+#[allow(dead_code)]
 #[path = "reader.rs"]
 mod reader;
 use reader::Reader;
