@@ -1,6 +1,6 @@
-//! Reading a fuzz input as a sequence of calls: bytes, numbers and ids. Shared by the
-//! call decoders of the `simulation` and `mesh_edits` targets (and, through them, by the
-//! replay tests).
+//! Reading a fuzz input as a sequence of calls: bytes, numbers, points, vectors and ids.
+//! Shared by the call decoders of the `simulation`, `frames`, `mesh_edits` and `solvers`
+//! targets (and, through them, by the replay tests).
 
 use nalgebra::{Point2, Vector3};
 
