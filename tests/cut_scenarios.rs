@@ -106,6 +106,51 @@ fn a_path_in_through_an_outline_vertex_and_out_beside_it_cuts_off_the_cap_betwee
     );
 }
 
+/// A path starting a rounding error inside the sheet beside a border edge, leaving across
+/// it at once and coming back in a little further along, cuts off the corner it then
+/// runs round: its start snaps onto the edge, where it crosses the edge a rounding error
+/// away. Left two points on the edge 1e-16 apart, the cut was refused for a flat
+/// triangle between them (proptest).
+#[test]
+fn a_path_from_a_rounding_error_inside_the_border_out_and_back_in_cuts_its_corner_off() {
+    let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+    let path = CutPath::polyline(&[
+        p(0.5554925296311045, 1.1275702593849246e-17),
+        p(0.5554400002006911, -3.010063371090668e-4),
+        p(0.0, 0.957080098385472),
+    ])
+    .unwrap();
+    assert_eq!(cut(&mut mesh, &path), 2);
+}
+
+/// The same from the end of an earlier crack at the border: the path starts a rounding
+/// error inside the sheet beside the crack's vertex there, leaves at once and comes back
+/// in beside it. The start is taken as the vertex, and with the vertex's point, so its
+/// passage through the vertex is one; split in two, the first ended before the path left
+/// the sheet and the corner stayed on (a progressive stretch from its tip: proptest).
+#[test]
+fn a_path_from_a_rounding_error_beside_a_crack_end_on_the_border_cuts_its_corner_off() {
+    let mut mesh = Mesh::grid(4, 4, 1.0, 1.0).unwrap();
+    let into = CutPath::polyline(&[
+        p(0.6998495309266644, 0.8272005208138551),
+        p(0.5554400002006911, -3.010063371090668e-4),
+    ])
+    .unwrap();
+    assert_eq!(cut(&mut mesh, &into), 1);
+    // The crack's vertex on the bottom edge.
+    let end = (0..mesh.vertex_count())
+        .filter_map(|v| mesh.position(VertexId(v as u32)))
+        .find(|q| q.y == 0.0 && (q.x - 0.5555).abs() < 1e-3)
+        .unwrap();
+    let path = CutPath::polyline(&[
+        p(end.x, 1.1275702593849246e-17),
+        p(0.5554400002006911, -3.010063371090668e-4),
+        p(0.0, 0.957080098385472),
+    ])
+    .unwrap();
+    assert_eq!(recut(&mut mesh, &path, &[&into]), 2);
+}
+
 /// A path in across the border that runs on a hair inside it, past a border vertex, and
 /// ends inside is a slit: one piece. It passes within the merge reach of the vertex, but
 /// taking it through the vertex would touch the outline where the path does not and cut

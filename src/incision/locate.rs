@@ -227,11 +227,18 @@ pub(super) fn events(
                 continue;
             }
             if let Some((triangle, bary)) = locate_point(mesh, grid, point) {
-                let event = Event {
-                    g,
-                    place: tip_place(mesh, triangle, bary),
-                    point,
+                let place = tip_place(mesh, triangle, bary);
+                // A tip taken as a vertex is at the vertex's point, as its passage's other
+                // events are: a stretch from a crack's tip on the outline started 1e-17
+                // inside the sheet, its tip event at its own point and the crossings
+                // there at the vertex's; the passage was split in two, the first ending
+                // before the path left the sheet and came back in beside the vertex, and
+                // the piece on from it was lost (proptest).
+                let point = match place {
+                    Place::Vertex(v) => xy(mesh, v),
+                    _ => point,
                 };
+                let event = Event { g, place, point };
                 if g == 0.0 {
                     list.insert(0, event);
                 } else {
@@ -330,23 +337,34 @@ fn merge_close_crossings(mesh: &Mesh, paths: &[CutPath], events: &mut Events, to
                     .take_while(|here| (here.1 - anchor.1) * len <= reach)
                     .count();
             let cluster = &run[start..end];
-            let (place, point) = {
-                let ev = &events[anchor.2][anchor.3];
-                (ev.place, ev.point)
-            };
             let meeting = cluster.iter().any(|here| here.2 != anchor.2);
-            for &here in &cluster[1..] {
-                let dip = |j: usize, k: usize| {
-                    let list = &events[j];
-                    k.abs_diff(anchor.3) == 1
-                        && runs_along(
-                            &paths[j],
-                            list[k].g,
-                            list[anchor.3].g,
-                            (xy(mesh, a), xy(mesh, b)),
-                        )
+            // A dip is two passages next to each other along one path, with the path
+            // between them along the edge; the later by `s` takes the place its partner
+            // took. Any two of the cluster, not just the anchor and another: a path
+            // starting a rounding error inside the sheet beside an edge, crossing it at
+            // once and coming back in further along within the reach, had its start
+            // (snapped onto the edge) and its crossing 2e-16 apart on the edge while the
+            // anchor was the crossing back in, and the cut was refused for a flat
+            // triangle between the two (found tracing a proptest case).
+            for i in 1..cluster.len() {
+                let here = cluster[i];
+                let partner = if meeting {
+                    Some(anchor)
+                } else {
+                    cluster[..i].iter().copied().find(|other| {
+                        let list = &events[here.2];
+                        other.3.abs_diff(here.3) == 1
+                            && runs_along(
+                                &paths[here.2],
+                                list[here.3].g,
+                                list[other.3].g,
+                                (xy(mesh, a), xy(mesh, b)),
+                            )
+                    })
                 };
-                if meeting || dip(here.2, here.3) {
+                if let Some(partner) = partner {
+                    let to = &events[partner.2][partner.3];
+                    let (place, point) = (to.place, to.point);
                     let ev = &mut events[here.2][here.3];
                     (ev.place, ev.point) = (place, point);
                     moved[here.2] = true;

@@ -374,9 +374,10 @@ impl Simulation {
 }
 
 impl Progressive {
-    /// The stretch from the tip to `to`, starting exactly at the tip. On a closed path,
-    /// the last stretch (to its end) runs on from the path's start to the crack's first
-    /// vertex and ends exactly there, closing the loop.
+    /// The stretch from the tip to `to`, starting at the tip (or at the path's point a
+    /// rounding error from it, which the cutter takes as the tip's vertex). On a closed
+    /// path, the last stretch (to its end) runs on from the path's start to the crack's
+    /// first vertex and ends exactly there, closing the loop.
     fn stretch_to(&self, to: PathParam) -> Result<CutPath> {
         // On the path from the tip's own point on it, led in from the tip vertex's place
         // where the two differ: where the crack passed through a vertex inside the sheet
@@ -401,21 +402,7 @@ impl Progressive {
             segments.push(lead_in);
         }
         segments.extend_from_slice(on_path.segments());
-        // A path point a rounding error from the tip vertex is the vertex: the stretch
-        // starts exactly there. The path's own point on an outline tip lay 1e-17 inside
-        // the sheet; the cutter took it for a start inside the triangle beside the
-        // vertex, and the stretch's first piece, which left the sheet there and came back
-        // in beside the vertex, was lost (no piece cut off where the cut at once cut
-        // one: proptest).
-        let mut rebuilt = segments.len() > on_path.segments().len();
-        if self.tail.is_some()
-            && off_tip > 0.0
-            && off_tip <= rounding
-            && let Some(first) = segments.first_mut()
-        {
-            *first = first.with_start(self.tip_point);
-            rebuilt = true;
-        }
+        let rebuilt = segments.len() > on_path.segments().len();
         let stretch = if rebuilt {
             CutPath::new(segments.clone())?
         } else {
