@@ -280,3 +280,128 @@ fn a_cubic_turning_sharply_within_a_chord_is_measured_at_its_farthest_point() {
     let farthest = p(0.213_145_671_770_111_46, 2.373_669_309_804_917_3);
     assert_deviation_counts(&mesh, &report, farthest, w, h);
 }
+
+/// A point on the unit square's outline: side `side` (bottom, right, top, left) at `t`
+/// along it, or the grid vertex nearest there on an `n` x `n` grid when `at_vertex`.
+fn on_outline(side: usize, t: f64, at_vertex: bool, n: usize) -> Point2<f64> {
+    let t = if at_vertex {
+        (t * (n - 1) as f64).round() / (n - 1) as f64
+    } else {
+        t
+    };
+    match side % 4 {
+        0 => Point2::new(t, 0.0),
+        1 => Point2::new(1.0, t),
+        2 => Point2::new(1.0 - t, 1.0),
+        _ => Point2::new(0.0, 1.0 - t),
+    }
+}
+
+/// The outward normal of side `side` of the unit square (as in [`on_outline`]).
+fn outward(side: usize) -> nalgebra::Vector2<f64> {
+    match side % 4 {
+        0 => nalgebra::Vector2::new(0.0, -1.0),
+        1 => nalgebra::Vector2::new(1.0, 0.0),
+        2 => nalgebra::Vector2::new(0.0, 1.0),
+        _ => nalgebra::Vector2::new(-1.0, 0.0),
+    }
+}
+
+/// `q` moved `by` in the direction at `angle`.
+fn nudged(q: Point2<f64>, by: f64, angle: f64) -> Point2<f64> {
+    q + nalgebra::Vector2::new(angle.cos(), angle.sin()) * by
+}
+
+proptest! {
+    #![proptest_config(common::config(256))]
+
+    /// A path's end moved by a rounding error changes no piece. The path starts on the
+    /// outline (on an edge or at a vertex), or at the end of an earlier crack there, and
+    /// runs on through random points (first, it may dip a hair outside and come back in
+    /// beside where it left), or runs the same way backwards. With that end a rounding
+    /// error off its point, in any direction (inside the sheet or out), the cut is made
+    /// too, cuts the same pieces and keeps every invariant. Found so: a start 1e-17
+    /// inside the sheet beside a border edge, leaving at once and coming back in, was
+    /// refused for a flat triangle (its start and its crossing 1e-16 apart on the edge);
+    /// from beside an earlier crack's end it lost the piece it cut off; 1e-14 outside
+    /// beside that end, it cut off a piece the start exactly there did not.
+    #[test]
+    fn a_rounding_error_at_a_path_s_end_changes_no_piece(
+        n in 3usize..12,
+        side in 0usize..4,
+        t in 0.05f64..0.95,
+        at_vertex in any::<bool>(),
+        from_crack in any::<bool>(),
+        dip in prop::option::of((1e-5f64..1e-3, -1e-3f64..1e-3)),
+        reversed in any::<bool>(),
+        snapping in any::<bool>(),
+        rest in prop::collection::vec((-0.2f64..1.2, -0.2f64..1.2), 1..5),
+        exponent in -17i32..-12,
+        angle in 0.0f64..std::f64::consts::TAU,
+    ) {
+        let options = if snapping {
+            CutOptions::default()
+        } else {
+            CutOptions { snap_fraction: 0.0, ..CutOptions::default() }
+        };
+        let mut sheet = Mesh::grid(n, n, 1.0, 1.0).unwrap();
+        let mut start = on_outline(side, t, at_vertex, n);
+        let mut earlier = Vec::new();
+        if from_crack {
+            // A cut from inside out across that side, ending outside: its crack ends on
+            // the outline at a vertex where it crossed.
+            let inward = Point2::new(0.5, 0.5) + (start - Point2::new(0.5, 0.5)) * 0.4;
+            let outward = Point2::new(0.5, 0.5) + (start - Point2::new(0.5, 0.5)) * 1.05;
+            let into = CutPath::polyline(&[inward, outward]).unwrap();
+            prop_assume!(sheet.cut(&into, &options).is_ok());
+            let crossing = sheet
+                .positions()
+                .iter()
+                .map(|q| Point2::new(q.x, q.y))
+                .filter(|q| q.x == 0.0 || q.y == 0.0 || q.x == 1.0 || q.y == 1.0)
+                .min_by(|a, b| (a - start).norm().total_cmp(&(b - start).norm()))
+                .unwrap();
+            prop_assume!((crossing - start).norm() < 0.1);
+            start = crossing;
+            earlier.push(into);
+        }
+        // With a dip, the path leaves across the outline at once, a hair outside, and
+        // comes back in beside where it left.
+        let normal = outward(side);
+        let out = dip.map(|(d, along)| start + normal * d + nalgebra::Vector2::new(-normal.y, normal.x) * along);
+        let points = |first: Point2<f64>| {
+            let mut all: Vec<Point2<f64>> = std::iter::once(first)
+                .chain(out)
+                .chain(rest.iter().map(|&(x, y)| Point2::new(x, y)))
+                .collect();
+            if reversed {
+                all.reverse();
+            }
+            all
+        };
+        let Ok(path) = CutPath::polyline(&points(start)) else {
+            return Ok(());
+        };
+        let mut exact = sheet.clone();
+        let Ok(report) = exact.cut(&path, &options) else {
+            return Ok(());
+        };
+        let off = nudged(start, 10f64.powi(exponent), angle);
+        let moved = CutPath::polyline(&points(off)).unwrap();
+        let mut mesh = sheet.clone();
+        let before = Before::of(&mesh);
+        let nudged_report = match mesh.cut(&moved, &options) {
+            Ok(r) => r,
+            Err(e) => {
+                prop_assert_eq!(&mesh, &sheet, "a refused cut changed the mesh: {}", e);
+                return Err(TestCaseError::fail(format!(
+                    "the start {off:?} refused where {start:?} cuts: {e}"
+                )));
+            }
+        };
+        let mut all: Vec<&CutPath> = earlier.iter().collect();
+        all.push(&moved);
+        assert_cut_invariants(&mesh, &before, &all);
+        prop_assert_eq!(nudged_report.pieces, report.pieces, "start {:?} against {:?}", off, start);
+    }
+}

@@ -226,8 +226,19 @@ pub(super) fn events(
             if list.iter().any(|ev| ev.g == g) {
                 continue;
             }
-            if let Some((triangle, bary)) = locate_point(mesh, grid, point) {
-                let place = tip_place(mesh, triangle, bary);
+            // An open path's end a rounding error outside the sheet is on the outline, as
+            // one that far inside is (`tip_place`): a path from an earlier crack's end on
+            // the outline, its start 1e-14 outside, missed the passage through that
+            // vertex its start exactly there has, and cut a different piece off where it
+            // came back in beside the vertex (proptest).
+            let located = locate_point(mesh, grid, point)
+                .map(|(triangle, bary)| (tip_place(mesh, triangle, bary), point))
+                .or_else(|| {
+                    (!path.is_closed())
+                        .then(|| outline_place_near(mesh, grid, point))
+                        .flatten()
+                });
+            if let Some((place, point)) = located {
                 // A tip taken as a vertex is at the vertex's point, as its passage's other
                 // events are: a stretch from a crack's tip on the outline started 1e-17
                 // inside the sheet, its tip event at its own point and the crossings
@@ -463,7 +474,8 @@ fn merge_corner_pairs(mesh: &Mesh, paths: &[CutPath], events: &mut Events, tol: 
 /// A path's crossing of an edge at vertex `v`, next along the path to its passage
 /// through `v` (a crossing merged into it, or a crack's tip a progressive cut's stretch
 /// starts at), is part of that passage where the path between them stays within
-/// [`beside_passage_reach`] of `v`: it becomes `v`. Else the piece between the two would run
+/// [`beside_passage_reach`] of `v`: it becomes `v`, or the copy of `v` that is the edge's
+/// end (the other side of an earlier crack there). Else the piece between the two would run
 /// along that edge, which no triangle holds, and the crack would part there (a stretch
 /// starting at a tip, its path turning a hair away to cross back over an edge of the
 /// tip's fan, left a gap of 3e-4 at the tip: proptest).
@@ -481,11 +493,23 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                 let point = list[at].point;
                 let [a, b] = mesh.edge_row(edge).vertices;
                 let reach = beside_passage_reach((xy(mesh, b) - xy(mesh, a)).norm(), tol);
-                if (a == v || b == v)
+                // The edge's end at the passage: `v`, or a copy of it (the passage holds
+                // every copy at its point). A path from an earlier crack's end on the
+                // outline crossed that crack a hair below it: its crossing of one side's
+                // edge merged into that side's copy, the other side's stayed a crossing,
+                // and the crack joined the far side, leaving the sheet whole where the path
+                // runs from border to border (proptest).
+                let end = if a == v || b == v {
+                    Some(v)
+                } else {
+                    let copies = mesh.seam_copies(v);
+                    [a, b].into_iter().find(|u| copies.contains(u))
+                };
+                if let Some(end) = end
                     && (list[beside].point - point).norm() <= reach
                     && stays_near(path, list[at].g, list[beside].g, point, reach)
                 {
-                    list[beside].place = Place::Vertex(v);
+                    list[beside].place = Place::Vertex(end);
                     list[beside].point = point;
                     // The passage takes the crossing's parameter: the piece on from it (or
                     // into it) is then judged by where the path runs beyond the turn, not
@@ -896,7 +920,11 @@ fn tip_place(mesh: &Mesh, t: TriangleId, bary: [f64; 3]) -> Place {
             snapped[k] = 0.0;
         }
     }
-    if snapped == bary {
+    // A coordinate already exactly 0 puts the point on the boundary too (a start 7e-18
+    // inside the sheet had its third coordinate round to 0; kept inside, it met the
+    // path's crossing of that edge only after the crossings were merged, and the cut was
+    // refused for a flat triangle between the two: proptest).
+    if !snapped.contains(&0.0) {
         return Place::Inside { triangle: t, bary };
     }
     let total: f64 = snapped.iter().sum();
@@ -913,6 +941,56 @@ fn tip_place(mesh: &Mesh, t: TriangleId, bary: [f64; 3]) -> Place {
         super::places::boundary_place(mesh, t, &snapped)
     };
     on_boundary.unwrap_or(Place::Inside { triangle: t, bary })
+}
+
+/// The place on the outline within the conformity check's tolerance ([`ON_EDGE`] of the
+/// edge's length) of `p`, a point outside every triangle, with its point there: the
+/// nearest such outline edge's vertex, when `p` is that near it along the edge, or else
+/// the edge. `None` when `p` is farther from the sheet.
+fn outline_place_near(
+    mesh: &Mesh,
+    grid: &BroadPhase,
+    p: Point2<f64>,
+) -> Option<(Place, Point2<f64>)> {
+    let reach = ON_EDGE * grid.length_scale();
+    let around = Aabb {
+        min: p - nalgebra::Vector2::repeat(reach),
+        max: p + nalgebra::Vector2::repeat(reach),
+    };
+    let mut best: Option<(f64, Place, Point2<f64>)> = None;
+    for t in grid
+        .cells_in(around.min, around.max)
+        .flat_map(|c| grid.cell(c).iter().copied())
+    {
+        let tri = mesh.tri(t);
+        if !Aabb::of(&tri.vertices.map(|v| xy(mesh, v))).overlaps(&around) {
+            continue;
+        }
+        for edge in tri.edges {
+            let row = mesh.edge_row(edge);
+            if row.triangles().1.is_some() {
+                continue;
+            }
+            let [a, b] = row.vertices;
+            let (pa, pb) = (xy(mesh, a), xy(mesh, b));
+            let along = pb - pa;
+            let len = along.norm();
+            let s = ((p - pa).dot(&along) / (len * len)).clamp(0.0, 1.0);
+            let foot = pa + along * s;
+            let d = (p - foot).norm();
+            if !(d <= ON_EDGE * len) || best.is_some_and(|(e, _, _)| e <= d) {
+                continue;
+            }
+            best = Some(if s * len <= ON_EDGE * len {
+                (d, Place::Vertex(a), pa)
+            } else if (1.0 - s) * len <= ON_EDGE * len {
+                (d, Place::Vertex(b), pb)
+            } else {
+                (d, Place::Edge { edge, s }, foot)
+            });
+        }
+    }
+    best.map(|(_, place, point)| (place, point))
 }
 
 fn min3(b: &[f64; 3]) -> f64 {
