@@ -151,6 +151,36 @@ fn a_path_from_a_rounding_error_beside_a_crack_end_on_the_border_cuts_its_corner
     assert_eq!(recut(&mut mesh, &path, &[&into]), 2);
 }
 
+/// A path crossing itself 7.5e-4 from a vertex (its first passage taken through the
+/// vertex, its second not) cuts its loop out and the sheet in two: the chords of the two
+/// passages cross inside a triangle the paths' own crossing lies just outside, and they
+/// branch where the chords cross. Refining the chords in search of a way between them
+/// refused the cut (proptest).
+#[test]
+fn a_path_crossing_itself_a_hair_from_a_vertex_cuts_its_loop_out() {
+    let path = CutPath::polyline(&[
+        p(5.091832224459302, -0.36982349868846937),
+        p(1.6488735181014844, 2.486090316870337),
+        p(1.9547263281859961, 0.34716493288534017),
+        p(4.034861977854823, 3.5370900959136606),
+    ])
+    .unwrap();
+    for snap_fraction in [0.0, CutOptions::default().snap_fraction] {
+        let mut mesh = Mesh::grid(10, 14, 4.9560853855142275, 3.4033336188107586).unwrap();
+        let before = Before::of(&mesh);
+        let options = CutOptions {
+            snap_fraction,
+            refine: None,
+            ..CutOptions::default()
+        };
+        let report = mesh.cut(&path, &options).unwrap();
+        assert_cut_invariants(&mesh, &before, &[&path]);
+        assert_eq!(report.pieces, 3, "snap fraction {snap_fraction}");
+    }
+    let mut mesh = Mesh::grid(10, 14, 4.9560853855142275, 3.4033336188107586).unwrap();
+    assert_eq!(cut(&mut mesh, &path), 3);
+}
+
 /// A path in across the border that runs on a hair inside it, past a border vertex, and
 /// ends inside is a slit: one piece. It passes within the merge reach of the vertex, but
 /// taking it through the vertex would touch the outline where the path does not and cut

@@ -562,15 +562,22 @@ fn split_crossing_constraints(
         }
         let at = |s: f64, st: Option<Stretch>| st.map(|st| (st, st.g.0 + (st.g.1 - st.g.0) * s));
         let (a1, a2) = (at(s1, ci.stretch), at(s2, cj.stretch));
-        let exact = match (a1, a2) {
+        let crossing = match (a1, a2) {
             (Some((st1, g1)), Some((st2, g2))) => {
                 path_intersection(&paths[st1.path], st1.g, &paths[st2.path], st2.g, (g1, g2))
                     .map(|(_, _, q)| crate::geometry::barycentric(material, &q))
-                    .filter(|b| b.iter().all(|&x| x > ON_EDGE))
             }
             _ => None,
         };
-        if exact.is_none()
+        let exact = crossing.filter(|b| b.iter().all(|&x| x > ON_EDGE));
+        // Where the paths cross just beyond this triangle, the chords still branch here,
+        // where they cross (within both chords' reach of their paths): a merge took one
+        // stretch's chord through a vertex beside the crossing and left the other's
+        // (a path crossing itself 7.5e-4 from a vertex, its first passage taken through
+        // the vertex, its second not), so the paths' crossing lay outside the triangle
+        // where their chords cross, and refining the chords found no way between them
+        // (proptest).
+        if crossing.is_none()
             && let (Some(st1), Some(st2)) = (ci.stretch, cj.stretch)
         {
             // The chords cross but the paths do not (they only pass close): refine both
