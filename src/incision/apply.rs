@@ -570,47 +570,52 @@ fn split_crossing_constraints(
             _ => None,
         };
         let exact = crossing.filter(|b| b.iter().all(|&x| x > ON_EDGE));
-        // Where the paths cross just beyond this triangle, the chords still branch here,
-        // where they cross (within both chords' reach of their paths): a merge took one
-        // stretch's chord through a vertex beside the crossing and left the other's
-        // (a path crossing itself 7.5e-4 from a vertex, its first passage taken through
-        // the vertex, its second not), so the paths' crossing lay outside the triangle
-        // where their chords cross, and refining the chords found no way between them
-        // (proptest).
-        if crossing.is_none()
+        if exact.is_none()
             && let (Some(st1), Some(st2)) = (ci.stretch, cj.stretch)
         {
-            // The chords cross but the paths do not (they only pass close): refine both
-            // at their path midpoints and look again.
-            for (idx, c, st) in [(i, ci, st1), (j, cj, st2)] {
+            // The chords cross but the paths do not here (they only pass close): refine
+            // both at their path midpoints and look again.
+            let middle = |st: Stretch| {
                 let gm = 0.5 * (st.g.0 + st.g.1);
                 let q = paths[st.path].point_at(gm);
-                let bary = crate::geometry::barycentric(material, &q);
-                if bary.iter().any(|&x| x <= ON_EDGE) {
-                    return Err(Error::edit(
-                        format!("triangle {t}"),
-                        "two stretches of path pass too close to resolve",
-                    ));
+                (gm, crate::geometry::barycentric(material, &q))
+            };
+            let (m1, m2) = (middle(st1), middle(st2));
+            let inside = |(_, bary): (f64, [f64; 3])| bary.iter().all(|&x| x > ON_EDGE);
+            if inside(m1) && inside(m2) {
+                for (idx, c, st, (gm, bary)) in [(i, ci, st1, m1), (j, cj, st2, m2)] {
+                    let local = input.points.len();
+                    input.points.push(combine(&local_frame, &bary));
+                    global.push(places.push(Place::Inside { triangle: t, bary }));
+                    constraints[idx] = Constraint {
+                        ends: (c.ends.0, local),
+                        stretch: Some(Stretch {
+                            path: st.path,
+                            g: (st.g.0, gm),
+                        }),
+                    };
+                    constraints.push(Constraint {
+                        ends: (local, c.ends.1),
+                        stretch: Some(Stretch {
+                            path: st.path,
+                            g: (gm, st.g.1),
+                        }),
+                    });
                 }
-                let local = input.points.len();
-                input.points.push(combine(&local_frame, &bary));
-                global.push(places.push(Place::Inside { triangle: t, bary }));
-                constraints[idx] = Constraint {
-                    ends: (c.ends.0, local),
-                    stretch: Some(Stretch {
-                        path: st.path,
-                        g: (st.g.0, gm),
-                    }),
-                };
-                constraints.push(Constraint {
-                    ends: (local, c.ends.1),
-                    stretch: Some(Stretch {
-                        path: st.path,
-                        g: (gm, st.g.1),
-                    }),
-                });
+                continue;
             }
-            continue;
+            // No way between them inside the triangle. Where the paths do cross, just
+            // beyond it, the chords branch here, where they cross (within both chords'
+            // reach of their paths): a merge took one stretch's chord through a vertex
+            // beside the crossing and left the other's (a path crossing itself 7.5e-4
+            // from a vertex, its first passage taken through the vertex, its second not),
+            // and the cut was refused (proptest).
+            if crossing.is_none() {
+                return Err(Error::edit(
+                    format!("triangle {t}"),
+                    "two stretches of path pass too close to resolve",
+                ));
+            }
         }
         let bary = exact.unwrap_or_else(|| crate::geometry::barycentric(&local_frame, &x));
         let x = combine(&local_frame, &bary);
