@@ -167,9 +167,15 @@ fn meeting() -> impl Strategy<Value = (Meeting, Vector2<f64>)> {
         (0u8..3, prop_oneof![Just(0.5), 0.01f64..0.99])
             .prop_map(|(side, s)| Meeting::Edge { side, s }),
     ];
+    // Within 1e-12 in any direction, no further: two paths crossing a distance d off an
+    // edge (within the conformity check's tolerance of it) meet on the edge, at the
+    // crossing's foot there, d from both paths, and every crack vertex is checked on a
+    // path to 1e-12 (a nudge of 1e-12 in each coordinate put the crossing 1.1e-12 off a
+    // diagonal: proptest).
     let nudge = prop_oneof![
         Just(Vector2::zeros()),
-        (-1e-12f64..1e-12, -1e-12f64..1e-12).prop_map(|(x, y)| Vector2::new(x, y)),
+        (0.0f64..1e-12, 0.0f64..std::f64::consts::TAU)
+            .prop_map(|(r, angle)| Vector2::new(angle.cos(), angle.sin()) * r),
     ];
     (at, nudge)
 }
