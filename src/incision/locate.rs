@@ -943,6 +943,10 @@ fn tip_place(mesh: &Mesh, t: TriangleId, bary: [f64; 3]) -> Place {
     on_boundary.unwrap_or(Place::Inside { triangle: t, bary })
 }
 
+/// How far round a point outside the sheet, in [`ON_EDGE`] of the grid's length scale,
+/// [`outline_place_near`] looks for the triangles of outline edges near it.
+const OUTLINE_SEARCH_OF_SCALE: f64 = 16.0;
+
 /// The place on the outline within the conformity check's tolerance ([`ON_EDGE`] of the
 /// edge's length) of `p`, a point outside every triangle, with its point there: the
 /// nearest such outline edge's vertex, when `p` is that near it along the edge, or else
@@ -952,7 +956,9 @@ fn outline_place_near(
     grid: &BroadPhase,
     p: Point2<f64>,
 ) -> Option<(Place, Point2<f64>)> {
-    let reach = ON_EDGE * grid.length_scale();
+    // A box this far round `p` finds the triangles of every outline edge up to sixteen
+    // times the grid's length scale (about twice the mean edge) that `p` is near.
+    let reach = OUTLINE_SEARCH_OF_SCALE * ON_EDGE * grid.length_scale();
     let around = Aabb {
         min: p - nalgebra::Vector2::repeat(reach),
         max: p + nalgebra::Vector2::repeat(reach),
@@ -981,9 +987,9 @@ fn outline_place_near(
             if !(d <= ON_EDGE * len) || best.is_some_and(|(e, _, _)| e <= d) {
                 continue;
             }
-            best = Some(if s * len <= ON_EDGE * len {
+            best = Some(if s <= ON_EDGE {
                 (d, Place::Vertex(a), pa)
-            } else if (1.0 - s) * len <= ON_EDGE * len {
+            } else if 1.0 - s <= ON_EDGE {
                 (d, Place::Vertex(b), pb)
             } else {
                 (d, Place::Edge { edge, s }, foot)
