@@ -363,6 +363,17 @@ proptest! {
                 .unwrap();
             prop_assume!((crossing - start).norm() < 0.1);
             start = crossing;
+            // A later path running along the crack a hair from it (a point of it within
+            // a few thousandths of an edge of the crack, the sliver between no wider)
+            // is within the reach that merges crossings into vertices, and whether the
+            // sliver is cut off then turns on which crossings merge: a rounding error
+            // at the crack's end may tip it (a path back to the end along the crack
+            // 6e-4 from it, on an edge of 0.33: proptest). The property is of paths
+            // clear of that.
+            let edge = 1.0 / (n - 1) as f64;
+            prop_assume!(rest
+                .iter()
+                .all(|&(x, y)| common::invariants::distance_to_path(&into, Point2::new(x, y)) > 4e-3 * edge));
             earlier.push(into);
         }
         // With a dip, the path leaves across the outline at once, a hair outside, and

@@ -240,20 +240,32 @@ pub(super) fn events(
                 });
             if let Some((place, point)) = located {
                 // A tip taken as a vertex is at the vertex's point, as its passage's other
-                // events are: a stretch from a crack's tip on the outline started 1e-17
+                // events are (a stretch from a crack's tip on the outline started 1e-17
                 // inside the sheet, its tip event at its own point and the crossings
                 // there at the vertex's; the passage was split in two, the first ending
                 // before the path left the sheet and came back in beside the vertex, and
-                // the piece on from it was lost (proptest).
-                let point = match place {
-                    Place::Vertex(v) => xy(mesh, v),
-                    _ => point,
+                // the piece on from it was lost: proptest). And it passes through every copy of the vertex (the sides of an earlier
+                // crack there), as a path through the vertex itself does, each edge
+                // round it reporting its own copy: a start 1e-14 outside the sheet beside
+                // a crack's end, taken as one side's copy only, kept apart from its
+                // passage a crossing beside it of an edge at the other side's, and cut
+                // off a piece the start exactly there did not (proptest).
+                let tip: SmallVec<[Event; 2]> = match place {
+                    Place::Vertex(v) => mesh
+                        .seam_copies(v)
+                        .into_iter()
+                        .map(|copy| Event {
+                            g,
+                            place: Place::Vertex(copy),
+                            point: xy(mesh, v),
+                        })
+                        .collect(),
+                    _ => SmallVec::from_elem(Event { g, place, point }, 1),
                 };
-                let event = Event { g, place, point };
                 if g == 0.0 {
-                    list.insert(0, event);
+                    list.splice(0..0, tip);
                 } else {
-                    list.push(event);
+                    list.extend(tip);
                 }
             }
         }
@@ -493,24 +505,69 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                 let point = list[at].point;
                 let [a, b] = mesh.edge_row(edge).vertices;
                 let reach = beside_passage_reach((xy(mesh, b) - xy(mesh, a)).norm(), tol);
-                // The edge's end at the passage: `v`, or a copy of it (the passage holds
-                // every copy at its point). A path from an earlier crack's end on the
-                // outline crossed that crack a hair below it: its crossing of one side's
-                // edge merged into that side's copy, the other side's stayed a crossing,
-                // and the crack joined the far side, leaving the sheet whole where the path
-                // runs from border to border (proptest).
-                let end = if a == v || b == v {
-                    Some(v)
-                } else {
-                    let copies = mesh.seam_copies(v);
-                    [a, b].into_iter().find(|u| copies.contains(u))
+                // The edge's end in the passage: `v`, or another vertex of the passage's
+                // run at its point (a passage through an earlier crack's end holds both
+                // sides' copies, and the crossing next to it may be of an edge at either:
+                // a path from the crack's end on the outline, leaving and coming back in
+                // beside it, had that crossing merged into the passage when its start was
+                // 1e-14 off the vertex and kept when exactly there, cutting off a piece
+                // the other did not: proptest).
+                let passage = |u: VertexId| {
+                    let mut i = at;
+                    loop {
+                        if list[i].place == Place::Vertex(u) {
+                            return true;
+                        }
+                        let next = if at < beside {
+                            i.checked_sub(1)
+                        } else {
+                            Some(i + 1)
+                        };
+                        match next.filter(|&j| j < list.len()) {
+                            Some(j)
+                                if list[j].point == point
+                                    && matches!(list[j].place, Place::Vertex(_)) =>
+                            {
+                                i = j
+                            }
+                            _ => return false,
+                        }
+                    }
                 };
+                let end = [a, b].into_iter().find(|&u| passage(u));
                 if let Some(end) = end
                     && (list[beside].point - point).norm() <= reach
                     && stays_near(path, list[at].g, list[beside].g, point, reach)
                 {
+                    let crossed_at = list[beside].point;
                     list[beside].place = Place::Vertex(end);
                     list[beside].point = point;
+                    // The crossing's twin, where the path crosses an earlier crack there
+                    // (the other side's copy of the crack edge reports the same point),
+                    // joins the passage too, at that side's copy of the vertex: a path from the
+                    // crack's end on the outline crossed the crack a hair below it, one
+                    // side's crossing merged and the other's stayed a crossing, and the
+                    // crack joined the far side, leaving the sheet whole where the path
+                    // runs from border to border (proptest).
+                    let twin = if at < beside {
+                        Some(beside + 1)
+                    } else {
+                        beside.checked_sub(1)
+                    };
+                    if let Some(twin) = twin.filter(|&i| i < list.len())
+                        && list[twin].point == crossed_at
+                        && let Place::Edge { edge: other, .. } = list[twin].place
+                        && let Some(copy) = {
+                            let copies = mesh.seam_copies(end);
+                            mesh.edge_row(other)
+                                .vertices
+                                .into_iter()
+                                .find(|u| *u != end && copies.contains(u))
+                        }
+                    {
+                        list[twin].place = Place::Vertex(copy);
+                        list[twin].point = point;
+                    }
                     // The passage takes the crossing's parameter: the piece on from it (or
                     // into it) is then judged by where the path runs beyond the turn, not
                     // inside it (its middle would lie across the crossed edge).
@@ -518,7 +575,27 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                     // running out along a spike and back past `v` within a hair of it)
                     // keeps its own parameter, or the two would be taken for one and the
                     // spike lost (proptest).
-                    let (g, g_at) = (list[beside].g, list[at].g);
+                    // An open path's end has no piece beyond it: where the crossing is
+                    // that end, or the path runs on from it no further than the reach
+                    // (a start on the outline, leaving and coming back in beside a vertex
+                    // snapping moved there; an end 1e-14 inside the sheet, crossing the
+                    // outline 1e-9 before it), the passage keeps its own parameter and
+                    // the crossing takes it. Taking the crossing's, the piece on from the
+                    // passage was judged by the path outside the sheet and dropped, and
+                    // the sheet stayed whole where the path runs from border to border
+                    // (proptest).
+                    let g_at = list[at].g;
+                    let toward_end = if at < beside {
+                        path.segments().len() as f64
+                    } else {
+                        0.0
+                    };
+                    let end_of_path = !path.is_closed()
+                        && stays_near(path, list[beside].g, toward_end, point, reach);
+                    if end_of_path {
+                        list[beside].g = g_at;
+                    }
+                    let g = list[beside].g;
                     let mut i = at;
                     while (list[i].place == Place::Vertex(v) || list[i].point == point)
                         && (i == at || stays_near(path, list[i].g, g_at, point, reach))
