@@ -240,15 +240,16 @@ pub(super) fn events(
                 });
             if let Some((place, point)) = located {
                 // A tip taken as a vertex is at the vertex's point, as its passage's other
-                // events are (a stretch from a crack's tip on the outline started 1e-17
+                // events are: a stretch from a crack's tip on the outline started 1e-17
                 // inside the sheet, its tip event at its own point and the crossings
                 // there at the vertex's; the passage was split in two, the first ending
                 // before the path left the sheet and came back in beside the vertex, and
-                // the piece on from it was lost: proptest). And it passes through every copy of the vertex (the sides of an earlier
-                // crack there), as a path through the vertex itself does, each edge
-                // round it reporting its own copy: a start 1e-14 outside the sheet beside
-                // a crack's end, taken as one side's copy only, kept apart from its
-                // passage a crossing beside it of an edge at the other side's, and cut
+                // the piece on from it was lost (proptest).
+                // And it passes through every copy of the vertex (the sides of an earlier
+                // crack there), as a path through the vertex itself does, each edge round
+                // it reporting its own copy: a start 1e-14 outside the sheet beside a
+                // crack's end, taken as one side's copy only, kept a crossing beside it
+                // (of an edge at the other side's copy) apart from its passage, and cut
                 // off a piece the start exactly there did not (proptest).
                 let tip: SmallVec<[Event; 2]> = match place {
                     Place::Vertex(v) => mesh
@@ -512,29 +513,9 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                 // beside it, had that crossing merged into the passage when its start was
                 // 1e-14 off the vertex and kept when exactly there, cutting off a piece
                 // the other did not: proptest).
-                let passage = |u: VertexId| {
-                    let mut i = at;
-                    loop {
-                        if list[i].place == Place::Vertex(u) {
-                            return true;
-                        }
-                        let next = if at < beside {
-                            i.checked_sub(1)
-                        } else {
-                            Some(i + 1)
-                        };
-                        match next.filter(|&j| j < list.len()) {
-                            Some(j)
-                                if list[j].point == point
-                                    && matches!(list[j].place, Place::Vertex(_)) =>
-                            {
-                                i = j
-                            }
-                            _ => return false,
-                        }
-                    }
-                };
-                let end = [a, b].into_iter().find(|&u| passage(u));
+                let end = [a, b]
+                    .into_iter()
+                    .find(|&u| in_passage_run(list, at, at < beside, u));
                 if let Some(end) = end
                     && (list[beside].point - point).norm() <= reach
                     && stays_near(path, list[at].g, list[beside].g, point, reach)
@@ -544,11 +525,11 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                     list[beside].point = point;
                     // The crossing's twin, where the path crosses an earlier crack there
                     // (the other side's copy of the crack edge reports the same point),
-                    // joins the passage too, at that side's copy of the vertex: a path from the
-                    // crack's end on the outline crossed the crack a hair below it, one
-                    // side's crossing merged and the other's stayed a crossing, and the
-                    // crack joined the far side, leaving the sheet whole where the path
-                    // runs from border to border (proptest).
+                    // joins the passage too, at that side's copy of the vertex: a path
+                    // from the crack's end on the outline crossed the crack a hair below
+                    // it, one side's crossing merged and the other's stayed a crossing,
+                    // and the crack joined the far side, leaving the sheet whole where the
+                    // path runs from border to border (proptest).
                     let twin = if at < beside {
                         Some(beside + 1)
                     } else {
@@ -556,14 +537,7 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
                     };
                     if let Some(twin) = twin.filter(|&i| i < list.len())
                         && list[twin].point == crossed_at
-                        && let Place::Edge { edge: other, .. } = list[twin].place
-                        && let Some(copy) = {
-                            let copies = mesh.seam_copies(end);
-                            mesh.edge_row(other)
-                                .vertices
-                                .into_iter()
-                                .find(|u| *u != end && copies.contains(u))
-                        }
+                        && let Some(copy) = other_side_copy(mesh, list[twin].place, end)
                     {
                         list[twin].place = Place::Vertex(copy);
                         list[twin].point = point;
@@ -615,6 +589,43 @@ fn merge_crossings_beside_passages(mesh: &Mesh, paths: &[CutPath], events: &mut 
             merge_repeated_places(list, path, tol);
         }
     }
+}
+
+/// Whether vertex `u` is in the passage whose event is `list[at]`: that event's vertex, or
+/// another in the run of vertex events at its point reaching back from it along the path
+/// (`backward`) or on from it (the copies of one vertex, the sides of an earlier crack,
+/// each reported by its own edges).
+fn in_passage_run(list: &[Event], at: usize, backward: bool, u: VertexId) -> bool {
+    let point = list[at].point;
+    let mut i = at;
+    loop {
+        if list[i].place == Place::Vertex(u) {
+            return true;
+        }
+        let next = if backward {
+            i.checked_sub(1)
+        } else {
+            Some(i + 1)
+        };
+        match next.filter(|&j| j < list.len()) {
+            Some(j) if list[j].point == point && matches!(list[j].place, Place::Vertex(_)) => i = j,
+            _ => return false,
+        }
+    }
+}
+
+/// The copy of vertex `v` other than `v` at an end of the edge of `place`, if `place` is
+/// an edge crossing and its edge has one: where the path crosses an earlier crack, the
+/// other side's edge.
+fn other_side_copy(mesh: &Mesh, place: Place, v: VertexId) -> Option<VertexId> {
+    let Place::Edge { edge, .. } = place else {
+        return None;
+    };
+    let copies = mesh.seam_copies(v);
+    mesh.edge_row(edge)
+        .vertices
+        .into_iter()
+        .find(|u| *u != v && copies.contains(u))
 }
 
 /// How far, as a fraction of the chordal tolerance, the path may stray between two events
