@@ -320,7 +320,9 @@ proptest! {
     /// runs on through random points (first, it may dip a hair outside and come back in
     /// beside where it left), or runs the same way backwards. With that end a rounding
     /// error off its point, in any direction (inside the sheet or out), the cut is made
-    /// too, cuts the same pieces and keeps every invariant. Found so: a start 1e-17
+    /// too, cuts the same pieces and keeps every invariant (paths running along the
+    /// earlier crack within the merge reach of it are left out, as the body says why).
+    /// Found so: a start 1e-17
     /// inside the sheet beside a border edge, leaving at once and coming back in, was
     /// refused for a flat triangle (its start and its crossing 1e-16 apart on the edge);
     /// from beside an earlier crack's end it lost the piece it cut off; 1e-14 outside
